@@ -1,0 +1,56 @@
+"""Sub-commands on the simulated world: ``snapshot`` and ``demo``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from leracs.cli.common import parse_choice, parse_seed, parse_setting
+
+
+def snapshot(
+    setting: str = typer.Option("complex", help="simple, complex or fuse_rack"),
+    seed: str = typer.Option("0", help="layout seed (a non-negative integer)"),
+    camera: str = typer.Option("top", help="wrist, top or front"),
+    out: Path = typer.Option(Path("out/snapshot"), help="folder for the images and environment"),
+    width: int = typer.Option(640, min=32, max=4096),
+    height: int = typer.Option(480, min=32, max=4096),
+) -> None:
+    """Render one camera of a seeded setting: rgb, depth, segmentation, ground-truth environment."""
+    from leracs.scene.settings import make_layout
+    from leracs.sim import CAMERAS, World, write_snapshot
+
+    name = parse_setting(setting)
+    seed_value = parse_seed(seed)
+    parse_choice("camera", camera, CAMERAS)
+    world = World.from_layout(make_layout(name, seed_value))
+    try:
+        paths = write_snapshot(world, camera, out, width=width, height=height)
+    finally:
+        world.close()
+    for kind, path in paths.items():
+        typer.echo(f"{kind}: {path}")
+
+
+def demo(
+    out: Path = typer.Option(Path("out/demo"), help="folder for everything the demo writes"),
+) -> None:
+    """The main job: the complex setting seen from every camera."""
+    from leracs.scene.settings import make_layout
+    from leracs.sim import CAMERAS, World, write_snapshot
+
+    world = World.from_layout(make_layout("complex", 0))
+    try:
+        typer.echo(f"complex setting, seed 0: {len(world.layout.objects)} objects")
+        typer.echo(world.ground_truth_environment().dumps())
+        for camera in CAMERAS:
+            paths = write_snapshot(world, camera, out / camera)
+            typer.echo(f"{camera}: {paths['rgb']}")
+    finally:
+        world.close()
+
+
+def register(app: typer.Typer) -> None:
+    app.command()(snapshot)
+    app.command()(demo)

@@ -1,0 +1,96 @@
+"""What the primitives run against: a robot, a marker source, the stored marker map."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from leracs.robot.base import Q_DOWN, Pose, Robot, Workspace
+from leracs.robot.markers import MarkerError, MarkerInfo, MarkerMap, MarkerSource
+
+
+@dataclass
+class MotionConfig:
+    """Heights, poses and distances the primitives use (m, base frame)."""
+
+    hover_m: float = 0.10
+    low_camera: tuple[float, float, float] = (0.45, 0.0, 0.45)
+    hand_over: tuple[float, float, float] = (0.62, 0.0, 0.30)
+    push_step_m: float = 0.05
+    push_height_m: float = 0.018
+    push_standoff_m: float = 0.03
+    tool_half_m: float = 0.011
+    grasp_depth_m: float = 0.022
+    release_gap_m: float = 0.012
+    case_slot_offset_m: float = 0.036
+    drawer_pull_m: float = 0.06
+    workspace: Workspace = field(default_factory=Workspace)
+
+
+def down_quat(yaw_rad: float) -> np.ndarray:
+    """Gripper pointing down, turned by *yaw_rad* about world z (w, x, y, z)."""
+    half = 0.5 * yaw_rad
+    qz = np.array([math.cos(half), 0.0, 0.0, math.sin(half)])
+    return _quat_mul(qz, Q_DOWN)
+
+
+def square_yaw(yaw_rad: float) -> float:
+    """The equivalent grasp yaw of a square footprint closest to zero (|yaw| <= pi/4)."""
+    return (yaw_rad + math.pi / 4) % (math.pi / 2) - math.pi / 4
+
+
+def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    w1, x1, y1, z1 = a
+    w2, x2, y2, z2 = b
+    return np.array([
+        w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+        w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+        w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+        w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+    ])
+
+
+@dataclass
+class ExecutionContext:
+    """Mutable state while a plan executes."""
+
+    robot: Robot
+    source: MarkerSource
+    config: MotionConfig = field(default_factory=MotionConfig)
+    markers: MarkerMap = field(default_factory=dict)
+    held: str | None = None
+    held_offset_m: float = 0.0
+    at: str | None = None
+    case_contents: dict[str, list[str]] = field(default_factory=dict)
+
+    def marker(self, marker_id: str) -> MarkerInfo:
+        if marker_id not in self.markers:
+            known = ", ".join(sorted(self.markers, key=int)) or "none (run all_update() first)"
+            raise MarkerError(f'unknown marker "{marker_id}"; stored markers: {known}')
+        return self.markers[marker_id]
+
+    def update_markers(self) -> None:
+        """Merge fresh detections in; markers not seen now keep their stored position."""
+        fresh = self.source.markers()
+        self.markers.update(fresh)
+        self._recount_cases()
+
+    def _recount_cases(self) -> None:
+        self.case_contents = {}
+        for case in self.markers.values():
+            if not case.is_container or case.size_m is None:
+                continue
+            inner = 0.5 * min(case.size_m[0], case.size_m[1])
+            inside = [
+                m.marker_id
+                for m in self.markers.values()
+                if not m.is_container
+                and float(np.linalg.norm(m.position_m[:2] - case.position_m[:2])) < inner
+                and m.position_m[2] < case.top_z_m + 0.05
+            ]
+            self.case_contents[case.marker_id] = inside
+
+    def grasp_pose(self, info: MarkerInfo, z_m: float) -> Pose:
+        return Pose(np.array([info.position_m[0], info.position_m[1], z_m]), down_quat(square_yaw(info.yaw_rad)))

@@ -1,0 +1,111 @@
+"""Run a task sequence on a Robot, step by step, with an event per step.
+
+The executor stops at the first failed step and reports why (unknown marker, unreachable
+pose, grasp failed, object dropped, collision, outside the workspace); it never lets an
+exception trace escape for a failure it knows. It can be cancelled between steps.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from enum import StrEnum
+
+from leracs.errors import LeracsError
+from leracs.robot.base import RobotError
+from leracs.robot.calls import Call
+from leracs.robot.context import ExecutionContext
+from leracs.robot.markers import MarkerError
+from leracs.robot.primitives import REGISTRY
+from leracs.robot.registry import PrimitiveRegistry
+
+
+class StepStatus(StrEnum):
+    RUNNING = "running"
+    DONE = "done"
+    FAILED = "failed"
+    CANCELLED = "cancelled"
+
+
+@dataclass(frozen=True)
+class StepEvent:
+    """Progress of one step (index is 0-based, total the number of steps)."""
+
+    index: int
+    total: int
+    call: str
+    status: StepStatus
+    duration_s: float = 0.0
+    reason: str = ""
+    message: str = ""
+
+
+@dataclass
+class ExecutionResult:
+    events: list[StepEvent] = field(default_factory=list)
+    completed: int = 0
+    total: int = 0
+
+    @property
+    def ok(self) -> bool:
+        return self.completed == self.total
+
+    @property
+    def failure(self) -> StepEvent | None:
+        return next((e for e in self.events if e.status in (StepStatus.FAILED, StepStatus.CANCELLED)), None)
+
+
+class Executor:
+    """Runs calls on an ExecutionContext; ``cancel()`` stops before the next step."""
+
+    def __init__(self, context: ExecutionContext, registry: PrimitiveRegistry = REGISTRY) -> None:
+        self.context = context
+        self.registry = registry
+        self._cancel = threading.Event()
+
+    def cancel(self) -> None:
+        self._cancel.set()
+
+    def run(self, steps: list[Call] | list[str], on_event: Callable[[StepEvent], None] | None = None) -> ExecutionResult:
+        emit = on_event or (lambda event: None)
+        self._cancel.clear()
+        result = ExecutionResult(total=len(steps))
+
+        def record(event: StepEvent) -> None:
+            result.events.append(event)
+            emit(event)
+
+        for index, step in enumerate(steps):
+            label = step if isinstance(step, str) else str(step)
+            if self._cancel.is_set():
+                record(StepEvent(index, len(steps), label, StepStatus.CANCELLED, reason="cancelled", message="cancelled by the user"))
+                break
+            record(StepEvent(index, len(steps), label, StepStatus.RUNNING))
+            start = time.perf_counter()
+            try:
+                call = self.registry.parse(step) if isinstance(step, str) else step
+                self.registry.get(call.name).run(self.context, call)
+                self._check_still_held()
+            except LeracsError as exc:
+                record(StepEvent(index, len(steps), label, StepStatus.FAILED, time.perf_counter() - start, _reason(exc), str(exc)))
+                break
+            record(StepEvent(index, len(steps), label, StepStatus.DONE, time.perf_counter() - start))
+            result.completed += 1
+        return result
+
+    def _check_still_held(self) -> None:
+        ctx = self.context
+        if ctx.held is not None and not ctx.robot.gripper_state().is_grasped:
+            dropped = ctx.held
+            ctx.held = None
+            raise RobotError(f'object "{dropped}" was dropped on the way', reason="dropped")
+
+
+def _reason(exc: LeracsError) -> str:
+    if isinstance(exc, RobotError):
+        return exc.reason
+    if isinstance(exc, MarkerError):
+        return "unknown_marker"
+    return "invalid_step"

@@ -1,0 +1,407 @@
+"""The thesis's ROBOT ACTION LIST (App. 6.1.3), plus opendrawer (App. 9) and hand_over.
+
+Each primitive is registered once in :data:`REGISTRY` with its typed arguments, the line
+that prompts show, its preconditions and effects on the symbolic state, and its motion on
+a :class:`~leracs.robot.base.Robot`. Directions are in the robot base frame: forward = +x
+(away from the robot, towards the user), backward = -x, left = +y, right = -y.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from leracs.robot.base import Pose, RobotError
+from leracs.robot.calls import Call
+from leracs.robot.context import ExecutionContext, down_quat, square_yaw
+from leracs.robot.registry import ArgSpec, ArgType, PrimitiveRegistry
+from leracs.robot.symbolic import SymbolicState, capacity, is_graspable
+from leracs.scene.entities import State, StateKind
+
+REGISTRY = PrimitiveRegistry()
+
+MARKER = ArgSpec("marker_id", ArgType.MARKER_ID)
+DIRECTION_VECTORS = {
+    "forward": np.array([1.0, 0.0]),
+    "backward": np.array([-1.0, 0.0]),
+    "left": np.array([0.0, 1.0]),
+    "right": np.array([0.0, -1.0]),
+}
+
+
+def _marker_arg(call: Call) -> str:
+    value = call.args[0]
+    assert isinstance(value, str)
+    return value
+
+
+# ---- shared preconditions ------------------------------------------------------------
+def _known(state: SymbolicState, marker_id: str) -> list[str]:
+    if state.entity(marker_id) is None:
+        known = ", ".join(state.known_markers()) or "none"
+        return [f'unknown marker "{marker_id}"; markers in the environment: {known}']
+    return []
+
+
+def _above(state: SymbolicState, marker_id: str, action: str) -> list[str]:
+    if state.at != marker_id:
+        where = f'marker "{state.at}"' if state.at else "no marker"
+        return [f'{action}("{marker_id}") while the gripper is above {where}; move_to_marker("{marker_id}") first']
+    return []
+
+
+def _hands_free(state: SymbolicState, action: str) -> list[str]:
+    if state.held is not None:
+        held = state.entity(state.held)
+        return [f"{action} while holding {held}; place it first"]
+    return []
+
+
+# ---- all_update -----------------------------------------------------------------------
+def _all_update_effect(state: SymbolicState, call: Call) -> None:
+    state.updated = True
+
+
+@REGISTRY.register(
+    "all_update",
+    description="Detect all ArUco markers again and store their world positions; later moves use these stored positions.",
+    effects=_all_update_effect,
+    tags=("setup",),
+)
+def all_update(ctx: ExecutionContext, call: Call) -> None:
+    ctx.update_markers()
+
+
+# ---- init_constraints -----------------------------------------------------------------
+def _init_constraints_effect(state: SymbolicState, call: Call) -> None:
+    state.constrained = True
+
+
+@REGISTRY.register(
+    "init_constraints",
+    description="Set the workspace limits and keep the gripper upright for the following motions.",
+    effects=_init_constraints_effect,
+    tags=("setup",),
+)
+def init_constraints(ctx: ExecutionContext, call: Call) -> None:
+    ctx.robot.workspace = ctx.config.workspace
+
+
+# ---- move_camera_state_low ------------------------------------------------------------
+def _low_effect(state: SymbolicState, call: Call) -> None:
+    state.at = None
+
+
+@REGISTRY.register(
+    "move_camera_state_low",
+    description="Move the wrist camera to the low camera state above the table, looking down.",
+    effects=_low_effect,
+)
+def move_camera_state_low(ctx: ExecutionContext, call: Call) -> None:
+    ctx.robot.move_to(Pose.at(*ctx.config.low_camera), approach="lift")
+    ctx.at = None
+
+
+# ---- move_to_marker -------------------------------------------------------------------
+def _move_pre(state: SymbolicState, call: Call) -> list[str]:
+    return _known(state, _marker_arg(call))
+
+
+def _move_effect(state: SymbolicState, call: Call) -> None:
+    state.at = _marker_arg(call)
+
+
+@REGISTRY.register(
+    "move_to_marker",
+    args=(MARKER,),
+    description='Move the gripper above the object with this ArUco marker id (a string: "4", "0", ...).',
+    preconditions=_move_pre,
+    effects=_move_effect,
+)
+def move_to_marker(ctx: ExecutionContext, call: Call) -> None:
+    info = ctx.marker(_marker_arg(call))
+    held_height = ctx.markers[ctx.held].height_m if ctx.held in ctx.markers else 0.0
+    z = info.top_z_m + ctx.config.hover_m + held_height
+    yaw = square_yaw(info.yaw_rad) if ctx.held is None else _current_yaw(ctx)
+    ctx.robot.move_to(Pose(np.array([info.position_m[0], info.position_m[1], z]), down_quat(yaw)), approach="lift")
+    ctx.at = info.marker_id
+
+
+def _current_yaw(ctx: ExecutionContext) -> float:
+    q = ctx.robot.tcp_pose().quat_wxyz
+    # Yaw of the gripper's x axis projected on the table.
+    w, x, y, z = (float(v) for v in q)
+    x_axis = np.array([1 - 2 * (y * y + z * z), 2 * (x * y + w * z)])
+    return float(np.arctan2(x_axis[1], x_axis[0]))
+
+
+# ---- grasp ----------------------------------------------------------------------------
+def _grasp_pre(state: SymbolicState, call: Call) -> list[str]:
+    if call.args[0] == "open" and state.held is not None:
+        return [f'grasp("open") would drop {state.entity(state.held)}; use place("<marker_id>") to put it down']
+    if call.args[0] == "close" and state.previous in ("pick", "grasp_close"):
+        return ["two grasps in a row: the gripper is already closed on an object"]
+    return []
+
+
+def _grasp_effect(state: SymbolicState, call: Call) -> None:
+    state.gripper_open = call.args[0] == "open"
+
+
+@REGISTRY.register(
+    "grasp",
+    args=(ArgSpec("command", ArgType.GRASP_COMMAND),),
+    description='Open or close the gripper (a string: "open" or "close").',
+    preconditions=_grasp_pre,
+    effects=_grasp_effect,
+)
+def grasp(ctx: ExecutionContext, call: Call) -> None:
+    if call.args[0] == "open":
+        ctx.robot.open_gripper()
+    else:
+        ctx.robot.grasp()
+
+
+# ---- pick -----------------------------------------------------------------------------
+def _pick_pre(state: SymbolicState, call: Call) -> list[str]:
+    marker_id = _marker_arg(call)
+    issues = _known(state, marker_id)
+    if issues:
+        return issues
+    if state.held is not None:
+        if state.held == marker_id:
+            return [f"two grasps in a row: {state.entity(marker_id)} is already in the hand"]
+        return [f"pick while holding {state.entity(state.held)}: place it first (two grasps in a row)"]
+    entity = state.entity(marker_id)
+    assert entity is not None
+    if not is_graspable(entity):
+        return [f"{entity} cannot be picked; only blocks, rectangles and the dummy fuse can"]
+    above = state.things_on(marker_id)
+    if above:
+        return [f"{entity} is under {above[0]}; move that first"]
+    return _above(state, marker_id, "pick")
+
+
+def _pick_effect(state: SymbolicState, call: Call) -> None:
+    marker_id = _marker_arg(call)
+    state.held = marker_id
+    state.gripper_open = False
+    state.set_state(marker_id, State.held())
+
+
+@REGISTRY.register(
+    "pick",
+    args=(MARKER,),
+    description="Lower the open gripper onto the object with this marker id, close it and lift the object.",
+    preconditions=_pick_pre,
+    effects=_pick_effect,
+)
+def pick(ctx: ExecutionContext, call: Call) -> None:
+    marker_id = _marker_arg(call)
+    info = ctx.marker(marker_id)
+    if ctx.held is not None:
+        raise RobotError(f'cannot pick "{marker_id}": the hand holds "{ctx.held}"', reason="hand_full")
+    depth = min(ctx.config.grasp_depth_m, 0.5 * info.height_m)
+    z_grasp = max(info.top_z_m - depth, 0.012)
+    ctx.robot.open_gripper()
+    ctx.robot.move_to(ctx.grasp_pose(info, z_grasp))
+    held = ctx.robot.grasp(width_m=0.0, force_n=60.0)
+    if not held:
+        ctx.robot.open_gripper()
+        ctx.robot.move_to(ctx.grasp_pose(info, info.top_z_m + ctx.config.hover_m))
+        raise RobotError(f'grasp failed: nothing between the fingers at marker "{marker_id}"', reason="grasp_failed")
+    ctx.held = marker_id
+    ctx.held_offset_m = z_grasp - (info.top_z_m - info.height_m)
+    ctx.robot.move_to(ctx.grasp_pose(info, info.top_z_m + ctx.config.hover_m))
+    if not ctx.robot.gripper_state().is_grasped:
+        ctx.held = None
+        raise RobotError(f'object "{marker_id}" was not lifted: it slipped out of the gripper', reason="grasp_failed")
+
+
+# ---- place ----------------------------------------------------------------------------
+def _place_pre(state: SymbolicState, call: Call) -> list[str]:
+    marker_id = _marker_arg(call)
+    issues = _known(state, marker_id)
+    if issues:
+        return issues
+    if state.held is None:
+        return [f'place("{marker_id}") while the hand holds nothing; pick an object first']
+    if state.held == marker_id:
+        return [f'place("{marker_id}") onto the object that is in the hand']
+    target = state.entity(marker_id)
+    assert target is not None
+    room = capacity(target)
+    contents = state.things_on(marker_id)
+    if room is not None:
+        target_state = state.state_of(marker_id)
+        if target.kind == "fuse_holder" and (target_state is None or target_state.kind is not StateKind.OPEN):
+            return [f"{target} is closed; opendrawer(\"{marker_id}\") first"]
+        if len(contents) >= room:
+            return [f"{target} is full ({room} object{'s' if room > 1 else ''})"]
+    elif contents:
+        return [f"{target} already has {contents[0]} on top"]
+    return _above(state, marker_id, "place")
+
+
+def _place_effect(state: SymbolicState, call: Call) -> None:
+    marker_id = _marker_arg(call)
+    target = state.entity(marker_id)
+    assert target is not None and state.held is not None
+    inside = capacity(target) is not None
+    state.set_state(state.held, State.inside(target) if inside else State.on(target))
+    state.held = None
+    state.gripper_open = True
+
+
+@REGISTRY.register(
+    "place",
+    args=(MARKER,),
+    description="Lower the held object onto or into the object with this marker id and open the gripper.",
+    preconditions=_place_pre,
+    effects=_place_effect,
+)
+def place(ctx: ExecutionContext, call: Call) -> None:
+    marker_id = _marker_arg(call)
+    target = ctx.marker(marker_id)
+    if ctx.held is None:
+        raise RobotError(f'cannot place on "{marker_id}": the hand is empty', reason="hand_empty")
+    held = ctx.markers[ctx.held]
+    xy = target.position_m[:2].copy()
+    if target.is_container:
+        bottom_z = float(target.position_m[2])
+        taken = [m for m in ctx.case_contents.get(marker_id, []) if m != ctx.held]
+        if taken and target.size_m is not None and target.size_m[0] > 0.1:
+            # Room for two: put the second object beside the first, across the fingers.
+            first = ctx.markers[taken[0]].position_m[:2]
+            yaw = square_yaw(target.yaw_rad)
+            axis = np.array([np.cos(yaw), np.sin(yaw)])
+            side = -1.0 if float(np.dot(first - xy, axis)) > 0 else 1.0
+            xy = xy + side * ctx.config.case_slot_offset_m * axis
+    else:
+        bottom_z = target.top_z_m
+    z_release = bottom_z + ctx.config.release_gap_m + ctx.held_offset_m
+    quat = ctx.robot.tcp_pose().quat_wxyz
+    hover_z = max(ctx.robot.tcp_pose().position_m[2], z_release + 0.05)
+    ctx.robot.move_to(Pose(np.array([xy[0], xy[1], hover_z]), quat))
+    ctx.robot.move_to(Pose(np.array([xy[0], xy[1], z_release]), quat))
+    ctx.robot.open_gripper(width_m=0.07)
+    ctx.robot.move_to(Pose(np.array([xy[0], xy[1], hover_z]), quat))
+    new_top = bottom_z + held.height_m
+    ctx.markers[held.marker_id] = held.moved_to(np.array([xy[0], xy[1], new_top]))
+    if target.is_container:
+        ctx.case_contents.setdefault(marker_id, []).append(held.marker_id)
+    ctx.held = None
+
+
+# ---- push -----------------------------------------------------------------------------
+def _push_pre(state: SymbolicState, call: Call) -> list[str]:
+    marker_id = _marker_arg(call)
+    issues = _known(state, marker_id) or _hands_free(state, "push")
+    if issues:
+        return issues
+    entity = state.entity(marker_id)
+    assert entity is not None
+    current = state.state_of(marker_id)
+    if current is None or current.kind is not StateKind.ON_SOMETHING or current.target is None or current.target.name != "table":
+        return [f"{entity} can only be pushed while it stands on the table (it is {current})"]
+    if not is_graspable(entity):
+        return [f"{entity} cannot be pushed; only blocks and rectangles can"]
+    return _above(state, marker_id, "push")
+
+
+@REGISTRY.register(
+    "push",
+    args=(MARKER, ArgSpec("direction", ArgType.DIRECTIONS)),
+    description='Push the object with this marker id 5 cm in a direction ("forward", "backward", "left", "right") '
+    'or once per direction in a list such as ["right", "right"].',
+    preconditions=_push_pre,
+)
+def push(ctx: ExecutionContext, call: Call) -> None:
+    marker_id = _marker_arg(call)
+    directions = call.args[1]
+    assert isinstance(directions, tuple)
+    cfg = ctx.config
+    ctx.robot.grasp(width_m=0.0)
+    for direction in directions:
+        info = ctx.marker(marker_id)
+        d = DIRECTION_VECTORS[direction]
+        half = 0.5 * (info.size_m[0] if info.size_m else 0.045)
+        centre = info.position_m[:2]
+        z = min(cfg.push_height_m, 0.5 * info.height_m) + float(info.top_z_m - info.height_m)
+        start = centre - d * (half + cfg.tool_half_m + cfg.push_standoff_m)
+        end = centre + d * (cfg.push_step_m - half - cfg.tool_half_m)
+        quat = down_quat(0.0)
+        ctx.robot.move_to(Pose(np.array([start[0], start[1], info.top_z_m + 0.05]), quat), approach="lift")
+        ctx.robot.move_to(Pose(np.array([start[0], start[1], z]), quat))
+        ctx.robot.move_to(Pose(np.array([end[0], end[1], z]), quat), speed=0.3)
+        back = end - d * 0.02
+        ctx.robot.move_to(Pose(np.array([back[0], back[1], z]), quat))
+        ctx.robot.move_to(Pose(np.array([back[0], back[1], info.top_z_m + 0.05]), quat))
+        moved = info.position_m.copy()
+        moved[:2] = centre + d * cfg.push_step_m
+        ctx.markers[marker_id] = info.moved_to(moved)
+    ctx.at = marker_id
+
+
+# ---- opendrawer -----------------------------------------------------------------------
+def _open_pre(state: SymbolicState, call: Call) -> list[str]:
+    marker_id = _marker_arg(call)
+    issues = _known(state, marker_id) or _hands_free(state, "opendrawer")
+    if issues:
+        return issues
+    entity = state.entity(marker_id)
+    assert entity is not None
+    if entity.kind != "fuse_holder":
+        return [f"{entity} is not a drawer; opendrawer() opens fuse holders"]
+    return _above(state, marker_id, "opendrawer")
+
+
+def _open_effect(state: SymbolicState, call: Call) -> None:
+    state.set_state(_marker_arg(call), State(kind=StateKind.OPEN))
+
+
+@REGISTRY.register(
+    "opendrawer",
+    args=(MARKER,),
+    description="Pull open the fuse holder (drawer) with this marker id.",
+    preconditions=_open_pre,
+    effects=_open_effect,
+)
+def opendrawer(ctx: ExecutionContext, call: Call) -> None:
+    marker_id = _marker_arg(call)
+    info = ctx.marker(marker_id)
+    size = info.size_m or (0.12, 0.09, 0.05)
+    handle = info.position_m.copy()
+    handle[0] -= 0.5 * size[0] + 0.012
+    handle[2] = 0.5 * size[2]
+    quat = down_quat(0.0)
+    ctx.robot.open_gripper()
+    ctx.robot.move_to(Pose(handle + np.array([0, 0, 0.08]), quat), approach="lift")
+    ctx.robot.move_to(Pose(handle, quat))
+    if not ctx.robot.grasp(width_m=0.0, force_n=60.0):
+        ctx.robot.open_gripper()
+        raise RobotError(f'cannot grip the handle of fuse holder "{marker_id}"', reason="grasp_failed")
+    pulled = handle - np.array([ctx.config.drawer_pull_m, 0.0, 0.0])
+    ctx.robot.move_to(Pose(pulled, quat), speed=0.3)
+    ctx.robot.open_gripper()
+    ctx.robot.move_to(Pose(pulled + np.array([0, 0, 0.08]), quat))
+    moved = info.position_m.copy()
+    moved[0] -= ctx.config.drawer_pull_m
+    ctx.markers[marker_id] = info.moved_to(moved)
+
+
+# ---- hand_over ------------------------------------------------------------------------
+def _hand_over_pre(state: SymbolicState, call: Call) -> list[str]:
+    if state.held is None:
+        return ["hand_over() while the hand holds nothing; pick the object first"]
+    return []
+
+
+@REGISTRY.register(
+    "hand_over",
+    description="Hold the object in the hand out towards the user at the hand-over pose.",
+    preconditions=_hand_over_pre,
+    effects=_low_effect,
+)
+def hand_over(ctx: ExecutionContext, call: Call) -> None:
+    ctx.robot.move_to(Pose.at(*ctx.config.hand_over, quat_wxyz=ctx.robot.tcp_pose().quat_wxyz), approach="lift")
+    ctx.at = None
