@@ -42,7 +42,10 @@ class FakeRobot(Robot):
 
     def grasp(self, width_m: float = 0.0, force_n: float = 40.0) -> bool:
         for marker_id, position in self.objects.items():
-            if np.linalg.norm(position[:2] - self.pose.position_m[:2]) < 0.01 and abs(position[2] - self.pose.position_m[2]) < 0.03:
+            if (
+                np.linalg.norm(position[:2] - self.pose.position_m[:2]) < 0.01
+                and abs(position[2] - self.pose.position_m[2]) < 0.03
+            ):
                 self.held = marker_id
                 self.width_m = 0.045
                 return True

@@ -1,7 +1,6 @@
 from leracs.robot import REGISTRY, ExecutionContext, Executor, StepStatus
 from leracs.robot.base import Workspace
 from leracs.robot.context import MotionConfig
-
 from tests.robot.fakes import FakeMarkers, FakeRobot, marker
 
 MARKERS = {
@@ -9,8 +8,16 @@ MARKERS = {
     "4": marker("4", 0.40, -0.10, 0.045),
     "2": marker("2", 0.60, 0.15, 0.006, kind="case"),
 }
-PICK_PLACE = ["all_update()", "init_constraints()", 'move_to_marker("3")', 'grasp("open")', 'pick("3")',
-              'move_to_marker("2")', 'place("2")', "move_camera_state_low()"]
+PICK_PLACE = [
+    "all_update()",
+    "init_constraints()",
+    'move_to_marker("3")',
+    'grasp("open")',
+    'pick("3")',
+    'move_to_marker("2")',
+    'place("2")',
+    "move_camera_state_low()",
+]
 
 
 def make(markers=MARKERS, **kwargs):  # type: ignore[no-untyped-def]
@@ -62,7 +69,7 @@ def test_unreachable_and_workspace() -> None:
 
 def test_grasp_failure_and_drop() -> None:
     markers = dict(MARKERS)
-    robot, ctx, executor = make(markers)
+    robot, _, executor = make(markers)
     robot.objects["3"] = robot.objects["3"] + 0.2  # the block is not where the map says
     result = executor.run(PICK_PLACE)
     assert result.failure is not None and result.failure.reason == "grasp_failed"
@@ -90,5 +97,5 @@ def test_cancel_between_steps() -> None:
 
 
 def test_registry_is_the_default() -> None:
-    _, ctx, executor = make()
+    _, _, executor = make()
     assert executor.registry is REGISTRY

@@ -5,8 +5,16 @@ from leracs.robot.calls import Call
 from leracs.robot.registry import PrimitiveError
 
 THESIS_ACTIONS = {
-    "all_update", "init_constraints", "move_camera_state_low", "move_to_marker",
-    "pick", "place", "push", "grasp", "opendrawer", "hand_over",
+    "all_update",
+    "init_constraints",
+    "move_camera_state_low",
+    "move_to_marker",
+    "pick",
+    "place",
+    "push",
+    "grasp",
+    "opendrawer",
+    "hand_over",
 }
 
 

@@ -51,7 +51,10 @@ class Pose:
 
     @staticmethod
     def at(x: float, y: float, z: float, quat_wxyz: np.ndarray | None = None) -> Pose:
-        return Pose(np.array([x, y, z], dtype=float), Q_DOWN.copy() if quat_wxyz is None else np.asarray(quat_wxyz, float))
+        return Pose(
+            np.array([x, y, z], dtype=float),
+            Q_DOWN.copy() if quat_wxyz is None else np.asarray(quat_wxyz, float),
+        )
 
     def moved(self, dx: float = 0.0, dy: float = 0.0, dz: float = 0.0) -> Pose:
         return Pose(self.position_m + np.array([dx, dy, dz]), self.quat_wxyz.copy())

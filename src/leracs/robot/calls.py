@@ -59,7 +59,7 @@ def read_call(text: str) -> tuple[str, list[Arg]]:
     source = text.strip().rstrip(";").strip()
     match = _NAME.match(source)
     if not match:
-        raise CallSyntaxError(f"not a step: {text!r}; expected name(arguments), e.g. pick(\"3\")")
+        raise CallSyntaxError(f'not a step: {text!r}; expected name(arguments), e.g. pick("3")')
     name = match.group(1)
     pos = match.end()
     args: list[Arg] = []
@@ -68,7 +68,7 @@ def read_call(text: str) -> tuple[str, list[Arg]]:
     while True:
         tok = _TOKEN.match(source, pos)
         if not tok:
-            raise CallSyntaxError(f"cannot read the arguments of {text!r} at {source[pos:pos + 15]!r}")
+            raise CallSyntaxError(f"cannot read the arguments of {text!r} at {source[pos : pos + 15]!r}")
         pos = tok.end()
         value: Arg | None = None
         if tok.group("str") is not None:

@@ -44,12 +44,14 @@ def square_yaw(yaw_rad: float) -> float:
 def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     w1, x1, y1, z1 = a
     w2, x2, y2, z2 = b
-    return np.array([
-        w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
-        w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-        w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
-        w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
-    ])
+    return np.array(
+        [
+            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+        ]
+    )
 
 
 @dataclass
@@ -93,4 +95,7 @@ class ExecutionContext:
             self.case_contents[case.marker_id] = inside
 
     def grasp_pose(self, info: MarkerInfo, z_m: float) -> Pose:
-        return Pose(np.array([info.position_m[0], info.position_m[1], z_m]), down_quat(square_yaw(info.yaw_rad)))
+        return Pose(
+            np.array([info.position_m[0], info.position_m[1], z_m]),
+            down_quat(square_yaw(info.yaw_rad)),
+        )

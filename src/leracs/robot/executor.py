@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from enum import StrEnum
 
@@ -68,7 +68,9 @@ class Executor:
     def cancel(self) -> None:
         self._cancel.set()
 
-    def run(self, steps: list[Call] | list[str], on_event: Callable[[StepEvent], None] | None = None) -> ExecutionResult:
+    def run(
+        self, steps: Sequence[Call | str], on_event: Callable[[StepEvent], None] | None = None
+    ) -> ExecutionResult:
         emit = on_event or (lambda event: None)
         self._cancel.clear()
         result = ExecutionResult(total=len(steps))
@@ -80,16 +82,35 @@ class Executor:
         for index, step in enumerate(steps):
             label = step if isinstance(step, str) else str(step)
             if self._cancel.is_set():
-                record(StepEvent(index, len(steps), label, StepStatus.CANCELLED, reason="cancelled", message="cancelled by the user"))
+                record(
+                    StepEvent(
+                        index,
+                        len(steps),
+                        label,
+                        StepStatus.CANCELLED,
+                        reason="cancelled",
+                        message="cancelled by the user",
+                    )
+                )
                 break
             record(StepEvent(index, len(steps), label, StepStatus.RUNNING))
             start = time.perf_counter()
             try:
-                call = self.registry.parse(step) if isinstance(step, str) else step
+                call: Call = self.registry.parse(step) if isinstance(step, str) else step
                 self.registry.get(call.name).run(self.context, call)
                 self._check_still_held()
             except LeracsError as exc:
-                record(StepEvent(index, len(steps), label, StepStatus.FAILED, time.perf_counter() - start, _reason(exc), str(exc)))
+                record(
+                    StepEvent(
+                        index,
+                        len(steps),
+                        label,
+                        StepStatus.FAILED,
+                        time.perf_counter() - start,
+                        _reason(exc),
+                        str(exc),
+                    )
+                )
                 break
             record(StepEvent(index, len(steps), label, StepStatus.DONE, time.perf_counter() - start))
             result.completed += 1

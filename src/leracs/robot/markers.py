@@ -107,8 +107,11 @@ class StaticMarkers:
                 kind = ObjectKind(value["kind"]) if value.get("kind") else None
                 size = tuple(value["size_m"]) if value.get("size_m") else (DEFAULT_SIZE_M[kind] if kind else None)
                 out[str(key)] = MarkerInfo(
-                    str(key), np.asarray(value["position_m"], float), float(value.get("yaw_rad", 0.0)),
-                    kind, size,  # type: ignore[arg-type]
+                    str(key),
+                    np.asarray(value["position_m"], float),
+                    float(value.get("yaw_rad", 0.0)),
+                    kind,
+                    size,
                 )
             else:
                 if not (isinstance(value, list) and len(value) == 3):

@@ -63,7 +63,8 @@ def _all_update_effect(state: SymbolicState, call: Call) -> None:
 
 @REGISTRY.register(
     "all_update",
-    description="Detect all ArUco markers again and store their world positions; later moves use these stored positions.",
+    description="Detect all ArUco markers again and store their world positions; "
+    "later moves use these stored positions.",
     effects=_all_update_effect,
     tags=("setup",),
 )
@@ -84,6 +85,8 @@ def _init_constraints_effect(state: SymbolicState, call: Call) -> None:
 )
 def init_constraints(ctx: ExecutionContext, call: Call) -> None:
     ctx.robot.workspace = ctx.config.workspace
+    if hasattr(ctx.robot, "upright"):
+        ctx.robot.upright = True
 
 
 # ---- move_camera_state_low ------------------------------------------------------------
@@ -208,13 +211,19 @@ def pick(ctx: ExecutionContext, call: Call) -> None:
     if not held:
         ctx.robot.open_gripper()
         ctx.robot.move_to(ctx.grasp_pose(info, info.top_z_m + ctx.config.hover_m))
-        raise RobotError(f'grasp failed: nothing between the fingers at marker "{marker_id}"', reason="grasp_failed")
+        raise RobotError(
+            f'grasp failed: nothing between the fingers at marker "{marker_id}"',
+            reason="grasp_failed",
+        )
     ctx.held = marker_id
     ctx.held_offset_m = z_grasp - (info.top_z_m - info.height_m)
     ctx.robot.move_to(ctx.grasp_pose(info, info.top_z_m + ctx.config.hover_m))
     if not ctx.robot.gripper_state().is_grasped:
         ctx.held = None
-        raise RobotError(f'object "{marker_id}" was not lifted: it slipped out of the gripper', reason="grasp_failed")
+        raise RobotError(
+            f'object "{marker_id}" was not lifted: it slipped out of the gripper',
+            reason="grasp_failed",
+        )
 
 
 # ---- place ----------------------------------------------------------------------------
@@ -234,7 +243,7 @@ def _place_pre(state: SymbolicState, call: Call) -> list[str]:
     if room is not None:
         target_state = state.state_of(marker_id)
         if target.kind == "fuse_holder" and (target_state is None or target_state.kind is not StateKind.OPEN):
-            return [f"{target} is closed; opendrawer(\"{marker_id}\") first"]
+            return [f'{target} is closed; opendrawer("{marker_id}") first']
         if len(contents) >= room:
             return [f"{target} is full ({room} object{'s' if room > 1 else ''})"]
     elif contents:
@@ -301,7 +310,12 @@ def _push_pre(state: SymbolicState, call: Call) -> list[str]:
     entity = state.entity(marker_id)
     assert entity is not None
     current = state.state_of(marker_id)
-    if current is None or current.kind is not StateKind.ON_SOMETHING or current.target is None or current.target.name != "table":
+    if (
+        current is None
+        or current.kind is not StateKind.ON_SOMETHING
+        or current.target is None
+        or current.target.name != "table"
+    ):
         return [f"{entity} can only be pushed while it stands on the table (it is {current})"]
     if not is_graspable(entity):
         return [f"{entity} cannot be pushed; only blocks and rectangles can"]

@@ -55,7 +55,7 @@ class ArgSpec:
                 raise PrimitiveError(f"{where} must be one of {', '.join(GRASP_COMMANDS)}, got {value!r}")
             return str(value)
         items = [value] if isinstance(value, str) else value
-        if not isinstance(items, list) or not items or self.type is ArgType.DIRECTION and len(items) != 1:
+        if not isinstance(items, list) or not items or (self.type is ArgType.DIRECTION and len(items) != 1):
             raise PrimitiveError(f"{where} must be a direction or a list of directions ({', '.join(DIRECTIONS)})")
         bad = [d for d in items if d not in DIRECTIONS]
         if bad:
@@ -139,9 +139,13 @@ class PrimitiveRegistry:
         if len(raw) != len(primitive.args):
             want = len(primitive.args)
             raise PrimitiveError(
-                f"{primitive.signature} takes {want} argument{'s' if want != 1 else ''}, got {len(raw)} in {text.strip()!r}"
+                f"{primitive.signature} takes {want} argument{'s' if want != 1 else ''}, "
+                f"got {len(raw)} in {text.strip()!r}"
             )
-        return Call(name, tuple(spec.coerce(value, name) for spec, value in zip(primitive.args, raw, strict=True)))
+        return Call(
+            name,
+            tuple(spec.coerce(value, name) for spec, value in zip(primitive.args, raw, strict=True)),
+        )
 
     def parse_all(self, steps: list[str]) -> list[Call]:
         out = []

@@ -61,7 +61,8 @@ class SymbolicState:
         return [
             obj
             for obj in self.environment.objects
-            if (s := self.states.get(str(obj))) is not None and s.target == target
+            if (s := self.states.get(str(obj))) is not None
+            and s.target == target
             and s.kind in (StateKind.ON_SOMETHING, StateKind.INSIDE_SOMETHING)
         ]
 

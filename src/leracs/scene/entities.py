@@ -56,9 +56,7 @@ class Entity(BaseModel):
         """Read ``<red_cube(marker_id:"3")>`` and its variants."""
         match = _ENTITY.match(text)
         if not match:
-            raise EntityNameError(
-                f"not an entity name: {text!r}; expected <name> or <name(marker_id:\"N\")>"
-            )
+            raise EntityNameError(f'not an entity name: {text!r}; expected <name> or <name(marker_id:"N")>')
         name = re.sub(r"[\s\-]+", "_", match.group("name").strip()).lower()
         return cls(name=name, marker_id=match.group("marker"))
 
@@ -143,9 +141,7 @@ class State(BaseModel):
         try:
             kind = StateKind(match.group("kind"))
         except ValueError:
-            raise EntityNameError(
-                f"unknown state {match.group('kind')}(); allowed: {allowed}"
-            ) from None
+            raise EntityNameError(f"unknown state {match.group('kind')}(); allowed: {allowed}") from None
         arg = match.group("arg")
         target = Entity.parse(arg) if arg else None
         return cls(kind=kind, target=target)

@@ -72,8 +72,7 @@ class Environment(BaseModel):
             for key in getattr(self, field):
                 if key not in known:
                     raise EnvironmentError(
-                        f"{field} names {key}, which is not listed; listed: "
-                        + ", ".join(sorted(known))
+                        f"{field} names {key}, which is not listed; listed: " + ", ".join(sorted(known))
                     )
         return self
 
@@ -147,9 +146,7 @@ class Environment(BaseModel):
         """
         return not self.differences(other, case_on_equals_inside=case_on_equals_inside)
 
-    def differences(
-        self, other: Environment, *, case_on_equals_inside: bool = True
-    ) -> list[str]:
+    def differences(self, other: Environment, *, case_on_equals_inside: bool = True) -> list[str]:
         """Human-readable differences from *self* (expected) to *other* (observed)."""
         out: list[str] = []
         mine = {str(o) for o in self.objects}
@@ -166,7 +163,12 @@ class Environment(BaseModel):
 def _norm(state: State | None, merge: bool) -> str:
     if state is None:
         return "none"
-    if merge and state.kind is StateKind.ON_SOMETHING and state.target is not None and state.target.kind.endswith("case"):
+    if (
+        merge
+        and state.kind is StateKind.ON_SOMETHING
+        and state.target is not None
+        and state.target.kind.endswith("case")
+    ):
         return str(State.inside(state.target))
     return str(state)
 

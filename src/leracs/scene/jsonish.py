@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 import re
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 from leracs.errors import LeracsError
 
@@ -112,7 +112,7 @@ def _pairs(pairs: list[tuple[str, Any]], report: ParseReport) -> dict[str, Any]:
 class _Reader:
     """Recursive-descent reader for relaxed JSON."""
 
-    _LITERALS: dict[str, Any] = {
+    _LITERALS: ClassVar[dict[str, Any]] = {
         "true": True,
         "false": False,
         "null": None,

@@ -13,6 +13,7 @@ from enum import StrEnum
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from leracs.errors import LeracsError
 from leracs.scene.entities import Entity
 
 #: Edge of the black ArUco square on every object, in metres (the white border adds
@@ -37,6 +38,13 @@ COLOUR_RGBA: dict[str, tuple[float, float, float, float]] = {
     "white": (0.92, 0.92, 0.92, 1.0),
     "black": (0.10, 0.10, 0.10, 1.0),
 }
+
+
+class UnknownObjectError(LeracsError, KeyError):
+    """No object with the asked name or marker id (a KeyError too, for dict-like use)."""
+
+    def __str__(self) -> str:
+        return str(self.args[0]) if self.args else ""
 
 
 class ObjectKind(StrEnum):
@@ -110,13 +118,14 @@ class Layout(BaseModel):
             if spec.marker_id == marker_id:
                 return spec
         known = ", ".join(str(m) for m in self.marker_ids())
-        raise KeyError(f"no object with marker {marker_id}; markers: {known}")
+        raise UnknownObjectError(f"no object with marker {marker_id}; markers: {known}")
 
     def by_name(self, name: str) -> ObjectSpec:
         for spec in self.objects:
             if spec.name == name:
                 return spec
-        raise KeyError(f"no object named {name}; names: {', '.join(s.name for s in self.objects)}")
+        names = ", ".join(s.name for s in self.objects)
+        raise UnknownObjectError(f"no object named {name}; names: {names}")
 
     def marker_ids(self) -> list[int]:
         return sorted(s.marker_id for s in self.objects if s.marker_id is not None)

@@ -128,17 +128,46 @@ def fuse_rack_layout(seed: int) -> Layout:
     holder = DEFAULT_SIZE_M[ObjectKind.FUSE_HOLDER]
     holder_x = rail_x - 0.03 - holder[0] / 2
     specs = [
-        ObjectSpec(name="fuse_rail", kind=ObjectKind.FUSE_RAIL, colour="grey",
-                   size_m=DEFAULT_SIZE_M[ObjectKind.FUSE_RAIL], position_m=(rail_x, dy, 0.0), is_asset=True),
-        ObjectSpec(name="bus_bars", kind=ObjectKind.BUS_BARS, colour="copper",
-                   size_m=DEFAULT_SIZE_M[ObjectKind.BUS_BARS], position_m=(rail_x, dy, rail_h), is_asset=True),
-        ObjectSpec(name="fuse_holder", kind=ObjectKind.FUSE_HOLDER, colour="black",
-                   size_m=holder, position_m=(holder_x, dy, 0.0), marker_id=0),
-        ObjectSpec(name="fuse_holder", kind=ObjectKind.FUSE_HOLDER, colour="black",
-                   size_m=holder, position_m=(holder_x, dy - 0.17, 0.0), marker_id=4),
-        ObjectSpec(name="dummy_fuse", kind=ObjectKind.DUMMY_FUSE, colour="white",
-                   size_m=DEFAULT_SIZE_M[ObjectKind.DUMMY_FUSE], position_m=(0.42 + dx, dy + 0.22, 0.0),
-                   marker_id=2),
+        ObjectSpec(
+            name="fuse_rail",
+            kind=ObjectKind.FUSE_RAIL,
+            colour="grey",
+            size_m=DEFAULT_SIZE_M[ObjectKind.FUSE_RAIL],
+            position_m=(rail_x, dy, 0.0),
+            is_asset=True,
+        ),
+        ObjectSpec(
+            name="bus_bars",
+            kind=ObjectKind.BUS_BARS,
+            colour="copper",
+            size_m=DEFAULT_SIZE_M[ObjectKind.BUS_BARS],
+            position_m=(rail_x, dy, rail_h),
+            is_asset=True,
+        ),
+        ObjectSpec(
+            name="fuse_holder",
+            kind=ObjectKind.FUSE_HOLDER,
+            colour="black",
+            size_m=holder,
+            position_m=(holder_x, dy, 0.0),
+            marker_id=0,
+        ),
+        ObjectSpec(
+            name="fuse_holder",
+            kind=ObjectKind.FUSE_HOLDER,
+            colour="black",
+            size_m=holder,
+            position_m=(holder_x, dy - 0.17, 0.0),
+            marker_id=4,
+        ),
+        ObjectSpec(
+            name="dummy_fuse",
+            kind=ObjectKind.DUMMY_FUSE,
+            colour="white",
+            size_m=DEFAULT_SIZE_M[ObjectKind.DUMMY_FUSE],
+            position_m=(0.42 + dx, dy + 0.22, 0.0),
+            marker_id=2,
+        ),
     ]
     return Layout(setting="fuse_rack", seed=seed, configuration="rack", objects=specs)
 
@@ -148,7 +177,11 @@ SETTINGS: dict[str, Setting] = {
     for s in (
         Setting("simple", "2 cubes and 2 cases, 2 colours (thesis Fig. 9a)", simple_layout),
         Setting("complex", "adds 2 rectangles: 4 colours, 2 shapes (thesis Fig. 9b)", complex_layout),
-        Setting("fuse_rack", "fuse holders, rail, bus bars and a dummy fuse (thesis App. 9)", fuse_rack_layout),
+        Setting(
+            "fuse_rack",
+            "fuse holders, rail, bus bars and a dummy fuse (thesis App. 9)",
+            fuse_rack_layout,
+        ),
     )
 }
 
@@ -168,5 +201,3 @@ def make_layout(setting: str, seed: int = 0) -> Layout:
 
 def arrangement_names() -> list[str]:
     return list(_ARRANGEMENTS)
-
-
