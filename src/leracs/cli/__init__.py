@@ -37,7 +37,7 @@ _register()
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
     try:
-        app(args=argv, standalone_mode=False, prog_name="leracs")
+        status = app(args=argv, standalone_mode=False, prog_name="leracs")
     except click.exceptions.Exit as exc:
         return int(exc.exit_code)
     except click.exceptions.UsageError as exc:
@@ -55,7 +55,7 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("leracs: interrupted", file=sys.stderr)
         return 130
-    return 0
+    return status if isinstance(status, int) else 0
 
 
 def run() -> None:
