@@ -27,7 +27,7 @@ def make(markers=MARKERS, **kwargs):  # type: ignore[no-untyped-def]
 
 
 def test_events_per_step_and_success() -> None:
-    robot, ctx, executor = make()
+    robot, _, executor = make()
     events = []
     result = executor.run(PICK_PLACE, on_event=events.append)
     assert result.ok and result.completed == len(PICK_PLACE)

@@ -24,9 +24,10 @@ app = typer.Typer(
 
 
 def _register() -> None:
-    from leracs.cli import report, robot, world
+    from leracs.cli import plan, report, robot, world
 
     world.register(app)
+    plan.register(app)
     robot.register(app)
     report.register(app)
 

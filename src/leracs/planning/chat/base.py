@@ -1,0 +1,183 @@
+"""The ChatModel protocol: one call that turns a conversation into the model's next reply.
+
+Messages are plain data (role, text, optional images); a backend turns them into its own
+wire format (OpenAI chat completions, llama.cpp, a script). Sizes are counted in tokens
+with :func:`estimate_tokens`, a deliberately pessimistic estimate (about 3 characters per
+token for JSON-heavy text) so that a conversation judged to fit really fits.
+"""
+
+from __future__ import annotations
+
+import base64
+import io
+import math
+from enum import StrEnum
+from pathlib import Path
+from typing import Any, Literal, Protocol, runtime_checkable
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from leracs.errors import LeracsError
+
+#: Characters per token assumed by :func:`estimate_tokens` (English prose is ~4, JSON ~3).
+CHARS_PER_TOKEN = 3.0
+#: Tokens charged for one image (a 512×512 tile at high detail costs ~765 with OpenAI).
+IMAGE_TOKENS = 1000
+#: Tokens charged per message for the role and separators of the chat template.
+MESSAGE_OVERHEAD_TOKENS = 4
+
+
+class ChatError(LeracsError):
+    """A chat model could not give a reply; the message says what went wrong and where."""
+
+
+class ChatTimeoutError(ChatError):
+    """The model did not answer within the time limit (after the allowed retries)."""
+
+
+class ChatServerError(ChatError):
+    """The server answered with an error status (after the allowed retries)."""
+
+    def __init__(self, message: str, status: int | None = None) -> None:
+        super().__init__(message)
+        self.status = status
+
+
+class MalformedReplyError(ChatError):
+    """The server's answer is not a chat completion (no JSON, no choices, no text)."""
+
+
+class Role(StrEnum):
+    SYSTEM = "system"
+    USER = "user"
+    ASSISTANT = "assistant"
+
+
+class ChatImage(BaseModel):
+    """An encoded image (PNG or JPEG bytes) attached to a user message."""
+
+    model_config = ConfigDict(frozen=True)
+
+    media_type: Literal["image/png", "image/jpeg"] = "image/png"
+    data: bytes = Field(repr=False)
+
+    @classmethod
+    def from_file(cls, path: Path) -> ChatImage:
+        suffix = path.suffix.lower()
+        if suffix not in (".png", ".jpg", ".jpeg"):
+            raise ChatError(f"image {path.name}: only .png, .jpg and .jpeg images can be sent")
+        try:
+            data = path.read_bytes()
+        except OSError as exc:
+            raise ChatError(f"cannot read image {path}: {exc.strerror}") from None
+        return cls(media_type="image/png" if suffix == ".png" else "image/jpeg", data=data)
+
+    @classmethod
+    def from_rgb(cls, rgb: Any) -> ChatImage:
+        """PNG-encode an (H, W, 3) uint8 RGB array (a camera frame or an annotated snapshot)."""
+        import numpy as np
+        from PIL import Image
+
+        array = np.asarray(rgb)
+        if array.ndim != 3 or array.shape[2] != 3 or array.dtype != np.uint8:
+            raise ChatError(f"an image must be an (H, W, 3) uint8 array, got {array.shape} {array.dtype}")
+        buffer = io.BytesIO()
+        Image.fromarray(array).save(buffer, format="PNG")
+        return cls(media_type="image/png", data=buffer.getvalue())
+
+    def data_url(self) -> str:
+        """``data:image/png;base64,...`` as the OpenAI image_url content part wants it."""
+        return f"data:{self.media_type};base64,{base64.b64encode(self.data).decode('ascii')}"
+
+
+class ChatMessage(BaseModel):
+    """One turn of a conversation."""
+
+    model_config = ConfigDict(frozen=True)
+
+    role: Role
+    content: str
+    images: tuple[ChatImage, ...] = ()
+
+    @classmethod
+    def system(cls, content: str) -> ChatMessage:
+        return cls(role=Role.SYSTEM, content=content)
+
+    @classmethod
+    def user(cls, content: str, images: tuple[ChatImage, ...] = ()) -> ChatMessage:
+        return cls(role=Role.USER, content=content, images=images)
+
+    @classmethod
+    def assistant(cls, content: str) -> ChatMessage:
+        return cls(role=Role.ASSISTANT, content=content)
+
+    @property
+    def tokens(self) -> int:
+        """Estimated size in tokens (text, images and per-message overhead)."""
+        return estimate_tokens(self.content) + IMAGE_TOKENS * len(self.images) + MESSAGE_OVERHEAD_TOKENS
+
+
+class ReplyFormat(BaseModel):
+    """What the reply should be: free text, or one JSON object (optionally with a schema)."""
+
+    model_config = ConfigDict(frozen=True)
+
+    kind: Literal["text", "json"] = "text"
+    name: str = Field(default="reply", pattern=r"^[A-Za-z0-9_-]{1,64}$")
+    json_schema: dict[str, Any] | None = None
+
+    @classmethod
+    def text(cls) -> ReplyFormat:
+        return cls()
+
+    @classmethod
+    def json_object(cls, name: str, json_schema: dict[str, Any] | None = None) -> ReplyFormat:
+        return cls(kind="json", name=name, json_schema=json_schema)
+
+
+class FormatUsed(StrEnum):
+    """How the backend actually constrained the reply (servers differ in what they take)."""
+
+    JSON_SCHEMA = "json_schema"
+    JSON_OBJECT_SCHEMA = "json_object+schema"
+    JSON_OBJECT = "json_object"
+    TEXT = "text"
+
+
+class ChatReply(BaseModel):
+    """The model's reply; ``truncated`` when it stopped at the token limit."""
+
+    model_config = ConfigDict(frozen=True)
+
+    text: str
+    finish_reason: str = "stop"
+    format_used: FormatUsed = FormatUsed.TEXT
+    prompt_tokens: int | None = None
+    reply_tokens: int | None = None
+    model: str = ""
+
+    @property
+    def truncated(self) -> bool:
+        return self.finish_reason == "length"
+
+
+@runtime_checkable
+class ChatModel(Protocol):
+    """Anything that continues a conversation.
+
+    ``context_tokens`` is the model's context window (prompt + reply) in tokens;
+    ``max_reply_tokens`` the most tokens one reply may take.
+    """
+
+    name: str
+    context_tokens: int
+    max_reply_tokens: int
+
+    def complete(self, messages: list[ChatMessage], *, reply_format: ReplyFormat | None = None) -> ChatReply:
+        """The next assistant message for *messages*; raises :class:`ChatError` on failure."""
+        ...
+
+
+def estimate_tokens(text: str) -> int:
+    """A pessimistic token count of *text* (``len / CHARS_PER_TOKEN``, rounded up)."""
+    return math.ceil(len(text) / CHARS_PER_TOKEN)
