@@ -163,3 +163,22 @@ def test_ground_truth_markers_sit_on_the_printed_faces(make_world: MakeWorld) ->
         np.testing.assert_allclose(centre[:2], footprint, atol=1e-6)
         expected_z = 0.006 if spec.kind.value == "case" else spec.size_m[2]
         assert centre[2] == pytest.approx(expected_z + 0.0005, abs=1e-6)
+
+
+def test_drawer_geometry_matches_what_the_robot_assumes() -> None:
+    """The primitives find a fuse holder's handle and slot from its marker (scene.layout)."""
+    import numpy as np
+
+    from leracs.scene.layout import FUSE_HOLDER_HANDLE_FROM_MARKER_M, FUSE_HOLDER_SLOT_FROM_MARKER_M
+    from leracs.scene.settings import make_layout
+    from leracs.sim import World
+
+    with World.from_layout(make_layout("fuse_rack", 0)) as world:
+        markers = world.ground_truth_markers()
+        for marker_id in (0, 4):
+            spec = world.layout.by_marker(marker_id)
+            marker = markers[str(marker_id)]
+            handle = world.drawer_handle_position_m(spec) - marker
+            slot = world.drawer_slot_position_m(spec) - marker
+            assert np.allclose(handle, FUSE_HOLDER_HANDLE_FROM_MARKER_M, atol=0.002)
+            assert np.allclose(slot, FUSE_HOLDER_SLOT_FROM_MARKER_M, atol=0.002)

@@ -21,12 +21,19 @@ class MotionConfig:
     push_step_m: float = 0.05
     push_height_m: float = 0.018
     push_standoff_m: float = 0.03
-    tool_half_m: float = 0.011
+    tool_half_m: float = 0.008
+    tool_half_finger_axis_m: float = 0.013
     grasp_depth_m: float = 0.022
     release_gap_m: float = 0.012
     case_slot_offset_m: float = 0.036
     drawer_pull_m: float = 0.06
+    release_width_m: float = 0.06
+    handle_open_width_m: float = 0.036
     workspace: Workspace = field(default_factory=Workspace)
+
+
+#: Half the Franka hand's length along its finger axis (m).
+HAND_HALF_SPAN_M = 0.11
 
 
 def down_quat(yaw_rad: float) -> np.ndarray:
@@ -94,8 +101,24 @@ class ExecutionContext:
             ]
             self.case_contents[case.marker_id] = inside
 
+    def grasp_yaw(self, info: MarkerInfo) -> float:
+        """Of the two top-down grasps of a square block, the one whose hand (about 22 cm
+        long along the finger axis) stays furthest from the other stored markers."""
+        base = square_yaw(info.yaw_rad)
+        others = [
+            m.position_m[:2] - info.position_m[:2] for m in self.markers.values() if m.marker_id != info.marker_id
+        ]
+
+        def clearance(yaw: float) -> float:
+            # Down-pointing hand turned by yaw: fingers open along (sin yaw, -cos yaw).
+            axis = np.array([math.sin(yaw), -math.cos(yaw)])
+            gaps = [
+                float(np.linalg.norm(d - np.clip(d @ axis, -HAND_HALF_SPAN_M, HAND_HALF_SPAN_M) * axis)) for d in others
+            ]
+            return min(gaps, default=1.0)
+
+        other = base - math.pi / 2 if base > 0 else base + math.pi / 2
+        return max((base, other), key=clearance)
+
     def grasp_pose(self, info: MarkerInfo, z_m: float) -> Pose:
-        return Pose(
-            np.array([info.position_m[0], info.position_m[1], z_m]),
-            down_quat(square_yaw(info.yaw_rad)),
-        )
+        return Pose(np.array([info.position_m[0], info.position_m[1], z_m]), down_quat(self.grasp_yaw(info)))

@@ -8,14 +8,18 @@ a :class:`~leracs.robot.base.Robot`. Directions are in the robot base frame: for
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from leracs.robot.base import Pose, RobotError
 from leracs.robot.calls import Call
 from leracs.robot.context import ExecutionContext, down_quat, square_yaw
+from leracs.robot.markers import MarkerInfo
 from leracs.robot.registry import ArgSpec, ArgType, PrimitiveRegistry
 from leracs.robot.symbolic import SymbolicState, capacity, is_graspable
 from leracs.scene.entities import State, StateKind
+from leracs.scene.layout import FUSE_HOLDER_HANDLE_FROM_MARKER_M, FUSE_HOLDER_SLOT_FROM_MARKER_M, ObjectKind
 
 REGISTRY = PrimitiveRegistry()
 
@@ -124,7 +128,7 @@ def move_to_marker(ctx: ExecutionContext, call: Call) -> None:
     info = ctx.marker(_marker_arg(call))
     held_height = ctx.markers[ctx.held].height_m if ctx.held in ctx.markers else 0.0
     z = info.top_z_m + ctx.config.hover_m + held_height
-    yaw = square_yaw(info.yaw_rad) if ctx.held is None else _current_yaw(ctx)
+    yaw = ctx.grasp_yaw(info) if ctx.held is None and not info.is_container else _current_yaw(ctx)
     ctx.robot.move_to(Pose(np.array([info.position_m[0], info.position_m[1], z]), down_quat(yaw)), approach="lift")
     ctx.at = info.marker_id
 
@@ -274,31 +278,39 @@ def place(ctx: ExecutionContext, call: Call) -> None:
     if ctx.held is None:
         raise RobotError(f'cannot place on "{marker_id}": the hand is empty', reason="hand_empty")
     held = ctx.markers[ctx.held]
-    xy = target.position_m[:2].copy()
-    if target.is_container:
-        bottom_z = float(target.position_m[2])
-        taken = [m for m in ctx.case_contents.get(marker_id, []) if m != ctx.held]
-        if taken and target.size_m is not None and target.size_m[0] > 0.1:
-            # Room for two: put the second object beside the first, across the fingers.
-            first = ctx.markers[taken[0]].position_m[:2]
-            yaw = square_yaw(target.yaw_rad)
-            axis = np.array([np.cos(yaw), np.sin(yaw)])
-            side = -1.0 if float(np.dot(first - xy, axis)) > 0 else 1.0
-            xy = xy + side * ctx.config.case_slot_offset_m * axis
-    else:
-        bottom_z = target.top_z_m
+    xy, bottom_z, yaw = _placement(ctx, target)
+    quat = down_quat(yaw)
     z_release = bottom_z + ctx.config.release_gap_m + ctx.held_offset_m
-    quat = ctx.robot.tcp_pose().quat_wxyz
     hover_z = max(ctx.robot.tcp_pose().position_m[2], z_release + 0.05)
     ctx.robot.move_to(Pose(np.array([xy[0], xy[1], hover_z]), quat))
     ctx.robot.move_to(Pose(np.array([xy[0], xy[1], z_release]), quat))
-    ctx.robot.open_gripper(width_m=0.07)
+    ctx.robot.open_gripper(width_m=ctx.config.release_width_m)
     ctx.robot.move_to(Pose(np.array([xy[0], xy[1], hover_z]), quat))
-    new_top = bottom_z + held.height_m
-    ctx.markers[held.marker_id] = held.moved_to(np.array([xy[0], xy[1], new_top]))
+    ctx.markers[held.marker_id] = held.moved_to(np.array([xy[0], xy[1], bottom_z + held.height_m]))
     if target.is_container:
         ctx.case_contents.setdefault(marker_id, []).append(held.marker_id)
     ctx.held = None
+
+
+def _placement(ctx: ExecutionContext, target: MarkerInfo) -> tuple[np.ndarray, float, float]:
+    """Where the held object goes on or in *target*: centre (x, y), the height of its
+    bottom, and the hand's yaw (m, m, rad)."""
+    c, s = math.cos(target.yaw_rad), math.sin(target.yaw_rad)
+    along_x = np.array([c, s])
+    if target.kind is ObjectKind.FUSE_HOLDER:
+        dx, _, dz = FUSE_HOLDER_SLOT_FROM_MARKER_M
+        # Fingers along the drawer's long (x) side of the compartment.
+        return target.position_m[:2] + dx * along_x, float(target.position_m[2]) + dz, target.yaw_rad + math.pi / 2
+    if target.is_container:
+        # A case takes two objects side by side along its x axis; fingers along its y.
+        taken = [m for m in ctx.case_contents.get(target.marker_id, []) if m != ctx.held and m in ctx.markers]
+        side = -1.0
+        if taken:
+            first = ctx.markers[taken[0]].position_m[:2] - target.position_m[:2]
+            side = -1.0 if float(first @ along_x) > 0 else 1.0
+        xy = target.position_m[:2] + side * ctx.config.case_slot_offset_m * along_x
+        return xy, float(target.position_m[2]), square_yaw(target.yaw_rad)
+    return target.position_m[:2].copy(), target.top_z_m, _current_yaw(ctx)
 
 
 # ---- push -----------------------------------------------------------------------------
@@ -341,8 +353,10 @@ def push(ctx: ExecutionContext, call: Call) -> None:
         half = 0.5 * (info.size_m[0] if info.size_m else 0.045)
         centre = info.position_m[:2]
         z = min(cfg.push_height_m, 0.5 * info.height_m) + float(info.top_z_m - info.height_m)
-        start = centre - d * (half + cfg.tool_half_m + cfg.push_standoff_m)
-        end = centre + d * (cfg.push_step_m - half - cfg.tool_half_m)
+        # The closed fingers (hand unturned) are thin along x and wider along y.
+        tool = cfg.tool_half_m if abs(d[0]) > 0 else cfg.tool_half_finger_axis_m
+        start = centre - d * (half + tool + cfg.push_standoff_m)
+        end = centre + d * (cfg.push_step_m - half - tool)
         quat = down_quat(0.0)
         ctx.robot.move_to(Pose(np.array([start[0], start[1], info.top_z_m + 0.05]), quat), approach="lift")
         ctx.robot.move_to(Pose(np.array([start[0], start[1], z]), quat))
@@ -383,24 +397,24 @@ def _open_effect(state: SymbolicState, call: Call) -> None:
 def opendrawer(ctx: ExecutionContext, call: Call) -> None:
     marker_id = _marker_arg(call)
     info = ctx.marker(marker_id)
-    size = info.size_m or (0.12, 0.09, 0.05)
-    handle = info.position_m.copy()
-    handle[0] -= 0.5 * size[0] + 0.012
-    handle[2] = 0.5 * size[2]
-    quat = down_quat(0.0)
-    ctx.robot.open_gripper()
+    c, s = math.cos(info.yaw_rad), math.sin(info.yaw_rad)
+    dx, _, dz = FUSE_HOLDER_HANDLE_FROM_MARKER_M
+    handle = info.position_m + np.array([dx * c, dx * s, dz])
+    # Fingers across the handle bar (along the drawer's x), opened just enough to straddle it.
+    quat = down_quat(info.yaw_rad + math.pi / 2)
     ctx.robot.move_to(Pose(handle + np.array([0, 0, 0.08]), quat), approach="lift")
+    ctx.robot.open_gripper(width_m=ctx.config.handle_open_width_m)
     ctx.robot.move_to(Pose(handle, quat))
     if not ctx.robot.grasp(width_m=0.0, force_n=60.0):
-        ctx.robot.open_gripper()
+        ctx.robot.open_gripper(width_m=ctx.config.handle_open_width_m)
+        ctx.robot.move_to(Pose(handle + np.array([0, 0, 0.08]), quat))
         raise RobotError(f'cannot grip the handle of fuse holder "{marker_id}"', reason="grasp_failed")
-    pulled = handle - np.array([ctx.config.drawer_pull_m, 0.0, 0.0])
-    ctx.robot.move_to(Pose(pulled, quat), speed=0.3)
-    ctx.robot.open_gripper()
-    ctx.robot.move_to(Pose(pulled + np.array([0, 0, 0.08]), quat))
-    moved = info.position_m.copy()
-    moved[0] -= ctx.config.drawer_pull_m
-    ctx.markers[marker_id] = info.moved_to(moved)
+    pull = ctx.config.drawer_pull_m * np.array([-c, -s, 0.0])
+    ctx.robot.move_to(Pose(handle + pull, quat), speed=0.3)
+    ctx.robot.open_gripper(width_m=ctx.config.handle_open_width_m)
+    ctx.robot.move_to(Pose(handle + pull + np.array([0, 0, 0.08]), quat))
+    ctx.markers[marker_id] = info.moved_to(info.position_m + pull)
+    ctx.at = marker_id
 
 
 # ---- hand_over ------------------------------------------------------------------------

@@ -22,6 +22,15 @@ MARKER_SIZE_M = 0.03
 #: ArUco dictionary of the markers printed on the objects.
 MARKER_DICTIONARY = "DICT_4X4_50"
 
+#: The hand-eye calibration board (ObjectKind.MARKER_BOARD): a ChArUco board of
+#: BOARD_SQUARES (columns, rows) chessboard squares with ArUco markers in the white ones,
+#: centred on the plate with a white margin. Its dictionary differs from the objects', so
+#: a board marker is never taken for an object's. Lengths in metres.
+BOARD_DICTIONARY = "DICT_5X5_100"
+BOARD_SQUARES = (5, 5)
+BOARD_SQUARE_M = 0.036
+BOARD_MARKER_M = 0.027
+
 #: Reach of the arm used to check layouts: footprint centres lie in this ring.
 REACH_MIN_M = 0.30
 REACH_MAX_M = 0.75
@@ -47,6 +56,14 @@ class UnknownObjectError(LeracsError, KeyError):
         return str(self.args[0]) if self.args else ""
 
 
+#: Fuse holder geometry relative to its marker, in the holder's frame (x towards the back
+#: of the drawer; the drawer opens towards -x), metres: the middle of the handle bar, and
+#: the bottom centre of the compartment where a fuse goes. The simulated drawer is built
+#: to match (tests/sim check it).
+FUSE_HOLDER_HANDLE_FROM_MARKER_M = (-0.07, 0.0, -0.02)
+FUSE_HOLDER_SLOT_FROM_MARKER_M = (0.066, 0.0, -0.045)
+
+
 class ObjectKind(StrEnum):
     CUBE = "cube"
     RECTANGLE = "rectangle"
@@ -55,6 +72,8 @@ class ObjectKind(StrEnum):
     FUSE_RAIL = "fuse_rail"
     BUS_BARS = "bus_bars"
     DUMMY_FUSE = "dummy_fuse"
+    #: The flat, static hand-eye calibration board (an asset; see BOARD_SQUARES).
+    MARKER_BOARD = "marker_board"
 
     @property
     def graspable(self) -> bool:
@@ -70,10 +89,11 @@ DEFAULT_SIZE_M: dict[ObjectKind, tuple[float, float, float]] = {
     ObjectKind.CUBE: (0.045, 0.045, 0.045),
     ObjectKind.RECTANGLE: (0.045, 0.045, 0.09),
     ObjectKind.CASE: (0.15, 0.15, 0.05),
-    ObjectKind.FUSE_HOLDER: (0.12, 0.09, 0.05),
+    ObjectKind.FUSE_HOLDER: (0.14, 0.09, 0.05),
     ObjectKind.FUSE_RAIL: (0.06, 0.60, 0.02),
     ObjectKind.BUS_BARS: (0.02, 0.56, 0.015),
     ObjectKind.DUMMY_FUSE: (0.045, 0.045, 0.045),
+    ObjectKind.MARKER_BOARD: (0.20, 0.20, 0.004),
 }
 
 

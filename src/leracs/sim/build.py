@@ -76,7 +76,7 @@ def _options(spec: mujoco.MjSpec) -> None:
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     # Elliptic friction cones with a high impratio keep grasped blocks from slipping.
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
-    spec.option.impratio = 10.0
+    spec.option.impratio = 3.0
 
 
 def _visual(spec: mujoco.MjSpec) -> None:

@@ -7,7 +7,7 @@ States follow from geometry (DESIGN.md §2, thesis state list), checked in this 
 * ``inside_hand()``: the object sits between the finger pads, the fingers are closed on
   it, and it rests on nothing (lifted);
 * ``inside_something(<c>)``: its centre lies over the interior of container *c* (a case
-  or a drawer's compartment) and below *c*'s rim;
+  or a drawer's compartment) and its bottom below *c*'s rim;
 * ``on_something(<x>)``: its bottom lies on *x*'s top (within 1 cm) with its centre over
   *x*'s footprint; the bus bars count as part of the fuse rail, as the thesis writes;
 * ``on_something(<table>)`` otherwise.
@@ -110,12 +110,15 @@ class GroundTruth:
         return j
 
     def _container_of(self, data: mujoco.MjData, i: int) -> int | None:
+        # The footprint centre at the object's lowest point: a tall block standing in a
+        # case has its centre above the rim but its bottom inside.
         centre, _ = self._pose(data, i)
+        bottom = np.array([centre[0], centre[1], self._z_extent(data, i)[0] + REST_TOLERANCE_M])
         for j, other in enumerate(self._objects):
             interior = other.interior
             if j == i or interior is None:
                 continue
-            local = self._local(data, j, centre)
+            local = self._local(data, j, bottom)
             dx, dy = local[0] - interior.centre_xy_m[0], local[1] - interior.centre_xy_m[1]
             if abs(dx) <= interior.half_xy_m[0] and abs(dy) <= interior.half_xy_m[1] and local[2] < interior.rim_z_m:
                 return j

@@ -12,6 +12,7 @@ import mujoco
 from leracs.scene.layout import ObjectKind, ObjectSpec
 from leracs.sim.errors import SimError
 from leracs.sim.objects.block import build_block
+from leracs.sim.objects.board import build_marker_board
 from leracs.sim.objects.case import build_case
 from leracs.sim.objects.common import BuiltObject, Interior, body_name, segment_name
 from leracs.sim.objects.drawer import DRAWER_OPEN_M, DRAWER_TRAVEL_M, build_fuse_holder
@@ -28,6 +29,7 @@ BUILDERS: dict[ObjectKind, Builder] = {
     ObjectKind.FUSE_HOLDER: build_fuse_holder,
     ObjectKind.FUSE_RAIL: build_static_box,
     ObjectKind.BUS_BARS: build_static_box,
+    ObjectKind.MARKER_BOARD: build_marker_board,
 }
 
 

@@ -37,10 +37,8 @@ HOUSING_CLEARANCE_M = 0.0005
 COVER_START_X_M = 0.0
 COVER_GAP_M = 0.002
 COVER_THICKNESS_M = 0.003
-HANDLE_STANDOFF_M = 0.025
-HANDLE_BAR_M = (0.01, 0.064, 0.02)
-#: Where a fuse goes in a drawer: this far behind the compartment's front edge (m).
-DRAWER_SLOT_FROM_FRONT_M = 0.0275
+HANDLE_STANDOFF_M = 0.04
+HANDLE_BAR_M = (0.02, 0.064, 0.02)
 
 
 def build_fuse_holder(spec: mujoco.MjSpec, obj: ObjectSpec) -> BuiltObject:
@@ -146,5 +144,5 @@ def build_fuse_holder(spec: mujoco.MjSpec, obj: ObjectSpec) -> BuiltObject:
         rim_z_m=top,
     )
     handle = ((bar_x0 + bar_x1) / 2, 0.0, (bar_z0 + bar_z1) / 2)
-    slot = (front_x1 + DRAWER_SLOT_FROM_FRONT_M, 0.0, floor_top)
+    slot = ((front_x1 + back_x0) / 2, 0.0, floor_top)  # a fuse goes in the middle of the compartment
     return BuiltObject(obj, name, (name, housing.name), slide, marker, (hx, hy, hz), interior, handle, slot)
