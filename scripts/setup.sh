@@ -3,9 +3,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# Offscreen rendering through EGL (Mesa llvmpipe on machines without a GPU).
+# Offscreen rendering through EGL (Mesa llvmpipe on machines without a GPU), and the
+# distribution's Chromium for the browser tests (Playwright drives it; it never downloads one).
 need=()
-for pkg in libegl1 libegl-mesa0 libgl1-mesa-dri libgles2; do
+for pkg in libegl1 libegl-mesa0 libgl1-mesa-dri libgles2 chromium; do
   dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || need+=("$pkg")
 done
 if [ ${#need[@]} -gt 0 ]; then

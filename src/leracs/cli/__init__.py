@@ -24,8 +24,9 @@ app = typer.Typer(
 
 
 def _register() -> None:
-    from leracs.cli import plan, report, robot, world
+    from leracs.cli import plan, report, robot, session, world
 
+    session.register(app)
     world.register(app)
     plan.register(app)
     robot.register(app)

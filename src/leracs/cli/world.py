@@ -1,4 +1,4 @@
-"""Sub-commands on the simulated world: ``snapshot`` and ``demo``."""
+"""Sub-commands on the simulated world: ``snapshot``."""
 
 from __future__ import annotations
 
@@ -33,24 +33,5 @@ def snapshot(
         typer.echo(f"{kind}: {path}")
 
 
-def demo(
-    out: Path = typer.Option(Path("out/demo"), help="folder for everything the demo writes"),
-) -> None:
-    """The main job: the complex setting seen from every camera."""
-    from leracs.scene.settings import make_layout
-    from leracs.sim import CAMERAS, World, write_snapshot
-
-    world = World.from_layout(make_layout("complex", 0))
-    try:
-        typer.echo(f"complex setting, seed 0: {len(world.layout.objects)} objects")
-        typer.echo(world.ground_truth_environment().dumps())
-        for camera in CAMERAS:
-            paths = write_snapshot(world, camera, out / camera)
-            typer.echo(f"{camera}: {paths['rgb']}")
-    finally:
-        world.close()
-
-
 def register(app: typer.Typer) -> None:
     app.command()(snapshot)
-    app.command()(demo)

@@ -1,0 +1,190 @@
+"""Sub-commands of the chat session: ``chat`` (terminal), ``serve`` (web app) and ``demo``.
+
+``leracs demo`` is the main job: a scripted conversation on the simulated complex
+setting ("Sort the blocks in the cases by color", approve, execute) that prints the
+conversation and the outcome and writes the images, the plan and the session database
+under ``out/demo``. It exits 1 when the goal is not reached.
+
+Also runnable as ``python -m leracs.cli.session COMMAND``.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import sys
+from pathlib import Path
+
+import typer
+
+from leracs.cli.common import parse_choice, parse_seed, parse_setting
+from leracs.errors import UsageError
+
+DEMO_INSTRUCTION = "Sort the blocks in the cases by color"
+
+
+def _service(
+    out: Path,
+    *,
+    setting: str,
+    seed: str,
+    camera: str,
+    robot: str,
+    planner: str,
+    interpreter: str,
+    threaded: bool,
+) -> object:
+    from leracs.session.interpret import INTERPRETERS
+    from leracs.session.rig import RIGS
+    from leracs.session.service import ServiceConfig, SessionService, planner_names
+
+    config = ServiceConfig(
+        root=out,
+        robot=parse_choice("robot", robot, RIGS.names()),
+        setting=parse_setting(setting),
+        seed=parse_seed(seed),
+        camera=camera,
+        planner=parse_choice("planner", planner, planner_names()),
+        interpreter=parse_choice("interpreter", interpreter, INTERPRETERS.names()),
+        threaded=threaded,
+    )
+    if camera not in ("wrist", "top", "front") and robot == "mujoco":
+        raise UsageError(f"unknown camera {camera!r}; choose one of: wrist, top, front")
+    return SessionService(config)
+
+
+def chat(
+    setting: str = typer.Option("complex", help="simple, complex or fuse_rack"),
+    seed: str = typer.Option("0", help="layout seed (a non-negative integer)"),
+    camera: str = typer.Option("wrist", help="wrist, top or front"),
+    robot: str = typer.Option("mujoco", help="registered robot (rig)"),
+    planner: str = typer.Option("symbolic", help="registered planner: symbolic, openai, llamacpp"),
+    interpreter: str = typer.Option("perception", help="perception (offline) or ground_truth"),
+    out: Path = typer.Option(Path("out"), help="folder of the session database, images and plans"),
+    resume: str = typer.Option("", help="id of a stored session to continue"),
+    json_plan: bool = typer.Option(False, "--json", help="print plans as the thesis's JSON"),
+) -> None:
+    """Chat with the robot in the terminal (thesis Fig. 17); input may be piped."""
+    from leracs.session.service import SessionService
+    from leracs.ui.terminal import TerminalChat
+
+    service = _service(
+        out,
+        setting=setting,
+        seed=seed,
+        camera=camera,
+        robot=robot,
+        planner=planner,
+        interpreter=interpreter,
+        threaded=False,
+    )
+    assert isinstance(service, SessionService)
+    try:
+        session = service.session(resume) if resume else None
+        result = TerminalChat(service, show_json=json_plan).run(session)
+        typer.echo(f"session {result.session_id}: {result.turns} turns stored in {service.store.root / 'sessions.db'}")
+    finally:
+        service.close()
+
+
+def serve(
+    host: str = typer.Option("127.0.0.1", help="address to bind; not loopback needs a token"),
+    port: int = typer.Option(8000, min=0, max=65535),
+    token: str = typer.Option("", envvar="LERACS_TOKEN", help="token every request must carry (or LERACS_TOKEN)"),
+    setting: str = typer.Option("complex", help="simple, complex or fuse_rack"),
+    seed: str = typer.Option("0", help="layout seed (a non-negative integer)"),
+    camera: str = typer.Option("wrist", help="wrist, top or front"),
+    robot: str = typer.Option("mujoco", help="registered robot (rig)"),
+    planner: str = typer.Option("symbolic", help="default planner of new sessions"),
+    interpreter: str = typer.Option("perception", help="perception (offline) or ground_truth"),
+    out: Path = typer.Option(Path("out"), help="folder of the session database, images and plans"),
+) -> None:
+    """Serve the web app (FastAPI + WebSocket): open http://HOST:PORT/ in a browser."""
+    import uvicorn
+
+    from leracs.session.service import SessionService
+    from leracs.ui.web.app import check_bind, create_app
+
+    secret = token or None
+    check_bind(host, secret)
+    service = _service(
+        out,
+        setting=setting,
+        seed=seed,
+        camera=camera,
+        robot=robot,
+        planner=planner,
+        interpreter=interpreter,
+        threaded=True,
+    )
+    assert isinstance(service, SessionService)
+    try:
+        app = create_app(service, token=secret)
+        shown = f"[{host}]" if ":" in host else host
+        typer.echo(f"LERACS serving on http://{shown}:{port}/ ({service.rig.describe()}; sessions in {out})", err=True)
+        uvicorn.run(app, host=host, port=port, log_level="warning", access_log=False)
+    finally:
+        service.close()
+
+
+def demo(
+    out: Path = typer.Option(Path("out/demo"), help="folder for everything the demo writes"),
+    seed: str = typer.Option("0", help="layout seed of the complex setting"),
+    planner: str = typer.Option("symbolic", help="registered planner"),
+    interpreter: str = typer.Option("perception", help="perception (offline) or ground_truth"),
+) -> None:
+    """The main job: a scripted conversation on the simulated complex setting, executed."""
+    from leracs.session.service import SessionService
+    from leracs.ui.terminal import TerminalChat
+
+    service = _service(
+        out,
+        setting="complex",
+        seed=seed,
+        camera="wrist",
+        robot="mujoco",
+        planner=planner,
+        interpreter=interpreter,
+        threaded=False,
+    )
+    assert isinstance(service, SessionService)
+    # Run detection on the first snapshot, approve it, instruct, approve the plan (it executes).
+    script = io.StringIO(f"/detect\n\n{DEMO_INSTRUCTION}\n\n")
+    try:
+        result = TerminalChat(service, input_stream=script, output=sys.stdout, echo=True).run()
+        folder = service.store.session_dir(result.session_id)
+        plans = sorted(p.name for p in folder.glob("*.json"))
+        typer.echo("")
+        database = service.store.root / "sessions.db"
+        typer.echo(f"session database: {database} (session {result.session_id}, {result.turns} turns)")
+        typer.echo(f"images: {folder / 'images'}")
+        typer.echo(f"plans: {', '.join(str(folder / p) for p in plans) or 'none approved'}")
+        if not result.goal_reached:
+            typer.echo("demo: the goal was not reached", err=True)
+            raise typer.Exit(1)
+        typer.echo("demo: goal reached")
+    finally:
+        service.close()
+
+
+def register(app: typer.Typer) -> None:
+    app.command()(chat)
+    app.command()(serve)
+    app.command()(demo)
+
+
+def _main() -> None:
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    standalone = typer.Typer(name="leracs", add_completion=False, pretty_exceptions_enable=False, no_args_is_help=True)
+    register(standalone)
+    from leracs.errors import LeracsError
+
+    try:
+        standalone(standalone_mode=True, prog_name="leracs")
+    except LeracsError as exc:
+        print(f"leracs: {exc}", file=sys.stderr)
+        sys.exit(2 if isinstance(exc, UsageError) else 1)
+
+
+if __name__ == "__main__":
+    _main()

@@ -1,0 +1,201 @@
+"""The rig: the one robot and its cameras that every session of a process talks to.
+
+A :class:`Rig` is the hardware side (simulated or real): an arm behind the Robot
+protocol, cameras that give perception Frames, and where the markers are. Rigs are
+chosen by name from :data:`RIGS`. :class:`RigHost` owns one rig for a process: it runs
+every rig operation on one worker thread (renderers and arm drivers are not
+thread-safe) and holds the execution lock, so a second execution while one runs is
+refused at once with :class:`RobotBusyError`.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable
+from concurrent.futures import Future, ThreadPoolExecutor
+from dataclasses import dataclass
+from typing import Protocol, TypeVar
+
+import numpy as np
+
+from leracs.errors import LeracsError, UsageError
+from leracs.perception.camera import Frame
+from leracs.robot.base import Robot
+from leracs.robot.markers import MarkerMap, MarkerSource
+from leracs.scene.environment import Environment
+
+T = TypeVar("T")
+
+
+class RobotBusyError(LeracsError):
+    """The robot is executing a plan; the request must wait until it ends."""
+
+
+class Rig(Protocol):
+    """An arm with cameras (simulated or real)."""
+
+    name: str
+
+    @property
+    def robot(self) -> Robot:
+        """The arm, behind the Robot protocol."""
+        ...
+
+    @property
+    def cameras(self) -> tuple[str, ...]:
+        """Names of the cameras this rig can switch to (``wrist``, ``top``, ... or ``0``, ``1``)."""
+        ...
+
+    @property
+    def camera(self) -> str:
+        """The camera snapshots are taken with."""
+        ...
+
+    def set_camera(self, name: str) -> None:
+        """Switch the snapshot camera; an unknown name raises UsageError naming the allowed."""
+        ...
+
+    def frame(self) -> Frame:
+        """Look at the table with the present camera (moving the arm to its camera pose
+        first where the camera is on the wrist)."""
+        ...
+
+    def marker_source(self) -> MarkerSource:
+        """Where all_update() reads the markers from during an execution."""
+        ...
+
+    def ground_truth(self) -> Environment | None:
+        """The true environment where the rig knows it (a simulator), else None."""
+        ...
+
+    def ground_truth_markers(self) -> MarkerMap | None:
+        """The true marker map where the rig knows it (a simulator), else None."""
+        ...
+
+    def live_frame(self) -> np.ndarray:
+        """The present camera image (H, W, 3) uint8, taken without moving the arm."""
+        ...
+
+    def reinitialise(self) -> None:
+        """Restart the arm's controller and send it home (the thesis's "re-initialise robot")."""
+        ...
+
+    def describe(self) -> str:
+        """One line: what this rig is."""
+        ...
+
+    def close(self) -> None: ...
+
+
+@dataclass(frozen=True)
+class RigConfig:
+    """What a rig factory gets: the simulated setting and seed, the camera, image size (px)."""
+
+    setting: str = "complex"
+    seed: int = 0
+    camera: str = "wrist"
+    width: int = 640
+    height: int = 480
+    realtime: bool = False
+    markers: str = "perception"  # where all_update() reads markers: perception or ground_truth
+
+
+RigFactory = Callable[[RigConfig], Rig]
+
+
+class RigRegistry:
+    """Rig factories by name."""
+
+    def __init__(self) -> None:
+        self._factories: dict[str, RigFactory] = {}
+
+    def register(self, name: str, factory: RigFactory) -> None:
+        self._factories[name] = factory
+
+    def names(self) -> list[str]:
+        return list(self._factories)
+
+    def create(self, name: str, config: RigConfig) -> Rig:
+        if name not in self._factories:
+            raise UsageError(f"unknown robot {name!r}; choose one of: {', '.join(self._factories)}")
+        return self._factories[name](config)
+
+
+def _mujoco_rig(config: RigConfig) -> Rig:
+    from leracs.session.sim_rig import SimRig
+
+    return SimRig.create(config)
+
+
+#: The registered rigs; ``mujoco`` (the simulated FR3 on a thesis setting) is the default.
+RIGS = RigRegistry()
+RIGS.register("mujoco", _mujoco_rig)
+
+
+class RigHost:
+    """Owns one rig: serialises its operations on a worker thread and locks execution.
+
+    With ``threaded=False`` (the terminal chat) operations run on the caller's thread.
+    """
+
+    def __init__(self, rig: Rig, *, threaded: bool = True) -> None:
+        self.rig = rig
+        self._worker: int | None = None
+        self._pool = (
+            ThreadPoolExecutor(max_workers=1, thread_name_prefix="leracs-rig", initializer=self._mark_worker)
+            if threaded
+            else None
+        )
+        self._executing = threading.Lock()
+        self.executing_session: str | None = None
+
+    def _mark_worker(self) -> None:
+        self._worker = threading.get_ident()
+
+    def call(self, fn: Callable[[], T]) -> T:
+        """Run *fn* on the rig's thread and return its result (its exceptions propagate)."""
+        if self._pool is None or threading.get_ident() == self._worker:
+            return fn()
+        return self._pool.submit(fn).result()
+
+    def submit(self, fn: Callable[[], T]) -> Future[T]:
+        """Queue *fn* on the rig's thread without waiting (runs it now when unthreaded)."""
+        if self._pool is not None:
+            return self._pool.submit(fn)
+        future: Future[T] = Future()
+        try:
+            future.set_result(fn())
+        except Exception as exc:
+            future.set_exception(exc)
+        return future
+
+    def ensure_idle(self) -> None:
+        """Raise RobotBusyError while a plan is executing."""
+        if self._executing.locked():
+            raise RobotBusyError(self._busy_message())
+
+    def _busy_message(self) -> str:
+        who = f" for session {self.executing_session}" if self.executing_session else ""
+        return f"the robot is executing a plan{who}; wait until it has finished (one robot, one execution at a time)"
+
+    def begin_execution(self, session_id: str) -> None:
+        """Take the execution lock without waiting; RobotBusyError if it is taken."""
+        if not self._executing.acquire(blocking=False):
+            raise RobotBusyError(self._busy_message())
+        self.executing_session = session_id
+
+    def end_execution(self) -> None:
+        self.executing_session = None
+        if self._executing.locked():
+            self._executing.release()
+
+    @property
+    def busy(self) -> bool:
+        return self._executing.locked()
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.submit(self.rig.close).result()
+            self._pool.shutdown(wait=True)
+        else:
+            self.rig.close()

@@ -1,0 +1,299 @@
+"""Composition: a session service built from registered names.
+
+:class:`SessionService` owns the store, the one rig (``--robot``, default ``mujoco`` on
+the simulated ``complex`` setting with its ``wrist`` camera), the interpreter (default
+``perception``, offline) and the planners (default ``symbolic``, offline). It creates,
+lists and resumes :class:`~leracs.session.chat.ChatSession` objects; a session that was
+written by an earlier process is restored from the store the first time it is asked for.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import secrets
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from PIL import Image
+
+from leracs.errors import LeracsError, UsageError
+from leracs.planning.check import check_plan
+from leracs.planning.plan import TaskPlan
+from leracs.robot.markers import MarkerMap
+from leracs.robot.primitives import REGISTRY
+from leracs.scene.environment import Environment
+from leracs.scene.settings import setting_names
+from leracs.session.chat import ChatSession, Listener
+from leracs.session.components import CheckReport, Components, Interpreter, Planner
+from leracs.session.events import CheckSummary, Message, SessionSummary, StepEventModel
+from leracs.session.interpret import INTERPRETERS
+from leracs.session.machine import State
+from leracs.session.rig import RIGS, Rig, RigConfig, RigHost
+from leracs.session.store import Store, check_session_id
+
+DEFAULT_PLANNER = "symbolic"
+DEFAULT_ROBOT = "mujoco"
+DEFAULT_INTERPRETER = "perception"
+
+
+@dataclass(frozen=True)
+class ServiceConfig:
+    """Names and places a service is built from."""
+
+    root: Path = Path("out")
+    robot: str = DEFAULT_ROBOT
+    setting: str = "complex"
+    seed: int = 0
+    camera: str = "wrist"
+    planner: str = DEFAULT_PLANNER
+    interpreter: str = DEFAULT_INTERPRETER
+    width: int = 640
+    height: int = 480
+    threaded: bool = True
+
+    def rig_config(self) -> RigConfig:
+        markers = "ground_truth" if self.interpreter == "ground_truth" else "perception"
+        return RigConfig(
+            setting=self.setting,
+            seed=self.seed,
+            camera=self.camera,
+            width=self.width,
+            height=self.height,
+            markers=markers,
+        )
+
+    def validate(self) -> ServiceConfig:
+        if self.setting not in setting_names():
+            raise UsageError(f"unknown setting {self.setting!r}; choose one of: {', '.join(setting_names())}")
+        if self.robot not in RIGS.names():
+            raise UsageError(f"unknown robot {self.robot!r}; choose one of: {', '.join(RIGS.names())}")
+        if self.interpreter not in INTERPRETERS.names():
+            raise UsageError(
+                f"unknown interpreter {self.interpreter!r}; choose one of: {', '.join(INTERPRETERS.names())}"
+            )
+        if self.planner not in planner_names():
+            raise UsageError(f"unknown planner {self.planner!r}; choose one of: {', '.join(planner_names())}")
+        return self
+
+
+def planner_names() -> list[str]:
+    from leracs.planning.registry import PLANNERS
+
+    return list(PLANNERS.names())
+
+
+def make_planner(name: str) -> Planner:
+    from leracs.planning.registry import PLANNERS
+
+    planner: Planner = PLANNERS.create(name)
+    return planner
+
+
+class RegistryChecker:
+    """The planning checker (:func:`leracs.planning.check.check_plan`) on the primitive registry."""
+
+    def check(self, plan: TaskPlan, environment: Environment, markers: MarkerMap | None) -> CheckReport:
+        result = check_plan(plan, environment, REGISTRY, markers=None if markers is None else list(markers))
+        summary = CheckSummary(
+            ok=result.ok,
+            issues=[str(issue) for issue in result.issues],
+            differences=list(result.differences),
+            predicted=result.predicted_after.to_thesis_dict(),
+        )
+        return CheckReport(summary, result.predicted_after)
+
+
+@dataclass
+class _Live:
+    """The latest camera image shown in the live view (PNG bytes) and when it was taken."""
+
+    png: bytes = b""
+    at: float = 0.0
+    lock: threading.Lock = field(default_factory=threading.Lock)
+
+
+class SessionService:
+    """Sessions on one rig, persisted under ``config.root``.
+
+    *rig* and *planner_factory* replace the registered ones (tests use fakes)."""
+
+    def __init__(
+        self,
+        config: ServiceConfig,
+        *,
+        rig: Rig | None = None,
+        planner_factory: Callable[[str], Planner] | None = None,
+        interpreter: Interpreter | None = None,
+    ) -> None:
+        self.config = config
+        self.store = Store(config.root)
+        self._planner_factory = planner_factory or make_planner
+        if planner_factory is None:
+            config.validate()
+        self.host = RigHost(
+            rig if rig is not None else RIGS.create(config.robot, config.rig_config()), threaded=config.threaded
+        )
+        self.interpreter = interpreter if interpreter is not None else INTERPRETERS.create(config.interpreter)
+        self.checker = RegistryChecker()
+        self._planners: dict[str, Planner] = {}
+        self._sessions: dict[str, ChatSession] = {}
+        self._lock = threading.RLock()
+        self.listeners: list[Listener] = []
+        self._live = _Live()
+        self._recover()
+
+    def _recover(self) -> None:
+        """Resume at once the sessions an earlier process left executing (they need a snapshot)."""
+        for row in self.store.sessions():
+            if row.state == State.EXECUTING.value:
+                self.session(row.id)
+
+    @property
+    def rig(self) -> Rig:
+        return self.host.rig
+
+    # ---- composition -----------------------------------------------------------------
+    def planner(self, name: str) -> Planner:
+        with self._lock:
+            if name not in self._planners:
+                self._planners[name] = self._planner_factory(name)
+            return self._planners[name]
+
+    def _components(self, planner: str) -> Components:
+        return Components(self.host, self.interpreter, self.planner(planner), self.checker, planner)
+
+    def _attach(self, session: ChatSession) -> ChatSession:
+        session.listeners.append(self._broadcast)
+        self._sessions[session.id] = session
+        return session
+
+    def _broadcast(self, message: Message) -> None:
+        for listener in list(self.listeners):
+            listener(message)
+
+    # ---- sessions --------------------------------------------------------------------
+    def create_session(
+        self, *, planner: str | None = None, title: str | None = None, session_id: str | None = None
+    ) -> ChatSession:
+        """A new session (state ``new``: take a snapshot next)."""
+        name = planner or self.config.planner
+        components = self._components(name)
+        sid = check_session_id(session_id) if session_id else new_session_id()
+        settings = {
+            "planner": name,
+            "robot": self.config.robot,
+            "setting": self.config.setting,
+            "seed": self.config.seed,
+            "camera": self.rig.camera,
+            "interpreter": self.config.interpreter,
+        }
+        with self._lock:
+            self.store.create_session(
+                sid, title or f"session {time.strftime('%Y-%m-%d %H:%M:%S')}", settings, State.NEW.value
+            )
+            session = self._attach(ChatSession(sid, self.store, components))
+        session.note(f"Session started on the {self.rig.describe()}; planner {name}.")
+        return session
+
+    def session(self, session_id: str) -> ChatSession:
+        """A live session; one written by an earlier process is resumed from the store."""
+        check_session_id(session_id)
+        with self._lock:
+            live = self._sessions.get(session_id)
+            if live is not None:
+                return live
+            record = self.store.load(session_id)
+            planner = str(record.row.config.get("planner", self.config.planner))
+            session = self._attach(ChatSession.restore(record, self.store, self._components(planner)))
+        return session
+
+    def summaries(self) -> list[SessionSummary]:
+        return [row.summary() for row in self.store.sessions()]
+
+    def start_execution(
+        self, session_id: str, on_step: Callable[[StepEventModel], None] | None = None
+    ) -> tuple[ChatSession, list[Any]]:
+        """Begin executing the session's approved plan on the rig's thread; returns at once.
+
+        Raises RobotBusyError while another execution runs."""
+        session = self.session(session_id)
+        turns = session.start_execution()
+
+        def step(event: StepEventModel) -> None:
+            if event.status != "running":
+                self._grab_live()
+            if on_step is not None:
+                on_step(event)
+
+        def work() -> None:
+            try:
+                session.run_execution(step)
+            except LeracsError as exc:  # run_execution reports its own failures; this is a last resort
+                session.note(f"Execution ended with an error: {exc}")
+            self._grab_live()
+
+        self.host.submit(work)
+        return session, turns
+
+    # ---- the rig's buttons -----------------------------------------------------------
+    def set_camera(self, name: str) -> str:
+        """Switch the snapshot camera (the thesis's "change camera index")."""
+        self.host.ensure_idle()
+        self.host.call(lambda: self.rig.set_camera(name))
+        return self.rig.camera
+
+    def reinitialise_robot(self) -> str:
+        """Restart the arm's controller and send it home."""
+        self.host.ensure_idle()
+        self.host.call(self.rig.reinitialise)
+        return f"robot re-initialised: {self.rig.describe()}"
+
+    def live_png(self, max_age_s: float = 0.5, wait_s: float = 2.0) -> bytes:
+        """The present camera image as PNG; during an execution the latest one taken
+        (after each step), never waiting more than *wait_s* for the rig."""
+        if not self.host.busy and time.time() - self._live.at > max_age_s:
+            grabbed = self.host.submit(self._grab_live)
+            with contextlib.suppress(TimeoutError):
+                grabbed.result(timeout=wait_s)
+        with self._live.lock:
+            return self._live.png
+
+    def _grab_live(self) -> None:
+        """Render the live view; call on the rig's thread only."""
+        data = png_bytes(self.rig.live_frame())
+        with self._live.lock:
+            self._live.png, self._live.at = data, time.time()
+
+    def options(self) -> dict[str, Any]:
+        return {
+            "planners": planner_names() if self._planner_factory is make_planner else [self.config.planner],
+            "robots": RIGS.names(),
+            "interpreters": INTERPRETERS.names(),
+            "settings": setting_names(),
+            "cameras": list(self.rig.cameras),
+            "camera": self.rig.camera,
+            "config": {k: str(v) for k, v in asdict(self.config).items()},
+            "rig": self.rig.describe(),
+            "executing": self.host.executing_session,
+        }
+
+    def close(self) -> None:
+        self.host.close()
+        self.store.close()
+
+
+def new_session_id() -> str:
+    """``YYYYmmdd-HHMMSS-xxxxxx`` (sortable, unique enough for one machine)."""
+    return f"{time.strftime('%Y%m%d-%H%M%S')}-{secrets.token_hex(3)}"
+
+
+def png_bytes(image: np.ndarray) -> bytes:
+    buffer = io.BytesIO()
+    Image.fromarray(np.asarray(image, dtype=np.uint8)).save(buffer, format="PNG", compress_level=1)
+    return buffer.getvalue()

@@ -1,0 +1,107 @@
+"""The simulated rig: the MuJoCo tabletop of a thesis setting with the FR3 (``--robot mujoco``).
+
+Snapshots with the wrist camera are taken from the low camera state, as the thesis's
+arm does (``move_camera_state_low``); the fixed ``top`` and ``front`` cameras need no
+motion. During an execution ``all_update()`` reads the markers from the camera through
+perception (``markers="perception"``, the default) or from the simulator's state
+(``markers="ground_truth"``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from leracs.errors import UsageError
+from leracs.perception.camera import Frame
+from leracs.perception.sim_camera import SimCamera
+from leracs.robot.base import Pose
+from leracs.robot.context import MotionConfig
+from leracs.robot.markers import GroundTruthMarkers, MarkerMap, MarkerSource
+from leracs.robot.mujoco_robot import MujocoRobot
+from leracs.scene.environment import Environment
+from leracs.scene.settings import make_layout
+from leracs.session.rig import RigConfig
+from leracs.sim import World
+
+#: How close (m) the TCP must be to the low camera state to take a wrist snapshot without moving.
+_AT_POSE_M = 0.01
+MARKER_SOURCES = ("perception", "ground_truth")
+
+
+class SimRig:
+    """A World, its MujocoRobot and its cameras."""
+
+    name = "mujoco"
+
+    def __init__(self, world: World, config: RigConfig, *, markers: str | None = None) -> None:
+        markers = config.markers if markers is None else markers
+        if markers not in MARKER_SOURCES:
+            raise UsageError(f"unknown marker source {markers!r}; choose one of: {', '.join(MARKER_SOURCES)}")
+        self.world = world
+        self.config = config
+        self.markers = markers
+        self.motion = MotionConfig()
+        self.robot = MujocoRobot(world, realtime=config.realtime)
+        self._camera = ""
+        self.set_camera(config.camera)
+
+    @classmethod
+    def create(cls, config: RigConfig, *, markers: str | None = None) -> SimRig:
+        return cls(World.from_layout(make_layout(config.setting, config.seed)), config, markers=markers)
+
+    @property
+    def cameras(self) -> tuple[str, ...]:
+        return tuple(self.world.camera_names)
+
+    @property
+    def camera(self) -> str:
+        return self._camera
+
+    def set_camera(self, name: str) -> None:
+        if name not in self.cameras:
+            raise UsageError(f"unknown camera {name!r}; choose one of: {', '.join(self.cameras)}")
+        self._camera = name
+
+    def camera_view(self, name: str | None = None) -> SimCamera:
+        return SimCamera(self.world, name or self._camera, width=self.config.width, height=self.config.height)
+
+    def frame(self) -> Frame:
+        if self._camera == "wrist":
+            self._to_low_camera_state()
+        return self.camera_view().frame()
+
+    def live_frame(self) -> np.ndarray:
+        """The present camera image (H, W, 3) uint8, without moving the arm."""
+        return self.world.render(self._camera, "rgb", self.config.width, self.config.height)
+
+    def _to_low_camera_state(self) -> None:
+        target = np.asarray(self.motion.low_camera, float)
+        if float(np.linalg.norm(self.robot.tcp_pose().position_m - target)) > _AT_POSE_M:
+            self.robot.move_to(Pose.at(*self.motion.low_camera), approach="lift")
+
+    def marker_source(self) -> MarkerSource:
+        if self.markers == "ground_truth":
+            return GroundTruthMarkers(self.world)
+        from leracs.session.perception_markers import PerceptionMarkers
+
+        return PerceptionMarkers(self.frame)
+
+    def ground_truth(self) -> Environment | None:
+        self.world.forward()
+        return self.world.ground_truth_environment()
+
+    def ground_truth_markers(self) -> MarkerMap | None:
+        return GroundTruthMarkers(self.world).markers()
+
+    def reinitialise(self) -> None:
+        """Rebuild the controller on the present world state and send the arm home."""
+        self.robot = MujocoRobot(self.world, realtime=self.config.realtime)
+        self.robot.open_gripper()
+        self.robot.home()
+
+    def describe(self) -> str:
+        c = self.config
+        return f"simulated FR3, {c.setting} setting seed {c.seed}, {self._camera} camera {c.width}x{c.height}"
+
+    def close(self) -> None:
+        self.world.close()

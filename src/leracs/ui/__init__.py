@@ -1,0 +1,1 @@
+"""User interfaces over :mod:`leracs.session`: the terminal chat and the web app."""

@@ -1,0 +1,1 @@
+"""The web app (FastAPI + WebSocket) and its static page."""
