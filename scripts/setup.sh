@@ -26,3 +26,9 @@ fi
 [ -x .venv/bin/python ] || "$PYTHON" -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
 .venv/bin/python -m pip install -q -e ".[dev,stats,real]"
+# The optional open-vocabulary segmenter (transformers): the CPU build of torch first, so
+# pip does not fetch a multi-GB CUDA build; without it those tests skip and say why.
+if ! .venv/bin/python -c "import transformers" 2>/dev/null; then
+  .venv/bin/python -m pip install -q "torch==2.13.0" && .venv/bin/python -m pip install -q -e ".[vision]" \
+    || echo "setup: the optional transformers segmenter was not installed; its tests will skip" >&2
+fi

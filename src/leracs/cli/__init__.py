@@ -24,10 +24,11 @@ app = typer.Typer(
 
 
 def _register() -> None:
-    from leracs.cli import plan, report, robot, session, world
+    from leracs.cli import perception, plan, report, robot, session, world
 
     session.register(app)
     world.register(app)
+    perception.register(app)
     plan.register(app)
     robot.register(app)
     report.register(app)

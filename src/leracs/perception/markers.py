@@ -1,0 +1,262 @@
+"""ArUco markers: detection, pose, world position, and the annotated image the user sees.
+
+Pose comes from ``cv2.solvePnP`` with ``SOLVEPNP_IPPE_SQUARE`` on the four corners (OpenCV
+5 has no ``estimatePoseSingleMarkers``). PnP alone is biased along the optical axis at
+640x480 (~14 mm, DESIGN.md §4), so when the frame has depth the marker centre is refined:
+a plane is fitted to the back-projected depth inside the marker and the ray through the
+marker's projected centre is intersected with it (< 1 mm in simulation).
+
+Marker frame (OpenCV's): origin at the centre of the black square, x to the marker's
+right, y up the marker, z out of its face; corners in the order top-left, top-right,
+bottom-right, bottom-left.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from leracs.perception.camera import Frame
+from leracs.perception.errors import PerceptionError
+from leracs.scene.layout import MARKER_DICTIONARY, MARKER_SIZE_M
+
+#: Fewest valid depth pixels inside a marker for the depth refinement.
+MIN_DEPTH_SAMPLES = 12
+#: Part of the marker (about its centre) whose depth is sampled.
+DEPTH_SAMPLE_SCALE = 0.7
+
+
+def dictionary_names() -> list[str]:
+    """The predefined ArUco/AprilTag dictionaries OpenCV knows (``DICT_4X4_50``, ...)."""
+    return sorted(n for n in dir(cv2.aruco) if n.startswith("DICT_"))
+
+
+def get_dictionary(name: str) -> cv2.aruco.Dictionary:
+    """The predefined dictionary *name*, e.g. ``DICT_4X4_50`` or the thesis's ``DICT_5X5_100``."""
+    if name not in dictionary_names():
+        raise PerceptionError(
+            f"unknown ArUco dictionary {name!r}; choose one of: {', '.join(dictionary_names())}"
+        )
+    return cv2.aruco.getPredefinedDictionary(getattr(cv2.aruco, name))
+
+
+@dataclass(frozen=True)
+class MarkerDetection:
+    """One marker seen in one frame.
+
+    corners_px: (4, 2) image corners (tl, tr, br, bl); centre_px: (2,) the projected
+    centre; T_camera_marker: (4, 4) PnP pose (m); position_m: (3,) world centre (m),
+    depth-refined when ``depth_refined``; R_world_marker: (3, 3).
+    """
+
+    marker_id: int
+    corners_px: np.ndarray
+    centre_px: np.ndarray
+    T_camera_marker: np.ndarray
+    position_m: np.ndarray
+    R_world_marker: np.ndarray
+    size_m: float
+    depth_refined: bool
+    reprojection_error_px: float
+
+    @property
+    def key(self) -> str:
+        """The id as the thesis writes it in entity names: ``"3"``."""
+        return str(self.marker_id)
+
+    @property
+    def yaw_rad(self) -> float:
+        """World yaw of the marker's x axis about world z (rad)."""
+        x_axis = self.R_world_marker[:, 0]
+        return math.atan2(float(x_axis[1]), float(x_axis[0]))
+
+    @property
+    def normal_world(self) -> np.ndarray:
+        """Unit normal of the marker face in the world frame, (3,)."""
+        return self.R_world_marker[:, 2].copy()
+
+    @property
+    def side_px(self) -> float:
+        """Mean edge length of the marker in the image (px)."""
+        c = self.corners_px
+        return float(np.mean(np.linalg.norm(c - np.roll(c, -1, axis=0), axis=1)))
+
+
+class MarkerDetector:
+    """Finds markers of one dictionary and size in frames."""
+
+    def __init__(
+        self,
+        dictionary: str = MARKER_DICTIONARY,
+        marker_size_m: float = MARKER_SIZE_M,
+        *,
+        refine_with_depth: bool = True,
+    ) -> None:
+        if not marker_size_m > 0:
+            raise PerceptionError(f"marker size must be positive (m), got {marker_size_m}")
+        self.dictionary_name = dictionary
+        self.marker_size_m = float(marker_size_m)
+        self.refine_with_depth = refine_with_depth
+        params = cv2.aruco.DetectorParameters()
+        params.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX
+        self._detector = cv2.aruco.ArucoDetector(get_dictionary(dictionary), params)
+        h = self.marker_size_m / 2.0
+        self._object_points = np.array(
+            [[-h, h, 0.0], [h, h, 0.0], [h, -h, 0.0], [-h, -h, 0.0]], dtype=np.float64
+        )
+
+    def detect(self, frame: Frame) -> list[MarkerDetection]:
+        """Every marker of the dictionary in *frame*, sorted by id (an empty list if none)."""
+        gray = cv2.cvtColor(frame.rgb, cv2.COLOR_RGB2GRAY)
+        corners, ids, _ = self._detector.detectMarkers(gray)
+        if ids is None or len(ids) == 0:
+            return []
+        K = np.asarray(frame.K, dtype=np.float64)
+        T_wc = np.asarray(frame.T_world_camera, dtype=np.float64)
+        out = []
+        for quad, marker_id in zip(corners, ids.ravel(), strict=True):
+            detection = self._locate(int(marker_id), quad.reshape(4, 2).astype(np.float64), K, T_wc, frame)
+            if detection is not None:
+                out.append(detection)
+        return sorted(out, key=lambda d: (d.marker_id, -d.side_px))
+
+    def _locate(
+        self, marker_id: int, corners: np.ndarray, K: np.ndarray, T_wc: np.ndarray, frame: Frame
+    ) -> MarkerDetection | None:
+        ok, rvec, tvec = cv2.solvePnP(
+            self._object_points, corners, K, None, flags=cv2.SOLVEPNP_IPPE_SQUARE
+        )
+        if not ok:
+            return None
+        R_cm, _ = cv2.Rodrigues(rvec)
+        T_cm = np.eye(4)
+        T_cm[:3, :3], T_cm[:3, 3] = R_cm, tvec.ravel()
+        projected, _ = cv2.projectPoints(self._object_points, rvec, tvec, K, None)
+        error = float(np.mean(np.linalg.norm(projected.reshape(4, 2) - corners, axis=1)))
+        centre_px = quad_centre(corners)
+        centre_cam = T_cm[:3, 3]
+        refined = False
+        if self.refine_with_depth and frame.depth is not None:
+            plane = _depth_plane(corners, centre_px, frame.depth, K)
+            if plane is not None:
+                on_plane = _rays_on_plane(np.vstack([centre_px, corners]), K, *plane)
+                if on_plane is not None:
+                    centre_cam, refined = on_plane[0], True
+                    R_cm = _rotation_from_corners(on_plane[1:], R_cm)
+        position = T_wc[:3, :3] @ centre_cam + T_wc[:3, 3]
+        return MarkerDetection(
+            marker_id=marker_id,
+            corners_px=corners,
+            centre_px=centre_px,
+            T_camera_marker=T_cm,
+            position_m=position,
+            R_world_marker=T_wc[:3, :3] @ R_cm,
+            size_m=self.marker_size_m,
+            depth_refined=refined,
+            reprojection_error_px=error,
+        )
+
+
+def quad_centre(corners: np.ndarray) -> np.ndarray:
+    """Image of a square's centre: the crossing of the quad's diagonals, (2,) px."""
+    p0, p1, p2, p3 = (np.asarray(c, dtype=np.float64) for c in corners)
+    d1, d2 = p2 - p0, p3 - p1
+    denom = d1[0] * d2[1] - d1[1] * d2[0]
+    if abs(denom) < 1e-9:
+        return np.asarray(corners, dtype=np.float64).mean(axis=0)
+    s = ((p1[0] - p0[0]) * d2[1] - (p1[1] - p0[1]) * d2[0]) / denom
+    return p0 + s * d1
+
+
+def _depth_plane(
+    corners: np.ndarray, centre_px: np.ndarray, depth: np.ndarray, K: np.ndarray
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """Plane (point (3,), unit normal (3,)) fitted to the camera-frame depth inside the marker."""
+    inner = centre_px + DEPTH_SAMPLE_SCALE * (corners - centre_px)
+    h, w = depth.shape
+    x0, y0 = np.floor(inner.min(axis=0)).astype(int)
+    x1, y1 = np.ceil(inner.max(axis=0)).astype(int)
+    x0, y0, x1, y1 = max(x0, 0), max(y0, 0), min(x1, w - 1), min(y1, h - 1)
+    if x1 <= x0 or y1 <= y0:
+        return None
+    mask = np.zeros((y1 - y0 + 1, x1 - x0 + 1), np.uint8)
+    cv2.fillConvexPoly(mask, np.round(inner - [x0, y0]).astype(np.int32), 1)
+    vs, us = np.nonzero(mask)
+    z = depth[vs + y0, us + x0].astype(np.float64)
+    good = np.isfinite(z) & (z > 0)
+    if good.sum() < MIN_DEPTH_SAMPLES:
+        return None
+    us, vs, z = us[good] + x0, vs[good] + y0, z[good]
+    fx, fy, cx, cy = K[0, 0], K[1, 1], K[0, 2], K[1, 2]
+    points = np.column_stack([(us - cx) / fx * z, (vs - cy) / fy * z, z])
+    mean = points.mean(axis=0)
+    _, _, vt = np.linalg.svd(points - mean, full_matrices=False)
+    return mean, vt[2]
+
+
+def _rays_on_plane(pixels: np.ndarray, K: np.ndarray, point: np.ndarray, normal: np.ndarray) -> np.ndarray | None:
+    """Camera-frame points (N, 3) where the rays through *pixels* (N, 2) meet the plane."""
+    u = (pixels[:, 0] - K[0, 2]) / K[0, 0]
+    v = (pixels[:, 1] - K[1, 2]) / K[1, 1]
+    rays = np.column_stack([u, v, np.ones(len(pixels))])
+    along = rays @ normal
+    if np.any(np.abs(along) < 1e-6):
+        return None
+    return rays * (float(normal @ point) / along)[:, None]
+
+
+def _rotation_from_corners(corners_cam: np.ndarray, fallback: np.ndarray) -> np.ndarray:
+    """R_camera_marker from the four corners (tl, tr, br, bl) in the camera frame."""
+    tl, tr, br, bl = corners_cam
+    x = (tr - tl) + (br - bl)
+    y = (tl - bl) + (tr - br)
+    if np.linalg.norm(x) < 1e-9 or np.linalg.norm(y) < 1e-9:
+        return fallback
+    x /= np.linalg.norm(x)
+    y -= x * float(x @ y)
+    y /= np.linalg.norm(y)
+    return np.column_stack([x, y, np.cross(x, y)])
+
+
+def detections_by_id(detections: Iterable[MarkerDetection]) -> dict[str, MarkerDetection]:
+    """One detection per id (the largest in the image when an id appears twice)."""
+    out: dict[str, MarkerDetection] = {}
+    for d in detections:
+        if d.key not in out or d.side_px > out[d.key].side_px:
+            out[d.key] = d
+    return out
+
+
+def no_markers_message(frame: Frame, dictionary: str = MARKER_DICTIONARY) -> str:
+    """The one line shown when a frame holds no marker."""
+    return (
+        f"no {dictionary} markers found in the {frame.width}x{frame.height} image from "
+        f"{frame.camera}; check that the markers are in view, lit and of this dictionary"
+    )
+
+
+def annotate(rgb: np.ndarray, detections: Iterable[MarkerDetection], *, show_xyz: bool = True) -> np.ndarray:
+    """A copy of *rgb* (H, W, 3) with each marker outlined and its id (and world x, y, z) drawn."""
+    image = np.ascontiguousarray(rgb.copy())
+    scale = max(0.4, image.shape[0] / 960.0)
+    for d in detections:
+        quad = np.round(d.corners_px).astype(np.int32)
+        cv2.polylines(image, [quad], True, (0, 255, 0), 2, cv2.LINE_AA)
+        cv2.circle(image, tuple(int(v) for v in np.round(quad[0])), 3, (255, 0, 0), -1)
+        x, y = (int(v) for v in np.round(d.centre_px))
+        label = f"id {d.marker_id}"
+        _text(image, label, (x - 14, y - int(d.side_px / 2) - 6), scale)
+        if show_xyz:
+            px, py, pz = d.position_m
+            xyz = f"{px:.2f} {py:.2f} {pz:.2f}"
+            _text(image, xyz, (x - int(7 * len(xyz) * scale), y + int(d.side_px / 2) + 12), 0.7 * scale)
+    return image
+
+
+def _text(image: np.ndarray, text: str, origin: tuple[int, int], scale: float) -> None:
+    cv2.putText(image, text, origin, cv2.FONT_HERSHEY_SIMPLEX, scale, (0, 0, 0), 2, cv2.LINE_AA)
+    cv2.putText(image, text, origin, cv2.FONT_HERSHEY_SIMPLEX, scale, (255, 255, 0), 1, cv2.LINE_AA)
