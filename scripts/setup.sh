@@ -25,7 +25,7 @@ if ! "$PYTHON" -c 'import sys; sys.exit(sys.version_info < (3, 11))'; then
 fi
 [ -x .venv/bin/python ] || "$PYTHON" -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q -e ".[dev,stats,real]"
+.venv/bin/python -m pip install -q -e ".[dev,stats,real,ray]"
 # The optional open-vocabulary segmenter (transformers): the CPU build of torch first, so
 # pip does not fetch a multi-GB CUDA build; without it those tests skip and say why.
 if ! .venv/bin/python -c "import transformers" 2>/dev/null; then

@@ -1,0 +1,159 @@
+"""``leracs experiment ...``: the thesis's experiments, run by themselves in simulation.
+
+``leracs experiment validation`` is the system-validation experiment (thesis Sec. 2.2):
+settings x scenarios x trials, one CSV row per trial in ``OUT/results.csv`` (resumable),
+the images, plans and events per trial under ``OUT/trials/``, the metrics table and the
+wall time at the end.
+
+Other experiments join the same group with :func:`add_experiment` (the persona
+experiment as ``experiment personas``)::
+
+    from leracs.cli.experiment import add_experiment
+    add_experiment("personas", personas)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import typer
+
+from leracs.cli.common import parse_choice, parse_seed, parse_setting
+from leracs.errors import UsageError
+
+#: The ``experiment`` command group.
+experiment_app = typer.Typer(
+    name="experiment",
+    help="Run the thesis's experiments in simulation.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+    rich_markup_mode=None,
+)
+
+
+def add_experiment(name: str, command: Callable[..., Any]) -> None:
+    """Add *command* (a Typer command function) as ``leracs experiment NAME``."""
+    experiment_app.command(name)(command)
+
+
+def _int_list(kind: str, text: str) -> tuple[int, ...] | None:
+    """``1,2,5`` or ``1-3`` -> (1, 2, 5); empty text -> None (all)."""
+    if not text.strip():
+        return None
+    values: list[int] = []
+    for part in (p.strip() for p in text.split(",")):
+        low, dash, high = part.partition("-")
+        if not low.isdigit() or (dash and not high.isdigit()):
+            raise UsageError(f"{kind} must be numbers such as 1,2,5 or 1-3, got {text!r}")
+        first, last = int(low), int(high) if dash else int(low)
+        if last < first:
+            raise UsageError(f"empty {kind} range {part!r}; write low-high, e.g. 1-3")
+        values.extend(range(first, last + 1))
+    return tuple(dict.fromkeys(values))
+
+
+def _settings(text: str) -> tuple[str, ...]:
+    names = tuple(dict.fromkeys(parse_setting(p.strip()) for p in text.split(",") if p.strip()))
+    if not names:
+        raise UsageError("--settings is empty; give e.g. simple,complex")
+    return names
+
+
+def validation(
+    settings: str = typer.Option("simple,complex", help="settings, comma-separated"),
+    trials: int = typer.Option(
+        0, min=0, help="trials per scenario (per instruction with --instructions); 0: 5, or 1 with --instructions"
+    ),
+    planner: str = typer.Option("symbolic", help="planner registry name: symbolic (offline), openai, ..."),
+    seed: str = typer.Option("0", help="run seed; each trial's layout seed derives from it"),
+    out: Path = typer.Option(Path("out/validation"), help="output folder (results.csv, trials/); a rerun resumes"),
+    scenarios: str = typer.Option("", help="scenario ids, e.g. 1,2 or 1-5 (default: all)"),
+    instructions: Path | None = typer.Option(
+        None, help="TSV with setting, scenario, instruction[, persona]: run these against the scenarios' goals"
+    ),
+    workers: int = typer.Option(0, min=0, help="trials at a time; 0: one per CPU"),
+    executor: str = typer.Option("local", help="local (processes on this machine) or ray"),
+    ray_address: str = typer.Option("", help="Ray cluster address (auto, HOST:PORT); default: a local instance"),
+    interpreter: str = typer.Option("perception", help="environment interpreter: perception (offline) or ground_truth"),
+    camera: str = typer.Option("top", help="camera the environment is read from: top or wrist (low camera state)"),
+    markers: str = typer.Option("perception", help="where all_update() reads markers: perception or ground_truth"),
+    rounds: int = typer.Option(4, min=0, max=8, help="feedback rounds per review (thesis: 4)"),
+    files: bool = typer.Option(True, "--files/--no-files", help="write images, plans and events per trial"),
+) -> None:
+    """The system-validation experiment: settings x scenarios x trials, scored like the thesis."""
+    from leracs.experiments.executors import EXECUTOR_NAMES, default_workers, make_executor
+    from leracs.experiments.validation import (
+        CAMERAS,
+        MARKER_SOURCES,
+        Progress,
+        ValidationConfig,
+        metrics_table,
+        run_validation,
+    )
+
+    parse_choice("executor", executor, EXECUTOR_NAMES)
+    parse_choice("camera", camera, CAMERAS)
+    parse_choice("marker source", markers, MARKER_SOURCES)
+    if instructions is not None and not instructions.is_file():
+        raise UsageError(f"instructions file not found: {instructions}")
+    config = ValidationConfig(
+        settings=_settings(settings),
+        scenarios=_int_list("scenarios", scenarios),
+        trials=trials or None,
+        planner=planner,
+        interpreter=interpreter,
+        seed=parse_seed(seed),
+        instructions=instructions,
+        camera=camera,
+        markers=markers,
+        max_rounds=rounds,
+        save_files=files,
+    )
+    count = workers or default_workers()
+
+    def show(event: Progress) -> None:
+        width = len(str(event.total))
+        head = f"[{event.done:>{width}}/{event.total}] {event.spec.label}:"
+        if event.record is None:
+            typer.echo(f"{head} FAILED - {event.error}")
+            return
+        r = event.record.result
+        line = (
+            f"{head} TSE {r.tse:.0f}  EI {r.ei:.2f}  TSG {r.tsg:.2f}  tries {r.tries}  F1 {r.f1:.2f}"
+            f"  ({event.record.wall_s:.1f} s wall, {event.record.sim_s:.1f} s robot)"
+        )
+        typer.echo(line + (f"  - {event.record.note}" if event.record.note else ""))
+
+    pool = make_executor(executor, count, ray_address=ray_address or None)
+    try:
+        where = f"{pool.name} x{pool.workers}"
+        typer.echo(f"validation: {', '.join(config.settings)}; planner {planner}; {where}; out {out}")
+        run = run_validation(config, out, pool, on_progress=show)
+    finally:
+        pool.close()
+    if run.skipped:
+        typer.echo(f"{run.skipped} trials already in {run.results}: skipped")
+    if run.rows:
+        typer.echo("")
+        typer.echo(metrics_table(run.rows, config.settings))
+    typer.echo("")
+    typer.echo(
+        f"wall time {run.wall_s:.1f} s: {len(run.ran)} trials run, {run.skipped} skipped, {len(run.failed)} failed"
+    )
+    typer.echo(f"results: {run.results}")
+    if run.failed:
+        for spec, error in run.failed:
+            typer.echo(f"failed: {spec.label}: {error}", err=True)
+        typer.echo("rerun the same command to retry the failed trials", err=True)
+        raise typer.Exit(1)
+
+
+add_experiment("validation", validation)
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``experiment`` group to the ``leracs`` command."""
+    app.add_typer(experiment_app, name="experiment")
