@@ -24,7 +24,7 @@ app = typer.Typer(
 
 
 def _register() -> None:
-    from leracs.cli import experiment, perception, plan, report, robot, session, world
+    from leracs.cli import experiment, perception, personas, plan, report, robot, session, world
 
     session.register(app)
     world.register(app)
@@ -32,6 +32,7 @@ def _register() -> None:
     plan.register(app)
     robot.register(app)
     report.register(app)
+    experiment.add_experiment("personas", personas.personas)
     experiment.register(app)
 
 

@@ -59,7 +59,16 @@ def report(
     for path in results:
         if not path.is_file():
             raise fail(f"results file not found: {path}")
+    persona_files = [path for path in results if _is_persona_file(path)]
+    results = [path for path in results if path not in persona_files]
     try:
+        for path in persona_files:
+            from leracs.experiments.personas.report import write_persona_report
+
+            written = write_persona_report(path, out / "personas" / path.stem)
+            typer.echo(f"persona report of {path} written to {written}")
+        if not results:
+            return
         from leracs.experiments.report import anova_text, write_report
         from leracs.experiments.results import read_results
         from leracs.experiments.stats import analyse
@@ -83,6 +92,16 @@ def report(
     except OSError as exc:
         raise fail(f"cannot write the report to {out}: {exc}") from None
     typer.echo(f"report written to {markdown} and {markdown.with_suffix('.html')}")
+
+
+def _is_persona_file(path: Path) -> bool:
+    """A persona experiment's rows carry a persona_id column (thesis Table 4, Fig. 16)."""
+    try:
+        with path.open(encoding="utf-8") as handle:
+            header = handle.readline()
+    except OSError:
+        return False
+    return "persona_id" in header.split(",")
 
 
 def register(parent: typer.Typer) -> None:
