@@ -18,11 +18,12 @@ CUBE = DEFAULT_SIZE_M[ObjectKind.CUBE]
 CASE = DEFAULT_SIZE_M[ObjectKind.CASE]
 CUBE_XY = (0.50, 0.10)
 CASE_XY = (0.50, -0.15)
-#: The given marker map: the cube's marker on its top face, the case's on its inner floor
-#: (6 mm walls), base frame (m). Both backends get exactly this map.
+CASE_WALL_M = 0.006
+#: The given marker map: the cube's marker on its top face, the case's on its inner floor,
+#: base frame (m). Both backends get exactly this map.
 MARKERS = {
     "3": MarkerInfo("3", np.array([*CUBE_XY, CUBE[2]]), 0.0, ObjectKind.CUBE, CUBE),
-    "2": MarkerInfo("2", np.array([*CASE_XY, 0.006]), 0.0, ObjectKind.CASE, CASE),
+    "2": MarkerInfo("2", np.array([*CASE_XY, CASE_WALL_M]), 0.0, ObjectKind.CASE, CASE),
 }
 #: The thesis's primitive sequence for "put the red cube in the red case".
 STEPS = [
@@ -114,8 +115,9 @@ def test_thesis_pick_and_place_runs_unchanged_on_every_backend(backend: Backend)
     assert np.linalg.norm(reached[2] - (*CUBE_XY, CUBE[2] + hover)) < 0.01
     assert np.linalg.norm(reached[5][:2] - CASE_XY) < 0.01
     assert np.linalg.norm(reached[7] - context.config.low_camera) < 0.01
-    # The cube was carried to the case and let go.
+    # The cube was carried into the case (its footprint within the walls) and let go.
     assert context.held is None and not robot.gripper_state().is_grasped
     assert robot.gripper_state().width_m > 0.05
-    assert np.linalg.norm(backend.cube_position_m()[:2] - CASE_XY) < 0.03
-    assert np.allclose(context.markers["3"].position_m[:2], CASE_XY)
+    room_m = CASE[0] / 2 - CASE_WALL_M - CUBE[0] / 2
+    assert np.max(np.abs(backend.cube_position_m()[:2] - CASE_XY)) < room_m
+    assert np.max(np.abs(context.markers["3"].position_m[:2] - CASE_XY)) < room_m

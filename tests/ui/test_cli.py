@@ -14,7 +14,7 @@ ENV = {**os.environ, "MUJOCO_GL": "egl"}
 
 def leracs(*args: str, stdin: str = "", timeout_s: float = 300) -> subprocess.CompletedProcess[str]:
     return subprocess.run(
-        [sys.executable, "-m", "leracs.cli.session", *args],
+        [sys.executable, "-m", "leracs", *args],
         input=stdin,
         capture_output=True,
         text=True,

@@ -30,7 +30,7 @@ def server(root: Path) -> Iterator[tuple[httpx.Client, subprocess.Popen[bytes]]]
     env = {**os.environ, "MUJOCO_GL": "egl"}
     env.pop("LERACS_TOKEN", None)
     proc = subprocess.Popen(
-        [sys.executable, "-m", "leracs.cli.session", "serve", "--port", str(port), "--out", str(root)],
+        [sys.executable, "-m", "leracs", "serve", "--port", str(port), "--out", str(root)],
         env=env,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,

@@ -24,13 +24,14 @@ app = typer.Typer(
 
 
 def _register() -> None:
-    from leracs.cli import experiment, perception, personas, plan, report, robot, session, world
+    from leracs.cli import calibrate, experiment, perception, personas, plan, report, robot, session, world
 
     session.register(app)
     world.register(app)
     perception.register(app)
     plan.register(app)
     robot.register(app)
+    calibrate.register(app)
     report.register(app)
     experiment.add_experiment("personas", personas.personas)
     experiment.register(app)

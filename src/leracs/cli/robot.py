@@ -35,6 +35,7 @@ def execute(
     setting: str = typer.Option("complex", help="simulated setting (mujoco)"),
     seed: str = typer.Option("0", help="simulated layout seed (mujoco)"),
     realtime: bool = typer.Option(False, help="enforce real-time scheduling (real-time kernels only)"),
+    camera_mount: Path | None = typer.Option(None, help="camera_mount.json written by leracs calibrate (franky)"),
 ) -> None:
     """Run a saved plan step by step; exit 0 when every step succeeded, 1 otherwise."""
     from leracs.robot import REGISTRY, ExecutionContext, Executor, StepStatus
@@ -69,7 +70,7 @@ def execute(
     else:
         raise UsageError("--robot franky needs --markers MARKERS.json (or use the simulated robot)")
 
-    options = RobotOptions(world=world, address=robot_address or None, realtime=realtime)
+    options = RobotOptions(world=world, address=robot_address or None, realtime=realtime, camera_mount=camera_mount)
     arm = make_robot(robot, options)
     context = ExecutionContext(robot=arm, source=source)
     _preflight(context, calls)

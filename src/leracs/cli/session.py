@@ -5,7 +5,7 @@ setting ("Sort the blocks in the cases by color", approve, execute) that prints 
 conversation and the outcome and writes the images, the plan and the session database
 under ``out/demo``. It exits 1 when the goal is not reached.
 
-Also runnable as ``python -m leracs.cli.session COMMAND``.
+Also runnable as ``python -m leracs COMMAND``.
 """
 
 from __future__ import annotations

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from leracs.errors import UsageError
@@ -21,6 +22,7 @@ class RobotOptions:
     address: str | None = None
     realtime: bool = False
     timeout_s: float = 20.0
+    camera_mount: Path | None = None
     extra: dict[str, Any] = field(default_factory=dict)
 
 
@@ -34,10 +36,13 @@ def _mujoco(options: RobotOptions) -> Robot:
 
 def _franky(options: RobotOptions) -> Robot:
     from leracs.robot.franky_robot import FrankyConfig, FrankyRobot
+    from leracs.robot.mount import CameraMount
 
     if not options.address:
         raise UsageError("--robot franky needs --robot-address HOST (the arm's FCI address)")
-    return FrankyRobot(FrankyConfig(options.address, realtime=options.realtime, timeout_s=options.timeout_s))
+    mount = CameraMount.load(options.camera_mount) if options.camera_mount is not None else None
+    config = FrankyConfig(options.address, realtime=options.realtime, timeout_s=options.timeout_s)
+    return FrankyRobot(config, mount=mount)
 
 
 ROBOTS: dict[str, Callable[[RobotOptions], Robot]] = {"mujoco": _mujoco, "franky": _franky}
