@@ -1,0 +1,41 @@
+"""The offline planner (``symbolic``): instructions to verified plans with no LLM.
+
+Language -> goal (:mod:`.language`, rules and a small lexicon), goal -> plan (:mod:`.pddl`,
+unified-planning with pyperplan, plus push geometry from :mod:`.geometry`), plan ->
+TaskPlan checked by the primitive registry's dry run (:mod:`.planner`). An LLM can fill
+the goal instead (:func:`goal_json_schema`, :func:`plan_from_goal`: the LLM+P pattern).
+Importing this package is light; unified-planning is imported on the first plan.
+"""
+
+from leracs.planning.offline.geometry import markers_from_layout
+from leracs.planning.offline.goals import (
+    Goal,
+    GoalError,
+    goal_json_schema,
+    goal_problems,
+    goal_response_format,
+    parse_goal,
+)
+from leracs.planning.offline.language import Understanding, interpret
+from leracs.planning.offline.planner import (
+    OfflinePlanError,
+    SymbolicPlanner,
+    plan_calls,
+    plan_from_goal,
+)
+
+__all__ = [
+    "Goal",
+    "GoalError",
+    "OfflinePlanError",
+    "SymbolicPlanner",
+    "Understanding",
+    "goal_json_schema",
+    "goal_problems",
+    "goal_response_format",
+    "interpret",
+    "markers_from_layout",
+    "parse_goal",
+    "plan_calls",
+    "plan_from_goal",
+]

@@ -1,0 +1,436 @@
+"""Geometry for the offline planner: footprints, predicted positions, push paths, "middle".
+
+Frames and units: the robot base frame (x forward, away from the robot; y to the robot's
+left; z up; table top at z = 0), metres. Positions are marker centres as ``all_update()``
+stores them: an object's marker is its top centre, a container's marker lies on its floor.
+
+Pushes move an object 5 cm per direction, so a push path is a walk on a 5 cm lattice
+anchored at the object's start; :func:`plan_push` finds the shortest walk (fewest pushes,
+then fewest turns) whose every push keeps the object and the pushing fingers clear of
+the other footprints and inside the reachable, visible part of the table.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from leracs.robot.calls import Call
+from leracs.robot.context import MotionConfig
+from leracs.robot.markers import MarkerInfo, MarkerMap
+from leracs.robot.primitives import DIRECTION_VECTORS
+from leracs.scene.layout import (
+    DEFAULT_SIZE_M,
+    REACH_MAX_M,
+    REACH_MIN_M,
+    VISIBLE_AREA_M,
+    Layout,
+    ObjectKind,
+)
+
+#: Height of a case marker above the table: it lies on the case floor (m).
+CASE_MARKER_Z_M = 0.006
+#: Clearance kept between a pushed object and any other footprint (m).
+PUSH_MARGIN_M = 0.005
+#: Half extents (x, y) of the closed fingers around the TCP while pushing (the gripper
+#: points down with yaw 0 during a push), measured on the simulated Franka hand (m).
+FINGERS_HALF_M = (0.011, 0.027)
+#: Half extents (x, y) of the hand body above the fingers while pushing (m).
+HAND_HALF_M = (0.032, 0.106)
+#: Height of the hand body's underside above the table while pushing (m): anything
+#: taller (a rectangle standing up, a tower, a rectangle in a case) must clear the hand.
+HAND_BOTTOM_Z_M = 0.052
+#: Spacing of the collision samples along one push (m).
+SAMPLE_STEP_M = 0.01
+_MOTION = MotionConfig()
+PUSH_STEP_M = _MOTION.push_step_m
+#: How many pushes a search for a nearby free spot looks ahead.
+ASIDE_SEARCH_PUSHES = 6
+
+
+def markers_from_layout(layout: Layout) -> MarkerMap:
+    """The marker map ``all_update()`` would store for *layout* (ground truth, no camera)."""
+    out: MarkerMap = {}
+    for spec in layout.objects:
+        if spec.marker_id is None:
+            continue
+        x, y, z = spec.position_m
+        top = CASE_MARKER_Z_M if spec.kind.container else spec.size_m[2]
+        key = str(spec.marker_id)
+        out[key] = MarkerInfo(key, np.array([x, y, z + top]), spec.yaw_rad, spec.kind, spec.size_m)
+    return out
+
+
+def size_of(info: MarkerInfo) -> tuple[float, float, float]:
+    """Outer size (x, y, z) of the object under *info*, defaulting by kind, then to a cube."""
+    if info.size_m is not None:
+        return info.size_m
+    return DEFAULT_SIZE_M.get(info.kind or ObjectKind.CUBE, DEFAULT_SIZE_M[ObjectKind.CUBE])
+
+
+@dataclass(frozen=True)
+class Footprint:
+    """A yawed rectangle on the table: centre (2,) m, half extents (m), yaw (rad), and the
+    height (m) of whatever stands there (with what stands on or in it)."""
+
+    centre_m: np.ndarray
+    half_m: tuple[float, float]
+    yaw_rad: float
+    height_m: float = 0.045
+
+    @classmethod
+    def of(cls, info: MarkerInfo, xy_m: np.ndarray | None = None, height_m: float | None = None) -> Footprint:
+        sx, sy, sz = size_of(info)
+        centre = info.position_m[:2] if xy_m is None else xy_m
+        return cls(np.asarray(centre, float), (sx / 2, sy / 2), info.yaw_rad, sz if height_m is None else height_m)
+
+    def grown(self, half_m: tuple[float, float]) -> Footprint:
+        """This rectangle grown by an axis-aligned rectangle of *half_m*: a point of the
+        grown one stands for that rectangle touching this one (slightly conservative)."""
+        c, s = abs(math.cos(self.yaw_rad)), abs(math.sin(self.yaw_rad))
+        hx = self.half_m[0] + half_m[0] * c + half_m[1] * s
+        hy = self.half_m[1] + half_m[0] * s + half_m[1] * c
+        return Footprint(self.centre_m, (hx, hy), self.yaw_rad, self.height_m)
+
+    def distance_m(self, point_m: np.ndarray) -> float:
+        """Distance from *point_m* (2,) to the rectangle (0 inside)."""
+        c, s = math.cos(self.yaw_rad), math.sin(self.yaw_rad)
+        dx, dy = float(point_m[0] - self.centre_m[0]), float(point_m[1] - self.centre_m[1])
+        lx, ly = c * dx + s * dy, -s * dx + c * dy
+        ox, oy = max(abs(lx) - self.half_m[0], 0.0), max(abs(ly) - self.half_m[1], 0.0)
+        return math.hypot(ox, oy)
+
+
+def footprint_radius_m(info: MarkerInfo) -> float:
+    sx, sy, _ = size_of(info)
+    return 0.5 * math.hypot(sx, sy)
+
+
+# ---- predicted positions ---------------------------------------------------------------
+@dataclass
+class PredictedWorld:
+    """Marker positions (3,) m after some calls, what supports what, what is in the hand."""
+
+    markers: MarkerMap
+    support: dict[str, str | None] = field(default_factory=dict)
+    held: str | None = None
+    handed: str | None = None
+
+    @classmethod
+    def start(cls, markers: MarkerMap, held: str | None = None) -> PredictedWorld:
+        world = cls(dict(markers), {key: None for key in markers}, held=held)
+        for key, info in markers.items():
+            if info.is_container:
+                continue
+            for other, box in markers.items():
+                if other != key and box.is_container and _inside_xy(info, box):
+                    world.support[key] = other
+        return world
+
+    def positions_m(self) -> dict[str, np.ndarray]:
+        return {key: info.position_m.copy() for key, info in self.markers.items()}
+
+    def on_table(self, marker_id: str) -> bool:
+        return self.held != marker_id and self.support.get(marker_id) is None
+
+    def contents(self, container: str) -> list[str]:
+        return [key for key, under in self.support.items() if under == container]
+
+    def apply(self, call: Call) -> None:
+        """Change positions as *call* would (nominal motion, no physics)."""
+        arg = call.args[0] if call.args else None
+        if call.name == "pick" and isinstance(arg, str):
+            self.held = arg
+            self.support[arg] = "hand"
+        elif call.name == "place" and isinstance(arg, str) and self.held is not None:
+            self._place(self.held, arg)
+            self.held = None
+        elif call.name == "push" and isinstance(arg, str) and arg in self.markers:
+            directions = call.args[1]
+            info = self.markers[arg]
+            xy = info.position_m[:2].copy()
+            for direction in directions:
+                xy = xy + PUSH_STEP_M * DIRECTION_VECTORS[direction]
+            self.markers[arg] = info.moved_to(np.array([xy[0], xy[1], info.position_m[2]]))
+        elif call.name == "opendrawer" and isinstance(arg, str) and arg in self.markers:
+            info = self.markers[arg]
+            moved = info.position_m.copy()
+            moved[0] -= _MOTION.drawer_pull_m
+            self.markers[arg] = info.moved_to(moved)
+        elif call.name == "hand_over":
+            self.handed = self.held
+
+    def _place(self, held: str, target: str) -> None:
+        goal = self.markers.get(target)
+        item = self.markers.get(held)
+        if goal is None or item is None:
+            return
+        xy = goal.position_m[:2].copy()
+        if goal.is_container:
+            taken = [k for k in self.contents(target) if k != held]
+            if taken and size_of(goal)[0] > 0.1:
+                yaw = goal.yaw_rad
+                axis = np.array([math.cos(yaw), math.sin(yaw)])
+                first = self.markers[taken[0]].position_m[:2]
+                side = -1.0 if float(np.dot(first - xy, axis)) > 0 else 1.0
+                xy = xy + side * _MOTION.case_slot_offset_m * axis
+            bottom = float(goal.position_m[2])
+        else:
+            bottom = goal.top_z_m
+        self.markers[held] = item.moved_to(np.array([xy[0], xy[1], bottom + item.height_m]))
+        self.support[held] = target
+
+    def copy(self) -> PredictedWorld:
+        return PredictedWorld(dict(self.markers), dict(self.support), self.held, self.handed)
+
+    def base_of(self, marker_id: str) -> str | None:
+        """The object on the table that *marker_id* stands on or in (itself if on the table)."""
+        seen: set[str] = set()
+        key: str | None = marker_id
+        while key is not None and key not in seen:
+            seen.add(key)
+            under = self.support.get(key)
+            if under is None:
+                return key
+            if under == "hand":
+                return None
+            key = under
+        return None
+
+    def obstacles(self, exclude: Iterable[str] = ()) -> list[Footprint]:
+        """Footprints standing on the table now, except *exclude*, each as tall as its column
+        (a case with a rectangle in it is as tall as the rectangle)."""
+        skip = set(exclude)
+        tops: dict[str, float] = {}
+        for key, info in self.markers.items():
+            base = self.base_of(key)
+            if base is not None:
+                top = size_of(info)[2] if base == key else info.top_z_m
+                tops[base] = max(tops.get(base, 0.0), top)
+        return [
+            Footprint.of(info, height_m=tops.get(key))
+            for key, info in self.markers.items()
+            if key not in skip and self.on_table(key)
+        ]
+
+
+def predict(calls: Sequence[Call], markers: MarkerMap, held: str | None = None) -> PredictedWorld:
+    """Where every marker is after *calls*, starting from *markers*."""
+    world = PredictedWorld.start(markers, held)
+    for call in calls:
+        world.apply(call)
+    return world
+
+
+def _inside_xy(item: MarkerInfo, box: MarkerInfo) -> bool:
+    half = 0.5 * min(size_of(box)[0], size_of(box)[1])
+    close = float(np.linalg.norm(item.position_m[:2] - box.position_m[:2])) < half
+    return close and float(item.position_m[2]) < box.top_z_m + 0.05
+
+
+# ---- push paths ------------------------------------------------------------------------
+@dataclass(frozen=True)
+class PushPath:
+    """Directions of consecutive 5 cm pushes and where the object ends (2,) m."""
+
+    directions: tuple[str, ...]
+    end_m: np.ndarray
+    residual_m: float
+
+
+def lattice_target(start_m: np.ndarray, target_m: np.ndarray) -> tuple[int, int]:
+    """The lattice step (i, j) nearest to *target_m* on the 5 cm lattice anchored at *start_m*."""
+    delta = (np.asarray(target_m[:2], float) - np.asarray(start_m[:2], float)) / PUSH_STEP_M
+    return round(float(delta[0])), round(float(delta[1]))
+
+
+def _in_bounds(xy: np.ndarray) -> bool:
+    x0, x1, y0, y1 = VISIBLE_AREA_M
+    reach = math.hypot(float(xy[0]), float(xy[1]))
+    return x0 <= xy[0] <= x1 and y0 <= xy[1] <= y1 and REACH_MIN_M <= reach <= REACH_MAX_M
+
+
+STEPS: dict[str, tuple[int, int]] = {"forward": (1, 0), "backward": (-1, 0), "left": (0, 1), "right": (0, -1)}
+
+
+class PushSpace:
+    """The 5 cm push lattice of one object among fixed obstacles.
+
+    A push from a lattice node is allowed when the object stays in the reachable, visible
+    table area and its footprint (a circle of its half diagonal plus a margin) and the
+    fingertips behind it keep clear of every obstacle; an object that starts closer than
+    that to an obstacle may move, but never closer still.
+    """
+
+    def __init__(self, mover: MarkerInfo, start_m: np.ndarray, obstacles: Sequence[Footprint]) -> None:
+        self.start = np.asarray(start_m[:2], float)
+        self.obstacles = list(obstacles)
+        self.radius = footprint_radius_m(mover) + PUSH_MARGIN_M
+        half = 0.5 * size_of(mover)[0]
+        # The fingers start behind the object and stop short of its end position.
+        self.tool_back = half + _MOTION.tool_half_m + _MOTION.push_standoff_m
+        self.tool_ahead = PUSH_STEP_M - half - _MOTION.tool_half_m
+        self._fingers = [o.grown(FINGERS_HALF_M) for o in self.obstacles]
+        self._hand = [o.grown(HAND_HALF_M) for o in self.obstacles if o.height_m > HAND_BOTTOM_Z_M]
+        self.allowed = min(0.0, self._clearance(self.start, self.radius)) - 1e-6
+        self._edges: dict[tuple[tuple[int, int], str], bool] = {}
+
+    def _clearance(self, point: np.ndarray, extra_m: float) -> float:
+        if not self.obstacles:
+            return math.inf
+        return min(o.distance_m(point) for o in self.obstacles) - extra_m
+
+    def _tool_clear(self, point: np.ndarray) -> bool:
+        """True when the fingers and the hand at *point* keep the margin to every obstacle."""
+        return all(o.distance_m(point) >= PUSH_MARGIN_M for o in self._fingers) and all(
+            o.distance_m(point) >= PUSH_MARGIN_M for o in self._hand
+        )
+
+    def xy(self, node: tuple[int, int]) -> np.ndarray:
+        return self.start + PUSH_STEP_M * np.array(node, float)
+
+    def step_ok(self, node: tuple[int, int], direction: str) -> bool:
+        key = (node, direction)
+        if key not in self._edges:
+            self._edges[key] = self._step_ok(node, direction)
+        return self._edges[key]
+
+    def _step_ok(self, node: tuple[int, int], direction: str) -> bool:
+        a = self.xy(node)
+        d = DIRECTION_VECTORS[direction]
+        b = a + PUSH_STEP_M * d
+        if not _in_bounds(b):
+            return False
+        tool_start, tool_end = a - self.tool_back * d, a + self.tool_ahead * d
+        if not REACH_MIN_M - 0.05 <= math.hypot(float(tool_start[0]), float(tool_start[1])) <= REACH_MAX_M + 0.05:
+            return False
+        stroke = float(np.linalg.norm(tool_end - tool_start))
+        tool_samples = max(1, math.ceil(stroke / SAMPLE_STEP_M))
+        if not all(self._tool_clear(tool_start + (k / tool_samples) * (tool_end - tool_start))
+                   for k in range(tool_samples + 1)):
+            return False
+        samples = max(1, math.ceil(PUSH_STEP_M / SAMPLE_STEP_M))
+        return all(
+            self._clearance(a + (k / samples) * (b - a), self.radius) >= self.allowed
+            for k in range(1, samples + 1)
+        )
+
+    def walk(self, directions: Sequence[str]) -> bool:
+        """True when pushing in *directions*, in order, is allowed."""
+        node = (0, 0)
+        for direction in directions:
+            if not self.step_ok(node, direction):
+                return False
+            di, dj = STEPS[direction]
+            node = (node[0] + di, node[1] + dj)
+        return True
+
+    def search(self, target_m: np.ndarray, max_pushes: int = 24) -> PushPath | None:
+        """The fewest pushes (then fewest turns) to the lattice node nearest *target_m*."""
+        target = np.asarray(target_m[:2], float)
+        goal = lattice_target(self.start, target)
+
+        def estimate(node: tuple[int, int]) -> float:
+            return float(abs(goal[0] - node[0]) + abs(goal[1] - node[1]))
+
+        origin = (0, 0)
+        best: dict[tuple[tuple[int, int], str | None], float] = {(origin, None): 0.0}
+        queue: list[tuple[float, int, float, tuple[int, int], str | None, tuple[str, ...]]] = [
+            (estimate(origin), 0, 0.0, origin, None, ())
+        ]
+        counter = 1
+        while queue:
+            _, _, cost, node, last, path = heapq.heappop(queue)
+            if node == goal:
+                end = self.xy(node)
+                return PushPath(path, end, float(np.max(np.abs(end - target))))
+            if len(path) >= max_pushes or cost > best.get((node, last), math.inf):
+                continue
+            for direction, (di, dj) in STEPS.items():
+                nxt = (node[0] + di, node[1] + dj)
+                new_cost = cost + 1.0 + (0.2 if last is not None and last != direction else 0.0)
+                if new_cost >= best.get((nxt, direction), math.inf) or not self.step_ok(node, direction):
+                    continue
+                best[(nxt, direction)] = new_cost
+                heapq.heappush(
+                    queue, (new_cost + estimate(nxt), counter, new_cost, nxt, direction, (*path, direction))
+                )
+                counter += 1
+        return None
+
+    def reachable(self, max_pushes: int) -> list[PushPath]:
+        """Every node reachable in 1..*max_pushes* straight-line-first pushes, nearest first."""
+        seen = {(0, 0)}
+        frontier: list[tuple[tuple[int, int], tuple[str, ...]]] = [((0, 0), ())]
+        out: list[PushPath] = []
+        for _ in range(max_pushes):
+            nxt_frontier = []
+            for node, path in frontier:
+                for direction, (di, dj) in STEPS.items():
+                    nxt = (node[0] + di, node[1] + dj)
+                    if nxt in seen or not self.step_ok(node, direction):
+                        continue
+                    seen.add(nxt)
+                    walk = (*path, direction)
+                    nxt_frontier.append((nxt, walk))
+                    out.append(PushPath(walk, self.xy(nxt), 0.0))
+            frontier = nxt_frontier
+        return out
+
+
+def plan_push(
+    mover: MarkerInfo,
+    start_m: np.ndarray,
+    target_m: np.ndarray,
+    obstacles: Sequence[Footprint],
+    max_pushes: int = 24,
+) -> PushPath | None:
+    """The shortest collision-free push walk from *start_m* to the lattice point nearest
+    *target_m* (both (2,) or (3,) m), or None when there is none within *max_pushes*."""
+    return PushSpace(mover, start_m, obstacles).search(target_m, max_pushes)
+
+
+def group_directions(directions: Sequence[str]) -> list[tuple[str, int]]:
+    """Runs of equal directions: ``["right", "right", "forward"]`` -> ``[("right", 2), ("forward", 1)]``."""
+    runs: list[tuple[str, int]] = []
+    for direction in directions:
+        if runs and runs[-1][0] == direction:
+            runs[-1] = (direction, runs[-1][1] + 1)
+        else:
+            runs.append((direction, 1))
+    return runs
+
+
+# ---- spatial words ---------------------------------------------------------------------
+def middle_of(marker_ids: Sequence[str], markers: MarkerMap) -> str | None:
+    """The marker in the middle of a row of objects, or None when that is not clear.
+
+    With three or more, the median along the row's long axis; with two, the one nearer
+    to the centre line of the table (y = 0) by more than 3 cm.
+    """
+    known = [m for m in marker_ids if m in markers]
+    if len(known) != len(marker_ids) or not known:
+        return None
+    if len(known) == 1:
+        return known[0]
+    points = np.array([markers[m].position_m[:2] for m in known])
+    if len(known) == 2:
+        ys = np.abs(points[:, 1])
+        if abs(float(ys[0] - ys[1])) <= 0.03:
+            return None
+        return known[int(np.argmin(ys))]
+    spread = points.max(axis=0) - points.min(axis=0)
+    axis = int(np.argmax(spread))
+    order = np.argsort(points[:, axis])
+    if len(known) % 2 == 0:
+        return None
+    return known[int(order[len(known) // 2])]
+
+
+def distance_m(a: MarkerInfo, b: MarkerInfo) -> float:
+    """Distance between two markers on the table plane (m)."""
+    return float(np.linalg.norm(a.position_m[:2] - b.position_m[:2]))

@@ -1,0 +1,515 @@
+"""Language -> goal: a rule-based semantic parser for tabletop and fuse-rack instructions.
+
+The instruction is normalised and tokenised (:mod:`lexicon`), split into sentences and
+clauses and each clause classified (:mod:`clauses`, reading noun phrases and destinations
+with :mod:`phrases`). Noun phrases are resolved against the Environment
+(:mod:`references`); pronouns ("it", "them") refer back to earlier objects, "the other
+block" excludes the one just named, an elliptic clause inherits the verb before it. The
+result is an :class:`Understanding`: the :class:`Goal`, notes on what was corrected (a
+marker id that contradicts the description), refusals of parts the robot cannot do, and
+questions when a reference is ambiguous (then the goal is empty and nothing is planned).
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+
+from leracs.planning.offline.clauses import Clause, classify, split_clauses
+from leracs.planning.offline.goals import (
+    AtPositionOf,
+    DrawerOpen,
+    Goal,
+    GoalLiteral,
+    HandOver,
+    Hold,
+    Inside,
+    OnTable,
+    OnTop,
+    Push,
+    PushToward,
+)
+from leracs.planning.offline.lexicon import (
+    normalise,
+    sentences,
+    tokenize,
+)
+from leracs.planning.offline.phrases import Dest
+from leracs.planning.offline.references import (
+    Mode,
+    NounPhrase,
+    Reference,
+    Role,
+    describe_id,
+    resolve,
+)
+from leracs.robot.markers import MarkerMap
+from leracs.scene.environment import Environment
+
+CAPABILITIES = (
+    "I can hand objects over, put them into cases or fuse holders, stack them, push them "
+    "5 cm at a time, and open fuse holders"
+)
+
+
+@dataclass
+class Understanding:
+    """What the parser understood: the goal, and what it has to tell or ask the user."""
+
+    goal: Goal
+    notes: list[str] = field(default_factory=list)
+    refusals: list[str] = field(default_factory=list)
+    questions: list[str] = field(default_factory=list)
+
+
+# ---- from clauses to literals ----------------------------------------------------------
+@dataclass
+class _Context:
+    environment: Environment
+    markers: MarkerMap | None
+    mentions: list[list[str]] = field(default_factory=list)
+    understanding: Understanding = field(default_factory=lambda: Understanding(Goal()))
+    literals: list[GoalLiteral] = field(default_factory=list)
+    separate: list[list[str]] = field(default_factory=list)
+
+    def ask(self, text: str) -> None:
+        if text not in self.understanding.questions:
+            self.understanding.questions.append(text)
+
+    def refuse(self, text: str) -> None:
+        if text not in self.understanding.refusals:
+            self.understanding.refusals.append(text)
+
+    def note(self, notes: list[str]) -> None:
+        for text in notes:
+            if text not in self.understanding.notes:
+                self.understanding.notes.append(text)
+
+
+def _resolve(ctx: _Context, np: NounPhrase | None, role: Role, clause_ids: list[str]) -> Reference:
+    if np is None:
+        return Reference([], Mode.ONE, question="which object do you mean?")
+    if np.pronoun is not None:
+        want_many = np.pronoun == "them"
+        for ids in reversed(ctx.mentions):
+            if ids == clause_ids or (set(ids) <= set(clause_ids) and clause_ids):
+                continue
+            if (want_many and len(ids) > 1) or (not want_many and len(ids) == 1):
+                return Reference(list(ids), Mode.ALL if want_many else Mode.ONE)
+            if not want_many and len(ids) > 1:
+                return Reference(list(ids), Mode.ANY)
+        question = f"what does \"{np.text}\" refer to? Please name the object"
+        ctx.ask(question)
+        return Reference([], Mode.ONE, question=question)
+    exclude = tuple(clause_ids) if clause_ids else tuple(
+        next((ids for ids in reversed(ctx.mentions) if len(ids) == 1), [])
+    )
+    if np.other and clause_ids and len(clause_ids) > 1:
+        exclude = ()
+    ref = resolve(np, role, ctx.environment, ctx.markers, exclude=exclude)
+    if ref.question:
+        ctx.ask(ref.question)
+    ctx.note(ref.notes)
+    return ref
+
+
+def _mention(ctx: _Context, ref: Reference) -> None:
+    if ref.ok:
+        ctx.mentions.append(list(ref.ids))
+
+
+def interpret(instruction: str, environment: Environment, markers: MarkerMap | None = None) -> Understanding:
+    """Parse *instruction* into a goal over *environment* (markers give "middle" and such)."""
+    ctx = _Context(environment, markers)
+    clauses: list[Clause] = []
+    for sentence in sentences(normalise(instruction)):
+        tokens = tokenize(sentence)
+        for part in split_clauses(tokens):
+            text = " ".join(t.surface for t in part)
+            clauses.append(classify(part, text))
+    clauses = _merge(clauses)
+    previous: Clause | None = None
+    for clause in clauses:
+        if clause.kind == "refuse":
+            ctx.refuse(f"I cannot {clause.message}, so I left out \"{clause.text}\"")
+        elif clause.kind == "unknown":
+            ctx.ask(f"I do not know how to \"{clause.text}\"; {CAPABILITIES}. What should I do instead?")
+        elif clause.kind == "vice_versa":
+            _vice_versa(ctx)
+        elif clause.kind == "action":
+            _act(ctx, clause)
+            previous = clause
+        elif clause.kind == "ellipsis" and previous is not None:
+            inherited = Clause(
+                "action",
+                clause.text,
+                verb=previous.verb,
+                objects=clause.objects or [NounPhrase(text="it", pronoun="it")],
+                destination=clause.destination,
+                sort=clause.sort,
+                separate=clause.separate,
+            )
+            _act(ctx, inherited)
+        elif clause.kind in ("ellipsis", "conjunct"):
+            ctx.ask(f"what should I do with \"{clause.text}\"? {CAPABILITIES}")
+    _finish_picks(ctx)
+    und = ctx.understanding
+    literals = [] if und.questions else _tidy(ctx.literals)
+    und.goal = Goal(literals=literals, separate=[] if und.questions else ctx.separate)
+    if not literals and not und.questions:
+        if und.refusals:
+            und.questions += [*und.refusals, "What should I do instead?"]
+        else:
+            und.questions.append(
+                "I did not find anything to do in that instruction; " + CAPABILITIES + ". What should I do?"
+            )
+    return und
+
+
+def _merge(clauses: list[Clause]) -> list[Clause]:
+    """Attach bare noun phrases to the clause before; share a destination with a clause that lacks one."""
+    out: list[Clause] = []
+    for clause in clauses:
+        last = next((c for c in reversed(out) if c.kind == "action"), None)
+        if clause.kind == "conjunct" and last is not None and out and out[-1] is last:
+            last.objects += clause.objects
+            continue
+        shares = (
+            clause.kind == "ellipsis"
+            and last is not None
+            and out[-1] is last
+            and last.destination is None
+            and not last.sort
+            and clause.objects
+            and last.verb not in ("give", "pick", "take", "open")
+        )
+        if shares and last is not None:
+            last.objects += clause.objects
+            last.destination = clause.destination
+            last.sort = last.sort or clause.sort
+            last.separate = last.separate or clause.separate
+            continue
+        out.append(clause)
+    return out
+
+
+def _act(ctx: _Context, clause: Clause) -> None:
+    verb = clause.verb or ""
+    dest = clause.destination
+    kind = dest.kind if dest is not None else None
+    if kind is Dest.TABLE_PLACE:
+        ctx.refuse(
+            f"I cannot carry an object to a spot on the table (only into a case, onto another object, "
+            f"or by 5 cm pushes), so I left out \"{clause.text}\""
+        )
+        _remember_objects(ctx, clause)
+        return
+    if verb == "put_down":
+        _on_table(ctx, clause)
+        return
+    if verb == "swap":
+        _swap(ctx, clause)
+        return
+    if verb == "open":
+        _open(ctx, clause)
+        return
+    if verb == "give" or kind is Dest.TO_USER:
+        _give(ctx, clause)
+        return
+    if kind is Dest.DIRECTIONS and verb not in ("push", "move"):
+        ctx.ask(
+            f"should I push it (\"{clause.text}\")? I can only move objects sideways by pushing them 5 cm at a time"
+        )
+        return
+    if kind in (Dest.AT_POSITION, Dest.TOWARD, Dest.DIRECTIONS):
+        _push(ctx, clause)
+        return
+    if verb == "push":
+        ctx.ask(
+            f"where should I push it (\"{clause.text}\")? Say for example \"push it twice to the right\" "
+            "or \"to the position of the blue cube\""
+        )
+        return
+    if kind is Dest.ON_TABLE:
+        _on_table(ctx, clause)
+        return
+    if kind is Dest.INSIDE or clause.sort or clause.separate:
+        _inside(ctx, clause)
+        return
+    if kind is Dest.ON or (verb == "stack" and (clause.top is not None or clause.objects)):
+        _stack(ctx, clause)
+        return
+    if kind is Dest.UNCLEAR:
+        ctx.ask(
+            f"what do you mean by \"{dest.text if dest else clause.text}\"? "
+            "I can put objects into cases, onto other objects, or push them"
+        )
+        return
+    if verb in ("pick", "take"):
+        ids = _objects(ctx, clause, Role.ITEM, allow_many=False)
+        if ids:
+            ctx.literals.append(Hold(object=ids[0]))
+        return
+    if verb == "put" and clause.text.split()[0] in ("sort", "organize", "organise", "arrange"):
+        clause.sort = True
+        _inside(ctx, clause)
+        return
+    ctx.ask(f"where should the object go (\"{clause.text}\")? {CAPABILITIES}")
+
+
+def _remember_objects(ctx: _Context, clause: Clause) -> None:
+    for np in clause.objects:
+        ref = resolve(np, Role.ANY, ctx.environment, ctx.markers) if np.pronoun is None else None
+        if ref is not None and ref.ok:
+            ctx.mentions.append(ref.ids)
+
+
+def _objects(ctx: _Context, clause: Clause, role: Role, allow_many: bool = True) -> list[list[str]]:
+    """The objects of *clause*, as one id list per object slot (a choice holds several ids)."""
+    out: list[list[str]] = []
+    if not clause.objects:
+        ctx.ask(f"which object do you mean in \"{clause.text}\"?")
+        return out
+    clause_ids: list[str] = []
+    for np in clause.objects:
+        ref = _resolve(ctx, np, role, clause_ids)
+        if not ref.ok:
+            continue
+        _mention(ctx, ref)
+        clause_ids += ref.ids
+        if ref.mode is Mode.ALL:
+            out += [[m] for m in ref.ids]
+        else:
+            out.append(list(ref.ids))
+    if not allow_many and len(out) > 1:
+        ctx.ask(
+            "I can hold only one object at a time; which one do you mean: "
+            + ", ".join(describe_id(ids[0], ctx.environment) for ids in out) + "?"
+        )
+        return []
+    return out
+
+
+def _give(ctx: _Context, clause: Clause) -> None:
+    slots = _objects(ctx, clause, Role.ITEM, allow_many=False)
+    if slots:
+        ctx.literals.append(HandOver(object=slots[0]))
+
+
+def _open(ctx: _Context, clause: Clause) -> None:
+    if not clause.objects:
+        ctx.ask(f"what should I open (\"{clause.text}\")? I can open fuse holders")
+        return
+    for np in clause.objects:
+        pool_ref = resolve(np, Role.ANY, ctx.environment, ctx.markers)
+        if pool_ref.ok and all(
+            (e := ctx.environment.by_marker(m)) is not None and e.kind != "fuse_holder" for m in pool_ref.ids
+        ):
+            ctx.refuse(f"I can only open fuse holders, so I left out \"{clause.text}\"")
+            continue
+        ref = _resolve(ctx, np, Role.HOLDER, [])
+        if not ref.ok:
+            continue
+        _mention(ctx, ref)
+        if ref.mode is Mode.ALL:
+            ctx.literals += [DrawerOpen(holder=[m]) for m in ref.ids]
+        else:
+            ctx.literals.append(DrawerOpen(holder=ref.ids))
+
+
+def _inside(ctx: _Context, clause: Clause) -> None:
+    dest = clause.destination
+    if dest is not None and dest.np is not None:
+        if clause.sort and not dest.np.colours and dest.np.marker is None:
+            dest.np.quantifier = Mode.ALL  # "in the case of its own colour": any case, by colour
+        # Resolve the container first so "the other" and pronouns see the right mentions.
+        containers = _resolve(ctx, dest.np, Role.CONTAINER, [])
+        if not containers.ok:
+            return
+    else:
+        every_case = NounPhrase(text="the cases", kind="case", plural=True)
+        containers = resolve(every_case, Role.CONTAINER, ctx.environment, ctx.markers)
+        if not containers.ok:
+            ctx.ask("I see no case to put things into")
+            return
+    if not clause.objects and clause.sort:
+        clause.objects = [NounPhrase(text="the objects", kind="thing", plural=True)]
+    slots = _objects(ctx, clause, Role.ITEM)
+    if not slots:
+        return
+    _mention(ctx, containers)
+    if clause.sort:
+        placed = 0
+        for ids in slots:
+            for marker_id in ids if len(ids) == 1 else []:
+                entity = ctx.environment.by_marker(marker_id)
+                colour = entity.colour if entity is not None else None
+                matching = [
+                    c for c in containers.ids
+                    if (box := ctx.environment.by_marker(c)) is not None and colour is not None and box.colour == colour
+                ]
+                if matching:
+                    ctx.literals.append(Inside(object=[marker_id], container=matching))
+                    placed += 1
+                elif entity is not None:
+                    name = describe_id(marker_id, ctx.environment)
+                    ctx.note([f"no case has the colour of {name}, so it stays where it is"])
+            if len(ids) > 1:
+                options = [
+                    m for m in ids
+                    if any(_same_colour(ctx, m, c) for c in containers.ids)
+                ]
+                if options:
+                    ctx.literals.append(Inside(object=options, container=containers.ids))
+                    placed += 1
+        if not placed:
+            ctx.ask("none of these objects has the colour of a case; which case should they go into?")
+        return
+    if clause.separate:
+        ctx.separate.append([m for ids in slots for m in ids])
+    if dest is not None and dest.np is not None and dest.np.other and len(containers.ids) > 1:
+        # "... in a case and a cube in the other case": not the case of the previous part
+        before = next((lit for lit in reversed(ctx.literals) if isinstance(lit, Inside)), None)
+        if before is not None:
+            ctx.separate.append([*before.object, *(m for ids in slots for m in ids)])
+    for ids in slots:
+        ctx.literals.append(Inside(object=ids, container=containers.ids))
+
+
+def _same_colour(ctx: _Context, item: str, container: str) -> bool:
+    a, b = ctx.environment.by_marker(item), ctx.environment.by_marker(container)
+    return a is not None and b is not None and a.colour is not None and a.colour == b.colour
+
+
+def _stack(ctx: _Context, clause: Clause) -> None:
+    dest = clause.destination
+    if clause.top is not None and (dest is None or dest.np is None):
+        # "a tower with X on top": X on one of the other blocks
+        top = _resolve(ctx, clause.top, Role.ITEM, [])
+        if not top.ok:
+            return
+        _mention(ctx, top)
+        others = clause.objects or [NounPhrase(text="the other blocks", kind="cube", plural=True, other=True)]
+        bases: list[str] = []
+        for np in others:
+            ref = _resolve(ctx, np, Role.ITEM, top.ids)
+            if ref.ok:
+                bases += [m for m in ref.ids if m not in top.ids]
+        if not bases:
+            ctx.ask("which object should the tower stand on?")
+            return
+        ctx.literals.append(OnTop(object=top.ids, support=sorted(set(bases), key=bases.index)))
+        return
+    if dest is None or dest.np is None:
+        slots = _objects(ctx, clause, Role.ITEM)
+        flat = [ids[0] for ids in slots if len(ids) == 1]
+        if len(flat) < 2:
+            ctx.ask(f"what should I stack on what (\"{clause.text}\")?")
+            return
+        for lower, upper in itertools.pairwise(flat):
+            ctx.literals.append(OnTop(object=[upper], support=[lower]))
+        return
+    slots = _objects(ctx, clause, Role.ITEM)
+    if not slots:
+        return
+    clause_ids = [m for ids in slots for m in ids]
+    support = _resolve(ctx, dest.np, Role.ITEM, clause_ids)
+    if not support.ok:
+        return
+    _mention(ctx, support)
+    if len(slots) > 1:
+        ctx.ask("I can put only one object on top of another; which one should go on top?")
+        return
+    ctx.literals.append(OnTop(object=slots[0], support=support.ids))
+
+
+def _on_table(ctx: _Context, clause: Clause) -> None:
+    for ids in _objects(ctx, clause, Role.ITEM):
+        ctx.literals.append(OnTable(object=ids))
+
+
+def _push(ctx: _Context, clause: Clause) -> None:
+    dest = clause.destination
+    assert dest is not None
+    slots = _objects(ctx, clause, Role.ITEM, allow_many=dest.kind is Dest.DIRECTIONS)
+    if not slots:
+        return
+    if dest.kind is Dest.DIRECTIONS:
+        for ids in slots:
+            ctx.literals.append(Push(object=ids, directions=dest.directions))
+        return
+    clause_ids = [m for ids in slots for m in ids]
+    target = _resolve(ctx, dest.np, Role.ANY, clause_ids)
+    if not target.ok:
+        return
+    _mention(ctx, target)
+    if dest.kind is Dest.TOWARD:
+        if dest.fraction is None:
+            ctx.ask(
+                f"how far towards {describe_id(target.ids[0], ctx.environment)} should I push it? "
+                "Say for example \"halfway\" or \"to its position\""
+            )
+            return
+        ctx.literals.append(PushToward(object=slots[0], target=target.ids, fraction=dest.fraction))
+        return
+    ctx.literals.append(AtPositionOf(object=slots[0], target=target.ids))
+
+
+def _swap(ctx: _Context, clause: Clause) -> None:
+    slots = _objects(ctx, clause, Role.ITEM)
+    if len(slots) != 2 or any(len(ids) != 1 for ids in slots):
+        ctx.ask(f"which two objects should swap places (\"{clause.text}\")?")
+        return
+    (a,), (b,) = slots
+    if clause.destination is not None and clause.destination.kind is Dest.INSIDE:
+        ctx.ask("I did not understand what to swap; please name the two objects")
+        return
+    ctx.literals += [AtPositionOf(object=[a], target=[b]), AtPositionOf(object=[b], target=[a])]
+
+
+def _vice_versa(ctx: _Context) -> None:
+    if not ctx.literals:
+        ctx.ask("\"vice versa\" of what?")
+        return
+    last = ctx.literals[-1]
+    env = ctx.environment
+    if isinstance(last, AtPositionOf) and len(last.object) == 1 and len(last.target) == 1:
+        ctx.literals.append(AtPositionOf(object=last.target, target=last.object))
+        return
+    if isinstance(last, Inside) and len(last.object) == 1 and len(last.container) == 1:
+        item, box = env.by_marker(last.object[0]), env.by_marker(last.container[0])
+        if item is not None and box is not None:
+            other_item = [o for o in env.objects if o.colour == box.colour and o.kind == item.kind and o != item]
+            other_box = [o for o in env.objects if o.colour == item.colour and o.kind == box.kind and o != box]
+            if len(other_item) == 1 and len(other_box) == 1:
+                a, b = other_item[0].marker_id, other_box[0].marker_id
+                assert a is not None and b is not None
+                ctx.literals.append(Inside(object=[a], container=[b]))
+                return
+    ctx.ask("I did not understand what \"vice versa\" should swap; please say it in full")
+
+
+def _finish_picks(ctx: _Context) -> None:
+    """Drop "pick up X" when a later part of the instruction moves X anyway."""
+    kept: list[GoalLiteral] = []
+    for index, literal in enumerate(ctx.literals):
+        if isinstance(literal, Hold):
+            later = ctx.literals[index + 1:]
+            if any(set(literal.object) & set(other.slots().get("object", [])) for other in later):
+                continue
+            if later:
+                # A pick followed by work on other objects: the hand must be free for that.
+                ctx.ask(
+                    f"should I keep holding {describe_id(literal.object[0], ctx.environment)} "
+                    "while doing the rest? I have only one gripper"
+                )
+        kept.append(literal)
+    ctx.literals = kept
+
+
+def _tidy(literals: list[GoalLiteral]) -> list[GoalLiteral]:
+    out: list[GoalLiteral] = []
+    for literal in literals:
+        if literal not in out:
+            out.append(literal)
+    return out

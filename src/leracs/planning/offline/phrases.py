@@ -1,0 +1,418 @@
+"""Phrases inside a clause: noun phrases ("one of the red blocks", "marker 3", "it") and
+destinations ("into the blue box", "on top of it", "to where the blue cube was", "twice to
+the right", "halfway to the red cube", "by colour", "each in a separate case").
+
+Both readers take the clause's tokens and an index and give what they read and the index
+after it; they never look at the Environment (see :mod:`references` for that).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import StrEnum
+
+from leracs.planning.offline.lexicon import (
+    COLOUR_WORDS,
+    COUNT_WORDS,
+    DIRECTION_WORDS,
+    KIND_ADJECTIVES,
+    KIND_WORDS,
+    TABLE_PLACES,
+    Token,
+)
+from leracs.planning.offline.references import Mode, NounPhrase
+
+
+class Dest(StrEnum):
+    INSIDE = "inside"
+    ON = "on"
+    ON_TABLE = "on_table"
+    AT_POSITION = "at_position"
+    TOWARD = "toward"
+    DIRECTIONS = "directions"
+    TO_USER = "to_user"
+    TABLE_PLACE = "table_place"
+    UNCLEAR = "unclear"
+
+
+@dataclass
+class Destination:
+    kind: Dest
+    np: NounPhrase | None = None
+    directions: list[str] = field(default_factory=list)
+    fraction: float | None = None
+    text: str = ""
+
+
+_DETERMINERS = {"the", "this", "that", "these", "those", "my", "your", "our", "its", "their"}
+_SKIP_ADJECTIVES = {
+    "dummy", "entire", "whole", "small", "big", "little", "large", "same", "empty", "wooden",
+    "plastic", "aruco", "coloured", "colored", "square", "cubic", "single", "fuse", "exact",
+    "two", "2", "remaining", "last", "second", "first", "own", "current", "original",
+}
+_POSITION_ADJECTIVES = {"middle", "center", "centre", "central"}
+_PRONOUNS = {"it": "it", "itself": "it", "them": "them", "they": "them", "both": "them"}
+
+
+# ---- noun phrases ----------------------------------------------------------------------
+def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
+    """A noun phrase starting at *start*, and the index after it (None when there is none)."""
+    np = NounPhrase()
+    i = start
+    words: list[str] = []
+    content = False
+    n = len(tokens)
+    while i < n:
+        tok = tokens[i]
+        w = tok.text
+        nxt = tokens[i + 1].text if i + 1 < n else ""
+        if w in _PRONOUNS and not content and np.quantifier is None:
+            if w == "both" and nxt and (nxt in KIND_WORDS or nxt in COLOUR_WORDS or nxt == "the"):
+                np.quantifier = Mode.ALL
+                words.append(tok.surface)
+                i += 1
+                continue
+            np.pronoun = _PRONOUNS[w]
+            np.text = tok.surface
+            return np, i + 1
+        if w == "one" and nxt == "of":
+            np.quantifier = Mode.ANY
+            words += ["one", "of"]
+            i += 2
+            continue
+        if w in ("any", "either", "another", "a", "an", "some") and not content:
+            np.quantifier = Mode.ANY
+            np.other = np.other or w == "another"
+            words.append(tok.surface)
+            i += 2 if nxt == "of" else 1
+            continue
+        if w in ("all", "every", "each") and not content:
+            np.quantifier = Mode.ALL
+            words.append(tok.surface)
+            i += 2 if nxt == "of" else 1
+            continue
+        if w in _DETERMINERS and not content:
+            words.append(tok.surface)
+            i += 1
+            continue
+        if w == "other":
+            np.other = True
+            words.append(tok.surface)
+            i += 1
+            continue
+        if w in COLOUR_WORDS:
+            np.colours.append(COLOUR_WORDS[w])
+            words.append(tok.surface)
+            content = True
+            i += 1
+            if nxt in ("and", "or") and i + 1 < n and tokens[i + 1].text in COLOUR_WORDS:
+                i += 1
+            continue
+        if w in KIND_ADJECTIVES and nxt in KIND_WORDS:
+            np.kind = KIND_ADJECTIVES[w]
+            words += [tok.surface, tokens[i + 1].surface]
+            np.plural = tokens[i + 1].plural
+            content = True
+            i += 2
+            continue
+        if w in _POSITION_ADJECTIVES and (nxt in KIND_WORDS or nxt in _SKIP_ADJECTIVES):
+            np.adjectives.add("middle")
+            words.append(tok.surface)
+            i += 1
+            continue
+        if w in KIND_WORDS:
+            if w == "one" and (content or np.quantifier is not None or words):
+                np.kind = np.kind or "thing"
+            elif w != "one":
+                np.kind = KIND_WORDS[w]
+                np.plural = tok.plural
+            else:
+                break
+            words.append(tok.surface)
+            content = True
+            i += 1
+            continue
+        if tok.marker is not None:
+            np.marker = tok.marker
+            words.append(f"marker {tok.marker}")
+            content = True
+            i += 1
+            continue
+        if w in _SKIP_ADJECTIVES and (words or nxt in KIND_WORDS or nxt in COLOUR_WORDS):
+            words.append(tok.surface)
+            i += 1
+            continue
+        break
+    if not content:
+        return None, start
+    np.text = " ".join(words)
+    return np, i
+
+
+def find_np(tokens: list[Token], start: int, stop: int | None = None) -> tuple[NounPhrase | None, int]:
+    """The first noun phrase at or after *start* (skipping other words), and the index after it."""
+    end = len(tokens) if stop is None else stop
+    for i in range(start, end):
+        np, j = parse_np(tokens, i)
+        if np is not None:
+            return np, j
+    return None, start
+
+
+# ---- destinations ----------------------------------------------------------------------
+def count_at(tokens: list[Token], i: int) -> tuple[int | None, int]:
+    """A push count at *i* ("twice", "3 times", "10 cm"), and the index after it."""
+    if i >= len(tokens):
+        return None, i
+    w = tokens[i].text
+    nxt = tokens[i + 1].text if i + 1 < len(tokens) else ""
+    if w in ("once", "twice", "thrice"):
+        return COUNT_WORDS[w], i + 1
+    number: float | None = None
+    if w in COUNT_WORDS:
+        number = COUNT_WORDS[w]
+    else:
+        try:
+            number = float(w)
+        except ValueError:
+            return None, i
+    if nxt in ("time", "times", "x", "step", "steps", "push", "pushes"):
+        return int(number), i + 2
+    if nxt in ("cm", "centimeter", "centimetre", "centimeters", "centimetres"):
+        return max(1, round(number / 5.0)), i + 2
+    if nxt in ("mm", "millimeter", "millimetre"):
+        return max(1, round(number / 50.0)), i + 2
+    if nxt in DIRECTION_WORDS or (nxt in ("to", "the") and i + 2 < len(tokens)):
+        return int(number), i + 1
+    return None, i
+
+
+def directions_at(tokens: list[Token], start: int) -> tuple[list[str], int]:
+    """Push directions from *start*: "twice to the right", "forward 3 times", "10 cm left"."""
+    out: list[str] = []
+    pending: int | None = None
+    i = start
+    while i < len(tokens):
+        w = tokens[i].text
+        count, j = count_at(tokens, i)
+        if count is not None:
+            pending = count
+            i = j
+            continue
+        if w in DIRECTION_WORDS:
+            direction = DIRECTION_WORDS[w]
+            after, j = count_at(tokens, i + 1)
+            times = pending or after or 1
+            if pending is None and after is not None:
+                i = j - 1
+            out += [direction] * times
+            pending = None
+            i += 1
+            continue
+        if w in ("to", "the", "and", "then", "side", "direction", "more", "further", "again"):
+            i += 1
+            continue
+        break
+    return out, i
+
+
+_CONTAINER_START = {"its", "their"}
+_SORT_WORDS = {"matching", "corresponding", "respective", "correct", "right", "proper"}
+_STOP_WORDS = {"without", "so", "making", "while", "because", "such", "before", "ensuring", "but"}
+PLACE_NOUNS = {"position", "location", "place", "spot", "positions", "locations", "places", "spots"}
+
+
+def _colour_phrase(tokens: list[Token], i: int) -> int:
+    """Index after "of its own colour" / "of the same colour" / "with the same colour" at *i*, or *i*."""
+    j = i
+    words = [t.text for t in tokens[i:i + 6]]
+    if not words or words[0] not in ("of", "with", "that", "which", "in"):
+        return i
+    for k, w in enumerate(words):
+        if w in ("colour", "color", "colours", "colors", "match", "matches"):
+            return j + k + 1
+    return i
+
+
+def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | None, bool, bool, int]:
+    """The destination after the object: (destination, sort by colour, separate, index)."""
+    sort = separate = False
+    i = start
+    n = len(tokens)
+    dest: Destination | None = None
+    while i < n:
+        w = tokens[i].text
+        nxt = tokens[i + 1].text if i + 1 < n else ""
+        nxt2 = tokens[i + 2].text if i + 2 < n else ""
+        if w in _STOP_WORDS:
+            break
+        if (w == "to" and nxt in ("form", "make", "build", "create", "get")) or (w == "in" and nxt == "order"):
+            break
+        if w == "by" and nxt in ("colour", "color", "their", "its", "the"):
+            sort = True
+            i += 2 if nxt in ("colour", "color") else 3
+            continue
+        if w in ("according", "based", "depending") and any(
+            t.text in ("colour", "color") for t in tokens[i:i + 5]
+        ):
+            sort = True
+            i += 4
+            continue
+        if w in _SORT_WORDS and (nxt in KIND_WORDS or nxt in ("colour", "color")):
+            sort = True
+            i += 1
+            continue
+        if w in ("separate", "different", "separately") or (w == "each" and nxt in ("in", "into", "a")):
+            separate = True
+            i += 1
+            continue
+        if dest is not None:
+            after = _colour_phrase(tokens, i)
+            if after != i:
+                sort = True
+                i = after
+                continue
+            i += 1
+            continue
+        if w in ("in", "into", "inside", "within") or (w == "to" and nxt in _CONTAINER_START):
+            if nxt == "place" and nxt2 == "of":
+                np, j = find_np(tokens, i + 3)
+                dest = Destination(Dest.AT_POSITION, np, text="in place of")
+                i = j
+                continue
+            if nxt == "front" or nxt == "between":
+                dest = Destination(Dest.TABLE_PLACE, text=" ".join(t.text for t in tokens[i:]))
+                break
+            j = i + 1
+            while j < n and (
+                tokens[j].text in ("of", "each", "separate", "different", "its", "their", "own")
+                or (tokens[j].text in ("a", "an") and j + 1 < n and tokens[j + 1].text in ("separate", "different"))
+            ):
+                if tokens[j].text in ("separate", "different", "each"):
+                    separate = True
+                if tokens[j].text in ("own", "its", "their") and j + 1 < n and tokens[j + 1].text in KIND_WORDS:
+                    sort = True
+                j += 1
+            np, k = parse_np(tokens, j)
+            if np is None and separate:
+                np = NounPhrase(text="the cases", kind="case", plural=True)
+                k = j
+            if np is not None:
+                if separate and np.kind in ("case", "fuse_holder"):
+                    np.quantifier = Mode.ALL
+                dest = Destination(Dest.ON_TABLE if np.kind == "table" else Dest.INSIDE, np)
+                if np.kind == "case" and {"separate"} & {t.text for t in tokens[i:k]}:
+                    separate = True
+                i = k
+                continue
+            i += 1
+            continue
+        if (w == "on" and nxt == "top" and nxt2 == "of") or w in ("onto", "upon", "atop", "above") or (
+            w == "on" and nxt not in ("top", "it")
+        ):
+            j = i + 3 if w == "on" and nxt == "top" else i + 1
+            np, k = parse_np(tokens, j)
+            if np is not None:
+                if np.kind == "table":
+                    places = [t.text for t in tokens[j:k + 3]]
+                    place = TABLE_PLACES & set(places) - {"top"}
+                    dest = Destination(Dest.TABLE_PLACE if place else Dest.ON_TABLE, np)
+                else:
+                    dest = Destination(Dest.ON, np)
+                i = k
+                continue
+            i += 1
+            continue
+        if w == "on" and nxt == "it" and dest is None:
+            np, k = parse_np(tokens, i + 1)
+            dest = Destination(Dest.ON, np)
+            i = k
+            continue
+        if w in ("where",) or (w == "to" and nxt == "where"):
+            j = i + 1 if w == "where" else i + 2
+            np, k = find_np(tokens, j, min(n, j + 6))
+            dest = Destination(Dest.AT_POSITION, np, text="where")
+            i = k if np is not None else i + 1
+            continue
+        place_at = next(
+            (k for k in range(i + 1, min(n, i + 4)) if tokens[k].text in PLACE_NOUNS), None
+        ) if w in ("to", "at", "into", "onto") else None
+        if place_at is not None:
+            link = place_at + 1
+            while link < n and tokens[link].text in ("that", "which", "currently", "now"):
+                link += 1
+            np, k = (None, link)
+            if link < n and tokens[link].text in ("of", "where", "as"):
+                np, k = find_np(tokens, link + 1, min(n, link + 8))
+            if np is None or np.kind == "table":
+                dest = Destination(Dest.TABLE_PLACE, text=" ".join(t.text for t in tokens[i:]))
+                break
+            dest = Destination(Dest.AT_POSITION, np, text="to the position of")
+            i = k
+            continue
+        if w in ("halfway", "half") or (w == "part" and nxt == "of"):
+            np, k = find_np(tokens, i + 1, min(n, i + 6))
+            dest = Destination(Dest.TOWARD, np, fraction=0.5, text="halfway to")
+            i = k if np is not None else i + 1
+            continue
+        if w in ("towards", "toward"):
+            np, k = parse_np(tokens, i + 1)
+            if np is not None and np.pronoun is None and np.kind not in ("table",):
+                dest = Destination(Dest.TOWARD, np, fraction=None, text="towards")
+                i = k
+                continue
+            if nxt in ("me", "you", "us"):
+                dest = Destination(Dest.DIRECTIONS, directions=["forward"], text="towards me")
+                i += 2
+                continue
+            i += 1
+            continue
+        if w == "to" and nxt in ("me", "you", "us", "my", "user"):
+            dest = Destination(Dest.TO_USER)
+            i += 2
+            continue
+        if w == "over" and nxt in ("", "to", "me", "please"):
+            dest = Destination(Dest.TO_USER)
+            i += 1
+            continue
+        if w in DIRECTION_WORDS or count_at(tokens, i)[0] is not None or (
+            w == "to" and (nxt in DIRECTION_WORDS or (nxt == "the" and nxt2 in DIRECTION_WORDS))
+        ):
+            if w in ("front", "back") and nxt == "of":
+                dest = Destination(Dest.TABLE_PLACE, text=" ".join(t.text for t in tokens[i:]))
+                break
+            directions, k = directions_at(tokens, i)
+            if directions and not (k < n and tokens[k].text in ("side", "of", "edge", "corner")):
+                dest = Destination(Dest.DIRECTIONS, directions=directions)
+                i = k
+                continue
+            if directions:
+                dest = Destination(Dest.TABLE_PLACE, text=" ".join(t.text for t in tokens[i:]))
+                break
+            i += 1
+            continue
+        if w == "to":
+            np, k = parse_np(tokens, i + 1)
+            if np is not None:
+                if np.kind == "table" or TABLE_PLACES & {t.text for t in tokens[i + 1:k + 4]}:
+                    dest = Destination(Dest.TABLE_PLACE, np, text=" ".join(t.text for t in tokens[i:]))
+                    break
+                if np.kind in ("case", "fuse_holder"):
+                    dest = Destination(Dest.INSIDE, np)
+                else:
+                    dest = Destination(Dest.UNCLEAR, np, text=f"to {np.text}")
+                i = k
+                continue
+            if TABLE_PLACES & {t.text for t in tokens[i + 1:i + 5]}:
+                dest = Destination(Dest.TABLE_PLACE, text=" ".join(t.text for t in tokens[i:]))
+                break
+            i += 1
+            continue
+        if w in ("away", "aside", "somewhere", "elsewhere", "around"):
+            dest = Destination(Dest.TABLE_PLACE, text=" ".join(t.text for t in tokens[i:]))
+            break
+        i += 1
+    return dest, sort, separate, i
+
+
+
