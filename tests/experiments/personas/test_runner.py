@@ -144,13 +144,15 @@ def test_worker_processes(tmp_path: Path) -> None:
     assert len(read_rows(summary.results)) == 2
 
 
-def test_persona_model_names() -> None:
+def test_persona_model_names(tmp_path: Path) -> None:
     assert parse_persona_model("offline") == ("offline", None)
     assert parse_persona_model("openai:gpt-4o") == ("openai", "gpt-4o")
     with pytest.raises(UsageError, match="offline"):
         parse_persona_model("gpt-4o")
+    out = tmp_path / "unused"
     with pytest.raises(UsageError, match="no scenario 11"):
-        run_experiment(PersonaRunConfig(out=Path("unused"), settings=("simple",), scenarios=(11,)))
+        run_experiment(PersonaRunConfig(out=out, settings=("simple",), scenarios=(11,)))
+    assert not out.exists()
 
 
 def test_the_command(tmp_path: Path) -> None:

@@ -372,6 +372,7 @@ def run_experiment(
     started = time.perf_counter()
     if parts is None:
         config.validate()
+    selected_scenarios(config)  # an unknown scenario is refused before anything is written
     out = Path(config.out)
     out.mkdir(parents=True, exist_ok=True)
     _check_identity(config, out)
