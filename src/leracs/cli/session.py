@@ -33,6 +33,9 @@ def _service(
     planner: str,
     interpreter: str,
     threaded: bool,
+    robot_address: str = "",
+    camera_mount: Path | None = None,
+    realtime: bool = False,
 ) -> object:
     from leracs.session.interpret import INTERPRETERS
     from leracs.session.rig import RIGS
@@ -47,6 +50,9 @@ def _service(
         planner=parse_choice("planner", planner, planner_names()),
         interpreter=parse_choice("interpreter", interpreter, INTERPRETERS.names()),
         threaded=threaded,
+        robot_address=robot_address or None,
+        camera_mount=str(camera_mount) if camera_mount else None,
+        realtime=realtime,
     )
     if camera not in ("wrist", "top", "front") and robot == "mujoco":
         raise UsageError(f"unknown camera {camera!r}; choose one of: wrist, top, front")
@@ -57,7 +63,10 @@ def chat(
     setting: str = typer.Option("complex", help="simple, complex or fuse_rack"),
     seed: str = typer.Option("0", help="layout seed (a non-negative integer)"),
     camera: str = typer.Option("wrist", help="wrist, top or front"),
-    robot: str = typer.Option("mujoco", help="registered robot (rig)"),
+    robot: str = typer.Option("mujoco", help="registered robot (rig): mujoco (simulated) or franky (real arm)"),
+    robot_address: str = typer.Option("", help="FCI address of the real arm (--robot franky)"),
+    camera_mount: Path | None = typer.Option(None, help="camera_mount.json from leracs calibrate (--robot franky)"),
+    realtime: bool = typer.Option(False, help="enforce real-time scheduling on a real-time kernel (--robot franky)"),
     planner: str = typer.Option("symbolic", help="registered planner: symbolic, openai, llamacpp"),
     interpreter: str = typer.Option("perception", help="perception (offline) or ground_truth"),
     out: Path = typer.Option(Path("out"), help="folder of the session database, images and plans"),
@@ -77,6 +86,9 @@ def chat(
         planner=planner,
         interpreter=interpreter,
         threaded=False,
+        robot_address=robot_address,
+        camera_mount=camera_mount,
+        realtime=realtime,
     )
     assert isinstance(service, SessionService)
     try:
@@ -94,7 +106,10 @@ def serve(
     setting: str = typer.Option("complex", help="simple, complex or fuse_rack"),
     seed: str = typer.Option("0", help="layout seed (a non-negative integer)"),
     camera: str = typer.Option("wrist", help="wrist, top or front"),
-    robot: str = typer.Option("mujoco", help="registered robot (rig)"),
+    robot: str = typer.Option("mujoco", help="registered robot (rig): mujoco (simulated) or franky (real arm)"),
+    robot_address: str = typer.Option("", help="FCI address of the real arm (--robot franky)"),
+    camera_mount: Path | None = typer.Option(None, help="camera_mount.json from leracs calibrate (--robot franky)"),
+    realtime: bool = typer.Option(False, help="enforce real-time scheduling on a real-time kernel (--robot franky)"),
     planner: str = typer.Option("symbolic", help="default planner of new sessions"),
     interpreter: str = typer.Option("perception", help="perception (offline) or ground_truth"),
     out: Path = typer.Option(Path("out"), help="folder of the session database, images and plans"),
@@ -116,6 +131,9 @@ def serve(
         planner=planner,
         interpreter=interpreter,
         threaded=True,
+        robot_address=robot_address,
+        camera_mount=camera_mount,
+        realtime=realtime,
     )
     assert isinstance(service, SessionService)
     try:

@@ -98,6 +98,8 @@ class RigConfig:
     height: int = 480
     realtime: bool = False
     markers: str = "perception"  # where all_update() reads markers: perception or ground_truth
+    address: str | None = None  # the real arm's FCI address (franky)
+    camera_mount: str | None = None  # camera_mount.json from leracs calibrate (franky)
 
 
 RigFactory = Callable[[RigConfig], Rig]
@@ -127,9 +129,17 @@ def _mujoco_rig(config: RigConfig) -> Rig:
     return SimRig.create(config)
 
 
-#: The registered rigs; ``mujoco`` (the simulated FR3 on a thesis setting) is the default.
+def _franky_rig(config: RigConfig) -> Rig:
+    from leracs.session.franky_rig import FrankyRig
+
+    return FrankyRig(config)
+
+
+#: The registered rigs; ``mujoco`` (the simulated FR3 on a thesis setting) is the default,
+#: ``franky`` a real Franka arm with an OpenCV wrist camera.
 RIGS = RigRegistry()
 RIGS.register("mujoco", _mujoco_rig)
+RIGS.register("franky", _franky_rig)
 
 
 class RigHost:

@@ -56,6 +56,9 @@ class ServiceConfig:
     width: int = 640
     height: int = 480
     threaded: bool = True
+    robot_address: str | None = None
+    camera_mount: str | None = None
+    realtime: bool = False
 
     def rig_config(self) -> RigConfig:
         markers = "ground_truth" if self.interpreter == "ground_truth" else "perception"
@@ -66,6 +69,9 @@ class ServiceConfig:
             width=self.width,
             height=self.height,
             markers=markers,
+            address=self.robot_address,
+            camera_mount=self.camera_mount,
+            realtime=self.realtime,
         )
 
     def validate(self) -> ServiceConfig:
