@@ -3,7 +3,8 @@
 Run as ``.venv/bin/python bench/perception.py [--seeds 50] [--width 640 --height 480]``.
 For each setting (simple, complex, fuse_rack) and seed it builds the simulated world
 and looks from the top camera and from the wrist camera in the low camera state (TCP at
-(0.45, 0, 0.45) m pointing down). It prints one ``name: value unit`` line each:
+(0.45, 0, 0.45) m pointing down, hand turned as at home: the image's long side spans the
+table). It prints one ``name: value unit`` line each:
 
     detect_ms, describe_ms, segment_ms   median milliseconds per frame
     marker_error_mm                      median distance detected -> true marker centre
@@ -12,25 +13,47 @@ and looks from the top camera and from the wrist camera in the low camera state 
                                          Environment equals the ground truth exactly
     label_f1_simple, label_f1_complex    pooled F1 of the grounded labels (IoU >= 0.5)
 
-and a few per-setting lines (label_f1_fuse_rack, environment_exact_<setting>), then the
-layouts that went wrong, if any.
+and a few per-setting lines (label_f1_fuse_rack, environment_exact_<setting>). Then what
+the session sees (``--session-views``, on by default):
+
+    markers_detected_session_wrist       fraction of markers read from the wrist frame the
+                                         simulated rig takes (its low camera state keeps the
+                                         hand's zero yaw, so the image's short side spans the
+                                         table and some objects fall outside it)
+    markers_found_fused                  fraction of markers in the description of that frame
+                                         and the top camera's together (the session's default)
+    environment_exact_fused              ... and how often that Environment is exact
+    fused_describe_ms                    median milliseconds for the fused description
+    after_sorting_exact_<view>           (simple, complex) each block put into its colour's
+                                         case beside the marker, where the robot sets it down
+                                         (it hides an edge of the case's marker), described with
+                                         the earlier look remembered: top (first look with the
+                                         arm at home), session_wrist, fused; every look after
+                                         has the arm in the low camera state, where the plan
+                                         ends; judged on the objects the look knows
+
+and last the layouts that went wrong, if any.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import statistics
 import sys
+import time
 from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 import numpy as np
 
+from leracs.perception.describe import SceneDescriber, SceneDescription
 from leracs.perception.metrics import aggregate, ground_truth_masks, score_image
 from leracs.perception.pipeline import perceive, world_entities
 from leracs.perception.sim_camera import SimCamera
+from leracs.scene.environment import Environment
 from leracs.scene.settings import make_layout
 from leracs.sim import World
 
@@ -38,6 +61,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from tests.perception.poses import set_low_camera_state
 
 SETTINGS = ("simple", "complex", "fuse_rack")
+#: Where the robot sets the first block down in a case: this far from its marker (m).
+CASE_SLOT_M = 0.036
+SORTING = {"simple": (("red_cube", 2), ("blue_cube", 1)), "complex": (("red_cube", 2), ("blue_cube", 1))}
 
 
 def main() -> None:
@@ -45,6 +71,7 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=50)
     parser.add_argument("--width", type=int, default=640)
     parser.add_argument("--height", type=int, default=480)
+    parser.add_argument("--no-session-views", dest="session_views", action="store_false")
     args = parser.parse_args()
 
     timings: dict[str, list[float]] = {"detect_ms": [], "describe_ms": [], "segment_ms": []}
@@ -52,6 +79,7 @@ def main() -> None:
     detected = expected = 0
     exact: dict[str, list[bool]] = {s: [] for s in SETTINGS}
     scores: dict[str, list] = {s: [] for s in SETTINGS}
+    session = _SessionFigures()
     problems: list[str] = []
     for setting in SETTINGS:
         for seed in range(args.seeds):
@@ -85,6 +113,8 @@ def main() -> None:
                     scores[setting].append(score_image(result.segments, truth_masks))
             finally:
                 world.close()
+            if args.session_views:
+                session.measure(setting, seed, args.width, args.height, problems)
 
     def median(values: list[float]) -> float:
         return statistics.median(values) if values else float("nan")
@@ -100,8 +130,103 @@ def main() -> None:
     for setting in SETTINGS:
         print(f"environment_exact_{setting}: {sum(exact[setting]) / max(len(exact[setting]), 1):.4f}")
     print(f"marker_error_p95_mm: {float(np.percentile(errors_mm, 95)) if errors_mm else float('nan'):.2f} mm")
+    if args.session_views:
+        session.report()
     for line in problems[:40]:
         print(f"  {line}")
+
+
+class _SessionFigures:
+    """The frames the session takes: the rig's wrist frame, alone and with the top camera's."""
+
+    def __init__(self) -> None:
+        self.wrist_found = self.fused_found = self.expected = 0
+        self.fused_exact: list[bool] = []
+        self.fused_ms: list[float] = []
+        self.after: dict[str, list[bool]] = {"top": [], "session_wrist": [], "fused": []}
+
+    def measure(self, setting: str, seed: int, width: int, height: int, problems: list[str]) -> None:
+        from leracs.session.rig import RigConfig
+        from leracs.session.sim_rig import SimRig
+
+        world = World.from_layout(make_layout(setting, seed))
+        try:
+            rig = SimRig(world, RigConfig(setting, seed, "wrist", width, height))
+            describer = SceneDescriber()
+            top_home = rig.camera_view("top").frame()  # the arm at home, as a top-camera session starts
+            wrist, top = rig.frame(), rig.camera_view("top").frame()  # the arm in the low camera state
+            truth = world.ground_truth_markers()
+            self.expected += len(truth)
+            self.wrist_found += len({d.key for d in describer.detector.detect(wrist)} & set(truth))
+            started = time.perf_counter()
+            fused = describer.describe_views([wrist, top])
+            self.fused_ms.append(1e3 * (time.perf_counter() - started))
+            self.fused_found += len(set(fused.marker_map()) & set(truth))
+            self._exact_to(world.ground_truth_environment(), fused, self.fused_exact, f"{setting} {seed} fused",
+                           problems)
+            if setting not in SORTING:
+                return
+            looks = {"top": [top_home], "session_wrist": [wrist], "fused": [wrist, top]}
+            before = {name: describer.describe_views(frames) for name, frames in looks.items()}
+            for block, case in SORTING[setting]:
+                _into_case_slot(world, block, before["fused"].by_marker(case))
+            # The plan ends in the low camera state: every look after it has the arm there.
+            wrist, top = rig.camera_view("wrist").frame(), rig.camera_view("top").frame()
+            looks = {"top": [top], "session_wrist": [wrist], "fused": [wrist, top]}
+            for name, frames in looks.items():
+                after = describer.describe_views(frames, remembered=before[name].objects)
+                # Objects this look never saw stay unknown to it; judge it on the others.
+                expected = _truth_of(world, before[name], after)
+                self._exact_to(expected, after, self.after[name], f"{setting} {seed} after sorting, {name}", problems)
+        finally:
+            world.close()
+
+    @staticmethod
+    def _exact_to(truth: Environment, description: SceneDescription, out: list[bool], what: str,
+                  problems: list[str]) -> None:
+        same = description.environment.canonical() == truth.canonical()
+        out.append(same)
+        if not same:
+            diff = "; ".join(truth.differences(description.environment, case_on_equals_inside=False))
+            problems.append(f"{what}: environment differs: {diff}")
+
+    def report(self) -> None:
+        def share(values: list[bool]) -> float:
+            return sum(values) / max(len(values), 1)
+
+        print(f"markers_detected_session_wrist: {self.wrist_found / max(self.expected, 1):.4f}")
+        print(f"markers_found_fused: {self.fused_found / max(self.expected, 1):.4f}")
+        print(f"environment_exact_fused: {share(self.fused_exact):.4f}")
+        print(f"fused_describe_ms: {statistics.median(self.fused_ms) if self.fused_ms else float('nan'):.1f} ms")
+        for name, values in self.after.items():
+            print(f"after_sorting_exact_{name}: {share(values):.4f}")
+
+
+def _into_case_slot(world: World, block: str, case: object) -> None:
+    """Set *block* down in *case* (an ObservedObject) beside its marker, turned with it."""
+    from leracs.perception.describe import ObservedObject
+
+    assert isinstance(case, ObservedObject)
+    spec = world.layout.by_name(block)
+    along = np.array([math.cos(case.yaw_rad), math.sin(case.yaw_rad)])
+    x, y = case.position_m[:2] - CASE_SLOT_M * along
+    half = 0.5 * case.yaw_rad
+    z = case.footprint.bottom_z_m + 0.006 + spec.size_m[2] / 2 + 0.002
+    world.set_object_pose(spec, (x, y, z), (math.cos(half), 0.0, 0.0, math.sin(half)))
+    world.step(300)
+
+
+def _truth_of(world: World, before: SceneDescription, after: SceneDescription) -> Environment:
+    """The true environment now, restricted to the objects known before or seen now."""
+    truth = world.ground_truth_environment()
+    names = {str(o.entity) for o in before.objects} | {str(o.entity) for o in after.objects if o.seen}
+    objects = [o for o in truth.objects if str(o) in names]
+    return Environment(
+        assets=list(truth.assets),
+        asset_states=dict(truth.asset_states),
+        objects=objects,
+        object_states={k: v for k, v in truth.object_states.items() if k in names},
+    )
 
 
 if __name__ == "__main__":

@@ -91,3 +91,14 @@ def _plane_depth(rays_cam: np.ndarray, cam_pos: np.ndarray, T: np.ndarray, z_pla
     world_dirs = rays_cam @ T[:3, :3].T
     t = (z_plane - cam_pos[2]) / world_dirs[..., 2]
     return t.astype(np.float32)  # rays have camera z = 1, so t is the depth
+
+
+def crop(frame: Frame, x0: int, y0: int, x1: int, y1: int) -> Frame:
+    """The part [y0:y1, x0:x1] of *frame* as a frame of its own: the same camera with its
+    principal point moved, so world positions read from it are unchanged."""
+    K = np.asarray(frame.K, float).copy()
+    K[0, 2] -= x0
+    K[1, 2] -= y0
+    depth = None if frame.depth is None else frame.depth[y0:y1, x0:x1].copy()
+    rgb = np.ascontiguousarray(frame.rgb[y0:y1, x0:x1])
+    return Frame(rgb=rgb, K=K, T_world_camera=frame.T_world_camera, depth=depth, camera=frame.camera)

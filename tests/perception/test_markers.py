@@ -102,3 +102,45 @@ def test_every_simulated_marker_is_found_within_millimetres(make_world, setting:
             errors += [np.linalg.norm(found[k].position_m - truth[k]) for k in truth]
     assert float(np.median(errors)) < 0.002
     assert max(errors) < 0.005
+
+
+@pytest.mark.parametrize("seed", [302819, 978629])
+def test_small_markers_found_by_several_thresholds_are_kept_once(make_world, seed: int) -> None:
+    """Regression: marker 0 on the green rectangle vanished from these top-camera frames
+    (its finds at several threshold windows counted as "too close" to one another)."""
+    world = make_world("complex", seed)
+    found = MarkerDetector().detect(SimCamera(world, "top").frame())
+    keys = [d.key for d in found]
+    assert sorted(keys) == sorted(world.ground_truth_markers())
+    assert len(keys) == len(set(keys))
+    truth = world.ground_truth_markers()
+    assert max(np.linalg.norm(d.position_m - truth[d.key]) for d in found) < 0.003
+
+
+def test_a_marker_touching_the_image_edge_is_read_and_flagged() -> None:
+    from tests.perception.synthetic import crop
+
+    frame = marker_frame(MARKERS)
+    whole = {d.marker_id: d for d in MarkerDetector().detect(frame)}
+    assert not any(d.at_image_edge for d in whole.values())
+    # Cut the image at the left corners of marker 5's black square, and a bit into it.
+    for cut_px in (0, 2):
+        x0 = int(np.floor(whole[5].corners_px[:, 0].min())) + cut_px
+        found = {d.marker_id: d for d in MarkerDetector().detect(crop(frame, x0, 0, frame.width, frame.height))}
+        assert 5 in found, f"cut by {cut_px} px"
+        assert found[5].at_image_edge
+        assert np.linalg.norm(found[5].position_m - whole[5].position_m) < 0.004
+        assert not found[1].at_image_edge
+
+
+def test_wrist_marker_at_the_edge_of_the_low_camera_state_is_read(make_world) -> None:
+    """Regression: marker 0 of complex seed 4356 lies along the edge of the wrist image
+    taken from the session's low camera state."""
+    from leracs.session.rig import RigConfig
+    from leracs.session.sim_rig import SimRig
+
+    world = make_world("complex", 4356)
+    frame = SimRig(world, RigConfig("complex", 4356, "wrist")).frame()
+    found = {d.key: d for d in MarkerDetector().detect(frame)}
+    assert set(found) == set(world.ground_truth_markers())
+    assert np.linalg.norm(found["0"].position_m - world.ground_truth_markers()["0"]) < 0.005

@@ -16,8 +16,18 @@ here geometry does it). For each detected marker:
   uncovered by DRAWER_OPEN_M or more (read from the depth profile), else closed().
 
 The fuse rail and bus bars carry no marker; they are found by colour (grey, copper) at
-their heights. Objects remembered from an earlier description stay listed while
-something now covers them (a block dropped into a case hides the case's marker).
+their heights.
+
+Objects remembered from an earlier description stay listed (``seen=False``) while no
+frame can show their marker: it is hidden under a block, or any part of its plate is
+outside the image or behind something nearer (a block in a case covers an edge of the
+case's marker, which is enough to stop ArUco reading it). An object is forgotten only
+when a frame shows its whole plate unobstructed and the marker is not there.
+
+Several frames of one moment (the wrist and the top camera) are described together by
+:meth:`SceneDescriber.describe_views`: each marker is read from the frame that shows it
+best (whole, depth-refined, largest) and a remembered object stays while no frame shows
+it gone.
 """
 
 from __future__ import annotations
@@ -31,6 +41,7 @@ import numpy as np
 
 from leracs.perception.camera import Frame, project
 from leracs.perception.colour import ACHROMATIC, CHROMATIC, COLOUR_NAMES, colour_classes, dominant_colour
+from leracs.perception.errors import PerceptionError
 from leracs.perception.kinds import (
     BUS_BARS_SIZE_M,
     DRAWER_COVER_FROM_MARKER_M,
@@ -74,6 +85,13 @@ RECTANGLE_EXTENT_M = 0.0675
 CASE_PATCH_RATIO = 4.0
 #: Edge of a marker plate (black square and white quiet zone), m.
 MARKER_PLATE_M = MARKER_SIZE_M * 8.0 / 6.0
+#: A remembered marker's plate counts as hidden in a frame when this many of its pixels
+#: (and at least this share of them) show something nearer than the plate by
+#: OCCLUDER_M or more, or when it comes closer than PLATE_EDGE_PX to the image edge.
+MIN_HIDDEN_PX = 4
+MIN_HIDDEN_SHARE = 0.02
+OCCLUDER_M = 0.004
+PLATE_EDGE_PX = 1.0
 
 
 @dataclass(frozen=True)
@@ -106,7 +124,8 @@ class ObservedObject:
 
     position_m: (3,) the marker centre (world, m), or for an unmarked fixture the centre
     of its top; yaw_rad: the object's x axis about world z; footprint: its box;
-    seen: False when kept from an earlier description because it is now covered.
+    seen: False when kept from an earlier description because no frame shows it now;
+    camera: the camera of the frame it was read from.
     """
 
     entity: Entity
@@ -119,6 +138,7 @@ class ObservedObject:
     seen: bool = True
     opening_m: float | None = None
     height_residual_m: float = 0.0
+    camera: str = ""
 
     @property
     def marker_id(self) -> str | None:
@@ -135,10 +155,18 @@ class ObservedObject:
 
 @dataclass(frozen=True)
 class SceneDescription:
-    """What one frame shows: the objects and the markers they were read from."""
+    """What the frames show: the objects, the markers of the first frame (pixel corners
+    in that frame) and those of each further frame, in frame order."""
 
     objects: tuple[ObservedObject, ...]
     detections: tuple[MarkerDetection, ...] = field(default=())
+    more_detections: tuple[tuple[MarkerDetection, ...], ...] = field(default=())
+
+    @property
+    def seen_ids(self) -> list[str]:
+        """Ids of the markers detected in any frame, by number."""
+        found = {d.key for d in self.detections} | {d.key for more in self.more_detections for d in more}
+        return sorted(found, key=int)
 
     @property
     def environment(self) -> Environment:
@@ -181,26 +209,45 @@ class SceneDescriber:
         *,
         remembered: Sequence[ObservedObject] = (),
     ) -> SceneDescription:
-        found = list(self.detector.detect(frame) if detections is None else detections)
-        best: dict[str, MarkerDetection] = {}
-        for d in found:
-            if d.key not in best or d.side_px > best[d.key].side_px:
-                best[d.key] = d
-        classes = colour_classes(frame.rgb)
-        points = frame.points_world() if frame.depth is not None else None
-        view = _View(frame, classes, points)
+        """The objects of one frame (*detections* of it, if already found)."""
+        return self.describe_views([frame], None if detections is None else [detections], remembered=remembered)
+
+    def describe_views(
+        self,
+        frames: Sequence[Frame],
+        detections: Sequence[Sequence[MarkerDetection]] | None = None,
+        *,
+        remembered: Sequence[ObservedObject] = (),
+    ) -> SceneDescription:
+        """The objects of several frames of the same moment (each with its own camera
+        pose); *detections*, if given, has one sequence per frame."""
+        if not frames:
+            raise PerceptionError("describe_views needs at least one frame")
+        if detections is not None and len(detections) != len(frames):
+            raise PerceptionError(
+                f"got {len(detections)} detection lists for {len(frames)} frames; give one per frame or none"
+            )
+        views: list[_View] = []
+        found: list[list[MarkerDetection]] = []
+        best: dict[str, tuple[MarkerDetection, _View]] = {}
+        for i, frame in enumerate(frames):
+            view = _View(frame, colour_classes(frame.rgb), frame.points_world() if frame.depth is not None else None)
+            views.append(view)
+            found.append(list(self.detector.detect(frame) if detections is None else detections[i]))
+            for d in found[-1]:
+                if d.key not in best or _quality(d) > _quality(best[d.key][0]):
+                    best[d.key] = (d, view)
 
         resolved: list[ObservedObject] = []
-        fixtures = _fixtures(view, list(best.values()))
-        resolved.extend(fixtures)
-        detected = sorted(best.values(), key=lambda d: float(d.position_m[2]))
-        kept = _still_there(view, remembered, detected)
+        resolved.extend(_fixtures_of(views))
+        detected = sorted(best.values(), key=lambda dv: float(dv[0].position_m[2]))
+        kept = _still_there(views, remembered, [d for d, _ in detected])
         resolved.extend(kept)
         fixed = list(resolved)
-        first = [_resolve(view, d, fixed) for d in detected]
+        first = [_resolve(view, d, fixed) for d, view in detected]
         # Second pass: each object against all the others, so that two markers at the
         # same height (a fuse in a drawer) still find each other.
-        for i, d in enumerate(detected):
+        for i, (d, view) in enumerate(detected):
             others = fixed + [o for j, o in enumerate(first) if j != i]
             resolved.append(_resolve(view, d, others))
         order = {id(o): i for i, o in enumerate(resolved)}
@@ -208,7 +255,11 @@ class SceneDescriber:
             resolved,
             key=lambda o: (o.entity.marker_id is not None, int(o.entity.marker_id or -1), order[id(o)]),
         )
-        return SceneDescription(objects=tuple(objects), detections=tuple(found))
+        return SceneDescription(
+            objects=tuple(objects),
+            detections=tuple(found[0]),
+            more_detections=tuple(tuple(more) for more in found[1:]),
+        )
 
 
 def describe(frame: Frame, detections: Sequence[MarkerDetection] | None = None) -> Environment:
@@ -236,6 +287,20 @@ class _View:
         if x1 <= x0 or y1 <= y0:
             return None
         return slice(y0, y1), slice(x0, x1)
+
+
+def _quality(d: MarkerDetection) -> tuple[bool, bool, float]:
+    """Which of two detections of one marker to read it from: whole, depth-refined, larger."""
+    return (not d.at_image_edge, d.depth_refined, d.side_px)
+
+
+def _fixtures_of(views: Sequence[_View]) -> list[ObservedObject]:
+    """The rail and the bus bars, each from the first frame that shows it."""
+    out: dict[str, ObservedObject] = {}
+    for view in views:
+        for fixture in _fixtures(view, ()):
+            out.setdefault(str(fixture.entity), fixture)
+    return list(out.values())
 
 
 def _box_corners(centre_xy: np.ndarray, yaw: float, half_x: float, half_y: float, z0: float, z1: float) -> np.ndarray:
@@ -389,6 +454,7 @@ def _resolve(view: _View, d: MarkerDetection, resolved: Sequence[ObservedObject]
         state=state,
         opening_m=opening,
         height_residual_m=residual,
+        camera=view.frame.camera,
     )
 
 
@@ -463,49 +529,61 @@ def _rect(points: np.ndarray) -> tuple[tuple[float, float], tuple[float, float],
 
 
 def _still_there(
-    view: _View, remembered: Sequence[ObservedObject], detected: Sequence[MarkerDetection]
+    views: Sequence[_View], remembered: Sequence[ObservedObject], detected: Sequence[MarkerDetection]
 ) -> list[ObservedObject]:
-    """Remembered marked objects whose marker is not seen now but that something covers
-    (or that are out of view); they stay, marked ``seen=False``."""
+    """Remembered marked objects whose marker is not seen now and that no frame shows
+    gone: a detected marker above hides theirs, or in every frame their plate is hidden
+    (see :func:`_plate_hidden`). They stay, marked ``seen=False``."""
     seen = {d.key for d in detected}
     out: list[ObservedObject] = []
     for r in remembered:
         if r.entity.marker_id is None or r.entity.marker_id in seen:
             continue
-        covered = any(
+        stacked = any(
             Footprint((float(d.position_m[0]), float(d.position_m[1])), d.yaw_rad, (0.045, 0.045, 0.0), 0.0)
             .contains_xy(r.position_m, margin_m=0.01)
             and float(d.position_m[2]) > float(r.position_m[2]) + 0.01
             for d in detected
         )
-        uv = project(np.asarray(r.position_m, float)[None, :], view.frame.K, view.frame.T_world_camera)[0]
-        h, w = view.classes.shape
-        in_view = bool(np.all(np.isfinite(uv))) and 0 <= uv[0] < w and 0 <= uv[1] < h
-        if not covered and in_view and view.frame.depth is not None:
-            covered = _plate_covered(view, r)
-        if covered or not in_view:
+        if stacked or all(_plate_hidden(view, r) for view in views):
             out.append(replace(r, seen=False))
     return out
 
 
-def _plate_covered(view: _View, r: ObservedObject, min_share: float = 0.1) -> bool:
-    """Whether something nearer the camera hides part of remembered marker plate *r*."""
+def _plate_hidden(view: _View, r: ObservedObject) -> bool:
+    """Whether *view* cannot show remembered marker *r*'s plate (lying flat at its
+    height): part of it falls outside the image or behind the camera, or (with depth)
+    something nearer covers some of it. Without depth an in-view plate counts as shown."""
     half = 0.5 * MARKER_PLATE_M
-    corners = _box_corners(r.position_m, r.yaw_rad, half, half, float(r.position_m[2]), float(r.position_m[2]))
-    quad = project(corners[::2][[0, 1, 3, 2]], view.frame.K, view.frame.T_world_camera)
+    z = float(r.position_m[2])
+    corners = _box_corners(r.position_m, r.yaw_rad, half, half, z, z)[::2][[0, 1, 3, 2]]
+    quad = project(corners, view.frame.K, view.frame.T_world_camera)
+    h, w = view.classes.shape
     if not np.all(np.isfinite(quad)):
+        return True
+    lo, hi_x, hi_y = PLATE_EDGE_PX - 0.5, w - 0.5 - PLATE_EDGE_PX, h - 0.5 - PLATE_EDGE_PX
+    if quad[:, 0].min() < lo or quad[:, 1].min() < lo or quad[:, 0].max() > hi_x or quad[:, 1].max() > hi_y:
+        return True
+    if view.frame.depth is None:
         return False
-    assert view.frame.depth is not None
-    mask = np.zeros(view.classes.shape, np.uint8)
+    mask = np.zeros((h, w), np.uint8)
     cv2.fillConvexPoly(mask, np.round(quad).astype(np.int32), 1)
     vs, us = np.nonzero(mask)
-    if len(vs) < 4:
-        return False
-    T_cw = np.linalg.inv(view.frame.T_world_camera)
-    expected = float((T_cw[:3, :3] @ r.position_m + T_cw[:3, 3])[2])
+    if len(vs) < MIN_HIDDEN_PX:
+        return True  # too small to read in this frame
+    # Depth the plate's plane would have along each pixel's ray.
+    K = np.asarray(view.frame.K, float)
+    T_cw = np.linalg.inv(np.asarray(view.frame.T_world_camera, float))
+    normal = T_cw[:3, :3] @ np.array([0.0, 0.0, 1.0])
+    point = T_cw[:3, :3] @ np.asarray(r.position_m, float) + T_cw[:3, 3]
+    rays = np.column_stack([(us - K[0, 2]) / K[0, 0], (vs - K[1, 2]) / K[1, 1], np.ones(len(us))])
+    along = rays @ normal
+    with np.errstate(divide="ignore", invalid="ignore"):
+        expected = float(normal @ point) / along
     observed = view.frame.depth[vs, us]
-    nearer = np.isfinite(observed) & (observed < expected - 0.01)
-    return float(nearer.mean()) >= min_share
+    nearer = np.isfinite(observed) & (observed > 0) & np.isfinite(expected) & (observed < expected - OCCLUDER_M)
+    count = int(nearer.sum())
+    return count >= MIN_HIDDEN_PX and count >= MIN_HIDDEN_SHARE * len(vs)
 
 
 def _colour_patch_ratio(view: _View, d: MarkerDetection, colour: str) -> float:

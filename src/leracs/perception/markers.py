@@ -9,6 +9,19 @@ marker's projected centre is intersected with it (< 1 mm in simulation).
 Marker frame (OpenCV's): origin at the centre of the black square, x to the marker's
 right, y up the marker, z out of its face; corners in the order top-left, top-right,
 bottom-right, bottom-left.
+
+Detector parameters (:func:`detector_parameters`) differ from OpenCV's defaults in two
+places, both found on simulated frames (``bench/perception.py``):
+
+* ``minMarkerDistanceRate`` 0.05 (OpenCV 4.7+ uses 0.125): the adaptive thresholds at
+  several window sizes each find the same marker with corners a pixel or two apart; with
+  0.125 those copies counted as "too close" and a small marker (~25 px) could vanish
+  altogether (marker 0 of ``make_layout("complex", 302819)`` from the top camera); 0.05
+  keeps one of them.
+* ``minDistanceToBorder`` 0: a marker whose black square touches the image edge (or is
+  cut by a few pixels, less than its border cell) is still read; its corners on the edge
+  are then off by as much as is cut, so such detections carry ``at_image_edge`` and a
+  view that shows the marker whole is preferred where there is one.
 """
 
 from __future__ import annotations
@@ -28,6 +41,20 @@ from leracs.scene.layout import MARKER_DICTIONARY, MARKER_SIZE_M
 MIN_DEPTH_SAMPLES = 12
 #: Part of the marker (about its centre) whose depth is sampled.
 DEPTH_SAMPLE_SCALE = 0.7
+#: A corner this close (px) to the image edge marks a detection as ``at_image_edge``.
+IMAGE_EDGE_PX = 1.5
+#: Two detections of one id whose centres are closer than this share of their side are
+#: one marker found twice (kept once).
+SAME_MARKER_SHARE = 0.5
+
+
+def detector_parameters() -> cv2.aruco.DetectorParameters:
+    """OpenCV's ArUco parameters as LERACS uses them (see the module docstring)."""
+    params = cv2.aruco.DetectorParameters()
+    params.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX
+    params.minMarkerDistanceRate = 0.05
+    params.minDistanceToBorder = 0
+    return params
 
 
 def dictionary_names() -> list[str]:
@@ -50,7 +77,8 @@ class MarkerDetection:
 
     corners_px: (4, 2) image corners (tl, tr, br, bl); centre_px: (2,) the projected
     centre; T_camera_marker: (4, 4) PnP pose (m); position_m: (3,) world centre (m),
-    depth-refined when ``depth_refined``; R_world_marker: (3, 3).
+    depth-refined when ``depth_refined``; R_world_marker: (3, 3); at_image_edge: a
+    corner lies on the image edge, so the square may be cut and its pose is coarser.
     """
 
     marker_id: int
@@ -62,6 +90,7 @@ class MarkerDetection:
     size_m: float
     depth_refined: bool
     reprojection_error_px: float
+    at_image_edge: bool = False
 
     @property
     def key(self) -> str:
@@ -101,9 +130,7 @@ class MarkerDetector:
         self.dictionary_name = dictionary
         self.marker_size_m = float(marker_size_m)
         self.refine_with_depth = refine_with_depth
-        params = cv2.aruco.DetectorParameters()
-        params.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX
-        self._detector = cv2.aruco.ArucoDetector(get_dictionary(dictionary), params)
+        self._detector = cv2.aruco.ArucoDetector(get_dictionary(dictionary), detector_parameters())
         h = self.marker_size_m / 2.0
         self._object_points = np.array(
             [[-h, h, 0.0], [h, h, 0.0], [h, -h, 0.0], [-h, -h, 0.0]], dtype=np.float64
@@ -122,7 +149,7 @@ class MarkerDetector:
             detection = self._locate(int(marker_id), quad.reshape(4, 2).astype(np.float64), K, T_wc, frame)
             if detection is not None:
                 out.append(detection)
-        return sorted(out, key=lambda d: (d.marker_id, -d.side_px))
+        return _once_each(sorted(out, key=lambda d: (d.marker_id, d.at_image_edge, -d.side_px)))
 
     def _locate(
         self, marker_id: int, corners: np.ndarray, K: np.ndarray, T_wc: np.ndarray, frame: Frame
@@ -148,6 +175,12 @@ class MarkerDetector:
                     centre_cam, refined = on_plane[0], True
                     R_cm = _rotation_from_corners(on_plane[1:], R_cm)
         position = T_wc[:3, :3] @ centre_cam + T_wc[:3, 3]
+        # Pixel centres are integers, so the image spans -0.5 .. width - 0.5.
+        edge = bool(
+            np.any(corners < IMAGE_EDGE_PX - 0.5)
+            or np.any(corners[:, 0] > frame.width - 0.5 - IMAGE_EDGE_PX)
+            or np.any(corners[:, 1] > frame.height - 0.5 - IMAGE_EDGE_PX)
+        )
         return MarkerDetection(
             marker_id=marker_id,
             corners_px=corners,
@@ -158,7 +191,21 @@ class MarkerDetector:
             size_m=self.marker_size_m,
             depth_refined=refined,
             reprojection_error_px=error,
+            at_image_edge=edge,
         )
+
+
+def _once_each(detections: list[MarkerDetection]) -> list[MarkerDetection]:
+    """*detections* (sorted by id, best first) without a marker's repeated finds."""
+    out: list[MarkerDetection] = []
+    for d in detections:
+        if not any(
+            o.marker_id == d.marker_id
+            and float(np.linalg.norm(o.centre_px - d.centre_px)) < SAME_MARKER_SHARE * min(o.side_px, d.side_px)
+            for o in out
+        ):
+            out.append(d)
+    return out
 
 
 def quad_centre(corners: np.ndarray) -> np.ndarray:

@@ -3,22 +3,43 @@
 It wraps :class:`leracs.perception.describe.SceneDescriber`, remembering the previous
 description so that an object whose marker is now covered (a case with a block in it)
 stays listed. One instance serves one rig (one table).
+
+Where the rig can render its other cameras as they stand (the simulated rig's
+``camera_view``), a snapshot is described from the snapshot camera's frame together with
+a frame from each of :data:`FUSED_CAMERAS`: a marker cut by the edge of the wrist image,
+or hidden in one view under a block, is read from the other, so every object on the table
+is found. The first frame stays the one the user sees; each further one is shown as
+``annotated_<camera>``.
 """
 
 from __future__ import annotations
 
 import threading
 from collections.abc import Sequence
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from leracs.perception.camera import Frame
+from leracs.perception.camera import Camera, Frame
 from leracs.perception.describe import ObservedObject, SceneDescriber, SceneDescription
 from leracs.perception.markers import annotate, no_markers_message
 from leracs.robot.markers import MarkerInfo, MarkerMap
 from leracs.scene.environment import Environment
 from leracs.session.components import Observation
 from leracs.session.rig import Rig
+
+#: Cameras whose frames join the snapshot camera's, where the rig has them.
+FUSED_CAMERAS = ("wrist", "top")
+
+
+@runtime_checkable
+class ViewingRig(Protocol):
+    """A rig that renders any of its cameras without moving the arm (the simulated rig)."""
+
+    @property
+    def cameras(self) -> tuple[str, ...]: ...
+
+    def camera_view(self, name: str | None = None) -> Camera: ...
 
 
 def marker_map(description: SceneDescription) -> MarkerMap:
@@ -30,26 +51,48 @@ def marker_map(description: SceneDescription) -> MarkerMap:
 
 
 class PerceptionInterpreter:
+    """*fused_cameras*: the cameras to look through as well, where the rig can (see the
+    module docstring); ``()`` describes the snapshot frame alone."""
+
     name = "perception"
 
-    def __init__(self, describer: SceneDescriber | None = None) -> None:
+    def __init__(
+        self, describer: SceneDescriber | None = None, *, fused_cameras: Sequence[str] = FUSED_CAMERAS
+    ) -> None:
         self.describer = describer or SceneDescriber()
+        self.fused_cameras = tuple(fused_cameras)
         self._remembered: Sequence[ObservedObject] = ()
         self._lock = threading.Lock()
 
-    def describe(self, frame: Frame) -> SceneDescription:
+    def describe(self, frame: Frame, more: Sequence[Frame] = ()) -> SceneDescription:
+        """Describe *frame* (and *more* frames of the same moment) against what was seen last."""
         with self._lock:
-            description = self.describer.describe(frame, remembered=self._remembered)
+            description = self.describer.describe_views([frame, *more], remembered=self._remembered)
             self._remembered = description.objects
             return description
 
+    def more_frames(self, frame: Frame, rig: Rig) -> list[Frame]:
+        """Frames of the fused cameras other than *frame*'s, where *rig* can render them."""
+        if not isinstance(rig, ViewingRig):
+            return []
+        names = [c for c in self.fused_cameras if c != frame.camera and c in rig.cameras]
+        return [rig.camera_view(name).frame() for name in names]
+
     def observe(self, frame: Frame, rig: Rig) -> Observation:
-        description = self.describe(frame)
-        notes = [] if description.detections else [no_markers_message(frame)]
+        more = self.more_frames(frame, rig)
+        description = self.describe(frame, more)
+        notes = [] if description.seen_ids else [no_markers_message(frame)]
         images = {"rgb": frame.rgb, "annotated": annotate(frame.rgb, description.detections)}
-        seen = sorted({d.key for d in description.detections})
+        for other, detections in zip(more, description.more_detections, strict=True):
+            images[f"annotated_{other.camera}"] = annotate(other.rgb, detections)
         return Observation(
-            description.environment, marker_map(description), images, frame.camera, self.name, notes, seen
+            description.environment,
+            marker_map(description),
+            images,
+            frame.camera,
+            self.name,
+            notes,
+            description.seen_ids,
         )
 
     def detect(self, frame: Frame, environment: Environment) -> np.ndarray:

@@ -1,0 +1,97 @@
+"""The session's perception interpreter on the simulated rig: fused views, memory, the demo."""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from leracs.perception.camera import Frame
+from leracs.session.perception_interpreter import PerceptionInterpreter, ViewingRig
+from leracs.session.rig import RigConfig
+from leracs.session.sim_rig import SimRig
+from leracs.sim import World
+
+MakeRig = Callable[..., SimRig]
+
+
+@pytest.fixture
+def make_rig(make_world: Callable[..., World]) -> MakeRig:
+    def build(seed: int, camera: str = "wrist") -> SimRig:
+        return SimRig(make_world("complex", seed), RigConfig("complex", seed, camera))
+
+    return build
+
+
+def test_the_top_view_finds_what_the_wrist_image_leaves_out(make_rig: MakeRig) -> None:
+    """Regression (session seed 7): the green rectangle lies outside the wrist image
+    taken from the low camera state; the top camera's frame finds it."""
+    rig = make_rig(7)
+    assert isinstance(rig, ViewingRig)
+    frame = rig.frame()
+    truth = rig.ground_truth()
+    assert truth is not None
+    alone = PerceptionInterpreter(fused_cameras=()).observe(frame, rig)
+    assert '<green_rectangle(marker_id:"0")> is missing' in truth.differences(alone.environment)
+    observation = PerceptionInterpreter().observe(frame, rig)
+    assert truth.differences(observation.environment, case_on_equals_inside=False) == []
+    assert observation.camera == "wrist"
+    assert "0" in observation.seen and "0" in observation.markers
+    assert set(observation.images) == {"rgb", "annotated", "annotated_top"}
+    assert observation.images["annotated_top"].shape == frame.rgb.shape
+    true_markers = rig.ground_truth_markers()
+    assert true_markers is not None
+    for key, info in observation.markers.items():
+        assert np.linalg.norm(info.position_m - true_markers[key].position_m) < 0.005
+
+
+class _OneCameraRig:
+    """A rig that can only give the frame it was handed (a real wrist camera)."""
+
+    name = "one"
+    cameras = ("wrist",)
+
+    def __init__(self, frame: Frame) -> None:
+        self._frame = frame
+
+    def frame(self) -> Frame:
+        return self._frame
+
+
+def test_a_rig_that_cannot_render_other_views_is_described_from_its_frame(make_rig: MakeRig) -> None:
+    sim = make_rig(0)
+    frame = sim.frame()
+    rig = _OneCameraRig(frame)
+    interpreter = PerceptionInterpreter()
+    assert interpreter.more_frames(frame, rig) == []
+    observation = interpreter.observe(frame, rig)
+    assert set(observation.images) == {"rgb", "annotated"}
+    truth = sim.ground_truth()
+    assert truth is not None and observation.environment.canonical() == truth.canonical()
+
+
+@pytest.mark.parametrize("seed,camera", [(4, "wrist"), (3, "top")])
+def test_the_demo_reaches_the_goal_and_sees_what_it_predicted(tmp_path: Path, seed: int, camera: str) -> None:
+    """Regression for the session runs: wrist seed 4 placed a block where the wrist image
+    cuts its marker; top seed 3 hid the case's marker under the block put in it."""
+    from leracs.session.service import ServiceConfig, SessionService
+    from leracs.ui.terminal import TerminalChat
+
+    service = SessionService(ServiceConfig(root=tmp_path, seed=seed, camera=camera, threaded=False))
+    try:
+        script = io.StringIO("\nSort the blocks in the cases by color\n\n")
+        result = TerminalChat(service, input_stream=script, output=io.StringIO(), echo=True).run()
+        outcome = result.outcomes[-1]
+        assert outcome.executed, outcome.failure
+        assert outcome.differences == []  # the final comparison: observed == predicted
+        assert result.goal_reached
+        truth = service.rig.ground_truth()
+        assert truth is not None
+        states = {str(k): str(v) for k, v in truth.object_states.items()}
+        assert states['<red_cube(marker_id:"3")>'] == 'inside_something(<red_case(marker_id:"2")>)'
+        assert states['<blue_cube(marker_id:"4")>'] == 'inside_something(<blue_case(marker_id:"1")>)'
+    finally:
+        service.close()
