@@ -79,8 +79,9 @@ def test_predict_follows_place_push_and_hand_over() -> None:
     ]
     world = predict(calls, markers)
     a, b = world.markers["3"].position_m, world.markers["4"].position_m
-    assert np.allclose(a[:2], [0.60, 0.17]) and a[2] == pytest.approx(0.006 + CUBE[2])
-    assert np.linalg.norm(b[:2] - [0.60, 0.17]) == pytest.approx(0.036)  # beside the first one
+    # The primitive's two slots: the first object 3.6 cm back along the case's x, the second in front.
+    assert np.allclose(a[:2], [0.564, 0.17]) and a[2] == pytest.approx(0.006 + CUBE[2])
+    assert np.allclose(b[:2], [0.636, 0.17])
     assert world.support == {"2": None, "3": "2", "4": "2"}
     pushed = predict([Call("push", ("3", ("left", "left", "forward")))], markers)
     assert np.allclose(pushed.markers["3"].position_m[:2], [0.45, 0.30])
@@ -119,4 +120,7 @@ def test_tall_neighbours_must_clear_the_hand_and_low_ones_only_the_fingers() -> 
         "5", np.array([0.50, 0.17, 0.006 + rectangle_size[2]]), 0.0, ObjectKind.RECTANGLE, rectangle_size
     )
     world = predict([Call("pick", ("5",)), Call("place", ("2",))], {"2": box, "3": red, "5": inside})
-    assert world.obstacles(exclude=["3"])[0].height_m == pytest.approx(0.096)
+    standing = world.footprints(exclude=["3"])
+    assert standing["2"].height_m == pytest.approx(0.05)  # the case's walls
+    assert standing["5"].height_m == pytest.approx(0.096)  # the rectangle in it, at its slot
+    assert np.allclose(standing["5"].centre_m, [0.464, 0.17])

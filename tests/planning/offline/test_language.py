@@ -6,6 +6,7 @@ import pytest
 
 from leracs.planning.offline.goals import (
     AtPositionOf,
+    Beside,
     DrawerOpen,
     HandOver,
     Hold,
@@ -232,7 +233,8 @@ def test_stacking_phrases() -> None:
     assert interpret("build a tower with the blue block on top", *SIMPLE).goal.literals == [
         OnTop(object="4", support=["3"])
     ]
-    assert interpret("stack the blocks", *SIMPLE).goal.literals == [OnTop(object="4", support="3")]
+    # either on the other: the planner picks the cheaper
+    assert interpret("stack the blocks", *SIMPLE).goal.literals == [OnTop(object=["3", "4"], support=["3", "4"])]
 
 
 def test_a_pick_alone_holds_and_a_pick_before_work_is_absorbed() -> None:
@@ -259,3 +261,56 @@ def test_a_yellow_block_is_the_yellow_rectangle_when_there_is_no_yellow_cube() -
 )
 def test_tokens(text: str, tokens: list[str]) -> None:
     assert [t.text for t in tokenize(normalise(text))] == tokens
+
+
+def test_towers_from_the_blocks() -> None:
+    # Thesis Fig. 17: "blocks" are the cubes and the rectangles when the cubes alone are too few.
+    pool = ["3", "4", "5", "0"]
+    for text in ("Build two towers from the blocks", "make two towers", "stack the blocks into two towers"):
+        understanding = interpret(text, *COMPLEX)
+        assert understanding.goal.literals == [OnTop(object=pool, support=pool)] * 2, text
+        assert understanding.goal.separate == [pool]
+    asked = interpret("Build two towers from the blocks", *SIMPLE)
+    assert asked.goal.literals == [] and "at most 1 tower" in asked.questions[0]
+    for text in ("stack all blocks", "make a tower of the red and blue block", "build a tower"):
+        assert interpret(text, *SIMPLE).goal.literals == [OnTop(object=["3", "4"], support=["3", "4"])], text
+
+
+def test_towers_of_named_objects_and_onto_several_supports() -> None:
+    assert interpret("make a tower of the red cube, the green rectangle and the blue cube", *COMPLEX).goal.literals == [
+        OnTop(object="0", support="3"),
+        OnTop(object="4", support="0"),
+    ]
+    # One tower of everything: the rectangles at the bottom.
+    assert interpret("make one tower out of all the objects", *COMPLEX).goal.literals == [
+        OnTop(object="0", support="5"),
+        OnTop(object="3", support="0"),
+        OnTop(object="4", support="3"),
+    ]
+    cubes_on_rectangles = interpret("put the cubes on the rectangles", *COMPLEX).goal
+    assert cubes_on_rectangles.literals == [
+        OnTop(object="3", support=["5", "0"]),
+        OnTop(object="4", support=["5", "0"]),
+    ]
+    assert cubes_on_rectangles.separate == [["3", "4"]]
+    assert interpret("put the red and the blue cube on the yellow rectangle", *COMPLEX).goal.literals == [
+        OnTop(object="3", support="5"),
+        OnTop(object="4", support="3"),
+    ]
+
+
+@pytest.mark.parametrize(
+    ("text", "side"),
+    [
+        ("push the red cube next to the blue cube", None),
+        ("put the red cube beside the blue cube", None),
+        ("put the red cube in front of the blue cube", "forward"),
+        ("move the red cube behind the blue cube", "backward"),
+        ("push the red cube to the left of the blue cube", "left"),
+        ("slide the red cube on the right side of the blue cube", "right"),
+    ],
+)
+def test_places_beside_an_object_are_pushes(text: str, side: str | None) -> None:
+    understanding = interpret(text, *SIMPLE)
+    assert understanding.goal.literals == [Beside(object="3", target="4", side=side)]
+    assert understanding.questions == []

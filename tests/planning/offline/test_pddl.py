@@ -74,3 +74,40 @@ def test_unknown_atoms_are_refused() -> None:
     env = table_environment(OBJECTS)
     with pytest.raises(pddl.SymbolicPlanningError, match="unknown goal atom"):
         solve(env, [Atom("crushed", ("3",))], scope_for(env, ["3"]))
+
+
+def test_constraints_order_picks_and_places_and_keep_objects_out_of_cases() -> None:
+    env = table_environment(OBJECTS)
+    goal = [Atom("inside", ("3", "2")), Atom("inside", ("4", "1"))]
+    ids = ["3", "2", "4", "1"]
+    # Marker 3 only after marker 4 has moved (a tall neighbour in the hand's way).
+    after = pddl.Constraints(pick={"3": frozenset({"4"})})
+    steps = solve(env, goal, scope_for(env, ids), after)
+    assert steps is not None
+    picks = [s.args[0] for s in steps if s.name == "pick"]
+    assert picks.index("4") < picks.index("3")
+    # Nothing goes into the red case before marker 4 has moved.
+    steps = solve(env, goal, scope_for(env, ids), pddl.Constraints(place={"2": frozenset({"4"})}))
+    assert steps is not None and picks_before(steps, "2") >= {"4"}
+    # What was picked earlier in the plan counts as moved.
+    red_only, ids = [Atom("inside", ("3", "2"))], ["3", "2", "6"]
+    green_first = solve(env, red_only, scope_for(env, ids), pddl.Constraints(pick={"3": frozenset({"6"})}))
+    assert green_first is not None and green_first[0] == Step("pick", ("6",)) and len(green_first) == 4
+    moved = pddl.Constraints(pick={"3": frozenset({"6"})}, moved=frozenset({"6"}))
+    assert solve(env, red_only, scope_for(env, ids), moved) == [Step("pick", ("3",)), Step("place", ("3", "2"))]
+    # Green must move before red is picked, but may not go into a case: onto blue it goes.
+    only = pddl.Constraints(pick={"3": frozenset({"6"})}, stack_only=frozenset({"6"}))
+    steps = solve(env, [Atom("inside", ("3", "2"))], scope_for(env, ["3", "2", "6", "4"]), only)
+    assert steps is not None and Step("place", ("6", "4")) in steps
+
+
+def picks_before(steps: list[Step], container: str) -> set[str]:
+    """The objects picked before the first placing into *container*."""
+    first = next(i for i, s in enumerate(steps) if s.name == "place" and s.args[1] == container)
+    return {s.args[0] for s in steps[:first] if s.name == "pick"}
+
+
+def test_hidden_containers_are_no_spare_room() -> None:
+    env = table_environment(OBJECTS)
+    assert "1" not in scope_for(env, ["3", "2"], hidden=frozenset({"1"})).containers
+    assert "1" in scope_for(env, ["3", "2"]).containers

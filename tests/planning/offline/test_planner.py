@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 
+import numpy as np
 import pytest
 
 from leracs.experiments.scenarios import predicted_outcome, scenario, scenarios
@@ -156,7 +157,7 @@ def test_a_wrong_marker_id_is_reported_in_the_summary() -> None:
     env, markers = scene("simple", 0)
     plan = PLANNER.plan("Hey robot, can you please give me the red block with the number '1' on it?", env, markers)
     assert plan.task_cohesion.task_sequence[-3:] == ['grasp("open")', 'pick("3")', "hand_over()"]
-    assert "marker 1 is the blue case" in plan.instruction_summary
+    assert "Marker 1 is the blue case" in plan.instruction_summary
 
 
 def test_swaps_push_one_block_aside_and_both_end_in_place() -> None:
@@ -237,3 +238,73 @@ def test_a_large_scene_plans_only_what_the_goal_involves() -> None:
 def test_the_registry_factory_gives_a_planner() -> None:
     planner = symbolic_planner(PlannerOptions())
     assert isinstance(planner, Planner) and planner.name == "symbolic"
+
+
+def test_two_towers_from_the_blocks_as_in_thesis_fig17() -> None:
+    env, markers = scene("complex", 0)
+    plan = PLANNER.plan("Build two towers from the blocks", env, markers)
+    assert_well_formed(plan)
+    after = plan.environment_after
+    # Each cube on its own rectangle, the rectangles on the table (the thesis's plan).
+    cubes = (("red", "3"), ("blue", "4"))
+    supports = {cube: str(after.state_of(f'<{cube}_cube(marker_id:"{m}")>')) for cube, m in cubes}
+    assert all("rectangle" in s for s in supports.values()) and len(set(supports.values())) == 2
+    for name, m in (("yellow", "5"), ("green", "0")):
+        assert str(after.state_of(f'<{name}_rectangle(marker_id:"{m}")>')) == "on_something(<table>)"
+    assert names(plan).count("pick") == 2
+    ask = PLANNER.plan("Build two towers from the blocks", *scene("simple", 0))
+    assert ask.task_cohesion.task_sequence == [] and "how many towers" in ask.question
+
+
+@pytest.mark.parametrize(
+    ("text", "axis", "sign"),
+    [
+        ("push the red cube to the left of the blue cube", 1, 1.0),
+        ("push the red cube behind the blue cube", 0, -1.0),
+        ("put the red cube next to the blue cube", None, 0.0),
+    ],
+)
+def test_beside_pushes_end_next_to_the_target(text: str, axis: int | None, sign: float) -> None:
+    env, markers = scene("simple", 0)
+    plan = PLANNER.plan(text, env, markers)
+    assert_well_formed(plan)
+    assert "pick" not in names(plan) and "push" in names(plan)
+    end = np.array(predicted_outcome(plan, markers).positions_m["3"][:2])
+    blue = markers["4"].position_m[:2]
+    offset = end - blue
+    along = int(np.argmax(np.abs(offset))) if axis is None else axis
+    gap = abs(offset[along]) - 0.045  # between the two 4.5 cm cubes
+    assert 0.005 <= gap <= 0.06 and abs(offset[1 - along]) <= 0.025 + 1e-9
+    if axis is not None:
+        assert np.sign(offset[axis]) == sign
+
+
+def test_an_object_the_robot_cannot_see_is_asked_about_only_when_needed() -> None:
+    env, markers = scene("complex", 0)
+    unseen = {k: v for k, v in markers.items() if k != "0"}  # the green rectangle was added by feedback
+    plan = PLANNER.plan("Sort the rectangles in the blue case", env, unseen)
+    assert plan.task_cohesion.task_sequence == []
+    assert plan.question == (
+        "I cannot see marker 0 (the green rectangle); move it into view or tell me where it is."
+    )
+    assert "marker 0" in PLANNER.plan("Give me the green rectangle", env, unseen).question
+    # Choices and everything else plan as usual, around it.
+    for text in ("Give me one of the rectangles", "Put the red cube in the red case", "Sort the blocks by colour"):
+        plan = PLANNER.plan(text, env, unseen)
+        assert_well_formed(plan)
+        assert '"0"' not in " ".join(plan.task_cohesion.task_sequence), text
+        assert check_plan(plan, env, markers=list(unseen)).ok
+
+
+@pytest.mark.parametrize("seed", [293354, 104, 110, 118])
+def test_pushes_that_found_no_way_before(seed: int) -> None:
+    # Validation / sweep seeds: a case counted as tall as the rectangle put into it, the
+    # hand's box grown around turned neighbours was 3 cm too wide, the blocker search
+    # looked at the last way of making room instead of the first, and two neighbours had to
+    # go (seed 118: the green rectangle and the red cube).
+    env, markers = scene("complex", seed)
+    row = scenario("complex", 9)
+    plan = PLANNER.plan(row.textual_instruction, env, markers)
+    assert plan.question == ""
+    assert_well_formed(plan)
+    assert row.textual_goal.check(predicted_outcome(plan, markers)).ok

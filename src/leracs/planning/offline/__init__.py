@@ -1,12 +1,14 @@
 """The offline planner (``symbolic``): instructions to verified plans with no LLM.
 
 Language -> goal (:mod:`.language`, rules and a small lexicon), goal -> plan (:mod:`.pddl`,
-unified-planning with pyperplan, plus push geometry from :mod:`.geometry`), plan ->
-TaskPlan checked by the primitive registry's dry run (:mod:`.planner`). An LLM can fill
+unified-planning with pyperplan, plus push geometry from :mod:`.geometry` and room for the
+hand from :mod:`.hand`), plan -> TaskPlan checked by the primitive registry's dry run
+(:mod:`.planner`); feedback on a plan changes its goal (:mod:`.feedback`). An LLM can fill
 the goal instead (:func:`goal_json_schema`, :func:`plan_from_goal`: the LLM+P pattern).
 Importing this package is light; unified-planning is imported on the first plan.
 """
 
+from leracs.planning.offline.feedback import revise_goal
 from leracs.planning.offline.geometry import markers_from_layout
 from leracs.planning.offline.goals import (
     Goal,
@@ -20,16 +22,20 @@ from leracs.planning.offline.language import Understanding, interpret
 from leracs.planning.offline.planner import (
     OfflinePlanError,
     SymbolicPlanner,
+    UnseenMarkerError,
     plan_calls,
     plan_from_goal,
 )
+from leracs.planning.offline.repair import PlanHints
 
 __all__ = [
     "Goal",
     "GoalError",
     "OfflinePlanError",
+    "PlanHints",
     "SymbolicPlanner",
     "Understanding",
+    "UnseenMarkerError",
     "goal_json_schema",
     "goal_problems",
     "goal_response_format",
@@ -38,4 +44,5 @@ __all__ = [
     "parse_goal",
     "plan_calls",
     "plan_from_goal",
+    "revise_goal",
 ]

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 from leracs.planning.offline.lexicon import (
     COLOUR_WORDS,
+    COUNT_WORDS,
     DIRECTION_WORDS,
     FILLER_STARTS,
     IMPOSSIBLE_NOUNS,
@@ -51,6 +52,7 @@ class Clause:
     separate: bool = False
     top: NounPhrase | None = None  # "a tower with X on top"
     message: str = ""
+    towers: int | None = None  # "build two towers": how many (0: as many as the objects make)
 
 
 # ---- clauses ---------------------------------------------------------------------------
@@ -173,12 +175,29 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
     dest, sort, separate, _ = parse_destination(words, j)
     objects = [np] if np is not None else []
     top = None
+    towers = None
+    if verb == "stack" and dest is not None and dest.np is not None and dest.np.kind == "tower":
+        # "stack the blocks into two towers"
+        towers, dest = _count_of(dest.np.text.split(), dest.np.plural), None
     if verb == "stack" and dest is None:
         # "stack the blocks" / "stack them with the blue one on top"
         top = _on_top_phrase(words, j)
     return Clause(
-        "action", text, verb=verb, objects=objects, destination=dest, sort=sort, separate=separate, top=top
+        "action", text, verb=verb, objects=objects, destination=dest, sort=sort, separate=separate, top=top,
+        towers=towers,
     )
+
+
+def _count_of(words: list[str], plural: bool) -> int:
+    """How many towers the words before "tower(s)" ask for: "two" -> 2, "a" -> 1, plural -> 0 (as many as fit)."""
+    for word in reversed(words):
+        if word in ("a", "an", "one", "single"):
+            return 1
+        if word in COUNT_WORDS and word not in ("once", "twice", "thrice"):
+            return COUNT_WORDS[word]
+        if word.isdigit():
+            return int(word)
+    return 0 if plural else 1
 
 
 def _on_top_phrase(words: list[Token], start: int) -> NounPhrase | None:
@@ -199,9 +218,9 @@ def _build(words: list[Token], text: str) -> Clause:
         if mentions is not None and mentions.kind not in (None, "thing", "table"):
             return Clause("unknown", text, message=texts[0])
         return Clause("filler", text)
-    if any(t in ("two", "2", "three", "3", "towers") for t in texts[1:4]):
-        return Clause("unknown", text, message="build several towers")
-    k = texts.index("tower") + 1 if "tower" in texts else 2
+    head = next(i for i, t in enumerate(texts) if t in ("tower", "stack", "pile"))
+    towers = _count_of(texts[max(1, head - 2):head], words[head].plural)
+    k = head + 1
     objects: list[NounPhrase] = []
     top: NounPhrase | None = None
     dest: Destination | None = None
@@ -229,6 +248,6 @@ def _build(words: list[Token], text: str) -> Clause:
         k += 1
     if top is not None and dest is None and not objects:
         return Clause("action", text, verb="stack", objects=[], destination=None, top=top)
-    return Clause("action", text, verb="stack", objects=objects, destination=dest, top=top)
+    return Clause("action", text, verb="stack", objects=objects, destination=dest, top=top, towers=towers)
 
 

@@ -7,7 +7,10 @@ stores them: an object's marker is its top centre, a container's marker lies on 
 Pushes move an object 5 cm per direction, so a push path is a walk on a 5 cm lattice
 anchored at the object's start; :func:`plan_push` finds the shortest walk (fewest pushes,
 then fewest turns) whose every push keeps the object and the pushing fingers clear of
-the other footprints and inside the reachable, visible part of the table.
+the other footprints and inside the reachable, visible part of the table. Footprints are
+per column: a tower is one, a case is as tall as its walls and what stands in it has its
+own (:meth:`PredictedWorld.footprints`); the hand's sizes are those of franky-sim's Franka
+hand collision mesh (see :mod:`.hand`).
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ from leracs.robot.markers import MarkerInfo, MarkerMap
 from leracs.robot.primitives import DIRECTION_VECTORS
 from leracs.scene.layout import (
     DEFAULT_SIZE_M,
+    FUSE_HOLDER_SLOT_FROM_MARKER_M,
     REACH_MAX_M,
     REACH_MIN_M,
     VISIBLE_AREA_M,
@@ -40,10 +44,10 @@ PUSH_MARGIN_M = 0.005
 #: points down with yaw 0 during a push), measured on the simulated Franka hand (m).
 FINGERS_HALF_M = (0.011, 0.027)
 #: Half extents (x, y) of the hand body above the fingers while pushing (m).
-HAND_HALF_M = (0.032, 0.106)
+HAND_HALF_M = (0.0235, 0.1003)
 #: Height of the hand body's underside above the table while pushing (m): anything
 #: taller (a rectangle standing up, a tower, a rectangle in a case) must clear the hand.
-HAND_BOTTOM_Z_M = 0.052
+HAND_BOTTOM_Z_M = 0.055
 #: Spacing of the collision samples along one push (m).
 SAMPLE_STEP_M = 0.01
 _MOTION = MotionConfig()
@@ -95,6 +99,22 @@ class Footprint:
         hx = self.half_m[0] + half_m[0] * c + half_m[1] * s
         hy = self.half_m[1] + half_m[0] * s + half_m[1] * c
         return Footprint(self.centre_m, (hx, hy), self.yaw_rad, self.height_m)
+
+    def overlaps(self, other: Footprint, margin_m: float = 0.0) -> bool:
+        """True when the two rectangles come closer than *margin_m* (separating axes: exact
+        for overlap, and the gap measured along the rectangles' own axes)."""
+        delta = other.centre_m - self.centre_m
+        a, b = self._axes(), other._axes()
+        for axis in (*a, *b):
+            reach = sum(h * abs(float(u @ axis)) for h, u in zip(self.half_m, a, strict=True))
+            reach += sum(h * abs(float(u @ axis)) for h, u in zip(other.half_m, b, strict=True))
+            if abs(float(delta @ axis)) >= reach + margin_m:
+                return False
+        return True
+
+    def _axes(self) -> tuple[np.ndarray, np.ndarray]:
+        c, s = math.cos(self.yaw_rad), math.sin(self.yaw_rad)
+        return np.array([c, s]), np.array([-s, c])
 
     def distance_m(self, point_m: np.ndarray) -> float:
         """Distance from *point_m* (2,) to the rectangle (0 inside)."""
@@ -169,18 +189,7 @@ class PredictedWorld:
         item = self.markers.get(held)
         if goal is None or item is None:
             return
-        xy = goal.position_m[:2].copy()
-        if goal.is_container:
-            taken = [k for k in self.contents(target) if k != held]
-            if taken and size_of(goal)[0] > 0.1:
-                yaw = goal.yaw_rad
-                axis = np.array([math.cos(yaw), math.sin(yaw)])
-                first = self.markers[taken[0]].position_m[:2]
-                side = -1.0 if float(np.dot(first - xy, axis)) > 0 else 1.0
-                xy = xy + side * _MOTION.case_slot_offset_m * axis
-            bottom = float(goal.position_m[2])
-        else:
-            bottom = goal.top_z_m
+        xy, bottom = placement_m(goal, [self.markers[k] for k in self.contents(target) if k != held])
         self.markers[held] = item.moved_to(np.array([xy[0], xy[1], bottom + item.height_m]))
         self.support[held] = target
 
@@ -201,21 +210,64 @@ class PredictedWorld:
             key = under
         return None
 
-    def obstacles(self, exclude: Iterable[str] = ()) -> list[Footprint]:
-        """Footprints standing on the table now, except *exclude*, each as tall as its column
-        (a case with a rectangle in it is as tall as the rectangle)."""
+    def column_base(self, marker_id: str) -> str | None:
+        """The lowest object of the column *marker_id* stands in: itself on the table or in
+        a container, or the object it is stacked on (None while it is in the hand)."""
+        seen: set[str] = set()
+        key = marker_id
+        while key not in seen:
+            seen.add(key)
+            under = self.support.get(key)
+            if under == "hand":
+                return None
+            if under is None or under not in self.markers or self.markers[under].is_container:
+                return key
+            key = under
+        return None
+
+    def footprints(self, exclude: Iterable[str] = ()) -> dict[str, Footprint]:
+        """What stands where, by marker id of the column's lowest object: each container at
+        its wall height, each column on the table or in a container as tall as its top
+        (a tower is one footprint; a rectangle in a case is its own, inside the case's)."""
         skip = set(exclude)
         tops: dict[str, float] = {}
         for key, info in self.markers.items():
-            base = self.base_of(key)
+            if info.is_container:
+                continue
+            base = self.column_base(key)
             if base is not None:
-                top = size_of(info)[2] if base == key else info.top_z_m
-                tops[base] = max(tops.get(base, 0.0), top)
-        return [
-            Footprint.of(info, height_m=tops.get(key))
-            for key, info in self.markers.items()
-            if key not in skip and self.on_table(key)
-        ]
+                tops[base] = max(tops.get(base, 0.0), info.top_z_m)
+        out: dict[str, Footprint] = {}
+        for key, info in self.markers.items():
+            if key in skip:
+                continue
+            if info.is_container:
+                if self.support.get(key) is None:
+                    out[key] = Footprint.of(info)
+            elif key in tops:
+                out[key] = Footprint.of(info, height_m=tops[key])
+        return out
+
+    def obstacles(self, exclude: Iterable[str] = ()) -> list[Footprint]:
+        """Footprints standing on the table now, except *exclude* (see :meth:`footprints`)."""
+        return list(self.footprints(exclude).values())
+
+
+def placement_m(target: MarkerInfo, contents: Sequence[MarkerInfo] = ()) -> tuple[np.ndarray, float]:
+    """Where ``place`` puts an object on or into *target*: centre (2,) and the height of its
+    bottom (m), as the primitive does (a two-slot case fills the slot away from *contents*)."""
+    c, s = math.cos(target.yaw_rad), math.sin(target.yaw_rad)
+    along_x = np.array([c, s])
+    if target.kind is ObjectKind.FUSE_HOLDER:
+        dx, _, dz = FUSE_HOLDER_SLOT_FROM_MARKER_M
+        return target.position_m[:2] + dx * along_x, float(target.position_m[2]) + dz
+    if target.is_container:
+        side = -1.0
+        if contents:
+            first = contents[0].position_m[:2] - target.position_m[:2]
+            side = -1.0 if float(first @ along_x) > 0 else 1.0
+        return target.position_m[:2] + side * _MOTION.case_slot_offset_m * along_x, float(target.position_m[2])
+    return target.position_m[:2].copy(), target.top_z_m
 
 
 def predict(calls: Sequence[Call], markers: MarkerMap, held: str | None = None) -> PredictedWorld:
@@ -270,12 +322,8 @@ class PushSpace:
         self.start = np.asarray(start_m[:2], float)
         self.obstacles = list(obstacles)
         self.radius = footprint_radius_m(mover) + PUSH_MARGIN_M
-        half = 0.5 * size_of(mover)[0]
-        # The fingers start behind the object and stop short of its end position.
-        self.tool_back = half + _MOTION.tool_half_m + _MOTION.push_standoff_m
-        self.tool_ahead = PUSH_STEP_M - half - _MOTION.tool_half_m
-        self._fingers = [o.grown(FINGERS_HALF_M) for o in self.obstacles]
-        self._hand = [o.grown(HAND_HALF_M) for o in self.obstacles if o.height_m > HAND_BOTTOM_Z_M]
+        self.half = 0.5 * size_of(mover)[0]
+        self._tall = [o for o in self.obstacles if o.height_m > HAND_BOTTOM_Z_M]
         self.allowed = min(0.0, self._clearance(self.start, self.radius)) - 1e-6
         self._edges: dict[tuple[tuple[int, int], str], bool] = {}
 
@@ -284,10 +332,16 @@ class PushSpace:
             return math.inf
         return min(o.distance_m(point) for o in self.obstacles) - extra_m
 
-    def _tool_clear(self, point: np.ndarray) -> bool:
-        """True when the fingers and the hand at *point* keep the margin to every obstacle."""
-        return all(o.distance_m(point) >= PUSH_MARGIN_M for o in self._fingers) and all(
-            o.distance_m(point) >= PUSH_MARGIN_M for o in self._hand
+    def _tool_clear(self, start_m: np.ndarray, end_m: np.ndarray) -> bool:
+        """True when the fingers, and the hand above them, keep the margin to every obstacle
+        (to those taller than the hand's underside) while the TCP moves from *start_m* to
+        *end_m* along x or y: each sweeps a box."""
+        centre = 0.5 * (start_m + end_m)
+        dx, dy = (abs(float(v)) / 2 for v in end_m - start_m)
+        fingers = Footprint(centre, (FINGERS_HALF_M[0] + dx, FINGERS_HALF_M[1] + dy), 0.0)
+        hand = Footprint(centre, (HAND_HALF_M[0] + dx, HAND_HALF_M[1] + dy), 0.0)
+        return not any(fingers.overlaps(o, PUSH_MARGIN_M) for o in self.obstacles) and not any(
+            hand.overlaps(o, PUSH_MARGIN_M) for o in self._tall
         )
 
     def xy(self, node: tuple[int, int]) -> np.ndarray:
@@ -305,13 +359,17 @@ class PushSpace:
         b = a + PUSH_STEP_M * d
         if not _in_bounds(b):
             return False
-        tool_start, tool_end = a - self.tool_back * d, a + self.tool_ahead * d
-        if not REACH_MIN_M - 0.05 <= math.hypot(float(tool_start[0]), float(tool_start[1])) <= REACH_MAX_M + 0.05:
-            return False
-        stroke = float(np.linalg.norm(tool_end - tool_start))
-        tool_samples = max(1, math.ceil(stroke / SAMPLE_STEP_M))
-        if not all(self._tool_clear(tool_start + (k / tool_samples) * (tool_end - tool_start))
-                   for k in range(tool_samples + 1)):
+        # As the primitive: the fingers start behind the object and stop short of its end
+        # position; they are thin along x and wider along y.
+        tool = _MOTION.tool_half_m if abs(d[0]) > 0 else _MOTION.tool_half_finger_axis_m
+        tool_start = a - (self.half + tool + _MOTION.push_standoff_m) * d
+        tool_end = a + (PUSH_STEP_M - self.half - tool) * d
+        # The arm cannot push low down closer to its base than the reach ring (it was seen to
+        # fail at 28 cm).
+        for tool_xy in (tool_start, tool_end):
+            if not REACH_MIN_M <= math.hypot(float(tool_xy[0]), float(tool_xy[1])) <= REACH_MAX_M + 0.05:
+                return False
+        if not self._tool_clear(tool_start, tool_end):
             return False
         samples = max(1, math.ceil(PUSH_STEP_M / SAMPLE_STEP_M))
         return all(

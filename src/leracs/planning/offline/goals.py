@@ -136,6 +136,20 @@ class PushToward(_Literal):
     fraction: float = Field(gt=0.0, le=1.0)
 
 
+class Beside(_Literal):
+    """The object is pushed to stand next to the target (on *side* of it: forward,
+    backward, left or right in the robot base frame; any side when None), a few cm apart.
+
+    Pushes move 5 cm each, so the gap between the two is 0.5 to 5.5 cm and the object
+    ends within 2.5 cm of the target's centre line on that side.
+    """
+
+    type: Literal["beside"] = "beside"
+    object: Ids
+    target: Ids
+    side: Direction | None = None
+
+
 class DrawerOpen(_Literal):
     """The fuse holder (a drawer) is open."""
 
@@ -144,12 +158,12 @@ class DrawerOpen(_Literal):
 
 
 GoalLiteral = Annotated[
-    HandOver | Hold | Inside | OnTop | OnTable | AtPositionOf | Push | PushToward | DrawerOpen,
+    HandOver | Hold | Inside | OnTop | OnTable | AtPositionOf | Push | PushToward | Beside | DrawerOpen,
     Field(discriminator="type"),
 ]
 #: Literals the robot realises by pushing, in the goal's order.
-PUSH_LITERALS = (AtPositionOf, Push, PushToward)
-PushLiteral = AtPositionOf | Push | PushToward
+PUSH_LITERALS = (AtPositionOf, Push, PushToward, Beside)
+PushLiteral = AtPositionOf | Push | PushToward | Beside
 #: Literals that end the plan with the object in the hand.
 TERMINAL_LITERALS = (HandOver, Hold)
 
@@ -166,7 +180,7 @@ class Goal(BaseModel):
         default_factory=list,
         description=(
             "groups of object marker ids: those of a group that the goal puts into containers "
-            "must end in different containers"
+            "must end in different containers, and those it stacks onto objects on different towers"
         ),
     )
     summary: str = Field(default="", description="the instruction in a few words")
@@ -218,7 +232,7 @@ def goal_json_schema() -> dict[str, Any]:
     return schema
 
 
-_LITERAL_MODELS = (HandOver, Hold, Inside, OnTop, OnTable, AtPositionOf, Push, PushToward, DrawerOpen)
+_LITERAL_MODELS = (HandOver, Hold, Inside, OnTop, OnTable, AtPositionOf, Push, PushToward, Beside, DrawerOpen)
 
 
 def goal_response_format() -> dict[str, Any]:

@@ -18,6 +18,8 @@ from dataclasses import dataclass, field
 from leracs.planning.offline.clauses import Clause, classify, split_clauses
 from leracs.planning.offline.goals import (
     AtPositionOf,
+    Beside,
+    Direction,
     DrawerOpen,
     Goal,
     GoalLiteral,
@@ -41,11 +43,13 @@ from leracs.planning.offline.references import (
     Reference,
     Role,
     describe_id,
+    list_objects,
     resolve,
 )
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
 
+_SIDES: dict[str, Direction] = {"forward": "forward", "backward": "backward", "left": "left", "right": "right"}
 CAPABILITIES = (
     "I can hand objects over, put them into cases or fuse holders, stack them, push them "
     "5 cm at a time, and open fuse holders"
@@ -71,6 +75,8 @@ class _Context:
     understanding: Understanding = field(default_factory=lambda: Understanding(Goal()))
     literals: list[GoalLiteral] = field(default_factory=list)
     separate: list[list[str]] = field(default_factory=list)
+    #: Literals that repeat on purpose (one per tower of "two towers"): kept by _tidy.
+    repeated: set[int] = field(default_factory=set)
 
     def ask(self, text: str) -> None:
         if text not in self.understanding.questions:
@@ -154,7 +160,7 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
             ctx.ask(f"what should I do with \"{clause.text}\"? {CAPABILITIES}")
     _finish_picks(ctx)
     und = ctx.understanding
-    literals = [] if und.questions else _tidy(ctx.literals)
+    literals = [] if und.questions else _tidy(ctx.literals, ctx.repeated)
     und.goal = Goal(literals=literals, separate=[] if und.questions else ctx.separate)
     if not literals and not und.questions:
         if und.refusals:
@@ -221,7 +227,7 @@ def _act(ctx: _Context, clause: Clause) -> None:
             f"should I push it (\"{clause.text}\")? I can only move objects sideways by pushing them 5 cm at a time"
         )
         return
-    if kind in (Dest.AT_POSITION, Dest.TOWARD, Dest.DIRECTIONS):
+    if kind in (Dest.AT_POSITION, Dest.TOWARD, Dest.DIRECTIONS, Dest.BESIDE):
         _push(ctx, clause)
         return
     if verb == "push":
@@ -236,7 +242,7 @@ def _act(ctx: _Context, clause: Clause) -> None:
     if kind is Dest.INSIDE or clause.sort or clause.separate:
         _inside(ctx, clause)
         return
-    if kind is Dest.ON or (verb == "stack" and (clause.top is not None or clause.objects)):
+    if kind is Dest.ON or verb == "stack":
         _stack(ctx, clause)
         return
     if kind is Dest.UNCLEAR:
@@ -401,13 +407,7 @@ def _stack(ctx: _Context, clause: Clause) -> None:
         ctx.literals.append(OnTop(object=top.ids, support=sorted(set(bases), key=bases.index)))
         return
     if dest is None or dest.np is None:
-        slots = _objects(ctx, clause, Role.ITEM)
-        flat = [ids[0] for ids in slots if len(ids) == 1]
-        if len(flat) < 2:
-            ctx.ask(f"what should I stack on what (\"{clause.text}\")?")
-            return
-        for lower, upper in itertools.pairwise(flat):
-            ctx.literals.append(OnTop(object=[upper], support=[lower]))
+        _towers(ctx, clause, 1 if clause.towers is None else clause.towers)
         return
     slots = _objects(ctx, clause, Role.ITEM)
     if not slots:
@@ -417,10 +417,98 @@ def _stack(ctx: _Context, clause: Clause) -> None:
     if not support.ok:
         return
     _mention(ctx, support)
-    if len(slots) > 1:
+    if len(slots) == 1:
+        ctx.literals.append(OnTop(object=slots[0], support=support.ids))
+        return
+    if any(len(ids) > 1 for ids in slots):
         ctx.ask("I can put only one object on top of another; which one should go on top?")
         return
-    ctx.literals.append(OnTop(object=slots[0], support=support.ids))
+    items = [ids[0] for ids in slots]
+    if support.mode is Mode.ALL and len(support.ids) > 1:
+        # "put the cubes on the rectangles": each on one of them, each on its own
+        if len(items) > len(support.ids):
+            ctx.ask(
+                f"I have {len(support.ids)} objects to stack {len(items)} on; which should go on top of which?"
+            )
+            return
+        for item in items:
+            ctx.literals.append(OnTop(object=[item], support=list(support.ids)))
+            ctx.repeated.add(id(ctx.literals[-1]))
+        ctx.separate.append(items)
+        return
+    # "put the red and the blue cube on the yellow rectangle": a tower on it, in the order named
+    lower = support.ids
+    for item in items:
+        ctx.literals.append(OnTop(object=[item], support=list(lower)))
+        lower = [item]
+
+
+def _stackable(ctx: _Context, count: int) -> list[str]:
+    """The blocks to build *count* towers from when none are named: the cubes, or, when
+    they are too few, every cube and rectangle (the thesis's "blocks" include both)."""
+    env = ctx.environment
+    cubes = [o.marker_id for o in env.objects if o.marker_id is not None and o.kind == "cube"]
+    if len(cubes) >= 2 * max(count, 1):
+        return cubes
+    return [o.marker_id for o in env.objects if o.marker_id is not None and o.kind in ("cube", "rectangle")]
+
+
+def _towers(ctx: _Context, clause: Clause, count: int) -> None:
+    """Towers from the clause's objects: *count* of them (0: as many as the objects make).
+
+    One tower of named objects is stacked in the order named (the first at the bottom);
+    otherwise taller objects go at the bottom. Two objects per tower leave the planner
+    free to pair them (the cheapest way, a cube on a rectangle before a rectangle on a cube).
+    """
+    env = ctx.environment
+    named = len(clause.objects) > 1 and all(np.quantifier is None and not np.plural for np in clause.objects)
+    if clause.objects:
+        slots = _objects(ctx, clause, Role.ITEM)
+        if not slots:
+            return
+        if any(len(ids) > 1 for ids in slots) and len(slots) > 1:
+            ctx.ask(f"which objects should I stack (\"{clause.text}\")? Please name them")
+            return
+        pool = [m for ids in slots for m in ids]
+        loose = all(np.kind == "cube" and np.plural and not np.colours for np in clause.objects)
+        if loose and len(pool) < 2 * max(count, 1):
+            pool = _stackable(ctx, count)  # "two towers from the blocks": rectangles count as blocks
+    else:
+        pool = _stackable(ctx, count)
+        ctx.mentions.append(list(pool))
+    count = count or len(pool) // 2
+    names = list_objects(pool, env, "and")
+    if len(pool) < 2:
+        ctx.ask(f"a tower needs two objects, and I have only {names or 'none'} to stack")
+        return
+    if len(pool) < 2 * count:
+        ctx.ask(
+            f"{len(pool)} objects make at most {len(pool) // 2} tower{'s' if len(pool) >= 4 else ''} "
+            f"of two ({names}); how many towers should I build?"
+        )
+        return
+    if len(pool) == 2 * count and not (named and count == 1):
+        for _ in range(count):
+            ctx.literals.append(OnTop(object=list(pool), support=list(pool)))
+            ctx.repeated.add(id(ctx.literals[-1]))
+        if count > 1:
+            ctx.separate.append(list(pool))
+        return
+    order = pool if named else sorted(pool, key=lambda m: -_height_m(ctx, m))
+    columns: list[list[str]] = [[m] for m in order[:count]]
+    for index, item in enumerate(order[count:]):
+        columns[index % count].append(item)
+    for column in columns:
+        for lower, upper in itertools.pairwise(column):
+            ctx.literals.append(OnTop(object=[upper], support=[lower]))
+
+
+def _height_m(ctx: _Context, marker_id: str) -> float:
+    """How tall the object is (m): from the marker map, else by kind."""
+    if ctx.markers is not None and marker_id in ctx.markers:
+        return ctx.markers[marker_id].height_m
+    entity = ctx.environment.by_marker(marker_id)
+    return 0.09 if entity is not None and entity.kind == "rectangle" else 0.045
 
 
 def _on_table(ctx: _Context, clause: Clause) -> None:
@@ -431,7 +519,7 @@ def _on_table(ctx: _Context, clause: Clause) -> None:
 def _push(ctx: _Context, clause: Clause) -> None:
     dest = clause.destination
     assert dest is not None
-    slots = _objects(ctx, clause, Role.ITEM, allow_many=dest.kind is Dest.DIRECTIONS)
+    slots = _objects(ctx, clause, Role.ITEM, allow_many=dest.kind in (Dest.DIRECTIONS, Dest.BESIDE))
     if not slots:
         return
     if dest.kind is Dest.DIRECTIONS:
@@ -443,6 +531,13 @@ def _push(ctx: _Context, clause: Clause) -> None:
     if not target.ok:
         return
     _mention(ctx, target)
+    if dest.kind is Dest.BESIDE:
+        if clause.verb != "push":
+            ctx.note(["I move it there by pushing: I can only move objects along the table in 5 cm pushes"])
+        side = _SIDES.get(dest.side or "")
+        for ids in slots:
+            ctx.literals.append(Beside(object=ids, target=target.ids, side=side))
+        return
     if dest.kind is Dest.TOWARD:
         if dest.fraction is None:
             ctx.ask(
@@ -507,9 +602,9 @@ def _finish_picks(ctx: _Context) -> None:
     ctx.literals = kept
 
 
-def _tidy(literals: list[GoalLiteral]) -> list[GoalLiteral]:
+def _tidy(literals: list[GoalLiteral], repeated: set[int]) -> list[GoalLiteral]:
     out: list[GoalLiteral] = []
     for literal in literals:
-        if literal not in out:
+        if literal not in out or id(literal) in repeated:
             out.append(literal)
     return out

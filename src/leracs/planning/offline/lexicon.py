@@ -169,7 +169,8 @@ _KEEP = {
     "given", "taken", "lifted", "holds", "holding", "stood", "positioned", "cubes", "blocks",
     "things", "objects", "items", "pieces", "times", "time", "tome", "come", "cone", "code",
     "towards", "toward", "onwards", "upwards", "downwards", "afterwards", "inwards", "words",
-    "forwards", "backwards", "sideways", "halfway", "anyway", "always", "away", "today",
+    "forwards", "backwards", "sideways", "halfway", "anyway", "always", "away", "today", "from",
+    "form", "next", "alongside",
 }
 #: Frequent misspellings difflib cannot fix safely (too short, or too far).
 TYPOS = {

@@ -7,7 +7,9 @@ empty holder starts at ``room_one``); counting levels instead of naming slots ke
 search free of symmetric states. The actions mirror the primitive registry's
 preconditions and effects (:mod:`leracs.robot.primitives`): picking needs a free hand and
 nothing on top; placing needs a held object and a clear support or room in a container
-that accepts it (a fuse holder only once opened); ``hand_over`` ends the plan. Each action becomes the
+that accepts it (a fuse holder only once opened); ``hand_over`` ends the plan. A problem may
+add :class:`Constraints` (what must move before an object is picked or something is put
+somewhere, which objects stay out of containers). Each action becomes the
 thesis's primitive pattern (``move_to_marker``, ``grasp("open")``, ``pick`` ...) in
 :mod:`leracs.planning.offline.planner`.
 
@@ -54,6 +56,36 @@ class Step:
 ATOM_NAMES = ("inside", "on", "on_table", "clear", "holding", "handed", "open")
 
 
+@dataclass(frozen=True)
+class Constraints:
+    """What must have moved before the hand can go somewhere, by marker id: ``pick[x]``
+    lists what must be picked up before *x* is picked, ``place[t]`` what must be picked up
+    before anything is put onto or into *t* (tall neighbours in the hand's way).
+    ``moved`` lists what was picked earlier in the plan (those conditions hold already);
+    ``stack_only`` items may go onto other items but into no container, ``extra`` names
+    objects to add to the problem (somewhere to put them), and ``hidden`` objects (the
+    robot does not see their markers) are never used as somewhere to put things."""
+
+    pick: dict[str, frozenset[str]] = field(default_factory=dict)
+    place: dict[str, frozenset[str]] = field(default_factory=dict)
+    moved: frozenset[str] = frozenset()
+    stack_only: frozenset[str] = frozenset()
+    extra: frozenset[str] = frozenset()
+    hidden: frozenset[str] = frozenset()
+
+    def ids(self) -> list[str]:
+        """Every marker id the order names (all must be in the problem)."""
+        out: dict[str, None] = dict.fromkeys(sorted(self.stack_only | self.extra))
+        for table in (self.pick, self.place):
+            for key, blockers in table.items():
+                out[key] = None
+                out.update(dict.fromkeys(sorted(blockers)))
+        return list(out)
+
+    def __bool__(self) -> bool:
+        return bool(self.pick or self.place or self.stack_only)
+
+
 @dataclass
 class Scope:
     """The marker ids a problem plans over: items and containers."""
@@ -62,7 +94,9 @@ class Scope:
     containers: list[str] = field(default_factory=list)
 
 
-def scope_for(environment: Environment, goal_ids: list[str], spare_containers: bool = True) -> Scope:
+def scope_for(
+    environment: Environment, goal_ids: list[str], spare_containers: bool = True, hidden: frozenset[str] = frozenset()
+) -> Scope:
     """Cut the problem to the goal's objects and what blocks them.
 
     Items: the goal's items, whatever stands on them or in the goal's containers
@@ -106,7 +140,7 @@ def scope_for(environment: Environment, goal_ids: list[str], spare_containers: b
     if spare_containers and items:
         for marker_id, entity in by_id.items():
             room = capacity(entity)
-            if room is None or marker_id in containers:
+            if room is None or marker_id in containers or marker_id in hidden:
                 continue
             if sum(1 for under in support.values() if under == marker_id) < room:
                 containers[marker_id] = None
@@ -171,6 +205,13 @@ class _Domain:
             "open": ups.Fluent("open", b, c=box),
             "handed": ups.Fluent("handed", b, x=item),
             "active": ups.Fluent("active", b),
+            # ordering: an item may be picked (free), a container or support placed into
+            # or onto (reach_in, reach_on), once what blocks the hand there has moved
+            "moved": ups.Fluent("moved", b, x=item),
+            "free": ups.Fluent("free", b, x=item),
+            "reach_in": ups.Fluent("reach_in", b, c=box),
+            "reach_on": ups.Fluent("reach_on", b, x=item),
+            "boxable": ups.Fluent("boxable", b, x=item),
         }
         self.fluents = f
         self.actions = self._actions(ups, f, item, box)
@@ -191,7 +232,9 @@ class _Domain:
             action.add_precondition(f["active"]())
             action.add_precondition(f["hand_free"]())
             action.add_precondition(f["clear"](x))
+            action.add_precondition(f["free"](x))
             action.add_effect(f["holding"](x), True)
+            action.add_effect(f["moved"](x), True)
             action.add_effect(f["hand_free"](), False)
             action.add_effect(f["down"](x), False)
 
@@ -230,6 +273,8 @@ class _Domain:
             place_in = ups.InstantaneousAction(f"place_in_{index}", x=item, c=box)
             x, c = place_in.parameter("x"), place_in.parameter("c")
             release(place_in, x)
+            place_in.add_precondition(f["reach_in"](c))
+            place_in.add_precondition(f["boxable"](x))
             place_in.add_precondition(f["accepts"](c))
             place_in.add_precondition(f[after](c))
             place_in.add_effect(f[after](c), False)
@@ -240,6 +285,7 @@ class _Domain:
         place_on = ups.InstantaneousAction("place_on", x=item, y=item)
         x, y = place_on.parameter("x"), place_on.parameter("y")
         release(place_on, x)
+        place_on.add_precondition(f["reach_on"](y))
         place_on.add_precondition(f["clear"](y))
         place_on.add_precondition(f["down"](y))
         place_on.add_effect(f["on"](x, y), True)
@@ -263,14 +309,49 @@ class _Domain:
         return [pick_table, pick_from, *boxed, place_on, open_drawer, hand_over]
 
 
+def _add_order(problem: Any, domain: _Domain, order: Constraints, items: dict[str, Any], boxes: dict[str, Any]) -> None:
+    """Initial values of the ordering fluents, and one bookkeeping action per condition of
+    *order* (it makes the pick or place possible once the blockers have moved)."""
+    ups, f = domain.ups, domain.fluents
+    init = problem.set_initial_value
+    for marker_id, obj in items.items():
+        init(f["moved"](obj), marker_id in order.moved)
+        init(f["boxable"](obj), marker_id not in order.stack_only)
+    waits: list[tuple[str, Any, frozenset[str]]] = []
+    for marker_id, obj in items.items():
+        pick = order.pick.get(marker_id, frozenset()) - order.moved
+        place = order.place.get(marker_id, frozenset()) - order.moved
+        init(f["free"](obj), not pick)
+        init(f["reach_on"](obj), not place)
+        if pick:
+            waits.append((f"unblock_pick_m{marker_id}", f["free"](obj), pick))
+        if place:
+            waits.append((f"unblock_on_m{marker_id}", f["reach_on"](obj), place))
+    for marker_id, obj in boxes.items():
+        place = order.place.get(marker_id, frozenset()) - order.moved
+        init(f["reach_in"](obj), not place)
+        if place:
+            waits.append((f"unblock_in_m{marker_id}", f["reach_in"](obj), place))
+    for name, effect, blockers in waits:
+        action = ups.InstantaneousAction(name)
+        for blocker in sorted(blockers):
+            if blocker not in items:
+                raise SymbolicPlanningError(f"the order names marker {blocker}, which is not an item of the problem")
+            action.add_precondition(f["moved"](items[blocker]))
+        action.add_effect(effect, True)
+        problem.add_action(action)
+
+
 def warm_up() -> None:
     """Import unified-planning and create the engine now (about a second, once per process)."""
     _Domain.get()
 
 
-def solve(environment: Environment, goals: list[Atom], scope: Scope) -> list[Step] | None:
-    """A plan reaching every goal atom from *environment*, over the objects in *scope*;
-    None when there is none."""
+def solve(
+    environment: Environment, goals: list[Atom], scope: Scope, order: Constraints | None = None
+) -> list[Step] | None:
+    """A plan reaching every goal atom from *environment*, over the objects in *scope*,
+    keeping *order*; None when there is none."""
     for atom in goals:
         if atom.name not in ATOM_NAMES:
             raise SymbolicPlanningError(f"unknown goal atom {atom.name}; known: {', '.join(ATOM_NAMES)}")
@@ -306,6 +387,7 @@ def solve(environment: Environment, goals: list[Atom], scope: Scope) -> list[Ste
         if not any(other == marker_id for other in support.values()):
             init(f["clear"](obj), True)
     init(f["hand_free"](), hand_free)
+    _add_order(problem, domain, order or Constraints(), items, boxes)
     for marker_id, obj in boxes.items():
         entity = by_id[marker_id]
         room = capacity(entity) or 0

@@ -32,6 +32,7 @@ class Dest(StrEnum):
     DIRECTIONS = "directions"
     TO_USER = "to_user"
     TABLE_PLACE = "table_place"
+    BESIDE = "beside"
     UNCLEAR = "unclear"
 
 
@@ -42,6 +43,7 @@ class Destination:
     directions: list[str] = field(default_factory=list)
     fraction: float | None = None
     text: str = ""
+    side: str | None = None  # BESIDE: forward, backward, left, right (robot base frame) or any
 
 
 _DETERMINERS = {"the", "this", "that", "these", "those", "my", "your", "our", "its", "their"}
@@ -106,6 +108,9 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             content = True
             i += 1
             if nxt in ("and", "or") and i + 1 < n and tokens[i + 1].text in COLOUR_WORDS:
+                # "the red and blue block": both of them; "the red or blue block": either
+                if np.quantifier is None:
+                    np.quantifier = Mode.ALL if nxt == "and" else Mode.ANY
                 i += 1
             continue
         if w in KIND_ADJECTIVES and nxt in KIND_WORDS:
@@ -234,6 +239,44 @@ def _colour_phrase(tokens: list[Token], i: int) -> int:
     return i
 
 
+_NEAR_WORDS = {"beside", "besides", "alongside", "near"}
+_SIDE_WORDS = {"left": "left", "right": "right", "front": "forward", "back": "backward"}
+
+
+def beside_at(tokens: list[Token], i: int) -> tuple[Destination | None, int]:
+    """A place next to an object at *i* ("next to the blue cube", "in front of it", "behind
+    the red case", "to the left of the blue cube"), and the index after it."""
+    texts = [t.text for t in tokens]
+    n = len(texts)
+
+    def at(k: int) -> str:
+        return texts[k] if 0 <= k < n else ""
+
+    side: str | None = None
+    j: int | None = None
+    w = at(i)
+    if w in ("next", "close") and at(i + 1) == "to":
+        j = i + 2
+    elif w in _NEAR_WORDS:
+        j = i + 1
+    elif w == "behind":
+        side, j = "backward", i + 1
+    elif w == "in" and at(i + 1) in ("front", "back") and at(i + 2) == "of":
+        side, j = _SIDE_WORDS[at(i + 1)], i + 3
+    elif w in _SIDE_WORDS and at(i + 1) == "of" and w in ("left", "right"):
+        side, j = w, i + 2
+    elif w in ("to", "on", "at") and at(i + 1) == "the" and at(i + 2) in _SIDE_WORDS:
+        k = i + 3 + (at(i + 3) in ("side", "hand"))
+        if at(k) == "of":
+            side, j = _SIDE_WORDS[at(i + 2)], k + 1
+    if j is None:
+        return None, i
+    np, k = parse_np(tokens, j)
+    if np is None or np.kind == "table":
+        return None, i
+    return Destination(Dest.BESIDE, np, side=side, text=" ".join(texts[i:k])), k
+
+
 def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | None, bool, bool, int]:
     """The destination after the object: (destination, sort by colour, separate, index)."""
     sort = separate = False
@@ -273,6 +316,10 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
                 i = after
                 continue
             i += 1
+            continue
+        beside, after = beside_at(tokens, i)
+        if beside is not None:
+            dest, i = beside, after
             continue
         if w in ("in", "into", "inside", "within") or (w == "to" and nxt in _CONTAINER_START):
             if nxt == "place" and nxt2 == "of":

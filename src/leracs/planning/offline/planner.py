@@ -2,23 +2,32 @@
 
 1. :func:`~leracs.planning.offline.language.interpret` reads the instruction into a
    :class:`Goal` (or questions).
-2. Choices ("one of the blocks") are grounded: every combination is scored by a cheap
-   estimate (fewest moves, shortest carries, matching colours) and tried best first.
+2. Choices ("one of the blocks", "two towers") are grounded: every combination is scored
+   by a cheap estimate (fewest moves, shortest carries, matching colours, a cube on a
+   rectangle) and tried best first. Objects whose marker the robot does not see are left
+   out; a goal that needs one asks the user where it is.
 3. The symbolic part (into cases, onto objects, open drawers, hand over) is solved by
    pyperplan over the objects the goal involves (:mod:`pddl`); pushes are laid out on the
    5 cm lattice among the predicted footprints (:mod:`geometry`). To push X where Y stood,
    Y leaves first: into a case with room (or onto a free object), or, when Y is itself
    pushed later (a swap), pushed aside.
-4. The calls follow the thesis's pattern (``all_update()``, ``init_constraints()``,
+4. Every pick and place is checked for room to lower the hand (:mod:`hand`); where a tall
+   neighbour is in the way, the plan is made again (:mod:`repair`).
+5. The calls follow the thesis's pattern (``all_update()``, ``init_constraints()``,
    ``move_to_marker``, ``grasp("open")``, ``pick``, ``move_to_marker``, ``place`` ...,
    ``move_camera_state_low()``; a hand-over ends with ``hand_over()``) and are checked
    with the primitive registry's :func:`~leracs.robot.dryrun.dry_run`, whose final state
    is the plan's ``environment_after``.
+
+:class:`SymbolicPlanner` remembers each plan's goal, so that ``revise`` reads feedback as
+a change to it (:mod:`feedback`).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
@@ -26,11 +35,14 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from leracs.errors import LeracsError
-from leracs.planning.offline import geometry, pddl, wording
+from leracs.planning.offline import feedback as plan_feedback
+from leracs.planning.offline import geometry, hand, pddl, wording
+from leracs.planning.offline.facts import distance_between, hidden_ids, push_call, state_target
 from leracs.planning.offline.goals import (
     PUSH_LITERALS,
     TERMINAL_LITERALS,
     AtPositionOf,
+    Beside,
     DrawerOpen,
     Goal,
     GoalLiteral,
@@ -45,13 +57,14 @@ from leracs.planning.offline.goals import (
     goal_problems,
 )
 from leracs.planning.offline.language import Understanding, interpret
-from leracs.planning.offline.references import describe_id
+from leracs.planning.offline.references import describe, describe_id
+from leracs.planning.offline.repair import MAX_REPAIRS, PlanHints, Repair
 from leracs.planning.plan import TaskCohesion, TaskPlan
 from leracs.robot.calls import Call
 from leracs.robot.context import MotionConfig
 from leracs.robot.dryrun import dry_run
 from leracs.robot.markers import MarkerMap
-from leracs.robot.primitives import REGISTRY
+from leracs.robot.primitives import DIRECTION_VECTORS, REGISTRY
 from leracs.robot.symbolic import capacity
 from leracs.scene.entities import StateKind
 from leracs.scene.environment import Environment
@@ -64,12 +77,27 @@ class OfflinePlanError(LeracsError):
     """No plan reaches the goal; the message says why, in words for the user."""
 
 
+class UnseenMarkerError(OfflinePlanError):
+    """The goal needs an object whose marker the robot does not see; the message asks the user."""
+
+
+def unseen_question(marker_id: str, environment: Environment) -> str:
+    entity = environment.by_marker(marker_id)
+    what = f" ({describe(entity)})" if entity is not None else ""
+    return f"I cannot see marker {marker_id}{what}; move it into view or tell me where it is"
+
+
 HEAD = (Call("all_update"), Call("init_constraints"))
 LOW = Call("move_camera_state_low")
 #: Where the hand-over pose is on the table plane (m), for choosing the nearest object.
 HAND_OVER_XY_M = np.array(MotionConfig().hand_over[:2])
 #: At most this many groundings of a goal's choices are planned before giving up.
 MAX_GROUNDINGS = 12
+#: The cheapest this many groundings of each literal are combined (12: every way to pair
+#: four blocks into two towers)...
+OPTIONS_PER_LITERAL = 12
+#: ... and at most this many combinations looked at.
+MAX_COMBINATIONS = 20000
 #: At most this many ways of moving things out of the way are tried per grounding.
 MAX_MAKE_WAY = 3
 #: At most this many more objects are moved out of a push's way (into cases) when it is blocked.
@@ -89,18 +117,23 @@ class PlanResult:
 
 
 # ---- grounding -----------------------------------------------------------------------------
-def _state_target(environment: Environment, marker_id: str) -> str | None:
+def _height(marker_id: str, environment: Environment, markers: MarkerMap | None) -> float:
+    """How tall the object is (m): from the marker map, else by kind (for tower choices)."""
+    if markers is not None and marker_id in markers:
+        return markers[marker_id].height_m
     entity = environment.by_marker(marker_id)
-    state = environment.object_states.get(str(entity)) if entity is not None else None
-    if state is None or state.target is None:
-        return None
-    return state.target.marker_id
+    return 0.09 if entity is not None and entity.kind == "rectangle" else 0.045
 
 
-def _distance(markers: MarkerMap | None, a: str, b: str) -> float:
-    if markers is None or a not in markers or b not in markers:
+def _top_heavy(literal: GoalLiteral, environment: Environment, markers: MarkerMap | None) -> float:
+    """A small cost for stacking onto a shorter object (0.25) or one as tall (0.1): towers
+    are built as the thesis's, a cube on a rectangle."""
+    if not isinstance(literal, OnTop):
         return 0.0
-    return geometry.distance_m(markers[a], markers[b])
+    top, base = _height(literal.object[0], environment, markers), _height(literal.support[0], environment, markers)
+    if top > base + 1e-6:
+        return 0.25
+    return 0.1 if abs(top - base) <= 1e-6 else 0.0
 
 
 def _literal_cost(literal: GoalLiteral, environment: Environment, markers: MarkerMap | None) -> float:
@@ -108,23 +141,25 @@ def _literal_cost(literal: GoalLiteral, environment: Environment, markers: Marke
     if isinstance(literal, Inside | OnTop):
         x = literal.object[0]
         y = literal.container[0] if isinstance(literal, Inside) else literal.support[0]
-        if _state_target(environment, x) == y:
+        if state_target(environment, x) == y:
             return 0.0
         a, b = environment.by_marker(x), environment.by_marker(y)
         colour = 0.3 if a is not None and b is not None and a.colour != b.colour else 0.0
         blocked = 0.5 * sum(
             1
             for o in environment.objects
-            if o.marker_id not in (x, y) and _state_target(environment, o.marker_id or "") in (x, y)
+            if o.marker_id not in (x, y) and state_target(environment, o.marker_id or "") in (x, y)
         )
-        return 1.0 + _distance(markers, x, y) + colour + blocked
+        return 1.0 + distance_between(markers, x, y) + colour + blocked + _top_heavy(literal, environment, markers)
+    if isinstance(literal, Beside):
+        return 2.0 + distance_between(markers, literal.object[0], literal.target[0])
     if isinstance(literal, HandOver | Hold):
         x = literal.object[0]
         if markers is not None and x in markers:
             return 1.0 + float(np.linalg.norm(markers[x].position_m[:2] - HAND_OVER_XY_M))
         return 1.0
     if isinstance(literal, AtPositionOf | PushToward):
-        return 2.0 + _distance(markers, literal.object[0], literal.target[0])
+        return 2.0 + distance_between(markers, literal.object[0], literal.target[0])
     if isinstance(literal, DrawerOpen):
         holder = environment.by_marker(literal.holder[0])
         state = environment.state_of(holder) if holder is not None else None
@@ -136,25 +171,40 @@ def _single(literal: GoalLiteral, choice: dict[str, str]) -> GoalLiteral:
     return literal.model_copy(update={name: [choice[name]] for name in choice})
 
 
-def groundings(goal: Goal, environment: Environment, markers: MarkerMap | None) -> list[list[GoalLiteral]]:
-    """Every way to fix the goal's choices, cheapest first (at most a few hundred tried)."""
+def groundings(
+    goal: Goal, environment: Environment, markers: MarkerMap | None, hidden: frozenset[str] = frozenset()
+) -> list[list[GoalLiteral]]:
+    """Every way to fix the goal's choices, cheapest first (at most a few hundred tried);
+    objects in *hidden* (no marker seen) are left out, and a literal that needs one raises
+    :class:`UnseenMarkerError`."""
     per_literal: list[list[GoalLiteral]] = []
     for literal in goal.literals:
         slots = literal.slots()
         names = list(slots)
         options: list[tuple[float, GoalLiteral]] = []
+        unseen: list[str] = []
         for values in itertools.product(*(slots[n] for n in names)):
             if len(set(values)) < len(values):
                 continue  # "one of the blocks on the other block": not the same one
+            if hidden & set(values):
+                unseen += [v for v in values if v in hidden and v not in unseen]
+                continue
             single = _single(literal, dict(zip(names, values, strict=True)))
             options.append((_literal_cost(single, environment, markers), single))
         options.sort(key=lambda item: item[0])
+        if not options and unseen:
+            raise UnseenMarkerError(unseen_question(unseen[0], environment))
         if not options:
             return []
-        per_literal.append([lit for _, lit in options[:6]])
+        per_literal.append([lit for _, lit in options[:OPTIONS_PER_LITERAL]])
+    chosen_twice = [len(per_literal[k]) > 1 for k in range(len(per_literal))]
     scored: list[tuple[float, int, list[GoalLiteral]]] = []
     for index, combo in enumerate(itertools.product(*per_literal)):
+        if index >= MAX_COMBINATIONS:
+            break
         chosen = list(combo)
+        if any(chosen_twice[k] and chosen[k] in chosen[:k] for k in range(len(chosen))):
+            continue  # two choices ("two towers") grounded the same way
         if not _consistent(chosen, goal, environment):
             continue
         cost = sum(_literal_cost(lit, environment, markers) for lit in chosen)
@@ -168,6 +218,7 @@ def groundings(goal: Goal, environment: Environment, markers: MarkerMap | None) 
 def _consistent(literals: list[GoalLiteral], goal: Goal, environment: Environment) -> bool:
     where: dict[str, str] = {}
     load: dict[str, int] = {}
+    carried: set[str] = set()
     for lit in literals:
         if isinstance(lit, Inside):
             x, c = lit.object[0], lit.container[0]
@@ -179,18 +230,44 @@ def _consistent(literals: list[GoalLiteral], goal: Goal, environment: Environmen
             x, y = lit.object[0], lit.support[0]
             if where.get(x, y) != y:
                 return False
+            if y in carried and where.get(x) != y:
+                return False  # one object on top of another, not two
             where[x] = y
+            carried.add(y)
     for container, count in load.items():
         entity = environment.by_marker(container)
         if entity is None or count > (capacity(entity) or 0):
             return False
+    bases = {x: _tower_base(x, where) for x in where}
+    if any(base is None for base in bases.values()):
+        return False  # a tower standing on itself
     for group in goal.separate:
-        boxes = [where[m] for m in group if m in where]
+        boxes = [where[m] for m in group if m in where and _is_container(where[m], environment)]
         if len(set(boxes)) < len(boxes):
+            return False
+        towers = [bases[m] for m in group if m in where and not _is_container(where[m], environment)]
+        if len(set(towers)) < len(towers):
             return False
     movers = [lit.object[0] for lit in literals if isinstance(lit, AtPositionOf)]
     targets = [lit.target[0] for lit in literals if isinstance(lit, AtPositionOf)]
     return len(set(movers)) == len(movers) and len(set(targets)) == len(targets)
+
+
+def _is_container(marker_id: str, environment: Environment) -> bool:
+    entity = environment.by_marker(marker_id)
+    return entity is not None and capacity(entity) is not None
+
+
+def _tower_base(marker_id: str, where: dict[str, str]) -> str | None:
+    """The object at the bottom of the tower *marker_id* ends in (None for a cycle)."""
+    seen = {marker_id}
+    key = where.get(marker_id)
+    while key is not None and key in where:
+        if key in seen:
+            return None
+        seen.add(key)
+        key = where[key]
+    return key
 
 
 # ---- the symbolic part ---------------------------------------------------------------------
@@ -233,29 +310,43 @@ def _calls(steps: Sequence[pddl.Step]) -> list[Call]:
     return out
 
 
-def _solve(environment: Environment, atoms: list[pddl.Atom]) -> list[Call] | None:
+def _solve(
+    environment: Environment, atoms: list[pddl.Atom], order: pddl.Constraints | None = None
+) -> list[Call] | None:
     if not atoms:
         return []
-    ids = [m for atom in atoms for m in atom.args]
-    steps = pddl.solve(environment, atoms, pddl.scope_for(environment, ids))
+    ids = [m for atom in atoms for m in atom.args] + (order.ids() if order else [])
+    hidden = order.hidden if order is not None else frozenset()
+    steps = pddl.solve(environment, atoms, pddl.scope_for(environment, ids, hidden=hidden), order)
     return None if steps is None else _calls(steps)
 
 
-def _solve_in_order(environment: Environment, literals: Sequence[GoalLiteral]) -> list[Call] | None:
+def _picked(calls: Sequence[Call]) -> frozenset[str]:
+    return frozenset(str(c.args[0]) for c in calls if c.name == "pick" and c.args)
+
+
+def _solve_in_order(
+    environment: Environment, literals: Sequence[GoalLiteral], order: pddl.Constraints | None = None
+) -> list[Call] | None:
     """Reach the literals in the order the user gave them ("open the holders, then place ...").
 
     Each literal is planned from where the plan so far ends, keeping the earlier ones; when
-    that runs into a dead end, the whole goal is planned at once instead.
+    that runs into a dead end, the whole goal is planned at once instead. With an *order*
+    (tall neighbours to move first) the whole goal is planned at once first: the planner
+    is free to choose which object goes first.
     """
-    if len(literals) < 2:
-        return _solve(environment, _atoms(literals))
+    if len(literals) < 2 or order:
+        whole = _solve(environment, _atoms(literals), order)
+        if whole is not None or len(literals) < 2:
+            return whole
     calls: list[Call] = []
     state = environment
     for count in range(1, len(literals) + 1):
         wanted = _atoms(literals[:count])
-        more = _solve(state, wanted)
+        now = None if order is None else dataclasses.replace(order, moved=order.moved | _picked(calls))
+        more = _solve(state, wanted, now)
         if more is None:
-            return _solve(environment, _atoms(literals))
+            return None if order else _solve(environment, _atoms(literals))
         if more:
             calls += more
             after = dry_run(calls, environment, REGISTRY).environment_after
@@ -269,14 +360,14 @@ def _why_not(literals: Sequence[GoalLiteral], environment: Environment) -> str:
     for lit in literals:
         if isinstance(lit, OnTable):
             x = lit.object[0]
-            if _state_target(environment, x) is not None or environment.held() == environment.by_marker(x):
+            if state_target(environment, x) is not None or environment.held() == environment.by_marker(x):
                 return (
                     f"I cannot put {describe_id(x, environment)} back on the table: I can only put "
                     "objects into cases or onto other objects"
                 )
         if isinstance(lit, PUSH_LITERALS):
             x = lit.object[0]
-            if _state_target(environment, x) is not None:
+            if state_target(environment, x) is not None:
                 return f"I can only push objects that stand on the table, and {describe_id(x, environment)} does not"
         if _solve(environment, _atoms([lit])) is None:
             return f"I cannot {wording.literal_in_words(lit, environment)}"
@@ -285,10 +376,6 @@ def _why_not(literals: Sequence[GoalLiteral], environment: Environment) -> str:
 
 
 # ---- pushes ---------------------------------------------------------------------------------
-def _push_call(x: str, directions: Sequence[str]) -> list[Call]:
-    return [Call("move_to_marker", (x,)), Call("grasp", ("open",)), Call("push", (x, tuple(directions)))]
-
-
 @dataclass
 class _PushContext:
     initial: MarkerMap
@@ -318,7 +405,18 @@ def _pushes(
     start = info.position_m[:2]
     space = geometry.PushSpace(info, start, world.obstacles(exclude=[x]))
     directions: tuple[str, ...] | None
-    if isinstance(lit, Push):
+    if isinstance(lit, Beside):
+        y = lit.target[0]
+        if y not in world.markers or world.column_base(y) is None:
+            ctx.reason = f"I do not know where {describe_id(y, env)} is (its marker was not seen)"
+            return None
+        path = _beside_path(space, world, x, y, lit.side)
+        if path is None:
+            side = wording.SIDE_WORDS.get(lit.side or "", "next to")
+            ctx.reason = f"I found no free way to push {describe_id(x, env)} {side} {describe_id(y, env)}"
+            return None
+        directions = path.directions
+    elif isinstance(lit, Push):
         directions = tuple(lit.directions) if space.walk(lit.directions) else None
         if directions is None:
             ctx.reason = (
@@ -353,11 +451,46 @@ def _pushes(
             return None
         directions = path.directions
     after = world.copy()
-    calls = _push_call(x, directions) if directions else []
+    calls = push_call(x, directions) if directions else []
     for call in calls:
         after.apply(call)
     rest = _pushes(literals, k + 1, after, ctx)
     return None if rest is None else calls + rest
+
+
+#: How many spots beside the target are searched for a push path.
+BESIDE_SPOTS = 8
+
+
+def _beside_path(
+    space: geometry.PushSpace, world: geometry.PredictedWorld, x: str, y: str, side: str | None
+) -> geometry.PushPath | None:
+    """The fewest pushes that leave *x* next to *y* (on *side*, or any side): a lattice spot
+    whose footprint clears *y*'s by the push margin, less than one push further away, and
+    within half a push of *y*'s centre line on that side."""
+    base = world.column_base(y)
+    assert base is not None
+    target = world.footprints().get(base) or geometry.Footprint.of(world.markers[y])
+    spots: list[tuple[int, np.ndarray]] = []
+    half = geometry.PUSH_STEP_M / 2
+    for name in [side] if side else list(DIRECTION_VECTORS):
+        d = DIRECTION_VECTORS[name]
+        c, s = abs(math.cos(target.yaw_rad)), abs(math.sin(target.yaw_rad))
+        reach = target.half_m[0] * (c * abs(d[0]) + s * abs(d[1])) + target.half_m[1] * (s * abs(d[0]) + c * abs(d[1]))
+        near = reach + space.radius + 1e-6
+        for i in range(-12, 13):
+            for j in range(-12, 13):
+                xy = space.xy((i, j))
+                rel = xy - target.centre_m
+                along, across = float(rel @ d), abs(float(rel[0] * d[1] - rel[1] * d[0]))
+                if near <= along < near + geometry.PUSH_STEP_M and across <= half + 1e-9:
+                    spots.append((abs(i) + abs(j), xy))
+    spots.sort(key=lambda item: item[0])
+    for _, xy in spots[:BESIDE_SPOTS]:
+        path = space.search(xy)
+        if path is not None:
+            return path
+    return None
 
 
 def _occupants(world: geometry.PredictedWorld, mover: str, spot_xy: np.ndarray) -> list[str]:
@@ -395,7 +528,7 @@ def _make_way(
     options.sort(key=lambda p: (len(p.directions), -float(np.linalg.norm(p.end_m - spot))))
     for option in options:
         moved = world.copy()
-        calls = _push_call(b, option.directions)
+        calls = push_call(b, option.directions)
         for call in calls:
             moved.apply(call)
         if _occupants(moved, literals[k].object[0], spot):
@@ -437,27 +570,27 @@ def _destinations(
     tops: list[tuple[float, GoalLiteral]] = []
     for entity in environment.objects:
         m = entity.marker_id
-        if m is None or m == y:
+        if m is None or m == y or m not in markers:
             continue
         room = capacity(entity)
-        taken = sum(1 for o in environment.objects if _state_target(environment, o.marker_id or "") == m)
+        taken = sum(1 for o in environment.objects if state_target(environment, o.marker_id or "") == m)
         if room is not None and entity.kind == "case":
             if taken + load.get(m, 0) < room:
-                boxes.append((_distance(markers, y, m), Inside(object=[y], container=[m])))
-        elif room is None and m not in involved and taken == 0 and _state_target(environment, m) is None:
+                boxes.append((distance_between(markers, y, m), Inside(object=[y], container=[m])))
+        elif room is None and m not in involved and taken == 0 and state_target(environment, m) is None:
             state = environment.state_of(entity)
             if state is not None and state.kind is StateKind.ON_SOMETHING and entity.kind in ("cube", "block"):
-                tops.append((_distance(markers, y, m), OnTop(object=[y], support=[m])))
+                tops.append((distance_between(markers, y, m), OnTop(object=[y], support=[m])))
     boxes.sort(key=lambda item: item[0])
     tops.sort(key=lambda item: item[0])
     return [lit for _, lit in boxes] + [lit for _, lit in tops]
 
 
 # ---- planning a grounded goal -------------------------------------------------------------------
-def plan_grounded(
-    literals: list[GoalLiteral], environment: Environment, markers: MarkerMap | None
+def _plan_once(
+    literals: list[GoalLiteral], environment: Environment, markers: MarkerMap | None, order: pddl.Constraints
 ) -> PlanResult:
-    """Calls reaching *literals* (one id per slot); raises :class:`OfflinePlanError`."""
+    """Calls reaching *literals* (one id per slot) keeping *order*; raises :class:`OfflinePlanError`."""
     terminal: list[GoalLiteral] = [lit for lit in literals if isinstance(lit, TERMINAL_LITERALS)]
     pushes: list[PushLiteral] = [lit for lit in literals if isinstance(lit, PUSH_LITERALS)]
     symbolic: list[GoalLiteral] = [lit for lit in literals if not isinstance(lit, TERMINAL_LITERALS + PUSH_LITERALS)]
@@ -465,7 +598,7 @@ def plan_grounded(
         names = " and ".join(describe_id(lit.slots()["object"][0], environment) for lit in terminal)
         raise OfflinePlanError(f"I can hold only one object at the end, not {names}")
     if not pushes:
-        calls = _solve_in_order(environment, symbolic + terminal)
+        calls = _solve_in_order(environment, symbolic + terminal, order)
         if calls is None:
             raise OfflinePlanError(_why_not(symbolic + terminal, environment))
         return PlanResult(_finish(list(HEAD) + calls), literals)
@@ -486,13 +619,13 @@ def plan_grounded(
             raise OfflinePlanError(
                 f"{describe_id(y, environment)} must move out of the way first, but no case has room for it"
             )
-        ctx = _PushContext(markers, environment)
+        tried: list[_PushContext] = []
         for index, make_way in enumerate(itertools.product(*options)):
             if index >= MAX_MAKE_WAY:
                 break
             extra = list(make_way)
             wanted: list[GoalLiteral] = [*symbolic, *extra, *pushes]
-            stage1 = _solve_in_order(environment, wanted)
+            stage1 = _solve_in_order(environment, wanted, order)
             if stage1 is None:
                 reason = _why_not(wanted, environment)
                 continue
@@ -502,29 +635,69 @@ def plan_grounded(
             push_calls = _pushes(pushes, 0, world, ctx)
             if push_calls is None:
                 reason = ctx.reason
+                tried.append(ctx)
                 continue
             calls += push_calls
             notes = [_make_way_note(lit, environment) for lit in extra] + ctx.notes
             if terminal:
                 middle = dry_run(calls, environment, REGISTRY).environment_after
                 assert middle is not None
-                stage3 = _solve(middle, _atoms([*terminal, *wanted]))
+                later = dataclasses.replace(order, moved=order.moved | _picked(calls))
+                stage3 = _solve(middle, _atoms([*terminal, *wanted]), later)
                 if stage3 is None:
                     reason = _why_not(terminal, middle)
                     continue
                 calls += stage3
             return PlanResult(_finish(calls), literals, notes, extra)
-        blocker = _blocker(ctx, involved | set(out_of_way))
-        if blocker is None:
+        # The first way of making room that was tried is the preferred one: free its push.
+        more = next((b for c in tried if (b := _blockers(c, involved | set(out_of_way)))), [])
+        if not more:
             break
-        out_of_way.append(blocker)
+        out_of_way += more
     raise OfflinePlanError(reason or "I found no way to make room for the pushes")
 
 
-def _blocker(ctx: _PushContext, keep: set[str]) -> str | None:
-    """An object that, once out of the way, frees the push that found no way (nearest first)."""
+def plan_grounded(
+    literals: list[GoalLiteral], environment: Environment, markers: MarkerMap | None, hints: PlanHints | None = None
+) -> PlanResult:
+    """Calls reaching *literals* (one id per slot); raises :class:`OfflinePlanError`.
+
+    With a marker map, every pick and place is checked for room to lower the hand
+    (:mod:`.hand`); where a tall neighbour stands in the way, the plan is made again with
+    that neighbour moved first (when the goal moves it anyway), the object pushed clear
+    of it, or the neighbour moved out of the way, in that order of preference.
+    """
+    repair = Repair(literals, environment, markers, hints or PlanHints())
+    blocked: hand.Blocked | None = None
+    for _ in range(MAX_REPAIRS + 2):
+        try:
+            result = _plan_once(literals, environment, markers, repair.order())
+        except OfflinePlanError:
+            if repair.relax():
+                continue
+            raise
+        if markers is None:
+            return result
+        needed = [m for c in result.calls for m in c.args[:1] if isinstance(m, str) and m in repair.hidden]
+        if needed:
+            raise UnseenMarkerError(unseen_question(needed[0], environment))
+        calls = repair.with_pushes(result.calls)
+        blocked = hand.first_blocked(calls, markers, repair.held)
+        if blocked is None:
+            result.calls = calls
+            result.notes = repair.notes + result.notes
+            return result
+        if not repair.fix(blocked, calls, result.make_way):
+            break
+    assert blocked is not None
+    raise OfflinePlanError(repair.why(blocked))
+
+
+def _blockers(ctx: _PushContext, keep: set[str]) -> list[str]:
+    """Objects that, once out of the way, free the push that found no way: the nearest
+    one that does it alone, else the nearest pair (empty when neither helps)."""
     if ctx.blocked is None:
-        return None
+        return []
     mover, start, goal_xy, world = ctx.blocked
     info = world.markers[mover]
     line = goal_xy - start
@@ -534,16 +707,21 @@ def _blocker(ctx: _PushContext, keep: set[str]) -> str | None:
         t = float(np.clip(np.dot(p, line) / max(float(np.dot(line, line)), 1e-9), 0.0, 1.0))
         return float(np.linalg.norm(p - t * line))
 
-    candidates = [
-        key
-        for key, other in world.markers.items()
-        if key not in keep and key != mover and world.on_table(key) and other.kind is not None and other.kind.graspable
-    ]
-    for key in sorted(candidates, key=off_line):
-        space = geometry.PushSpace(info, start, world.obstacles(exclude=[mover, key]))
+    candidates = sorted(
+        (
+            key
+            for key, other in world.markers.items()
+            if key not in keep and key != mover and world.on_table(key) and other.kind is not None
+            and other.kind.graspable
+        ),
+        key=off_line,
+    )
+    tries = [[key] for key in candidates] + [list(pair) for pair in itertools.combinations(candidates[:3], 2)]
+    for moved in tries:
+        space = geometry.PushSpace(info, start, world.obstacles(exclude=[mover, *moved]))
         if space.search(goal_xy) is not None:
-            return key
-    return None
+            return moved
+    return []
 
 
 def _make_way_note(lit: GoalLiteral, environment: Environment) -> str:
@@ -560,20 +738,36 @@ def _finish(calls: list[Call]) -> list[Call]:
     return [*calls, LOW]
 
 
-def plan_calls(goal: Goal, environment: Environment, markers: MarkerMap | None = None) -> PlanResult:
-    """The cheapest grounding of *goal* that can be planned; raises :class:`OfflinePlanError`."""
+def plan_calls(
+    goal: Goal, environment: Environment, markers: MarkerMap | None = None, hints: PlanHints | None = None
+) -> PlanResult:
+    """The cheapest grounding of *goal* that can be planned; raises :class:`OfflinePlanError`.
+
+    A plan whose steps the *hints* say the user turned down gives way to the next grounding
+    that plans differently (when there is none, it is returned after all)."""
     problems = goal_problems(goal, environment)
     if problems:
         raise OfflinePlanError(problems[0])
-    options = groundings(goal, environment, markers)
+    options = groundings(goal, environment, markers, hidden_ids(environment, markers))
     if not options:
-        raise OfflinePlanError("the goal's choices contradict each other (same object twice, or no room)")
+        raise OfflinePlanError(
+            "I cannot do all of this together: it puts an object in two places, stacks objects on each "
+            "other in a circle, or needs more room than the cases have"
+        )
     first_error: OfflinePlanError | None = None
+    turned_down: PlanResult | None = None
+    avoid = hints.avoid if hints is not None else frozenset()
     for literals in options[:MAX_GROUNDINGS]:
         try:
-            return plan_grounded(literals, environment, markers)
+            result = plan_grounded(literals, environment, markers, hints)
         except OfflinePlanError as exc:
             first_error = first_error or exc
+            continue
+        if tuple(str(c) for c in result.calls) not in avoid:
+            return result
+        turned_down = turned_down or result
+    if turned_down is not None:
+        return turned_down
     assert first_error is not None
     raise first_error
 
@@ -629,12 +823,9 @@ def question_plan(environment: Environment, summary: str, question: str) -> Task
 
 
 def _sentence(parts: Sequence[str]) -> str:
-    """Parts joined into one sentence: "A; b; c." (a question keeps its question mark)."""
+    """Parts as sentences: "A. B? C." (each starts with a capital and ends with a stop)."""
     pieces = [p.strip() for p in parts if p.strip()]
-    if not pieces:
-        return ""
-    text = " ".join(p if p[-1] in ".?!" else p + "." for p in pieces)
-    return text[0].upper() + text[1:]
+    return " ".join((p[0].upper() + p[1:]) if p[-1] in ".?!" else (p[0].upper() + p[1:] + ".") for p in pieces)
 
 
 def plan_understanding(
@@ -642,13 +833,16 @@ def plan_understanding(
     environment: Environment,
     markers: MarkerMap | None = None,
     instruction: str = "",
+    hints: PlanHints | None = None,
 ) -> TaskPlan:
     """The TaskPlan for a parsed instruction: a verified plan, or a question."""
     if understanding.questions:
         return question_plan(environment, instruction.strip(), _sentence(understanding.questions))
     goal = understanding.goal
     try:
-        result = plan_calls(goal, environment, markers)
+        result = plan_calls(goal, environment, markers, hints)
+    except UnseenMarkerError as exc:
+        return question_plan(environment, instruction.strip() or goal.summary, _sentence([str(exc)]))
     except OfflinePlanError as exc:
         return question_plan(
             environment, instruction.strip() or goal.summary, _sentence([str(exc), *understanding.refusals])
@@ -673,21 +867,68 @@ def plan_from_goal(goal: Goal, environment: Environment, markers: MarkerMap | No
 
 
 class SymbolicPlanner:
-    """The offline planner, registered as ``symbolic``: no LLM, no network, no GPU."""
+    """The offline planner, registered as ``symbolic``: no LLM, no network, no GPU.
+
+    It remembers the goal of each plan it made (by the plan's content), so that
+    :meth:`revise` can read the user's feedback as a change to that goal.
+    """
 
     name = "symbolic"
+
+    def __init__(self) -> None:
+        self.memory = plan_feedback.GoalMemory()
 
     def plan(self, instruction: str, environment: Environment, markers: MarkerMap | None = None) -> TaskPlan:
         """A verified TaskPlan for *instruction*, or one whose ``question`` asks the user."""
         understanding = interpret(instruction, environment, markers)
-        return plan_understanding(understanding, environment, markers, instruction)
+        plan = plan_understanding(understanding, environment, markers, instruction)
+        self.memory.remember(plan, plan_feedback.Remembered(understanding.goal, instruction))
+        return plan
 
     def plan_goal(self, goal: Goal, environment: Environment, markers: MarkerMap | None = None) -> TaskPlan:
-        return plan_from_goal(goal, environment, markers)
+        plan = plan_from_goal(goal, environment, markers)
+        self.memory.remember(plan, plan_feedback.Remembered(goal, goal.summary))
+        return plan
+
+    def revise(
+        self, feedback: str, plan: TaskPlan | None, environment: Environment, markers: MarkerMap | None = None
+    ) -> TaskPlan:
+        """The plan changed by the user's *feedback* on *plan* (the previous one):
+        corrections change its goal (:func:`leracs.planning.offline.feedback.revise_goal`),
+        reported failures become hints, and the same steps are not proposed again when
+        another way exists. Without a previous plan the feedback is a new instruction."""
+        if plan is None:
+            return self.plan(feedback, environment, markers)
+        before = self.memory.recall(plan) or plan_feedback.goal_of(plan, environment, markers)
+        revision = plan_feedback.revise_goal(
+            feedback, before.goal, environment, markers, before.instruction, plan.question
+        )
+        steps = tuple(plan.task_cohesion.task_sequence)
+        remembered = plan_feedback.Remembered(
+            revision.goal,
+            revision.instruction or before.instruction,
+            _joined(before.pick_after, revision.pick_after),
+            _joined(before.place_after, revision.place_after),
+            before.avoid | ({steps} if steps and not revision.agreed else set()),
+        )
+        understanding = revision.understanding
+        if not understanding.questions and revision.changes:
+            understanding.notes = [*understanding.notes, "changed: " + "; ".join(revision.changes)]
+        hints = PlanHints(remembered.pick_after, remembered.place_after, remembered.avoid)
+        revised = plan_understanding(understanding, environment, markers, remembered.instruction, hints)
+        self.memory.remember(revised, remembered)
+        return revised
 
     def warm_up(self) -> None:
         """Load the planning engine now (about a second, once per process)."""
         pddl.warm_up()
+
+
+def _joined(a: dict[str, frozenset[str]], b: dict[str, frozenset[str]]) -> dict[str, frozenset[str]]:
+    out = dict(a)
+    for key, value in b.items():
+        out[key] = out.get(key, frozenset()) | value
+    return out
 
 
 def symbolic_planner(options: PlannerOptions | None = None) -> SymbolicPlanner:

@@ -11,6 +11,7 @@ from collections.abc import Sequence
 from leracs.planning.offline.geometry import group_directions
 from leracs.planning.offline.goals import (
     AtPositionOf,
+    Beside,
     DrawerOpen,
     GoalLiteral,
     HandOver,
@@ -27,6 +28,13 @@ from leracs.robot.symbolic import capacity
 from leracs.scene.environment import Environment
 
 _TIMES = {1: "once", 2: "twice"}
+#: A side of an object in words (robot base frame: forward is away from the robot).
+SIDE_WORDS = {
+    "forward": "in front of",
+    "backward": "behind",
+    "left": "to the left of",
+    "right": "to the right of",
+}
 
 
 def _times(count: int) -> str:
@@ -108,6 +116,9 @@ def literal_in_words(literal: GoalLiteral, environment: Environment) -> str:
     if isinstance(literal, PushToward):
         share = "halfway" if abs(literal.fraction - 0.5) < 1e-9 else f"{literal.fraction:.0%} of the way"
         return f"push {d(literal.object)} {share} towards where {d(literal.target)} stood"
+    if isinstance(literal, Beside):
+        where = SIDE_WORDS.get(literal.side or "", "next to")
+        return f"push {d(literal.object)} {where} {d(literal.target)}"
     if isinstance(literal, DrawerOpen):
         return f"open {d(literal.holder)}"
     raise AssertionError(f"unhandled literal {literal!r}")  # pragma: no cover
