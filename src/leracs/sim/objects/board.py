@@ -17,7 +17,7 @@ import numpy as np
 
 from leracs.scene.layout import BOARD_DICTIONARY, BOARD_MARKER_M, BOARD_SQUARE_M, BOARD_SQUARES, ObjectSpec
 from leracs.sim.errors import SimError
-from leracs.sim.objects.common import BuiltObject, half_size, main_body
+from leracs.sim.objects.common import BuiltObject, add_image_material, half_size, main_body
 
 #: Texture resolution of the printed board (pixels per metre: 0.2 mm per pixel).
 BOARD_PX_PER_M = 5000.0
@@ -48,17 +48,7 @@ def board_texture_rgb(plate_x_m: float, plate_y_m: float, px_per_m: float = BOAR
 def _board_material(spec: mujoco.MjSpec, obj: ObjectSpec) -> str:
     name = f"mat_board_{obj.size_m[0]:.4f}x{obj.size_m[1]:.4f}"
     if spec.material(name) is None:
-        rgb = board_texture_rgb(obj.size_m[0], obj.size_m[1])
-        texture = spec.add_texture(
-            name=f"tex_{name.removeprefix('mat_')}",
-            type=mujoco.mjtTexture.mjTEXTURE_CUBE,
-            width=rgb.shape[1],
-            height=rgb.shape[0],
-            nchannel=3,
-        )
-        texture.data = np.ascontiguousarray(rgb).tobytes()
-        material = spec.add_material(name=name, specular=0.0, shininess=0.0, reflectance=0.0)
-        material.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = texture.name
+        add_image_material(spec, name, board_texture_rgb(obj.size_m[0], obj.size_m[1]))
     return name
 
 

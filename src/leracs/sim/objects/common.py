@@ -96,17 +96,22 @@ def marker_material(spec: mujoco.MjSpec, marker_id: int) -> str:
             rgb = marker_texture_rgb(marker_id)
         except ValueError as exc:
             raise SimError(str(exc)) from None
-        texture = spec.add_texture(
-            name=f"tex_marker_{marker_id}",
-            type=mujoco.mjtTexture.mjTEXTURE_CUBE,
-            width=rgb.shape[1],
-            height=rgb.shape[0],
-            nchannel=3,
-        )
-        texture.data = np.ascontiguousarray(rgb).tobytes()
-        material = spec.add_material(name=name, specular=0.0, shininess=0.0, reflectance=0.0)
-        material.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = texture.name
+        add_image_material(spec, name, rgb)
     return name
+
+
+def add_image_material(spec: mujoco.MjSpec, name: str, rgb: np.ndarray) -> None:
+    """Add material *name* (mat_...) showing image *rgb* (H, W, 3) uint8, with its texture."""
+    texture = spec.add_texture(
+        name=f"tex_{name.removeprefix('mat_')}",
+        type=mujoco.mjtTexture.mjTEXTURE_CUBE,
+        width=rgb.shape[1],
+        height=rgb.shape[0],
+        nchannel=3,
+    )
+    texture.data = np.ascontiguousarray(rgb).tobytes()
+    material = spec.add_material(name=name, specular=0.0, shininess=0.0, reflectance=0.0)
+    material.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = texture.name
 
 
 def add_box(
