@@ -3,6 +3,8 @@ reviews with the thesis's penalty, and rounds that always add up to the tries.""
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import pytest
 
 from leracs.errors import LeracsError
@@ -18,6 +20,7 @@ from leracs.planning.plan import TaskPlan
 from leracs.scene.entities import Entity, State
 from leracs.scene.environment import Environment, table_environment
 from leracs.session.corrections import revise_environment
+from leracs.session.events import Role, Turn, TurnKind
 
 RED_CUBE = Entity(name="red_cube", marker_id="3")
 BLUE_CUBE = Entity(name="blue_cube", marker_id="4")
@@ -37,6 +40,59 @@ def truth() -> Environment:
 
 def revise(environment: Environment, feedback: str) -> Environment:
     return revise_environment(environment, feedback).environment
+
+
+class FakeChat:
+    """The calls of a ChatSession the user makes; *revise* answers environment feedback,
+    *propose(feedback)* gives the next plan (None: the planner failed)."""
+
+    def __init__(
+        self,
+        environment: Environment | None = None,
+        revise_with: Callable[[Environment, str], Environment] = revise,
+        propose: Callable[[str | None], TaskPlan | None] | None = None,
+    ) -> None:
+        self.environment = environment
+        self.plan: TaskPlan | None = None
+        self.revise_with = revise_with
+        self.propose = propose
+        self.approvals = 0
+        self.heard: list[str] = []
+        self.instructions: list[str] = []
+        self.reviewing = "environment"
+
+    def _robot(self, text: str) -> list[Turn]:
+        return [Turn(seq=1, role=Role.ROBOT, kind=TurnKind.TEXT, text=text, at=0.0)]
+
+    def feedback(self, text: str) -> list[Turn]:
+        self.heard.append(text)
+        if self.reviewing == "environment":
+            assert self.environment is not None
+            try:
+                self.environment = self.revise_with(self.environment, text)
+            except LeracsError as exc:
+                return self._robot(f"I could not apply that: {exc}")
+            return self._robot("Changed.")
+        return self._next(text)
+
+    def _next(self, text: str | None) -> list[Turn]:
+        assert self.propose is not None
+        try:
+            self.plan = self.propose(text)
+        except LeracsError as exc:
+            self.plan = None
+            return self._robot(f"No plan: {exc}")
+        return self._robot("Provide feedback")
+
+    def approve(self) -> list[Turn]:
+        self.approvals += 1
+        self.reviewing = "plan"
+        return []
+
+    def instruction(self, text: str) -> list[Turn]:
+        self.instructions.append(text)
+        self.reviewing = "plan"
+        return self._next(None if len(self.instructions) == 1 else text)
 
 
 def swapped_colours() -> Environment:
@@ -72,18 +128,20 @@ def test_feedback_fixes_every_kind_of_error_in_one_round() -> None:
     for words in ("marker 3 is the red cube", "marker 1 is the blue case", "there is no marker 7",
                   "there is also a green rectangle with marker 0", "the red cube (marker 3) is in the red case"):
         assert words in feedback
-    review = user.review_environment(wrong, truth(), revise)
-    assert review.success
+    chat = FakeChat(wrong)
+    review = user.review_environment(chat, truth())
+    assert review.success and chat.approvals == 1
     assert len(review.rounds) == 1
     assert review.score == 0.75
     assert environments_agree(review.environment, truth())
-    # The reply records what changed, in the same words.
-    assert "marker 3 is the red cube" in review.rounds[0].reply
+    assert review.rounds[0].feedback == chat.heard[0] == feedback
+    assert review.rounds[0].reply == "Changed."
 
 
 def test_correct_interpretation_scores_one_with_no_rounds() -> None:
-    review = SimulatedUser().review_environment(truth(), truth(), revise)
-    assert review.success and review.rounds == [] and review.score == 1.0
+    chat = FakeChat(truth())
+    review = SimulatedUser().review_environment(chat, truth())
+    assert review.success and review.rounds == [] and review.score == 1.0 and chat.approvals == 1
 
 
 def test_an_interpreter_that_ignores_feedback_fails_after_four_rounds() -> None:
@@ -93,20 +151,21 @@ def test_an_interpreter_that_ignores_feedback_fails_after_four_rounds() -> None:
         calls.append(feedback)
         return environment
 
-    review = SimulatedUser().review_environment(swapped_colours(), truth(), stubborn)
+    chat = FakeChat(swapped_colours(), stubborn)
+    review = SimulatedUser().review_environment(chat, truth())
     assert not review.success
     assert len(review.rounds) == MAX_FEEDBACK_ROUNDS == len(calls)
     assert review.score == 0.0
-    assert all(r.reply == "nothing changed" for r in review.rounds)
+    assert chat.approvals == 1, "the trial goes on with what it has"
 
 
 def test_errors_of_the_interpreter_count_as_rounds() -> None:
     def failing(environment: Environment, feedback: str) -> Environment:
         raise LeracsError("cannot read that")
 
-    review = SimulatedUser(max_rounds=2).review_environment(swapped_colours(), truth(), failing)
+    review = SimulatedUser(max_rounds=2).review_environment(FakeChat(swapped_colours(), failing), truth())
     assert not review.success
-    assert [r.reply for r in review.rounds] == ["error: cannot read that"] * 2
+    assert [r.reply for r in review.rounds] == ["I could not apply that: cannot read that"] * 2
 
 
 def test_an_unmarked_object_is_given_as_json() -> None:
@@ -115,7 +174,7 @@ def test_an_unmarked_object_is_given_as_json() -> None:
     seen = table_environment([Entity(name="dummy_fuse", marker_id="2")], {})
     feedback = SimulatedUser().environment_feedback(seen, true_env)
     assert feedback.startswith("{")
-    review = SimulatedUser().review_environment(seen, true_env, revise)
+    review = SimulatedUser().review_environment(FakeChat(seen), true_env)
     assert review.success and len(review.rounds) == 1
 
 
@@ -141,20 +200,23 @@ def test_plan_review_counts_feedback_rounds_and_passes_feedback_on() -> None:
         heard.append(feedback)
         return proposals[len(heard) - 1]
 
-    def judge(p: TaskPlan) -> PlanJudgement:
+    def judge(p: TaskPlan | None, error: str) -> PlanJudgement:
+        assert p is not None
         return verdicts[len(p.task_cohesion.task_sequence)]
 
-    review = SimulatedUser().review_plans(propose, judge, "Sort the blue block in the red case")
-    assert review.success and review.approved is proposals[1]
+    chat = FakeChat(truth(), propose=propose)
+    review = SimulatedUser().review_plans(chat, "sort it", judge, "Sort the blue block in the red case")
+    assert review.success and review.approved is proposals[1] and chat.approvals == 1
+    assert chat.instructions == ["sort it"]
     assert review.rounds == 1 and review.score == 0.75
     assert heard[0] is None
     assert heard[1] is not None
-    assert "not inside a red case" in heard[1] and "Sort the blue block in the red case" in heard[1]
+    assert "not inside a red case" in heard[1] and "What I want: Sort the blue block in the red case" in heard[1]
     assert review.proposals[0].feedback == heard[1]
 
 
 def test_plan_review_gives_up_after_four_rounds() -> None:
-    stages = ["planner", "question", "check", "dry_run", "goal"]
+    stages = ["planner", "question", "check", "symbolic", "goal"]
     seen: list[str] = []
 
     def propose(feedback: str | None) -> TaskPlan:
@@ -164,19 +226,30 @@ def test_plan_review_gives_up_after_four_rounds() -> None:
             raise LeracsError("the planner crashed politely")
         return plan(["all_update()"] * len(seen))
 
-    def judge(p: TaskPlan) -> PlanJudgement:
-        return PlanJudgement(stages[len(p.task_cohesion.task_sequence)], ("because",))
+    def judge(p: TaskPlan | None, error: str) -> PlanJudgement:
+        if p is None:
+            return PlanJudgement("planner", (error,))
+        return PlanJudgement(stages[len(p.task_cohesion.task_sequence)], ("because",))  # type: ignore[arg-type]
 
-    review = SimulatedUser().review_plans(propose, judge, "Give me the red block")
-    assert not review.success and review.approved is None
+    restated: list[tuple[str, int]] = []
+
+    def rephrase(goal: str, attempt: int) -> str:
+        restated.append((goal, attempt))
+        return f"Please: {goal}"
+
+    chat = FakeChat(truth(), propose=propose)
+    review = SimulatedUser(rephrase=rephrase).review_plans(chat, "go", judge, "Give me the red block")
+    assert not review.success and review.approved is None and chat.approvals == 0
     assert len(review.proposals) == MAX_FEEDBACK_ROUNDS + 1
     assert review.rounds == MAX_FEEDBACK_ROUNDS and review.score == 0.0
     assert [p.judgement.stage for p in review.proposals] == stages
     assert review.proposals[0].plan is None
-    assert seen[0].startswith("I got no plan (the planner crashed politely)")
-    assert seen[1].startswith("You asked: because")
-    assert seen[2].startswith("The plan does not pass the check: because")
-    assert seen[3].startswith("Trying the plan, it failed at because")
+    assert "the planner crashed politely" in review.proposals[0].judgement.details[0]
+    # No plan: the goal is said anew, as a new instruction; a question is answered the same way.
+    assert chat.instructions == ["go", "Please: Give me the red block"]
+    assert seen[1] == "Please: Give me the red block" and restated == [("Give me the red block", 0), ("Give me the red block", 1)]
+    assert seen[2].startswith("Those steps are not robot actions: because")
+    assert seen[3].startswith("That cannot work on this table: because")
 
 
 @pytest.mark.parametrize(

@@ -12,6 +12,7 @@ import typer
 from typer.testing import CliRunner
 
 from leracs.errors import UsageError
+from leracs.experiments.conditions import CONDITIONS, Condition
 from leracs.experiments.executors import LocalProcessExecutor, SerialExecutor
 from leracs.experiments.results import RESULT_COLUMNS, TrialResult, parse_header, read_results, read_trials
 from leracs.experiments.validation import (
@@ -22,7 +23,7 @@ from leracs.experiments.validation import (
     metrics_table,
     plan_trials,
     read_instructions,
-    rephrased,
+    resolve_seed,
     run_trial,
     run_validation,
     trial_seed,
@@ -47,17 +48,45 @@ def test_trial_seeds_are_stable_and_distinct() -> None:
 
 
 def test_the_full_design_is_two_settings_ten_scenarios_five_trials(tmp_path: Path) -> None:
-    specs = plan_trials(ValidationConfig(), tmp_path)
+    specs = plan_trials(ValidationConfig(seed=0), tmp_path)
     assert len(specs) == 100
     assert len({s.key for s in specs}) == 100
     first = specs[0]
-    assert first.key == ("simple", 1, 1)
+    assert first.key == ("clean", "simple", 1, 1)
     assert first.instruction == "Give me one of the blocks."
     assert first.goal == "textual" and first.planner == "symbolic" and first.persona is None
-    assert first.folder == str(tmp_path / "trials" / "simple-s01-t01")
+    assert first.view == "wrist" and first.camera == "wrist" and first.recovery
+    assert first.folder == str(tmp_path / "trials" / "clean" / "simple-s01-t01")
     assert [s.scenario for s in specs if s.setting == "complex" and s.trial == 1] == list(range(1, 11))
-    chosen = plan_trials(ValidationConfig(settings=("complex",), scenarios=(7, 2), trials=2), None)
-    assert [s.key for s in chosen] == [("complex", 2, 1), ("complex", 2, 2), ("complex", 7, 1), ("complex", 7, 2)]
+    chosen = plan_trials(ValidationConfig(settings=("complex",), scenarios=(7, 2), trials=2, seed=0), None)
+    assert [s.key[1:] for s in chosen] == [("complex", 2, 1), ("complex", 2, 2), ("complex", 7, 1), ("complex", 7, 2)]
+
+
+def test_each_condition_runs_the_whole_trial_set_with_the_same_layouts() -> None:
+    config = ValidationConfig(conditions=("clean", "physics", "sensor+clutter"), trials=1, seed=5)
+    specs = plan_trials(config, None)
+    assert len(specs) == 60 and len({s.key for s in specs}) == 60
+    by_condition = {c: [(s.key[1:], s.seed) for s in specs if s.condition == c] for c in config.conditions}
+    assert by_condition["clean"] == by_condition["physics"] == by_condition["sensor+clutter"]
+    with pytest.raises(UsageError, match="unknown condition 'rain'; choose from: clean, sensor, lighting"):
+        plan_trials(ValidationConfig(conditions=("rain",), seed=0), None)
+
+
+def test_the_run_seed_is_drawn_fresh_and_kept_for_a_resumed_run(tmp_path: Path) -> None:
+    given = resolve_seed(ValidationConfig(seed=42), tmp_path)
+    assert given.seed == 42
+    drawn = {resolve_seed(ValidationConfig(), tmp_path).seed for _ in range(5)}
+    assert None not in drawn and len(drawn) > 1, "a run without --seed draws its own"
+    with pytest.raises(UsageError, match="run seed is not set"):
+        plan_trials(ValidationConfig(), None)
+    config = ValidationConfig(settings=("simple",), scenarios=(1,), trials=1, save_files=False)
+    first = run_validation(config, tmp_path, trial_fn=fake_record)
+    assert first.seed is not None
+    import json
+
+    assert json.loads((tmp_path / "run.json").read_text())["identity"]["seed"] == first.seed
+    again = run_validation(config, tmp_path, trial_fn=fake_record)
+    assert again.seed == first.seed and again.skipped == 1
     assert all(s.folder is None for s in chosen)
 
 
@@ -70,8 +99,8 @@ def test_an_instructions_file_runs_against_the_goals(tmp_path: Path) -> None:
         "complex\t1\t001\tGive me a block.\n"
         "simple\t2\t003\tPut a block in a case.\n"
     )
-    specs = plan_trials(ValidationConfig(settings=("simple",), instructions=tsv, trials=2), tmp_path)
-    assert [(s.key, s.persona) for s in specs] == [
+    specs = plan_trials(ValidationConfig(settings=("simple",), instructions=tsv, trials=2, seed=0), tmp_path)
+    assert [(s.key[1:], s.persona) for s in specs] == [
         (("simple", 6, 1), "001"),
         (("simple", 6, 2), "001"),
         (("simple", 6, 3), "002"),
@@ -82,8 +111,10 @@ def test_an_instructions_file_runs_against_the_goals(tmp_path: Path) -> None:
     assert all(s.goal == "goal" for s in specs)
     assert specs[2].instruction == "Give me the red block with marker 3."
     assert specs[0].folder is not None and specs[0].folder.endswith("simple-s06-t01-p001")
-    only = plan_trials(ValidationConfig(settings=("simple", "complex"), scenarios=(1,), instructions=tsv), None)
-    assert [s.key for s in only] == [("complex", 1, 1)]
+    only = plan_trials(
+        ValidationConfig(settings=("simple", "complex"), scenarios=(1,), instructions=tsv, seed=0), None
+    )
+    assert [s.key for s in only] == [("clean", "complex", 1, 1)]
 
 
 def test_the_thesis_persona_file_reads() -> None:
@@ -107,25 +138,19 @@ def test_bad_instruction_files_and_options_are_one_line_errors(tmp_path: Path) -
         read_instructions(bad)
     bad.write_text("setting\tscenario\tinstruction\nsimple\t12\tGive me a block\n")
     with pytest.raises(UsageError, match="line 2: simple has no scenario 12"):
-        plan_trials(ValidationConfig(instructions=bad), None)
+        plan_trials(ValidationConfig(instructions=bad, seed=0), None)
     with pytest.raises(UsageError, match="cannot read instructions file"):
         read_instructions(tmp_path / "missing.tsv")
     with pytest.raises(UsageError, match="unknown planner 'oracle'"):
-        plan_trials(ValidationConfig(planner="oracle"), None)
-    with pytest.raises(UsageError, match="unknown camera 'side'"):
-        plan_trials(ValidationConfig(camera="side"), None)
+        plan_trials(ValidationConfig(planner="oracle", seed=0), None)
+    with pytest.raises(UsageError, match="unknown view 'side'; choose one of: wrist, fused, top"):
+        plan_trials(ValidationConfig(view="side", seed=0), None)
     with pytest.raises(UsageError, match="unknown interpreter 'psychic'"):
-        plan_trials(ValidationConfig(interpreter="psychic"), None)
+        plan_trials(ValidationConfig(interpreter="psychic", seed=0), None)
     with pytest.raises(UsageError, match="simple has no scenario 11"):
-        plan_trials(ValidationConfig(scenarios=(11,)), None)
+        plan_trials(ValidationConfig(scenarios=(11,), seed=0), None)
     with pytest.raises(UsageError, match="no thesis task type"):
-        plan_trials(ValidationConfig(settings=("fuse_rack",)), None)
-
-
-def test_a_planner_without_feedback_hears_the_goal_again() -> None:
-    assert rephrased("Give me the red block.", "Give me the red block") == "Give me the red block."
-    text = rephrased("hand me the red thing with 1 on it", "The robot needs to hand you one of the blocks")
-    assert text == "The robot needs to hand you one of the blocks."
+        plan_trials(ValidationConfig(settings=("fuse_rack",), seed=0), None)
 
 
 # ---- one trial in simulation ---------------------------------------------------------------
@@ -146,27 +171,35 @@ def spec(setting: str = "simple", scenario: int = 6, folder: Path | None = None,
     )
 
 
-def test_a_trial_in_simulation_is_scored_and_leaves_its_files(tmp_path: Path) -> None:
+def test_a_trial_goes_through_a_chat_session_and_leaves_its_files(tmp_path: Path) -> None:
+    from leracs.session.store import Store
+
     record = run_trial(spec(folder=tmp_path / "trial"))
     row = record.result
     assert (row.tse, row.ei, row.tsg, row.tries) == (1.0, 1.0, 1.0, 1)
     assert row.f1 >= 0.95 and row.precision >= 0.95 and row.recall >= 0.95
     assert row.task_type == 1 and row.specificity == "specific" and row.planner == "symbolic"
+    assert row.condition == "clean" and row.view == "wrist" and row.stage == "" and row.recoveries == 0
     assert row.exec_time_s == pytest.approx(record.sim_s, abs=1e-3)
-    assert 2.0 < row.exec_time_s < 60.0, "simulated seconds of robot motion for a hand-over"
+    assert 2.0 < row.exec_time_s < 90.0, "simulated seconds of robot motion for a hand-over"
     assert record.note == ""
     folder = tmp_path / "trial"
-    for name in ("observation.png", "annotated.png", "labels.png", "final.png", "environment_truth.json",
-                 "environment_interpreted.json", "environment_final.json", "plan_1.json", "plan.json",
-                 "events.jsonl", "environment_feedback.json", "plan_feedback.json", "trial.json", "spec.json"):
+    for name in ("feedback.json", "trial.json", "spec.json", "condition.json"):
         assert (folder / name).is_file(), name
-    plan = TaskPlan.loads((folder / "plan.json").read_text())
-    assert plan.task_cohesion.task_sequence[-1] == "hand_over()"
-    events = (folder / "events.jsonl").read_text().splitlines()
-    assert len([e for e in events if '"status": "done"' in e]) == len(plan.task_cohesion.task_sequence)
-    final = Environment.loads((folder / "environment_final.json").read_text())
-    red = final.by_marker("3")
-    assert red is not None and str(final.state_of(red)) == "inside_hand()"
+    # The trial is a chat session: its store holds the conversation the web page would show.
+    store = Store(folder / "session")
+    try:
+        (summary,) = store.sessions()
+        turns = store.load(summary.id).turns
+    finally:
+        store.close()
+    kinds = [t.kind.value for t in turns]
+    for kind in ("image", "environment", "plan", "approval", "outcome"):
+        assert kind in kinds, kinds
+    assert kinds.index("plan") < kinds.index("outcome")
+    outcome = next(t for t in turns if t.kind.value == "outcome")
+    assert outcome.data["executed"] and outcome.data["total"] == outcome.data["completed"]
+    assert "hand_over()" in next(t for t in turns if t.kind.value == "plan").text
 
 
 class _WrongThenRight:
@@ -207,20 +240,21 @@ def _register_planner(name: str, learns: bool) -> list[_WrongThenRight]:
     return _MADE[name]
 
 
-def test_a_plan_that_misses_the_goal_is_refused_four_times(tmp_path: Path) -> None:
+def test_a_symbolically_wrong_plan_is_not_approved(tmp_path: Path) -> None:
     _register_planner("test_stubborn", learns=False)
     record = run_trial(spec(planner="test_stubborn", folder=tmp_path))
     row = record.result
     assert (row.tse, row.tsg, row.ei, row.tries) == (0.0, 0.0, 1.0, 5)
+    assert row.stage == "plan"
     assert record.note.startswith("no plan was approved (goal: ") and "blue_cube" in record.note
-    assert record.sim_s == 0.0
+    assert record.sim_s == 0.0, "an unapproved plan never moves the arm"
     import json
 
-    log = json.loads((tmp_path / "plan_feedback.json").read_text())
+    log = json.loads((tmp_path / "feedback.json").read_text())["plans"]
     assert [p["stage"] for p in log["proposals"]] == ["goal"] * 5
     assert "blue_cube" in log["proposals"][0]["details"][0]
+    assert "blue cube (marker 4) is in the hand" in log["proposals"][0]["details"][1]
     assert "Give me the red block" in log["proposals"][0]["feedback"]
-    assert not (tmp_path / "plan.json").exists()
 
 
 def test_a_planner_that_takes_feedback_gets_a_second_chance() -> None:
@@ -228,7 +262,27 @@ def test_a_planner_that_takes_feedback_gets_a_second_chance() -> None:
     row = run_trial(spec(planner="test_learner")).result
     assert (row.tse, row.tsg, row.tries) == (1.0, 0.75, 2)
     assert len(made[0].heard) == 1
-    assert "After the plan" in made[0].heard[0] and "What I want: Give me the red block" in made[0].heard[0]
+    assert "not what I asked" in made[0].heard[0] and "What I want: Give me the red block" in made[0].heard[0]
+
+
+class _Heavy(Condition):
+    """The red cube weighs 5 kg: the plan is right, the grasp cannot lift it."""
+
+    name = "test_heavy"
+
+    def world(self, world: Any) -> None:
+        from leracs.sim.perturb import set_mass
+
+        set_mass(world, world.layout.by_marker(3), 5.0)
+
+
+def test_a_symbolically_right_plan_that_fails_physically_scores_tsg_1_and_tse_0() -> None:
+    CONDITIONS.setdefault("test_heavy", _Heavy)
+    record = run_trial(spec(condition="test_heavy"))
+    row = record.result
+    assert (row.tsg, row.tse, row.ei) == (1.0, 0.0, 1.0)
+    assert row.stage == "execution" and row.condition == "test_heavy"
+    assert record.sim_s > 0.0
 
 
 class _Mislabelling:
@@ -258,6 +312,7 @@ def test_a_wrong_interpretation_is_corrected_and_costs_a_round() -> None:
     INTERPRETERS.register("test_mislabel", _Mislabelling)
     row = run_trial(spec(interpreter="test_mislabel")).result
     assert (row.ei, row.tries, row.tsg, row.tse) == (0.75, 2, 1.0, 1.0)
+    assert row.stage == ""
     assert row.precision == pytest.approx(0.5) and row.recall == pytest.approx(0.5)
 
 
@@ -274,8 +329,8 @@ def fake_record(spec: TrialSpec) -> TrialRecord:
 
 
 def test_the_runner_resumes_and_loses_no_finished_row(tmp_path: Path) -> None:
-    config = ValidationConfig(settings=("simple",), scenarios=(1, 2), trials=3, save_files=False)
-    calls: list[tuple[str, int, int]] = []
+    config = ValidationConfig(settings=("simple",), scenarios=(1, 2), trials=3, save_files=False, seed=3)
+    calls: list[tuple[str, str, int, int]] = []
 
     def interrupted(spec: TrialSpec) -> TrialRecord:
         if len(calls) == 2:
@@ -289,19 +344,21 @@ def test_the_runner_resumes_and_loses_no_finished_row(tmp_path: Path) -> None:
 
     def crashing(spec: TrialSpec) -> TrialRecord:
         calls.append(spec.key)
-        if spec.key == ("simple", 2, 2):
+        if spec.key == ("clean", "simple", 2, 2):
             raise RuntimeError("the simulator segfaulted\nstack trace")
         return fake_record(spec)
 
     calls.clear()
     run = run_validation(config, tmp_path, trial_fn=crashing)
     assert run.skipped == 2 and len(calls) == 4
-    assert [(s.key, e) for s, e in run.failed] == [(("simple", 2, 2), "RuntimeError: the simulator segfaulted")]
+    assert [(s.key, e) for s, e in run.failed] == [
+        (("clean", "simple", 2, 2), "RuntimeError: the simulator segfaulted")
+    ]
     assert len(read_trials(run.results)) == 5
 
     calls.clear()
     run = run_validation(config, tmp_path, trial_fn=crashing)
-    assert calls == [("simple", 2, 2)] and run.skipped == 5
+    assert calls == [("clean", "simple", 2, 2)] and run.skipped == 5
 
     calls.clear()
     run = run_validation(config, tmp_path, trial_fn=fake_record)
@@ -313,22 +370,34 @@ def test_the_runner_resumes_and_loses_no_finished_row(tmp_path: Path) -> None:
         run_validation(config.model_copy(update={"planner": "openai"}), tmp_path, trial_fn=fake_record)
 
 
-def test_the_metrics_table_has_a_row_per_setting() -> None:
+def test_the_metrics_table_has_a_row_per_condition_and_setting() -> None:
     rows = make_rows(scenarios=(1, 2), trials=2)
     table = metrics_table(rows, ("complex", "simple")).splitlines()
-    names = ["setting", "trials", "TSE", "EI", "TSG", "tries", "precision", "recall", "F1", "exec", "s"]
+    names = ["condition", "setting", "trials", "TSE", "EI", "TSG", "tries", "precision", "recall", "F1", "exec", "s"]
     assert table[0].split() == names
-    assert [line.split()[0] for line in table[1:]] == ["complex", "simple"]
+    assert [line.split()[1] for line in table[1:]] == ["complex", "simple"]
     simple = [r for r in rows if r.setting == "simple"]
     cells = table[2].split()
-    assert cells[1] == "4"
-    assert cells[2] == f"{100 * sum(r.tse for r in simple) / 4:.1f}%"
-    assert cells[5] == f"{sum(r.tries for r in simple) / 4:.2f}"
+    assert cells[0] == "clean" and cells[2] == "4"
+    assert cells[3] == f"{100 * sum(r.tse for r in simple) / 4:.1f}%"
+    assert cells[6] == f"{sum(r.tries for r in simple) / 4:.2f}"
+
+
+def test_trials_whose_object_was_taken_away_are_not_counted_in_tse() -> None:
+    from leracs.experiments.validation import name_value_lines, summarise
+
+    rows = [
+        r.model_copy(update={"condition": "disturbance", "tse": 0.0 if i == 0 else 1.0, "excluded": i == 0})
+        for i, r in enumerate(make_rows(scenarios=(1,), trials=4))
+    ]
+    summary = summarise(rows, "disturbance")
+    assert summary.trials == len(rows) and summary.counted == len(rows) - 1 and summary.tse == 1.0
+    assert "tse_disturbance: 1.000" in name_value_lines(rows)
 
 
 def test_a_reduced_experiment_writes_the_csv_and_the_report(tmp_path: Path) -> None:
     """The CI version of the experiment: both settings, one scenario, two trials, two workers."""
-    config = ValidationConfig(settings=("simple", "complex"), scenarios=(6,), trials=2)
+    config = ValidationConfig(settings=("simple", "complex"), scenarios=(6,), trials=2, seed=11)
     executor = LocalProcessExecutor(2)
     try:
         run = run_validation(config, tmp_path / "run", executor)
@@ -339,6 +408,7 @@ def test_a_reduced_experiment_writes_the_csv_and_the_report(tmp_path: Path) -> N
     assert header[: len(RESULT_COLUMNS)] == list(RESULT_COLUMNS)
     assert {"specificity", "planner", "seed", "instruction", "env_rounds", "task_rounds", "wall_time_s"} <= set(header)
     rows = read_trials(run.results)
+    assert all(r.condition == "clean" and r.stage in ("", "perception", "plan", "execution") for r in rows)
     assert [(r.setting, r.scenario, r.trial) for r in rows] == [
         ("simple", 6, 1), ("simple", 6, 2), ("complex", 6, 1), ("complex", 6, 2)
     ]
@@ -346,7 +416,7 @@ def test_a_reduced_experiment_writes_the_csv_and_the_report(tmp_path: Path) -> N
         assert row.tries == round(1 + 4 * (1 - row.ei) + 4 * (1 - row.tsg))
         assert row.task_type == 1 and row.planner == "symbolic"
     assert sum(r.tse for r in rows) >= 3, metrics_table(rows)
-    assert sorted(p.name for p in (tmp_path / "run" / "trials").iterdir()) == [
+    assert sorted(p.name for p in (tmp_path / "run" / "trials" / "clean").iterdir()) == [
         "complex-s06-t01", "complex-s06-t02", "simple-s06-t01", "simple-s06-t02"
     ]
 
@@ -367,7 +437,8 @@ def test_trials_run_on_a_local_ray_instance(tmp_path: Path) -> None:
 
     executor = RayExecutor(2)
     try:
-        run = run_validation(ValidationConfig(settings=("complex",), scenarios=(6,), trials=1), tmp_path, executor)
+        config = ValidationConfig(settings=("complex",), scenarios=(6,), trials=1, seed=2)
+        run = run_validation(config, tmp_path, executor)
     finally:
         executor.close()
     assert not run.failed, run.failed
@@ -387,9 +458,10 @@ def test_the_experiment_command(tmp_path: Path) -> None:
             "--workers", "1", "--no-files", "--out", str(tmp_path)]
     result = runner.invoke(app, args)
     assert result.exit_code == 0, result.output
-    assert "[1/1] simple s6 t1: TSE 1  EI 1.00  TSG 1.00  tries 1" in result.output
+    assert "[1/1] clean simple s6 t1: TSE 1  EI 1.00  TSG 1.00  tries 1" in result.output
+    assert "run seed: " in result.output
     assert "wall time" in result.output and "1 trials run" in result.output
-    assert any(line.startswith("simple") and "100.0%" in line for line in result.output.splitlines())
+    assert any(line.startswith("clean") and "100.0%" in line for line in result.output.splitlines())
     assert len(read_trials(tmp_path / "results.csv")) == 1
     assert not (tmp_path / "trials").exists()
 
@@ -397,7 +469,9 @@ def test_the_experiment_command(tmp_path: Path) -> None:
     assert again.exit_code == 0
     assert "1 trials already in" in again.output and "0 trials run" in again.output
 
-    bad = runner.invoke(app, ["experiment", "validation", "--camera", "side", "--out", str(tmp_path)])
-    assert isinstance(bad.exception, UsageError) and "unknown camera 'side'" in str(bad.exception)
+    bad = runner.invoke(app, ["experiment", "validation", "--view", "side", "--out", str(tmp_path)])
+    assert isinstance(bad.exception, UsageError) and "unknown view 'side'" in str(bad.exception)
+    bad = runner.invoke(app, ["experiment", "validation", "--conditions", "clean,fog", "--out", str(tmp_path)])
+    assert isinstance(bad.exception, UsageError) and "unknown condition 'fog'" in str(bad.exception)
     bad = runner.invoke(app, ["experiment", "validation", "--scenarios", "2-1", "--out", str(tmp_path)])
     assert isinstance(bad.exception, UsageError) and "empty scenarios range" in str(bad.exception)

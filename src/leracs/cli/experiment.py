@@ -68,7 +68,7 @@ def validation(
         0, min=0, help="trials per scenario (per instruction with --instructions); 0: 5, or 1 with --instructions"
     ),
     planner: str = typer.Option("symbolic", help="planner registry name: symbolic (offline), openai, ..."),
-    seed: str = typer.Option("0", help="run seed; each trial's layout seed derives from it"),
+    seed: str = typer.Option("", help="run seed; each trial's layout seed derives from it (default: drawn fresh)"),
     out: Path = typer.Option(Path("out/validation"), help="output folder (results.csv, trials/); a rerun resumes"),
     scenarios: str = typer.Option("", help="scenario ids, e.g. 1,2 or 1-5 (default: all)"),
     instructions: Path | None = typer.Option(
@@ -78,24 +78,37 @@ def validation(
     executor: str = typer.Option("local", help="local (processes on this machine) or ray"),
     ray_address: str = typer.Option("", help="Ray cluster address (auto, HOST:PORT); default: a local instance"),
     interpreter: str = typer.Option("perception", help="environment interpreter: perception (offline) or ground_truth"),
-    camera: str = typer.Option("top", help="camera the environment is read from: top or wrist (low camera state)"),
+    view: str = typer.Option(
+        "wrist", help="viewpoint: wrist (the wrist camera at the low camera state), fused (wrist + top) or top"
+    ),
+    conditions: str = typer.Option(
+        "clean",
+        help="conditions, comma-separated, each run over the whole trial set: clean, sensor, lighting, "
+        "calibration, physics, clutter, disturbance; a+b combines two in one world",
+    ),
+    recovery: bool = typer.Option(
+        True, "--recovery/--no-recovery", help="recover from a disturbed execution (at most 2 times)"
+    ),
     markers: str = typer.Option("perception", help="where all_update() reads markers: perception or ground_truth"),
     rounds: int = typer.Option(4, min=0, max=8, help="feedback rounds per review (thesis: 4)"),
     files: bool = typer.Option(True, "--files/--no-files", help="write images, plans and events per trial"),
 ) -> None:
     """The system-validation experiment: settings x scenarios x trials, scored like the thesis."""
+    from leracs.experiments.conditions import parse_conditions
     from leracs.experiments.executors import EXECUTOR_NAMES, default_workers, make_executor
     from leracs.experiments.validation import (
-        CAMERAS,
         MARKER_SOURCES,
+        VIEWS,
         Progress,
         ValidationConfig,
+        conditions_table,
         metrics_table,
+        resolve_seed,
         run_validation,
     )
 
     parse_choice("executor", executor, EXECUTOR_NAMES)
-    parse_choice("camera", camera, CAMERAS)
+    parse_choice("view", view, VIEWS)
     parse_choice("marker source", markers, MARKER_SOURCES)
     if instructions is not None and not instructions.is_file():
         raise UsageError(f"instructions file not found: {instructions}")
@@ -105,13 +118,17 @@ def validation(
         trials=trials or None,
         planner=planner,
         interpreter=interpreter,
-        seed=parse_seed(seed),
+        seed=parse_seed(seed) if seed.strip() else None,
         instructions=instructions,
-        camera=camera,
+        view=view,
         markers=markers,
+        conditions=parse_conditions(conditions),
+        recovery=recovery,
         max_rounds=rounds,
         save_files=files,
     )
+    config = resolve_seed(config, out)
+    typer.echo(f"run seed: {config.seed} (stored in {out / 'run.json'}; --seed {config.seed} runs the same trials)")
     count = workers or default_workers()
 
     def show(event: Progress) -> None:
@@ -125,7 +142,7 @@ def validation(
             f"{head} TSE {r.tse:.0f}  EI {r.ei:.2f}  TSG {r.tsg:.2f}  tries {r.tries}  F1 {r.f1:.2f}"
             f"  ({event.record.wall_s:.1f} s wall, {event.record.sim_s:.1f} s robot)"
         )
-        typer.echo(line + (f"  - {event.record.note}" if event.record.note else ""))
+        typer.echo(line + (f"  - {r.stage}: {event.record.note}" if event.record.note else ""))
 
     pool = make_executor(executor, count, ray_address=ray_address or None)
     try:
@@ -139,6 +156,8 @@ def validation(
     if run.rows:
         typer.echo("")
         typer.echo(metrics_table(run.rows, config.settings))
+        typer.echo("")
+        typer.echo(conditions_table(run.rows, config.conditions))
     typer.echo("")
     typer.echo(
         f"wall time {run.wall_s:.1f} s: {len(run.ran)} trials run, {run.skipped} skipped, {len(run.failed)} failed"

@@ -57,6 +57,13 @@ OPTIONAL_COLUMNS: tuple[str, ...] = (
     "persona",
     "instruction",
     "error",
+    "condition",
+    "view",
+    "stage",
+    "reason",
+    "disturbance",
+    "excluded",
+    "recoveries",
 )
 #: Thesis task types (Table 1) by level: 1 = (a.) ... 5 = (e.).
 TASK_TYPE_LETTERS: tuple[str, ...] = ("a", "b", "c", "d", "e")
@@ -128,6 +135,15 @@ class TrialResult(BaseModel):
     persona: str | None = None
     instruction: str | None = None
     error: str | None = None
+    condition: str | None = Field(default=None, description="the trial's condition (clean, sensor, a+b, ...)")
+    view: str | None = Field(default=None, description="wrist, fused or top")
+    stage: Literal["", "perception", "plan", "execution"] | None = Field(
+        default=None, description="where a failed trial failed; empty when it succeeded"
+    )
+    reason: str | None = Field(default=None, description="why it failed, in words")
+    disturbance: str | None = Field(default=None, description="moved, slip or taken (disturbance condition)")
+    excluded: bool | None = Field(default=None, description="not counted in TSE (an object was taken away)")
+    recoveries: int | None = Field(default=None, ge=0, description="recoveries during the execution")
 
     @field_validator("setting")
     @classmethod
@@ -144,7 +160,7 @@ class TrialResult(BaseModel):
             return text
         return value
 
-    @field_validator("scenario", "trial", "tries", "seed", mode="before")
+    @field_validator("scenario", "trial", "tries", "seed", "recoveries", mode="before")
     @classmethod
     def _integral_float(cls, value: object) -> object:
         # CSV writers (pandas among them) print whole numbers as "3.0".

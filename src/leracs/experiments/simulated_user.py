@@ -7,9 +7,14 @@ It does what the person at the table did in each trial:
    language — ``marker 3 is the red cube``, ``there is also a blue case with marker 1``,
    ``there is no marker 5``, ``the red cube (marker 3) is in the red case (marker 2)`` —
    which the interpreter turns into a corrected Environment.
-2. **Task sequence generation (TSG).** Judge each proposed plan: does it pass the plan
-   check, and does a dry run of it in a copy of the world reach the goal? If not, say
-   what went wrong and what should hold instead, and ask for a new plan.
+2. **Task sequence generation (TSG).** Judge each proposed plan as a person reads it
+   (:func:`leracs.experiments.validation.judge.judge_plan`: the steps run in the
+   symbolic model from the true table, and the plan's predicted environment after); if
+   it is wrong, say in words what is wrong and what is wanted, and ask for a new plan.
+   A question from the planner is answered by saying the goal again in other words.
+
+The user talks to a :class:`~leracs.session.chat.ChatSession` through the calls the
+terminal and the web page make (``feedback``, ``approve``, ``instruction``).
 
 Each review allows :data:`MAX_FEEDBACK_ROUNDS` rounds. A review that ends successful after
 *r* rounds scores ``1 - 0.25 r`` (the thesis's penalty), one that does not scores 0 and
@@ -22,12 +27,13 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Literal, Protocol
 
-from leracs.errors import LeracsError, UsageError
+from leracs.errors import UsageError
 from leracs.planning.plan import TaskPlan
 from leracs.scene.entities import Entity, State, StateKind
 from leracs.scene.environment import Environment
+from leracs.session.events import Role, Turn, TurnKind
 
 #: Feedback rounds allowed per review (thesis: four chances).
 MAX_FEEDBACK_ROUNDS = 4
@@ -151,7 +157,7 @@ class EnvironmentReview:
 
 
 #: Where the judgement of a plan stopped (see :class:`PlanJudgement`).
-Stage = Literal["planner", "question", "check", "dry_run", "goal", "approved"]
+Stage = Literal["planner", "question", "check", "symbolic", "goal", "prediction", "approved"]
 
 
 @dataclass(frozen=True)
@@ -159,14 +165,14 @@ class PlanJudgement:
     """The user's verdict on one proposed plan.
 
     ``stage`` is where it stopped: ``planner`` (no plan came), ``question`` (the planner
-    asks instead of planning), ``check`` (the plan checker refused it), ``dry_run`` (a
-    step failed in the copy of the world), ``goal`` (the dry run ended, the goal does not
-    hold) or ``approved``.
+    asks instead of planning), ``check`` (a step is not a primitive call), ``symbolic``
+    (a step's preconditions fail when the plan is run in the symbolic model from the true
+    environment), ``goal`` (that run ends and the goal does not hold), ``prediction`` (the
+    plan's own environment_after disagrees with that run) or ``approved``.
     """
 
     stage: Stage
     details: tuple[str, ...] = ()
-    sim_time_s: float = 0.0
 
     @property
     def ok(self) -> bool:
@@ -203,13 +209,46 @@ class PlanReview:
         return review_score(self.success, self.rounds)
 
 
-class SimulatedUser:
-    """The human of the experiment: compares, judges and gives feedback, at most *max_rounds* times."""
+class ChatLike(Protocol):
+    """The calls of :class:`~leracs.session.chat.ChatSession` a user makes (terminal, web, here)."""
 
-    def __init__(self, max_rounds: int = MAX_FEEDBACK_ROUNDS) -> None:
+    environment: Environment | None
+    plan: TaskPlan | None
+
+    def feedback(self, text: str) -> list[Turn]: ...
+
+    def approve(self) -> list[Turn]: ...
+
+    def instruction(self, text: str) -> list[Turn]: ...
+
+
+Rephrase = Callable[[str, int], str]
+
+
+def restate_goal(goal_text: str, attempt: int) -> str:
+    """The goal said again (the local fallback of :func:`leracs.experiments.rephrase.rephrase`)."""
+    goal = goal_text.strip().rstrip(".")
+    return f"What I want: {goal}." if goal else ""
+
+
+def _robot_reply(turns: list[Turn]) -> str:
+    texts = [t.text for t in turns if t.role is Role.ROBOT and t.kind in (TurnKind.TEXT, TurnKind.ERROR)]
+    return " ".join(texts)[:400]
+
+
+class SimulatedUser:
+    """The human of the experiment: compares, judges and gives feedback, at most *max_rounds* times.
+
+    It talks to a chat session through the calls the terminal and the web page make.
+    *rephrase(goal, attempt)* says the goal again in other words when the planner asks a
+    question or gives no plan.
+    """
+
+    def __init__(self, max_rounds: int = MAX_FEEDBACK_ROUNDS, rephrase: Rephrase | None = None) -> None:
         if max_rounds < 0:
             raise UsageError(f"max_rounds must be 0 or more, got {max_rounds}")
         self.max_rounds = max_rounds
+        self.rephrase = rephrase or restate_goal
 
     # ---- environment ----------------------------------------------------------------
     def environment_feedback(self, interpreted: Environment, truth: Environment) -> str:
@@ -224,79 +263,73 @@ class SimulatedUser:
             return truth.dumps(indent=None)
         return ". ".join(environment_corrections(interpreted, truth))
 
-    def review_environment(
-        self,
-        interpreted: Environment,
-        truth: Environment,
-        revise: Callable[[Environment, str], Environment],
-    ) -> EnvironmentReview:
-        """Give feedback until *interpreted* agrees with *truth* or the rounds run out.
-
-        *revise* is the interpreter's correction (environment, feedback) -> environment; a
-        LeracsError from it is its reply, and the round counts.
-        """
-        review = EnvironmentReview(interpreted, success=False)
-        current = interpreted
+    def review_environment(self, session: ChatLike, truth: Environment) -> EnvironmentReview:
+        """Give feedback on the session's environment until it agrees with *truth* or the
+        rounds run out, then approve it (the trial goes on with what it has)."""
+        assert session.environment is not None, "take a snapshot first"
+        review = EnvironmentReview(session.environment, success=False)
         while True:
+            current = session.environment
+            assert current is not None
             feedback = self.environment_feedback(current, truth)
             if not feedback:
-                review.environment, review.success = current, True
-                return review
+                review.success = True
+                break
             if len(review.rounds) >= self.max_rounds:
-                review.environment = current
-                return review
-            try:
-                revised = revise(current, feedback)
-            except LeracsError as exc:
-                review.rounds.append(FeedbackRound(feedback, f"error: {exc}"))
-                continue
-            changes = "; ".join(environment_corrections(current, revised)) or "nothing changed"
-            review.rounds.append(FeedbackRound(feedback, changes))
-            current = revised
+                break
+            turns = session.feedback(feedback)
+            review.rounds.append(FeedbackRound(feedback, _robot_reply(turns)))
+        review.environment = session.environment or review.environment
+        session.approve()
+        return review
 
     # ---- plans ----------------------------------------------------------------------
-    def plan_feedback(self, judgement: PlanJudgement, goal_text: str) -> str:
+    def plan_feedback(self, judgement: PlanJudgement, goal_text: str, attempt: int = 0) -> str:
         """What the user says about a plan that was not approved (``""`` if it was)."""
         if judgement.ok:
             return ""
+        if judgement.stage in ("question", "planner"):
+            return self.rephrase(goal_text, attempt)
         first = "; ".join(judgement.details[:3])
-        restate = f"What I want: {goal_text}." if goal_text else ""
+        restate = f"What I want: {goal_text.strip().rstrip('.')}." if goal_text.strip() else ""
         opening = {
-            "planner": f"I got no plan ({first})." if first else "I got no plan.",
-            "question": f"You asked: {first}." if first else "You asked a question instead of planning.",
-            "check": f"The plan does not pass the check: {first}." if first else "The plan does not pass the check.",
-            "dry_run": f"Trying the plan, it failed at {first}." if first else "Trying the plan, a step failed.",
-            "goal": f"After the plan, {first}." if first else "After the plan, the task is not done.",
+            "check": f"Those steps are not robot actions: {first}." if first else "Those are not robot actions.",
+            "symbolic": f"That cannot work on this table: {first}." if first else "That cannot work on this table.",
+            "goal": f"That is not what I asked: {first}." if first else "That does not do what I asked.",
+            "prediction": (
+                f"Your environment after the plan is wrong: {first}." if first else "Your environment after is wrong."
+            ),
         }.get(judgement.stage, first)
         return " ".join(part for part in (opening, restate) if part)
 
     def review_plans(
         self,
-        propose: Callable[[str | None], TaskPlan],
-        judge: Callable[[TaskPlan], PlanJudgement],
+        session: ChatLike,
+        instruction: str,
+        judge: Callable[[TaskPlan | None, str], PlanJudgement],
         goal_text: str,
     ) -> PlanReview:
-        """Ask for plans and judge them until one is approved or the rounds run out.
+        """Give *instruction*, judge each plan the session shows, and give feedback until
+        one is approved (then approve it in the session) or the rounds run out.
 
-        *propose(None)* gives the first plan, *propose(feedback)* the next one after the
-        user's feedback; a LeracsError from it is a failed proposal (the round counts).
-        """
+        *judge(plan, error)* is the verdict; *plan* is None when the planner failed and
+        *error* is what the chat said."""
         review = PlanReview(approved=None)
-        feedback: str | None = None
+        turns = session.instruction(instruction)
         while True:
-            plan: TaskPlan | None
-            try:
-                plan = propose(feedback)
-            except LeracsError as exc:
-                plan, judgement = None, PlanJudgement("planner", (str(exc).splitlines()[0],))
-            else:
-                judgement = judge(plan)
+            plan = session.plan
+            judgement = judge(plan, _robot_reply(turns) if plan is None else "")
             proposal = PlanProposal(plan, judgement)
             review.proposals.append(proposal)
             if judgement.ok:
+                session.approve()
                 review.approved = plan
                 return review
             if review.rounds >= self.max_rounds:
                 return review
-            feedback = self.plan_feedback(judgement, goal_text)
+            feedback = self.plan_feedback(judgement, goal_text, review.rounds)
             proposal.feedback = feedback
+            if plan is None:
+                turns = session.instruction(feedback)  # nothing to revise: say it anew
+            else:
+                turns = session.feedback(feedback)

@@ -122,8 +122,10 @@ def test_an_object_is_pushed_clear_of_a_tall_neighbour_before_the_pick() -> None
 
 @pytest.mark.parametrize("seed", [BLOCKED_SEED])
 def test_the_reordered_plan_runs_in_the_simulator(seed: int) -> None:
-    from leracs.experiments.validation import _GoalCheck, _judge
+    from leracs.experiments.validation import GoalCheck, TableView
+    from leracs.robot import ExecutionContext, Executor
     from leracs.robot.markers import GroundTruthMarkers
+    from leracs.robot.mujoco_robot import MujocoRobot
     from leracs.scene.settings import make_layout
     from leracs.sim import World
 
@@ -133,7 +135,10 @@ def test_the_reordered_plan_runs_in_the_simulator(seed: int) -> None:
         env = world.ground_truth_environment()
         row = scenario("complex", 10)
         plan = PLANNER.plan(row.textual_instruction, env, markers)
-        judgement = _judge(plan, env, markers, world, _GoalCheck(row.textual_goal, world))
-        assert judgement.ok, judgement.details
+        goal = GoalCheck(row.textual_goal, TableView(world))
+        run = Executor(ExecutionContext(MujocoRobot(world), GroundTruthMarkers(world))).run(
+            list(plan.task_cohesion.task_sequence)
+        )
+        assert run.ok and goal(world)[0], (run.failure, goal(world)[1])
     finally:
         world.close()

@@ -1,0 +1,289 @@
+"""One trial of the validation experiment: a chat session driven by the simulated user.
+
+:func:`run_trial` builds the trial's world under its condition (layout, physics,
+lights; every camera frame through the condition), opens a
+:class:`~leracs.session.chat.ChatSession` on it, exactly as ``leracs chat`` and the web
+page do, and lets the :class:`~leracs.experiments.simulated_user.SimulatedUser` drive it:
+
+1. ``snapshot()``; the user corrects the environment against the table (EI), at most 4
+   rounds, and approves it;
+2. ``instruction()``; the user judges each plan as shown (:mod:`.judge`: symbolic run
+   from the true table, the plan's own prediction) and gives feedback, at most 4 rounds
+   (TSG); ``approve()``;
+3. the condition acts between approval and execution (a person moves or takes an
+   object), ``execute()`` runs the plan once, physically, with the condition's step hook
+   (a slipping grasp), and the goal is judged on the world afterwards (TSE).
+
+Each row records where a failed trial failed (``stage``: perception, plan or execution)
+and why (``reason``). ``exec_time_s`` is the simulated time of the execution (what the
+real arm would take, including the look afterwards); ``wall_time_s`` the whole trial's.
+The trial folder holds the session (its store, images, plans, events), the condition's
+draws and the user's feedback.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from leracs.experiments.conditions import Combined, make_condition
+from leracs.experiments.results import TrialResult
+from leracs.experiments.simulated_user import EnvironmentReview, PlanReview, SimulatedUser
+from leracs.experiments.validation.judge import GoalCheck, TableView, judge_plan
+from leracs.experiments.validation.spec import (
+    TrialSpec,
+    scenario_goal_text,
+    scenario_specificity,
+    scenario_task_level,
+)
+
+if TYPE_CHECKING:
+    from leracs.experiments.conditions.base import Condition
+    from leracs.experiments.conditions.rig import ConditionRig
+    from leracs.planning.plan import TaskPlan
+    from leracs.session.components import Interpreter
+    from leracs.session.events import Outcome
+
+#: Physics steps the world settles for after the condition changed it (stacked blocks land).
+SETTLE_STEPS = 300
+#: Executor failure reasons that come from seeing the table wrongly.
+PERCEPTION_REASONS = ("unknown_marker",)
+
+
+@dataclass
+class TrialRecord:
+    """A finished trial: its CSV row and what else the run reports."""
+
+    result: TrialResult
+    wall_s: float
+    sim_s: float
+    note: str = ""
+
+
+class TrialFiles:
+    """Writes a trial's files into its folder (nothing when there is no folder)."""
+
+    def __init__(self, folder: Path | None) -> None:
+        self.folder = folder
+        if folder is not None:
+            folder.mkdir(parents=True, exist_ok=True)
+
+    def json(self, name: str, data: Any) -> None:
+        if self.folder is not None:
+            tmp = self.folder / f".{name}.tmp"
+            tmp.write_text(json.dumps(data, indent=2, default=str) + "\n", encoding="utf-8")
+            os.replace(tmp, self.folder / name)
+
+
+def rephraser() -> Any:
+    """The language engineer's rephrase (other words for the same goal), else the local restatement."""
+    try:
+        from leracs.experiments.rephrase import rephrase  # type: ignore[import-not-found,unused-ignore]
+    except ImportError:
+        return None
+    return lambda goal, attempt: rephrase(goal, attempt)
+
+
+def make_interpreter(spec: TrialSpec) -> Interpreter:
+    """The trial's interpreter; ``perception`` looks through the view's cameras only."""
+    from leracs.session.interpret import INTERPRETERS
+
+    if spec.interpreter == "perception":
+        from leracs.session.perception_interpreter import FUSED_CAMERAS, PerceptionInterpreter
+
+        return PerceptionInterpreter(fused_cameras=FUSED_CAMERAS if spec.view == "fused" else ())
+    return INTERPRETERS.create(spec.interpreter)
+
+
+def build_rig(spec: TrialSpec, condition: Condition) -> ConditionRig:
+    from leracs.experiments.conditions.rig import ConditionRig
+    from leracs.scene.settings import make_layout
+    from leracs.session.rig import RigConfig
+    from leracs.sim import World
+
+    world = World.from_layout(condition.layout(make_layout(spec.setting, spec.seed)))
+    condition.world(world)
+    world.step(SETTLE_STEPS)
+    config = RigConfig(spec.setting, spec.seed, spec.camera, spec.width, spec.height, markers=spec.markers)
+    return ConditionRig(world, config, condition, markers=spec.markers)
+
+
+def plan_markers(plan: TaskPlan) -> list[str]:
+    """Marker ids the plan's calls name, in order."""
+    from leracs.robot.primitives import REGISTRY
+
+    out: list[str] = []
+    for call in REGISTRY.parse_all(list(plan.task_cohesion.task_sequence)):
+        out += [str(a) for a in call.args if isinstance(a, str) and a.isdigit()]
+    return out
+
+
+def run_trial(spec: TrialSpec) -> TrialRecord:
+    """Run one trial in simulation through a chat session and score it (see the module doc)."""
+    from leracs.experiments.scenarios import scenario as get_scenario
+    from leracs.planning.registry import make_planner
+    from leracs.session.service import ServiceConfig, SessionService
+
+    started = time.perf_counter()
+    scenario = get_scenario(spec.setting, spec.scenario)
+    predicate = scenario.textual_goal if spec.goal == "textual" else scenario.goal
+    condition = make_condition(spec.condition, spec.seed)
+    files = TrialFiles(Path(spec.folder) if spec.folder else None)
+    files.json("spec.json", spec.model_dump())
+    scratch = tempfile.TemporaryDirectory(prefix="leracs-trial-") if spec.folder is None else None
+    root = Path(scratch.name if scratch is not None else spec.folder or ".") / "session"
+    rig = build_rig(spec, condition)
+    world = rig.world
+    service = SessionService(
+        ServiceConfig(
+            root=root,
+            setting=spec.setting,
+            seed=spec.seed,
+            camera=spec.camera,
+            planner=spec.planner,
+            interpreter=spec.interpreter,
+            width=spec.width,
+            height=spec.height,
+            threaded=False,
+        ),
+        rig=rig,
+        planner_factory=make_planner,
+        interpreter=make_interpreter(spec),
+    )
+    outcome: Outcome | None = None
+    tse, sim_s, stage, reason = 0.0, 0.0, "", ""
+    try:
+        session = service.create_session(planner=spec.planner, title=spec.label)
+        table = TableView(world)
+        goal = GoalCheck(predicate, table)
+        user = SimulatedUser(spec.max_rounds, rephraser())
+        session.snapshot()
+        scores = _label_scores(rig, session)
+        env_review = user.review_environment(session, table.environment)
+        goal_text = scenario_goal_text(scenario, spec.goal)
+        plan_review = user.review_plans(
+            session, spec.instruction, lambda plan, error: judge_plan(plan, table, predicate, error), goal_text
+        )
+        files.json("feedback.json", {"environment": _environment_log(env_review), "plans": _plan_log(plan_review)})
+        if plan_review.approved is not None:
+            condition.before_execution(world, plan_markers(plan_review.approved))
+            start_s = world.time_s
+            outcome = session.execute(on_step=lambda event: condition.on_step(world, event))
+            sim_s = world.time_s - start_s
+            ok, why = goal(world)
+            if ok:
+                tse = 1.0
+            elif outcome.failure:
+                reason = outcome.failure
+                stage = "perception" if any(r in outcome.failure for r in PERCEPTION_REASONS) else "execution"
+            else:
+                stage, reason = "execution", f"goal not met: {why}"
+        else:
+            stage, reason = "plan", _unapproved_reason(plan_review)
+        if not env_review.success and (stage or not tse):
+            stage = "perception"
+            reason = f"environment still wrong after {len(env_review.rounds)} rounds; " + (reason or "")
+    finally:
+        if isinstance(condition, Combined):
+            condition.collect()
+        files.json("condition.json", {"name": spec.condition, "applied": condition.applied})
+        service.close()
+        if scratch is not None:
+            scratch.cleanup()
+
+    wall_s = time.perf_counter() - started
+    env_rounds, task_rounds = len(env_review.rounds), plan_review.rounds
+    row = TrialResult(
+        setting=spec.setting,
+        scenario=spec.scenario,
+        trial=spec.trial,
+        tse=tse,
+        ei=env_review.score,
+        tsg=plan_review.score,
+        exec_time_s=round(sim_s, 3),
+        tries=1 + env_rounds + task_rounds,
+        precision=round(scores[0], 4),
+        recall=round(scores[1], 4),
+        f1=round(scores[2], 4),
+        task_type=scenario_task_level(scenario),
+        specificity=scenario_specificity(scenario),
+        planner=spec.planner,
+        seed=spec.seed,
+        persona=spec.persona,
+        instruction=spec.instruction,
+        condition=spec.condition,
+        view=spec.view,
+        stage=stage,
+        reason=reason[:300],
+        disturbance=condition.disturbance,
+        excluded=condition.excluded,
+        recoveries=_recoveries(outcome),
+        env_rounds=env_rounds,
+        task_rounds=task_rounds,
+        wall_time_s=round(wall_s, 3),
+    )
+    files.json("trial.json", {**row.model_dump(), "sim_time_s": sim_s})
+    return TrialRecord(row, wall_s, sim_s, reason)
+
+
+def _recoveries(outcome: Outcome | None) -> int:
+    """Recoveries the session made during the execution (0 without a recovering session)."""
+    return int(getattr(outcome, "recoveries", 0) or 0) if outcome is not None else 0
+
+
+def _label_scores(rig: ConditionRig, session: Any) -> tuple[float, float, float]:
+    """Labeling precision, recall, F1: the environment's labels grounded on the snapshot
+    image (the ``marker`` segmenter) against the simulator's segmentation of that view."""
+    from leracs.perception.metrics import ground_truth_masks, score_image
+    from leracs.perception.segmenter import make_segmenter
+    from leracs.sim.objects import segment_name
+
+    frame = rig.last_frame
+    if frame is None or session.environment is None:
+        return 0.0, 0.0, 0.0
+    world = rig.world
+    labels = [str(o) for o in session.environment.objects]
+    segments = make_segmenter("marker").segment(frame, labels)
+    segmentation = world.render(frame.camera, "segmentation", frame.width, frame.height)
+    by_name = {segment_name(s): s.entity for s in world.layout.objects if s.marker_id is not None}
+    entities = {i: by_name[n] for i, n in world.segmentation_names().items() if n in by_name}
+    scores = score_image(segments, ground_truth_masks(segmentation, entities))
+    return float(scores.precision), float(scores.recall), float(scores.f1)
+
+
+def _unapproved_reason(review: PlanReview) -> str:
+    if not review.proposals:
+        return "no plan was proposed"
+    last = review.proposals[-1].judgement
+    detail = f": {last.details[0]}" if last.details else ""
+    return f"no plan was approved ({last.stage}{detail})"
+
+
+def _environment_log(review: EnvironmentReview) -> dict[str, Any]:
+    return {
+        "success": review.success,
+        "score": review.score,
+        "rounds": [{"feedback": r.feedback, "reply": r.reply} for r in review.rounds],
+        "environment": review.environment.to_thesis_dict(),
+    }
+
+
+def _plan_log(review: PlanReview) -> dict[str, Any]:
+    return {
+        "success": review.success,
+        "score": review.score,
+        "proposals": [
+            {
+                "stage": p.judgement.stage,
+                "details": list(p.judgement.details),
+                "feedback": p.feedback,
+                "steps": p.plan.task_cohesion.task_sequence if p.plan is not None else None,
+            }
+            for p in review.proposals
+        ],
+    }
