@@ -1,0 +1,77 @@
+"""An instruction corpus with the expected goal of every line (package data).
+
+Each line of ``dev.jsonl`` and ``test.jsonl`` is a :class:`CorpusLine`: an instruction
+written for one of the settings (``simple``, ``complex``, ``fuse_rack``, default layout
+seed 0 unless the line says otherwise), in one of many styles (plain, a child's talk, an
+expert's marker ids, a newcomer's hedges, typos, no punctuation, several sentences, goal
+descriptions without a verb, a saboteur's impossible parts, ...), and the
+:class:`~leracs.planning.offline.goals.Goal` it asks for, over the setting's marker ids.
+A goal with a ``question`` and no literals means the planner must ask (an ambiguous
+reference, an absent object, an impossible request) instead of acting.
+
+The corpus was written by hand and split once, at random (``random.Random(13)``, 35%
+test), before any tuning of the offline planner; tests read ``dev`` only, the language
+benchmark (``bench/language.py``) reads ``test``. New lines are appended to either
+split; a failing test line is never moved into dev.
+"""
+
+from __future__ import annotations
+
+import json
+from functools import cache
+from importlib import resources
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from leracs.errors import LeracsError, UsageError
+from leracs.planning.offline.goals import Goal
+
+SPLITS = ("dev", "test")
+
+
+class CorpusError(LeracsError):
+    """A corpus file cannot be read."""
+
+
+class CorpusLine(BaseModel):
+    """One instruction and the goal it asks for."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    id: str
+    setting: str = Field(description="simple, complex or fuse_rack")
+    style: str = Field(description="how the line is written (plain, child, expert, typo, ...)")
+    instruction: str
+    goal: Goal = Field(description="the expected goal; a question and no literals: the planner must ask")
+    seed: int = Field(default=0, ge=0, description="layout seed of the setting")
+
+    @property
+    def expects_question(self) -> bool:
+        return not self.goal.literals and bool(self.goal.question)
+
+
+@cache
+def _load(split: str) -> tuple[CorpusLine, ...]:
+    try:
+        text = resources.files("leracs.planning.corpus").joinpath(f"{split}.jsonl").read_text("utf-8")
+    except OSError as exc:
+        raise CorpusError(f"cannot read the {split} corpus: {exc}") from None
+    out = []
+    for number, line in enumerate(text.splitlines(), 1):
+        if not line.strip():
+            continue
+        try:
+            out.append(CorpusLine.model_validate(json.loads(line)))
+        except ValueError as exc:
+            raise CorpusError(f"{split}.jsonl line {number}: {exc}") from None
+    return tuple(out)
+
+
+def load_corpus(split: str) -> list[CorpusLine]:
+    """The lines of *split* (``dev`` or ``test``), in file order."""
+    if split not in SPLITS:
+        raise UsageError(f"unknown corpus split {split!r}; choose one of: {', '.join(SPLITS)}")
+    return list(_load(split))
+
+
+__all__ = ["SPLITS", "CorpusError", "CorpusLine", "load_corpus"]
