@@ -1,0 +1,69 @@
+"""Language understanding of the offline (``symbolic``) planner on the instruction corpus.
+
+Plans every line of the corpus (:mod:`leracs.planning.corpus`) in its setting's layout and
+judges it (:func:`leracs.planning.corpus.judge.judge`): right when the goal read equals
+the expected goal, or the plan reaches it in the symbolic model; a line that expects a
+question is right when the planner asks and plans nothing. Prints ``goal_accuracy_dev``,
+``goal_accuracy_test``, the accuracy per style on test, and every test failure with the
+goal the planner produced (or its question).
+
+    .venv/bin/python bench/language.py [--split test] [--show-dev]
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import json
+
+from leracs.planning.corpus import CorpusLine, load_corpus
+from leracs.planning.corpus.judge import judge, scene_of
+from leracs.planning.offline import SymbolicPlanner, interpret
+
+
+def run(line: CorpusLine, planner: SymbolicPlanner) -> tuple[bool, str]:
+    """Whether the planner gets *line* right, and what it produced (for the failure list)."""
+    env, markers = scene_of(line.setting, line.seed)
+    understanding = interpret(line.instruction, env, markers)
+    plan = planner.plan(line.instruction, env, markers)
+    ok = judge(line.goal, understanding.goal, plan, markers)
+    if plan.question and not plan.task_cohesion.task_sequence:
+        produced = f"question: {plan.question}"
+    else:
+        literals = [lit.model_dump(exclude_defaults=False) for lit in understanding.goal.literals]
+        produced = json.dumps(literals) + (f" (question: {plan.question})" if plan.question else "")
+    return ok, produced
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--show-dev", action="store_true", help="list the dev failures too")
+    args = parser.parse_args()
+    planner = SymbolicPlanner()
+    planner.warm_up()
+    for split in ("dev", "test"):
+        lines = load_corpus(split)
+        right = 0
+        by_style: dict[str, list[int]] = collections.defaultdict(lambda: [0, 0])
+        failures = []
+        for line in lines:
+            ok, produced = run(line, planner)
+            right += ok
+            by_style[line.style][0] += ok
+            by_style[line.style][1] += 1
+            if not ok:
+                failures.append((line, produced))
+        print(f"goal_accuracy_{split}: {right / len(lines):.3f}")
+        print(f"lines_{split}: {len(lines)}")
+        if split == "test" or args.show_dev:
+            for style, (good, total) in sorted(by_style.items()):
+                print(f"  style {style}: {good}/{total}")
+            for line, produced in failures:
+                expected = json.dumps([lit.model_dump() for lit in line.goal.literals]) or "a question"
+                print(f"FAIL {split} {line.id} [{line.setting}/{line.style}] {line.instruction!r}")
+                print(f"     expected {expected if line.goal.literals else 'a question'}")
+                print(f"     produced {produced}")
+
+
+if __name__ == "__main__":
+    main()
