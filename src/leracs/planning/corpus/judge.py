@@ -9,8 +9,6 @@ that expects a question is right when the planner asks and plans nothing.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-
 import numpy as np
 
 from leracs.planning.offline import geometry
