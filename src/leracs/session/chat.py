@@ -39,6 +39,7 @@ from leracs.session.events import (
     TurnKind,
 )
 from leracs.session.machine import Action, Machine, State
+from leracs.session.recovery import RecoveryPolicy
 from leracs.session.store import SessionRecord, Store
 
 #: Longest instruction or feedback accepted (characters); longer text is refused.
@@ -75,8 +76,17 @@ class RevisingInterpreter(Protocol):
 class ChatSession:
     """A conversation with the robot; create it through :class:`~leracs.session.service.SessionService`."""
 
-    def __init__(self, session_id: str, store: Store, components: Components, machine: Machine | None = None) -> None:
+    def __init__(
+        self,
+        session_id: str,
+        store: Store,
+        components: Components,
+        machine: Machine | None = None,
+        recovery: RecoveryPolicy | None = None,
+    ) -> None:
         self.id = session_id
+        #: What to do when a checked step fails (default: the components' policy).
+        self.recovery = recovery if recovery is not None else components.recovery
         self.store = store
         self.components = components
         self.machine = machine or Machine()

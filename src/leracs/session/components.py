@@ -21,6 +21,7 @@ from leracs.planning.plan import TaskPlan
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
 from leracs.session.events import CheckSummary
+from leracs.session.recovery import RecoveryPolicy
 from leracs.session.rig import Rig, RigHost
 
 
@@ -80,6 +81,7 @@ class Components:
     planner: Planner
     checker: PlanChecker
     planner_name: str = "symbolic"
+    recovery: RecoveryPolicy = field(default_factory=RecoveryPolicy)
 
     @property
     def rig(self) -> Rig:

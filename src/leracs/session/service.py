@@ -34,6 +34,7 @@ from leracs.session.components import CheckReport, Components, Interpreter, Plan
 from leracs.session.events import CheckSummary, Message, SessionSummary, StepEventModel
 from leracs.session.interpret import INTERPRETERS
 from leracs.session.machine import State
+from leracs.session.recovery import RecoveryPolicy
 from leracs.session.rig import RIGS, Rig, RigConfig, RigHost
 from leracs.session.store import Store, check_session_id
 
@@ -59,6 +60,7 @@ class ServiceConfig:
     robot_address: str | None = None
     camera_mount: str | None = None
     realtime: bool = False
+    recovery: RecoveryPolicy = field(default_factory=RecoveryPolicy)
 
     def rig_config(self) -> RigConfig:
         markers = "ground_truth" if self.interpreter == "ground_truth" else "perception"
@@ -172,7 +174,9 @@ class SessionService:
             return self._planners[name]
 
     def _components(self, planner: str) -> Components:
-        return Components(self.host, self.interpreter, self.planner(planner), self.checker, planner)
+        return Components(
+            self.host, self.interpreter, self.planner(planner), self.checker, planner, self.config.recovery
+        )
 
     def _attach(self, session: ChatSession) -> ChatSession:
         session.listeners.append(self._broadcast)
