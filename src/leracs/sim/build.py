@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import mujoco
 
 from leracs.scene.layout import Layout
+from leracs.sim.appearance import AppearanceConfig, apply_appearance
 from leracs.sim.arm import ARM_JOINTS, HOME_KEY, load_fr3_spec
 from leracs.sim.cameras import CAMERA_SPECS
 from leracs.sim.errors import SimError
@@ -38,8 +39,9 @@ class BuiltScene:
     objects: tuple[BuiltObject, ...]
 
 
-def build_scene(layout: Layout) -> BuiltScene:
-    """The MjSpec of *layout* and what was built for each of its objects (not compiled)."""
+def build_scene(layout: Layout, appearance: AppearanceConfig | None = None) -> BuiltScene:
+    """The MjSpec of *layout* and what was built for each of its objects (not compiled);
+    *appearance* changes its lights and paint (see :mod:`leracs.sim.appearance`)."""
     spec = load_fr3_spec()
     spec.modelname = f"leracs_{layout.setting}_{layout.seed}"
     _options(spec)
@@ -48,6 +50,8 @@ def build_scene(layout: Layout) -> BuiltScene:
     _lights(spec)
     _cameras(spec)
     objects = tuple(build_object(spec, obj) for obj in layout.objects)
+    if appearance is not None:
+        apply_appearance(spec, appearance)
     return BuiltScene(spec, objects)
 
 

@@ -68,7 +68,8 @@ class OffscreenRenderer:
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self._context)
         self._context.readDepthMap = mujoco.mjtDepthMap.mjDEPTH_ZEROFAR
         self._scene = mujoco.MjvScene(model, maxgeom=max_geom)
-        self._scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = False
+        # Shadows only where the model asks for them (a randomised appearance may).
+        self._scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = int(model.vis.quality.shadowsize) > 0
         self._scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = False
         self._option = mujoco.MjvOption()
         self._camera = mujoco.MjvCamera()

@@ -19,6 +19,7 @@ import numpy.typing as npt
 from leracs.errors import UsageError
 from leracs.scene.environment import Environment
 from leracs.scene.layout import Layout, ObjectKind, ObjectSpec
+from leracs.sim.appearance import AppearanceConfig
 from leracs.sim.arm import ARM_ACTUATORS, ARM_JOINTS, HOME_KEY, TCP_SITE
 from leracs.sim.build import MAX_IMAGE_SIZE, build_scene, compile_scene
 from leracs.sim.cameras import CAMERA_SPECS, CAMERAS, intrinsics, world_from_camera
@@ -58,9 +59,10 @@ class World:
             self.data = data
 
     @classmethod
-    def from_layout(cls, layout: Layout) -> World:
-        """Build, compile and reset the world of *layout* (about 0.1-0.2 s)."""
-        scene = build_scene(layout)
+    def from_layout(cls, layout: Layout, appearance: AppearanceConfig | None = None) -> World:
+        """Build, compile and reset the world of *layout* (about 0.1-0.2 s), with the
+        lights and paint of *appearance* if given."""
+        scene = build_scene(layout, appearance)
         return cls(layout, compile_scene(scene), scene.objects)
 
     # ---- time ----------------------------------------------------------------------
