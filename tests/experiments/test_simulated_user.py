@@ -247,7 +247,8 @@ def test_plan_review_gives_up_after_four_rounds() -> None:
     assert "the planner crashed politely" in review.proposals[0].judgement.details[0]
     # No plan: the goal is said anew, as a new instruction; a question is answered the same way.
     assert chat.instructions == ["go", "Please: Give me the red block"]
-    assert seen[1] == "Please: Give me the red block" and restated == [("Give me the red block", 0), ("Give me the red block", 1)]
+    assert seen[1] == "Please: Give me the red block"
+    assert restated == [("Give me the red block", 0), ("Give me the red block", 1)]
     assert seen[2].startswith("Those steps are not robot actions: because")
     assert seen[3].startswith("That cannot work on this table: because")
 

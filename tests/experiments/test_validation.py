@@ -60,6 +60,7 @@ def test_the_full_design_is_two_settings_ten_scenarios_five_trials(tmp_path: Pat
     assert [s.scenario for s in specs if s.setting == "complex" and s.trial == 1] == list(range(1, 11))
     chosen = plan_trials(ValidationConfig(settings=("complex",), scenarios=(7, 2), trials=2, seed=0), None)
     assert [s.key[1:] for s in chosen] == [("complex", 2, 1), ("complex", 2, 2), ("complex", 7, 1), ("complex", 7, 2)]
+    assert all(s.folder is None for s in chosen)
 
 
 def test_each_condition_runs_the_whole_trial_set_with_the_same_layouts() -> None:
@@ -87,7 +88,6 @@ def test_the_run_seed_is_drawn_fresh_and_kept_for_a_resumed_run(tmp_path: Path) 
     assert json.loads((tmp_path / "run.json").read_text())["identity"]["seed"] == first.seed
     again = run_validation(config, tmp_path, trial_fn=fake_record)
     assert again.seed == first.seed and again.skipped == 1
-    assert all(s.folder is None for s in chosen)
 
 
 def test_an_instructions_file_runs_against_the_goals(tmp_path: Path) -> None:

@@ -329,7 +329,5 @@ class SimulatedUser:
                 return review
             feedback = self.plan_feedback(judgement, goal_text, review.rounds)
             proposal.feedback = feedback
-            if plan is None:
-                turns = session.instruction(feedback)  # nothing to revise: say it anew
-            else:
-                turns = session.feedback(feedback)
+            # Nothing to revise without a plan: the goal is said anew, as an instruction.
+            turns = session.instruction(feedback) if plan is None else session.feedback(feedback)

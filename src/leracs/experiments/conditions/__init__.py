@@ -29,9 +29,8 @@ def check_condition(name: str) -> str:
     parts = [p.strip().lower() for p in name.split("+")]
     unknown = [p for p in parts if p not in CONDITIONS]
     if not name.strip() or unknown:
-        raise UsageError(
-            f"unknown condition {name!r}; choose from: {', '.join(CONDITION_NAMES)} (combine with +, e.g. sensor+clutter)"
-        )
+        names = ", ".join(CONDITION_NAMES)
+        raise UsageError(f"unknown condition {name!r}; choose from: {names} (combine with +, e.g. sensor+clutter)")
     if len(set(parts)) != len(parts):
         raise UsageError(f"condition {name!r} names a part twice")
     return "+".join(parts)

@@ -3,6 +3,8 @@
 A :class:`Condition` changes the trial at fixed points, each a no-op by default:
 
 * :meth:`~Condition.layout` — what stands on the table, before the world is built;
+* :meth:`~Condition.appearance` — lights and paint of the world to build
+  (:class:`leracs.sim.appearance.AppearanceConfig` fields);
 * :meth:`~Condition.world` — the built world (physics, lights);
 * :meth:`~Condition.frame` — every camera frame perception sees (image, depth, calibration);
 * :meth:`~Condition.before_execution` — between the user's approval and the execution;
@@ -44,6 +46,9 @@ class Condition:
     def layout(self, layout: Layout) -> Layout:
         return layout
 
+    def appearance(self) -> dict[str, Any]:
+        return {}
+
     def world(self, world: World) -> None:
         return None
 
@@ -72,6 +77,12 @@ class Combined(Condition):
         for part in self.parts:
             layout = part.layout(layout)
         return layout
+
+    def appearance(self) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        for part in self.parts:
+            out.update(part.appearance())
+        return out
 
     def world(self, world: World) -> None:
         for part in self.parts:

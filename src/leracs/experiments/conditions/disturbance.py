@@ -66,7 +66,9 @@ class Disturbance(Condition):
         if here[2] > spec.size_m[2]:  # stacked or held: a person moves what stands on the table
             return
         others = [
-            (world.object_position_m(o), o.footprint_radius_m) for o in world.layout.objects if o != spec and not o.is_asset
+            (world.object_position_m(o), o.footprint_radius_m)
+            for o in world.layout.objects
+            if o != spec and not o.is_asset
         ]
         x0, x1, y0, y1 = VISIBLE_AREA_M
         for _ in range(64):

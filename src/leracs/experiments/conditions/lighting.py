@@ -1,23 +1,25 @@
-"""``lighting``: the room's lights, not the model's: their number, direction, intensity
-and colour drawn per trial, with shadows and glare (:mod:`leracs.sim.appearance`, the
-same randomisation the perception benchmarks use)."""
+"""``lighting``: the room's lights, not the model's: one to three lights of random
+direction, intensity and colour temperature, ambient level, glare on the paint and, in
+one trial in four, shadows; the paints shifted in hue, saturation and brightness as real
+paint under real light is (:mod:`leracs.sim.appearance`'s ``sample_lighting`` and
+``sample_paint``, shared with ``bench/perception.py``)."""
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import Any
+
+import numpy as np
 
 from leracs.experiments.conditions.base import Condition
-from leracs.experiments.conditions.sensor import appearance_module
-
-if TYPE_CHECKING:
-    from leracs.sim.world import World
+from leracs.sim.appearance import sample_lighting, sample_paint
 
 
 class Lighting(Condition):
     name = "lighting"
-    summary = "number, direction, intensity and colour of lights; shadows and glare"
+    summary = "number, direction, intensity and colour of lights; shadows and glare; paint shifts"
 
-    def world(self, world: World) -> None:
-        appearance = appearance_module()
-        lights = appearance.random_lighting(world, self.rng.getrandbits(32))  # type: ignore[attr-defined]
-        self.applied = {"lights": getattr(lights, "describe", lambda: str(lights))()}
+    def appearance(self) -> dict[str, Any]:
+        rng = np.random.default_rng(self.rng.getrandbits(32))
+        lighting, paint = sample_lighting(rng), sample_paint(rng)
+        self.applied = {"lighting": lighting.model_dump(), "paint": paint.model_dump()}
+        return {"lighting": lighting, "paint": paint}

@@ -25,11 +25,12 @@ from typing import TYPE_CHECKING
 from leracs.errors import LeracsError
 from leracs.experiments.personas.models import CATEGORY_LABELS, PersonaCategory
 from leracs.experiments.personas.rows import PersonaRow, read_rows
-from leracs.experiments.report import fmt, fmt_ci
+from leracs.experiments.report import Table, fmt, fmt_ci, new_figure
+from leracs.experiments.report import markdown_table as shared_markdown_table
 from leracs.experiments.stats import MeanCI, mean_ci
 
 if TYPE_CHECKING:
-    from matplotlib.figure import Figure
+    pass
 
 ERROR_KINDS: dict[str, str] = {
     "errors_plan_misses_goal": "plan approved that misses the goal",
@@ -196,12 +197,8 @@ def table4_rows(summaries: Sequence[PersonaSummary], *, with_type: bool = True) 
 
 
 def markdown_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
-    def cell(text: str) -> str:
-        return text.replace("|", "\\|").replace("\n", " ")
-
-    lines = ["| " + " | ".join(cell(h) for h in header) + " |", "|" + "|".join("---" for _ in header) + "|"]
-    lines += ["| " + " | ".join(cell(c) for c in row) + " |" for row in rows]
-    return "\n".join(lines)
+    """A Markdown table in the report's shared format (first column text, the rest numbers)."""
+    return shared_markdown_table(Table(header, rows))
 
 
 def _thesis_table() -> str:
@@ -224,15 +221,6 @@ def _error_table(summaries: Sequence[PersonaSummary]) -> str:
 _ENV_COLOUR, _TASK_COLOUR, _CI_COLOUR = "#4c72b0", "#dd8452", "#555555"
 
 
-def _new_figure(width_in: float, height_in: float) -> Figure:
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    figure = Figure(figsize=(width_in, height_in), layout="constrained")
-    FigureCanvasAgg(figure)
-    return figure
-
-
 def _error(value: MeanCI) -> float:
     return 0.0 if math.isnan(value.half_width) else value.half_width
 
@@ -241,7 +229,7 @@ def figure16(summaries: Sequence[PersonaSummary], path: Path, dpi: int = 110) ->
     """Thesis Fig. 16: environment and task conversion per persona, 95% CI error bars, dotted means."""
     import numpy as np
 
-    figure = _new_figure(max(6.0, 1.3 * len(summaries) + 2), 4.2)
+    figure = new_figure(max(6.0, 1.3 * len(summaries) + 2), 4.2)
     axes = figure.subplots()
     x = np.arange(len(summaries))
     width = 0.38
@@ -275,7 +263,7 @@ def acceptance_figure(summaries: Sequence[PersonaSummary], path: Path, dpi: int 
     """Usefulness and satisfaction before and after per persona (95% CI), and errors by kind."""
     import numpy as np
 
-    figure = _new_figure(max(7.0, 1.6 * len(summaries) + 2), 5.0)
+    figure = new_figure(max(7.0, 1.6 * len(summaries) + 2), 5.0)
     left, right = figure.subplots(1, 2, width_ratios=(3, 2))
     x = np.arange(len(summaries))
     width = 0.2

@@ -133,5 +133,6 @@ def judge_plan(plan: TaskPlan | None, table: TableView, predicate: Any, error: s
         return PlanJudgement("goal", details)
     if not environments_agree(plan.environment_after, after):
         differences = after.differences(plan.environment_after)
-        return PlanJudgement("prediction", tuple(differences[:3]) or ("its environment_after is not what the steps do",))
+        details = tuple(differences[:3]) or ("its environment_after is not what the steps do",)
+        return PlanJudgement("prediction", details)
     return PlanJudgement("approved")

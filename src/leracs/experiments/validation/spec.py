@@ -210,6 +210,7 @@ def plan_trials(config: ValidationConfig, out: Path | None = None) -> list[Trial
     condition = "clean"
 
     def add(setting: str, scenario: int, trial: int, instruction: str, persona: str | None, goal: GoalKind) -> None:
+        # *condition* is the one of the loop below: each runs the whole trial set.
         folder = None
         if out is not None and config.save_files:
             folder = str(out / TRIALS_DIR / trial_folder_name(setting, scenario, trial, persona, condition))
@@ -236,7 +237,7 @@ def plan_trials(config: ValidationConfig, out: Path | None = None) -> list[Trial
         )
 
     rows = [] if config.instructions is None else read_instructions(config.instructions)
-    for condition in config.conditions:
+    for condition in config.conditions:  # noqa: B007 (read by add())
         if config.instructions is None:
             for setting in config.settings:
                 for scenario in _scenario_ids(setting, config.scenarios):

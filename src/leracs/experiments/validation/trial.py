@@ -47,10 +47,12 @@ if TYPE_CHECKING:
     from leracs.experiments.conditions.rig import ConditionRig
     from leracs.planning.plan import TaskPlan
     from leracs.session.components import Interpreter
-    from leracs.session.events import Outcome
+    from leracs.session.events import Outcome, StepEventModel
 
 #: Physics steps the world settles for after the condition changed it (stacked blocks land).
 SETTLE_STEPS = 300
+#: Recoveries allowed per trial (issue 16).
+MAX_RECOVERIES = 2
 #: Executor failure reasons that come from seeing the table wrongly.
 PERCEPTION_REASONS = ("unknown_marker",)
 
@@ -80,13 +82,24 @@ class TrialFiles:
             os.replace(tmp, self.folder / name)
 
 
-def rephraser() -> Any:
-    """The language engineer's rephrase (other words for the same goal), else the local restatement."""
-    try:
-        from leracs.experiments.rephrase import rephrase  # type: ignore[import-not-found,unused-ignore]
-    except ImportError:
-        return None
-    return lambda goal, attempt: rephrase(goal, attempt)
+def rephraser(spec: TrialSpec, predicate: Any, session: Any) -> Any:
+    """The user's way of saying the goal again (:func:`leracs.experiments.rephrase.rephrase`):
+    an answer to the planner's question, or the goal in a style not used yet in this trial."""
+    import random
+
+    from leracs.experiments.rephrase import rephrase
+
+    said = [spec.instruction]
+    rng = random.Random(f"{spec.seed}/rephrase")
+
+    def say(goal_text: str, attempt: int) -> str:
+        plan = session.plan
+        question = plan.question if plan is not None else ""
+        text = rephrase(goal_text, question, said, session.environment, rng, goal=predicate)
+        said.append(text)
+        return text
+
+    return say
 
 
 def make_interpreter(spec: TrialSpec) -> Interpreter:
@@ -105,8 +118,11 @@ def build_rig(spec: TrialSpec, condition: Condition) -> ConditionRig:
     from leracs.scene.settings import make_layout
     from leracs.session.rig import RigConfig
     from leracs.sim import World
+    from leracs.sim.appearance import AppearanceConfig
 
-    world = World.from_layout(condition.layout(make_layout(spec.setting, spec.seed)))
+    layout = condition.layout(make_layout(spec.setting, spec.seed))
+    looks = condition.appearance()
+    world = World.from_layout(layout, AppearanceConfig(**looks) if looks else None)
     condition.world(world)
     world.step(SETTLE_STEPS)
     config = RigConfig(spec.setting, spec.seed, spec.camera, spec.width, spec.height, markers=spec.markers)
@@ -127,6 +143,7 @@ def run_trial(spec: TrialSpec) -> TrialRecord:
     """Run one trial in simulation through a chat session and score it (see the module doc)."""
     from leracs.experiments.scenarios import scenario as get_scenario
     from leracs.planning.registry import make_planner
+    from leracs.session.recovery import RecoveryPolicy
     from leracs.session.service import ServiceConfig, SessionService
 
     started = time.perf_counter()
@@ -150,6 +167,8 @@ def run_trial(spec: TrialSpec) -> TrialRecord:
             width=spec.width,
             height=spec.height,
             threaded=False,
+            # Experiments go on by themselves after a recovery: the new plan is not shown for approval.
+            recovery=RecoveryPolicy(enabled=spec.recovery, auto_approve=True, max_recoveries=MAX_RECOVERIES),
         ),
         rig=rig,
         planner_factory=make_planner,
@@ -161,7 +180,7 @@ def run_trial(spec: TrialSpec) -> TrialRecord:
         session = service.create_session(planner=spec.planner, title=spec.label)
         table = TableView(world)
         goal = GoalCheck(predicate, table)
-        user = SimulatedUser(spec.max_rounds, rephraser())
+        user = SimulatedUser(spec.max_rounds, rephraser(spec, predicate, session))
         session.snapshot()
         scores = _label_scores(rig, session)
         env_review = user.review_environment(session, table.environment)
@@ -173,9 +192,18 @@ def run_trial(spec: TrialSpec) -> TrialRecord:
         if plan_review.approved is not None:
             condition.before_execution(world, plan_markers(plan_review.approved))
             start_s = world.time_s
-            outcome = session.execute(on_step=lambda event: condition.on_step(world, event))
+            at_end: list[tuple[bool, str]] = []
+
+            def step(event: StepEventModel) -> None:
+                condition.on_step(world, event)
+                # The goal holds or not when the last step is done; the look afterwards moves
+                # the wrist camera (and what is held out) to the low camera state.
+                if event.status == "done" and event.index == event.total - 1:
+                    at_end.append(goal(world))
+
+            outcome = session.execute(on_step=step)
             sim_s = world.time_s - start_s
-            ok, why = goal(world)
+            ok, why = at_end[-1] if at_end and outcome.executed else goal(world)
             if ok:
                 tse = 1.0
             elif outcome.failure:
