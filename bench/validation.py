@@ -1,7 +1,7 @@
 """The system-validation experiment in simulation under each condition, and its report.
 
 Run as ``nice .venv/bin/python bench/validation.py [--out out/bench/validation] [--workers 2]
-[--trials 5] [--conditions clean,sensor,...] [--view wrist] [--seed N] [--executor local|ray]
+[--trials 5] [--scenarios 1,3] [--conditions clean,sensor,...] [--view wrist] [--seed N] [--executor local|ray]
 [--fresh]``. For each condition it runs 2 settings x 10 scenarios x 5 trials (the thesis's
 design) through the chat session, with the offline planner and perception and the
 simulated user, then (for ``disturbance``) the same trials once more without recovery.
@@ -88,6 +88,7 @@ def main() -> int:
     parser.add_argument("--out", type=Path, default=ROOT / "out" / "bench" / "validation")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--trials", type=int, default=5)
+    parser.add_argument("--scenarios", default="", help="scenario ids, e.g. 1,3,5 (default: all 10)")
     parser.add_argument("--planner", default="symbolic")
     parser.add_argument("--view", default="wrist", choices=("wrist", "fused", "top"))
     parser.add_argument("--conditions", default=",".join(CONDITION_NAMES))
@@ -103,6 +104,7 @@ def main() -> int:
     config = ValidationConfig(
         settings=("simple", "complex"),
         trials=args.trials,
+        scenarios=tuple(int(v) for v in args.scenarios.split(",") if v.strip()) or None,
         planner=args.planner,
         seed=args.seed,
         view=args.view,

@@ -475,3 +475,12 @@ def test_the_experiment_command(tmp_path: Path) -> None:
     assert isinstance(bad.exception, UsageError) and "unknown condition 'fog'" in str(bad.exception)
     bad = runner.invoke(app, ["experiment", "validation", "--scenarios", "2-1", "--out", str(tmp_path)])
     assert isinstance(bad.exception, UsageError) and "empty scenarios range" in str(bad.exception)
+
+
+def test_the_view_chooses_the_snapshot_camera_and_what_perception_fuses() -> None:
+    from leracs.experiments.validation.trial import make_interpreter
+
+    views = {view: spec(view=view) for view in ("wrist", "fused", "top")}
+    assert [v.camera for v in views.values()] == ["wrist", "wrist", "top"]
+    fused = {view: getattr(make_interpreter(s), "fused_cameras", None) for view, s in views.items()}
+    assert fused == {"wrist": (), "fused": ("wrist", "top"), "top": ()}

@@ -134,7 +134,13 @@ class ValidationConfig(BaseModel):
 
 
 def fresh_seed() -> int:
-    """A run seed no one has seen (and so no one tuned on)."""
+    """A run seed no one has seen (and so no one tuned on).
+
+    Run seed 0 is not held out: a detector parameter in :mod:`leracs.perception.markers`
+    was chosen on ``make_layout("complex", 302819)``, the layout of trial complex/1/1 of
+    run seed 0 (``trial_seed(0, "complex", 1, 1)``). The ranges of the conditions are the
+    issue's (real-camera and hand-eye calibration figures), not tuned on any trial.
+    """
     return secrets.randbelow(1_000_000_000)
 
 
