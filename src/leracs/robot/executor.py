@@ -3,6 +3,13 @@
 The executor stops at the first failed step and reports why (unknown marker, unreachable
 pose, grasp failed, object dropped, collision, outside the workspace); it never lets an
 exception trace escape for a failure it knows. It can be cancelled between steps.
+
+After every step whose effect the sensors can check it checks it (:mod:`leracs.robot.checks`,
+switched by :class:`EffectChecks`): a held object is still between the fingers after each
+motion, a push moved its marker where intended, and, where asked, a look (``all_update()``)
+finds the markers the rest of the plan uses where the plan assumed them. A failed check is
+a failed step with a reason in :data:`RECOVERABLE_REASONS`, so a session can look again and
+plan again (:mod:`leracs.session.recovery`).
 """
 
 from __future__ import annotations
@@ -16,10 +23,28 @@ from enum import StrEnum
 from leracs.errors import LeracsError
 from leracs.robot.base import RobotError
 from leracs.robot.calls import Call
+from leracs.robot.checks import EffectChecks, check_effect, markers_used
 from leracs.robot.context import ExecutionContext
 from leracs.robot.markers import MarkerError
 from leracs.robot.primitives import REGISTRY
 from leracs.robot.registry import PrimitiveRegistry
+
+
+#: Failure reasons that mean the world disagrees with the plan: looking again and planning
+#: again may fix them (a cancelled run, an invalid step or a dead controller are not).
+RECOVERABLE_REASONS = frozenset(
+    {
+        "grasp_failed",
+        "dropped",
+        "moved",
+        "push_missed",
+        "collision",
+        "unknown_marker",
+        "hand_empty",
+        "hand_full",
+        "unreachable",
+    }
+)
 
 
 class StepStatus(StrEnum):
@@ -60,9 +85,15 @@ class ExecutionResult:
 class Executor:
     """Runs calls on an ExecutionContext; ``cancel()`` stops before the next step."""
 
-    def __init__(self, context: ExecutionContext, registry: PrimitiveRegistry = REGISTRY) -> None:
+    def __init__(
+        self,
+        context: ExecutionContext,
+        registry: PrimitiveRegistry = REGISTRY,
+        checks: EffectChecks | None = None,
+    ) -> None:
         self.context = context
         self.registry = registry
+        self.checks = checks if checks is not None else EffectChecks()
         self._cancel = threading.Event()
 
     def cancel(self) -> None:
@@ -81,6 +112,7 @@ class Executor:
 
         for index, step in enumerate(steps):
             label = step if isinstance(step, str) else str(step)
+            rest = steps[index + 1 :]
             if self._cancel.is_set():
                 record(
                     StepEvent(
@@ -97,8 +129,10 @@ class Executor:
             start = time.perf_counter()
             try:
                 call: Call = self.registry.parse(step) if isinstance(step, str) else step
+                before = dict(self.context.markers)
                 self.registry.get(call.name).run(self.context, call)
                 self._check_still_held()
+                check_effect(self.context, call, before, self.checks, lambda: markers_used(rest, self.registry))
             except LeracsError as exc:
                 record(
                     StepEvent(

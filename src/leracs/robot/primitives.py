@@ -219,6 +219,11 @@ def pick(ctx: ExecutionContext, call: Call) -> None:
             f'grasp failed: nothing between the fingers at marker "{marker_id}"',
             reason="grasp_failed",
         )
+    width_problem = _grasp_width_problem(info, ctx.robot.gripper_state().width_m)
+    if width_problem:
+        ctx.robot.open_gripper()
+        ctx.robot.move_to(ctx.grasp_pose(info, info.top_z_m + ctx.config.hover_m))
+        raise RobotError(f'grasp failed at marker "{marker_id}": {width_problem}', reason="grasp_failed")
     ctx.held = marker_id
     ctx.held_offset_m = z_grasp - (info.top_z_m - info.height_m)
     ctx.robot.move_to(ctx.grasp_pose(info, info.top_z_m + ctx.config.hover_m))
@@ -228,6 +233,26 @@ def pick(ctx: ExecutionContext, call: Call) -> None:
             f'object "{marker_id}" was not lifted: it slipped out of the gripper',
             reason="grasp_failed",
         )
+
+
+#: How far the fingers may stop outside the object's footprint sides (m): a grasp on the
+#: expected object stops between its narrow side and its diagonal.
+GRASP_WIDTH_SLACK_M = 0.012
+
+
+def _grasp_width_problem(info: MarkerInfo, width_m: float) -> str:
+    """Why the fingers' width says they did not close on the object of *info* ('' if fine)."""
+    if info.size_m is None:
+        return ""
+    sx, sy, _ = info.size_m
+    low = min(sx, sy) - GRASP_WIDTH_SLACK_M
+    high = math.hypot(sx, sy) + GRASP_WIDTH_SLACK_M
+    if low <= width_m <= high:
+        return ""
+    return (
+        f"the fingers stopped {width_m * 1000:.0f} mm apart; the object is "
+        f"{min(sx, sy) * 1000:.0f}-{max(sx, sy) * 1000:.0f} mm wide"
+    )
 
 
 # ---- place ----------------------------------------------------------------------------
