@@ -54,7 +54,7 @@ def markers_used(steps: Sequence[Call | str], registry: PrimitiveRegistry) -> se
         try:
             call = registry.parse(step) if isinstance(step, str) else step
             specs = registry.get(call.name).args
-        except Exception:  # noqa: BLE001 - a bad later step fails when it runs, not here
+        except Exception:  # a bad later step fails when it runs, not here
             continue
         for spec, value in zip(specs, call.args, strict=False):
             if spec.type is ArgType.MARKER_ID and isinstance(value, str):

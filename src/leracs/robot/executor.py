@@ -29,7 +29,6 @@ from leracs.robot.markers import MarkerError
 from leracs.robot.primitives import REGISTRY
 from leracs.robot.registry import PrimitiveRegistry
 
-
 #: Failure reasons that mean the world disagrees with the plan: looking again and planning
 #: again may fix them (a cancelled run, an invalid step or a dead controller are not).
 RECOVERABLE_REASONS = frozenset(
@@ -99,9 +98,7 @@ class Executor:
     def cancel(self) -> None:
         self._cancel.set()
 
-    def run(
-        self, steps: Sequence[Call | str], on_event: Callable[[StepEvent], None] | None = None
-    ) -> ExecutionResult:
+    def run(self, steps: Sequence[Call | str], on_event: Callable[[StepEvent], None] | None = None) -> ExecutionResult:
         emit = on_event or (lambda event: None)
         self._cancel.clear()
         result = ExecutionResult(total=len(steps))
@@ -132,7 +129,7 @@ class Executor:
                 before = dict(self.context.markers)
                 self.registry.get(call.name).run(self.context, call)
                 self._check_still_held()
-                check_effect(self.context, call, before, self.checks, lambda: markers_used(rest, self.registry))
+                check_effect(self.context, call, before, self.checks, lambda: markers_used(rest, self.registry))  # noqa: B023
             except LeracsError as exc:
                 record(
                     StepEvent(
