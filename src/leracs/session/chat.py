@@ -8,7 +8,6 @@ event after it is stored. Rig work (frames, motion) goes through the components'
 
 from __future__ import annotations
 
-import re
 import threading
 import time
 from collections.abc import Callable
@@ -16,15 +15,13 @@ from pathlib import Path
 from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
-from PIL import Image
 
 from leracs.errors import LeracsError, UsageError
+from leracs.planning.offline import Goal
 from leracs.planning.plan import TaskPlan, plan_from_dict
-from leracs.robot.context import ExecutionContext
-from leracs.robot.executor import Executor, StepEvent, StepStatus
-from leracs.robot.markers import MarkerInfo, MarkerMap
+from leracs.robot.executor import Executor
+from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
-from leracs.scene.layout import ObjectKind
 from leracs.session.components import CheckReport, Components, Observation
 from leracs.session.corrections import revise_environment
 from leracs.session.events import (
@@ -34,11 +31,13 @@ from leracs.session.events import (
     Outcome,
     Role,
     SessionDetail,
-    StepEventModel,
     Turn,
     TurnKind,
 )
+from leracs.session.execution import PROMPT_NEXT, ExecutionMixin
+from leracs.session.formatting import format_check, format_plan, join_text, marker_text, step_model
 from leracs.session.machine import Action, Machine, State
+from leracs.session.marker_json import markers_follow, markers_from_json, markers_to_json, save_png
 from leracs.session.recovery import RecoveryPolicy
 from leracs.session.store import SessionRecord, Store
 
@@ -48,7 +47,19 @@ MAX_TEXT_CHARS = 2000
 PROMPT_ENVIRONMENT = "Feedback for environment (return empty if satisfied, type 'q' to quit)"
 PROMPT_INSTRUCTION = "Environment approved. Enter task instructions."
 PROMPT_PLAN = "Provide feedback for the instructions, or press Enter to approve."
-PROMPT_NEXT = "Enter the next task instructions, or take a new snapshot."
+
+#: Re-exported: other modules read these helpers from here.
+__all__ = [
+    "MAX_TEXT_CHARS",
+    "PROMPT_NEXT",
+    "ChatSession",
+    "format_check",
+    "format_plan",
+    "markers_from_json",
+    "markers_to_json",
+    "save_png",
+    "step_model",
+]
 
 Listener = Callable[[Message], None]
 
@@ -73,7 +84,7 @@ class RevisingInterpreter(Protocol):
     def revise(self, environment: Environment, feedback: str) -> Environment: ...
 
 
-class ChatSession:
+class ChatSession(ExecutionMixin):
     """A conversation with the robot; create it through :class:`~leracs.session.service.SessionService`."""
 
     def __init__(
@@ -103,6 +114,9 @@ class ChatSession:
         self.listeners: list[Listener] = []
         self._lock = threading.RLock()
         self._executor: Executor | None = None
+        #: Re-plans after mismatches since the user's instruction, and the goal they keep.
+        self.recoveries = 0
+        self.goal: Goal | None = None
 
     # ---- helpers ---------------------------------------------------------------------
     @property
@@ -181,7 +195,7 @@ class ChatSession:
             self.id, role, observation.environment.to_thesis_dict(), markers_to_json(observation.markers)
         )
         self._persist_state()
-        text = f"Snapshot {number} from the {observation.camera} camera: {_marker_text(observation)}."
+        text = f"Snapshot {number} from the {observation.camera} camera: {marker_text(observation)}."
         if observation.notes:
             text += " " + " ".join(observation.notes)
         turn = self._say(
@@ -280,7 +294,7 @@ class ChatSession:
             turns.append(self._say(Role.ROBOT, TurnKind.TEXT, PROMPT_ENVIRONMENT))
             return turns
         self.environment = revised
-        self.markers = _markers_follow(self.markers, revised)
+        self.markers = markers_follow(self.markers, revised)
         self.environment_id = self.store.add_environment(
             self.id, "corrected", revised.to_thesis_dict(), markers_to_json(self.markers)
         )
@@ -310,13 +324,14 @@ class ChatSession:
         planner = self.components.planner
         environment, markers, previous = self.environment, self.markers, self.plan
         self._move(Action.FEEDBACK)
+        self.goal = None  # the feedback may change the goal: recall it from the revised plan
         if isinstance(planner, RevisingPlanner):
 
             def make() -> TaskPlan:
                 return planner.revise(feedback, previous, environment, markers)
 
         else:
-            self.instruction_text = _join(self.instruction_text, feedback)
+            self.instruction_text = join_text(self.instruction_text, feedback)
             instruction = self.instruction_text
 
             def make() -> TaskPlan:
@@ -374,6 +389,7 @@ class ChatSession:
             if self.store.session(self.id).title.startswith("session "):
                 self.store.update_session(self.id, title=instruction[:80])
             self.instruction_text = instruction
+            self.recoveries, self.goal = 0, None
             self._move(Action.INSTRUCTION)
             environment, markers = self.environment, self.markers
             turns += self._make_plan(lambda: self.components.planner.plan(instruction, environment, markers))
@@ -395,23 +411,8 @@ class ChatSession:
             )
             return turns
         planning_s = time.perf_counter() - started
-        report = self.components.checker.check(plan, self.environment, self.markers)
-        self.plan = plan
-        self.plan_id = self.store.add_plan(self.id, self.instruction_text, plan.to_thesis_dict())
-        self.check_report = report
-        self.store.add_check(self.id, self.plan_id, report.summary)
-        self._persist_state()
-        data = {
-            "plan_id": self.plan_id,
-            "plan": plan.to_thesis_dict(),
-            "check": report.summary.model_dump(),
-            "planning_s": round(planning_s, 4),
-        }
-        turns.append(self._say(Role.ROBOT, TurnKind.PLAN, format_plan(plan), data))
-        if plan.asks_user:
-            turns.append(self._say(Role.ROBOT, TurnKind.QUESTION, plan.question))
-        if plan.task_cohesion.task_sequence:
-            turns.append(self._say(Role.ROBOT, TurnKind.TEXT, format_check(report.summary)))
+        report, stored = self._store_plan(plan, planning_s)
+        turns += stored
         if report.summary.ok and plan.task_cohesion.task_sequence:
             turns.append(self._say(Role.ROBOT, TurnKind.TEXT, PROMPT_PLAN))
         else:
@@ -419,121 +420,6 @@ class ChatSession:
                 self._say(Role.ROBOT, TurnKind.TEXT, "Rephrase the instruction as feedback, or give a new one.")
             )
         return turns
-
-    # ---- execution -------------------------------------------------------------------
-    def start_execution(self) -> list[Turn]:
-        """Take the robot and enter ``executing``; then call :meth:`run_execution`."""
-        with self._lock:
-            self.machine.check(Action.EXECUTE)
-            assert self.plan is not None
-            self.components.host.begin_execution(self.id)
-            try:
-                self._move(Action.EXECUTE)
-                steps = len(self.plan.task_cohesion.task_sequence)
-                return [
-                    self._say(
-                        Role.ROBOT,
-                        TurnKind.TEXT,
-                        f"Executing the plan: {steps} steps.",
-                        {"run": self.runs, "plan_id": self.plan_id},
-                    )
-                ]
-            except Exception:
-                self.components.host.end_execution()
-                raise
-
-    def run_execution(self, on_step: Callable[[StepEventModel], None] | None = None) -> Outcome:
-        """Execute the approved plan step by step, look again and compare (blocks until done).
-
-        Runs on the rig's thread; always leaves ``executing`` and frees the robot."""
-        assert self.plan is not None and self.machine.state is State.EXECUTING
-        run = self.runs
-        predicted = self._predicted()
-        rig = self.components.rig
-        started = time.perf_counter()
-        failure = ""
-        completed = 0
-        total = len(self.plan.task_cohesion.task_sequence)
-        observation: Observation | None = None
-        try:
-            # The marker map of the reviewed snapshot seeds the executor: all_update() merges
-            # fresh detections over it, and a marker out of view keeps its reviewed position.
-            executor = Executor(ExecutionContext(rig.robot, rig.marker_source(), markers=dict(self.markers)))
-            self._executor = executor
-
-            def event(e: StepEvent) -> None:
-                model = step_model(run, e)
-                self.store.add_event(self.id, model, self.plan_id)
-                self._emit(Message(type="step", session_id=self.id, step=model))
-                if on_step is not None:
-                    on_step(model)
-
-            result = executor.run(list(self.plan.task_cohesion.task_sequence), event)
-            completed = result.completed
-            if result.failure is not None:
-                f = result.failure
-                failure = f"step {f.index + 1} {f.call} {f.status.value}: {f.reason} — {f.message}"
-            try:
-                observation = self.components.interpreter.observe(rig.frame(), rig)
-            except LeracsError as exc:
-                failure = failure or f"could not look at the table again: {exc}"
-        except LeracsError as exc:
-            failure = f"execution stopped: {exc}"
-        finally:
-            self._executor = None
-        duration_s = time.perf_counter() - started
-        with self._lock:
-            try:
-                self.runs += 1
-                differences: list[str] = []
-                if observation is not None:
-                    self._record_observation(observation, "observed")
-                    differences = predicted.differences(observation.environment) if predicted is not None else []
-                executed = completed == total and not failure
-                outcome = Outcome(
-                    run=run,
-                    completed=completed,
-                    total=total,
-                    executed=executed,
-                    goal_reached=executed and observation is not None and not differences,
-                    failure=failure,
-                    differences=differences,
-                    duration_s=round(duration_s, 3),
-                    predicted=None if predicted is None else predicted.to_thesis_dict(),
-                    observed=None if observation is None else observation.environment.to_thesis_dict(),
-                )
-                self.outcome = outcome
-                self._move(Action.OBSERVED)
-                self._say(Role.ROBOT, TurnKind.OUTCOME, outcome.summary(), outcome.model_dump())
-                if observation is not None:
-                    self._say(
-                        Role.ROBOT,
-                        TurnKind.ENVIRONMENT,
-                        observation.environment.dumps(),
-                        {"environment": observation.environment.to_thesis_dict(), "source": observation.source},
-                    )
-                self._say(Role.ROBOT, TurnKind.TEXT, PROMPT_NEXT)
-            finally:
-                self.components.host.end_execution()
-        return outcome
-
-    def execute(self, on_step: Callable[[StepEventModel], None] | None = None) -> Outcome:
-        """start_execution() and run_execution() on the rig's thread, waiting for the outcome."""
-        self.start_execution()
-        return self.components.host.call(lambda: self.run_execution(on_step))
-
-    def cancel(self) -> bool:
-        """Stop the running execution before its next step; False when none runs."""
-        executor = self._executor
-        if executor is None:
-            return False
-        executor.cancel()
-        return True
-
-    def _predicted(self) -> Environment | None:
-        if self.check_report is not None and self.check_report.predicted is not None:
-            return self.check_report.predicted
-        return self.plan.environment_after if self.plan is not None else None
 
     # ---- closing, reading back -------------------------------------------------------
     def close(self) -> list[Turn]:
@@ -593,108 +479,3 @@ class ChatSession:
             session._persist_state()
             session.note("The execution was interrupted when the server stopped; take a new snapshot to see the table.")
         return session
-
-
-# ---- formatting and conversions ------------------------------------------------------
-def format_plan(plan: TaskPlan) -> str:
-    """The plan as the chat shows it: numbered calls with their step instructions."""
-    summary = plan.instruction_summary.strip()
-    lines = [f"Plan: {summary}" if summary else "Plan:"]
-    width = max((len(c) for c in plan.task_cohesion.task_sequence), default=0)
-    for i, (call, words) in enumerate(plan.steps, start=1):
-        lines.append(f"{i:>2}. {call.ljust(width)}  {words}")
-    if not plan.task_cohesion.task_sequence:
-        lines.append("(no steps)")
-    return "\n".join(lines)
-
-
-def format_check(summary: CheckSummary) -> str:
-    if not summary.ok:
-        return "The plan fails the check: " + "; ".join(summary.issues)
-    text = "The plan passes the check."
-    if summary.differences:
-        text += " The planner's environment_after differs from the checked prediction: " + "; ".join(
-            summary.differences
-        )
-    return text
-
-
-def step_model(run: int, event: StepEvent) -> StepEventModel:
-    status = event.status.value if isinstance(event.status, StepStatus) else str(event.status)
-    return StepEventModel.model_validate(
-        {
-            "run": run,
-            "index": event.index,
-            "total": event.total,
-            "call": event.call,
-            "status": status,
-            "duration_s": round(float(event.duration_s), 4),
-            "reason": event.reason,
-            "message": event.message,
-            "at": time.time(),
-        }
-    )
-
-
-def markers_to_json(markers: MarkerMap) -> dict[str, Any]:
-    """A marker map as JSON (the form StaticMarkers.from_json reads): metres, radians."""
-    return {
-        key: {
-            "position_m": [float(v) for v in info.position_m],
-            "yaw_rad": float(info.yaw_rad),
-            "kind": None if info.kind is None else info.kind.value,
-            "size_m": None if info.size_m is None else [float(v) for v in info.size_m],
-        }
-        for key, info in markers.items()
-    }
-
-
-def markers_from_json(data: dict[str, Any]) -> MarkerMap:
-    out: MarkerMap = {}
-    for key, value in data.items():
-        kind = ObjectKind(value["kind"]) if value.get("kind") else None
-        size: tuple[float, float, float] | None = None
-        if value.get("size_m"):
-            sx, sy, sz = (float(v) for v in value["size_m"])
-            size = (sx, sy, sz)
-        position_m = np.asarray(value["position_m"], float)
-        out[str(key)] = MarkerInfo(str(key), position_m, float(value.get("yaw_rad", 0.0)), kind, size)
-    return out
-
-
-def _markers_follow(markers: MarkerMap, environment: Environment) -> MarkerMap:
-    """Keep the stored markers of the objects the corrected environment still lists."""
-    wanted = set(environment.marker_ids())
-    return {k: v for k, v in markers.items() if k in wanted} if wanted else dict(markers)
-
-
-def save_png(path: Path, image: np.ndarray) -> None:
-    array = np.asarray(image)
-    if array.dtype != np.uint8:
-        array = np.clip(array, 0, 255).astype(np.uint8)
-    tmp = path.with_name(f".{path.name}.tmp.png")
-    Image.fromarray(array).save(tmp)
-    tmp.replace(path)
-
-
-def _marker_text(observation: Observation) -> str:
-    known = sorted(observation.markers, key=_marker_order)
-    if observation.seen is None:
-        return "markers " + (", ".join(known) or "none")
-    seen = sorted(observation.seen, key=_marker_order)
-    text = "markers seen " + (", ".join(seen) or "none")
-    hidden = [k for k in known if k not in seen]
-    if hidden:
-        text += "; remembered (covered or out of view): " + ", ".join(hidden)
-    return text
-
-
-def _marker_order(key: str) -> tuple[int, str]:
-    return (int(key), key) if key.isdigit() else (10**9, key)
-
-
-def _join(instruction: str, feedback: str) -> str:
-    head = instruction.rstrip()
-    if head and not re.search(r"[.!?]$", head):
-        head += "."
-    return f"{head} {feedback}".strip()

@@ -96,12 +96,14 @@ class Outcome(BaseModel):
     duration_s: float = 0.0
     predicted: dict[str, Any] | None = None
     observed: dict[str, Any] | None = None
+    recoveries: int = Field(default=0, ge=0, description="times the session looked again and planned again")
 
     def summary(self) -> str:
         """One line for the chat."""
+        after = f" after {self.recoveries} recover{'ies' if self.recoveries != 1 else 'y'}" if self.recoveries else ""
         if self.goal_reached:
             return (
-                f"Goal reached: {self.completed}/{self.total} steps done in {self.duration_s:.1f} s; "
+                f"Goal reached{after}: {self.completed}/{self.total} steps done in {self.duration_s:.1f} s; "
                 "the observed environment matches the predicted one."
             )
         head = (

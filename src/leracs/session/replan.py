@@ -1,0 +1,76 @@
+"""Planning again toward the same goal, through the planners' public functions.
+
+The symbolic planner plans instruction -> Goal -> plan and remembers the goal of each plan
+it made; a re-plan keeps that Goal (not the words) and plans it on what is observed now
+(:func:`leracs.planning.offline.plan_from_goal`). A planner without goals (an LLM) gets
+the original instruction again with a note of what changed.
+"""
+
+from __future__ import annotations
+
+import logging
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
+
+from leracs.planning.offline import Goal, goal_problems, plan_from_goal
+from leracs.planning.plan import TaskPlan
+from leracs.robot.markers import MarkerMap
+from leracs.scene.environment import Environment
+
+if TYPE_CHECKING:
+    from leracs.session.components import Planner
+
+log = logging.getLogger(__name__)
+
+
+@runtime_checkable
+class GoalPlanner(Protocol):
+    """A planner that plans a Goal directly (the symbolic planner's ``plan_goal``)."""
+
+    def plan_goal(self, goal: Goal, environment: Environment, markers: MarkerMap | None = None) -> TaskPlan: ...
+
+
+def goal_of(planner: Planner, plan: TaskPlan) -> Goal | None:
+    """The Goal *planner* made *plan* for, where it remembers one (None otherwise)."""
+    memory: Any = getattr(planner, "memory", None)
+    recall = getattr(memory, "recall", None)
+    if not callable(recall):
+        return None
+    remembered = recall(plan)
+    goal = getattr(remembered, "goal", None)
+    return goal if isinstance(goal, Goal) else None
+
+
+def plan_goal(planner: Planner, goal: Goal, environment: Environment, markers: MarkerMap | None) -> TaskPlan:
+    """Plan *goal* on *environment* (through the planner where it plans goals, so it remembers)."""
+    if isinstance(planner, GoalPlanner):
+        return planner.plan_goal(goal, environment, markers)
+    return plan_from_goal(goal, environment, markers)
+
+
+def unreachable(goal: Goal, environment: Environment) -> list[str]:
+    """Why *goal* cannot be reached on *environment* (objects gone, wrong kinds); empty if it can."""
+    return goal_problems(goal, environment)
+
+
+def note_for(instruction: str, what_happened: str) -> str:
+    """The instruction again for a planner without goals, with what changed."""
+    head = instruction.strip()
+    if head and head[-1] not in ".!?":
+        head += "."
+    return (
+        f"{head} (Note: during the execution {what_happened} I looked at the table again; plan from the "
+        "environment as it is now, toward the same result, without repeating what is already done.)"
+    )
+
+
+def without_markers(environment: Environment, marker_ids: set[str]) -> Environment:
+    """*environment* without the objects of *marker_ids* (objects that are gone from the table)."""
+    if not marker_ids:
+        return environment
+    gone = {str(o) for o in environment.objects if o.marker_id in marker_ids}
+    data = environment.to_thesis_dict()
+    data["objects"] = [o for o in data["objects"] if o not in gone]
+    data["object_states"] = {
+        k: v for k, v in data["object_states"].items() if k not in gone and not any(g in str(v) for g in gone)
+    }
+    return Environment.model_validate(data)
