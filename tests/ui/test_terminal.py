@@ -46,3 +46,41 @@ def test_a_plan_that_asks_a_question_is_not_approved(tmp_path: Path) -> None:
     assert "Robot: I do not understand 'crush the cube'" in text
     assert "Robot: (!) the planner asks" in text
     assert result.goal_reached  # type: ignore[attr-defined]  # the rephrased instruction as feedback
+
+
+def test_the_terminal_shows_a_recovery_as_it_happens(tmp_path: Path) -> None:
+    import numpy as np
+
+    from leracs.session.events import Message
+
+    service = fake_service(tmp_path)
+    robot = service.rig.robot
+    moved: list[bool] = []
+
+    def person(message: Message) -> None:
+        # Right after the plan is approved, someone moves the red cube 10 cm.
+        approved = message.type == "turn" and message.turn is not None and message.turn.text.startswith("Plan approved")
+        if approved and not moved:
+            moved.append(True)
+            robot.objects["3"] = robot.objects["3"] + np.array([0.0, -0.10, 0.0])  # type: ignore[attr-defined]
+
+    service.listeners.append(person)
+    out = io.StringIO()
+    script = "\nput the red cube in the red case\n\n\n"  # approve the environment, the plan, the new plan
+    result = TerminalChat(service, input_stream=io.StringIO(script), output=out).run()
+    lines = out.getvalue().splitlines()
+    noticed = next(i for i, line in enumerate(lines) if line.startswith("Robot: Something is not as planned"))
+    assert (
+        'all_update() failed (moved): the table changed since the plan was made: marker "3" moved 10 cm'
+        in (lines[noticed])
+    )
+    # Then, in order: the new look, the new plan, the outcome so far, the question, the user's approval.
+    rest = lines[noticed:]
+    new_look = next(i for i, line in enumerate(rest) if line.startswith("Robot: Snapshot 1"))
+    new_plan = next(i for i, line in enumerate(rest) if line.startswith("Robot: Plan:"))
+    stopped = next(i for i, line in enumerate(rest) if line.startswith("Robot: Stopped after 0/8 steps"))
+    asked = next(i for i, line in enumerate(rest) if "new plan toward the same goal" in line)
+    assert new_look < new_plan < stopped < asked
+    assert rest[asked + 1] == "You: "
+    assert any(line.startswith("Robot: Goal reached after 1 recovery: 8/8 steps") for line in rest)
+    assert result.goal_reached  # type: ignore[attr-defined]

@@ -115,6 +115,7 @@ class ExecutionMixin:
         total = len(plan.task_cohesion.task_sequence)
         observation: Observation | None = None
         review = False  # a new plan waits for the user's approval
+        recorded = False  # the last look was shown in the chat already
         try:
             while True:
                 result = self._run_steps(plan, markers, run, on_step, policy)
@@ -137,7 +138,7 @@ class ExecutionMixin:
                         self._say(Role.ROBOT, TurnKind.ERROR, stop_note, {"recovery": {**info, **mismatch.data()}})
                     break
                 next_plan, stop_note = self._recover(mismatch, observation, plan)
-                observation = None  # recorded by the recovery
+                recorded = True  # the recovery showed this look already
                 if next_plan is None:
                     break
                 plan, markers, predicted = next_plan, dict(self.markers), self._predicted()
@@ -146,7 +147,7 @@ class ExecutionMixin:
                     break
                 assert self.plan_id is not None
                 self.store.approve_plan(self.id, self.plan_id)
-                failure = ""
+                failure, recorded = "", False
         except LeracsError as exc:
             failure = f"execution stopped: {exc}"
         finally:
@@ -154,7 +155,7 @@ class ExecutionMixin:
         duration_s = time.perf_counter() - started
         if stop_note:
             failure = f"{failure} — {stop_note}" if failure else stop_note
-        return self._finish(run, completed, total, failure, observation, predicted, review, duration_s)
+        return self._finish(run, completed, total, failure, observation, recorded, predicted, review, duration_s)
 
     def _run_steps(
         self,
@@ -219,7 +220,8 @@ class ExecutionMixin:
                 text = f"I stop here: the new plan fails the check ({'; '.join(report.summary.issues[:3])})."
                 self._say(Role.ROBOT, TurnKind.ERROR, text, {"recovery": info})
                 return None, text
-            self._say(Role.ROBOT, TurnKind.TEXT, rec.new_plan_text(policy), {"recovery": info})
+            if policy.auto_approve:
+                self._say(Role.ROBOT, TurnKind.TEXT, rec.new_plan_text(policy), {"recovery": info})
             return again.plan, ""
 
     def _store_plan(
@@ -254,6 +256,7 @@ class ExecutionMixin:
         total: int,
         failure: str,
         observation: Observation | None,
+        recorded: bool,
         predicted: Environment | None,
         review: bool,
         duration_s: float,
@@ -263,7 +266,8 @@ class ExecutionMixin:
                 self.runs += 1
                 differences: list[str] = []
                 if observation is not None:
-                    self._record_observation(observation, "observed")
+                    if not recorded:
+                        self._record_observation(observation, "observed")
                     differences = predicted.differences(observation.environment) if predicted is not None else []
                 executed = completed == total and not failure and not review
                 outcome = Outcome(
@@ -282,7 +286,7 @@ class ExecutionMixin:
                 self.outcome = outcome
                 self._move(Action.OBSERVED)
                 self._say(Role.ROBOT, TurnKind.OUTCOME, outcome.summary(), outcome.model_dump())
-                if observation is not None:
+                if observation is not None and not recorded:
                     self._say(
                         Role.ROBOT,
                         TurnKind.ENVIRONMENT,
@@ -292,7 +296,8 @@ class ExecutionMixin:
                 if review:
                     # The new plan is for the same instruction: it is reviewed like any plan.
                     self._move(Action.INSTRUCTION)
-                    self._say(Role.ROBOT, TurnKind.TEXT, rec.new_plan_text(self.recovery))
+                    info = {"number": self.recoveries, "max": self.recovery.max_recoveries, "review": True}
+                    self._say(Role.ROBOT, TurnKind.TEXT, rec.new_plan_text(self.recovery), {"recovery": info})
                 else:
                     self._say(Role.ROBOT, TurnKind.TEXT, PROMPT_NEXT)
             finally:

@@ -58,7 +58,7 @@ def note_for(instruction: str, what_happened: str) -> str:
     if head and head[-1] not in ".!?":
         head += "."
     return (
-        f"{head} (Note: during the execution {what_happened} I looked at the table again; plan from the "
+        f"{head} (Note: during the execution {what_happened.rstrip('.')}; I looked at the table again: plan from the "
         "environment as it is now, toward the same result, without repeating what is already done.)"
     )
 

@@ -16,7 +16,7 @@ from typing import TextIO
 
 from leracs.errors import LeracsError
 from leracs.session.chat import ChatSession, format_plan
-from leracs.session.events import Outcome, Role, StepEventModel, Turn, TurnKind
+from leracs.session.events import Message, Outcome, Role, StepEventModel, Turn, TurnKind
 from leracs.session.machine import State
 from leracs.session.service import SessionService
 
@@ -150,15 +150,28 @@ class TerminalChat:
         return chat.feedback(text)
 
     def _execute(self, chat: ChatSession) -> Outcome | None:
+        shown: set[int] = set()
+
+        def hear(message: Message) -> None:
+            # Turns said during the execution (a recovery: what happened, the new look and
+            # plan) are printed as they happen, between the progress lines.
+            if message.type == "turn" and message.turn is not None:
+                shown.add(message.turn.seq)
+                self.show([message.turn])
+
         try:
             started = chat.start_execution()
             self.show(started)
             before = started[-1].seq
-            outcome = self.service.host.call(lambda: chat.run_execution(self.progress))
+            chat.listeners.append(hear)
+            try:
+                outcome = self.service.host.call(lambda: chat.run_execution(self.progress))
+            finally:
+                chat.listeners.remove(hear)
         except LeracsError as exc:
             self.say(f"Robot: (!) {exc}")
             return None
-        self.show(self.service.store.turns(chat.id, after_seq=before))
+        self.show([t for t in self.service.store.turns(chat.id, after_seq=before) if t.seq not in shown])
         return outcome
 
 
