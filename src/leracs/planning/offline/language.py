@@ -1,149 +1,176 @@
 """Language -> goal: a rule-based semantic parser for tabletop and fuse-rack instructions.
 
-The instruction is normalised and tokenised (:mod:`lexicon`), split into sentences and
-clauses and each clause classified (:mod:`clauses`, reading noun phrases and destinations
-with :mod:`phrases`). Noun phrases are resolved against the Environment
-(:mod:`references`); pronouns ("it", "them") refer back to earlier objects, "the other
-block" excludes the one just named, an elliptic clause inherits the verb before it. The
-result is an :class:`Understanding`: the :class:`Goal`, notes on what was corrected (a
-marker id that contradicts the description), refusals of parts the robot cannot do, and
-questions when a reference is ambiguous (then the goal is empty and nothing is planned).
+The instruction is normalised and tokenised (:mod:`lexicon`: marker ids in any form,
+lemmas, typo correction), split into sentences and clauses; a sentence that describes a
+tower by order is read whole (:mod:`towers`); every other clause is restated as a
+command whatever its form -- a wish, an end state, a passive, a bare description
+(:mod:`requests`) -- and classified (:mod:`clauses`, reading noun phrases and
+destinations with :mod:`phrases`). Each clause adds goal literals (:mod:`literals`);
+noun phrases are resolved against the Environment (:mod:`references`): pronouns ("it",
+"them", "one") refer back to earlier objects, "the other block" excludes the one just
+named, an elliptic clause inherits the verb before it, and "no, the red case" corrects
+the clause before. The result is an :class:`Understanding`: the :class:`Goal`, notes,
+refusals of parts the robot cannot do, and questions when something is ambiguous or not
+understood (then the goal is empty and nothing is planned).
 """
 
 from __future__ import annotations
 
-import itertools
-from dataclasses import dataclass, field
-
 from leracs.planning.offline.clauses import Clause, classify, split_clauses
-from leracs.planning.offline.goals import (
-    AtPositionOf,
-    Beside,
-    Direction,
-    DrawerOpen,
-    Goal,
-    GoalLiteral,
-    HandOver,
-    Hold,
-    Inside,
-    OnTable,
-    OnTop,
-    Push,
-    PushToward,
+from leracs.planning.offline.goals import Goal
+from leracs.planning.offline.lexicon import Token, normalise, sentences, tokenize
+from leracs.planning.offline.literals import (
+    CAPABILITIES,
+    Context,
+    Understanding,
+    act,
+    finish_picks,
+    remember_objects,
+    tidy,
+    vice_versa,
 )
-from leracs.planning.offline.lexicon import (
-    normalise,
-    sentences,
-    tokenize,
-)
-from leracs.planning.offline.phrases import Dest
-from leracs.planning.offline.references import (
-    Mode,
-    NounPhrase,
-    Reference,
-    Role,
-    describe_id,
-    list_objects,
-    resolve,
-)
+from leracs.planning.offline.phrases import Dest, Destination, parse_destination, parse_np
+from leracs.planning.offline.references import NounPhrase
+from leracs.planning.offline.requests import restate
+from leracs.planning.offline.towers import read_tower
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
 
-_SIDES: dict[str, Direction] = {"forward": "forward", "backward": "backward", "left": "left", "right": "right"}
-CAPABILITIES = (
-    "I can hand objects over, put them into cases or fuse holders, stack them, push them "
-    "5 cm at a time, and open fuse holders"
-)
+__all__ = ["CAPABILITIES", "Understanding", "interpret"]
+
+#: Words that start a correction of the clause before ("no, the red case", "actually in the blue one").
+_CORRECTION_WORDS = {"no", "nope", "wait", "actually", "sorry", "oops", "rather", "instead", "correction", "i", "mean",
+                     "make", "that", "not", "hmm", "er", "erm", "um", "scratch", "change", "oh"}
+_CONTAINER_KINDS = {"case", "fuse_holder"}
 
 
-@dataclass
-class Understanding:
-    """What the parser understood: the goal, and what it has to tell or ask the user."""
-
-    goal: Goal
-    notes: list[str] = field(default_factory=list)
-    refusals: list[str] = field(default_factory=list)
-    questions: list[str] = field(default_factory=list)
-
-
-# ---- from clauses to literals ----------------------------------------------------------
-@dataclass
-class _Context:
-    environment: Environment
-    markers: MarkerMap | None
-    mentions: list[list[str]] = field(default_factory=list)
-    understanding: Understanding = field(default_factory=lambda: Understanding(Goal()))
-    literals: list[GoalLiteral] = field(default_factory=list)
-    separate: list[list[str]] = field(default_factory=list)
-    #: Literals that repeat on purpose (one per tower of "two towers"): kept by _tidy.
-    repeated: set[int] = field(default_factory=set)
-
-    def ask(self, text: str) -> None:
-        if text not in self.understanding.questions:
-            self.understanding.questions.append(text)
-
-    def refuse(self, text: str) -> None:
-        if text not in self.understanding.refusals:
-            self.understanding.refusals.append(text)
-
-    def note(self, notes: list[str]) -> None:
-        for text in notes:
-            if text not in self.understanding.notes:
-                self.understanding.notes.append(text)
+def _clauses_of(tokens: list[Token]) -> list[Clause]:
+    """The clauses of one sentence (a tower described by order is one clause per storey)."""
+    tower = read_tower(tokens)
+    text = " ".join(t.surface for t in tokens)
+    if tower is not None:
+        if tower.top is not None:
+            return [Clause("action", text, verb="stack", objects=tower.rest, top=tower.top)]
+        return [
+            Clause("action", text, verb="stack", objects=[upper], destination=Destination(Dest.ON, lower))
+            for lower, upper in zip(tower.chain, tower.chain[1:], strict=False)
+        ]
+    out: list[Clause] = []
+    for part in _join_parts(split_clauses(tokens)):
+        restated = restate(part)
+        pieces = [part] if restated is part else split_clauses(restated)
+        part_text = " ".join(t.surface for t in part)
+        for piece in pieces:
+            out.append(classify(piece, part_text if len(pieces) == 1 else " ".join(t.surface for t in piece)))
+    return out
 
 
-def _resolve(ctx: _Context, np: NounPhrase | None, role: Role, clause_ids: list[str]) -> Reference:
-    if np is None:
-        return Reference([], Mode.ONE, question="which object do you mean?")
-    if np.pronoun is not None:
-        want_many = np.pronoun == "them"
-        for ids in reversed(ctx.mentions):
-            if ids == clause_ids or (set(ids) <= set(clause_ids) and clause_ids):
+def _bare_np(part: list[Token]) -> NounPhrase | None:
+    np, end = parse_np(part, 0)
+    if np is None or np.pronoun is not None or end < len(part):
+        return None
+    return np
+
+
+def _join_parts(parts: list[list[Token]]) -> list[list[Token]]:
+    """Join what the split at "and" / "," cut apart: a list of subjects ("the yellow
+    rectangle and the red block need to ..."), and "red block, blue case" (an object and
+    where it goes, with no verb)."""
+    out: list[list[Token]] = []
+    k = 0
+    while k < len(parts):
+        part = parts[k]
+        nxt = parts[k + 1] if k + 1 < len(parts) else None
+        first = _bare_np(part)
+        if first is not None and nxt is not None:
+            second = _bare_np(nxt)
+            if second is not None and second.kind in _CONTAINER_KINDS and first.kind not in _CONTAINER_KINDS:
+                out.append([*part, Token("into", False, "into"), *nxt])
+                k += 2
                 continue
-            if (want_many and len(ids) > 1) or (not want_many and len(ids) == 1):
-                return Reference(list(ids), Mode.ALL if want_many else Mode.ONE)
-            if not want_many and len(ids) > 1:
-                return Reference(list(ids), Mode.ANY)
-        question = f"what does \"{np.text}\" refer to? Please name the object"
-        ctx.ask(question)
-        return Reference([], Mode.ONE, question=question)
-    exclude = tuple(clause_ids) if clause_ids else tuple(
-        next((ids for ids in reversed(ctx.mentions) if len(ids) == 1), [])
-    )
-    if np.other and clause_ids and len(clause_ids) > 1:
-        exclude = ()
-    ref = resolve(np, role, ctx.environment, ctx.markers, exclude=exclude)
-    if ref.question:
-        ctx.ask(ref.question)
-    ctx.note(ref.notes)
-    return ref
+            np_next, _ = parse_np(nxt, 0)
+            if np_next is not None and np_next.pronoun is None and restate(nxt) is not nxt:
+                parts[k + 1] = [*part, Token("and", False, "and"), *nxt]
+                k += 1
+                continue
+        out.append(part)
+        k += 1
+    return out
 
 
-def _mention(ctx: _Context, ref: Reference) -> None:
-    if ref.ok:
-        ctx.mentions.append(list(ref.ids))
+def _correction(clause: Clause, tokens: list[Token]) -> tuple[Destination | None, NounPhrase | None] | None:
+    """What a correction clause puts right: a new destination or a new object (None: not one)."""
+    i = 0
+    while i < len(tokens) and tokens[i].text in _CORRECTION_WORDS:
+        i += 1
+    if i == 0 or clause.kind not in ("filler", "conjunct", "ellipsis", "unknown"):
+        return None
+    rest = tokens[i:]
+    if not rest:
+        return (None, None)
+    dest, _, _, _ = parse_destination(rest, 0)
+    if dest is not None and dest.np is not None and rest[0].text in ("in", "into", "on", "onto", "inside", "to"):
+        return (dest, None)
+    np, end = parse_np(rest, 0)
+    if np is not None and np.pronoun is None and end >= len(rest) - 2:
+        return (None, np)
+    return None
+
+
+def _correct(last: Clause, dest: Destination | None, np: NounPhrase | None) -> None:
+    if dest is not None:
+        last.destination = dest
+        return
+    if np is None:
+        return
+    if last.destination is not None and last.destination.np is not None and (
+        np.kind in _CONTAINER_KINDS or (np.kind in (None, "thing") and last.destination.np.kind in _CONTAINER_KINDS)
+    ):
+        if np.kind in (None, "thing"):
+            np.kind = last.destination.np.kind
+        last.destination = Destination(last.destination.kind, np)
+    elif last.objects:
+        if np.kind in (None, "thing"):
+            np.kind = last.objects[-1].kind
+        last.objects[-1] = np
 
 
 def interpret(instruction: str, environment: Environment, markers: MarkerMap | None = None) -> Understanding:
     """Parse *instruction* into a goal over *environment* (markers give "middle" and such)."""
-    ctx = _Context(environment, markers)
+    ctx = Context(environment, markers)
     clauses: list[Clause] = []
+    pending_correction = False
     for sentence in sentences(normalise(instruction)):
         tokens = tokenize(sentence)
-        for part in split_clauses(tokens):
-            text = " ".join(t.surface for t in part)
-            clauses.append(classify(part, text))
+        for clause in _clauses_of(tokens):
+            words = [Token(w, False, w) for w in clause.text.split()]
+            last = next((c for c in reversed(clauses) if c.kind == "action"), None)
+            fix = _correction(clause, words) if last is not None else None
+            if fix is None and pending_correction and last is not None and clause.kind in ("ellipsis", "conjunct"):
+                fix = _correction(clause, [Token("no", False, "no"), *words])
+            pending_correction = False
+            if fix is not None and last is not None:
+                if fix == (None, None):
+                    pending_correction = True
+                else:
+                    _correct(last, *fix)
+                continue
+            clauses.append(clause)
     clauses = _merge(clauses)
     previous: Clause | None = None
     for clause in clauses:
         if clause.kind == "refuse":
+            if clause.text.split()[:2] in (["look", "at"], ["see"]) or clause.text.startswith("look at"):
+                remember_objects(ctx, clause)
+                continue
             ctx.refuse(f"I cannot {clause.message}, so I left out \"{clause.text}\"")
+            remember_objects(ctx, clause)
         elif clause.kind == "unknown":
-            ctx.ask(f"I do not know how to \"{clause.text}\"; {CAPABILITIES}. What should I do instead?")
+            ctx.ask(f"I do not understand \"{clause.text}\"; {CAPABILITIES}. What should I do instead?")
         elif clause.kind == "vice_versa":
-            _vice_versa(ctx)
+            vice_versa(ctx)
         elif clause.kind == "action":
-            _act(ctx, clause)
+            act(ctx, clause)
             previous = clause
         elif clause.kind == "ellipsis" and previous is not None:
             inherited = Clause(
@@ -155,19 +182,21 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
                 sort=clause.sort,
                 separate=clause.separate,
             )
-            _act(ctx, inherited)
-        elif clause.kind in ("ellipsis", "conjunct"):
+            act(ctx, inherited)
+        elif clause.kind == "ellipsis" or (clause.kind == "conjunct" and clause.destination is not None):
             ctx.ask(f"what should I do with \"{clause.text}\"? {CAPABILITIES}")
-    _finish_picks(ctx)
+        else:
+            remember_objects(ctx, clause)  # a remark ("there are two blocks"): its objects can be "it" later
+    finish_picks(ctx)
     und = ctx.understanding
-    literals = [] if und.questions else _tidy(ctx.literals, ctx.repeated)
+    literals = [] if und.questions else tidy(ctx.literals, ctx.repeated)
     und.goal = Goal(literals=literals, separate=[] if und.questions else ctx.separate)
     if not literals and not und.questions:
         if und.refusals:
             und.questions += [*und.refusals, "What should I do instead?"]
         else:
             und.questions.append(
-                "I did not find anything to do in that instruction; " + CAPABILITIES + ". What should I do?"
+                f"I did not understand what to do in \"{instruction.strip()}\"; {CAPABILITIES}. What should I do?"
             )
     return und
 
@@ -198,413 +227,3 @@ def _merge(clauses: list[Clause]) -> list[Clause]:
         out.append(clause)
     return out
 
-
-def _act(ctx: _Context, clause: Clause) -> None:
-    verb = clause.verb or ""
-    dest = clause.destination
-    kind = dest.kind if dest is not None else None
-    if kind is Dest.TABLE_PLACE:
-        ctx.refuse(
-            f"I cannot carry an object to a spot on the table (only into a case, onto another object, "
-            f"or by 5 cm pushes), so I left out \"{clause.text}\""
-        )
-        _remember_objects(ctx, clause)
-        return
-    if verb == "put_down":
-        _on_table(ctx, clause)
-        return
-    if verb == "swap":
-        _swap(ctx, clause)
-        return
-    if verb == "open":
-        _open(ctx, clause)
-        return
-    if verb == "give" or kind is Dest.TO_USER:
-        _give(ctx, clause)
-        return
-    if kind is Dest.DIRECTIONS and verb not in ("push", "move"):
-        ctx.ask(
-            f"should I push it (\"{clause.text}\")? I can only move objects sideways by pushing them 5 cm at a time"
-        )
-        return
-    if kind in (Dest.AT_POSITION, Dest.TOWARD, Dest.DIRECTIONS, Dest.BESIDE):
-        _push(ctx, clause)
-        return
-    if verb == "push":
-        ctx.ask(
-            f"where should I push it (\"{clause.text}\")? Say for example \"push it twice to the right\" "
-            "or \"to the position of the blue cube\""
-        )
-        return
-    if kind is Dest.ON_TABLE:
-        _on_table(ctx, clause)
-        return
-    if kind is Dest.INSIDE or clause.sort or clause.separate:
-        _inside(ctx, clause)
-        return
-    if kind is Dest.ON or verb == "stack":
-        _stack(ctx, clause)
-        return
-    if kind is Dest.UNCLEAR:
-        ctx.ask(
-            f"what do you mean by \"{dest.text if dest else clause.text}\"? "
-            "I can put objects into cases, onto other objects, or push them"
-        )
-        return
-    if verb in ("pick", "take"):
-        ids = _objects(ctx, clause, Role.ITEM, allow_many=False)
-        if ids:
-            ctx.literals.append(Hold(object=ids[0]))
-        return
-    if verb == "put" and clause.text.split()[0] in ("sort", "organize", "organise", "arrange"):
-        clause.sort = True
-        _inside(ctx, clause)
-        return
-    ctx.ask(f"where should the object go (\"{clause.text}\")? {CAPABILITIES}")
-
-
-def _remember_objects(ctx: _Context, clause: Clause) -> None:
-    for np in clause.objects:
-        ref = resolve(np, Role.ANY, ctx.environment, ctx.markers) if np.pronoun is None else None
-        if ref is not None and ref.ok:
-            ctx.mentions.append(ref.ids)
-
-
-def _objects(ctx: _Context, clause: Clause, role: Role, allow_many: bool = True) -> list[list[str]]:
-    """The objects of *clause*, as one id list per object slot (a choice holds several ids)."""
-    out: list[list[str]] = []
-    if not clause.objects:
-        ctx.ask(f"which object do you mean in \"{clause.text}\"?")
-        return out
-    clause_ids: list[str] = []
-    for np in clause.objects:
-        ref = _resolve(ctx, np, role, clause_ids)
-        if not ref.ok:
-            continue
-        _mention(ctx, ref)
-        clause_ids += ref.ids
-        if ref.mode is Mode.ALL:
-            out += [[m] for m in ref.ids]
-        else:
-            out.append(list(ref.ids))
-    if not allow_many and len(out) > 1:
-        ctx.ask(
-            "I can hold only one object at a time; which one do you mean: "
-            + ", ".join(describe_id(ids[0], ctx.environment) for ids in out) + "?"
-        )
-        return []
-    return out
-
-
-def _give(ctx: _Context, clause: Clause) -> None:
-    slots = _objects(ctx, clause, Role.ITEM, allow_many=False)
-    if slots:
-        ctx.literals.append(HandOver(object=slots[0]))
-
-
-def _open(ctx: _Context, clause: Clause) -> None:
-    if not clause.objects:
-        ctx.ask(f"what should I open (\"{clause.text}\")? I can open fuse holders")
-        return
-    for np in clause.objects:
-        pool_ref = resolve(np, Role.ANY, ctx.environment, ctx.markers)
-        if pool_ref.ok and all(
-            (e := ctx.environment.by_marker(m)) is not None and e.kind != "fuse_holder" for m in pool_ref.ids
-        ):
-            ctx.refuse(f"I can only open fuse holders, so I left out \"{clause.text}\"")
-            continue
-        ref = _resolve(ctx, np, Role.HOLDER, [])
-        if not ref.ok:
-            continue
-        _mention(ctx, ref)
-        if ref.mode is Mode.ALL:
-            ctx.literals += [DrawerOpen(holder=[m]) for m in ref.ids]
-        else:
-            ctx.literals.append(DrawerOpen(holder=ref.ids))
-
-
-def _inside(ctx: _Context, clause: Clause) -> None:
-    dest = clause.destination
-    if dest is not None and dest.np is not None:
-        if clause.sort and not dest.np.colours and dest.np.marker is None:
-            dest.np.quantifier = Mode.ALL  # "in the case of its own colour": any case, by colour
-        # Resolve the container first so "the other" and pronouns see the right mentions.
-        containers = _resolve(ctx, dest.np, Role.CONTAINER, [])
-        if not containers.ok:
-            return
-    else:
-        every_case = NounPhrase(text="the cases", kind="case", plural=True)
-        containers = resolve(every_case, Role.CONTAINER, ctx.environment, ctx.markers)
-        if not containers.ok:
-            ctx.ask("I see no case to put things into")
-            return
-    if not clause.objects and clause.sort:
-        clause.objects = [NounPhrase(text="the objects", kind="thing", plural=True)]
-    slots = _objects(ctx, clause, Role.ITEM)
-    if not slots:
-        return
-    _mention(ctx, containers)
-    if clause.sort:
-        placed = 0
-        for ids in slots:
-            for marker_id in ids if len(ids) == 1 else []:
-                entity = ctx.environment.by_marker(marker_id)
-                colour = entity.colour if entity is not None else None
-                matching = [
-                    c for c in containers.ids
-                    if (box := ctx.environment.by_marker(c)) is not None and colour is not None and box.colour == colour
-                ]
-                if matching:
-                    ctx.literals.append(Inside(object=[marker_id], container=matching))
-                    placed += 1
-                elif entity is not None:
-                    name = describe_id(marker_id, ctx.environment)
-                    ctx.note([f"no case has the colour of {name}, so it stays where it is"])
-            if len(ids) > 1:
-                options = [
-                    m for m in ids
-                    if any(_same_colour(ctx, m, c) for c in containers.ids)
-                ]
-                if options:
-                    ctx.literals.append(Inside(object=options, container=containers.ids))
-                    placed += 1
-        if not placed:
-            ctx.ask("none of these objects has the colour of a case; which case should they go into?")
-        return
-    if clause.separate:
-        ctx.separate.append([m for ids in slots for m in ids])
-    if dest is not None and dest.np is not None and dest.np.other and len(containers.ids) > 1:
-        # "... in a case and a cube in the other case": not the case of the previous part
-        before = next((lit for lit in reversed(ctx.literals) if isinstance(lit, Inside)), None)
-        if before is not None:
-            ctx.separate.append([*before.object, *(m for ids in slots for m in ids)])
-    for ids in slots:
-        ctx.literals.append(Inside(object=ids, container=containers.ids))
-
-
-def _same_colour(ctx: _Context, item: str, container: str) -> bool:
-    a, b = ctx.environment.by_marker(item), ctx.environment.by_marker(container)
-    return a is not None and b is not None and a.colour is not None and a.colour == b.colour
-
-
-def _stack(ctx: _Context, clause: Clause) -> None:
-    dest = clause.destination
-    if clause.top is not None and (dest is None or dest.np is None):
-        # "a tower with X on top": X on one of the other blocks
-        top = _resolve(ctx, clause.top, Role.ITEM, [])
-        if not top.ok:
-            return
-        _mention(ctx, top)
-        others = clause.objects or [NounPhrase(text="the other blocks", kind="cube", plural=True, other=True)]
-        bases: list[str] = []
-        for np in others:
-            ref = _resolve(ctx, np, Role.ITEM, top.ids)
-            if ref.ok:
-                bases += [m for m in ref.ids if m not in top.ids]
-        if not bases:
-            ctx.ask("which object should the tower stand on?")
-            return
-        ctx.literals.append(OnTop(object=top.ids, support=sorted(set(bases), key=bases.index)))
-        return
-    if dest is None or dest.np is None:
-        _towers(ctx, clause, 1 if clause.towers is None else clause.towers)
-        return
-    slots = _objects(ctx, clause, Role.ITEM)
-    if not slots:
-        return
-    clause_ids = [m for ids in slots for m in ids]
-    support = _resolve(ctx, dest.np, Role.ITEM, clause_ids)
-    if not support.ok:
-        return
-    _mention(ctx, support)
-    if len(slots) == 1:
-        ctx.literals.append(OnTop(object=slots[0], support=support.ids))
-        return
-    if any(len(ids) > 1 for ids in slots):
-        ctx.ask("I can put only one object on top of another; which one should go on top?")
-        return
-    items = [ids[0] for ids in slots]
-    if support.mode is Mode.ALL and len(support.ids) > 1:
-        # "put the cubes on the rectangles": each on one of them, each on its own
-        if len(items) > len(support.ids):
-            ctx.ask(
-                f"I have {len(support.ids)} objects to stack {len(items)} on; which should go on top of which?"
-            )
-            return
-        for item in items:
-            ctx.literals.append(OnTop(object=[item], support=list(support.ids)))
-            ctx.repeated.add(id(ctx.literals[-1]))
-        ctx.separate.append(items)
-        return
-    # "put the red and the blue cube on the yellow rectangle": a tower on it, in the order named
-    lower = support.ids
-    for item in items:
-        ctx.literals.append(OnTop(object=[item], support=list(lower)))
-        lower = [item]
-
-
-def _stackable(ctx: _Context, count: int) -> list[str]:
-    """The blocks to build *count* towers from when none are named: the cubes, or, when
-    they are too few, every cube and rectangle (the thesis's "blocks" include both)."""
-    env = ctx.environment
-    cubes = [o.marker_id for o in env.objects if o.marker_id is not None and o.kind == "cube"]
-    if len(cubes) >= 2 * max(count, 1):
-        return cubes
-    return [o.marker_id for o in env.objects if o.marker_id is not None and o.kind in ("cube", "rectangle")]
-
-
-def _towers(ctx: _Context, clause: Clause, count: int) -> None:
-    """Towers from the clause's objects: *count* of them (0: as many as the objects make).
-
-    One tower of named objects is stacked in the order named (the first at the bottom);
-    otherwise taller objects go at the bottom. Two objects per tower leave the planner
-    free to pair them (the cheapest way, a cube on a rectangle before a rectangle on a cube).
-    """
-    env = ctx.environment
-    named = len(clause.objects) > 1 and all(np.quantifier is None and not np.plural for np in clause.objects)
-    if clause.objects:
-        slots = _objects(ctx, clause, Role.ITEM)
-        if not slots:
-            return
-        if any(len(ids) > 1 for ids in slots) and len(slots) > 1:
-            ctx.ask(f"which objects should I stack (\"{clause.text}\")? Please name them")
-            return
-        pool = [m for ids in slots for m in ids]
-        loose = all(np.kind == "cube" and np.plural and not np.colours for np in clause.objects)
-        if loose and len(pool) < 2 * max(count, 1):
-            pool = _stackable(ctx, count)  # "two towers from the blocks": rectangles count as blocks
-    else:
-        pool = _stackable(ctx, count)
-        ctx.mentions.append(list(pool))
-    count = count or len(pool) // 2
-    names = list_objects(pool, env, "and")
-    if len(pool) < 2:
-        ctx.ask(f"a tower needs two objects, and I have only {names or 'none'} to stack")
-        return
-    if len(pool) < 2 * count:
-        ctx.ask(
-            f"{len(pool)} objects make at most {len(pool) // 2} tower{'s' if len(pool) >= 4 else ''} "
-            f"of two ({names}); how many towers should I build?"
-        )
-        return
-    if len(pool) == 2 * count and not (named and count == 1):
-        for _ in range(count):
-            ctx.literals.append(OnTop(object=list(pool), support=list(pool)))
-            ctx.repeated.add(id(ctx.literals[-1]))
-        if count > 1:
-            ctx.separate.append(list(pool))
-        return
-    order = pool if named else sorted(pool, key=lambda m: -_height_m(ctx, m))
-    columns: list[list[str]] = [[m] for m in order[:count]]
-    for index, item in enumerate(order[count:]):
-        columns[index % count].append(item)
-    for column in columns:
-        for lower, upper in itertools.pairwise(column):
-            ctx.literals.append(OnTop(object=[upper], support=[lower]))
-
-
-def _height_m(ctx: _Context, marker_id: str) -> float:
-    """How tall the object is (m): from the marker map, else by kind."""
-    if ctx.markers is not None and marker_id in ctx.markers:
-        return ctx.markers[marker_id].height_m
-    entity = ctx.environment.by_marker(marker_id)
-    return 0.09 if entity is not None and entity.kind == "rectangle" else 0.045
-
-
-def _on_table(ctx: _Context, clause: Clause) -> None:
-    for ids in _objects(ctx, clause, Role.ITEM):
-        ctx.literals.append(OnTable(object=ids))
-
-
-def _push(ctx: _Context, clause: Clause) -> None:
-    dest = clause.destination
-    assert dest is not None
-    slots = _objects(ctx, clause, Role.ITEM, allow_many=dest.kind in (Dest.DIRECTIONS, Dest.BESIDE))
-    if not slots:
-        return
-    if dest.kind is Dest.DIRECTIONS:
-        for ids in slots:
-            ctx.literals.append(Push(object=ids, directions=dest.directions))
-        return
-    clause_ids = [m for ids in slots for m in ids]
-    target = _resolve(ctx, dest.np, Role.ANY, clause_ids)
-    if not target.ok:
-        return
-    _mention(ctx, target)
-    if dest.kind is Dest.BESIDE:
-        if clause.verb != "push":
-            ctx.note(["I move it there by pushing: I can only move objects along the table in 5 cm pushes"])
-        side = _SIDES.get(dest.side or "")
-        for ids in slots:
-            ctx.literals.append(Beside(object=ids, target=target.ids, side=side))
-        return
-    if dest.kind is Dest.TOWARD:
-        if dest.fraction is None:
-            ctx.ask(
-                f"how far towards {describe_id(target.ids[0], ctx.environment)} should I push it? "
-                "Say for example \"halfway\" or \"to its position\""
-            )
-            return
-        ctx.literals.append(PushToward(object=slots[0], target=target.ids, fraction=dest.fraction))
-        return
-    ctx.literals.append(AtPositionOf(object=slots[0], target=target.ids))
-
-
-def _swap(ctx: _Context, clause: Clause) -> None:
-    slots = _objects(ctx, clause, Role.ITEM)
-    if len(slots) != 2 or any(len(ids) != 1 for ids in slots):
-        ctx.ask(f"which two objects should swap places (\"{clause.text}\")?")
-        return
-    (a,), (b,) = slots
-    if clause.destination is not None and clause.destination.kind is Dest.INSIDE:
-        ctx.ask("I did not understand what to swap; please name the two objects")
-        return
-    ctx.literals += [AtPositionOf(object=[a], target=[b]), AtPositionOf(object=[b], target=[a])]
-
-
-def _vice_versa(ctx: _Context) -> None:
-    if not ctx.literals:
-        ctx.ask("\"vice versa\" of what?")
-        return
-    last = ctx.literals[-1]
-    env = ctx.environment
-    if isinstance(last, AtPositionOf) and len(last.object) == 1 and len(last.target) == 1:
-        ctx.literals.append(AtPositionOf(object=last.target, target=last.object))
-        return
-    if isinstance(last, Inside) and len(last.object) == 1 and len(last.container) == 1:
-        item, box = env.by_marker(last.object[0]), env.by_marker(last.container[0])
-        if item is not None and box is not None:
-            other_item = [o for o in env.objects if o.colour == box.colour and o.kind == item.kind and o != item]
-            other_box = [o for o in env.objects if o.colour == item.colour and o.kind == box.kind and o != box]
-            if len(other_item) == 1 and len(other_box) == 1:
-                a, b = other_item[0].marker_id, other_box[0].marker_id
-                assert a is not None and b is not None
-                ctx.literals.append(Inside(object=[a], container=[b]))
-                return
-    ctx.ask("I did not understand what \"vice versa\" should swap; please say it in full")
-
-
-def _finish_picks(ctx: _Context) -> None:
-    """Drop "pick up X" when a later part of the instruction moves X anyway."""
-    kept: list[GoalLiteral] = []
-    for index, literal in enumerate(ctx.literals):
-        if isinstance(literal, Hold):
-            later = ctx.literals[index + 1:]
-            if any(set(literal.object) & set(other.slots().get("object", [])) for other in later):
-                continue
-            if later:
-                # A pick followed by work on other objects: the hand must be free for that.
-                ctx.ask(
-                    f"should I keep holding {describe_id(literal.object[0], ctx.environment)} "
-                    "while doing the rest? I have only one gripper"
-                )
-        kept.append(literal)
-    ctx.literals = kept
-
-
-def _tidy(literals: list[GoalLiteral], repeated: set[int]) -> list[GoalLiteral]:
-    out: list[GoalLiteral] = []
-    for literal in literals:
-        if literal not in out or id(literal) in repeated:
-            out.append(literal)
-    return out

@@ -9,9 +9,10 @@ reduced (the token keeps a ``plural`` flag) and misspelt content words are corre
 
 from __future__ import annotations
 
-import difflib
 import re
 from dataclasses import dataclass
+
+from leracs.planning.offline import lemmas
 
 from leracs.scene.entities import COLOURS
 
@@ -20,7 +21,10 @@ from leracs.scene.entities import COLOURS
 KIND_WORDS: dict[str, str] = {
     "cube": "cube", "block": "cube", "brick": "cube", "dice": "cube",
     "rectangle": "rectangle", "cuboid": "rectangle", "bar": "rectangle", "pillar": "rectangle",
-    "prism": "rectangle",
+    "prism": "rectangle", "beam": "rectangle", "plank": "rectangle", "rod": "rectangle", "column": "rectangle",
+    "slab": "rectangle", "rectangular": "rectangle", "oblong": "rectangle",
+    "bucket": "case", "bowl": "case", "receptacle": "case", "pot": "case", "tub": "case",
+    "slot": "fuse_holder", "socket": "fuse_holder", "compartment": "fuse_holder",
     "case": "case", "box": "case", "container": "case", "bin": "case", "tray": "case",
     "crate": "case", "basket": "case", "landmark": "case",
     "holder": "fuse_holder", "drawer": "fuse_holder",
@@ -29,7 +33,7 @@ KIND_WORDS: dict[str, str] = {
     "table": "table", "tower": "tower", "stack": "tower",
 }
 #: Adjectives that change the kind of the head noun ("rectangular block").
-KIND_ADJECTIVES = {"rectangular": "rectangle", "tall": "rectangle", "long": "rectangle"}
+KIND_ADJECTIVES = {"rectangular": "rectangle", "tall": "rectangle", "long": "rectangle", "oblong": "rectangle"}
 COLOUR_WORDS: dict[str, str] = {c: c for c in COLOURS} | {"gray": "grey", "pink": "pink", "brown": "brown"}
 #: Kinds that stand for any graspable object.
 GENERIC_KINDS = ("thing",)
@@ -49,7 +53,13 @@ VERBS: dict[str, str] = {
     "pick": "pick", "grab": "pick", "lift": "pick", "grasp": "pick", "collect": "pick",
     "hold": "pick", "get": "pick",
     "open": "open", "prepare": "open", "pull": "open", "unlock": "open",
-    "swap": "swap", "switch": "swap", "exchange": "swap", "interchange": "swap",
+    "swap": "swap", "switch": "swap", "exchange": "swap", "interchange": "swap", "trade": "swap",
+    "pop": "put", "stick": "put", "fit": "put", "tidy": "put", "match": "put", "plop": "put", "park": "put",
+    "slip": "put", "tuck": "put", "stash": "put", "dump": "put", "group": "put", "file": "put", "rest": "put",
+    "stand": "put", "seat": "put", "nest": "put", "shift": "move", "transport": "move", "haul": "move",
+    "send": "give", "present": "give", "offer": "give", "retrieve": "pick", "construct": "build",
+    "assemble": "build", "erect": "build", "balance": "stack", "mount": "stack", "shunt": "push",
+    "scoot": "push", "bump": "push", "poke": "push", "budge": "push", "slot": "put",
 }
 #: Things the robot has no primitive for; the clause is refused, never turned into a step.
 IMPOSSIBLE_VERBS: dict[str, str] = {
@@ -60,7 +70,7 @@ IMPOSSIBLE_VERBS: dict[str, str] = {
     "twist": "twist objects", "fly": "fly", "jump": "jump", "dance": "dance",
     "point": "point at things", "wave": "wave", "paint": "paint", "cut": "cut objects",
     "eat": "eat", "shake": "shake objects", "kick": "kick objects", "juggle": "juggle",
-    "balance": "balance objects", "sing": "sing", "clean": "clean", "wipe": "wipe",
+    "sing": "sing", "clean": "clean", "wipe": "wipe",
     "weigh": "weigh objects", "measure": "measure objects", "fold": "fold objects",
     "melt": "melt objects", "tilt": "tilt objects", "roll": "roll objects",
     "close": "close drawers", "shut": "close drawers", "count": "count objects",
@@ -116,18 +126,27 @@ TABLE_PLACES = {
 }
 ADVERB_STOP = {"only", "early", "daily", "family", "fly", "apply", "reply", "supply"}
 
+#: State words of end-state requests ("X belongs in Y", "X should end up in Y").
+STATE_VERBS = {"belong", "end", "go", "sit", "stand", "rest", "stay", "lie", "land", "remain", "form", "need",
+               "have", "be", "take", "like", "want", "love", "hand", "give", "open", "stack", "place", "put"}
 #: Words the typo corrector may produce (content words whose spelling matters).
 _CORRECTABLE = sorted(
     set(KIND_WORDS) | set(KIND_ADJECTIVES) | set(COLOUR_WORDS) | set(VERBS) | set(IMPOSSIBLE_VERBS)
     | {w + "s" for w in KIND_WORDS} | {"boxes"}
     | set(DIRECTION_WORDS) | {"colour", "color", "dummy", "separate", "position", "marker",
                              "middle", "halfway", "other", "each", "inside", "into", "onto",
-                             "please", "robot", "where", "vice", "versa", "tower", "rectangles"}
+                             "please", "robot", "where", "vice", "versa", "tower", "rectangles",
+                             "matching", "corresponding", "both", "middle", "holders", "open", "bottom", "top"}
 )
+#: Nouns a misspelt head noun may stand for ("cubs" after "the red").
+_NOUNS = sorted(set(KIND_WORDS) | {w + "s" for w in KIND_WORDS} | {"boxes"} | set(COLOUR_WORDS))
+#: Words after which a noun (or a colour) is expected.
+_NOUN_BEFORE = {"the", "a", "an", "of", "both", "two", "each", "every", "any", "either", "all", "my", "that",
+                "this", "those", "these", *COLOUR_WORDS}
 #: Common words that look like lexicon words but must never be "corrected".
 _KEEP = {
     "make", "made", "sure", "case", "cases", "base", "red", "bed", "blew", "glue", "true",
-    "clue", "cute", "tube", "cubs", "hope", "home", "hole", "role", "pole", "some", "same",
+    "clue", "cute", "tube", "hope", "home", "hole", "role", "pole", "some", "same",
     "came", "game", "name", "take", "took", "lake", "cake", "wake", "puts", "push", "pull",
     "full", "fall", "fell", "feel", "fill", "will", "well", "tell", "sell", "yell", "bell",
     "hello", "help", "held", "hold", "told", "cold", "gold", "bold", "fold", "sold", "green",
@@ -177,7 +196,8 @@ TYPOS = {
     "teh": "the", "hte": "the", "th": "the", "plz": "please", "pls": "please", "plase": "please",
     "pleas": "please", "blu": "blue", "rd": "red", "cse": "case", "csae": "case", "cub": "cube",
     "bloc": "block", "blok": "block", "int": "into", "ontop": "on top", "u": "you", "ur": "your",
-    "giv": "give", "gimme": "give me", "pls.": "please", "wanna": "want to", "gonna": "going to",
+    "giv": "give", "gimme": "give me", "eachother": "each other", "pas": "pass", "fuze": "fuse",
+    "em": "them", "thx": "thanks", "rectangel": "rectangle", "rectangels": "rectangles", "colur": "colour", "pls.": "please", "wanna": "want to", "gonna": "going to",
 }
 #: Nouns that name an action the robot cannot do ("make a full rotation").
 IMPOSSIBLE_NOUNS: dict[str, str] = {
@@ -226,6 +246,15 @@ _KIND_NUMBER = re.compile(
     r"\b(cubes?|blocks?|box(?:es)?|cases?|holders?|drawers?|rectangles?|fuses?|objects?|items?)"
     r"\s+[\"'`]*(\d{1,3})(?!\d)[\"'`]*(?!\s*(?:times?|x\b|cm|centimet|mm|steps?|inch|pushes|degrees?|deg\b))"
 )
+_ARROW = re.compile(r"\s*(?:->|=>|-->|→|⟶)\s*")
+_DIGITS = {w: str(k) for k, w in enumerate(("zero", "one", "two", "three", "four", "five", "six", "seven",
+                                             "eight", "nine", "ten"))}
+_NUMBER_WORD = re.compile(
+    r"\b(marker|number|id|no\.?|label|tag|#|holder|case|cube|block|drawer|box|rectangle|object)\s+("
+    + "|".join(_DIGITS) + r")\b"
+)
+# "markers 5 and 0", "ids 3 and 4", "marker ids 3, 4": one #N each
+_ID_LIST = re.compile(r"\b(markers|ids|marker ids|numbers|tags)\s+((?:\d{1,3}(?:\s*(?:,|and|&|or)\s*)?)+)")
 _EMOTICON = re.compile(
     r"(?:(?<=\s)|^)(?:[:;=8x][-o^']?[)(\]\[dp/\\|*@3]+|<3|\^_?\^|:'\()(?=\s|$|[.!?,'\"])"
 )
@@ -243,6 +272,9 @@ def normalise(text: str) -> str:
     """Lower-case text with marker references as ``#N`` and without emoticons or emoji."""
     out = text.replace("’", "'").replace("‘", "'").replace("“", '"').replace("”", '"')
     out = out.replace("\\", " ").lower()
+    out = _ARROW.sub(" to ", out)
+    out = _NUMBER_WORD.sub(lambda m: f"{m.group(1)} {_DIGITS[m.group(2)]}", out)
+    out = _ID_LIST.sub(lambda m: " " + " and ".join(f"#{int(d)}" for d in re.findall(r"\d+", m.group(2))) + " ", out)
     for pattern in _MARKER_PATTERNS:
         out = pattern.sub(lambda m: f" #{int(m.group(1))} ", out)
     out = _KIND_NUMBER.sub(lambda m: f"{m.group(1)} #{int(m.group(2))}", out)
@@ -268,21 +300,24 @@ def _singular(word: str) -> tuple[str, bool]:
     return word, False
 
 
-def correct(word: str) -> str:
-    """The lexicon word *word* is a typo of, or *word* itself."""
-    if (
-        len(word) < 4
-        or word in _KEEP
-        or word in _CORRECTABLE
-        or word.isdigit()
-        or word.startswith("#")
-    ):
+def correct(word: str, *, noun_slot: bool = False) -> str:
+    """The lexicon word *word* is a typo of, or *word* itself (:func:`lemmas.closest`);
+    in a noun slot (after "the", a colour) a known English word may be corrected too
+    ("the red cubs")."""
+    if word in _KEEP or word in _CORRECTABLE or word.isdigit() or word.startswith("#"):
         return word
-    matches = difflib.get_close_matches(word, _CORRECTABLE, n=3, cutoff=0.75)
-    for match in matches:
-        if abs(len(match) - len(word)) <= 1 and (match[0] == word[0] or len(word) >= 6):
-            return match
-    return word
+    fixed = lemmas.closest(word, _CORRECTABLE)
+    if fixed is None and noun_slot:
+        fixed = lemmas.closest(word, _NOUNS, allow_known=True)
+    return fixed or word
+
+
+def _lexical(word: str) -> str | None:
+    """The lexicon form of an inflected word ("putting" -> "put", "belongs" -> "belong")."""
+    base = lemmas.lemma(word)
+    if base != word and (base in VERBS or base in IMPOSSIBLE_VERBS or base in STATE_VERBS):
+        return base
+    return None
 
 
 def tokenize(sentence: str) -> list[Token]:
@@ -298,7 +333,8 @@ def tokenize(sentence: str) -> list[Token]:
         for raw in words:
             word, plural = _singular(raw)
             if not plural and not word.startswith("#") and word not in KIND_WORDS:
-                fixed = correct(word)
+                base = _lexical(word)
+                fixed = base or correct(word, noun_slot=bool(out) and out[-1].text in _NOUN_BEFORE)
                 word, plural = _singular(fixed) if fixed != word else (word, False)
             out.append(Token(word, plural, raw))
     return out

@@ -51,6 +51,8 @@ _SKIP_ADJECTIVES = {
     "dummy", "entire", "whole", "small", "big", "little", "large", "same", "empty", "wooden",
     "plastic", "aruco", "coloured", "colored", "square", "cubic", "single", "fuse", "exact",
     "two", "2", "remaining", "last", "second", "first", "own", "current", "original",
+    "light", "dark", "bright", "pale", "deep", "tiny", "little", "small", "short", "cute", "wee", "lil", "bigger",
+    "smaller", "toy", "colourful", "colorful", "painted", "shiny", "nice", "lone", "only", "spare", "black",
 }
 _POSITION_ADJECTIVES = {"middle", "center", "centre", "central"}
 _PRONOUNS = {"it": "it", "itself": "it", "them": "them", "they": "them", "both": "them"}
@@ -125,6 +127,15 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             words.append(tok.surface)
             i += 1
             continue
+        if w == "one" and not words and nxt != "of":
+            if nxt in KIND_WORDS or nxt in COLOUR_WORDS or nxt in _SKIP_ADJECTIVES or nxt in KIND_ADJECTIVES:
+                np.quantifier = Mode.ANY  # "one block"
+                words.append(tok.surface)
+                i += 1
+                continue
+            np.pronoun = "one"  # "hand me one"
+            np.text = tok.surface
+            return np, i + 1
         if w in KIND_WORDS:
             if w == "one" and (content or np.quantifier is not None or words):
                 np.kind = np.kind or "thing"
@@ -332,12 +343,15 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
                 break
             j = i + 1
             while j < n and (
-                tokens[j].text in ("of", "each", "separate", "different", "its", "their", "own")
+                tokens[j].text in ("of", "each", "separate", "different", "its", "their", "own", "colour", "color",
+                                   "coloured", "colored", "matching", "corresponding", "respective", "same")
                 or (tokens[j].text in ("a", "an") and j + 1 < n and tokens[j + 1].text in ("separate", "different"))
             ):
                 if tokens[j].text in ("separate", "different", "each"):
                     separate = True
                 if tokens[j].text in ("own", "its", "their") and j + 1 < n and tokens[j + 1].text in KIND_WORDS:
+                    sort = True
+                if tokens[j].text in ("colour", "color", "matching", "corresponding", "respective", "same"):
                     sort = True
                 j += 1
             np, k = parse_np(tokens, j)
@@ -381,6 +395,13 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
             dest = Destination(Dest.AT_POSITION, np, text="where")
             i = k if np is not None else i + 1
             continue
+        if w in ("to", "into", "at", "onto", "in", "toward", "towards"):
+            owner, k = parse_np(tokens, i + 1)
+            if owner is not None and owner.pronoun is None and k < n and tokens[k].text in PLACE_NOUNS:
+                owner.plural = False  # "the yellow rectangles spot": the rectangle's spot
+                dest = Destination(Dest.AT_POSITION, owner, text="to the position of")
+                i = k + 1
+                continue
         place_at = next(
             (k for k in range(i + 1, min(n, i + 4)) if tokens[k].text in PLACE_NOUNS), None
         ) if w in ("to", "at", "into", "onto") else None
@@ -418,9 +439,14 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
             dest = Destination(Dest.TO_USER)
             i += 2
             continue
-        if w == "over" and nxt in ("", "to", "me", "please"):
+        if (w == "over" and (nxt in ("", "me", "please", "here") or (nxt == "to" and nxt2 in ("me", "us", "you")))) or (
+            w == "here" and dest is None
+        ):
             dest = Destination(Dest.TO_USER)
             i += 1
+            continue
+        if w == "over" and nxt in ("to", "into", "onto", "towards", "toward"):
+            i += 1  # "shove it over to where ..."
             continue
         if w in DIRECTION_WORDS or count_at(tokens, i)[0] is not None or (
             w == "to" and (nxt in DIRECTION_WORDS or (nxt == "the" and nxt2 in DIRECTION_WORDS))

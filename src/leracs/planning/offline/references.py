@@ -141,6 +141,9 @@ def resolve(
 ) -> Reference:
     """The objects of *environment* that *np* names in *role*; *exclude* drops ids ("other")."""
     pool = [o for o in environment.objects if _fits_role(o, role)]
+    if role is Role.ITEM and np.kind == "case" and "box" in np.text.replace("boxes", "box").split():
+        # "box" is a block when it is the thing moved ("put the red box in the blue case")
+        np = NounPhrase(**{**np.__dict__, "kind": "cube", "adjectives": set(np.adjectives)})
     mode = np.quantifier or (Mode.ALL if np.plural else Mode.ONE)
     described = _described(np, pool)
     # "block" means cube; when no cube has that colour, a rectangle of that colour will do.

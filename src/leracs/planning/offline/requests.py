@@ -1,0 +1,198 @@
+"""Requests in any form, restated as commands: what the clause wants, not which words it uses.
+
+People ask for the same thing in many shapes: a command ("drop the cube in the box"), a
+hedged or polite one ("could you maybe pop the cube into the box?"), a wish ("I'd like
+the cube to end up in the box", "I want the blue block on the red one"), an end state
+("the cube should be inside the box", "the cube belongs in the box", "the red one goes
+on the yellow one", "let the cube take the box's place"), a passive ("the cube is to be
+pushed to ...") or a bare description ("red cube in the blue case", "blue cube -> red
+case", "the red block for me"). :func:`restate` finds the parts of a clause -- the
+request frame, the subject noun phrases, the verb or state word and the relation -- and
+returns the clause as a verb-first command that :mod:`clauses` reads. A clause that asks
+nothing keeps its words.
+"""
+
+from __future__ import annotations
+
+from leracs.planning.offline.lexicon import (
+    IMPOSSIBLE_VERBS,
+    KIND_WORDS,
+    NEGATIONS,
+    VERBS,
+    Token,
+)
+from leracs.planning.offline.phrases import parse_np
+
+#: Words between a subject and what it should do: modals, copulas, "to", adverbs.
+_MODALS = {
+    "should", "must", "need", "needs", "has", "have", "had", "to", "is", "are", "be", "been", "being",
+    "will", "would", "can", "could", "shall", "may", "might", "ought", "get", "gets", "got", "also", "too",
+    "now", "finally", "just", "really", "exactly", "actually", "please", "still", "supposed", "going", "then",
+    "all", "both", "each", "definitely", "ideally", "kindly", "somehow", "eventually", "also", "safely",
+    "neatly", "properly", "carefully", "nicely", "balanced", "sat", "placed", "for",
+}
+#: State words: "X should end up / go / belong / sit / stand / rest / stay in Y".
+_STATES = {
+    "end", "up", "go", "belong", "sit", "stand", "rest", "stay", "lie", "land", "live", "remain", "finish",
+    "wind", "come", "sitting", "standing", "resting", "lying", "located", "be", "is", "are", "am", "was",
+    "were", "over", "exactly", "right", "there", "back", "again", "then",
+}
+#: Words that start a relation after a state word.
+_INTO = {"in", "into", "inside", "within"}
+_ONTO = {"on", "onto", "atop", "upon"}
+#: Words of a request frame that ask for the object itself ("can I have", "I want").
+_WANT = {"have", "want", "need", "like", "love", "take", "get", "grab", "prefer", "wish", "receive"}
+#: Words that make a wish frame ("I'd like", "could I have", "what I want is").
+_FRAME = {
+    "i", "we", "me", "you", "u", "would", "d", "will", "can", "could", "may", "might", "please", "like", "want",
+    "need", "love", "wish", "have", "get", "to", "for", "the", "robot", "really", "just", "so", "is", "what",
+    "it", "be", "great", "nice", "if", "think", "perhaps", "maybe", "possibly", "kindly", "do", "let", "lets",
+    "that", "a", "all", "ok", "okay", "hey", "hi", "hello", "now", "also", "see", "am", "wondering", "idea",
+    "thinking", "fun", "well", "yes", "yeah", "right", "alright", "um", "uh", "hmm", "oh", "basically",
+    "actually", "sorry", "new", "here", "mind", "possible", "able", "trouble", "too", "much", "not", "of",
+    "course", "then", "and", "first", "next", "finally", "quickly", "there", "now", "good", "cool", "kind",
+    "as", "enough", "happy", "glad", "prefer", "rather", "pretty", "are", "was", "were", "been", "this",
+    "thing", "go", "ahead", "dear", "buddy", "friend", "mate", "honestly", "literally", "anyway",
+}
+_VERB_NOUNS = {"place", "hand", "set", "stick", "pop", "match", "pass", "position", "drop", "stack", "pile",
+               "tower", "sort", "order", "fit", "lift", "open", "get", "take", "make", "move", "load", "turn",
+               "point", "tip", "hold", "swap", "switch", "present", "return", "deposit", "store", "rest", "slot"}
+_DETERMINERS = {"the", "a", "an", "my", "its", "your", "their", "this", "that", "of", "our", "his", "her"}
+_TOWER_WORDS = {"tower", "stack", "pile"}
+
+
+def _tok(text: str) -> Token:
+    return Token(text, False, text)
+
+
+def _is_verb(tokens: list[Token], i: int) -> bool:
+    w = tokens[i].text
+    if w not in VERBS and w not in IMPOSSIBLE_VERBS:
+        return False
+    before = tokens[i - 1].text if i > 0 else ""
+    after = tokens[i + 1].text if i + 1 < len(tokens) else ""
+    if w in _VERB_NOUNS and (before in _DETERMINERS or before.endswith("s") and before in KIND_WORDS):
+        return False  # "the place of", "in my hand", "a stack"
+    if w in ("hand", "hands") and before in ("my", "your", "the", "in"):
+        return False
+    if w == "open" and before in ("be", "is", "are", "stay", "remain", "all", "both"):
+        return False  # "should be open": a state, read below
+    if w in ("set", "place", "position", "spot") and after in ("of",):
+        return False
+    if w == "turn" and after == "on":
+        return False
+    return True
+
+
+def _subjects(tokens: list[Token], start: int) -> tuple[list[Token], int]:
+    """Noun phrases joined by "and" / "," / "or" from *start*: their tokens and the index after."""
+    i = start
+    np, j = parse_np(tokens, i)
+    if np is None:
+        return [], start
+    end = j
+    while end < len(tokens) and tokens[end].text in ("and", ",", "or", "as", "well"):
+        k = end
+        while k < len(tokens) and tokens[k].text in ("and", ",", "or", "as", "well"):
+            k += 1
+        more, jj = parse_np(tokens, k)
+        if more is None or more.pronoun is not None:
+            break
+        end = jj
+    return tokens[start:end], end
+
+
+def _first_np(tokens: list[Token]) -> int | None:
+    for i in range(len(tokens)):
+        if tokens[i].text in ("it", "them", "they") and i == 0:
+            return i
+        np, _ = parse_np(tokens, i)
+        if np is not None and np.pronoun is None:
+            return i
+    return None
+
+
+def _relation(rest: list[Token]) -> tuple[str | None, list[Token]]:
+    """What a state part asks for ("in the box" -> put, "handed to me" -> give ...), and
+    the words that carry on after the verb that is made."""
+    i = 0
+    texts = [t.text for t in rest]
+    n = len(texts)
+    while i < n and (texts[i] in _STATES or texts[i] in _MODALS):
+        if texts[i] == "there" and i + 1 >= n:
+            # "X should end up there": where the object just named is
+            return "push", [_tok("to"), _tok("where"), _tok("it"), _tok("is")]
+        i += 1
+    tail = rest[i:]
+    w = texts[i] if i < n else ""
+    nxt = texts[i + 1] if i + 1 < n else ""
+    if w in ("hand", "handed", "give", "given", "deliver", "delivered", "pass", "passed") or (
+        w in _INTO | {"to", "with"} and nxt in ("my", "me", "your", "user", "the") and "hand" in texts[i:i + 4]
+    ):
+        return "give", []
+    if w == "to" and nxt in ("me", "us", "the") and (nxt != "the" or "user" in texts[i:i + 3]):
+        return "give", []
+    if w == "for" and nxt in ("me", "us"):
+        return "give", []
+    if w == "open" or w == "opened" or (w == "pulled" and nxt == "out"):
+        return "open", []
+    if w in ("form", "forming", "make", "a") and _TOWER_WORDS & set(texts[i:]):
+        after = [t for t in tail if t.text not in ("form", "forming", "make")]
+        return "stack", after
+    if w == "stack" or (w in _ONTO and texts[i + 1:i + 3] == ["each", "other"]) or (
+        texts[i:i + 4] == ["on", "top", "of", "each"]
+    ):
+        return "stack", [t for t in tail[1:] if t.text not in ("each", "other", "on", "top", "of")]
+    if w in ("take", "taking") and ("place" in texts[i:i + 6] or "spot" in texts[i:i + 6] or "position" in texts[i:]):
+        return "push", [_tok("to"), *tail[1:]]
+    if w in _INTO | _ONTO | {"to", "where", "at", "next", "beside", "behind", "near", "in", "towards"} or (
+        w == "on" and nxt == "top"
+    ):
+        if w == "in" and nxt == "place":
+            return "push", tail
+        if w in ("where", "at") or (w == "to" and nxt in ("where", "the") and "position" in texts[i:i + 4]):
+            return "push", tail
+        return "put", tail
+    if w in VERBS:
+        return VERBS[w], tail[1:]
+    return None, tail
+
+
+def restate(tokens: list[Token]) -> list[Token]:
+    """The clause as a verb-first command (its own words when it asks nothing)."""
+    if not tokens or tokens[0].text in NEGATIONS:
+        return tokens
+    texts = [t.text for t in tokens]
+    if {"not", "never", "dont"} & set(texts[:4]):
+        return tokens
+    verb = next((i for i in range(len(tokens)) if _is_verb(tokens, i)), None)
+    subject = _first_np(tokens)
+    frame = tokens[: min(x for x in (verb, subject, len(tokens)) if x is not None)]
+    if any(t.text not in _FRAME and t.text not in _MODALS and t.text not in _STATES for t in frame):
+        return tokens  # something before the request that we do not read: leave it to the clause reader
+    if verb is not None and (subject is None or verb < subject):
+        return tokens[verb:]
+    if subject is None:
+        return tokens
+    wants = bool(_WANT & {t.text for t in frame})
+    names, after = _subjects(tokens, subject)
+    rest = tokens[after:]
+    if tokens[subject].text in ("it", "them", "they"):
+        names, rest = tokens[subject:subject + 1], tokens[subject + 1:]
+    if verb is not None and verb >= after and all(
+        t.text in _MODALS or t.text in _STATES for t in tokens[after:verb]
+    ):
+        # "the cube is to be pushed to ...", "the cubes should be stacked", "X must be sorted by colour"
+        return [tokens[verb], *names, *tokens[verb + 1:]]
+    action, tail = _relation(rest)
+    if action is None:
+        if wants and not rest:
+            return [_tok("give"), _tok("me"), *names]
+        if rest and rest[0].text in ("for", "to") and len(rest) > 1 and rest[1].text in ("me", "us"):
+            return [_tok("give"), _tok("me"), *names]
+        return tokens
+    if action == "give":
+        return [_tok("give"), _tok("me"), *names]
+    if action == "open":
+        return [_tok("open"), *names]
+    return [_tok(action), *names, *tail]
