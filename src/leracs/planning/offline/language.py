@@ -57,12 +57,25 @@ def _clauses_of(tokens: list[Token]) -> list[Clause]:
         ]
     out: list[Clause] = []
     for part in _join_parts(split_clauses(tokens)):
-        restated = restate(part)
+        verbless_after_action = bool(out) and out[-1].kind == "action" and _bare_np(part[:_np_end(part)]) is not None
+        restated = part if verbless_after_action and not _has_verb(part) else restate(part)
         pieces = [part] if restated is part else split_clauses(restated)
         part_text = " ".join(t.surface for t in part)
         for piece in pieces:
             out.append(classify(piece, part_text if len(pieces) == 1 else " ".join(t.surface for t in piece)))
     return out
+
+
+def _np_end(part: list[Token]) -> int:
+    return parse_np(part, 0)[1]
+
+
+def _has_verb(part: list[Token]) -> bool:
+    from leracs.planning.offline.requests import _is_verb
+
+    return any(_is_verb(part, i) for i in range(len(part))) or any(
+        t.text in ("should", "must", "need", "needs", "belong", "go", "end") for t in part
+    )
 
 
 def _bare_np(part: list[Token]) -> NounPhrase | None:
@@ -146,7 +159,9 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
             words = [Token(w, False, w) for w in clause.text.split()]
             last = next((c for c in reversed(clauses) if c.kind == "action"), None)
             fix = _correction(clause, words) if last is not None else None
-            if fix is None and pending_correction and last is not None and clause.kind in ("ellipsis", "conjunct"):
+            if fix is None and pending_correction and last is not None and clause.kind in (
+                "ellipsis", "conjunct", "unknown"
+            ):
                 fix = _correction(clause, [Token("no", False, "no"), *words])
             pending_correction = False
             if fix is not None and last is not None:

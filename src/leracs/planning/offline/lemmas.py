@@ -63,9 +63,11 @@ def lemma(word: str) -> str:
 @cache
 def known(word: str) -> bool:
     """Whether *word* is an English word (simplemma's English dictionary)."""
+    import lemminflect
     import simplemma
 
-    return bool(simplemma.is_known(word, lang="en"))
+    # simplemma's list also holds frequent misspellings ("positon"): lemminflect must know the word too
+    return bool(simplemma.is_known(word, lang="en")) and bool(lemminflect.getAllLemmas(word))
 
 
 def closest(word: str, vocabulary: Iterable[str], *, allow_known: bool = False) -> str | None:
@@ -79,9 +81,10 @@ def closest(word: str, vocabulary: Iterable[str], *, allow_known: bool = False) 
     if not found:
         return None
     best = min(d for _, d, _ in found)
-    tied = sorted({_singular(w, word) for w, d, _ in found if d == best})
+    tied = sorted({_number(w, word, choices) for w, d, _ in found if d == best})
     # Prefer a swap of letters ("opne" -> "open", not "one"), then the same first letter, then the same length.
-    rank = {w: (sorted(w) != sorted(word), w[0] != word[0], len(w) != len(word)) for w in tied}
+    rank = {w: (sorted(w) != sorted(word), w[0] != word[0], (0, 1, 2)[min(2, max(0, len(word) - len(w) + 1))])
+            for w in tied}
     tied.sort(key=lambda w: rank[w])
     if len(tied) > 1 and rank[tied[0]] == rank[tied[1]]:
         return None  # two readings: leave it
@@ -91,10 +94,10 @@ def closest(word: str, vocabulary: Iterable[str], *, allow_known: bool = False) 
     return pick
 
 
-def _singular(candidate: str, word: str) -> str:
+def _number(candidate: str, word: str, choices: list[str]) -> str:
     """One of "cube" / "cubes" for a tie between them: the one whose plural matches *word*."""
-    if candidate.endswith("s") and not word.endswith("s"):
+    if candidate.endswith("s") and not word.endswith("s") and candidate[:-1] in choices:
         return candidate[:-1]
-    if not candidate.endswith("s") and word.endswith("s"):
+    if not candidate.endswith("s") and word.endswith("s") and candidate + "s" in choices:
         return candidate + "s"
     return candidate

@@ -255,6 +255,11 @@ _NUMBER_WORD = re.compile(
 )
 # "markers 5 and 0", "ids 3 and 4", "marker ids 3, 4": one #N each
 _ID_LIST = re.compile(r"\b(markers|ids|marker ids|numbers|tags)\s+((?:\d{1,3}(?:\s*(?:,|and|&|or)\s*)?)+)")
+# "holders 0 and 4", "cubes 3 or 4": the kind stays, each number is a marker
+_KIND_LIST = re.compile(
+    r"\b(holders|cases|cubes|blocks|boxes|drawers|rectangles|objects|items)\s+(\d{1,3}\s*(?:,|and|&|or)\s*\d{1,3}"
+    r"(?:\s*(?:,|and|&|or)\s*\d{1,3})*)"
+)
 _EMOTICON = re.compile(
     r"(?:(?<=\s)|^)(?:[:;=8x][-o^']?[)(\]\[dp/\\|*@3]+|<3|\^_?\^|:'\()(?=\s|$|[.!?,'\"])"
 )
@@ -275,6 +280,9 @@ def normalise(text: str) -> str:
     out = _ARROW.sub(" to ", out)
     out = _NUMBER_WORD.sub(lambda m: f"{m.group(1)} {_DIGITS[m.group(2)]}", out)
     out = _ID_LIST.sub(lambda m: " " + " and ".join(f"#{int(d)}" for d in re.findall(r"\d+", m.group(2))) + " ", out)
+    out = _KIND_LIST.sub(
+        lambda m: f" {m.group(1)} " + " and ".join(f"#{int(d)}" for d in re.findall(r"\d+", m.group(2))) + " ", out
+    )
     for pattern in _MARKER_PATTERNS:
         out = pattern.sub(lambda m: f" #{int(m.group(1))} ", out)
     out = _KIND_NUMBER.sub(lambda m: f"{m.group(1)} #{int(m.group(2))}", out)

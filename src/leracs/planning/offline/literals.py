@@ -124,10 +124,30 @@ def _mention(ctx: Context, ref: Reference) -> None:
         ctx.mentions.append(list(ref.ids))
 
 
+def _restates_earlier(ctx: Context, clause: Clause) -> bool:
+    """ "Push it." / "Put it there." after a part that already moves it: nothing new."""
+    dest = clause.destination
+    vague = dest is None or (dest.kind is Dest.TABLE_PLACE and dest.text.split()[:1] in (["there"], ["here"]))
+    if not vague or not clause.objects or not ctx.literals or clause.verb in ("open", "give", "swap"):
+        return False
+    moved = {m for lit in ctx.literals for m in lit.slots().get("object", [])}
+    for np in clause.objects:
+        if np.pronoun is None:
+            return False
+        ref = next((ids for ids in reversed(ctx.mentions)), [])
+        if not set(ref) & moved:
+            return False
+    return True
+
+
 def act(ctx: Context, clause: Clause) -> None:
     verb = clause.verb or ""
     dest = clause.destination
     kind = dest.kind if dest is not None else None
+    if _restates_earlier(ctx, clause):
+        return
+    if kind is Dest.UNCLEAR and verb == "push" and dest is not None and dest.np is not None:
+        dest.kind = kind = Dest.AT_POSITION  # "push a cube to the other cube": to where it stands
     if kind is Dest.TABLE_PLACE:
         ctx.refuse(
             f"I cannot carry an object to a spot on the table (only into a case, onto another object, "
@@ -203,7 +223,7 @@ def remember_objects(ctx: Context, clause: Clause) -> None:
                 break
             nps.append(np)
             i = max(j, i + 1)
-    for np in nps:
+    for np in reversed(nps):  # the first one named (the object) is the one "it" means later
         ref = resolve(np, Role.ANY, ctx.environment, ctx.markers) if np.pronoun is None else None
         if ref is not None and ref.ok:
             ctx.mentions.append(ref.ids)
@@ -220,6 +240,8 @@ def _objects(ctx: Context, clause: Clause, role: Role, allow_many: bool = True) 
         ref = _resolve(ctx, np, role, clause_ids)
         if not ref.ok:
             continue
+        if clause_ids and set(ref.ids) <= set(clause_ids) and not np.other:
+            continue  # "the red block, the red one": the same object again
         _mention(ctx, ref)
         clause_ids += ref.ids
         if ref.mode is Mode.ALL:
@@ -289,9 +311,11 @@ def _inside(ctx: Context, clause: Clause) -> None:
             for marker_id in ids if len(ids) == 1 else []:
                 entity = ctx.environment.by_marker(marker_id)
                 colour = entity.colour if entity is not None else None
+                cross = dest is not None and dest.cross
                 matching = [
                     c for c in containers.ids
-                    if (box := ctx.environment.by_marker(c)) is not None and colour is not None and box.colour == colour
+                    if (box := ctx.environment.by_marker(c)) is not None and colour is not None
+                    and (box.colour != colour if cross else box.colour == colour)
                 ]
                 if matching:
                     ctx.literals.append(Inside(object=[marker_id], container=matching))
@@ -309,6 +333,16 @@ def _inside(ctx: Context, clause: Clause) -> None:
                     placed += 1
         if not placed:
             ctx.ask("none of these objects has the colour of a case; which case should they go into?")
+        return
+    if clause.separate and len(slots) == 1 and len(slots[0]) > 1 and len(containers.ids) > 1 and (
+        clause.objects[0].quantifier is Mode.ANY
+    ):
+        # "one block in each box": as many of them as there are containers, one in each
+        items = slots[0][: len(containers.ids)] if len(slots[0]) >= len(containers.ids) else slots[0]
+        for _ in items:
+            ctx.literals.append(Inside(object=list(slots[0]), container=list(containers.ids)))
+            ctx.repeated.add(id(ctx.literals[-1]))
+        ctx.separate.append(list(slots[0]))
         return
     if clause.separate:
         ctx.separate.append([m for ids in slots for m in ids])
@@ -466,7 +500,8 @@ def _push(ctx: Context, clause: Clause) -> None:
             ctx.literals.append(Push(object=ids, directions=dest.directions))
         return
     clause_ids = [m for ids in slots for m in ids]
-    target = _resolve(ctx, dest.np, Role.ANY, clause_ids)
+    role = Role.ITEM if dest.kind in (Dest.AT_POSITION, Dest.TOWARD) else Role.ANY
+    target = _resolve(ctx, dest.np, role, clause_ids)
     if not target.ok:
         return
     _mention(ctx, target)

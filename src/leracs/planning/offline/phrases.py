@@ -44,6 +44,7 @@ class Destination:
     fraction: float | None = None
     text: str = ""
     side: str | None = None  # BESIDE: forward, backward, left, right (robot base frame) or any
+    cross: bool = False  # sorting into a case of another colour ("each in the case of the other colour")
 
 
 _DETERMINERS = {"the", "this", "that", "these", "those", "my", "your", "our", "its", "their"}
@@ -71,7 +72,7 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
         w = tok.text
         nxt = tokens[i + 1].text if i + 1 < n else ""
         if w in _PRONOUNS and not content and np.quantifier is None:
-            if w == "both" and nxt and (nxt in KIND_WORDS or nxt in COLOUR_WORDS or nxt == "the"):
+            if w == "both" and nxt and (nxt in KIND_WORDS or nxt in COLOUR_WORDS or nxt in ("the", "of")):
                 np.quantifier = Mode.ALL
                 words.append(tok.surface)
                 i += 1
@@ -84,7 +85,11 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             words += ["one", "of"]
             i += 2
             continue
-        if w in ("any", "either", "another", "a", "an", "some") and not content:
+        if w in ("everything", "all") and not content and nxt in ("", ",", "in", "into", "on", "onto", "to", "please"):
+            np.quantifier, np.kind, np.plural = Mode.ALL, "thing", True
+            np.text = tok.surface
+            return np, i + 1
+        if w in ("any", "either", "another", "a", "an", "some", "whichever", "whatever") and not content:
             np.quantifier = Mode.ANY
             np.other = np.other or w == "another"
             words.append(tok.surface)
@@ -104,6 +109,8 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             words.append(tok.surface)
             i += 1
             continue
+        if w in COLOUR_WORDS and np.kind is not None and np.kind != "thing":
+            break  # "a tower red block": a new noun phrase starts
         if w in COLOUR_WORDS:
             np.colours.append(COLOUR_WORDS[w])
             words.append(tok.surface)
@@ -154,7 +161,9 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             content = True
             i += 1
             continue
-        if w in _SKIP_ADJECTIVES and (words or nxt in KIND_WORDS or nxt in COLOUR_WORDS):
+        if w in _SKIP_ADJECTIVES and not (content and np.kind is not None) and (
+            words or nxt in KIND_WORDS or nxt in COLOUR_WORDS
+        ):
             words.append(tok.surface)
             i += 1
             continue
@@ -324,10 +333,27 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
             after = _colour_phrase(tokens, i)
             if after != i:
                 sort = True
+                if {"other", "opposite", "wrong", "different", "another"} & {t.text for t in tokens[i:after]}:
+                    dest.cross = True
                 i = after
                 continue
             i += 1
             continue
+        if w in ("to", "into", "at", "onto", "in", "toward", "towards"):
+            owner, k = parse_np(tokens, i + 1)
+            if owner is not None and owner.pronoun is None and k < n and tokens[k].text in PLACE_NOUNS:
+                owner.plural = False  # "the yellow rectangles spot": the rectangle's spot
+                dest = Destination(Dest.AT_POSITION, owner, text="to the position of")
+                i = k + 1
+                continue
+        if w == "per" and dest is None:
+            np, k = parse_np(tokens, i + 1)
+            if np is not None:
+                np.quantifier = Mode.ALL
+                separate = True
+                dest = Destination(Dest.INSIDE, np)
+                i = k
+                continue
         beside, after = beside_at(tokens, i)
         if beside is not None:
             dest, i = beside, after
@@ -349,7 +375,9 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
             ):
                 if tokens[j].text in ("separate", "different", "each"):
                     separate = True
-                if tokens[j].text in ("own", "its", "their") and j + 1 < n and tokens[j + 1].text in KIND_WORDS:
+                if tokens[j].text == "own" and j + 1 < n and tokens[j + 1].text in KIND_WORDS:
+                    separate = True  # "each in its own case": a case each
+                elif tokens[j].text in ("its", "their") and j + 1 < n and tokens[j + 1].text in KIND_WORDS:
                     sort = True
                 if tokens[j].text in ("colour", "color", "matching", "corresponding", "respective", "same"):
                     sort = True
@@ -395,13 +423,6 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
             dest = Destination(Dest.AT_POSITION, np, text="where")
             i = k if np is not None else i + 1
             continue
-        if w in ("to", "into", "at", "onto", "in", "toward", "towards"):
-            owner, k = parse_np(tokens, i + 1)
-            if owner is not None and owner.pronoun is None and k < n and tokens[k].text in PLACE_NOUNS:
-                owner.plural = False  # "the yellow rectangles spot": the rectangle's spot
-                dest = Destination(Dest.AT_POSITION, owner, text="to the position of")
-                i = k + 1
-                continue
         place_at = next(
             (k for k in range(i + 1, min(n, i + 4)) if tokens[k].text in PLACE_NOUNS), None
         ) if w in ("to", "at", "into", "onto") else None
@@ -467,7 +488,10 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
         if w == "to":
             np, k = parse_np(tokens, i + 1)
             if np is not None:
-                if np.kind == "table" or TABLE_PLACES & {t.text for t in tokens[i + 1:k + 4]}:
+                places = TABLE_PLACES & {t.text for t in tokens[i + 1:k + 4]}
+                if np.other:
+                    places -= {"other"}
+                if np.kind == "table" or places:
                     dest = Destination(Dest.TABLE_PLACE, np, text=" ".join(t.text for t in tokens[i:]))
                     break
                 if np.kind in ("case", "fuse_holder"):

@@ -52,8 +52,16 @@ _FRAME = {
     "actually", "sorry", "new", "here", "mind", "possible", "able", "trouble", "too", "much", "not", "of",
     "course", "then", "and", "first", "next", "finally", "quickly", "there", "now", "good", "cool", "kind",
     "as", "enough", "happy", "glad", "prefer", "rather", "pretty", "are", "was", "were", "been", "this",
-    "thing", "go", "ahead", "dear", "buddy", "friend", "mate", "honestly", "literally", "anyway",
+    "thing", "go", "ahead", "dear", "buddy", "friend", "mate", "honestly", "literally", "anyway", "only",
+    "like", "you", "know", "guess", "suppose", "hope", "ideally", "goal", "task", "aim", "job", "at", "end",
+    "make", "sure", "ensure", "check", "look", "can", "mean", "say",
 }
+#: Words that start a modifier of the subject ("the blocks with the colours of the cases ...").
+_MODIFIER_START = {"with", "that", "which", "of", "who", "whose", "from", "near", "beside", "next", "currently",
+                   "now", "here", "there", "over", "on"}
+_ITEM_KINDS = {None, "thing", "cube", "rectangle", "dummy_fuse"}
+_CONTAINER_KINDS = {"case", "fuse_holder"}
+_GRIPPER = {"gripper", "claw", "robot", "grip", "grasp", "fingers", "pincer", "pincers"}
 _VERB_NOUNS = {"place", "hand", "set", "stick", "pop", "match", "pass", "position", "drop", "stack", "pile",
                "tower", "sort", "order", "fit", "lift", "open", "get", "take", "make", "move", "load", "turn",
                "point", "tip", "hold", "swap", "switch", "present", "return", "deposit", "store", "rest", "slot"}
@@ -104,8 +112,12 @@ def _subjects(tokens: list[Token], start: int) -> tuple[list[Token], int]:
 
 def _first_np(tokens: list[Token]) -> int | None:
     for i in range(len(tokens)):
-        if tokens[i].text in ("it", "them", "they") and i == 0:
+        if tokens[i].text in ("it", "them", "they") and all(
+            t.text in _FRAME or t.text in _MODALS for t in tokens[:i]
+        ):
             return i
+        if _is_verb(tokens, i):
+            continue
         np, _ = parse_np(tokens, i)
         if np is not None and np.pronoun is None:
             return i
@@ -119,6 +131,13 @@ def _relation(rest: list[Token]) -> tuple[str | None, list[Token]]:
     texts = [t.text for t in rest]
     n = len(texts)
     while i < n and (texts[i] in _STATES or texts[i] in _MODALS):
+        if texts[i] == "to" and i + 1 < n and not (
+            texts[i + 1] in _STATES or texts[i + 1] in _MODALS or texts[i + 1] in VERBS
+        ):
+            break  # "to the red case": a relation, not "to be"
+        if texts[i] == "over" and i + 1 < n and texts[i + 1] in ("there", "here") and i + 2 >= n:
+            i += 1
+            continue
         if texts[i] == "there" and i + 1 >= n:
             # "X should end up there": where the object just named is
             return "push", [_tok("to"), _tok("where"), _tok("it"), _tok("is")]
@@ -136,6 +155,10 @@ def _relation(rest: list[Token]) -> tuple[str | None, list[Token]]:
         return "give", []
     if w == "open" or w == "opened" or (w == "pulled" and nxt == "out"):
         return "open", []
+    if w in _INTO and (_GRIPPER & set(texts[i:i + 4])):
+        return "hold", []
+    if w in _INTO and _TOWER_WORDS & set(texts[i + 1:i + 3]):
+        return "stack", [t for t in tail[1:] if t.text not in _TOWER_WORDS and t.text not in ("a", "the", "one")]
     if w in ("form", "forming", "make", "a") and _TOWER_WORDS & set(texts[i:]):
         after = [t for t in tail if t.text not in ("form", "forming", "make")]
         return "stack", after
@@ -158,6 +181,20 @@ def _relation(rest: list[Token]) -> tuple[str | None, list[Token]]:
     return None, tail
 
 
+def _skip_modifier(tokens: list[Token], after: int) -> int:
+    """Past "with the colours of the cases" / "that are red" after a subject, up to the modal
+    or state word that carries on the sentence (or *after* when there is none)."""
+    if after >= len(tokens) or tokens[after].text not in _MODIFIER_START:
+        return after
+    for k in range(after + 1, min(len(tokens), after + 9)):
+        w = tokens[k].text
+        if w in ("should", "must", "need", "needs", "has", "have", "is", "are", "will", "belong", "go", "end"):
+            return k
+        if w in VERBS and _is_verb(tokens, k):
+            return after
+    return after
+
+
 def restate(tokens: list[Token]) -> list[Token]:
     """The clause as a verb-first command (its own words when it asks nothing)."""
     if not tokens or tokens[0].text in NEGATIONS:
@@ -176,23 +213,44 @@ def restate(tokens: list[Token]) -> list[Token]:
         return tokens
     wants = bool(_WANT & {t.text for t in frame})
     names, after = _subjects(tokens, subject)
-    rest = tokens[after:]
     if tokens[subject].text in ("it", "them", "they"):
-        names, rest = tokens[subject:subject + 1], tokens[subject + 1:]
+        names, after = tokens[subject:subject + 1], subject + 1
+    head, _ = parse_np(tokens, subject)
+    user_is_holder = any(t.text in ("i", "me", "we") for t in frame)
+    after = _skip_modifier(tokens, after)
+    rest = tokens[after:]
     if verb is not None and verb >= after and all(
         t.text in _MODALS or t.text in _STATES for t in tokens[after:verb]
     ):
+        word = tokens[verb].text
+        later = [t.text for t in tokens[verb + 1:verb + 6]]
+        if word == "take" and {"place", "spot", "position", "location"} & set(later):
+            return [_tok("push"), *names, _tok("to"), *tokens[verb + 1:]]  # "X should take Y's place"
+        if word in ("hold", "contain", "have", "take", "get") and head is not None and head.kind in _CONTAINER_KINDS:
+            return [_tok("put"), *tokens[verb + 1:], _tok("into"), *names]  # "the blue case should hold both bars"
+        if word in ("hold", "have", "get") and user_is_holder:
+            return [_tok("give"), _tok("me"), *tokens[verb + 1:]]
         # "the cube is to be pushed to ...", "the cubes should be stacked", "X must be sorted by colour"
         return [tokens[verb], *names, *tokens[verb + 1:]]
+    if verb is not None and verb < subject and user_is_holder and tokens[verb].text in ("hold", "get"):
+        return [_tok("give"), _tok("me"), *tokens[verb + 1:]]
     action, tail = _relation(rest)
+    is_item = head is not None and (head.pronoun is not None or head.kind in _ITEM_KINDS)
     if action is None:
-        if wants and not rest:
-            return [_tok("give"), _tok("me"), *names]
-        if rest and rest[0].text in ("for", "to") and len(rest) > 1 and rest[1].text in ("me", "us"):
-            return [_tok("give"), _tok("me"), *names]
+        second, end = parse_np(rest, 0) if rest else (None, 0)
+        if second is not None and second.kind in _CONTAINER_KINDS and is_item and end >= len(rest) - 1:
+            return [_tok("put"), *names, _tok("into"), *rest]  # "blue cube red case"
+        if not is_item:
+            return tokens
+        if (wants or any(t.text in ("please", "me") for t in [*frame, *rest])) and all(
+            t.text in _FRAME or t.text in _MODALS or t.text in ("me", "please", "for", "now", "thanks") for t in rest
+        ):
+            return [_tok("give"), _tok("me"), *names]  # "I want the red block", "one rectangle please"
         return tokens
-    if action == "give":
+    if action == "give" or (action == "hold" and user_is_holder):
         return [_tok("give"), _tok("me"), *names]
+    if action == "hold":
+        return [_tok("pick"), *names]
     if action == "open":
         return [_tok("open"), *names]
     return [_tok(action), *names, *tail]

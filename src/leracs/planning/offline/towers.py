@@ -60,6 +60,10 @@ def read_tower(tokens: list[Token]) -> TowerReading | None:
     pairs: list[tuple[int, int]] = []  # (upper, lower) by phrase index
     i = 0
     while i < len(tokens):
+        if texts[i] in _TOWER_WORDS or (texts[i] in ("a", "the", "one") and texts[i + 1:i + 2] and texts[i + 1] in
+                                         _TOWER_WORDS):
+            i += 1
+            continue
         np, j = parse_np(tokens, i)
         if np is None or np.pronoun is not None or np.kind in ("tower", "table"):
             i += 1
