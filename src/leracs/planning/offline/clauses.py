@@ -132,7 +132,7 @@ def classify(tokens: list[Token], text: str) -> Clause:
         if directions:
             return Clause("ellipsis", text, destination=Destination(Dest.DIRECTIONS, directions=directions))
     mentions = find_np(words, 0)[0]
-    if mentions is not None and mentions.kind not in (None, "thing", "table"):
+    if mentions is not None and mentions.kind not in (None, "thing", "table", "tower"):
         return Clause("unknown", text, message=w)
     return Clause("filler", text)
 
@@ -156,6 +156,10 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
         while i < n and words[i].text in ("me", "us", "you", "the user"):
             i += 1
     texts = [t.text for t in words]
+    if verb == "swap":
+        words = [t for t in words if t.text not in ("around", "round", "over", "about")]
+        texts = [t.text for t in words]
+        n = len(words)
     if verb == "swap" and texts[i:i + 1] in (["the"], ["their"]) and set(texts[i + 1:i + 2]) & PLACE_NOUNS:
         i += 2
         if i < n and words[i].text == "of":

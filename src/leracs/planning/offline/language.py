@@ -44,6 +44,20 @@ _CORRECTION_WORDS = {"no", "nope", "wait", "actually", "sorry", "oops", "rather"
 _CONTAINER_KINDS = {"case", "fuse_holder"}
 
 
+def _same_as_before(part: list[Token]) -> Clause | None:
+    """ "do the same with the green one", "same for the blue block", "likewise the green one"."""
+    texts = [t.text for t in part]
+    if "same" not in texts[:4] and texts[:1] not in (["likewise"], ["ditto"]):
+        return None
+    k = texts.index("same") + 1 if "same" in texts[:4] else 1
+    while k < len(part) and texts[k] in ("thing", "with", "for", "to", "goes", "go", "applies", "again"):
+        k += 1
+    np, end = parse_np(part, k)
+    if np is None or np.pronoun is not None:
+        return None
+    return Clause("same", " ".join(t.surface for t in part), objects=[np])
+
+
 def _clauses_of(tokens: list[Token]) -> list[Clause]:
     """The clauses of one sentence (a tower described by order is one clause per storey)."""
     tower = read_tower(tokens)
@@ -58,6 +72,10 @@ def _clauses_of(tokens: list[Token]) -> list[Clause]:
     out: list[Clause] = []
     for part in _join_parts(split_clauses(tokens)):
         verbless_after_action = bool(out) and out[-1].kind == "action" and _bare_np(part[:_np_end(part)]) is not None
+        same = _same_as_before(part)
+        if same is not None:
+            out.append(same)
+            continue
         restated = part if verbless_after_action and not _has_verb(part) else restate(part)
         pieces = [part] if restated is part else split_clauses(restated)
         part_text = " ".join(t.surface for t in part)
@@ -188,10 +206,14 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
             act(ctx, clause)
             previous = clause
         elif clause.kind == "ellipsis" and previous is not None:
+            verb = previous.verb
+            dest = clause.destination
+            if verb in ("open", "give", "pick", "take") and dest is not None and dest.kind in (Dest.INSIDE, Dest.ON):
+                verb = "put"  # "open the drawers and the fuse in the middle one"
             inherited = Clause(
                 "action",
                 clause.text,
-                verb=previous.verb,
+                verb=verb,
                 objects=clause.objects or [NounPhrase(text="it", pronoun="it")],
                 destination=clause.destination,
                 sort=clause.sort,
@@ -222,7 +244,13 @@ def _merge(clauses: list[Clause]) -> list[Clause]:
     for clause in clauses:
         last = next((c for c in reversed(out) if c.kind == "action"), None)
         if clause.kind == "conjunct" and last is not None and out and out[-1] is last:
-            last.objects += clause.objects
+            generic = all(np.kind in (None, "thing") and not np.colours and np.marker is None for np in clause.objects)
+            if not (generic and all(np.quantifier is not None or np.pronoun == "one" for np in clause.objects)):
+                last.objects += clause.objects  # not "..., either one": that says any will do
+            continue
+        if clause.kind == "same" and last is not None:
+            out.append(Clause("action", clause.text, verb=last.verb, objects=clause.objects,
+                              destination=last.destination, sort=last.sort, separate=last.separate))
             continue
         shares = (
             clause.kind == "ellipsis"

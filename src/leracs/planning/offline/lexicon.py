@@ -85,7 +85,7 @@ FILLER_STARTS = {
     "wow", "thanks", "thank", "cool", "great", "good", "nice", "yes", "yeah", "so", "we",
     "you", "it", "its", "there", "what", "how", "why", "when", "if", "ensure", "be",
     "careful", "watch", "remember", "note", "avoid", "keep", "try", "see", "maybe", "hmm",
-    "oh", "well", "awesome", "amazing", "wonderful", "fantastic", "perfect", "fine",
+    "oh", "well", "awesome", "amazing", "wonderful", "fantastic", "perfect", "fine", "like", "right",
 }
 #: Words that negate a clause ("don't move the other objects"): a constraint, not a task.
 NEGATIONS = {"not", "never", "no", "without", "nothing"}

@@ -134,8 +134,8 @@ def _restates_earlier(ctx: Context, clause: Clause) -> bool:
     for np in clause.objects:
         if np.pronoun is None:
             return False
-        ref = next((ids for ids in reversed(ctx.mentions)), [])
-        if not set(ref) & moved:
+        recent = {m for ids in ctx.mentions[-3:] for m in ids}
+        if not recent & moved:
             return False
     return True
 

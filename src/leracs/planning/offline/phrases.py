@@ -170,6 +170,12 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
         break
     if not content:
         return None, start
+    if np.kind == "fuse_holder" and [t.text for t in tokens[i:i + 3]] in (
+        ["in", "the", "middle"], ["in", "the", "centre"], ["in", "the", "center"]
+    ):
+        np.adjectives.add("middle")  # "the holder in the middle"
+        words += ["in", "the", "middle"]
+        i += 3
     np.text = " ".join(words)
     return np, i
 

@@ -29,7 +29,7 @@ _MODALS = {
     "will", "would", "can", "could", "shall", "may", "might", "ought", "get", "gets", "got", "also", "too",
     "now", "finally", "just", "really", "exactly", "actually", "please", "still", "supposed", "going", "then",
     "all", "both", "each", "definitely", "ideally", "kindly", "somehow", "eventually", "also", "safely",
-    "neatly", "properly", "carefully", "nicely", "balanced", "sat", "placed", "for",
+    "neatly", "properly", "carefully", "nicely", "balanced", "sat", "placed",
 }
 #: State words: "X should end up / go / belong / sit / stand / rest / stay in Y".
 _STATES = {
@@ -168,7 +168,7 @@ def _relation(rest: list[Token]) -> tuple[str | None, list[Token]]:
         return "stack", [t for t in tail[1:] if t.text not in ("each", "other", "on", "top", "of")]
     if w in ("take", "taking") and ("place" in texts[i:i + 6] or "spot" in texts[i:i + 6] or "position" in texts[i:]):
         return "push", [_tok("to"), *tail[1:]]
-    if w in _INTO | _ONTO | {"to", "where", "at", "next", "beside", "behind", "near", "in", "towards"} or (
+    if w in _INTO | _ONTO | {"to", "where", "at", "next", "beside", "behind", "near", "in", "towards", "per"} or (
         w == "on" and nxt == "top"
     ):
         if w == "in" and nxt == "place":
@@ -207,16 +207,24 @@ def restate(tokens: list[Token]) -> list[Token]:
     frame = tokens[: min(x for x in (verb, subject, len(tokens)) if x is not None)]
     if any(t.text not in _FRAME and t.text not in _MODALS and t.text not in _STATES for t in frame):
         return tokens  # something before the request that we do not read: leave it to the clause reader
-    if verb is not None and (subject is None or verb < subject):
+    user_is_holder = any(t.text in ("i", "me", "we") for t in tokens[: verb if verb is not None else 0])
+    if verb is not None and (
+        subject is None or verb < subject or all(t.text in _FRAME or t.text in _MODALS for t in tokens[:verb])
+    ):
+        if user_is_holder and tokens[verb].text in ("hold", "get", "have"):
+            return [_tok("give"), _tok("me"), *tokens[verb + 1:]]  # "I should end up holding X"
         return tokens[verb:]
     if subject is None:
+        if tokens[0].text in _STATES and tokens[0].text not in ("be", "is", "are", "there", "right", "back"):
+            action, tail = _relation(tokens)
+            if action in ("put", "push", "stack"):
+                return [_tok(action), _tok("it"), *tail]  # "... going into the blue case"
         return tokens
     wants = bool(_WANT & {t.text for t in frame})
     names, after = _subjects(tokens, subject)
     if tokens[subject].text in ("it", "them", "they"):
         names, after = tokens[subject:subject + 1], subject + 1
     head, _ = parse_np(tokens, subject)
-    user_is_holder = any(t.text in ("i", "me", "we") for t in frame)
     after = _skip_modifier(tokens, after)
     rest = tokens[after:]
     if verb is not None and verb >= after and all(

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from leracs.planning.offline.lexicon import Token
+from leracs.planning.offline.lexicon import KIND_WORDS, Token
 from leracs.planning.offline.phrases import parse_np
 from leracs.planning.offline.references import NounPhrase
 
@@ -35,6 +35,11 @@ def _label(texts: list[str], start: int, end: int) -> str | None:
     """bottom / middle / top from the words right after a noun phrase ("at the bottom")."""
     window = texts[end:end + 4]
     before = texts[max(0, start - 3):start]
+    for k, w in enumerate(window):
+        if w in ("bottom", "top", "middle", "centre", "center", "base") and k + 1 < len(window) and (
+            window[k + 1] in KIND_WORDS or window[k + 1] in ("fuse",)
+        ):
+            return None  # "in the middle holder": an adjective, not a storey
     if window[:1] and window[0] in ("at", "on", "as", "in", "goes", "go", "is", "forms", "for") or window[:1] == [
         "the"
     ]:
@@ -93,7 +98,8 @@ def read_tower(tokens: list[Token]) -> TowerReading | None:
         i = j
     labelled = any(label is not None for _, label, _ in phrases)
     ordered = bool({"order", "then"} & words) and bool(_TOWER_WORDS & words)
-    if not (_TOWER_WORDS & words) and not labelled:
+    labels = sum(label is not None for _, label, _ in phrases)
+    if not (_TOWER_WORDS & words) and labels < 2:
         return None
     if len(phrases) < 2 or not (labelled or ordered or (pairs and _TOWER_WORDS & words)):
         return None
