@@ -127,6 +127,10 @@ def classify(tokens: list[Token], text: str) -> Clause:
         if dest is not None or sort or separate:
             return Clause("ellipsis", text, objects=objects, destination=dest, sort=sort, separate=separate)
         return Clause("conjunct", text, objects=objects)
+    if w in ("in", "into", "inside", "on", "onto") and len(words) > 1:
+        dest, sort, separate, _ = parse_destination(words, 0)
+        if dest is not None and dest.np is not None:
+            return Clause("ellipsis", text, destination=dest, sort=sort, separate=separate)  # "..., in the blue case"
     if w in DIRECTION_WORDS or count_at(words, 0)[0] is not None:
         directions, _ = directions_at(words, 0)
         if directions:
@@ -150,6 +154,9 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
         verb = "give"
     if nxt in ("up", "out", "over") and verb in ("pick", "give", "open", "take"):
         i += 1
+    if verb == "pick" and any(texts_[k:k + 2] in (["for", "me"], ["to", "me"], ["for", "us"]) for texts_ in
+                              [[t.text for t in words]] for k in range(len(words))):
+        verb = "give"  # "get one of the cubes for me"
     if verb == "put" and nxt == "down":
         verb, i = "put_down", i + 1
     if verb in ("give", "build") or words[0].text in ("get", "pass", "bring", "hand"):
@@ -176,7 +183,16 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
             j += 3
         else:
             break
+    if texts[j:j + 3] in (["on", "each", "other"], ["onto", "each", "other"], ["on", "one", "another"]) or texts[
+        j:j + 5
+    ] == ["on", "top", "of", "each", "other"]:
+        verb, j = "stack", n  # "put the cubes on top of each other"
     dest, sort, separate, _ = parse_destination(words, j)
+    if dest is None and verb in ("put", "move") and np is not None and np.kind in ("case", "fuse_holder") and (
+        np.pronoun is None and not np.plural
+    ):
+        # "pick(3), place(1)": put what is held into the container named
+        dest, np = Destination(Dest.INSIDE, np), NounPhrase(text="it", pronoun="it")
     objects = [np] if np is not None else []
     top = None
     towers = None

@@ -30,7 +30,7 @@ from leracs.planning.offline.literals import (
     vice_versa,
 )
 from leracs.planning.offline.phrases import Dest, Destination, parse_destination, parse_np
-from leracs.planning.offline.references import NounPhrase
+from leracs.planning.offline.references import Mode, NounPhrase
 from leracs.planning.offline.requests import restate
 from leracs.planning.offline.towers import read_tower
 from leracs.robot.markers import MarkerMap
@@ -251,6 +251,18 @@ def _merge(clauses: list[Clause]) -> list[Clause]:
         if clause.kind == "same" and last is not None:
             out.append(Clause("action", clause.text, verb=last.verb, objects=clause.objects,
                               destination=last.destination, sort=last.sort, separate=last.separate))
+            continue
+        if (
+            clause.kind == "ellipsis" and clause.separate and last is not None and out[-1] is last
+            and all(np.quantifier is Mode.ANY or np.pronoun == "one" for np in clause.objects)
+            and clause.objects
+        ):
+            last.separate = True  # "..., one block per case"
+            continue
+        if clause.kind == "ellipsis" and not clause.objects and last is not None and out[-1] is last and (
+            last.destination is None and clause.destination is not None
+        ):
+            last.destination = clause.destination  # "put the blue cube where it belongs, in the blue case"
             continue
         shares = (
             clause.kind == "ellipsis"

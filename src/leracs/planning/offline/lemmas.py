@@ -33,6 +33,9 @@ _FIXED = {"left", "right", "forward", "forwards", "backwards", "towards", "as", 
           "matching", "corresponding", "remaining", "following", "separate", "separately", "rectangular"}
 
 
+_INFLECTIONS = ("s", "ed", "ing", "en", "t", "n", "d")
+
+
 def use_lemmatiser(name: str) -> None:
     """Switch the lemmatiser (for the benchmark's comparison)."""
     global LEMMATISER
@@ -45,8 +48,8 @@ def use_lemmatiser(name: str) -> None:
 @cache
 def lemma(word: str) -> str:
     """The dictionary form of *word* (a verb reading first, then a noun), or *word*."""
-    if word in _FIXED or len(word) < 3 or not word.isalpha():
-        return word
+    if word in _FIXED or len(word) < 4 or not word.isalpha() or not word.endswith(_INFLECTIONS):
+        return word  # only inflected forms change ("for" is not a form of "form")
     if LEMMATISER == "simplemma":
         import simplemma
 
@@ -66,8 +69,11 @@ def known(word: str) -> bool:
     import lemminflect
     import simplemma
 
-    # simplemma's list also holds frequent misspellings ("positon"): lemminflect must know the word too
-    return bool(simplemma.is_known(word, lang="en")) and bool(lemminflect.getAllLemmas(word))
+    # simplemma's list also holds frequent misspellings ("positon"): from four letters lemminflect must know
+    # the word too; it has no function words ("for"), so shorter words need simplemma only
+    if not simplemma.is_known(word, lang="en"):
+        return False
+    return len(word) <= 3 or bool(lemminflect.getAllLemmas(word))
 
 
 def closest(word: str, vocabulary: Iterable[str], *, allow_known: bool = False) -> str | None:

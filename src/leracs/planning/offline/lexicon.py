@@ -57,7 +57,7 @@ VERBS: dict[str, str] = {
     "pop": "put", "stick": "put", "fit": "put", "tidy": "put", "match": "put", "plop": "put", "park": "put",
     "slip": "put", "tuck": "put", "stash": "put", "dump": "put", "group": "put", "file": "put", "rest": "put",
     "stand": "put", "seat": "put", "nest": "put", "shift": "move", "transport": "move", "haul": "move",
-    "send": "give", "present": "give", "offer": "give", "retrieve": "pick", "construct": "build",
+    "send": "give", "present": "give", "distribute": "put", "spread": "put", "split": "put", "divide": "put", "offer": "give", "retrieve": "pick", "construct": "build",
     "assemble": "build", "erect": "build", "balance": "stack", "mount": "stack", "shunt": "push",
     "scoot": "push", "bump": "push", "poke": "push", "budge": "push", "slot": "put",
 }

@@ -29,7 +29,7 @@ from leracs.planning.offline.goals import (
     Push,
     PushToward,
 )
-from leracs.planning.offline.phrases import Dest
+from leracs.planning.offline.phrases import Dest, Destination
 from leracs.planning.offline.references import (
     Mode,
     NounPhrase,
@@ -196,6 +196,14 @@ def act(ctx: Context, clause: Clause) -> None:
             "I can put objects into cases, onto other objects, or push them"
         )
         return
+    if verb in ("put", "move") and len(clause.objects) == 1 and clause.objects[0].marker is not None:
+        box = ctx.environment.by_marker(clause.objects[0].marker)
+        if box is not None and box.kind in ("case", "fuse_holder"):
+            # "pick(3), place(1)": what is held goes into the container named
+            clause.destination = Destination(Dest.INSIDE, clause.objects[0])
+            clause.objects = [NounPhrase(text="it", pronoun="it")]
+            _inside(ctx, clause)
+            return
     if verb in ("pick", "take"):
         ids = _objects(ctx, clause, Role.ITEM, allow_many=False)
         if ids:
@@ -232,6 +240,8 @@ def remember_objects(ctx: Context, clause: Clause) -> None:
 def _objects(ctx: Context, clause: Clause, role: Role, allow_many: bool = True) -> list[list[str]]:
     """The objects of *clause*, as one id list per object slot (a choice holds several ids)."""
     out: list[list[str]] = []
+    if not clause.objects and ctx.mentions:
+        clause.objects = [NounPhrase(text="it", pronoun="it")]  # "Red block. Give."
     if not clause.objects:
         ctx.ask(f"which object do you mean in \"{clause.text}\"?")
         return out

@@ -89,6 +89,9 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             np.quantifier, np.kind, np.plural = Mode.ALL, "thing", True
             np.text = tok.surface
             return np, i + 1
+        if w == "at" and nxt == "least" and not content:
+            i += 2  # "at least one block"
+            continue
         if w in ("any", "either", "another", "a", "an", "some", "whichever", "whatever") and not content:
             np.quantifier = Mode.ANY
             np.other = np.other or w == "another"
@@ -352,6 +355,17 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
                 dest = Destination(Dest.AT_POSITION, owner, text="to the position of")
                 i = k + 1
                 continue
+        if w in ("over", "across", "among", "amongst", "between") and dest is None:
+            np, k = parse_np(tokens, i + 1)
+            if np is not None and np.kind in ("case", "fuse_holder") and (np.plural or np.quantifier is not None):
+                np.quantifier = Mode.ALL  # "distribute the cubes over the two cases"
+                separate = True
+                dest = Destination(Dest.INSIDE, np)
+                i = k
+                continue
+        if w == "where" and nxt in ("it", "they") and nxt2 in ("belong", "belongs", "go", "goes", "should"):
+            i += 3  # "put it where it belongs, in the blue case": the place comes next
+            continue
         if w == "per" and dest is None:
             np, k = parse_np(tokens, i + 1)
             if np is not None:
@@ -367,6 +381,11 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
         if w in ("in", "into", "inside", "within") or (w == "to" and nxt in _CONTAINER_START):
             if nxt == "place" and nxt2 == "of":
                 np, j = find_np(tokens, i + 3)
+                dest = Destination(Dest.AT_POSITION, np, text="in place of")
+                i = j
+                continue
+            if nxt in ("the", "its") and nxt2 in PLACE_NOUNS and i + 3 < n and tokens[i + 3].text == "of":
+                np, j = find_np(tokens, i + 4)  # "into the place of the yellow rectangle"
                 dest = Destination(Dest.AT_POSITION, np, text="in place of")
                 i = j
                 continue

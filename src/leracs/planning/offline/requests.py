@@ -15,6 +15,7 @@ nothing keeps its words.
 from __future__ import annotations
 
 from leracs.planning.offline.lexicon import (
+    COLOUR_WORDS,
     IMPOSSIBLE_VERBS,
     KIND_WORDS,
     NEGATIONS,
@@ -181,6 +182,19 @@ def _relation(rest: list[Token]) -> tuple[str | None, list[Token]]:
     return None, tail
 
 
+#: Verbs of a container subject: "the blue case should contain / hold / take both bars".
+_CONTAIN = {"contain", "contains", "hold", "holds", "have", "has", "house", "houses", "include", "includes", "get",
+            "gets", "take", "takes", "receive", "receives", "keep", "keeps", "store", "stores"}
+
+
+def user_is_holder_of(frame: list[Token], names: list[Token], rest: list[Token]) -> bool:
+    """ "X ends up with me", "I end up with X", "I get one of the rectangles": the user has it."""
+    texts = [t.text for t in rest]
+    if names and names[0].text not in ("i", "we") and texts[-2:] in (["with", "me"], ["with", "us"]):
+        return True
+    return False
+
+
 def _skip_modifier(tokens: list[Token], after: int) -> int:
     """Past "with the colours of the cases" / "that are red" after a subject, up to the modal
     or state word that carries on the sentence (or *after* when there is none)."""
@@ -205,7 +219,7 @@ def restate(tokens: list[Token]) -> list[Token]:
     verb = next((i for i in range(len(tokens)) if _is_verb(tokens, i)), None)
     subject = _first_np(tokens)
     frame = tokens[: min(x for x in (verb, subject, len(tokens)) if x is not None)]
-    if any(t.text not in _FRAME and t.text not in _MODALS and t.text not in _STATES for t in frame):
+    if any(t.text in KIND_WORDS or t.text in COLOUR_WORDS or t.marker is not None for t in frame):
         return tokens  # something before the request that we do not read: leave it to the clause reader
     user_is_holder = any(t.text in ("i", "me", "we") for t in tokens[: verb if verb is not None else 0])
     if verb is not None and (
@@ -242,6 +256,22 @@ def restate(tokens: list[Token]) -> list[Token]:
         return [tokens[verb], *names, *tokens[verb + 1:]]
     if verb is not None and verb < subject and user_is_holder and tokens[verb].text in ("hold", "get"):
         return [_tok("give"), _tok("me"), *tokens[verb + 1:]]
+    texts_rest = [t.text for t in rest]
+    k = 0
+    while k < len(rest) and (texts_rest[k] in _MODALS or texts_rest[k] in ("to",)) and texts_rest[k] not in (
+        "have", "has", "get"
+    ):
+        k += 1
+    owner_word = texts_rest[k] if k < len(rest) else ""
+    if head is not None and head.kind in _CONTAINER_KINDS and owner_word in _CONTAIN:
+        return [_tok("put"), *rest[k + 1:], _tok("into"), *names]  # "the red case should contain both blocks"
+    if head is not None and owner_word in ("have", "has", "get", "carry", "carries", "hold") and "top" in texts_rest and (
+        parse_np(rest, k + 1)[0] is not None
+    ):
+        cut = [t for t in rest[k + 1:] if t.text not in ("on", "top", "of", "it", "them")]
+        return [_tok("put"), *cut, _tok("on"), *names]  # "the yellow rectangle has the red cube on top"
+    if user_is_holder_of(frame, names, rest):
+        return [_tok("give"), _tok("me"), *(names if names and names[0].text not in ("i", "we") else rest[k + 1:])]
     action, tail = _relation(rest)
     is_item = head is not None and (head.pronoun is not None or head.kind in _ITEM_KINDS)
     if action is None:
@@ -250,7 +280,8 @@ def restate(tokens: list[Token]) -> list[Token]:
             return [_tok("put"), *names, _tok("into"), *rest]  # "blue cube red case"
         if not is_item:
             return tokens
-        if (wants or any(t.text in ("please", "me") for t in [*frame, *rest])) and all(
+        user_gets = any(t.text in ("i", "we") for t in frame) and any(t.text in ("with", "receive") for t in frame)
+        if (wants or user_gets or any(t.text in ("please", "me") for t in [*frame, *rest])) and all(
             t.text in _FRAME or t.text in _MODALS or t.text in ("me", "please", "for", "now", "thanks") for t in rest
         ):
             return [_tok("give"), _tok("me"), *names]  # "I want the red block", "one rectangle please"

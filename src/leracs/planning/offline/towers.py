@@ -40,6 +40,16 @@ def _label(texts: list[str], start: int, end: int) -> str | None:
             window[k + 1] in KIND_WORDS or window[k + 1] in ("fuse",)
         ):
             return None  # "in the middle holder": an adjective, not a storey
+    if window[:1] and window[0] in ("below", "beneath", "underneath", "under", "lowest") and (
+        len(window) < 2 or window[1] not in ("the", "it", "a") and window[1] not in KIND_WORDS
+    ):
+        return "bottom"
+    if window[:1] and window[0] in ("above", "uppermost", "highest") and (
+        len(window) < 2 or window[1] not in ("the", "it", "a") and window[1] not in KIND_WORDS
+    ):
+        return "top"
+    if window[:1] and window[0] in ("from", "to") and "bottom" in window and "top" in window:
+        return None  # "from bottom to top": the order, not a storey
     if window[:1] and window[0] in ("at", "on", "as", "in", "goes", "go", "is", "forms", "for") or window[:1] == [
         "the"
     ]:
@@ -97,7 +107,7 @@ def read_tower(tokens: list[Token]) -> TowerReading | None:
                 continue
         i = j
     labelled = any(label is not None for _, label, _ in phrases)
-    ordered = bool({"order", "then"} & words) and bool(_TOWER_WORDS & words)
+    ordered = (bool({"order", "then"} & words) or {"bottom", "top"} <= words) and bool(_TOWER_WORDS & words)
     labels = sum(label is not None for _, label, _ in phrases)
     if not (_TOWER_WORDS & words) and labels < 2:
         return None
@@ -111,7 +121,9 @@ def read_tower(tokens: list[Token]) -> TowerReading | None:
         return None
     if pairs and not labelled:
         return _from_pairs([p for p, _, _ in phrases], pairs)
-    from_top = "top" in texts and texts[texts.index("top") - 1:texts.index("top")] == ["from"]
+    from_top = "top" in texts and texts[texts.index("top") - 1:texts.index("top")] in (["from"], ["the"]) and (
+        "bottom" not in texts or texts.index("top") < texts.index("bottom")
+    )
     names = [p for p, label, _ in phrases if label is None]
     if from_top:
         names.reverse()
