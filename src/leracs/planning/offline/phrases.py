@@ -44,6 +44,7 @@ class Destination:
     fraction: float | None = None
     text: str = ""
     side: str | None = None  # BESIDE: forward, backward, left, right (robot base frame) or any
+    cross: bool = False  # sorting into a case of another colour ("each in the case of the other colour")
 
 
 _DETERMINERS = {"the", "this", "that", "these", "those", "my", "your", "our", "its", "their"}
@@ -51,6 +52,8 @@ _SKIP_ADJECTIVES = {
     "dummy", "entire", "whole", "small", "big", "little", "large", "same", "empty", "wooden",
     "plastic", "aruco", "coloured", "colored", "square", "cubic", "single", "fuse", "exact",
     "two", "2", "remaining", "last", "second", "first", "own", "current", "original",
+    "light", "dark", "bright", "pale", "deep", "tiny", "little", "small", "short", "cute", "wee", "lil", "bigger",
+    "smaller", "toy", "colourful", "colorful", "painted", "shiny", "nice", "lone", "only", "spare", "black",
 }
 _POSITION_ADJECTIVES = {"middle", "center", "centre", "central"}
 _PRONOUNS = {"it": "it", "itself": "it", "them": "them", "they": "them", "both": "them"}
@@ -69,7 +72,7 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
         w = tok.text
         nxt = tokens[i + 1].text if i + 1 < n else ""
         if w in _PRONOUNS and not content and np.quantifier is None:
-            if w == "both" and nxt and (nxt in KIND_WORDS or nxt in COLOUR_WORDS or nxt == "the"):
+            if w == "both" and nxt and (nxt in KIND_WORDS or nxt in COLOUR_WORDS or nxt in ("the", "of")):
                 np.quantifier = Mode.ALL
                 words.append(tok.surface)
                 i += 1
@@ -82,7 +85,14 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             words += ["one", "of"]
             i += 2
             continue
-        if w in ("any", "either", "another", "a", "an", "some") and not content:
+        if w in ("everything", "all") and not content and nxt in ("", ",", "in", "into", "on", "onto", "to", "please"):
+            np.quantifier, np.kind, np.plural = Mode.ALL, "thing", True
+            np.text = tok.surface
+            return np, i + 1
+        if w == "at" and nxt == "least" and not content:
+            i += 2  # "at least one block"
+            continue
+        if w in ("any", "either", "another", "a", "an", "some", "whichever", "whatever") and not content:
             np.quantifier = Mode.ANY
             np.other = np.other or w == "another"
             words.append(tok.surface)
@@ -102,6 +112,8 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             words.append(tok.surface)
             i += 1
             continue
+        if w in COLOUR_WORDS and np.kind is not None and np.kind != "thing":
+            break  # "a tower red block": a new noun phrase starts
         if w in COLOUR_WORDS:
             np.colours.append(COLOUR_WORDS[w])
             words.append(tok.surface)
@@ -125,6 +137,15 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             words.append(tok.surface)
             i += 1
             continue
+        if w == "one" and not words and nxt != "of":
+            if nxt in KIND_WORDS or nxt in COLOUR_WORDS or nxt in _SKIP_ADJECTIVES or nxt in KIND_ADJECTIVES:
+                np.quantifier = Mode.ANY  # "one block"
+                words.append(tok.surface)
+                i += 1
+                continue
+            np.pronoun = "one"  # "hand me one"
+            np.text = tok.surface
+            return np, i + 1
         if w in KIND_WORDS:
             if w == "one" and (content or np.quantifier is not None or words):
                 np.kind = np.kind or "thing"
@@ -143,13 +164,21 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             content = True
             i += 1
             continue
-        if w in _SKIP_ADJECTIVES and (words or nxt in KIND_WORDS or nxt in COLOUR_WORDS):
+        if w in _SKIP_ADJECTIVES and not (content and np.kind is not None) and (
+            words or nxt in KIND_WORDS or nxt in COLOUR_WORDS
+        ):
             words.append(tok.surface)
             i += 1
             continue
         break
     if not content:
         return None, start
+    if np.kind == "fuse_holder" and [t.text for t in tokens[i:i + 3]] in (
+        ["in", "the", "middle"], ["in", "the", "centre"], ["in", "the", "center"]
+    ):
+        np.adjectives.add("middle")  # "the holder in the middle"
+        words += ["in", "the", "middle"]
+        i += 3
     np.text = " ".join(words)
     return np, i
 
@@ -313,10 +342,38 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
             after = _colour_phrase(tokens, i)
             if after != i:
                 sort = True
+                if {"other", "opposite", "wrong", "different", "another"} & {t.text for t in tokens[i:after]}:
+                    dest.cross = True
                 i = after
                 continue
             i += 1
             continue
+        if w in ("to", "into", "at", "onto", "in", "toward", "towards"):
+            owner, k = parse_np(tokens, i + 1)
+            if owner is not None and owner.pronoun is None and k < n and tokens[k].text in PLACE_NOUNS:
+                owner.plural = False  # "the yellow rectangles spot": the rectangle's spot
+                dest = Destination(Dest.AT_POSITION, owner, text="to the position of")
+                i = k + 1
+                continue
+        if w in ("over", "across", "among", "amongst", "between") and dest is None:
+            np, k = parse_np(tokens, i + 1)
+            if np is not None and np.kind in ("case", "fuse_holder") and (np.plural or np.quantifier is not None):
+                np.quantifier = Mode.ALL  # "distribute the cubes over the two cases"
+                separate = True
+                dest = Destination(Dest.INSIDE, np)
+                i = k
+                continue
+        if w == "where" and nxt in ("it", "they") and nxt2 in ("belong", "belongs", "go", "goes", "should"):
+            i += 3  # "put it where it belongs, in the blue case": the place comes next
+            continue
+        if w == "per" and dest is None:
+            np, k = parse_np(tokens, i + 1)
+            if np is not None:
+                np.quantifier = Mode.ALL
+                separate = True
+                dest = Destination(Dest.INSIDE, np)
+                i = k
+                continue
         beside, after = beside_at(tokens, i)
         if beside is not None:
             dest, i = beside, after
@@ -327,17 +384,27 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
                 dest = Destination(Dest.AT_POSITION, np, text="in place of")
                 i = j
                 continue
+            if nxt in ("the", "its") and nxt2 in PLACE_NOUNS and i + 3 < n and tokens[i + 3].text == "of":
+                np, j = find_np(tokens, i + 4)  # "into the place of the yellow rectangle"
+                dest = Destination(Dest.AT_POSITION, np, text="in place of")
+                i = j
+                continue
             if nxt == "front" or nxt == "between":
                 dest = Destination(Dest.TABLE_PLACE, text=" ".join(t.text for t in tokens[i:]))
                 break
             j = i + 1
             while j < n and (
-                tokens[j].text in ("of", "each", "separate", "different", "its", "their", "own")
+                tokens[j].text in ("of", "each", "separate", "different", "its", "their", "own", "colour", "color",
+                                   "coloured", "colored", "matching", "corresponding", "respective", "same")
                 or (tokens[j].text in ("a", "an") and j + 1 < n and tokens[j + 1].text in ("separate", "different"))
             ):
                 if tokens[j].text in ("separate", "different", "each"):
                     separate = True
-                if tokens[j].text in ("own", "its", "their") and j + 1 < n and tokens[j + 1].text in KIND_WORDS:
+                if tokens[j].text == "own" and j + 1 < n and tokens[j + 1].text in KIND_WORDS:
+                    separate = True  # "each in its own case": a case each
+                elif tokens[j].text in ("its", "their") and j + 1 < n and tokens[j + 1].text in KIND_WORDS:
+                    sort = True
+                if tokens[j].text in ("colour", "color", "matching", "corresponding", "respective", "same"):
                     sort = True
                 j += 1
             np, k = parse_np(tokens, j)
@@ -418,9 +485,14 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
             dest = Destination(Dest.TO_USER)
             i += 2
             continue
-        if w == "over" and nxt in ("", "to", "me", "please"):
+        if (w == "over" and (nxt in ("", "me", "please", "here") or (nxt == "to" and nxt2 in ("me", "us", "you")))) or (
+            w == "here" and dest is None
+        ):
             dest = Destination(Dest.TO_USER)
             i += 1
+            continue
+        if w == "over" and nxt in ("to", "into", "onto", "towards", "toward"):
+            i += 1  # "shove it over to where ..."
             continue
         if w in DIRECTION_WORDS or count_at(tokens, i)[0] is not None or (
             w == "to" and (nxt in DIRECTION_WORDS or (nxt == "the" and nxt2 in DIRECTION_WORDS))
@@ -441,7 +513,10 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
         if w == "to":
             np, k = parse_np(tokens, i + 1)
             if np is not None:
-                if np.kind == "table" or TABLE_PLACES & {t.text for t in tokens[i + 1:k + 4]}:
+                places = TABLE_PLACES & {t.text for t in tokens[i + 1:k + 4]}
+                if np.other:
+                    places -= {"other"}
+                if np.kind == "table" or places:
                     dest = Destination(Dest.TABLE_PLACE, np, text=" ".join(t.text for t in tokens[i:]))
                     break
                 if np.kind in ("case", "fuse_holder"):
