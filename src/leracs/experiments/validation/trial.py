@@ -203,7 +203,8 @@ def run_trial(spec: TrialSpec) -> TrialRecord:
 
             outcome = session.execute(on_step=step)
             sim_s = world.time_s - start_s
-            ok, why = at_end[-1] if at_end and outcome.executed else goal(world)
+            # The latest plan (a recovery's, if any) that ran to its last step decides.
+            ok, why = at_end[-1] if at_end else goal(world)
             if ok:
                 tse = 1.0
             elif outcome.failure:
