@@ -265,7 +265,9 @@ class SimulatedUser:
 
     def review_environment(self, session: ChatLike, truth: Environment) -> EnvironmentReview:
         """Give feedback on the session's environment until it agrees with *truth* or the
-        rounds run out, then approve it (the trial goes on with what it has)."""
+        rounds run out, then approve it (the trial goes on with what it has). Sentences
+        that changed nothing are not said twice: the user gives the whole environment
+        as JSON instead, as a person would write it out."""
         assert session.environment is not None, "take a snapshot first"
         review = EnvironmentReview(session.environment, success=False)
         while True:
@@ -277,6 +279,9 @@ class SimulatedUser:
                 break
             if len(review.rounds) >= self.max_rounds:
                 break
+            if review.rounds and review.rounds[-1].feedback == feedback:
+                # Not understood last time (nothing changed): spell the whole table out instead.
+                feedback = truth.dumps(indent=None)
             turns = session.feedback(feedback)
             review.rounds.append(FeedbackRound(feedback, _robot_reply(turns)))
         review.environment = session.environment or review.environment
