@@ -35,11 +35,9 @@ CLOSING_SPEED_MPS = 0.1
 # The fingers count as stopped on an object below this fraction of the closing speed.
 _STOPPED_FRACTION = 0.25
 _MIN_CLOSING_TICKS = 4
-#: A grasp whose fingers close below this width holds nothing (m).
-_EMPTY_WIDTH_M = 1e-3
-#: Width over which the squeeze fades to nothing as the fingers close (m); objects are
-#: at least MIN_GRASP_WIDTH_M (1 cm) wide, so a held one always gets the full force.
-_SQUEEZE_FADE_M = 0.008
+#: Fingers still at least this far apart (m) when the slip rule can fire: held objects
+#: are at least 1 cm wide (MIN_GRASP_WIDTH_M of MujocoRobot).
+_SLIP_MIN_WIDTH_M = 0.008
 #: Closing faster than this while squeezing means the held object is gone (m/s; the
 #: fingers close at CLOSING_SPEED_MPS before they squeeze).
 _SLIP_SPEED_MPS = 3.0 * CLOSING_SPEED_MPS
@@ -140,18 +138,15 @@ class MujocoGripper:
             self.data.ctrl[self.actuator] = (self._stiffness * self._target_length_m + push) / self._gain
             return
         self._ticks += 1
-        if self.mode is GripperMode.SQUEEZING and self.speed_mps < -_SLIP_SPEED_MPS:
+        if (
+            self.mode is GripperMode.SQUEEZING
+            and self.speed_mps < -_SLIP_SPEED_MPS
+            and self.width_m > _SLIP_MIN_WIDTH_M
+        ):
             # Squeezing fingers that close fast have lost what they held: hold them where
             # they are (a full squeeze would slam them into each other and lock them).
             self.mode = GripperMode.WIDTH
             self._target_length_m = 0.5 * max(self.width_m, 0.0)
-            self.update()
-            return
-        if self.width_m < _EMPTY_WIDTH_M and self._ticks > _MIN_CLOSING_TICKS:
-            # Closed on nothing, or what was held is gone: stop at closed, as the real hand
-            # does (squeezing on past zero locks the fingers into each other).
-            self.mode = GripperMode.WIDTH
-            self._target_length_m = 0.0
             self.update()
             return
         if self.mode is GripperMode.CLOSING and self._ticks > _MIN_CLOSING_TICKS:
@@ -159,9 +154,6 @@ class MujocoGripper:
             if stopped or self.width_m < 1e-3:
                 self.mode = GripperMode.SQUEEZING
         tendon_force = 2.0 * self._force_n if self.mode is GripperMode.SQUEEZING else self._closing_force_n
-        # The squeeze fades out over the last few millimetres: when what was held slips
-        # away, the fingers must not slam into each other and lock.
-        tendon_force *= float(np.clip(self.width_m / _SQUEEZE_FADE_M, 0.0, 1.0))
         self.data.ctrl[self.actuator] = (self._stiffness * length - tendon_force) / self._gain
 
     def forget_grasp(self) -> None:

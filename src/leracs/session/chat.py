@@ -11,10 +11,7 @@ from __future__ import annotations
 import threading
 import time
 from collections.abc import Callable
-from pathlib import Path
 from typing import Any, Protocol, runtime_checkable
-
-import numpy as np
 
 from leracs.errors import LeracsError, UsageError
 from leracs.planning.offline import Goal
@@ -26,7 +23,6 @@ from leracs.session.components import CheckReport, Components, Observation
 from leracs.session.corrections import revise_environment
 from leracs.session.events import (
     CheckSummary,
-    ImageRef,
     Message,
     Outcome,
     Role,
@@ -36,6 +32,7 @@ from leracs.session.events import (
 )
 from leracs.session.execution import PROMPT_NEXT, ExecutionMixin
 from leracs.session.formatting import format_check, format_plan, join_text, marker_text, step_model
+from leracs.session.images import ImagesMixin
 from leracs.session.machine import Action, Machine, State
 from leracs.session.marker_json import markers_follow, markers_from_json, markers_to_json, save_png
 from leracs.session.recovery import RecoveryPolicy
@@ -84,7 +81,7 @@ class RevisingInterpreter(Protocol):
     def revise(self, environment: Environment, feedback: str) -> Environment: ...
 
 
-class ChatSession(ExecutionMixin):
+class ChatSession(ImagesMixin, ExecutionMixin):
     """A conversation with the robot; create it through :class:`~leracs.session.service.SessionService`."""
 
     def __init__(
@@ -119,10 +116,6 @@ class ChatSession(ExecutionMixin):
         self.goal: Goal | None = None
 
     # ---- helpers ---------------------------------------------------------------------
-    @property
-    def folder(self) -> Path:
-        return self.store.session_dir(self.id)
-
     def allowed(self) -> list[str]:
         return [a.value for a in self.machine.allowed()]
 
@@ -203,68 +196,6 @@ class ChatSession(ExecutionMixin):
         )
         self._emit(Message(type="frame", session_id=self.id, images=images))
         return [turn]
-
-    def _write_images(self, number: int, observation: Observation) -> dict[str, str]:
-        folder = self.folder / "images"
-        folder.mkdir(parents=True, exist_ok=True)
-        out: dict[str, str] = {}
-        for kind, image in observation.images.items():
-            path = folder / f"{number}_{kind}.png"
-            save_png(path, image)
-            relative = str(path.relative_to(self.folder))
-            self.store.add_image(
-                self.id,
-                ImageRef(
-                    snapshot=number,
-                    kind=kind,
-                    path=relative,
-                    camera=observation.camera,
-                    width=int(image.shape[1]),
-                    height=int(image.shape[0]),
-                ),
-            )
-            out[kind] = relative
-        return out
-
-    def detect(self) -> list[Turn]:
-        """Run detection: draw a box, label and mask per object of the current environment."""
-        with self._lock:
-            if self.environment is None:
-                raise UsageError("no environment yet: take a snapshot first")
-            host = self.components.host
-            host.ensure_idle()
-            environment = self.environment
-
-            def work() -> tuple[np.ndarray, str]:
-                frame = self.components.rig.frame()
-                return self.components.interpreter.detect(frame, environment), frame.camera
-
-            overlay, camera = host.call(work)
-            number = max(self.snapshots - 1, 0)
-            folder = self.folder / "images"
-            folder.mkdir(parents=True, exist_ok=True)
-            path = folder / f"{number}_overlay.png"
-            save_png(path, overlay)
-            relative = str(path.relative_to(self.folder))
-            self.store.add_image(
-                self.id,
-                ImageRef(
-                    snapshot=number,
-                    kind="overlay",
-                    path=relative,
-                    camera=camera,
-                    width=int(overlay.shape[1]),
-                    height=int(overlay.shape[0]),
-                ),
-            )
-            return [
-                self._say(
-                    Role.ROBOT,
-                    TurnKind.IMAGE,
-                    "Detection: the objects of the environment with their boxes, labels and masks.",
-                    {"snapshot": number, "images": {"overlay": relative}, "camera": camera},
-                )
-            ]
 
     # ---- feedback and approval -------------------------------------------------------
     def feedback(self, text: str) -> list[Turn]:
