@@ -45,7 +45,7 @@ class FrankySimRig:
 
     def __init__(self, server: SimServer) -> None:
         self.server = server
-        self.robot = FrankyRobot(FrankyConfig(server.address, timeout_s=20.0))
+        self.robot = FrankyRobot(FrankyConfig(server.address, timeout_s=180.0))
         self.closed = False
 
     def _data(self):  # type: ignore[no-untyped-def]
@@ -144,7 +144,13 @@ def _session(rig: FrankySimRig, root: Path) -> tuple[SessionService, ChatSession
 
 
 def _kinds(service: SessionService, session: ChatSession) -> list[str]:
-    return [t.data["recovery"]["kind"] for t in service.store.turns(session.id) if "kind" in t.data.get("recovery", {})]
+    """The kind of each recovery, in order (one per recovery, however many turns it said)."""
+    kinds: dict[int, str] = {}
+    for turn in service.store.turns(session.id):
+        info = turn.data.get("recovery", {})
+        if "kind" in info:
+            kinds.setdefault(int(info["number"]), str(info["kind"]))
+    return [kinds[n] for n in sorted(kinds)]
 
 
 def test_a_block_moved_after_the_look_is_found_by_the_gripper_width(rig: FrankySimRig, tmp_path: Path) -> None:

@@ -62,6 +62,7 @@ class ExecutionMixin:
     goal: Goal | None
     _lock: threading.RLock
     _executor: Executor | None
+    _cancel_requested: bool = False
 
     def _say(self, role: Role, kind: TurnKind, text: str, data: dict[str, Any] | None = None) -> Turn:
         raise NotImplementedError
@@ -115,6 +116,7 @@ class ExecutionMixin:
         total = len(plan.task_cohesion.task_sequence)
         observation: Observation | None = None
         review = False  # a new plan waits for the user's approval
+        self._cancel_requested = False
         recorded = False  # the last look was shown in the chat already
         try:
             while True:
@@ -129,7 +131,7 @@ class ExecutionMixin:
                     mismatch = rec.placement_mismatch(done, predicted, observation.environment)
                     if mismatch is not None:
                         failure = mismatch.text
-                if mismatch is None or observation is None or not policy.enabled:
+                if mismatch is None or observation is None or not policy.enabled or self._cancel_requested:
                     break
                 if self.recoveries >= policy.max_recoveries:
                     stop_note = rec.exhausted_text(mismatch, policy)
@@ -144,6 +146,9 @@ class ExecutionMixin:
                 plan, markers, predicted = next_plan, dict(self.markers), self._predicted()
                 if not policy.auto_approve:
                     review = True
+                    break
+                if self._cancel_requested:
+                    failure = failure or "cancelled by the user before the new plan ran"
                     break
                 assert self.plan_id is not None
                 self.store.approve_plan(self.id, self.plan_id)
@@ -314,6 +319,7 @@ class ExecutionMixin:
         executor = self._executor
         if executor is None:
             return False
+        self._cancel_requested = True  # also stops a recovery between two plans
         executor.cancel()
         return True
 
