@@ -200,3 +200,23 @@ def test_the_policy_is_validated() -> None:
     with pytest.raises(ValueError):
         RecoveryPolicy.model_validate({"enabled": True, "retries": 3})
     assert RecoveryPolicy().max_recoveries == 2 and not RecoveryPolicy().auto_approve
+
+
+def test_a_placement_the_last_look_does_not_confirm_is_recovered(tmp_path: Path) -> None:
+    service = _service(tmp_path, RecoveryPolicy(auto_approve=True), SymbolicPlanner())
+    session = _approved(service)
+    robot = _robot(service)
+    bounced = {"done": False}
+
+    def bounce(event: StepEventModel) -> None:
+        # The cube is released over the case but tips out onto the table beside it.
+        if event.call == 'place("2")' and event.status == "done" and not bounced["done"]:
+            bounced["done"] = True
+            robot.objects["3"] = np.array([0.45, 0.25, 0.045])
+
+    outcome = session.execute(bounce)
+    assert outcome.goal_reached and outcome.recoveries == 1, outcome.summary()
+    first = _recovery_turns(service, session)[0]
+    assert first.data["recovery"]["kind"] == "placement"
+    assert "does not confirm the plan" in first.text and "red_cube" in first.text
+    assert _case_holds(service, "3", "2")
