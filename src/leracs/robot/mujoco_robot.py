@@ -141,6 +141,8 @@ class MujocoRobot:
         #: Set by init_constraints: refuse targets tilted more than upright_tolerance_rad.
         self.upright = False
         self.upright_tolerance_rad = upright_tolerance_rad
+        #: Called after every control tick's physics steps (e.g. a recorder taking frames).
+        self.tick_listeners: list[Callable[[], None]] = []
 
         m = self.model
         joints = [m.joint(n) for n in ARM_JOINTS]
@@ -378,6 +380,8 @@ class MujocoRobot:
         self.gripper.update()
         self.world.step(self.substeps)
         self._last_time_s = float(d.time)
+        for listener in self.tick_listeners:
+            listener()
         if what is not None:
             hit = self.bodies.table_contact(d)
             if hit is not None:

@@ -39,6 +39,7 @@ from leracs.session.events import (
     TurnKind,
 )
 from leracs.session.machine import Action, Machine, State
+from leracs.session.recording import start_recording
 from leracs.session.store import SessionRecord, Store
 
 #: Longest instruction or feedback accepted (characters); longer text is refused.
@@ -445,6 +446,7 @@ class ChatSession:
         completed = 0
         total = len(self.plan.task_cohesion.task_sequence)
         observation: Observation | None = None
+        recording = start_recording(self.components.host, self.folder / "recordings" / f"{run}.mp4")
         try:
             # The marker map of the reviewed snapshot seeds the executor: all_update() merges
             # fresh detections over it, and a marker out of view keeps its reviewed position.
@@ -455,6 +457,7 @@ class ChatSession:
                 model = step_model(run, e)
                 self.store.add_event(self.id, model, self.plan_id)
                 self._emit(Message(type="step", session_id=self.id, step=model))
+                recording.step(model)
                 if on_step is not None:
                     on_step(model)
 
@@ -471,6 +474,7 @@ class ChatSession:
             failure = f"execution stopped: {exc}"
         finally:
             self._executor = None
+            recording.stop()
         duration_s = time.perf_counter() - started
         with self._lock:
             try:
@@ -491,6 +495,7 @@ class ChatSession:
                     duration_s=round(duration_s, 3),
                     predicted=None if predicted is None else predicted.to_thesis_dict(),
                     observed=None if observation is None else observation.environment.to_thesis_dict(),
+                    recording=recording.relative_to(self.folder),
                 )
                 self.outcome = outcome
                 self._move(Action.OBSERVED)

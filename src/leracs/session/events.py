@@ -96,6 +96,7 @@ class Outcome(BaseModel):
     duration_s: float = 0.0
     predicted: dict[str, Any] | None = None
     observed: dict[str, Any] | None = None
+    recording: str | None = Field(default=None, description="video of the execution, relative to the session folder")
 
     def summary(self) -> str:
         """One line for the chat."""

@@ -8,6 +8,7 @@ ground truth on a real table: the user checks the environment.
 
 from __future__ import annotations
 
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -21,6 +22,7 @@ from leracs.robot.franky_robot import FrankyConfig, FrankyRobot
 from leracs.robot.markers import MarkerMap, MarkerSource
 from leracs.robot.mount import CameraMount
 from leracs.scene.environment import Environment
+from leracs.session.recording import PollingFrameSource
 from leracs.session.rig import RigConfig
 
 #: Camera device indices the rig offers to switch between (the thesis's "change camera index").
@@ -41,6 +43,7 @@ class FrankyRig:
         self.robot = FrankyRobot(FrankyConfig(config.address, realtime=config.realtime), mount=mount)
         self._camera = ""
         self._device: OpenCVCamera | None = None
+        self._look_lock = threading.Lock()
         self.set_camera(config.camera if config.camera in CAMERA_INDICES else "0")
 
     @property
@@ -65,8 +68,13 @@ class FrankyRig:
 
     def _look(self) -> Frame:
         assert self._device is not None
-        self._device.set_pose(self.robot.T_base_camera())
-        return self._device.frame()
+        with self._look_lock:  # the recorder grabs frames from its own thread
+            self._device.set_pose(self.robot.T_base_camera())
+            return self._device.frame()
+
+    def recording_source(self, width: int, height: int) -> PollingFrameSource:
+        """Executions are recorded with the wrist camera, polled from the recorder's thread."""
+        return PollingFrameSource(self.live_frame, f"camera {self._camera}")
 
     def live_frame(self) -> np.ndarray:
         return self._look().rgb

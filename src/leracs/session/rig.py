@@ -23,6 +23,7 @@ from leracs.perception.camera import Frame
 from leracs.robot.base import Robot
 from leracs.robot.markers import MarkerMap, MarkerSource
 from leracs.scene.environment import Environment
+from leracs.session.live import FrameBus
 
 T = TypeVar("T")
 
@@ -158,6 +159,8 @@ class RigHost:
         )
         self._executing = threading.Lock()
         self.executing_session: str | None = None
+        #: The latest image per camera, for the live view (the recorder publishes here too).
+        self.frames = FrameBus()
 
     def _mark_worker(self) -> None:
         self._worker = threading.get_ident()

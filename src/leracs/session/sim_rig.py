@@ -20,6 +20,7 @@ from leracs.robot.markers import GroundTruthMarkers, MarkerMap, MarkerSource
 from leracs.robot.mujoco_robot import MujocoRobot
 from leracs.scene.environment import Environment
 from leracs.scene.settings import make_layout
+from leracs.session.recording import SimFrameSource
 from leracs.session.rig import RigConfig
 from leracs.sim import World
 
@@ -73,6 +74,14 @@ class SimRig:
     def live_frame(self) -> np.ndarray:
         """The present camera image (H, W, 3) uint8, without moving the arm."""
         return self.world.render(self._camera, "rgb", self.config.width, self.config.height)
+
+    def view(self, name: str) -> np.ndarray:
+        """Camera *name* rendered now (H, W, 3) uint8, without moving the arm (the live view)."""
+        return self.world.render(name, "rgb", self.config.width, self.config.height)
+
+    def recording_source(self, width: int, height: int) -> SimFrameSource:
+        """Executions are recorded with the third-person ``front`` camera."""
+        return SimFrameSource(self.world, self.robot, "front", width, height)
 
     def _to_low_camera_state(self) -> None:
         target = np.asarray(self.motion.low_camera, float)

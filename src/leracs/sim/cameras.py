@@ -6,8 +6,9 @@
 * ``top``: fixed high above the user's edge of the workspace, looking down at it 25
   degrees off vertical (towards the robot, so the arm at home does not hide objects);
   it sees all of ``VISIBLE_AREA_M``; image up is towards the robot, image right world +y.
-* ``front``: the "user view", across the table from the robot, looking back at the
-  table and the arm.
+* ``front``: the third-person "user view" (live view and recordings), from the user's
+  front-right corner of the table, high enough to see the whole arm at home, the table
+  top and every object on it.
 
 Camera model (DESIGN.md §4): fx = fy = (H/2)/tan(fovy/2), principal point
 ((W-1)/2, (H-1)/2); world-from-camera rotation = cam_xmat @ diag(1, -1, -1), which turns
@@ -114,7 +115,9 @@ WRIST = CameraSpec(
 #: straight above the workspace sees mostly the arm, whose home pose hangs the hand over
 #: the middle of the table (forearm at z ~ 0.65 m along y = 0).
 TOP = look_at("top", pos_m=(0.95, 0.0, 1.05), target_m=(0.47, 0.0, 0.0), fovy_deg=32.0)
-FRONT = look_at("front", pos_m=(1.45, 0.0, 0.70), target_m=(0.30, 0.0, 0.30), fovy_deg=62.0)
+#: Third-person view from the user's front-right corner: an oblique view shows the arm side-on
+#: (a camera straight across the table sees the arm end-on, hiding the hand behind the base).
+FRONT = look_at("front", pos_m=(1.40, -0.90, 1.00), target_m=(0.40, 0.0, 0.32), fovy_deg=52.0)
 
 CAMERA_SPECS: dict[str, CameraSpec] = {c.name: c for c in (WRIST, TOP, FRONT)}
 #: Camera names in the order :attr:`leracs.sim.World.camera_names` lists them.

@@ -159,6 +159,8 @@ class TerminalChat:
             self.say(f"Robot: (!) {exc}")
             return None
         self.show(self.service.store.turns(chat.id, after_seq=before))
+        if outcome.recording:
+            self.say(f"recording: {chat.folder / outcome.recording}")
         return outcome
 
 
