@@ -289,21 +289,29 @@ def no_markers_message(frame: Frame, dictionary: str = MARKER_DICTIONARY) -> str
 def annotate(rgb: np.ndarray, detections: Iterable[MarkerDetection], *, show_xyz: bool = True) -> np.ndarray:
     """A copy of *rgb* (H, W, 3) with each marker outlined and its id (and world x, y, z) drawn."""
     image = np.ascontiguousarray(rgb.copy())
-    scale = max(0.4, image.shape[0] / 960.0)
+    scale = max(0.45, image.shape[0] / 600.0)  # font scale 0.8 at 480 px high, growing with the image
     for d in detections:
         quad = np.round(d.corners_px).astype(np.int32)
         cv2.polylines(image, [quad], True, (0, 255, 0), 2, cv2.LINE_AA)
         cv2.circle(image, tuple(int(v) for v in np.round(quad[0])), 3, (255, 0, 0), -1)
         x, y = (int(v) for v in np.round(d.centre_px))
         label = f"id {d.marker_id}"
-        _text(image, label, (x - 14, y - int(d.side_px / 2) - 6), scale)
+        label_w = cv2.getTextSize(label, cv2.FONT_HERSHEY_SIMPLEX, scale, max(1, round(1.6 * scale)))[0][0]
+        _text(image, label, (x - label_w // 2, y - int(d.side_px / 2) - 6), scale)
         if show_xyz:
             px, py, pz = d.position_m
             xyz = f"{px:.2f} {py:.2f} {pz:.2f}"
-            _text(image, xyz, (x - int(7 * len(xyz) * scale), y + int(d.side_px / 2) + 12), 0.7 * scale)
+            small = 0.6 * scale
+            xyz_w = cv2.getTextSize(xyz, cv2.FONT_HERSHEY_SIMPLEX, small, max(1, round(1.6 * small)))[0][0]
+            _text(image, xyz, (x - xyz_w // 2, y + int(d.side_px / 2) + int(24 * small)), small)
     return image
 
 
 def _text(image: np.ndarray, text: str, origin: tuple[int, int], scale: float) -> None:
-    cv2.putText(image, text, origin, cv2.FONT_HERSHEY_SIMPLEX, scale, (0, 0, 0), 2, cv2.LINE_AA)
-    cv2.putText(image, text, origin, cv2.FONT_HERSHEY_SIMPLEX, scale, (255, 255, 0), 1, cv2.LINE_AA)
+    """*text* in yellow on a dark box, its line thickness growing with *scale*."""
+    thickness = max(1, round(1.6 * scale))
+    (w, h), base = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, scale, thickness)
+    x = min(max(0, origin[0]), max(0, image.shape[1] - w - 2))
+    y = min(max(h + 2, origin[1]), image.shape[0] - base - 2)
+    cv2.rectangle(image, (x - 2, y - h - 2), (x + w + 2, y + base), (0, 0, 0), -1)
+    cv2.putText(image, text, (x, y), cv2.FONT_HERSHEY_SIMPLEX, scale, (255, 255, 0), thickness, cv2.LINE_AA)

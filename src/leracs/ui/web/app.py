@@ -19,7 +19,6 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import ipaddress
-import secrets
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from importlib import resources
@@ -31,21 +30,23 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
 from pydantic import BaseModel, ConfigDict, Field
-from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from leracs.errors import LeracsError, UsageError
 from leracs.session.chat import MAX_TEXT_CHARS
 from leracs.session.events import Message as SessionMessage
 from leracs.session.events import SessionDetail, SessionSummary, Turn
+from leracs.session.live import default_live_camera
 from leracs.session.machine import SessionStateError
 from leracs.session.rig import RobotBusyError
 from leracs.session.service import SessionService
 from leracs.session.store import UnknownSessionError
+from leracs.ui.web.camera import camera_router
+from leracs.ui.web.guard import TOKEN_COOKIE, Guard
+from leracs.ui.web.scene import EnvironmentRow, environment_rows
 
 #: Largest request body accepted (bytes).
 MAX_BODY_BYTES = 64 * 1024
-TOKEN_COOKIE = "leracs_token"
-_FILE_TYPES = {".png": "image/png", ".json": "application/json"}
+_FILE_TYPES = {".png": "image/png", ".json": "application/json", ".mp4": "video/mp4", ".gif": "image/gif"}
 
 
 class ServeError(UsageError):
@@ -86,12 +87,6 @@ class TextBody(BaseModel):
     text: str = Field(max_length=MAX_TEXT_CHARS, description="an instruction or feedback in plain words")
 
 
-class CameraBody(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-    camera: str = Field(min_length=1, max_length=64, description="camera name or device index")
-
-
 class ActionResponse(BaseModel):
     """What an action did: the turns it added (acknowledged: they are stored) and the state now."""
 
@@ -105,11 +100,7 @@ class EnvironmentResponse(BaseModel):
     session_id: str
     environment: dict[str, Any] | None
     markers: dict[str, Any]
-
-
-class CameraResponse(BaseModel):
-    camera: str
-    cameras: list[str]
+    table: list[EnvironmentRow] = Field(description="one row per object, with the corrections that fit it")
 
 
 class MessageResponse(BaseModel):
@@ -127,118 +118,6 @@ _ERRORS: dict[int | str, dict[str, Any]] = {
     413: {"model": ErrorResponse, "description": "request body too large"},
     422: {"model": ErrorResponse, "description": "invalid field or input the session cannot take"},
 }
-
-
-# ---- middleware -----------------------------------------------------------------------
-class Guard:
-    """Pure ASGI middleware: body size limit and token check (HTTP and WebSocket)."""
-
-    def __init__(self, app: ASGIApp, token: str | None, max_body_bytes: int) -> None:
-        self.app = app
-        self.token = token
-        self.max_body_bytes = max_body_bytes
-
-    def _token_ok(self, scope: Scope) -> bool:
-        if not self.token:
-            return True
-        headers = {k.decode("latin-1").lower(): v.decode("latin-1") for k, v in scope.get("headers", [])}
-        offered: list[str] = []
-        auth = headers.get("authorization", "")
-        if auth.lower().startswith("bearer "):
-            offered.append(auth[7:].strip())
-        if "x-leracs-token" in headers:
-            offered.append(headers["x-leracs-token"])
-        for part in headers.get("cookie", "").split(";"):
-            name, _, value = part.strip().partition("=")
-            if name == TOKEN_COOKIE:
-                offered.append(value)
-        query = scope.get("query_string", b"").decode("latin-1")
-        for part in query.split("&"):
-            name, _, value = part.partition("=")
-            if name == "token":
-                from urllib.parse import unquote
-
-                offered.append(unquote(value))
-        return any(secrets.compare_digest(o.encode(), self.token.encode()) for o in offered)
-
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] not in ("http", "websocket"):
-            await self.app(scope, receive, send)
-            return
-        if not self._token_ok(scope):
-            if scope["type"] == "websocket":
-                await send({"type": "websocket.close", "code": 1008, "reason": "a valid token is required"})
-                return
-            await _send_json(send, 401, {"error": "a valid token is required: send 'Authorization: Bearer <token>'"})
-            return
-        if scope["type"] == "websocket":
-            await self.app(scope, receive, send)
-            return
-        headers = dict(scope.get("headers", []))
-        length = headers.get(b"content-length")
-        if length is not None:
-            try:
-                declared = int(length)
-            except ValueError:
-                await _send_json(send, 400, {"error": "bad Content-Length header"})
-                return
-            if declared > self.max_body_bytes:
-                await _send_json(
-                    send,
-                    413,
-                    {"error": f"request body of {declared} bytes is too large; at most {self.max_body_bytes} bytes"},
-                )
-                return
-        # Read the whole body first (it is small by construction), so an oversized one is
-        # refused before the app sees any of it, whether or not it declared its length.
-        chunks: list[bytes] = []
-        received = 0
-        while True:
-            message = await receive()
-            if message["type"] != "http.request":
-                await self.app(scope, _replay([message]), send)
-                return
-            body = message.get("body", b"")
-            received += len(body)
-            if received > self.max_body_bytes:
-                await _send_json(
-                    send, 413, {"error": f"request body is too large; at most {self.max_body_bytes} bytes"}
-                )
-                return
-            chunks.append(body)
-            if not message.get("more_body", False):
-                break
-        await self.app(
-            scope, _replay([{"type": "http.request", "body": b"".join(chunks), "more_body": False}], receive), send
-        )
-
-
-def _replay(messages: list[Message], then: Receive | None = None) -> Receive:
-    """A receive() that gives *messages* first, then defers to *then* (e.g. for disconnects)."""
-    queue = list(messages)
-
-    async def receive() -> Message:
-        if queue:
-            return queue.pop(0)
-        if then is not None:
-            return await then()
-        return {"type": "http.disconnect"}
-
-    return receive
-
-
-async def _send_json(send: Send, status: int, body: dict[str, Any]) -> None:
-    import json
-
-    data = json.dumps(body).encode()
-    await send(
-        {
-            "type": "http.response.start",
-            "status": status,
-            "headers": [(b"content-type", b"application/json"), (b"content-length", str(len(data)).encode())],
-        }
-    )
-    await send({"type": "http.response.body", "body": data})
 
 
 # ---- WebSocket hub --------------------------------------------------------------------
@@ -344,8 +223,8 @@ def create_app(service: SessionService, *, token: str | None = None, max_body_by
 
     @app.get("/api/options")
     def options() -> dict[str, Any]:
-        """Registered planners, robots, interpreters, settings and the rig's cameras."""
-        return service.options()
+        """Registered planners, robots, interpreters, settings, the rig's cameras and the live view's."""
+        return {**service.options(), "live_camera": default_live_camera(service.rig)}
 
     @app.get("/api/sessions", response_model=list[SessionSummary])
     def list_sessions() -> list[SessionSummary]:
@@ -392,7 +271,9 @@ def create_app(service: SessionService, *, token: str | None = None, max_body_by
 
         session = service.session(session_id)
         env = None if session.environment is None else session.environment.to_thesis_dict()
-        return EnvironmentResponse(session_id=session.id, environment=env, markers=markers_to_json(session.markers))
+        markers = markers_to_json(session.markers)
+        table = [] if session.environment is None else environment_rows(session.environment, markers)
+        return EnvironmentResponse(session_id=session.id, environment=env, markers=markers, table=table)
 
     @app.post("/api/sessions/{session_id}/instruction", response_model=ActionResponse, responses=_ERRORS)
     def instruction(session_id: str, body: TextBody) -> ActionResponse:
@@ -433,24 +314,17 @@ def create_app(service: SessionService, *, token: str | None = None, max_body_by
 
     @app.get("/api/sessions/{session_id}/files/{path:path}", responses={**_ERRORS, 200: {"content": {"image/png": {}}}})
     def session_file(session_id: str, path: str) -> Response:
-        """An image or plan file of a session (under its folder only)."""
+        """An image, plan or recording file of a session (under its folder only)."""
         service.session(session_id)
         folder = service.store.session_dir(session_id).resolve()
         target = (folder / path).resolve()
         if not target.is_relative_to(folder) or target.suffix not in _FILE_TYPES or not target.is_file():
-            return _error(404, f"no file {path!r} in session {session_id}; files are images/*.png and <n>.json")
+            return _error(
+                404, f"no file {path!r} in session {session_id}; files are images/*.png, <n>.json, recordings/<run>.mp4"
+            )
         return FileResponse(target, media_type=_FILE_TYPES[target.suffix], headers={"Cache-Control": "no-store"})
 
-    @app.get("/api/camera/live.png", responses={200: {"content": {"image/png": {}}}})
-    def live() -> Response:
-        """The present camera image (during an execution: the latest one, after each step)."""
-        return Response(service.live_png(), media_type="image/png", headers={"Cache-Control": "no-store"})
-
-    @app.post("/api/camera", response_model=CameraResponse, responses=_ERRORS)
-    def change_camera(body: CameraBody) -> CameraResponse:
-        """Change the camera snapshots are taken with (the thesis's "change camera index")."""
-        camera = service.set_camera(body.camera)
-        return CameraResponse(camera=camera, cameras=list(service.rig.cameras))
+    app.include_router(camera_router(service, _ERRORS))
 
     @app.post("/api/robot/reinitialise", response_model=MessageResponse, responses=_ERRORS)
     def reinitialise() -> MessageResponse:

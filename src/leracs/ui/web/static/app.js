@@ -21,6 +21,17 @@ const ui = {
   annotated: document.getElementById("view-annotated"),
   overlay: document.getElementById("view-overlay"),
   camera: document.getElementById("camera"),
+  liveCamera: document.getElementById("live-camera"),
+  figAnnotated: document.getElementById("fig-annotated"),
+  figOverlay: document.getElementById("fig-overlay"),
+  overlayHint: document.getElementById("overlay-hint"),
+  envPanel: document.getElementById("environment-panel"),
+  envTable: document.querySelector("#env-table tbody"),
+  envJson: document.querySelector("#env-json pre"),
+  envSource: document.getElementById("env-source"),
+  figRecording: document.getElementById("fig-recording"),
+  recording: document.getElementById("recording"),
+  recordingLink: document.getElementById("recording-link"),
   sessions: document.getElementById("sessions"),
 };
 
@@ -75,7 +86,26 @@ function addTurn(turn) {
   who.className = "who";
   who.textContent = turn.role === "user" ? "You:" : turn.role === "robot" ? "Robot:" : "";
   div.appendChild(who);
-  if (turn.kind === "environment" || turn.kind === "plan") {
+  if (turn.kind === "environment" && turn.data && turn.data.environment) {
+    const label = document.createElement("span");
+    label.className = "text";
+    label.textContent = "Environment:";
+    const list = document.createElement("ul");
+    list.className = "env-lines";
+    const env = turn.data.environment;
+    for (const name of env.objects || []) {
+      const li = document.createElement("li");
+      li.textContent = `${entityWords(name)}: ${stateWords((env.object_states || {})[name] || "")}`;
+      list.appendChild(li);
+    }
+    const details = document.createElement("details");
+    const summary = document.createElement("summary");
+    summary.textContent = "JSON";
+    const pre = document.createElement("pre");
+    pre.textContent = turn.text;
+    details.append(summary, pre);
+    div.append(label, list, details);
+  } else if (turn.kind === "environment" || turn.kind === "plan") {
     const label = document.createElement("span");
     label.className = "text";
     label.textContent = turn.kind === "plan" ? "Plan:" : "Environment:";
@@ -93,6 +123,7 @@ function addTurn(turn) {
   ui.log.scrollTop = ui.log.scrollHeight;
   if (turn.kind === "plan") showPlan(turn.data.plan, turn.data.check);
   if (turn.kind === "image") showImages(turn.data.images || {});
+  if (turn.kind === "environment") showEnvironment().catch((e) => { ui.error.textContent = String(e.message || e); });
   if (turn.kind === "outcome") showOutcome(turn.data);
   if (turn.kind === "text" && turn.data && turn.data.run !== undefined) startRun(turn.data.run);
 }
@@ -107,6 +138,7 @@ function setState(newState, newAllowed) {
   document.getElementById("btn-snapshot").disabled = !session || !can("snapshot");
   document.getElementById("btn-send").disabled = !session || !(can("feedback") || can("instruction") || can("approve"));
   document.getElementById("btn-detect").disabled = !session;
+  for (const select of ui.envTable.querySelectorAll("select.correct")) select.disabled = !can("feedback");
   document.body.dataset.state = state;
 }
 
@@ -158,6 +190,17 @@ function showOutcome(outcome) {
   ui.outcomeSummary.textContent = outcome.goal_reached
     ? `Goal reached: ${outcome.completed}/${outcome.total} steps, the observed environment matches the prediction.`
     : (outcome.failure ? `Stopped: ${outcome.failure}` : `Differences: ${outcome.differences.join("; ")}`);
+  if (outcome.recording) {
+    const url = fileUrl(outcome.recording);
+    if (ui.recording.dataset.path !== outcome.recording) {
+      ui.recording.dataset.path = outcome.recording;
+      ui.recording.src = url;
+      ui.recordingLink.href = url;
+    }
+    ui.figRecording.hidden = false;
+  } else {
+    ui.figRecording.hidden = true;
+  }
   ui.comparison.replaceChildren();
   const predicted = (outcome.predicted || {}).object_states || {};
   const observed = (outcome.observed || {}).object_states || {};
@@ -166,9 +209,13 @@ function showOutcome(outcome) {
     const tr = document.createElement("tr");
     const same = sameState(predicted[name], observed[name]);
     tr.className = same ? "same" : "differs";
-    for (const value of [name, predicted[name] || "—", observed[name] || "—", same ? "✓" : "✗"]) {
+    const words = (state) => (state ? stateWords(state) : "—");
+    const cells = [entityWords(name), words(predicted[name]), words(observed[name]), same ? "✓" : "✗"];
+    const titles = [name, predicted[name] || "", observed[name] || "", ""];
+    for (const [i, value] of cells.entries()) {
       const td = document.createElement("td");
       td.textContent = value;
+      td.title = titles[i];
       tr.appendChild(td);
     }
     ui.comparison.appendChild(tr);
@@ -184,13 +231,95 @@ function sameState(a, b) {
 
 function showImages(images) {
   if (images.annotated) ui.annotated.src = fileUrl(images.annotated);
-  else if (images.rgb && !ui.annotated.src) ui.annotated.src = fileUrl(images.rgb);
+  else if (images.rgb && !ui.annotated.getAttribute("src")) ui.annotated.src = fileUrl(images.rgb);
   if (images.overlay) ui.overlay.src = fileUrl(images.overlay);
-  refreshLive();
 }
 
+// An image's figure is shown once its image has loaded, and hidden again if it fails.
+for (const [img, fig] of [[ui.annotated, ui.figAnnotated], [ui.overlay, ui.figOverlay]]) {
+  img.addEventListener("load", () => {
+    fig.hidden = false;
+    if (img === ui.overlay) ui.overlayHint.hidden = true;
+  });
+  img.addEventListener("error", () => { fig.hidden = true; });
+}
+
+// ---- live view: an MJPEG stream (frames from the recorder while the arm executes) --------
+let liveRetry = null;
 function refreshLive() {
-  ui.live.src = withToken(`/api/camera/live.png?t=${Date.now()}`);
+  const camera = ui.liveCamera.value;
+  if (!camera) return;
+  clearTimeout(liveRetry);
+  ui.live.src = withToken(`/api/camera/stream.mjpg?camera=${encodeURIComponent(camera)}&fps=15&t=${Date.now()}`);
+}
+ui.live.addEventListener("error", () => { clearTimeout(liveRetry); liveRetry = setTimeout(refreshLive, 2000); });
+ui.liveCamera.addEventListener("change", refreshLive);
+
+// ---- the environment as a table -----------------------------------------------------------
+const SWATCH = { red: "#d62828", blue: "#1f5fd6", yellow: "#f2c200", green: "#2a9d3a", orange: "#f28c28",
+  purple: "#7b3fb5", white: "#ffffff", black: "#111111", grey: "#8a8a8a" };
+
+function entityWords(name) {
+  const m = /^<([a-z0-9_]+)(?:\(marker_id:"([^"]*)"\))?>$/.exec(name);
+  if (!m) return name;
+  return m[1].replace(/_/g, " ") + (m[2] !== undefined ? ` (marker ${m[2]})` : "");
+}
+
+function stateWords(state) {
+  const m = /^([a-z_]+)\((.*)\)$/.exec(state || "");
+  if (!m) return state || "unknown";
+  const where = { on_something: "on", inside_something: "in", inside_hand: "in the hand" }[m[1]];
+  if (m[1] === "inside_hand") return where;
+  return where ? `${where} ${entityWords(m[2])}` : m[1];
+}
+
+async function showEnvironment() {
+  if (!session) return;
+  const shown = session;
+  const env = await api("GET", `/api/sessions/${shown}/environment`);
+  if (shown !== session) return;
+  ui.envTable.replaceChildren();
+  ui.envPanel.hidden = !env.environment;
+  ui.envJson.textContent = env.environment ? JSON.stringify(env.environment, null, 2) : "";
+  for (const row of env.table) {
+    const tr = document.createElement("tr");
+    tr.dataset.object = row.object;
+    const name = document.createElement("td");
+    name.textContent = row.name.replace(/_/g, " ");
+    name.title = row.object + (row.position_m ? ` at ${row.position_m.map((v) => v.toFixed(3)).join(", ")} m` : "");
+    const colour = document.createElement("td");
+    if (row.colour) {
+      const swatch = document.createElement("span");
+      swatch.className = "swatch";
+      swatch.style.background = SWATCH[row.colour] || row.colour;
+      colour.append(swatch, document.createTextNode(" " + row.colour));
+    } else colour.textContent = "—";
+    const kind = document.createElement("td");
+    kind.textContent = row.kind.replace(/_/g, " ");
+    const marker = document.createElement("td");
+    marker.textContent = row.marker_id ?? "—";
+    const state = document.createElement("td");
+    state.textContent = row.state_words;
+    state.title = row.state;
+    const fix = document.createElement("td");
+    if (row.corrections.length) {
+      const select = document.createElement("select");
+      select.className = "correct";
+      select.setAttribute("aria-label", `correct ${row.name}`);
+      select.appendChild(new Option("…", ""));
+      for (const c of row.corrections) select.appendChild(new Option(c.label, c.feedback));
+      select.disabled = !allowed.includes("feedback");
+      select.title = "sends the correction as feedback, as if typed in the chat";
+      select.onchange = guard(async () => {
+        const text = select.value;
+        if (!text) return;
+        apply(await api("POST", `/api/sessions/${session}/feedback`, { text }));
+      });
+      fix.appendChild(select);
+    }
+    tr.append(name, colour, kind, marker, state, fix);
+    ui.envTable.appendChild(tr);
+  }
 }
 
 // ---- sessions --------------------------------------------------------------------------
@@ -205,6 +334,12 @@ async function load(id) {
   ui.outcome.hidden = true;
   ui.annotated.removeAttribute("src");
   ui.overlay.removeAttribute("src");
+  ui.figAnnotated.hidden = true;
+  ui.figOverlay.hidden = true;
+  ui.overlayHint.hidden = false;
+  ui.envPanel.hidden = true;
+  ui.figRecording.hidden = true;
+  delete ui.recording.dataset.path;
   ui.sid.textContent = id;
   for (const turn of detail.turns) addTurn(turn);
   if (detail.plan) showPlan(detail.plan, detail.check);
@@ -215,6 +350,7 @@ async function load(id) {
   if (detail.outcome && detail.steps.length && detail.outcome.run === detail.steps[0].run) showOutcome(detail.outcome);
   if (detail.images) showImages(detail.images);
   setState(detail.summary.state, detail.allowed);
+  if (detail.environment) await showEnvironment();
   connect(id);
   await listSessions();
 }
@@ -257,9 +393,11 @@ async function listSessions() {
 async function loadOptions() {
   const options = await api("GET", "/api/options");
   ui.camera.replaceChildren();
+  const live = ui.liveCamera.value || options.live_camera;
+  ui.liveCamera.replaceChildren();
   for (const name of options.cameras) {
-    const option = new Option(name, name, false, name === options.camera);
-    ui.camera.appendChild(option);
+    ui.camera.appendChild(new Option(name, name, false, name === options.camera));
+    ui.liveCamera.appendChild(new Option(name, name, false, name === live));
   }
 }
 
@@ -278,20 +416,15 @@ document.getElementById("btn-start").onclick = guard(async () => {
 document.getElementById("btn-refresh").onclick = guard(async () => {
   await loadOptions();
   if (session) await load(session); else await listSessions();
-  refreshLive();
 });
 document.getElementById("btn-reinit").onclick = guard(async () => {
-  const result = await api("POST", "/api/robot/reinitialise");
-  ui.error.textContent = "";
-  refreshLive();
-  return result;
+  return await api("POST", "/api/robot/reinitialise");
 });
 document.getElementById("btn-detect").onclick = guard(async () => {
   apply(await api("POST", `/api/sessions/${session}/detection`));
 });
 document.getElementById("btn-camera").onclick = guard(async () => {
   await api("POST", "/api/camera", { camera: ui.camera.value });
-  refreshLive();
 });
 document.getElementById("btn-resume").onclick = guard(async () => {
   if (ui.sessions.value) await load(ui.sessions.value);
@@ -324,4 +457,3 @@ ui.text.addEventListener("keydown", (event) => {
 
 setState("", []);
 guard(async () => { await loadOptions(); await listSessions(); refreshLive(); })();
-setInterval(() => { if (!document.hidden && state === "executing") refreshLive(); }, 1000);
