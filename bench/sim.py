@@ -6,19 +6,32 @@ Run as ``.venv/bin/python bench/sim.py``. For the complex setting (seed 0) it pr
     depth_ms: V ms          the same for depth
     realtime_factor: V x    simulated seconds per wall second, arm holding its pose,
                             no rendering
+    stream_fps: V           frames per second the live view's MJPEG stream delivers over
+                            HTTP (front camera, 640x480, asking for 30), rig idle
+    stream_fps_executing: V the same while the arm executes (frames from the recorder)
+    recording_overhead: V x wall time of executing the demo plan ("Sort the blocks in the
+                            cases by color", 13 steps) with the recording (front camera,
+                            640x480, 10 fps of simulated time, MP4) over the time without
 
-Targets on 2 CPU cores: RGB <= 40 ms, physics >= 20x real time.
+Targets on 2 CPU cores: RGB <= 40 ms, physics >= 20x real time, stream >= 10 fps,
+recording overhead <= 2.
 """
 
 from __future__ import annotations
 
 import argparse
 import statistics
+import tempfile
+import threading
 import time
-from typing import Literal
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any, Literal
 
 from leracs.scene import make_layout
 from leracs.sim import World
+from leracs.ui.progress import progress
 
 
 def render_ms(world: World, kind: Literal["rgb", "depth"], camera: str, repeats: int, width: int, height: int) -> float:
@@ -42,12 +55,132 @@ def realtime_factor(world: World, simulated_s: float) -> float:
     return world.time_s / (time.perf_counter() - start)
 
 
+DEMO_INSTRUCTION = "Sort the blocks in the cases by color"
+
+
+def demo_steps(setting: str, seed: int) -> list[str]:
+    """The offline planner's plan for the demo instruction on the true environment."""
+    from leracs.planning.registry import PLANNERS
+    from leracs.robot.markers import GroundTruthMarkers
+
+    with World.from_layout(make_layout(setting, seed)) as world:
+        plan = PLANNERS.create("symbolic").plan(
+            DEMO_INSTRUCTION, world.ground_truth_environment(), GroundTruthMarkers(world).markers()
+        )
+    return list(plan.task_cohesion.task_sequence)
+
+
+def execute_s(setting: str, seed: int, steps: list[str], record_to: Path | None) -> tuple[float, int]:
+    """Wall time (s) of executing *steps* on a fresh simulated rig, recording to *record_to*
+    (the recording's frames are written before the clock stops); and the frames recorded."""
+    from leracs.robot import ExecutionContext, Executor
+    from leracs.robot.markers import GroundTruthMarkers
+    from leracs.session.recording import RecordingConfig, start_recording
+    from leracs.session.rig import RigConfig
+    from leracs.session.sim_rig import SimRig
+
+    rig = SimRig.create(RigConfig(setting=setting, seed=seed, markers="ground_truth"))
+    try:
+        rig.world.render("wrist", "rgb", 640, 480)  # the renderer's start-up is not execution time
+        started = time.perf_counter()
+        recording = start_recording(rig, record_to, RecordingConfig()) if record_to else None
+        context = ExecutionContext(rig.robot, GroundTruthMarkers(rig.world))
+        result = Executor(context).run(steps, recording.step if recording else None)
+        frames = 0
+        if recording is not None:
+            done = recording.stop()
+            frames = 0 if done is None else done.frames
+        elapsed = time.perf_counter() - started
+        if not result.ok:
+            raise SystemExit(f"the demo plan failed: {result.failure}")
+        return elapsed, frames
+    finally:
+        rig.close()
+
+
+def recording_overhead(setting: str, seed: int, repeats: int) -> tuple[float, int]:
+    """Median over *repeats* of (time with recording) / (time without), runs interleaved."""
+    steps = demo_steps(setting, seed)
+    ratios, frames = [], 0
+    with tempfile.TemporaryDirectory() as folder, progress(2 * repeats, "recording overhead") as bar:
+        for i in range(repeats):
+            plain, _ = execute_s(setting, seed, steps, None)
+            bar.advance()
+            recorded, frames = execute_s(setting, seed, steps, Path(folder) / f"{i}.mp4")
+            bar.advance()
+            ratios.append(recorded / plain)
+    return statistics.median(ratios), frames
+
+
+@contextmanager
+def serving(setting: str) -> Iterator[tuple[str, Any]]:
+    """The web app on a free loopback port (uvicorn in a thread); yields its URL and service."""
+    import socket
+
+    import uvicorn
+
+    from leracs.session.service import ServiceConfig, SessionService
+    from leracs.ui.web.app import create_app
+
+    with tempfile.TemporaryDirectory() as root, socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        port = int(probe.getsockname()[1])
+        probe.close()
+        service = SessionService(ServiceConfig(root=Path(root), setting=setting, interpreter="ground_truth"))
+        server = uvicorn.Server(uvicorn.Config(create_app(service), host="127.0.0.1", port=port, log_level="warning"))
+        thread = threading.Thread(target=server.run, daemon=True)
+        thread.start()
+        while not server.started:
+            time.sleep(0.02)
+        try:
+            yield f"http://127.0.0.1:{port}", service
+        finally:
+            server.should_exit = True
+            thread.join(timeout=10)
+            service.close()
+
+
+def stream_fps(url: str, frames: int, during: Callable[[], None] | None = None) -> float:
+    """Frames per second of the MJPEG stream (front camera, asking for 30 fps) over *frames* frames."""
+    import httpx
+
+    count, first = 0, 0.0
+    with httpx.stream(
+        "GET", f"{url}/api/camera/stream.mjpg", params={"camera": "front", "fps": 30, "frames": frames}, timeout=60
+    ) as response:
+        for chunk in response.iter_bytes():
+            count += chunk.count(b"Content-Type: image/jpeg")
+            if count and not first:
+                first = time.perf_counter()
+                if during is not None:
+                    during()
+    return (count - 1) / max(1e-9, time.perf_counter() - first)
+
+
+def streams(setting: str, frames: int) -> tuple[float, float]:
+    """stream_fps with the rig idle, and while the demo plan executes."""
+    with serving(setting) as (url, service):
+        idle = stream_fps(url, frames)
+        session = service.create_session()
+        session.snapshot()
+        session.approve()
+        session.instruction(DEMO_INSTRUCTION)
+        session.approve()
+        executing = stream_fps(url, frames, lambda: service.start_execution(session.id))
+        deadline = time.monotonic() + 600
+        while service.host.busy and time.monotonic() < deadline:
+            time.sleep(0.1)
+    return idle, executing
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--setting", default="complex")
     parser.add_argument("--camera", default="top")
     parser.add_argument("--repeats", type=int, default=30)
     parser.add_argument("--physics-s", type=float, default=20.0, help="simulated seconds to step")
+    parser.add_argument("--stream-frames", type=int, default=60, help="frames read from the live stream")
+    parser.add_argument("--overhead-repeats", type=int, default=2, help="executions with and without recording")
     args = parser.parse_args()
     with World.from_layout(make_layout(args.setting, 0)) as world:
         rgb = render_ms(world, "rgb", args.camera, args.repeats, 640, 480)
@@ -56,6 +189,12 @@ def main() -> None:
     print(f"rgb_ms: {rgb:.1f} ms")
     print(f"depth_ms: {depth:.1f} ms")
     print(f"realtime_factor: {factor:.1f} x")
+    idle, executing = streams(args.setting, args.stream_frames)
+    print(f"stream_fps: {idle:.1f}")
+    print(f"stream_fps_executing: {executing:.1f}")
+    overhead, frames = recording_overhead(args.setting, 0, args.overhead_repeats)
+    print(f"recording_overhead: {overhead:.2f} x")
+    print(f"recording_frames: {frames}")
 
 
 if __name__ == "__main__":

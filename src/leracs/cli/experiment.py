@@ -14,6 +14,7 @@ experiment as ``experiment personas``)::
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -93,6 +94,7 @@ def validation(
         metrics_table,
         run_validation,
     )
+    from leracs.ui.progress import open_bar
 
     parse_choice("executor", executor, EXECUTOR_NAMES)
     parse_choice("camera", camera, CAMERAS)
@@ -114,18 +116,21 @@ def validation(
     )
     count = workers or default_workers()
 
+    bar = open_bar(None, "validation", stream=sys.stdout)
+
     def show(event: Progress) -> None:
         width = len(str(event.total))
         head = f"[{event.done:>{width}}/{event.total}] {event.spec.label}:"
+        bar.update(event.done, event.total)
         if event.record is None:
-            typer.echo(f"{head} FAILED - {event.error}")
+            bar.log(f"{head} FAILED - {event.error}")
             return
         r = event.record.result
         line = (
             f"{head} TSE {r.tse:.0f}  EI {r.ei:.2f}  TSG {r.tsg:.2f}  tries {r.tries}  F1 {r.f1:.2f}"
             f"  ({event.record.wall_s:.1f} s wall, {event.record.sim_s:.1f} s robot)"
         )
-        typer.echo(line + (f"  - {event.record.note}" if event.record.note else ""))
+        bar.log(line + (f"  - {event.record.note}" if event.record.note else ""))
 
     pool = make_executor(executor, count, ray_address=ray_address or None)
     try:
@@ -133,6 +138,7 @@ def validation(
         typer.echo(f"validation: {', '.join(config.settings)}; planner {planner}; {where}; out {out}")
         run = run_validation(config, out, pool, on_progress=show)
     finally:
+        bar.close()
         pool.close()
     if run.skipped:
         typer.echo(f"{run.skipped} trials already in {run.results}: skipped")

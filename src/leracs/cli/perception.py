@@ -154,6 +154,7 @@ def label(
     from leracs.perception.sim_camera import SimCamera
     from leracs.scene.settings import make_layout
     from leracs.sim import CAMERAS, World
+    from leracs.ui.progress import track
 
     name = parse_setting(setting)
     seed_values = parse_seeds(seeds)
@@ -162,7 +163,7 @@ def label(
     labels = CocoDataset(description=f"LERACS automatic labels: {name}, {camera} camera")
     truth = CocoDataset(description=f"LERACS simulator ground truth: {name}, {camera} camera")
     scores = []
-    for seed_value in seed_values:
+    for seed_value in track(seed_values, f"labeling {name}"):
         world = World.from_layout(make_layout(name, seed_value))
         try:
             sim_camera = SimCamera(world, camera, width=width, height=height)
