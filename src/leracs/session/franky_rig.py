@@ -22,7 +22,7 @@ from leracs.robot.franky_robot import FrankyConfig, FrankyRobot
 from leracs.robot.markers import MarkerMap, MarkerSource
 from leracs.robot.mount import CameraMount
 from leracs.scene.environment import Environment
-from leracs.session.recording import PollingFrameSource
+from leracs.session.recording import PollingFrameSource, RecordingConfig
 from leracs.session.rig import RigConfig
 
 #: Camera device indices the rig offers to switch between (the thesis's "change camera index").
@@ -72,7 +72,7 @@ class FrankyRig:
             self._device.set_pose(self.robot.T_base_camera())
             return self._device.frame()
 
-    def recording_source(self, width: int, height: int) -> PollingFrameSource:
+    def recording_source(self, config: RecordingConfig) -> PollingFrameSource:
         """Executions are recorded with the wrist camera, polled from the recorder's thread."""
         return PollingFrameSource(self.live_frame, f"camera {self._camera}")
 

@@ -6,10 +6,12 @@ as a GIF. The frames come from a :class:`FrameSource` that the rig provides:
 
 * the simulator (:class:`SimFrameSource`): after every control tick of the arm, once per
   ``1/fps`` *simulated* seconds, the world's joint state is copied (microseconds) and
-  queued; the recorder's own thread renders it from a copy of the world with its own
-  OpenGL context. The arm does not wait for rendering unless the queue of states is full
-  (``max_backlog_s``), so recording costs little on a machine with a free core, and the
-  video runs at simulated time however fast the simulation ran.
+  queued; the recorder's own thread renders it with its own OpenGL context from a
+  render-only copy of the model (:class:`~leracs.session.sim_view.LightScene`, the arm
+  drawn with its collision shapes, 4x faster than its visual meshes). The arm does not
+  wait for rendering unless the queue of states is full (``max_backlog_s``), so recording
+  costs little on a machine with a free core, and the video runs at simulated time
+  however fast the simulation ran.
 * a real camera (:class:`PollingFrameSource`): a thread grabs a frame every ``1/fps``
   wall-clock seconds.
 
@@ -36,6 +38,7 @@ import numpy as np
 
 from leracs.session.live import FrameBus
 from leracs.session.overlay import draw_caption
+from leracs.session.sim_view import LightScene
 
 log = logging.getLogger(__name__)
 
@@ -57,6 +60,8 @@ class RecordingConfig:
     #: Recorded seconds of states that may wait to be rendered before the arm waits for the renderer.
     max_backlog_s: float = 30.0
     crf: int = 26  # H.264 quality (lower is better, larger)
+    #: Simulator: "light" draws the arm with its collision shapes (4x faster on a CPU), "full" its meshes.
+    detail: str = "light"
 
     @classmethod
     def from_env(cls) -> RecordingConfig | None:
@@ -103,26 +108,26 @@ class FrameSource(Protocol):
 class RecordingRig(Protocol):
     """A rig with a camera to record executions with."""
 
-    def recording_source(self, width: int, height: int) -> FrameSource | None: ...
+    def recording_source(self, config: RecordingConfig) -> FrameSource | None: ...
 
 
 # ---- sources ---------------------------------------------------------------------------
 class SimFrameSource:
-    """The simulator's state after control ticks, rendered from a copy of the world."""
+    """The simulator's joint state after control ticks, rendered by a :class:`LightScene`."""
 
-    def __init__(self, world: Any, robot: Any, camera: str, width: int, height: int) -> None:
+    def __init__(self, world: Any, robot: Any, camera: str, width: int, height: int, detail: str = "light") -> None:
         self.world, self.robot, self.camera = world, robot, camera
-        self.width, self.height = width, height
+        self.width, self.height, self.detail = width, height, detail
         self.cameras: tuple[str, ...] = tuple(world.camera_names)
         self._offer: Callable[[Any, float], None] | None = None
         self._period_s = 0.1
         self._next_s = 0.0
-        self._shadow: Any = None
+        self._scene: LightScene | None = None
 
     def start(self, offer: Callable[[Any, float], None], period_s: float) -> None:
         self._offer, self._period_s = offer, period_s
-        # The copy is made here, on the rig's thread, while nothing steps the world.
-        self._shadow = self.world.copy()
+        # The model is copied here, on the rig's thread, while nothing steps the world.
+        self._scene = LightScene(self.world, self.width, self.height, self.detail)
         self._next_s = float(self.world.data.time)
         self.robot.tick_listeners.append(self._tick)
         self._tick()
@@ -136,9 +141,8 @@ class SimFrameSource:
         self._offer(data.qpos.copy(), now)
 
     def render(self, payload: Any, camera: str) -> np.ndarray:
-        shadow = self._shadow
-        shadow.data.qpos[:] = payload
-        return np.asarray(shadow.render(camera, "rgb", self.width, self.height))
+        assert self._scene is not None
+        return self._scene.render(payload, camera)
 
     def stop(self) -> None:
         self._offer = None
@@ -146,8 +150,8 @@ class SimFrameSource:
             self.robot.tick_listeners.remove(self._tick)
 
     def close_worker(self) -> None:
-        if self._shadow is not None:
-            self._shadow.close()
+        if self._scene is not None:
+            self._scene.close()
 
 
 class PollingFrameSource:
@@ -387,7 +391,7 @@ def start_recording(host: Any, path: Path, config: RecordingConfig | str | None 
     if not isinstance(chosen, RecordingConfig) or not isinstance(rig, RecordingRig):
         return Recording(None)
     try:
-        source = rig.recording_source(chosen.width, chosen.height)
+        source = rig.recording_source(chosen)
         if source is None:
             return Recording(None)
         bus = getattr(host, "frames", None)

@@ -20,8 +20,9 @@ from leracs.robot.markers import GroundTruthMarkers, MarkerMap, MarkerSource
 from leracs.robot.mujoco_robot import MujocoRobot
 from leracs.scene.environment import Environment
 from leracs.scene.settings import make_layout
-from leracs.session.recording import SimFrameSource
+from leracs.session.recording import RecordingConfig, SimFrameSource
 from leracs.session.rig import RigConfig
+from leracs.session.sim_view import LightScene
 from leracs.sim import World
 
 #: How close (m) the TCP must be to the low camera state to take a wrist snapshot without moving.
@@ -44,6 +45,7 @@ class SimRig:
         self.motion = MotionConfig()
         self.robot = MujocoRobot(world, realtime=config.realtime)
         self._camera = ""
+        self._view: LightScene | None = None
         self.set_camera(config.camera)
 
     @classmethod
@@ -76,12 +78,14 @@ class SimRig:
         return self.world.render(self._camera, "rgb", self.config.width, self.config.height)
 
     def view(self, name: str) -> np.ndarray:
-        """Camera *name* rendered now (H, W, 3) uint8, without moving the arm (the live view)."""
-        return self.world.render(name, "rgb", self.config.width, self.config.height)
+        """Camera *name* now (H, W, 3) uint8 for the live view, drawn as recordings are."""
+        if self._view is None:
+            self._view = LightScene(self.world, self.config.width, self.config.height)
+        return self._view.render(self.world.data.qpos.copy(), name)
 
-    def recording_source(self, width: int, height: int) -> SimFrameSource:
+    def recording_source(self, config: RecordingConfig) -> SimFrameSource:
         """Executions are recorded with the third-person ``front`` camera."""
-        return SimFrameSource(self.world, self.robot, "front", width, height)
+        return SimFrameSource(self.world, self.robot, "front", config.width, config.height, config.detail)
 
     def _to_low_camera_state(self) -> None:
         target = np.asarray(self.motion.low_camera, float)
@@ -113,4 +117,6 @@ class SimRig:
         return f"simulated FR3, {c.setting} setting seed {c.seed}, {self._camera} camera {c.width}x{c.height}"
 
     def close(self) -> None:
+        if self._view is not None:
+            self._view.close()
         self.world.close()
