@@ -11,7 +11,8 @@ Run as ``.venv/bin/python bench/sim.py``. For the complex setting (seed 0) it pr
     stream_fps_executing: V the same while the arm executes (frames from the recorder)
     recording_overhead: V x wall time of executing the demo plan ("Sort the blocks in the
                             cases by color", 13 steps) with the recording (front camera,
-                            640x480, 10 fps of simulated time, MP4) over the time without
+                            480x360, 10 fps of simulated time, MP4) over the time without
+    load_average: V         the machine's 1-minute load average when the figures were taken
 
 Targets on 2 CPU cores: RGB <= 40 ms, physics >= 20x real time, stream >= 10 fps,
 recording overhead <= 2.
@@ -20,6 +21,7 @@ recording overhead <= 2.
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import tempfile
 import threading
@@ -195,6 +197,7 @@ def main() -> None:
     overhead, frames = recording_overhead(args.setting, 0, args.overhead_repeats)
     print(f"recording_overhead: {overhead:.2f} x")
     print(f"recording_frames: {frames}")
+    print(f"load_average: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
 
 
 if __name__ == "__main__":

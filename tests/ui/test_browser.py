@@ -210,7 +210,7 @@ def test_the_page_drives_a_session_to_the_goal(real_service: SessionService, tmp
             page.wait_for_selector("#fig-recording:not([hidden])")
             assert "/recordings/0.mp4" in (page.get_attribute("#recording", "src") or "")
             played = page.evaluate(PLAY_RECORDING)
-            assert played["error"] is None and played["width"] == 640 and played["height"] == 480, played
+            assert played["error"] is None and played["width"] == 480 and played["height"] == 360, played
             assert played["duration"] >= 2.0 and played["time"] > 0.3, played
             page.evaluate("document.getElementById('recording').pause()")
 

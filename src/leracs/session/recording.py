@@ -51,15 +51,17 @@ LIVE_FPS = 15.0
 class RecordingConfig:
     """How executions are recorded. Sizes in pixels, rates in frames per recorded second."""
 
+    # 480x360 at 10 fps of simulated time: rendering and encoding cost about as much CPU
+    # as the simulation itself (so at most 2x its time on a busy machine, less with a free core).
     fps: float = 10.0
-    width: int = 640
-    height: int = 480
+    width: int = 480
+    height: int = 360
     gif: bool = False
     gif_fps: float = 5.0
     gif_width: int = 320
     #: Recorded seconds of states that may wait to be rendered before the arm waits for the renderer.
     max_backlog_s: float = 30.0
-    crf: int = 26  # H.264 quality (lower is better, larger)
+    crf: int = 28  # H.264 quality (lower is better, larger)
     #: Simulator: "light" draws the arm with its collision shapes (4x faster on a CPU), "full" its meshes.
     detail: str = "light"
 
@@ -201,7 +203,7 @@ def ffmpeg_exe() -> str:
 class VideoFile:
     """An H.264 MP4 written frame by frame (written to ``.part.mp4``, renamed when closed)."""
 
-    def __init__(self, path: Path, width: int, height: int, fps: float, crf: int = 26) -> None:
+    def __init__(self, path: Path, width: int, height: int, fps: float, crf: int = 28) -> None:
         import imageio_ffmpeg
 
         self.path = path
@@ -218,7 +220,7 @@ class VideoFile:
             quality=None,
             macro_block_size=2,
             ffmpeg_log_level="error",
-            output_params=["-preset", "veryfast", "-crf", str(crf), "-movflags", "+faststart"],
+            output_params=["-preset", "ultrafast", "-crf", str(crf), "-movflags", "+faststart"],
         )
         self._writer.send(None)
 
