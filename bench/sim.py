@@ -182,7 +182,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=30)
     parser.add_argument("--physics-s", type=float, default=20.0, help="simulated seconds to step")
     parser.add_argument("--stream-frames", type=int, default=60, help="frames read from the live stream")
-    parser.add_argument("--overhead-repeats", type=int, default=2, help="executions with and without recording")
+    parser.add_argument("--overhead-repeats", type=int, default=3, help="executions with and without recording")
     args = parser.parse_args()
     with World.from_layout(make_layout(args.setting, 0)) as world:
         rgb = render_ms(world, "rgb", args.camera, args.repeats, 640, 480)

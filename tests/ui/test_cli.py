@@ -42,6 +42,25 @@ def test_demo_reaches_the_goal_and_writes_everything(tmp_path: Path) -> None:
         "0_overlay.png",
         "1_annotated.png",
     }
+    # The execution was recorded: the path is printed, the MP4 has at least 20 frames.
+    (line,) = [ln for ln in text.splitlines() if ln.startswith("recording: ")]
+    video = Path(line.removeprefix("recording: "))
+    assert video == out / sid / "recordings" / "0.mp4"
+    assert _frames(video) >= 20
+    # `leracs execute` replays the saved plan and records it beside the plan.
+    replay = leracs("execute", str(out / sid / "0.json"), "--setting", "complex", "--seed", "0")
+    assert replay.returncode == 0, replay.stdout[-2000:] + replay.stderr[-2000:]
+    (line,) = [ln for ln in replay.stdout.splitlines() if ln.startswith("recording: ")]
+    assert line.startswith(f"recording: {out / sid / '0.mp4'} (")
+    assert _frames(out / sid / "0.mp4") >= 20
+
+
+def _frames(video: Path) -> int:
+    import imageio_ffmpeg
+
+    reader = imageio_ffmpeg.read_frames(str(video))
+    next(reader)
+    return sum(1 for _ in reader)
 
 
 def test_chat_from_piped_input_and_resume(tmp_path: Path) -> None:

@@ -42,6 +42,7 @@ def execute(
     from leracs.robot.backends import RobotOptions, make_robot, robot_names
     from leracs.robot.dryrun import dry_run
     from leracs.robot.markers import GroundTruthMarkers, MarkerSource, StaticMarkers
+    from leracs.session.recording import record_world
 
     parse_choice("robot", robot, robot_names())
     steps = read_task_sequence(plan)
@@ -74,8 +75,11 @@ def execute(
     arm = make_robot(robot, options)
     context = ExecutionContext(robot=arm, source=source)
     _preflight(context, calls)
+    recording = record_world(world, arm, plan.with_suffix(".mp4")) if world is not None else None
 
     def show(event: Any) -> None:
+        if recording is not None:
+            recording.step(event)
         if event.status is StepStatus.RUNNING:
             return
         mark = {"done": "ok", "failed": "FAILED", "cancelled": "cancelled"}[event.status.value]
@@ -83,6 +87,9 @@ def execute(
         typer.echo(line + (f" - {event.message}" if event.message else ""))
 
     result = Executor(context).run(calls, on_event=show)
+    recorded = recording.stop() if recording is not None else None
+    if recorded is not None:
+        typer.echo(f"recording: {recorded.path} ({recorded.frames} frames)")
     if world is not None:
         typer.echo(world.ground_truth_environment().dumps())
         world.close()

@@ -401,3 +401,13 @@ def start_recording(host: Any, path: Path, config: RecordingConfig | str | None 
     except Exception as exc:  # no recording is better than no execution
         log.warning("not recording %s: %s", path, exc)
         return Recording(None)
+
+
+def record_world(world: Any, robot: Any, path: Path, config: RecordingConfig | str | None = "env") -> Recording:
+    """Record a simulated *world*'s ``front`` camera while *robot* (a MujocoRobot) moves,
+    without a rig (``leracs execute``); call on the thread that steps the world."""
+    chosen = RecordingConfig.from_env() if config == "env" else config
+    if not isinstance(chosen, RecordingConfig):
+        return Recording(None)
+    source = SimFrameSource(world, robot, "front", chosen.width, chosen.height, chosen.detail)
+    return Recording(Recorder(path, source, chosen).start())
