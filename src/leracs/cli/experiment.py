@@ -14,6 +14,7 @@ experiment as ``experiment personas``)::
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -106,6 +107,7 @@ def validation(
         resolve_seed,
         run_validation,
     )
+    from leracs.ui.progress import open_bar
 
     parse_choice("executor", executor, EXECUTOR_NAMES)
     parse_choice("view", view, VIEWS)
@@ -131,18 +133,21 @@ def validation(
     typer.echo(f"run seed: {config.seed} (stored in {out / 'run.json'}; --seed {config.seed} runs the same trials)")
     count = workers or default_workers()
 
+    bar = open_bar(None, "validation", stream=sys.stdout)
+
     def show(event: Progress) -> None:
         width = len(str(event.total))
         head = f"[{event.done:>{width}}/{event.total}] {event.spec.label}:"
+        bar.update(event.done, event.total)
         if event.record is None:
-            typer.echo(f"{head} FAILED - {event.error}")
+            bar.log(f"{head} FAILED - {event.error}")
             return
         r = event.record.result
         line = (
             f"{head} TSE {r.tse:.0f}  EI {r.ei:.2f}  TSG {r.tsg:.2f}  tries {r.tries}  F1 {r.f1:.2f}"
             f"  ({event.record.wall_s:.1f} s wall, {event.record.sim_s:.1f} s robot)"
         )
-        typer.echo(line + (f"  - {r.stage}: {event.record.note}" if event.record.note else ""))
+        bar.log(line + (f"  - {r.stage}: {event.record.note}" if event.record.note else ""))
 
     pool = make_executor(executor, count, ray_address=ray_address or None)
     try:
@@ -150,6 +155,7 @@ def validation(
         typer.echo(f"validation: {', '.join(config.settings)}; planner {planner}; {where}; out {out}")
         run = run_validation(config, out, pool, on_progress=show)
     finally:
+        bar.close()
         pool.close()
     if run.skipped:
         typer.echo(f"{run.skipped} trials already in {run.results}: skipped")

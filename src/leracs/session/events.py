@@ -97,6 +97,7 @@ class Outcome(BaseModel):
     predicted: dict[str, Any] | None = None
     observed: dict[str, Any] | None = None
     recoveries: int = Field(default=0, ge=0, description="times the session looked again and planned again")
+    recording: str | None = Field(default=None, description="video of the execution, relative to the session folder")
 
     def summary(self) -> str:
         """One line for the chat."""

@@ -32,6 +32,7 @@ from leracs.session.components import CheckReport, Components, Observation
 from leracs.session.events import Message, Outcome, Role, StepEventModel, Turn, TurnKind
 from leracs.session.formatting import format_check, format_plan, step_model
 from leracs.session.machine import Action, Machine, State
+from leracs.session.recording import Recording, start_recording
 from leracs.session.recovery import RecoveryPolicy
 from leracs.session.store import Store
 
@@ -62,6 +63,7 @@ class ExecutionMixin:
     goal: Goal | None
     _lock: threading.RLock
     _executor: Executor | None
+    _recording: Recording | None = None
     _cancel_requested: bool = False
 
     def _say(self, role: Role, kind: TurnKind, text: str, data: dict[str, Any] | None = None) -> Turn:
@@ -118,6 +120,8 @@ class ExecutionMixin:
         review = False  # a new plan waits for the user's approval
         self._cancel_requested = False
         recorded = False  # the last look was shown in the chat already
+        recording = start_recording(self.components.host, self.store.session_dir(self.id) / "recordings" / f"{run}.mp4")
+        self._recording = recording
         try:
             while True:
                 result = self._run_steps(plan, markers, run, on_step, policy)
@@ -157,10 +161,15 @@ class ExecutionMixin:
             failure = f"execution stopped: {exc}"
         finally:
             self._executor = None
+            self._recording = None
+            recording.stop()
         duration_s = time.perf_counter() - started
         if stop_note:
             failure = f"{failure} — {stop_note}" if failure else stop_note
-        return self._finish(run, completed, total, failure, observation, recorded, predicted, review, duration_s)
+        return self._finish(
+            run, completed, total, failure, observation, recorded, predicted, review, duration_s,
+            recording.relative_to(self.store.session_dir(self.id)),
+        )
 
     def _run_steps(
         self,
@@ -181,6 +190,8 @@ class ExecutionMixin:
             model = step_model(run, e)
             self.store.add_event(self.id, model, self.plan_id)
             self._emit(Message(type="step", session_id=self.id, step=model))
+            if self._recording is not None:
+                self._recording.step(model)
             if on_step is not None:
                 on_step(model)
 
@@ -265,6 +276,7 @@ class ExecutionMixin:
         predicted: Environment | None,
         review: bool,
         duration_s: float,
+        recording: str | None = None,
     ) -> Outcome:
         with self._lock:
             try:
@@ -287,6 +299,7 @@ class ExecutionMixin:
                     predicted=None if predicted is None else predicted.to_thesis_dict(),
                     observed=None if observation is None else observation.environment.to_thesis_dict(),
                     recoveries=self.recoveries,
+                    recording=recording,
                 )
                 self.outcome = outcome
                 self._move(Action.OBSERVED)

@@ -172,6 +172,8 @@ class TerminalChat:
             self.say(f"Robot: (!) {exc}")
             return None
         self.show([t for t in self.service.store.turns(chat.id, after_seq=before) if t.seq not in shown])
+        if outcome.recording:
+            self.say(f"recording: {chat.folder / outcome.recording}")
         return outcome
 
 
