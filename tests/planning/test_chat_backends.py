@@ -4,14 +4,24 @@ from __future__ import annotations
 
 import json
 import sys
+import time
 import types
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, ClassVar
 
 import pytest
 
 from leracs.errors import UsageError
-from leracs.planning.chat.base import ChatError, ChatImage, ChatMessage, ChatModel, FormatUsed, ReplyFormat
+from leracs.planning.chat.base import (
+    ChatError,
+    ChatImage,
+    ChatMessage,
+    ChatModel,
+    ChatTimeoutError,
+    FormatUsed,
+    ReplyFormat,
+)
 from leracs.planning.chat.llamacpp_backend import LlamaCppChatModel
 from leracs.planning.chat.registry import ChatOptions, chat_model_names, make_chat_model
 from leracs.planning.chat.scripted import ScriptedChatModel
@@ -72,41 +82,93 @@ def test_llamacpp_needs_a_model_file(tmp_path: Path) -> None:
 
 
 class FakeLlama:
-    """Stands in for llama_cpp.Llama: records the call, answers like create_chat_completion."""
+    """Stands in for llama_cpp.Llama: records the call, streams like create_chat_completion."""
 
     calls: ClassVar[list[dict[str, Any]]] = []
+    delay_s: ClassVar[float] = 0.0
 
     def __init__(self, **kwargs: Any) -> None:
         self.init = kwargs
 
-    def create_chat_completion(self, **kwargs: Any) -> dict[str, Any]:
+    def create_chat_completion(self, **kwargs: Any) -> Iterator[dict[str, Any]]:
         FakeLlama.calls.append(kwargs)
-        return {
-            "choices": [{"message": {"role": "assistant", "content": '{"ok": true}'}, "finish_reason": "length"}],
-            "usage": {"prompt_tokens": 12, "completion_tokens": 3},
-        }
+        assert kwargs["stream"] is True
+        for piece in ['{"ok"', ": ", "true}"]:
+            time.sleep(FakeLlama.delay_s)
+            yield {"choices": [{"delta": {"content": piece}, "finish_reason": None}]}
+        yield {"choices": [{"delta": {}, "finish_reason": "length"}]}
 
 
-def test_llamacpp_backend_talks_to_llama_cpp(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+class FakeGrammar:
+    """Stands in for llama_cpp.llama_grammar.LlamaGrammar: keeps the schema it was built from."""
+
+    built: ClassVar[list[str]] = []
+
+    def __init__(self, source: str) -> None:
+        self.source = source
+
+    @classmethod
+    def from_json_schema(cls, text: str, verbose: bool = True) -> FakeGrammar:
+        schema = json.loads(text)
+        if schema.get("type") == "bogus":
+            raise AssertionError("Unrecognized schema")
+        cls.built.append(text)
+        return cls(text)
+
+    @classmethod
+    def from_string(cls, text: str, verbose: bool = True) -> FakeGrammar:
+        return cls(text)
+
+
+@pytest.fixture
+def fake_llama_cpp(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     model_file = tmp_path / "tiny.gguf"
     model_file.write_bytes(b"GGUF")
     fake = types.ModuleType("llama_cpp")
+    grammar = types.ModuleType("llama_cpp.llama_grammar")
+    grammar.LlamaGrammar = FakeGrammar  # type: ignore[attr-defined]
+    grammar.JSON_GBNF = "root ::= object"  # type: ignore[attr-defined]
     fake.Llama = FakeLlama  # type: ignore[attr-defined]
+    fake.llama_grammar = grammar  # type: ignore[attr-defined]
     monkeypatch.setitem(sys.modules, "llama_cpp", fake)
-    FakeLlama.calls = []
-    model = make_chat_model("llamacpp", ChatOptions(model=str(model_file), context_tokens=4096))
+    FakeLlama.calls, FakeLlama.delay_s, FakeGrammar.built = [], 0.0, []
+    return model_file
+
+
+def test_llamacpp_backend_talks_to_llama_cpp(fake_llama_cpp: Path) -> None:
+    model = make_chat_model("llamacpp", ChatOptions(model=str(fake_llama_cpp), context_tokens=4096))
     assert isinstance(model, LlamaCppChatModel) and model.context_tokens == 4096
-    schema = {"type": "object"}
-    reply = model.complete(
-        [ChatMessage.system("s"), ChatMessage.user("u")], reply_format=ReplyFormat.json_object("p", schema)
-    )
-    assert reply.text == '{"ok": true}' and reply.truncated and reply.prompt_tokens == 12
-    assert reply.format_used is FormatUsed.JSON_OBJECT_SCHEMA
+    schema = {"type": "object", "properties": {"name": {"type": "string", "pattern": '^<[a-z]+"$'}}}
+    fmt = ReplyFormat.json_object("p", schema)
+    reply = model.complete([ChatMessage.system("s"), ChatMessage.user("u")], reply_format=fmt)
+    assert reply.text == '{"ok": true}' and reply.truncated and reply.reply_tokens == 3
+    assert reply.format_used is FormatUsed.JSON_SCHEMA
     call = FakeLlama.calls[0]
     assert call["messages"] == [{"role": "system", "content": "s"}, {"role": "user", "content": "u"}]
-    assert call["response_format"] == {"type": "json_object", "schema": schema}
+    # The grammar is built here, from the schema without its quote-holding pattern, and
+    # handed over as grammar= (response_format is not sent: some chat handlers ignore it).
+    assert "response_format" not in call
+    assert json.loads(call["grammar"].source) == {"type": "object", "properties": {"name": {"type": "string"}}}
+    model.complete([ChatMessage.user("again")], reply_format=fmt)
+    assert len(FakeGrammar.built) == 1  # built once per schema
+    assert model.complete([ChatMessage.user("any json")], reply_format=ReplyFormat.json_object("j")).format_used is (
+        FormatUsed.JSON_OBJECT
+    )
+    with pytest.raises(ChatError, match="cannot be turned into a grammar: Unrecognized schema"):
+        model.complete([ChatMessage.user("u")], reply_format=ReplyFormat.json_object("p", {"type": "bogus"}))
     with pytest.raises(ChatError, match="no vision model"):
         model.complete([ChatMessage.user("look", (ChatImage(data=b"x"),))])
+
+
+def test_llamacpp_backend_honours_its_timeout(fake_llama_cpp: Path) -> None:
+    model = make_chat_model("llamacpp", ChatOptions(model=str(fake_llama_cpp), timeout_s=0.05))
+    FakeLlama.delay_s = 0.04
+    started = time.monotonic()
+    with pytest.raises(ChatTimeoutError, match=r"did not finish its reply within 0\.05 s \(\d tokens so far\)"):
+        model.complete([ChatMessage.user("slow")])
+    assert time.monotonic() - started < 0.5
+    with pytest.raises(UsageError, match="timeout must be positive"):
+        LlamaCppChatModel(fake_llama_cpp, timeout_s=0)
 
 
 # ---- planners ----------------------------------------------------------------------------

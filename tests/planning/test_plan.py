@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -22,7 +23,8 @@ from leracs.planning import (
     task_plan_response_format,
     write_schemas,
 )
-from leracs.planning.plan import REGENERATE_COMMAND, SCHEMAS, schema_text
+from leracs.planning.chat.base import grammar_safe_schema, pattern_is_grammar_safe
+from leracs.planning.plan import ENTITY_PATTERN, REGENERATE_COMMAND, SCHEMAS, schema_text
 from leracs.scene import jsonish
 from leracs.scene.entities import Entity, State
 from leracs.scene.environment import Environment
@@ -436,7 +438,42 @@ def test_schema_is_closed_for_structured_output(strict: bool) -> None:
     assert maps == (0 if strict else 4)
     env = schema["properties"]["environment_before"]["properties"]
     assert env["assets"]["items"]["type"] == "string"
-    assert env["objects"]["items"]["pattern"].startswith("^<")
+    assert env["objects"]["items"]["description"].startswith("an entity name")
+
+
+@pytest.mark.parametrize("name", sorted(SCHEMAS))
+def test_schemas_hold_no_pattern_that_grammar_engines_break(name: str) -> None:
+    """llama.cpp's json_schema_to_gbnf copies pattern characters into the grammar without
+    JSON escaping: a pattern that matches a quote made every grammar-following reply
+    invalid JSON (``"<red_cube(marker_id:"1")>"``). No committed schema may hold one."""
+    committed = json.loads(resources.files("leracs.planning").joinpath("schemas", name).read_text("utf-8"))
+    patterns = [node["pattern"] for node in all_nodes(committed) if isinstance(node.get("pattern"), str)]
+    assert all(pattern_is_grammar_safe(p) for p in patterns), patterns
+    assert grammar_safe_schema(committed) == committed
+    assert not pattern_is_grammar_safe(f"^{ENTITY_PATTERN}$")  # the pattern the schemas used to hold
+
+
+def test_entity_names_are_checked_after_parsing() -> None:
+    """With no pattern in the schema, the parser is what refuses a bad entity name."""
+    data = parse_task_plan(thesis("app6_1_3_example1_output.txt")).to_thesis_dict()
+    entity = data["environment_before"]["objects"][0]
+    assert re.fullmatch(ENTITY_PATTERN, entity)
+    data["task_cohesion"]["object_name"] = ["red cube(marker"]
+    with pytest.raises(PlanParseError, match="bad object_name: not an entity name"):
+        plan_from_dict(data)
+    data = parse_task_plan(thesis("app6_1_3_example1_output.txt")).to_thesis_dict()
+    data["environment_after"]["objects"].append('<red_cube(marker_id:"1")>>')
+    with pytest.raises(PlanParseError, match="bad environment_after"):
+        plan_from_dict(data)
+
+
+def all_nodes(node: Any) -> list[dict[str, Any]]:
+    """Every dictionary inside *node* (schemas nest through properties, items, anyOf, $defs)."""
+    if isinstance(node, list):
+        return [d for item in node for d in all_nodes(item)]
+    if not isinstance(node, dict):
+        return []
+    return [node, *[d for value in node.values() for d in all_nodes(value)]]
 
 
 def test_response_format_names_the_schema() -> None:
@@ -466,8 +503,8 @@ def test_plans_validate_against_both_schemas(name: str) -> None:
 @pytest.mark.parametrize(
     "change",
     [
-        lambda d: d["environment_after"]["object_states"].update({"<red_cube>": "crushed()"}),
-        lambda d: d["environment_after"]["objects"].append("red cube"),
+        lambda d: d["environment_after"]["object_states"].update({"<red_cube>": ["inside_hand()"]}),
+        lambda d: d["environment_after"]["objects"].append(7),
         lambda d: d.pop("question"),
         lambda d: d["task_cohesion"].update(extra=[]),
         lambda d: d.update(task_cohesion={"task_sequence": [], "step_instructions": []}),

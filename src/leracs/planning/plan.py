@@ -54,9 +54,13 @@ COHESION_KEYS = ("task_sequence", "step_instructions", "object_name")
 #: Keys filled with a default when a reply leaves them out (or sends null).
 OPTIONAL_KEYS = ("question", "task_cohesion.object_name")
 
-#: The canonical entity string (``str(Entity)``), as a regular expression.
+#: The canonical entity string (``str(Entity)``), as a regular expression. It holds a
+#: ``"``, so it is checked after parsing (by ``Entity.parse`` and ``State.parse``)
+#: and never put into a schema: grammar engines such as llama.cpp's json_schema_to_gbnf
+#: copy pattern characters into the grammar without JSON escaping, so a schema pattern
+#: with a ``"`` makes every grammar-following reply invalid JSON.
 ENTITY_PATTERN = r'<[a-z][a-z0-9_]*(\(marker_id:"[A-Za-z0-9]+"\))?>'
-#: A state of the STATE LIST in canonical form, as a regular expression.
+#: A state of the STATE LIST in canonical form, as a regular expression (checked after parsing).
 STATE_PATTERN = (
     rf"((on_something|inside_something)\({ENTITY_PATTERN}\)|(inside_hand|open|closed)\(\))"
 )
@@ -319,23 +323,17 @@ def task_plan_json_schema(*, strict: bool = False) -> dict[str, Any]:
 
     Derived from the pydantic model's serialization schema, with every ``$ref``
     inlined, every property required and ``additionalProperties: false`` on every
-    object with fixed properties. The states are maps from entity string to state
+    object with fixed properties. Entity and state strings carry no ``pattern`` (their
+    canonical form holds a ``"``, which grammar engines mishandle, see
+    :data:`ENTITY_PATTERN`); the parser checks them after decoding. The states are maps from entity string to state
     string, as in the thesis; such maps are outside OpenAI's ``strict`` mode, so
     ``strict=True`` gives lists of ``{"entity": ..., "state": ...}`` instead
     (:func:`parse_task_plan` reads both).
     """
     raw = TaskPlan.model_json_schema(mode="serialization")
     defs = raw.pop("$defs", {})
-    defs["Entity"] = {
-        "type": "string",
-        "pattern": f"^{ENTITY_PATTERN}$",
-        "description": _ENTITY_DESCRIPTION,
-    }
-    defs["State"] = {
-        "type": "string",
-        "pattern": f"^{STATE_PATTERN}$",
-        "description": _STATE_DESCRIPTION,
-    }
+    defs["Entity"] = {"type": "string", "description": _ENTITY_DESCRIPTION}
+    defs["State"] = {"type": "string", "description": _STATE_DESCRIPTION}
     schema = _inline(raw, defs)
     _close(schema)
     object_name = schema["properties"]["task_cohesion"]["properties"]["object_name"]
@@ -390,11 +388,7 @@ def _close(node: Any) -> None:
 
 
 def _pairs_schema(map_schema: dict[str, Any]) -> dict[str, Any]:
-    entity = {
-        "type": "string",
-        "pattern": f"^{ENTITY_PATTERN}$",
-        "description": _ENTITY_DESCRIPTION,
-    }
+    entity = {"type": "string", "description": _ENTITY_DESCRIPTION}
     return {
         "type": "array",
         "title": map_schema.get("title", "States"),

@@ -11,6 +11,7 @@ from __future__ import annotations
 import base64
 import io
 import math
+import re
 from enum import StrEnum
 from pathlib import Path
 from typing import Any, Literal, Protocol, runtime_checkable
@@ -181,3 +182,58 @@ class ChatModel(Protocol):
 def estimate_tokens(text: str) -> int:
     """A pessimistic token count of *text* (``len / CHARS_PER_TOKEN``, rounded up)."""
     return math.ceil(len(text) / CHARS_PER_TOKEN)
+
+
+# ---- schemas for grammar engines ----------------------------------------------------
+#: Escapes a grammar-safe pattern may use: escaped punctuation matches itself, and ``\d``
+#: and ``\w`` match only digits, letters and ``_``.
+_SAFE_ESCAPES = frozenset("()[]{}.*+?|^$-/,:<>=!#&~@%'dw")
+
+
+def pattern_is_grammar_safe(pattern: str) -> bool:
+    r"""True when *pattern* cannot match a character that JSON escapes inside strings.
+
+    Grammar engines that build a grammar from a schema (llama.cpp's json_schema_to_gbnf,
+    its server) copy pattern characters into the grammar without JSON escaping, so a
+    pattern that can match a quote, a backslash or a control character makes every reply
+    that follows the grammar invalid JSON. Conservative: a literal quote, ``.``, a negated
+    class ``[^...]``, a class range over ``"`` or ``\``, any escape outside
+    :data:`_SAFE_ESCAPES` (``\\``, ``\x22``, ``\s``, ``\S``, ...) or a control character
+    counts as unsafe, and so does a pattern not anchored with ``^...$`` (llama.cpp refuses it).
+    """
+    if not (pattern.startswith("^") and pattern.endswith("$")):
+        return False
+    for char_class in re.finditer(r"\[([^\]]*)\]", pattern):
+        for low, high in re.findall(r"([^\\])-([^\]])", char_class.group(1)):
+            if any(low <= ch <= high for ch in '"\\'):
+                return False
+    i = 0
+    while i < len(pattern):
+        ch = pattern[i]
+        if ch == "\\":
+            if i + 1 >= len(pattern) or pattern[i + 1] not in _SAFE_ESCAPES:
+                return False
+            i += 2
+            continue
+        if ch in '".' or ord(ch) < 0x20 or pattern.startswith("[^", i):
+            return False
+        i += 1
+    return True
+
+
+def grammar_safe_schema(schema: Any) -> Any:
+    """A copy of *schema* without the ``pattern`` keywords that grammar engines mishandle.
+
+    The values are still checked after parsing (by the pydantic models that read them).
+    """
+    if isinstance(schema, list):
+        return [grammar_safe_schema(item) for item in schema]
+    if not isinstance(schema, dict):
+        return schema
+    out: dict[str, Any] = {}
+    for key, value in schema.items():
+        if key == "pattern" and isinstance(value, str) and not pattern_is_grammar_safe(value):
+            continue
+        # "properties" and "$defs" map names to schemas; the names themselves stay.
+        out[key] = grammar_safe_schema(value)
+    return out

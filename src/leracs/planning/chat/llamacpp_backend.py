@@ -1,16 +1,27 @@
 """An in-process llama.cpp backend (optional: needs ``llama-cpp-python``).
 
-The GGUF model file comes from the argument or LERACS_MODEL. Structured output uses
-llama.cpp's grammar-constrained JSON: ``{"type": "json_object", "schema": ...}``. The
-package is imported only when a model is made, so LERACS works without it. It has no
-binary wheel; DESIGN.md §4 gives the build flags that work on CPUs without AMX:
+The GGUF model file comes from the argument or LERACS_MODEL. Structured output is a
+grammar built here from the reply's JSON schema (made grammar-safe first, see
+:func:`~leracs.planning.chat.base.grammar_safe_schema`) and handed to llama.cpp as
+``grammar=``: every chat format's handler passes it on, while ``response_format`` is
+only read by some handlers and silently falls back to "any JSON" when the schema cannot
+be converted. A schema that cannot be turned into a grammar is a :class:`ChatError`.
+
+The reply is streamed so that ``timeout_s`` is honoured between tokens: past it the
+generation stops and :class:`ChatTimeoutError` is raised (reading the prompt before the
+first token cannot be interrupted). The package is imported only when a model is made,
+so LERACS works without it. It has no binary wheel; DESIGN.md §4 gives the build flags
+that work on CPUs without AMX:
 ``CMAKE_ARGS="-DGGML_NATIVE=OFF -DGGML_AVX2=ON" pip install llama-cpp-python``.
 """
 
 from __future__ import annotations
 
 import importlib
+import json
+import logging
 import os
+import time
 from pathlib import Path
 from types import ModuleType
 from typing import Any
@@ -20,10 +31,14 @@ from leracs.planning.chat.base import (
     ChatError,
     ChatMessage,
     ChatReply,
+    ChatTimeoutError,
     FormatUsed,
     MalformedReplyError,
     ReplyFormat,
+    grammar_safe_schema,
 )
+
+logger = logging.getLogger(__name__)
 
 INSTALL_HINT = (
     "pip install 'llama-cpp-python>=0.3' (build with CMAKE_ARGS=\"-DGGML_NATIVE=OFF -DGGML_AVX2=ON\", see DESIGN.md §4)"
@@ -53,7 +68,10 @@ class LlamaCppChatModel:
         temperature: float = 0.0,
         seed: int = 0,
         n_threads: int | None = None,
+        timeout_s: float = 120.0,
     ) -> None:
+        if timeout_s <= 0:
+            raise UsageError(f"timeout must be positive seconds, got {timeout_s}")
         path_text = str(model_path) if model_path else os.environ.get("LERACS_MODEL", "")
         if not path_text:
             raise UsageError("no GGUF model file: pass --model PATH or set LERACS_MODEL")
@@ -65,6 +83,10 @@ class LlamaCppChatModel:
         self.context_tokens = context_tokens
         self.max_reply_tokens = max_reply_tokens
         self.temperature = temperature
+        self.timeout_s = timeout_s
+        self._llama_cpp = llama_cpp
+        #: Grammars already built, by the schema's JSON text (building one takes ~10-100 ms).
+        self._grammars: dict[str, Any] = {}
         try:
             self._llm = llama_cpp.Llama(
                 model_path=str(path),
@@ -86,34 +108,57 @@ class LlamaCppChatModel:
         kwargs: dict[str, Any] = {}
         used = FormatUsed.TEXT
         if reply_format is not None and reply_format.kind == "json":
-            kwargs["response_format"] = {"type": "json_object"}
-            used = FormatUsed.JSON_OBJECT
-            if reply_format.json_schema is not None:
-                kwargs["response_format"]["schema"] = reply_format.json_schema
-                used = FormatUsed.JSON_OBJECT_SCHEMA
+            kwargs["grammar"] = self.grammar(reply_format.json_schema)
+            used = FormatUsed.JSON_SCHEMA if reply_format.json_schema is not None else FormatUsed.JSON_OBJECT
+        deadline = time.monotonic() + self.timeout_s
+        pieces: list[str] = []
+        finish_reason = "stop"
         try:
-            out = self._llm.create_chat_completion(
-                messages=wire, max_tokens=self.max_reply_tokens, temperature=self.temperature, **kwargs
+            stream = self._llm.create_chat_completion(
+                messages=wire, max_tokens=self.max_reply_tokens, temperature=self.temperature, stream=True, **kwargs
             )
+            for chunk in stream:
+                choice = _first_choice(chunk, self.name)
+                piece = (choice.get("delta") or {}).get("content")
+                if isinstance(piece, str):
+                    pieces.append(piece)
+                if choice.get("finish_reason"):
+                    finish_reason = str(choice["finish_reason"])
+                if time.monotonic() > deadline:
+                    stream.close()
+                    raise ChatTimeoutError(
+                        f"{self.name} did not finish its reply within {self.timeout_s:g} s "
+                        f"({len(pieces)} tokens so far); raise --timeout or use a smaller model"
+                    )
         except (ValueError, RuntimeError) as exc:
             raise ChatError(f"{self.name} failed: {exc}") from None
-        return _reply(out, used, self.name)
+        return ChatReply(
+            text="".join(pieces), finish_reason=finish_reason, format_used=used, reply_tokens=len(pieces), model=self.name
+        )
+
+    def grammar(self, json_schema: dict[str, Any] | None) -> Any:
+        """The llama.cpp grammar for replies that follow *json_schema* (any JSON object when None)."""
+        llama_grammar = self._llama_cpp.llama_grammar
+        if json_schema is None:
+            key = ""
+            build = lambda: llama_grammar.LlamaGrammar.from_string(llama_grammar.JSON_GBNF, verbose=False)  # noqa: E731
+        else:
+            key = json.dumps(grammar_safe_schema(json_schema), sort_keys=True)
+            build = lambda: llama_grammar.LlamaGrammar.from_json_schema(key, verbose=False)  # noqa: E731
+        if key not in self._grammars:
+            try:
+                self._grammars[key] = build()
+            except Exception as exc:  # the converter raises bare Exception/AssertionError/ValueError
+                raise ChatError(f"{self.name}: the reply schema cannot be turned into a grammar: {exc}") from None
+            logger.debug("built a grammar for a %d-character schema", len(key))
+        return self._grammars[key]
 
 
-def _reply(out: Any, used: FormatUsed, name: str) -> ChatReply:
+def _first_choice(chunk: Any, name: str) -> dict[str, Any]:
     try:
-        choice = out["choices"][0]
-        text = choice["message"]["content"]
+        choice = chunk["choices"][0]
     except (KeyError, IndexError, TypeError):
-        raise MalformedReplyError(f"{name} returned no choice with text") from None
-    if not isinstance(text, str):
-        raise MalformedReplyError(f"{name} returned a choice without text")
-    usage = out.get("usage") or {}
-    return ChatReply(
-        text=text,
-        finish_reason=str(choice.get("finish_reason") or "stop"),
-        format_used=used,
-        prompt_tokens=usage.get("prompt_tokens"),
-        reply_tokens=usage.get("completion_tokens"),
-        model=name,
-    )
+        raise MalformedReplyError(f"{name} streamed a chunk without a choice") from None
+    if not isinstance(choice, dict):
+        raise MalformedReplyError(f"{name} streamed a choice that is not an object")
+    return choice

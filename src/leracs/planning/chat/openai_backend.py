@@ -9,7 +9,10 @@ Structured output is asked for in the strongest form the server takes: a JSON sc
 (``response_format={"type": "json_schema", ...}``), else a JSON object constrained by the
 schema (``{"type": "json_object", "schema": ...}``, which llama-cpp-python's server takes
 while it answers HTTP 500 to the first form), else any JSON object, else plain text. The
-first form that works is remembered for later calls of the same model.
+first form that works is remembered for later calls of the same model. The schema is
+sent without patterns that grammar engines mishandle
+(:func:`~leracs.planning.chat.base.grammar_safe_schema`): llama.cpp's server and others
+build a grammar from it.
 """
 
 from __future__ import annotations
@@ -30,6 +33,7 @@ from leracs.planning.chat.base import (
     MalformedReplyError,
     ReplyFormat,
     Role,
+    grammar_safe_schema,
 )
 
 if TYPE_CHECKING:
@@ -165,17 +169,18 @@ class OpenAIChatModel:
         kwargs: dict[str, Any] = {self._token_parameter: self.max_reply_tokens}
         if self.temperature is not None:
             kwargs["temperature"] = self.temperature
+        schema = grammar_safe_schema(reply_format.json_schema)
         if used is FormatUsed.JSON_SCHEMA:
             kwargs["response_format"] = {
                 "type": "json_schema",
                 "json_schema": {
                     "name": reply_format.name,
-                    "schema": reply_format.json_schema,
+                    "schema": schema,
                     "strict": False,
                 },
             }
         elif used is FormatUsed.JSON_OBJECT_SCHEMA:
-            extra["response_format"] = {"type": "json_object", "schema": reply_format.json_schema}
+            extra["response_format"] = {"type": "json_object", "schema": schema}
         elif used is FormatUsed.JSON_OBJECT:
             kwargs["response_format"] = {"type": "json_object"}
         where = self.settings.where

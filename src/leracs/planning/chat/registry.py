@@ -65,6 +65,7 @@ def _llamacpp(options: ChatOptions) -> ChatModel:
         options.model,
         context_tokens=options.context_tokens or 8192,
         max_reply_tokens=options.max_reply_tokens or 2048,
+        timeout_s=options.timeout_s,
     )
 
 
