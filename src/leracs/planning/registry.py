@@ -1,4 +1,4 @@
-"""Planners by name: ``--planner symbolic|openai|llamacpp``.
+"""Planners by name: ``--planner symbolic|openai|llamacpp|goal``.
 
 A :class:`Planner` turns an instruction and the Environment (plus the robot's marker map)
 into a :class:`~leracs.planning.plan.TaskPlan`. When it cannot, it returns a plan with a
@@ -86,6 +86,7 @@ PLANNERS = PlannerRegistry()
 PLANNERS.register("symbolic", "leracs.planning.offline.planner:symbolic_planner")
 PLANNERS.register("openai", "leracs.planning.decomposer:openai_planner")
 PLANNERS.register("llamacpp", "leracs.planning.decomposer:llamacpp_planner")
+PLANNERS.register("goal", "leracs.planning.goal.planner:goal_planner")
 
 
 def planner_names() -> list[str]:

@@ -79,6 +79,7 @@ class LlamaCppChatModel:
         if not path.is_file():
             raise UsageError(f"GGUF model file {path} does not exist; pass --model PATH to a .gguf file")
         llama_cpp = import_llama_cpp()
+        self.path = path
         self.name = f"llamacpp:{path.name}"
         self.context_tokens = context_tokens
         self.max_reply_tokens = max_reply_tokens
