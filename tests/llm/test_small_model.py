@@ -70,7 +70,8 @@ def test_replies_are_schema_valid_json_on_every_call(gguf_path: Path, chat_forma
 
 def test_a_truncated_or_free_text_reply_is_refused_with_one_line(small_model: LlamaCppChatModel) -> None:
     env = scene_of("simple")[0]
-    prompt = [ChatMessage.user(f"Environment: {env.dumps(indent=None)}\nWrite the task plan for: put the red cube away")]
+    ask = f"Environment: {env.dumps(indent=None)}\nWrite the task plan for: put the red cube away"
+    prompt = [ChatMessage.user(ask)]
     short = LlamaCppChatModel(small_model.path, context_tokens=2048, max_reply_tokens=12)
     for reply in (short.complete(prompt), small_model.complete(prompt)):
         try:

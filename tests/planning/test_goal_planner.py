@@ -11,13 +11,12 @@ import pytest
 from leracs.cli import app, main
 from leracs.cli import plan as plan_command
 from leracs.errors import UsageError
-from leracs.planning.chat.base import ChatMessage, FormatUsed, ReplyFormat
+from leracs.planning.chat.base import ChatMessage, ReplyFormat
 from leracs.planning.chat.registry import ChatOptions, make_chat_model
 from leracs.planning.chat.scripted import ScriptedChatModel
 from leracs.planning.check import check_plan
 from leracs.planning.corpus.judge import scene_of
-from leracs.planning.goal import GoalExample, GoalPlanner, corpus_examples, pick_examples, reply_schema
-from leracs.planning.goal import prompting
+from leracs.planning.goal import GoalExample, GoalPlanner, corpus_examples, pick_examples, prompting, reply_schema
 from leracs.planning.offline import Goal, SymbolicPlanner, parse_goal
 from leracs.planning.registry import PlannerOptions, make_planner, planner_names
 from leracs.robot.primitives import REGISTRY
@@ -223,7 +222,7 @@ def test_the_goal_planner_is_registered_and_picks_its_backend(tmp_path: Path) ->
     with FakeOpenAIServer() as server:
         made = make_planner("goal", PlannerOptions(chat=ChatOptions(model="m", base_url=server.base_url)))
     assert isinstance(made, GoalPlanner) and made.name == "goal:openai:m"
-    with pytest.raises(UsageError, match="GGUF model file .*missing.gguf does not exist"):
+    with pytest.raises(UsageError, match=r"GGUF model file .*missing\.gguf does not exist"):
         make_planner("goal", PlannerOptions(chat=ChatOptions(model=str(tmp_path / "missing.gguf"))))
     with pytest.raises(UsageError, match="unknown goal order"):
         GoalPlanner(ScriptedChatModel([]), order="sideways")  # type: ignore[arg-type]

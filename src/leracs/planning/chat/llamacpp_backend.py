@@ -134,7 +134,11 @@ class LlamaCppChatModel:
         except (ValueError, RuntimeError) as exc:
             raise ChatError(f"{self.name} failed: {exc}") from None
         return ChatReply(
-            text="".join(pieces), finish_reason=finish_reason, format_used=used, reply_tokens=len(pieces), model=self.name
+            text="".join(pieces),
+            finish_reason=finish_reason,
+            format_used=used,
+            reply_tokens=len(pieces),
+            model=self.name,
         )
 
     def grammar(self, json_schema: dict[str, Any] | None) -> Any:
