@@ -47,10 +47,12 @@ logger = logging.getLogger(__name__)
 
 GoalOrder = Literal["model_first", "grammar_first"]
 ORDERS: tuple[GoalOrder, ...] = ("model_first", "grammar_first")
-#: Measured with bench/llm_goals.py on the corpus test split (README, "Language models"):
-#: with the small model of ``make test-llm`` (Gemma 3 270M, base) model-first loses lines
-#: the grammar gets right and is ~50x slower; grammar-first keeps the grammar's accuracy
-#: and only pays for the model on the lines where the grammar asks.
+#: Which side runs first, measured with bench/llm_goals.py on the corpus test split (figures
+#: in the README). The grammar parser is right on about half the test lines in ~0.1 s
+#: (bench/language.py); with the small model of ``make test-llm`` (Gemma 3 270M, a base
+#: model that mostly copies its examples, DESIGN.md §4) running it first replaces right
+#: grammar goals with worse ones at seconds per line, while grammar-first keeps every line
+#: the grammar plans and pays for the model only where the grammar asks a question.
 DEFAULT_ORDER: GoalOrder = "grammar_first"
 #: Repair rounds after a goal that cannot be used (so at most 1 + this many model calls).
 DEFAULT_REPAIRS = 2
