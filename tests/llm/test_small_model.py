@@ -52,8 +52,9 @@ def test_the_old_entity_pattern_broke_llama_cpp_grammars_and_the_schemas_do_not(
 def test_replies_are_schema_valid_json_on_every_call(gguf_path: Path, chat_format: str | None) -> None:
     """The grammar comes from the schema, whatever chat format wraps the conversation."""
     model = LlamaCppChatModel(
-        gguf_path, context_tokens=2048, max_reply_tokens=160, chat_format=chat_format, timeout_s=180.0
+        gguf_path, context_tokens=2048, max_reply_tokens=400, chat_format=chat_format, timeout_s=180.0
     )
+    complete = 0
     for setting, instruction in INSTRUCTIONS.items():
         env = scene_of(setting)[0]
         schema = reply_schema(env)
@@ -66,6 +67,8 @@ def test_replies_are_schema_valid_json_on_every_call(gguf_path: Path, chat_forma
         data = json.loads(reply.text)
         jsonschema.validate(data, schema)
         parse_goal(data)
+        complete += 1
+    assert complete >= 2, "most replies must end within 400 tokens (the schema bounds every list and string)"
 
 
 def test_a_truncated_or_free_text_reply_is_refused_with_one_line(small_model: LlamaCppChatModel) -> None:
@@ -84,10 +87,18 @@ def test_a_truncated_or_free_text_reply_is_refused_with_one_line(small_model: Ll
 
 
 def test_the_timeout_is_honoured(gguf_path: Path) -> None:
+    """A grammar that wants 300 numbers cannot end early: the 1 s limit must stop it."""
     model = LlamaCppChatModel(gguf_path, context_tokens=1024, max_reply_tokens=900, timeout_s=1.0)
+    long_reply = {
+        "type": "object",
+        "properties": {"numbers": {"type": "array", "items": {"type": "integer"}, "minItems": 300}},
+        "required": ["numbers"],
+    }
     started = time.monotonic()
     with pytest.raises(ChatTimeoutError, match=r"within 1 s"):
-        model.complete([ChatMessage.user("Count from 1 to 1000, one number per line.")])
+        model.complete(
+            [ChatMessage.user("Count from 1 to 300.")], reply_format=ReplyFormat.json_object("count", long_reply)
+        )
     assert time.monotonic() - started < 20.0  # prompt reading cannot be interrupted, generation can
 
 
