@@ -47,12 +47,13 @@ logger = logging.getLogger(__name__)
 
 GoalOrder = Literal["model_first", "grammar_first"]
 ORDERS: tuple[GoalOrder, ...] = ("model_first", "grammar_first")
-#: Which side runs first, measured with bench/llm_goals.py on the corpus test split (figures
-#: in the README). The grammar parser is right on about half the test lines in ~0.1 s
-#: (bench/language.py); with the small model of ``make test-llm`` (Gemma 3 270M, a base
-#: model that mostly copies its examples, DESIGN.md §4) running it first replaces right
-#: grammar goals with worse ones at seconds per line, while grammar-first keeps every line
-#: the grammar plans and pays for the model only where the grammar asks a question.
+#: Which side runs first. Measured on the corpus test split (224 lines, 2-core CPU): the
+#: grammar parser is right on 0.491 of the lines in ~0.36 s each; it asks a question on
+#: 0.513, and 0.487 of the lines are both asked and wrong, so nearly all its errors are
+#: questions. Grammar-first therefore risks only the 0.026 it gets right by asking and
+#: can gain up to 0.487, while model-first risks the 0.465 the grammar plans right: it
+#: wins only for a model right on more than ~0.9 of the lines. bench/llm_goals.py
+#: measures both orders with a real model (README, "Language models").
 DEFAULT_ORDER: GoalOrder = "grammar_first"
 #: Repair rounds after a goal that cannot be used (so at most 1 + this many model calls).
 DEFAULT_REPAIRS = 2
