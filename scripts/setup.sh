@@ -25,10 +25,21 @@ if ! "$PYTHON" -c 'import sys; sys.exit(sys.version_info < (3, 11))'; then
 fi
 [ -x .venv/bin/python ] || "$PYTHON" -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q -e ".[dev,stats,real,ray]"
+# Exact versions from constraints.txt (bash scripts/lock.sh writes it); a package that
+# pyproject.toml names and the file does not is installed at its newest allowed version.
+# When the pins no longer fit pyproject.toml (a raised minimum), install without them.
+lock=()
+[ -f constraints.txt ] && lock=(-c constraints.txt)
+install() {
+  .venv/bin/python -m pip install -q "${lock[@]}" "$@" && return 0
+  [ ${#lock[@]} -gt 0 ] || return 1
+  echo "setup: constraints.txt does not fit pyproject.toml; installing without it (run bash scripts/lock.sh)" >&2
+  .venv/bin/python -m pip install -q "$@"
+}
+install -e ".[dev,stats,real,ray]"
 # The optional open-vocabulary segmenter (transformers): the CPU build of torch first, so
 # pip does not fetch a multi-GB CUDA build; without it those tests skip and say why.
 if ! .venv/bin/python -c "import transformers" 2>/dev/null; then
-  .venv/bin/python -m pip install -q "torch==2.13.0" && .venv/bin/python -m pip install -q -e ".[vision]" \
+  install "torch==2.13.0" && install -e ".[vision]" \
     || echo "setup: the optional transformers segmenter was not installed; its tests will skip" >&2
 fi
