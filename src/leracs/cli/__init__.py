@@ -15,6 +15,7 @@ from types import ModuleType
 
 import typer
 
+from leracs import logs
 from leracs.errors import LeracsError, UsageError
 
 app = typer.Typer(
@@ -25,6 +26,22 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
     rich_markup_mode=None,
 )
+
+
+@app.callback()
+def _options(
+    verbose: int = typer.Option(
+        0,
+        "--verbose",
+        "-v",
+        count=True,
+        help="log connects, timings, retries and choices to stderr (-vv: debug; or LERACS_LOG=debug)",
+    ),
+) -> None:
+    """Instruct a robot arm in plain language: perceive, plan, check, execute.
+
+    LERACS_LOG=debug|info|warning|error sets the log level as well."""
+    logs.configure(verbose)
 
 
 def _register() -> None:

@@ -9,6 +9,7 @@ format); ``camera.json`` (K, T_world_camera, width, height and the segment names
 from __future__ import annotations
 
 import json
+import logging
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -16,10 +17,13 @@ import numpy as np
 from PIL import Image
 
 from leracs.errors import UsageError
+from leracs.logs import timed
 from leracs.sim.cameras import CAMERAS
 
 if TYPE_CHECKING:
     from leracs.sim.world import World
+
+log = logging.getLogger(__name__)
 
 
 def segmentation_palette(count: int) -> np.ndarray:
@@ -54,9 +58,10 @@ def write_snapshot(
         raise UsageError(f"unknown camera {camera!r}; choose one of: {', '.join(CAMERAS)}")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    rgb = world.render(camera, "rgb", width, height)
-    depth = world.render(camera, "depth", width, height)
-    segmentation = world.render(camera, "segmentation", width, height)
+    with timed(log, f"snapshot {camera} {width}x{height}: rendered rgb, depth, segmentation"):
+        rgb = world.render(camera, "rgb", width, height)
+        depth = world.render(camera, "depth", width, height)
+        segmentation = world.render(camera, "segmentation", width, height)
     names = world.segmentation_names()
     paths = {
         "rgb": out / "rgb.png",

@@ -9,6 +9,7 @@ Camera poses are in the OpenCV convention (x right, y down, z forward).
 from __future__ import annotations
 
 import copy as _copy
+import logging
 from types import TracebackType
 from typing import Literal
 
@@ -17,6 +18,7 @@ import numpy as np
 import numpy.typing as npt
 
 from leracs.errors import UsageError
+from leracs.logs import timed
 from leracs.scene.environment import Environment
 from leracs.scene.layout import Layout, ObjectKind, ObjectSpec
 from leracs.sim.arm import ARM_ACTUATORS, ARM_JOINTS, HOME_KEY, TCP_SITE
@@ -25,6 +27,8 @@ from leracs.sim.cameras import CAMERA_SPECS, CAMERAS, intrinsics, world_from_cam
 from leracs.sim.ground_truth import GroundTruth
 from leracs.sim.objects import DRAWER_TRAVEL_M, BuiltObject, segment_name
 from leracs.sim.render import IMAGE_KINDS, ImageKind, RendererPool
+
+log = logging.getLogger(__name__)
 
 
 class World:
@@ -60,8 +64,9 @@ class World:
     @classmethod
     def from_layout(cls, layout: Layout) -> World:
         """Build, compile and reset the world of *layout* (about 0.1-0.2 s)."""
-        scene = build_scene(layout)
-        return cls(layout, compile_scene(scene), scene.objects)
+        with timed(log, f"world {layout.setting} seed {layout.seed}: built ({len(layout.objects)} objects)"):
+            scene = build_scene(layout)
+            return cls(layout, compile_scene(scene), scene.objects)
 
     # ---- time ----------------------------------------------------------------------
     def reset(self) -> None:
@@ -233,7 +238,8 @@ class World:
                 raise UsageError(f"image {label} must be an integer 1..{top}, got {value!r}")
         self._refresh_poses()
         image_kind: ImageKind = kind
-        return self._renderers.render(self.data, camera_id, image_kind, width, height)
+        with timed(log, f"render {camera} {kind} {width}x{height}", logging.DEBUG):
+            return self._renderers.render(self.data, camera_id, image_kind, width, height)
 
     def camera_intrinsics(self, camera: str, width: int, height: int) -> np.ndarray:
         """K (3, 3) in pixels for *camera* rendered at width x height."""
