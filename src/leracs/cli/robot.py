@@ -7,7 +7,7 @@ from typing import Any
 
 import typer
 
-from leracs.cli.common import parse_choice, parse_seed, parse_setting
+from leracs.cli.common import parse_seed, parse_setting
 from leracs.errors import LeracsError, UsageError
 
 
@@ -39,11 +39,11 @@ def execute(
 ) -> None:
     """Run a saved plan step by step; exit 0 when every step succeeded, 1 otherwise."""
     from leracs.robot import REGISTRY, ExecutionContext, Executor, StepStatus
-    from leracs.robot.backends import RobotOptions, make_robot, robot_names
+    from leracs.robot.backends import ROBOTS
     from leracs.robot.dryrun import dry_run
     from leracs.robot.markers import GroundTruthMarkers, MarkerSource, StaticMarkers
 
-    parse_choice("robot", robot, robot_names())
+    ROBOTS.check(robot)
     steps = read_task_sequence(plan)
     try:
         calls = REGISTRY.parse_all(steps)
@@ -70,8 +70,12 @@ def execute(
     else:
         raise UsageError("--robot franky needs --markers MARKERS.json (or use the simulated robot)")
 
-    options = RobotOptions(world=world, address=robot_address or None, realtime=realtime, camera_mount=camera_mount)
-    arm = make_robot(robot, options)
+    if robot == "mujoco":
+        arm = ROBOTS.create(ROBOTS.config(robot, world=world))
+    else:
+        arm = ROBOTS.create(
+            ROBOTS.config(robot, address=robot_address or None, realtime=realtime, camera_mount=camera_mount)
+        )
     context = ExecutionContext(robot=arm, source=source)
     _preflight(context, calls)
 

@@ -30,12 +30,11 @@ from types import TracebackType
 from typing import Any, Generic, Protocol, Self, TypeVar
 
 from leracs.errors import LeracsError, UsageError
+from leracs.registry import BackendConfig, Registry
 
 T = TypeVar("T")
 R = TypeVar("R")
 
-#: Executor names, for ``--executor``.
-EXECUTOR_NAMES = ("local", "ray")
 #: Start methods allowed for local worker processes (fork is not: see the module doc).
 START_METHODS = ("spawn", "forkserver")
 #: Environment of worker processes: one thread per library, so N workers use N cores.
@@ -256,6 +255,41 @@ class RayExecutor(_Closing):
             self._owned_temp = None
 
 
+class LocalExecutorConfig(BackendConfig):
+    """Processes on this machine: one runs trials in-process, more spawn a pool."""
+
+    workers: int = 1
+    start_method: str = "spawn"
+
+
+class RayExecutorConfig(BackendConfig):
+    """Ray tasks: on a local instance, or on the cluster at *address*; temp files under *temp_dir*."""
+
+    workers: int = 2
+    address: str | None = None
+    temp_dir: Path | None = None
+
+
+def _local(config: LocalExecutorConfig) -> TrialExecutor:
+    if config.workers < 1:
+        raise UsageError(f"workers must be 1 or more, got {config.workers}")
+    if config.workers == 1:
+        return SerialExecutor()
+    return LocalProcessExecutor(config.workers, start_method=config.start_method)
+
+
+def _ray(config: RayExecutorConfig) -> TrialExecutor:
+    return RayExecutor(config.workers, address=config.address, temp_dir=config.temp_dir)
+
+
+#: The registered executors; ``local`` is the default.
+EXECUTORS: Registry[TrialExecutor] = Registry("executor")
+EXECUTORS.register("local", _local, config=LocalExecutorConfig)
+EXECUTORS.register("ray", _ray, config=RayExecutorConfig)
+#: Executor names, for ``--executor``.
+EXECUTOR_NAMES = tuple(EXECUTORS.names())
+
+
 def make_executor(
     name: str = "local",
     workers: int = 1,
@@ -265,17 +299,17 @@ def make_executor(
     temp_dir: Path | None = None,
 ) -> TrialExecutor:
     """The executor *name* (``local`` or ``ray``) with *workers* workers."""
-    if name not in EXECUTOR_NAMES:
-        raise UsageError(f"unknown executor {name!r}; choose one of: {', '.join(EXECUTOR_NAMES)}")
+    EXECUTORS.check(name)
     if workers < 1:
         raise UsageError(f"workers must be 1 or more, got {workers}")
     if ray_address and name != "ray":
         raise UsageError("--ray-address needs --executor ray")
+    options: dict[str, Any] = {"workers": workers}
     if name == "ray":
-        return RayExecutor(workers, address=ray_address or None, temp_dir=temp_dir)
-    if workers == 1:
-        return SerialExecutor()
-    return LocalProcessExecutor(workers, start_method=start_method)
+        options |= {"address": ray_address or None, "temp_dir": temp_dir}
+    else:
+        options["start_method"] = start_method
+    return EXECUTORS.create(EXECUTORS.config(name, **options))
 
 
 def default_workers() -> int:

@@ -7,15 +7,17 @@ A label is what the interpreter called an object, in the thesis notation
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Protocol
+from pathlib import Path
+from typing import Any, Protocol
 
 import cv2
 import numpy as np
 
 from leracs.perception.camera import Frame
 from leracs.perception.errors import SegmenterError
+from leracs.registry import BackendConfig, Registry, UnknownNameError
 from leracs.scene.entities import Entity, EntityNameError
 
 
@@ -93,27 +95,46 @@ def overlay(rgb: np.ndarray, segments: Sequence[Segment], alpha: float = 0.5) ->
     return out
 
 
-SegmenterFactory = Callable[..., Segmenter]
+class MarkerSegmenterConfig(BackendConfig):
+    """The marker segmenter takes no options (it reads the scene description)."""
 
 
-def _marker_factory(**options: object) -> Segmenter:
+class TransformersSegmenterConfig(BackendConfig):
+    """Models: a local directory or a cached Hugging Face name; a field left out takes the
+    segmenter's default, ``segmenter_model=None`` (or ``"none"``) keeps boxes as masks."""
+
+    detector_model: str | Path | None = None
+    segmenter_model: str | Path | None = None
+    box_threshold: float | None = None
+    device: str | None = None
+    cache_dir: Path | None = None
+
+
+def _marker_factory(config: MarkerSegmenterConfig) -> Segmenter:
     from leracs.perception.marker_segmenter import MarkerSegmenter
 
-    return MarkerSegmenter(**options)  # type: ignore[arg-type]
+    return MarkerSegmenter()
 
 
-def _transformers_factory(**options: object) -> Segmenter:
+def _transformers_factory(config: TransformersSegmenterConfig) -> Segmenter:
     from leracs.perception.transformers_segmenter import TransformersSegmenter
 
-    return TransformersSegmenter(**options)  # type: ignore[arg-type]
+    options: dict[str, Any] = {name: getattr(config, name) for name in config.model_fields_set}
+    if options.get("segmenter_model") == "none":
+        options["segmenter_model"] = None
+    return TransformersSegmenter(**options)
 
 
 #: Segmenter backends by name: ``marker`` (default, no weights) and ``transformers``.
-SEGMENTERS: dict[str, SegmenterFactory] = {"marker": _marker_factory, "transformers": _transformers_factory}
+SEGMENTERS: Registry[Segmenter] = Registry("segmenter")
+SEGMENTERS.register("marker", _marker_factory, config=MarkerSegmenterConfig)
+SEGMENTERS.register("transformers", _transformers_factory, config=TransformersSegmenterConfig)
 
 
-def make_segmenter(name: str = "marker", **options: object) -> Segmenter:
-    """The segmenter *name* built with *options*; an unknown name is a SegmenterError."""
-    if name not in SEGMENTERS:
-        raise SegmenterError(f"unknown segmenter {name!r}; choose one of: {', '.join(SEGMENTERS)}")
-    return SEGMENTERS[name](**options)
+def make_segmenter(name: str = "marker", **options: Any) -> Segmenter:
+    """The segmenter *name* built with *options* (validated by its config); an unknown name
+    is a SegmenterError that lists the names."""
+    try:
+        return SEGMENTERS.create(SEGMENTERS.config(name, **options))
+    except UnknownNameError as exc:
+        raise SegmenterError(str(exc)) from None

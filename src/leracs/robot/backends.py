@@ -1,58 +1,53 @@
-"""Robot backends by name: ``--robot mujoco`` (the default) or ``--robot franky``."""
+"""Robot backends by name: ``--robot mujoco`` (the default) or ``--robot franky``.
+
+Each backend takes its own config: :class:`MujocoRobotConfig` (the simulated world) or
+:class:`FrankyRobotConfig` (the real arm's address and camera mount).
+"""
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from leracs.errors import UsageError
+from leracs.registry import BackendConfig, Registry
 from leracs.robot.base import Robot
 
-if TYPE_CHECKING:
-    from leracs.sim.world import World
+
+class MujocoRobotConfig(BackendConfig):
+    """The simulated arm: the :class:`~leracs.sim.world.World` it moves in."""
+
+    world: Any = None
 
 
-@dataclass
-class RobotOptions:
-    """What a backend may need: the simulated world, or the real arm's address."""
+class FrankyRobotConfig(BackendConfig):
+    """A real Franka arm: FCI address, real-time scheduling, command timeout (s), camera mount file."""
 
-    world: World | None = None
     address: str | None = None
     realtime: bool = False
     timeout_s: float = 20.0
     camera_mount: Path | None = None
-    extra: dict[str, Any] = field(default_factory=dict)
 
 
-def _mujoco(options: RobotOptions) -> Robot:
+def _mujoco(config: MujocoRobotConfig) -> Robot:
     from leracs.robot.mujoco_robot import MujocoRobot
 
-    if options.world is None:
+    if config.world is None:
         raise UsageError("--robot mujoco needs a simulated world (give --setting and --seed)")
-    return MujocoRobot(options.world)
+    return MujocoRobot(config.world)
 
 
-def _franky(options: RobotOptions) -> Robot:
+def _franky(config: FrankyRobotConfig) -> Robot:
     from leracs.robot.franky_robot import FrankyConfig, FrankyRobot
     from leracs.robot.mount import CameraMount
 
-    if not options.address:
+    if not config.address:
         raise UsageError("--robot franky needs --robot-address HOST (the arm's FCI address)")
-    mount = CameraMount.load(options.camera_mount) if options.camera_mount is not None else None
-    config = FrankyConfig(options.address, realtime=options.realtime, timeout_s=options.timeout_s)
-    return FrankyRobot(config, mount=mount)
+    mount = CameraMount.load(config.camera_mount) if config.camera_mount is not None else None
+    return FrankyRobot(FrankyConfig(config.address, realtime=config.realtime, timeout_s=config.timeout_s), mount=mount)
 
 
-ROBOTS: dict[str, Callable[[RobotOptions], Robot]] = {"mujoco": _mujoco, "franky": _franky}
-
-
-def robot_names() -> list[str]:
-    return list(ROBOTS)
-
-
-def make_robot(name: str, options: RobotOptions) -> Robot:
-    if name not in ROBOTS:
-        raise UsageError(f"unknown robot {name!r}; choose one of: {', '.join(ROBOTS)}")
-    return ROBOTS[name](options)
+#: The registered arms (without cameras; :mod:`leracs.session.rig` adds those).
+ROBOTS: Registry[Robot] = Registry("robot")
+ROBOTS.register("mujoco", _mujoco, config=MujocoRobotConfig)
+ROBOTS.register("franky", _franky, config=FrankyRobotConfig)

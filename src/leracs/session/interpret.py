@@ -18,25 +18,10 @@ import numpy as np
 from leracs.errors import UsageError
 from leracs.perception.camera import Frame
 from leracs.perception.markers import MarkerDetector, annotate, no_markers_message
+from leracs.registry import NoConfig, Registry
 from leracs.scene.environment import Environment
 from leracs.session.components import Interpreter, Observation
 from leracs.session.rig import Rig
-
-
-class InterpreterRegistry:
-    def __init__(self) -> None:
-        self._factories: dict[str, Callable[[], Interpreter]] = {}
-
-    def register(self, name: str, factory: Callable[[], Interpreter]) -> None:
-        self._factories[name] = factory
-
-    def names(self) -> list[str]:
-        return list(self._factories)
-
-    def create(self, name: str) -> Interpreter:
-        if name not in self._factories:
-            raise UsageError(f"unknown interpreter {name!r}; choose one of: {', '.join(self._factories)}")
-        return self._factories[name]()
 
 
 class GroundTruthInterpreter:
@@ -64,14 +49,18 @@ class GroundTruthInterpreter:
         return detection_overlay(frame, environment)
 
 
-def _perception() -> Interpreter:
+def _perception(config: NoConfig) -> Interpreter:
     from leracs.session.perception_interpreter import PerceptionInterpreter
 
     return PerceptionInterpreter()
 
 
-def _llm(backend: str) -> Callable[[], Interpreter]:
-    def make() -> Interpreter:
+def _ground_truth(config: NoConfig) -> Interpreter:
+    return GroundTruthInterpreter()
+
+
+def _llm(backend: str) -> Callable[[NoConfig], Interpreter]:
+    def make(config: NoConfig) -> Interpreter:
         from leracs.session.llm_interpreter import LLMInterpreter
 
         return LLMInterpreter.named(backend)
@@ -80,8 +69,8 @@ def _llm(backend: str) -> Callable[[], Interpreter]:
 
 
 #: The registered interpreters; ``perception`` is the default.
-INTERPRETERS = InterpreterRegistry()
+INTERPRETERS: Registry[Interpreter] = Registry("interpreter")
 INTERPRETERS.register("perception", _perception)
-INTERPRETERS.register("ground_truth", GroundTruthInterpreter)
+INTERPRETERS.register("ground_truth", _ground_truth)
 INTERPRETERS.register("openai", _llm("openai"))
 INTERPRETERS.register("llamacpp", _llm("llamacpp"))

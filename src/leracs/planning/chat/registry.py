@@ -14,6 +14,7 @@ from pathlib import Path
 
 from leracs.errors import UsageError
 from leracs.planning.chat.base import ChatModel
+from leracs.registry import Registry
 
 
 @dataclass(frozen=True)
@@ -77,23 +78,22 @@ def _scripted(options: ChatOptions) -> ChatModel:
     return ScriptedChatModel.from_file(Path(path), **options.sizes())
 
 
-_FACTORIES: dict[str, ChatFactory] = {"openai": _openai, "llamacpp": _llamacpp, "scripted": _scripted}
+#: The registered chat models; they all take :class:`ChatOptions`.
+CHAT_MODELS: Registry[ChatModel] = Registry("chat model")
+CHAT_MODELS.register("openai", _openai, config=ChatOptions)
+CHAT_MODELS.register("llamacpp", _llamacpp, config=ChatOptions)
+CHAT_MODELS.register("scripted", _scripted, config=ChatOptions)
 
 
 def register_chat_model(name: str, factory: ChatFactory) -> None:
     """Add a backend under *name* (a name is registered once)."""
-    if name in _FACTORIES:
-        raise UsageError(f"chat model {name!r} is registered twice")
-    _FACTORIES[name] = factory
+    CHAT_MODELS.register(name, factory, config=ChatOptions)
 
 
 def chat_model_names() -> list[str]:
-    return list(_FACTORIES)
+    return CHAT_MODELS.names()
 
 
 def make_chat_model(name: str, options: ChatOptions | None = None) -> ChatModel:
     """The chat model registered as *name*, made with *options*."""
-    factory = _FACTORIES.get(name)
-    if factory is None:
-        raise UsageError(f"unknown chat model {name!r}; choose one of: {', '.join(_FACTORIES)}")
-    return factory(options or ChatOptions())
+    return CHAT_MODELS.create(name, options or ChatOptions())
