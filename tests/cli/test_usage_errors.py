@@ -21,7 +21,15 @@ COMMANDS = ["chat", "serve", "demo", "snapshot", "detect", "label", "plan", "exe
 def leracs(*args: str) -> subprocess.CompletedProcess[str]:
     assert SCRIPT.exists(), f"the leracs script is not installed next to {sys.executable}; run scripts/setup.sh"
     env = {**os.environ, "PYTHONPATH": f"{SRC}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
-    return subprocess.run([str(SCRIPT), *args], capture_output=True, text=True, env=env, timeout=120, check=False)
+    return subprocess.run(
+        [str(SCRIPT), *args],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=300,
+        check=False,
+        stdin=subprocess.DEVNULL,
+    )
 
 
 def assert_one_line_usage_error(result: subprocess.CompletedProcess[str], *expected: str) -> None:

@@ -11,7 +11,7 @@ import pytest
 
 from leracs.perception.camera import Frame
 from leracs.session.perception_interpreter import PerceptionInterpreter, ViewingRig
-from leracs.session.rig import RigConfig
+from leracs.session.rig import RigConfig, SimRigConfig
 from leracs.session.sim_rig import SimRig
 from leracs.sim import World
 
@@ -80,7 +80,7 @@ def test_the_demo_reaches_the_goal_and_sees_what_it_predicted(tmp_path: Path, se
     from leracs.session.service import ServiceConfig, SessionService
     from leracs.ui.terminal import TerminalChat
 
-    service = SessionService(ServiceConfig(root=tmp_path, seed=seed, camera=camera, threaded=False))
+    service = SessionService(ServiceConfig(root=tmp_path, rig=SimRigConfig(seed=seed, camera=camera), threaded=False))
     try:
         script = io.StringIO("\nSort the blocks in the cases by color\n\n")
         result = TerminalChat(service, input_stream=script, output=io.StringIO(), echo=True).run()

@@ -10,7 +10,7 @@ pytest.importorskip("franky", reason="franky-control is not installed (pip insta
 from leracs.errors import LeracsError, UsageError
 from leracs.perception.camera import Frame
 from leracs.session import franky_rig
-from leracs.session.rig import RIGS, RigConfig
+from leracs.session.rig import RIGS, FrankyRigConfig
 from tests.robot.franky_server import start_server
 
 
@@ -35,14 +35,14 @@ class StillCamera:
 
 def test_franky_rig_needs_an_address() -> None:
     with pytest.raises(UsageError, match="--robot-address"):
-        RIGS.create("franky", RigConfig(camera="0"))
+        RIGS.create("franky", FrankyRigConfig(camera="0"))
 
 
 def test_franky_rig_takes_snapshots_at_the_low_camera_state(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(franky_rig, "OpenCVCamera", StillCamera)
     server = start_server()
     try:
-        rig = RIGS.create("franky", RigConfig(camera="0", address=server.address))
+        rig = RIGS.create("franky", FrankyRigConfig(camera="0", address=server.address))
         frame = rig.frame()
         tcp = rig.robot.tcp_pose().position_m
         assert np.linalg.norm(tcp - np.array(franky_rig.MotionConfig().low_camera)) < 0.01
@@ -61,6 +61,6 @@ def test_no_camera_is_one_clear_error() -> None:
     server = start_server()
     try:
         with pytest.raises(LeracsError, match="cannot open camera index 3"):
-            RIGS.create("franky", RigConfig(camera="3", address=server.address))
+            RIGS.create("franky", FrankyRigConfig(camera="3", address=server.address))
     finally:
         server.stop()

@@ -11,6 +11,7 @@ itself, so the exception classes are looked up on the Typer that is installed
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 from types import ModuleType
 
 import typer
@@ -37,11 +38,17 @@ def _options(
         count=True,
         help="log connects, timings, retries and choices to stderr (-vv: debug; or LERACS_LOG=debug)",
     ),
+    config: Path | None = typer.Option(
+        None, "--config", help="deployment file (robot, camera, planner, model); default $LERACS_CONFIG, ./leracs.toml"
+    ),
 ) -> None:
     """Instruct a robot arm in plain language: perceive, plan, check, execute.
 
     LERACS_LOG=debug|info|warning|error sets the log level as well."""
+    from leracs.cli.common import set_config_file
+
     logs.configure(verbose)
+    set_config_file(config)
 
 
 def _register() -> None:

@@ -2,13 +2,20 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+from typing import TYPE_CHECKING
+
 from leracs.errors import UsageError
+from leracs.registry import UnknownNameError
 from leracs.scene.settings import setting_names
+
+if TYPE_CHECKING:
+    from leracs.session.deployment import Deployment
 
 
 def parse_setting(name: str) -> str:
     if name not in setting_names():
-        raise UsageError(f"unknown setting {name!r}; choose one of: {', '.join(setting_names())}")
+        raise UnknownNameError("setting", name, setting_names())
     return name
 
 
@@ -35,6 +42,22 @@ def parse_seeds(text: str) -> list[int]:
 
 
 def parse_choice(kind: str, value: str, allowed: list[str] | tuple[str, ...]) -> str:
+    """*value* if it is one of *allowed* (for choices that are not registered backends)."""
     if value not in allowed:
-        raise UsageError(f"unknown {kind} {value!r}; choose one of: {', '.join(allowed)}")
+        raise UnknownNameError(kind, value, list(allowed))
     return value
+
+
+#: The ``--config FILE`` given before the sub-command (None: $LERACS_CONFIG or ./leracs.toml).
+_CONFIG_FILE: list[Path | None] = [None]
+
+
+def set_config_file(path: Path | None) -> None:
+    _CONFIG_FILE[0] = path
+
+
+def load_deployment() -> Deployment:
+    """The deployment file the command line names (see :mod:`leracs.session.deployment`)."""
+    from leracs.session.deployment import load_deployment as load
+
+    return load(_CONFIG_FILE[0])

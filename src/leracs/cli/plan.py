@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 
 import typer
 
-from leracs.cli.common import parse_seed, parse_setting
+from leracs.cli.common import load_deployment, parse_seed, parse_setting
 from leracs.errors import LeracsError, UsageError
 
 if TYPE_CHECKING:
@@ -29,41 +29,42 @@ def plan(
     ),
     setting: str = typer.Option("complex", help="simple, complex or fuse_rack"),
     seed: str = typer.Option("0", help="layout seed (a non-negative integer)"),
-    planner: str = typer.Option("symbolic", help="symbolic, openai or llamacpp"),
+    planner: str | None = typer.Option(None, help="symbolic (default), openai or llamacpp"),
     base_url: str | None = typer.Option(None, help="OpenAI-compatible server URL (default: OPENAI_BASE_URL)"),
     model: str | None = typer.Option(None, help="model name, or GGUF file for llamacpp (default: LERACS_MODEL)"),
     out: Path | None = typer.Option(None, help="plan file to write (default: out/plan/<n>.json)"),
-    timeout: float = typer.Option(120.0, help="seconds to wait for each model reply"),
-    retries: int = typer.Option(2, help="retries after a timeout or server error"),
+    timeout: float | None = typer.Option(None, help="seconds to wait for each model reply (default 120)"),
+    retries: int | None = typer.Option(None, help="retries after a timeout or server error (default 2)"),
     repairs: int = typer.Option(2, help="automatic repair rounds after a plan fails the check"),
     context_tokens: int | None = typer.Option(None, help="the model's context window in tokens"),
 ) -> None:
     """Plan an instruction on a seeded setting, check the plan and save it as JSON."""
-    from leracs.planning.chat.registry import ChatOptions
     from leracs.planning.check import check_plan
     from leracs.planning.decomposer import asks_user
-    from leracs.planning.registry import PlannerOptions, make_planner, planner_names
+    from leracs.planning.registry import PLANNERS
     from leracs.robot.primitives import REGISTRY
 
+    deployment = load_deployment()
     name = parse_setting(setting)
     seed_value = parse_seed(seed)
-    if planner not in planner_names():
-        raise UsageError(f"unknown planner {planner!r}; choose one of: {', '.join(planner_names())}")
+    planner = PLANNERS.check(deployment.planner if planner is None else planner)
     if not instruction.strip():
         raise UsageError("the instruction is empty; say what the robot should do")
-    if repairs < 0 or retries < 0:
+    if repairs < 0 or (retries is not None and retries < 0):
         raise UsageError("--repairs and --retries must be 0 or more")
     if out is not None and out.is_dir():
         raise UsageError(f"--out {out} is a folder; give a file name such as {out / 'plan.json'}")
     if context_tokens is not None and context_tokens < 1024:
         raise UsageError(f"--context-tokens must be at least 1024, got {context_tokens}")
-    options = PlannerOptions(
-        chat=ChatOptions(
-            model=model, base_url=base_url, timeout_s=timeout, max_retries=retries, context_tokens=context_tokens
-        ),
+    options = deployment.planner_options(
         max_repairs=repairs,
+        model=model,
+        base_url=base_url,
+        timeout_s=timeout,
+        max_retries=retries,
+        context_tokens=context_tokens,
     )
-    maker = make_planner(planner, options)
+    maker = PLANNERS.create(planner, options)
     environment, markers = _scene(name, seed_value)
     typer.echo(f"planner: {planner} ({maker.name})")
     ids = ", ".join(sorted(markers, key=lambda m: (len(m), m)))

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import typer
 
-from leracs.cli.common import parse_choice, parse_seed, parse_setting
+from leracs.cli.common import load_deployment, parse_seed, parse_setting
 from leracs.errors import UsageError
 
 DEMO_INSTRUCTION = "Sort the blocks in the cases by color"
@@ -26,49 +26,56 @@ DEMO_INSTRUCTION = "Sort the blocks in the cases by color"
 def _service(
     out: Path,
     *,
-    setting: str,
-    seed: str,
-    camera: str,
-    robot: str,
-    planner: str,
-    interpreter: str,
     threaded: bool,
-    robot_address: str = "",
+    robot: str | None = None,
+    planner: str | None = None,
+    interpreter: str | None = None,
+    setting: str | None = None,
+    seed: str | None = None,
+    camera: str | None = None,
+    robot_address: str | None = None,
     camera_mount: Path | None = None,
-    realtime: bool = False,
+    realtime: bool | None = None,
 ) -> object:
-    from leracs.session.interpret import INTERPRETERS
-    from leracs.session.rig import RIGS
-    from leracs.session.service import ServiceConfig, SessionService, planner_names
+    """The service of the deployment file (``leracs.toml``) with the given flags overriding it."""
+    from leracs.session.service import ServiceConfig, SessionService
 
-    config = ServiceConfig(
-        root=out,
-        robot=parse_choice("robot", robot, RIGS.names()),
-        setting=parse_setting(setting),
-        seed=parse_seed(seed),
+    deployment = load_deployment()
+    name = deployment.robot if robot is None else robot
+    rig = deployment.rig_config(
+        name,
+        setting=None if setting is None else parse_setting(setting),
+        seed=None if seed is None else parse_seed(seed),
         camera=camera,
-        planner=parse_choice("planner", planner, planner_names()),
-        interpreter=parse_choice("interpreter", interpreter, INTERPRETERS.names()),
-        threaded=threaded,
-        robot_address=robot_address or None,
+        address=robot_address or None,
         camera_mount=str(camera_mount) if camera_mount else None,
         realtime=realtime,
     )
-    if camera not in ("wrist", "top", "front") and robot == "mujoco":
-        raise UsageError(f"unknown camera {camera!r}; choose one of: wrist, top, front")
+    config = ServiceConfig(
+        root=out,
+        rig=rig,
+        planner=deployment.planner if planner is None else planner,
+        interpreter=deployment.interpreter if interpreter is None else interpreter,
+        threaded=threaded,
+        planner_options=deployment.planner_options(),
+    ).validate()
     return SessionService(config)
 
 
 def chat(
-    setting: str = typer.Option("complex", help="simple, complex or fuse_rack"),
-    seed: str = typer.Option("0", help="layout seed (a non-negative integer)"),
-    camera: str = typer.Option("wrist", help="wrist, top or front"),
-    robot: str = typer.Option("mujoco", help="registered robot (rig): mujoco (simulated) or franky (real arm)"),
-    robot_address: str = typer.Option("", help="FCI address of the real arm (--robot franky)"),
+    setting: str | None = typer.Option(None, help="simple, complex (default) or fuse_rack"),
+    seed: str | None = typer.Option(None, help="layout seed (a non-negative integer; default 0)"),
+    camera: str | None = typer.Option(None, help="wrist (default), top or front; the index for franky"),
+    robot: str | None = typer.Option(
+        None, help="registered robot (rig): mujoco (simulated, default) or franky (real arm)"
+    ),
+    robot_address: str | None = typer.Option(None, help="FCI address of the real arm (--robot franky)"),
     camera_mount: Path | None = typer.Option(None, help="camera_mount.json from leracs calibrate (--robot franky)"),
-    realtime: bool = typer.Option(False, help="enforce real-time scheduling on a real-time kernel (--robot franky)"),
-    planner: str = typer.Option("symbolic", help="registered planner: symbolic, openai, llamacpp"),
-    interpreter: str = typer.Option("perception", help="perception (offline) or ground_truth"),
+    realtime: bool | None = typer.Option(
+        None, help="enforce real-time scheduling on a real-time kernel (--robot franky)"
+    ),
+    planner: str | None = typer.Option(None, help="registered planner: symbolic (default), openai, llamacpp"),
+    interpreter: str | None = typer.Option(None, help="perception (offline, default) or ground_truth"),
     out: Path = typer.Option(Path("out"), help="folder of the session database, images and plans"),
     resume: str = typer.Option("", help="id of a stored session to continue"),
     json_plan: bool = typer.Option(False, "--json", help="print plans as the thesis's JSON"),
@@ -103,15 +110,19 @@ def serve(
     host: str = typer.Option("127.0.0.1", help="address to bind; not loopback needs a token"),
     port: int = typer.Option(8000, min=0, max=65535),
     token: str = typer.Option("", envvar="LERACS_TOKEN", help="token every request must carry (or LERACS_TOKEN)"),
-    setting: str = typer.Option("complex", help="simple, complex or fuse_rack"),
-    seed: str = typer.Option("0", help="layout seed (a non-negative integer)"),
-    camera: str = typer.Option("wrist", help="wrist, top or front"),
-    robot: str = typer.Option("mujoco", help="registered robot (rig): mujoco (simulated) or franky (real arm)"),
-    robot_address: str = typer.Option("", help="FCI address of the real arm (--robot franky)"),
+    setting: str | None = typer.Option(None, help="simple, complex (default) or fuse_rack"),
+    seed: str | None = typer.Option(None, help="layout seed (a non-negative integer; default 0)"),
+    camera: str | None = typer.Option(None, help="wrist (default), top or front; the index for franky"),
+    robot: str | None = typer.Option(
+        None, help="registered robot (rig): mujoco (simulated, default) or franky (real arm)"
+    ),
+    robot_address: str | None = typer.Option(None, help="FCI address of the real arm (--robot franky)"),
     camera_mount: Path | None = typer.Option(None, help="camera_mount.json from leracs calibrate (--robot franky)"),
-    realtime: bool = typer.Option(False, help="enforce real-time scheduling on a real-time kernel (--robot franky)"),
-    planner: str = typer.Option("symbolic", help="default planner of new sessions"),
-    interpreter: str = typer.Option("perception", help="perception (offline) or ground_truth"),
+    realtime: bool | None = typer.Option(
+        None, help="enforce real-time scheduling on a real-time kernel (--robot franky)"
+    ),
+    planner: str | None = typer.Option(None, help="default planner of new sessions (default symbolic)"),
+    interpreter: str | None = typer.Option(None, help="perception (offline, default) or ground_truth"),
     out: Path = typer.Option(Path("out"), help="folder of the session database, images and plans"),
 ) -> None:
     """Serve the web app (FastAPI + WebSocket): open http://HOST:PORT/ in a browser."""
@@ -148,8 +159,8 @@ def serve(
 def demo(
     out: Path = typer.Option(Path("out/demo"), help="folder for everything the demo writes"),
     seed: str = typer.Option("0", help="layout seed of the complex setting"),
-    planner: str = typer.Option("symbolic", help="registered planner"),
-    interpreter: str = typer.Option("perception", help="perception (offline) or ground_truth"),
+    planner: str | None = typer.Option(None, help="registered planner (default symbolic)"),
+    interpreter: str | None = typer.Option(None, help="perception (offline, default) or ground_truth"),
 ) -> None:
     """The main job: a scripted conversation on the simulated complex setting, executed."""
     from leracs.session.service import SessionService

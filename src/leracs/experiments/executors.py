@@ -30,7 +30,7 @@ from types import TracebackType
 from typing import Any, Generic, Protocol, Self, TypeVar
 
 from leracs.errors import LeracsError, UsageError
-from leracs.registry import BackendConfig, Registry
+from leracs.registry import BackendConfig, Registry, UnknownNameError
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -125,7 +125,7 @@ class LocalProcessExecutor(_Closing):
         if workers < 1:
             raise UsageError(f"workers must be 1 or more, got {workers}")
         if start_method not in START_METHODS:
-            raise UsageError(f"unknown start method {start_method!r}; choose one of: {', '.join(START_METHODS)}")
+            raise UnknownNameError("start method", start_method, list(START_METHODS))
         self.workers = workers
         self.start_method = start_method
         self._pool: futures.ProcessPoolExecutor | None = None

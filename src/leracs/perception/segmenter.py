@@ -119,7 +119,7 @@ def _marker_factory(config: MarkerSegmenterConfig) -> Segmenter:
 def _transformers_factory(config: TransformersSegmenterConfig) -> Segmenter:
     from leracs.perception.transformers_segmenter import TransformersSegmenter
 
-    options: dict[str, Any] = {name: getattr(config, name) for name in config.model_fields_set}
+    options: dict[str, Any] = dict(config.model_dump(include=config.model_fields_set))
     if options.get("segmenter_model") == "none":
         options["segmenter_model"] = None
     return TransformersSegmenter(**options)

@@ -18,6 +18,7 @@ import numpy as np
 
 from leracs.perception.camera import Frame
 from leracs.planning.plan import TaskPlan
+from leracs.planning.registry import Planner
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
 from leracs.session.events import CheckSummary
@@ -51,12 +52,6 @@ class Interpreter(Protocol):
     def detect(self, frame: Frame, environment: Environment) -> np.ndarray:
         """An overlay (H, W, 3) uint8 with a box, label and mask per object of *environment*."""
         ...
-
-
-class Planner(Protocol):
-    """The planning registry's protocol: instruction + environment + markers -> TaskPlan."""
-
-    def plan(self, instruction: str, environment: Environment, markers: MarkerMap | None) -> TaskPlan: ...
 
 
 @dataclass

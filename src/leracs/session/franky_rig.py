@@ -8,20 +8,25 @@ ground truth on a real table: the user checks the environment.
 
 from __future__ import annotations
 
+import logging
 from pathlib import Path
 
 import numpy as np
 
 from leracs.errors import UsageError
+from leracs.logs import timed
 from leracs.perception.camera import Frame
 from leracs.perception.opencv_camera import OpenCVCamera
+from leracs.registry import UnknownNameError
 from leracs.robot.base import Pose
 from leracs.robot.context import MotionConfig
 from leracs.robot.franky_robot import FrankyConfig, FrankyRobot
 from leracs.robot.markers import MarkerMap, MarkerSource
 from leracs.robot.mount import CameraMount
 from leracs.scene.environment import Environment
-from leracs.session.rig import RigConfig
+from leracs.session.rig import FrankyRigConfig
+
+log = logging.getLogger(__name__)
 
 #: Camera device indices the rig offers to switch between (the thesis's "change camera index").
 CAMERA_INDICES = ("0", "1", "2", "3")
@@ -32,13 +37,14 @@ class FrankyRig:
 
     name = "franky"
 
-    def __init__(self, config: RigConfig) -> None:
+    def __init__(self, config: FrankyRigConfig) -> None:
         if not config.address:
             raise UsageError("--robot franky needs --robot-address HOST (the arm's FCI address)")
         self.config = config
         self.motion = MotionConfig()
         mount = CameraMount.load(Path(config.camera_mount)) if config.camera_mount else CameraMount.default()
-        self.robot = FrankyRobot(FrankyConfig(config.address, realtime=config.realtime), mount=mount)
+        with timed(log, f"franky rig: connected to the arm at {config.address}"):
+            self.robot = FrankyRobot(FrankyConfig(config.address, realtime=config.realtime), mount=mount)
         self._camera = ""
         self._device: OpenCVCamera | None = None
         self.set_camera(config.camera if config.camera in CAMERA_INDICES else "0")
@@ -53,7 +59,7 @@ class FrankyRig:
 
     def set_camera(self, name: str) -> None:
         if name not in CAMERA_INDICES:
-            raise UsageError(f"unknown camera index {name!r}; choose one of: {', '.join(CAMERA_INDICES)}")
+            raise UnknownNameError("camera index", name, list(CAMERA_INDICES))
         if self._device is not None:
             self._device.close()
         self._device = OpenCVCamera(int(name))

@@ -2,7 +2,8 @@
 
 A :class:`Rig` is the hardware side (simulated or real): an arm behind the Robot
 protocol, cameras that give perception Frames, and where the markers are. Rigs are
-chosen by name from :data:`RIGS`. :class:`RigHost` owns one rig for a process: it runs
+chosen by name from :data:`RIGS` (the generic registry), each with its own config
+(:class:`SimRigConfig`, :class:`FrankyRigConfig`). :class:`RigHost` owns one rig for a process: it runs
 every rig operation on one worker thread (renderers and arm drivers are not
 thread-safe) and holds the execution lock, so a second execution while one runs is
 refused at once with :class:`RobotBusyError`.
@@ -18,8 +19,9 @@ from typing import Protocol, TypeVar
 
 import numpy as np
 
-from leracs.errors import LeracsError, UsageError
+from leracs.errors import LeracsError
 from leracs.perception.camera import Frame
+from leracs.registry import Registry
 from leracs.robot.base import Robot
 from leracs.robot.markers import MarkerMap, MarkerSource
 from leracs.scene.environment import Environment
@@ -88,8 +90,10 @@ class Rig(Protocol):
 
 
 @dataclass(frozen=True)
-class RigConfig:
-    """What a rig factory gets: the simulated setting and seed, the camera, image size (px)."""
+class SimRigConfig:
+    """The simulated rig (``--robot mujoco``): the thesis setting and layout seed, the
+    snapshot camera (wrist, top, front) and image size (px), where all_update() reads the
+    markers (``perception`` or ``ground_truth``)."""
 
     setting: str = "complex"
     seed: int = 0
@@ -97,49 +101,38 @@ class RigConfig:
     width: int = 640
     height: int = 480
     realtime: bool = False
-    markers: str = "perception"  # where all_update() reads markers: perception or ground_truth
-    address: str | None = None  # the real arm's FCI address (franky)
-    camera_mount: str | None = None  # camera_mount.json from leracs calibrate (franky)
+    markers: str = "perception"
+
+    def summary(self) -> dict[str, object]:
+        """What a stored session records about the rig."""
+        return {"setting": self.setting, "seed": self.seed}
 
 
-RigFactory = Callable[[RigConfig], Rig]
+@dataclass(frozen=True)
+class FrankyRigConfig:
+    """A real Franka arm (``--robot franky``): its FCI address, the wrist camera's OpenCV
+    index and image size (px), the camera mount file from ``leracs calibrate``."""
+
+    address: str | None = None
+    camera: str = "0"
+    width: int = 640
+    height: int = 480
+    realtime: bool = False
+    camera_mount: str | None = None
+
+    def summary(self) -> dict[str, object]:
+        return {"address": self.address}
 
 
-class RigRegistry:
-    """Rig factories by name."""
-
-    def __init__(self) -> None:
-        self._factories: dict[str, RigFactory] = {}
-
-    def register(self, name: str, factory: RigFactory) -> None:
-        self._factories[name] = factory
-
-    def names(self) -> list[str]:
-        return list(self._factories)
-
-    def create(self, name: str, config: RigConfig) -> Rig:
-        if name not in self._factories:
-            raise UsageError(f"unknown robot {name!r}; choose one of: {', '.join(self._factories)}")
-        return self._factories[name](config)
-
-
-def _mujoco_rig(config: RigConfig) -> Rig:
-    from leracs.session.sim_rig import SimRig
-
-    return SimRig.create(config)
-
-
-def _franky_rig(config: RigConfig) -> Rig:
-    from leracs.session.franky_rig import FrankyRig
-
-    return FrankyRig(config)
-
+#: The name older callers use for the simulated rig's config.
+RigConfig = SimRigConfig
+AnyRigConfig = SimRigConfig | FrankyRigConfig
 
 #: The registered rigs; ``mujoco`` (the simulated FR3 on a thesis setting) is the default,
 #: ``franky`` a real Franka arm with an OpenCV wrist camera.
-RIGS = RigRegistry()
-RIGS.register("mujoco", _mujoco_rig)
-RIGS.register("franky", _franky_rig)
+RIGS: Registry[Rig] = Registry("robot")
+RIGS.register("mujoco", "leracs.session.sim_rig:SimRig.create", config=SimRigConfig)
+RIGS.register("franky", "leracs.session.franky_rig:FrankyRig", config=FrankyRigConfig)
 
 
 class RigHost:

@@ -15,16 +15,18 @@ import secrets
 import threading
 import time
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from PIL import Image
 
-from leracs.errors import LeracsError, UsageError
+from leracs.errors import LeracsError
 from leracs.planning.check import check_plan
 from leracs.planning.plan import TaskPlan
+from leracs.planning.registry import PLANNERS, PlannerOptions, make_planner, planner_names
+from leracs.registry import UnknownNameError
 from leracs.robot.markers import MarkerMap
 from leracs.robot.primitives import REGISTRY
 from leracs.scene.environment import Environment
@@ -34,7 +36,7 @@ from leracs.session.components import CheckReport, Components, Interpreter, Plan
 from leracs.session.events import CheckSummary, Message, SessionSummary, StepEventModel
 from leracs.session.interpret import INTERPRETERS
 from leracs.session.machine import State
-from leracs.session.rig import RIGS, Rig, RigConfig, RigHost
+from leracs.session.rig import RIGS, AnyRigConfig, Rig, RigHost, SimRigConfig
 from leracs.session.store import Store, check_session_id
 
 DEFAULT_PLANNER = "symbolic"
@@ -44,61 +46,35 @@ DEFAULT_INTERPRETER = "perception"
 
 @dataclass(frozen=True)
 class ServiceConfig:
-    """Names and places a service is built from."""
+    """What a service is built from: where it stores sessions, the rig's own config (its
+    type names the robot: :class:`SimRigConfig` is ``mujoco``, :class:`FrankyRigConfig`
+    ``franky``) and the registered planner and interpreter names."""
 
     root: Path = Path("out")
-    robot: str = DEFAULT_ROBOT
-    setting: str = "complex"
-    seed: int = 0
-    camera: str = "wrist"
+    rig: AnyRigConfig = field(default_factory=SimRigConfig)
     planner: str = DEFAULT_PLANNER
     interpreter: str = DEFAULT_INTERPRETER
-    width: int = 640
-    height: int = 480
     threaded: bool = True
-    robot_address: str | None = None
-    camera_mount: str | None = None
-    realtime: bool = False
+    planner_options: PlannerOptions = field(default_factory=PlannerOptions)
 
-    def rig_config(self) -> RigConfig:
-        markers = "ground_truth" if self.interpreter == "ground_truth" else "perception"
-        return RigConfig(
-            setting=self.setting,
-            seed=self.seed,
-            camera=self.camera,
-            width=self.width,
-            height=self.height,
-            markers=markers,
-            address=self.robot_address,
-            camera_mount=self.camera_mount,
-            realtime=self.realtime,
-        )
+    @property
+    def robot(self) -> str:
+        """The registered rig name that takes :attr:`rig`."""
+        return RIGS.name_of(self.rig)
+
+    def rig_config(self) -> AnyRigConfig:
+        """:attr:`rig`, with the simulator's markers when the interpreter reads the ground truth."""
+        if isinstance(self.rig, SimRigConfig) and self.interpreter == "ground_truth":
+            return replace(self.rig, markers="ground_truth")
+        return self.rig
 
     def validate(self) -> ServiceConfig:
-        if self.setting not in setting_names():
-            raise UsageError(f"unknown setting {self.setting!r}; choose one of: {', '.join(setting_names())}")
-        if self.robot not in RIGS.names():
-            raise UsageError(f"unknown robot {self.robot!r}; choose one of: {', '.join(RIGS.names())}")
-        if self.interpreter not in INTERPRETERS.names():
-            raise UsageError(
-                f"unknown interpreter {self.interpreter!r}; choose one of: {', '.join(INTERPRETERS.names())}"
-            )
-        if self.planner not in planner_names():
-            raise UsageError(f"unknown planner {self.planner!r}; choose one of: {', '.join(planner_names())}")
+        """Every name registered (UnknownNameError lists the allowed ones)."""
+        if isinstance(self.rig, SimRigConfig) and self.rig.setting not in setting_names():
+            raise UnknownNameError("setting", self.rig.setting, setting_names())
+        INTERPRETERS.check(self.interpreter)
+        PLANNERS.check(self.planner)
         return self
-
-
-def planner_names() -> list[str]:
-    from leracs.planning.registry import PLANNERS
-
-    return list(PLANNERS.names())
-
-
-def make_planner(name: str) -> Planner:
-    from leracs.planning.registry import PLANNERS
-
-    planner: Planner = PLANNERS.create(name)
-    return planner
 
 
 class RegistryChecker:
@@ -139,11 +115,12 @@ class SessionService:
     ) -> None:
         self.config = config
         self.store = Store(config.root)
-        self._planner_factory = planner_factory or make_planner
+        self._own_planners = planner_factory is None
+        self._planner_factory = planner_factory or (lambda name: make_planner(name, config.planner_options))
         if planner_factory is None:
             config.validate()
         self.host = RigHost(
-            rig if rig is not None else RIGS.create(config.robot, config.rig_config()), threaded=config.threaded
+            rig if rig is not None else RIGS.create(config.rig_config()), threaded=config.threaded
         )
         self.interpreter = interpreter if interpreter is not None else INTERPRETERS.create(config.interpreter)
         self.checker = RegistryChecker()
@@ -194,8 +171,7 @@ class SessionService:
         settings = {
             "planner": name,
             "robot": self.config.robot,
-            "setting": self.config.setting,
-            "seed": self.config.seed,
+            **self.config.rig.summary(),
             "camera": self.rig.camera,
             "interpreter": self.config.interpreter,
         }
@@ -278,13 +254,17 @@ class SessionService:
 
     def options(self) -> dict[str, Any]:
         return {
-            "planners": planner_names() if self._planner_factory is make_planner else [self.config.planner],
+            "planners": planner_names() if self._own_planners else [self.config.planner],
             "robots": RIGS.names(),
             "interpreters": INTERPRETERS.names(),
             "settings": setting_names(),
             "cameras": list(self.rig.cameras),
             "camera": self.rig.camera,
-            "config": {k: str(v) for k, v in asdict(self.config).items()},
+            "config": {
+                k: str(v)
+                for k, v in (asdict(self.config) | asdict(self.config.rig)).items()
+                if k not in ("rig", "planner_options")
+            },
             "rig": self.rig.describe(),
             "executing": self.host.executing_session,
         }

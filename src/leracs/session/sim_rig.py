@@ -11,16 +11,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from leracs.errors import UsageError
 from leracs.perception.camera import Frame
 from leracs.perception.sim_camera import SimCamera
+from leracs.registry import UnknownNameError
 from leracs.robot.base import Pose
 from leracs.robot.context import MotionConfig
 from leracs.robot.markers import GroundTruthMarkers, MarkerMap, MarkerSource
 from leracs.robot.mujoco_robot import MujocoRobot
 from leracs.scene.environment import Environment
 from leracs.scene.settings import make_layout
-from leracs.session.rig import RigConfig
+from leracs.session.rig import SimRigConfig
 from leracs.sim import World
 
 #: How close (m) the TCP must be to the low camera state to take a wrist snapshot without moving.
@@ -33,10 +33,10 @@ class SimRig:
 
     name = "mujoco"
 
-    def __init__(self, world: World, config: RigConfig, *, markers: str | None = None) -> None:
+    def __init__(self, world: World, config: SimRigConfig, *, markers: str | None = None) -> None:
         markers = config.markers if markers is None else markers
         if markers not in MARKER_SOURCES:
-            raise UsageError(f"unknown marker source {markers!r}; choose one of: {', '.join(MARKER_SOURCES)}")
+            raise UnknownNameError("marker source", markers, list(MARKER_SOURCES))
         self.world = world
         self.config = config
         self.markers = markers
@@ -46,7 +46,7 @@ class SimRig:
         self.set_camera(config.camera)
 
     @classmethod
-    def create(cls, config: RigConfig, *, markers: str | None = None) -> SimRig:
+    def create(cls, config: SimRigConfig, *, markers: str | None = None) -> SimRig:
         return cls(World.from_layout(make_layout(config.setting, config.seed)), config, markers=markers)
 
     @property
@@ -59,7 +59,7 @@ class SimRig:
 
     def set_camera(self, name: str) -> None:
         if name not in self.cameras:
-            raise UsageError(f"unknown camera {name!r}; choose one of: {', '.join(self.cameras)}")
+            raise UnknownNameError("camera", name, list(self.cameras))
         self._camera = name
 
     def camera_view(self, name: str | None = None) -> SimCamera:

@@ -50,7 +50,7 @@ from leracs.experiments.scenarios import Scenario, scenarios
 from leracs.planning.chat.base import ChatModel
 from leracs.planning.chat.registry import ChatOptions, chat_model_names, make_chat_model
 from leracs.session.components import Interpreter, Planner
-from leracs.session.rig import Rig
+from leracs.session.rig import Rig, SimRigConfig
 from leracs.session.service import ServiceConfig, SessionService
 
 OFFLINE = "offline"
@@ -163,14 +163,9 @@ def service_factory(config: PersonaRunConfig, parts: SessionParts | None = None)
     def build(setting: str, seed: int, root: Path) -> SessionService:
         service_config = ServiceConfig(
             root=root,
-            robot=config.robot,
-            setting=setting,
-            seed=seed,
-            camera=config.camera,
+            rig=SimRigConfig(setting, seed, config.camera, config.width, config.height),
             planner=config.planner,
             interpreter=config.interpreter,
-            width=config.width,
-            height=config.height,
             threaded=False,
         )
         return SessionService(
