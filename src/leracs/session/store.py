@@ -20,7 +20,9 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
+
+from pydantic import BaseModel
 
 from leracs.errors import LeracsError, UsageError
 from leracs.session.events import (
@@ -344,28 +346,8 @@ class Store:
 
     def images(self, session_id: str, snapshot: int | None = None) -> list[ImageRef]:
         """Images of one snapshot (default: the latest one that has images)."""
-        with self._lock:
-            if snapshot is None:
-                found = self._db.execute(
-                    "SELECT MAX(snapshot) FROM images WHERE session_id = ?", (session_id,)
-                ).fetchone()[0]
-                if found is None:
-                    return []
-                snapshot = int(found)
-            rows = self._db.execute(
-                "SELECT * FROM images WHERE session_id = ? AND snapshot = ? ORDER BY id", (session_id, snapshot)
-            ).fetchall()
-        return [
-            ImageRef(
-                snapshot=r["snapshot"],
-                kind=r["kind"],
-                path=r["path"],
-                camera=r["camera"],
-                width=r["width"],
-                height=r["height"],
-            )
-            for r in rows
-        ]
+        rows = self._group_rows("images", "snapshot", session_id, snapshot)
+        return [_model(ImageRef, r) for r in rows]
 
     def add_environment(
         self, session_id: str, role: str, environment: dict[str, Any], markers: dict[str, Any] | None = None
@@ -484,31 +466,23 @@ class Store:
 
     def events(self, session_id: str, run: int | None = None) -> list[StepEventModel]:
         """Step events of one run (default: the latest run)."""
+        rows = self._group_rows("events", "run", session_id, run)
+        return [_model(StepEventModel, r, index="idx") for r in rows]
+
+    def _group_rows(self, table: str, group: str, session_id: str, value: int | None) -> list[sqlite3.Row]:
+        """The rows of *table* whose *group* column (snapshot, run) is *value*, default the latest, by id."""
         with self._lock:
-            if run is None:
-                found = self._db.execute("SELECT MAX(run) FROM events WHERE session_id = ?", (session_id,)).fetchone()[
-                    0
-                ]
+            if value is None:
+                found = self._db.execute(
+                    f"SELECT MAX({group}) FROM {table} WHERE session_id = ?", (session_id,)
+                ).fetchone()[0]
                 if found is None:
                     return []
-                run = int(found)
-            rows = self._db.execute(
-                "SELECT * FROM events WHERE session_id = ? AND run = ? ORDER BY id", (session_id, run)
+                value = int(found)
+            rows: list[sqlite3.Row] = self._db.execute(
+                f"SELECT * FROM {table} WHERE session_id = ? AND {group} = ? ORDER BY id", (session_id, value)
             ).fetchall()
-        return [
-            StepEventModel(
-                run=r["run"],
-                index=r["idx"],
-                total=r["total"],
-                call=r["call"],
-                status=r["status"],
-                duration_s=r["duration_s"],
-                reason=r["reason"],
-                message=r["message"],
-                at=r["at"],
-            )
-            for r in rows
-        ]
+        return rows
 
     def counts(self, session_id: str) -> dict[str, int]:
         """Rows per table for one session (for reports and tests)."""
@@ -549,6 +523,17 @@ def _session_row(row: sqlite3.Row) -> SessionRow:
         runs=row["runs"],
         turns=row["turns"],
     )
+
+
+ModelT = TypeVar("ModelT", bound=BaseModel)
+
+
+def _model(cls: type[ModelT], row: sqlite3.Row, **columns: str) -> ModelT:
+    """*cls* from the row's columns of the same names (*columns*: field = column where they
+    differ); a field without a column keeps its default."""
+    present = set(row.keys())
+    names = {name: columns.get(name, name) for name in cls.model_fields}
+    return cls.model_validate({name: row[column] for name, column in names.items() if column in present})
 
 
 def _write_atomic(path: Path, text: str) -> None:
