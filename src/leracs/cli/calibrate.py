@@ -16,10 +16,7 @@ from typing import Any
 import numpy as np
 import typer
 
-from leracs.cli.common import parse_choice
 from leracs.errors import UsageError
-
-ROBOTS = ("mujoco", "franky")
 
 
 def _parse_xy(text: str) -> tuple[float, float]:
@@ -75,7 +72,9 @@ def calibrate(
         size = f"{w * 1000:.0f} x {h * 1000:.0f} mm"
         typer.echo(f"wrote {print_board}: print at 300 dpi, 100% scale; the chessboard must measure {size}")
         return
-    parse_choice("robot", robot, list(ROBOTS))
+    from leracs.robot.backends import ROBOTS
+
+    ROBOTS.check(robot)
     x, y = _parse_xy(board_at)
     yaw_rad = math.radians(board_yaw)
     # The simulated board is a 4 mm plate; a printed one lies practically on the table.
@@ -94,6 +93,7 @@ def _progress(i: int, n: int, text: str) -> None:
 
 
 def _calibrate_simulated(plan: Any, yaw_rad: float, board: Any, out: Path) -> None:
+    from leracs.robot.backends import ROBOTS, MujocoRobotConfig
     from leracs.robot.calibration import (
         board_layout,
         calibrate_hand_eye,
@@ -101,14 +101,13 @@ def _calibrate_simulated(plan: Any, yaw_rad: float, board: Any, out: Path) -> No
         pose_matrix,
         transform_error,
     )
-    from leracs.robot.mujoco_robot import MujocoRobot
     from leracs.sim import World
 
     width, height = 640, 480
     x, y, _ = plan.board_centre_m
     world = World.from_layout(board_layout((x, y), yaw_rad))
     try:
-        arm = MujocoRobot(world)
+        arm = ROBOTS.create(MujocoRobotConfig(world=world))
         K = world.camera_intrinsics("wrist", width, height)
         typer.echo(f"simulated arm: {plan.count} views of the board at ({x:.2f}, {y:.2f}) m")
         collected = collect_views(
@@ -140,13 +139,13 @@ def _calibrate_real(
     out: Path,
 ) -> None:
     from leracs.perception.opencv_camera import OpenCVCamera
+    from leracs.robot.backends import ROBOTS, FrankyRobotConfig
     from leracs.robot.calibration import calibrate_hand_eye, collect_views, estimate_intrinsics, with_intrinsics
-    from leracs.robot.franky_robot import FrankyConfig, FrankyRobot
 
     known = _read_intrinsics(intrinsics_path) if intrinsics_path is not None else None
     device = OpenCVCamera(camera)
     try:
-        arm = FrankyRobot(FrankyConfig(address, realtime=realtime))
+        arm = ROBOTS.create(FrankyRobotConfig(address=address, realtime=realtime))
         first = device.frame()
         K = known.K if known is not None else first.K
         dist = known.dist if known is not None else None
