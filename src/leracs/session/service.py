@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import contextlib
 import io
+import logging
 import secrets
 import threading
 import time
@@ -38,6 +39,8 @@ from leracs.session.interpret import INTERPRETERS
 from leracs.session.machine import State
 from leracs.session.rig import RIGS, AnyRigConfig, Rig, RigHost, SimRigConfig
 from leracs.session.store import Store, check_session_id
+
+log = logging.getLogger(__name__)
 
 DEFAULT_PLANNER = "symbolic"
 DEFAULT_ROBOT = "mujoco"
@@ -124,6 +127,13 @@ class SessionService:
         )
         self.interpreter = interpreter if interpreter is not None else INTERPRETERS.create(config.interpreter)
         self.checker = RegistryChecker()
+        log.info(
+            "service in %s: %s; planner %s, interpreter %s",
+            config.root,
+            self.host.rig.describe(),
+            config.planner,
+            self.interpreter.name,
+        )
         self._planners: dict[str, Planner] = {}
         self._sessions: dict[str, ChatSession] = {}
         self._lock = threading.RLock()
