@@ -9,7 +9,7 @@ import pytest
 from leracs.errors import LeracsError
 from leracs.scene import jsonish
 from leracs.scene.entities import Entity, EntityNameError, State, StateKind
-from leracs.scene.environment import Environment, EnvironmentError, table_environment
+from leracs.scene.environment import Environment, EnvironmentFormatError, table_environment
 
 FIXTURES = Path(__file__).resolve().parent / "fixtures"
 TABLE = "on_something(<table>)"
@@ -145,7 +145,7 @@ def test_thesis_input_without_its_closing_brace_is_refused_as_truncated() -> Non
 
 def test_app6_1_2_example_names_entities_it_does_not_list() -> None:
     """The prompt example gives states to red_cube 1 and blue_cube 3 but lists red_cube 0."""
-    with pytest.raises(EnvironmentError) as exc:
+    with pytest.raises(EnvironmentFormatError) as exc:
         Environment.loads(read("app6_1_2_environment.txt"))
     message = one_line(exc)
     assert '<red_cube(marker_id:"1")>' in message
@@ -191,7 +191,7 @@ def test_state_of_an_entity_not_listed_is_refused() -> None:
     text = VALID.replace("STATE", "on_something(<table>)").replace(
         '"object_states": {', '"object_states": {"<blue_cube>": "inside_hand()", '
     )
-    with pytest.raises(EnvironmentError) as exc:
+    with pytest.raises(EnvironmentFormatError) as exc:
         Environment.loads(text)
     assert "<blue_cube>" in one_line(exc)
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from leracs.planning.chat.scripted import ScriptedChatModel
-from leracs.scene.environment import EnvironmentError
+from leracs.scene.environment import EnvironmentFormatError
 from leracs.session.corrections import revise_environment
 from leracs.session.llm_interpreter import LLMInterpreter
 from leracs.session.rig import RigConfig
@@ -37,7 +37,7 @@ def test_an_unusable_reply_falls_back_to_perception_and_says_so(rig: SimRig) -> 
     interpreter = LLMInterpreter(model, name="scripted")
     seen = interpreter.observe(rig.frame(), rig)
     assert seen.source == "perception" and "no usable environment" in seen.notes[-1]
-    with pytest.raises(EnvironmentError, match="could not revise"):
+    with pytest.raises(EnvironmentFormatError, match="could not revise"):
         interpreter.revise(seen.environment, "look again")
     silent = LLMInterpreter(ScriptedChatModel([]), name="scripted")  # a server that fails
     seen = silent.observe(rig.frame(), rig)

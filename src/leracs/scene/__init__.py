@@ -1,7 +1,7 @@
 """Vocabulary shared by every layer: entity names, states, Environment, Layout, settings."""
 
 from leracs.scene.entities import Entity, State, StateKind
-from leracs.scene.environment import Environment, EnvironmentError
+from leracs.scene.environment import Environment, EnvironmentFormatError
 from leracs.scene.layout import Layout, ObjectKind, ObjectSpec
 from leracs.scene.settings import SETTINGS, make_layout, setting_names
 
@@ -9,7 +9,7 @@ __all__ = [
     "SETTINGS",
     "Entity",
     "Environment",
-    "EnvironmentError",
+    "EnvironmentFormatError",
     "Layout",
     "ObjectKind",
     "ObjectSpec",

@@ -19,7 +19,7 @@ from leracs.scene import jsonish
 from leracs.scene.entities import Entity, State, StateKind
 
 
-class EnvironmentError(LeracsError):
+class EnvironmentFormatError(LeracsError):
     """An environment description that cannot be read or is inconsistent."""
 
 
@@ -32,10 +32,10 @@ def _states(value: Any) -> dict[str, State]:
     elif isinstance(value, list):
         for entry in value:
             if not isinstance(entry, dict):
-                raise EnvironmentError(f"a state entry must be {{entity: state}}, got {entry!r}")
+                raise EnvironmentFormatError(f"a state entry must be {{entity: state}}, got {entry!r}")
             items.extend(entry.items())
     else:
-        raise EnvironmentError(f"states must be a dictionary, got {type(value).__name__}")
+        raise EnvironmentFormatError(f"states must be a dictionary, got {type(value).__name__}")
     out: dict[str, State] = {}
     for key, state in items:
         entity = key if isinstance(key, Entity) else Entity.parse(str(key))
@@ -71,7 +71,7 @@ class Environment(BaseModel):
             known = {str(e) for e in names} | {str(e) for e in self.assets + self.objects}
             for key in getattr(self, field):
                 if key not in known:
-                    raise EnvironmentError(
+                    raise EnvironmentFormatError(
                         f"{field} names {key}, which is not listed; listed: " + ", ".join(sorted(known))
                     )
         return self
@@ -86,7 +86,7 @@ class Environment(BaseModel):
         except LeracsError:
             raise
         except ValueError as exc:  # pydantic's ValidationError is a ValueError
-            raise EnvironmentError(f"not an environment: {_first_error(exc)}") from None
+            raise EnvironmentFormatError(f"not an environment: {_first_error(exc)}") from None
 
     def to_thesis_dict(self) -> dict[str, Any]:
         """The thesis's dictionary form (entity strings, state strings)."""

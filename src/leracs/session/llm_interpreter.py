@@ -16,7 +16,7 @@ from leracs.perception.camera import Frame
 from leracs.planning.chat.base import ChatImage, ChatModel
 from leracs.planning.chat.registry import ChatOptions, make_chat_model
 from leracs.planning.interpreter import Interpreter as ModelInterpreter
-from leracs.scene.environment import Environment, EnvironmentError
+from leracs.scene.environment import Environment, EnvironmentFormatError
 from leracs.session.components import Observation
 from leracs.session.perception_interpreter import PerceptionInterpreter
 from leracs.session.rig import Rig
@@ -52,7 +52,7 @@ class LLMInterpreter:
         outcome = self.reader.feedback(feedback)
         if not outcome.ok or outcome.environment is None:
             why = outcome.question or "; ".join(outcome.problems) or "no environment in the reply"
-            raise EnvironmentError(f"the model could not revise the environment: {why}")
+            raise EnvironmentFormatError(f"the model could not revise the environment: {why}")
         return outcome.environment
 
     def detect(self, frame: Frame, environment: Environment) -> np.ndarray:
