@@ -122,3 +122,13 @@ def test_every_backend_kind_uses_the_one_registry() -> None:
     for kind, (registered, names) in kinds.items():
         assert isinstance(registered, Registry), kind
         assert registered.names()[: len(names)] == names, kind
+
+
+def test_a_backend_without_options_may_be_a_class_that_takes_none() -> None:
+    class Plain:
+        def __init__(self) -> None:
+            self.made = True
+
+    r: Registry[Plain] = Registry("plain thing")
+    r.register("plain", Plain)
+    assert r.create("plain").made

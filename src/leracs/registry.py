@@ -16,7 +16,8 @@ Configs are pydantic models or (for older ones) dataclasses; :meth:`Registry.con
 validates the options through pydantic and names the allowed ones when one is unknown.
 :meth:`Registry.create` finds the backend by the config's type; backends that share a
 config type (the chat models, the LLM planners) are made with ``create(name, config)``.
-An unknown name raises :class:`UnknownNameError`, whose message lists the names.
+An unknown name raises :class:`UnknownNameError`, whose message lists the names. A
+backend without options may register a factory that takes no argument (a class).
 
 The primitive registry (:mod:`leracs.robot.registry`) is a different thing: primitives
 carry metadata for prompts and the checker, not a factory and a config.
@@ -26,6 +27,7 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
+import inspect
 import logging
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
@@ -70,11 +72,11 @@ class ConfigError(UsageError):
 @dataclass
 class _Entry:
     name: str
-    factory: Callable[[Any], Any] | str
+    factory: Callable[..., Any] | str
     config: type
 
 
-def _load(path: str) -> Callable[[Any], Any]:
+def _load(path: str) -> Callable[..., Any]:
     """``"package.module:attr.attr"`` -> the object (imported now)."""
     module_name, _, attribute = path.partition(":")
     if not attribute:
@@ -83,6 +85,17 @@ def _load(path: str) -> Callable[[Any], Any]:
     for part in attribute.split("."):
         target = getattr(target, part)
     return target
+
+
+def _takes_an_argument(factory: Callable[..., Any]) -> bool:
+    """False for a factory of a backend without options that takes no argument (a class
+    whose ``__init__`` takes none), which is then called without its config."""
+    try:
+        parameters = inspect.signature(factory).parameters.values()
+    except (TypeError, ValueError):  # a builtin without a signature
+        return True
+    positional = (inspect.Parameter.POSITIONAL_ONLY, inspect.Parameter.POSITIONAL_OR_KEYWORD)
+    return any(p.kind in positional or p.kind is inspect.Parameter.VAR_POSITIONAL for p in parameters)
 
 
 def field_names(config_type: type) -> list[str]:
@@ -112,16 +125,20 @@ def _validate(config_type: type[T], options: Mapping[str, Any], where: str) -> T
 class Registry(Generic[T]):
     """Backends of one kind (``robot``, ``planner``, ...) by name, in registration order."""
 
-    def __init__(self, kind: str) -> None:
+    def __init__(self, kind: str, *, config: type = NoConfig) -> None:
+        """*config*: the config type of a backend registered without one."""
         self.kind = kind
+        self.default_config = config
         self._entries: dict[str, _Entry] = {}
 
-    def register(self, name: str, factory: Callable[[Any], T] | str, *, config: type = NoConfig) -> None:
-        """Add *factory* (a callable or its ``"module:function"`` path) taking a *config*."""
+    def register(self, name: str, factory: Callable[..., T] | str, *, config: type | None = None) -> None:
+        """Add *factory* (a callable or its ``"module:function"`` path) taking a *config*
+        (default: the registry's)."""
         if name in self._entries:
             raise RegistryError(f"{self.kind} {name!r} is registered twice")
-        field_names(config)  # a pydantic model or a dataclass
-        self._entries[name] = _Entry(name, factory, config)
+        config_type = self.default_config if config is None else config
+        field_names(config_type)  # a pydantic model or a dataclass
+        self._entries[name] = _Entry(name, factory, config_type)
 
     def names(self) -> list[str]:
         return list(self._entries)
@@ -171,5 +188,5 @@ class Registry(Generic[T]):
         if isinstance(entry.factory, str):
             entry.factory = _load(entry.factory)
         with timed(log, f"{self.kind} {name!r}: made"):
-            made: T = entry.factory(config)
+            made: T = entry.factory(config) if _takes_an_argument(entry.factory) else entry.factory()
         return made

@@ -51,10 +51,10 @@ class PlannerOptions:
 PlannerFactory = Callable[[PlannerOptions], Planner]
 
 #: The registered planners; ``symbolic`` (the offline planner) is every command's default.
-PLANNERS: Registry[Planner] = Registry("planner")
-PLANNERS.register("symbolic", "leracs.planning.offline.planner:symbolic_planner", config=PlannerOptions)
-PLANNERS.register("openai", "leracs.planning.decomposer:openai_planner", config=PlannerOptions)
-PLANNERS.register("llamacpp", "leracs.planning.decomposer:llamacpp_planner", config=PlannerOptions)
+PLANNERS: Registry[Planner] = Registry("planner", config=PlannerOptions)
+PLANNERS.register("symbolic", "leracs.planning.offline.planner:symbolic_planner")
+PLANNERS.register("openai", "leracs.planning.decomposer:openai_planner")
+PLANNERS.register("llamacpp", "leracs.planning.decomposer:llamacpp_planner")
 
 
 def planner_names() -> list[str]:

@@ -55,10 +55,6 @@ def _perception(config: NoConfig) -> Interpreter:
     return PerceptionInterpreter()
 
 
-def _ground_truth(config: NoConfig) -> Interpreter:
-    return GroundTruthInterpreter()
-
-
 def _llm(backend: str) -> Callable[[NoConfig], Interpreter]:
     def make(config: NoConfig) -> Interpreter:
         from leracs.session.llm_interpreter import LLMInterpreter
@@ -71,6 +67,6 @@ def _llm(backend: str) -> Callable[[NoConfig], Interpreter]:
 #: The registered interpreters; ``perception`` is the default.
 INTERPRETERS: Registry[Interpreter] = Registry("interpreter")
 INTERPRETERS.register("perception", _perception)
-INTERPRETERS.register("ground_truth", _ground_truth)
+INTERPRETERS.register("ground_truth", GroundTruthInterpreter)
 INTERPRETERS.register("openai", _llm("openai"))
 INTERPRETERS.register("llamacpp", _llm("llamacpp"))

@@ -79,15 +79,15 @@ def _scripted(options: ChatOptions) -> ChatModel:
 
 
 #: The registered chat models; they all take :class:`ChatOptions`.
-CHAT_MODELS: Registry[ChatModel] = Registry("chat model")
-CHAT_MODELS.register("openai", _openai, config=ChatOptions)
-CHAT_MODELS.register("llamacpp", _llamacpp, config=ChatOptions)
-CHAT_MODELS.register("scripted", _scripted, config=ChatOptions)
+CHAT_MODELS: Registry[ChatModel] = Registry("chat model", config=ChatOptions)
+CHAT_MODELS.register("openai", _openai)
+CHAT_MODELS.register("llamacpp", _llamacpp)
+CHAT_MODELS.register("scripted", _scripted)
 
 
 def register_chat_model(name: str, factory: ChatFactory) -> None:
     """Add a backend under *name* (a name is registered once)."""
-    CHAT_MODELS.register(name, factory, config=ChatOptions)
+    CHAT_MODELS.register(name, factory)
 
 
 def chat_model_names() -> list[str]:
