@@ -28,6 +28,7 @@ import numpy as np
 from leracs.scene.layout import ObjectSpec
 from leracs.session.events import Outcome, StepEventModel
 from leracs.session.recovery import RecoveryPolicy
+from leracs.session.rig import SimRigConfig
 from leracs.session.service import ServiceConfig, SessionService
 from leracs.session.sim_rig import SimRig
 from leracs.sim import World
@@ -72,10 +73,7 @@ def _slip(world: World, cube: ObjectSpec) -> Callable[[StepEventModel], None]:
 def trial(seed: int, kind: str, enabled: bool, root: Path) -> Outcome:
     config = ServiceConfig(
         root=root,
-        robot="mujoco",
-        setting="simple",
-        seed=seed,
-        camera="top",
+        rig=SimRigConfig(setting="simple", seed=seed, camera="top"),
         planner="symbolic",
         interpreter="ground_truth",
         threaded=False,

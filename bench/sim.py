@@ -78,10 +78,10 @@ def execute_s(setting: str, seed: int, steps: list[str], record_to: Path | None)
     from leracs.robot import ExecutionContext, Executor
     from leracs.robot.markers import GroundTruthMarkers
     from leracs.session.recording import RecordingConfig, start_recording
-    from leracs.session.rig import RigConfig
+    from leracs.session.rig import SimRigConfig
     from leracs.session.sim_rig import SimRig
 
-    rig = SimRig.create(RigConfig(setting=setting, seed=seed, markers="ground_truth"))
+    rig = SimRig.create(SimRigConfig(setting=setting, seed=seed, markers="ground_truth"))
     try:
         rig.world.render("wrist", "rgb", 640, 480)  # the renderer's start-up is not execution time
         started = time.perf_counter()
@@ -121,6 +121,7 @@ def serving(setting: str) -> Iterator[tuple[str, Any]]:
 
     import uvicorn
 
+    from leracs.session.rig import SimRigConfig
     from leracs.session.service import ServiceConfig, SessionService
     from leracs.ui.web.app import create_app
 
@@ -128,7 +129,7 @@ def serving(setting: str) -> Iterator[tuple[str, Any]]:
         probe.bind(("127.0.0.1", 0))
         port = int(probe.getsockname()[1])
         probe.close()
-        service = SessionService(ServiceConfig(root=Path(root), setting=setting, interpreter="ground_truth"))
+        service = SessionService(ServiceConfig(root=Path(root), rig=SimRigConfig(setting=setting), interpreter="ground_truth"))
         server = uvicorn.Server(uvicorn.Config(create_app(service), host="127.0.0.1", port=port, log_level="warning"))
         thread = threading.Thread(target=server.run, daemon=True)
         thread.start()

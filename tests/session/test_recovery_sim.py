@@ -17,6 +17,7 @@ from leracs.session.chat import ChatSession
 from leracs.session.events import StepEventModel, TurnKind
 from leracs.session.machine import State
 from leracs.session.recovery import RecoveryPolicy
+from leracs.session.rig import SimRigConfig
 from leracs.session.service import ServiceConfig, SessionService
 from leracs.session.sim_rig import SimRig
 from leracs.sim import World
@@ -29,10 +30,7 @@ CUBE, CASE = "3", "1"
 def service(tmp_path: Path) -> Iterator[SessionService]:
     config = ServiceConfig(
         root=tmp_path / "out",
-        robot="mujoco",
-        setting="simple",
-        seed=3,
-        camera="top",
+        rig=SimRigConfig(setting="simple", seed=3, camera="top"),
         planner="symbolic",
         interpreter="ground_truth",
         threaded=False,

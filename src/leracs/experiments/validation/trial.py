@@ -116,7 +116,7 @@ def make_interpreter(spec: TrialSpec) -> Interpreter:
 def build_rig(spec: TrialSpec, condition: Condition) -> ConditionRig:
     from leracs.experiments.conditions.rig import ConditionRig
     from leracs.scene.settings import make_layout
-    from leracs.session.rig import RigConfig
+    from leracs.session.rig import SimRigConfig
     from leracs.sim import World
     from leracs.sim.appearance import AppearanceConfig
 
@@ -125,7 +125,7 @@ def build_rig(spec: TrialSpec, condition: Condition) -> ConditionRig:
     world = World.from_layout(layout, AppearanceConfig(**looks) if looks else None)
     condition.world(world)
     world.step(SETTLE_STEPS)
-    config = RigConfig(spec.setting, spec.seed, spec.camera, spec.width, spec.height, markers=spec.markers)
+    config = SimRigConfig(spec.setting, spec.seed, spec.camera, spec.width, spec.height, markers=spec.markers)
     return ConditionRig(world, config, condition, markers=spec.markers)
 
 
@@ -144,6 +144,7 @@ def run_trial(spec: TrialSpec) -> TrialRecord:
     from leracs.experiments.scenarios import scenario as get_scenario
     from leracs.planning.registry import make_planner
     from leracs.session.recovery import RecoveryPolicy
+    from leracs.session.rig import SimRigConfig
     from leracs.session.service import ServiceConfig, SessionService
 
     started = time.perf_counter()
@@ -159,13 +160,9 @@ def run_trial(spec: TrialSpec) -> TrialRecord:
     service = SessionService(
         ServiceConfig(
             root=root,
-            setting=spec.setting,
-            seed=spec.seed,
-            camera=spec.camera,
+            rig=SimRigConfig(spec.setting, spec.seed, spec.camera, spec.width, spec.height),
             planner=spec.planner,
             interpreter=spec.interpreter,
-            width=spec.width,
-            height=spec.height,
             threaded=False,
             # Experiments go on by themselves after a recovery: the new plan is not shown for approval.
             recovery=RecoveryPolicy(enabled=spec.recovery, auto_approve=True, max_recoveries=MAX_RECOVERIES),
