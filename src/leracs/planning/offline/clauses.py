@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from leracs.planning.offline.destinations import PLACE_NOUNS, count_at, directions_at, parse_destination
 from leracs.planning.offline.lexicon import (
     COLOUR_WORDS,
     COUNT_WORDS,
@@ -26,16 +27,7 @@ from leracs.planning.offline.lexicon import (
     Token,
     is_adverb,
 )
-from leracs.planning.offline.phrases import (
-    PLACE_NOUNS,
-    Dest,
-    Destination,
-    count_at,
-    directions_at,
-    find_np,
-    parse_destination,
-    parse_np,
-)
+from leracs.planning.offline.phrases import Dest, Destination, find_np, parse_np
 from leracs.planning.offline.references import NounPhrase
 
 

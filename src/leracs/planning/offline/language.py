@@ -17,6 +17,7 @@ understood (then the goal is empty and nothing is planned).
 from __future__ import annotations
 
 from leracs.planning.offline.clauses import Clause, classify, split_clauses
+from leracs.planning.offline.destinations import parse_destination
 from leracs.planning.offline.goals import Goal
 from leracs.planning.offline.lexicon import Token, normalise, sentences, tokenize
 from leracs.planning.offline.literals import (
@@ -29,7 +30,7 @@ from leracs.planning.offline.literals import (
     tidy,
     vice_versa,
 )
-from leracs.planning.offline.phrases import Dest, Destination, parse_destination, parse_np
+from leracs.planning.offline.phrases import Dest, Destination, parse_np
 from leracs.planning.offline.references import Mode, NounPhrase
 from leracs.planning.offline.requests import restate
 from leracs.planning.offline.towers import read_tower
@@ -52,7 +53,7 @@ def _same_as_before(part: list[Token]) -> Clause | None:
     k = texts.index("same") + 1 if "same" in texts[:4] else 1
     while k < len(part) and texts[k] in ("thing", "with", "for", "to", "goes", "go", "applies", "again"):
         k += 1
-    np, end = parse_np(part, k)
+    np, _ = parse_np(part, k)
     if np is None or np.pronoun is not None:
         return None
     return Clause("same", " ".join(t.surface for t in part), objects=[np])

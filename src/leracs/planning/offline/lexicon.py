@@ -13,7 +13,6 @@ import re
 from dataclasses import dataclass
 
 from leracs.planning.offline import lemmas
-
 from leracs.scene.entities import COLOURS
 
 # ---- objects -----------------------------------------------------------------------------
@@ -57,7 +56,9 @@ VERBS: dict[str, str] = {
     "pop": "put", "stick": "put", "fit": "put", "tidy": "put", "match": "put", "plop": "put", "park": "put",
     "slip": "put", "tuck": "put", "stash": "put", "dump": "put", "group": "put", "file": "put", "rest": "put",
     "stand": "put", "seat": "put", "nest": "put", "shift": "move", "transport": "move", "haul": "move",
-    "send": "give", "present": "give", "distribute": "put", "spread": "put", "split": "put", "divide": "put", "offer": "give", "retrieve": "pick", "construct": "build",
+    "send": "give", "present": "give",
+    "distribute": "put", "spread": "put", "split": "put", "divide": "put", "offer": "give", "retrieve": "pick",
+    "construct": "build",
     "assemble": "build", "erect": "build", "balance": "stack", "mount": "stack", "shunt": "push",
     "scoot": "push", "bump": "push", "poke": "push", "budge": "push", "slot": "put",
 }
@@ -136,7 +137,7 @@ _CORRECTABLE = sorted(
     | set(DIRECTION_WORDS) | {"colour", "color", "dummy", "separate", "position", "marker",
                              "middle", "halfway", "other", "each", "inside", "into", "onto",
                              "please", "robot", "where", "vice", "versa", "tower", "rectangles",
-                             "matching", "corresponding", "both", "middle", "holders", "open", "bottom", "top"}
+                             "matching", "corresponding", "both", "holders", "open", "bottom", "top"}
 )
 #: Nouns a misspelt head noun may stand for ("cubs" after "the red").
 _NOUNS = sorted(set(KIND_WORDS) | {w + "s" for w in KIND_WORDS} | {"boxes"} | set(COLOUR_WORDS))
@@ -197,7 +198,8 @@ TYPOS = {
     "pleas": "please", "blu": "blue", "rd": "red", "cse": "case", "csae": "case", "cub": "cube",
     "bloc": "block", "blok": "block", "int": "into", "ontop": "on top", "u": "you", "ur": "your",
     "giv": "give", "gimme": "give me", "eachother": "each other", "pas": "pass", "fuze": "fuse",
-    "em": "them", "thx": "thanks", "rectangel": "rectangle", "rectangels": "rectangles", "colur": "colour", "pls.": "please", "wanna": "want to", "gonna": "going to",
+    "em": "them", "thx": "thanks", "rectangel": "rectangle", "rectangels": "rectangles",
+    "colur": "colour", "pls.": "please", "wanna": "want to", "gonna": "going to",
 }
 #: Nouns that name an action the robot cannot do ("make a full rotation").
 IMPOSSIBLE_NOUNS: dict[str, str] = {

@@ -10,118 +10,36 @@ where one is meant, becomes a question instead of a literal.
 
 from __future__ import annotations
 
-import itertools
-from dataclasses import dataclass, field
-
 from leracs.planning.offline.clauses import Clause
+from leracs.planning.offline.context import (
+    CAPABILITIES,
+    Context,
+    Understanding,
+    mention,
+    objects_of,
+    remember_objects,
+    resolve_in,
+)
 from leracs.planning.offline.goals import (
-    AtPositionOf,
-    Beside,
-    Direction,
     DrawerOpen,
-    Goal,
     GoalLiteral,
     HandOver,
     Hold,
     Inside,
     OnTable,
-    OnTop,
-    Push,
-    PushToward,
 )
 from leracs.planning.offline.phrases import Dest, Destination
 from leracs.planning.offline.references import (
     Mode,
     NounPhrase,
-    Reference,
     Role,
     describe_id,
-    list_objects,
     resolve,
 )
-from leracs.robot.markers import MarkerMap
-from leracs.scene.environment import Environment
+from leracs.planning.offline.sliding import push_literals, swap_literals, vice_versa
+from leracs.planning.offline.stacking import stack_literals
 
-_SIDES: dict[str, Direction] = {"forward": "forward", "backward": "backward", "left": "left", "right": "right"}
-CAPABILITIES = (
-    "I can hand objects over, put them into cases or fuse holders, stack them, push them "
-    "5 cm at a time, and open fuse holders"
-)
-
-
-@dataclass
-class Understanding:
-    """What the parser understood: the goal, and what it has to tell or ask the user."""
-
-    goal: Goal
-    notes: list[str] = field(default_factory=list)
-    refusals: list[str] = field(default_factory=list)
-    questions: list[str] = field(default_factory=list)
-
-
-@dataclass
-class Context:
-    environment: Environment
-    markers: MarkerMap | None
-    mentions: list[list[str]] = field(default_factory=list)
-    understanding: Understanding = field(default_factory=lambda: Understanding(Goal()))
-    literals: list[GoalLiteral] = field(default_factory=list)
-    separate: list[list[str]] = field(default_factory=list)
-    #: Literals that repeat on purpose (one per tower of "two towers"): kept by _tidy.
-    repeated: set[int] = field(default_factory=set)
-
-    def ask(self, text: str) -> None:
-        if text not in self.understanding.questions:
-            self.understanding.questions.append(text)
-
-    def refuse(self, text: str) -> None:
-        if text not in self.understanding.refusals:
-            self.understanding.refusals.append(text)
-
-    def note(self, notes: list[str]) -> None:
-        for text in notes:
-            if text not in self.understanding.notes:
-                self.understanding.notes.append(text)
-
-
-def _resolve(ctx: Context, np: NounPhrase | None, role: Role, clause_ids: list[str]) -> Reference:
-    if np is None:
-        return Reference([], Mode.ONE, question="which object do you mean?")
-    if np.pronoun == "one":
-        # "hand me one": any one of the objects named last ("a block ... one")
-        for ids in reversed(ctx.mentions):
-            if not (set(ids) <= set(clause_ids) and clause_ids):
-                return Reference(list(ids), Mode.ANY)
-        question = "which one do you mean? Please name the object"
-        ctx.ask(question)
-        return Reference([], Mode.ONE, question=question)
-    if np.pronoun is not None:
-        want_many = np.pronoun == "them"
-        for ids in reversed(ctx.mentions):
-            if ids == clause_ids or (set(ids) <= set(clause_ids) and clause_ids):
-                continue
-            if (want_many and len(ids) > 1) or (not want_many and len(ids) == 1):
-                return Reference(list(ids), Mode.ALL if want_many else Mode.ONE)
-            if not want_many and len(ids) > 1:
-                return Reference(list(ids), Mode.ANY)
-        question = f"what does \"{np.text}\" refer to? Please name the object"
-        ctx.ask(question)
-        return Reference([], Mode.ONE, question=question)
-    exclude = tuple(clause_ids) if clause_ids else tuple(
-        next((ids for ids in reversed(ctx.mentions) if len(ids) == 1), [])
-    )
-    if np.other and clause_ids and len(clause_ids) > 1:
-        exclude = ()
-    ref = resolve(np, role, ctx.environment, ctx.markers, exclude=exclude)
-    if ref.question:
-        ctx.ask(ref.question)
-    ctx.note(ref.notes)
-    return ref
-
-
-def _mention(ctx: Context, ref: Reference) -> None:
-    if ref.ok:
-        ctx.mentions.append(list(ref.ids))
+__all__ = ["CAPABILITIES", "Context", "Understanding", "act", "finish_picks", "remember_objects", "tidy", "vice_versa"]
 
 
 def _restates_earlier(ctx: Context, clause: Clause) -> bool:
@@ -159,7 +77,7 @@ def act(ctx: Context, clause: Clause) -> None:
         _on_table(ctx, clause)
         return
     if verb == "swap":
-        _swap(ctx, clause)
+        swap_literals(ctx, clause)
         return
     if verb == "open":
         _open(ctx, clause)
@@ -173,7 +91,7 @@ def act(ctx: Context, clause: Clause) -> None:
         )
         return
     if kind in (Dest.AT_POSITION, Dest.TOWARD, Dest.DIRECTIONS, Dest.BESIDE):
-        _push(ctx, clause)
+        push_literals(ctx, clause)
         return
     if verb == "push":
         ctx.ask(
@@ -188,7 +106,7 @@ def act(ctx: Context, clause: Clause) -> None:
         _inside(ctx, clause)
         return
     if kind is Dest.ON or verb == "stack":
-        _stack(ctx, clause)
+        stack_literals(ctx, clause)
         return
     if kind is Dest.UNCLEAR:
         ctx.ask(
@@ -205,7 +123,7 @@ def act(ctx: Context, clause: Clause) -> None:
             _inside(ctx, clause)
             return
     if verb in ("pick", "take"):
-        ids = _objects(ctx, clause, Role.ITEM, allow_many=False)
+        ids = objects_of(ctx, clause, Role.ITEM, allow_many=False)
         if ids:
             ctx.literals.append(Hold(object=ids[0]))
         return
@@ -216,59 +134,8 @@ def act(ctx: Context, clause: Clause) -> None:
     ctx.ask(f"where should the object go (\"{clause.text}\")? {CAPABILITIES}")
 
 
-def remember_objects(ctx: Context, clause: Clause) -> None:
-    """Record the objects a clause names (a remark, a refused part) for later pronouns."""
-    from leracs.planning.offline.lexicon import normalise, tokenize
-    from leracs.planning.offline.phrases import find_np
-
-    nps = list(clause.objects)
-    if not nps:
-        tokens = tokenize(normalise(clause.text))
-        i = 0
-        while i < len(tokens):
-            np, j = find_np(tokens, i)
-            if np is None:
-                break
-            nps.append(np)
-            i = max(j, i + 1)
-    for np in reversed(nps):  # the first one named (the object) is the one "it" means later
-        ref = resolve(np, Role.ANY, ctx.environment, ctx.markers) if np.pronoun is None else None
-        if ref is not None and ref.ok:
-            ctx.mentions.append(ref.ids)
-
-
-def _objects(ctx: Context, clause: Clause, role: Role, allow_many: bool = True) -> list[list[str]]:
-    """The objects of *clause*, as one id list per object slot (a choice holds several ids)."""
-    out: list[list[str]] = []
-    if not clause.objects and ctx.mentions:
-        clause.objects = [NounPhrase(text="it", pronoun="it")]  # "Red block. Give."
-    if not clause.objects:
-        ctx.ask(f"which object do you mean in \"{clause.text}\"?")
-        return out
-    clause_ids: list[str] = []
-    for np in clause.objects:
-        ref = _resolve(ctx, np, role, clause_ids)
-        if not ref.ok:
-            continue
-        if clause_ids and set(ref.ids) <= set(clause_ids) and not np.other:
-            continue  # "the red block, the red one": the same object again
-        _mention(ctx, ref)
-        clause_ids += ref.ids
-        if ref.mode is Mode.ALL:
-            out += [[m] for m in ref.ids]
-        else:
-            out.append(list(ref.ids))
-    if not allow_many and len(out) > 1:
-        ctx.ask(
-            "I can hold only one object at a time; which one do you mean: "
-            + ", ".join(describe_id(ids[0], ctx.environment) for ids in out) + "?"
-        )
-        return []
-    return out
-
-
 def _give(ctx: Context, clause: Clause) -> None:
-    slots = _objects(ctx, clause, Role.ITEM, allow_many=False)
+    slots = objects_of(ctx, clause, Role.ITEM, allow_many=False)
     if slots:
         ctx.literals.append(HandOver(object=slots[0]))
 
@@ -284,10 +151,10 @@ def _open(ctx: Context, clause: Clause) -> None:
         ):
             ctx.refuse(f"I can only open fuse holders, so I left out \"{clause.text}\"")
             continue
-        ref = _resolve(ctx, np, Role.HOLDER, [])
+        ref = resolve_in(ctx, np, Role.HOLDER, [])
         if not ref.ok:
             continue
-        _mention(ctx, ref)
+        mention(ctx, ref)
         if ref.mode is Mode.ALL:
             ctx.literals += [DrawerOpen(holder=[m]) for m in ref.ids]
         else:
@@ -300,7 +167,7 @@ def _inside(ctx: Context, clause: Clause) -> None:
         if clause.sort and not dest.np.colours and dest.np.marker is None:
             dest.np.quantifier = Mode.ALL  # "in the case of its own colour": any case, by colour
         # Resolve the container first so "the other" and pronouns see the right mentions.
-        containers = _resolve(ctx, dest.np, Role.CONTAINER, [])
+        containers = resolve_in(ctx, dest.np, Role.CONTAINER, [])
         if not containers.ok:
             return
     else:
@@ -311,10 +178,10 @@ def _inside(ctx: Context, clause: Clause) -> None:
             return
     if not clause.objects and clause.sort:
         clause.objects = [NounPhrase(text="the objects", kind="thing", plural=True)]
-    slots = _objects(ctx, clause, Role.ITEM)
+    slots = objects_of(ctx, clause, Role.ITEM)
     if not slots:
         return
-    _mention(ctx, containers)
+    mention(ctx, containers)
     if clause.sort:
         placed = 0
         for ids in slots:
@@ -370,202 +237,9 @@ def _same_colour(ctx: Context, item: str, container: str) -> bool:
     return a is not None and b is not None and a.colour is not None and a.colour == b.colour
 
 
-def _stack(ctx: Context, clause: Clause) -> None:
-    dest = clause.destination
-    if clause.top is not None and (dest is None or dest.np is None):
-        # "a tower with X on top": X on one of the other blocks
-        top = _resolve(ctx, clause.top, Role.ITEM, [])
-        if not top.ok:
-            return
-        _mention(ctx, top)
-        others = clause.objects or [NounPhrase(text="the other blocks", kind="cube", plural=True, other=True)]
-        bases: list[str] = []
-        for np in others:
-            ref = _resolve(ctx, np, Role.ITEM, top.ids)
-            if ref.ok:
-                bases += [m for m in ref.ids if m not in top.ids]
-        if not bases:
-            ctx.ask("which object should the tower stand on?")
-            return
-        ctx.literals.append(OnTop(object=top.ids, support=sorted(set(bases), key=bases.index)))
-        return
-    if dest is None or dest.np is None:
-        _towers(ctx, clause, 1 if clause.towers is None else clause.towers)
-        return
-    slots = _objects(ctx, clause, Role.ITEM)
-    if not slots:
-        return
-    clause_ids = [m for ids in slots for m in ids]
-    support = _resolve(ctx, dest.np, Role.ITEM, clause_ids)
-    if not support.ok:
-        return
-    _mention(ctx, support)
-    if len(slots) == 1:
-        ctx.literals.append(OnTop(object=slots[0], support=support.ids))
-        return
-    if any(len(ids) > 1 for ids in slots):
-        ctx.ask("I can put only one object on top of another; which one should go on top?")
-        return
-    items = [ids[0] for ids in slots]
-    if support.mode is Mode.ALL and len(support.ids) > 1:
-        # "put the cubes on the rectangles": each on one of them, each on its own
-        if len(items) > len(support.ids):
-            ctx.ask(
-                f"I have {len(support.ids)} objects to stack {len(items)} on; which should go on top of which?"
-            )
-            return
-        for item in items:
-            ctx.literals.append(OnTop(object=[item], support=list(support.ids)))
-            ctx.repeated.add(id(ctx.literals[-1]))
-        ctx.separate.append(items)
-        return
-    # "put the red and the blue cube on the yellow rectangle": a tower on it, in the order named
-    lower = support.ids
-    for item in items:
-        ctx.literals.append(OnTop(object=[item], support=list(lower)))
-        lower = [item]
-
-
-def _stackable(ctx: Context, count: int) -> list[str]:
-    """The blocks to build *count* towers from when none are named: the cubes, or, when
-    they are too few, every cube and rectangle (the thesis's "blocks" include both)."""
-    env = ctx.environment
-    cubes = [o.marker_id for o in env.objects if o.marker_id is not None and o.kind == "cube"]
-    if len(cubes) >= 2 * max(count, 1):
-        return cubes
-    return [o.marker_id for o in env.objects if o.marker_id is not None and o.kind in ("cube", "rectangle")]
-
-
-def _towers(ctx: Context, clause: Clause, count: int) -> None:
-    """Towers from the clause's objects: *count* of them (0: as many as the objects make).
-
-    One tower of named objects is stacked in the order named (the first at the bottom);
-    otherwise taller objects go at the bottom. Two objects per tower leave the planner
-    free to pair them (the cheapest way, a cube on a rectangle before a rectangle on a cube).
-    """
-    env = ctx.environment
-    named = len(clause.objects) > 1 and all(np.quantifier is None and not np.plural for np in clause.objects)
-    if clause.objects:
-        slots = _objects(ctx, clause, Role.ITEM)
-        if not slots:
-            return
-        if any(len(ids) > 1 for ids in slots) and len(slots) > 1:
-            ctx.ask(f"which objects should I stack (\"{clause.text}\")? Please name them")
-            return
-        pool = [m for ids in slots for m in ids]
-        loose = all(np.kind == "cube" and np.plural and not np.colours for np in clause.objects)
-        if loose and len(pool) < 2 * max(count, 1):
-            pool = _stackable(ctx, count)  # "two towers from the blocks": rectangles count as blocks
-    else:
-        pool = _stackable(ctx, count)
-        ctx.mentions.append(list(pool))
-    count = count or len(pool) // 2
-    names = list_objects(pool, env, "and")
-    if len(pool) < 2:
-        ctx.ask(f"a tower needs two objects, and I have only {names or 'none'} to stack")
-        return
-    if len(pool) < 2 * count:
-        ctx.ask(
-            f"{len(pool)} objects make at most {len(pool) // 2} tower{'s' if len(pool) >= 4 else ''} "
-            f"of two ({names}); how many towers should I build?"
-        )
-        return
-    if len(pool) == 2 * count and not (named and count == 1):
-        for _ in range(count):
-            ctx.literals.append(OnTop(object=list(pool), support=list(pool)))
-            ctx.repeated.add(id(ctx.literals[-1]))
-        if count > 1:
-            ctx.separate.append(list(pool))
-        return
-    order = pool if named else sorted(pool, key=lambda m: -_height_m(ctx, m))
-    columns: list[list[str]] = [[m] for m in order[:count]]
-    for index, item in enumerate(order[count:]):
-        columns[index % count].append(item)
-    for column in columns:
-        for lower, upper in itertools.pairwise(column):
-            ctx.literals.append(OnTop(object=[upper], support=[lower]))
-
-
-def _height_m(ctx: Context, marker_id: str) -> float:
-    """How tall the object is (m): from the marker map, else by kind."""
-    if ctx.markers is not None and marker_id in ctx.markers:
-        return ctx.markers[marker_id].height_m
-    entity = ctx.environment.by_marker(marker_id)
-    return 0.09 if entity is not None and entity.kind == "rectangle" else 0.045
-
-
 def _on_table(ctx: Context, clause: Clause) -> None:
-    for ids in _objects(ctx, clause, Role.ITEM):
+    for ids in objects_of(ctx, clause, Role.ITEM):
         ctx.literals.append(OnTable(object=ids))
-
-
-def _push(ctx: Context, clause: Clause) -> None:
-    dest = clause.destination
-    assert dest is not None
-    slots = _objects(ctx, clause, Role.ITEM, allow_many=dest.kind in (Dest.DIRECTIONS, Dest.BESIDE))
-    if not slots:
-        return
-    if dest.kind is Dest.DIRECTIONS:
-        for ids in slots:
-            ctx.literals.append(Push(object=ids, directions=dest.directions))
-        return
-    clause_ids = [m for ids in slots for m in ids]
-    role = Role.ITEM if dest.kind in (Dest.AT_POSITION, Dest.TOWARD) else Role.ANY
-    target = _resolve(ctx, dest.np, role, clause_ids)
-    if not target.ok:
-        return
-    _mention(ctx, target)
-    if dest.kind is Dest.BESIDE:
-        if clause.verb != "push":
-            ctx.note(["I move it there by pushing: I can only move objects along the table in 5 cm pushes"])
-        side = _SIDES.get(dest.side or "")
-        for ids in slots:
-            ctx.literals.append(Beside(object=ids, target=target.ids, side=side))
-        return
-    if dest.kind is Dest.TOWARD:
-        if dest.fraction is None:
-            ctx.ask(
-                f"how far towards {describe_id(target.ids[0], ctx.environment)} should I push it? "
-                "Say for example \"halfway\" or \"to its position\""
-            )
-            return
-        ctx.literals.append(PushToward(object=slots[0], target=target.ids, fraction=dest.fraction))
-        return
-    ctx.literals.append(AtPositionOf(object=slots[0], target=target.ids))
-
-
-def _swap(ctx: Context, clause: Clause) -> None:
-    slots = _objects(ctx, clause, Role.ITEM)
-    if len(slots) != 2 or any(len(ids) != 1 for ids in slots):
-        ctx.ask(f"which two objects should swap places (\"{clause.text}\")?")
-        return
-    (a,), (b,) = slots
-    if clause.destination is not None and clause.destination.kind is Dest.INSIDE:
-        ctx.ask("I did not understand what to swap; please name the two objects")
-        return
-    ctx.literals += [AtPositionOf(object=[a], target=[b]), AtPositionOf(object=[b], target=[a])]
-
-
-def vice_versa(ctx: Context) -> None:
-    if not ctx.literals:
-        ctx.ask("\"vice versa\" of what?")
-        return
-    last = ctx.literals[-1]
-    env = ctx.environment
-    if isinstance(last, AtPositionOf) and len(last.object) == 1 and len(last.target) == 1:
-        ctx.literals.append(AtPositionOf(object=last.target, target=last.object))
-        return
-    if isinstance(last, Inside) and len(last.object) == 1 and len(last.container) == 1:
-        item, box = env.by_marker(last.object[0]), env.by_marker(last.container[0])
-        if item is not None and box is not None:
-            other_item = [o for o in env.objects if o.colour == box.colour and o.kind == item.kind and o != item]
-            other_box = [o for o in env.objects if o.colour == item.colour and o.kind == box.kind and o != box]
-            if len(other_item) == 1 and len(other_box) == 1:
-                a, b = other_item[0].marker_id, other_box[0].marker_id
-                assert a is not None and b is not None
-                ctx.literals.append(Inside(object=[a], container=[b]))
-                return
-    ctx.ask("I did not understand what \"vice versa\" should swap; please say it in full")
 
 
 def finish_picks(ctx: Context) -> None:
@@ -592,3 +266,4 @@ def tidy(literals: list[GoalLiteral], repeated: set[int]) -> list[GoalLiteral]:
         if literal not in out or id(literal) in repeated:
             out.append(literal)
     return out
+

@@ -29,7 +29,7 @@ _MODALS = {
     "should", "must", "need", "needs", "has", "have", "had", "to", "is", "are", "be", "been", "being",
     "will", "would", "can", "could", "shall", "may", "might", "ought", "get", "gets", "got", "also", "too",
     "now", "finally", "just", "really", "exactly", "actually", "please", "still", "supposed", "going", "then",
-    "all", "both", "each", "definitely", "ideally", "kindly", "somehow", "eventually", "also", "safely",
+    "all", "both", "each", "definitely", "ideally", "kindly", "somehow", "eventually", "safely",
     "neatly", "properly", "carefully", "nicely", "balanced", "sat", "placed",
 }
 #: State words: "X should end up / go / belong / sit / stand / rest / stay in Y".
@@ -51,11 +51,11 @@ _FRAME = {
     "that", "a", "all", "ok", "okay", "hey", "hi", "hello", "now", "also", "see", "am", "wondering", "idea",
     "thinking", "fun", "well", "yes", "yeah", "right", "alright", "um", "uh", "hmm", "oh", "basically",
     "actually", "sorry", "new", "here", "mind", "possible", "able", "trouble", "too", "much", "not", "of",
-    "course", "then", "and", "first", "next", "finally", "quickly", "there", "now", "good", "cool", "kind",
+    "course", "then", "and", "first", "next", "finally", "quickly", "there", "good", "cool", "kind",
     "as", "enough", "happy", "glad", "prefer", "rather", "pretty", "are", "was", "were", "been", "this",
     "thing", "go", "ahead", "dear", "buddy", "friend", "mate", "honestly", "literally", "anyway", "only",
-    "like", "you", "know", "guess", "suppose", "hope", "ideally", "goal", "task", "aim", "job", "at", "end",
-    "make", "sure", "ensure", "check", "look", "can", "mean", "say",
+    "know", "guess", "suppose", "hope", "ideally", "goal", "task", "aim", "job", "at", "end",
+    "make", "sure", "ensure", "check", "look", "mean", "say",
 }
 #: Words that start a modifier of the subject ("the blocks with the colours of the cases ...").
 _MODIFIER_START = {"with", "that", "which", "of", "who", "whose", "from", "near", "beside", "next", "currently",
@@ -80,7 +80,7 @@ def _is_verb(tokens: list[Token], i: int) -> bool:
         return False
     before = tokens[i - 1].text if i > 0 else ""
     after = tokens[i + 1].text if i + 1 < len(tokens) else ""
-    if w in _VERB_NOUNS and (before in _DETERMINERS or before.endswith("s") and before in KIND_WORDS):
+    if w in _VERB_NOUNS and (before in _DETERMINERS or (before.endswith("s") and before in KIND_WORDS)):
         return False  # "the place of", "in my hand", "a stack"
     if w in ("hand", "hands") and before in ("my", "your", "the", "in"):
         return False
@@ -88,9 +88,7 @@ def _is_verb(tokens: list[Token], i: int) -> bool:
         return False  # "should be open": a state, read below
     if w in ("set", "place", "position", "spot") and after in ("of",):
         return False
-    if w == "turn" and after == "on":
-        return False
-    return True
+    return not (w == "turn" and after == "on")
 
 
 def _subjects(tokens: list[Token], start: int) -> tuple[list[Token], int]:
@@ -190,9 +188,7 @@ _CONTAIN = {"contain", "contains", "hold", "holds", "have", "has", "house", "hou
 def user_is_holder_of(frame: list[Token], names: list[Token], rest: list[Token]) -> bool:
     """ "X ends up with me", "I end up with X", "I get one of the rectangles": the user has it."""
     texts = [t.text for t in rest]
-    if names and names[0].text not in ("i", "we") and texts[-2:] in (["with", "me"], ["with", "us"]):
-        return True
-    return False
+    return bool(names) and names[0].text not in ("i", "we") and texts[-2:] in (["with", "me"], ["with", "us"])
 
 
 def _skip_modifier(tokens: list[Token], after: int) -> int:
@@ -265,9 +261,8 @@ def restate(tokens: list[Token]) -> list[Token]:
     owner_word = texts_rest[k] if k < len(rest) else ""
     if head is not None and head.kind in _CONTAINER_KINDS and owner_word in _CONTAIN:
         return [_tok("put"), *rest[k + 1:], _tok("into"), *names]  # "the red case should contain both blocks"
-    if head is not None and owner_word in ("have", "has", "get", "carry", "carries", "hold") and "top" in texts_rest and (
-        parse_np(rest, k + 1)[0] is not None
-    ):
+    owns = owner_word in ("have", "has", "get", "carry", "carries", "hold")
+    if head is not None and owns and "top" in texts_rest and parse_np(rest, k + 1)[0] is not None:
         cut = [t for t in rest[k + 1:] if t.text not in ("on", "top", "of", "it", "them")]
         return [_tok("put"), *cut, _tok("on"), *names]  # "the yellow rectangle has the red cube on top"
     if user_is_holder_of(frame, names, rest):

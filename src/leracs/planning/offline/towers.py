@@ -41,16 +41,16 @@ def _label(texts: list[str], start: int, end: int) -> str | None:
         ):
             return None  # "in the middle holder": an adjective, not a storey
     if window[:1] and window[0] in ("below", "beneath", "underneath", "under", "lowest") and (
-        len(window) < 2 or window[1] not in ("the", "it", "a") and window[1] not in KIND_WORDS
+        len(window) < 2 or (window[1] not in ("the", "it", "a") and window[1] not in KIND_WORDS)
     ):
         return "bottom"
     if window[:1] and window[0] in ("above", "uppermost", "highest") and (
-        len(window) < 2 or window[1] not in ("the", "it", "a") and window[1] not in KIND_WORDS
+        len(window) < 2 or (window[1] not in ("the", "it", "a") and window[1] not in KIND_WORDS)
     ):
         return "top"
     if window[:1] and window[0] in ("from", "to") and "bottom" in window and "top" in window:
         return None  # "from bottom to top": the order, not a storey
-    if window[:1] and window[0] in ("at", "on", "as", "in", "goes", "go", "is", "forms", "for") or window[:1] == [
+    if (window[:1] and window[0] in ("at", "on", "as", "in", "goes", "go", "is", "forms", "for")) or window[:1] == [
         "the"
     ]:
         words = set(window[:4])
@@ -58,7 +58,7 @@ def _label(texts: list[str], start: int, end: int) -> str | None:
             return "middle"
         if words & _BOTTOM and not (window[:2] == ["on", "top"] and "of" in window):
             return "bottom"
-        if "top" in words and not ("of" in window[window.index("top"):window.index("top") + 2]):
+        if "top" in words and "of" not in window[window.index("top"):window.index("top") + 2]:
             return "top"
     if before[-2:] in (["at", "the"], ["on", "the"]) and before[-1:] == ["the"]:
         return None
