@@ -214,5 +214,9 @@ def _no_marker(marker: str, environment: Environment) -> str:
 
 
 def _nothing(np: NounPhrase, role: Role, pool: list[Entity], environment: Environment) -> str:
-    seen = ", ".join(describe(e, environment) for e in pool) or "nothing of that kind"
-    return f"I see no {_phrase(np).removeprefix('the ')} here (as the {_role_word(role)}); I see {seen}"
+    fitting = ", ".join(describe(e, environment) for e in pool) or "nothing of that kind"
+    table = ", ".join(describe(e, environment) for e in environment.objects if e.marker_id is not None)
+    return (
+        f"I see no {_phrase(np).removeprefix('the ')} here (as the {_role_word(role)}: {fitting}); "
+        f"on the table are {table}. Which one do you mean?"
+    )
