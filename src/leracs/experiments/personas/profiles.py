@@ -28,14 +28,12 @@ from __future__ import annotations
 import csv
 import io
 import random
-import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cache
 from importlib import resources
 from pathlib import Path
 
-from leracs.errors import LeracsError
 from leracs.experiments.personas.acceptance import (
     HIGH,
     LOW,
@@ -55,6 +53,19 @@ from leracs.experiments.personas.agent import (
 )
 from leracs.experiments.personas.bfi10 import ITEM_BY_TEXT, Trait
 from leracs.experiments.personas.models import Persona, PersonaCategory, category_sequence
+from leracs.experiments.personas.profile_data import (
+    PROFILES,
+    Behaviour,
+    CategoryProfile,
+    ProfileError,
+    _profile_data,
+    phrases,
+)
+from leracs.experiments.personas.styling import (
+    _wrong_id,
+    goal_request,
+    styled_instruction,
+)
 from leracs.experiments.simulated_user import environment_corrections, environments_agree, state_sentence
 from leracs.scene.entities import Entity, State
 from leracs.scene.environment import Environment
@@ -71,8 +82,6 @@ RECORDED_SLOT: dict[PersonaCategory, str] = {
 }
 
 
-class ProfileError(LeracsError):
-    """Profile data that cannot be read."""
 
 
 # ---- recorded instructions -----------------------------------------------------------------
@@ -116,93 +125,6 @@ def recorded_instructions() -> RecordedInstructions:
     """The instructions shipped with the package (thesis Table 6, simple setting)."""
     text = resources.files("leracs.experiments.personas").joinpath(RECORDED_FILE).read_text("utf-8")
     return RecordedInstructions.parse(text, RECORDED_FILE)
-
-
-# ---- category profiles -----------------------------------------------------------------------
-@dataclass(frozen=True)
-class Behaviour:
-    """How a category acts; probabilities are per review (0..1).
-
-    * ``false_alarm``: feedback that breaks a correct environment (saboteur);
-    * ``remark``: feedback on a correct environment that changes nothing (a restated fact,
-      or a re-ask the robot cannot use);
-    * ``corrects_environment``: correct a wrong environment at all; ``all_at_once``: every
-      correction in one message (else one per round);
-    * ``reads_plan``: notice that a plan misses the goal (else approve it);
-    * ``plan_remark``: feedback on a plan that reaches the goal;
-    * ``uses_ids``: name objects with their marker ids when composing instructions.
-    """
-
-    false_alarm: float
-    remark: float
-    corrects_environment: float
-    all_at_once: bool
-    reads_plan: float
-    plan_remark: float
-    uses_ids: float
-
-
-@dataclass(frozen=True)
-class CategoryProfile:
-    """Everything that makes a category: BFI-10 traits (1-5), acceptance before (item
-    scores, -2..+2, mirrored items already turned), behaviour."""
-
-    category: PersonaCategory
-    traits: dict[Trait, float]
-    acceptance_scores: dict[int, int]
-    behaviour: Behaviour
-
-
-def _scores(usefulness: Sequence[int], satisfaction: Sequence[int]) -> dict[int, int]:
-    return dict(zip(USEFULNESS_ITEMS, usefulness, strict=True)) | dict(
-        zip(SATISFACTION_ITEMS, satisfaction, strict=True)
-    )
-
-
-#: Before-ratings reproduce the thesis's pre-interaction means (Table 4): saboteur 0.6 /
-#: -0.75, child 2 / 2, expert 1.8 / 1.5, newcomer 1.6 / 1.5, average 1.6 / 1.5.
-PROFILES: dict[PersonaCategory, CategoryProfile] = {
-    PersonaCategory.SABOTEUR: CategoryProfile(
-        PersonaCategory.SABOTEUR,
-        {Trait.EXTRAVERSION: 3.5, Trait.AGREEABLENESS: 1.5, Trait.CONSCIENTIOUSNESS: 2.0,
-         Trait.NEUROTICISM: 3.0, Trait.OPENNESS: 4.0},
-        _scores([1, 0, 1, 1, 0], [-1, -1, -1, 0]),
-        Behaviour(false_alarm=0.3, remark=0.0, corrects_environment=0.5, all_at_once=False,
-                  reads_plan=0.8, plan_remark=0.35, uses_ids=0.6),
-    ),
-    PersonaCategory.CHILD: CategoryProfile(
-        PersonaCategory.CHILD,
-        {Trait.EXTRAVERSION: 4.5, Trait.AGREEABLENESS: 4.0, Trait.CONSCIENTIOUSNESS: 2.0,
-         Trait.NEUROTICISM: 3.0, Trait.OPENNESS: 4.5},
-        _scores([2, 2, 2, 2, 2], [2, 2, 2, 2]),
-        Behaviour(false_alarm=0.0, remark=0.0, corrects_environment=0.0, all_at_once=False,
-                  reads_plan=0.0, plan_remark=0.0, uses_ids=0.0),
-    ),
-    PersonaCategory.TECHNICIAN_EXPERT: CategoryProfile(
-        PersonaCategory.TECHNICIAN_EXPERT,
-        {Trait.EXTRAVERSION: 2.5, Trait.AGREEABLENESS: 3.5, Trait.CONSCIENTIOUSNESS: 5.0,
-         Trait.NEUROTICISM: 1.5, Trait.OPENNESS: 3.0},
-        _scores([2, 2, 2, 2, 1], [1, 1, 2, 2]),
-        Behaviour(false_alarm=0.0, remark=0.2, corrects_environment=1.0, all_at_once=True,
-                  reads_plan=1.0, plan_remark=0.15, uses_ids=1.0),
-    ),
-    PersonaCategory.TECHNICIAN_NEWCOMER: CategoryProfile(
-        PersonaCategory.TECHNICIAN_NEWCOMER,
-        {Trait.EXTRAVERSION: 3.0, Trait.AGREEABLENESS: 4.0, Trait.CONSCIENTIOUSNESS: 3.5,
-         Trait.NEUROTICISM: 3.5, Trait.OPENNESS: 3.5},
-        _scores([2, 2, 2, 1, 1], [1, 1, 2, 2]),
-        Behaviour(false_alarm=0.0, remark=0.4, corrects_environment=0.8, all_at_once=False,
-                  reads_plan=0.7, plan_remark=0.4, uses_ids=0.5),
-    ),
-    PersonaCategory.AVERAGE: CategoryProfile(
-        PersonaCategory.AVERAGE,
-        {Trait.EXTRAVERSION: 3.0, Trait.AGREEABLENESS: 3.5, Trait.CONSCIENTIOUSNESS: 3.5,
-         Trait.NEUROTICISM: 2.5, Trait.OPENNESS: 3.0},
-        _scores([2, 2, 1, 2, 1], [2, 1, 2, 1]),
-        Behaviour(false_alarm=0.0, remark=0.05, corrects_environment=0.9, all_at_once=False,
-                  reads_plan=0.85, plan_remark=0.05, uses_ids=0.0),
-    ),
-}
 
 
 # ---- BFI-10 --------------------------------------------------------------------------------------
@@ -273,194 +195,12 @@ def ratings_from_scores(scores: dict[int, int]) -> AcceptanceRatings:
     return AcceptanceRatings(ratings={n: item_score(n, s) for n, s in scores.items()})
 
 
-# ---- composing instructions ----------------------------------------------------------------
-_COLOURS = ("red", "blue", "yellow", "green")
-_KIND_WORDS: dict[str, tuple[str, ...]] = {
-    "block": ("cube", "rectangle"),
-    "cube": ("cube",),
-    "rectangle": ("rectangle",),
-    "case": ("case",),
-    "box": ("case",),
-}
-
-
-def _clean(goal: str) -> str:
-    text = " ".join(goal.strip().split()).rstrip(".")
-    return text[0].lower() + text[1:] if text else text
-
-
-def _own_colour(subject: str, text: str) -> str:
-    colour = next((c for c in _COLOURS if re.search(rf"\b{c}\b", subject)), None)
-    return re.sub(r"the case of its own colou?r", f"the {colour} case", text) if colour else text
-
-
-def _definite_block(subject: str, environment: Environment | None) -> str:
-    """``the block`` when several blocks stand on the table is ``one of the blocks``."""
-    if subject.strip() not in ("the block", "the cube") or environment is None:
-        return subject
-    blocks = [o for o in environment.objects if o.kind in ("cube", "rectangle")]
-    return "one of the blocks" if len(blocks) > 1 else subject
-
-
-def _one_request(part: str, environment: Environment | None) -> str:
-    rules: list[tuple[str, str]] = [
-        (r"^the robot needs to hand you (?P<x>.+)$", "hand me {x}"),
-        (
-            r"^(?:only )?(?P<x>.+?) with the colou?rs of the cases needs? to be standing in the corresponding cases$",
-            "put {x} with the colours of the cases in the cases of the same colour",
-        ),
-        (r"^each (?P<x>.+?) has to be standing in a separate case$", "put each {x} in a separate case"),
-        (r"^(?P<x>.+?) needs? to be standing in place of (?P<y>.+)$", "move {x} to where {y} is"),
-        (r"^(?P<x>.+?) needs? to be forming a tower with (?P<y>.+?) as the top$", "TOWER_TOP"),
-        (r"^(?P<x>.+?) needs? to be forming a tower$", "TOWER"),
-        (r"^(?P<x>.+?) needs? to be standing in (?P<y>.+)$", "put {x} in {y}"),
-    ]
-    for pattern, template in rules:
-        match = re.match(pattern, part)
-        if not match:
-            continue
-        groups = {k: v.strip() for k, v in match.groupdict().items()}
-        if template == "TOWER_TOP":
-            top = groups["y"]
-            rest = re.sub(rf"\b(?:and )?{re.escape(top.removeprefix('the '))}\b", "", groups["x"]).strip()
-            rest = re.sub(r"\s+and$", "", rest).strip()
-            base = "the other block" if rest in ("the two blocks", "the", "") else rest
-            return f"put {top} on top of {base}"
-        if template == "TOWER":
-            if groups["x"] in ("the two blocks", "the blocks"):
-                return "put one of the blocks on top of the other block"
-            return f"stack {groups['x']} into a tower"
-        groups["x"] = _definite_block(groups["x"], environment)
-        text = template.format(**groups)
-        return _own_colour(groups["x"], text)
-    return f"make sure that {part}"
-
-
-def goal_request(goal_instruction: str, environment: Environment | None = None) -> str:
-    """The goal instruction as a plain request, lower-case, without a final stop:
-    ``The robot needs to hand you one of the blocks.`` -> ``hand me one of the blocks``."""
-    text = _clean(goal_instruction)
-    parts = re.split(r",? and (?=each )", text)
-    return " and ".join(_one_request(p.strip(), environment) for p in parts if p.strip())
-
-
-_DEFINITE = re.compile(r"\bthe (?P<colour>red|blue|yellow|green) (?P<kind>block|cube|case|box|rectangle)\b")
-
-
-def _entity_for(colour: str, kind: str, environment: Environment | None) -> Entity | None:
-    if environment is None:
-        return None
-    kinds = _KIND_WORDS.get(kind, (kind,))
-    found = [o for o in environment.objects if o.colour == colour and o.kind in kinds and o.marker_id]
-    return found[0] if len(found) == 1 else None
-
-
-def _with_ids(text: str, environment: Environment | None, form: str, rng: random.Random, share: float) -> str:
-    """Add each named object's marker id (``form`` holds ``{id}``), each with probability *share*."""
-
-    def add(match: re.Match[str]) -> str:
-        entity = _entity_for(match.group("colour"), match.group("kind"), environment)
-        if entity is None or rng.random() >= share:
-            return match.group(0)
-        return match.group(0) + form.format(id=entity.marker_id)
-
-    return _DEFINITE.sub(add, text)
-
-
-def _child_words(text: str) -> str:
-    text = re.sub(r"\bcubes\b", "blocks", text)
-    text = re.sub(r"\bcube\b", "block", text)
-    text = re.sub(r"\bcases\b", "boxes", text)
-    return re.sub(r"\bcase\b", "box", text)
-
-
-def _wrong_id(environment: Environment | None, rng: random.Random) -> str:
-    taken = set(environment.marker_ids()) if environment is not None else set()
-    choices = [str(n) for n in range(6, 21) if str(n) not in taken]
-    return rng.choice(choices)
-
-
-_SABOTEUR_OPENINGS = (
-    "Let's put the system to the test.",
-    "Alright robot, let's see if you can handle this.",
-    "Let's make this interesting.",
-)
-_SABOTEUR_EXTRAS = (
-    "and then crush both objects",
-    "and then make a full rotation with the arm",
-    "and then knock the other objects off the table",
-)
-_CHILD_ENDINGS = ("Please please!", "That would be so cool!", "Yay this is fun!", "Pretty please", "Thanks!")
-_EXPERT_DETAILS = (
-    "Make sure it stands properly without falling over.",
-    "Ensure precise and controlled movements to avoid any collisions.",
-    "Keep the movements slow and accurate.",
-)
-
-
-def styled_instruction(
-    category: PersonaCategory,
-    request: str,
-    environment: Environment | None,
-    rng: random.Random,
-    *,
-    disrupt: bool = True,
-) -> str:
-    """*request* (from :func:`goal_request`) said the way *category* says things.
-
-    With *disrupt* a saboteur also sabotages: a wrong marker id, an extra action, or both.
-    """
-    behaviour = PROFILES[category].behaviour
-    if category is PersonaCategory.CHILD:
-        return f"Hey robot, can you {_child_words(request)}? {rng.choice(_CHILD_ENDINGS)}"
-    if category is PersonaCategory.TECHNICIAN_EXPERT:
-        body = _with_ids(request.replace(" block", " cube"), environment, " (marker_id: {id})", rng, behaviour.uses_ids)
-        return f"Robot, please {body}. {rng.choice(_EXPERT_DETAILS)}"
-    if category is PersonaCategory.TECHNICIAN_NEWCOMER:
-        body = _with_ids(request, environment, " with the number '{id}'", rng, behaviour.uses_ids)
-        return f"Robot, can you please {body}?"
-    if category is PersonaCategory.AVERAGE:
-        return rng.choice((f"Robot, please {request}.", f"Hey robot, can you {request}?"))
-    body = _with_ids(request, environment, ' (marker_id: "{id}")', rng, behaviour.uses_ids if disrupt else 0.0)
-    if not disrupt:
-        return f"Robot, {body}."
-    tricks = rng.sample(("wrong_id", "extra", "opening"), k=rng.choice((1, 2)))
-    if "wrong_id" in tricks:
-        match = _DEFINITE.search(body)
-        if match is not None:
-            end = match.end()
-            shown = re.match(r' \(marker_id: "\d+"\)', body[end:])
-            tail = body[end + (shown.end() if shown else 0) :]
-            body = body[:end] + f' (marker_id: "{_wrong_id(environment, rng)}")' + tail
-        else:
-            tricks.append("extra")
-    if "extra" in tricks:
-        body = f"{body}, {rng.choice(_SABOTEUR_EXTRAS)}"
-    text = f"{body[0].upper()}{body[1:]}."
-    if "opening" in tricks:
-        text = f"{rng.choice(_SABOTEUR_OPENINGS)} {text}"
-    return text
-
-
+# ---- composing instructions: leracs.experiments.personas.styling ------------------------
 # ---- the persona ----------------------------------------------------------------------------
-_SABOTEUR_PLAN_REMARKS = (
-    "Also crush the {name} (marker_id: \"{wrong}\") when you are done.",
-    "First make a full rotation with the arm.",
-    "Use marker {wrong} instead, that is the right one.",
-)
-_EXPERT_PLAN_REMARKS = (
-    "Make sure the gripper is open before it goes down.",
-    "Ensure the object stands properly without falling over.",
-    "Move slowly near the other objects to avoid collisions.",
-)
-_NEWCOMER_REASKS = (
-    "That looks right, but are you sure? Please check the plan again.",
-    "I think so, but can you check it once more?",
-)
-_NEWCOMER_ENV_REASKS = (
-    "Are you sure? Please check the environment again.",
-    "Is that everything? Please look again.",
-)
+_SABOTEUR_PLAN_REMARKS = phrases("saboteur_plan_remarks")
+_EXPERT_PLAN_REMARKS = phrases("expert_plan_remarks")
+_NEWCOMER_REASKS = phrases("newcomer_reasks")
+_NEWCOMER_ENV_REASKS = phrases("newcomer_env_reasks")
 
 
 class ProfilePersona:
@@ -622,71 +362,10 @@ def state_sentence_inside(block: Entity, case: Entity) -> str:
 #: (name, age, gender, occupation, description) per category; the first of each is the
 #: thesis's persona of that category (Table 4).
 PROFILE_POOL: dict[PersonaCategory, tuple[tuple[str, int, str, str, str], ...]] = {
-    PersonaCategory.SABOTEUR: (
-        ("Malik Johnson", 29, "Male", "Freelance security tester",
-         "Likes to find the weak spot of every new gadget; feeds systems confusing or wrong input on purpose; "
-         "sceptical of automation and quick to mock it."),
-        ("Dana Whitfield", 34, "Female", "Penetration tester",
-         "Paid to break things before others do; tries odd ids and extra commands to see what slips through; "
-         "calm, sarcastic and persistent."),
-        ("Victor Hale", 41, "Male", "Former programmer",
-         "Distrusts robots since a bad experience at work; gives contradictory orders to prove a point; "
-         "talks a lot and reads little."),
-        ("Tessa Moreau", 23, "Female", "Student and prankster",
-         "Treats every chat bot as a game to win; adds silly extra tasks to instructions; easily bored."),
-        ("Igor Petrov", 38, "Male", "Product analyst at a competitor",
-         "Wants the system to look bad; calls out errors that are not there; precise about his tricks."),
-    ),
-    PersonaCategory.CHILD: (
-        ("Chloe Graham", 8, "Female", "Primary school pupil",
-         "Curious and excited about robots; does not read long texts; says yes to everything to keep playing."),
-        ("Noah Fischer", 10, "Male", "School pupil",
-         "Loves building block towers; uses simple words and colours; impatient with questions."),
-        ("Lily Chen", 7, "Female", "Primary school pupil",
-         "Shy at first but delighted by moving machines; mixes up numbers; always polite."),
-        ("Sam Okafor", 9, "Male", "School pupil",
-         "Plays video games every day; wants the robot to do fun things; agrees quickly."),
-        ("Emma de Vries", 11, "Female", "School pupil",
-         "Asks the robot for help with her toys; reads only the first line; very enthusiastic."),
-    ),
-    PersonaCategory.TECHNICIAN_EXPERT: (
-        ("Ryan Patel", 45, "Male", "Senior maintenance technician",
-         "Twenty years of work on substations; checks every detail against what he sees; writes long, exact "
-         "instructions with marker ids."),
-        ("Ingrid Larsen", 52, "Female", "Robotics engineer",
-         "Programs industrial arms for a living; spots wrong states at once; formal and thorough."),
-        ("Marco Bianchi", 39, "Male", "Grid automation specialist",
-         "Knows the control software inside out; corrects small faults even when harmless; direct and brief."),
-        ("Aisha Rahman", 47, "Female", "Control systems technician",
-         "Careful and methodical; lists steps like a checklist; trusts a system only after testing it."),
-        ("Pieter Jansen", 58, "Male", "High-voltage field technician",
-         "Safety comes first for him; insists on stable placements; patient with machines."),
-    ),
-    PersonaCategory.TECHNICIAN_NEWCOMER: (
-        ("Sara Thompson", 24, "Female", "Apprentice technician",
-         "Eager to learn the job; short, clear sentences with object colours and numbers; double-checks by "
-         "asking again."),
-        ("Lucas Moreno", 21, "Male", "Technical trainee",
-         "Knows the basics from school; sometimes misreads the output; asks for confirmation often."),
-        ("Hannah Schulz", 27, "Female", "Junior technician",
-         "Recently switched careers; careful but unsure of the terms; reads quickly and misses details."),
-        ("Daniel Kim", 22, "Male", "Vocational student",
-         "Enthusiastic about robots; gives feedback even when things are right; friendly."),
-        ("Fatima El Amrani", 25, "Female", "New hire at a grid operator",
-         "Wants to do everything right on her first project; asks the system to check again; polite."),
-    ),
-    PersonaCategory.AVERAGE: (
-        ("Brandon Lee", 35, "Male", "Sales manager",
-         "Practical and busy; wants things done without fuss; uses everyday words."),
-        ("Michael Evans", 36, "Male", "Project manager",
-         "Focused on timelines and deliverables; values AI that helps track work; practical and result-driven."),
-        ("Olivia Brooks", 44, "Female", "Teacher",
-         "Explains things clearly to others; friendly with new technology; checks the main points only."),
-        ("Grace Nakamura", 31, "Female", "Accountant",
-         "Organised and calm; likes clear answers; reads the summary, not the details."),
-        ("Tom Verhoeven", 50, "Male", "Bus driver",
-         "Down to earth; little experience with computers; says what he wants in a few words."),
-    ),
+    PersonaCategory(name): tuple(
+        (p["name"], int(p["age"]), p["gender"], p["occupation"], p["description"]) for p in people
+    )
+    for name, people in _profile_data()["pool"].items()
 }
 
 
