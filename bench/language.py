@@ -7,7 +7,13 @@ question is right when the planner asks and plans nothing. Prints ``goal_accurac
 ``goal_accuracy_test``, the accuracy per style on test, and every test failure with the
 goal the planner produced (or its question).
 
-    .venv/bin/python bench/language.py [--split test] [--show-dev]
+    .venv/bin/python bench/language.py [--show-dev] [--lemmatiser simplemma]
+        [--instructions FILE.tsv]
+
+With ``--instructions`` (the TSV of ``leracs experiment validation --instructions``:
+setting, scenario, instruction[, persona]) it also prints ``instructions_goal_rate``: the
+share of rows whose first plan reaches the scenario's goal predicate in the symbolic
+model (layout seed 0, ground-truth environment; no feedback rounds, no execution).
 """
 
 from __future__ import annotations
@@ -16,9 +22,13 @@ import argparse
 import collections
 import json
 
+from pathlib import Path
+
+from leracs.experiments.scenarios import predicted_outcome, scenario
+from leracs.experiments.validation import read_instructions
 from leracs.planning.corpus import CorpusLine, load_corpus
 from leracs.planning.corpus.judge import judge, scene_of
-from leracs.planning.offline import SymbolicPlanner, interpret
+from leracs.planning.offline import SymbolicPlanner, interpret, lemmas
 
 
 def run(line: CorpusLine, planner: SymbolicPlanner) -> tuple[bool, str]:
@@ -38,9 +48,25 @@ def run(line: CorpusLine, planner: SymbolicPlanner) -> tuple[bool, str]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--show-dev", action="store_true", help="list the dev failures too")
+    parser.add_argument("--lemmatiser", default=lemmas.LEMMATISER, help="lemminflect or simplemma")
+    parser.add_argument("--instructions", type=Path, help="a validation instructions TSV to judge as well")
     args = parser.parse_args()
+    lemmas.use_lemmatiser(args.lemmatiser)
+    print(f"lemmatiser: {args.lemmatiser}")
     planner = SymbolicPlanner()
     planner.warm_up()
+    if args.instructions is not None:
+        rows = read_instructions(args.instructions)
+        reached = 0
+        for row in rows:
+            env, markers = scene_of(row.setting)
+            plan = planner.plan(row.instruction, env, markers)
+            goal = scenario(row.setting, row.scenario).goal
+            ok = bool(plan.task_cohesion.task_sequence) and goal.check(predicted_outcome(plan, markers)).ok
+            reached += ok
+            if not ok:
+                print(f"MISS {row.setting}/{row.scenario} {row.instruction!r}: {plan.question or 'goal not reached'}")
+        print(f"instructions_goal_rate: {reached / len(rows):.3f} ({reached}/{len(rows)})")
     for split in ("dev", "test"):
         lines = load_corpus(split)
         right = 0

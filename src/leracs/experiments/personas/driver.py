@@ -26,6 +26,7 @@ What is measured (thesis Sec. 2.2.2):
 
 from __future__ import annotations
 
+import random
 import time
 from dataclasses import dataclass, field
 
@@ -37,8 +38,10 @@ from leracs.experiments.personas.agent import (
     InstructionView,
     PersonaAgent,
     PlanView,
+    Reply,
     TrialBrief,
 )
+from leracs.experiments.rephrase import rephrase
 from leracs.experiments.scenarios import Scenario, Verdict, WorldOutcome, positions_of, predicted_outcome
 from leracs.experiments.simulated_user import environments_agree, state_sentence
 from leracs.planning.plan import TaskPlan
@@ -333,6 +336,12 @@ class _Trial:
             )
             answer = self.agent.review_plan(view_plan)
             text = self._fit(answer.text)
+            if view_plan.question and answer.action != "approve" and (not text or text in record.instructions):
+                # a person asked a question answers it or says the goal another way, never the same words
+                rng = random.Random(f"{self.brief.scenario}:{record.task_rounds}")
+                text = rephrase(self.brief.goal_instruction, view_plan.question, record.instructions,
+                                session.environment, rng, goal=self.scenario.goal)
+                answer = Reply("instruction", text)
             if answer.action == "approve" or (answer.action == "feedback" and not text):
                 if view_plan.approvable:
                     session.approve()
