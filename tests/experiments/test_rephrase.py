@@ -31,6 +31,14 @@ def test_answers_which_question_with_a_marker_the_goal_allows() -> None:
     assert text.startswith("I mean the blue block (marker 4)")
 
 
+def test_a_which_question_where_any_will_do_gets_the_goal_with_marker_ids() -> None:
+    env, _ = scene_of("simple")
+    question = 'which one do you mean by "the block": the red cube (marker 3) or the blue cube (marker 4)?'
+    row = scenarios("simple")[1]
+    text = rephrase(row.goal_instruction, question, [row.goal_instruction], env, random.Random(0), goal=row.goal)
+    assert "(marker 3)" in text and "(marker 4)" in text
+
+
 def test_without_a_structured_goal_rewords_the_goal_text() -> None:
     env, _ = scene_of("simple")
     said = ["The robot needs to hand you the red block."]

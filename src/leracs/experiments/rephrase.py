@@ -186,11 +186,10 @@ def _answer(question: str, goal: StructuredGoal | None, environment: Environment
     if not fitting:
         return ""
     namer = _Namer(environment, True, rng)
-    chosen = rng.choice(fitting)
-    entity = environment.by_marker(chosen)
-    assert entity is not None
     if len(fitting) > 1:
-        return f"Any of them is fine; take {namer.one(entity)}."
+        return "ids"  # any of them will do: the goal with every object named by its marker says so
+    entity = environment.by_marker(fitting[0])
+    assert entity is not None
     return f"I mean {namer.one(entity)}."
 
 
@@ -234,7 +233,7 @@ def rephrase(
         plain = with_ids = _from_text(goal_text)
     answer = _answer(question, goal, environment, rng)
     styles: list[Callable[[], str]] = [
-        lambda: (answer + " " + _joined(with_ids)).strip() if answer else "",
+        lambda: _joined(with_ids) if answer == "ids" else (answer + " " + _joined(with_ids)).strip() if answer else "",
         lambda: _plain(plain, rng),
         lambda: _joined(with_ids),
         lambda: _stepwise(with_ids, rng),
