@@ -55,7 +55,7 @@ VERBS: dict[str, str] = {
     "swap": "swap", "switch": "swap", "exchange": "swap", "interchange": "swap", "trade": "swap",
     "pop": "put", "stick": "put", "fit": "put", "tidy": "put", "match": "put", "plop": "put", "park": "put",
     "slip": "put", "tuck": "put", "stash": "put", "dump": "put", "group": "put", "file": "put", "rest": "put",
-    "stand": "put", "seat": "put", "nest": "put", "shift": "move", "transport": "move", "haul": "move",
+    "seat": "put", "nest": "put", "shift": "move", "transport": "move", "haul": "move",
     "send": "give", "present": "give",
     "distribute": "put", "spread": "put", "split": "put", "divide": "put", "offer": "give", "retrieve": "pick",
     "construct": "build",

@@ -191,6 +191,14 @@ def user_is_holder_of(frame: list[Token], names: list[Token], rest: list[Token])
     return bool(names) and names[0].text not in ("i", "we") and texts[-2:] in (["with", "me"], ["with", "us"])
 
 
+def _names_something(tokens: list[Token]) -> bool:
+    """Whether *tokens* hold a noun phrase with content or a pronoun ("it", "them")."""
+    return any(t.text in ("it", "them", "they", "everything", "all") for t in tokens) or any(
+        (np := parse_np(tokens, i)[0]) is not None and (np.described or np.marker is not None or np.quantifier)
+        for i in range(len(tokens))
+    )
+
+
 def _skip_modifier(tokens: list[Token], after: int) -> int:
     """Past "with the colours of the cases" / "that are red" after a subject, up to the modal
     or state word that carries on the sentence (or *after* when there is none)."""
@@ -223,6 +231,8 @@ def restate(tokens: list[Token]) -> list[Token]:
     ):
         if user_is_holder and tokens[verb].text in ("hold", "get", "have"):
             return [_tok("give"), _tok("me"), *tokens[verb + 1:]]  # "I should end up holding X"
+        if verb > 0 and not _names_something(tokens[verb + 1:]):
+            return tokens  # "let's see if you can get this right": no object, a remark
         return tokens[verb:]
     if subject is None:
         if tokens[0].text in _STATES and tokens[0].text not in ("be", "is", "are", "there", "right", "back"):

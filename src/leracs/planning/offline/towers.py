@@ -97,7 +97,9 @@ def read_tower(tokens: list[Token]) -> TowerReading | None:
         if k < len(texts) and texts[k] in _ABOVE:
             k2 = k + 3 if texts[k:k + 3] == ["on", "top", "of"] else k + 1
             below, after = parse_np(tokens, k2)
-            if below is not None and below.pronoun is None and (k2 > k + 1 or texts[k] != "over"):
+            if below is not None and below.pronoun is None and below.kind not in ("table", "tower") and (
+                k2 > k + 1 or texts[k] != "over"
+            ):
                 lower = next((m for m, (p, _, _) in enumerate(phrases) if _same(p, below)), None)
                 if lower is None:
                     phrases.append((below, None, k2))
