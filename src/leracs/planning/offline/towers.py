@@ -108,6 +108,8 @@ def read_tower(tokens: list[Token]) -> TowerReading | None:
                 i = after
                 continue
         i = j
+    if any(texts[k] in _ABOVE | {"of"} and texts[k + 1] in ("it", "them") for k in range(len(texts) - 1)):
+        return None  # "... and put the blue block on top of it": the clauses say it in order
     labelled = any(label is not None for _, label, _ in phrases)
     ordered = (bool({"order", "then"} & words) or {"bottom", "top"} <= words) and bool(_TOWER_WORDS & words)
     labels = sum(label is not None for _, label, _ in phrases)
