@@ -21,7 +21,6 @@ from __future__ import annotations
 import argparse
 import collections
 import json
-
 from pathlib import Path
 
 from leracs.experiments.scenarios import predicted_outcome, scenario
