@@ -41,16 +41,16 @@ def _label(texts: list[str], start: int, end: int) -> str | None:
         ):
             return None  # "in the middle holder": an adjective, not a storey
     if window[:1] and window[0] in ("below", "beneath", "underneath", "under", "lowest") and (
-        len(window) < 2 or window[1] not in ("the", "it", "a") and window[1] not in KIND_WORDS
+        len(window) < 2 or (window[1] not in ("the", "it", "a") and window[1] not in KIND_WORDS)
     ):
         return "bottom"
     if window[:1] and window[0] in ("above", "uppermost", "highest") and (
-        len(window) < 2 or window[1] not in ("the", "it", "a") and window[1] not in KIND_WORDS
+        len(window) < 2 or (window[1] not in ("the", "it", "a") and window[1] not in KIND_WORDS)
     ):
         return "top"
     if window[:1] and window[0] in ("from", "to") and "bottom" in window and "top" in window:
         return None  # "from bottom to top": the order, not a storey
-    if window[:1] and window[0] in ("at", "on", "as", "in", "goes", "go", "is", "forms", "for") or window[:1] == [
+    if (window[:1] and window[0] in ("at", "on", "as", "in", "goes", "go", "is", "forms", "for")) or window[:1] == [
         "the"
     ]:
         words = set(window[:4])
@@ -58,7 +58,7 @@ def _label(texts: list[str], start: int, end: int) -> str | None:
             return "middle"
         if words & _BOTTOM and not (window[:2] == ["on", "top"] and "of" in window):
             return "bottom"
-        if "top" in words and not ("of" in window[window.index("top"):window.index("top") + 2]):
+        if "top" in words and "of" not in window[window.index("top"):window.index("top") + 2]:
             return "top"
     if before[-2:] in (["at", "the"], ["on", "the"]) and before[-1:] == ["the"]:
         return None
@@ -97,7 +97,9 @@ def read_tower(tokens: list[Token]) -> TowerReading | None:
         if k < len(texts) and texts[k] in _ABOVE:
             k2 = k + 3 if texts[k:k + 3] == ["on", "top", "of"] else k + 1
             below, after = parse_np(tokens, k2)
-            if below is not None and below.pronoun is None and (k2 > k + 1 or texts[k] != "over"):
+            if below is not None and below.pronoun is None and below.kind not in ("table", "tower") and (
+                k2 > k + 1 or texts[k] != "over"
+            ):
                 lower = next((m for m, (p, _, _) in enumerate(phrases) if _same(p, below)), None)
                 if lower is None:
                     phrases.append((below, None, k2))
@@ -106,6 +108,8 @@ def read_tower(tokens: list[Token]) -> TowerReading | None:
                 i = after
                 continue
         i = j
+    if any(texts[k] in _ABOVE | {"of"} and texts[k + 1] in ("it", "them") for k in range(len(texts) - 1)):
+        return None  # "... and put the blue block on top of it": the clauses say it in order
     labelled = any(label is not None for _, label, _ in phrases)
     ordered = (bool({"order", "then"} & words) or {"bottom", "top"} <= words) and bool(_TOWER_WORDS & words)
     labels = sum(label is not None for _, label, _ in phrases)
