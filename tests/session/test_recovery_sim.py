@@ -76,7 +76,7 @@ def _free_spot(world: World, spec: ObjectSpec, distance_m: float) -> np.ndarray:
     others = [world.object_position_m(o)[:2] for o in world.layout.objects if o.marker_id != spec.marker_id]
     for angle in np.linspace(0.0, 2 * np.pi, 16, endpoint=False):
         spot = here[:2] + distance_m * np.array([np.cos(angle), np.sin(angle)])
-        if 0.30 <= spot[0] <= 0.70 and abs(spot[1]) <= 0.35 and all(np.linalg.norm(spot - o) > 0.12 for o in others):
+        if 0.35 <= spot[0] <= 0.62 and abs(spot[1]) <= 0.30 and all(np.linalg.norm(spot - o) > 0.12 for o in others):
             return np.array([spot[0], spot[1], here[2]])
     raise AssertionError("no free spot on the table")
 
