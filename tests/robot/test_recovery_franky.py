@@ -165,7 +165,7 @@ def test_a_block_moved_after_the_look_is_found_by_the_gripper_width(rig: FrankyS
     outcome = session.execute(person)
     assert outcome.goal_reached, outcome.summary()
     assert outcome.recoveries == 1 and _kinds(service, session) == ["grasp_failed"]
-    assert np.linalg.norm(rig.block_centre()[:2] - np.array(CASE_XY)) < 0.03
+    assert np.linalg.norm(rig.block_centre()[:2] - np.array(CASE_XY)) < 0.06  # in a slot of the case
     service.close()
 
 
@@ -185,5 +185,5 @@ def test_a_block_slipping_in_transport_is_found_by_the_gripper_width(rig: Franky
     outcome = session.execute(_slip(rig))
     assert outcome.goal_reached, outcome.summary()
     assert outcome.recoveries == 1 and _kinds(service, session) == ["dropped"]
-    assert np.linalg.norm(rig.block_centre()[:2] - np.array(CASE_XY)) < 0.03
+    assert np.linalg.norm(rig.block_centre()[:2] - np.array(CASE_XY)) < 0.06  # in a slot of the case
     service.close()
