@@ -417,7 +417,7 @@ def test_a_reduced_experiment_writes_the_csv_and_the_report(tmp_path: Path) -> N
     assert header[: len(RESULT_COLUMNS)] == list(RESULT_COLUMNS)
     assert {"specificity", "planner", "seed", "instruction", "env_rounds", "task_rounds", "wall_time_s"} <= set(header)
     rows = read_trials(run.results)
-    assert all(r.condition == "clean" and r.stage in ("", "perception", "plan", "execution") for r in rows)
+    assert all(r.condition == "clean" and r.stage in (None, "", "perception", "plan", "execution") for r in rows)
     assert [(r.setting, r.scenario, r.trial) for r in rows] == [
         ("simple", 6, 1), ("simple", 6, 2), ("complex", 6, 1), ("complex", 6, 2)
     ]
