@@ -43,7 +43,8 @@ def test_marker_map_gives_position_yaw_kind_and_size(make_world) -> None:
     for key, obj in markers.items():
         spec = world.layout.by_marker(int(key))
         assert obj.kind is spec.kind
-        assert obj.size_m == spec.size_m
+        # Sizes are measured from the face the marker lies on (within a few mm).
+        assert obj.size_m == pytest.approx(spec.size_m, abs=0.006)
         assert np.linalg.norm(obj.position_m - truth[key]) < 0.003
         if spec.kind is not ObjectKind.CASE:  # a case is square: its yaw is known modulo 90°
             assert abs(np.angle(np.exp(1j * (obj.yaw_rad - spec.yaw_rad)))) < 0.05

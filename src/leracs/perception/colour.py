@@ -8,6 +8,8 @@ table top) get no name. Names are the colour words of entity names (``red`` of
 
 from __future__ import annotations
 
+import math
+
 import cv2
 import numpy as np
 
@@ -68,3 +70,126 @@ def colour_share(classes: np.ndarray, colour: str) -> float:
     wanted = {colour} | (set(ACHROMATIC - {"black"}) if colour in ("white", "grey") else set())
     indices = [COLOUR_NAMES.index(c) for c in wanted if c in COLOUR_NAMES]
     return float(np.isin(classes, indices).sum()) / float(classes.size)
+
+
+# ---- colour that survives real light ----------------------------------------------------
+#: A pixel with any channel at or above this is clipped (over-exposed) and says nothing
+#: about its paint.
+CLIPPED_VALUE = 250
+#: CIELAB chroma (sqrt(a*^2 + b*^2)) from which a pixel counts as coloured.
+MIN_CHROMA = 12.0
+#: Below this share of unclipped pixels, pixels with one clipped channel count too.
+MIN_UNCLIPPED_SHARE = 0.3
+#: Fewest unclipped white-margin pixels for a white-balance estimate.
+MIN_WHITE_PIXELS = 8
+
+
+class Palette:
+    """Named colours an object may have, each as an sRGB triple (0..1).
+
+    A coloured pixel takes the name of the chromatic entry nearest in CIELAB hue
+    angle, so with no ``orange`` entry an orange-red is red, and a light blue is blue
+    (lightness and chroma do not matter, only which hue is nearest); a grey pixel the
+    achromatic entry (black, grey, white) nearest in lightness, white and grey sharing
+    their vote (shading turns white faces grey).
+    """
+
+    def __init__(self, colours: dict[str, tuple[float, float, float]]) -> None:
+        if not colours:
+            raise ValueError("a palette needs at least one colour")
+        self.names = tuple(colours)
+        lab = _lab(np.asarray([colours[n] for n in self.names], np.float32).reshape(-1, 1, 3) * 255.0)
+        self._lab = lab.reshape(-1, 3)
+        chroma = np.hypot(self._lab[:, 1], self._lab[:, 2])
+        self.chromatic = tuple(n for n, c in zip(self.names, chroma, strict=True) if c >= MIN_CHROMA)
+        self.achromatic = tuple(n for n in self.names if n not in self.chromatic)
+        self._hue = {n: math.atan2(float(b), float(a)) for n, (_, a, b) in zip(self.names, self._lab, strict=True)}
+        self._lightness = {n: float(lab_[0]) for n, lab_ in zip(self.names, self._lab, strict=True)}
+
+    def __contains__(self, name: object) -> bool:
+        return name in self.names
+
+    def classify(self, rgb_pixels: np.ndarray, *, min_share: float = 0.3) -> tuple[str | None, float]:
+        """The palette name of a set of pixels (N, 3) uint8 and its confidence (the share of
+        the usable pixels that voted for it); (None, 0) when nothing wins *min_share*.
+        Clipped pixels are ignored: those with a channel at CLIPPED_VALUE, or where that
+        leaves fewer than MIN_UNCLIPPED_SHARE of them (a saturated paint clips its own
+        channels: blue one, yellow two), those with more clipped channels; pixels with all
+        three clipped never count."""
+        pixels = np.asarray(rgb_pixels, np.uint8).reshape(-1, 3)
+        clipped = (pixels >= CLIPPED_VALUE).sum(axis=1)
+        for level in (0, 1, 2):
+            usable = pixels[clipped <= level]
+            if len(usable) >= MIN_UNCLIPPED_SHARE * len(pixels):
+                break
+        pixels = usable
+        if len(pixels) == 0:
+            return None, 0.0
+        lab = _lab(pixels.reshape(-1, 1, 3).astype(np.float32)).reshape(-1, 3)
+        chroma = np.hypot(lab[:, 1], lab[:, 2])
+        votes: dict[str, float] = {n: 0.0 for n in self.names}
+        coloured = chroma >= MIN_CHROMA
+        if self.chromatic and coloured.any():
+            hue = np.arctan2(lab[coloured, 2], lab[coloured, 1])
+            gaps = np.stack([np.abs(np.angle(np.exp(1j * (hue - self._hue[n])))) for n in self.chromatic])
+            nearest = np.argmin(gaps, axis=0)
+            for i, n in enumerate(self.chromatic):
+                votes[n] += float((nearest == i).sum())
+        if self.achromatic and (~coloured).any():
+            lightness = lab[~coloured, 0]
+            gaps = np.stack([np.abs(lightness - self._lightness[n]) for n in self.achromatic])
+            nearest = np.argmin(gaps, axis=0)
+            for i, n in enumerate(self.achromatic):
+                votes[n] += float((nearest == i).sum())
+        score = dict(votes)
+        if "white" in votes and "grey" in votes:
+            score["white"] = score["grey"] = votes["white"] + votes["grey"]
+        total = float(len(pixels))
+        best = max(self.names, key=lambda n: (score[n], votes[n]))
+        share = score[best] / total
+        if share < min_share:
+            return None, share
+        return best, share
+
+
+def _lab(rgb: np.ndarray) -> np.ndarray:
+    """CIELAB (L* 0..100, a*, b*) of sRGB values (..., 1, 3) in 0..255, float32."""
+    lab = cv2.cvtColor(np.ascontiguousarray(rgb, np.float32) / 255.0, cv2.COLOR_RGB2LAB)
+    return np.asarray(lab, np.float32)
+
+
+#: 8-bit -> linear light (a plain 2.2 gamma) and back, for white balancing.
+_TO_LINEAR = (np.arange(256, dtype=np.float32) / 255.0) ** 2.2
+
+
+def white_balance_gains(white_pixels: np.ndarray) -> np.ndarray | None:
+    """Linear r, g, b gains (3,) that make *white_pixels* (N, 3) uint8 grey: the brightest
+    fifth of the unclipped ones (the rest may blend with the black square or the paint
+    around). None when too few are usable or when most are clipped (the white is blown
+    out, so what is left unclipped are blends)."""
+    pixels = np.asarray(white_pixels, np.uint8).reshape(-1, 3)
+    if len(pixels) == 0:
+        return None
+    unclipped = pixels.max(axis=1) < CLIPPED_VALUE
+    if unclipped.mean() < 0.5:
+        return None
+    pixels = pixels[unclipped]
+    brightness = pixels.astype(np.int32).sum(axis=1)
+    pixels = pixels[brightness >= np.percentile(brightness, 80.0)]
+    if len(pixels) < MIN_WHITE_PIXELS:
+        return None
+    mean = _TO_LINEAR[pixels].mean(axis=0)
+    gains = np.clip(float(mean.mean()) / np.maximum(mean, 1e-6), 0.5, 2.0)
+    return np.asarray(gains, np.float32)
+
+
+def balance(rgb: np.ndarray, gains: np.ndarray | None) -> np.ndarray:
+    """*rgb* (..., 3) uint8 with linear gains applied; pixels clipped before stay at 255
+    so that they are still ignored."""
+    if gains is None:
+        return rgb
+    clipped = np.asarray(rgb).max(axis=-1) >= CLIPPED_VALUE
+    linear = _TO_LINEAR[rgb] * np.asarray(gains, np.float32)
+    out = (np.clip(linear, 0.0, 0.999) ** (1.0 / 2.2) * 255.0).astype(np.uint8)
+    out[clipped] = 255
+    return out

@@ -34,157 +34,68 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 
-import cv2
 import numpy as np
 
-from leracs.perception.camera import Frame, project
-from leracs.perception.colour import ACHROMATIC, CHROMATIC, COLOUR_NAMES, colour_classes, dominant_colour
+from leracs.perception.camera import Frame
+from leracs.perception.catalogue import Catalogue, CatalogueKind, packaged_catalogue
+from leracs.perception.colour import CHROMATIC, balance, colour_classes, white_balance_gains
 from leracs.perception.errors import PerceptionError
+from leracs.perception.fixtures import fixtures_of
 from leracs.perception.kinds import (
-    BUS_BARS_SIZE_M,
     DRAWER_COVER_FROM_MARKER_M,
     DRAWER_OPEN_M,
     DRAWER_OPEN_SLACK_M,
     KIND_MODELS,
-    MARKED_KINDS,
-    RAIL_SIZE_M,
+    PLATE_PROUD_M,
     model_of,
 )
 from leracs.perception.markers import MarkerDetection, MarkerDetector
+from leracs.perception.observed import (
+    BUS_BARS,
+    FLOOR,
+    FUSE_RAIL,
+    TABLE,
+    Footprint,
+    ObservedObject,
+    SceneDescription,
+    View,
+    box_corners,
+    plate_mask,
+)
+from leracs.perception.occlusion import still_there
+from leracs.perception.shape import FaceEvidence, colour_patch_ratio, face_evidence, visible_extent
 from leracs.scene.entities import Entity, State, StateKind
 from leracs.scene.environment import Environment
-from leracs.scene.layout import MARKER_SIZE_M, ObjectKind
+from leracs.scene.layout import ObjectKind
 
-TABLE = Entity(name="table")
-FLOOR = Entity(name="floor")
-FUSE_RAIL = Entity(name="fuse_rail")
-BUS_BARS = Entity(name="bus_bars")
+__all__ = [
+    "BUS_BARS", "FLOOR", "FUSE_RAIL", "TABLE",
+    "Footprint", "ObservedObject", "SceneDescriber", "SceneDescription", "describe",
+]
 
-#: Largest gap (m) between the height a support explains and the observed marker height.
+#: Largest gap (m) between the height a support explains and the observed marker height
+#: (or this share of the height, for tall objects whose height comes from their width).
 MAX_HEIGHT_RESIDUAL_M = 0.012
+MAX_HEIGHT_RESIDUAL_SHARE = 0.18
 #: How much worse (m) "inside a container" and "on another object" may explain the
 #: height than "on the table" and still win.
 INSIDE_PREFERENCE_M = 0.008
 ON_OBJECT_PREFERENCE_M = 0.002
-#: Slack (m) on footprints when asking whether a point lies over an object.
-FOOTPRINT_MARGIN_M = 0.006
 #: Half width (m) of the square around a marker whose pixels give its colour, and the
 #: band of heights (m, below and above the marker) they are taken from.
 COLOUR_HALF_M = 0.025
 COLOUR_BELOW_M = 0.012
 COLOUR_ABOVE_M = 0.003
-#: Fewest pixels for a fixture (rail, bus bars) to count as seen.
-MIN_FIXTURE_PIXELS = 60
-MIN_RAIL_LENGTH_M = 0.15
 #: Seen side faces longer than this (m) belong to a rectangle, not a cube.
 RECTANGLE_EXTENT_M = 0.0675
 #: Without depth: a marker whose same-coloured surroundings cover this many times the
 #: plate's area is on a case's floor.
 CASE_PATCH_RATIO = 4.0
-#: Edge of a marker plate (black square and white quiet zone), m.
-MARKER_PLATE_M = MARKER_SIZE_M * 8.0 / 6.0
-#: A remembered marker's plate counts as hidden in a frame when this many of its pixels
-#: (and at least this share of them) show something nearer than the plate by
-#: OCCLUDER_M or more, or when it comes closer than PLATE_EDGE_PX to the image edge.
-MIN_HIDDEN_PX = 4
-MIN_HIDDEN_SHARE = 0.02
-OCCLUDER_M = 0.004
-PLATE_EDGE_PX = 1.0
-
-
-@dataclass(frozen=True)
-class Footprint:
-    """An upright box on the table: centre (x, y) m, yaw rad, size (x, y, z) m, bottom z m."""
-
-    centre_xy_m: tuple[float, float]
-    yaw_rad: float
-    size_m: tuple[float, float, float]
-    bottom_z_m: float
-
-    @property
-    def top_z_m(self) -> float:
-        return self.bottom_z_m + self.size_m[2]
-
-    def local(self, xy: np.ndarray) -> np.ndarray:
-        """Coordinates (.., 2) of world points xy (.., 2) in the footprint's frame."""
-        c, s = math.cos(self.yaw_rad), math.sin(self.yaw_rad)
-        d = np.asarray(xy, float)[..., :2] - np.asarray(self.centre_xy_m)
-        return np.stack([c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1]], axis=-1)
-
-    def contains_xy(self, xy: np.ndarray, margin_m: float = FOOTPRINT_MARGIN_M) -> bool:
-        lx, ly = self.local(np.asarray(xy, float)[:2])
-        return abs(lx) <= self.size_m[0] / 2 + margin_m and abs(ly) <= self.size_m[1] / 2 + margin_m
-
-
-@dataclass(frozen=True)
-class ObservedObject:
-    """One object as perception sees it.
-
-    position_m: (3,) the marker centre (world, m), or for an unmarked fixture the centre
-    of its top; yaw_rad: the object's x axis about world z; footprint: its box;
-    seen: False when kept from an earlier description because no frame shows it now;
-    camera: the camera of the frame it was read from.
-    """
-
-    entity: Entity
-    kind: ObjectKind
-    colour: str | None
-    position_m: np.ndarray
-    yaw_rad: float
-    footprint: Footprint
-    state: State
-    seen: bool = True
-    opening_m: float | None = None
-    height_residual_m: float = 0.0
-    camera: str = ""
-
-    @property
-    def marker_id(self) -> str | None:
-        return self.entity.marker_id
-
-    @property
-    def size_m(self) -> tuple[float, float, float]:
-        return self.footprint.size_m
-
-    @property
-    def top_z_m(self) -> float:
-        return self.footprint.top_z_m
-
-
-@dataclass(frozen=True)
-class SceneDescription:
-    """What the frames show: the objects, the markers of the first frame (pixel corners
-    in that frame) and those of each further frame, in frame order."""
-
-    objects: tuple[ObservedObject, ...]
-    detections: tuple[MarkerDetection, ...] = field(default=())
-    more_detections: tuple[tuple[MarkerDetection, ...], ...] = field(default=())
-
-    @property
-    def seen_ids(self) -> list[str]:
-        """Ids of the markers detected in any frame, by number."""
-        found = {d.key for d in self.detections} | {d.key for more in self.more_detections for d in more}
-        return sorted(found, key=int)
-
-    @property
-    def environment(self) -> Environment:
-        """The thesis-format Environment: table on the floor, each object with its state."""
-        return Environment(
-            assets=[TABLE, FLOOR],
-            asset_states={str(TABLE): State.on(FLOOR)},
-            objects=[o.entity for o in self.objects],
-            object_states={str(o.entity): o.state for o in self.objects},
-        )
-
-    def marker_map(self) -> dict[str, ObservedObject]:
-        """Marked objects by marker id. Each has ``marker_id``, ``position_m`` (3,),
-        ``yaw_rad``, ``kind`` and ``size_m``: what a robot-side marker source needs."""
-        return {o.entity.marker_id: o for o in self.objects if o.entity.marker_id is not None}
-
-    def by_marker(self, marker_id: str | int) -> ObservedObject | None:
-        return self.marker_map().get(str(marker_id))
+#: The white quiet zone around a marker's black square, as scales of the square about
+#: its centre (the plate's edge is at 8/6): its pixels give the white balance.
+WHITE_RING_SCALES = (1.10, 1.22)
 
 
 @dataclass
@@ -199,8 +110,11 @@ class SceneDescriber:
     """Builds a :class:`SceneDescription` from a frame (depth makes it exact; without
     depth, heights come from the marker pose alone and are coarser)."""
 
-    def __init__(self, detector: MarkerDetector | None = None) -> None:
+    def __init__(self, detector: MarkerDetector | None = None, catalogue: Catalogue | None = None) -> None:
+        """*catalogue*: the objects to expect (default: the thesis's, see
+        :mod:`leracs.perception.catalogue`)."""
         self.detector = detector or MarkerDetector()
+        self.catalogue = catalogue or packaged_catalogue()
 
     def describe(
         self,
@@ -227,29 +141,32 @@ class SceneDescriber:
             raise PerceptionError(
                 f"got {len(detections)} detection lists for {len(frames)} frames; give one per frame or none"
             )
-        views: list[_View] = []
+        views: list[View] = []
         found: list[list[MarkerDetection]] = []
-        best: dict[str, tuple[MarkerDetection, _View]] = {}
+        best: dict[str, tuple[MarkerDetection, View]] = {}
         for i, frame in enumerate(frames):
-            view = _View(frame, colour_classes(frame.rgb), frame.points_world() if frame.depth is not None else None)
-            views.append(view)
             found.append(list(self.detector.detect(frame) if detections is None else detections[i]))
+            balanced = balance(frame.rgb, _white_balance(frame, found[-1]))
+            points = frame.points_world() if frame.depth is not None else None
+            view = View(frame, colour_classes(balanced), points, balanced)
+            views.append(view)
             for d in found[-1]:
                 if d.key not in best or _quality(d) > _quality(best[d.key][0]):
                     best[d.key] = (d, view)
 
         resolved: list[ObservedObject] = []
-        resolved.extend(_fixtures_of(views))
+        if self.catalogue.fixtures:
+            resolved.extend(fixtures_of(views))
         detected = sorted(best.values(), key=lambda dv: float(dv[0].position_m[2]))
-        kept = _still_there(views, remembered, [d for d, _ in detected])
+        kept = still_there(views, remembered, [d for d, _ in detected])
         resolved.extend(kept)
         fixed = list(resolved)
-        first = [_resolve(view, d, fixed) for d, view in detected]
+        first = [_resolve(view, d, fixed, self.catalogue) for d, view in detected]
         # Second pass: each object against all the others, so that two markers at the
         # same height (a fuse in a drawer) still find each other.
         for i, (d, view) in enumerate(detected):
             others = fixed + [o for j, o in enumerate(first) if j != i]
-            resolved.append(_resolve(view, d, others))
+            resolved.append(_resolve(view, d, others, self.catalogue))
         order = {id(o): i for i, o in enumerate(resolved)}
         objects = sorted(
             resolved,
@@ -267,71 +184,34 @@ def describe(frame: Frame, detections: Sequence[MarkerDetection] | None = None) 
     return SceneDescriber().describe(frame, detections).environment
 
 
-# ---- internals ------------------------------------------------------------------------
-@dataclass
-class _View:
-    frame: Frame
-    classes: np.ndarray
-    points: np.ndarray | None
-
-    def roi(self, corners_world: np.ndarray, pad_px: int = 2) -> tuple[slice, slice] | None:
-        uv = project(corners_world, self.frame.K, self.frame.T_world_camera)
-        uv = uv[np.all(np.isfinite(uv), axis=1)]
-        if len(uv) == 0:
-            return None
-        h, w = self.classes.shape
-        x0 = int(max(0, math.floor(uv[:, 0].min()) - pad_px))
-        x1 = int(min(w, math.ceil(uv[:, 0].max()) + pad_px + 1))
-        y0 = int(max(0, math.floor(uv[:, 1].min()) - pad_px))
-        y1 = int(min(h, math.ceil(uv[:, 1].max()) + pad_px + 1))
-        if x1 <= x0 or y1 <= y0:
-            return None
-        return slice(y0, y1), slice(x0, x1)
-
-
 def _quality(d: MarkerDetection) -> tuple[bool, bool, float]:
     """Which of two detections of one marker to read it from: whole, depth-refined, larger."""
     return (not d.at_image_edge, d.depth_refined, d.side_px)
 
 
-def _fixtures_of(views: Sequence[_View]) -> list[ObservedObject]:
-    """The rail and the bus bars, each from the first frame that shows it."""
-    out: dict[str, ObservedObject] = {}
-    for view in views:
-        for fixture in _fixtures(view, ()):
-            out.setdefault(str(fixture.entity), fixture)
-    return list(out.values())
+def _white_balance(frame: Frame, detections: Sequence[MarkerDetection]) -> np.ndarray | None:
+    """Linear gains that make the markers' white quiet zones grey (None without markers)."""
+    if not detections:
+        return None
+    shape = frame.rgb.shape[:2]
+    ring = np.zeros(shape, bool)
+    for d in detections:
+        inner, outer = (plate_mask(d, shape, scale=s, grow_px=0) for s in WHITE_RING_SCALES)
+        ring |= outer & ~inner
+    return white_balance_gains(frame.rgb[ring])
 
 
-def _box_corners(centre_xy: np.ndarray, yaw: float, half_x: float, half_y: float, z0: float, z1: float) -> np.ndarray:
-    c, s = math.cos(yaw), math.sin(yaw)
-    out = []
-    for dx in (-half_x, half_x):
-        for dy in (-half_y, half_y):
-            for z in (z0, z1):
-                out.append([centre_xy[0] + c * dx - s * dy, centre_xy[1] + s * dx + c * dy, z])
-    return np.asarray(out)
-
-
-def _plate_mask(d: MarkerDetection, shape: tuple[int, int], scale: float = 8.0 / 6.0, grow_px: int = 1) -> np.ndarray:
-    quad = d.centre_px + scale * (d.corners_px - d.centre_px)
-    mask: np.ndarray = np.zeros(shape, np.uint8)
-    cv2.fillConvexPoly(mask, np.round(quad).astype(np.int32), 1)
-    if grow_px > 0:
-        mask = np.asarray(cv2.dilate(mask, np.ones((2 * grow_px + 1, 2 * grow_px + 1), np.uint8)))
-    return mask.astype(bool)
-
-
-def _marker_colour(view: _View, d: MarkerDetection) -> str | None:
-    """Dominant colour of the object just around marker *d*."""
+def _marker_colour(view: View, d: MarkerDetection, catalogue: Catalogue) -> tuple[str | None, float]:
+    """Palette colour (and its confidence) of the object just around marker *d*."""
     z = float(d.position_m[2])
     yaw = d.yaw_rad
-    corners = _box_corners(d.position_m, yaw, COLOUR_HALF_M, COLOUR_HALF_M, z - COLOUR_BELOW_M, z + COLOUR_ABOVE_M)
+    corners = box_corners(d.position_m, yaw, COLOUR_HALF_M, COLOUR_HALF_M, z - COLOUR_BELOW_M, z + COLOUR_ABOVE_M)
     window = view.roi(corners)
     if window is None:
-        return None
-    classes = view.classes[window]
-    plate = _plate_mask(d, view.classes.shape)[window]
+        return None, 0.0
+    image = view.frame.rgb if view.balanced is None else view.balanced
+    pixels = image[window]
+    plate = plate_mask(d, view.classes.shape)[window]
     if view.points is not None:
         pts = view.points[window]
         lx_ly = Footprint((float(d.position_m[0]), float(d.position_m[1])), yaw, (0, 0, 0), 0).local(pts[..., :2])
@@ -342,19 +222,9 @@ def _marker_colour(view: _View, d: MarkerDetection) -> str | None:
             & (pts[..., 2] <= z + COLOUR_ABOVE_M)
         )
     else:
-        ring = _plate_mask(d, view.classes.shape, scale=8.0 / 6.0 * 1.15, grow_px=0)[window]
-        keep = ring
+        keep = plate_mask(d, view.classes.shape, scale=8.0 / 6.0 * 1.15, grow_px=0)[window]
     keep &= ~plate
-    return dominant_colour(classes[keep])
-
-
-def _kinds_for(colour: str | None) -> list[ObjectKind]:
-    if colour == "black":
-        return [ObjectKind.FUSE_HOLDER]
-    if colour in ACHROMATIC:
-        return [ObjectKind.DUMMY_FUSE]
-    kinds = [k for k in MARKED_KINDS if KIND_MODELS[k].colours == "chromatic"]
-    return kinds if colour in CHROMATIC else list(MARKED_KINDS)
+    return catalogue.object_palette.classify(pixels[keep])
 
 
 def _supports(at_xy: np.ndarray, resolved: Sequence[ObservedObject]) -> list[_Support]:
@@ -379,6 +249,10 @@ def _interior_footprint(o: ObservedObject) -> Footprint:
     model = model_of(o.kind)
     assert model.interior is not None
     inner = model.interior
+    if o.kind is ObjectKind.CASE:
+        # A case of another size than the nominal keeps its wall thickness.
+        wall_x, wall_y = model.size_m[0] / 2 - inner.half_x_m, model.size_m[1] / 2 - inner.half_y_m
+        inner = replace(inner, half_x_m=o.footprint.size_m[0] / 2 - wall_x, half_y_m=o.footprint.size_m[1] / 2 - wall_y)
     c, s = math.cos(o.yaw_rad), math.sin(o.yaw_rad)
     if o.kind is ObjectKind.FUSE_HOLDER:
         cx = float(o.position_m[0]) + c * inner.centre_x_m
@@ -389,48 +263,108 @@ def _interior_footprint(o: ObservedObject) -> Footprint:
     return Footprint((cx, cy), o.yaw_rad, (2 * inner.half_x_m, 2 * inner.half_y_m, 0.0), floor)
 
 
-def _resolve(view: _View, d: MarkerDetection, resolved: Sequence[ObservedObject]) -> ObservedObject:
-    colour = _marker_colour(view, d)
+@dataclass(frozen=True)
+class _Fit:
+    """How well one catalogue kind on one support explains a marker."""
+
+    score: float
+    entry: CatalogueKind
+    support: _Support
+    residual_m: float
+    marker_height_m: float
+    scale: float
+
+
+#: Penalty (m) for a kind the rim evidence speaks against (a block with a rim around its
+#: face, a case without), and for a face width outside a kind's tolerance.
+RIM_PENALTY_M = 0.03
+WIDTH_PENALTY_M = 0.01
+
+
+def _fit(entry: CatalogueKind, support: _Support, z: float, face: FaceEvidence | None) -> _Fit:
+    """Marker height *z* against *entry* standing on (or in) *support*. A block's height
+    follows from its face's width and the kind's aspect when the face was measured, else
+    from the nominal height within the tolerance; a case's marker lies on its floor."""
+    model = KIND_MODELS[entry.kind]
+    nominal_side = min(entry.size_m[0], entry.size_m[1])
+    observed = z - support.top_z_m
+    penalty = 0.0
+    scale = 1.0
+    if entry.kind is ObjectKind.CASE:
+        expected = model.marker_height_m
+        residual = abs(observed - expected)
+        if face is not None and model.interior is not None:
+            penalty += 0.0 if face.rim else RIM_PENALTY_M
+            wall_m = model.size_m[0] / 2 - model.interior.half_x_m
+            scale = (face.case_width_m + 2 * wall_m) / nominal_side
+    elif face is not None and entry.kind is not ObjectKind.FUSE_HOLDER:
+        expected = entry.aspect * face.block_width_m + PLATE_PROUD_M
+        residual = abs(observed - expected)
+        penalty += RIM_PENALTY_M if face.rim else 0.0
+        penalty += 0.0 if entry.fits_width(face.block_width_m) else WIDTH_PENALTY_M
+        scale = face.block_width_m / nominal_side
+    else:
+        nominal = model.marker_height_m
+        low, high = nominal * (1.0 - entry.tolerance), nominal * (1.0 + entry.tolerance)
+        expected = min(max(observed, low), high)
+        residual = abs(observed - expected) + 0.1 * abs(observed - nominal)
+        scale = expected / nominal
+    score = residual + penalty
+    if support.inside:
+        score -= INSIDE_PREFERENCE_M
+    elif support.entity != TABLE:
+        score -= ON_OBJECT_PREFERENCE_M
+    lo, hi = 1.0 - entry.tolerance, 1.0 + entry.tolerance
+    return _Fit(score, entry, support, residual, expected, min(max(scale, lo), hi))
+
+
+def _resolve(
+    view: View, d: MarkerDetection, resolved: Sequence[ObservedObject], catalogue: Catalogue
+) -> ObservedObject:
+    colour, confidence = _marker_colour(view, d, catalogue)
     z = float(d.position_m[2])
     supports = _supports(d.position_m, resolved)
-    kinds = _kinds_for(colour)
+    entries = catalogue.candidates(colour, d.marker_id)
     if view.points is None and colour in CHROMATIC:
         # Without depth the marker's height is too coarse to tell a case's floor from a
         # block's top; the footprint tells: a case's floor is a wide patch of its colour.
-        wide = _colour_patch_ratio(view, d, colour) >= CASE_PATCH_RATIO
-        kinds = [k for k in kinds if (k is ObjectKind.CASE) == wide] or kinds
-    choice: tuple[float, ObjectKind, _Support, float] | None = None
-    for kind in kinds:
-        model = KIND_MODELS[kind]
-        for support in supports:
-            if support.inside and not kind.graspable:
-                continue
-            residual = abs(z - (support.top_z_m + model.marker_height_m))
-            score = residual
-            if support.inside:
-                score -= INSIDE_PREFERENCE_M
-            elif support.entity != TABLE:
-                score -= ON_OBJECT_PREFERENCE_M
-            if choice is None or score < choice[0]:
-                choice = (score, kind, support, residual)
-    assert choice is not None
-    _, kind, support, residual = choice
+        wide = colour_patch_ratio(view, d, colour) >= CASE_PATCH_RATIO
+        entries = [e for e in entries if (e.kind is ObjectKind.CASE) == wide] or entries
+    face = face_evidence(view, d)
+    fits = [
+        _fit(entry, support, z, face)
+        for entry in entries
+        for support in supports
+        if not (support.inside and not entry.kind.graspable)
+    ]
+    best = min(fits, key=lambda f: f.score)
+    kind, support, residual = best.entry.kind, best.support, best.residual_m
     model = KIND_MODELS[kind]
     yaw = d.yaw_rad
-    bottom = z - model.marker_height_m
-    held = residual > MAX_HEIGHT_RESIDUAL_M and view.points is not None
+    marker_height, scale = best.marker_height_m, best.scale
+    allowed = max(MAX_HEIGHT_RESIDUAL_M, MAX_HEIGHT_RESIDUAL_SHARE * marker_height)
+    held = residual > allowed and view.points is not None
     if held and kind in (ObjectKind.CUBE, ObjectKind.RECTANGLE, ObjectKind.CASE):
         # Nothing below explains the height: tell a cube from a rectangle by how far its
         # side faces reach down.
-        extent = _visible_extent(view, d)
-        kind = ObjectKind.RECTANGLE if extent > RECTANGLE_EXTENT_M else ObjectKind.CUBE
-        model = KIND_MODELS[kind]
-        bottom = z - model.marker_height_m
+        extent = visible_extent(view, d)
+        wanted = ObjectKind.RECTANGLE if extent > RECTANGLE_EXTENT_M else ObjectKind.CUBE
+        if catalogue.entry(wanted) is not None:
+            kind, model = wanted, KIND_MODELS[wanted]
+        scale = 1.0 if face is None else min(max(face.block_width_m / min(model.size_m[:2]), 0.6), 1.4)
+        marker_height = model.size_m[2] * scale + PLATE_PROUD_M
+    bottom = z - marker_height
+    if kind is ObjectKind.FUSE_HOLDER:
+        size = model.size_m
+    elif kind is ObjectKind.CASE:
+        size = (model.size_m[0] * scale, model.size_m[1] * scale, model.size_m[2] * scale)
+    else:
+        size = (model.size_m[0] * scale, model.size_m[1] * scale, marker_height - PLATE_PROUD_M)
     centre = (
         float(d.position_m[0]) + math.cos(yaw) * model.centre_from_marker_x_m,
         float(d.position_m[1]) + math.sin(yaw) * model.centre_from_marker_x_m,
     )
-    footprint = Footprint(centre, yaw, model.size_m, bottom)
+    footprint = Footprint(centre, yaw, size, bottom)
     name = kind.value if (colour is None or model.colours != "chromatic") else f"{colour}_{kind.value}"
     entity = Entity(name=name, marker_id=d.key)
     opening: float | None = None
@@ -455,16 +389,17 @@ def _resolve(view: _View, d: MarkerDetection, resolved: Sequence[ObservedObject]
         opening_m=opening,
         height_residual_m=residual,
         camera=view.frame.camera,
+        colour_confidence=confidence,
     )
 
 
-def _drawer_opening(view: _View, d: MarkerDetection) -> float | None:
+def _drawer_opening(view: View, d: MarkerDetection) -> float | None:
     """How far a fuse holder's drawer is out (m), from where the cover starts behind the marker."""
     if view.points is None:
         return None
     z = float(d.position_m[2])
     reach = DRAWER_COVER_FROM_MARKER_M + 0.1
-    corners = _box_corners(d.position_m, d.yaw_rad, reach, 0.02, z - 0.06, z + 0.01)
+    corners = box_corners(d.position_m, d.yaw_rad, reach, 0.02, z - 0.06, z + 0.01)
     corners[:, :2] += 0.5 * reach * np.array([math.cos(d.yaw_rad), math.sin(d.yaw_rad)])
     window = view.roi(corners)
     if window is None:
@@ -482,148 +417,3 @@ def _drawer_opening(view: _View, d: MarkerDetection) -> float | None:
         return float(along.max()) - DRAWER_COVER_FROM_MARKER_M if low.size else None
     edge = float(np.percentile(covered, 2.0))
     return max(0.0, edge - DRAWER_COVER_FROM_MARKER_M)
-
-
-def _fixtures(view: _View, detections: Sequence[MarkerDetection]) -> list[ObservedObject]:
-    """The fuse rail and bus bars, found by colour at their heights (needs depth)."""
-    if view.points is None:
-        return []
-    z = view.points[..., 2]
-    rail_top = RAIL_SIZE_M[2]
-    bars_top = rail_top + BUS_BARS_SIZE_M[2]
-    copper = (view.classes == COLOUR_NAMES.index("orange")) & (z > bars_top - 0.01) & (z < bars_top + 0.005)
-    grey = np.isin(view.classes, [COLOUR_NAMES.index("grey"), COLOUR_NAMES.index("white")])
-    rail = grey & (np.abs(z - rail_top) < 0.004)
-    bars_rect = _rect(view.points[copper]) if copper.sum() >= MIN_FIXTURE_PIXELS else None
-    rail_rect = _rect(view.points[rail]) if rail.sum() >= MIN_FIXTURE_PIXELS else None
-    if rail_rect is not None and max(rail_rect[1]) < MIN_RAIL_LENGTH_M:
-        rail_rect = None
-    out: list[ObservedObject] = []
-    if rail_rect is None and bars_rect is not None:
-        (cx, cy), _, yaw = bars_rect
-        rail_rect = ((cx, cy), (RAIL_SIZE_M[0], RAIL_SIZE_M[1]), yaw)
-    if rail_rect is not None:
-        (cx, cy), (sx, sy), yaw = rail_rect
-        foot = Footprint((cx, cy), yaw, (max(sx, RAIL_SIZE_M[0]), max(sy, RAIL_SIZE_M[1]), rail_top), 0.0)
-        out.append(ObservedObject(FUSE_RAIL, ObjectKind.FUSE_RAIL, "grey", np.array([cx, cy, rail_top]),
-                                  yaw, foot, State.on(TABLE)))
-    if bars_rect is not None:
-        (cx, cy), (sx, sy), yaw = bars_rect
-        foot = Footprint((cx, cy), yaw, (sx, sy, BUS_BARS_SIZE_M[2]), rail_top)
-        out.append(ObservedObject(BUS_BARS, ObjectKind.BUS_BARS, "orange", np.array([cx, cy, bars_top]),
-                                  yaw, foot, State.on(FUSE_RAIL)))
-    return out
-
-
-def _rect(points: np.ndarray) -> tuple[tuple[float, float], tuple[float, float], float] | None:
-    """Oriented rectangle ((cx, cy), (size along yaw, across), yaw) of world points (N, 3)."""
-    xy = points[np.all(np.isfinite(points), axis=1), :2].astype(np.float32)
-    if len(xy) < 3:
-        return None
-    (cx, cy), (w, h), angle = cv2.minAreaRect(xy)
-    yaw = math.radians(angle)
-    # Long side along y of the rectangle's frame, as the rail's size is (width, length).
-    if w > h:
-        w, h, yaw = h, w, yaw + math.pi / 2
-    return (float(cx), float(cy)), (float(w), float(h)), yaw
-
-
-def _still_there(
-    views: Sequence[_View], remembered: Sequence[ObservedObject], detected: Sequence[MarkerDetection]
-) -> list[ObservedObject]:
-    """Remembered marked objects whose marker is not seen now and that no frame shows
-    gone: a detected marker above hides theirs, or in every frame their plate is hidden
-    (see :func:`_plate_hidden`). They stay, marked ``seen=False``."""
-    seen = {d.key for d in detected}
-    out: list[ObservedObject] = []
-    for r in remembered:
-        if r.entity.marker_id is None or r.entity.marker_id in seen:
-            continue
-        stacked = any(
-            Footprint((float(d.position_m[0]), float(d.position_m[1])), d.yaw_rad, (0.045, 0.045, 0.0), 0.0)
-            .contains_xy(r.position_m, margin_m=0.01)
-            and float(d.position_m[2]) > float(r.position_m[2]) + 0.01
-            for d in detected
-        )
-        if stacked or all(_plate_hidden(view, r) for view in views):
-            out.append(replace(r, seen=False))
-    return out
-
-
-def _plate_hidden(view: _View, r: ObservedObject) -> bool:
-    """Whether *view* cannot show remembered marker *r*'s plate (lying flat at its
-    height): part of it falls outside the image or behind the camera, or (with depth)
-    something nearer covers some of it. Without depth an in-view plate counts as shown."""
-    half = 0.5 * MARKER_PLATE_M
-    z = float(r.position_m[2])
-    corners = _box_corners(r.position_m, r.yaw_rad, half, half, z, z)[::2][[0, 1, 3, 2]]
-    quad = project(corners, view.frame.K, view.frame.T_world_camera)
-    h, w = view.classes.shape
-    if not np.all(np.isfinite(quad)):
-        return True
-    lo, hi_x, hi_y = PLATE_EDGE_PX - 0.5, w - 0.5 - PLATE_EDGE_PX, h - 0.5 - PLATE_EDGE_PX
-    if quad[:, 0].min() < lo or quad[:, 1].min() < lo or quad[:, 0].max() > hi_x or quad[:, 1].max() > hi_y:
-        return True
-    if view.frame.depth is None:
-        return False
-    mask = np.zeros((h, w), np.uint8)
-    cv2.fillConvexPoly(mask, np.round(quad).astype(np.int32), 1)
-    vs, us = np.nonzero(mask)
-    if len(vs) < MIN_HIDDEN_PX:
-        return True  # too small to read in this frame
-    # Depth the plate's plane would have along each pixel's ray.
-    K = np.asarray(view.frame.K, float)
-    T_cw = np.linalg.inv(np.asarray(view.frame.T_world_camera, float))
-    normal = T_cw[:3, :3] @ np.array([0.0, 0.0, 1.0])
-    point = T_cw[:3, :3] @ np.asarray(r.position_m, float) + T_cw[:3, 3]
-    rays = np.column_stack([(us - K[0, 2]) / K[0, 0], (vs - K[1, 2]) / K[1, 1], np.ones(len(us))])
-    along = rays @ normal
-    with np.errstate(divide="ignore", invalid="ignore"):
-        expected = float(normal @ point) / along
-    observed = view.frame.depth[vs, us]
-    nearer = np.isfinite(observed) & (observed > 0) & np.isfinite(expected) & (observed < expected - OCCLUDER_M)
-    count = int(nearer.sum())
-    return count >= MIN_HIDDEN_PX and count >= MIN_HIDDEN_SHARE * len(vs)
-
-
-def _colour_patch_ratio(view: _View, d: MarkerDetection, colour: str) -> float:
-    """Area of the *colour* region touching marker *d*'s plate, in plate areas."""
-    scale = 8.0 / 6.0
-    reach = 3.0 * scale
-    quad = d.centre_px + reach * (d.corners_px - d.centre_px)
-    h, w = view.classes.shape
-    x0, y0 = np.clip(np.floor(quad.min(axis=0)).astype(int), 0, [w - 1, h - 1])
-    x1, y1 = np.clip(np.ceil(quad.max(axis=0)).astype(int), 0, [w - 1, h - 1])
-    window = (slice(y0, y1 + 1), slice(x0, x1 + 1))
-    same = (view.classes[window] == COLOUR_NAMES.index(colour)).astype(np.uint8)
-    plate = _plate_mask(d, view.classes.shape, grow_px=2)[window]
-    outer = _plate_mask(d, view.classes.shape, grow_px=4)[window]
-    ring = outer & ~_plate_mask(d, view.classes.shape, grow_px=0)[window]
-    count, labels = cv2.connectedComponents(same)
-    touching = set(int(v) for v in np.unique(labels[ring & (same > 0)])) - {0}
-    if not touching or count <= 1:
-        return 0.0
-    area = float(np.isin(labels, list(touching)).sum())
-    return area / max(float(plate.sum()), 1.0)
-
-
-def _visible_extent(view: _View, d: MarkerDetection, gap_m: float = 0.008) -> float:
-    """How far below marker *d* the object's points reach without a gap (m)."""
-    if view.points is None:
-        return 0.0
-    z = float(d.position_m[2])
-    half = KIND_MODELS[ObjectKind.CUBE].size_m[0] / 2 + 0.003
-    corners = _box_corners(d.position_m, d.yaw_rad, half, half, 0.0, z + 0.003)
-    window = view.roi(corners)
-    if window is None:
-        return 0.0
-    pts = view.points[window].reshape(-1, 3)
-    pts = pts[np.all(np.isfinite(pts), axis=1)]
-    local = Footprint((float(d.position_m[0]), float(d.position_m[1])), d.yaw_rad, (0, 0, 0), 0).local(pts[:, :2])
-    near = (np.abs(local[:, 0]) <= half) & (np.abs(local[:, 1]) <= half) & (pts[:, 2] <= z + 0.003)
-    heights = np.sort(pts[near, 2])[::-1]
-    if heights.size == 0:
-        return 0.0
-    steps = np.flatnonzero(np.diff(heights) < -gap_m)
-    lowest = heights[steps[0]] if steps.size else heights[-1]
-    return z - float(lowest)

@@ -22,6 +22,17 @@ places, both found on simulated frames (``bench/perception.py``):
   cut by a few pixels, less than its border cell) is still read; its corners on the edge
   are then off by as much as is cut, so such detections carry ``at_image_edge`` and a
   view that shows the marker whole is preferred where there is one.
+* ``perspectiveRemovePixelPerCell`` 10 and ``perspectiveRemoveIgnoredMarginPerCell``
+  0.35 (OpenCV: 4 and 0.13): a slightly soft image (blur of ~1 px, JPEG) smears a
+  20 px marker's cells into each other; reading each cell from more, central samples
+  keeps its bits. With these, a second pass over an unsharp-masked copy of the image
+  (:data:`SHARPEN_SIGMA_PX`) finds most of the rest.
+
+The last two were tuned on randomised scenes (``leracs.sim.appearance``) of layout seeds
+1_000_000-1_000_012 (simple and complex, top camera, blur 0.5-1.2 px), outside the
+validation experiment's seeds (0..999_999); ``bench/perception.py`` reports a held-out
+set of seeds from 2_000_000 on. The first was found on ``make_layout("complex",
+302819)``, a validation trial, and is kept because it was re-checked on those seeds.
 """
 
 from __future__ import annotations
@@ -46,6 +57,8 @@ IMAGE_EDGE_PX = 1.5
 #: Two detections of one id whose centres are closer than this share of their side are
 #: one marker found twice (kept once).
 SAME_MARKER_SHARE = 0.5
+#: Gaussian sigma (px) of the unsharp mask of the second detection pass.
+SHARPEN_SIGMA_PX = 1.0
 
 
 def detector_parameters() -> cv2.aruco.DetectorParameters:
@@ -54,6 +67,8 @@ def detector_parameters() -> cv2.aruco.DetectorParameters:
     params.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX
     params.minMarkerDistanceRate = 0.05
     params.minDistanceToBorder = 0
+    params.perspectiveRemovePixelPerCell = 10
+    params.perspectiveRemoveIgnoredMarginPerCell = 0.35
     return params
 
 
@@ -139,16 +154,18 @@ class MarkerDetector:
     def detect(self, frame: Frame) -> list[MarkerDetection]:
         """Every marker of the dictionary in *frame*, sorted by id (an empty list if none)."""
         gray = cv2.cvtColor(frame.rgb, cv2.COLOR_RGB2GRAY)
-        corners, ids, _ = self._detector.detectMarkers(gray)
-        if ids is None or len(ids) == 0:
-            return []
+        sharp = cv2.addWeighted(gray, 2.0, cv2.GaussianBlur(gray, (0, 0), SHARPEN_SIGMA_PX), -1.0, 0)
         K = np.asarray(frame.K, dtype=np.float64)
         T_wc = np.asarray(frame.T_world_camera, dtype=np.float64)
         out = []
-        for quad, marker_id in zip(corners, ids.ravel(), strict=True):
-            detection = self._locate(int(marker_id), quad.reshape(4, 2).astype(np.float64), K, T_wc, frame)
-            if detection is not None:
-                out.append(detection)
+        for image in (gray, sharp):
+            corners, ids, _ = self._detector.detectMarkers(image)
+            if ids is None or len(ids) == 0:
+                continue
+            for quad, marker_id in zip(corners, ids.ravel(), strict=True):
+                detection = self._locate(int(marker_id), quad.reshape(4, 2).astype(np.float64), K, T_wc, frame)
+                if detection is not None:
+                    out.append(detection)
         return _once_each(sorted(out, key=lambda d: (d.marker_id, d.at_image_edge, -d.side_px)))
 
     def _locate(

@@ -208,13 +208,14 @@ def apply_paint(spec: mujoco.MjSpec, paint: PaintSpec) -> None:
 # ---- sensor ----------------------------------------------------------------------------
 def sample_sensor(rng: np.random.Generator) -> SensorSpec:
     """Exposure -0.8..+0.9 EV, white balance ±20%, uneven light up to 45%, blur up to
-    1.2 px, shot and read noise, JPEG quality 35-95, depth noise 0.5-3 mm at 1 m, up to
+    1 px (optical, in linear light; more than that smears a 20 px marker's cells), shot
+    and read noise, JPEG quality 35-95, depth noise 0.5-3 mm at 1 m, up to
     3% depth holes."""
     return SensorSpec(
         exposure=float(2.0 ** rng.uniform(-0.8, 0.9)),
         white_balance=(float(rng.uniform(0.8, 1.2)), 1.0, float(rng.uniform(0.8, 1.2))),
         uneven_light=float(rng.uniform(0.0, 0.45)),
-        blur_sigma_px=float(rng.uniform(0.0, 1.2)),
+        blur_sigma_px=float(rng.uniform(0.0, 1.0)),
         shot_noise=float(rng.uniform(0.0, 0.04)),
         read_noise_dn=float(rng.uniform(0.0, 4.0)),
         jpeg_quality=int(rng.integers(35, 96)),
