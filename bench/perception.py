@@ -32,6 +32,18 @@ the session sees (``--session-views``, on by default):
                                          has the arm in the low camera state, where the plan
                                          ends; judged on the objects the look knows
 
+Then, over randomised scenes (``--randomised 200``; :mod:`leracs.sim.appearance`: one
+to three lights of random direction, colour and intensity, shadows, glare, exposure,
+white balance, uneven light with clipped highlights, blur, noise, JPEG, depth noise and
+holes, paint shifted in hue/saturation/brightness, blocks and cases scaled up to ±40%),
+top camera, simple / complex / fuse_rack in turn, the thesis catalogue:
+
+    kind_colour_accuracy_randomised      share of detected markers whose object is named right
+    markers_detected_randomised          share of markers detected
+    ..._heldout                          the same on held-out seeds (from 2_000_000): the
+                                         parameters were tuned on seeds from 1_000_000 on,
+                                         both outside the validation experiment's 0..999_999
+
 and last the layouts that went wrong, if any.
 """
 
@@ -72,7 +84,13 @@ def main() -> None:
     parser.add_argument("--width", type=int, default=640)
     parser.add_argument("--height", type=int, default=480)
     parser.add_argument("--no-session-views", dest="session_views", action="store_false")
+    parser.add_argument("--randomised", type=int, default=200, help="randomised scenes per split (0: none)")
+    parser.add_argument("--only-randomised", action="store_true", help="skip the clean-scene figures")
+    parser.add_argument("--segmenter", default=None, help="also score this segmenter (e.g. owlv2) on them")
     args = parser.parse_args()
+    if args.only_randomised:
+        _randomised(args)
+        return
 
     timings: dict[str, list[float]] = {"detect_ms": [], "describe_ms": [], "segment_ms": []}
     errors_mm: list[float] = []
@@ -134,6 +152,75 @@ def main() -> None:
         session.report()
     for line in problems[:40]:
         print(f"  {line}")
+    _randomised(args)
+
+
+#: First layout seed of the tuning and of the held-out randomised scenes.
+TUNING_SEED = 1_000_000
+HELD_OUT_SEED = 2_000_000
+
+
+def _randomised(args: argparse.Namespace) -> None:
+    if args.randomised <= 0:
+        return
+    for suffix, base in (("", TUNING_SEED), ("_heldout", HELD_OUT_SEED)):
+        problems: list[str] = []
+        right = named = found = expected = 0
+        scores = []
+        for i in range(args.randomised):
+            seed = base + i
+            setting = SETTINGS[i % len(SETTINGS)]
+            ok, total, det, exp, score = _randomised_scene(setting, seed, args, problems)
+            right, named, found, expected = right + ok, named + total, found + det, expected + exp
+            if score is not None:
+                scores.append(score)
+        print(f"kind_colour_accuracy_randomised{suffix}: {right / max(named, 1):.4f}")
+        print(f"markers_detected_randomised{suffix}: {found / max(expected, 1):.4f}")
+        if scores:
+            print(f"label_f1_randomised_{args.segmenter}{suffix}: {aggregate(scores).f1:.4f}")
+        for line in problems[:20]:
+            print(f"  {line}")
+
+
+def _randomised_scene(
+    setting: str, seed: int, args: argparse.Namespace, problems: list[str]
+) -> tuple[int, int, int, int, object | None]:
+    from leracs.perception.camera import Frame
+    from leracs.sim.appearance import apply_sensor, sample_appearance, scale_sizes
+
+    rng = np.random.default_rng(seed)
+    layout = make_layout(setting, seed)
+    if setting != "fuse_rack":
+        layout = scale_sizes(layout, rng)
+    appearance = sample_appearance(rng)
+    world = World.from_layout(layout, appearance)
+    try:
+        camera = SimCamera(world, "top", width=args.width, height=args.height)
+        clean = camera.frame()
+        assert appearance.sensor is not None
+        rgb, depth = apply_sensor(clean.rgb, clean.depth, appearance.sensor, rng)
+        frame = Frame(rgb=rgb, depth=depth, K=clean.K, T_world_camera=clean.T_world_camera, camera="top")
+        result = perceive(frame)
+        truth = {str(s.marker_id): s.name for s in layout.objects if s.marker_id is not None}
+        seen = {o.entity.marker_id: o.entity.name for o in result.description.objects if o.entity.marker_id}
+        both = set(truth) & set(seen)
+        ok = sum(truth[k] == seen[k] for k in both)
+        for k in sorted(both, key=int):
+            if truth[k] != seen[k]:
+                problems.append(f"{setting} {seed}: marker {k} {truth[k]} read as {seen[k]}")
+        missing = sorted(set(truth) - set(seen), key=int)
+        if missing:
+            problems.append(f"{setting} {seed}: markers {missing} not detected")
+        score = None
+        if args.segmenter:
+            from leracs.perception.segmenter import make_segmenter
+
+            labels = [str(s.entity) for s in layout.objects if s.marker_id is not None]
+            segments = make_segmenter(args.segmenter).segment(frame, labels)
+            score = score_image(segments, ground_truth_masks(camera.segmentation(), world_entities(world)))
+        return ok, len(both), len(both), len(truth), score
+    finally:
+        world.close()
 
 
 class _SessionFigures:

@@ -14,6 +14,7 @@ from leracs.errors import UsageError
 
 if TYPE_CHECKING:
     from leracs.perception.camera import Frame
+    from leracs.perception.catalogue import Catalogue
     from leracs.perception.pipeline import Perception
     from leracs.perception.segmenter import Segmenter
 
@@ -30,6 +31,19 @@ def _segmenter(name: str, detector_model: str | None, sam_model: str | None) -> 
     if sam_model:
         options["segmenter_model"] = None if sam_model == "none" else sam_model
     return make_segmenter(name, **options)
+
+
+def _catalogue(objects: str | None) -> Catalogue | None:
+    """The object catalogue of ``--objects`` (None: the default)."""
+    if objects is None:
+        return None
+    from leracs.perception.catalogue import load_catalogue
+    from leracs.perception.errors import PerceptionError
+
+    try:
+        return load_catalogue(objects)
+    except PerceptionError as exc:
+        raise UsageError(str(exc)) from None
 
 
 def _write_rgb(path: Path, rgb: object) -> None:
@@ -65,9 +79,13 @@ def detect(
     segmenter: str = typer.Option("marker", help="marker (no weights) or transformers"),
     detector_model: str | None = typer.Option(None, help="transformers: local detector model dir or cached id"),
     sam_model: str | None = typer.Option(None, help="transformers: local SAM dir or cached id; 'none' = boxes"),
+    objects: str | None = typer.Option(
+        None, help="object catalogue: a JSON/YAML file, or thesis (default), tabletop, fuse_rack"
+    ),
 ) -> None:
     """Find the markers, describe the scene and ground its objects; print the marker table
-    (id, x, y, z in metres) and the environment JSON, write the annotated and segmented images."""
+    (id, x, y, z in metres: world frame, or camera frame for a photo whose camera.json has
+    no pose) and the environment JSON, write the annotated and segmented images."""
     from leracs.perception.markers import MarkerDetector, dictionary_names
     from leracs.perception.pipeline import perceive
 
@@ -78,12 +96,15 @@ def detect(
     if folder is not None and device is not None:
         raise UsageError("give either --folder or --device, not both")
     chosen = _segmenter(segmenter, detector_model, sam_model)
+    catalogue = _catalogue(objects)
     frame = _frame(setting, seed, camera, folder, device, width, height)
-    result = perceive(frame, detector=MarkerDetector(dictionary, marker_size), segmenter=chosen)
+    result = perceive(frame, detector=MarkerDetector(dictionary, marker_size), segmenter=chosen, catalogue=catalogue)
     message = result.message()
     if message is not None:
         typer.echo(message)
     else:
+        if result.T_table_camera is not None:
+            typer.echo("no camera pose: positions in the camera frame, relations from the markers' table plane")
         typer.echo(f"{'id':>4} {'x (m)':>9} {'y (m)':>9} {'z (m)':>9}")
         for key, x, y, z in result.marker_table():
             typer.echo(f"{key:>4} {x:9.4f} {y:9.4f} {z:9.4f}")

@@ -7,29 +7,46 @@ metres); for a wrist camera it comes from the arm's forward kinematics.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 from typing import Protocol
 
+import cv2
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from leracs.perception.errors import CameraError
 
+#: How many OpenCV distortion coefficients a camera.json may give (k1 k2 p1 p2 [k3 [k4 k5 k6
+#: [s1 s2 s3 s4 [tx ty]]]]).
+DIST_LENGTHS = (4, 5, 8, 12, 14)
+
 
 class CameraInfo(BaseModel):
-    """What a ``camera.json`` holds: intrinsics K (3x3, px), pose (4x4, m), image size (px)."""
+    """What a ``camera.json`` holds: intrinsics K (3x3, px), OpenCV distortion
+    coefficients ``dist`` (k1 k2 p1 p2 k3, optionally k4-k6; none for a pinhole), pose
+    (4x4, m; leave it out for a photo with no known pose) and image size (px)."""
 
     model_config = ConfigDict(frozen=True)
 
     K: list[list[float]] = Field(description="pinhole matrix, pixels")
-    T_world_camera: list[list[float]] = Field(
-        default_factory=lambda: np.eye(4).tolist(), description="world-from-camera, OpenCV frame"
+    dist: list[float] | None = Field(None, description="OpenCV distortion coefficients k1 k2 p1 p2 k3 [k4 k5 k6]")
+    T_world_camera: list[list[float]] | None = Field(
+        default_factory=lambda: np.eye(4).tolist(), description="world-from-camera, OpenCV frame; null: unknown"
     )
     width: int
     height: int
     name: str = "camera"
+
+    @field_validator("dist")
+    @classmethod
+    def _dist_length(cls, value: list[float] | None) -> list[float] | None:
+        if value is not None and len(value) not in DIST_LENGTHS:
+            raise ValueError(f"dist must hold 4, 5, 8, 12 or 14 coefficients (k1 k2 p1 p2 k3 ...), got {len(value)}")
+        return value
 
     @field_validator("K")
     @classmethod
@@ -40,8 +57,8 @@ class CameraInfo(BaseModel):
 
     @field_validator("T_world_camera")
     @classmethod
-    def _t_shape(cls, value: list[list[float]]) -> list[list[float]]:
-        if np.asarray(value, dtype=float).shape != (4, 4):
+    def _t_shape(cls, value: list[list[float]] | None) -> list[list[float]] | None:
+        if value is not None and np.asarray(value, dtype=float).shape != (4, 4):
             raise ValueError("T_world_camera must be a 4x4 matrix")
         return value
 
@@ -52,11 +69,13 @@ class CameraInfo(BaseModel):
             data = json.loads(path.read_text())
             if isinstance(data, dict) and "name" not in data and isinstance(data.get("camera"), str):
                 data["name"] = data["camera"]
+            if isinstance(data, dict) and "T_world_camera" not in data:
+                data["T_world_camera"] = None  # a photo with no pose
             return cls.model_validate(data)
         except (OSError, json.JSONDecodeError, ValueError) as exc:
             raise CameraError(
-                f"cannot read camera file {path}: {str(exc).splitlines()[0]}; expected JSON with "
-                "K (3x3), T_world_camera (4x4), width, height"
+                f"cannot read camera file {path}: {_first_problem(exc)}; expected JSON with "
+                "K (3x3), width, height, optional dist (k1 k2 p1 p2 k3 ...) and T_world_camera (4x4)"
             ) from None
 
     def write(self, path: Path) -> None:
@@ -68,7 +87,23 @@ class CameraInfo(BaseModel):
 
     @property
     def T_array(self) -> np.ndarray:
-        return np.asarray(self.T_world_camera, dtype=float)
+        """The pose, or the identity when the file gives none (see ``has_pose``)."""
+        return np.eye(4) if self.T_world_camera is None else np.asarray(self.T_world_camera, dtype=float)
+
+    @property
+    def has_pose(self) -> bool:
+        return self.T_world_camera is not None
+
+    @property
+    def dist_array(self) -> np.ndarray | None:
+        return None if self.dist is None else np.asarray(self.dist, dtype=float)
+
+
+def _first_problem(exc: Exception) -> str:
+    lines = [line.strip() for line in str(exc).splitlines() if line.strip()]
+    if len(lines) >= 3 and "validation error" in lines[0]:
+        return f"{lines[1]}: {lines[2]}"
+    return lines[0] if lines else type(exc).__name__
 
 
 @dataclass(frozen=True)
@@ -76,7 +111,9 @@ class Frame:
     """One image from a camera.
 
     rgb: (H, W, 3) uint8; depth: (H, W) float32 metres along the optical axis (0 or NaN
-    where unknown), or None; K: (3, 3) pixels; T_world_camera: (4, 4) metres.
+    where unknown), or None; K: (3, 3) pixels; T_world_camera: (4, 4) metres (the
+    identity with ``has_pose`` False when the pose is unknown); dist: OpenCV distortion
+    coefficients of the lens, or None for a pinhole image (see :func:`undistorted`).
     """
 
     rgb: np.ndarray
@@ -84,6 +121,8 @@ class Frame:
     T_world_camera: np.ndarray = field(default_factory=lambda: np.eye(4))
     depth: np.ndarray | None = None
     camera: str = "camera"
+    dist: np.ndarray | None = None
+    has_pose: bool = True
 
     def __post_init__(self) -> None:
         if self.rgb.ndim != 3 or self.rgb.shape[2] != 3 or self.rgb.dtype != np.uint8:
@@ -107,7 +146,8 @@ class Frame:
     def info(self) -> CameraInfo:
         return CameraInfo(
             K=np.asarray(self.K, float).tolist(),
-            T_world_camera=np.asarray(self.T_world_camera, float).tolist(),
+            dist=None if self.dist is None else np.asarray(self.dist, float).ravel().tolist(),
+            T_world_camera=np.asarray(self.T_world_camera, float).tolist() if self.has_pose else None,
             width=self.width,
             height=self.height,
             name=self.camera,
@@ -122,6 +162,32 @@ class Frame:
         if self.depth is None:
             raise CameraError(f"frame from {self.camera} has no depth image")
         return backproject(self.depth, self.K, self.T_world_camera)
+
+
+def undistorted(frame: Frame) -> Frame:
+    """*frame* resampled to the ideal pinhole camera of the same K (rgb bilinear, depth
+    nearest), so that every pixel maps to its ray through K alone: marker PnP, depth
+    back-projection and masks on the plane then need no distortion model. A frame
+    without distortion comes back as it is."""
+    if frame.dist is None or not np.any(np.asarray(frame.dist, float)):
+        return frame
+    map_x, map_y = _undistort_maps(
+        np.asarray(frame.K, float).tobytes(), np.asarray(frame.dist, float).ravel().tobytes(), frame.width, frame.height
+    )
+    rgb = cv2.remap(frame.rgb, map_x, map_y, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT)
+    depth = None
+    if frame.depth is not None:
+        depth = cv2.remap(frame.depth.astype(np.float32), map_x, map_y, cv2.INTER_NEAREST,
+                          borderMode=cv2.BORDER_CONSTANT, borderValue=0.0)
+    return dataclasses.replace(frame, rgb=np.ascontiguousarray(rgb), depth=depth, dist=None)
+
+
+@lru_cache(maxsize=8)
+def _undistort_maps(K_bytes: bytes, dist_bytes: bytes, width: int, height: int) -> tuple[np.ndarray, np.ndarray]:
+    K = np.frombuffer(K_bytes, float).reshape(3, 3)
+    dist = np.frombuffer(dist_bytes, float)
+    map_x, map_y = cv2.initUndistortRectifyMap(K, dist, None, K, (width, height), cv2.CV_32FC1)
+    return map_x, map_y
 
 
 def backproject(depth: np.ndarray, K: np.ndarray, T_world_camera: np.ndarray) -> np.ndarray:

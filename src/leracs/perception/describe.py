@@ -38,7 +38,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from leracs.perception.camera import Frame
+from leracs.perception.camera import Frame, undistorted
 from leracs.perception.catalogue import Catalogue, CatalogueKind, packaged_catalogue
 from leracs.perception.colour import CHROMATIC, balance, colour_classes, white_balance_gains
 from leracs.perception.errors import PerceptionError
@@ -144,7 +144,8 @@ class SceneDescriber:
         views: list[View] = []
         found: list[list[MarkerDetection]] = []
         best: dict[str, tuple[MarkerDetection, View]] = {}
-        for i, frame in enumerate(frames):
+        for i, raw in enumerate(frames):
+            frame = undistorted(raw)
             found.append(list(self.detector.detect(frame) if detections is None else detections[i]))
             balanced = balance(frame.rgb, _white_balance(frame, found[-1]))
             points = frame.points_world() if frame.depth is not None else None

@@ -18,6 +18,7 @@ from leracs.scene.layout import ObjectKind
 #: Fewest pixels for a fixture (rail, bus bars) to count as seen.
 MIN_FIXTURE_PIXELS = 60
 MIN_RAIL_LENGTH_M = 0.15
+MAX_BARS_WIDTH_M = 0.05
 
 
 def fixtures_of(views: Sequence[View]) -> list[ObservedObject]:
@@ -43,6 +44,10 @@ def _fixtures(view: View, detections: Sequence[MarkerDetection]) -> list[Observe
     rail_rect = _rect(view.points[rail]) if rail.sum() >= MIN_FIXTURE_PIXELS else None
     if rail_rect is not None and max(rail_rect[1]) < MIN_RAIL_LENGTH_M:
         rail_rect = None
+    # Bus bars are long and narrow; a copper-looking patch of another shape (a case's
+    # walls in warm light) is not them.
+    if bars_rect is not None and (max(bars_rect[1]) < MIN_RAIL_LENGTH_M or min(bars_rect[1]) > MAX_BARS_WIDTH_M):
+        bars_rect = None
     out: list[ObservedObject] = []
     if rail_rect is None and bars_rect is not None:
         (cx, cy), _, yaw = bars_rect

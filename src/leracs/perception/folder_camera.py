@@ -72,7 +72,13 @@ class FolderCamera:
             except (OSError, ValueError) as exc:
                 raise CameraError(f"cannot read depth {depth_path}: {exc}") from None
         return Frame(
-            rgb=rgb, K=info.K_array, T_world_camera=info.T_array, depth=depth, camera=info.name
+            rgb=rgb,
+            K=info.K_array,
+            T_world_camera=info.T_array,
+            depth=depth,
+            camera=info.name,
+            dist=info.dist_array,
+            has_pose=info.has_pose,
         )
 
     def _camera_info(self, suffix: str) -> CameraInfo:
@@ -80,7 +86,8 @@ class FolderCamera:
             if candidate.exists():
                 return CameraInfo.read(candidate)
         raise CameraError(
-            f"no camera.json in {self.folder}; it must give K (3x3), T_world_camera (4x4), width, height"
+            f"no camera.json in {self.folder}; it must give K (3x3), width, height, and may give dist "
+            "(k1 k2 p1 p2 k3 ...) and T_world_camera (4x4)"
         )
 
     def close(self) -> None:

@@ -44,7 +44,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from leracs.perception.camera import Frame
+from leracs.perception.camera import Frame, undistorted
 from leracs.perception.errors import PerceptionError
 from leracs.scene.layout import MARKER_DICTIONARY, MARKER_SIZE_M
 
@@ -152,7 +152,10 @@ class MarkerDetector:
         )
 
     def detect(self, frame: Frame) -> list[MarkerDetection]:
-        """Every marker of the dictionary in *frame*, sorted by id (an empty list if none)."""
+        """Every marker of the dictionary in *frame*, sorted by id (an empty list if none).
+        A frame with lens distortion is first resampled to its pinhole image (pixel
+        coordinates of the detections are those of :func:`undistorted` of it)."""
+        frame = undistorted(frame)
         gray = cv2.cvtColor(frame.rgb, cv2.COLOR_RGB2GRAY)
         sharp = cv2.addWeighted(gray, 2.0, cv2.GaussianBlur(gray, (0, 0), SHARPEN_SIGMA_PX), -1.0, 0)
         K = np.asarray(frame.K, dtype=np.float64)

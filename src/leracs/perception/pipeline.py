@@ -8,15 +8,17 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from leracs.perception.camera import Camera, Frame
+from leracs.perception.camera import Camera, Frame, undistorted
+from leracs.perception.catalogue import Catalogue, packaged_catalogue
 from leracs.perception.describe import ObservedObject, SceneDescriber, SceneDescription
 from leracs.perception.markers import MarkerDetection, MarkerDetector, annotate, no_markers_message
 from leracs.perception.segmenter import Segment, Segmenter, overlay
+from leracs.perception.table_frame import camera_positions, table_from_camera
 from leracs.scene.entities import Entity
 from leracs.scene.environment import Environment
 
@@ -33,6 +35,8 @@ class Perception:
     description: SceneDescription
     segments: tuple[Segment, ...]
     timings_ms: dict[str, float] = field(default_factory=dict)
+    #: For a frame with no camera pose: the table frame it was described in, else None.
+    T_table_camera: np.ndarray | None = None
 
     @property
     def environment(self) -> Environment:
@@ -55,12 +59,14 @@ class Perception:
         return None if self.detections else no_markers_message(self.frame)
 
     def marker_table(self) -> list[tuple[str, float, float, float]]:
-        """(id, x, y, z) in metres, world frame, one row per detected marker, by id."""
+        """(id, x, y, z) in metres, one row per detected marker, by id: world frame, or the
+        camera frame for a frame with no camera pose."""
         rows = {d.key: d for d in self.detections}
-        return [
-            (key, float(d.position_m[0]), float(d.position_m[1]), float(d.position_m[2]))
-            for key, d in sorted(rows.items(), key=lambda kv: int(kv[0]))
-        ]
+        out = []
+        for key, d in sorted(rows.items(), key=lambda kv: int(kv[0])):
+            p = d.position_m if self.T_table_camera is None else camera_positions(d.position_m, self.T_table_camera)[0]
+            out.append((key, float(p[0]), float(p[1]), float(p[2])))
+        return out
 
 
 def perceive(
@@ -70,15 +76,27 @@ def perceive(
     segmenter: Segmenter | None = None,
     labels: Sequence[str] | None = None,
     remembered: Sequence[ObservedObject] = (),
+    catalogue: Catalogue | None = None,
 ) -> Perception:
-    """Detect, describe and ground *frame*; labels default to the described objects."""
+    """Detect, describe and ground *frame*; labels default to the described objects.
+
+    *catalogue*: the objects to expect (default: the thesis's). A frame with no camera
+    pose (``has_pose`` False) is described in a table frame found from the markers
+    (:mod:`leracs.perception.table_frame`); :attr:`Perception.T_table_camera` says which."""
     from leracs.perception.marker_segmenter import MarkerSegmenter
 
     detector = detector or MarkerDetector()
     t0 = time.perf_counter()
+    frame = undistorted(frame)
     detections = detector.detect(frame)
+    T_table_camera = None
+    if not frame.has_pose:
+        T_table_camera = table_from_camera(detections, catalogue or packaged_catalogue())
+        if T_table_camera is not None:
+            frame = replace(frame, T_world_camera=np.linalg.inv(T_table_camera))
+            detections = detector.detect(frame)
     t1 = time.perf_counter()
-    description = SceneDescriber(detector).describe(frame, detections, remembered=remembered)
+    description = SceneDescriber(detector, catalogue).describe(frame, detections, remembered=remembered)
     t2 = time.perf_counter()
     wanted = list(labels) if labels is not None else [str(o.entity) for o in description.objects if o.seen]
     chosen = segmenter or MarkerSegmenter(SceneDescriber(detector))
@@ -88,7 +106,7 @@ def perceive(
         segments = chosen.segment(frame, wanted)
     t3 = time.perf_counter()
     timings = {"detect_ms": 1e3 * (t1 - t0), "describe_ms": 1e3 * (t2 - t1), "segment_ms": 1e3 * (t3 - t2)}
-    return Perception(frame, tuple(detections), description, tuple(segments), timings)
+    return Perception(frame, tuple(detections), description, tuple(segments), timings, T_table_camera)
 
 
 def perceive_camera(camera: Camera, **options: object) -> Perception:

@@ -127,15 +127,20 @@ def face_evidence(view: View, d: MarkerDetection) -> FaceEvidence | None:
     # shortest is a block's (a neighbour at the same height, say a case's wall top, can
     # only lengthen one), the longest a case's (its near walls hide part of its floor
     # from an oblique camera).
+    rows, cols = np.nonzero(face & finite)
+    rows, cols = rows + window[0].start, cols + window[1].start
+    h, w = view.classes.shape
+    at_edge = (rows <= 1) | (cols <= 1) | (rows >= h - 2) | (cols >= w - 2)
     reaches, open_ended = [], []
     for axis in (0, 1):
-        along = local[np.abs(local[:, 1 - axis]) <= AXIS_BAND_M, axis]
+        band = np.abs(local[:, 1 - axis]) <= AXIS_BAND_M
+        along, edge = local[band, axis], at_edge[band]
         for sign in (-1.0, 1.0):
-            reach_m, ended = _run(sign * along)
+            reach_m, last = _run(sign * along)
             reaches.append(reach_m)
-            open_ended.append(not ended)
-    # A reach that runs to the end of the points (the image's or the window's edge)
-    # is only a lower bound: the block's width comes from the others.
+            open_ended.append(last is not None and bool(edge[last]))
+    # A reach that runs to the image's edge is only a lower bound: the block's width
+    # comes from the others.
     closed = [r for r, o in zip(reaches, open_ended, strict=True) if not o]
     if not closed:
         return None
@@ -149,13 +154,17 @@ def face_evidence(view: View, d: MarkerDetection) -> FaceEvidence | None:
     return FaceEvidence(2.0 * min(closed), 2.0 * float(reach.max()), rim_share)
 
 
-def _run(coords_m: np.ndarray) -> tuple[float, bool]:
+def _run(coords_m: np.ndarray) -> tuple[float, int | None]:
     """How far (m) the points at *coords_m* (along one direction from the marker) reach
-    out from 0 without a gap wider than RUN_GAP_M, and whether a gap ended it."""
-    ahead = np.sort(coords_m[coords_m >= 0.0])
+    out from 0 without a gap wider than RUN_GAP_M, and the index of the farthest point
+    of the run (None when there is none)."""
+    ahead = np.flatnonzero(coords_m >= 0.0)
     if ahead.size == 0:
-        return 0.0, True
-    gaps = np.flatnonzero(np.diff(np.concatenate([[0.0], ahead])) > RUN_GAP_M)
-    if gaps.size == 0:
-        return float(ahead[-1]), False
-    return (float(ahead[gaps[0] - 1]) if gaps[0] > 0 else 0.0), True
+        return 0.0, None
+    order = ahead[np.argsort(coords_m[ahead])]
+    values = coords_m[order]
+    gaps = np.flatnonzero(np.diff(np.concatenate([[0.0], values])) > RUN_GAP_M)
+    end = int(gaps[0]) - 1 if gaps.size else len(values) - 1
+    if end < 0:
+        return 0.0, None
+    return float(values[end]), int(order[end])
