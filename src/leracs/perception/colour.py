@@ -160,10 +160,12 @@ def _lab(rgb: np.ndarray) -> np.ndarray:
 
 #: 8-bit -> linear light (a plain 2.2 gamma) and back, for white balancing.
 _TO_LINEAR = (np.arange(256, dtype=np.float32) / 255.0) ** 2.2
+#: Linear value a marker's white margin is balanced to (8-bit 235).
+_PAPER_WHITE_LINEAR = float((235.0 / 255.0) ** 2.2)
 
 
 def white_balance_gains(white_pixels: np.ndarray) -> np.ndarray | None:
-    """Linear r, g, b gains (3,) that make *white_pixels* (N, 3) uint8 grey: the brightest
+    """Linear r, g, b gains (3,) that make *white_pixels* (N, 3) uint8 paper white: the brightest
     fifth of the unclipped ones (the rest may blend with the black square or the paint
     around). None when too few are usable or when most are clipped (the white is blown
     out, so what is left unclipped are blends)."""
@@ -179,7 +181,9 @@ def white_balance_gains(white_pixels: np.ndarray) -> np.ndarray | None:
     if len(pixels) < MIN_WHITE_PIXELS:
         return None
     mean = _TO_LINEAR[pixels].mean(axis=0)
-    gains = np.clip(float(mean.mean()) / np.maximum(mean, 1e-6), 0.5, 2.0)
+    # Each channel to the white of printed paper: white balance and exposure together, so
+    # that lightness (white, grey, black) is judged against the marker's own white.
+    gains = np.clip(_PAPER_WHITE_LINEAR / np.maximum(mean, 1e-6), 0.25, 4.0)
     return np.asarray(gains, np.float32)
 
 

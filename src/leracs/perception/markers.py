@@ -26,7 +26,7 @@ places, both found on simulated frames (``bench/perception.py``):
   0.35 (OpenCV: 4 and 0.13): a slightly soft image (blur of ~1 px, JPEG) smears a
   20 px marker's cells into each other; reading each cell from more, central samples
   keeps its bits. With these, a second pass over an unsharp-masked copy of the image
-  (:data:`SHARPEN_SIGMA_PX`) finds most of the rest.
+  (:data:`SHARPEN_SIGMA_PX`) and a third over it in linear light find the rest.
 
 The last two were tuned on randomised scenes (``leracs.sim.appearance``) of layout seeds
 1_000_000-1_000_012 (simple and complex, top camera, blur 0.5-1.2 px), outside the
@@ -59,6 +59,10 @@ IMAGE_EDGE_PX = 1.5
 SAME_MARKER_SHARE = 0.5
 #: Gaussian sigma (px) of the unsharp mask of the second detection pass.
 SHARPEN_SIGMA_PX = 1.0
+#: The third pass reads the image in linear light (a 2.2 gamma undone): optical blur
+#: happens in linear light, so in an over-exposed, soft image the white quiet zone
+#: bleeds over the thin black border in the encoded image but not in linear values.
+_TO_LINEAR_U8 = np.round((np.arange(256) / 255.0) ** 2.2 * 255.0).astype(np.uint8)
 
 
 def detector_parameters() -> cv2.aruco.DetectorParameters:
@@ -158,10 +162,11 @@ class MarkerDetector:
         frame = undistorted(frame)
         gray = cv2.cvtColor(frame.rgb, cv2.COLOR_RGB2GRAY)
         sharp = cv2.addWeighted(gray, 2.0, cv2.GaussianBlur(gray, (0, 0), SHARPEN_SIGMA_PX), -1.0, 0)
+        linear = _TO_LINEAR_U8[gray]
         K = np.asarray(frame.K, dtype=np.float64)
         T_wc = np.asarray(frame.T_world_camera, dtype=np.float64)
         out = []
-        for image in (gray, sharp):
+        for image in (gray, sharp, linear):
             corners, ids, _ = self._detector.detectMarkers(image)
             if ids is None or len(ids) == 0:
                 continue
