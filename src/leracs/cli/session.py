@@ -36,10 +36,13 @@ def _service(
     robot_address: str | None = None,
     camera_mount: Path | None = None,
     realtime: bool | None = None,
+    objects: Path | None = None,
 ) -> object:
     """The service of the deployment file (``leracs.toml``) with the given flags overriding it."""
     from leracs.session.service import ServiceConfig, SessionService
 
+    if objects is not None and objects.suffix and not objects.is_file():
+        raise UsageError(f"object catalogue not found: {objects} (a JSON/YAML file, or thesis, tabletop, fuse_rack)")
     deployment = load_deployment()
     name = deployment.robot if robot is None else robot
     rig = deployment.rig_config(
@@ -58,6 +61,7 @@ def _service(
         interpreter=deployment.interpreter if interpreter is None else interpreter,
         threaded=threaded,
         planner_options=deployment.planner_options(),
+        objects=str(objects) if objects is not None else None,
     ).validate()
     return SessionService(config)
 
@@ -76,6 +80,9 @@ def chat(
     ),
     planner: str | None = typer.Option(None, help="registered planner: symbolic (default), openai, llamacpp"),
     interpreter: str | None = typer.Option(None, help="perception (offline, default) or ground_truth"),
+    objects: Path | None = typer.Option(
+        None, help="object catalogue (JSON/YAML, or thesis, tabletop, fuse_rack) for the perception interpreter"
+    ),
     out: Path = typer.Option(Path("out"), help="folder of the session database, images and plans"),
     resume: str = typer.Option("", help="id of a stored session to continue"),
     json_plan: bool = typer.Option(False, "--json", help="print plans as the thesis's JSON"),
@@ -96,6 +103,7 @@ def chat(
         robot_address=robot_address,
         camera_mount=camera_mount,
         realtime=realtime,
+        objects=objects,
     )
     assert isinstance(service, SessionService)
     try:
@@ -123,6 +131,9 @@ def serve(
     ),
     planner: str | None = typer.Option(None, help="default planner of new sessions (default symbolic)"),
     interpreter: str | None = typer.Option(None, help="perception (offline, default) or ground_truth"),
+    objects: Path | None = typer.Option(
+        None, help="object catalogue (JSON/YAML, or thesis, tabletop, fuse_rack) for the perception interpreter"
+    ),
     out: Path = typer.Option(Path("out"), help="folder of the session database, images and plans"),
 ) -> None:
     """Serve the web app (FastAPI + WebSocket): open http://HOST:PORT/ in a browser."""
@@ -145,6 +156,7 @@ def serve(
         robot_address=robot_address,
         camera_mount=camera_mount,
         realtime=realtime,
+        objects=objects,
     )
     assert isinstance(service, SessionService)
     try:
@@ -161,6 +173,9 @@ def demo(
     seed: str = typer.Option("0", help="layout seed of the complex setting"),
     planner: str | None = typer.Option(None, help="registered planner (default symbolic)"),
     interpreter: str | None = typer.Option(None, help="perception (offline, default) or ground_truth"),
+    objects: Path | None = typer.Option(
+        None, help="object catalogue (JSON/YAML, or thesis, tabletop, fuse_rack) for the perception interpreter"
+    ),
 ) -> None:
     """The main job: a scripted conversation on the simulated complex setting, executed."""
     from leracs.session.service import SessionService
@@ -175,6 +190,7 @@ def demo(
         planner=planner,
         interpreter=interpreter,
         threaded=False,
+        objects=objects,
     )
     assert isinstance(service, SessionService)
     # Run detection on the first snapshot, approve it, instruct, approve the plan (it executes).

@@ -18,7 +18,7 @@ import numpy as np
 from leracs.errors import UsageError
 from leracs.perception.camera import Frame
 from leracs.perception.markers import MarkerDetector, annotate, no_markers_message
-from leracs.registry import NoConfig, Registry
+from leracs.registry import BackendConfig, NoConfig, Registry
 from leracs.scene.environment import Environment
 from leracs.session.components import Interpreter, Observation
 from leracs.session.rig import Rig
@@ -49,10 +49,21 @@ class GroundTruthInterpreter:
         return detection_overlay(frame, environment)
 
 
-def _perception(config: NoConfig) -> Interpreter:
+class PerceptionConfig(BackendConfig):
+    """The offline interpreter: *objects* is the object catalogue to expect (a JSON or YAML
+    file, or a packaged name: thesis, tabletop, fuse_rack); None is the thesis's objects."""
+
+    objects: str | None = None
+
+
+def _perception(config: PerceptionConfig) -> Interpreter:
+    from leracs.perception.catalogue import load_catalogue
+    from leracs.perception.describe import SceneDescriber
     from leracs.session.perception_interpreter import PerceptionInterpreter
 
-    return PerceptionInterpreter()
+    if config.objects is None:
+        return PerceptionInterpreter()
+    return PerceptionInterpreter(SceneDescriber(catalogue=load_catalogue(config.objects)))
 
 
 def _llm(backend: str) -> Callable[[NoConfig], Interpreter]:
@@ -66,7 +77,7 @@ def _llm(backend: str) -> Callable[[NoConfig], Interpreter]:
 
 #: The registered interpreters; ``perception`` is the default.
 INTERPRETERS: Registry[Interpreter] = Registry("interpreter")
-INTERPRETERS.register("perception", _perception)
+INTERPRETERS.register("perception", _perception, config=PerceptionConfig)
 INTERPRETERS.register("ground_truth", GroundTruthInterpreter)
 INTERPRETERS.register("openai", _llm("openai"))
 INTERPRETERS.register("llamacpp", _llm("llamacpp"))

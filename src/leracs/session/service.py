@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 from PIL import Image
 
-from leracs.errors import LeracsError
+from leracs.errors import LeracsError, UsageError
 from leracs.planning.check import check_plan
 from leracs.planning.plan import TaskPlan
 from leracs.planning.registry import PLANNERS, PlannerOptions, make_planner, planner_names
@@ -61,6 +61,8 @@ class ServiceConfig:
     threaded: bool = True
     planner_options: PlannerOptions = field(default_factory=PlannerOptions)
     recovery: RecoveryPolicy = field(default_factory=RecoveryPolicy)
+    #: The object catalogue of the ``perception`` interpreter (file or packaged name; None: the thesis's).
+    objects: str | None = None
 
     @property
     def robot(self) -> str:
@@ -78,6 +80,8 @@ class ServiceConfig:
         if isinstance(self.rig, SimRigConfig) and self.rig.setting not in setting_names():
             raise UnknownNameError("setting", self.rig.setting, setting_names())
         INTERPRETERS.check(self.interpreter)
+        if self.objects is not None and self.interpreter != "perception":
+            raise UsageError(f"--objects is read by the perception interpreter only, not by {self.interpreter!r}")
         PLANNERS.check(self.planner)
         return self
 
@@ -127,7 +131,10 @@ class SessionService:
         self.host = RigHost(
             rig if rig is not None else RIGS.create(config.rig_config()), threaded=config.threaded
         )
-        self.interpreter = interpreter if interpreter is not None else INTERPRETERS.create(config.interpreter)
+        if interpreter is None:
+            options = {"objects": config.objects} if config.objects is not None else {}
+            interpreter = INTERPRETERS.create(config.interpreter, INTERPRETERS.config(config.interpreter, **options))
+        self.interpreter = interpreter
         self.checker = RegistryChecker()
         log.info(
             "service in %s: %s; planner %s, interpreter %s",
