@@ -19,6 +19,8 @@ def test_no_request_gets_a_server_error(tmp_path: Path) -> None:
     schema = schemathesis.openapi.from_asgi("/openapi.json", create_app(service))
     operations = [result.ok() for result in schema.get_all_operations()]
     assert len(operations) >= 15
+    # The MJPEG stream never ends unless asked to (frames=N): tests/ui/test_stream.py covers it.
+    operations = [op for op in operations if not op.path.endswith("/stream.mjpg")]
     failures: list[str] = []
     for operation in operations:
 

@@ -1,4 +1,5 @@
-"""The detection view (thesis Fig. 8c): a box, a label and a mask per manipulable object."""
+"""Drawing on images: the detection view (thesis Fig. 8c: a box, a label and a mask per
+manipulable object) and the captions of recordings (sized to the image)."""
 
 from __future__ import annotations
 

@@ -1,14 +1,16 @@
 """The web app: REST under ``/api/``, a WebSocket per session, and one static page.
 
 ``create_app(service, token=...)`` wraps a :class:`~leracs.session.service.SessionService`.
-The page (``static/index.html``) shows the live camera with marker ids, the detection
-overlay, the chat and the plan with each step lighting up as it runs, and the thesis's
-buttons: start system (a new session and its first snapshot), re-initialise robot,
-refresh, run detection and change camera.
+The page (``static/index.html``) shows the MJPEG live view (``front`` camera where the rig
+has one; routes in :mod:`~leracs.ui.web.camera`), the snapshot with marker ids, the
+detection overlay once computed, the environment as a table with corrections
+(:mod:`~leracs.ui.web.scene`), the chat, the plan with each step lighting up as it runs,
+the execution's recording in a ``<video>``, and the thesis's buttons: start system (a new
+session and its first snapshot), re-initialise robot, refresh, run detection and change
+camera.
 
 Safety: :func:`check_bind` refuses to serve on a non-loopback address without a token;
-with a token every request must carry it (``Authorization: Bearer``, ``X-Leracs-Token``,
-a ``token`` query parameter, or the cookie the page gets when opened with ``?token=``).
+with a token every request must carry it (see :mod:`~leracs.ui.web.guard`).
 Bodies over ``max_body_bytes`` get 413, malformed JSON 400, invalid fields 422, unknown
 sessions 404, and actions the session or the robot cannot take now 409 — each with a
 one-line ``error``.
