@@ -25,8 +25,9 @@ from tests.planning.fake_openai_server import FakeOpenAIServer, Scripted
 SYMBOLIC = SymbolicPlanner()
 RED_IN_BLUE = {"literals": [{"type": "inside", "object": ["3"], "container": ["1"]}], "separate": [], "question": ""}
 ANY_BLOCK = {"literals": [{"type": "hand_over", "object": ["3", "4"]}], "separate": [], "question": ""}
-#: The grammar parser asks about this one (it finds no action in it); the model need not.
-WISH = "I'd like one of the blocks, please."
+#: The grammar parser asks about this one (it finds no destination in it); a model may read
+#: it as a wish for a block (the scripted replies do).
+WISH = "Could you sort of do the thing with the blocks?"
 
 
 def goal_text(data: dict[str, Any]) -> str:
