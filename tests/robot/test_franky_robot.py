@@ -114,6 +114,9 @@ def test_server_disappearing_is_a_failed_step_within_the_timeout() -> None:
     again = start_server()
     try:
         robot.config.address = again.address
+        # The short limit was for noticing the dead server; a fresh server's first motion
+        # can take longer than 3 s on a busy machine.
+        robot.config.timeout_s = 20.0
         robot.connect()
         robot.move_to(Pose(np.array([0.45, 0.0, 0.35]), Q_DOWN), approach="lift")
     finally:
