@@ -47,13 +47,13 @@ logger = logging.getLogger(__name__)
 
 GoalOrder = Literal["model_first", "grammar_first"]
 ORDERS: tuple[GoalOrder, ...] = ("model_first", "grammar_first")
-#: Which side runs first. Measured on the corpus test split (224 lines, 2-core CPU): the
-#: grammar parser is right on 0.491 of the lines in ~0.36 s each; it asks a question on
-#: 0.513, and 0.487 of the lines are both asked and wrong, so nearly all its errors are
-#: questions. Grammar-first therefore risks only the 0.026 it gets right by asking and
-#: can gain up to 0.487, while model-first risks the 0.465 the grammar plans right: it
-#: wins only for a model right on more than ~0.9 of the lines. bench/llm_goals.py
-#: measures both orders with a real model (README, "Language models").
+#: Which side runs first. Chosen on the corpus dev split (528 lines; `bench/llm_goals.py
+#: --split dev`, whose few-shot examples are never worded as the line they serve): the
+#: grammar parser is right on 0.981 of the lines and asks a question on 0.074, of which
+#: 0.019 are wrong. Grammar-first puts at risk only the 0.055 it answers right with a
+#: question (refusals, real ambiguity) and can gain up to 0.019; model-first puts the
+#: 0.981 at risk, so it pays only for a model more accurate than the grammar itself. The
+#: test split (0.915 right, 0.107 asked, 0.076 asked and wrong) gives the same order.
 DEFAULT_ORDER: GoalOrder = "grammar_first"
 #: Repair rounds after a goal that cannot be used (so at most 1 + this many model calls).
 DEFAULT_REPAIRS = 2
