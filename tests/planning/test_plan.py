@@ -516,3 +516,18 @@ def test_schema_refuses_what_the_parser_would(change: Any) -> None:
     change(data)
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.validate(data, task_plan_json_schema())
+
+
+def test_bounded_numbers_become_a_grid_that_grammar_engines_enforce() -> None:
+    """llama.cpp's schema-to-grammar ignores numeric bounds (a 270M model wrote
+    ``"fraction": 100000000000000``), so a bounded number is offered as an enum grid."""
+    from leracs.planning.chat.base import bounded_number_grid
+
+    fraction = {"type": "number", "exclusiveMinimum": 0.0, "maximum": 1.0, "description": "share"}
+    safe = grammar_safe_schema({"properties": {"fraction": fraction}})["properties"]["fraction"]
+    assert safe["description"] == "share" and "type" not in safe and "maximum" not in safe
+    assert safe["enum"][0] == 0.05 and safe["enum"][-1] == 1.0 and len(safe["enum"]) == 20
+    assert grammar_safe_schema(safe) == safe
+    assert bounded_number_grid({"type": "integer", "minimum": 1, "maximum": 4}) == [1, 2, 3, 4]
+    assert bounded_number_grid({"type": "integer", "minimum": 0, "maximum": 1000}) is None
+    assert bounded_number_grid({"type": "number", "minimum": 0.0}) is None

@@ -221,15 +221,54 @@ def pattern_is_grammar_safe(pattern: str) -> bool:
     return True
 
 
-def grammar_safe_schema(schema: Any) -> Any:
-    """A copy of *schema* without the ``pattern`` keywords that grammar engines mishandle.
+#: Values a bounded number becomes for a grammar engine (see :func:`grammar_safe_schema`).
+BOUNDED_NUMBER_STEPS = 20
+_BOUNDS = ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum")
 
-    The values are still checked after parsing (by the pydantic models that read them).
+
+def bounded_number_grid(schema: dict[str, Any]) -> list[float | int] | None:
+    """The values a bounded ``number``/``integer`` schema may take, on a grid; None if unbounded.
+
+    Grammar engines (llama.cpp's schema-to-grammar among them) do not enforce numeric
+    bounds, so a bounded number is offered as an ``enum``: every integer of a range of at
+    most :data:`BOUNDED_NUMBER_STEPS` + 1 values, or :data:`BOUNDED_NUMBER_STEPS` even
+    steps of a real range (its open ends left out).
+    """
+    kind = schema.get("type")
+    if kind not in ("number", "integer") or "enum" in schema:
+        return None
+    low = schema.get("minimum", schema.get("exclusiveMinimum"))
+    high = schema.get("maximum", schema.get("exclusiveMaximum"))
+    if not isinstance(low, int | float) or not isinstance(high, int | float) or high < low:
+        return None
+    if kind == "integer":
+        first = int(low) + (1 if "exclusiveMinimum" in schema else 0)
+        last = int(high) - (1 if "exclusiveMaximum" in schema else 0)
+        return list(range(first, last + 1)) if 0 <= last - first <= BOUNDED_NUMBER_STEPS else None
+    step = (high - low) / BOUNDED_NUMBER_STEPS
+    grid = [round(low + i * step, 6) for i in range(BOUNDED_NUMBER_STEPS + 1)]
+    if "exclusiveMinimum" in schema and "minimum" not in schema:
+        grid = grid[1:]
+    if "exclusiveMaximum" in schema and "maximum" not in schema:
+        grid = grid[:-1]
+    return grid
+
+
+def grammar_safe_schema(schema: Any) -> Any:
+    """A copy of *schema* that grammar engines turn into a grammar that enforces it.
+
+    ``pattern`` keywords they mishandle are left out, and bounded numbers become an
+    ``enum`` on a grid (:func:`bounded_number_grid`), since the engines ignore numeric
+    bounds. The values are still checked after parsing (by the pydantic models that read them).
     """
     if isinstance(schema, list):
         return [grammar_safe_schema(item) for item in schema]
     if not isinstance(schema, dict):
         return schema
+    grid = bounded_number_grid(schema)
+    if grid is not None:
+        kept = {key: value for key, value in schema.items() if key not in _BOUNDS and key != "type"}
+        return {**kept, "enum": grid}
     out: dict[str, Any] = {}
     for key, value in schema.items():
         if key == "pattern" and isinstance(value, str) and not pattern_is_grammar_safe(value):

@@ -17,11 +17,13 @@ that work on CPUs without AMX:
 
 from __future__ import annotations
 
+import contextlib
 import importlib
 import json
 import logging
 import os
 import time
+import weakref
 from pathlib import Path
 from types import ModuleType
 from typing import Any
@@ -99,6 +101,13 @@ class LlamaCppChatModel:
             )
         except (ValueError, RuntimeError) as exc:
             raise ChatError(f"llama.cpp cannot load {path.name}: {exc}") from None
+        # Free the model while the interpreter is whole: llama.cpp's own __del__ at exit
+        # runs after its module globals are gone and prints a traceback.
+        self._finalizer = weakref.finalize(self, _close_llama, self._llm)
+
+    def close(self) -> None:
+        """Free the model now (also done when this object goes or the interpreter exits)."""
+        self._finalizer()
 
     def complete(self, messages: list[ChatMessage], *, reply_format: ReplyFormat | None = None) -> ChatReply:
         if any(m.images for m in messages):
@@ -157,6 +166,11 @@ class LlamaCppChatModel:
                 raise ChatError(f"{self.name}: the reply schema cannot be turned into a grammar: {exc}") from None
             logger.debug("built a grammar for a %d-character schema", len(key))
         return self._grammars[key]
+
+
+def _close_llama(llm: Any) -> None:
+    with contextlib.suppress(Exception):
+        llm.close()
 
 
 def _first_choice(chunk: Any, name: str) -> dict[str, Any]:

@@ -21,7 +21,7 @@ from functools import cache
 from typing import Any
 
 from leracs.planning import prompts
-from leracs.planning.chat.base import ChatMessage
+from leracs.planning.chat.base import ChatMessage, grammar_safe_schema
 from leracs.planning.offline import Goal, goal_json_schema
 from leracs.robot.markers import MarkerMap
 from leracs.robot.symbolic import capacity, is_graspable
@@ -229,7 +229,9 @@ def reply_schema(environment: Environment) -> dict[str, Any]:
     """The Goal schema narrowed to *environment* (see the module docstring).
 
     Every reply key is required, the literals' ``type`` comes first, and strings and lists
-    have bounds, so a grammar built from it always ends.
+    have bounds, so a grammar built from it always ends. It is grammar-safe as it stands
+    (bounded numbers are an ``enum`` grid, :func:`~leracs.planning.chat.base.grammar_safe_schema`),
+    so what the grammar allows is what the schema allows.
     """
     schema = copy.deepcopy(goal_json_schema())
     defs = _literal_defs(schema)
@@ -266,4 +268,5 @@ def reply_schema(environment: Environment) -> dict[str, Any]:
     schema["required"] = list(REPLY_KEYS)
     schema["additionalProperties"] = False
     schema.pop("title", None)
-    return schema
+    safe: dict[str, Any] = grammar_safe_schema(schema)
+    return safe
