@@ -48,6 +48,20 @@ def test_the_old_entity_pattern_broke_llama_cpp_grammars_and_the_schemas_do_not(
         LlamaGrammar.from_json_schema(json.dumps(reply_schema(scene_of(setting)[0])), verbose=False)
 
 
+def test_the_converters_string_rule_is_tightened_to_what_json_allows() -> None:
+    """llama-cpp-python's converter lets raw control characters into strings (a real reply
+    held a bare newline in its question); the backend's grammar does not."""
+    from llama_cpp.llama_grammar import LlamaGrammar, json_schema_to_gbnf
+
+    from leracs.planning.chat.llamacpp_backend import strict_string_chars
+
+    loose = json_schema_to_gbnf(json.dumps(reply_schema(scene_of("simple")[0])))
+    strict = strict_string_chars(loose)
+    assert strict != loose
+    assert any(line.startswith(r'char ::= [^"\\\x7F\x00-\x1F] | ') for line in strict.splitlines())
+    LlamaGrammar.from_string(strict, verbose=False)
+
+
 @pytest.mark.parametrize("chat_format", [None, "chatml", "llama-2"])
 def test_replies_are_schema_valid_json_on_every_call(gguf_path: Path, chat_format: str | None) -> None:
     """The grammar comes from the schema, whatever chat format wraps the conversation."""

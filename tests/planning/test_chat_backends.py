@@ -109,15 +109,21 @@ class FakeGrammar:
 
     @classmethod
     def from_json_schema(cls, text: str, verbose: bool = True) -> FakeGrammar:
-        schema = json.loads(text)
-        if schema.get("type") == "bogus":
-            raise AssertionError("Unrecognized schema")
-        cls.built.append(text)
-        return cls(text)
+        return cls.from_string(fake_json_schema_to_gbnf(text))
 
     @classmethod
     def from_string(cls, text: str, verbose: bool = True) -> FakeGrammar:
         return cls(text)
+
+
+def fake_json_schema_to_gbnf(text: str) -> str:
+    """Stands in for llama_cpp.llama_grammar.json_schema_to_gbnf: records the schema, and
+    writes the converter's loose string-character rule, which the backend must tighten."""
+    schema = json.loads(text)
+    if schema.get("type") == "bogus":
+        raise AssertionError("Unrecognized schema")
+    FakeGrammar.built.append(text)
+    return 'char ::= [^"\\\\] | "\\\\" (["\\\\/bfnrt])\nroot ::= "" # ' + text
 
 
 @pytest.fixture
@@ -128,6 +134,7 @@ def fake_llama_cpp(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     grammar = types.ModuleType("llama_cpp.llama_grammar")
     grammar.LlamaGrammar = FakeGrammar  # type: ignore[attr-defined]
     grammar.JSON_GBNF = "root ::= object"  # type: ignore[attr-defined]
+    grammar.json_schema_to_gbnf = fake_json_schema_to_gbnf  # type: ignore[attr-defined]
     fake.Llama = FakeLlama  # type: ignore[attr-defined]
     fake.llama_grammar = grammar  # type: ignore[attr-defined]
     monkeypatch.setitem(sys.modules, "llama_cpp", fake)
@@ -148,7 +155,10 @@ def test_llamacpp_backend_talks_to_llama_cpp(fake_llama_cpp: Path) -> None:
     # The grammar is built here, from the schema without its quote-holding pattern, and
     # handed over as grammar= (response_format is not sent: some chat handlers ignore it).
     assert "response_format" not in call
-    assert json.loads(call["grammar"].source) == {"type": "object", "properties": {"name": {"type": "string"}}}
+    source = call["grammar"].source
+    assert json.loads(source.split(" # ", 1)[1]) == {"type": "object", "properties": {"name": {"type": "string"}}}
+    # Strings may not hold raw control characters (the converter's own rule lets a newline in).
+    assert source.startswith('char ::= [^"\\\\\\x7F\\x00-\\x1F] | ')
     model.complete([ChatMessage.user("again")], reply_format=fmt)
     assert len(FakeGrammar.built) == 1  # built once per schema
     assert model.complete([ChatMessage.user("any json")], reply_format=ReplyFormat.json_object("j")).format_used is (

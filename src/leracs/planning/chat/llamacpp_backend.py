@@ -22,6 +22,7 @@ import importlib
 import json
 import logging
 import os
+import re
 import time
 import weakref
 from pathlib import Path
@@ -158,7 +159,9 @@ class LlamaCppChatModel:
             build = lambda: llama_grammar.LlamaGrammar.from_string(llama_grammar.JSON_GBNF, verbose=False)  # noqa: E731
         else:
             key = json.dumps(grammar_safe_schema(json_schema), sort_keys=True)
-            build = lambda: llama_grammar.LlamaGrammar.from_json_schema(key, verbose=False)  # noqa: E731
+            build = lambda: llama_grammar.LlamaGrammar.from_string(  # noqa: E731
+                strict_string_chars(llama_grammar.json_schema_to_gbnf(key)), verbose=False
+            )
         if key not in self._grammars:
             try:
                 self._grammars[key] = build()
@@ -166,6 +169,17 @@ class LlamaCppChatModel:
                 raise ChatError(f"{self.name}: the reply schema cannot be turned into a grammar: {exc}") from None
             logger.debug("built a grammar for a %d-character schema", len(key))
         return self._grammars[key]
+
+
+#: The string character rule of llama-cpp-python's schema converter (0.3.x): it lets raw
+#: control characters (a newline) into strings, which JSON forbids, and real replies hold them.
+_LOOSE_CHAR_RULE = re.compile(r'^char ::= \[\^"\\\\\]', re.MULTILINE)
+_STRICT_CHAR_CLASS = r'[^"\\\x7F\x00-\x1F]'
+
+
+def strict_string_chars(gbnf: str) -> str:
+    """*gbnf* with string characters limited to what JSON allows unescaped (as llama.cpp's own converter does)."""
+    return _LOOSE_CHAR_RULE.sub(lambda _: f"char ::= {_STRICT_CHAR_CLASS}", gbnf)
 
 
 def _close_llama(llm: Any) -> None:
