@@ -135,7 +135,11 @@ def test_leracs_plan_with_the_llamacpp_planner(gguf_path: Path, tmp_path: Path) 
     """The whole decomposer path: one reply, grammar-constrained, checked; no traceback."""
     command = [
         sys.executable, "-m", "leracs", "plan", "--setting", "simple", "--planner", "llamacpp",
-        "--model", str(gguf_path), "--repairs", "0", "--timeout", "300", "--context-tokens", "8192",
+        "--model", str(gguf_path), "--repairs", "0", "--timeout", "600", "--context-tokens", "8192",
+        # Each token is checked against the task-plan grammar over Gemma's 262k-token
+        # vocabulary (~1-3 tokens/s on 2 cores); 2048 tokens would take 12+ min, and a cut
+        # reply must be refused as cleanly as a finished one is checked.
+        "--max-reply-tokens", "320",
         "--out", str(tmp_path / "plan.json"), "Put the red cube in the blue case",
     ]  # fmt: skip
     done = subprocess.run(command, capture_output=True, text=True, timeout=900, check=False)

@@ -109,6 +109,7 @@ def test_a_server_error_exits_1_with_one_line(
         (["--seed", "-1"], "seed must be a non-negative integer"),
         (["--planner", "magic"], "unknown planner 'magic'"),
         (["--planner", "openai", "--repairs", "-1"], "must be 0 or more"),
+        (["--planner", "llamacpp", "--max-reply-tokens", "0"], "--max-reply-tokens must be at least 1"),
     ],
 )
 def test_bad_usage_exits_2(args: list[str], fragment: str, capsys: pytest.CaptureFixture[str]) -> None:

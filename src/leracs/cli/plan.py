@@ -37,6 +37,7 @@ def plan(
     retries: int | None = typer.Option(None, help="retries after a timeout or server error (default 2)"),
     repairs: int = typer.Option(2, help="automatic repair rounds after a plan fails the check"),
     context_tokens: int | None = typer.Option(None, help="the model's context window in tokens"),
+    max_reply_tokens: int | None = typer.Option(None, help="the most tokens a model reply may have"),
 ) -> None:
     """Plan an instruction on a seeded setting, check the plan and save it as JSON."""
     from leracs.planning.check import check_plan
@@ -56,6 +57,8 @@ def plan(
         raise UsageError(f"--out {out} is a folder; give a file name such as {out / 'plan.json'}")
     if context_tokens is not None and context_tokens < 1024:
         raise UsageError(f"--context-tokens must be at least 1024, got {context_tokens}")
+    if max_reply_tokens is not None and max_reply_tokens < 1:
+        raise UsageError(f"--max-reply-tokens must be at least 1, got {max_reply_tokens}")
     options = deployment.planner_options(
         max_repairs=repairs,
         model=model,
@@ -63,6 +66,7 @@ def plan(
         timeout_s=timeout,
         max_retries=retries,
         context_tokens=context_tokens,
+        max_reply_tokens=max_reply_tokens,
     )
     maker = PLANNERS.create(planner, options)
     environment, markers = _scene(name, seed_value)
