@@ -262,7 +262,7 @@ def _add_rows(config: ValidationConfig, rows: list[InstructionRow], add: Any) ->
             continue
         if config.scenarios is not None and row.scenario not in config.scenarios:
             continue
-        known = _scenario_ids(row.setting, None)
+        known = _scenario_ids(row.setting, None, typed=False)  # a goal to reach needs no task type
         if row.scenario not in known:
             raise UsageError(
                 f"{config.instructions}: line {row.line}: {row.setting} has no scenario {row.scenario}; "
@@ -302,12 +302,12 @@ def _check_choices(config: ValidationConfig) -> None:
         raise UsageError(f"unknown marker source {config.markers!r}; choose one of: {', '.join(MARKER_SOURCES)}")
 
 
-def _scenario_ids(setting: str, wanted: Sequence[int] | None) -> list[int]:
-    """The scenario numbers of *setting* (those in *wanted*); each must have a task type."""
+def _scenario_ids(setting: str, wanted: Sequence[int] | None, typed: bool = True) -> list[int]:
+    """The scenario numbers of *setting* (those in *wanted*); with *typed*, each must have a task type."""
     from leracs.experiments.scenarios import scenarios
 
     rows = scenarios(setting)
-    untyped = [s.key for s in rows if s.task_type is None and (wanted is None or s.number in wanted)]
+    untyped = [s.key for s in rows if typed and s.task_type is None and (wanted is None or s.number in wanted)]
     if untyped:
         raise UsageError(
             f"scenario {', '.join(untyped)} has no thesis task type (a-e); the validation experiment runs "
@@ -332,9 +332,10 @@ def scenario_goal_text(scenario: Scenario, goal: GoalKind) -> str:
 
 
 def scenario_task_level(scenario: Scenario) -> int:
-    """The thesis's task level 1-5 of the scenario's task type (a.)-(e.)."""
+    """The thesis's task level 1-5 of the scenario's task type (a.)-(e.); a scenario with no
+    thesis type (the fuse rack, run only from an instructions file) counts as (e.): several goals."""
     if scenario.task_type is None:
-        raise UsageError(f"scenario {scenario.key} has no thesis task type (a-e)")
+        return 5
     return "abcde".index(scenario.task_type) + 1
 
 
