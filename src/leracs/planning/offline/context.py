@@ -48,6 +48,8 @@ class Context:
     separate: list[list[str]] = field(default_factory=list)
     #: Literals that repeat on purpose (one per tower of "two towers"): kept by _tidy.
     repeated: set[int] = field(default_factory=set)
+    #: The instruction says any one will do ("whichever", "one of the cases"): "the block" may be either.
+    loose: bool = False
 
     def ask(self, text: str) -> None:
         if text not in self.understanding.questions:
@@ -91,7 +93,7 @@ def resolve_in(ctx: Context, np: NounPhrase | None, role: Role, clause_ids: list
     )
     if np.other and clause_ids and len(clause_ids) > 1:
         exclude = ()
-    ref = resolve(np, role, ctx.environment, ctx.markers, exclude=exclude)
+    ref = resolve(np, role, ctx.environment, ctx.markers, exclude=exclude, loose=ctx.loose)
     if ref.question:
         ctx.ask(ref.question)
     ctx.note(ref.notes)

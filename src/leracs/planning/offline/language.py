@@ -18,6 +18,16 @@ from __future__ import annotations
 
 from leracs.planning.offline.clauses import Clause, classify, split_clauses
 from leracs.planning.offline.destinations import parse_destination
+from leracs.planning.offline.framing import (
+    drop_asides,
+    drop_hedges,
+    indifferent,
+    join_fragments,
+    purpose_split,
+    tower_command,
+    unclefted,
+    with_antecedent,
+)
 from leracs.planning.offline.goals import Goal
 from leracs.planning.offline.lexicon import Token, normalise, sentences, tokenize
 from leracs.planning.offline.literals import (
@@ -71,7 +81,7 @@ def _clauses_of(tokens: list[Token]) -> list[Clause]:
             for lower, upper in zip(tower.chain, tower.chain[1:], strict=False)
         ]
     out: list[Clause] = []
-    for part in _join_parts(split_clauses(tokens)):
+    for part in _join_parts(drop_asides(split_clauses(tokens))):
         verbless_after_action = bool(out) and out[-1].kind == "action" and _bare_np(part[:_np_end(part)]) is not None
         same = _same_as_before(part)
         if same is not None:
@@ -83,6 +93,20 @@ def _clauses_of(tokens: list[Token]) -> list[Clause]:
         for piece in pieces:
             out.append(classify(piece, part_text if len(pieces) == 1 else " ".join(t.surface for t in piece)))
     return out
+
+
+def _sentence_clauses(tokens: list[Token]) -> list[Clause]:
+    """The clauses of one sentence; with a purpose clause that asks for something, the
+    words before it only name objects ("move the cube so that it ends up in the box")."""
+    split = purpose_split(tokens)
+    if split is None:
+        return _clauses_of(tokens)
+    before, purpose = split
+    wanted = _clauses_of(with_antecedent(purpose, before))
+    if not any(c.kind == "action" for c in wanted):
+        return _clauses_of(before)
+    named = [Clause("filler", c.text, objects=c.objects) for c in _clauses_of(before) if c.kind != "refuse"]
+    return [*named, *wanted]
 
 
 def _np_end(part: list[Token]) -> int:
@@ -114,6 +138,10 @@ def _join_parts(parts: list[list[Token]]) -> list[list[Token]]:
         part = parts[k]
         nxt = parts[k + 1] if k + 1 < len(parts) else None
         first = _bare_np(part)
+        if first is not None and nxt is not None and [t.text for t in nxt] in (["me"], ["to", "me"], ["for", "me"]):
+            out.append([Token("give", False, "give"), Token("me", False, "me"), *part])  # "block, me"
+            k += 2
+            continue
         if first is not None and nxt is not None:
             second = _bare_np(nxt)
             if second is not None and second.kind in _CONTAINER_KINDS and first.kind not in _CONTAINER_KINDS:
@@ -169,12 +197,12 @@ def _correct(last: Clause, dest: Destination | None, np: NounPhrase | None) -> N
 
 def interpret(instruction: str, environment: Environment, markers: MarkerMap | None = None) -> Understanding:
     """Parse *instruction* into a goal over *environment* (markers give "middle" and such)."""
-    ctx = Context(environment, markers)
+    text = normalise(instruction)
+    ctx = Context(environment, markers, loose=indifferent(text))
     clauses: list[Clause] = []
     pending_correction = False
-    for sentence in sentences(normalise(instruction)):
-        tokens = tokenize(sentence)
-        for clause in _clauses_of(tokens):
+    for tokens in join_fragments([unclefted(drop_hedges(tokenize(s))) for s in sentences(text)]):
+        for clause in _sentence_clauses(tower_command(tokens)):
             words = [Token(w, False, w) for w in clause.text.split()]
             last = next((c for c in reversed(clauses) if c.kind == "action"), None)
             fix = _correction(clause, words) if last is not None else None
@@ -244,6 +272,13 @@ def _merge(clauses: list[Clause]) -> list[Clause]:
     out: list[Clause] = []
     for clause in clauses:
         last = next((c for c in reversed(out) if c.kind == "action"), None)
+        if (
+            clause.kind in ("ellipsis", "conjunct") and last is not None and out[-1] is last
+            and last.verb == "stack" and last.top is None and len(clause.objects) == 1
+            and clause.text.split()[-2:] == ["on", "top"]
+        ):
+            last.top, last.towers = clause.objects[0], None  # "build a tower, blue on top"
+            continue
         if clause.kind == "conjunct" and last is not None and out and out[-1] is last:
             generic = all(np.kind in (None, "thing") and not np.colours and np.marker is None for np in clause.objects)
             if not (generic and all(np.quantifier is not None or np.pronoun == "one" for np in clause.objects)):

@@ -200,6 +200,7 @@ TYPOS = {
     "giv": "give", "gimme": "give me", "eachother": "each other", "pas": "pass", "fuze": "fuse",
     "em": "them", "thx": "thanks", "rectangel": "rectangle", "rectangels": "rectangles",
     "colur": "colour", "pls.": "please", "wanna": "want to", "gonna": "going to",
+    "wherever": "where",
 }
 #: Nouns that name an action the robot cannot do ("make a full rotation").
 IMPOSSIBLE_NOUNS: dict[str, str] = {
@@ -271,6 +272,8 @@ _CONTRACTIONS = (
     (r"\blet's\b", "lets"), (r"'re\b", " are"), (r"'m\b", " am"), (r"'ll\b", " will"),
     (r"'ve\b", " have"), (r"'d\b", " would"), (r"\bit's\b", "it is"), (r"'s\b", ""),
 )
+#: "where the cube happens to be" / "currently is": where it is.
+_HAPPENS = re.compile(r"\b(?:happens?|happened|seems?) to be\b|\bis currently\b|\bcurrently is\b")
 _SENTENCE_END = re.compile(r"[.!?;\n]+")
 _WORD = re.compile(r"#\d+|\d+(?:\.\d+)?|[a-z]+")
 
@@ -289,6 +292,7 @@ def normalise(text: str) -> str:
         out = pattern.sub(lambda m: f" #{int(m.group(1))} ", out)
     out = _KIND_NUMBER.sub(lambda m: f"{m.group(1)} #{int(m.group(2))}", out)
     out = _EMOTICON.sub(" ", out)
+    out = _HAPPENS.sub(" is ", out)
     for contraction, replacement in _CONTRACTIONS:
         out = re.sub(contraction, replacement, out)
     out = _NON_TEXT.sub(" ", out)

@@ -134,6 +134,12 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             words.append(tok.surface)
             i += 1
             continue
+        if w in _POSITION_ADJECTIVES and not content and nxt not in KIND_WORDS and nxt not in _SKIP_ADJECTIVES:
+            np.adjectives.add("middle")  # "the fuse in the middle": the one in the middle
+            words.append(tok.surface)
+            content = True
+            i += 1
+            break
         if w == "one" and not words and nxt != "of":
             if nxt in KIND_WORDS or nxt in COLOUR_WORDS or nxt in _SKIP_ADJECTIVES or nxt in KIND_ADJECTIVES:
                 np.quantifier = Mode.ANY  # "one block"
@@ -170,6 +176,7 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
         break
     if not content:
         return None, start
+    np.bare = not words or (words[0] not in _DETERMINERS and np.quantifier is None and not np.other)
     if np.kind == "fuse_holder" and [t.text for t in tokens[i:i + 3]] in (
         ["in", "the", "middle"], ["in", "the", "centre"], ["in", "the", "center"]
     ):

@@ -49,6 +49,7 @@ class NounPhrase:
     marker: str | None = None
     pronoun: str | None = None
     adjectives: set[str] = field(default_factory=set)
+    bare: bool = False  # no article or quantifier ("cube to me"): as loose as "a cube"
 
     @property
     def described(self) -> bool:
@@ -138,8 +139,10 @@ def resolve(
     environment: Environment,
     markers: MarkerMap | None = None,
     exclude: tuple[str, ...] = (),
+    loose: bool = False,
 ) -> Reference:
-    """The objects of *environment* that *np* names in *role*; *exclude* drops ids ("other")."""
+    """The objects of *environment* that *np* names in *role*; *exclude* drops ids ("other");
+    with *loose* (the instruction says any one will do) "the block" may be any of the blocks."""
     pool = [o for o in environment.objects if _fits_role(o, role)]
     if role is Role.ITEM and np.kind == "case" and "box" in np.text.replace("boxes", "box").split():
         # "box" is a block when it is the thing moved ("put the red box in the blue case")
@@ -200,6 +203,10 @@ def resolve(
         return Reference([middle], Mode.ONE)
     if np.other and mode is Mode.ONE and len(ids) > 1:
         mode = Mode.ANY  # "the other block" after "one of the blocks": distinct from that one
+    generic = not np.colours and np.marker is None and not np.adjectives and not np.other
+    if mode is Mode.ONE and len(ids) > 1 and generic and (loose or np.bare):
+        notes.append(f"any of {list_objects(ids, environment)} will do for \"{_phrase(np)}\"")
+        return Reference(ids, Mode.ANY, notes)
     if mode is Mode.ONE and len(ids) > 1:
         return Reference(
             [], mode,

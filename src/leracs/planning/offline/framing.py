@@ -1,0 +1,257 @@
+"""Sentence shapes that hide the request: purpose clauses, clefts, destinations first,
+hedges, asides and telegraphic fragments.
+
+These run on the tokens of one sentence (or on the sentences of an instruction) before
+the clause reader, and give it the plain shape it reads:
+
+- a purpose clause carries the goal: "move the cube so that it ends up in the box",
+  "rearrange things so the cube sits in the box", "shift the cube in order to put it
+  where ..." -- the words before the purpose name the objects ("it" refers to them);
+- clefts put the object last: "what I want in the blue case is the red cube", "the red
+  case is where I want the blue cube";
+- the destination can come first: "into the blue case with the red cube";
+- hedges and manner adverbs change nothing: "I think maybe the cube should probably go";
+- asides between commas say nothing about the goal: "the red block, the one my kid
+  likes, belongs in ...", "push, not carry, the cube ...", "..., doesn't matter which, ...";
+- fragments in separate sentences belong together: "red cube. blue case.", "block. me.".
+
+:func:`indifferent` tells whether the instruction says any one will do ("whichever",
+"doesn't matter which", "one of the cases"): then "the block" with two blocks on the
+table is read as either of them instead of asking which.
+"""
+
+from __future__ import annotations
+
+import re
+
+from leracs.planning.offline.lexicon import KIND_WORDS, VERBS, Token, is_adverb
+from leracs.planning.offline.phrases import parse_np
+
+#: Hedge words that change nothing about what is asked.
+HEDGES = {"maybe", "perhaps", "probably", "possibly", "kinda", "sorta", "somehow", "basically", "honestly",
+          "literally", "actually", "really", "just", "simply", "ideally", "hopefully"}
+#: Words that start a purpose clause (after "so"/"such" they need a subject).
+_PURPOSE = (("so", "that"), ("such", "that"), ("in", "order", "to"), ("in", "order", "that"), ("so", "as", "to"))
+_CLEFT_WANT = {"want", "need", "like", "wish", "prefer", "expect"}
+_BE = {"is", "are", "be", "was"}
+_INTO = {"in", "into", "inside", "on", "onto"}
+_LEAD = {",", "so", "right", "ok", "okay", "well", "now", "and", "alright", "um", "uh", "hmm", "oh"}
+#: Words that say any one will do.
+_INDIFFERENT = re.compile(
+    r"\b(?:whichever|whatever|either|any|no matter which|does not matter which|do not care which"
+    r"|not matter which|one of the|one or the other|any of|you choose|your choice|up to you)\b"
+)
+#: Parts between commas that start like an aside about an object or the speaker.
+_ASIDE_STARTS = (
+    ("the", "one"), ("the", "ones"), ("which",), ("who",), ("you", "know"), ("i", "mean"), ("does", "not", "matter"),
+    ("do", "not", "care"), ("no", "matter"), ("whichever",), ("whatever",), ("if", "it", "is", "not"),
+    ("if", "that", "is"), ("if", "you", "can"), ("if", "possible"), ("when", "you"), ("and", "sorry"), ("sorry",),
+    ("also", "does", "not"), ("it", "does", "not"), ("not", "that"), ("thank", "you"), ("thanks",), ("please",),
+    ("if", "you", "do", "not", "mind"), ("if", "not"), ("as", "i", "said"), ("like", "i", "said"),
+)
+#: Fragments that are a whole sentence but only add to the one next to them.
+_FRAGMENT_WORDS = {"me", "now", "please", "thanks", "pls", "ok", "okay", "quick", "quickly", "asap", "here", "there"}
+
+
+def indifferent(text: str) -> bool:
+    """Whether the (normalised) instruction says that any one of several will do."""
+    return _INDIFFERENT.search(text) is not None
+
+
+def drop_hedges(tokens: list[Token]) -> list[Token]:
+    """Without hedges and manner adverbs ("maybe", "probably", "carefully"), and without
+    "sort of" / "kind of" before a verb ("I'd sort of like")."""
+    out: list[Token] = []
+    k = 0
+    while k < len(tokens):
+        tok = tokens[k]
+        nxt = tokens[k + 1].text if k + 1 < len(tokens) else ""
+        after = tokens[k + 2].text if k + 2 < len(tokens) else ""
+        before = out[-1].text if out else ""
+        if tok.text in ("sort", "kind") and nxt == "of" and before not in ("the", "a", "this", "that", "what") and (
+            after not in KIND_WORDS and after not in ("the", "a")
+        ):
+            k += 2
+            continue
+        if tok.text in HEDGES or (is_adverb(tok.text) and tok.text not in VERBS):
+            k += 1
+            continue
+        out.append(tok)
+        k += 1
+    return out or tokens
+
+
+def _starts(texts: list[str], phrases: tuple[tuple[str, ...], ...]) -> int:
+    for phrase in phrases:
+        if tuple(texts[: len(phrase)]) == phrase:
+            return len(phrase)
+    return 0
+
+
+def purpose_split(tokens: list[Token]) -> tuple[list[Token], list[Token]] | None:
+    """(the words before a purpose clause, the purpose clause), or None when there is none.
+    "so" alone counts when a noun phrase or pronoun follows it and something came before."""
+    texts = [t.text for t in tokens]
+    for k in range(1, len(tokens) - 1):
+        size = _starts(texts[k:], _PURPOSE)
+        if size and k + size < len(tokens):
+            return tokens[:k], tokens[k + size:]
+        if texts[k] == "so" and texts[k - 1] not in (",", "and", "right", "ok", "okay", "well") and k >= 2:
+            np, _ = parse_np(tokens, k + 1)
+            if np is not None and texts[k + 1] not in ("much",):
+                return tokens[:k], tokens[k + 1:]
+    return None
+
+
+def with_antecedent(purpose: list[Token], before: list[Token]) -> list[Token]:
+    """The purpose clause with a leading "each one" / "each" / "they" replaced by the noun
+    phrase of the words before it ("sort the cubes so each one is in its own case")."""
+    texts = [t.text for t in purpose]
+    lead = 2 if texts[:2] in (["each", "one"], ["every", "one"]) else 1 if texts[:1] in (["each"], ["they"]) else 0
+    if not lead:
+        return purpose
+    for i in range(len(before)):
+        np, end = parse_np(before, i)
+        if np is not None and np.pronoun is None and np.plural:
+            return [*before[i:end], *purpose[lead:]]
+    return purpose
+
+
+def unclefted(tokens: list[Token]) -> list[Token]:
+    """ "what I want in the blue case is the red cube" -> "I want the red cube in the blue
+    case"; "the red case is where I want the blue cube" -> "I want the blue cube in the red
+    case"; "into the blue case with the red cube" -> "put the red cube into the blue case"."""
+    texts = [t.text for t in tokens]
+    lead = 0
+    while lead < len(texts) and texts[lead] in _LEAD:
+        lead += 1
+    if texts[lead:lead + 1] == ["what"] and lead:
+        return [*tokens[:lead], *unclefted(tokens[lead:])]
+    if texts[:1] == ["what"] and len(texts) > 3:
+        be = next((k for k in range(2, len(texts)) if texts[k] in _BE), None)
+        if be is not None and _CLEFT_WANT & set(texts[1:be]) and be + 1 < len(texts):
+            middle = tokens[1:be]
+            want = next(k for k, t in enumerate(middle) if t.text in _CLEFT_WANT)
+            obj = [t for t in tokens[be + 1:] if t.text != "for"]
+            return [*middle[: want + 1], *obj, *middle[want + 1:]]
+    np, end = parse_np(tokens, 0)
+    if np is not None and np.pronoun is None and texts[end:end + 2] in (["is", "where"], ["are", "where"]):
+        rest = tokens[end + 2:]
+        rest_texts = [t.text for t in rest]
+        want = next((k for k, w in enumerate(rest_texts) if w in _CLEFT_WANT), None)
+        if want is not None and np.kind in ("case", "fuse_holder"):
+            return [*rest[: want + 1], *rest[want + 1:], Token("into", False, "into"), *tokens[:end]]
+    if texts[:1] and texts[0] in _INTO and np is None:
+        dest, dest_end = parse_np(tokens, 1)
+        if dest is not None and texts[dest_end:dest_end + 1] == ["with"]:
+            obj, obj_end = parse_np(tokens, dest_end + 1)
+            if obj is not None:
+                verb = Token("put", False, "put")
+                return [verb, *tokens[dest_end + 1:obj_end], tokens[0], *tokens[1:dest_end], *tokens[obj_end:]]
+    return tokens
+
+
+def _restates(previous: list[Token], part: list[Token]) -> bool:
+    """ "the red block, the red one": a noun phrase that only names the one before again."""
+    np, end = parse_np(part, 0)
+    if np is None or np.pronoun is not None or end != len(part) or np.kind not in (None, "thing"):
+        return False
+    for i in range(len(previous)):
+        before, stop = parse_np(previous, i)
+        if before is not None and stop == len(previous) and before.pronoun is None:
+            return bool(np.colours) and np.colours == before.colours
+    return False
+
+
+def tower_command(tokens: list[Token]) -> list[Token]:
+    """A verbless sentence that starts with a tower ("a tower with the blue one on top",
+    "tower: red on yellow") asks to build it."""
+    np, end = parse_np(tokens, 0)
+    described = {"with", "of", "top", "bottom", "on", "onto"} & {t.text for t in tokens[end:]}
+    if np is not None and np.kind == "tower" and described and not any(t.text in VERBS for t in tokens):
+        return [Token("build", False, "build"), *tokens]
+    return tokens
+
+
+def _aside(part: list[Token]) -> bool:
+    texts = [t.text for t in part]
+    if _starts(texts, _ASIDE_STARTS):
+        # not "please put it in the box": an aside asks for nothing
+        conditional = texts[0] in ("if", "when")
+        return not any(t.text in _INTO or (t.text in VERBS and not conditional) for t in part)
+    # "not carry": a manner the speaker rules out, between a verb and its object
+    return len(texts) <= 3 and texts[:1] == ["not"] and len(texts) > 1 and texts[1] in VERBS
+
+
+#: Words a predicate starts with, when an aside cut it from its subject.
+_PREDICATE_START = {
+    "should", "must", "need", "needs", "has", "have", "is", "are", "will", "would", "can", "could", "shall",
+    "ought", "belong", "go", "goes", "end", "sit", "stand", "rest", "stay", "lie", "land", "remain", "going",
+}
+
+
+def drop_asides(parts: list[list[Token]]) -> list[list[Token]]:
+    """The comma parts without asides, and the parts an aside cut apart joined again: a
+    subject and its predicate ("the red block, ..., belongs in the blue case"), a verb and
+    its object ("push, not carry, the red cube ...")."""
+    out: list[list[Token]] = []
+    cut = False
+    for k, part in enumerate(parts):
+        if k > 0 and (_aside(part) or _restates(parts[k - 1], part)) and len(parts) > 1:
+            cut = True
+            continue
+        if cut and out:
+            last = out[-1]
+            first = part[0].text
+            lone_verb = last[-1].text in VERBS and not any(parse_np(last, i)[0] for i in range(len(last)))
+            if (_ends_in_np(last) and (first in _PREDICATE_START or first == "to")) or (
+                lone_verb and parse_np(part, 0)[0] is not None
+            ):
+                out[-1] = [*last, *part]
+                cut = False
+                continue
+        cut = False
+        out.append(part)
+    return out or parts
+
+
+def _ends_in_np(tokens: list[Token]) -> bool:
+    """Whether a noun phrase (not a pronoun) runs to the end of *tokens*."""
+    for i in range(len(tokens)):
+        np, end = parse_np(tokens, i)
+        if np is not None and np.pronoun is None and end == len(tokens):
+            return True
+    return False
+
+
+def join_fragments(sentences: list[list[Token]]) -> list[list[Token]]:
+    """Sentences that are only a noun phrase or "me" / "now" join the one before with a
+    comma ("red cube. blue case." -> "red cube, blue case"; "block. me. now.")."""
+    out: list[list[Token]] = []
+    comma = Token(",", False, ",")
+    for tokens in sentences:
+        np, end = parse_np(tokens, 0)
+        fragment = (np is not None and np.pronoun is None and end == len(tokens)) or all(
+            t.text in _FRAGMENT_WORDS for t in tokens
+        )
+        previous = out[-1] if out else None
+        verbless = not any(t.text in VERBS for t in tokens)
+        if (fragment or verbless) and previous is not None and _fragmentary(previous):
+            out[-1] = [*previous, comma, *tokens]
+            continue
+        out.append(tokens)
+    return out
+
+
+def _fragmentary(tokens: list[Token]) -> bool:
+    """A run of noun phrases and fragment words with no verb ("red cube", "block, me")."""
+    i = 0
+    while i < len(tokens):
+        if tokens[i].text in _FRAGMENT_WORDS or tokens[i].text == ",":
+            i += 1
+            continue
+        np, end = parse_np(tokens, i)
+        if np is None or np.pronoun is not None:
+            return False
+        i = end
+    return True
