@@ -53,6 +53,11 @@ _ASIDE_STARTS = (
 _FRAGMENT_WORDS = {"me", "now", "please", "thanks", "pls", "ok", "okay", "quick", "quickly", "asap", "here", "there"}
 
 
+def reframed(tokens: list[Token]) -> list[Token]:
+    """One sentence in the plain shape: no hedges, no frame, no cleft, steps in order."""
+    return in_order(unclefted(without_frame(drop_hedges(tokens))))
+
+
 def indifferent(text: str) -> bool:
     """Whether the (normalised) instruction says that any one of several will do."""
     return _INDIFFERENT.search(text) is not None
@@ -154,12 +159,12 @@ def unclefted(tokens: list[Token]) -> list[Token]:
 def _restates(previous: list[Token], part: list[Token]) -> bool:
     """ "the red block, the red one": a noun phrase that only names the one before again."""
     np, end = parse_np(part, 0)
-    if np is None or np.pronoun is not None or end != len(part) or np.kind not in (None, "thing"):
+    if np is None or np.pronoun is not None or end != len(part) or part[-1].text != "one":
         return False
     for i in range(len(previous)):
         before, stop = parse_np(previous, i)
         if before is not None and stop == len(previous) and before.pronoun is None:
-            return bool(np.colours) and np.colours == before.colours
+            return not np.colours or np.colours == before.colours
     return False
 
 
@@ -170,6 +175,47 @@ def tower_command(tokens: list[Token]) -> list[Token]:
     described = {"with", "of", "top", "bottom", "on", "onto"} & {t.text for t in tokens[end:]}
     if np is not None and np.kind == "tower" and described and not any(t.text in VERBS for t in tokens):
         return [Token("build", False, "build"), *tokens]
+    return tokens
+
+
+_LEAD_IN = {"please", "can", "could", "would", "will", "you", "u", "robot", ",", "now", "just", "so", "ok", "okay"}
+_CAUSATIVE = {"make", "let", "have", "get"}
+_STATE_AFTER = {"go", "sit", "stand", "be", "end", "rest", "stay", "land", "lie", "get", "move", "belong", "open"}
+_IT_FRAME = {"would", "will", "is", "d", "be", "was"}
+
+
+def without_frame(tokens: list[Token]) -> list[Token]:
+    """The request inside a causative or impersonal frame: "make the red one go on the
+    yellow one" -> "the red one go on the yellow one"; "it would be nice to have X on Y" ->
+    "have X on Y"; "it is requested that X be placed in Y" -> "X be placed in Y"."""
+    texts = [t.text for t in tokens]
+    for j in range(min(len(texts) - 2, 5)):
+        if texts[j:j + 2] in (["it", "if"], ["it", "when"]):
+            return tokens[j + 2:]  # "I'd love it if the cube went into the box"
+    if texts[:1] == ["it"] and texts[1:2] and texts[1] in _IT_FRAME:
+        for j in range(2, min(len(texts), 6)):
+            if texts[j] in ("to", "if", "that", "when") and j + 1 < len(texts):
+                return tokens[j + 1:]
+        return tokens
+    k = 0
+    while k < len(texts) and texts[k] in _LEAD_IN:
+        k += 1
+    if k < len(texts) and texts[k] in _CAUSATIVE:
+        np, end = parse_np(tokens, k + 1)
+        if np is not None and np.kind != "tower" and np.pronoun is None and end < len(texts) and (
+            texts[end] in _STATE_AFTER or texts[end] in VERBS
+        ):
+            return tokens[k + 1:]
+    return tokens
+
+
+def in_order(tokens: list[Token]) -> list[Token]:
+    """Steps in the order they are done: "insert the fuse into holder 0 after opening
+    holders 0 and 4" -> "open holders 0 and 4, insert the fuse into holder 0"."""
+    texts = [t.text for t in tokens]
+    for k in range(1, len(texts) - 1):
+        if texts[k] == "after" and texts[k + 1] in VERBS and texts[k - 1] != ",":
+            return [*tokens[k + 1:], Token(",", False, ","), *tokens[:k]]
     return tokens
 
 

@@ -20,12 +20,11 @@ from leracs.planning.offline.clauses import Clause, classify, split_clauses
 from leracs.planning.offline.destinations import parse_destination
 from leracs.planning.offline.framing import (
     drop_asides,
-    drop_hedges,
     indifferent,
     join_fragments,
     purpose_split,
+    reframed,
     tower_command,
-    unclefted,
     with_antecedent,
 )
 from leracs.planning.offline.goals import Goal
@@ -201,7 +200,7 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
     ctx = Context(environment, markers, loose=indifferent(text))
     clauses: list[Clause] = []
     pending_correction = False
-    for tokens in join_fragments([unclefted(drop_hedges(tokenize(s))) for s in sentences(text)]):
+    for tokens in join_fragments([reframed(tokenize(s)) for s in sentences(text)]):
         for clause in _sentence_clauses(tower_command(tokens)):
             words = [Token(w, False, w) for w in clause.text.split()]
             last = next((c for c in reversed(clauses) if c.kind == "action"), None)

@@ -200,7 +200,7 @@ TYPOS = {
     "giv": "give", "gimme": "give me", "eachother": "each other", "pas": "pass", "fuze": "fuse",
     "em": "them", "thx": "thanks", "rectangel": "rectangle", "rectangels": "rectangles",
     "colur": "colour", "pls.": "please", "wanna": "want to", "gonna": "going to",
-    "wherever": "where",
+    "wherever": "where", "opendrawer": "open", "da": "the", "tha": "the",
 }
 #: Nouns that name an action the robot cannot do ("make a full rotation").
 IMPOSSIBLE_NOUNS: dict[str, str] = {
@@ -274,6 +274,29 @@ _CONTRACTIONS = (
 )
 #: "where the cube happens to be" / "currently is": where it is.
 _HAPPENS = re.compile(r"\b(?:happens?|happened|seems?) to be\b|\bis currently\b|\bcurrently is\b")
+#: "the spot (that is) occupied by the cube": the spot of the cube.
+_OCCUPIED = re.compile(
+    r"\b(position|spot|place|location)\s+(?:that\s+is\s+|which\s+is\s+)?(?:currently\s+|now\s+)?"
+    r"(?:occupied|taken|held)\s+by\b"
+)
+#: "#3's position" after the marker pattern ate the quote: "#3 position".
+_MARKER_POSSESSIVE = re.compile(r"(#\d+)\s*'?s\b")
+#: Goal literals written out ("inside(5, 1)", "on_top(3, 5)", "at_position_of(4, 3)", "opendrawer(0)").
+_LITERAL = re.compile(r"\b(inside|in|on_top|on|ontop|at_position_of|drawer_open|opendrawer|open_drawer)\s*"
+                      r"\(\s*(\d{1,3})\s*(?:,\s*(\d{1,3})\s*)?\)")
+
+
+def _literal_words(match: re.Match[str]) -> str:
+    name, first, second = match.group(1), match.group(2), match.group(3)
+    if name in ("drawer_open", "opendrawer", "open_drawer"):
+        return f" open holder #{int(first)} "
+    if second is None:
+        return match.group(0)
+    relation = {"inside": "into", "in": "into", "at_position_of": "to the position of"}.get(name, "onto")
+    verb = "push" if name == "at_position_of" else "put"
+    return f" {verb} #{int(first)} {relation} #{int(second)} "
+
+
 _SENTENCE_END = re.compile(r"[.!?;\n]+")
 _WORD = re.compile(r"#\d+|\d+(?:\.\d+)?|[a-z]+")
 
@@ -293,6 +316,9 @@ def normalise(text: str) -> str:
     out = _KIND_NUMBER.sub(lambda m: f"{m.group(1)} #{int(m.group(2))}", out)
     out = _EMOTICON.sub(" ", out)
     out = _HAPPENS.sub(" is ", out)
+    out = _OCCUPIED.sub(lambda m: f" {m.group(1)} of ", out)
+    out = _MARKER_POSSESSIVE.sub(r"\1 ", out)
+    out = _LITERAL.sub(_literal_words, out)
     for contraction, replacement in _CONTRACTIONS:
         out = re.sub(contraction, replacement, out)
     out = _NON_TEXT.sub(" ", out)
