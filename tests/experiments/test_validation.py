@@ -493,3 +493,15 @@ def test_the_view_chooses_the_snapshot_camera_and_what_perception_fuses() -> Non
     assert [v.camera for v in views.values()] == ["wrist", "wrist", "top"]
     fused = {view: getattr(make_interpreter(s), "fused_cameras", None) for view, s in views.items()}
     assert fused == {"wrist": (), "fused": ("wrist", "top"), "top": ()}
+
+
+def test_an_instructions_file_may_name_the_fuse_rack(tmp_path: Path) -> None:
+    tsv = tmp_path / "goals.tsv"
+    tsv.write_text(
+        "setting\tscenario\tinstruction\n"
+        "fuse_rack\t1\tThe fuse holders need to be open and the dummy fuse in the middle one.\n"
+    )
+    specs = plan_trials(ValidationConfig(settings=("fuse_rack",), instructions=tsv, seed=0), None)
+    assert [s.key for s in specs] == [("clean", "fuse_rack", 1, 1)]
+    with pytest.raises(UsageError, match="no thesis task type"):
+        plan_trials(ValidationConfig(settings=("fuse_rack",), seed=0), None)  # scenarios run need a task type

@@ -143,14 +143,14 @@ def unclefted(tokens: list[Token]) -> list[Token]:
     if np is not None and np.pronoun is None and texts[end:end + 2] in (["is", "where"], ["are", "where"]):
         rest = tokens[end + 2:]
         rest_texts = [t.text for t in rest]
-        want = next((k for k, w in enumerate(rest_texts) if w in _CLEFT_WANT), None)
-        if want is not None and np.kind in ("case", "fuse_holder"):
-            return [*rest[: want + 1], *rest[want + 1:], Token("into", False, "into"), *tokens[:end]]
+        wish = next((k for k, w in enumerate(rest_texts) if w in _CLEFT_WANT), None)
+        if wish is not None and np.kind in ("case", "fuse_holder"):
+            return [*rest, Token("into", False, "into"), *tokens[:end]]
     if texts[:1] and texts[0] in _INTO and np is None:
-        dest, dest_end = parse_np(tokens, 1)
-        if dest is not None and texts[dest_end:dest_end + 1] == ["with"]:
-            obj, obj_end = parse_np(tokens, dest_end + 1)
-            if obj is not None:
+        place, dest_end = parse_np(tokens, 1)
+        if place is not None and texts[dest_end:dest_end + 1] == ["with"]:
+            item, obj_end = parse_np(tokens, dest_end + 1)
+            if item is not None:
                 verb = Token("put", False, "put")
                 return [verb, *tokens[dest_end + 1:obj_end], tokens[0], *tokens[1:dest_end], *tokens[obj_end:]]
     return tokens

@@ -151,8 +151,8 @@ def resolve(
     described = _described(np, pool)
     # "block" means cube; when no cube has that colour, a rectangle of that colour will do.
     if not described and np.kind == "cube" and np.colours:
-        loose = NounPhrase(colours=np.colours, kind="rectangle")
-        described = _described(loose, pool)
+        as_rectangle = NounPhrase(colours=np.colours, kind="rectangle")
+        described = _described(as_rectangle, pool)
     if np.other:
         described = [e for e in described if e.marker_id not in exclude] or described
     notes: list[str] = []
