@@ -10,6 +10,8 @@ It prints, per condition, ``name: value`` lines
     tse_<condition>: V  ei_<condition>: V  tsg_<condition>: V  tries_<condition>: V
     f1_<condition>: V   wall_time_s_<condition>: V   (sum of the trials' wall-clock times)
     tse_disturbance_no_recovery: V
+    cpu_time_s_<condition>: V  (the trials' CPU seconds; clean_cpu_bound_wall_s: that over the workers)
+    clean_wall_time_s: V       load_average_1min: V (the machine may be shared)
     run_seed: N          wall_time_s: V (the whole bench)
 
 then the table per condition and setting, the table per condition (with the failure
@@ -57,7 +59,14 @@ def thesis_csv() -> Path:
     return base / "sc_experiment_data.csv"
 
 
+#: CPU seconds of the trials run now, by condition (a resumed trial is not counted)
+CPU_S: dict[str, float] = {}
+
+
 def show(event: Progress) -> None:
+    if event.record is not None:
+        name = event.spec.condition + ("" if event.spec.recovery else "_no_recovery")
+        CPU_S[name] = CPU_S.get(name, 0.0) + event.record.cpu_s
     if event.record is None:
         print(f"[{event.done}/{event.total}] {event.spec.label}: FAILED - {event.error}", flush=True)
     elif event.record.note or event.done % 20 == 0 or event.done == event.total:
@@ -149,8 +158,14 @@ def main() -> int:
         print(line)
     if baseline:
         print(f"tse_disturbance_no_recovery: {summarise(baseline, 'disturbance').tse:.3f}")
+    for name, cpu_s in CPU_S.items():
+        print(f"cpu_time_s_{name.replace('+', '_')}: {cpu_s:.1f}")
     if clean_wall_s is not None:
         print(f"clean_wall_time_s: {clean_wall_s:.1f}")
+        if "clean" in CPU_S:
+            # What the clean run takes on the workers' cores when no one else uses them.
+            print(f"clean_cpu_bound_wall_s: {CPU_S['clean'] / pool.workers:.1f}")
+    print(f"load_average_1min: {os.getloadavg()[0]:.2f}")
     print(f"wall_time_s: {wall_s:.1f}  ({pool.name} x{pool.workers}, {failed} failed)")
     misses = targets(rows, conditions, clean_wall_s)
     if wall_s > BENCH_TIME_LIMIT_S:

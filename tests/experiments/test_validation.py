@@ -202,13 +202,11 @@ def test_a_trial_goes_through_a_chat_session_and_leaves_its_files(tmp_path: Path
     assert "hand_over()" in next(t for t in turns if t.kind.value == "plan").text
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="session recovery: the look after hand_over() does not see the cube held out and 'recovers' (issue 16)",
-)
 def test_a_clean_hand_over_needs_no_recovery() -> None:
-    row = run_trial(spec()).result
-    assert row.tse == 1.0 and row.recoveries == 0
+    # The look after hand_over() cannot see the cube held out; the gripper still holds it.
+    record = run_trial(spec())
+    row = record.result
+    assert row.tse == 1.0 and row.recoveries == 0 and row.stage == "", record.note
 
 
 class _WrongThenRight:

@@ -105,3 +105,28 @@ def test_markers_used_and_the_recoverable_reasons() -> None:
     assert markers_used(['move_to_marker("3")', 'place("2")', "all_update()", "nonsense("], REGISTRY) == {"3", "2"}
     assert {"grasp_failed", "dropped", "moved", "push_missed"} <= RECOVERABLE_REASONS
     assert "cancelled" not in RECOVERABLE_REASONS and "invalid_step" not in RECOVERABLE_REASONS
+
+
+def test_an_object_moved_after_the_look_is_seen_from_above_it_before_the_hand_goes_down() -> None:
+    moved = dict(MARKERS)
+    moved["3"] = MARKERS["3"].moved_to(np.array([0.46, 0.14, 0.045]))  # 7 cm, after all_update()
+    robot = FakeRobot(MARKERS)
+    ctx = ExecutionContext(robot=robot, source=FakeMarkers(MARKERS))
+    checks = EffectChecks(moved_tolerance_m=0.03, approach_source=FakeMarkers(moved))
+    result = Executor(ctx, checks=checks).run(["all_update()", *PICK])
+    assert result.failure is not None and result.failure.reason == "moved"
+    assert result.failure.call == 'move_to_marker("3")' and result.failure.index == 1
+    assert 'marker "3" moved 7 cm (seen from above it)' in result.failure.message
+    assert ctx.held is None, "the hand did not go down"
+
+
+def test_the_look_from_above_passes_when_the_object_is_there_or_not_seen_and_skips_cases() -> None:
+    steps = ["all_update()", *PICK, 'move_to_marker("2")', 'place("2")']
+    for seen in (dict(MARKERS), {"2": MARKERS["2"].moved_to(np.array([0.5, 0.3, 0.006]))}):
+        ctx = ExecutionContext(robot=FakeRobot(MARKERS), source=FakeMarkers(MARKERS))
+        checks = EffectChecks(moved_tolerance_m=0.03, approach_source=FakeMarkers(seen))
+        assert Executor(ctx, checks=checks).run(steps).ok, seen.keys()
+    # Without moved_tolerance_m (no recovery) there is no such look.
+    moved = {"3": MARKERS["3"].moved_to(np.array([0.46, 0.14, 0.045]))}
+    ctx = ExecutionContext(robot=FakeRobot(MARKERS), source=FakeMarkers(MARKERS))
+    assert Executor(ctx, checks=EffectChecks(approach_source=FakeMarkers(moved))).run(["all_update()", *PICK]).ok

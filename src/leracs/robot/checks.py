@@ -9,6 +9,11 @@ The executor calls :func:`check_effect` after every step. What is checked:
 * ``all_update``: with :attr:`EffectChecks.moved_tolerance_m` set, the markers the rest of
   the plan uses are still where the plan assumed them (someone may have moved them after
   the snapshot the plan was made on);
+* ``move_to_marker`` to an object that is not a container: with
+  :attr:`EffectChecks.approach_source` (the wrist camera from where the arm is, without
+  moving) and ``moved_tolerance_m`` set, the object is seen below the hand where it was
+  stored, before the hand goes down on it (a person may have moved it since the last look);
+  an object not seen there is left to the grasp check;
 * ``place``: the stored position of the placed object is a prediction until the next
   look, which the session compares (:mod:`leracs.session.recovery`).
 
@@ -26,7 +31,7 @@ import numpy as np
 from leracs.robot.base import RobotError
 from leracs.robot.calls import Call
 from leracs.robot.context import ExecutionContext
-from leracs.robot.markers import MarkerMap
+from leracs.robot.markers import MarkerMap, MarkerSource
 from leracs.robot.registry import ArgType, PrimitiveRegistry
 
 
@@ -41,10 +46,13 @@ class EffectChecks:
         (None, the default: take the fresh position and go on, the thesis's behaviour).
         Marker positions from perception are within ~1 mm; 3 cm is well above that and
         below the 5-15 cm a person moves an object.
+    approach_source: markers seen from where the arm is now (the wrist camera, no motion),
+        for the look before the hand goes down on an object (None: no such look).
     """
 
     push_tolerance_m: float | None = 0.025
     moved_tolerance_m: float | None = None
+    approach_source: MarkerSource | None = None
 
 
 def markers_used(steps: Sequence[Call | str], registry: PrimitiveRegistry) -> set[str]:
@@ -75,6 +83,8 @@ def check_effect(
     the remaining steps name."""
     if call.name == "all_update" and checks.moved_tolerance_m is not None:
         _check_not_moved(ctx, before, used_later(), checks.moved_tolerance_m)
+    elif call.name == "move_to_marker" and checks.approach_source is not None and checks.moved_tolerance_m is not None:
+        _check_approach(ctx, call, checks.approach_source, checks.moved_tolerance_m)
     elif call.name == "push" and checks.push_tolerance_m is not None:
         _check_push(ctx, call, checks.push_tolerance_m)
 
@@ -92,6 +102,25 @@ def _check_not_moved(ctx: ExecutionContext, before: MarkerMap, used: set[str], t
                 moved.append(f'marker "{key}" moved {off_m * 100:.0f} cm')
     if moved:
         raise RobotError("the table changed since the plan was made: " + ", ".join(moved), reason="moved")
+
+
+def _check_approach(ctx: ExecutionContext, call: Call, source: MarkerSource, tolerance_m: float) -> None:
+    """Above an object (not a case, not what the hand holds): is it seen where it was stored?"""
+    marker_id = call.args[0]
+    assert isinstance(marker_id, str)
+    stored = ctx.markers.get(marker_id)
+    if stored is None or stored.is_container or marker_id == ctx.held:
+        return
+    seen = source.markers().get(marker_id)
+    if seen is None:
+        return
+    off_m = _distance_xy_m(seen.position_m, stored.position_m)
+    if off_m > tolerance_m:
+        raise RobotError(
+            f'the table changed since the plan was made: marker "{marker_id}" moved {off_m * 100:.0f} cm '
+            "(seen from above it)",
+            reason="moved",
+        )
 
 
 def _check_push(ctx: ExecutionContext, call: Call, tolerance_m: float) -> None:

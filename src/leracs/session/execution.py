@@ -24,7 +24,7 @@ from leracs.planning.plan import TaskPlan
 from leracs.robot.checks import EffectChecks
 from leracs.robot.context import ExecutionContext
 from leracs.robot.executor import ExecutionResult, Executor, StepEvent
-from leracs.robot.markers import MarkerMap
+from leracs.robot.markers import MarkerMap, MarkerSource
 from leracs.scene.environment import Environment
 from leracs.session import recovery as rec
 from leracs.session import replan
@@ -127,7 +127,7 @@ class ExecutionMixin:
                 result = self._run_steps(plan, markers, run, on_step, policy)
                 completed, total = result.completed, result.total
                 failure = _failure_text(result)
-                observation, look_failure = self._look()
+                observation, look_failure = self._look(plan, predicted)
                 failure = failure or look_failure
                 mismatch = rec.failure_mismatch(result)
                 if mismatch is None and result.ok and observation is not None and predicted is not None:
@@ -182,7 +182,10 @@ class ExecutionMixin:
         rig = self.components.rig
         # The marker map of the reviewed snapshot seeds the executor: all_update() merges
         # fresh detections over it, and a marker out of view keeps its reviewed position.
-        checks = EffectChecks(moved_tolerance_m=MOVED_TOLERANCE_M if policy.enabled else None)
+        checks = EffectChecks(
+            moved_tolerance_m=MOVED_TOLERANCE_M if policy.enabled else None,
+            approach_source=_approach_source(rig) if policy.enabled else None,
+        )
         executor = Executor(ExecutionContext(rig.robot, rig.marker_source(), markers=dict(markers)), checks=checks)
         self._executor = executor
 
@@ -197,12 +200,19 @@ class ExecutionMixin:
 
         return executor.run(list(plan.task_cohesion.task_sequence), event)
 
-    def _look(self) -> tuple[Observation | None, str]:
+    def _look(self, plan: TaskPlan, predicted: Environment | None) -> tuple[Observation | None, str]:
+        """Look at the table again; an object still in the hand (the gripper width says so)
+        is in the observation even where no camera sees it."""
         rig = self.components.rig
+        executor = self._executor
         try:
-            return self.components.interpreter.observe(rig.frame(), rig), ""
+            observation = self.components.interpreter.observe(rig.frame(), rig)
         except LeracsError as exc:
             return None, f"could not look at the table again: {exc}"
+        if executor is None or executor.context.held is None or not rig.robot.gripper_state().is_grasped:
+            return observation, ""
+        known = predicted or plan.environment_after or self.environment
+        return rec.with_held(observation, executor.context.held, known, executor.context.markers), ""
 
     def _recover(self, mismatch: rec.Mismatch, observation: Observation, plan: TaskPlan) -> tuple[TaskPlan | None, str]:
         """Tell the user, record the new look and plan again; (new plan, '') or (None, why not)."""
@@ -347,3 +357,14 @@ def _failure_text(result: ExecutionResult) -> str:
     if f is None:
         return ""
     return f"step {f.index + 1} {f.call} {f.status.value}: {f.reason} — {f.message}"
+
+
+def _approach_source(rig: Any) -> MarkerSource | None:
+    """The markers the rig's wrist camera sees from where the arm is (no motion), through
+    perception, where the rig has a wrist camera view (the simulator); None otherwise."""
+    view = getattr(rig, "camera_view", None)
+    if not callable(view) or "wrist" not in getattr(rig, "cameras", ()) or getattr(rig, "markers", "") != "perception":
+        return None
+    from leracs.session.perception_markers import PerceptionMarkers
+
+    return PerceptionMarkers(lambda: view("wrist").frame())

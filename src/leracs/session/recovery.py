@@ -15,7 +15,7 @@ from __future__ import annotations
 import logging
 import re
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
 from pydantic import BaseModel, ConfigDict, Field
@@ -28,6 +28,7 @@ from leracs.robot.executor import RECOVERABLE_REASONS, ExecutionResult, StepStat
 from leracs.robot.markers import MarkerMap
 from leracs.robot.primitives import REGISTRY
 from leracs.robot.registry import PrimitiveRegistry
+from leracs.scene.entities import State
 from leracs.scene.environment import Environment
 from leracs.session import replan
 
@@ -100,6 +101,32 @@ def placement_mismatch(
     concerned = sorted({key for name, key in names.items() if any(d.startswith(name) for d in differences)})
     text = "the look after the execution does not confirm the plan: " + "; ".join(differences)
     return Mismatch("placement", text, tuple(concerned))
+
+
+# ---- what the hand feels -------------------------------------------------------------------
+def with_held(
+    observation: Observation, held: str | None, known: Environment | None, markers: MarkerMap
+) -> Observation:
+    """*observation* with the object the hand holds, which no camera may see (between the
+    fingers, held out to the user): the gripper still closes on it, so it is in the hand.
+
+    *held* is the marker id the executor holds (checked against the gripper width after
+    every step), *known* an environment that names its entity (the plan's prediction),
+    *markers* the executor's stored markers."""
+    if held is None or known is None or (entity := known.by_marker(held)) is None:
+        return observation
+    environment = observation.environment
+    seen = environment.by_marker(held)
+    entity = seen if seen is not None else entity
+    objects = list(environment.objects) if seen is not None else [*environment.objects, entity]
+    states = {k: v for k, v in environment.object_states.items() if k != str(entity)}
+    states[str(entity)] = State.held()
+    environment = environment.model_copy(update={"objects": objects, "object_states": states})
+    found = dict(observation.markers)
+    if held not in found and held in markers:
+        found[held] = markers[held]
+    seen_ids = None if observation.seen is None else sorted({*observation.seen, held}, key=str)
+    return replace(observation, environment=environment, markers=found, seen=seen_ids)
 
 
 # ---- planning again --------------------------------------------------------------------

@@ -17,6 +17,7 @@ from leracs.experiments.conditions import (
 from leracs.experiments.conditions.disturbance import Disturbance
 from leracs.perception.sim_camera import SimCamera
 from leracs.scene.settings import make_layout
+from leracs.session.events import StepEventModel
 from leracs.sim import World
 from leracs.sim.perturb import object_geoms
 
@@ -106,6 +107,73 @@ def test_disturbance_moves_an_object_5_to_15_cm_or_takes_it_away() -> None:
         taken.before_execution(world, ["4"])
         assert taken.excluded and taken.disturbance == "taken"
         assert world.object_position_m(layout.by_marker(4))[2] < -0.5, "off the table"
+
+
+PLAN = ["all_update()", "init_constraints()", 'move_to_marker("3")', 'grasp("open")', 'pick("3")',
+        'move_to_marker("2")', 'place("2")', "move_camera_state_low()"]
+
+
+def _event(index: int, status: str) -> StepEventModel:
+    return StepEventModel(run=0, index=index, total=len(PLAN), call=PLAN[index], status=status)  # type: ignore[arg-type]
+
+
+def test_an_object_is_moved_during_the_execution_as_the_arm_sets_off_toward_it() -> None:
+    layout = make_layout("simple", 6)
+    with World.from_layout(layout) as world:
+        disturbance = Disturbance(3, kind="moved")
+        spec = layout.by_marker(3)
+        before = world.object_position_m(spec)
+        disturbance.before_execution(world, ["3", "2"], PLAN)
+        assert np.allclose(world.object_position_m(spec), before), "nothing happens at approval"
+        disturbance.on_step(world, _event(0, "running"))
+        disturbance.on_step(world, _event(0, "done"))  # the plan's look sees the table as approved
+        disturbance.on_step(world, _event(1, "running"))
+        assert np.allclose(world.object_position_m(spec), before) and not disturbance.disturbance
+        disturbance.on_step(world, _event(2, "running"))  # move_to_marker("3")
+        after = world.object_position_m(spec)
+        assert disturbance.disturbance == "moved" and disturbance.applied["object"] == spec.name
+        assert 0.045 <= float(np.linalg.norm(after[:2] - before[:2])) <= 0.155
+        disturbance.on_step(world, _event(5, "running"))
+        assert np.allclose(world.object_position_m(spec), after), "once"
+
+
+def test_a_held_object_slips_once_during_transport_and_lands_upright_on_the_table() -> None:
+    from leracs.robot.base import Pose
+    from leracs.robot.mujoco_robot import MujocoRobot
+
+    layout = make_layout("simple", 6)
+    with World.from_layout(layout) as world:
+        world.step(300)
+        robot = MujocoRobot(world)
+        disturbance = Disturbance(3, kind="slip")
+        disturbance.attach(robot)
+        disturbance.before_execution(world, ["3", "2"], PLAN)
+        spec = layout.by_marker(3)
+        top = world.object_position_m(spec) + np.array([0.0, 0.0, 0.5 * spec.size_m[2]])
+        robot.open_gripper()
+        robot.move_to(Pose.at(*(top + np.array([0.0, 0.0, 0.08]))), approach="lift")
+        robot.move_to(Pose.at(*(top - np.array([0.0, 0.0, 0.02]))))
+        assert robot.grasp(width_m=0.0, force_n=60.0)
+        for i in range(5):
+            disturbance.on_step(world, _event(i, "running"))
+            disturbance.on_step(world, _event(i, "done"))
+        robot.move_to(Pose.at(*(top + np.array([0.0, 0.0, 0.10]))))
+        assert not disturbance.disturbance, "no slip before the transport"
+        disturbance.on_step(world, _event(5, "running"))
+        robot.move_to(Pose.at(0.5, 0.15, 0.25))
+        assert disturbance.disturbance == "slip" and disturbance.applied["object"] == spec.name
+        assert not robot.gripper_state().is_grasped
+        world.step(200)
+        position, quat = world.object_pose(spec)
+        assert abs(position[2] - 0.5 * spec.size_m[2]) < 0.01, "on the table"
+        assert abs(quat[1]) < 0.05 and abs(quat[2]) < 0.05, "upright"
+
+
+def test_a_plan_that_picks_nothing_is_disturbed_by_a_move_instead_of_a_slip() -> None:
+    with World.from_layout(make_layout("simple", 6)) as world:
+        disturbance = Disturbance(3, kind="slip")
+        disturbance.before_execution(world, ["3"], ["all_update()", 'push("3", ["left"])'])
+        assert disturbance.kind == "moved"
 
 
 def test_sensor_noise_and_lighting_come_from_the_shared_appearance_module() -> None:

@@ -6,8 +6,10 @@ A :class:`Condition` changes the trial at fixed points, each a no-op by default:
 * :meth:`~Condition.appearance` — lights and paint of the world to build
   (:class:`leracs.sim.appearance.AppearanceConfig` fields);
 * :meth:`~Condition.world` — the built world (physics, lights);
+* :meth:`~Condition.attach` — the trial's simulated arm (to act during a motion);
 * :meth:`~Condition.frame` — every camera frame perception sees (image, depth, calibration);
-* :meth:`~Condition.before_execution` — between the user's approval and the execution;
+* :meth:`~Condition.before_execution` — between the user's approval and the execution
+  (with the approved plan's steps);
 * :meth:`~Condition.on_step` — during the execution, after each step event.
 
 Each condition draws from its own :class:`random.Random`, seeded from the trial's seed and
@@ -19,10 +21,12 @@ keeps it), and one that makes a goal unreachable sets :attr:`~Condition.excluded
 from __future__ import annotations
 
 import random
+from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any, ClassVar
 
 if TYPE_CHECKING:
     from leracs.perception.camera import Frame
+    from leracs.robot.mujoco_robot import MujocoRobot
     from leracs.scene.layout import Layout
     from leracs.session.events import StepEventModel
     from leracs.sim.world import World
@@ -55,7 +59,10 @@ class Condition:
     def frame(self, frame: Frame) -> Frame:
         return frame
 
-    def before_execution(self, world: World, plan_markers: list[str]) -> None:
+    def attach(self, robot: MujocoRobot) -> None:
+        return None
+
+    def before_execution(self, world: World, plan_markers: list[str], steps: Sequence[str] = ()) -> None:
         return None
 
     def on_step(self, world: World, event: StepEventModel) -> None:
@@ -93,9 +100,13 @@ class Combined(Condition):
             frame = part.frame(frame)
         return frame
 
-    def before_execution(self, world: World, plan_markers: list[str]) -> None:
+    def attach(self, robot: MujocoRobot) -> None:
         for part in self.parts:
-            part.before_execution(world, plan_markers)
+            part.attach(robot)
+
+    def before_execution(self, world: World, plan_markers: list[str], steps: Sequence[str] = ()) -> None:
+        for part in self.parts:
+            part.before_execution(world, plan_markers, steps)
 
     def on_step(self, world: World, event: StepEventModel) -> None:
         for part in self.parts:

@@ -10,9 +10,10 @@ page do, and lets the :class:`~leracs.experiments.simulated_user.SimulatedUser` 
 2. ``instruction()``; the user judges each plan as shown (:mod:`.judge`: symbolic run
    from the true table, the plan's own prediction) and gives feedback, at most 4 rounds
    (TSG); ``approve()``;
-3. the condition acts between approval and execution (a person moves or takes an
-   object), ``execute()`` runs the plan once, physically, with the condition's step hook
-   (a slipping grasp), and the goal is judged on the world afterwards (TSE).
+3. the condition acts after approval and during the execution (``disturbance``: an
+   object moved or taken away as the arm heads for it, a held object slipping);
+   ``execute()`` runs the plan once, physically, and the goal is judged on the world
+   afterwards (TSE).
 
 Each row records where a failed trial failed (``stage``: perception, plan or execution)
 and why (``reason``). ``exec_time_s`` is the simulated time of the execution (what the
@@ -65,6 +66,8 @@ class TrialRecord:
     wall_s: float
     sim_s: float
     note: str = ""
+    #: CPU seconds of the trial's process, all its threads (wall time on an unshared core)
+    cpu_s: float = 0.0
 
 
 class TrialFiles:
@@ -126,7 +129,10 @@ def build_rig(spec: TrialSpec, condition: Condition) -> ConditionRig:
     condition.world(world)
     world.step(SETTLE_STEPS)
     config = SimRigConfig(spec.setting, spec.seed, spec.camera, spec.width, spec.height, markers=spec.markers)
-    return ConditionRig(world, config, condition, markers=spec.markers)
+    # The video of the execution is a trial file: recorded only where the trial keeps its files.
+    rig = ConditionRig(world, config, condition, markers=spec.markers, record=spec.folder is not None)
+    condition.attach(rig.robot)
+    return rig
 
 
 def plan_markers(plan: TaskPlan) -> list[str]:
@@ -147,7 +153,7 @@ def run_trial(spec: TrialSpec) -> TrialRecord:
     from leracs.session.rig import SimRigConfig
     from leracs.session.service import ServiceConfig, SessionService
 
-    started = time.perf_counter()
+    started, cpu_started = time.perf_counter(), time.process_time()
     scenario = get_scenario(spec.setting, spec.scenario)
     predicate = scenario.textual_goal if spec.goal == "textual" else scenario.goal
     condition = make_condition(spec.condition, spec.seed)
@@ -187,7 +193,8 @@ def run_trial(spec: TrialSpec) -> TrialRecord:
         )
         files.json("feedback.json", {"environment": _environment_log(env_review), "plans": _plan_log(plan_review)})
         if plan_review.approved is not None:
-            condition.before_execution(world, plan_markers(plan_review.approved))
+            approved = plan_review.approved
+            condition.before_execution(world, plan_markers(approved), list(approved.task_cohesion.task_sequence))
             start_s = world.time_s
             at_end: list[tuple[bool, str]] = []
 
@@ -254,7 +261,7 @@ def run_trial(spec: TrialSpec) -> TrialRecord:
         wall_time_s=round(wall_s, 3),
     )
     files.json("trial.json", {**row.model_dump(), "sim_time_s": sim_s})
-    return TrialRecord(row, wall_s, sim_s, reason)
+    return TrialRecord(row, wall_s, sim_s, reason, time.process_time() - cpu_started)
 
 
 def _recoveries(outcome: Outcome | None) -> int:
