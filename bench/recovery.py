@@ -2,12 +2,15 @@
 
 For every layout seed and disturbance kind one chat session runs "put the red cube in the
 blue case" on the simple setting (ground-truth interpreter, symbolic planner, top camera)
-and the disturbance strikes after approval:
+and the validation experiment's ``disturbance`` condition
+(:class:`leracs.experiments.conditions.disturbance.Disturbance`, the one injector) strikes
+during the execution, after the plan's first look:
 
-* ``moved``: the cube is moved 5-15 cm (uniform, seeded) to a free spot before execution;
-* ``slip``: 60 control ticks into the transport the cube leaves the fingers and lands on a
-  free spot 10 cm from where it stood;
-* ``taken``: the cube is taken off the table.
+* ``moved``: as the arm sets off toward an object it is about to pick, a person slides it
+  5-15 cm (uniform, seeded) to a free spot;
+* ``slip``: 20-60 control ticks into the transport the cube leaves the fingers and lands
+  upright on the table below the hand;
+* ``taken``: as the arm sets off toward it, the object is taken off the table.
 
 Prints, per kind and condition, ``success_<kind>_<on|off>: k/n`` (the goal was reached;
 for ``taken`` the run ended with the "can no longer be reached" message instead) and
@@ -20,54 +23,20 @@ from __future__ import annotations
 
 import argparse
 import tempfile
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
-from leracs.scene.layout import ObjectSpec
+from leracs.experiments.conditions.disturbance import Disturbance
 from leracs.session.events import Outcome, StepEventModel
 from leracs.session.recovery import RecoveryPolicy
 from leracs.session.rig import SimRigConfig
 from leracs.session.service import ServiceConfig, SessionService
 from leracs.session.sim_rig import SimRig
-from leracs.sim import World
 
 INSTRUCTION = "put the red cube in the blue case"
-CUBE, CASE = 3, 1
+CUBE = "3"
 KINDS = ("moved", "slip", "taken")
-
-
-def free_spot(world: World, spec: ObjectSpec, distance_m: float) -> np.ndarray:
-    """A point *distance_m* from *spec* on the table, at least 12 cm from every other object."""
-    here = world.object_position_m(spec)
-    others = [world.object_position_m(o)[:2] for o in world.layout.objects if o.marker_id != spec.marker_id]
-    for angle in np.linspace(0.0, 2 * np.pi, 24, endpoint=False):
-        spot = here[:2] + distance_m * np.array([np.cos(angle), np.sin(angle)])
-        if 0.35 <= spot[0] <= 0.62 and abs(spot[1]) <= 0.30 and all(np.linalg.norm(spot - o) > 0.12 for o in others):
-            return np.array([spot[0], spot[1], here[2]])
-    raise RuntimeError("no free spot on the table")
-
-
-def _slip(world: World, cube: ObjectSpec) -> Callable[[StepEventModel], None]:
-    landing = free_spot(world, cube, 0.10)
-    step = world.step
-    ticks = {"left": -1}
-
-    def stepping(n: int = 1) -> None:
-        step(n)
-        if ticks["left"] > 0:
-            ticks["left"] -= 1
-            if ticks["left"] == 0:
-                world.set_object_pose(cube, landing, [1.0, 0.0, 0.0, 0.0])
-
-    world.step = stepping  # type: ignore[method-assign]
-
-    def arm(event: StepEventModel) -> None:
-        if event.call == f'move_to_marker("{CASE}")' and event.status == "running" and ticks["left"] == -1:
-            ticks["left"] = 60
-
-    return arm
 
 
 def trial(seed: int, kind: str, enabled: bool, root: Path) -> Outcome:
@@ -89,15 +58,16 @@ def trial(seed: int, kind: str, enabled: bool, root: Path) -> Outcome:
         session.approve()
         session.instruction(INSTRUCTION)
         session.approve()
-        cube = world.layout.by_marker(CUBE)
-        on_step = None
-        if kind == "moved":
-            distance_m = float(np.random.default_rng(seed).uniform(0.05, 0.15))
-            world.set_object_pose(cube, free_spot(world, cube, distance_m))
-        elif kind == "slip":
-            on_step = _slip(world, cube)
-        else:
-            world.set_object_pose(cube, [1.6, 1.6, -0.72])  # on the floor, out of every view
+        disturbance = Disturbance(seed, kind=kind)
+        disturbance.attach(rig.robot)
+        plan = session.plan
+        assert plan is not None
+        steps = list(plan.task_cohesion.task_sequence)
+        disturbance.before_execution(world, [CUBE], steps)
+
+        def on_step(event: StepEventModel) -> None:
+            disturbance.on_step(world, event)
+
         return session.execute(on_step)
     finally:
         service.close()

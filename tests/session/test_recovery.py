@@ -220,3 +220,38 @@ def test_a_placement_the_last_look_does_not_confirm_is_recovered(tmp_path: Path)
     assert first.data["recovery"]["kind"] == "placement"
     assert "does not confirm the plan" in first.text and "red_cube" in first.text
     assert _case_holds(service, "3", "2")
+
+
+def test_the_look_after_a_hand_over_keeps_the_object_the_gripper_still_holds() -> None:
+    from leracs.scene.entities import StateKind
+    from leracs.scene.environment import Environment
+    from leracs.session.recovery import with_held
+    from tests.robot.fakes import marker
+
+    held_out = Environment.model_validate(
+        {
+            "assets": ["<table>"],
+            "asset_states": {},
+            "objects": ['<red_cube(marker_id:"3")>', '<red_case(marker_id:"2")>'],
+            "object_states": {
+                '<red_cube(marker_id:"3")>': "inside_hand()",
+                '<red_case(marker_id:"2")>': "on_something(<table>)",
+            },
+        }
+    )
+    seen = Environment.model_validate(
+        {
+            "assets": ["<table>"],
+            "asset_states": {},
+            "objects": ['<red_case(marker_id:"2")>'],
+            "object_states": {'<red_case(marker_id:"2")>': "on_something(<table>)"},
+        }
+    )
+    stored = {"3": marker("3", 0.4, 0.1, 0.045), "2": marker("2", 0.6, 0.15, 0.006, kind="case")}
+    look = Observation(seen, {"2": stored["2"]}, {}, "wrist", "test", seen=["2"])
+    merged = with_held(look, "3", held_out, stored)
+    assert merged.environment.differences(held_out) == [] and merged.seen == ["2", "3"]
+    cube = merged.environment.by_marker("3")
+    assert cube is not None and merged.environment.state_of(cube).kind is StateKind.INSIDE_HAND  # type: ignore[union-attr]
+    assert "3" in merged.markers
+    assert with_held(look, None, held_out, stored) is look, "an empty hand adds nothing"

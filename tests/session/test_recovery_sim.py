@@ -21,6 +21,7 @@ from leracs.session.rig import SimRigConfig
 from leracs.session.service import ServiceConfig, SessionService
 from leracs.session.sim_rig import SimRig
 from leracs.sim import World
+from leracs.sim.perturb import Slip
 
 INSTRUCTION = "put the red cube in the blue case"
 CUBE, CASE = "3", "1"
@@ -94,25 +95,16 @@ def test_an_object_moved_10_cm_after_approval(service: SessionService) -> None:
 
 
 def _slip_during_transport(service: SessionService) -> Callable[[StepEventModel], None]:
-    """Once, on the way to the case, the cube leaves the fingers and lands 10 cm from where it stood."""
-    world = _world(service)
-    cube = _spec(world, CUBE)
-    landing = _free_spot(world, cube, 0.10)
-    step = world.step
-    ticks = {"left": -1}
-
-    def stepping(n: int = 1) -> None:
-        step(n)
-        if ticks["left"] > 0:
-            ticks["left"] -= 1
-            if ticks["left"] == 0:
-                world.set_object_pose(cube, landing, [1.0, 0.0, 0.0, 0.0])
-
-    world.step = stepping  # type: ignore[method-assign]
+    """Once, 60 control ticks into the move to the case, the cube leaves the fingers and lands
+    on the table below the hand (:class:`leracs.sim.perturb.Slip`, the experiment's injector)."""
+    rig = service.rig
+    assert isinstance(rig, SimRig)
+    slip = Slip(rig.world, after_ticks=60)
+    rig.robot.tick_listeners.append(slip.tick)
 
     def arm(event: StepEventModel) -> None:
-        if event.call == f'move_to_marker("{CASE}")' and event.status == "running" and ticks["left"] == -1:
-            ticks["left"] = 60  # control ticks into the transport
+        if event.call == f'move_to_marker("{CASE}")' and event.status == "running":
+            slip.arm()
 
     return arm
 

@@ -150,8 +150,14 @@ class MujocoGripper:
             self.update()
             return
         if self.mode is GripperMode.CLOSING and self._ticks > _MIN_CLOSING_TICKS:
-            stopped = abs(self.speed_mps) < _STOPPED_FRACTION * CLOSING_SPEED_MPS
-            if stopped or self.width_m < 1e-3:
+            if self.width_m < 1e-3:
+                # Closed on nothing: hold the fingers shut; squeezing them into each other
+                # would lock them so that they never open again.
+                self.mode = GripperMode.WIDTH
+                self._target_length_m = 0.0
+                self.update()
+                return
+            if abs(self.speed_mps) < _STOPPED_FRACTION * CLOSING_SPEED_MPS:
                 self.mode = GripperMode.SQUEEZING
         tendon_force = 2.0 * self._force_n if self.mode is GripperMode.SQUEEZING else self._closing_force_n
         self.data.ctrl[self.actuator] = (self._stiffness * length - tendon_force) / self._gain
