@@ -373,3 +373,15 @@ def test_pressing_onto_an_object_stops_with_collision_error(kind: str) -> None:
     rim_z = DEFAULT_SIZE_M[ObjectKind.CASE][2]
     # Stopped on the rim instead of pressing on through the case.
     assert robot.tcp_pose().position_m[2] > rim_z
+
+
+def test_a_grasp_that_closes_on_nothing_leaves_fingers_that_open_again() -> None:
+    from leracs.scene.settings import make_layout
+
+    with World.from_layout(make_layout("simple", 6)) as world:
+        robot = MujocoRobot(world)
+        robot.move_to(Pose.at(0.5, 0.0, 0.15))
+        assert not robot.grasp(width_m=0.0, force_n=60.0), "nothing between the fingers"
+        assert robot.gripper_state().width_m > -1e-3, "the fingers did not squeeze into each other"
+        robot.open_gripper()
+        assert robot.gripper_state().width_m > 0.075, "open again for the next grasp"

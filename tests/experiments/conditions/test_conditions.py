@@ -114,7 +114,7 @@ PLAN = ["all_update()", "init_constraints()", 'move_to_marker("3")', 'grasp("ope
 
 
 def _event(index: int, status: str) -> StepEventModel:
-    return StepEventModel(run=0, index=index, total=len(PLAN), call=PLAN[index], status=status)  # type: ignore[arg-type]
+    return StepEventModel(run=0, index=index, total=len(PLAN), call=PLAN[index], status=status)
 
 
 def test_an_object_is_moved_during_the_execution_as_the_arm_sets_off_toward_it() -> None:
