@@ -163,6 +163,12 @@ class Registry(Generic[T]):
         entry = self._entries[self.check(name)]
         return _validate(entry.config, options, f"{self.kind} {name!r}")
 
+    def config_from(self, name: str, options: Mapping[str, Any]) -> Any:
+        """The validated config of backend *name* from those of *options* that its config
+        takes (options shared by several backends, each taking what it needs)."""
+        taken = field_names(self.config_type(name))
+        return self.config(name, **{key: value for key, value in options.items() if key in taken})
+
     def name_of(self, config: object) -> str:
         """The one registered name whose config type is ``type(config)``."""
         matches = [e.name for e in self._entries.values() if type(config) is e.config]

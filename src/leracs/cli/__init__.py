@@ -17,16 +17,10 @@ from types import ModuleType
 import typer
 
 from leracs import logs
+from leracs.cli.common import command_group
 from leracs.errors import LeracsError, UsageError
 
-app = typer.Typer(
-    name="leracs",
-    help="Instruct a robot arm in plain language: perceive, plan, check, execute.",
-    no_args_is_help=True,
-    add_completion=False,
-    pretty_exceptions_enable=False,
-    rich_markup_mode=None,
-)
+app = command_group("leracs", "Instruct a robot arm in plain language: perceive, plan, check, execute.")
 
 
 @app.callback()

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
+
+import typer
 
 from leracs.errors import UsageError
 from leracs.registry import UnknownNameError
@@ -41,11 +43,47 @@ def parse_seeds(text: str) -> list[int]:
     return seeds
 
 
+def parse_int_list(kind: str, text: str) -> tuple[int, ...] | None:
+    """``1,2,5`` or ``1-3`` -> (1, 2, 5), each once; empty text -> None (all)."""
+    if not text.strip():
+        return None
+    values: list[int] = []
+    for part in (p.strip() for p in text.split(",")):
+        low, dash, high = part.partition("-")
+        if not low.isdigit() or (dash and not high.isdigit()):
+            raise UsageError(f"{kind} must be numbers such as 1,2,5 or 1-3, got {text!r}")
+        first, last = int(low), int(high) if dash else int(low)
+        if last < first:
+            raise UsageError(f"empty {kind} range {part!r}; write low-high, e.g. 1-3")
+        values.extend(range(first, last + 1))
+    return tuple(dict.fromkeys(values))
+
+
+def parse_settings(text: str) -> tuple[str, ...]:
+    """``simple,complex`` -> the setting names, each checked and each once."""
+    names = tuple(dict.fromkeys(parse_setting(p.strip()) for p in text.split(",") if p.strip()))
+    if not names:
+        raise UsageError("--settings is empty; give e.g. simple,complex")
+    return names
+
+
 def parse_choice(kind: str, value: str, allowed: list[str] | tuple[str, ...]) -> str:
     """*value* if it is one of *allowed* (for choices that are not registered backends)."""
     if value not in allowed:
         raise UnknownNameError(kind, value, list(allowed))
     return value
+
+
+def command_group(name: str, help: str, **settings: Any) -> typer.Typer:
+    """A Typer group that shows its help when called bare and leaves errors to
+    :mod:`leracs.cli` (one line, no traceback, no completion commands, plain help)."""
+    options: dict[str, Any] = {
+        "no_args_is_help": True,
+        "add_completion": False,
+        "pretty_exceptions_enable": False,
+        "rich_markup_mode": None,
+    }
+    return typer.Typer(name=name, help=help, **(options | settings))
 
 
 #: The ``--config FILE`` given before the sub-command (None: $LERACS_CONFIG or ./leracs.toml).

@@ -21,46 +21,16 @@ from typing import Any
 
 import typer
 
-from leracs.cli.common import parse_choice, parse_seed, parse_setting
+from leracs.cli.common import command_group, parse_choice, parse_int_list, parse_seed, parse_settings
 from leracs.errors import UsageError
 
 #: The ``experiment`` command group.
-experiment_app = typer.Typer(
-    name="experiment",
-    help="Run the thesis's experiments in simulation.",
-    no_args_is_help=True,
-    add_completion=False,
-    pretty_exceptions_enable=False,
-    rich_markup_mode=None,
-)
+experiment_app = command_group("experiment", "Run the thesis's experiments in simulation.")
 
 
 def add_experiment(name: str, command: Callable[..., Any]) -> None:
     """Add *command* (a Typer command function) as ``leracs experiment NAME``."""
     experiment_app.command(name)(command)
-
-
-def _int_list(kind: str, text: str) -> tuple[int, ...] | None:
-    """``1,2,5`` or ``1-3`` -> (1, 2, 5); empty text -> None (all)."""
-    if not text.strip():
-        return None
-    values: list[int] = []
-    for part in (p.strip() for p in text.split(",")):
-        low, dash, high = part.partition("-")
-        if not low.isdigit() or (dash and not high.isdigit()):
-            raise UsageError(f"{kind} must be numbers such as 1,2,5 or 1-3, got {text!r}")
-        first, last = int(low), int(high) if dash else int(low)
-        if last < first:
-            raise UsageError(f"empty {kind} range {part!r}; write low-high, e.g. 1-3")
-        values.extend(range(first, last + 1))
-    return tuple(dict.fromkeys(values))
-
-
-def _settings(text: str) -> tuple[str, ...]:
-    names = tuple(dict.fromkeys(parse_setting(p.strip()) for p in text.split(",") if p.strip()))
-    if not names:
-        raise UsageError("--settings is empty; give e.g. simple,complex")
-    return names
 
 
 def validation(
@@ -115,8 +85,8 @@ def validation(
     if instructions is not None and not instructions.is_file():
         raise UsageError(f"instructions file not found: {instructions}")
     config = ValidationConfig(
-        settings=_settings(settings),
-        scenarios=_int_list("scenarios", scenarios),
+        settings=parse_settings(settings),
+        scenarios=parse_int_list("scenarios", scenarios),
         trials=trials or None,
         planner=planner,
         interpreter=interpreter,

@@ -10,28 +10,7 @@ from pathlib import Path
 
 import typer
 
-from leracs.errors import UsageError
-
-
-def _settings(text: str) -> tuple[str, ...]:
-    from leracs.cli.common import parse_setting
-
-    names = tuple(dict.fromkeys(parse_setting(p.strip()) for p in text.split(",") if p.strip()))
-    if not names:
-        raise UsageError("--settings is empty; give e.g. simple,complex")
-    return names
-
-
-def _scenarios(text: str) -> tuple[int, ...] | None:
-    if not text.strip():
-        return None
-    values: list[int] = []
-    for part in (p.strip() for p in text.split(",")):
-        low, dash, high = part.partition("-")
-        if not low.isdigit() or (dash and not high.isdigit()):
-            raise UsageError(f"--scenarios must be numbers such as 1,2,5 or 1-3, got {text!r}")
-        values.extend(range(int(low), (int(high) if dash else int(low)) + 1))
-    return tuple(dict.fromkeys(values)) or None
+from leracs.cli.common import parse_int_list, parse_settings
 
 
 def personas(
@@ -65,8 +44,8 @@ def personas(
     config = PersonaRunConfig(
         out=out,
         personas=personas,
-        settings=_settings(settings),
-        scenarios=_scenarios(scenarios),
+        settings=parse_settings(settings),
+        scenarios=parse_int_list("--scenarios", scenarios),
         planner=planner,
         persona_model=persona_model,
         chat=ChatOptions(base_url=base_url or None, api_key=api_key or None, timeout_s=timeout),

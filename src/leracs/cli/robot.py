@@ -71,12 +71,8 @@ def execute(
     else:
         raise UsageError("--robot franky needs --markers MARKERS.json (or use the simulated robot)")
 
-    if robot == "mujoco":
-        arm = ROBOTS.create(ROBOTS.config(robot, world=world))
-    else:
-        arm = ROBOTS.create(
-            ROBOTS.config(robot, address=robot_address or None, realtime=realtime, camera_mount=camera_mount)
-        )
+    offered = {"world": world, "address": robot_address or None, "realtime": realtime, "camera_mount": camera_mount}
+    arm = ROBOTS.create(ROBOTS.config_from(robot, offered))
     context = ExecutionContext(robot=arm, source=source)
     _preflight(context, calls)
     recording = record_world(world, arm, plan.with_suffix(".mp4")) if world is not None else None

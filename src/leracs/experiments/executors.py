@@ -30,7 +30,7 @@ from types import TracebackType
 from typing import Any, Generic, Protocol, Self, TypeVar
 
 from leracs.errors import LeracsError, UsageError
-from leracs.registry import BackendConfig, Registry, UnknownNameError
+from leracs.registry import BackendConfig, Registry, UnknownNameError, field_names
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -302,14 +302,10 @@ def make_executor(
     EXECUTORS.check(name)
     if workers < 1:
         raise UsageError(f"workers must be 1 or more, got {workers}")
-    if ray_address and name != "ray":
+    if ray_address and "address" not in field_names(EXECUTORS.config_type(name)):
         raise UsageError("--ray-address needs --executor ray")
-    options: dict[str, Any] = {"workers": workers}
-    if name == "ray":
-        options |= {"address": ray_address or None, "temp_dir": temp_dir}
-    else:
-        options["start_method"] = start_method
-    return EXECUTORS.create(EXECUTORS.config(name, **options))
+    offered = {"workers": workers, "address": ray_address or None, "temp_dir": temp_dir, "start_method": start_method}
+    return EXECUTORS.create(EXECUTORS.config_from(name, offered))
 
 
 def default_workers() -> int:
