@@ -11,6 +11,7 @@ from leracs.robot.markers import MarkerInfo, MarkerMap
 class FakeRobot(Robot):
     def __init__(self, objects: MarkerMap, *, unreachable_x_m: float = 9.0) -> None:
         self.workspace = Workspace()
+        self.upright = False
         self.objects = {k: v.position_m.copy() for k, v in objects.items()}
         self.pose = Pose.at(0.3, 0.0, 0.5)
         self.width_m = 0.08

@@ -40,6 +40,7 @@ class FrankySimRig:
     """FrankyRobot plus a 'camera' that reads where franky-sim's block is."""
 
     name = "franky-sim"
+    world = None  # judged through franky-sim's data, not a World
     cameras = ("truth",)
     camera = "truth"
 

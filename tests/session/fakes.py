@@ -56,6 +56,7 @@ class FakeRig:
     """A rig without physics: the FakeRobot teleports and carries what it grasps."""
 
     name = "fake"
+    world = None  # no simulated world to judge
 
     def __init__(self, move_s: float = 0.0) -> None:
         markers = {k: _marker(k, np.array(p)) for k, (_, _, p) in OBJECTS.items()}

@@ -12,10 +12,9 @@ import dataclasses
 import functools
 import inspect
 from collections.abc import Callable
-from copy import copy
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, get_type_hints
 
 import typer
 
@@ -42,53 +41,41 @@ class ServiceOptions:
     objects: Path | None = None
 
 
-#: The Typer option of each field of ServiceOptions, with the field's type.
-_OPTIONS: dict[str, tuple[Any, Any]] = {
-    "setting": (str | None, typer.Option(None, help="simple, complex (default) or fuse_rack")),
-    "seed": (str | None, typer.Option(None, help="layout seed (a non-negative integer; default 0)")),
-    "camera": (str | None, typer.Option(None, help="wrist (default), top or front; the index for franky")),
-    "robot": (
-        str | None,
-        typer.Option(None, help="registered robot (rig): mujoco (simulated, default) or franky (real arm)"),
-    ),
-    "robot_address": (str | None, typer.Option(None, help="FCI address of the real arm (--robot franky)")),
-    "camera_mount": (
-        Path | None,
-        typer.Option(None, help="camera_mount.json from leracs calibrate (--robot franky)"),
-    ),
-    "realtime": (
-        bool | None,
-        typer.Option(None, help="enforce real-time scheduling on a real-time kernel (--robot franky)"),
-    ),
-    "planner": (
-        str | None,
-        typer.Option(None, help="registered planner (of new sessions): symbolic (default), openai, llamacpp"),
-    ),
-    "interpreter": (str | None, typer.Option(None, help="perception (offline, default) or ground_truth")),
-    "objects": (
-        Path | None,
-        typer.Option(
-            None, help="object catalogue (JSON/YAML, or thesis, tabletop, fuse_rack) for the perception interpreter"
-        ),
-    ),
+#: The help of each field of ServiceOptions: its option is ``--field-name`` (default None).
+_HELP: dict[str, str] = {
+    "setting": "simple, complex (default) or fuse_rack",
+    "seed": "layout seed (a non-negative integer; default 0)",
+    "camera": "wrist (default), top or front; the index for franky",
+    "robot": "registered robot (rig): mujoco (simulated, default) or franky (real arm)",
+    "robot_address": "FCI address of the real arm (--robot franky)",
+    "camera_mount": "camera_mount.json from leracs calibrate (--robot franky)",
+    "realtime": "enforce real-time scheduling on a real-time kernel (--robot franky)",
+    "planner": "registered planner (of new sessions): symbolic (default), openai, llamacpp",
+    "interpreter": "perception (offline, default) or ground_truth",
+    "objects": "object catalogue (JSON/YAML, or thesis, tabletop, fuse_rack) for the perception interpreter",
 }
-assert list(_OPTIONS) == [f.name for f in dataclasses.fields(ServiceOptions)]
+assert list(_HELP) == [f.name for f in dataclasses.fields(ServiceOptions)]
 
 
 def service_options(*names: str) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
     """Decorate a command that takes ``options: ServiceOptions``: its command line gets the
     options *names* (default: all of them), and the command gets them in ``options``."""
-    chosen = names or tuple(_OPTIONS)
-    unknown = [name for name in chosen if name not in _OPTIONS]
+    chosen = names or tuple(_HELP)
+    unknown = [name for name in chosen if name not in _HELP]
     if unknown:
-        raise ValueError(f"no service option {unknown[0]!r}; options: {', '.join(_OPTIONS)}")
+        raise ValueError(f"no service option {unknown[0]!r}; options: {', '.join(_HELP)}")
+    types = get_type_hints(ServiceOptions)
 
     def decorate(command: Callable[..., Any]) -> Callable[..., Any]:
         signature = inspect.signature(command, eval_str=True)
         own = [p for p in signature.parameters.values() if p.name != "options"]
         added = [
-            inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=copy(_OPTIONS[name][1]),
-                              annotation=_OPTIONS[name][0])
+            inspect.Parameter(
+                name,
+                inspect.Parameter.KEYWORD_ONLY,
+                default=typer.Option(None, help=_HELP[name]),
+                annotation=types[name],
+            )
             for name in chosen
         ]
 

@@ -90,6 +90,8 @@ class Robot(Protocol):
     """What the primitives need from an arm."""
 
     workspace: Workspace
+    #: True: refuse targets that do not point the gripper down (set by init_constraints).
+    upright: bool
 
     def home(self) -> None:
         """Move to the home joint configuration."""

@@ -48,6 +48,24 @@ def square_yaw(yaw_rad: float) -> float:
     return (yaw_rad + math.pi / 4) % (math.pi / 2) - math.pi / 4
 
 
+def grasp_yaw(info: MarkerInfo, markers: MarkerMap) -> float:
+    """Of the two top-down grasps of a square block, the one whose hand (about 22 cm
+    long along the finger axis) stays furthest from the other markers of *markers*."""
+    base = square_yaw(info.yaw_rad)
+    others = [m.position_m[:2] - info.position_m[:2] for m in markers.values() if m.marker_id != info.marker_id]
+
+    def clearance(yaw: float) -> float:
+        # Down-pointing hand turned by yaw: fingers open along (sin yaw, -cos yaw).
+        axis = np.array([math.sin(yaw), -math.cos(yaw)])
+        gaps = [
+            float(np.linalg.norm(d - np.clip(d @ axis, -HAND_HALF_SPAN_M, HAND_HALF_SPAN_M) * axis)) for d in others
+        ]
+        return min(gaps, default=1.0)
+
+    other = base - math.pi / 2 if base > 0 else base + math.pi / 2
+    return max((base, other), key=clearance)
+
+
 def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     w1, x1, y1, z1 = a
     w2, x2, y2, z2 = b
@@ -102,23 +120,8 @@ class ExecutionContext:
             self.case_contents[case.marker_id] = inside
 
     def grasp_yaw(self, info: MarkerInfo) -> float:
-        """Of the two top-down grasps of a square block, the one whose hand (about 22 cm
-        long along the finger axis) stays furthest from the other stored markers."""
-        base = square_yaw(info.yaw_rad)
-        others = [
-            m.position_m[:2] - info.position_m[:2] for m in self.markers.values() if m.marker_id != info.marker_id
-        ]
-
-        def clearance(yaw: float) -> float:
-            # Down-pointing hand turned by yaw: fingers open along (sin yaw, -cos yaw).
-            axis = np.array([math.sin(yaw), -math.cos(yaw)])
-            gaps = [
-                float(np.linalg.norm(d - np.clip(d @ axis, -HAND_HALF_SPAN_M, HAND_HALF_SPAN_M) * axis)) for d in others
-            ]
-            return min(gaps, default=1.0)
-
-        other = base - math.pi / 2 if base > 0 else base + math.pi / 2
-        return max((base, other), key=clearance)
+        """The grasp yaw of *info* among the stored markers (see :func:`grasp_yaw`)."""
+        return grasp_yaw(info, self.markers)
 
     def grasp_pose(self, info: MarkerInfo, z_m: float) -> Pose:
         return Pose(np.array([info.position_m[0], info.position_m[1], z_m]), down_quat(self.grasp_yaw(info)))

@@ -89,8 +89,7 @@ def _init_constraints_effect(state: SymbolicState, call: Call) -> None:
 )
 def init_constraints(ctx: ExecutionContext, call: Call) -> None:
     ctx.robot.workspace = ctx.config.workspace
-    if hasattr(ctx.robot, "upright"):
-        ctx.robot.upright = True
+    ctx.robot.upright = True
 
 
 # ---- move_camera_state_low ------------------------------------------------------------

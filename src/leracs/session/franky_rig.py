@@ -53,6 +53,11 @@ class FrankyRig:
         self.set_camera(config.camera if config.camera in CAMERA_INDICES else "0")
 
     @property
+    def world(self) -> None:
+        """A real arm has no simulated world."""
+        return None
+
+    @property
     def cameras(self) -> tuple[str, ...]:
         return CAMERA_INDICES
 

@@ -15,7 +15,7 @@ import threading
 from collections.abc import Callable
 from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
-from typing import Protocol, TypeVar
+from typing import TYPE_CHECKING, Protocol, TypeVar
 
 import numpy as np
 
@@ -26,6 +26,9 @@ from leracs.robot.base import Robot
 from leracs.robot.markers import MarkerMap, MarkerSource
 from leracs.scene.environment import Environment
 from leracs.session.live import FrameBus
+
+if TYPE_CHECKING:
+    from leracs.sim.world import World
 
 T = TypeVar("T")
 
@@ -65,6 +68,11 @@ class Rig(Protocol):
 
     def marker_source(self) -> MarkerSource:
         """Where all_update() reads the markers from during an execution."""
+        ...
+
+    @property
+    def world(self) -> World | None:
+        """The simulated world where the rig is a simulator (to judge it directly), else None."""
         ...
 
     def ground_truth(self) -> Environment | None:

@@ -387,7 +387,7 @@ class _Trial:
         start_markers = host.call(host.rig.ground_truth_markers) or {}
         outcome = session.execute()
         self.record.executed = outcome.executed
-        world = getattr(host.rig, "world", None)
+        world = host.rig.world
         if world is not None:  # the simulated rig: judge the world itself
             from leracs.experiments.validation import world_outcome
 

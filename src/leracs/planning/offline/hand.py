@@ -1,7 +1,7 @@
 """The Franka hand at a grasp or a release: its footprint and what stands in its way.
 
 ``pick`` lowers the open hand straight down onto the object with the yaw that
-:meth:`leracs.robot.context.ExecutionContext.grasp_yaw` chooses, and ``place`` lowers the
+:func:`leracs.robot.context.grasp_yaw` chooses, and ``place`` lowers the
 held object into a case slot (yaw fixed by the case) or onto a support (the yaw of the
 pick). The hand is about 20 cm long along its finger axis and its palm hangs a few
 centimetres above the TCP, so an object standing tall enough within its footprint stops
@@ -18,15 +18,13 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import cast
 
 import numpy as np
 
 from leracs.planning.offline.geometry import Footprint, PredictedWorld, placement_m
-from leracs.robot.base import Robot
 from leracs.robot.calls import Call
-from leracs.robot.context import ExecutionContext, MotionConfig, square_yaw
-from leracs.robot.markers import MarkerInfo, MarkerMap, StaticMarkers
+from leracs.robot.context import MotionConfig, grasp_yaw, square_yaw
+from leracs.robot.markers import MarkerInfo, MarkerMap
 from leracs.scene.layout import ObjectKind
 
 
@@ -58,9 +56,7 @@ _MOTION = MotionConfig()
 
 def grasp_yaw_rad(info: MarkerInfo, markers: MarkerMap) -> float:
     """The yaw ``pick`` will use for *info* with *markers* stored: the robot's own rule."""
-    # grasp_yaw reads only the stored markers; the context never reaches a robot here.
-    context = ExecutionContext(robot=cast(Robot, None), source=StaticMarkers({}), markers=dict(markers))
-    return context.grasp_yaw(info)
+    return grasp_yaw(info, markers)
 
 
 def hand_boxes(xy_m: np.ndarray, yaw_rad: float, tcp_z_m: float) -> list[tuple[Footprint, float, float]]:
