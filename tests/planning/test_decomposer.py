@@ -8,8 +8,8 @@ from leracs.errors import UsageError
 from leracs.planning.chat.base import ChatReply, ChatTimeoutError
 from leracs.planning.chat.scripted import ScriptedChatModel
 from leracs.planning.check import PlanCheckError
-from leracs.planning.conversation import ConversationError, MessageTooLongError, TurnKind
-from leracs.planning.decomposer import Decomposer, FeedbackLimitError, LLMPlanner, asks_user
+from leracs.planning.conversation import ConversationError, FeedbackLimitError, MessageTooLongError, TurnKind
+from leracs.planning.decomposer import Decomposer, LLMPlanner, asks_user
 from leracs.planning.plan import parse_task_plan
 from leracs.robot.markers import MarkerInfo
 from tests.planning.conftest import recorded, setting_environment

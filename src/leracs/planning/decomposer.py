@@ -18,18 +18,11 @@ from typing import TYPE_CHECKING
 
 from leracs.errors import LeracsError, UsageError
 from leracs.planning import prompts
-from leracs.planning.chat.base import ChatModel, ChatReply, ReplyFormat
+from leracs.planning.chat.base import ChatModel, ChatReply
 from leracs.planning.chat.registry import make_chat_model
 from leracs.planning.check import CheckResult, PlanCheckError, check_plan
-from leracs.planning.conversation import (
-    MAX_FEEDBACK_ROUNDS,
-    MAX_REPAIRS,
-    Conversation,
-    ConversationError,
-    FeedbackLimitError,
-    TurnKind,
-    ask_until_valid,
-)
+from leracs.planning.conversation import MAX_FEEDBACK_ROUNDS, MAX_REPAIRS, TurnKind
+from leracs.planning.dialogue import RepairingDialogue, RoundOutcome, repairs_text
 from leracs.planning.plan import TaskCohesion, TaskPlan, parse_task_plan, task_plan_json_schema
 from leracs.robot.primitives import REGISTRY
 from leracs.robot.registry import PrimitiveRegistry
@@ -42,8 +35,8 @@ if TYPE_CHECKING:
 _NO_QUESTION = frozenset({"", "none", "no", "n/a", "na", "null", "-", "no question"})
 
 
-@dataclass(frozen=True)
-class PlanOutcome:
+@dataclass(frozen=True, kw_only=True)
+class PlanOutcome(RoundOutcome):
     """What one decomposition (or feedback) round produced.
 
     ``plan`` and ``check`` belong to the model's last reply (None when it could not be
@@ -52,11 +45,6 @@ class PlanOutcome:
 
     plan: TaskPlan | None
     check: CheckResult | None
-    question: str
-    repairs: int
-    feedback_rounds: int
-    problems: tuple[str, ...] = ()
-    trimmed_turns: int = 0
 
     @property
     def ok(self) -> bool:
@@ -77,8 +65,11 @@ def asks_user(plan: TaskPlan) -> bool:
     return plan.question.strip().strip(".").lower() not in _NO_QUESTION
 
 
-class Decomposer:
+class Decomposer(RepairingDialogue[tuple[TaskPlan, CheckResult]]):
     """Turns instructions into checked plans with a chat model."""
+
+    subject, first = "plan", "give an instruction first"
+    per, start_again = "instruction", "give the instruction again, rephrased"
 
     def __init__(
         self,
@@ -89,21 +80,19 @@ class Decomposer:
         max_feedback_rounds: int = MAX_FEEDBACK_ROUNDS,
         structured: bool = True,
     ) -> None:
-        if max_repairs < 0 or max_feedback_rounds < 0:
-            raise UsageError("repairs and feedback rounds must be 0 or more")
-        self.registry = registry
-        self.max_repairs = max_repairs
-        self.max_feedback_rounds = max_feedback_rounds
-        self.reply_format = ReplyFormat.json_object("task_plan", task_plan_json_schema()) if structured else None
-        self.conversation = Conversation(
+        super().__init__(
             model,
             prompts.decomposer_setup(registry),
             system=prompts.decomposer_system(),
-            acknowledgement=prompts.acknowledgement(),
+            schema_name="task_plan",
+            schema=task_plan_json_schema(),
+            max_repairs=max_repairs,
+            max_feedback_rounds=max_feedback_rounds,
+            structured=structured,
         )
+        self.registry = registry
         self.environment: Environment | None = None
         self.markers: frozenset[str] | None = None
-        self.feedback_rounds = 0
 
     def decompose(
         self, instruction: str, environment: Environment, markers: Iterable[str] | None = None
@@ -118,29 +107,18 @@ class Decomposer:
 
     def feedback(self, text: str) -> PlanOutcome:
         """Revise the last plan with the user's feedback (same conversation)."""
-        if self.environment is None:
-            raise ConversationError("there is no plan to give feedback on; give an instruction first")
-        if not text.strip():
-            raise UsageError("the feedback is empty")
-        if self.feedback_rounds >= self.max_feedback_rounds:
-            raise FeedbackLimitError(
-                f"at most {self.max_feedback_rounds} feedback rounds per instruction; "
-                "give the instruction again, rephrased"
-            )
-        self.feedback_rounds += 1
+        self._count_feedback(text)
         return self._round(prompts.decomposer_feedback(text), TurnKind.FEEDBACK)
 
     # ---- one round ------------------------------------------------------------------
+    def _started(self) -> bool:
+        return self.environment is not None
+
+    def _repair_prompt(self, problem: str) -> str:
+        return prompts.decomposer_repair(problem)
+
     def _round(self, text: str, kind: TurnKind) -> PlanOutcome:
-        exchange = ask_until_valid(
-            self.conversation,
-            text,
-            kind,
-            self._evaluate,
-            prompts.decomposer_repair,
-            max_repairs=self.max_repairs,
-            reply_format=self.reply_format,
-        )
+        exchange = self._exchange(text, kind)
         plan, check = exchange.value if exchange.value is not None else (None, None)
         question = ""
         if plan is not None and asks_user(plan):
@@ -148,19 +126,10 @@ class Decomposer:
         elif not exchange.accepted:
             last = exchange.problems[-1] if exchange.problems else "no reply"
             question = (
-                f"No plan passed the check after {exchange.repairs} automatic "
-                f"repair{'s' if exchange.repairs != 1 else ''}: {_one_line(last)}. "
+                f"No plan passed the check after {repairs_text(exchange.repairs)}: {_one_line(last)}. "
                 "Please rephrase the instruction or give feedback."
             )
-        return PlanOutcome(
-            plan=plan,
-            check=check,
-            question=question,
-            repairs=exchange.repairs,
-            feedback_rounds=self.feedback_rounds,
-            problems=exchange.problems,
-            trimmed_turns=exchange.trimmed_turns,
-        )
+        return PlanOutcome(plan=plan, check=check, question=question, **self._report(exchange))
 
     def _evaluate(self, reply: ChatReply) -> tuple[tuple[TaskPlan, CheckResult] | None, str | None]:
         assert self.environment is not None

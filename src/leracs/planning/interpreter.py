@@ -17,33 +17,21 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from leracs.errors import LeracsError, UsageError
+from leracs.errors import LeracsError
 from leracs.planning import prompts
-from leracs.planning.chat.base import ChatImage, ChatModel, ChatReply, ReplyFormat
-from leracs.planning.conversation import (
-    MAX_FEEDBACK_ROUNDS,
-    MAX_REPAIRS,
-    Conversation,
-    ConversationError,
-    FeedbackLimitError,
-    TurnKind,
-    ask_until_valid,
-)
+from leracs.planning.chat.base import ChatImage, ChatModel, ChatReply
+from leracs.planning.conversation import MAX_FEEDBACK_ROUNDS, MAX_REPAIRS, TurnKind
+from leracs.planning.dialogue import RepairingDialogue, RoundOutcome, repairs_text
 from leracs.planning.plan import task_plan_json_schema
 from leracs.scene.environment import Environment
 
 
-@dataclass(frozen=True)
-class EnvironmentOutcome:
+@dataclass(frozen=True, kw_only=True)
+class EnvironmentOutcome(RoundOutcome):
     """What one interpretation (or feedback) round produced."""
 
     environment: Environment | None
     accepted: bool
-    question: str
-    repairs: int
-    feedback_rounds: int
-    problems: tuple[str, ...] = ()
-    trimmed_turns: int = 0
 
     @property
     def ok(self) -> bool:
@@ -88,8 +76,11 @@ def _order(marker_id: str) -> tuple[int, str]:
     return (int(marker_id), "") if marker_id.isdigit() else (1 << 30, marker_id)
 
 
-class Interpreter:
+class Interpreter(RepairingDialogue[Environment]):
     """Describes the table in an image as an Environment, with a vision-capable chat model."""
+
+    subject, first = "environment", "interpret an image first"
+    per, start_again = "environment", "take a new snapshot and start again"
 
     def __init__(
         self,
@@ -99,19 +90,17 @@ class Interpreter:
         max_feedback_rounds: int = MAX_FEEDBACK_ROUNDS,
         structured: bool = True,
     ) -> None:
-        if max_repairs < 0 or max_feedback_rounds < 0:
-            raise UsageError("repairs and feedback rounds must be 0 or more")
-        self.max_repairs = max_repairs
-        self.max_feedback_rounds = max_feedback_rounds
-        self.reply_format = ReplyFormat.json_object("environment", environment_json_schema()) if structured else None
-        self.conversation = Conversation(
+        super().__init__(
             model,
             prompts.interpreter_setup(),
             system=prompts.interpreter_system(),
-            acknowledgement=prompts.acknowledgement(),
+            schema_name="environment",
+            schema=environment_json_schema(),
+            max_repairs=max_repairs,
+            max_feedback_rounds=max_feedback_rounds,
+            structured=structured,
         )
         self.markers: frozenset[str] | None = None
-        self.feedback_rounds = 0
         self._asked = False
 
     def interpret(
@@ -127,44 +116,24 @@ class Interpreter:
 
     def feedback(self, text: str) -> EnvironmentOutcome:
         """Correct the last description with the user's feedback (same conversation)."""
-        if not self._asked:
-            raise ConversationError("there is no environment to give feedback on; interpret an image first")
-        if not text.strip():
-            raise UsageError("the feedback is empty")
-        if self.feedback_rounds >= self.max_feedback_rounds:
-            raise FeedbackLimitError(
-                f"at most {self.max_feedback_rounds} feedback rounds per environment; "
-                "take a new snapshot and start again"
-            )
-        self.feedback_rounds += 1
+        self._count_feedback(text)
         return self._round(prompts.interpreter_feedback(text), TurnKind.FEEDBACK, ())
 
+    def _started(self) -> bool:
+        return self._asked
+
+    def _repair_prompt(self, problem: str) -> str:
+        return prompts.interpreter_repair(problem)
+
     def _round(self, text: str, kind: TurnKind, images: tuple[ChatImage, ...]) -> EnvironmentOutcome:
-        exchange = ask_until_valid(
-            self.conversation,
-            text,
-            kind,
-            self._evaluate,
-            prompts.interpreter_repair,
-            max_repairs=self.max_repairs,
-            reply_format=self.reply_format,
-            images=images,
-        )
+        exchange = self._exchange(text, kind, images)
         question = ""
         if not exchange.accepted:
             last = exchange.problems[-1] if exchange.problems else "no reply"
-            question = (
-                f"The environment could not be read after {exchange.repairs} automatic "
-                f"repair{'s' if exchange.repairs != 1 else ''}: {last}. Please correct it."
-            )
+            repairs = repairs_text(exchange.repairs)
+            question = f"The environment could not be read after {repairs}: {last}. Please correct it."
         return EnvironmentOutcome(
-            environment=exchange.value,
-            accepted=exchange.accepted,
-            question=question,
-            repairs=exchange.repairs,
-            feedback_rounds=self.feedback_rounds,
-            problems=exchange.problems,
-            trimmed_turns=exchange.trimmed_turns,
+            environment=exchange.value, accepted=exchange.accepted, question=question, **self._report(exchange)
         )
 
     def _evaluate(self, reply: ChatReply) -> tuple[Environment | None, str | None]:
