@@ -12,7 +12,7 @@ from __future__ import annotations
 import re
 from enum import StrEnum
 from functools import total_ordering
-from typing import Any
+from typing import Any, Self
 
 from pydantic import BaseModel, ConfigDict, model_serializer, model_validator
 
@@ -34,35 +34,44 @@ _ENTITY = re.compile(
 )
 
 
-@total_ordering
-class Entity(BaseModel):
-    """A named thing on the table; ``marker_id`` is the ArUco id as a string, if any."""
+class Notation(BaseModel):
+    """A frozen model written as text in the thesis's notation: it is read from that text
+    (:meth:`parse`) wherever a model is expected, and serialised as ``str(self)``."""
 
     model_config = ConfigDict(frozen=True)
-
-    name: str
-    marker_id: str | None = None
 
     @model_validator(mode="before")
     @classmethod
     def _from_text(cls, value: Any) -> Any:
         if isinstance(value, str):
             parsed = cls.parse(value)
-            return {"name": parsed.name, "marker_id": parsed.marker_id}
+            return {name: getattr(parsed, name) for name in type(parsed).model_fields}
         return value
 
     @classmethod
-    def parse(cls, text: str) -> Entity:
+    def parse(cls, text: str) -> Self:
+        raise NotImplementedError
+
+    @model_serializer
+    def _to_text(self) -> str:
+        return str(self)
+
+
+@total_ordering
+class Entity(Notation):
+    """A named thing on the table; ``marker_id`` is the ArUco id as a string, if any."""
+
+    name: str
+    marker_id: str | None = None
+
+    @classmethod
+    def parse(cls, text: str) -> Self:
         """Read ``<red_cube(marker_id:"3")>`` and its variants."""
         match = _ENTITY.match(text)
         if not match:
             raise EntityNameError(f'not an entity name: {text!r}; expected <name> or <name(marker_id:"N")>')
         name = re.sub(r"[\s\-]+", "_", match.group("name").strip()).lower()
         return cls(name=name, marker_id=match.group("marker"))
-
-    @model_serializer
-    def _to_text(self) -> str:
-        return str(self)
 
     def __str__(self) -> str:
         if self.marker_id is None:
@@ -107,21 +116,11 @@ class StateKind(StrEnum):
 _STATE = re.compile(r"^\s*(?P<kind>[a-z_]+)\s*\(\s*(?P<arg>.*?)\s*\)\s*$", re.DOTALL)
 
 
-class State(BaseModel):
+class State(Notation):
     """One state from the STATE LIST, with its target entity where it takes one."""
-
-    model_config = ConfigDict(frozen=True)
 
     kind: StateKind
     target: Entity | None = None
-
-    @model_validator(mode="before")
-    @classmethod
-    def _from_text(cls, value: Any) -> Any:
-        if isinstance(value, str):
-            parsed = cls.parse(value)
-            return {"kind": parsed.kind, "target": parsed.target}
-        return value
 
     @model_validator(mode="after")
     def _target_matches_kind(self) -> State:
@@ -132,7 +131,7 @@ class State(BaseModel):
         return self
 
     @classmethod
-    def parse(cls, text: str) -> State:
+    def parse(cls, text: str) -> Self:
         """Read ``on_something(<table>)`` and friends."""
         match = _STATE.match(text)
         allowed = ", ".join(f"{k.value}()" for k in StateKind)
@@ -145,10 +144,6 @@ class State(BaseModel):
         arg = match.group("arg")
         target = Entity.parse(arg) if arg else None
         return cls(kind=kind, target=target)
-
-    @model_serializer
-    def _to_text(self) -> str:
-        return str(self)
 
     def __str__(self) -> str:
         return f"{self.kind.value}({self.target if self.target is not None else ''})"
