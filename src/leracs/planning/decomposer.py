@@ -14,15 +14,15 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, Unpack
 
 from leracs.errors import LeracsError, UsageError
 from leracs.planning import prompts
 from leracs.planning.chat.base import ChatModel, ChatReply
 from leracs.planning.chat.registry import make_chat_model
 from leracs.planning.check import CheckResult, PlanCheckError, check_plan
-from leracs.planning.conversation import MAX_FEEDBACK_ROUNDS, MAX_REPAIRS, TurnKind
-from leracs.planning.dialogue import RepairingDialogue, RoundOutcome, repairs_text
+from leracs.planning.conversation import MAX_REPAIRS, TurnKind
+from leracs.planning.dialogue import DialogueOptions, RepairingDialogue, RoundOutcome, repairs_text
 from leracs.planning.plan import TaskCohesion, TaskPlan, parse_task_plan, task_plan_json_schema
 from leracs.robot.primitives import REGISTRY
 from leracs.robot.registry import PrimitiveRegistry
@@ -72,27 +72,21 @@ class Decomposer(RepairingDialogue[tuple[TaskPlan, CheckResult]]):
     per, start_again = "instruction", "give the instruction again, rephrased"
 
     def __init__(
-        self,
-        model: ChatModel,
-        *,
-        registry: PrimitiveRegistry = REGISTRY,
-        max_repairs: int = MAX_REPAIRS,
-        max_feedback_rounds: int = MAX_FEEDBACK_ROUNDS,
-        structured: bool = True,
+        self, model: ChatModel, *, registry: PrimitiveRegistry = REGISTRY, **options: Unpack[DialogueOptions]
     ) -> None:
-        super().__init__(
-            model,
-            prompts.decomposer_setup(registry),
-            system=prompts.decomposer_system(),
-            schema_name="task_plan",
-            schema=task_plan_json_schema(),
-            max_repairs=max_repairs,
-            max_feedback_rounds=max_feedback_rounds,
-            structured=structured,
-        )
         self.registry = registry
+        super().__init__(model, **options)
         self.environment: Environment | None = None
         self.markers: frozenset[str] | None = None
+
+    def _setup(self) -> list[str]:
+        return prompts.decomposer_setup(self.registry)
+
+    def _system(self) -> str:
+        return prompts.decomposer_system()
+
+    def _schema(self) -> tuple[str, dict[str, Any]]:
+        return "task_plan", task_plan_json_schema()
 
     def decompose(
         self, instruction: str, environment: Environment, markers: Iterable[str] | None = None

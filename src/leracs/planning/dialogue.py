@@ -11,9 +11,8 @@ they ask, and how a reply is judged, is theirs; each round's outcome shares
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Generic, TypeVar
+from typing import Any, Generic, TypedDict, TypeVar, Unpack
 
 from leracs.errors import UsageError
 from leracs.planning import prompts
@@ -30,6 +29,15 @@ from leracs.planning.conversation import (
 )
 
 T = TypeVar("T")
+
+
+class DialogueOptions(TypedDict, total=False):
+    """The knobs of a dialogue: automatic repairs per reply (default 2), feedback rounds
+    per query (default 4), and whether to ask for the reply's JSON schema (default True)."""
+
+    max_repairs: int
+    max_feedback_rounds: int
+    structured: bool
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -53,8 +61,9 @@ def repairs_text(repairs: int) -> str:
 class RepairingDialogue(Generic[T]):
     """A conversation whose replies are judged (a value of type T, or a problem) and repaired.
 
-    Subclasses name what feedback is on (:attr:`subject`, :attr:`per`, :attr:`start_again`),
-    judge a reply in :meth:`_evaluate` and write the repair request in :meth:`_repair_prompt`.
+    Subclasses give the conversation's set-up, system prompt and reply schema, name what
+    feedback is on (:attr:`subject`, :attr:`per`, :attr:`start_again`), judge a reply in
+    :meth:`_evaluate` and write the repair request in :meth:`_repair_prompt`.
     """
 
     #: What the feedback corrects, and what to do first when there is nothing yet.
@@ -64,27 +73,32 @@ class RepairingDialogue(Generic[T]):
     per = "query"
     start_again = "start again"
 
-    def __init__(
-        self,
-        model: ChatModel,
-        setup: Sequence[str],
-        *,
-        system: str,
-        schema_name: str,
-        schema: dict[str, Any],
-        max_repairs: int = MAX_REPAIRS,
-        max_feedback_rounds: int = MAX_FEEDBACK_ROUNDS,
-        structured: bool = True,
-    ) -> None:
+    def __init__(self, model: ChatModel, **options: Unpack[DialogueOptions]) -> None:
+        max_repairs = options.get("max_repairs", MAX_REPAIRS)
+        max_feedback_rounds = options.get("max_feedback_rounds", MAX_FEEDBACK_ROUNDS)
         if max_repairs < 0 or max_feedback_rounds < 0:
             raise UsageError("repairs and feedback rounds must be 0 or more")
         self.max_repairs = max_repairs
         self.max_feedback_rounds = max_feedback_rounds
-        self.reply_format = ReplyFormat.json_object(schema_name, schema) if structured else None
-        self.conversation = Conversation(model, list(setup), system=system, acknowledgement=prompts.acknowledgement())
+        name, schema = self._schema()
+        self.reply_format = ReplyFormat.json_object(name, schema) if options.get("structured", True) else None
+        self.conversation = Conversation(
+            model, self._setup(), system=self._system(), acknowledgement=prompts.acknowledgement()
+        )
         self.feedback_rounds = 0
 
     # ---- what subclasses provide -----------------------------------------------------
+    def _setup(self) -> list[str]:
+        """The set-up turns of the conversation."""
+        raise NotImplementedError
+
+    def _system(self) -> str:
+        raise NotImplementedError
+
+    def _schema(self) -> tuple[str, dict[str, Any]]:
+        """The name and JSON schema of a reply (asked for when the model is structured)."""
+        raise NotImplementedError
+
     def _started(self) -> bool:
         """True once a query was asked (feedback needs one)."""
         raise NotImplementedError

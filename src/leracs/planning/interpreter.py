@@ -19,8 +19,8 @@ from typing import Any
 
 from leracs.errors import LeracsError
 from leracs.planning import prompts
-from leracs.planning.chat.base import ChatImage, ChatModel, ChatReply
-from leracs.planning.conversation import MAX_FEEDBACK_ROUNDS, MAX_REPAIRS, TurnKind
+from leracs.planning.chat.base import ChatImage, ChatReply
+from leracs.planning.conversation import TurnKind
 from leracs.planning.dialogue import RepairingDialogue, RoundOutcome, repairs_text
 from leracs.planning.plan import task_plan_json_schema
 from leracs.scene.environment import Environment
@@ -82,26 +82,18 @@ class Interpreter(RepairingDialogue[Environment]):
     subject, first = "environment", "interpret an image first"
     per, start_again = "environment", "take a new snapshot and start again"
 
-    def __init__(
-        self,
-        model: ChatModel,
-        *,
-        max_repairs: int = MAX_REPAIRS,
-        max_feedback_rounds: int = MAX_FEEDBACK_ROUNDS,
-        structured: bool = True,
-    ) -> None:
-        super().__init__(
-            model,
-            prompts.interpreter_setup(),
-            system=prompts.interpreter_system(),
-            schema_name="environment",
-            schema=environment_json_schema(),
-            max_repairs=max_repairs,
-            max_feedback_rounds=max_feedback_rounds,
-            structured=structured,
-        )
-        self.markers: frozenset[str] | None = None
-        self._asked = False
+    #: The marker ids perception detected in the image (None: not given).
+    markers: frozenset[str] | None = None
+    _asked = False
+
+    def _setup(self) -> list[str]:
+        return prompts.interpreter_setup()
+
+    def _system(self) -> str:
+        return prompts.interpreter_system()
+
+    def _schema(self) -> tuple[str, dict[str, Any]]:
+        return "environment", environment_json_schema()
 
     def interpret(
         self, image: ChatImage | Path, markers: Iterable[str] | None = None, note: str = ""

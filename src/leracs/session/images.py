@@ -34,26 +34,28 @@ class ImagesMixin:
         raise NotImplementedError
 
     def _write_images(self, number: int, observation: Observation) -> dict[str, str]:
+        return {
+            kind: self._write_image(number, kind, image, observation.camera)
+            for kind, image in observation.images.items()
+        }
+
+    def _write_image(self, number: int, kind: str, image: np.ndarray, camera: str) -> str:
+        """Save *image* as ``images/NUMBER_KIND.png`` and store its reference; its path in the session folder."""
         folder = self.folder / "images"
         folder.mkdir(parents=True, exist_ok=True)
-        out: dict[str, str] = {}
-        for kind, image in observation.images.items():
-            path = folder / f"{number}_{kind}.png"
-            save_png(path, image)
-            relative = str(path.relative_to(self.folder))
-            self.store.add_image(
-                self.id,
-                ImageRef(
-                    snapshot=number,
-                    kind=kind,
-                    path=relative,
-                    camera=observation.camera,
-                    width=int(image.shape[1]),
-                    height=int(image.shape[0]),
-                ),
-            )
-            out[kind] = relative
-        return out
+        path = folder / f"{number}_{kind}.png"
+        save_png(path, image)
+        relative = str(path.relative_to(self.folder))
+        reference = ImageRef(
+            snapshot=number,
+            kind=kind,
+            path=relative,
+            camera=camera,
+            width=int(image.shape[1]),
+            height=int(image.shape[0]),
+        )
+        self.store.add_image(self.id, reference)
+        return relative
 
     def detect(self) -> list[Turn]:
         """Run detection: draw a box, label and mask per object of the current environment."""
@@ -70,22 +72,7 @@ class ImagesMixin:
 
             overlay, camera = host.call(work)
             number = max(self.snapshots - 1, 0)
-            folder = self.folder / "images"
-            folder.mkdir(parents=True, exist_ok=True)
-            path = folder / f"{number}_overlay.png"
-            save_png(path, overlay)
-            relative = str(path.relative_to(self.folder))
-            self.store.add_image(
-                self.id,
-                ImageRef(
-                    snapshot=number,
-                    kind="overlay",
-                    path=relative,
-                    camera=camera,
-                    width=int(overlay.shape[1]),
-                    height=int(overlay.shape[0]),
-                ),
-            )
+            relative = self._write_image(number, "overlay", overlay, camera)
             return [
                 self._say(
                     Role.ROBOT,

@@ -10,7 +10,6 @@ Persona", "child", ...). A set of personas is saved as one JSON file
 
 from __future__ import annotations
 
-import json
 import re
 from enum import StrEnum
 from pathlib import Path
@@ -18,7 +17,7 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
-from leracs.errors import LeracsError
+from leracs.errors import LeracsError, read_json_file
 from leracs.experiments.personas.bfi10 import Bfi10Result
 
 
@@ -179,12 +178,7 @@ def save_personas(path: Path, personas: PersonaSet | list[Persona]) -> Path:
 
 def load_personas(path: Path) -> PersonaSet:
     """Read a persona file written by :func:`save_personas` (or a bare JSON list of personas)."""
-    try:
-        raw = json.loads(Path(path).read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise PersonaError(f"cannot read the persona file {path}: {exc.strerror}") from None
-    except json.JSONDecodeError as exc:
-        raise PersonaError(f"persona file {path} is not JSON: {exc.msg} at line {exc.lineno}") from None
+    raw = read_json_file(path, "persona file", PersonaError)
     if isinstance(raw, list):
         raw = {"personas": raw}
     try:

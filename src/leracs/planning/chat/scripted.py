@@ -8,12 +8,12 @@ would have been sent, and it can raise a prepared :class:`ChatError` in place of
 
 from __future__ import annotations
 
-import json
 from collections import deque
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
+from leracs.errors import read_json_file
 from leracs.planning.chat.base import ChatError, ChatMessage, ChatReply, FormatUsed, ReplyFormat
 
 
@@ -49,12 +49,7 @@ class ScriptedChatModel:
     @classmethod
     def from_file(cls, path: Path, **options: int) -> ScriptedChatModel:
         """Read a script: a JSON list of reply texts or {"text", "finish_reason"} objects."""
-        try:
-            items = json.loads(Path(path).read_text(encoding="utf-8"))
-        except OSError as exc:
-            raise ChatError(f"cannot read the chat script {path}: {exc.strerror}") from None
-        except json.JSONDecodeError as exc:
-            raise ChatError(f"chat script {path} is not JSON: {exc.msg} at line {exc.lineno}") from None
+        items = read_json_file(path, "chat script", ChatError)
         if not isinstance(items, list):
             raise ChatError(f"chat script {path} must be a JSON list of replies")
         replies: list[ScriptItem] = []
