@@ -9,7 +9,6 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from leracs.scene.layout import ObjectSpec
@@ -21,6 +20,7 @@ from leracs.session.rig import SimRigConfig
 from leracs.session.service import ServiceConfig, SessionService
 from leracs.session.sim_rig import SimRig
 from leracs.sim import World
+from leracs.sim.disturb import DelayedSlip, free_spot
 
 INSTRUCTION = "put the red cube in the blue case"
 CUBE, CASE = "3", "1"
@@ -68,22 +68,11 @@ def _inside(service: SessionService, block: str, case: str) -> bool:
     return str(environment.state_of(block_entity)) == f"inside_something({case_entity})"
 
 
-def _free_spot(world: World, spec: ObjectSpec, distance_m: float) -> np.ndarray:
-    """A point *distance_m* from *spec* on the table, at least 12 cm from every other object."""
-    here = world.object_position_m(spec)
-    others = [world.object_position_m(o)[:2] for o in world.layout.objects if o.marker_id != spec.marker_id]
-    for angle in np.linspace(0.0, 2 * np.pi, 16, endpoint=False):
-        spot = here[:2] + distance_m * np.array([np.cos(angle), np.sin(angle)])
-        if 0.35 <= spot[0] <= 0.62 and abs(spot[1]) <= 0.30 and all(np.linalg.norm(spot - o) > 0.12 for o in others):
-            return np.array([spot[0], spot[1], here[2]])
-    raise AssertionError("no free spot on the table")
-
-
 def test_an_object_moved_10_cm_after_approval(service: SessionService) -> None:
     session = _approved(service)
     world = _world(service)
     cube = _spec(world, CUBE)
-    world.set_object_pose(cube, _free_spot(world, cube, 0.10))  # a person moves the cube
+    world.set_object_pose(cube, free_spot(world, cube, 0.10, directions=16))  # a person moves the cube
     outcome = session.execute()
     assert outcome.goal_reached, outcome.summary()
     assert outcome.recoveries == 1
@@ -97,22 +86,11 @@ def _slip_during_transport(service: SessionService) -> Callable[[StepEventModel]
     """Once, on the way to the case, the cube leaves the fingers and lands 10 cm from where it stood."""
     world = _world(service)
     cube = _spec(world, CUBE)
-    landing = _free_spot(world, cube, 0.10)
-    step = world.step
-    ticks = {"left": -1}
-
-    def stepping(n: int = 1) -> None:
-        step(n)
-        if ticks["left"] > 0:
-            ticks["left"] -= 1
-            if ticks["left"] == 0:
-                world.set_object_pose(cube, landing, [1.0, 0.0, 0.0, 0.0])
-
-    world.step = stepping  # type: ignore[method-assign]
+    slip = DelayedSlip(world, cube, free_spot(world, cube, 0.10, directions=16))
 
     def arm(event: StepEventModel) -> None:
-        if event.call == f'move_to_marker("{CASE}")' and event.status == "running" and ticks["left"] == -1:
-            ticks["left"] = 60  # control ticks into the transport
+        if event.call == f'move_to_marker("{CASE}")' and event.status == "running":
+            slip.start(60)  # control ticks into the transport
 
     return arm
 
