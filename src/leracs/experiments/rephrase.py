@@ -106,27 +106,28 @@ def _other(selector: sc.Selector, first: sc.Selector, namer: _Namer) -> str:
     return namer.selector(selector, "any")
 
 
+#: What the simulated user says for each kind of goal literal: ``{slot}`` names the
+#: objects of that slot (see :meth:`~leracs.planning.offline.goals.Inside.slots`) and
+#: ``{directions}`` a push's directions; any other literal (a push toward) is the last.
+_COMMANDS: dict[type, str] = {
+    gl.HandOver: "give me {object}",
+    gl.Hold: "pick up {object} and hold it",
+    gl.Inside: "put {object} into {container}",
+    gl.OnTop: "put {object} on top of {support}",
+    gl.AtPositionOf: "push {object} to the position of {target}",
+    gl.Push: "push {object} {directions}",
+    gl.DrawerOpen: "open {holder}",
+    gl.OnTable: "leave {object} on the table",
+    gl.Beside: "push {object} next to {target}",
+}
+_TOWARD = "push {object} halfway to {target}"
+
+
 def _literal_command(literal: gl.GoalLiteral, namer: _Namer) -> str:
-    if isinstance(literal, gl.HandOver):
-        return f"give me {namer.ids_of(literal.object)}"
-    if isinstance(literal, gl.Hold):
-        return f"pick up {namer.ids_of(literal.object)} and hold it"
-    if isinstance(literal, gl.Inside):
-        return f"put {namer.ids_of(literal.object)} into {namer.ids_of(literal.container)}"
-    if isinstance(literal, gl.OnTop):
-        return f"put {namer.ids_of(literal.object)} on top of {namer.ids_of(literal.support)}"
-    if isinstance(literal, gl.AtPositionOf):
-        return f"push {namer.ids_of(literal.object)} to the position of {namer.ids_of(literal.target)}"
+    words = {slot: namer.ids_of(ids) for slot, ids in literal.slots().items()}
     if isinstance(literal, gl.Push):
-        steps = " and ".join(literal.directions)
-        return f"push {namer.ids_of(literal.object)} {steps}"
-    if isinstance(literal, gl.DrawerOpen):
-        return f"open {namer.ids_of(literal.holder)}"
-    if isinstance(literal, gl.OnTable):
-        return f"leave {namer.ids_of(literal.object)} on the table"
-    if isinstance(literal, gl.Beside):
-        return f"push {namer.ids_of(literal.object)} next to {namer.ids_of(literal.target)}"
-    return f"push {namer.ids_of(literal.object)} halfway to {namer.ids_of(literal.target)}"
+        words["directions"] = " and ".join(literal.directions)
+    return _COMMANDS.get(type(literal), _TOWARD).format(**words)
 
 
 # ---- styles ---------------------------------------------------------------------------------

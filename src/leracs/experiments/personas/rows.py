@@ -97,45 +97,58 @@ def ratings_text(ratings: AcceptanceRatings | None) -> str:
     return "" if ratings is None else " ".join(f"{ratings.ratings[n]:+d}" for n in sorted(ratings.ratings))
 
 
+#: Columns taken by name from the trial record, and from the scenario brief it was given.
+_FROM_RECORD = (
+    *("persona_id", "persona_name", "category", "persona_kind"),
+    *("tries", "verdict", "session_id", "duration_s"),
+)
+_FROM_BRIEF = ("setting", "scenario", "seed")
+#: The error columns and the ErrorCounts field each counts.
+_ERROR_COLUMNS = {
+    "errors_plan_misses_goal": "plan_misses_goal",
+    "errors_feedback_breaks": "feedback_breaks",
+    "errors_instruction_contradicts": "instruction_contradicts",
+    "errors_env_approved_wrong": "environment_approved_wrong",
+}
+
+
+def _flag(value: bool | None) -> int | None:
+    return None if value is None else int(value)
+
+
+def _acceptance(record: TrialRecord) -> dict[str, float | str | None]:
+    """The acceptance columns: usefulness, satisfaction and ratings, before and after."""
+    out: dict[str, float | str | None] = {}
+    for when, ratings in (("before", record.before), ("after", record.after)):
+        out[f"usefulness_{when}"] = None if ratings is None else ratings.usefulness
+        out[f"satisfaction_{when}"] = None if ratings is None else ratings.satisfaction
+        out[f"ratings_{when}"] = ratings_text(ratings)
+    return out
+
+
 def row_from_record(record: TrialRecord, *, planner: str, interpreter: str) -> PersonaRow:
     """The row of one finished trial."""
     brief = record.brief
-    errors = record.errors
-    return PersonaRow(
-        persona_id=record.persona_id,
-        persona_name=record.persona_name,
-        category=record.category,
-        persona_kind=record.persona_kind,
-        setting=brief.setting,
-        scenario=brief.scenario,
-        task_type=brief.task_type or "",
-        seed=brief.seed,
-        planner=planner,
-        interpreter=interpreter,
-        instruction=record.instructions[0] if record.instructions else "",
-        instructions=len(record.instructions),
-        env_conversion=int(record.environment_ok),
-        task_conversion=int(record.task_ok),
-        plan_approved=int(record.plan_approved),
-        env_rounds=record.environment_rounds,
-        task_rounds=record.task_rounds,
-        tries=record.tries,
-        errors=errors.total,
-        errors_plan_misses_goal=errors.plan_misses_goal,
-        errors_feedback_breaks=errors.feedback_breaks,
-        errors_instruction_contradicts=errors.instruction_contradicts,
-        errors_env_approved_wrong=errors.environment_approved_wrong,
-        usefulness_before=None if record.before is None else record.before.usefulness,
-        usefulness_after=None if record.after is None else record.after.usefulness,
-        satisfaction_before=None if record.before is None else record.before.satisfaction,
-        satisfaction_after=None if record.after is None else record.after.satisfaction,
-        ratings_before=ratings_text(record.before),
-        ratings_after=ratings_text(record.after),
-        verdict=record.verdict,
-        executed=None if record.executed is None else int(record.executed),
-        executed_goal=None if record.executed_goal is None else int(record.executed_goal),
-        session_id=record.session_id,
-        duration_s=record.duration_s,
+    return PersonaRow.model_validate(
+        {name: getattr(record, name) for name in _FROM_RECORD}
+        | {name: getattr(brief, name) for name in _FROM_BRIEF}
+        | {column: getattr(record.errors, name) for column, name in _ERROR_COLUMNS.items()}
+        | _acceptance(record)
+        | {
+            "task_type": brief.task_type or "",
+            "planner": planner,
+            "interpreter": interpreter,
+            "instruction": record.instructions[0] if record.instructions else "",
+            "instructions": len(record.instructions),
+            "env_conversion": int(record.environment_ok),
+            "task_conversion": int(record.task_ok),
+            "plan_approved": int(record.plan_approved),
+            "env_rounds": record.environment_rounds,
+            "task_rounds": record.task_rounds,
+            "errors": record.errors.total,
+            "executed": _flag(record.executed),
+            "executed_goal": _flag(record.executed_goal),
+        }
     )
 
 
