@@ -11,12 +11,11 @@ import mujoco
 
 from leracs.scene.layout import ObjectKind, ObjectSpec
 from leracs.sim.errors import SimError
-from leracs.sim.objects.block import build_block
+from leracs.sim.objects.block import build_block, build_static_box
 from leracs.sim.objects.board import build_marker_board
 from leracs.sim.objects.case import build_case
 from leracs.sim.objects.common import BuiltObject, Interior, body_name, segment_name
 from leracs.sim.objects.drawer import DRAWER_OPEN_M, DRAWER_TRAVEL_M, build_fuse_holder
-from leracs.sim.objects.static import build_static_box
 
 Builder = Callable[[mujoco.MjSpec, ObjectSpec], BuiltObject]
 
