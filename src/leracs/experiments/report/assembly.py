@@ -3,13 +3,14 @@ per condition; :func:`write_report` writes ``report.md`` and ``report.html``."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from leracs.experiments.report.conditions import conditions_section
 from leracs.experiments.report.document import (
     Document,
+    Table,
     _slug,
     task_letter,
 )
@@ -48,6 +49,23 @@ if TYPE_CHECKING:
 
 
 # --- the report ----------------------------------------------------------------------
+_CI = "Mean ± half width of the 95% CI"
+
+
+def _metrics(
+    document: Document,
+    title: str,
+    table: Table,
+    figure_dir: Path | None,
+    figures: Sequence[tuple[str, Callable[[Path], Path | None], str]],
+) -> None:
+    """A table of metrics under *title*, then (when figures are drawn) each figure: its
+    file name in *figure_dir*, how to draw it at a path, and its caption."""
+    document.heading(3, title)
+    document.table(table)
+    if figure_dir is not None:
+        for name, draw, caption in figures:
+            document.figure(draw(figure_dir / name), caption)
 
 
 def _section(
@@ -67,79 +85,70 @@ def _section(
         facts += f" Planners: {', '.join(levels(frame, 'planner'))}."
     document.paragraph(facts)
 
-    document.heading(3, "Metrics by setting")
-    document.table(_summary_table(analysis.by_setting, "Mean ± half width of the 95% CI"))
-    if figure_dir is not None:
-        document.figure(
-            _figure_by_setting(frame, figure_dir / f"{stem}-setting.png", dpi),
-            "Mean per setting; error bars: 95% CI (thesis Fig. 12).",
-        )
+    def draw(make: Callable[..., Path | None], *args: object) -> Callable[[Path], Path | None]:
+        return lambda path: make(frame, *args, path, dpi)
 
-    document.heading(3, "Metrics by setting and task type")
-    document.table(_summary_table(analysis.by_task_type, "Mean ± half width of the 95% CI"))
-    if figure_dir is not None:
-        document.figure(
-            _figure_by_task_type(frame, figure_dir / f"{stem}-task-type.png", dpi),
-            "Mean per task type and setting; error bars: 95% CI.",
-        )
-        document.figure(
-            _figure_by_specificity(frame, figure_dir / f"{stem}-specificity.png", dpi),
-            "Tries, TSG and TSE per task type for general and scene-specific instructions; "
-            "dots: trials; dotted lines: mean over all task types (thesis Fig. 15).",
-        )
-
-    document.heading(3, "Metrics by scenario")
+    _metrics(
+        document,
+        "Metrics by setting",
+        _summary_table(analysis.by_setting, _CI),
+        figure_dir,
+        [(f"{stem}-setting.png", draw(_figure_by_setting), "Mean per setting; error bars: 95% CI (thesis Fig. 12).")],
+    )
+    _metrics(
+        document,
+        "Metrics by setting and task type",
+        _summary_table(analysis.by_task_type, _CI),
+        figure_dir,
+        [
+            (
+                f"{stem}-task-type.png",
+                draw(_figure_by_task_type),
+                "Mean per task type and setting; error bars: 95% CI.",
+            ),
+            (
+                f"{stem}-specificity.png",
+                draw(_figure_by_specificity),
+                "Tries, TSG and TSE per task type for general and scene-specific instructions; "
+                "dots: trials; dotted lines: mean over all task types (thesis Fig. 15).",
+            ),
+        ],
+    )
     task_of = (
         frame.assign(_s=frame["setting"].astype(str), _c=frame["scenario"].astype(str))
         .groupby(["_s", "_c"])["task_type"]
         .agg(lambda values: ",".join(task_letter(str(v)) for v in sorted(set(values))))
     )
     task_types = [task_of.loc[row.group] for row in analysis.by_scenario.rows]
-    document.table(
-        _summary_table(analysis.by_scenario, "Mean ± half width of the 95% CI", task_types)
+    scenario_means = "Mean per scenario with the trials as dots, 95% CI"
+    _metrics(
+        document,
+        "Metrics by scenario",
+        _summary_table(analysis.by_scenario, _CI, task_types),
+        figure_dir,
+        [
+            (
+                f"{stem}-scenario-control.png",
+                draw(_figure_by_scenario, CONTROL_METRICS, "TSE, EI and TSG by scenario"),
+                f"{scenario_means}, dotted lines: mean over all scenarios (thesis Fig. 13a).",
+            ),
+            (
+                f"{stem}-heatmap-control.png",
+                draw(_figure_heatmap, CONTROL_METRICS, "TSE, EI and TSG by scenario and setting"),
+                "Mean per scenario and setting (thesis Fig. 13b).",
+            ),
+            (
+                f"{stem}-scenario-vision.png",
+                draw(_figure_by_scenario, VISION_METRICS, "Precision, recall and F1 by scenario"),
+                f"{scenario_means} (thesis Fig. 14a).",
+            ),
+            (
+                f"{stem}-heatmap-vision.png",
+                draw(_figure_heatmap, VISION_METRICS, "Precision, recall and F1 by scenario and setting"),
+                "Mean per scenario and setting (thesis Fig. 14b).",
+            ),
+        ],
     )
-    if figure_dir is not None:
-        document.figure(
-            _figure_by_scenario(
-                frame,
-                CONTROL_METRICS,
-                "TSE, EI and TSG by scenario",
-                figure_dir / f"{stem}-scenario-control.png",
-                dpi,
-            ),
-            "Mean per scenario with the trials as dots, 95% CI, dotted lines: mean over "
-            "all scenarios (thesis Fig. 13a).",
-        )
-        document.figure(
-            _figure_heatmap(
-                frame,
-                CONTROL_METRICS,
-                "TSE, EI and TSG by scenario and setting",
-                figure_dir / f"{stem}-heatmap-control.png",
-                dpi,
-            ),
-            "Mean per scenario and setting (thesis Fig. 13b).",
-        )
-        document.figure(
-            _figure_by_scenario(
-                frame,
-                VISION_METRICS,
-                "Precision, recall and F1 by scenario",
-                figure_dir / f"{stem}-scenario-vision.png",
-                dpi,
-            ),
-            "Mean per scenario with the trials as dots, 95% CI (thesis Fig. 14a).",
-        )
-        document.figure(
-            _figure_heatmap(
-                frame,
-                VISION_METRICS,
-                "Precision, recall and F1 by scenario and setting",
-                figure_dir / f"{stem}-heatmap-vision.png",
-                dpi,
-            ),
-            "Mean per scenario and setting (thesis Fig. 14b).",
-        )
 
     document.heading(3, "ANOVA")
     if analysis.anovas:
