@@ -38,9 +38,9 @@ HAND_HALF_SPAN_M = 0.11
 
 def down_quat(yaw_rad: float) -> np.ndarray:
     """Gripper pointing down, turned by *yaw_rad* about world z (w, x, y, z)."""
-    half = 0.5 * yaw_rad
-    qz = np.array([math.cos(half), 0.0, 0.0, math.sin(half)])
-    return _quat_mul(qz, Q_DOWN)
+    from mink.lie import SO3  # imported when first needed: mink takes seconds to import
+
+    return np.asarray((SO3.from_z_radians(yaw_rad) @ SO3(wxyz=Q_DOWN)).wxyz)
 
 
 def square_yaw(yaw_rad: float) -> float:
@@ -64,19 +64,6 @@ def grasp_yaw(info: MarkerInfo, markers: MarkerMap) -> float:
 
     other = base - math.pi / 2 if base > 0 else base + math.pi / 2
     return max((base, other), key=clearance)
-
-
-def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    w1, x1, y1, z1 = a
-    w2, x2, y2, z2 = b
-    return np.array(
-        [
-            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
-            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
-            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
-        ]
-    )
 
 
 @dataclass

@@ -254,14 +254,9 @@ class FrankyRobot:
 
 
 def _quat_to_matrix(q: np.ndarray) -> np.ndarray:
-    w, x, y, z = (float(v) for v in q / np.linalg.norm(q))
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
+    from mink.lie import SO3  # imported when first needed: mink takes seconds to import
+
+    return np.asarray(SO3(wxyz=np.asarray(q, float) / np.linalg.norm(q)).as_matrix())
 
 
 def _tilt_deg(q: np.ndarray) -> float:

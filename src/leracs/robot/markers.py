@@ -121,5 +121,6 @@ class StaticMarkers:
 
 
 def _yaw_of(quat_wxyz: np.ndarray) -> float:
-    w, x, y, z = (float(v) for v in quat_wxyz)
-    return float(np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)))
+    from mink.lie import SO3  # imported when first needed: mink takes seconds to import
+
+    return float(SO3(wxyz=np.asarray(quat_wxyz, float)).compute_yaw_radians())

@@ -120,35 +120,29 @@ def _section(
         .agg(lambda values: ",".join(task_letter(str(v)) for v in sorted(set(values))))
     )
     task_types = [task_of.loc[row.group] for row in analysis.by_scenario.rows]
-    scenario_means = "Mean per scenario with the trials as dots, 95% CI"
-    _metrics(
-        document,
-        "Metrics by scenario",
-        _summary_table(analysis.by_scenario, _CI, task_types),
-        figure_dir,
-        [
-            (
-                f"{stem}-scenario-control.png",
-                draw(_figure_by_scenario, CONTROL_METRICS, "TSE, EI and TSG by scenario"),
-                f"{scenario_means}, dotted lines: mean over all scenarios (thesis Fig. 13a).",
-            ),
-            (
-                f"{stem}-heatmap-control.png",
-                draw(_figure_heatmap, CONTROL_METRICS, "TSE, EI and TSG by scenario and setting"),
-                "Mean per scenario and setting (thesis Fig. 13b).",
-            ),
-            (
-                f"{stem}-scenario-vision.png",
-                draw(_figure_by_scenario, VISION_METRICS, "Precision, recall and F1 by scenario"),
-                f"{scenario_means} (thesis Fig. 14a).",
-            ),
-            (
-                f"{stem}-heatmap-vision.png",
-                draw(_figure_heatmap, VISION_METRICS, "Precision, recall and F1 by scenario and setting"),
-                "Mean per scenario and setting (thesis Fig. 14b).",
-            ),
-        ],
+    # The metric groups drawn per scenario: name, columns, file key, note of the scenario figure, thesis figure.
+    groups = (
+        ("TSE, EI and TSG", CONTROL_METRICS, "control", ", dotted lines: mean over all scenarios", 13),
+        ("Precision, recall and F1", VISION_METRICS, "vision", "", 14),
     )
+    figures: list[tuple[str, Callable[[Path], Path | None], str]] = []
+    for words, columns, key, note, number in groups:
+        figures.append(
+            (
+                f"{stem}-scenario-{key}.png",
+                draw(_figure_by_scenario, columns, f"{words} by scenario"),
+                f"Mean per scenario with the trials as dots, 95% CI{note} (thesis Fig. {number}a).",
+            )
+        )
+        figures.append(
+            (
+                f"{stem}-heatmap-{key}.png",
+                draw(_figure_heatmap, columns, f"{words} by scenario and setting"),
+                f"Mean per scenario and setting (thesis Fig. {number}b).",
+            )
+        )
+    by_scenario = _summary_table(analysis.by_scenario, _CI, task_types)
+    _metrics(document, "Metrics by scenario", by_scenario, figure_dir, figures)
 
     document.heading(3, "ANOVA")
     if analysis.anovas:
