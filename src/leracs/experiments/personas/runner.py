@@ -86,7 +86,7 @@ class PersonaRunConfig:
     report: bool = True
 
     def validate(self) -> PersonaRunConfig:
-        from leracs.planning.registry import planner_names
+        from leracs.planning.registry import PLANNERS
         from leracs.session.interpret import INTERPRETERS
         from leracs.session.rig import RIGS
 
@@ -96,14 +96,9 @@ class PersonaRunConfig:
             raise UsageError("--settings needs at least one setting, e.g. simple,complex")
         for setting in self.settings:
             scenarios(setting)  # raises UsageError naming the settings that have scenarios
-        if self.planner not in planner_names():
-            raise UsageError(f"unknown planner {self.planner!r}; choose one of: {', '.join(planner_names())}")
-        if self.interpreter not in INTERPRETERS.names():
-            raise UsageError(
-                f"unknown interpreter {self.interpreter!r}; choose one of: {', '.join(INTERPRETERS.names())}"
-            )
-        if self.robot not in RIGS.names():
-            raise UsageError(f"unknown robot {self.robot!r}; choose one of: {', '.join(RIGS.names())}")
+        PLANNERS.check(self.planner)  # each an UnknownNameError (a UsageError) naming the allowed
+        INTERPRETERS.check(self.interpreter)
+        RIGS.check(self.robot)
         parse_persona_model(self.persona_model)
         if self.bfi_repeats < 1 or self.candidate_sets < 1:
             raise UsageError("--bfi-repeats and --candidate-sets must be 1 or more")
