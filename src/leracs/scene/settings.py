@@ -13,6 +13,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from leracs.errors import UsageError
+from leracs.registry import UnknownNameError
 from leracs.scene.layout import DEFAULT_SIZE_M, Layout, ObjectKind, ObjectSpec
 
 #: (name, kind, colour, marker id) of the objects of each tabletop setting.
@@ -193,7 +194,7 @@ def setting_names() -> list[str]:
 def make_layout(setting: str, seed: int = 0) -> Layout:
     """The layout of *setting* for *seed*; a bad name or seed is a :class:`UsageError`."""
     if setting not in SETTINGS:
-        raise UsageError(f"unknown setting {setting!r}; choose one of: {', '.join(SETTINGS)}")
+        raise UnknownNameError("setting", setting, list(SETTINGS))
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise UsageError(f"seed must be a non-negative integer, got {seed!r}")
     return SETTINGS[setting].build(seed)

@@ -20,7 +20,7 @@ from typing import Any, Protocol, runtime_checkable
 import cv2
 import numpy as np
 
-from leracs.errors import UsageError
+from leracs.registry import UnknownNameError
 
 log = logging.getLogger(__name__)
 
@@ -123,7 +123,7 @@ class LiveView:
         name = camera or default_live_camera(self.rig)
         cameras = tuple(self.rig.cameras)
         if name not in cameras:
-            raise UsageError(f"unknown camera {name!r}; choose one of: {', '.join(cameras)}")
+            raise UnknownNameError("camera", name, list(cameras))
         return name
 
     def _render(self, camera: str) -> np.ndarray:

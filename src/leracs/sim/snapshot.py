@@ -16,8 +16,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from PIL import Image
 
-from leracs.errors import UsageError
 from leracs.logs import timed
+from leracs.registry import UnknownNameError
 from leracs.sim.cameras import CAMERAS
 
 if TYPE_CHECKING:
@@ -55,7 +55,7 @@ def write_snapshot(
     Returns the written paths by role: rgb, depth, depth_preview, segmentation,
     segmentation_preview, environment, camera."""
     if camera not in CAMERAS:
-        raise UsageError(f"unknown camera {camera!r}; choose one of: {', '.join(CAMERAS)}")
+        raise UnknownNameError("camera", camera, list(CAMERAS))
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     with timed(log, f"snapshot {camera} {width}x{height}: rendered rgb, depth, segmentation"):

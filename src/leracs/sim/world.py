@@ -19,6 +19,7 @@ import numpy.typing as npt
 
 from leracs.errors import UsageError
 from leracs.logs import timed
+from leracs.registry import UnknownNameError
 from leracs.scene.environment import Environment
 from leracs.scene.layout import Layout, ObjectKind, ObjectSpec
 from leracs.sim.appearance import AppearanceConfig
@@ -214,7 +215,7 @@ class World:
     # ---- cameras -------------------------------------------------------------------
     def _camera_id(self, camera: str) -> int:
         if camera not in CAMERA_SPECS:
-            raise UsageError(f"unknown camera {camera!r}; choose one of: {', '.join(CAMERAS)}")
+            raise UnknownNameError("camera", camera, list(CAMERAS))
         return int(self.model.camera(camera).id)
 
     def _refresh_poses(self) -> None:
@@ -233,7 +234,7 @@ class World:
         segmentation (H, W) int32 (ids of :meth:`segmentation_names`, -1 background)."""
         camera_id = self._camera_id(camera)
         if kind not in IMAGE_KINDS:
-            raise UsageError(f"unknown image kind {kind!r}; choose one of: {', '.join(IMAGE_KINDS)}")
+            raise UnknownNameError("image kind", kind, list(IMAGE_KINDS))
         max_w, max_h = MAX_IMAGE_SIZE
         for label, value, top in (("width", width, max_w), ("height", height, max_h)):
             if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= top:

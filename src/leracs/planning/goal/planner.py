@@ -36,6 +36,7 @@ from leracs.planning.goal import prompting
 from leracs.planning.goal.prompting import GoalExample
 from leracs.planning.offline import Goal, GoalError, SymbolicPlanner, goal_problems, parse_goal
 from leracs.planning.plan import TaskPlan
+from leracs.registry import UnknownNameError
 from leracs.robot.markers import MarkerMap
 from leracs.scene import jsonish
 from leracs.scene.environment import Environment
@@ -102,7 +103,7 @@ class GoalPlanner:
         if max_repairs < 0 or example_count < 0:
             raise UsageError("repairs and the example count must be 0 or more")
         if order not in ORDERS:
-            raise UsageError(f"unknown goal order {order!r}; choose one of: {', '.join(ORDERS)}")
+            raise UnknownNameError("goal order", order, list(ORDERS))
         self.model = model
         self.name = f"goal:{model.name}"
         self.symbolic = symbolic or SymbolicPlanner()

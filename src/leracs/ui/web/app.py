@@ -34,6 +34,7 @@ from fastapi.staticfiles import StaticFiles
 from pydantic import BaseModel, ConfigDict, Field
 
 from leracs.errors import LeracsError, UsageError
+from leracs.registry import UnknownNameError
 from leracs.session.chat import MAX_TEXT_CHARS
 from leracs.session.events import Message as SessionMessage
 from leracs.session.events import SessionDetail, SessionSummary, Turn
@@ -238,9 +239,7 @@ def create_app(service: SessionService, *, token: str | None = None, max_body_by
         """Start a session; with ``snapshot: true`` also take its first snapshot."""
         request = body or NewSession()
         if request.planner is not None and request.planner not in service.options()["planners"]:
-            raise UsageError(
-                f"unknown planner {request.planner!r}; choose one of: {', '.join(service.options()['planners'])}"
-            )
+            raise UnknownNameError("planner", request.planner, list(service.options()["planners"]))
         session = service.create_session(planner=request.planner, title=request.title)
         turns = service.store.turns(session.id)
         if request.snapshot:
