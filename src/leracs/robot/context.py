@@ -38,9 +38,9 @@ HAND_HALF_SPAN_M = 0.11
 
 def down_quat(yaw_rad: float) -> np.ndarray:
     """Gripper pointing down, turned by *yaw_rad* about world z (w, x, y, z)."""
-    half = 0.5 * yaw_rad
-    qz = np.array([math.cos(half), 0.0, 0.0, math.sin(half)])
-    return _quat_mul(qz, Q_DOWN)
+    from mink.lie import SO3  # imported when first needed: mink takes seconds to import
+
+    return np.asarray((SO3.from_z_radians(yaw_rad) @ SO3(wxyz=Q_DOWN)).wxyz)
 
 
 def square_yaw(yaw_rad: float) -> float:
@@ -48,17 +48,22 @@ def square_yaw(yaw_rad: float) -> float:
     return (yaw_rad + math.pi / 4) % (math.pi / 2) - math.pi / 4
 
 
-def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    w1, x1, y1, z1 = a
-    w2, x2, y2, z2 = b
-    return np.array(
-        [
-            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
-            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
-            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+def grasp_yaw(info: MarkerInfo, markers: MarkerMap) -> float:
+    """Of the two top-down grasps of a square block, the one whose hand (about 22 cm
+    long along the finger axis) stays furthest from the other markers of *markers*."""
+    base = square_yaw(info.yaw_rad)
+    others = [m.position_m[:2] - info.position_m[:2] for m in markers.values() if m.marker_id != info.marker_id]
+
+    def clearance(yaw: float) -> float:
+        # Down-pointing hand turned by yaw: fingers open along (sin yaw, -cos yaw).
+        axis = np.array([math.sin(yaw), -math.cos(yaw)])
+        gaps = [
+            float(np.linalg.norm(d - np.clip(d @ axis, -HAND_HALF_SPAN_M, HAND_HALF_SPAN_M) * axis)) for d in others
         ]
-    )
+        return min(gaps, default=1.0)
+
+    other = base - math.pi / 2 if base > 0 else base + math.pi / 2
+    return max((base, other), key=clearance)
 
 
 @dataclass
@@ -102,23 +107,8 @@ class ExecutionContext:
             self.case_contents[case.marker_id] = inside
 
     def grasp_yaw(self, info: MarkerInfo) -> float:
-        """Of the two top-down grasps of a square block, the one whose hand (about 22 cm
-        long along the finger axis) stays furthest from the other stored markers."""
-        base = square_yaw(info.yaw_rad)
-        others = [
-            m.position_m[:2] - info.position_m[:2] for m in self.markers.values() if m.marker_id != info.marker_id
-        ]
-
-        def clearance(yaw: float) -> float:
-            # Down-pointing hand turned by yaw: fingers open along (sin yaw, -cos yaw).
-            axis = np.array([math.sin(yaw), -math.cos(yaw)])
-            gaps = [
-                float(np.linalg.norm(d - np.clip(d @ axis, -HAND_HALF_SPAN_M, HAND_HALF_SPAN_M) * axis)) for d in others
-            ]
-            return min(gaps, default=1.0)
-
-        other = base - math.pi / 2 if base > 0 else base + math.pi / 2
-        return max((base, other), key=clearance)
+        """The grasp yaw of *info* among the stored markers (see :func:`grasp_yaw`)."""
+        return grasp_yaw(info, self.markers)
 
     def grasp_pose(self, info: MarkerInfo, z_m: float) -> Pose:
         return Pose(np.array([info.position_m[0], info.position_m[1], z_m]), down_quat(self.grasp_yaw(info)))
