@@ -126,7 +126,6 @@ def test_fuse_on_the_rail(make_world) -> None:
 
 
 # Known regression (issue 15, open): without depth the colour step reads the cubes as yellow and masks shrink.
-@pytest.mark.xfail(strict=True, reason="RGB-only colour and masks regressed; see issue 15")
 def test_rgb_only_frames_still_tell_cases_from_cubes(make_world) -> None:
     world = make_world("simple", 0)
     frame = SimCamera(world, "top", depth=False).frame()

@@ -62,7 +62,6 @@ def test_wrong_labels_are_grounded_with_low_scores_and_count_as_errors(make_worl
 
 
 # Known regression (issue 15, open): without depth the colour step reads the cubes as yellow and masks shrink.
-@pytest.mark.xfail(strict=True, reason="RGB-only colour and masks regressed; see issue 15")
 def test_rgb_only_segmentation_still_overlaps(make_world) -> None:
     world = make_world("complex", 0)
     camera = SimCamera(world, "top", depth=False)

@@ -82,6 +82,14 @@ MIN_CHROMA = 12.0
 MIN_UNCLIPPED_SHARE = 0.3
 #: Fewest unclipped white-margin pixels for a white-balance estimate.
 MIN_WHITE_PIXELS = 8
+#: CIELAB distance within which a pixel has the table's colour, the bin size (L*, a*,
+#: b* units) of the histogram that finds that colour, and the share of the image the
+#: most common bin and its neighbours must cover for a table colour at all. Set on the
+#: simulator's tan table under the randomised appearance (tuning seeds of
+#: bench/perception.py, from 1_000_000).
+BACKGROUND_DELTA_E = 10.0
+BACKGROUND_BIN = 4.0
+MIN_BACKGROUND_SHARE = 0.2
 
 
 class Palette:
@@ -109,14 +117,24 @@ class Palette:
     def __contains__(self, name: object) -> bool:
         return name in self.names
 
-    def classify(self, rgb_pixels: np.ndarray, *, min_share: float = 0.3) -> tuple[str | None, float]:
+    def classify(
+        self, rgb_pixels: np.ndarray, *, min_share: float = 0.3, background_lab: np.ndarray | None = None
+    ) -> tuple[str | None, float]:
         """The palette name of a set of pixels (N, 3) uint8 and its confidence (the share of
         the usable pixels that voted for it); (None, 0) when nothing wins *min_share*.
         Clipped pixels are ignored: those with a channel at CLIPPED_VALUE, or where that
         leaves fewer than MIN_UNCLIPPED_SHARE of them (a saturated paint clips its own
         channels: blue one, yellow two), those with more clipped channels; pixels with all
-        three clipped never count."""
+        three clipped never count. With *background_lab* (the table's colour, see
+        :func:`background_colour`), pixels within BACKGROUND_DELTA_E of it are left out
+        too, unless that leaves fewer than MIN_UNCLIPPED_SHARE of them (an object the
+        table's own colour)."""
         pixels = np.asarray(rgb_pixels, np.uint8).reshape(-1, 3)
+        if background_lab is not None and len(pixels):
+            lab = _lab(pixels.reshape(-1, 1, 3).astype(np.float32)).reshape(-1, 3)
+            other = np.linalg.norm(lab - np.asarray(background_lab, np.float32), axis=1) > BACKGROUND_DELTA_E
+            if other.sum() >= MIN_UNCLIPPED_SHARE * len(pixels):
+                pixels = pixels[other]
         clipped = (pixels >= CLIPPED_VALUE).sum(axis=1)
         for level in (0, 1, 2):
             usable = pixels[clipped <= level]
@@ -150,6 +168,24 @@ class Palette:
         if share < min_share:
             return None, share
         return best, share
+
+
+def background_colour(rgb: np.ndarray, *, stride_px: int = 4) -> np.ndarray | None:
+    """CIELAB (3,) of the image's most common colour (the table, which fills most of a
+    view of it), or None when no colour covers MIN_BACKGROUND_SHARE of the image. Clipped
+    pixels do not count; the image is sampled every *stride_px* pixels."""
+    pixels = np.asarray(rgb, np.uint8)[::stride_px, ::stride_px].reshape(-1, 3)
+    pixels = pixels[pixels.max(axis=1) < CLIPPED_VALUE]
+    if len(pixels) == 0:
+        return None
+    lab = _lab(pixels.reshape(-1, 1, 3).astype(np.float32)).reshape(-1, 3)
+    bins = np.round(lab / BACKGROUND_BIN).astype(np.int32)
+    values, counts = np.unique(bins, axis=0, return_counts=True)
+    mode = values[int(np.argmax(counts))]
+    near = np.all(np.abs(bins - mode) <= 1, axis=1)
+    if near.mean() < MIN_BACKGROUND_SHARE:
+        return None
+    return np.asarray(np.median(lab[near], axis=0), np.float32)
 
 
 def _lab(rgb: np.ndarray) -> np.ndarray:

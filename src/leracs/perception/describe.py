@@ -40,7 +40,7 @@ import numpy as np
 
 from leracs.perception.camera import Frame, undistorted
 from leracs.perception.catalogue import Catalogue, CatalogueKind, packaged_catalogue
-from leracs.perception.colour import CHROMATIC, balance, colour_classes, white_balance_gains
+from leracs.perception.colour import CHROMATIC, background_colour, balance, colour_classes, white_balance_gains
 from leracs.perception.errors import PerceptionError
 from leracs.perception.fixtures import fixtures_of
 from leracs.perception.kinds import (
@@ -149,7 +149,7 @@ class SceneDescriber:
             found.append(list(self.detector.detect(frame) if detections is None else detections[i]))
             balanced = balance(frame.rgb, _white_balance(frame, found[-1]))
             points = frame.points_world() if frame.depth is not None else None
-            view = View(frame, colour_classes(balanced), points, balanced)
+            view = View(frame, colour_classes(balanced), points, balanced, background_colour(balanced))
             views.append(view)
             for d in found[-1]:
                 if d.key not in best or _quality(d) > _quality(best[d.key][0]):
@@ -225,7 +225,7 @@ def _marker_colour(view: View, d: MarkerDetection, catalogue: Catalogue) -> tupl
     else:
         keep = plate_mask(d, view.classes.shape, scale=8.0 / 6.0 * 1.15, grow_px=0)[window]
     keep &= ~plate
-    return catalogue.object_palette.classify(pixels[keep])
+    return catalogue.object_palette.classify(pixels[keep], background_lab=view.background_lab)
 
 
 def _supports(at_xy: np.ndarray, resolved: Sequence[ObservedObject]) -> list[_Support]:

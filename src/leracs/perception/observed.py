@@ -122,13 +122,15 @@ class SceneDescription:
 
 @dataclass
 class View:
-    """One frame with its colour classes, world points (H, W, 3) or None, and the
-    white-balanced image colours are read from."""
+    """One frame with its colour classes, world points (H, W, 3) or None, the
+    white-balanced image colours are read from, and the CIELAB colour (3,) of the table
+    in it (None when no colour fills enough of the image)."""
 
     frame: Frame
     classes: np.ndarray
     points: np.ndarray | None
     balanced: np.ndarray | None = None
+    background_lab: np.ndarray | None = None
 
     def roi(self, corners_world: np.ndarray, pad_px: int = 2) -> tuple[slice, slice] | None:
         uv = project(corners_world, self.frame.K, self.frame.T_world_camera)
