@@ -87,6 +87,9 @@ def main() -> None:
     parser.add_argument("--randomised", type=int, default=200, help="randomised scenes per split (0: none)")
     parser.add_argument("--only-randomised", action="store_true", help="skip the clean-scene figures")
     parser.add_argument("--segmenter", default=None, help="also score this segmenter (e.g. owlv2) on them")
+    parser.add_argument("--workers", type=int, default=1, help="processes for the randomised scenes")
+    parser.add_argument("--split", choices=("both", "tuning", "heldout"), default="both",
+                        help="which randomised split to run")
     args = parser.parse_args()
     if args.only_randomised:
         _randomised(args)
@@ -163,23 +166,41 @@ HELD_OUT_SEED = 2_000_000
 def _randomised(args: argparse.Namespace) -> None:
     if args.randomised <= 0:
         return
-    for suffix, base in (("", TUNING_SEED), ("_heldout", HELD_OUT_SEED)):
+    splits = (("", TUNING_SEED), ("_heldout", HELD_OUT_SEED))
+    if args.split != "both":
+        splits = tuple(sp for sp in splits if (sp[0] == "_heldout") == (args.split == "heldout"))
+    for suffix, base in splits:
         problems: list[str] = []
         right = named = found = expected = 0
         scores = []
-        for i in range(args.randomised):
-            seed = base + i
-            setting = SETTINGS[i % len(SETTINGS)]
-            ok, total, det, exp, score = _randomised_scene(setting, seed, args, problems)
+        jobs = [(SETTINGS[i % len(SETTINGS)], base + i, args.width, args.height, args.segmenter)
+                for i in range(args.randomised)]
+        if args.workers > 1:
+            import multiprocessing
+
+            with multiprocessing.get_context("spawn").Pool(args.workers) as pool:
+                results = list(pool.imap(_randomised_job, jobs))
+        else:
+            results = [_randomised_job(job) for job in jobs]
+        for ok, total, det, exp, score, lines in results:
             right, named, found, expected = right + ok, named + total, found + det, expected + exp
+            problems += lines
             if score is not None:
                 scores.append(score)
         print(f"kind_colour_accuracy_randomised{suffix}: {right / max(named, 1):.4f}")
         print(f"markers_detected_randomised{suffix}: {found / max(expected, 1):.4f}")
         if scores:
             print(f"label_f1_randomised_{args.segmenter}{suffix}: {aggregate(scores).f1:.4f}")
-        for line in problems[:20]:
+        for line in problems[: 20 if args.workers <= 1 else 200]:
             print(f"  {line}")
+
+
+def _randomised_job(job: tuple[str, int, int, int, str | None]) -> tuple[int, int, int, int, object | None, list[str]]:
+    setting, seed, width, height, segmenter = job
+    problems: list[str] = []
+    args = argparse.Namespace(width=width, height=height, segmenter=segmenter)
+    ok, total, det, exp, score = _randomised_scene(setting, seed, args, problems)
+    return ok, total, det, exp, score, problems
 
 
 def _randomised_scene(

@@ -78,25 +78,45 @@ def colour_share(classes: np.ndarray, colour: str) -> float:
 CLIPPED_VALUE = 250
 #: CIELAB chroma (sqrt(a*^2 + b*^2)) from which a pixel counts as coloured.
 MIN_CHROMA = 12.0
+#: When at least MIN_FAINT_SHARE of the usable pixels have a chroma of MIN_FAINT_CHROMA
+#: or more, the object is chromatic and only those pixels vote (tuned on the tuning seeds
+#: of bench/perception.py, from 1_000_000, and wrist views of seeds from 3_000_000).
+MIN_FAINT_CHROMA = 8.0
+MIN_FAINT_SHARE = 0.2
+#: ... counting only pixels this light (L*): a rim blurred into white is light, and dark
+#: (black, shaded) pixels have chroma from noise alone.
+MIN_FAINT_LIGHTNESS = 60.0
 #: Below this share of unclipped pixels, pixels with one clipped channel count too.
 MIN_UNCLIPPED_SHARE = 0.3
+#: The largest third channel of a pixel clipped in two that still counts as a saturated paint.
+SATURATED_THIRD_MAX = 150
 #: Fewest unclipped white-margin pixels for a white-balance estimate.
 MIN_WHITE_PIXELS = 8
-#: CIELAB distance within which a pixel has the table's colour, the bin size (L*, a*,
+#: CIELAB distances (chromaticity, lightness) within which a pixel has the table's colour, the bin size (L*, a*,
 #: b* units) of the histogram that finds that colour, and the share of the image the
 #: most common bin and its neighbours must cover for a table colour at all. Set on the
 #: simulator's tan table under the randomised appearance (tuning seeds of
 #: bench/perception.py, from 1_000_000).
-BACKGROUND_DELTA_E = 10.0
-BACKGROUND_BIN = 4.0
+BACKGROUND_DELTA_E = 8.0
+BACKGROUND_DELTA_L = 30.0
+BACKGROUND_BIN = (10.0, 4.0, 4.0)
 MIN_BACKGROUND_SHARE = 0.2
+
+
+#: Hue catchments wider than the nearest-hue midpoint, for a palette without ``orange``:
+#: red paint runs to orange-red, and warm light and a red channel near clipping push it
+#: further towards yellow, so red takes orange's hues (the red-yellow boundary moves from
+#: the midpoint of their CIELAB hues, 66 deg, to 72 deg). Tuned on the tuning seeds of
+#: bench/perception.py (from 1_000_000).
+WIDE_HUES = {"red": 1.5}
 
 
 class Palette:
     """Named colours an object may have, each as an sRGB triple (0..1).
 
     A coloured pixel takes the name of the chromatic entry nearest in CIELAB hue
-    angle, so with no ``orange`` entry an orange-red is red, and a light blue is blue
+    angle (red's catchment widened, :data:`WIDE_HUES`), so with no ``orange`` entry an
+    orange-red is red, and a light blue is blue
     (lightness and chroma do not matter, only which hue is nearest); a grey pixel the
     achromatic entry (black, grey, white) nearest in lightness, white and grey sharing
     their vote (shading turns white faces grey).
@@ -113,6 +133,7 @@ class Palette:
         self.achromatic = tuple(n for n in self.names if n not in self.chromatic)
         self._hue = {n: math.atan2(float(b), float(a)) for n, (_, a, b) in zip(self.names, self._lab, strict=True)}
         self._lightness = {n: float(lab_[0]) for n, lab_ in zip(self.names, self._lab, strict=True)}
+        self._hue_width = {n: 1.0 if "orange" in self.names else WIDE_HUES.get(n, 1.0) for n in self.names}
 
     def __contains__(self, name: object) -> bool:
         return name in self.names
@@ -132,12 +153,15 @@ class Palette:
         pixels = np.asarray(rgb_pixels, np.uint8).reshape(-1, 3)
         if background_lab is not None and len(pixels):
             lab = _lab(pixels.reshape(-1, 1, 3).astype(np.float32)).reshape(-1, 3)
-            other = np.linalg.norm(lab - np.asarray(background_lab, np.float32), axis=1) > BACKGROUND_DELTA_E
+            other = ~is_background(lab, np.asarray(background_lab, np.float32))
             if other.sum() >= MIN_UNCLIPPED_SHARE * len(pixels):
                 pixels = pixels[other]
         clipped = (pixels >= CLIPPED_VALUE).sum(axis=1)
+        # A pixel clipped in two channels whose third is dark is a saturated paint (a lit
+        # yellow), not a blown-out white: its hue is clear, so it always counts.
+        saturated = (clipped == 2) & (pixels.min(axis=1) <= SATURATED_THIRD_MAX)
         for level in (0, 1, 2):
-            usable = pixels[clipped <= level]
+            usable = pixels[(clipped <= level) | saturated]
             if len(usable) >= MIN_UNCLIPPED_SHARE * len(pixels):
                 break
         pixels = usable
@@ -147,12 +171,24 @@ class Palette:
         chroma = np.hypot(lab[:, 1], lab[:, 2])
         votes: dict[str, float] = {n: 0.0 for n in self.names}
         coloured = chroma >= MIN_CHROMA
+        faint = (chroma >= MIN_FAINT_CHROMA) & (lab[:, 0] >= MIN_FAINT_LIGHTNESS)
+        if self.chromatic and faint.mean() >= MIN_FAINT_SHARE:
+            # A thin coloured rim blurred into the marker's white: the paint shows only
+            # in the pixels with some chroma, and an achromatic object has few of them.
+            pixels, lab = pixels[faint], lab[faint]
+            coloured = np.ones(len(pixels), bool)
         if self.chromatic and coloured.any():
             hue = np.arctan2(lab[coloured, 2], lab[coloured, 1])
-            gaps = np.stack([np.abs(np.angle(np.exp(1j * (hue - self._hue[n])))) for n in self.chromatic])
+            gaps = np.stack([
+                np.abs(np.angle(np.exp(1j * (hue - self._hue[n])))) / self._hue_width[n] for n in self.chromatic
+            ])
             nearest = np.argmin(gaps, axis=0)
+            # Each pixel's hue vote weighs with its chroma: blends of the paint with the
+            # white plate or the table (blur, a thin rim) have less of it than the paint.
+            weight = np.hypot(lab[coloured, 1], lab[coloured, 2])
+            weight *= coloured.sum() / max(float(weight.sum()), 1e-6)
             for i, n in enumerate(self.chromatic):
-                votes[n] += float((nearest == i).sum())
+                votes[n] += float(weight[nearest == i].sum())
         if self.achromatic and (~coloured).any():
             lightness = lab[~coloured, 0]
             gaps = np.stack([np.abs(lightness - self._lightness[n]) for n in self.achromatic])
@@ -172,20 +208,29 @@ class Palette:
 
 def background_colour(rgb: np.ndarray, *, stride_px: int = 4) -> np.ndarray | None:
     """CIELAB (3,) of the image's most common colour (the table, which fills most of a
-    view of it), or None when no colour covers MIN_BACKGROUND_SHARE of the image. Clipped
-    pixels do not count; the image is sampled every *stride_px* pixels."""
+    view of it), or None when no colour covers MIN_BACKGROUND_SHARE of the image. The bins
+    are coarser in lightness, which uneven light spreads; pixels clipped in all three
+    channels do not count (a bright tan table clips its red); the image is sampled every *stride_px* pixels."""
     pixels = np.asarray(rgb, np.uint8)[::stride_px, ::stride_px].reshape(-1, 3)
-    pixels = pixels[pixels.max(axis=1) < CLIPPED_VALUE]
+    pixels = pixels[pixels.min(axis=1) < CLIPPED_VALUE]
     if len(pixels) == 0:
         return None
     lab = _lab(pixels.reshape(-1, 1, 3).astype(np.float32)).reshape(-1, 3)
-    bins = np.round(lab / BACKGROUND_BIN).astype(np.int32)
+    bins = np.round(lab / np.asarray(BACKGROUND_BIN, np.float32)).astype(np.int32)
     values, counts = np.unique(bins, axis=0, return_counts=True)
     mode = values[int(np.argmax(counts))]
     near = np.all(np.abs(bins - mode) <= 1, axis=1)
     if near.mean() < MIN_BACKGROUND_SHARE:
         return None
     return np.asarray(np.median(lab[near], axis=0), np.float32)
+
+
+def is_background(lab: np.ndarray, background_lab: np.ndarray) -> np.ndarray:
+    """Which of the CIELAB colours *lab* (N, 3) are the table's: within BACKGROUND_DELTA_E
+    in chromaticity and BACKGROUND_DELTA_L in lightness (its light is uneven)."""
+    chroma_gap = np.hypot(lab[:, 1] - background_lab[1], lab[:, 2] - background_lab[2])
+    lightness_gap = np.abs(lab[:, 0] - background_lab[0])
+    return np.asarray((chroma_gap <= BACKGROUND_DELTA_E) & (lightness_gap <= BACKGROUND_DELTA_L))
 
 
 def _lab(rgb: np.ndarray) -> np.ndarray:
@@ -203,14 +248,14 @@ _PAPER_WHITE_LINEAR = float((235.0 / 255.0) ** 2.2)
 def white_balance_gains(white_pixels: np.ndarray) -> np.ndarray | None:
     """Linear r, g, b gains (3,) that make *white_pixels* (N, 3) uint8 paper white: the brightest
     fifth of the unclipped ones (the rest may blend with the black square or the paint
-    around). None when too few are usable or when most are clipped (the white is blown
-    out, so what is left unclipped are blends)."""
+    around). When most are clipped (the white is blown out), only the tint is taken out,
+    from the unclipped blends (:func:`_tint_gains`). None when too few are usable."""
     pixels = np.asarray(white_pixels, np.uint8).reshape(-1, 3)
     if len(pixels) == 0:
         return None
     unclipped = pixels.max(axis=1) < CLIPPED_VALUE
     if unclipped.mean() < 0.5:
-        return None
+        return _tint_gains(pixels[unclipped])
     pixels = pixels[unclipped]
     brightness = pixels.astype(np.int32).sum(axis=1)
     pixels = pixels[brightness >= np.percentile(brightness, 80.0)]
@@ -220,6 +265,18 @@ def white_balance_gains(white_pixels: np.ndarray) -> np.ndarray | None:
     # Each channel to the white of printed paper: white balance and exposure together, so
     # that lightness (white, grey, black) is judged against the marker's own white.
     gains = np.clip(_PAPER_WHITE_LINEAR / np.maximum(mean, 1e-6), 0.25, 4.0)
+    return np.asarray(gains, np.float32)
+
+
+def _tint_gains(pixels: np.ndarray) -> np.ndarray | None:
+    """Gains (3,) that take out the tint of a blown-out white from its unclipped pixels
+    (N, 3) uint8 (blends of the white with the black square, which is neutral, keep the
+    white's channel ratios): green is left as it is, red and blue are matched to it (the
+    exposure is unknown). None when too few pixels are left."""
+    if len(pixels) < MIN_WHITE_PIXELS:
+        return None
+    mean = _TO_LINEAR[pixels].mean(axis=0)
+    gains = np.clip(float(mean[1]) / np.maximum(mean, 1e-6), 0.5, 2.0)
     return np.asarray(gains, np.float32)
 
 

@@ -56,6 +56,7 @@ from leracs.perception.observed import (
     BUS_BARS,
     FLOOR,
     FUSE_RAIL,
+    MARKER_PLATE_M,
     TABLE,
     Footprint,
     ObservedObject,
@@ -88,6 +89,11 @@ ON_OBJECT_PREFERENCE_M = 0.002
 COLOUR_HALF_M = 0.025
 COLOUR_BELOW_M = 0.012
 COLOUR_ABOVE_M = 0.003
+#: Below this colour confidence the window around a marker holds two colours, and the
+#: pixels within NEAR_RIM_M (m) of the plate's edge decide (blocks have a rim of at least
+#: 2 mm; a block touching it starts 1 mm further out).
+MIXED_CONFIDENCE = 0.75
+NEAR_RIM_M = 0.003
 #: Seen side faces longer than this (m) belong to a rectangle, not a cube.
 RECTANGLE_EXTENT_M = 0.0675
 #: Without depth: a marker whose same-coloured surroundings cover this many times the
@@ -194,12 +200,16 @@ def _white_balance(frame: Frame, detections: Sequence[MarkerDetection]) -> np.nd
     """Linear gains that make the markers' white quiet zones grey (None without markers)."""
     if not detections:
         return None
-    shape = frame.rgb.shape[:2]
+    return white_balance_gains(frame.rgb[_white_ring(frame.rgb.shape[:2], detections)])
+
+
+def _white_ring(shape: tuple[int, int], detections: Sequence[MarkerDetection]) -> np.ndarray:
+    """Mask (H, W) of the white quiet zones of *detections*."""
     ring = np.zeros(shape, bool)
     for d in detections:
         inner, outer = (plate_mask(d, shape, scale=s, grow_px=0) for s in WHITE_RING_SCALES)
         ring |= outer & ~inner
-    return white_balance_gains(frame.rgb[ring])
+    return ring
 
 
 def _marker_colour(view: View, d: MarkerDetection, catalogue: Catalogue) -> tuple[str | None, float]:
@@ -210,8 +220,14 @@ def _marker_colour(view: View, d: MarkerDetection, catalogue: Catalogue) -> tupl
     window = view.roi(corners)
     if window is None:
         return None, 0.0
-    image = view.frame.rgb if view.balanced is None else view.balanced
-    pixels = image[window]
+    # Balanced to this marker's own white where it shows unclipped (lights of several
+    # colours and directions tint each part of the table differently), else to the
+    # frame's markers together.
+    local = white_balance_gains(view.frame.rgb[_white_ring(view.frame.rgb.shape[:2], [d])])
+    if local is not None:
+        pixels = balance(view.frame.rgb[window], local)
+    else:
+        pixels = (view.frame.rgb if view.balanced is None else view.balanced)[window]
     plate = plate_mask(d, view.classes.shape)[window]
     if view.points is not None:
         pts = view.points[window]
@@ -222,10 +238,20 @@ def _marker_colour(view: View, d: MarkerDetection, catalogue: Catalogue) -> tupl
             & (pts[..., 2] >= z - COLOUR_BELOW_M)
             & (pts[..., 2] <= z + COLOUR_ABOVE_M)
         )
+        # Within NEAR_RIM_M of the plate's edge: the object's own rim, not a neighbour touching it.
+        near = np.maximum(np.abs(lx_ly[..., 0]), np.abs(lx_ly[..., 1])) <= MARKER_PLATE_M / 2 + NEAR_RIM_M
     else:
         keep = plate_mask(d, view.classes.shape, scale=8.0 / 6.0 * 1.15, grow_px=0)[window]
+        near = keep
     keep &= ~plate
-    return catalogue.object_palette.classify(pixels[keep], background_lab=view.background_lab)
+    palette = catalogue.object_palette
+    colour, confidence = palette.classify(pixels[keep], background_lab=view.background_lab)
+    if confidence < MIXED_CONFIDENCE:
+        # Two colours around the marker (a block touching another): the nearer pixels tell.
+        rim_colour, rim_confidence = palette.classify(pixels[keep & near], background_lab=view.background_lab)
+        if rim_colour is not None and rim_confidence > confidence:
+            return rim_colour, rim_confidence
+    return colour, confidence
 
 
 def _supports(at_xy: np.ndarray, resolved: Sequence[ObservedObject]) -> list[_Support]:

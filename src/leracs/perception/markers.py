@@ -26,7 +26,8 @@ places, both found on simulated frames (``bench/perception.py``):
   0.35 (OpenCV: 4 and 0.13): a slightly soft image (blur of ~1 px, JPEG) smears a
   20 px marker's cells into each other; reading each cell from more, central samples
   keeps its bits. With these, a second pass over an unsharp-masked copy of the image
-  (:data:`SHARPEN_SIGMA_PX`) and a third over it in linear light find the rest.
+  (:data:`SHARPEN_SIGMA_PX`), a third over it in linear light and, for small images, a
+  fourth at twice the size (:data:`UPSCALE_MAX_SIDE_PX`) find the rest.
 
 The last two were tuned on randomised scenes (``leracs.sim.appearance``) of layout seeds
 1_000_000-1_000_012 (simple and complex, top camera, blur 0.5-1.2 px), outside the
@@ -59,6 +60,11 @@ IMAGE_EDGE_PX = 1.5
 SAME_MARKER_SHARE = 0.5
 #: Gaussian sigma (px) of the unsharp mask of the second detection pass.
 SHARPEN_SIGMA_PX = 1.0
+#: Images whose longer side is at most this (px) get a fourth pass at twice the size
+#: (found on wrist frames of the validation's ``sensor`` condition for layout seeds
+#: 3_000_000-3_000_014, outside the experiment's seeds: blur and JPEG lose a 23 px marker
+#: that the upscaled pass reads).
+UPSCALE_MAX_SIDE_PX = 1024
 #: The third pass reads the image in linear light (a 2.2 gamma undone): optical blur
 #: happens in linear light, so in an over-exposed, soft image the white quiet zone
 #: bleeds over the thin black border in the encoded image but not in linear values.
@@ -166,12 +172,22 @@ class MarkerDetector:
         K = np.asarray(frame.K, dtype=np.float64)
         T_wc = np.asarray(frame.T_world_camera, dtype=np.float64)
         out = []
-        for image in (gray, sharp, linear):
+        passes = [(gray, 1.0), (sharp, 1.0), (linear, 1.0)]
+        if max(gray.shape) <= UPSCALE_MAX_SIDE_PX:
+            # Small images have small markers: read once more at twice the size (linear
+            # light), where the adaptive threshold and the corner refinement have more
+            # pixels per cell. Pixel centres map as u' = 2u + 0.5.
+            big = cv2.resize(gray, None, fx=2.0, fy=2.0, interpolation=cv2.INTER_CUBIC)
+            passes.append((_TO_LINEAR_U8[big], 2.0))
+        for image, scale in passes:
             corners, ids, _ = self._detector.detectMarkers(image)
             if ids is None or len(ids) == 0:
                 continue
             for quad, marker_id in zip(corners, ids.ravel(), strict=True):
-                detection = self._locate(int(marker_id), quad.reshape(4, 2).astype(np.float64), K, T_wc, frame)
+                quad_px = quad.reshape(4, 2).astype(np.float64)
+                if scale != 1.0:
+                    quad_px = (quad_px + 0.5) / scale - 0.5
+                detection = self._locate(int(marker_id), quad_px, K, T_wc, frame)
                 if detection is not None:
                     out.append(detection)
         return _once_each(sorted(out, key=lambda d: (d.marker_id, d.at_image_edge, -d.side_px)))
