@@ -281,12 +281,12 @@ def _tint_gains(pixels: np.ndarray) -> np.ndarray | None:
 
 
 def balance(rgb: np.ndarray, gains: np.ndarray | None) -> np.ndarray:
-    """*rgb* (..., 3) uint8 with linear gains applied; pixels clipped before stay at 255
-    so that they are still ignored."""
+    """*rgb* (..., 3) uint8 with linear gains applied; channels clipped before stay at 255
+    so that their pixels are still treated as clipped."""
     if gains is None:
         return rgb
-    clipped = np.asarray(rgb).max(axis=-1) >= CLIPPED_VALUE
+    clipped = np.asarray(rgb) >= CLIPPED_VALUE
     linear = _TO_LINEAR[rgb] * np.asarray(gains, np.float32)
     out = (np.clip(linear, 0.0, 0.999) ** (1.0 / 2.2) * 255.0).astype(np.uint8)
-    out[clipped] = 255
+    out[clipped] = 255  # each clipped channel stays clipped, the others keep their values
     return out
