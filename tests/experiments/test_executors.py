@@ -70,17 +70,25 @@ def test_process_pool_runs_in_parallel_on_spawned_workers() -> None:
     assert pairs == [("", 4.0), ("ValueError: math domain error", 0.0)]
 
 
-def test_leaving_early_cancels_the_rest() -> None:
+def worker_logging(item: tuple[str, float]) -> None:
+    """Appends a line to the file *item[0]* when it starts, then sleeps *item[1]* s."""
+    with open(item[0], "a", encoding="utf-8") as log:
+        log.write("started\n")
+    time.sleep(item[1])
+
+
+def test_leaving_early_cancels_the_rest(tmp_path: Path) -> None:
+    log = tmp_path / "started.txt"
     executor = LocalProcessExecutor(1)
     try:
-        started = time.perf_counter()
-        for outcome in executor.map_unordered(worker_report, [0.0] + [2.0] * 5):
+        for outcome in executor.map_unordered(worker_logging, [(str(log), 0.0)] + [(str(log), 1.0)] * 8):
             assert outcome.ok
             break
     finally:
         executor.close()
-    # Without cancelling, closing would wait for five two-second items.
-    assert time.perf_counter() - started < 8.0
+    # Without cancelling, closing waits for all nine; with it, only the items the pool had
+    # already handed on (the running one and the call queue's max_workers + 1) still start.
+    assert 1 <= len(log.read_text(encoding="utf-8").splitlines()) <= 4
 
 
 def test_ray_executor_on_a_local_instance(tmp_path: Path) -> None:
