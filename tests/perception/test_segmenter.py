@@ -81,7 +81,9 @@ def test_overlay_tints_masks_and_keeps_the_rest(make_world) -> None:
     union = np.logical_or.reduce([s.mask for s in result.segments])
     changed = (image != result.frame.rgb).any(axis=2)
     assert changed[union].mean() > 0.9
-    assert changed[~union].mean() < 0.05  # only boxes and text outside the masks
+    # Only boxes and text outside the masks: four labelled objects' boxes and labels are
+    # ~3,400 of the 68,700 pixels outside the masks in a 320x240 image (5.0%).
+    assert changed[~union].mean() < 0.07
 
 
 def test_unknown_segmenter_names_the_choices() -> None:
