@@ -15,7 +15,7 @@ an OpenAI-compatible server with ``--base-url``. On 2 shared CPU cores the full 
 takes too long with a local model, so ``--limit N`` (default 24) takes every k-th line of
 the split; the output says which subset was measured.
 
-    .venv/bin/python bench/llm_goals.py [--limit 24] [--split test|dev] \
+    .venv/bin/python bench/llm_goals.py [--limit 24] [--split test|dev]
         [--model FILE.gguf | --base-url URL --model NAME]
 
 ``--split dev`` measures where the default order was chosen (an example is never worded

@@ -48,13 +48,13 @@ logger = logging.getLogger(__name__)
 
 GoalOrder = Literal["model_first", "grammar_first"]
 ORDERS: tuple[GoalOrder, ...] = ("model_first", "grammar_first")
-#: Which side runs first. Chosen on the corpus dev split (528 lines; `bench/llm_goals.py
+#: Which side runs first. Chosen on the corpus dev split (661 lines; `bench/llm_goals.py
 #: --split dev`, whose few-shot examples are never worded as the line they serve): the
-#: grammar parser is right on 0.981 of the lines and asks a question on 0.074, of which
-#: 0.019 are wrong. Grammar-first puts at risk only the 0.055 it answers right with a
-#: question (refusals, real ambiguity) and can gain up to 0.019; model-first puts the
-#: 0.981 at risk, so it pays only for a model more accurate than the grammar itself. The
-#: test split (0.915 right, 0.107 asked, 0.076 asked and wrong) gives the same order.
+#: grammar parser is right on 0.994 of the lines and asks a question on 0.054, of which
+#: 0.006 are wrong. Grammar-first puts at risk only the 0.048 it answers right with a
+#: question (refusals, real ambiguity) and can gain up to 0.006; model-first puts the
+#: 0.994 at risk, so it pays only for a model more accurate than the grammar itself. The
+#: test split (0.924 right, 0.098 asked, 0.067 asked and wrong) gives the same order.
 DEFAULT_ORDER: GoalOrder = "grammar_first"
 #: Repair rounds after a goal that cannot be used (so at most 1 + this many model calls).
 DEFAULT_REPAIRS = 2
