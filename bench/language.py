@@ -7,8 +7,11 @@ question is right when the planner asks and plans nothing. Prints ``goal_accurac
 ``goal_accuracy_test``, the accuracy per style on test, and every test failure with the
 goal the planner produced (or its question).
 
-    .venv/bin/python bench/language.py [--show-dev] [--lemmatiser simplemma]
+    .venv/bin/python bench/language.py [--show dev] [--lemmatiser simplemma]
         [--instructions FILE.tsv]
+
+The failure list of a split is printed only when ``--show SPLIT`` names it: whoever tunes
+the planner reads ``dev`` failures; the held-out splits are read as totals and per style.
 
 With ``--instructions`` (the TSV of ``leracs experiment validation --instructions``:
 setting, scenario, instruction[, persona]) it also prints ``instructions_goal_rate``: the
@@ -25,7 +28,7 @@ from pathlib import Path
 
 from leracs.experiments.scenarios import predicted_outcome, scenario
 from leracs.experiments.validation import read_instructions
-from leracs.planning.corpus import CorpusLine, load_corpus
+from leracs.planning.corpus import SPLITS, CorpusLine, load_corpus
 from leracs.planning.corpus.judge import judge, scene_of
 from leracs.planning.offline import SymbolicPlanner, interpret, lemmas
 
@@ -46,7 +49,9 @@ def run(line: CorpusLine, planner: SymbolicPlanner) -> tuple[bool, str]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--show-dev", action="store_true", help="list the dev failures too")
+    parser.add_argument(
+        "--show", action="append", default=[], choices=SPLITS, help="list the failures of this split"
+    )
     parser.add_argument("--lemmatiser", default=lemmas.LEMMATISER, help="lemminflect or simplemma")
     parser.add_argument("--instructions", type=Path, help="a validation instructions TSV to judge as well")
     args = parser.parse_args()
@@ -66,7 +71,7 @@ def main() -> None:
             if not ok:
                 print(f"MISS {row.setting}/{row.scenario} {row.instruction!r}: {plan.question or 'goal not reached'}")
         print(f"instructions_goal_rate: {reached / len(rows):.3f} ({reached}/{len(rows)})")
-    for split in ("dev", "test"):
+    for split in SPLITS:
         lines = load_corpus(split)
         right = 0
         by_style: dict[str, list[int]] = collections.defaultdict(lambda: [0, 0])
@@ -80,9 +85,10 @@ def main() -> None:
                 failures.append((line, produced))
         print(f"goal_accuracy_{split}: {right / len(lines):.3f}")
         print(f"lines_{split}: {len(lines)}")
-        if split == "test" or args.show_dev:
+        if split != "dev" or split in args.show:
             for style, (good, total) in sorted(by_style.items()):
                 print(f"  style {style}: {good}/{total}")
+        if split in args.show:
             for line, produced in failures:
                 expected = json.dumps([lit.model_dump() for lit in line.goal.literals]) or "a question"
                 print(f"FAIL {split} {line.id} [{line.setting}/{line.style}] {line.instruction!r}")
