@@ -23,9 +23,12 @@ def _right(line) -> bool:  # type: ignore[no-untyped-def]
 
 
 def test_corpus_is_split_and_large_enough() -> None:
-    dev, test = load_corpus("dev"), load_corpus("test")
-    assert len(dev) + len(test) >= 600 and len(test) >= 200
-    assert not {line.id for line in dev} & {line.id for line in test}
+    dev, test, fresh = load_corpus("dev"), load_corpus("test"), load_corpus("fresh")
+    assert len(dev) + len(test) >= 600 and len(test) >= 200 and len(fresh) >= 150
+    ids = [line.id for line in (*dev, *test, *fresh)]
+    assert len(ids) == len(set(ids))
+    texts = {" ".join(line.instruction.lower().split()) for line in (*dev, *test)}
+    assert not any(" ".join(line.instruction.lower().split()) in texts for line in fresh)
     assert {line.setting for line in dev} == {"simple", "complex", "fuse_rack"}
 
 

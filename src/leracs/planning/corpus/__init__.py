@@ -13,6 +13,10 @@ The corpus was written by hand and split once, at random (``random.Random(13)``,
 test), before any tuning of the offline planner; tests read ``dev`` only, the language
 benchmark (``bench/language.py``) reads ``test``. New lines are appended to either
 split; a failing test line is never moved into dev.
+
+``fresh.jsonl`` is a second held-out split, written later by an engineer who had read
+neither the planner's code nor the corpus (only the scenarios and the goal schema); its
+lines that repeat a dev or test line word for word were removed. Nobody tunes on it.
 """
 
 from __future__ import annotations
@@ -26,7 +30,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from leracs.errors import LeracsError, UsageError
 from leracs.planning.offline.goals import Goal
 
-SPLITS = ("dev", "test")
+SPLITS = ("dev", "test", "fresh")
 
 
 class CorpusError(LeracsError):
@@ -68,7 +72,7 @@ def _load(split: str) -> tuple[CorpusLine, ...]:
 
 
 def load_corpus(split: str) -> list[CorpusLine]:
-    """The lines of *split* (``dev`` or ``test``), in file order."""
+    """The lines of *split* (``dev``, ``test`` or ``fresh``), in file order."""
     if split not in SPLITS:
         raise UsageError(f"unknown corpus split {split!r}; choose one of: {', '.join(SPLITS)}")
     return list(_load(split))
