@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 import imageio_ffmpeg
+import mujoco
 import numpy as np
 import pytest
 
@@ -155,6 +156,8 @@ def test_the_light_scene_draws_the_arm_with_its_collision_shapes(rig: SimRig) ->
     saved = lighten(model)
     assert saved > 0.9 * int(rig.world.model.nmeshvert)  # the arm's meshes are nearly all the vertices
     assert (model.geom_group == 1).sum() > (rig.world.model.geom_group == 1).sum()
+    plane = int(mujoco.mjtGeom.mjGEOM_PLANE)
+    assert (rig.world.model.geom_type == plane).any() and not (model.geom_type == plane).any()
     scene = LightScene(rig.world, 160, 120)
     try:
         light = scene.render(rig.world.data.qpos.copy(), "front").astype(int)

@@ -5,7 +5,11 @@ The FR3's visual meshes are 370 000 vertices, about 99% of the scene, and a CPU 
 as 640x480. Its collision shapes, which franky-sim's model carries beside them (group 3),
 are 3 400 vertices. :class:`LightScene` draws each robot body that has collision shapes
 with those shapes instead (in the FR3's white), and every other geom as it is (objects,
-markers, table), which renders about 4x faster. ``detail="full"`` keeps the visual meshes.
+markers, table), which renders about 4x faster. It also draws a finite ground plane as a
+thin box of the same extent: llvmpipe fills a plane (drawn as a grid for its lighting)
+about 3 ms slower per 480x360 frame, and from above the two look the same (measured on
+the complex setting's front camera, 2 cores: 16.8 ms a frame before, 13.9 after).
+``detail="full"`` keeps the visual meshes and the plane.
 
 A LightScene has its own model copy, data and OpenGL context, made by the first render in
 the thread that renders; it takes joint positions copied from the world (``qpos``), so the
@@ -44,7 +48,28 @@ def lighten(model: mujoco.MjModel) -> int:
             model.geom_group[g] = SHOWN_GROUP
             model.geom_rgba[g] = ROBOT_RGBA
             model.geom_matid[g] = -1
+    flatten_planes(model)
     return saved
+
+
+def flatten_planes(model: mujoco.MjModel) -> int:
+    """Turn, in a render-only *model*, every finite plane into a 1 mm box of its extent (the
+    top face where the plane was); returns how many. Infinite planes (size 0) stay."""
+    changed = 0
+    for g in range(model.ngeom):
+        if model.geom_type[g] != mujoco.mjtGeom.mjGEOM_PLANE:
+            continue
+        half_x, half_y = float(model.geom_size[g][0]), float(model.geom_size[g][1])
+        if half_x <= 0 or half_y <= 0:
+            continue
+        model.geom_type[g] = mujoco.mjtGeom.mjGEOM_BOX
+        model.geom_size[g] = (half_x, half_y, 0.0005)
+        # Lower the box by its half height along the plane's normal (the geom's z axis).
+        z_axis = np.empty(9)
+        mujoco.mju_quat2Mat(z_axis, model.geom_quat[g])
+        model.geom_pos[g] -= 0.0005 * z_axis.reshape(3, 3)[:, 2]
+        changed += 1
+    return changed
 
 
 class LightScene:
