@@ -7,11 +7,12 @@ question is right when the planner asks and plans nothing. Prints ``goal_accurac
 ``goal_accuracy_test``, the accuracy per style on test, and every test failure with the
 goal the planner produced (or its question).
 
-    .venv/bin/python bench/language.py [--show dev] [--lemmatiser simplemma]
+    .venv/bin/python bench/language.py [--list test,fresh] [--lemmatiser simplemma]
         [--instructions FILE.tsv]
 
-The failure list of a split is printed only when ``--show SPLIT`` names it: whoever tunes
-the planner reads ``dev`` failures; the held-out splits are read as totals and per style.
+``--list`` names the splits whose failures are listed (default: the held-out ``test`` and
+``fresh``). Whoever tunes the planner runs it with ``--list dev`` and reads the held-out
+splits only as totals and per style.
 
 With ``--instructions`` (the TSV of ``leracs experiment validation --instructions``:
 setting, scenario, instruction[, persona]) it also prints ``instructions_goal_rate``: the
@@ -49,12 +50,13 @@ def run(line: CorpusLine, planner: SymbolicPlanner) -> tuple[bool, str]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument(
-        "--show", action="append", default=[], choices=SPLITS, help="list the failures of this split"
-    )
+    parser.add_argument("--list", default="test,fresh", help="splits whose failures are listed (comma-separated)")
     parser.add_argument("--lemmatiser", default=lemmas.LEMMATISER, help="lemminflect or simplemma")
     parser.add_argument("--instructions", type=Path, help="a validation instructions TSV to judge as well")
     args = parser.parse_args()
+    listed = {name.strip() for name in args.list.split(",") if name.strip()}
+    if listed - set(SPLITS):
+        parser.error(f"unknown split in --list; choose from: {', '.join(SPLITS)}")
     lemmas.use_lemmatiser(args.lemmatiser)
     print(f"lemmatiser: {args.lemmatiser}")
     planner = SymbolicPlanner()
@@ -85,10 +87,10 @@ def main() -> None:
                 failures.append((line, produced))
         print(f"goal_accuracy_{split}: {right / len(lines):.3f}")
         print(f"lines_{split}: {len(lines)}")
-        if split != "dev" or split in args.show:
+        if split != "dev" or split in listed:
             for style, (good, total) in sorted(by_style.items()):
                 print(f"  style {style}: {good}/{total}")
-        if split in args.show:
+        if split in listed:
             for line, produced in failures:
                 expected = json.dumps([lit.model_dump() for lit in line.goal.literals]) or "a question"
                 print(f"FAIL {split} {line.id} [{line.setting}/{line.style}] {line.instruction!r}")
