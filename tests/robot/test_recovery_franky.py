@@ -188,3 +188,20 @@ def test_a_block_slipping_in_transport_is_found_by_the_gripper_width(rig: Franky
     assert outcome.recoveries == 1 and _kinds(service, session) == ["dropped"]
     assert np.linalg.norm(rig.block_centre()[:2] - np.array(CASE_XY)) < 0.06  # in a slot of the case
     service.close()
+
+
+def test_a_block_taken_out_of_reach_ends_with_a_clear_message(rig: FrankySimRig, tmp_path: Path) -> None:
+    service, session = _session(rig, tmp_path / "out")
+
+    def person(event: StepEventModel) -> None:
+        # After the look, someone puts the block down far out of reach (franky-sim has no
+        # table edge to drop it over): the grasp closes on nothing, the next look sees it there.
+        if event.call == "all_update()" and event.status == "done" and not _kinds(service, session):
+            rig.teleport_block((1.5, 1.5, BLOCK_CENTRE[2]))
+
+    outcome = session.execute(person)
+    assert not outcome.goal_reached and outcome.recoveries == 1
+    assert "out of the arm's reach" in outcome.failure
+    last = [t for t in service.store.turns(session.id) if "recovery" in t.data][-1]
+    assert "the goal can no longer be reached" in last.text and "out of the arm's reach" in last.text
+    service.close()

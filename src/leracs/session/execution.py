@@ -21,6 +21,7 @@ from typing import Any
 from leracs.errors import LeracsError
 from leracs.planning.offline import Goal
 from leracs.planning.plan import TaskPlan
+from leracs.robot.base import Workspace
 from leracs.robot.checks import EffectChecks
 from leracs.robot.context import ExecutionContext
 from leracs.robot.executor import ExecutionResult, Executor, StepEvent
@@ -167,7 +168,15 @@ class ExecutionMixin:
         if stop_note:
             failure = f"{failure} — {stop_note}" if failure else stop_note
         return self._finish(
-            run, completed, total, failure, observation, recorded, predicted, review, duration_s,
+            run,
+            completed,
+            total,
+            failure,
+            observation,
+            recorded,
+            predicted,
+            review,
+            duration_s,
             recording.relative_to(self.store.session_dir(self.id)),
         )
 
@@ -233,7 +242,15 @@ class ExecutionMixin:
             if self.goal is None:
                 self.goal = replan.goal_of(planner, plan)
         started = time.perf_counter()
-        again = rec.plan_again(planner, self.goal, self.instruction_text, observation, mismatch)
+        workspace = getattr(self.components.rig.robot, "workspace", None)
+        again = rec.plan_again(
+            planner,
+            self.goal,
+            self.instruction_text,
+            observation,
+            mismatch,
+            workspace if isinstance(workspace, Workspace) else None,
+        )
         planning_s = time.perf_counter() - started
         with self._lock:
             if again.plan is None:

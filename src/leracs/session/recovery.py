@@ -23,6 +23,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from leracs.errors import LeracsError
 from leracs.planning.offline import Goal
 from leracs.planning.plan import TaskPlan
+from leracs.robot.base import Workspace
 from leracs.robot.checks import markers_used
 from leracs.robot.executor import RECOVERABLE_REASONS, ExecutionResult, StepStatus
 from leracs.robot.markers import MarkerMap
@@ -104,9 +105,7 @@ def placement_mismatch(
 
 
 # ---- what the hand feels -------------------------------------------------------------------
-def with_held(
-    observation: Observation, held: str | None, known: Environment | None, markers: MarkerMap
-) -> Observation:
+def with_held(observation: Observation, held: str | None, known: Environment | None, markers: MarkerMap) -> Observation:
     """*observation* with the object the hand holds, which no camera may see (between the
     fingers, held out to the user): the gripper still closes on it, so it is in the hand.
 
@@ -154,14 +153,39 @@ class Replanned:
     gone: set[str] = field(default_factory=set)
 
 
+def out_of_reach(mismatch: Mismatch, markers: MarkerMap, workspace: Workspace | None) -> list[str]:
+    """Markers of *mismatch* that the new look sees where the hand cannot go (outside the
+    workspace's x/y range: someone put the object down out of the arm's reach)."""
+    if workspace is None:
+        return []
+    low, high = workspace.min_m, workspace.max_m
+    out = []
+    for key in sorted(mismatch.marker_ids):
+        info = markers.get(key)
+        if info is None:
+            continue
+        x, y = float(info.position_m[0]), float(info.position_m[1])
+        if not (low[0] <= x <= high[0] and low[1] <= y <= high[1]):
+            out.append(f'marker "{key}" is out of the arm\'s reach at ({x:.2f}, {y:.2f}) m')
+    return out
+
+
 def plan_again(
-    planner: Planner, goal: Goal | None, instruction: str, observation: Observation, mismatch: Mismatch
+    planner: Planner,
+    goal: Goal | None,
+    instruction: str,
+    observation: Observation,
+    mismatch: Mismatch,
+    workspace: Workspace | None = None,
 ) -> Replanned:
     """Plan from *observation* toward *goal* (or *instruction* with a note, without a goal)."""
     gone = gone_markers(mismatch, observation)
     environment = replan.without_markers(observation.environment, gone)
     markers = {k: v for k, v in observation.markers.items() if k not in gone}
     gone_text = ", ".join(f'marker "{key}"' for key in sorted(gone))
+    far = out_of_reach(mismatch, markers, workspace)
+    if far:
+        return Replanned(None, environment, markers, f"the goal can no longer be reached: {'; '.join(far)}", gone)
     if goal is not None:
         problems = replan.unreachable(goal, environment)
         if problems:
