@@ -94,6 +94,24 @@ def test_an_object_moved_10_cm_after_approval(service: SessionService) -> None:
     assert _inside(service, CUBE, CASE)
 
 
+def test_a_moved_push_target_keeps_the_spot_it_stood_on(service: SessionService) -> None:
+    session = service.create_session()
+    session.snapshot()
+    session.approve()
+    session.instruction("push the red cube to where the blue cube is")
+    session.approve()
+    world = _world(service)
+    blue = _spec(world, "4")
+    spot = world.object_position_m(blue)[:2].copy()
+    world.set_object_pose(blue, _free_spot(world, blue, 0.10))  # a person moves the target
+    outcome = session.execute()
+    assert outcome.recoveries >= 1
+    red_xy = world.object_position_m(_spec(world, CUBE))[:2]
+    # The goal is the spot the blue cube stood on when the user asked (pushes land within
+    # 2.5 cm per axis), not where the person put it.
+    assert float(np.max(np.abs(red_xy - spot))) <= 0.035, (red_xy, spot, outcome.summary())
+
+
 def _slip_during_transport(service: SessionService) -> Callable[[StepEventModel], None]:
     """Once, 60 control ticks into the move to the case, the cube leaves the fingers and lands
     on the table below the hand (:class:`leracs.sim.perturb.Slip`, the experiment's injector)."""

@@ -114,6 +114,8 @@ class ChatSession(ImagesMixin, ExecutionMixin):
         #: Re-plans after mismatches since the user's instruction, and the goal they keep.
         self.recoveries = 0
         self.goal: Goal | None = None
+        #: Where the goal's push targets stood when it was first planned (kept by re-plans).
+        self.spots: dict[str, tuple[float, float]] = {}
 
     # ---- helpers ---------------------------------------------------------------------
     def allowed(self) -> list[str]:
@@ -255,7 +257,7 @@ class ChatSession(ImagesMixin, ExecutionMixin):
         planner = self.components.planner
         environment, markers, previous = self.environment, self.markers, self.plan
         self._move(Action.FEEDBACK)
-        self.goal = None  # the feedback may change the goal: recall it from the revised plan
+        self.goal, self.spots = None, {}  # the feedback may change the goal: recall it from the revised plan
         if isinstance(planner, RevisingPlanner):
 
             def make() -> TaskPlan:
@@ -320,7 +322,7 @@ class ChatSession(ImagesMixin, ExecutionMixin):
             if self.store.session(self.id).title.startswith("session "):
                 self.store.update_session(self.id, title=instruction[:80])
             self.instruction_text = instruction
-            self.recoveries, self.goal = 0, None
+            self.recoveries, self.goal, self.spots = 0, None, {}
             self._move(Action.INSTRUCTION)
             environment, markers = self.environment, self.markers
             turns += self._make_plan(lambda: self.components.planner.plan(instruction, environment, markers))

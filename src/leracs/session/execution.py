@@ -62,6 +62,7 @@ class ExecutionMixin:
     outcome: Outcome | None
     recoveries: int
     goal: Goal | None
+    spots: dict[str, tuple[float, float]]
     _lock: threading.RLock
     _executor: Executor | None
     _recording: Recording | None = None
@@ -144,7 +145,7 @@ class ExecutionMixin:
                     with self._lock:
                         self._say(Role.ROBOT, TurnKind.ERROR, stop_note, {"recovery": {**info, **mismatch.data()}})
                     break
-                next_plan, stop_note = self._recover(mismatch, observation, plan)
+                next_plan, stop_note = self._recover(mismatch, observation, plan, markers)
                 recorded = True  # the recovery showed this look already
                 if next_plan is None:
                     break
@@ -223,8 +224,11 @@ class ExecutionMixin:
         known = predicted or plan.environment_after or self.environment
         return rec.with_held(observation, executor.context.held, known, executor.context.markers), ""
 
-    def _recover(self, mismatch: rec.Mismatch, observation: Observation, plan: TaskPlan) -> tuple[TaskPlan | None, str]:
-        """Tell the user, record the new look and plan again; (new plan, '') or (None, why not)."""
+    def _recover(
+        self, mismatch: rec.Mismatch, observation: Observation, plan: TaskPlan, plan_markers: MarkerMap
+    ) -> tuple[TaskPlan | None, str]:
+        """Tell the user, record the new look and plan again; (new plan, '') or (None, why not).
+        *plan_markers* is the marker map *plan* was made on."""
         policy = self.recovery
         with self._lock:
             self.recoveries += 1
@@ -241,6 +245,8 @@ class ExecutionMixin:
             planner = self.components.planner
             if self.goal is None:
                 self.goal = replan.goal_of(planner, plan)
+                # "To where X stood" keeps the spot X stood on when the plan was made.
+                self.spots = replan.target_spots(self.goal, plan_markers)
         started = time.perf_counter()
         workspace = getattr(self.components.rig.robot, "workspace", None)
         again = rec.plan_again(
@@ -250,6 +256,7 @@ class ExecutionMixin:
             observation,
             mismatch,
             workspace if isinstance(workspace, Workspace) else None,
+            self.spots,
         )
         planning_s = time.perf_counter() - started
         with self._lock:

@@ -177,6 +177,7 @@ def plan_again(
     observation: Observation,
     mismatch: Mismatch,
     workspace: Workspace | None = None,
+    spots: dict[str, tuple[float, float]] | None = None,
 ) -> Replanned:
     """Plan from *observation* toward *goal* (or *instruction* with a note, without a goal)."""
     gone = gone_markers(mismatch, observation)
@@ -195,7 +196,7 @@ def plan_again(
             return Replanned(None, environment, markers, f"the goal can no longer be reached: {why}", gone)
     try:
         if goal is not None:
-            plan = replan.plan_goal(planner, goal, environment, markers)
+            plan = replan.plan_goal(planner, goal, environment, markers, spots)
         else:
             plan = planner.plan(replan.note_for(instruction, mismatch.text), environment, markers)
     except Exception as exc:  # a planner is a plug-in: its failure ends the recovery, not the session

@@ -11,7 +11,8 @@ from __future__ import annotations
 import logging
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
-from leracs.planning.offline import Goal, goal_problems, plan_from_goal
+from leracs.planning.offline import Goal, PlanHints, goal_problems, plan_from_goal
+from leracs.planning.offline.goals import AtPositionOf, PushToward
 from leracs.planning.plan import TaskPlan
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
@@ -26,7 +27,9 @@ log = logging.getLogger(__name__)
 class GoalPlanner(Protocol):
     """A planner that plans a Goal directly (the symbolic planner's ``plan_goal``)."""
 
-    def plan_goal(self, goal: Goal, environment: Environment, markers: MarkerMap | None = None) -> TaskPlan: ...
+    def plan_goal(
+        self, goal: Goal, environment: Environment, markers: MarkerMap | None = None, hints: PlanHints | None = None
+    ) -> TaskPlan: ...
 
 
 def goal_of(planner: Planner, plan: TaskPlan) -> Goal | None:
@@ -40,11 +43,34 @@ def goal_of(planner: Planner, plan: TaskPlan) -> Goal | None:
     return goal if isinstance(goal, Goal) else None
 
 
-def plan_goal(planner: Planner, goal: Goal, environment: Environment, markers: MarkerMap | None) -> TaskPlan:
-    """Plan *goal* on *environment* (through the planner where it plans goals, so it remembers)."""
+def plan_goal(
+    planner: Planner,
+    goal: Goal,
+    environment: Environment,
+    markers: MarkerMap | None,
+    spots: dict[str, tuple[float, float]] | None = None,
+) -> TaskPlan:
+    """Plan *goal* on *environment* (through the planner where it plans goals, so it
+    remembers), with the push targets' *spots* pinned where they stood at first."""
+    hints = PlanHints(spots=dict(spots)) if spots else None
     if isinstance(planner, GoalPlanner):
-        return planner.plan_goal(goal, environment, markers)
-    return plan_from_goal(goal, environment, markers)
+        return planner.plan_goal(goal, environment, markers, hints)
+    return plan_from_goal(goal, environment, markers, hints)
+
+
+def target_spots(goal: Goal | None, markers: MarkerMap) -> dict[str, tuple[float, float]]:
+    """Where the targets of *goal*'s positional literals ("to where X stood") stand in
+    *markers* (x, y in m): the spots a re-plan keeps when someone has moved a target since."""
+    if goal is None:
+        return {}
+    out: dict[str, tuple[float, float]] = {}
+    for literal in goal.literals:
+        if isinstance(literal, AtPositionOf | PushToward):
+            for key in literal.target:
+                if key in markers:
+                    x, y = markers[key].position_m[:2]
+                    out[key] = (float(x), float(y))
+    return out
 
 
 def unreachable(goal: Goal, environment: Environment) -> list[str]:

@@ -135,12 +135,14 @@ def plan_understanding(
     return task_plan(result.calls, environment, summary, question, result.literals + result.make_way)
 
 
-def plan_from_goal(goal: Goal, environment: Environment, markers: MarkerMap | None = None) -> TaskPlan:
+def plan_from_goal(
+    goal: Goal, environment: Environment, markers: MarkerMap | None = None, hints: PlanHints | None = None
+) -> TaskPlan:
     """LLM+P: plan a goal an LLM filled in (see :func:`goal_json_schema`); a question when
     the goal names unknown objects or cannot be reached."""
     if goal.question.strip():
         return question_plan(environment, goal.summary, goal.question.strip())
-    return plan_understanding(Understanding(goal=goal), environment, markers, goal.summary)
+    return plan_understanding(Understanding(goal=goal), environment, markers, goal.summary, hints)
 
 
 class SymbolicPlanner:
@@ -162,8 +164,10 @@ class SymbolicPlanner:
         self.memory.remember(plan, plan_feedback.Remembered(understanding.goal, instruction))
         return plan
 
-    def plan_goal(self, goal: Goal, environment: Environment, markers: MarkerMap | None = None) -> TaskPlan:
-        plan = plan_from_goal(goal, environment, markers)
+    def plan_goal(
+        self, goal: Goal, environment: Environment, markers: MarkerMap | None = None, hints: PlanHints | None = None
+    ) -> TaskPlan:
+        plan = plan_from_goal(goal, environment, markers, hints)
         self.memory.remember(plan, plan_feedback.Remembered(goal, goal.summary))
         return plan
 

@@ -46,10 +46,18 @@ if TYPE_CHECKING:
 class PushContext:
     initial: MarkerMap
     environment: Environment
+    #: Pinned spots of targets (x, y in m) that override where their markers are now.
+    spots: dict[str, tuple[float, float]] = field(default_factory=dict)
     reason: str = ""
     notes: list[str] = field(default_factory=list)
     #: The push that found no way: (object, start (2,), goal (2,), world then).
     blocked: tuple[str, np.ndarray, np.ndarray, geometry.PredictedWorld] | None = None
+
+    def spot(self, target: str) -> np.ndarray | None:
+        """Where *target* stood when the goal was planned first (x, y in m), if known."""
+        if target in self.spots:
+            return np.asarray(self.spots[target], dtype=float)
+        return self.initial[target].position_m[:2] if target in self.initial else None
 
 
 def plan_pushes(
@@ -92,10 +100,11 @@ def plan_pushes(
             return None
     else:
         y = lit.target[0]
-        if y not in ctx.initial:
+        spot = ctx.spot(y)
+        if spot is None:
             ctx.reason = f"I do not know where {describe_id(y, env)} is (its marker was not seen)"
             return None
-        goal_xy = ctx.initial[y].position_m[:2]
+        goal_xy = spot
         if isinstance(lit, PushToward):
             goal_xy = start + lit.fraction * (goal_xy - start)
         else:
@@ -187,7 +196,8 @@ def _make_way(
         ctx.reason = f"{names} stands where I should push {describe_id(literals[k].object[0], env)}"
         return None
     b = blockers[0]
-    spot = ctx.initial[b].position_m[:2] if b in ctx.initial else world.markers[b].position_m[:2]
+    known = ctx.spot(b)
+    spot = known if known is not None else world.markers[b].position_m[:2]
     info = world.markers[b]
     space = geometry.PushSpace(info, info.position_m[:2], world.obstacles(exclude=[b]))
     options = space.reachable(ASIDE_PUSHES)

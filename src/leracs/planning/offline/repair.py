@@ -27,11 +27,14 @@ from leracs.scene.environment import Environment
 class PlanHints:
     """What feedback taught about a goal: what to move before an object is picked
     (``pick_after``) or anything is put onto or into a target (``place_after``), because
-    the arm was blocked there, and step sequences the user turned down (``avoid``)."""
+    the arm was blocked there, and step sequences the user turned down (``avoid``); and
+    where push targets stood when the goal was first planned (``spots``, x/y in m, robot
+    base frame), which a plan made again after someone moved a target keeps."""
 
     pick_after: dict[str, frozenset[str]] = field(default_factory=dict)
     place_after: dict[str, frozenset[str]] = field(default_factory=dict)
     avoid: frozenset[tuple[str, ...]] = frozenset()
+    spots: dict[str, tuple[float, float]] = field(default_factory=dict)
 
 
 

@@ -162,7 +162,11 @@ def _why_not(literals: Sequence[GoalLiteral], environment: Environment) -> str:
 
 # ---- planning a grounded goal -------------------------------------------------------------------
 def _plan_once(
-    literals: list[GoalLiteral], environment: Environment, markers: MarkerMap | None, order: pddl.Constraints
+    literals: list[GoalLiteral],
+    environment: Environment,
+    markers: MarkerMap | None,
+    order: pddl.Constraints,
+    spots: dict[str, tuple[float, float]] | None = None,
 ) -> PlanResult:
     """Calls reaching *literals* (one id per slot) keeping *order*; raises :class:`OfflinePlanError`."""
     terminal: list[GoalLiteral] = [lit for lit in literals if isinstance(lit, TERMINAL_LITERALS)]
@@ -205,7 +209,7 @@ def _plan_once(
                 continue
             calls = list(HEAD) + stage1
             world = geometry.predict(calls, markers, held.marker_id if held is not None else None)
-            ctx = PushContext(markers, environment)
+            ctx = PushContext(markers, environment, dict(spots or {}))
             push_calls = plan_pushes(pushes, 0, world, ctx)
             if push_calls is None:
                 reason = ctx.reason
@@ -241,11 +245,12 @@ def plan_grounded(
     that neighbour moved first (when the goal moves it anyway), the object pushed clear
     of it, or the neighbour moved out of the way, in that order of preference.
     """
-    repair = Repair(literals, environment, markers, hints or PlanHints())
+    hints = hints or PlanHints()
+    repair = Repair(literals, environment, markers, hints)
     blocked: hand.Blocked | None = None
     for _ in range(MAX_REPAIRS + 2):
         try:
-            result = _plan_once(literals, environment, markers, repair.order())
+            result = _plan_once(literals, environment, markers, repair.order(), hints.spots)
         except OfflinePlanError:
             if repair.relax():
                 continue
