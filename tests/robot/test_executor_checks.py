@@ -130,3 +130,13 @@ def test_the_look_from_above_passes_when_the_object_is_there_or_not_seen_and_ski
     moved = {"3": MARKERS["3"].moved_to(np.array([0.46, 0.14, 0.045]))}
     ctx = ExecutionContext(robot=FakeRobot(MARKERS), source=FakeMarkers(MARKERS))
     assert Executor(ctx, checks=EffectChecks(approach_source=FakeMarkers(moved))).run(["all_update()", *PICK]).ok
+
+
+def test_the_hand_goes_down_where_the_look_from_above_sees_the_object() -> None:
+    near = dict(MARKERS)
+    near["3"] = MARKERS["3"].moved_to(MARKERS["3"].position_m + np.array([0.0, 0.012, 0.0]))  # 12 mm: within 3 cm
+    ctx = ExecutionContext(robot=FakeRobot(MARKERS), source=FakeMarkers(MARKERS))
+    checks = EffectChecks(moved_tolerance_m=0.03, approach_source=FakeMarkers(near))
+    steps = ["all_update()", 'move_to_marker("3")']
+    assert Executor(ctx, checks=checks).run(steps).ok
+    assert np.allclose(ctx.markers["3"].position_m, near["3"].position_m)

@@ -159,3 +159,31 @@ def test_collision_is_reported() -> None:
     failure = run.result.failure
     assert failure is not None and failure.reason in {"collision", "grasp_failed"}
     assert failure.status is StepStatus.FAILED and failure.message
+
+
+@pytest.mark.parametrize("offset_m", [(0.0, 0.012), (0.0, -0.012), (0.012, 0.0)])
+def test_a_cube_off_the_fingers_centre_is_still_grasped(offset_m: tuple[float, float]) -> None:
+    """A stored position 12 mm off (a camera a degree out): the first finger stalls on the
+    cube, the squeeze slides it onto the second, and the grasp holds it, as on the real hand."""
+    import dataclasses
+
+    from leracs.robot import ExecutionContext, Executor
+    from leracs.session.rig import SimRigConfig
+    from leracs.session.sim_rig import SimRig
+
+    rig = SimRig.create(SimRigConfig(setting="simple", seed=990321, markers="ground_truth"))
+    try:
+        truth = GroundTruthMarkers(rig.world)
+
+        class Off:
+            def markers(self):  # type: ignore[no-untyped-def]
+                out = dict(truth.markers())
+                out["4"] = dataclasses.replace(out["4"], position_m=out["4"].position_m + np.array([*offset_m, 0.0]))
+                return out
+
+        steps = ["all_update()", "init_constraints()", 'move_to_marker("4")', 'grasp("open")', 'pick("4")']
+        result = Executor(ExecutionContext(rig.robot, Off())).run(steps)
+        assert result.ok, result.failure
+        assert rig.robot.gripper_state().is_grasped
+    finally:
+        rig.close()

@@ -12,8 +12,9 @@ The executor calls :func:`check_effect` after every step. What is checked:
 * ``move_to_marker`` to an object that is not a container: with
   :attr:`EffectChecks.approach_source` (the wrist camera from where the arm is, without
   moving) and ``moved_tolerance_m`` set, the object is seen below the hand where it was
-  stored, before the hand goes down on it (a person may have moved it since the last look);
-  an object not seen there is left to the grasp check;
+  stored, before the hand goes down on it (a person may have moved it since the last look),
+  and the hand then goes down where that nearer look sees it; an object not seen there is
+  left to the grasp check;
 * ``place``: the stored position of the placed object is a prediction until the next
   look, which the session compares (:mod:`leracs.session.recovery`).
 
@@ -24,7 +25,7 @@ knows how to recover from (``moved``, ``push_missed``, ``grasp_failed``, ``dropp
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -121,6 +122,9 @@ def _check_approach(ctx: ExecutionContext, call: Call, source: MarkerSource, tol
             "(seen from above it)",
             reason="moved",
         )
+    # Seen from just above, a camera pose error of a degree moves the estimate about half
+    # as far as from the look before: the hand goes down on the nearer view.
+    ctx.markers[marker_id] = replace(stored, position_m=seen.position_m.copy(), yaw_rad=seen.yaw_rad)
 
 
 def _check_push(ctx: ExecutionContext, call: Call, tolerance_m: float) -> None:

@@ -143,10 +143,12 @@ class MujocoGripper:
             and self.speed_mps < -_SLIP_SPEED_MPS
             and self.width_m > _SLIP_MIN_WIDTH_M
         ):
-            # Squeezing fingers that close fast have lost what they held: hold them where
-            # they are (a full squeeze would slam them into each other and lock them).
-            self.mode = GripperMode.WIDTH
-            self._target_length_m = 0.5 * max(self.width_m, 0.0)
+            # Squeezing fingers that close fast have lost what they held, or the object gave
+            # way (a cube off the fingers' centre slides onto the second finger): close at
+            # the closing speed again, so they stop on it or end shut (a full squeeze would
+            # slam them into each other and lock them).
+            self.mode = GripperMode.CLOSING
+            self._ticks = _MIN_CLOSING_TICKS
             self.update()
             return
         if self.mode is GripperMode.CLOSING and self._ticks > _MIN_CLOSING_TICKS:
