@@ -28,6 +28,7 @@ from leracs.experiments.validation import (
     run_validation,
     trial_seed,
 )
+from leracs.experiments.validation.spec import RUN_WIDE_FIELDS
 from leracs.planning.plan import TaskPlan
 from leracs.planning.registry import PLANNERS, PlannerOptions
 from leracs.robot.markers import MarkerMap
@@ -61,6 +62,26 @@ def test_the_full_design_is_two_settings_ten_scenarios_five_trials(tmp_path: Pat
     chosen = plan_trials(ValidationConfig(settings=("complex",), scenarios=(7, 2), trials=2, seed=0), None)
     assert [s.key[1:] for s in chosen] == [("complex", 2, 1), ("complex", 2, 2), ("complex", 7, 1), ("complex", 7, 2)]
     assert all(s.folder is None for s in chosen)
+
+
+def test_run_wide_choices_reach_every_trial() -> None:
+    config = ValidationConfig(
+        settings=("simple",),
+        trials=1,
+        seed=0,
+        interpreter="ground_truth",
+        view="top",
+        markers="ground_truth",
+        recovery=False,
+        width=320,
+        height=240,
+        max_rounds=2,
+    )
+    assert set(RUN_WIDE_FIELDS) <= set(TrialSpec.model_fields) & set(ValidationConfig.model_fields)
+    chosen = config.model_dump(include=set(RUN_WIDE_FIELDS))
+    for spec in plan_trials(config, None):
+        assert {name: getattr(spec, name) for name in RUN_WIDE_FIELDS} == chosen
+    assert spec.view == "top" and spec.width == 320 and not spec.recovery
 
 
 def test_each_condition_runs_the_whole_trial_set_with_the_same_layouts() -> None:

@@ -83,6 +83,10 @@ class TrialSpec(BaseModel):
         return f"{self.condition} {self.setting} s{self.scenario} t{self.trial}{persona}"
 
 
+#: The trial fields that a run sets once for all its trials (same name in ValidationConfig).
+RUN_WIDE_FIELDS = ("planner", "interpreter", "view", "markers", "recovery", "width", "height", "max_rounds")
+
+
 class ValidationConfig(BaseModel):
     """A validation run: which trials, which planner and perception, how many rounds."""
 
@@ -229,16 +233,9 @@ def plan_trials(config: ValidationConfig, out: Path | None = None) -> list[Trial
                 instruction=instruction,
                 persona=persona,
                 goal=goal,
-                planner=config.planner,
-                interpreter=config.interpreter,
-                view=config.view,
-                markers=config.markers,
                 condition=condition,
-                recovery=config.recovery,
-                width=config.width,
-                height=config.height,
-                max_rounds=config.max_rounds,
                 folder=folder,
+                **config.model_dump(include=set(RUN_WIDE_FIELDS)),
             )
         )
 
