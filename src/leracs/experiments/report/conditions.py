@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from leracs.experiments.report.document import Document, Table, fmt, task_letter
-from leracs.experiments.report.figures import colours_for, grouped_bars, new_figure, save_figure
+from leracs.experiments.report.figures import Bars, colours_for, grouped_bars, new_figure, save_figure
 from leracs.experiments.stats import levels, metric
 
 if TYPE_CHECKING:
@@ -68,13 +68,13 @@ def figure_by_condition(frame: pd.DataFrame, path: Path, dpi: int) -> Path:
     """TSE, EI and TSG per task type, a bar per condition, 95% CI error bars."""
     names = _conditions(frame)
     frame = frame.assign(condition=frame["condition"].fillna("clean").astype(str))
-    task_types = levels(frame, "task_type")
+    bars = Bars("task_type", levels(frame, "task_type"), "condition", names, colours_for(names))
     figure = new_figure(12, 3.8)
     grid = figure.subplots(1, 3, squeeze=False)
     for index, column in enumerate(("tse", "ei", "tsg")):
         axes = grid[0][index]
         data = _counted(frame) if column == "tse" else frame
-        grouped_bars(axes, data, column, "task_type", "condition", task_types, names, colours_for(names))
+        grouped_bars(axes, data, column, bars)
         axes.set_title(metric(column).label)
     grid[0][-1].legend(fontsize=7, loc="lower right")
     figure.suptitle("By task type under each condition (mean, 95% CI)")

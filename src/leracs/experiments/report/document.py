@@ -10,15 +10,8 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
 
-from leracs.experiments.stats import (
-    metric,
-)
-
-if TYPE_CHECKING:
-    pass
-
+from leracs.experiments.stats import metric
 
 # --- formatting ----------------------------------------------------------------------
 
@@ -72,10 +65,22 @@ class Heading:
     level: int
     text: str
 
+    def markdown(self, base: Path) -> str:
+        return f"{'#' * self.level} {self.text}"
+
+    def html(self) -> str:
+        return f"<h{self.level}>{html.escape(self.text)}</h{self.level}>"
+
 
 @dataclass(frozen=True)
 class Paragraph:
     text: str
+
+    def markdown(self, base: Path) -> str:
+        return self.text
+
+    def html(self) -> str:
+        return f"<p>{html.escape(self.text)}</p>"
 
 
 @dataclass(frozen=True)
@@ -85,11 +90,31 @@ class Table:
     caption: str = ""
     numeric_from: int = 1  # columns from this index on are right-aligned
 
+    def markdown(self, base: Path) -> str:
+        return markdown_table(self)
+
+    def html(self) -> str:
+        return html_table(self)
+
 
 @dataclass(frozen=True)
 class FigureBlock:
     path: Path
     caption: str
+
+    def markdown(self, base: Path) -> str:
+        """The image linked relative to the report folder *base*, and its caption."""
+        link = self.path.relative_to(base).as_posix()
+        return f"![{self.caption}]({link})\n\n*{self.caption}*"
+
+    def html(self) -> str:
+        """The image embedded as base64 PNG, and its caption."""
+        data = base64.b64encode(self.path.read_bytes()).decode("ascii")
+        caption = html.escape(self.caption)
+        return (
+            f'<figure><img src="data:image/png;base64,{data}" alt="{caption}">'
+            f"<figcaption>{caption}</figcaption></figure>"
+        )
 
 
 @dataclass
@@ -110,36 +135,13 @@ class Document:
             self.blocks.append(FigureBlock(path, caption))
 
     def markdown(self, base: Path) -> str:
-        parts: list[str] = []
-        for block in self.blocks:
-            if isinstance(block, Heading):
-                parts.append(f"{'#' * block.level} {block.text}")
-            elif isinstance(block, Paragraph):
-                parts.append(block.text)
-            elif isinstance(block, Table):
-                parts.append(markdown_table(block))
-            else:
-                link = block.path.relative_to(base).as_posix()
-                parts.append(f"![{block.caption}]({link})\n\n*{block.caption}*")
-        return "\n\n".join(parts) + "\n"
+        """Markdown with figure links relative to *base* (the report's folder)."""
+        return "\n\n".join(block.markdown(base) for block in self.blocks) + "\n"
 
     def html(self, title: str) -> str:
-        body: list[str] = []
-        for block in self.blocks:
-            if isinstance(block, Heading):
-                body.append(f"<h{block.level}>{html.escape(block.text)}</h{block.level}>")
-            elif isinstance(block, Paragraph):
-                body.append(f"<p>{html.escape(block.text)}</p>")
-            elif isinstance(block, Table):
-                body.append(html_table(block))
-            else:
-                data = base64.b64encode(block.path.read_bytes()).decode("ascii")
-                caption = html.escape(block.caption)
-                body.append(
-                    f'<figure><img src="data:image/png;base64,{data}" alt="{caption}">'
-                    f"<figcaption>{caption}</figcaption></figure>"
-                )
-        return _HTML_PAGE.format(title=html.escape(title), body="\n".join(body))
+        """One self-contained HTML page (figures embedded)."""
+        body = "\n".join(block.html() for block in self.blocks)
+        return _HTML_PAGE.format(title=html.escape(title), body=body)
 
 
 def _md_cell(text: str) -> str:

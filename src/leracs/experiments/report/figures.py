@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -57,6 +58,13 @@ def outside_legend(figure: Figure, axes: Axes) -> None:
         figure.legend(handles, labels, loc="outside right upper", fontsize=8, frameon=False)
 
 
+def save_with_legend(figure: Figure, legend_from: Axes, title: str, path: Path, dpi: int) -> Path:
+    """Save *figure* as PNG under *title*, with the legend of *legend_from* outside the plots."""
+    outside_legend(figure, legend_from)
+    figure.suptitle(title)
+    return save_figure(figure, path, dpi)
+
+
 def colours_for(names: Sequence[str]) -> dict[str, str]:
     colours = {}
     spare = iter(_OTHER_COLOURS * (1 + len(names) // len(_OTHER_COLOURS)))
@@ -65,29 +73,38 @@ def colours_for(names: Sequence[str]) -> dict[str, str]:
     return colours
 
 
+@dataclass(frozen=True)
+class Bars:
+    """How :func:`grouped_bars` groups the rows: a group of bars at each level of
+    *x_column*, in it a bar per level of *hue_column* coloured by *colours* (by hue), or by
+    *x_colours* (by x level) where given."""
+
+    x_column: str
+    x_levels: Sequence[str]
+    hue_column: str
+    hue_levels: Sequence[str]
+    colours: dict[str, str]
+    x_colours: dict[str, str] | None = None
+
+
 def grouped_bars(
     axes: Axes,
     frame: pd.DataFrame,
     column: str,
-    x_column: str,
-    hue_column: str,
-    x_levels: Sequence[str],
-    hue_levels: Sequence[str],
-    colours: dict[str, str],
+    grouping: Bars,
+    *,
     dots: bool = False,
     mean_lines: bool = False,
     annotate: bool = False,
-    x_colours: dict[str, str] | None = None,
 ) -> None:
-    """Bars of the mean with 95% CI error bars, x groups by hue; optional trial dots.
-
-    ``x_colours`` colours bars by their x level instead of their hue.
-    """
+    """Bars of the mean of *column* with 95% CI error bars, grouped as *grouping* says;
+    optional trial dots, overall mean lines per hue and value labels."""
     import numpy as np
 
+    x_levels, hue_levels, colours = grouping.x_levels, grouping.hue_levels, grouping.colours
     width = 0.8 / max(1, len(hue_levels))
-    x_keys = frame[x_column].astype(str)
-    hue_keys = frame[hue_column].astype(str)
+    x_keys = frame[grouping.x_column].astype(str)
+    hue_keys = frame[grouping.hue_column].astype(str)
     rng = np.random.default_rng(0)
     for hue_index, hue in enumerate(hue_levels):
         offsets = np.arange(len(x_levels)) + (hue_index - (len(hue_levels) - 1) / 2) * width
@@ -106,7 +123,7 @@ def grouped_bars(
             np.nan_to_num(means),
             width=width * 0.95,
             yerr=errors,
-            color=[x_colours[level] for level in x_levels] if x_colours else colours[hue],
+            color=[grouping.x_colours[level] for level in x_levels] if grouping.x_colours else colours[hue],
             ecolor=_CI_COLOUR,
             capsize=3,
             label=hue,
@@ -141,7 +158,7 @@ def grouped_bars(
             axes.axhline(overall, color=colours[hue], linestyle=":", linewidth=1.2, zorder=1)
     axes.set_xticks(range(len(x_levels)))
     axes.set_xticklabels(
-        [task_letter(level) if x_column == "task_type" else level for level in x_levels]
+        [task_letter(level) if grouping.x_column == "task_type" else level for level in x_levels]
     )
     axes.grid(axis="y", alpha=0.3, zorder=0)
     if column in METRIC_BY_COLUMN and metric(column).is_rate:
@@ -155,21 +172,11 @@ def _figure_by_setting(frame: pd.DataFrame, path: Path, dpi: int) -> Path:
     figure = new_figure(9, 5.2)
     grid = figure.subplots(2, 3, squeeze=False)
     frame = frame.assign(_all="all")
+    bars = Bars("setting", settings, "_all", ["all"], {"all": "grey"}, x_colours=colours)
     for row, columns in enumerate((CONTROL_METRICS, VISION_METRICS)):
         for col, column in enumerate(columns):
             axes = grid[row][col]
-            grouped_bars(
-                axes,
-                frame,
-                column,
-                "setting",
-                "_all",
-                settings,
-                ["all"],
-                {"all": "grey"},
-                annotate=True,
-                x_colours=colours,
-            )
+            grouped_bars(axes, frame, column, bars, annotate=True)
             axes.set_title(metric(column).label)
     figure.suptitle("Metrics by setting (mean, 95% CI)")
     return save_figure(figure, path, dpi)
@@ -178,19 +185,16 @@ def _figure_by_setting(frame: pd.DataFrame, path: Path, dpi: int) -> Path:
 def _figure_by_task_type(frame: pd.DataFrame, path: Path, dpi: int) -> Path:
     """Each metric per task type, bars per setting, 95% CI error bars."""
     settings = levels(frame, "setting")
-    task_types = levels(frame, "task_type")
-    colours = colours_for(settings)
+    bars = Bars("task_type", levels(frame, "task_type"), "setting", settings, colours_for(settings))
     columns = [*CONTROL_METRICS, *VISION_METRICS, "tries", "exec_time_s"]
     figure = new_figure(12, 5.6)
     grid = figure.subplots(2, 4, squeeze=False)
     for index, column in enumerate(columns):
         axes = grid[index // 4][index % 4]
-        grouped_bars(axes, frame, column, "task_type", "setting", task_types, settings, colours)
+        grouped_bars(axes, frame, column, bars)
         axes.set_title(_metric_heading(column))
         axes.set_xlabel("task type")
-    outside_legend(figure, grid[0][0])
-    figure.suptitle("Metrics by task type and setting (mean, 95% CI)")
-    return save_figure(figure, path, dpi)
+    return save_with_legend(figure, grid[0][0], "Metrics by task type and setting (mean, 95% CI)", path, dpi)
 
 
 def _figure_by_specificity(frame: pd.DataFrame, path: Path, dpi: int) -> Path | None:
@@ -199,31 +203,19 @@ def _figure_by_specificity(frame: pd.DataFrame, path: Path, dpi: int) -> Path | 
         return None
     kinds = levels(frame, "specificity")
     settings = levels(frame, "setting")
-    task_types = levels(frame, "task_type")
     colours = dict(zip(kinds, ("#8da0cb", "#fc8d62", *_OTHER_COLOURS), strict=False))
+    bars = Bars("task_type", levels(frame, "task_type"), "specificity", kinds, colours)
     figure = new_figure(10, 2.9 * len(settings) + 0.4)
     grid = figure.subplots(len(settings), 3, squeeze=False)
     for row, setting in enumerate(settings):
         part = frame[frame["setting"].astype(str) == setting]
         for col, column in enumerate(("tries", "tsg", "tse")):
             axes = grid[row][col]
-            grouped_bars(
-                axes,
-                part,
-                column,
-                "task_type",
-                "specificity",
-                task_types,
-                kinds,
-                colours,
-                dots=True,
-                mean_lines=True,
-            )
+            grouped_bars(axes, part, column, bars, dots=True, mean_lines=True)
             axes.set_title(f"{metric(column).label} — {setting}")
             axes.set_xlabel("task type")
-    outside_legend(figure, grid[0][0])
-    figure.suptitle("Tries, TSG and TSE by task type: general vs scene-specific instructions")
-    return save_figure(figure, path, dpi)
+    title = "Tries, TSG and TSE by task type: general vs scene-specific instructions"
+    return save_with_legend(figure, grid[0][0], title, path, dpi)
 
 
 def _figure_by_scenario(
@@ -232,28 +224,15 @@ def _figure_by_scenario(
     """Thesis Figs. 13a/14a: per-scenario means with trial dots, 95% CI, overall means."""
     settings = levels(frame, "setting")
     scenarios = levels(frame, "scenario")
-    colours = colours_for(settings)
+    bars = Bars("scenario", scenarios, "setting", settings, colours_for(settings))
     figure = new_figure(max(7.0, 0.7 * len(scenarios) + 2.0), 2.4 * len(columns) + 0.6)
     grid = figure.subplots(len(columns), 1, squeeze=False, sharex=True)
     for index, column in enumerate(columns):
         axes = grid[index][0]
-        grouped_bars(
-            axes,
-            frame,
-            column,
-            "scenario",
-            "setting",
-            scenarios,
-            settings,
-            colours,
-            dots=True,
-            mean_lines=True,
-        )
+        grouped_bars(axes, frame, column, bars, dots=True, mean_lines=True)
         axes.set_ylabel(metric(column).label)
     grid[-1][0].set_xlabel("scenario")
-    outside_legend(figure, grid[0][0])
-    figure.suptitle(title)
-    return save_figure(figure, path, dpi)
+    return save_with_legend(figure, grid[0][0], title, path, dpi)
 
 
 def _figure_heatmap(
@@ -331,21 +310,11 @@ def _figure_comparison(frames: Sequence[tuple[str, pd.DataFrame]], path: Path, d
     grid = figure.subplots(1, len(scopes), squeeze=False)
     metric_names = [metric(column).label for column in rates]
     long["metric"] = long["metric"].map(lambda column: metric(column).label)
+    bars = Bars("metric", metric_names, "source", labels, colours)
     for index, scope in enumerate(scopes):
         axes = grid[0][index]
-        grouped_bars(
-            axes,
-            long[long["scope"] == scope],
-            "value",
-            "metric",
-            "source",
-            metric_names,
-            labels,
-            colours,
-        )
+        grouped_bars(axes, long[long["scope"] == scope], "value", bars)
         axes.set_ylim(0, 1.12)
         axes.set_title(scope)
         axes.tick_params(axis="x", labelrotation=30)
-    outside_legend(figure, grid[0][0])
-    figure.suptitle("Comparison of result sets (mean, 95% CI)")
-    return save_figure(figure, path, dpi)
+    return save_with_legend(figure, grid[0][0], "Comparison of result sets (mean, 95% CI)", path, dpi)
