@@ -18,6 +18,9 @@ from leracs.scene.layout import COLOUR_RGBA, ObjectKind, ObjectSpec
 from leracs.sim.errors import SimError
 from leracs.sim.markers import MARKER_PLATE_M, MARKER_PLATE_THICKNESS_M, marker_texture_rgb
 
+#: A point or size in a body frame (m).
+Vec3 = tuple[float, float, float]
+
 #: Masses of the free objects (kg).
 MASS_KG: dict[ObjectKind, float] = {
     ObjectKind.CUBE: 0.075,
@@ -147,6 +150,20 @@ def add_box(
         geom.conaffinity = 0
         geom.group = 2
     return geom
+
+
+def add_box_between(
+    body: mujoco.MjsBody,
+    name: str,
+    corners_m: tuple[Vec3, Vec3],
+    material: str,
+    mass_kg: float | None,
+) -> mujoco.MjsGeom:
+    """A colliding box geom between two opposite corners (low, high) in the body frame."""
+    lo, hi = corners_m
+    centre = ((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2)
+    half = ((hi[0] - lo[0]) / 2, (hi[1] - lo[1]) / 2, (hi[2] - lo[2]) / 2)
+    return add_box(body, name, centre, half, material, mass_kg=mass_kg)
 
 
 def add_marker_plate(

@@ -16,7 +16,8 @@ from leracs.sim.objects.common import (
     MASS_KG,
     BuiltObject,
     Interior,
-    add_box,
+    Vec3,
+    add_box_between,
     add_marker_plate,
     body_name,
     colour_material,
@@ -74,56 +75,28 @@ def build_fuse_holder(spec: mujoco.MjSpec, obj: ObjectSpec) -> BuiltObject:
     back_x1 = hx - DRAWER_BACK_GAP_M
     back_x0 = back_x1 - DRAWER_WALL_M
     floor_top = bottom + DRAWER_FLOOR_M
-
-    def box(
-        body: mujoco.MjsBody,
-        part: str,
-        lo: tuple[float, float, float],
-        hi: tuple[float, float, float],
-        material: str,
-        part_mass: float | None,
-    ) -> None:
-        c = ((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2)
-        h = ((hi[0] - lo[0]) / 2, (hi[1] - lo[1]) / 2, (hi[2] - lo[2]) / 2)
-        add_box(body, f"{body.name}/{part}", c, h, material, mass_kg=part_mass)
-
-    box(drawer, "front", (front_x0, -tray_hy, bottom), (front_x1, tray_hy, top), black, 0.4 * mass)
-    box(
-        drawer,
-        "floor",
-        (front_x1, -tray_hy, bottom),
-        (back_x1, tray_hy, floor_top),
-        black,
-        0.2 * mass,
-    )
-    for sign, part in ((1.0, "wall_py"), (-1.0, "wall_ny")):
-        lo_y, hi_y = sorted((sign * tray_hy, sign * (tray_hy - DRAWER_WALL_M)))
-        box(drawer, part, (front_x1, lo_y, floor_top), (back_x1, hi_y, top), black, 0.1 * mass)
     inner_hy = tray_hy - DRAWER_WALL_M
-    box(
-        drawer,
-        "wall_back",
-        (back_x0, -inner_hy, floor_top),
-        (back_x1, inner_hy, top),
-        black,
-        0.1 * mass,
-    )
     # Handle: a bar along y standing off the front face on two posts.
     bar_x1 = front_x0 - HANDLE_STANDOFF_M
     bar_x0 = bar_x1 - HANDLE_BAR_M[0]
     bar_hy = HANDLE_BAR_M[1] / 2
     bar_z0, bar_z1 = -0.005, -0.005 + HANDLE_BAR_M[2]
-    box(drawer, "handle", (bar_x0, -bar_hy, bar_z0), (bar_x1, bar_hy, bar_z1), grey, 0.05 * mass)
+    post_y = bar_hy - 0.004
+    # The drawer's parts: name, (low, high) corners, material, share of the holder's mass.
+    parts: list[tuple[str, tuple[Vec3, Vec3], str, float]] = [
+        ("front", ((front_x0, -tray_hy, bottom), (front_x1, tray_hy, top)), black, 0.4),
+        ("floor", ((front_x1, -tray_hy, bottom), (back_x1, tray_hy, floor_top)), black, 0.2),
+        ("wall_py", ((front_x1, inner_hy, floor_top), (back_x1, tray_hy, top)), black, 0.1),
+        ("wall_ny", ((front_x1, -tray_hy, floor_top), (back_x1, -inner_hy, top)), black, 0.1),
+        ("wall_back", ((back_x0, -inner_hy, floor_top), (back_x1, inner_hy, top)), black, 0.1),
+        ("handle", ((bar_x0, -bar_hy, bar_z0), (bar_x1, bar_hy, bar_z1)), grey, 0.05),
+    ]
     for sign, part in ((1.0, "post_py"), (-1.0, "post_ny")):
-        y_c = sign * (bar_hy - 0.004)
-        box(
-            drawer,
-            part,
-            (bar_x1, y_c - 0.004, bar_z0 + 0.004),
-            (front_x0, y_c + 0.004, bar_z1 - 0.004),
-            grey,
-            0.025 * mass,
-        )
+        y_c = sign * post_y
+        corners = ((bar_x1, y_c - 0.004, bar_z0 + 0.004), (front_x0, y_c + 0.004, bar_z1 - 0.004))
+        parts.append((part, corners, grey, 0.025))
+    for part, corners, material, share in parts:
+        add_box_between(drawer, f"{name}/{part}", corners, material, share * mass)
     marker = None
     if obj.marker_id is not None:
         marker_x = (front_x0 + front_x1) / 2
@@ -132,10 +105,13 @@ def build_fuse_holder(spec: mujoco.MjSpec, obj: ObjectSpec) -> BuiltObject:
     # Housing: side walls flanking the compartment and a cover over its back.
     cover_z0 = top + COVER_GAP_M
     cover_z1 = cover_z0 + COVER_THICKNESS_M
-    for sign, part in ((1.0, "wall_py"), (-1.0, "wall_ny")):
-        lo_y, hi_y = sorted((sign * hy, sign * (hy - HOUSING_WALL_M)))
-        box(housing, part, (front_x1, lo_y, -hz), (hx, hi_y, cover_z0), grey, None)
-    box(housing, "cover", (COVER_START_X_M, -hy, cover_z0), (hx, hy, cover_z1), grey, None)
+    housing_parts: list[tuple[str, tuple[Vec3, Vec3]]] = [
+        ("wall_py", ((front_x1, hy - HOUSING_WALL_M, -hz), (hx, hy, cover_z0))),
+        ("wall_ny", ((front_x1, -hy, -hz), (hx, -(hy - HOUSING_WALL_M), cover_z0))),
+        ("cover", ((COVER_START_X_M, -hy, cover_z0), (hx, hy, cover_z1))),
+    ]
+    for part, corners in housing_parts:
+        add_box_between(housing, f"{housing.name}/{part}", corners, grey, None)
 
     interior = Interior(
         centre_xy_m=((front_x1 + back_x0) / 2, 0.0),
