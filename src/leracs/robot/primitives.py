@@ -1,14 +1,16 @@
 """The thesis's ROBOT ACTION LIST (App. 6.1.3), plus opendrawer (App. 9) and hand_over.
 
 Each primitive is registered once in :data:`REGISTRY` with its typed arguments, the line
-that prompts show, its preconditions and effects on the symbolic state, and its motion on
-a :class:`~leracs.robot.base.Robot`. Directions are in the robot base frame: forward = +x
-(away from the robot, towards the user), backward = -x, left = +y, right = -y.
+that prompts show (its docstring), its preconditions and effects on the symbolic state,
+and its motion on a :class:`~leracs.robot.base.Robot`. Directions are in the robot base
+frame: forward = +x (away from the robot, towards the user), backward = -x, left = +y,
+right = -y.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 
@@ -16,9 +18,9 @@ from leracs.robot.base import Pose, RobotError
 from leracs.robot.calls import Call
 from leracs.robot.context import ExecutionContext, down_quat, square_yaw
 from leracs.robot.markers import MarkerInfo
-from leracs.robot.registry import ArgSpec, ArgType, PrimitiveRegistry
+from leracs.robot.registry import ArgSpec, ArgType, Pre, PrimitiveRegistry
 from leracs.robot.symbolic import SymbolicState, capacity, is_graspable
-from leracs.scene.entities import State, StateKind
+from leracs.scene.entities import Entity, State, StateKind
 from leracs.scene.layout import FUSE_HOLDER_HANDLE_FROM_MARKER_M, FUSE_HOLDER_SLOT_FROM_MARKER_M, ObjectKind
 
 REGISTRY = PrimitiveRegistry()
@@ -60,19 +62,55 @@ def _hands_free(state: SymbolicState, action: str) -> list[str]:
     return []
 
 
+# ---- primitives on one marker ---------------------------------------------------------
+#: Preconditions on a known marker (its id and entity), effects on a marker id, and the
+#: motion on the stored marker, of a primitive whose argument is a marker.
+MarkerPre = Callable[[SymbolicState, str, Entity], list[str]]
+MarkerEffect = Callable[[SymbolicState, str], None]
+MarkerRun = Callable[[ExecutionContext, MarkerInfo], None]
+
+
+def _on_known_marker(pre: MarkerPre | None = None) -> Pre:
+    """Preconditions of a primitive whose first argument is a marker: the marker is in the
+    environment, then *pre* on it."""
+
+    def check(state: SymbolicState, call: Call) -> list[str]:
+        marker_id = _marker_arg(call)
+        entity = state.entity(marker_id)
+        if entity is None:
+            return _known(state, marker_id)
+        return pre(state, marker_id, entity) if pre is not None else []
+
+    return check
+
+
+def _on_marker(name: str, pre: MarkerPre | None, effect: MarkerEffect) -> Callable[[MarkerRun], MarkerRun]:
+    """Register ``name(marker_id)``: *run* gets the stored marker, and the docstring is the
+    line that prompts show."""
+
+    def wrap(run: MarkerRun) -> MarkerRun:
+        def run_call(ctx: ExecutionContext, call: Call) -> None:
+            run(ctx, ctx.marker(_marker_arg(call)))
+
+        def effect_call(state: SymbolicState, call: Call) -> None:
+            effect(state, _marker_arg(call))
+
+        run_call.__doc__ = run.__doc__
+        REGISTRY.register(name, args=(MARKER,), preconditions=_on_known_marker(pre), effects=effect_call)(run_call)
+        return run
+
+    return wrap
+
+
 # ---- all_update -----------------------------------------------------------------------
 def _all_update_effect(state: SymbolicState, call: Call) -> None:
     state.updated = True
 
 
-@REGISTRY.register(
-    "all_update",
-    description="Detect all ArUco markers again and store their world positions; "
-    "later moves use these stored positions.",
-    effects=_all_update_effect,
-    tags=("setup",),
-)
+@REGISTRY.register("all_update", effects=_all_update_effect, tags=("setup",))
 def all_update(ctx: ExecutionContext, call: Call) -> None:
+    """Detect all ArUco markers again and store their world positions;
+    later moves use these stored positions."""
     ctx.update_markers()
 
 
@@ -81,13 +119,9 @@ def _init_constraints_effect(state: SymbolicState, call: Call) -> None:
     state.constrained = True
 
 
-@REGISTRY.register(
-    "init_constraints",
-    description="Set the workspace limits and keep the gripper upright for the following motions.",
-    effects=_init_constraints_effect,
-    tags=("setup",),
-)
+@REGISTRY.register("init_constraints", effects=_init_constraints_effect, tags=("setup",))
 def init_constraints(ctx: ExecutionContext, call: Call) -> None:
+    """Set the workspace limits and keep the gripper upright for the following motions."""
     ctx.robot.workspace = ctx.config.workspace
     ctx.robot.upright = True
 
@@ -97,34 +131,21 @@ def _low_effect(state: SymbolicState, call: Call) -> None:
     state.at = None
 
 
-@REGISTRY.register(
-    "move_camera_state_low",
-    description="Move the wrist camera to the low camera state above the table, looking down.",
-    effects=_low_effect,
-)
+@REGISTRY.register("move_camera_state_low", effects=_low_effect)
 def move_camera_state_low(ctx: ExecutionContext, call: Call) -> None:
+    """Move the wrist camera to the low camera state above the table, looking down."""
     ctx.robot.move_to(Pose.at(*ctx.config.low_camera), approach="lift")
     ctx.at = None
 
 
 # ---- move_to_marker -------------------------------------------------------------------
-def _move_pre(state: SymbolicState, call: Call) -> list[str]:
-    return _known(state, _marker_arg(call))
+def _move_effect(state: SymbolicState, marker_id: str) -> None:
+    state.at = marker_id
 
 
-def _move_effect(state: SymbolicState, call: Call) -> None:
-    state.at = _marker_arg(call)
-
-
-@REGISTRY.register(
-    "move_to_marker",
-    args=(MARKER,),
-    description='Move the gripper above the object with this ArUco marker id (a string: "4", "0", ...).',
-    preconditions=_move_pre,
-    effects=_move_effect,
-)
-def move_to_marker(ctx: ExecutionContext, call: Call) -> None:
-    info = ctx.marker(_marker_arg(call))
+@_on_marker("move_to_marker", None, _move_effect)
+def move_to_marker(ctx: ExecutionContext, info: MarkerInfo) -> None:
+    """Move the gripper above the object with this ArUco marker id (a string: "4", "0", ...)."""
     held_height = ctx.markers[ctx.held].height_m if ctx.held in ctx.markers else 0.0
     z = info.top_z_m + ctx.config.hover_m + held_height
     yaw = ctx.grasp_yaw(info) if ctx.held is None and not info.is_container else _current_yaw(ctx)
@@ -156,11 +177,11 @@ def _grasp_effect(state: SymbolicState, call: Call) -> None:
 @REGISTRY.register(
     "grasp",
     args=(ArgSpec("command", ArgType.GRASP_COMMAND),),
-    description='Open or close the gripper (a string: "open" or "close").',
     preconditions=_grasp_pre,
     effects=_grasp_effect,
 )
 def grasp(ctx: ExecutionContext, call: Call) -> None:
+    """Open or close the gripper (a string: "open" or "close")."""
     if call.args[0] == "open":
         ctx.robot.open_gripper()
     else:
@@ -168,17 +189,11 @@ def grasp(ctx: ExecutionContext, call: Call) -> None:
 
 
 # ---- pick -----------------------------------------------------------------------------
-def _pick_pre(state: SymbolicState, call: Call) -> list[str]:
-    marker_id = _marker_arg(call)
-    issues = _known(state, marker_id)
-    if issues:
-        return issues
+def _pick_pre(state: SymbolicState, marker_id: str, entity: Entity) -> list[str]:
     if state.held is not None:
         if state.held == marker_id:
             return [f"two grasps in a row: {state.entity(marker_id)} is already in the hand"]
         return [f"pick while holding {state.entity(state.held)}: place it first (two grasps in a row)"]
-    entity = state.entity(marker_id)
-    assert entity is not None
     if not is_graspable(entity):
         return [f"{entity} cannot be picked; only blocks, rectangles and the dummy fuse can"]
     above = state.things_on(marker_id)
@@ -187,23 +202,16 @@ def _pick_pre(state: SymbolicState, call: Call) -> list[str]:
     return _above(state, marker_id, "pick")
 
 
-def _pick_effect(state: SymbolicState, call: Call) -> None:
-    marker_id = _marker_arg(call)
+def _pick_effect(state: SymbolicState, marker_id: str) -> None:
     state.held = marker_id
     state.gripper_open = False
     state.set_state(marker_id, State.held())
 
 
-@REGISTRY.register(
-    "pick",
-    args=(MARKER,),
-    description="Lower the open gripper onto the object with this marker id, close it and lift the object.",
-    preconditions=_pick_pre,
-    effects=_pick_effect,
-)
-def pick(ctx: ExecutionContext, call: Call) -> None:
-    marker_id = _marker_arg(call)
-    info = ctx.marker(marker_id)
+@_on_marker("pick", _pick_pre, _pick_effect)
+def pick(ctx: ExecutionContext, info: MarkerInfo) -> None:
+    """Lower the open gripper onto the object with this marker id, close it and lift the object."""
+    marker_id = info.marker_id
     if ctx.held is not None:
         raise RobotError(f'cannot pick "{marker_id}": the hand holds "{ctx.held}"', reason="hand_full")
     depth = min(ctx.config.grasp_depth_m, 0.5 * info.height_m)
@@ -255,17 +263,11 @@ def _grasp_width_problem(info: MarkerInfo, width_m: float) -> str:
 
 
 # ---- place ----------------------------------------------------------------------------
-def _place_pre(state: SymbolicState, call: Call) -> list[str]:
-    marker_id = _marker_arg(call)
-    issues = _known(state, marker_id)
-    if issues:
-        return issues
+def _place_pre(state: SymbolicState, marker_id: str, target: Entity) -> list[str]:
     if state.held is None:
         return [f'place("{marker_id}") while the hand holds nothing; pick an object first']
     if state.held == marker_id:
         return [f'place("{marker_id}") onto the object that is in the hand']
-    target = state.entity(marker_id)
-    assert target is not None
     room = capacity(target)
     contents = state.things_on(marker_id)
     if room is not None:
@@ -279,8 +281,7 @@ def _place_pre(state: SymbolicState, call: Call) -> list[str]:
     return _above(state, marker_id, "place")
 
 
-def _place_effect(state: SymbolicState, call: Call) -> None:
-    marker_id = _marker_arg(call)
+def _place_effect(state: SymbolicState, marker_id: str) -> None:
     target = state.entity(marker_id)
     assert target is not None and state.held is not None
     inside = capacity(target) is not None
@@ -289,16 +290,10 @@ def _place_effect(state: SymbolicState, call: Call) -> None:
     state.gripper_open = True
 
 
-@REGISTRY.register(
-    "place",
-    args=(MARKER,),
-    description="Lower the held object onto or into the object with this marker id and open the gripper.",
-    preconditions=_place_pre,
-    effects=_place_effect,
-)
-def place(ctx: ExecutionContext, call: Call) -> None:
-    marker_id = _marker_arg(call)
-    target = ctx.marker(marker_id)
+@_on_marker("place", _place_pre, _place_effect)
+def place(ctx: ExecutionContext, target: MarkerInfo) -> None:
+    """Lower the held object onto or into the object with this marker id and open the gripper."""
+    marker_id = target.marker_id
     if ctx.held is None:
         raise RobotError(f'cannot place on "{marker_id}": the hand is empty', reason="hand_empty")
     held = ctx.markers[ctx.held]
@@ -338,13 +333,10 @@ def _placement(ctx: ExecutionContext, target: MarkerInfo) -> tuple[np.ndarray, f
 
 
 # ---- push -----------------------------------------------------------------------------
-def _push_pre(state: SymbolicState, call: Call) -> list[str]:
-    marker_id = _marker_arg(call)
-    issues = _known(state, marker_id) or _hands_free(state, "push")
+def _push_pre(state: SymbolicState, marker_id: str, entity: Entity) -> list[str]:
+    issues = _hands_free(state, "push")
     if issues:
         return issues
-    entity = state.entity(marker_id)
-    assert entity is not None
     current = state.state_of(marker_id)
     if (
         current is None
@@ -359,13 +351,11 @@ def _push_pre(state: SymbolicState, call: Call) -> list[str]:
 
 
 @REGISTRY.register(
-    "push",
-    args=(MARKER, ArgSpec("direction", ArgType.DIRECTIONS)),
-    description='Push the object with this marker id 5 cm in a direction ("forward", "backward", "left", "right") '
-    'or once per direction in a list such as ["right", "right"].',
-    preconditions=_push_pre,
+    "push", args=(MARKER, ArgSpec("direction", ArgType.DIRECTIONS)), preconditions=_on_known_marker(_push_pre)
 )
 def push(ctx: ExecutionContext, call: Call) -> None:
+    """Push the object with this marker id 5 cm in a direction ("forward", "backward", "left", "right")
+    or once per direction in a list such as ["right", "right"]."""
     marker_id = _marker_arg(call)
     directions = call.args[1]
     assert isinstance(directions, tuple)
@@ -395,32 +385,23 @@ def push(ctx: ExecutionContext, call: Call) -> None:
 
 
 # ---- opendrawer -----------------------------------------------------------------------
-def _open_pre(state: SymbolicState, call: Call) -> list[str]:
-    marker_id = _marker_arg(call)
-    issues = _known(state, marker_id) or _hands_free(state, "opendrawer")
+def _open_pre(state: SymbolicState, marker_id: str, entity: Entity) -> list[str]:
+    issues = _hands_free(state, "opendrawer")
     if issues:
         return issues
-    entity = state.entity(marker_id)
-    assert entity is not None
     if entity.kind != "fuse_holder":
         return [f"{entity} is not a drawer; opendrawer() opens fuse holders"]
     return _above(state, marker_id, "opendrawer")
 
 
-def _open_effect(state: SymbolicState, call: Call) -> None:
-    state.set_state(_marker_arg(call), State(kind=StateKind.OPEN))
+def _open_effect(state: SymbolicState, marker_id: str) -> None:
+    state.set_state(marker_id, State(kind=StateKind.OPEN))
 
 
-@REGISTRY.register(
-    "opendrawer",
-    args=(MARKER,),
-    description="Pull open the fuse holder (drawer) with this marker id.",
-    preconditions=_open_pre,
-    effects=_open_effect,
-)
-def opendrawer(ctx: ExecutionContext, call: Call) -> None:
-    marker_id = _marker_arg(call)
-    info = ctx.marker(marker_id)
+@_on_marker("opendrawer", _open_pre, _open_effect)
+def opendrawer(ctx: ExecutionContext, info: MarkerInfo) -> None:
+    """Pull open the fuse holder (drawer) with this marker id."""
+    marker_id = info.marker_id
     c, s = math.cos(info.yaw_rad), math.sin(info.yaw_rad)
     dx, _, dz = FUSE_HOLDER_HANDLE_FROM_MARKER_M
     handle = info.position_m + np.array([dx * c, dx * s, dz])
@@ -448,12 +429,8 @@ def _hand_over_pre(state: SymbolicState, call: Call) -> list[str]:
     return []
 
 
-@REGISTRY.register(
-    "hand_over",
-    description="Hold the object in the hand out towards the user at the hand-over pose.",
-    preconditions=_hand_over_pre,
-    effects=_low_effect,
-)
+@REGISTRY.register("hand_over", preconditions=_hand_over_pre, effects=_low_effect)
 def hand_over(ctx: ExecutionContext, call: Call) -> None:
+    """Hold the object in the hand out towards the user at the hand-over pose."""
     ctx.robot.move_to(Pose.at(*ctx.config.hand_over, quat_wxyz=ctx.robot.tcp_pose().quat_wxyz), approach="lift")
     ctx.at = None

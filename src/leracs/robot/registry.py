@@ -102,17 +102,21 @@ class PrimitiveRegistry:
         name: str,
         *,
         args: tuple[ArgSpec, ...] = (),
-        description: str,
+        description: str | None = None,
         preconditions: Pre = _no_pre,
         effects: Effect = _no_effect,
         tags: tuple[str, ...] = (),
     ) -> Callable[[Run], Run]:
-        """Decorator: ``@REGISTRY.register("pick", args=(...), description=...)``."""
+        """Decorator: ``@REGISTRY.register("pick", args=(...))``; the line that prompts show
+        is *description*, or else the docstring of the decorated function on one line."""
 
         def wrap(run: Run) -> Run:
             if name in self._items:
                 raise PrimitiveError(f"primitive {name}() is registered twice")
-            self._items[name] = Primitive(name, args, description, run, preconditions, effects, frozenset(tags))
+            text = description or " ".join((run.__doc__ or "").split())
+            if not text:
+                raise PrimitiveError(f"primitive {name}() has no description (a docstring or description=)")
+            self._items[name] = Primitive(name, args, text, run, preconditions, effects, frozenset(tags))
             return run
 
         return wrap
