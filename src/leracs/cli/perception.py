@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 
 import typer
 
+from leracs.cli import options
 from leracs.cli.common import parse_choice, parse_seed, parse_seeds, parse_setting
 from leracs.errors import UsageError
 
@@ -67,13 +68,13 @@ def _marker_json(result: Perception) -> dict[str, dict[str, object]]:
 
 def detect(
     setting: str = typer.Option("complex", help="simple, complex or fuse_rack (simulated camera)"),
-    seed: str = typer.Option("0", help="layout seed (a non-negative integer)"),
+    seed: options.Seed = "0",
     camera: str = typer.Option("top", help="simulated camera: wrist, top or front"),
     folder: Path | None = typer.Option(None, help="replay this image folder instead (rgb.png, camera.json)"),
     device: int | None = typer.Option(None, help="use the real camera with this OpenCV index instead"),
     out: Path = typer.Option(Path("out/detect"), help="folder for the annotated and segmented images"),
-    width: int = typer.Option(640, min=32, max=4096),
-    height: int = typer.Option(480, min=32, max=4096),
+    width: options.Width = 640,
+    height: options.Height = 480,
     dictionary: str = typer.Option("DICT_4X4_50", help="ArUco dictionary, e.g. DICT_5X5_100"),
     marker_size: float = typer.Option(0.03, help="edge of the black marker square (m)"),
     segmenter: str = typer.Option("marker", help="marker (no weights) or transformers"),
@@ -156,12 +157,12 @@ def _frame(
 
 
 def label(
-    setting: str = typer.Option("complex", help="simple, complex or fuse_rack"),
+    setting: options.Setting = "complex",
     seeds: str = typer.Option("0-49", help="layout seeds: 0-49, 1,3,5 or 7"),
-    camera: str = typer.Option("top", help="wrist, top or front"),
+    camera: options.Camera = "top",
     out: Path = typer.Option(Path("out/labels"), help="folder for the COCO dataset"),
-    width: int = typer.Option(640, min=32, max=4096),
-    height: int = typer.Option(480, min=32, max=4096),
+    width: options.Width = 640,
+    height: options.Height = 480,
     segmenter: str = typer.Option("marker", help="marker (no weights) or transformers"),
     detector_model: str | None = typer.Option(None, help="transformers: local detector model dir or cached id"),
     sam_model: str | None = typer.Option(None, help="transformers: local SAM dir or cached id; 'none' = boxes"),

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 
 import typer
 
+from leracs.cli import options
 from leracs.cli.common import load_deployment, parse_seed, parse_setting
 from leracs.errors import LeracsError, UsageError
 
@@ -27,8 +28,8 @@ def plan(
     instruction: str = typer.Argument(
         ..., help='what the robot should do, e.g. "Sort the blocks in the cases by color"'
     ),
-    setting: str = typer.Option("complex", help="simple, complex or fuse_rack"),
-    seed: str = typer.Option("0", help="layout seed (a non-negative integer)"),
+    setting: options.Setting = "complex",
+    seed: options.Seed = "0",
     planner: str | None = typer.Option(None, help="symbolic (default), openai or llamacpp"),
     base_url: str | None = typer.Option(None, help="OpenAI-compatible server URL (default: OPENAI_BASE_URL)"),
     model: str | None = typer.Option(None, help="model name, or GGUF file for llamacpp (default: LERACS_MODEL)"),

@@ -6,16 +6,17 @@ from pathlib import Path
 
 import typer
 
+from leracs.cli import options
 from leracs.cli.common import parse_choice, parse_seed, parse_setting
 
 
 def snapshot(
-    setting: str = typer.Option("complex", help="simple, complex or fuse_rack"),
-    seed: str = typer.Option("0", help="layout seed (a non-negative integer)"),
-    camera: str = typer.Option("top", help="wrist, top or front"),
+    setting: options.Setting = "complex",
+    seed: options.Seed = "0",
+    camera: options.Camera = "top",
     out: Path = typer.Option(Path("out/snapshot"), help="folder for the images and environment"),
-    width: int = typer.Option(640, min=32, max=4096),
-    height: int = typer.Option(480, min=32, max=4096),
+    width: options.Width = 640,
+    height: options.Height = 480,
 ) -> None:
     """Render one camera of a seeded setting: rgb, depth, segmentation, ground-truth environment."""
     from leracs.scene.settings import make_layout
