@@ -46,18 +46,10 @@ def quat_angle_rad(q_a: np.ndarray, q_b: np.ndarray) -> float:
 
 
 def slerp(q_a: np.ndarray, q_b: np.ndarray, s: float) -> np.ndarray:
-    """Spherical interpolation along the shorter arc from q_a (s=0) to q_b (s=1)."""
-    dot = float(np.dot(q_a, q_b))
-    if dot < 0.0:
-        q_b, dot = -q_b, -dot
-    if dot > 0.9995:
-        q = q_a + s * (q_b - q_a)
-        return np.asarray(q / np.linalg.norm(q))
-    theta = math.acos(dot)
-    sin_theta = math.sin(theta)
-    w_a = math.sin((1.0 - s) * theta) / sin_theta
-    w_b = math.sin(s * theta) / sin_theta
-    return np.asarray(w_a * q_a + w_b * q_b)
+    """Spherical interpolation along the shorter arc from unit q_a (s=0) to q_b (s=1)."""
+    from mink.lie import SO3  # imported when first needed: mink takes seconds to import
+
+    return np.asarray(SO3(wxyz=np.asarray(q_a, float)).interpolate(SO3(wxyz=np.asarray(q_b, float)), s).wxyz)
 
 
 @dataclass(frozen=True)
