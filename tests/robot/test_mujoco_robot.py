@@ -19,7 +19,7 @@ from leracs.robot.base import (
     Workspace,
     WorkspaceError,
 )
-from leracs.robot.mujoco_robot import MujocoRobot, SimWorld
+from leracs.robot.mujoco_robot import MotionLimits, MujocoRobot, SimWorld
 from leracs.robot.trajectory import quat_angle_rad
 from leracs.scene.entities import State
 from leracs.scene.layout import DEFAULT_SIZE_M, Layout, ObjectKind, ObjectSpec
@@ -180,7 +180,7 @@ def test_lift_carries_a_held_block_over_a_case() -> None:
     cube = _spec("red_cube", ObjectKind.CUBE, "red", 3, 0.50, 0.22)
     case = _spec("blue_case", ObjectKind.CASE, "blue", 1, 0.50, 0.0)
     world = World.from_layout(_layout(cube, case))
-    robot = MujocoRobot(world, lift_height_m=0.0)  # only the clearance rule lifts it
+    robot = MujocoRobot(world, limits=MotionLimits(lift_height_m=0.0))  # only the clearance rule lifts it
     assert _pick(robot, body_position(world, cube)) is True
     robot.move_to(Pose.at(0.50, 0.22, 0.06))
     case_body = np.zeros(world.model.nbody, dtype=bool)
@@ -385,3 +385,10 @@ def test_a_grasp_that_closes_on_nothing_leaves_fingers_that_open_again() -> None
         assert robot.gripper_state().width_m > -1e-3, "the fingers did not squeeze into each other"
         robot.open_gripper()
         assert robot.gripper_state().width_m > 0.075, "open again for the next grasp"
+
+
+def test_motion_limits_refuse_a_speed_that_is_not_positive() -> None:
+    assert MotionLimits().max_speed_mps > 0
+    for field in ("max_speed_mps", "max_angular_speed_rps", "max_joint_speed_rps"):
+        with pytest.raises(UsageError, match="maximum speeds must be positive"):
+            MotionLimits(**{field: 0.0})

@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Protocol
 
 import mujoco
@@ -77,6 +78,38 @@ def _mat_to_quat(mat: np.ndarray) -> np.ndarray:
     return quat_normalized(quat)
 
 
+@dataclass(frozen=True)
+class MotionLimits:
+    """Speeds, heights and tolerances of :class:`MujocoRobot`'s motions.
+
+    max_speed_mps: peak TCP speed of a motion at speed=1.
+    max_angular_speed_rps: peak rotation speed of the TCP at speed=1 (rad/s).
+    max_joint_speed_rps: peak joint speed of home() (rad/s).
+    lift_height_m: least TCP height of the "lift" approach (above the table top).
+    clearance_m: gap kept between a held object or the fingertips and the tallest object
+    on the table during "lift".
+    position_tolerance_m, angle_tolerance_rad: how close a motion must end.
+    blocked_tolerance_m: how far something may push the TCP off its planned path before
+    the motion stops with CollisionError (tracking error is ~2 mm).
+    upright_tolerance_rad: largest tilt of a target from gripper-down while ``upright`` is
+    set (init_constraints sets it); steeper targets raise WorkspaceError.
+    """
+
+    max_speed_mps: float = 0.4
+    max_angular_speed_rps: float = 1.5
+    max_joint_speed_rps: float = 1.0
+    lift_height_m: float = 0.20
+    clearance_m: float = 0.05
+    position_tolerance_m: float = 0.005
+    blocked_tolerance_m: float = 0.02
+    angle_tolerance_rad: float = math.radians(3.0)
+    upright_tolerance_rad: float = math.radians(10.0)
+
+    def __post_init__(self) -> None:
+        if min(self.max_speed_mps, self.max_angular_speed_rps, self.max_joint_speed_rps) <= 0.0:
+            raise UsageError("maximum speeds must be positive")
+
+
 class MujocoRobot:
     """The FR3 of a MuJoCo world driven through mink differential IK.
 
@@ -85,19 +118,9 @@ class MujocoRobot:
             with a ``tcp`` site on the hand and, for T_base_camera, a ``wrist`` camera.
         workspace: box the TCP targets must lie in.
         control_hz: rate at which actuator targets are updated; physics steps in between.
-        max_speed_mps: peak TCP speed of a motion at speed=1.
-        max_angular_speed_rps: peak rotation speed of the TCP at speed=1 (rad/s).
-        max_joint_speed_rps: peak joint speed of home() (rad/s).
-        lift_height_m: least TCP height of the "lift" approach (above the table top).
-        clearance_m: gap kept between a held object or the fingertips and the tallest
-            object on the table during "lift".
-        position_tolerance_m, angle_tolerance_rad: how close a motion must end.
-        blocked_tolerance_m: how far something may push the TCP off its planned path
-            before the motion stops with CollisionError (tracking error is ~2 mm).
+        limits: speeds, heights and tolerances of the motions.
         realtime: sleep so simulated time keeps pace with the wall clock (for viewing).
         camera: name of the camera that T_base_camera reports.
-        upright_tolerance_rad: largest tilt of a target from gripper-down while ``upright``
-            is set (init_constraints sets it); steeper targets raise WorkspaceError.
     """
 
     def __init__(
@@ -106,41 +129,23 @@ class MujocoRobot:
         *,
         workspace: Workspace | None = None,
         control_hz: float = 100.0,
-        max_speed_mps: float = 0.4,
-        max_angular_speed_rps: float = 1.5,
-        max_joint_speed_rps: float = 1.0,
-        lift_height_m: float = 0.20,
-        clearance_m: float = 0.05,
-        position_tolerance_m: float = 0.005,
-        blocked_tolerance_m: float = 0.02,
-        angle_tolerance_rad: float = math.radians(3.0),
+        limits: MotionLimits | None = None,
         realtime: bool = False,
         camera: str = "wrist",
-        upright_tolerance_rad: float = math.radians(10.0),
     ) -> None:
         if not 1.0 <= control_hz <= 1000.0:
             raise UsageError(f"control_hz {control_hz} is not allowed; use 1..1000 Hz")
-        if max_speed_mps <= 0.0 or max_angular_speed_rps <= 0.0 or max_joint_speed_rps <= 0.0:
-            raise UsageError("maximum speeds must be positive")
         self.world = world
         self.model, self.data = world.model, world.data
         self.workspace = workspace if workspace is not None else Workspace()
         self.substeps = max(1, round(1.0 / (control_hz * self.model.opt.timestep)))
         self.dt_s = self.substeps * float(self.model.opt.timestep)
         self.control_hz = 1.0 / self.dt_s
-        self.max_speed_mps = max_speed_mps
-        self.max_angular_speed_rps = max_angular_speed_rps
-        self.max_joint_speed_rps = max_joint_speed_rps
-        self.lift_height_m = lift_height_m
-        self.clearance_m = clearance_m
-        self.position_tolerance_m = position_tolerance_m
-        self.blocked_tolerance_m = blocked_tolerance_m
-        self.angle_tolerance_rad = angle_tolerance_rad
+        self.limits = limits if limits is not None else MotionLimits()
         self.realtime = realtime
         self.camera = camera
-        #: Set by init_constraints: refuse targets tilted more than upright_tolerance_rad.
+        #: Set by init_constraints: refuse targets tilted more than limits.upright_tolerance_rad.
         self.upright = False
-        self.upright_tolerance_rad = upright_tolerance_rad
         #: Called after every control tick's physics steps (e.g. a recorder taking frames).
         self.tick_listeners: list[Callable[[], None]] = []
 
@@ -182,12 +187,12 @@ class MujocoRobot:
         """Lift straight up to lift_height_m if lower, then move joint-wise to home."""
         self._start_realtime()
         pose = self.tcp_pose()
-        if pose.position_m[2] < self.lift_height_m - 0.01:
+        if pose.position_m[2] < self.limits.lift_height_m - 0.01:
             up = pose.position_m.copy()
-            up[2] = min(self.lift_height_m, self.workspace.max_m[2])
+            up[2] = min(self.limits.lift_height_m, self.workspace.max_m[2])
             self._move_cartesian([(up, pose.quat_wxyz)], speed=1.0, target=up)
         q0 = self._sync()
-        segment = JointSegment.between(q0, self.home_rad, max_joint_speed_rps=self.max_joint_speed_rps)
+        segment = JointSegment.between(q0, self.home_rad, max_joint_speed_rps=self.limits.max_joint_speed_rps)
         n = max(1, math.ceil(segment.duration_s / self.dt_s))
         ticks = np.array([segment.sample(k * self.dt_s) for k in range(1, n + 1)])
         tcp = np.array([self.ik.tcp_pose(q)[0] for q in ticks])
@@ -315,10 +320,10 @@ class MujocoRobot:
         R = np.zeros(9)
         mujoco.mju_quat2Mat(R, quat_wxyz)
         tilt = math.acos(float(np.clip(-R.reshape(3, 3)[2, 2], -1.0, 1.0)))
-        if tilt > self.upright_tolerance_rad:
+        if tilt > self.limits.upright_tolerance_rad:
             raise WorkspaceError(
                 f"target orientation is {math.degrees(tilt):.0f} deg from upright (gripper down); "
-                f"at most {math.degrees(self.upright_tolerance_rad):.0f} deg allowed"
+                f"at most {math.degrees(self.limits.upright_tolerance_rad):.0f} deg allowed"
             )
 
     def _actuator_of(self, joint_id: int) -> int:
@@ -390,7 +395,7 @@ class MujocoRobot:
                 raise CollisionError(f"{body} hit the table at {_fmt(point)} during {what}")
             if tcp_m is not None:
                 off_m = float(np.linalg.norm(d.site_xpos[self._site] - tcp_m))
-                if off_m > self.blocked_tolerance_m:
+                if off_m > self.limits.blocked_tolerance_m:
                     blocker = self._blocking_body()
                     self._halt()
                     raise CollisionError(
@@ -458,8 +463,8 @@ class MujocoRobot:
                 q_prev,
                 p,
                 q,
-                max_speed_mps=self.max_speed_mps * speed,
-                max_angular_speed_rps=self.max_angular_speed_rps * speed,
+                max_speed_mps=self.limits.max_speed_mps * speed,
+                max_angular_speed_rps=self.limits.max_angular_speed_rps * speed,
             )
             # IK at every IK_EVERY-th tick, joint targets linearly in between.
             ik_dt = IK_EVERY * self.dt_s
@@ -514,11 +519,11 @@ class MujocoRobot:
                 break
             self._tick(q_final, zero, what, goal_p)
         err_m, err_rad = self._measured_error(goal_p, goal_q)
-        if err_m > self.position_tolerance_m or err_rad > self.angle_tolerance_rad:
+        if err_m > self.limits.position_tolerance_m or err_rad > self.limits.angle_tolerance_rad:
             raise UnreachableError(
                 f"the TCP stopped {err_m * 1000:.1f} mm, {math.degrees(err_rad):.1f} deg from "
-                f"the target {_fmt(goal_p)}; allowed {self.position_tolerance_m * 1000:.0f} mm, "
-                f"{math.degrees(self.angle_tolerance_rad):.0f} deg"
+                f"the target {_fmt(goal_p)}; allowed {self.limits.position_tolerance_m * 1000:.0f} mm, "
+                f"{math.degrees(self.limits.angle_tolerance_rad):.0f} deg"
             )
 
     def _measured_error(self, position_m: np.ndarray, quat_wxyz: np.ndarray) -> tuple[float, float]:
@@ -543,8 +548,8 @@ class MujocoRobot:
         _, tops = self.bodies.geom_z_extent(d, mask & near)
         tallest = float(tops.max()) if tops.size else 0.0
         z = max(
-            self.lift_height_m,
-            tallest + hang + self.clearance_m,
+            self.limits.lift_height_m,
+            tallest + hang + self.limits.clearance_m,
             float(start_m[2]),
             float(target_m[2]),
         )
