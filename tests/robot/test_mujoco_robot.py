@@ -267,21 +267,17 @@ def test_pick_and_place_into_a_case() -> None:
     case = _spec("red_case", ObjectKind.CASE, "red", 2, 0.58, -0.15)
     world = World.from_layout(_layout(cube, case))
     robot = MujocoRobot(world)
-    sim_start, wall_start = world.data.time, time.perf_counter()
     assert _pick(robot, body_position(world, cube)) is True
     case_pos = body_position(world, case)
     robot.move_to(Pose.at(case_pos[0], case_pos[1], 0.14), approach="lift")
     robot.move_to(Pose.at(case_pos[0], case_pos[1], 0.006 + CUBE_HALF_M + 0.015), speed=0.5)
     robot.open_gripper()
     robot.move_to(Pose.at(case_pos[0], case_pos[1], 0.20))
-    sim_s, wall_s = world.data.time - sim_start, time.perf_counter() - wall_start
     block = body_position(world, cube)
     interior_half = DEFAULT_SIZE_M[ObjectKind.CASE][0] / 2 - 0.006
     assert _inside_footprint(block, body_position(world, case), interior_half - CUBE_HALF_M + 0.005)
     assert block[2] < DEFAULT_SIZE_M[ObjectKind.CASE][2]
     assert world.ground_truth_environment().state_of(cube.entity) == State.inside(case.entity)
-    # Fast enough for experiments (the benchmark measures the real factor).
-    assert sim_s / wall_s > 5.0
 
 
 @pytest.mark.parametrize(
