@@ -26,9 +26,10 @@ from leracs.planning.offline.lexicon import (
     VERBS,
     Token,
     is_adverb,
+    keeps_in_place,
 )
 from leracs.planning.offline.phrases import Dest, Destination, find_np, parse_np
-from leracs.planning.offline.references import NounPhrase
+from leracs.planning.offline.references import Mode, NounPhrase
 
 
 @dataclass
@@ -99,6 +100,8 @@ def classify(tokens: list[Token], text: str) -> Clause:
         return Clause("filler", text, message="constraint")
     if w == "make" and nxt == "sure":
         return Clause("filler", text)
+    if keeps_in_place([t.text for t in words]):
+        return Clause("filler", text, message="constraint")  # "the rectangles can stay where they are"
     if w == "vice" and nxt == "versa":
         return Clause("vice_versa", text)
     if (w in ("as", "the") and "vice" in [t.text for t in words]) or w == "viceversa":
@@ -151,6 +154,10 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
         verb = "give"  # "get one of the cubes for me"
     if verb == "put" and nxt == "down":
         verb, i = "put_down", i + 1
+    if verb == "give":
+        words, pushed = _push_noun(words)  # "give the cube a push forward", "give it two nudges"
+        if pushed:
+            verb, n = "push", len(words)
     if verb in ("give", "build") or words[0].text in ("get", "pass", "bring", "hand"):
         while i < n and words[i].text in ("me", "us", "you", "the user"):
             i += 1
@@ -180,11 +187,17 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
     ] == ["on", "top", "of", "each", "other"]:
         verb, j = "stack", n  # "put the cubes on top of each other"
     dest, sort, separate, _ = parse_destination(words, j)
+    if dest is not None and dest.np is not None and np is not None and _bare_other(dest.np):
+        dest.np.kind = np.kind  # "put one cube on top of the other": the other cube
     if dest is None and verb in ("put", "move") and np is not None and np.kind in ("case", "fuse_holder") and (
         np.pronoun is None and not np.plural
     ):
         # "pick(3), place(1)": put what is held into the container named
         dest, np = Destination(Dest.INSIDE, np), NounPhrase(text="it", pronoun="it")
+    if verb == "empty" and np is not None and np.kind == "table":
+        # "empty the table", "clear the table (into the red case)": everything on it into a case
+        verb, np = "put", NounPhrase(text="everything", quantifier=Mode.ALL, kind="thing", plural=True)
+        dest = dest or Destination(Dest.INSIDE, NounPhrase(text="the cases", kind="case", plural=True))
     objects = [np] if np is not None else []
     top = None
     towers = None
@@ -198,6 +211,30 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
         "action", text, verb=verb, objects=objects, destination=dest, sort=sort, separate=separate, top=top,
         towers=towers,
     )
+
+
+def _bare_other(np: NounPhrase) -> bool:
+    return np.other and np.kind == "thing" and not np.colours and np.marker is None and np.text == "the other"
+
+
+_PUSH_NOUNS = {"push", "nudge", "shove", "tap", "poke", "bump"}
+
+
+def _push_noun(words: list[Token]) -> tuple[list[Token], bool]:
+    """ "give X a push left" / "give X two nudges" -> "X 1 times left" / "X 2 times" (True: it was one)."""
+    texts = [t.text for t in words]
+    for k in range(2, len(words)):
+        if texts[k] not in _PUSH_NOUNS:
+            continue
+        j = k - 1
+        while j > 1 and texts[j] in ("little", "small", "tiny", "gentle", "quick", "short", "more"):
+            j -= 1
+        count = texts[j]
+        if count in ("a", "an") or count in COUNT_WORDS or count.isdigit():
+            number = "1" if count in ("a", "an") else str(COUNT_WORDS.get(count, count))
+            times = [Token(number, False, number), Token("times", False, "times")]
+            return [*words[:j], *times, *words[k + 1:]], True
+    return words, False
 
 
 def _count_of(words: list[str], plural: bool) -> int:

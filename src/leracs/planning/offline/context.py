@@ -85,6 +85,11 @@ def resolve_in(ctx: Context, np: NounPhrase | None, role: Role, clause_ids: list
                 return Reference(list(ids), Mode.ALL if want_many else Mode.ONE)
             if not want_many and len(ids) > 1:
                 return Reference(list(ids), Mode.ANY)
+        if want_many and not any(len(ids) > 1 for ids in ctx.mentions):
+            # "stack em", "swap them" with nothing named before: the two objects there are
+            pair = resolve(NounPhrase(text="them", kind="thing", plural=True), role, ctx.environment, ctx.markers)
+            if pair.ok and len(pair.ids) == 2:
+                return Reference(list(pair.ids), Mode.ALL)
         question = f"what does \"{np.text}\" refer to? Please name the object"
         ctx.ask(question)
         return Reference([], Mode.ONE, question=question)

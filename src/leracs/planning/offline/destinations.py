@@ -77,6 +77,9 @@ def directions_at(tokens: list[Token], start: int) -> tuple[list[str], int]:
 
 
 _CONTAINER_START = {"its", "their"}
+#: Words that turn sorting round: each object into a case of another colour.
+_CROSS_WORDS = {"other", "opposite", "wrong", "mismatched", "mismatching", "another"}
+_COLOUR_NOUNS = {"colour", "color", "coloured", "colored"}
 _SORT_WORDS = {"matching", "corresponding", "respective", "correct", "right", "proper"}
 _STOP_WORDS = {"without", "so", "making", "while", "because", "such", "before", "ensuring", "but"}
 PLACE_NOUNS = {"position", "location", "place", "spot", "positions", "locations", "places", "spots"}
@@ -132,9 +135,15 @@ def beside_at(tokens: list[Token], i: int) -> tuple[Destination | None, int]:
     return Destination(Dest.BESIDE, np, side=side, text=" ".join(texts[i:k])), k
 
 
+def _later_destination(tokens: list[Token], i: int) -> bool:
+    """Whether a container or support phrase ("into the cases", "on top of it") comes at or after *i*."""
+    texts = [t.text for t in tokens[i:]]
+    return any(w in ("in", "into", "inside", "onto") or texts[k:k + 2] == ["on", "top"] for k, w in enumerate(texts))
+
+
 def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | None, bool, bool, int]:
     """The destination after the object: (destination, sort by colour, separate, index)."""
-    sort = separate = False
+    sort = separate = reverse = False
     i = start
     n = len(tokens)
     dest: Destination | None = None
@@ -149,6 +158,12 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
         if w == "by" and nxt in ("colour", "color", "their", "its", "the"):
             sort = True
             i += 2 if nxt in ("colour", "color") else 3
+            continue
+        if w in ("wrong", "opposite", "reverse", "reversed") and nxt in ("way", "colour", "color", "order", "") and (
+            sort or any(t.text in ("sort", "colour", "color") for t in tokens[:i])
+        ):
+            sort = reverse = True  # "sort them the wrong way round"
+            i += 1
             continue
         if w in ("according", "based", "depending") and any(t.text in ("colour", "color") for t in tokens[i : i + 5]):
             sort = True
@@ -166,7 +181,7 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
             after = _colour_phrase(tokens, i)
             if after != i:
                 sort = True
-                if {"other", "opposite", "wrong", "different", "another"} & {t.text for t in tokens[i:after]}:
+                if (_CROSS_WORDS | {"not", "different"}) & {t.text for t in tokens[i:after]}:
                     dest.cross = True
                 i = after
                 continue
@@ -217,8 +232,11 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
                 dest = Destination(Dest.TABLE_PLACE, text=" ".join(t.text for t in tokens[i:]))
                 break
             j = i + 1
+            cross = False
             while j < n and (
-                tokens[j].text
+                (tokens[j].text in _CROSS_WORDS and j + 1 < n and tokens[j + 1].text in _COLOUR_NOUNS)
+                or (tokens[j].text == "the" and j + 1 < n and tokens[j + 1].text in _CROSS_WORDS)
+                or tokens[j].text
                 in (
                     "of",
                     "each",
@@ -244,8 +262,12 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
                     separate = True  # "each in its own case": a case each
                 elif tokens[j].text in ("its", "their") and j + 1 < n and tokens[j + 1].text in KIND_WORDS:
                     sort = True
-                if tokens[j].text in ("colour", "color", "matching", "corresponding", "respective", "same"):
-                    sort = True
+                if tokens[j].text in _CROSS_WORDS:
+                    cross = True
+                if tokens[j].text in ("colour", "color", "matching", "corresponding", "respective") or (
+                    tokens[j].text == "same" and j + 1 < n and tokens[j + 1].text in _COLOUR_NOUNS
+                ):
+                    sort = True  # "in the same colour case", not "in the same case"
                 j += 1
             np, k = parse_np(tokens, j)
             if np is None and separate:
@@ -254,7 +276,7 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
             if np is not None:
                 if separate and np.kind in ("case", "fuse_holder"):
                     np.quantifier = Mode.ALL
-                dest = Destination(Dest.ON_TABLE if np.kind == "table" else Dest.INSIDE, np)
+                dest = Destination(Dest.ON_TABLE if np.kind == "table" else Dest.INSIDE, np, cross=cross)
                 if np.kind == "case" and {"separate"} & {t.text for t in tokens[i:k]}:
                     separate = True
                 i = k
@@ -269,6 +291,9 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
             j = i + 3 if w == "on" and nxt == "top" else i + 1
             np, k = parse_np(tokens, j)
             if np is not None:
+                if np.kind == "table" and dest is None and _later_destination(tokens, k):
+                    i = k  # "everything on the table into the cases": where the objects are now
+                    continue
                 if np.kind == "table":
                     places = [t.text for t in tokens[j : k + 3]]
                     place = TABLE_PLACES & set(places) - {"top"}
@@ -376,8 +401,17 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
                 break
             i += 1
             continue
+        if w == "away" and (_later_destination(tokens, i + 1) or i + 1 >= n):
+            # "put the cube away (in the blue case)": into a case
+            if not _later_destination(tokens, i + 1):
+                dest = Destination(Dest.INSIDE, NounPhrase(text="the cases", kind="case", plural=True))
+            i += 1
+            continue
         if w in ("away", "aside", "somewhere", "elsewhere", "around"):
             dest = Destination(Dest.TABLE_PLACE, text=" ".join(t.text for t in tokens[i:]))
             break
         i += 1
+    if reverse:
+        dest = dest or Destination(Dest.INSIDE, NounPhrase(text="the cases", kind="case", plural=True))
+        dest.cross = True
     return dest, sort, separate, i

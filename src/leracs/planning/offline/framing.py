@@ -25,7 +25,7 @@ from __future__ import annotations
 import re
 
 from leracs.planning.offline.lexicon import KIND_WORDS, VERBS, Token, is_adverb
-from leracs.planning.offline.phrases import parse_np
+from leracs.planning.offline.phrases import find_np, parse_np
 
 #: Hedge words that change nothing about what is asked.
 HEDGES = {"maybe", "perhaps", "probably", "possibly", "kinda", "sorta", "somehow", "basically", "honestly",
@@ -101,6 +101,8 @@ def purpose_split(tokens: list[Token]) -> tuple[list[Token], list[Token]] | None
         size = _starts(texts[k:], _PURPOSE)
         if size and k + size < len(tokens):
             return tokens[:k], tokens[k + size:]
+        if texts[k] == "by" and texts[k + 1] in VERBS and k >= 2 and find_np(tokens, k + 2)[0] is not None:
+            return tokens[:k], tokens[k + 1:]  # "clear the table by putting the cubes in the cases"
         if texts[k] == "so" and texts[k - 1] not in (",", "and", "right", "ok", "okay", "well") and k >= 2:
             np, _ = parse_np(tokens, k + 1)
             if np is not None and texts[k + 1] not in ("much",):

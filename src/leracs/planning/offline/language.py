@@ -171,8 +171,9 @@ def _correction(clause: Clause, tokens: list[Token]) -> tuple[Destination | None
     if dest is not None and dest.np is not None and rest[0].text in ("in", "into", "on", "onto", "inside", "to"):
         return (dest, None)
     np, end = parse_np(rest, 0)
-    if np is not None and np.pronoun is None and end >= len(rest) - 2:
-        return (None, np)
+    vague = np is not None and np.kind in (None, "thing") and not np.colours and np.marker is None and not np.other
+    if np is not None and np.pronoun is None and end >= len(rest) - 2 and not vague:
+        return (None, np)  # not "that's all": it names nothing new
     return None
 
 

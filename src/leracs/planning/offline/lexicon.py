@@ -61,6 +61,7 @@ VERBS: dict[str, str] = {
     "construct": "build",
     "assemble": "build", "erect": "build", "balance": "stack", "mount": "stack", "shunt": "push",
     "scoot": "push", "bump": "push", "poke": "push", "budge": "push", "slot": "put",
+    "empty": "empty", "clear": "empty", "declutter": "empty",
 }
 #: Things the robot has no primitive for; the clause is refused, never turned into a step.
 IMPOSSIBLE_VERBS: dict[str, str] = {
@@ -87,6 +88,7 @@ FILLER_STARTS = {
     "you", "it", "its", "there", "what", "how", "why", "when", "if", "ensure", "be",
     "careful", "watch", "remember", "note", "avoid", "keep", "try", "see", "maybe", "hmm",
     "oh", "well", "awesome", "amazing", "wonderful", "fantastic", "perfect", "fine", "like", "right",
+    "know", "notice", "noticed", "currently", "as",
 }
 #: Words that negate a clause ("don't move the other objects"): a constraint, not a task.
 NEGATIONS = {"not", "never", "no", "without", "nothing"}
@@ -246,14 +248,18 @@ _MARKER_PATTERNS = (
 )
 # A kind word followed by its number: "block 4", "case 1", "holder 0" (not "cube 2 times").
 _KIND_NUMBER = re.compile(
-    r"\b(cubes?|blocks?|box(?:es)?|cases?|holders?|drawers?|rectangles?|fuses?|objects?|items?)"
-    r"\s+[\"'`]*(\d{1,3})(?!\d)[\"'`]*(?!\s*(?:times?|x\b|cm|centimet|mm|steps?|inch|pushes|degrees?|deg\b))"
+    r"\b(cubes?|blocks?|bricks?|box(?:es)?|cases?|containers?|bins?|trays?|holders?|drawers?|slots?|rectangles?"
+    r"|bars?|fuses?|objects?|items?)"
+    r"\s+[\"'`]*(\d{1,3})(?!\d)[\"'`]*(?!\s*(?:times?|x\b|cm|centimet|mm|steps?|inch|push(?:es)?|degrees?|deg\b))"
 )
+#: "x2", "2x", "x 3": a count of pushes ("push it right x2").
+_TIMES = re.compile(r"(?:\bx\s?(\d{1,2})\b|\b(\d{1,2})\s?x\b)")
 _ARROW = re.compile(r"\s*(?:->|=>|-->|→|⟶)\s*")
 _DIGITS = {w: str(k) for k, w in enumerate(("zero", "one", "two", "three", "four", "five", "six", "seven",
                                              "eight", "nine", "ten"))}
 _NUMBER_WORD = re.compile(
-    r"\b(marker|number|id|no\.?|label|tag|#|holder|case|cube|block|drawer|box|rectangle|object)\s+("
+    r"\b(marker|number|id|no\.?|label|tag|#|holder|case|container|bin|tray|slot|cube|block|brick|drawer|box"
+    r"|rectangle|bar|object)\s+("
     + "|".join(_DIGITS) + r")\b"
 )
 # "markers 5 and 0", "ids 3 and 4", "marker ids 3, 4": one #N each
@@ -306,6 +312,7 @@ def normalise(text: str) -> str:
     out = text.replace("’", "'").replace("‘", "'").replace("“", '"').replace("”", '"')
     out = out.replace("\\", " ").lower()
     out = _ARROW.sub(" to ", out)
+    out = _TIMES.sub(lambda m: f" {m.group(1) or m.group(2)} times ", out)
     out = _NUMBER_WORD.sub(lambda m: f"{m.group(1)} {_DIGITS[m.group(2)]}", out)
     out = _ID_LIST.sub(lambda m: " " + " and ".join(f"#{int(d)}" for d in re.findall(r"\d+", m.group(2))) + " ", out)
     out = _KIND_LIST.sub(
@@ -378,6 +385,18 @@ def tokenize(sentence: str) -> list[Token]:
                 word, plural = _singular(fixed) if fixed != word else (word, False)
             out.append(Token(word, plural, raw))
     return out
+
+
+def keeps_in_place(texts: list[str]) -> bool:
+    """ "X can stay where they are", "leave the rest as it is", "X remain in place": nothing to do."""
+    for k, w in enumerate(texts):
+        if w in ("stay", "remain", "leave", "keep") and (
+            texts[k + 1:k + 2] in (["where"], ["as"], ["put"], ["untouched"], ["still"], ["alone"])
+            or texts[k + 1:k + 3] == ["in", "place"]
+            or (w in ("leave", "keep") and any(x in ("where", "as", "alone", "untouched") for x in texts[k + 2:k + 6]))
+        ):
+            return True
+    return False
 
 
 def is_adverb(word: str) -> bool:

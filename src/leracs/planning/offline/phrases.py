@@ -108,6 +108,11 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             np.other = True
             words.append(tok.surface)
             i += 1
+            if not content and words[:1] == ["the"] and not (
+                nxt in KIND_WORDS or nxt in COLOUR_WORDS or nxt in _SKIP_ADJECTIVES or nxt in KIND_ADJECTIVES
+            ):
+                np.kind, content = "thing", True  # "on top of the other": the other one
+                break
             continue
         if w in COLOUR_WORDS and np.kind is not None and np.kind != "thing":
             break  # "a tower red block": a new noun phrase starts

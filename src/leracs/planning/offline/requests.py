@@ -21,6 +21,7 @@ from leracs.planning.offline.lexicon import (
     NEGATIONS,
     VERBS,
     Token,
+    keeps_in_place,
 )
 from leracs.planning.offline.phrases import parse_np
 
@@ -68,6 +69,14 @@ _VERB_NOUNS = {"place", "hand", "set", "stick", "pop", "match", "pass", "positio
                "point", "tip", "hold", "swap", "switch", "present", "return", "deposit", "store", "rest", "slot"}
 _DETERMINERS = {"the", "a", "an", "my", "its", "your", "their", "this", "that", "of", "our", "his", "her"}
 _TOWER_WORDS = {"tower", "stack", "pile"}
+
+
+#: Frames of a remark about how things are now ("you know how X is ...", "as you can see X is ...").
+_REMARK_FRAMES = (
+    ("you", "know", "how"), ("you", "know", "that"), ("you", "see", "how"), ("see", "how"), ("notice", "how"),
+    ("as", "you", "can", "see"), ("i", "see", "that"), ("i", "notice"), ("i", "noticed"), ("right", "now"),
+    ("at", "the", "moment"), ("currently",),
+)
 
 
 def _tok(text: str) -> Token:
@@ -220,6 +229,10 @@ def restate(tokens: list[Token]) -> list[Token]:
     texts = [t.text for t in tokens]
     if {"not", "never", "dont"} & set(texts[:4]):
         return tokens
+    if any(tuple(texts[: len(frame)]) == frame for frame in _REMARK_FRAMES):
+        return tokens  # "you know how the red cube is sitting on the table": a remark, not a wish
+    if keeps_in_place(texts):
+        return tokens  # "the rectangles can stay where they are": a constraint
     verb = next((i for i in range(len(tokens)) if _is_verb(tokens, i)), None)
     subject = _first_np(tokens)
     frame = tokens[: min(x for x in (verb, subject, len(tokens)) if x is not None)]

@@ -48,6 +48,10 @@ def _label(texts: list[str], start: int, end: int) -> str | None:
         len(window) < 2 or (window[1] not in ("the", "it", "a") and window[1] not in KIND_WORDS)
     ):
         return "top"
+    if window[:1] and window[0] in ("first", "lowest", "bottommost"):
+        return "bottom"  # "green bar first, yellow bar next, red cube last"
+    if window[:1] and window[0] in ("last", "topmost"):
+        return "top"
     if window[:1] and window[0] in ("from", "to") and "bottom" in window and "top" in window:
         return None  # "from bottom to top": the order, not a storey
     if (window[:1] and window[0] in ("at", "on", "as", "in", "goes", "go", "is", "forms", "for")) or window[:1] == [
@@ -80,7 +84,9 @@ def read_tower(tokens: list[Token]) -> TowerReading | None:
             i += 1
             continue
         np, j = parse_np(tokens, i)
-        if np is None or np.pronoun is not None or np.kind in ("tower", "table"):
+        if np is None or np.pronoun is not None or np.kind in ("tower", "table") or (
+            np.kind is None and not np.colours and np.marker is None
+        ):  # "in the middle": a storey, not an object
             i += 1
             continue
         label = _label(texts, i, j)
