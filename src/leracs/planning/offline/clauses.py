@@ -147,7 +147,7 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
     nxt = words[1].text if n > 1 else ""
     if verb == "pick" and words[0].text == "get" and nxt == "me":
         verb = "give"
-    if nxt in ("up", "out", "over") and verb in ("pick", "give", "open", "take"):
+    if nxt in ("up", "out", "over") and (verb in ("pick", "give", "open", "take") or words[0].text == "tidy"):
         i += 1
     if verb == "pick" and any(texts_[k:k + 2] in (["for", "me"], ["to", "me"], ["for", "us"]) for texts_ in
                               [[t.text for t in words]] for k in range(len(words))):
@@ -194,9 +194,11 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
     ):
         # "pick(3), place(1)": put what is held into the container named
         dest, np = Destination(Dest.INSIDE, np), NounPhrase(text="it", pronoun="it")
-    if verb == "empty" and np is not None and np.kind == "table":
-        # "empty the table", "clear the table (into the red case)": everything on it into a case
+    tidy = words[0].text == "tidy" and (dest is None or dest.kind is Dest.INSIDE)
+    if (verb == "empty" and np is not None and np.kind == "table") or (tidy and (np is None or np.kind == "table")):
+        # "empty the table", "clear the table (into the red case)", "tidy up": everything into a case
         verb, np = "put", NounPhrase(text="everything", quantifier=Mode.ALL, kind="thing", plural=True)
+    if np is not None and (tidy or (verb == "put" and words[0].text in ("empty", "clear"))):
         dest = dest or Destination(Dest.INSIDE, NounPhrase(text="the cases", kind="case", plural=True))
     objects = [np] if np is not None else []
     top = None

@@ -184,6 +184,11 @@ _LEAD_IN = {"please", "can", "could", "would", "will", "you", "u", "robot", ",",
 _CAUSATIVE = {"make", "let", "have", "get"}
 _STATE_AFTER = {"go", "sit", "stand", "be", "end", "rest", "stay", "land", "lie", "get", "move", "belong", "open"}
 _IT_FRAME = {"would", "will", "is", "d", "be", "was"}
+#: Frames that ask for the state after them ("arrange for X to be on Y", "see to it that X is in Y").
+_ARRANGE_FRAMES = (
+    ("arrange", "for"), ("organise", "for"), ("organize", "for"), ("see", "to", "it", "that"), ("see", "that"),
+    ("make", "it", "so", "that"), ("make", "it", "so"), ("get", "it", "so", "that"), ("get", "it", "so"),
+)
 
 
 def without_frame(tokens: list[Token]) -> list[Token]:
@@ -202,6 +207,9 @@ def without_frame(tokens: list[Token]) -> list[Token]:
     k = 0
     while k < len(texts) and texts[k] in _LEAD_IN:
         k += 1
+    for frame in _ARRANGE_FRAMES:
+        if tuple(texts[k:k + len(frame)]) == frame and parse_np(tokens, k + len(frame))[0] is not None:
+            return tokens[k + len(frame):]  # "arrange for the cube to be placed on ..."
     if k < len(texts) and texts[k] in _CAUSATIVE:
         np, end = parse_np(tokens, k + 1)
         if np is not None and np.kind != "tower" and np.pronoun is None and end < len(texts) and (

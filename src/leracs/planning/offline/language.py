@@ -62,10 +62,16 @@ def _same_as_before(part: list[Token]) -> Clause | None:
     k = texts.index("same") + 1 if "same" in texts[:4] else 1
     while k < len(part) and texts[k] in ("thing", "with", "for", "to", "goes", "go", "applies", "again"):
         k += 1
-    np, _ = parse_np(part, k)
+    np, end = parse_np(part, k)
     if np is None or np.pronoun is not None:
         return None
-    return Clause("same", " ".join(t.surface for t in part), objects=[np])
+    place = None
+    if texts[end:end + 1] in (["and"], ["into"], ["in"], ["on"], ["onto"], ["to"]):
+        place, _ = parse_np(part, end + 1)  # "do the same with the blue cube and the blue case"
+    same = Clause("same", " ".join(t.surface for t in part), objects=[np])
+    if place is not None and place.pronoun is None:
+        same.destination = Destination(Dest.UNCLEAR, place)  # its kind: the one of the clause it repeats
+    return same
 
 
 def _clauses_of(tokens: list[Token]) -> list[Clause]:
@@ -85,6 +91,10 @@ def _clauses_of(tokens: list[Token]) -> list[Clause]:
         same = _same_as_before(part)
         if same is not None:
             out.append(same)
+            continue
+        place = _bare_np(part) if out and out[-1].kind == "same" and out[-1].destination is None else None
+        if place is not None and place.kind in _CONTAINER_KINDS:
+            out[-1].destination = Destination(Dest.UNCLEAR, place)  # "the same with the blue cube and the blue case"
             continue
         restated = part if verbless_after_action and not _has_verb(part) else restate(part)
         pieces = [part] if restated is part else split_clauses(restated)
@@ -285,8 +295,11 @@ def _merge(clauses: list[Clause]) -> list[Clause]:
                 last.objects += clause.objects  # not "..., either one": that says any will do
             continue
         if clause.kind == "same" and last is not None:
+            dest = last.destination
+            if clause.destination is not None and dest is not None:
+                dest = Destination(dest.kind, clause.destination.np)
             out.append(Clause("action", clause.text, verb=last.verb, objects=clause.objects,
-                              destination=last.destination, sort=last.sort, separate=last.separate))
+                              destination=dest, sort=last.sort, separate=last.separate))
             continue
         if (
             clause.kind == "ellipsis" and clause.separate and last is not None and out[-1] is last

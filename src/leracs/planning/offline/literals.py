@@ -66,6 +66,8 @@ def act(ctx: Context, clause: Clause) -> None:
         return
     if kind is Dest.UNCLEAR and verb == "push" and dest is not None and dest.np is not None:
         dest.kind = kind = Dest.AT_POSITION  # "push a cube to the other cube": to where it stands
+    if kind is Dest.UNCLEAR and dest is not None and dest.np is not None and _names_container(ctx, dest.np):
+        dest.kind = kind = Dest.INSIDE  # "id 4 -> id 2", "the cube to marker 1": into the container
     if kind is Dest.TABLE_PLACE:
         ctx.refuse(
             f"I cannot carry an object to a spot on the table (only into a case, onto another object, "
@@ -132,6 +134,13 @@ def act(ctx: Context, clause: Clause) -> None:
         _inside(ctx, clause)
         return
     ctx.ask(f"where should the object go (\"{clause.text}\")? {CAPABILITIES}")
+
+
+def _names_container(ctx: Context, np: NounPhrase) -> bool:
+    """Whether *np* names only containers (a marker id or a kindless phrase can)."""
+    ref = resolve(np, Role.ANY, ctx.environment, ctx.markers)
+    boxes = [ctx.environment.by_marker(m) for m in ref.ids] if ref.ok else []
+    return bool(boxes) and all(b is not None and b.kind in ("case", "fuse_holder") for b in boxes)
 
 
 def _give(ctx: Context, clause: Clause) -> None:
