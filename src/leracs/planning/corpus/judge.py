@@ -11,21 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from leracs.planning.offline import geometry
-from leracs.planning.offline.goals import (
-    AtPositionOf,
-    Beside,
-    DrawerOpen,
-    Goal,
-    GoalLiteral,
-    HandOver,
-    Hold,
-    Inside,
-    OnTable,
-    OnTop,
-    Push,
-    PushToward,
-)
+from leracs.planning.offline import geometry, goals
 from leracs.planning.plan import TaskPlan
 from leracs.robot.markers import MarkerMap
 from leracs.robot.primitives import DIRECTION_VECTORS, REGISTRY
@@ -36,7 +22,7 @@ from leracs.scene.environment import Environment
 PUSH_TOLERANCE_M = 0.03
 
 
-def canonical(goal: Goal) -> tuple[frozenset[str], frozenset[frozenset[str]]]:
+def canonical(goal: goals.Goal) -> tuple[frozenset[str], frozenset[frozenset[str]]]:
     """A goal as comparable sets: its literals (ids sorted) and its separate groups."""
     literals = set()
     for literal in goal.literals:
@@ -47,7 +33,7 @@ def canonical(goal: Goal) -> tuple[frozenset[str], frozenset[frozenset[str]]]:
     return frozenset(literals), frozenset(frozenset(g) for g in goal.separate)
 
 
-def same_goal(a: Goal, b: Goal) -> bool:
+def same_goal(a: goals.Goal, b: goals.Goal) -> bool:
     return bool(a.literals) and canonical(a) == canonical(b)
 
 
@@ -81,23 +67,23 @@ class Outcome:
         return np.asarray(self.end[marker_id].position_m[:2]) - np.asarray(self.start[marker_id].position_m[:2])
 
 
-def _holds(literal: GoalLiteral, out: Outcome) -> bool:
-    if isinstance(literal, HandOver):
+def _holds(literal: goals.GoalLiteral, out: Outcome) -> bool:
+    if isinstance(literal, goals.HandOver):
         return out.handed in literal.object
-    if isinstance(literal, Hold):
+    if isinstance(literal, goals.Hold):
         return out.handed is None and any(out.kind_of(m) is StateKind.INSIDE_HAND for m in literal.object)
-    if isinstance(literal, Inside):
+    if isinstance(literal, goals.Inside):
         return any(out.target_of(m) in literal.container for m in literal.object)
-    if isinstance(literal, OnTop):
+    if isinstance(literal, goals.OnTop):
         return any(
             out.kind_of(m) is StateKind.ON_SOMETHING and out.target_of(m) in literal.support and out.target_of(m) != m
             for m in literal.object
         )
-    if isinstance(literal, OnTable):
+    if isinstance(literal, goals.OnTable):
         return any(out.target_of(m) == "table" for m in literal.object)
-    if isinstance(literal, DrawerOpen):
+    if isinstance(literal, goals.DrawerOpen):
         return all(out.kind_of(m) is StateKind.OPEN for m in literal.holder)
-    if isinstance(literal, AtPositionOf):
+    if isinstance(literal, goals.AtPositionOf):
         for m in literal.object:
             for t in literal.target:
                 if m == t or m not in out.end or t not in out.start or out.target_of(m) != "table":
@@ -106,17 +92,17 @@ def _holds(literal: GoalLiteral, out: Outcome) -> bool:
                 if float(np.max(np.abs(offset))) <= PUSH_TOLERANCE_M:
                     return True
         return False
-    if isinstance(literal, Push):
+    if isinstance(literal, goals.Push):
         wanted = 0.05 * sum((DIRECTION_VECTORS[d] for d in literal.directions), np.zeros(2))
         moved = [out.moved_m(m) for m in literal.object]
         return any(v is not None and float(np.max(np.abs(v - wanted))) <= PUSH_TOLERANCE_M for v in moved)
-    if isinstance(literal, Beside | PushToward):
+    if isinstance(literal, goals.Beside | goals.PushToward):
         moved = [out.moved_m(m) for m in literal.object]
         return any(v is not None and float(np.linalg.norm(v)) > 0.02 for v in moved)
     return False  # pragma: no cover
 
 
-def reaches(goal: Goal, plan: TaskPlan, markers: MarkerMap) -> bool:
+def reaches(goal: goals.Goal, plan: TaskPlan, markers: MarkerMap) -> bool:
     """Whether *plan* (from the marker map *markers*) reaches every literal of *goal*."""
     if not plan.task_cohesion.task_sequence or not goal.literals:
         return False
@@ -130,7 +116,7 @@ def reaches(goal: Goal, plan: TaskPlan, markers: MarkerMap) -> bool:
     return True
 
 
-def judge(expected: Goal, produced: Goal | None, plan: TaskPlan, markers: MarkerMap) -> bool:
+def judge(expected: goals.Goal, produced: goals.Goal | None, plan: TaskPlan, markers: MarkerMap) -> bool:
     """Whether the planner's answer to a line is right (see the module docstring)."""
     asked = bool(plan.question.strip()) and not plan.task_cohesion.task_sequence
     if not expected.literals:
@@ -140,10 +126,6 @@ def judge(expected: Goal, produced: Goal | None, plan: TaskPlan, markers: Marker
     if produced is not None and same_goal(expected, produced):
         return True
     return reaches(expected, plan, markers)
-
-
-
-
 
 
 def scene_of(setting: str, seed: int = 0) -> tuple[Environment, MarkerMap]:

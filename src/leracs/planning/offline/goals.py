@@ -69,44 +69,45 @@ _ID_FIELDS = ("object", "container", "support", "target", "holder")
 Ids = Annotated[list[str], Field(min_length=1, description=_CHOICE_DESCRIPTION)]
 
 
-class HandOver(_Literal):
+class _ObjectLiteral(_Literal):
+    """A literal about an object (one id, or several when any one of them will do)."""
+
+    object: Ids
+
+
+class HandOver(_ObjectLiteral):
     """The object is held out to the user at the hand-over pose (always the last action)."""
 
     type: Literal["hand_over"] = "hand_over"
-    object: Ids
 
 
-class Hold(_Literal):
+class Hold(_ObjectLiteral):
     """The object is in the gripper when the plan ends (picked up, not handed over)."""
 
     type: Literal["hold"] = "hold"
-    object: Ids
 
 
-class Inside(_Literal):
+class Inside(_ObjectLiteral):
     """The object stands inside the container (a case holds two, a fuse holder one)."""
 
     type: Literal["inside"] = "inside"
-    object: Ids
     container: Ids
 
 
-class OnTop(_Literal):
+class OnTop(_ObjectLiteral):
     """The object stands on top of the support object (a tower)."""
 
     type: Literal["on_top"] = "on_top"
-    object: Ids
     support: Ids
 
 
-class OnTable(_Literal):
+class OnTable(_ObjectLiteral):
     """The object stands on the table (there is no primitive that puts it back there)."""
 
     type: Literal["on_table"] = "on_table"
-    object: Ids
 
 
-class AtPositionOf(_Literal):
+class AtPositionOf(_ObjectLiteral):
     """The object is pushed to where the target stood when the plan started.
 
     The target is moved out of the way first (into a case, onto another object, or pushed
@@ -115,28 +116,25 @@ class AtPositionOf(_Literal):
     """
 
     type: Literal["at_position_of"] = "at_position_of"
-    object: Ids
     target: Ids
 
 
-class Push(_Literal):
+class Push(_ObjectLiteral):
     """The object is pushed 5 cm once per direction (robot base frame: forward = +x)."""
 
     type: Literal["push"] = "push"
-    object: Ids
     directions: list[Direction] = Field(min_length=1)
 
 
-class PushToward(_Literal):
+class PushToward(_ObjectLiteral):
     """The object is pushed *fraction* of the way towards where the target stood."""
 
     type: Literal["push_toward"] = "push_toward"
-    object: Ids
     target: Ids
     fraction: float = Field(gt=0.0, le=1.0)
 
 
-class Beside(_Literal):
+class Beside(_ObjectLiteral):
     """The object is pushed to stand next to the target (on *side* of it: forward,
     backward, left or right in the robot base frame; any side when None), a few cm apart.
 
@@ -145,7 +143,6 @@ class Beside(_Literal):
     """
 
     type: Literal["beside"] = "beside"
-    object: Ids
     target: Ids
     side: Direction | None = None
 

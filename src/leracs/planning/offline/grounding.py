@@ -10,24 +10,12 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from leracs.errors import LeracsError
+from leracs.planning.offline import goals
 from leracs.planning.offline.facts import distance_between, state_target
-from leracs.planning.offline.goals import (
-    AtPositionOf,
-    Beside,
-    DrawerOpen,
-    Goal,
-    GoalLiteral,
-    HandOver,
-    Hold,
-    Inside,
-    OnTop,
-    PushToward,
-)
 from leracs.planning.offline.references import describe
 from leracs.robot.calls import Call
 from leracs.robot.context import MotionConfig
@@ -36,8 +24,6 @@ from leracs.robot.symbolic import capacity
 from leracs.scene.entities import StateKind
 from leracs.scene.environment import Environment
 
-if TYPE_CHECKING:
-    pass
 
 class OfflinePlanError(LeracsError):
     """No plan reaches the goal; the message says why, in words for the user."""
@@ -77,9 +63,9 @@ class PlanResult:
     """Calls that reach a grounded goal, with notes on the choices made."""
 
     calls: list[Call]
-    literals: list[GoalLiteral]
+    literals: list[goals.GoalLiteral]
     notes: list[str] = field(default_factory=list)
-    make_way: list[GoalLiteral] = field(default_factory=list)
+    make_way: list[goals.GoalLiteral] = field(default_factory=list)
 
 
 
@@ -92,10 +78,10 @@ def _height(marker_id: str, environment: Environment, markers: MarkerMap | None)
     return 0.09 if entity is not None and entity.kind == "rectangle" else 0.045
 
 
-def _top_heavy(literal: GoalLiteral, environment: Environment, markers: MarkerMap | None) -> float:
+def _top_heavy(literal: goals.GoalLiteral, environment: Environment, markers: MarkerMap | None) -> float:
     """A small cost for stacking onto a shorter object (0.25) or one as tall (0.1): towers
     are built as the thesis's, a cube on a rectangle."""
-    if not isinstance(literal, OnTop):
+    if not isinstance(literal, goals.OnTop):
         return 0.0
     top, base = _height(literal.object[0], environment, markers), _height(literal.support[0], environment, markers)
     if top > base + 1e-6:
@@ -103,11 +89,11 @@ def _top_heavy(literal: GoalLiteral, environment: Environment, markers: MarkerMa
     return 0.1 if abs(top - base) <= 1e-6 else 0.0
 
 
-def _literal_cost(literal: GoalLiteral, environment: Environment, markers: MarkerMap | None) -> float:
+def _literal_cost(literal: goals.GoalLiteral, environment: Environment, markers: MarkerMap | None) -> float:
     """A cheap estimate of the work a grounded literal takes (moves + metres)."""
-    if isinstance(literal, Inside | OnTop):
+    if isinstance(literal, goals.Inside | goals.OnTop):
         x = literal.object[0]
-        y = literal.container[0] if isinstance(literal, Inside) else literal.support[0]
+        y = literal.container[0] if isinstance(literal, goals.Inside) else literal.support[0]
         if state_target(environment, x) == y:
             return 0.0
         a, b = environment.by_marker(x), environment.by_marker(y)
@@ -118,37 +104,37 @@ def _literal_cost(literal: GoalLiteral, environment: Environment, markers: Marke
             if o.marker_id not in (x, y) and state_target(environment, o.marker_id or "") in (x, y)
         )
         return 1.0 + distance_between(markers, x, y) + colour + blocked + _top_heavy(literal, environment, markers)
-    if isinstance(literal, Beside):
+    if isinstance(literal, goals.Beside):
         return 2.0 + distance_between(markers, literal.object[0], literal.target[0])
-    if isinstance(literal, HandOver | Hold):
+    if isinstance(literal, goals.HandOver | goals.Hold):
         x = literal.object[0]
         if markers is not None and x in markers:
             return 1.0 + float(np.linalg.norm(markers[x].position_m[:2] - HAND_OVER_XY_M))
         return 1.0
-    if isinstance(literal, AtPositionOf | PushToward):
+    if isinstance(literal, goals.AtPositionOf | goals.PushToward):
         return 2.0 + distance_between(markers, literal.object[0], literal.target[0])
-    if isinstance(literal, DrawerOpen):
+    if isinstance(literal, goals.DrawerOpen):
         holder = environment.by_marker(literal.holder[0])
         state = environment.state_of(holder) if holder is not None else None
         return 0.0 if state is not None and state.kind is StateKind.OPEN else 1.0
     return 1.0
 
 
-def _single(literal: GoalLiteral, choice: dict[str, str]) -> GoalLiteral:
+def _single(literal: goals.GoalLiteral, choice: dict[str, str]) -> goals.GoalLiteral:
     return literal.model_copy(update={name: [choice[name]] for name in choice})
 
 
 def groundings(
-    goal: Goal, environment: Environment, markers: MarkerMap | None, hidden: frozenset[str] = frozenset()
-) -> list[list[GoalLiteral]]:
+    goal: goals.Goal, environment: Environment, markers: MarkerMap | None, hidden: frozenset[str] = frozenset()
+) -> list[list[goals.GoalLiteral]]:
     """Every way to fix the goal's choices, cheapest first (at most a few hundred tried);
     objects in *hidden* (no marker seen) are left out, and a literal that needs one raises
     :class:`UnseenMarkerError`."""
-    per_literal: list[list[GoalLiteral]] = []
+    per_literal: list[list[goals.GoalLiteral]] = []
     for literal in goal.literals:
         slots = literal.slots()
         names = list(slots)
-        options: list[tuple[float, GoalLiteral]] = []
+        options: list[tuple[float, goals.GoalLiteral]] = []
         unseen: list[str] = []
         for values in itertools.product(*(slots[n] for n in names)):
             if len(set(values)) < len(values):
@@ -165,7 +151,7 @@ def groundings(
             return []
         per_literal.append([lit for _, lit in options[:OPTIONS_PER_LITERAL]])
     chosen_twice = [len(per_literal[k]) > 1 for k in range(len(per_literal))]
-    scored: list[tuple[float, int, list[GoalLiteral]]] = []
+    scored: list[tuple[float, int, list[goals.GoalLiteral]]] = []
     for index, combo in enumerate(itertools.product(*per_literal)):
         if index >= MAX_COMBINATIONS:
             break
@@ -182,18 +168,18 @@ def groundings(
     return [combo for _, _, combo in scored]
 
 
-def _consistent(literals: list[GoalLiteral], goal: Goal, environment: Environment) -> bool:
+def _consistent(literals: list[goals.GoalLiteral], goal: goals.Goal, environment: Environment) -> bool:
     where: dict[str, str] = {}
     load: dict[str, int] = {}
     carried: set[str] = set()
     for lit in literals:
-        if isinstance(lit, Inside):
+        if isinstance(lit, goals.Inside):
             x, c = lit.object[0], lit.container[0]
             if where.get(x, c) != c:
                 return False
             where[x] = c
             load[c] = load.get(c, 0) + 1
-        if isinstance(lit, OnTop):
+        if isinstance(lit, goals.OnTop):
             x, y = lit.object[0], lit.support[0]
             if where.get(x, y) != y:
                 return False
@@ -215,8 +201,8 @@ def _consistent(literals: list[GoalLiteral], goal: Goal, environment: Environmen
         towers = [bases[m] for m in group if m in where and not _is_container(where[m], environment)]
         if len(set(towers)) < len(towers):
             return False
-    movers = [lit.object[0] for lit in literals if isinstance(lit, AtPositionOf)]
-    targets = [lit.target[0] for lit in literals if isinstance(lit, AtPositionOf)]
+    movers = [lit.object[0] for lit in literals if isinstance(lit, goals.AtPositionOf)]
+    targets = [lit.target[0] for lit in literals if isinstance(lit, goals.AtPositionOf)]
     return len(set(movers)) == len(movers) and len(set(targets)) == len(targets)
 
 

@@ -246,11 +246,13 @@ _MARKER_PATTERNS = (
     # marker 3, marker id 3, number 3, id 3
     re.compile(r"\b" + _MARKER_WORDS + _QUOTED_NUMBER),
 )
-# A kind word followed by its number: "block 4", "case 1", "holder 0" (not "cube 2 times").
+#: Kind words a number can follow as a marker id: "block 4", "case 1", "container two".
+_NUMBERED_KINDS = ("cube", "block", "brick", "box", "case", "container", "bin", "tray", "holder", "drawer", "slot",
+                   "rectangle", "bar", "fuse", "object", "item")
+# A kind word followed by its number (not "cube 2 times", "case 1 push").
 _KIND_NUMBER = re.compile(
-    r"\b(cubes?|blocks?|bricks?|box(?:es)?|cases?|containers?|bins?|trays?|holders?|drawers?|slots?|rectangles?"
-    r"|bars?|fuses?|objects?|items?)"
-    r"\s+[\"'`]*(\d{1,3})(?!\d)[\"'`]*(?!\s*(?:times?|x\b|cm|centimet|mm|steps?|inch|push(?:es)?|degrees?|deg\b))"
+    r"\b((?:" + "|".join(_NUMBERED_KINDS) + r")(?:es|s)?)\s+[\"'`]*(\d{1,3})(?!\d)[\"'`]*"
+    r"(?!\s*(?:times?|x\b|cm|centimet|mm|steps?|inch|push(?:es)?|degrees?|deg\b))"
 )
 #: "x2", "2x", "x 3": a count of pushes ("push it right x2").
 _TIMES = re.compile(r"(?:\bx\s?(\d{1,2})\b|\b(\d{1,2})\s?x\b)")
@@ -258,9 +260,7 @@ _ARROW = re.compile(r"\s*(?:->|=>|-->|→|⟶)\s*")
 _DIGITS = {w: str(k) for k, w in enumerate(("zero", "one", "two", "three", "four", "five", "six", "seven",
                                              "eight", "nine", "ten"))}
 _NUMBER_WORD = re.compile(
-    r"\b(marker|number|id|no\.?|label|tag|#|holder|case|container|bin|tray|slot|cube|block|brick|drawer|box"
-    r"|rectangle|bar|object)\s+("
-    + "|".join(_DIGITS) + r")\b"
+    r"\b(marker|number|id|no\.?|label|tag|#|" + "|".join(_NUMBERED_KINDS) + r")\s+(" + "|".join(_DIGITS) + r")\b"
 )
 # "markers 5 and 0", "ids 3 and 4", "marker ids 3, 4": one #N each
 _ID_LIST = re.compile(r"\b(markers|ids|marker ids|numbers|tags)\s+((?:\d{1,3}(?:\s*(?:,|and|&|or)\s*)?)+)")

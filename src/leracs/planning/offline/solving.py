@@ -12,22 +12,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from leracs.planning.offline import geometry, hand, pddl, wording
+from leracs.planning.offline import geometry, goals, hand, pddl, wording
 from leracs.planning.offline.facts import hidden_ids, state_target
-from leracs.planning.offline.goals import (
-    PUSH_LITERALS,
-    TERMINAL_LITERALS,
-    DrawerOpen,
-    Goal,
-    GoalLiteral,
-    HandOver,
-    Hold,
-    Inside,
-    OnTable,
-    OnTop,
-    PushLiteral,
-    goal_problems,
-)
 from leracs.planning.offline.grounding import (
     HEAD,
     LOW,
@@ -55,22 +41,22 @@ if TYPE_CHECKING:
 
 
 # ---- the symbolic part ---------------------------------------------------------------------
-def _atoms(literals: Sequence[GoalLiteral]) -> list[pddl.Atom]:
+def _atoms(literals: Sequence[goals.GoalLiteral]) -> list[pddl.Atom]:
     out: list[pddl.Atom] = []
     for lit in literals:
-        if isinstance(lit, Inside):
+        if isinstance(lit, goals.Inside):
             out.append(pddl.Atom("inside", (lit.object[0], lit.container[0])))
-        elif isinstance(lit, OnTop):
+        elif isinstance(lit, goals.OnTop):
             out.append(pddl.Atom("on", (lit.object[0], lit.support[0])))
-        elif isinstance(lit, OnTable):
+        elif isinstance(lit, goals.OnTable):
             out.append(pddl.Atom("on_table", (lit.object[0],)))
-        elif isinstance(lit, DrawerOpen):
+        elif isinstance(lit, goals.DrawerOpen):
             out.append(pddl.Atom("open", (lit.holder[0],)))
-        elif isinstance(lit, HandOver):
+        elif isinstance(lit, goals.HandOver):
             out.append(pddl.Atom("handed", (lit.object[0],)))
-        elif isinstance(lit, Hold):
+        elif isinstance(lit, goals.Hold):
             out.append(pddl.Atom("holding", (lit.object[0],)))
-        elif isinstance(lit, PUSH_LITERALS):
+        elif isinstance(lit, goals.PUSH_LITERALS):
             x = lit.object[0]
             out += [pddl.Atom("on_table", (x,)), pddl.Atom("clear", (x,))]
     return list(dict.fromkeys(out))
@@ -110,7 +96,7 @@ def _picked(calls: Sequence[Call]) -> frozenset[str]:
 
 
 def _solve_in_order(
-    environment: Environment, literals: Sequence[GoalLiteral], order: pddl.Constraints | None = None
+    environment: Environment, literals: Sequence[goals.GoalLiteral], order: pddl.Constraints | None = None
 ) -> list[Call] | None:
     """Reach the literals in the order the user gave them ("open the holders, then place ...").
 
@@ -139,17 +125,17 @@ def _solve_in_order(
     return calls
 
 
-def _why_not(literals: Sequence[GoalLiteral], environment: Environment) -> str:
+def _why_not(literals: Sequence[goals.GoalLiteral], environment: Environment) -> str:
     """Which literal cannot be reached on its own, in words."""
     for lit in literals:
-        if isinstance(lit, OnTable):
+        if isinstance(lit, goals.OnTable):
             x = lit.object[0]
             if state_target(environment, x) is not None or environment.held() == environment.by_marker(x):
                 return (
                     f"I cannot put {describe_id(x, environment)} back on the table: I can only put "
                     "objects into cases or onto other objects"
                 )
-        if isinstance(lit, PUSH_LITERALS):
+        if isinstance(lit, goals.PUSH_LITERALS):
             x = lit.object[0]
             if state_target(environment, x) is not None:
                 return f"I can only push objects that stand on the table, and {describe_id(x, environment)} does not"
@@ -162,12 +148,14 @@ def _why_not(literals: Sequence[GoalLiteral], environment: Environment) -> str:
 
 # ---- planning a grounded goal -------------------------------------------------------------------
 def _plan_once(
-    literals: list[GoalLiteral], environment: Environment, markers: MarkerMap | None, order: pddl.Constraints
+    literals: list[goals.GoalLiteral], environment: Environment, markers: MarkerMap | None, order: pddl.Constraints
 ) -> PlanResult:
     """Calls reaching *literals* (one id per slot) keeping *order*; raises :class:`OfflinePlanError`."""
-    terminal: list[GoalLiteral] = [lit for lit in literals if isinstance(lit, TERMINAL_LITERALS)]
-    pushes: list[PushLiteral] = [lit for lit in literals if isinstance(lit, PUSH_LITERALS)]
-    symbolic: list[GoalLiteral] = [lit for lit in literals if not isinstance(lit, TERMINAL_LITERALS + PUSH_LITERALS)]
+    terminal: list[goals.GoalLiteral] = [lit for lit in literals if isinstance(lit, goals.TERMINAL_LITERALS)]
+    pushes: list[goals.PushLiteral] = [lit for lit in literals if isinstance(lit, goals.PUSH_LITERALS)]
+    symbolic: list[goals.GoalLiteral] = [
+        lit for lit in literals if not isinstance(lit, goals.TERMINAL_LITERALS + goals.PUSH_LITERALS)
+    ]
     if len(terminal) > 1:
         names = " and ".join(describe_id(lit.slots()["object"][0], environment) for lit in terminal)
         raise OfflinePlanError(f"I can hold only one object at the end, not {names}")
@@ -198,7 +186,7 @@ def _plan_once(
             if index >= MAX_MAKE_WAY:
                 break
             extra = list(make_way)
-            wanted: list[GoalLiteral] = [*symbolic, *extra, *pushes]
+            wanted: list[goals.GoalLiteral] = [*symbolic, *extra, *pushes]
             stage1 = _solve_in_order(environment, wanted, order)
             if stage1 is None:
                 reason = _why_not(wanted, environment)
@@ -232,7 +220,10 @@ def _plan_once(
 
 
 def plan_grounded(
-    literals: list[GoalLiteral], environment: Environment, markers: MarkerMap | None, hints: PlanHints | None = None
+    literals: list[goals.GoalLiteral],
+    environment: Environment,
+    markers: MarkerMap | None,
+    hints: PlanHints | None = None,
 ) -> PlanResult:
     """Calls reaching *literals* (one id per slot); raises :class:`OfflinePlanError`.
 
@@ -298,10 +289,10 @@ def _blockers(ctx: PushContext, keep: set[str]) -> list[str]:
     return []
 
 
-def _make_way_note(lit: GoalLiteral, environment: Environment) -> str:
+def _make_way_note(lit: goals.GoalLiteral, environment: Environment) -> str:
     slots = lit.slots()
     where = slots.get("container") or slots.get("support") or []
-    word = "into" if isinstance(lit, Inside) else "onto"
+    word = "into" if isinstance(lit, goals.Inside) else "onto"
     what = describe_id(slots["object"][0], environment)
     return f"{what} first goes {word} {describe_id(where[0], environment)} to make room"
 
@@ -313,13 +304,13 @@ def _finish(calls: list[Call]) -> list[Call]:
 
 
 def plan_calls(
-    goal: Goal, environment: Environment, markers: MarkerMap | None = None, hints: PlanHints | None = None
+    goal: goals.Goal, environment: Environment, markers: MarkerMap | None = None, hints: PlanHints | None = None
 ) -> PlanResult:
     """The cheapest grounding of *goal* that can be planned; raises :class:`OfflinePlanError`.
 
     A plan whose steps the *hints* say the user turned down gives way to the next grounding
     that plans differently (when there is none, it is returned after all)."""
-    problems = goal_problems(goal, environment)
+    problems = goals.goal_problems(goal, environment)
     if problems:
         raise OfflinePlanError(problems[0])
     options = groundings(goal, environment, markers, hidden_ids(environment, markers))

@@ -8,20 +8,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+from leracs.planning.offline import goals
 from leracs.planning.offline.geometry import group_directions
-from leracs.planning.offline.goals import (
-    AtPositionOf,
-    Beside,
-    DrawerOpen,
-    GoalLiteral,
-    HandOver,
-    Hold,
-    Inside,
-    OnTable,
-    OnTop,
-    Push,
-    PushToward,
-)
 from leracs.planning.offline.references import describe_id
 from leracs.robot.calls import Call
 from leracs.robot.symbolic import capacity
@@ -91,7 +79,17 @@ def step_instructions(calls: Sequence[Call], environment: Environment) -> list[s
     return out
 
 
-def literal_in_words(literal: GoalLiteral, environment: Environment) -> str:
+#: How each literal reads, by type: its slots are filled with the names of their objects.
+_TEMPLATES = {
+    "hand_over": "hand {object} over to you", "hold": "pick up {object} and hold it",
+    "inside": "put {object} into {container}", "on_top": "stack {object} on {support}",
+    "on_table": "keep {object} on the table", "at_position_of": "push {object} to where {target} stood",
+    "push": "push {object} {directions}", "push_toward": "push {object} {share} towards where {target} stood",
+    "beside": "push {object} {side} {target}", "drawer_open": "open {holder}",
+}
+
+
+def literal_in_words(literal: goals.GoalLiteral, environment: Environment) -> str:
     """A grounded literal (one id per slot) in words."""
 
     def d(ids: list[str]) -> str:
@@ -99,32 +97,18 @@ def literal_in_words(literal: GoalLiteral, environment: Environment) -> str:
             return describe_id(ids[0], environment)
         return "one of " + ", ".join(describe_id(m, environment) for m in ids)
 
-    if isinstance(literal, HandOver):
-        return f"hand {d(literal.object)} over to you"
-    if isinstance(literal, Hold):
-        return f"pick up {d(literal.object)} and hold it"
-    if isinstance(literal, Inside):
-        return f"put {d(literal.object)} into {d(literal.container)}"
-    if isinstance(literal, OnTop):
-        return f"stack {d(literal.object)} on {d(literal.support)}"
-    if isinstance(literal, OnTable):
-        return f"keep {d(literal.object)} on the table"
-    if isinstance(literal, AtPositionOf):
-        return f"push {d(literal.object)} to where {d(literal.target)} stood"
-    if isinstance(literal, Push):
-        return f"push {d(literal.object)} {pushes_in_words(literal.directions)}"
-    if isinstance(literal, PushToward):
+    words = {slot: d(ids) for slot, ids in literal.slots().items()}
+    if isinstance(literal, goals.Push):
+        words["directions"] = pushes_in_words(literal.directions)
+    elif isinstance(literal, goals.PushToward):
         share = "halfway" if abs(literal.fraction - 0.5) < 1e-9 else f"{literal.fraction:.0%} of the way"
-        return f"push {d(literal.object)} {share} towards where {d(literal.target)} stood"
-    if isinstance(literal, Beside):
-        where = SIDE_WORDS.get(literal.side or "", "next to")
-        return f"push {d(literal.object)} {where} {d(literal.target)}"
-    if isinstance(literal, DrawerOpen):
-        return f"open {d(literal.holder)}"
-    raise AssertionError(f"unhandled literal {literal!r}")  # pragma: no cover
+        words["share"] = share
+    elif isinstance(literal, goals.Beside):
+        words["side"] = SIDE_WORDS.get(literal.side or "", "next to")
+    return _TEMPLATES[literal.type].format(**words)
 
 
-def summary(literals: Sequence[GoalLiteral], environment: Environment) -> str:
+def summary(literals: Sequence[goals.GoalLiteral], environment: Environment) -> str:
     """The goal as one sentence: "put the red cube into the red case, then ..."."""
     if not literals:
         return ""
