@@ -360,6 +360,12 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
             dest = Destination(Dest.TO_USER)
             i += 1
             continue
+        if w in ("over", "above") and dest is None and nxt not in ("to", "into", "onto", "towards", "toward"):
+            np, k = parse_np(tokens, i + 1)
+            if np is not None and np.pronoun is None and np.kind in (None, "case", "fuse_holder") and not np.plural:
+                dest = Destination(Dest.INSIDE if np.kind else Dest.UNCLEAR, np)  # "release it over marker 1"
+                i = k
+                continue
         if w == "over" and nxt in ("to", "into", "onto", "towards", "toward"):
             i += 1  # "shove it over to where ..."
             continue

@@ -181,7 +181,7 @@ def tower_command(tokens: list[Token]) -> list[Token]:
 
 
 _LEAD_IN = {"please", "can", "could", "would", "will", "you", "u", "robot", ",", "now", "just", "so", "ok", "okay"}
-_CAUSATIVE = {"make", "let", "have", "get"}
+_CAUSATIVE = {"make", "let", "have", "get", "see", "watch"}
 _STATE_AFTER = {"go", "sit", "stand", "be", "end", "rest", "stay", "land", "lie", "get", "move", "belong", "open"}
 _IT_FRAME = {"would", "will", "is", "d", "be", "was"}
 #: Frames that ask for the state after them ("arrange for X to be on Y", "see to it that X is in Y").
@@ -225,8 +225,25 @@ def in_order(tokens: list[Token]) -> list[Token]:
     texts = [t.text for t in tokens]
     for k in range(1, len(texts) - 1):
         if texts[k] == "after" and texts[k + 1] in VERBS and texts[k - 1] != ",":
-            return [*tokens[k + 1:], Token(",", False, ","), *tokens[:k]]
+            first = tokens[k + 1:]
+            if [t.text for t in first[1:]] in (["it"], ["them"]):
+                first = [first[0], *_last_np(tokens[:k])]  # "put the fuse in holder 0 after opening it"
+            return [*first, Token(",", False, ","), *tokens[:k]]
     return tokens
+
+
+def _last_np(tokens: list[Token]) -> list[Token]:
+    """The tokens of the last noun phrase (not a pronoun) in *tokens*, or "it" when there is none."""
+    found: list[Token] = [Token("it", False, "it")]
+    i = 0
+    while i < len(tokens):
+        np, end = parse_np(tokens, i)
+        if np is not None and np.pronoun is None and end > i:
+            found = tokens[i:end]
+            i = end
+            continue
+        i += 1
+    return found
 
 
 def _aside(part: list[Token]) -> bool:

@@ -146,6 +146,10 @@ def _join_parts(parts: list[list[Token]]) -> list[list[Token]]:
     while k < len(parts):
         part = parts[k]
         nxt = parts[k + 1] if k + 1 < len(parts) else None
+        if nxt is not None and _wish_subjects(part, nxt):
+            parts[k + 1] = [*part, Token("and", False, "and"), *nxt]  # "I'd like X and Y to end up in Z"
+            k += 1
+            continue
         first = _bare_np(part)
         if first is not None and nxt is not None and [t.text for t in nxt] in (["me"], ["to", "me"], ["for", "me"]):
             out.append([Token("give", False, "give"), Token("me", False, "me"), *part])  # "block, me"
@@ -165,6 +169,23 @@ def _join_parts(parts: list[list[Token]]) -> list[list[Token]]:
         out.append(part)
         k += 1
     return out
+
+
+_WISH_WORDS = {"like", "want", "love", "need", "prefer", "wish", "expect"}
+
+
+def _wish_subjects(part: list[Token], nxt: list[Token]) -> bool:
+    """ "I'd like the yellow bar" + "the green bar to end up in the red case": one wish, two subjects."""
+    if not _WISH_WORDS & {t.text for t in part[:4]}:
+        return False
+    last = next((i for i in range(len(part)) if parse_np(part, i)[0] is not None and parse_np(part, i)[1] == len(part)),
+                None)
+    np, end = parse_np(nxt, 0)
+    return (
+        last is not None and np is not None and np.pronoun is None
+        and [t.text for t in nxt[end:end + 1]] == ["to"] and end + 1 < len(nxt) and nxt[end + 1].text not in ("me",)
+        and parse_np(nxt, end + 1)[0] is None
+    )
 
 
 def _correction(clause: Clause, tokens: list[Token]) -> tuple[Destination | None, NounPhrase | None] | None:

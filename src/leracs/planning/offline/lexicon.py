@@ -61,7 +61,7 @@ VERBS: dict[str, str] = {
     "construct": "build",
     "assemble": "build", "erect": "build", "balance": "stack", "mount": "stack", "shunt": "push",
     "scoot": "push", "bump": "push", "poke": "push", "budge": "push", "slot": "put",
-    "empty": "empty", "clear": "empty", "declutter": "empty",
+    "empty": "empty", "clear": "empty", "declutter": "empty", "release": "put", "lower": "put",
 }
 #: Things the robot has no primitive for; the clause is refused, never turned into a step.
 IMPOSSIBLE_VERBS: dict[str, str] = {
@@ -109,6 +109,7 @@ PREFIX_PHRASES = (
     ("after", "that"), ("and", "then"), ("is", "it", "possible", "to"),
     ("do", "you", "think", "you", "can"), ("are", "you", "able", "to"), ("you", "should"),
     ("you", "need", "to"), ("you", "have", "to"), ("you", "must"), ("make", "sure", "to"),
+    ("target", "state"), ("goal", "state"), ("final", "state"), ("desired", "state"), ("end", "state"),
 )
 #: Ordinal-free counts for pushes.
 COUNT_WORDS = {
@@ -202,7 +203,7 @@ TYPOS = {
     "giv": "give", "gimme": "give me", "eachother": "each other", "pas": "pass", "fuze": "fuse",
     "em": "them", "thx": "thanks", "rectangel": "rectangle", "rectangels": "rectangles",
     "colur": "colour", "pls.": "please", "wanna": "want to", "gonna": "going to",
-    "wherever": "where", "opendrawer": "open", "da": "the", "tha": "the",
+    "wherever": "where", "opendrawer": "open", "da": "the", "tha": "the", "handover": "hand over",
 }
 #: Nouns that name an action the robot cannot do ("make a full rotation").
 IMPOSSIBLE_NOUNS: dict[str, str] = {
@@ -256,6 +257,8 @@ _KIND_NUMBER = re.compile(
 )
 #: "x2", "2x", "x 3": a count of pushes ("push it right x2").
 _TIMES = re.compile(r"(?:\bx\s?(\d{1,2})\b|\b(\d{1,2})\s?x\b)")
+#: Bare numbers on both sides of a relation are marker ids ("target state: 3 in 1, 4 on 5").
+_ID_RELATION = re.compile(r"(?<![\w#.])(\d{1,3})\s+(in|into|inside|on|onto)\s+(\d{1,3})(?!\w|\.\d|\s*(?:cm|mm|times?))")
 _ARROW = re.compile(r"\s*(?:->|=>|-->|→|⟶)\s*")
 _DIGITS = {w: str(k) for k, w in enumerate(("zero", "one", "two", "three", "four", "five", "six", "seven",
                                              "eight", "nine", "ten"))}
@@ -312,6 +315,7 @@ def normalise(text: str) -> str:
     out = text.replace("’", "'").replace("‘", "'").replace("“", '"').replace("”", '"')
     out = out.replace("\\", " ").lower()
     out = _ARROW.sub(" to ", out)
+    out = _ID_RELATION.sub(lambda m: f" #{int(m.group(1))} {m.group(2)} #{int(m.group(3))} ", out)
     out = _TIMES.sub(lambda m: f" {m.group(1) or m.group(2)} times ", out)
     out = _NUMBER_WORD.sub(lambda m: f"{m.group(1)} {_DIGITS[m.group(2)]}", out)
     out = _ID_LIST.sub(lambda m: " " + " and ".join(f"#{int(d)}" for d in re.findall(r"\d+", m.group(2))) + " ", out)

@@ -154,6 +154,8 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             np.pronoun = "one"  # "hand me one"
             np.text = tok.surface
             return np, i + 1
+        if w in KIND_WORDS and tok.surface.endswith("ed") and content:
+            break  # "the cubes stacked": a participle, not "the cube stack"
         if w in KIND_WORDS:
             if w == "one" and (content or np.quantifier is not None or words):
                 np.kind = np.kind or "thing"
