@@ -62,6 +62,7 @@ VERBS: dict[str, str] = {
     "assemble": "build", "erect": "build", "balance": "stack", "mount": "stack", "shunt": "push",
     "scoot": "push", "bump": "push", "poke": "push", "budge": "push", "slot": "put",
     "empty": "empty", "clear": "empty", "declutter": "empty", "release": "put", "lower": "put",
+    "stow": "put",
 }
 #: Things the robot has no primitive for; the clause is refused, never turned into a step.
 IMPOSSIBLE_VERBS: dict[str, str] = {
@@ -253,7 +254,8 @@ _NUMBERED_KINDS = ("cube", "block", "brick", "box", "case", "container", "bin", 
 # A kind word followed by its number (not "cube 2 times", "case 1 push").
 _KIND_NUMBER = re.compile(
     r"\b((?:" + "|".join(_NUMBERED_KINDS) + r")(?:es|s)?)\s+[\"'`]*(\d{1,3})(?!\d)[\"'`]*"
-    r"(?!\s*(?:times?|x\b|cm|centimet|mm|steps?|inch|push(?:es)?|degrees?|deg\b))"
+    r"(?!\s*(?:(?:little|small|tiny|gentle|quick|short|more)\s+)?"
+    r"(?:times?|x\b|cm|centimet|mm|steps?|inch|push(?:es)?|nudges?|shoves?|taps?|degrees?|deg\b))"
 )
 #: "x2", "2x", "x 3": a count of pushes ("push it right x2").
 _TIMES = re.compile(r"(?:\bx\s?(\d{1,2})\b|\b(\d{1,2})\s?x\b)")
