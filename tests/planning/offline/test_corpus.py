@@ -11,7 +11,7 @@ from leracs.planning.offline import Goal, SymbolicPlanner, interpret
 from leracs.planning.offline.goals import HandOver, Inside
 
 PLANNER = SymbolicPlanner()
-#: Goal accuracy on dev when the corpus was last grown (0.98); the floor leaves room for
+#: Goal accuracy on dev when the corpus was last grown (0.992, 868 lines); the floor leaves room for
 #: changes elsewhere (layouts, the planner) without hiding a real loss.
 DEV_FLOOR = 0.95
 
