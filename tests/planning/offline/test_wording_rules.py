@@ -87,6 +87,14 @@ EVERYTHING = [Inside(object=m, container=["1", "2"]) for m in ("3", "4", "5", "0
             "Slot the fuse into holder 4 after opening it.",
             [DrawerOpen(holder="4"), Inside(object="2", container="4")],
         ),
+        # the one not in the middle; an apposition that names the container
+        (FUSE, "Put the fuse into the holder which is not in the middle.", [Inside(object="2", container="4")]),
+        (FUSE, "Open the outer drawer.", [DrawerOpen(holder="4")]),
+        (
+            SIMPLE,
+            "Put the two cubes into one case, the red one.",
+            [Inside(object="3", container="2"), Inside(object="4", container="2")],
+        ),
         # "that's all" corrects nothing
         (SIMPLE, "Put the red cube in the blue case, that's all.", [Inside(object="3", container="1")]),
     ],

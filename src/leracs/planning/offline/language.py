@@ -298,17 +298,37 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
     return und
 
 
+def _refines_destination(last: Clause, clause: Clause) -> bool:
+    """Whether *clause* is only "the blue one" after an action whose container is not yet
+    named ("in the same case") while its objects are."""
+    dest = last.destination
+    if dest is None or dest.np is None or dest.np.kind not in _CONTAINER_KINDS or dest.np.colours or dest.np.marker:
+        return False
+    if len(clause.objects) != 1 or not last.objects:
+        return False
+    place = clause.objects[0]
+    named = all(np.colours or np.marker or np.plural or np.quantifier is not None for np in last.objects)
+    return named and bool(place.colours) and place.kind in (None, "thing", dest.np.kind) and place.pronoun is None
+
+
 def _merge(clauses: list[Clause]) -> list[Clause]:
     """Attach bare noun phrases to the clause before; share a destination with a clause that lacks one."""
     out: list[Clause] = []
     for clause in clauses:
         last = next((c for c in reversed(out) if c.kind == "action"), None)
         if (
-            clause.kind in ("ellipsis", "conjunct") and last is not None and out[-1] is last
+            (clause.kind in ("ellipsis", "conjunct") or (clause.kind == "action" and clause.destination is None))
+            and last is not None and out[-1] is last
             and last.verb == "stack" and last.top is None and len(clause.objects) == 1
             and clause.text.split()[-2:] == ["on", "top"]
         ):
-            last.top, last.towers = clause.objects[0], None  # "build a tower, blue on top"
+            last.top, last.towers = clause.objects[0], None  # "build a tower, blue on top", "either one on top"
+            continue
+        if clause.kind == "conjunct" and last is not None and out[-1] is last and _refines_destination(last, clause):
+            assert last.destination is not None and last.destination.np is not None
+            place = clause.objects[0]
+            place.kind = last.destination.np.kind  # "put both cubes in the same case, the blue one"
+            last.destination = Destination(last.destination.kind, place)
             continue
         if clause.kind == "conjunct" and last is not None and out and out[-1] is last:
             generic = all(np.kind in (None, "thing") and not np.colours and np.marker is None for np in clause.objects)

@@ -53,6 +53,14 @@ _SKIP_ADJECTIVES = {
     "smaller", "toy", "colourful", "colorful", "painted", "shiny", "nice", "lone", "only", "spare", "black",
 }
 _POSITION_ADJECTIVES = {"middle", "center", "centre", "central"}
+#: Adjectives for the one that is not in the middle ("the outer holder").
+_OUTER_ADJECTIVES = {"outer", "outermost", "outside", "edge", "end"}
+#: Relative clauses that say the same ("the holder that is not in the middle").
+_NOT_MIDDLE = tuple(
+    (*lead, "not", *place)
+    for lead in (("that", "is"), ("which", "is"), ("is",), ())
+    for place in (("in", "the", "middle"), ("the", "middle", "one"), ("in", "the", "centre"), ("in", "the", "center"))
+)
 _PRONOUNS = {"it": "it", "itself": "it", "them": "them", "they": "them", "both": "them"}
 
 
@@ -134,6 +142,11 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             content = True
             i += 2
             continue
+        if w in _OUTER_ADJECTIVES and (nxt in KIND_WORDS or nxt in _SKIP_ADJECTIVES) and nxt not in ("one",):
+            np.adjectives.add("outer")  # "the outer holder"
+            words.append(tok.surface)
+            i += 1
+            continue
         if w in _POSITION_ADJECTIVES and (nxt in KIND_WORDS or nxt in _SKIP_ADJECTIVES):
             np.adjectives.add("middle")
             words.append(tok.surface)
@@ -190,6 +203,14 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
         np.adjectives.add("middle")  # "the holder in the middle"
         words += ["in", "the", "middle"]
         i += 3
+    elif np.kind is not None and not np.colours and np.marker is None:
+        after = [t.text for t in tokens[i:i + 7]]
+        for clause in _NOT_MIDDLE:
+            if after[: len(clause)] == list(clause):
+                np.adjectives.add("outer")  # "the holder that is not in the middle"
+                words += list(clause)
+                i += len(clause)
+                break
     np.text = " ".join(words)
     return np, i
 

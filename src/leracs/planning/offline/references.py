@@ -201,6 +201,9 @@ def resolve(
                 question=f"which one is \"{_phrase(np)}\"? I see {list_objects(ids, environment)}",
             )
         return Reference([middle], Mode.ONE)
+    if "outer" in np.adjectives and markers is not None and len(ids) > 1:
+        middle = geometry.middle_of(ids, markers)
+        ids = [m for m in ids if m != middle]  # "the outer holder": not the one in the middle
     if np.other and mode is Mode.ONE and len(ids) > 1:
         mode = Mode.ANY  # "the other block" after "one of the blocks": distinct from that one
     generic = not np.colours and np.marker is None and not np.adjectives and not np.other
