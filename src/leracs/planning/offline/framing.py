@@ -25,7 +25,7 @@ from __future__ import annotations
 import re
 
 from leracs.planning.offline.lexicon import KIND_WORDS, VERBS, Token, is_adverb
-from leracs.planning.offline.phrases import parse_np
+from leracs.planning.offline.phrases import find_np, parse_np
 
 #: Hedge words that change nothing about what is asked.
 HEDGES = {"maybe", "perhaps", "probably", "possibly", "kinda", "sorta", "somehow", "basically", "honestly",
@@ -101,6 +101,8 @@ def purpose_split(tokens: list[Token]) -> tuple[list[Token], list[Token]] | None
         size = _starts(texts[k:], _PURPOSE)
         if size and k + size < len(tokens):
             return tokens[:k], tokens[k + size:]
+        if texts[k] == "by" and texts[k + 1] in VERBS and k >= 2 and find_np(tokens, k + 2)[0] is not None:
+            return tokens[:k], tokens[k + 1:]  # "clear the table by putting the cubes in the cases"
         if texts[k] == "so" and texts[k - 1] not in (",", "and", "right", "ok", "okay", "well") and k >= 2:
             np, _ = parse_np(tokens, k + 1)
             if np is not None and texts[k + 1] not in ("much",):
@@ -179,9 +181,14 @@ def tower_command(tokens: list[Token]) -> list[Token]:
 
 
 _LEAD_IN = {"please", "can", "could", "would", "will", "you", "u", "robot", ",", "now", "just", "so", "ok", "okay"}
-_CAUSATIVE = {"make", "let", "have", "get"}
+_CAUSATIVE = {"make", "let", "have", "get", "see", "watch"}
 _STATE_AFTER = {"go", "sit", "stand", "be", "end", "rest", "stay", "land", "lie", "get", "move", "belong", "open"}
 _IT_FRAME = {"would", "will", "is", "d", "be", "was"}
+#: Frames that ask for the state after them ("arrange for X to be on Y", "see to it that X is in Y").
+_ARRANGE_FRAMES = (
+    ("arrange", "for"), ("organise", "for"), ("organize", "for"), ("see", "to", "it", "that"), ("see", "that"),
+    ("make", "it", "so", "that"), ("make", "it", "so"), ("get", "it", "so", "that"), ("get", "it", "so"),
+)
 
 
 def without_frame(tokens: list[Token]) -> list[Token]:
@@ -200,6 +207,9 @@ def without_frame(tokens: list[Token]) -> list[Token]:
     k = 0
     while k < len(texts) and texts[k] in _LEAD_IN:
         k += 1
+    for frame in _ARRANGE_FRAMES:
+        if tuple(texts[k:k + len(frame)]) == frame and parse_np(tokens, k + len(frame))[0] is not None:
+            return tokens[k + len(frame):]  # "arrange for the cube to be placed on ..."
     if k < len(texts) and texts[k] in _CAUSATIVE:
         np, end = parse_np(tokens, k + 1)
         if np is not None and np.kind != "tower" and np.pronoun is None and end < len(texts) and (
@@ -215,8 +225,25 @@ def in_order(tokens: list[Token]) -> list[Token]:
     texts = [t.text for t in tokens]
     for k in range(1, len(texts) - 1):
         if texts[k] == "after" and texts[k + 1] in VERBS and texts[k - 1] != ",":
-            return [*tokens[k + 1:], Token(",", False, ","), *tokens[:k]]
+            first = tokens[k + 1:]
+            if [t.text for t in first[1:]] in (["it"], ["them"]):
+                first = [first[0], *_last_np(tokens[:k])]  # "put the fuse in holder 0 after opening it"
+            return [*first, Token(",", False, ","), *tokens[:k]]
     return tokens
+
+
+def _last_np(tokens: list[Token]) -> list[Token]:
+    """The tokens of the last noun phrase (not a pronoun) in *tokens*, or "it" when there is none."""
+    found: list[Token] = [Token("it", False, "it")]
+    i = 0
+    while i < len(tokens):
+        np, end = parse_np(tokens, i)
+        if np is not None and np.pronoun is None and end > i:
+            found = tokens[i:end]
+            i = end
+            continue
+        i += 1
+    return found
 
 
 def _aside(part: list[Token]) -> bool:

@@ -62,10 +62,16 @@ def _same_as_before(part: list[Token]) -> Clause | None:
     k = texts.index("same") + 1 if "same" in texts[:4] else 1
     while k < len(part) and texts[k] in ("thing", "with", "for", "to", "goes", "go", "applies", "again"):
         k += 1
-    np, _ = parse_np(part, k)
+    np, end = parse_np(part, k)
     if np is None or np.pronoun is not None:
         return None
-    return Clause("same", " ".join(t.surface for t in part), objects=[np])
+    place = None
+    if texts[end:end + 1] in (["and"], ["into"], ["in"], ["on"], ["onto"], ["to"]):
+        place, _ = parse_np(part, end + 1)  # "do the same with the blue cube and the blue case"
+    same = Clause("same", " ".join(t.surface for t in part), objects=[np])
+    if place is not None and place.pronoun is None:
+        same.destination = Destination(Dest.UNCLEAR, place)  # its kind: the one of the clause it repeats
+    return same
 
 
 def _clauses_of(tokens: list[Token]) -> list[Clause]:
@@ -85,6 +91,10 @@ def _clauses_of(tokens: list[Token]) -> list[Clause]:
         same = _same_as_before(part)
         if same is not None:
             out.append(same)
+            continue
+        place = _bare_np(part) if out and out[-1].kind == "same" and out[-1].destination is None else None
+        if place is not None and place.kind in _CONTAINER_KINDS:
+            out[-1].destination = Destination(Dest.UNCLEAR, place)  # "the same with the blue cube and the blue case"
             continue
         restated = part if verbless_after_action and not _has_verb(part) else restate(part)
         pieces = [part] if restated is part else split_clauses(restated)
@@ -136,6 +146,10 @@ def _join_parts(parts: list[list[Token]]) -> list[list[Token]]:
     while k < len(parts):
         part = parts[k]
         nxt = parts[k + 1] if k + 1 < len(parts) else None
+        if nxt is not None and _wish_subjects(part, nxt):
+            parts[k + 1] = [*part, Token("and", False, "and"), *nxt]  # "I'd like X and Y to end up in Z"
+            k += 1
+            continue
         first = _bare_np(part)
         if first is not None and nxt is not None and [t.text for t in nxt] in (["me"], ["to", "me"], ["for", "me"]):
             out.append([Token("give", False, "give"), Token("me", False, "me"), *part])  # "block, me"
@@ -157,6 +171,23 @@ def _join_parts(parts: list[list[Token]]) -> list[list[Token]]:
     return out
 
 
+_WISH_WORDS = {"like", "want", "love", "need", "prefer", "wish", "expect"}
+
+
+def _wish_subjects(part: list[Token], nxt: list[Token]) -> bool:
+    """ "I'd like the yellow bar" + "the green bar to end up in the red case": one wish, two subjects."""
+    if not _WISH_WORDS & {t.text for t in part[:4]}:
+        return False
+    last = next((i for i in range(len(part)) if parse_np(part, i)[0] is not None and parse_np(part, i)[1] == len(part)),
+                None)
+    np, end = parse_np(nxt, 0)
+    return (
+        last is not None and np is not None and np.pronoun is None
+        and [t.text for t in nxt[end:end + 1]] == ["to"] and end + 1 < len(nxt) and nxt[end + 1].text not in ("me",)
+        and parse_np(nxt, end + 1)[0] is None
+    )
+
+
 def _correction(clause: Clause, tokens: list[Token]) -> tuple[Destination | None, NounPhrase | None] | None:
     """What a correction clause puts right: a new destination or a new object (None: not one)."""
     i = 0
@@ -171,8 +202,9 @@ def _correction(clause: Clause, tokens: list[Token]) -> tuple[Destination | None
     if dest is not None and dest.np is not None and rest[0].text in ("in", "into", "on", "onto", "inside", "to"):
         return (dest, None)
     np, end = parse_np(rest, 0)
-    if np is not None and np.pronoun is None and end >= len(rest) - 2:
-        return (None, np)
+    vague = np is not None and np.kind in (None, "thing") and not np.colours and np.marker is None and not np.other
+    if np is not None and np.pronoun is None and end >= len(rest) - 2 and not vague:
+        return (None, np)  # not "that's all": it names nothing new
     return None
 
 
@@ -266,17 +298,37 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
     return und
 
 
+def _refines_destination(last: Clause, clause: Clause) -> bool:
+    """Whether *clause* is only "the blue one" after an action whose container is not yet
+    named ("in the same case") while its objects are."""
+    dest = last.destination
+    if dest is None or dest.np is None or dest.np.kind not in _CONTAINER_KINDS or dest.np.colours or dest.np.marker:
+        return False
+    if len(clause.objects) != 1 or not last.objects:
+        return False
+    place = clause.objects[0]
+    named = all(np.colours or np.marker or np.plural or np.quantifier is not None for np in last.objects)
+    return named and bool(place.colours) and place.kind in (None, "thing", dest.np.kind) and place.pronoun is None
+
+
 def _merge(clauses: list[Clause]) -> list[Clause]:
     """Attach bare noun phrases to the clause before; share a destination with a clause that lacks one."""
     out: list[Clause] = []
     for clause in clauses:
         last = next((c for c in reversed(out) if c.kind == "action"), None)
         if (
-            clause.kind in ("ellipsis", "conjunct") and last is not None and out[-1] is last
+            (clause.kind in ("ellipsis", "conjunct") or (clause.kind == "action" and clause.destination is None))
+            and last is not None and out[-1] is last
             and last.verb == "stack" and last.top is None and len(clause.objects) == 1
             and clause.text.split()[-2:] == ["on", "top"]
         ):
-            last.top, last.towers = clause.objects[0], None  # "build a tower, blue on top"
+            last.top, last.towers = clause.objects[0], None  # "build a tower, blue on top", "either one on top"
+            continue
+        if clause.kind == "conjunct" and last is not None and out[-1] is last and _refines_destination(last, clause):
+            assert last.destination is not None and last.destination.np is not None
+            place = clause.objects[0]
+            place.kind = last.destination.np.kind  # "put both cubes in the same case, the blue one"
+            last.destination = Destination(last.destination.kind, place)
             continue
         if clause.kind == "conjunct" and last is not None and out and out[-1] is last:
             generic = all(np.kind in (None, "thing") and not np.colours and np.marker is None for np in clause.objects)
@@ -284,8 +336,11 @@ def _merge(clauses: list[Clause]) -> list[Clause]:
                 last.objects += clause.objects  # not "..., either one": that says any will do
             continue
         if clause.kind == "same" and last is not None:
+            dest = last.destination
+            if clause.destination is not None and dest is not None:
+                dest = Destination(dest.kind, clause.destination.np)
             out.append(Clause("action", clause.text, verb=last.verb, objects=clause.objects,
-                              destination=last.destination, sort=last.sort, separate=last.separate))
+                              destination=dest, sort=last.sort, separate=last.separate))
             continue
         if (
             clause.kind == "ellipsis" and clause.separate and last is not None and out[-1] is last

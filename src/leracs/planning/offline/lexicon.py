@@ -61,6 +61,8 @@ VERBS: dict[str, str] = {
     "construct": "build",
     "assemble": "build", "erect": "build", "balance": "stack", "mount": "stack", "shunt": "push",
     "scoot": "push", "bump": "push", "poke": "push", "budge": "push", "slot": "put",
+    "empty": "empty", "clear": "empty", "declutter": "empty", "release": "put", "lower": "put",
+    "stow": "put",
 }
 #: Things the robot has no primitive for; the clause is refused, never turned into a step.
 IMPOSSIBLE_VERBS: dict[str, str] = {
@@ -87,6 +89,7 @@ FILLER_STARTS = {
     "you", "it", "its", "there", "what", "how", "why", "when", "if", "ensure", "be",
     "careful", "watch", "remember", "note", "avoid", "keep", "try", "see", "maybe", "hmm",
     "oh", "well", "awesome", "amazing", "wonderful", "fantastic", "perfect", "fine", "like", "right",
+    "know", "notice", "noticed", "currently", "as",
 }
 #: Words that negate a clause ("don't move the other objects"): a constraint, not a task.
 NEGATIONS = {"not", "never", "no", "without", "nothing"}
@@ -107,6 +110,7 @@ PREFIX_PHRASES = (
     ("after", "that"), ("and", "then"), ("is", "it", "possible", "to"),
     ("do", "you", "think", "you", "can"), ("are", "you", "able", "to"), ("you", "should"),
     ("you", "need", "to"), ("you", "have", "to"), ("you", "must"), ("make", "sure", "to"),
+    ("target", "state"), ("goal", "state"), ("final", "state"), ("desired", "state"), ("end", "state"),
 )
 #: Ordinal-free counts for pushes.
 COUNT_WORDS = {
@@ -200,7 +204,7 @@ TYPOS = {
     "giv": "give", "gimme": "give me", "eachother": "each other", "pas": "pass", "fuze": "fuse",
     "em": "them", "thx": "thanks", "rectangel": "rectangle", "rectangels": "rectangles",
     "colur": "colour", "pls.": "please", "wanna": "want to", "gonna": "going to",
-    "wherever": "where", "opendrawer": "open", "da": "the", "tha": "the",
+    "wherever": "where", "opendrawer": "open", "da": "the", "tha": "the", "handover": "hand over",
 }
 #: Nouns that name an action the robot cannot do ("make a full rotation").
 IMPOSSIBLE_NOUNS: dict[str, str] = {
@@ -244,17 +248,24 @@ _MARKER_PATTERNS = (
     # marker 3, marker id 3, number 3, id 3
     re.compile(r"\b" + _MARKER_WORDS + _QUOTED_NUMBER),
 )
-# A kind word followed by its number: "block 4", "case 1", "holder 0" (not "cube 2 times").
+#: Kind words a number can follow as a marker id: "block 4", "case 1", "container two".
+_NUMBERED_KINDS = ("cube", "block", "brick", "box", "case", "container", "bin", "tray", "holder", "drawer", "slot",
+                   "rectangle", "bar", "fuse", "object", "item")
+# A kind word followed by its number (not "cube 2 times", "case 1 push").
 _KIND_NUMBER = re.compile(
-    r"\b(cubes?|blocks?|box(?:es)?|cases?|holders?|drawers?|rectangles?|fuses?|objects?|items?)"
-    r"\s+[\"'`]*(\d{1,3})(?!\d)[\"'`]*(?!\s*(?:times?|x\b|cm|centimet|mm|steps?|inch|pushes|degrees?|deg\b))"
+    r"\b((?:" + "|".join(_NUMBERED_KINDS) + r")(?:es|s)?)\s+[\"'`]*(\d{1,3})(?!\d)[\"'`]*"
+    r"(?!\s*(?:(?:little|small|tiny|gentle|quick|short|more)\s+)?"
+    r"(?:times?|x\b|cm|centimet|mm|steps?|inch|push(?:es)?|nudges?|shoves?|taps?|degrees?|deg\b))"
 )
+#: "x2", "2x", "x 3": a count of pushes ("push it right x2").
+_TIMES = re.compile(r"(?:\bx\s?(\d{1,2})\b|\b(\d{1,2})\s?x\b)")
+#: Bare numbers on both sides of a relation are marker ids ("target state: 3 in 1, 4 on 5").
+_ID_RELATION = re.compile(r"(?<![\w#.])(\d{1,3})\s+(in|into|inside|on|onto)\s+(\d{1,3})(?!\w|\.\d|\s*(?:cm|mm|times?))")
 _ARROW = re.compile(r"\s*(?:->|=>|-->|→|⟶)\s*")
 _DIGITS = {w: str(k) for k, w in enumerate(("zero", "one", "two", "three", "four", "five", "six", "seven",
                                              "eight", "nine", "ten"))}
 _NUMBER_WORD = re.compile(
-    r"\b(marker|number|id|no\.?|label|tag|#|holder|case|cube|block|drawer|box|rectangle|object)\s+("
-    + "|".join(_DIGITS) + r")\b"
+    r"\b(marker|number|id|no\.?|label|tag|#|" + "|".join(_NUMBERED_KINDS) + r")\s+(" + "|".join(_DIGITS) + r")\b"
 )
 # "markers 5 and 0", "ids 3 and 4", "marker ids 3, 4": one #N each
 _ID_LIST = re.compile(r"\b(markers|ids|marker ids|numbers|tags)\s+((?:\d{1,3}(?:\s*(?:,|and|&|or)\s*)?)+)")
@@ -306,6 +317,8 @@ def normalise(text: str) -> str:
     out = text.replace("’", "'").replace("‘", "'").replace("“", '"').replace("”", '"')
     out = out.replace("\\", " ").lower()
     out = _ARROW.sub(" to ", out)
+    out = _ID_RELATION.sub(lambda m: f" #{int(m.group(1))} {m.group(2)} #{int(m.group(3))} ", out)
+    out = _TIMES.sub(lambda m: f" {m.group(1) or m.group(2)} times ", out)
     out = _NUMBER_WORD.sub(lambda m: f"{m.group(1)} {_DIGITS[m.group(2)]}", out)
     out = _ID_LIST.sub(lambda m: " " + " and ".join(f"#{int(d)}" for d in re.findall(r"\d+", m.group(2))) + " ", out)
     out = _KIND_LIST.sub(
@@ -378,6 +391,18 @@ def tokenize(sentence: str) -> list[Token]:
                 word, plural = _singular(fixed) if fixed != word else (word, False)
             out.append(Token(word, plural, raw))
     return out
+
+
+def keeps_in_place(texts: list[str]) -> bool:
+    """ "X can stay where they are", "leave the rest as it is", "X remain in place": nothing to do."""
+    for k, w in enumerate(texts):
+        if w in ("stay", "remain", "leave", "keep") and (
+            texts[k + 1:k + 2] in (["where"], ["as"], ["put"], ["untouched"], ["still"], ["alone"])
+            or texts[k + 1:k + 3] == ["in", "place"]
+            or (w in ("leave", "keep") and any(x in ("where", "as", "alone", "untouched") for x in texts[k + 2:k + 6]))
+        ):
+            return True
+    return False
 
 
 def is_adverb(word: str) -> bool:

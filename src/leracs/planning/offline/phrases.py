@@ -53,6 +53,14 @@ _SKIP_ADJECTIVES = {
     "smaller", "toy", "colourful", "colorful", "painted", "shiny", "nice", "lone", "only", "spare", "black",
 }
 _POSITION_ADJECTIVES = {"middle", "center", "centre", "central"}
+#: Adjectives for the one that is not in the middle ("the outer holder").
+_OUTER_ADJECTIVES = {"outer", "outermost", "outside", "edge", "end"}
+#: Relative clauses that say the same ("the holder that is not in the middle").
+_NOT_MIDDLE = tuple(
+    (*lead, "not", *place)
+    for lead in (("that", "is"), ("which", "is"), ("is",), ())
+    for place in (("in", "the", "middle"), ("the", "middle", "one"), ("in", "the", "centre"), ("in", "the", "center"))
+)
 _PRONOUNS = {"it": "it", "itself": "it", "them": "them", "they": "them", "both": "them"}
 
 
@@ -108,6 +116,11 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             np.other = True
             words.append(tok.surface)
             i += 1
+            if not content and words[:1] == ["the"] and not (
+                nxt in KIND_WORDS or nxt in COLOUR_WORDS or nxt in _SKIP_ADJECTIVES or nxt in KIND_ADJECTIVES
+            ):
+                np.kind, content = "thing", True  # "on top of the other": the other one
+                break
             continue
         if w in COLOUR_WORDS and np.kind is not None and np.kind != "thing":
             break  # "a tower red block": a new noun phrase starts
@@ -129,6 +142,11 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             content = True
             i += 2
             continue
+        if w in _OUTER_ADJECTIVES and (nxt in KIND_WORDS or nxt in _SKIP_ADJECTIVES) and nxt not in ("one",):
+            np.adjectives.add("outer")  # "the outer holder"
+            words.append(tok.surface)
+            i += 1
+            continue
         if w in _POSITION_ADJECTIVES and (nxt in KIND_WORDS or nxt in _SKIP_ADJECTIVES):
             np.adjectives.add("middle")
             words.append(tok.surface)
@@ -149,6 +167,8 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             np.pronoun = "one"  # "hand me one"
             np.text = tok.surface
             return np, i + 1
+        if w in KIND_WORDS and tok.surface.endswith("ed") and content:
+            break  # "the cubes stacked": a participle, not "the cube stack"
         if w in KIND_WORDS:
             if w == "one" and (content or np.quantifier is not None or words):
                 np.kind = np.kind or "thing"
@@ -183,6 +203,14 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
         np.adjectives.add("middle")  # "the holder in the middle"
         words += ["in", "the", "middle"]
         i += 3
+    elif np.kind is not None and not np.colours and np.marker is None:
+        after = [t.text for t in tokens[i:i + 7]]
+        for clause in _NOT_MIDDLE:
+            if after[: len(clause)] == list(clause):
+                np.adjectives.add("outer")  # "the holder that is not in the middle"
+                words += list(clause)
+                i += len(clause)
+                break
     np.text = " ".join(words)
     return np, i
 
