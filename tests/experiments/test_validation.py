@@ -172,6 +172,8 @@ def test_bad_instruction_files_and_options_are_one_line_errors(tmp_path: Path) -
         plan_trials(ValidationConfig(scenarios=(11,), seed=0), None)
     with pytest.raises(UsageError, match="no thesis task type"):
         plan_trials(ValidationConfig(settings=("fuse_rack",), seed=0), None)
+    with pytest.raises(UsageError, match="no object catalogue 'kitchen'; give a JSON/YAML file or one of: "):
+        plan_trials(ValidationConfig(objects="kitchen", seed=0), None)
 
 
 # ---- one trial in simulation ---------------------------------------------------------------
@@ -512,6 +514,21 @@ def test_the_view_chooses_the_snapshot_camera_and_what_perception_fuses() -> Non
     assert [v.camera for v in views.values()] == ["wrist", "wrist", "top"]
     fused = {view: getattr(make_interpreter(s), "fused_cameras", None) for view, s in views.items()}
     assert fused == {"wrist": (), "fused": ("wrist", "top"), "top": ()}
+
+
+def test_perception_expects_the_settings_own_objects_unless_told() -> None:
+    from leracs.experiments.validation.trial import make_interpreter
+
+    def kinds(**options: Any) -> set[str]:
+        describer = make_interpreter(spec(**options)).describer  # type: ignore[attr-defined]
+        return {str(k.kind) for k in describer.catalogue.kinds}
+
+    tabletop = kinds()
+    assert "fuse_holder" not in tabletop and "dummy_fuse" not in tabletop and "cube" in tabletop
+    assert "fuse_holder" in kinds(objects="thesis")
+    assert [t.objects for t in plan_trials(ValidationConfig(objects="thesis", seed=0, scenarios=(1,)), None)][:1] == [
+        "thesis"
+    ]
 
 
 def test_an_instructions_file_may_name_the_fuse_rack(tmp_path: Path) -> None:

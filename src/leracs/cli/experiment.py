@@ -33,6 +33,12 @@ def add_experiment(name: str, command: Callable[..., Any]) -> None:
     experiment_app.command(name)(command)
 
 
+def _objects(objects: str) -> str | None:
+    """``--objects`` as the trials take it (a file as an absolute path; None: the setting's own)."""
+    value = objects.strip()
+    return str(Path(value).resolve()) if value and Path(value).is_file() else value or None
+
+
 def validation(
     settings: str = typer.Option("simple,complex", help="settings, comma-separated"),
     trials: int = typer.Option(
@@ -61,6 +67,9 @@ def validation(
         True, "--recovery/--no-recovery", help="recover from a disturbed execution (at most 2 times)"
     ),
     markers: str = typer.Option("perception", help="where all_update() reads markers: perception or ground_truth"),
+    objects: str = typer.Option(
+        "", help="object catalogue: a JSON/YAML file or thesis, tabletop, fuse_rack (default: the setting's own)"
+    ),
     rounds: int = typer.Option(4, min=0, max=8, help="feedback rounds per review (thesis: 4)"),
     files: bool = typer.Option(True, "--files/--no-files", help="write images, plans and events per trial"),
 ) -> None:
@@ -94,6 +103,7 @@ def validation(
         instructions=instructions,
         view=view,
         markers=markers,
+        objects=_objects(objects),
         conditions=parse_conditions(conditions),
         recovery=recovery,
         max_rounds=rounds,

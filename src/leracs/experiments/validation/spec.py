@@ -45,6 +45,16 @@ class ValidationError(LeracsError):
 
 
 # ---- what to run ----------------------------------------------------------------------
+#: The perception interpreter's object catalogue in a trial.
+OBJECTS_HELP = (
+    "object catalogue (a JSON/YAML file or a packaged name: thesis, tabletop, fuse_rack); None: the "
+    "setting's own, as a deployment at that table would give it (tabletop for simple and complex, "
+    "fuse_rack for the fuse rack)"
+)
+#: The catalogue a setting's table is deployed with when the run names none.
+SETTING_CATALOGUES = {"simple": "tabletop", "complex": "tabletop", "fuse_rack": "fuse_rack"}
+
+
 class TrialSpec(BaseModel):
     """Everything one trial needs; picklable, so it travels to worker processes."""
 
@@ -61,6 +71,7 @@ class TrialSpec(BaseModel):
     interpreter: str = "perception"
     view: str = DEFAULT_VIEW
     markers: str = "perception"
+    objects: str | None = Field(default=None, description=OBJECTS_HELP)
     condition: str = "clean"
     recovery: bool = True
     width: int = 640
@@ -84,7 +95,9 @@ class TrialSpec(BaseModel):
 
 
 #: The trial fields that a run sets once for all its trials (same name in ValidationConfig).
-RUN_WIDE_FIELDS = ("planner", "interpreter", "view", "markers", "recovery", "width", "height", "max_rounds")
+RUN_WIDE_FIELDS = (
+    "planner", "interpreter", "view", "markers", "objects", "recovery", "width", "height", "max_rounds"
+)
 
 
 class ValidationConfig(BaseModel):
@@ -103,6 +116,7 @@ class ValidationConfig(BaseModel):
     instructions: Path | None = Field(default=None, description="TSV: setting, scenario, instruction[, persona]")
     view: str = DEFAULT_VIEW
     markers: str = "perception"
+    objects: str | None = Field(default=None, description=OBJECTS_HELP)
     conditions: tuple[str, ...] = ("clean",)
     recovery: bool = Field(default=True, description="recover from a disturbed execution (at most 2 times)")
     width: int = Field(default=640, ge=64, le=2048)
@@ -122,6 +136,7 @@ class ValidationConfig(BaseModel):
             "instructions_sha256": instructions,
             "view": self.view,
             "markers": self.markers,
+            "objects": self.objects,
             "recovery": self.recovery,
             "width": self.width,
             "height": self.height,
@@ -297,6 +312,13 @@ def _check_choices(config: ValidationConfig) -> None:
         check_condition(name)
     if config.markers not in MARKER_SOURCES:
         raise UsageError(f"unknown marker source {config.markers!r}; choose one of: {', '.join(MARKER_SOURCES)}")
+    if config.objects is not None:
+        from leracs.perception.catalogue import catalogue_names, load_catalogue
+
+        if config.objects not in catalogue_names() and not Path(config.objects).is_file():
+            names = ", ".join(catalogue_names())
+            raise UsageError(f"no object catalogue {config.objects!r}; give a JSON/YAML file or one of: {names}")
+        load_catalogue(config.objects)  # a file that does not read fails here, not in every trial
 
 
 def _scenario_ids(setting: str, wanted: Sequence[int] | None, typed: bool = True) -> list[int]:

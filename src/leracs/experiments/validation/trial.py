@@ -37,6 +37,7 @@ from leracs.experiments.results import TrialResult
 from leracs.experiments.simulated_user import EnvironmentReview, PlanReview, SimulatedUser
 from leracs.experiments.validation.judge import GoalCheck, TableView, judge_plan
 from leracs.experiments.validation.spec import (
+    SETTING_CATALOGUES,
     TrialSpec,
     scenario_goal_text,
     scenario_specificity,
@@ -110,9 +111,14 @@ def make_interpreter(spec: TrialSpec) -> Interpreter:
     from leracs.session.interpret import INTERPRETERS
 
     if spec.interpreter == "perception":
+        from leracs.perception.catalogue import load_catalogue
+        from leracs.perception.describe import SceneDescriber
         from leracs.session.perception_interpreter import FUSED_CAMERAS, PerceptionInterpreter
 
-        return PerceptionInterpreter(fused_cameras=FUSED_CAMERAS if spec.view == "fused" else ())
+        catalogue = load_catalogue(spec.objects or SETTING_CATALOGUES.get(spec.setting, "thesis"))
+        return PerceptionInterpreter(
+            SceneDescriber(catalogue=catalogue), fused_cameras=FUSED_CAMERAS if spec.view == "fused" else ()
+        )
     return INTERPRETERS.create(spec.interpreter)
 
 
