@@ -192,11 +192,13 @@ class ExecutionMixin:
         rig = self.components.rig
         # The marker map of the reviewed snapshot seeds the executor: all_update() merges
         # fresh detections over it, and a marker out of view keeps its reviewed position.
+        describer = getattr(self.components.interpreter, "describer", None)
         checks = EffectChecks(
             moved_tolerance_m=MOVED_TOLERANCE_M if policy.enabled else None,
-            approach_source=_approach_source(rig) if policy.enabled else None,
+            approach_source=_approach_source(rig, describer) if policy.enabled else None,
         )
-        executor = Executor(ExecutionContext(rig.robot, rig.marker_source(), markers=dict(markers)), checks=checks)
+        source = _expecting(rig.marker_source(), describer)
+        executor = Executor(ExecutionContext(rig.robot, source, markers=dict(markers)), checks=checks)
         self._executor = executor
 
         def event(e: StepEvent) -> None:
@@ -383,7 +385,19 @@ def _failure_text(result: ExecutionResult) -> str:
     return f"step {f.index + 1} {f.call} {f.status.value}: {f.reason} — {f.message}"
 
 
-def _approach_source(rig: Any) -> MarkerSource | None:
+def _expecting(source: MarkerSource, describer: Any) -> MarkerSource:
+    """*source*, where it looks through perception, describing with the session's own
+    describer (its object catalogue, ``--objects``), so execution expects the same objects
+    as the snapshots do."""
+    from leracs.perception.describe import SceneDescriber
+    from leracs.session.perception_markers import PerceptionMarkers
+
+    if isinstance(source, PerceptionMarkers) and isinstance(describer, SceneDescriber):
+        source.describer = describer
+    return source
+
+
+def _approach_source(rig: Any, describer: Any = None) -> MarkerSource | None:
     """The markers the rig's wrist camera sees from where the arm is (no motion), through
     perception, where the rig has a wrist camera view (the simulator); None otherwise."""
     view = getattr(rig, "camera_view", None)
@@ -391,4 +405,4 @@ def _approach_source(rig: Any) -> MarkerSource | None:
         return None
     from leracs.session.perception_markers import PerceptionMarkers
 
-    return PerceptionMarkers(lambda: view("wrist").frame())
+    return _expecting(PerceptionMarkers(lambda: view("wrist").frame()), describer)
