@@ -33,6 +33,9 @@ EVERYTHING = [Inside(object=m, container=["1", "2"]) for m in ("3", "4", "5", "0
         (COMPLEX, "Please clear the table.", EVERYTHING),
         (COMPLEX, "Tidy up the table, thanks.", EVERYTHING),
         (COMPLEX, "Move everything on the table into the cases.", EVERYTHING),
+        # a restatement after a comma: "each" is the objects before it
+        (SIMPLE, "Sort the cubes into the cases by colour, each into the case of its own colour.", SORTED),
+        (SIMPLE, "Put the blocks in the boxes, each one into the box of the same colour.", SORTED),
         # sorting the wrong way round
         (SIMPLE, "Put each cube in the case with the opposite colour.", REVERSED),
         (SIMPLE, "Sort the blocks the wrong way round.", REVERSED),

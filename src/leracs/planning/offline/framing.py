@@ -103,11 +103,20 @@ def purpose_split(tokens: list[Token]) -> tuple[list[Token], list[Token]] | None
             return tokens[:k], tokens[k + size:]
         if texts[k] == "by" and texts[k + 1] in VERBS and k >= 2 and find_np(tokens, k + 2)[0] is not None:
             return tokens[:k], tokens[k + 1:]  # "clear the table by putting the cubes in the cases"
+        if texts[k] == "," and k >= 2 and _elaborates(texts[k + 1:]):
+            return tokens[:k], tokens[k + 1:]  # "sort the cubes by colour, each into the case of its own colour"
         if texts[k] == "so" and texts[k - 1] not in (",", "and", "right", "ok", "okay", "well") and k >= 2:
             np, _ = parse_np(tokens, k + 1)
             if np is not None and texts[k + 1] not in ("much",):
                 return tokens[:k], tokens[k + 1:]
     return None
+
+
+def _elaborates(texts: list[str]) -> bool:
+    """Whether the words after a comma restate where each object of the words before goes
+    ("each into its own case", "each one in the case of its colour")."""
+    lead = 2 if texts[:2] in (["each", "one"], ["every", "one"]) else 1 if texts[:1] == ["each"] else 0
+    return bool(lead) and texts[lead:lead + 1] in (["into"], ["in"], ["to"], ["onto"], ["on"], ["inside"])
 
 
 def with_antecedent(purpose: list[Token], before: list[Token]) -> list[Token]:
