@@ -78,6 +78,12 @@ def colour_share(classes: np.ndarray, colour: str) -> float:
 CLIPPED_VALUE = 250
 #: CIELAB chroma (sqrt(a*^2 + b*^2)) from which a pixel counts as coloured.
 MIN_CHROMA = 12.0
+#: A dark pixel (shade) is coloured from DARK_MIN_CHROMA when its chroma is at least
+#: DARK_SATURATION times its lightness L*: a blue side face in shadow at L* 14 has chroma
+#: 12, black paint's noise stays under 7 at L* 3-5 (tuning seeds of bench/perception.py,
+#: from 1_000_000).
+DARK_MIN_CHROMA = 7.0
+DARK_SATURATION = 0.6
 #: When at least MIN_FAINT_SHARE of the usable pixels have a chroma of MIN_FAINT_CHROMA
 #: or more, the object is chromatic and only those pixels vote (tuned on the tuning seeds
 #: of bench/perception.py, from 1_000_000, and wrist views of seeds from 3_000_000).
@@ -142,7 +148,25 @@ class Palette:
         self, rgb_pixels: np.ndarray, *, min_share: float = 0.3, background_lab: np.ndarray | None = None
     ) -> tuple[str | None, float]:
         """The palette name of a set of pixels (N, 3) uint8 and its confidence (the share of
-        the usable pixels that voted for it); (None, 0) when nothing wins *min_share*.
+        the usable pixels that voted for it); (None, share) when nothing wins *min_share*.
+        See :meth:`shares` for which pixels vote."""
+        return self.best(self.shares(rgb_pixels, background_lab=background_lab), min_share=min_share)
+
+    def best(self, shares: _Shares, *, min_share: float = 0.3) -> tuple[str | None, float]:
+        """The winning name of *shares* (from :meth:`shares`) and its share; (None, share)
+        below *min_share*, (None, 0) for no votes. Between white and grey (which share a
+        vote) the one with more pixels of its own wins."""
+        if not shares or max(shares.values()) <= 0.0:
+            return None, 0.0
+        best = max(self.names, key=lambda n: (shares[n], shares.own.get(n, 0.0)))
+        share = shares[best]
+        if share < min_share:
+            return None, share
+        return best, share
+
+    def shares(self, rgb_pixels: np.ndarray, *, background_lab: np.ndarray | None = None) -> _Shares:
+        """Each palette name's share (0..1) of the votes of a set of pixels (N, 3) uint8
+        (white and grey both get their sum; all 0 when no pixel is usable).
         Clipped pixels are ignored: those with a channel at CLIPPED_VALUE, or where that
         leaves fewer than MIN_UNCLIPPED_SHARE of them (a saturated paint clips its own
         channels: blue one, yellow two), those with more clipped channels; pixels with all
@@ -166,11 +190,14 @@ class Palette:
                 break
         pixels = usable
         if len(pixels) == 0:
-            return None, 0.0
+            return _Shares({n: 0.0 for n in self.names}, {})
         lab = _lab(pixels.reshape(-1, 1, 3).astype(np.float32)).reshape(-1, 3)
         chroma = np.hypot(lab[:, 1], lab[:, 2])
         votes: dict[str, float] = {n: 0.0 for n in self.names}
-        coloured = chroma >= MIN_CHROMA
+        # Shade darkens a paint's chroma with its lightness: a dark pixel whose chroma is
+        # large for its lightness is coloured too (black paint's noise chroma stays under
+        # DARK_MIN_CHROMA).
+        coloured = (chroma >= MIN_CHROMA) | ((chroma >= DARK_MIN_CHROMA) & (chroma >= DARK_SATURATION * lab[:, 0]))
         faint = (chroma >= MIN_FAINT_CHROMA) & (lab[:, 0] >= MIN_FAINT_LIGHTNESS)
         if self.chromatic and faint.mean() >= MIN_FAINT_SHARE:
             # A thin coloured rim blurred into the marker's white: the paint shows only
@@ -199,11 +226,15 @@ class Palette:
         if "white" in votes and "grey" in votes:
             score["white"] = score["grey"] = votes["white"] + votes["grey"]
         total = float(len(pixels))
-        best = max(self.names, key=lambda n: (score[n], votes[n]))
-        share = score[best] / total
-        if share < min_share:
-            return None, share
-        return best, share
+        return _Shares({n: score[n] / total for n in self.names}, {n: votes[n] / total for n in self.names})
+
+
+class _Shares(dict[str, float]):
+    """Shares by palette name (white and grey pooled), with each name's own share in ``own``."""
+
+    def __init__(self, pooled: dict[str, float], own: dict[str, float]) -> None:
+        super().__init__(pooled)
+        self.own = own
 
 
 def background_colour(rgb: np.ndarray, *, stride_px: int = 4) -> np.ndarray | None:

@@ -212,14 +212,15 @@ def _white_ring(shape: tuple[int, int], detections: Sequence[MarkerDetection]) -
     return ring
 
 
-def _marker_colour(view: View, d: MarkerDetection, catalogue: Catalogue) -> tuple[str | None, float]:
-    """Palette colour (and its confidence) of the object just around marker *d*."""
+def _marker_colour(view: View, d: MarkerDetection, catalogue: Catalogue) -> tuple[str | None, float, dict[str, float]]:
+    """Palette colour (and its confidence) of the object just around marker *d*, and every
+    palette colour's share of the pixels that decided it."""
     z = float(d.position_m[2])
     yaw = d.yaw_rad
     corners = box_corners(d.position_m, yaw, COLOUR_HALF_M, COLOUR_HALF_M, z - COLOUR_BELOW_M, z + COLOUR_ABOVE_M)
     window = view.roi(corners)
     if window is None:
-        return None, 0.0
+        return None, 0.0, {}
     # Balanced to this marker's own white where it shows unclipped (lights of several
     # colours and directions tint each part of the table differently), else to the
     # frame's markers together.
@@ -245,13 +246,26 @@ def _marker_colour(view: View, d: MarkerDetection, catalogue: Catalogue) -> tupl
         near = keep
     keep &= ~plate
     palette = catalogue.object_palette
-    colour, confidence = palette.classify(pixels[keep], background_lab=view.background_lab)
+    shares = palette.shares(pixels[keep], background_lab=view.background_lab)
+    colour, confidence = palette.best(shares)
     if confidence < MIXED_CONFIDENCE:
         # Two colours around the marker (a block touching another): the nearer pixels tell.
-        rim_colour, rim_confidence = palette.classify(pixels[keep & near], background_lab=view.background_lab)
+        rim_shares = palette.shares(pixels[keep & near], background_lab=view.background_lab)
+        rim_colour, rim_confidence = palette.best(rim_shares)
         if rim_colour is not None and rim_confidence > confidence:
-            return rim_colour, rim_confidence
-    return colour, confidence
+            return rim_colour, rim_confidence, rim_shares
+    return colour, confidence, shares
+
+
+def _share_for(entry: CatalogueKind, shares: dict[str, float], catalogue: Catalogue) -> float:
+    """How much of the colour vote around a marker *entry*'s colours have. For a kind that
+    only comes in achromatic colours every achromatic vote counts: shadow and exposure
+    move lightness (white, grey, black) far more than hue."""
+    palette = catalogue.object_palette
+    if all(c in palette.achromatic for c in entry.colours):
+        own = getattr(shares, "own", shares)
+        return sum(own.get(c, 0.0) for c in palette.achromatic)
+    return max(shares.get(c, 0.0) for c in entry.colours)
 
 
 def _supports(at_xy: np.ndarray, resolved: Sequence[ObservedObject]) -> list[_Support]:
@@ -306,9 +320,22 @@ class _Fit:
 #: face, a case without), and for a face width outside a kind's tolerance.
 RIM_PENALTY_M = 0.03
 WIDTH_PENALTY_M = 0.01
+#: A fuse holder's marker lies on its front block, a face that spans (nearly) the holder's
+#: width: a face narrower than this share of it is a block's, and the holder pays
+#: RIM_PENALTY_M. Holders measured 0.88-0.89 of their width, a dummy fuse 0.54, on the
+#: tuning seeds of bench/perception.py (from 1_000_000).
+HOLDER_FACE_SHARE = 0.75
+#: A kind that does not come in the colour read around the marker may still explain it
+#: when its shape fits much better (a pale block in shadow read as black, a dark blue one
+#: as black): it pays this much (m) per unit of share the read colour has over the best of
+#: the kind's own colours. Less than RIM_PENALTY_M, so a contradicted shape outweighs a
+#: confident colour; set on the tuning seeds of bench/perception.py (from 1_000_000).
+COLOUR_MISMATCH_M = 0.02
 
 
-def _fit(entry: CatalogueKind, support: _Support, z: float, face: FaceEvidence | None) -> _Fit:
+def _fit(
+    entry: CatalogueKind, support: _Support, z: float, face: FaceEvidence | None, colour_cost_m: float = 0.0
+) -> _Fit:
     """Marker height *z* against *entry* standing on (or in) *support*. A block's height
     follows from its face's width and the kind's aspect when the face was measured, else
     from the nominal height within the tolerance; a case's marker lies on its floor."""
@@ -331,12 +358,15 @@ def _fit(entry: CatalogueKind, support: _Support, z: float, face: FaceEvidence |
         penalty += 0.0 if entry.fits_width(face.block_width_m) else WIDTH_PENALTY_M
         scale = face.block_width_m / nominal_side
     else:
+        if face is not None and entry.kind is ObjectKind.FUSE_HOLDER:
+            narrow = face.case_width_m < HOLDER_FACE_SHARE * min(entry.size_m[0], entry.size_m[1])
+            penalty += RIM_PENALTY_M if narrow else 0.0
         nominal = model.marker_height_m
         low, high = nominal * (1.0 - entry.tolerance), nominal * (1.0 + entry.tolerance)
         expected = min(max(observed, low), high)
         residual = abs(observed - expected) + 0.1 * abs(observed - nominal)
         scale = expected / nominal
-    score = residual + penalty
+    score = residual + penalty + colour_cost_m
     if support.inside:
         score -= INSIDE_PREFERENCE_M
     elif support.entity != TABLE:
@@ -348,7 +378,7 @@ def _fit(entry: CatalogueKind, support: _Support, z: float, face: FaceEvidence |
 def _resolve(
     view: View, d: MarkerDetection, resolved: Sequence[ObservedObject], catalogue: Catalogue
 ) -> ObservedObject:
-    colour, confidence = _marker_colour(view, d, catalogue)
+    colour, confidence, shares = _marker_colour(view, d, catalogue)
     z = float(d.position_m[2])
     supports = _supports(d.position_m, resolved)
     entries = catalogue.candidates(colour, d.marker_id)
@@ -358,13 +388,20 @@ def _resolve(
         wide = colour_patch_ratio(view, d, colour) >= CASE_PATCH_RATIO
         entries = [e for e in entries if (e.kind is ObjectKind.CASE) == wide] or entries
     face = face_evidence(view, d)
+    # With the face measured, kinds of other colours compete too, paying for the colour.
+    others = [e for e in catalogue.candidates(None, d.marker_id) if e not in entries] if face is not None else []
+    own_colour = {id(e): max(e.colours, key=lambda c: shares.get(c, 0.0)) for e in others}
+    cost = {id(e): COLOUR_MISMATCH_M * max(0.0, confidence - _share_for(e, shares, catalogue)) for e in others}
     fits = [
-        _fit(entry, support, z, face)
-        for entry in entries
+        _fit(entry, support, z, face, colour_cost_m=cost.get(id(entry), 0.0))
+        for entry in [*entries, *others]
         for support in supports
         if not (support.inside and not entry.kind.graspable)
     ]
     best = min(fits, key=lambda f: f.score)
+    if best.entry in others:
+        colour = own_colour[id(best.entry)]
+        confidence = shares.get(colour, 0.0)
     kind, support, residual = best.entry.kind, best.support, best.residual_m
     model = KIND_MODELS[kind]
     yaw = d.yaw_rad
