@@ -152,7 +152,7 @@ class Palette:
         See :meth:`shares` for which pixels vote."""
         return self.best(self.shares(rgb_pixels, background_lab=background_lab), min_share=min_share)
 
-    def best(self, shares: _Shares, *, min_share: float = 0.3) -> tuple[str | None, float]:
+    def best(self, shares: ColourShares, *, min_share: float = 0.3) -> tuple[str | None, float]:
         """The winning name of *shares* (from :meth:`shares`) and its share; (None, share)
         below *min_share*, (None, 0) for no votes. Between white and grey (which share a
         vote) the one with more pixels of its own wins."""
@@ -164,7 +164,7 @@ class Palette:
             return None, share
         return best, share
 
-    def shares(self, rgb_pixels: np.ndarray, *, background_lab: np.ndarray | None = None) -> _Shares:
+    def shares(self, rgb_pixels: np.ndarray, *, background_lab: np.ndarray | None = None) -> ColourShares:
         """Each palette name's share (0..1) of the votes of a set of pixels (N, 3) uint8
         (white and grey both get their sum; all 0 when no pixel is usable).
         Clipped pixels are ignored: those with a channel at CLIPPED_VALUE, or where that
@@ -190,7 +190,7 @@ class Palette:
                 break
         pixels = usable
         if len(pixels) == 0:
-            return _Shares({n: 0.0 for n in self.names}, {})
+            return ColourShares({n: 0.0 for n in self.names}, {})
         lab = _lab(pixels.reshape(-1, 1, 3).astype(np.float32)).reshape(-1, 3)
         chroma = np.hypot(lab[:, 1], lab[:, 2])
         votes: dict[str, float] = {n: 0.0 for n in self.names}
@@ -226,10 +226,10 @@ class Palette:
         if "white" in votes and "grey" in votes:
             score["white"] = score["grey"] = votes["white"] + votes["grey"]
         total = float(len(pixels))
-        return _Shares({n: score[n] / total for n in self.names}, {n: votes[n] / total for n in self.names})
+        return ColourShares({n: score[n] / total for n in self.names}, {n: votes[n] / total for n in self.names})
 
 
-class _Shares(dict[str, float]):
+class ColourShares(dict[str, float]):
     """Shares by palette name (white and grey pooled), with each name's own share in ``own``."""
 
     def __init__(self, pooled: dict[str, float], own: dict[str, float]) -> None:

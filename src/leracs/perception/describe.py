@@ -34,15 +34,23 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 
 from leracs.perception.camera import Frame, undistorted
-from leracs.perception.catalogue import Catalogue, CatalogueKind, packaged_catalogue
-from leracs.perception.colour import CHROMATIC, background_colour, balance, colour_classes, white_balance_gains
+from leracs.perception.catalogue import Catalogue, packaged_catalogue
+from leracs.perception.colour import (
+    CHROMATIC,
+    ColourShares,
+    background_colour,
+    balance,
+    colour_classes,
+    white_balance_gains,
+)
 from leracs.perception.errors import PerceptionError
 from leracs.perception.fixtures import fixtures_of
+from leracs.perception.kind_fit import COLOUR_MISMATCH_M, Support, fit_kind, share_for
 from leracs.perception.kinds import (
     DRAWER_COVER_FROM_MARKER_M,
     DRAWER_OPEN_M,
@@ -66,7 +74,7 @@ from leracs.perception.observed import (
     plate_mask,
 )
 from leracs.perception.occlusion import still_there
-from leracs.perception.shape import FaceEvidence, colour_patch_ratio, face_evidence, visible_extent
+from leracs.perception.shape import colour_patch_ratio, face_evidence, visible_extent
 from leracs.scene.entities import Entity, State, StateKind
 from leracs.scene.environment import Environment
 from leracs.scene.layout import ObjectKind
@@ -80,10 +88,6 @@ __all__ = [
 #: (or this share of the height, for tall objects whose height comes from their width).
 MAX_HEIGHT_RESIDUAL_M = 0.012
 MAX_HEIGHT_RESIDUAL_SHARE = 0.18
-#: How much worse (m) "inside a container" and "on another object" may explain the
-#: height than "on the table" and still win.
-INSIDE_PREFERENCE_M = 0.008
-ON_OBJECT_PREFERENCE_M = 0.002
 #: Half width (m) of the square around a marker whose pixels give its colour, and the
 #: band of heights (m, below and above the marker) they are taken from.
 COLOUR_HALF_M = 0.025
@@ -102,14 +106,6 @@ CASE_PATCH_RATIO = 4.0
 #: The white quiet zone around a marker's black square, as scales of the square about
 #: its centre (the plate's edge is at 8/6): its pixels give the white balance.
 WHITE_RING_SCALES = (1.10, 1.22)
-
-
-@dataclass
-class _Support:
-    entity: Entity
-    top_z_m: float
-    inside: bool
-    region: Footprint
 
 
 class SceneDescriber:
@@ -212,7 +208,7 @@ def _white_ring(shape: tuple[int, int], detections: Sequence[MarkerDetection]) -
     return ring
 
 
-def _marker_colour(view: View, d: MarkerDetection, catalogue: Catalogue) -> tuple[str | None, float, dict[str, float]]:
+def _marker_colour(view: View, d: MarkerDetection, catalogue: Catalogue) -> tuple[str | None, float, ColourShares]:
     """Palette colour (and its confidence) of the object just around marker *d*, and every
     palette colour's share of the pixels that decided it."""
     z = float(d.position_m[2])
@@ -220,7 +216,7 @@ def _marker_colour(view: View, d: MarkerDetection, catalogue: Catalogue) -> tupl
     corners = box_corners(d.position_m, yaw, COLOUR_HALF_M, COLOUR_HALF_M, z - COLOUR_BELOW_M, z + COLOUR_ABOVE_M)
     window = view.roi(corners)
     if window is None:
-        return None, 0.0, {}
+        return None, 0.0, ColourShares({}, {})
     # Balanced to this marker's own white where it shows unclipped (lights of several
     # colours and directions tint each part of the table differently), else to the
     # frame's markers together.
@@ -257,20 +253,9 @@ def _marker_colour(view: View, d: MarkerDetection, catalogue: Catalogue) -> tupl
     return colour, confidence, shares
 
 
-def _share_for(entry: CatalogueKind, shares: dict[str, float], catalogue: Catalogue) -> float:
-    """How much of the colour vote around a marker *entry*'s colours have. For a kind that
-    only comes in achromatic colours every achromatic vote counts: shadow and exposure
-    move lightness (white, grey, black) far more than hue."""
-    palette = catalogue.object_palette
-    if all(c in palette.achromatic for c in entry.colours):
-        own = getattr(shares, "own", shares)
-        return sum(own.get(c, 0.0) for c in palette.achromatic)
-    return max(shares.get(c, 0.0) for c in entry.colours)
-
-
-def _supports(at_xy: np.ndarray, resolved: Sequence[ObservedObject]) -> list[_Support]:
+def _supports(at_xy: np.ndarray, resolved: Sequence[ObservedObject]) -> list[Support]:
     table = Footprint((0.0, 0.0), 0.0, (1e3, 1e3, 0.0), 0.0)
-    out = [_Support(TABLE, 0.0, False, table)]
+    out = [Support(TABLE, 0.0, False, table)]
     for o in resolved:
         if o.state.kind is StateKind.INSIDE_HAND:
             continue
@@ -278,11 +263,11 @@ def _supports(at_xy: np.ndarray, resolved: Sequence[ObservedObject]) -> list[_Su
         if model is not None and model.interior is not None:
             region = _interior_footprint(o)
             if region.contains_xy(at_xy, margin_m=0.0):
-                out.append(_Support(o.entity, region.bottom_z_m, True, region))
+                out.append(Support(o.entity, region.bottom_z_m, True, region))
                 continue
         if o.footprint.contains_xy(at_xy):
             target = FUSE_RAIL if o.entity == BUS_BARS else o.entity
-            out.append(_Support(target, o.footprint.top_z_m, False, o.footprint))
+            out.append(Support(target, o.footprint.top_z_m, False, o.footprint))
     return out
 
 
@@ -304,77 +289,6 @@ def _interior_footprint(o: ObservedObject) -> Footprint:
     return Footprint((cx, cy), o.yaw_rad, (2 * inner.half_x_m, 2 * inner.half_y_m, 0.0), floor)
 
 
-@dataclass(frozen=True)
-class _Fit:
-    """How well one catalogue kind on one support explains a marker."""
-
-    score: float
-    entry: CatalogueKind
-    support: _Support
-    residual_m: float
-    marker_height_m: float
-    scale: float
-
-
-#: Penalty (m) for a kind the rim evidence speaks against (a block with a rim around its
-#: face, a case without), and for a face width outside a kind's tolerance.
-RIM_PENALTY_M = 0.03
-WIDTH_PENALTY_M = 0.01
-#: A fuse holder's marker lies on its front block, a face that spans (nearly) the holder's
-#: width: a face narrower than this share of it is a block's, and the holder pays
-#: RIM_PENALTY_M. Holders measured 0.88-0.89 of their width, a dummy fuse 0.54, on the
-#: tuning seeds of bench/perception.py (from 1_000_000).
-HOLDER_FACE_SHARE = 0.75
-#: A kind that does not come in the colour read around the marker may still explain it
-#: when its shape fits much better (a pale block in shadow read as black, a dark blue one
-#: as black): it pays this much (m) per unit of share the read colour has over the best of
-#: the kind's own colours. Less than RIM_PENALTY_M, so a contradicted shape outweighs a
-#: confident colour; set on the tuning seeds of bench/perception.py (from 1_000_000).
-COLOUR_MISMATCH_M = 0.02
-
-
-def _fit(
-    entry: CatalogueKind, support: _Support, z: float, face: FaceEvidence | None, colour_cost_m: float = 0.0
-) -> _Fit:
-    """Marker height *z* against *entry* standing on (or in) *support*. A block's height
-    follows from its face's width and the kind's aspect when the face was measured, else
-    from the nominal height within the tolerance; a case's marker lies on its floor."""
-    model = KIND_MODELS[entry.kind]
-    nominal_side = min(entry.size_m[0], entry.size_m[1])
-    observed = z - support.top_z_m
-    penalty = 0.0
-    scale = 1.0
-    if entry.kind is ObjectKind.CASE:
-        expected = model.marker_height_m
-        residual = abs(observed - expected)
-        if face is not None and model.interior is not None:
-            penalty += 0.0 if face.rim else RIM_PENALTY_M
-            wall_m = model.size_m[0] / 2 - model.interior.half_x_m
-            scale = (face.case_width_m + 2 * wall_m) / nominal_side
-    elif face is not None and entry.kind is not ObjectKind.FUSE_HOLDER:
-        expected = entry.aspect * face.block_width_m + PLATE_PROUD_M
-        residual = abs(observed - expected)
-        penalty += RIM_PENALTY_M if face.rim else 0.0
-        penalty += 0.0 if entry.fits_width(face.block_width_m) else WIDTH_PENALTY_M
-        scale = face.block_width_m / nominal_side
-    else:
-        if face is not None and entry.kind is ObjectKind.FUSE_HOLDER:
-            narrow = face.case_width_m < HOLDER_FACE_SHARE * min(entry.size_m[0], entry.size_m[1])
-            penalty += RIM_PENALTY_M if narrow else 0.0
-        nominal = model.marker_height_m
-        low, high = nominal * (1.0 - entry.tolerance), nominal * (1.0 + entry.tolerance)
-        expected = min(max(observed, low), high)
-        residual = abs(observed - expected) + 0.1 * abs(observed - nominal)
-        scale = expected / nominal
-    score = residual + penalty + colour_cost_m
-    if support.inside:
-        score -= INSIDE_PREFERENCE_M
-    elif support.entity != TABLE:
-        score -= ON_OBJECT_PREFERENCE_M
-    lo, hi = 1.0 - entry.tolerance, 1.0 + entry.tolerance
-    return _Fit(score, entry, support, residual, expected, min(max(scale, lo), hi))
-
-
 def _resolve(
     view: View, d: MarkerDetection, resolved: Sequence[ObservedObject], catalogue: Catalogue
 ) -> ObservedObject:
@@ -391,9 +305,9 @@ def _resolve(
     # With the face measured, kinds of other colours compete too, paying for the colour.
     others = [e for e in catalogue.candidates(None, d.marker_id) if e not in entries] if face is not None else []
     own_colour = {id(e): max(e.colours, key=lambda c: shares.get(c, 0.0)) for e in others}
-    cost = {id(e): COLOUR_MISMATCH_M * max(0.0, confidence - _share_for(e, shares, catalogue)) for e in others}
+    cost = {id(e): COLOUR_MISMATCH_M * max(0.0, confidence - share_for(e, shares, catalogue)) for e in others}
     fits = [
-        _fit(entry, support, z, face, colour_cost_m=cost.get(id(entry), 0.0))
+        fit_kind(entry, support, z, face, colour_cost_m=cost.get(id(entry), 0.0))
         for entry in [*entries, *others]
         for support in supports
         if not (support.inside and not entry.kind.graspable)
