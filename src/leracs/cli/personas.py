@@ -27,6 +27,9 @@ def personas(
     timeout: float = typer.Option(120.0, min=1.0, help="seconds per persona-model reply"),
     personas_file: Path | None = typer.Option(None, help="use these personas (JSON written by an earlier run)"),
     interpreter: str = typer.Option("perception", help="environment interpreter: perception or ground_truth"),
+    objects: str = typer.Option(
+        "", help="object catalogue for perception: a JSON/YAML file or thesis, tabletop, fuse_rack (default: thesis)"
+    ),
     robot: str = typer.Option("mujoco", help="robot registry name"),
     camera: str = typer.Option("top", help="snapshot camera: top (sees the whole table) or wrist"),
     seed: int = typer.Option(0, min=0, help="run seed; a scenario's table is seed + scenario number"),
@@ -50,6 +53,7 @@ def personas(
         persona_model=persona_model,
         chat=ChatOptions(base_url=base_url or None, api_key=api_key or None, timeout_s=timeout),
         interpreter=interpreter,
+        objects=objects.strip() or None,
         robot=robot,
         camera=camera,
         seed=seed,

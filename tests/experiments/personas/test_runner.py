@@ -183,3 +183,13 @@ def test_approved_plans_can_be_executed(tmp_path: Path) -> None:
                               candidate_sets=1, execute=True, report=False)
     (row,) = run_experiment(config).rows
     assert row.task_conversion == 1 and row.executed == 1 and row.executed_goal == 1
+
+
+def test_the_object_catalogue_is_checked_before_any_trial() -> None:
+    from leracs.perception.errors import PerceptionError
+
+    assert PersonaRunConfig(objects="tabletop").validate().objects == "tabletop"
+    with pytest.raises(PerceptionError, match="unknown object catalogue 'kitchen'; packaged: "):
+        PersonaRunConfig(objects="kitchen").validate()
+    with pytest.raises(UsageError, match="perception interpreter only"):
+        PersonaRunConfig(objects="tabletop", interpreter="ground_truth").validate()

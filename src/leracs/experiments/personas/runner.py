@@ -72,6 +72,8 @@ class PersonaRunConfig:
     persona_model: str = OFFLINE
     chat: ChatOptions = field(default_factory=ChatOptions)
     interpreter: str = "perception"
+    #: Object catalogue of the perception interpreter (file or packaged name; None: the thesis's).
+    objects: str | None = None
     robot: str = "mujoco"
     camera: str = "top"
     width: int = 640
@@ -98,6 +100,12 @@ class PersonaRunConfig:
             scenarios(setting)  # raises UsageError naming the settings that have scenarios
         PLANNERS.check(self.planner)  # each an UnknownNameError (a UsageError) naming the allowed
         INTERPRETERS.check(self.interpreter)
+        if self.objects is not None:
+            from leracs.perception.catalogue import load_catalogue
+
+            if self.interpreter != "perception":
+                raise UsageError(f"--objects is read by the perception interpreter only, not by {self.interpreter!r}")
+            load_catalogue(self.objects)  # an unknown name or a bad file: one line, before any trial
         RIGS.check(self.robot)
         parse_persona_model(self.persona_model)
         if self.bfi_repeats < 1 or self.candidate_sets < 1:
@@ -161,6 +169,7 @@ def service_factory(config: PersonaRunConfig, parts: SessionParts | None = None)
             rig=SimRigConfig(setting, seed, config.camera, config.width, config.height),
             planner=config.planner,
             interpreter=config.interpreter,
+            objects=config.objects,
             threaded=False,
         )
         return SessionService(
@@ -329,7 +338,9 @@ def obtain_personas(config: PersonaRunConfig, model: ChatModel | None = None) ->
 
 
 #: Settings a resumed run must share with the run that wrote the folder.
-IDENTITY = ("planner", "persona_model", "interpreter", "robot", "camera", "seed", "execute", "width", "height")
+IDENTITY = (
+    "planner", "persona_model", "interpreter", "objects", "robot", "camera", "seed", "execute", "width", "height"
+)
 
 
 def _check_identity(config: PersonaRunConfig, out: Path) -> None:
