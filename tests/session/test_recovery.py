@@ -255,3 +255,26 @@ def test_the_look_after_a_hand_over_keeps_the_object_the_gripper_still_holds() -
     assert cube is not None and merged.environment.state_of(cube).kind is StateKind.INSIDE_HAND  # type: ignore[union-attr]
     assert "3" in merged.markers
     assert with_held(look, None, held_out, stored) is look, "an empty hand adds nothing"
+
+
+def test_a_plan_made_again_while_holding_starts_with_the_object_in_hand(tmp_path: Path) -> None:
+    service = _service(tmp_path, RecoveryPolicy(auto_approve=True), SymbolicPlanner())
+    session = _approved(service)
+    robot = _robot(service)
+    move_to = robot.move_to
+    state = {"failed": False}
+
+    def stuck_once(pose, **options):  # type: ignore[no-untyped-def]
+        # The first line toward the case cannot be followed (an IK limit), the cube in hand.
+        if robot.held == "3" and not state["failed"]:
+            state["failed"] = True
+            from leracs.robot.base import UnreachableError
+
+            raise UnreachableError("the arm cannot follow the line")
+        return move_to(pose, **options)
+
+    robot.move_to = stuck_once
+    outcome = session.execute()
+    assert state["failed"] and outcome.recoveries == 1
+    assert outcome.goal_reached, outcome.summary()  # the new plan places the held cube, not "hand empty"
+    assert _case_holds(service, "3", "2")

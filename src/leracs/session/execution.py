@@ -198,7 +198,13 @@ class ExecutionMixin:
             approach_source=_approach_source(rig, describer) if policy.enabled else None,
         )
         source = _expecting(rig.marker_source(), describer)
-        executor = Executor(ExecutionContext(rig.robot, source, markers=dict(markers)), checks=checks)
+        context = ExecutionContext(rig.robot, source, markers=dict(markers))
+        previous = self._executor.context if self._executor is not None else None
+        if previous is not None and previous.held is not None and rig.robot.gripper_state().is_grasped:
+            # Still in the hand from the run before (a plan made again mid-transport): the
+            # new run starts holding it, as its plan does.
+            context.held, context.held_offset_m = previous.held, previous.held_offset_m
+        executor = Executor(context, checks=checks)
         self._executor = executor
 
         def event(e: StepEvent) -> None:
