@@ -16,7 +16,9 @@ split; a failing test line is never moved into dev.
 
 ``fresh.jsonl`` is a second held-out split, written later by an engineer who had read
 neither the planner's code nor the corpus (only the scenarios and the goal schema); its
-lines that repeat a dev or test line word for word were removed. Nobody tunes on it.
+lines that repeat a dev or test line word for word were removed (two short ones, "Sort the
+cubes by colour." and "Red at the bottom, blue on top.", were later written into dev
+independently and left fresh). Nobody tunes on it.
 """
 
 from __future__ import annotations
