@@ -76,6 +76,11 @@ class Workspace:
     def contains(self, p: np.ndarray) -> bool:
         return bool(np.all(p >= np.array(self.min_m) - 1e-9) and np.all(p <= np.array(self.max_m) + 1e-9))
 
+    def contains_xy(self, p: np.ndarray) -> bool:
+        """Whether *p*'s x and y lie in the box (its height aside: an object on the table)."""
+        low, high = np.array(self.min_m[:2]), np.array(self.max_m[:2])
+        return bool(np.all(p[:2] >= low - 1e-9) and np.all(p[:2] <= high + 1e-9))
+
     def check(self, p: np.ndarray) -> None:
         if not self.contains(p):
             raise WorkspaceError(

@@ -158,14 +158,11 @@ def out_of_reach(mismatch: Mismatch, markers: MarkerMap, workspace: Workspace | 
     workspace's x/y range: someone put the object down out of the arm's reach)."""
     if workspace is None:
         return []
-    low, high = workspace.min_m, workspace.max_m
     out = []
     for key in sorted(mismatch.marker_ids):
         info = markers.get(key)
-        if info is None:
-            continue
-        x, y = float(info.position_m[0]), float(info.position_m[1])
-        if not (low[0] <= x <= high[0] and low[1] <= y <= high[1]):
+        if info is not None and not workspace.contains_xy(info.position_m):
+            x, y = info.position_m[:2]
             out.append(f'marker "{key}" is out of the arm\'s reach at ({x:.2f}, {y:.2f}) m')
     return out
 
