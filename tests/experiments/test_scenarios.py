@@ -143,6 +143,19 @@ def test_in_place_of() -> None:
     assert not InPlaceOf(object=red, target=blue).check(lifted).ok  # not standing on the table
 
 
+def test_a_push_goal_is_out_of_reach_when_its_objects_do_not_start_on_the_table() -> None:
+    red, blue = Selector(kinds=["cube"], colour="red"), Selector(kinds=["cube"], colour="blue")
+    start = table_environment(OBJECTS, {})
+    assert InPlaceOf(object=CUBE, target=CUBE).unreachable(start) == ""
+    blue_in_case = table_environment(OBJECTS, {BLUE: State.inside(BLUE_CASE)})
+    assert InPlaceOf(object=red, target=blue).unreachable(blue_in_case)  # its spot is inside a case
+    assert InPlaceOf(object=blue, target=red).unreachable(blue_in_case)  # it cannot be pushed
+    assert "cube" in InPlaceOf(object=CUBE, target=CUBE).unreachable(blue_in_case)
+    assert InPlaceOf(object=CUBE, target=RECT).unreachable(blue_in_case) == ""  # red may go where one stood
+    both = AllOf(parts=[Inside(object=RECT, container=CASE), InPlaceOf(object=red, target=blue)])
+    assert both.unreachable(blue_in_case) and not both.unreachable(start)
+
+
 def test_sorted_by_colour() -> None:
     both = in_case((RED, RED_CASE), (BLUE, BLUE_CASE))
     everything = Selector(kinds=["cube", "rectangle"])

@@ -36,11 +36,12 @@ def test_the_top_view_finds_what_the_wrist_image_leaves_out(make_rig: MakeRig) -
     frame = rig.frame()
     truth = rig.ground_truth()
     assert truth is not None
-    alone = PerceptionInterpreter(fused_cameras=()).observe(frame, rig)
+    alone = PerceptionInterpreter(fused_cameras=(), survey=False).observe(frame, rig)
     assert truth.differences(alone.environment, case_on_equals_inside=False) in (
-        [], ['<green_rectangle(marker_id:"0")> is missing']
+        [],
+        ['<green_rectangle(marker_id:"0")> is missing'],
     )
-    observation = PerceptionInterpreter().observe(frame, rig)
+    observation = PerceptionInterpreter(survey=False).observe(frame, rig)
     assert truth.differences(observation.environment, case_on_equals_inside=False) == []
     assert observation.camera == "wrist"
     assert "0" in observation.seen and "0" in observation.markers
@@ -63,6 +64,35 @@ class _OneCameraRig:
 
     def frame(self) -> Frame:
         return self._frame
+
+    def survey(self) -> list[Frame]:
+        return []
+
+
+def test_the_survey_finds_a_block_outside_the_view_from_the_low_camera_state() -> None:
+    """A cube 34 cm to the side (inside the workspace, outside the wrist image from the
+    low camera state): the wrist frame alone misses it, the survey's looks to either side
+    find it where it is, and the arm is back at the low camera state afterwards."""
+    from leracs.scene.settings import make_layout
+    from leracs.sim.perturb import moved, replace_objects
+
+    layout = make_layout("complex", 3)
+    objects = [moved(o, 0.42, 0.34) if o.name == "red_cube" else o for o in layout.objects]
+    rig = SimRig(World.from_layout(replace_objects(layout, objects)), RigConfig("complex", 3, "wrist"))
+    try:
+        frame = rig.frame()
+        alone = PerceptionInterpreter(fused_cameras=(), survey=False).observe(frame, rig)
+        assert "3" not in alone.markers
+        surveyed = PerceptionInterpreter(fused_cameras=()).observe(frame, rig)
+        truth, true_markers = rig.ground_truth(), rig.ground_truth_markers()
+        assert truth is not None and true_markers is not None
+        assert truth.differences(surveyed.environment, case_on_equals_inside=False) == []
+        assert np.linalg.norm(surveyed.markers["3"].position_m - true_markers["3"].position_m) < 0.005
+        assert {"annotated_wrist_1", "annotated_wrist_2"} <= set(surveyed.images)
+        low = np.asarray(rig.motion.low_camera)
+        assert np.linalg.norm(rig.robot.tcp_pose().position_m - low) < 0.01
+    finally:
+        rig.close()
 
 
 def test_a_rig_that_cannot_render_other_views_is_described_from_its_frame(make_rig: MakeRig) -> None:

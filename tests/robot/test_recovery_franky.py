@@ -69,6 +69,9 @@ class FrankySimRig:
         K = np.array([[50.0, 0, 32], [0, 50.0, 24], [0, 0, 1]])
         return Frame(rgb=np.zeros((48, 64, 3), np.uint8), K=K, camera="truth")
 
+    def survey(self) -> list[Frame]:
+        return []
+
     def live_frame(self) -> np.ndarray:
         return np.zeros((48, 64, 3), np.uint8)
 

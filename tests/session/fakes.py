@@ -92,6 +92,9 @@ class FakeRig:
         rgb[..., 0] = 40 * self.frames % 255
         return Frame(rgb=rgb, K=np.array([[50.0, 0, 32], [0, 50.0, 24], [0, 0, 1]]), camera=self._camera)
 
+    def survey(self) -> list[Frame]:
+        return []
+
     def live_frame(self) -> np.ndarray:
         self.threads.add(threading.get_ident())
         return np.full((48, 64, 3), 128, np.uint8)

@@ -105,6 +105,16 @@ def _support_of(outcome: WorldOutcome, entity: Entity) -> Entity | None:
     return state.target
 
 
+def _on_table(environment: Environment, entity: Entity) -> bool:
+    state = environment.object_states.get(str(entity))
+    return (
+        state is not None
+        and state.kind is StateKind.ON_SOMETHING
+        and state.target is not None
+        and (state.target.name == "table")
+    )
+
+
 def _xy(positions: dict[str, Position], marker_id: str | None) -> np.ndarray | None:
     if marker_id is None or marker_id not in positions:
         return None
@@ -134,6 +144,11 @@ def _is_inside(outcome: WorldOutcome, item: Entity, boxes: list[Entity]) -> Enti
 # ---- predicates ---------------------------------------------------------------------------
 class _Predicate(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
+
+    def unreachable(self, environment: Environment) -> str:
+        """Why no plan of the thesis's primitives can reach this goal from *environment*
+        (the true start), or ``""`` where one may."""
+        return ""
 
 
 class HandedOver(_Predicate):
@@ -210,6 +225,20 @@ class InPlaceOf(_Predicate):
     object: Selector
     target: Selector
     tolerance_m: float = 0.03
+
+    def unreachable(self, environment: Environment) -> str:
+        """Only a push moves an object to a spot on the table, and only an object that
+        stands on the table can be pushed there; no primitive puts an object back on the
+        table. So some mover and some other target must both stand on the table at the start."""
+        on_table = [o for o in environment.objects if _on_table(environment, o)]
+        movers = [o for o in self.object.pick(environment) if o in on_table]
+        targets = [o for o in self.target.pick(environment) if o in on_table]
+        if any(m != t for m in movers for t in targets):
+            return ""
+        return (
+            f"no {self.object} stands on the table together with a different {self.target}; "
+            "only an object on the table can be pushed, and only to a spot on the table"
+        )
 
     def check(self, outcome: WorldOutcome) -> Verdict:
         env = outcome.environment
@@ -300,6 +329,9 @@ class AllOf(_Predicate):
 
     type: Literal["all_of"] = "all_of"
     parts: list[Predicate]
+
+    def unreachable(self, environment: Environment) -> str:
+        return next((why for part in self.parts if (why := part.unreachable(environment))), "")
 
     def check(self, outcome: WorldOutcome) -> Verdict:
         reasons = []

@@ -17,6 +17,12 @@ class MotionConfig:
 
     hover_m: float = 0.10
     low_camera: tuple[float, float, float] = (0.45, 0.0, 0.45)
+    #: Where the wrist camera looks as well, relative to the low camera state. From the
+    #: low camera state the simulated wrist camera sees the table over x 0.10-0.92 m and
+    #: y -0.31..0.31 m (its image corners cast on the table); a look 22 cm to either side
+    #: covers y -0.53..0.53 m, past the workspace's y -0.36..0.36 m. Derived from that
+    #: footprint, not tuned on any trial.
+    survey_offsets_m: tuple[tuple[float, float, float], ...] = ((0.0, 0.22, 0.0), (0.0, -0.22, 0.0))
     hand_over: tuple[float, float, float] = (0.62, 0.0, 0.30)
     push_step_m: float = 0.05
     push_height_m: float = 0.018

@@ -10,7 +10,7 @@ right = -y.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -364,7 +364,7 @@ def push(ctx: ExecutionContext, call: Call) -> None:
     for direction in directions:
         info = ctx.marker(marker_id)
         d = DIRECTION_VECTORS[direction]
-        half = 0.5 * (info.size_m[0] if info.size_m else 0.045)
+        half = half_extent_along(info.size_m or (0.045, 0.045), info.yaw_rad, d)
         centre = info.position_m[:2]
         z = min(cfg.push_height_m, 0.5 * info.height_m) + float(info.top_z_m - info.height_m)
         # The closed fingers (hand unturned) are thin along x and wider along y.
@@ -382,6 +382,17 @@ def push(ctx: ExecutionContext, call: Call) -> None:
         moved[:2] = centre + d * cfg.push_step_m
         ctx.markers[marker_id] = info.moved_to(moved)
     ctx.at = marker_id
+
+
+def half_extent_along(size_m: Sequence[float], yaw_rad: float, direction: np.ndarray) -> float:
+    """How far a footprint of *size_m* (x, y, ...) turned by *yaw_rad* reaches from its
+    centre along *direction* (m): a turned block reaches further than half its side, up to
+    its half diagonal."""
+    sx, sy = float(size_m[0]), float(size_m[1])
+    c, s = math.cos(yaw_rad), math.sin(yaw_rad)
+    along_x = abs(float(direction[0] * c + direction[1] * s))
+    along_y = abs(float(-direction[0] * s + direction[1] * c))
+    return 0.5 * (sx * along_x + sy * along_y)
 
 
 # ---- opendrawer -----------------------------------------------------------------------

@@ -8,6 +8,7 @@ event after it is stored. Rig work (frames, motion) goes through the components'
 
 from __future__ import annotations
 
+import logging
 import threading
 import time
 from collections.abc import Callable
@@ -37,6 +38,8 @@ from leracs.session.machine import Action, Machine, State
 from leracs.session.marker_json import markers_follow, markers_from_json, markers_to_json, save_png
 from leracs.session.recovery import RecoveryPolicy
 from leracs.session.store import SessionRecord, Store
+
+log = logging.getLogger(__name__)
 
 #: Longest instruction or feedback accepted (characters); longer text is refused.
 MAX_TEXT_CHARS = 2000
@@ -338,6 +341,7 @@ class ChatSession(ImagesMixin, ExecutionMixin):
             self.plan, self.plan_id, self.check_report = None, None, None
             self._persist_state()
             why = str(exc) if isinstance(exc, LeracsError) else f"the planner failed ({type(exc).__name__}: {exc})"
+            log.debug("planning failed: %s", why, exc_info=not isinstance(exc, LeracsError))
             turns.append(self._say(Role.ROBOT, TurnKind.ERROR, f"No plan: {why}"))
             turns.append(
                 self._say(Role.ROBOT, TurnKind.TEXT, "Rephrase the instruction as feedback, or give a new one.")

@@ -77,6 +77,15 @@ class FrankyRig:
         self.robot.move_to(Pose.at(*self.motion.low_camera), approach="lift")
         return self._look()
 
+    def survey(self) -> list[Frame]:
+        frames = []
+        for offset in self.motion.survey_offsets_m:
+            pose = np.asarray(self.motion.low_camera, float) + np.asarray(offset, float)
+            self.robot.move_to(Pose.at(*pose), approach="lift")
+            frames.append(self._look())
+        self.robot.move_to(Pose.at(*self.motion.low_camera), approach="lift")
+        return frames
+
     def _look(self) -> Frame:
         assert self._device is not None
         with self._look_lock:  # the recorder grabs frames from its own thread

@@ -9,8 +9,9 @@ import numpy as np
 from PIL import Image
 
 from leracs.robot.markers import MarkerInfo, MarkerMap
+from leracs.scene.entities import StateKind
 from leracs.scene.environment import Environment
-from leracs.scene.layout import ObjectKind
+from leracs.scene.layout import DEFAULT_SIZE_M, ObjectKind
 
 
 def markers_to_json(markers: MarkerMap) -> dict[str, Any]:
@@ -40,9 +41,42 @@ def markers_from_json(data: dict[str, Any]) -> MarkerMap:
 
 
 def markers_follow(markers: MarkerMap, environment: Environment) -> MarkerMap:
-    """Keep the stored markers of the objects the corrected environment still lists."""
+    """Keep the stored markers of the objects the corrected environment still lists, and
+    place an unseen object that the environment says lies under a seen one (its marker
+    covered, see :func:`markers_beneath`)."""
     wanted = set(environment.marker_ids())
-    return {k: v for k, v in markers.items() if k in wanted} if wanted else dict(markers)
+    kept = {k: v for k, v in markers.items() if k in wanted} if wanted else dict(markers)
+    return {**kept, **markers_beneath(kept, environment)}
+
+
+_RESTING = (StateKind.ON_SOMETHING, StateKind.INSIDE_SOMETHING)
+
+
+def markers_beneath(markers: MarkerMap, environment: Environment) -> MarkerMap:
+    """Estimated markers of unseen objects with a seen object on or in them: a block
+    under a block, or a case with a block standing on its marker, has its marker covered.
+    Its marker is taken to lie just under the seen one's bottom, centred below it and
+    turned as it is (for a case the block may stand off its centre, by at most half the
+    case's inner width less the block's). The first look at it once the block has gone
+    (``all_update()``) replaces the estimate."""
+    out: MarkerMap = {}
+    for below in environment.objects:
+        key = below.marker_id
+        if key is None or key in markers:
+            continue
+        try:
+            kind = ObjectKind(below.kind)
+        except ValueError:
+            continue
+        for above in environment.objects:
+            state = environment.state_of(above)
+            seen = markers.get(above.marker_id or "")
+            if seen is None or state is None or state.kind not in _RESTING or state.target != below:
+                continue
+            position_m = seen.position_m - np.array([0.0, 0.0, seen.height_m])
+            out[key] = MarkerInfo(key, position_m, seen.yaw_rad, kind, DEFAULT_SIZE_M.get(kind))
+            break
+    return out
 
 
 def save_png(path: Path, image: np.ndarray) -> None:

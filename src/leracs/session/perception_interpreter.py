@@ -10,6 +10,12 @@ a frame from each of :data:`FUSED_CAMERAS`: a marker cut by the edge of the wris
 or hidden in one view under a block, is read from the other, so every object on the table
 is found. The first frame stays the one the user sees; each further one is shown as
 ``annotated_<camera>``.
+
+With ``survey`` (the default), a snapshot also looks from the rig's survey poses (the
+wrist camera moved to either side of the low camera state, :meth:`Rig.survey`): an
+object outside the view from the low camera state, near the table's edge or the reach
+limit, is found there instead of being left for the user to report. The frames are
+shown as ``annotated_wrist_1``, ``annotated_wrist_2``, ...
 """
 
 from __future__ import annotations
@@ -42,6 +48,16 @@ class ViewingRig(Protocol):
     def camera_view(self, name: str | None = None) -> Camera: ...
 
 
+def _image_name(images: dict[str, np.ndarray], camera: str, first: str) -> str:
+    """``annotated_<camera>``, numbered where that camera (*first*: the snapshot's) gave an image already."""
+    if camera != first and f"annotated_{camera}" not in images:
+        return f"annotated_{camera}"
+    n = 1
+    while f"annotated_{camera}_{n}" in images:
+        n += 1
+    return f"annotated_{camera}_{n}"
+
+
 def marker_map(description: SceneDescription) -> MarkerMap:
     """The robot-side marker map (positions m, yaw rad, kind, size) of a description."""
     return {
@@ -52,15 +68,21 @@ def marker_map(description: SceneDescription) -> MarkerMap:
 
 class PerceptionInterpreter:
     """*fused_cameras*: the cameras to look through as well, where the rig can (see the
-    module docstring); ``()`` describes the snapshot frame alone."""
+    module docstring); ``()`` describes the snapshot frame alone. *survey*: look from the
+    rig's survey poses as well."""
 
     name = "perception"
 
     def __init__(
-        self, describer: SceneDescriber | None = None, *, fused_cameras: Sequence[str] = FUSED_CAMERAS
+        self,
+        describer: SceneDescriber | None = None,
+        *,
+        fused_cameras: Sequence[str] = FUSED_CAMERAS,
+        survey: bool = True,
     ) -> None:
         self.describer = describer or SceneDescriber()
         self.fused_cameras = tuple(fused_cameras)
+        self.survey = survey
         self._remembered: Sequence[ObservedObject] = ()
         self._lock = threading.Lock()
 
@@ -79,12 +101,12 @@ class PerceptionInterpreter:
         return [rig.camera_view(name).frame() for name in names]
 
     def observe(self, frame: Frame, rig: Rig) -> Observation:
-        more = self.more_frames(frame, rig)
+        more = self.more_frames(frame, rig) + (rig.survey() if self.survey else [])
         description = self.describe(frame, more)
         notes = [] if description.seen_ids else [no_markers_message(frame)]
         images = {"rgb": frame.rgb, "annotated": annotate(frame.rgb, description.detections)}
         for other, detections in zip(more, description.more_detections, strict=True):
-            images[f"annotated_{other.camera}"] = annotate(other.rgb, detections)
+            images[_image_name(images, other.camera, frame.camera)] = annotate(other.rgb, detections)
         return Observation(
             description.environment,
             marker_map(description),

@@ -66,6 +66,12 @@ class Rig(Protocol):
         first where the camera is on the wrist)."""
         ...
 
+    def survey(self) -> list[Frame]:
+        """Frames from the further camera poses that, with :meth:`frame`, cover the whole
+        workspace (the wrist camera moved to either side of the low camera state); ``[]``
+        where the snapshot camera is fixed and sees it all from where it is."""
+        ...
+
     def marker_source(self) -> MarkerSource:
         """Where all_update() reads the markers from during an execution."""
         ...

@@ -73,6 +73,17 @@ class SimRig:
             self._to_low_camera_state()
         return self.camera_view().frame()
 
+    def survey(self) -> list[Frame]:
+        if self._camera != "wrist":
+            return []
+        frames = []
+        for offset in self.motion.survey_offsets_m:
+            pose = np.asarray(self.motion.low_camera, float) + np.asarray(offset, float)
+            self.robot.move_to(Pose.at(*pose), approach="lift")
+            frames.append(self.camera_view().frame())
+        self._to_low_camera_state()
+        return frames
+
     def live_frame(self) -> np.ndarray:
         """The present camera image (H, W, 3) uint8, without moving the arm."""
         return self.world.render(self._camera, "rgb", self.config.width, self.config.height)

@@ -82,8 +82,6 @@ RECORDED_SLOT: dict[PersonaCategory, str] = {
 }
 
 
-
-
 # ---- recorded instructions -----------------------------------------------------------------
 @dataclass(frozen=True)
 class RecordedInstructions:

@@ -166,5 +166,3 @@ def styled_instruction(
     if "opening" in tricks:
         text = f"{rng.choice(_SABOTEUR_OPENINGS)} {text}"
     return text
-
-

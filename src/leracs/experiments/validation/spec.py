@@ -95,9 +95,7 @@ class TrialSpec(BaseModel):
 
 
 #: The trial fields that a run sets once for all its trials (same name in ValidationConfig).
-RUN_WIDE_FIELDS = (
-    "planner", "interpreter", "view", "markers", "objects", "recovery", "width", "height", "max_rounds"
-)
+RUN_WIDE_FIELDS = ("planner", "interpreter", "view", "markers", "objects", "recovery", "width", "height", "max_rounds")
 
 
 class ValidationConfig(BaseModel):
@@ -142,7 +140,6 @@ class ValidationConfig(BaseModel):
             "height": self.height,
             "max_rounds": self.max_rounds,
         }
-
 
     @property
     def trials_each(self) -> int:
@@ -361,5 +358,3 @@ def scenario_task_level(scenario: Scenario) -> int:
 def scenario_specificity(scenario: Scenario) -> Literal["general", "specific"]:
     """``general`` or ``specific`` (scene-specific), the results file's spelling."""
     return "general" if scenario.specificity == "general" else "specific"
-
-

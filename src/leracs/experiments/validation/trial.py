@@ -184,10 +184,11 @@ def run_trial(spec: TrialSpec) -> TrialRecord:
         interpreter=make_interpreter(spec),
     )
     outcome: Outcome | None = None
-    tse, sim_s, stage, reason = 0.0, 0.0, "", ""
+    tse, sim_s, stage, reason, unreachable = 0.0, 0.0, "", "", ""
     try:
         session = service.create_session(planner=spec.planner, title=spec.label)
         table = TableView(world)
+        unreachable = predicate.unreachable(table.environment)
         goal = GoalCheck(predicate, table)
         user = SimulatedUser(spec.max_rounds, rephraser(spec, predicate, session))
         session.snapshot()
@@ -227,6 +228,8 @@ def run_trial(spec: TrialSpec) -> TrialRecord:
         if not env_review.success and (stage or not tse):
             stage = "perception"
             reason = f"environment still wrong after {len(env_review.rounds)} rounds; " + (reason or "")
+        if unreachable and stage:
+            reason = f"excluded, the goal is out of the primitives' reach: {unreachable}; {reason}"
     finally:
         if isinstance(condition, Combined):
             condition.collect()
@@ -260,7 +263,7 @@ def run_trial(spec: TrialSpec) -> TrialRecord:
         stage=stage,
         reason=reason[:300],
         disturbance=condition.disturbance,
-        excluded=condition.excluded,
+        excluded=condition.excluded or bool(unreachable),
         recoveries=_recoveries(outcome),
         env_rounds=env_rounds,
         task_rounds=task_rounds,

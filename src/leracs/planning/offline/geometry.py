@@ -25,7 +25,7 @@ import numpy as np
 from leracs.robot.calls import Call
 from leracs.robot.context import MotionConfig
 from leracs.robot.markers import MarkerInfo, MarkerMap
-from leracs.robot.primitives import DIRECTION_VECTORS
+from leracs.robot.primitives import DIRECTION_VECTORS, half_extent_along
 from leracs.scene.layout import (
     DEFAULT_SIZE_M,
     FUSE_HOLDER_SLOT_FROM_MARKER_M,
@@ -322,7 +322,7 @@ class PushSpace:
         self.start = np.asarray(start_m[:2], float)
         self.obstacles = list(obstacles)
         self.radius = footprint_radius_m(mover) + PUSH_MARGIN_M
-        self.half = 0.5 * size_of(mover)[0]
+        self.mover = mover
         self._tall = [o for o in self.obstacles if o.height_m > HAND_BOTTOM_Z_M]
         self.allowed = min(0.0, self._clearance(self.start, self.radius)) - 1e-6
         self._edges: dict[tuple[tuple[int, int], str], bool] = {}
@@ -362,8 +362,9 @@ class PushSpace:
         # As the primitive: the fingers start behind the object and stop short of its end
         # position; they are thin along x and wider along y.
         tool = _MOTION.tool_half_m if abs(d[0]) > 0 else _MOTION.tool_half_finger_axis_m
-        tool_start = a - (self.half + tool + _MOTION.push_standoff_m) * d
-        tool_end = a + (PUSH_STEP_M - self.half - tool) * d
+        half = half_extent_along(size_of(self.mover), self.mover.yaw_rad, d)
+        tool_start = a - (half + tool + _MOTION.push_standoff_m) * d
+        tool_end = a + (PUSH_STEP_M - half - tool) * d
         # The arm cannot push low down closer to its base than the reach ring (it was seen to
         # fail at 28 cm).
         for tool_xy in (tool_start, tool_end):
@@ -373,8 +374,7 @@ class PushSpace:
             return False
         samples = max(1, math.ceil(PUSH_STEP_M / SAMPLE_STEP_M))
         return all(
-            self._clearance(a + (k / samples) * (b - a), self.radius) >= self.allowed
-            for k in range(1, samples + 1)
+            self._clearance(a + (k / samples) * (b - a), self.radius) >= self.allowed for k in range(1, samples + 1)
         )
 
     def walk(self, directions: Sequence[str]) -> bool:
@@ -414,9 +414,7 @@ class PushSpace:
                 if new_cost >= best.get((nxt, direction), math.inf) or not self.step_ok(node, direction):
                     continue
                 best[(nxt, direction)] = new_cost
-                heapq.heappush(
-                    queue, (new_cost + estimate(nxt), counter, new_cost, nxt, direction, (*path, direction))
-                )
+                heapq.heappush(queue, (new_cost + estimate(nxt), counter, new_cost, nxt, direction, (*path, direction)))
                 counter += 1
         return None
 
