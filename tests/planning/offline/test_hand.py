@@ -120,6 +120,30 @@ def test_an_object_is_pushed_clear_of_a_tall_neighbour_before_the_pick() -> None
     assert "I first push the red cube" in plan.instruction_summary
 
 
+def test_a_block_boxed_in_by_a_touching_block_is_freed_by_moving_the_tall_one_away_from_both() -> None:
+    """The red cube touches the blue cube on one side and has a tall rectangle 11 cm off
+    on the other axis: each grasp is blocked by one of them, and the blue cube's own pick
+    by the red cube. The rectangle moves first, and not onto the blue cube (a tower there
+    would block the hand in turn)."""
+    red, blue = Entity(name="red_cube", marker_id="3"), Entity(name="blue_cube", marker_id="4")
+    tall, case = Entity(name="yellow_rectangle", marker_id="5"), Entity(name="blue_case", marker_id="1")
+    env = table_environment([red, blue, tall, case])
+    markers = {
+        "3": block("3", ObjectKind.CUBE, 0.45, 0.22, 0.38),
+        "4": block("4", ObjectKind.CUBE, 0.45 - 0.046, 0.22 - 0.016, 0.38),
+        "5": block("5", ObjectKind.RECTANGLE, 0.395, 0.31, 0.8),
+        "1": block("1", ObjectKind.CASE, 0.62, -0.20, -0.2),
+    }
+    world = PredictedWorld.start(markers)
+    assert pick_blockers(world, "3") and pick_blockers(world, "3", grasp_yaw_rad(markers["3"], markers) + math.pi / 2)
+    plan = PLANNER.plan("give me one of the blocks", env, markers)
+    assert_well_formed(plan)
+    steps = plan.task_cohesion.task_sequence
+    assert steps.index('pick("5")') < steps.index('pick("3")') < steps.index("hand_over()")
+    assert 'place("4")' not in steps
+    assert first_blocked(REGISTRY.parse_all(steps), markers) is None
+
+
 @pytest.mark.parametrize("seed", [BLOCKED_SEED])
 def test_the_reordered_plan_runs_in_the_simulator(seed: int) -> None:
     from leracs.experiments.validation import GoalCheck, TableView

@@ -98,13 +98,14 @@ def _blockers(boxes: list[tuple[Footprint, float, float]], standing: dict[str, F
     return out
 
 
-def pick_blockers(world: PredictedWorld, marker_id: str) -> list[str]:
+def pick_blockers(world: PredictedWorld, marker_id: str, yaw_rad: float | None = None) -> list[str]:
     """Footprints (by column base id, see :meth:`PredictedWorld.footprints`) that the open
-    hand would hit while lowering onto *marker_id* to grasp it; empty when the way is free."""
+    hand would hit while lowering onto *marker_id* to grasp it, at *yaw_rad* (default:
+    the robot's own choice); empty when the way is free."""
     info = world.markers[marker_id]
     depth = min(_MOTION.grasp_depth_m, 0.5 * info.height_m)
     tcp_z = max(info.top_z_m - depth, 0.012)
-    yaw = grasp_yaw_rad(info, world.markers)
+    yaw = grasp_yaw_rad(info, world.markers) if yaw_rad is None else yaw_rad
     skip = [marker_id]
     under = world.support.get(marker_id)
     if under is not None and under in world.markers:
@@ -145,12 +146,15 @@ def place_yaw_rad(world: PredictedWorld, target: str, pick_yaw_rad: float) -> fl
 @dataclass(frozen=True)
 class Blocked:
     """A step whose descent the hand cannot make: its index in the calls, the call, the
-    object picked or the target placed onto, and what stands in the way (marker ids)."""
+    object picked or the target placed onto, and what stands in the way (marker ids). For
+    a pick, *across* is what would stand in the way of the other top-down grasp (the hand
+    turned a quarter), had the robot chosen it."""
 
     index: int
     call: Call
     marker_id: str
     blockers: tuple[str, ...]
+    across: tuple[str, ...] = ()
 
 
 def first_blocked(calls: Sequence[Call], markers: MarkerMap, held: str | None = None) -> Blocked | None:
@@ -161,9 +165,10 @@ def first_blocked(calls: Sequence[Call], markers: MarkerMap, held: str | None = 
         arg = call.args[0] if call.args else None
         if call.name == "pick" and isinstance(arg, str) and arg in world.markers:
             yaw = grasp_yaw_rad(world.markers[arg], world.markers)
-            blockers = pick_blockers(world, arg)
+            blockers = pick_blockers(world, arg, yaw)
             if blockers:
-                return Blocked(index, call, arg, tuple(blockers))
+                across = pick_blockers(world, arg, yaw + math.pi / 2)
+                return Blocked(index, call, arg, tuple(blockers), tuple(across))
         elif call.name == "place" and isinstance(arg, str) and arg in world.markers:
             blockers = place_blockers(world, arg, place_yaw_rad(world, arg, yaw))
             if blockers:

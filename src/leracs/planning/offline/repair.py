@@ -43,6 +43,11 @@ MAX_REPAIRS = 4
 CLEAR_PUSHES = 3
 
 
+#: How far a tower built to clear the way must stand from the object it clears (m): the
+#: open hand reaches about 11 cm along its finger axis, plus half a block.
+SUPPORT_CLEARANCE_M = 0.14
+
+
 class Repair:
     """What a grounded plan keeps to give the hand room: an order, pushes, notes."""
 
@@ -67,7 +72,7 @@ class Repair:
         aside = sorted({b for table in (self.pick, self.place) for v in table.values() for b in v} - self.movers)
         if aside:
             self.stack_only = frozenset(aside)
-            self.extra = self._supports(aside)
+            self.extra = self._supports(aside, sorted({k for table in (self.pick, self.place) for k in table}))
 
     def order(self) -> pddl.Constraints:
         return pddl.Constraints(
@@ -92,8 +97,10 @@ class Repair:
             out[index - 2 : index - 2] = push_call(x, directions)
         return out
 
-    def _supports(self, blockers: Sequence[str]) -> frozenset[str]:
-        """A few objects on the table, not part of the goal, to stack *blockers* on (nearest first)."""
+    def _supports(self, blockers: Sequence[str], freed: Sequence[str]) -> frozenset[str]:
+        """A few objects on the table, not part of the goal, to stack *blockers* on (nearest
+        first); none so near one of *freed* (the objects they are moved away from) that the
+        tower would stand in the hand's way in turn."""
         if not blockers:
             return frozenset()
         env = self.environment
@@ -109,6 +116,7 @@ class Repair:
             and o.marker_id not in under
             and state_target(env, o.marker_id) is None
             and env.held() != o
+            and all(distance_between(self.markers, o.marker_id, f) > SUPPORT_CLEARANCE_M for f in freed)
         ]
         near = sorted(free, key=lambda m: min(distance_between(self.markers, m, b) for b in blockers))
         return frozenset(near[:3])
@@ -140,16 +148,29 @@ class Repair:
                     f"clears {names} when it reaches down"
                 )
                 return True
+        if picking and blocked.across and ("move", key) not in self.tried:
+            # A neighbour touching the object blocks its own pick as well; a tall one further
+            # off, in the way of the other grasp, is the one to move (the robot then turns
+            # the hand away from the near one).
+            across = [b for b in blocked.across if b != key and (e := env.by_marker(b)) is not None and is_graspable(e)]
+            if len(across) == len(blocked.across) and self._nearest_m(key, across) > self._nearest_m(
+                key, blocked.blockers
+            ):
+                movable, all_movable = across, True
+                names, they = _names(tuple(across), env), _verb(across, "it stands", "they stand")
         if all_movable and ("move", key) not in self.tried:
             self.tried.add(("move", key))
             table[key] = table.get(key, frozenset()) | frozenset(movable)
             aside = [b for b in movable if b not in movers]
             # Out of the way onto an object the goal leaves alone, rather than into a case.
             self.stack_only |= frozenset(aside)
-            self.extra |= self._supports(aside)
+            self.extra |= self._supports(aside, [key])
             self.notes.append(f"I first move {names} out of the way: {they} too close to {what} for the gripper")
             return True
         return False
+
+    def _nearest_m(self, key: str, others: Sequence[str]) -> float:
+        return min((distance_between(self.markers, key, b) for b in others if b in self.markers), default=0.0)
 
     def _clear_push(self, blocked: hand.Blocked, calls: list[Call]) -> tuple[str, ...] | None:
         """The fewest pushes after which the hand can reach down to the blocked object."""
