@@ -33,6 +33,7 @@ from dataclasses import dataclass
 from functools import cache
 from importlib import resources
 from pathlib import Path
+from typing import NamedTuple
 
 from leracs.experiments.personas.acceptance import (
     HIGH,
@@ -359,11 +360,20 @@ def state_sentence_inside(block: Entity, case: Entity) -> str:
 
 
 # ---- the offline persona pool ---------------------------------------------------------------
-#: (name, age, gender, occupation, description) per category; the first of each is the
-#: thesis's persona of that category (Table 4).
-PROFILE_POOL: dict[PersonaCategory, tuple[tuple[str, int, str, str, str], ...]] = {
+class PoolProfile(NamedTuple):
+    """Who an offline persona of the pool is: the Persona fields short of id and category."""
+
+    name: str
+    age: int
+    gender: str
+    occupation: str
+    description: str
+
+
+#: The pool per category; the first of each is the thesis's persona of that category (Table 4).
+PROFILE_POOL: dict[PersonaCategory, tuple[PoolProfile, ...]] = {
     PersonaCategory(name): tuple(
-        (p["name"], int(p["age"]), p["gender"], p["occupation"], p["description"]) for p in people
+        PoolProfile(p["name"], int(p["age"]), p["gender"], p["occupation"], p["description"]) for p in people
     )
     for name, people in _profile_data()["pool"].items()
 }
@@ -378,21 +388,10 @@ def profile_personas(n: int) -> list[Persona]:
         k = used.get(category, 0)
         used[category] = k + 1
         pool = PROFILE_POOL[category]
-        name, age, gender, occupation, description = pool[k % len(pool)]
+        profile = pool[k % len(pool)]
         if k >= len(pool):
-            name = f"{name} {k // len(pool) + 1}"
-        out.append(
-            Persona(
-                id=f"{index:04d}",
-                name=name,
-                category=category,
-                age=age,
-                gender=gender,
-                occupation=occupation,
-                description=description,
-                source="profile",
-            )
-        )
+            profile = profile._replace(name=f"{profile.name} {k // len(pool) + 1}")
+        out.append(Persona(id=f"{index:04d}", category=category, source="profile", **profile._asdict()))
     return out
 
 
@@ -411,6 +410,7 @@ __all__ = [
     "PROFILE_POOL",
     "Behaviour",
     "CategoryProfile",
+    "PoolProfile",
     "ProfileBfi10Respondent",
     "ProfilePersona",
     "RecordedInstructions",
