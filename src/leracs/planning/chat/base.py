@@ -179,6 +179,16 @@ class ChatModel(Protocol):
         ...
 
 
+class ChatModelBase:
+    """What every chat model here keeps of the :class:`ChatModel` protocol: its name and
+    token limits, set once for all backends."""
+
+    def __init__(self, name: str, *, context_tokens: int, max_reply_tokens: int) -> None:
+        self.name = name
+        self.context_tokens = context_tokens
+        self.max_reply_tokens = max_reply_tokens
+
+
 def estimate_tokens(text: str) -> int:
     """A pessimistic token count of *text* (``len / CHARS_PER_TOKEN``, rounded up)."""
     return math.ceil(len(text) / CHARS_PER_TOKEN)

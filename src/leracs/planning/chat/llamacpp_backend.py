@@ -33,6 +33,7 @@ from leracs.errors import UsageError
 from leracs.planning.chat.base import (
     ChatError,
     ChatMessage,
+    ChatModelBase,
     ChatReply,
     ChatTimeoutError,
     FormatUsed,
@@ -58,7 +59,7 @@ def import_llama_cpp() -> ModuleType:
         ) from None
 
 
-class LlamaCppChatModel:
+class LlamaCppChatModel(ChatModelBase):
     """A :class:`~leracs.planning.chat.base.ChatModel` running a GGUF model in this process."""
 
     def __init__(
@@ -82,10 +83,8 @@ class LlamaCppChatModel:
         if not path.is_file():
             raise UsageError(f"GGUF model file {path} does not exist; pass --model PATH to a .gguf file")
         llama_cpp = import_llama_cpp()
+        super().__init__(f"llamacpp:{path.name}", context_tokens=context_tokens, max_reply_tokens=max_reply_tokens)
         self.path = path
-        self.name = f"llamacpp:{path.name}"
-        self.context_tokens = context_tokens
-        self.max_reply_tokens = max_reply_tokens
         self.temperature = temperature
         self.timeout_s = timeout_s
         self._llama_cpp = llama_cpp

@@ -26,6 +26,7 @@ from leracs.errors import UsageError
 from leracs.planning.chat.base import (
     ChatError,
     ChatMessage,
+    ChatModelBase,
     ChatReply,
     ChatServerError,
     ChatTimeoutError,
@@ -94,7 +95,7 @@ class OpenAISettings:
         return self.base_url or "api.openai.com"
 
 
-class OpenAIChatModel:
+class OpenAIChatModel(ChatModelBase):
     """A :class:`~leracs.planning.chat.base.ChatModel` over the OpenAI chat-completions API."""
 
     def __init__(
@@ -107,10 +108,8 @@ class OpenAIChatModel:
     ) -> None:
         import openai
 
+        super().__init__(f"openai:{settings.model}", context_tokens=context_tokens, max_reply_tokens=max_reply_tokens)
         self.settings = settings
-        self.name = f"openai:{settings.model}"
-        self.context_tokens = context_tokens
-        self.max_reply_tokens = max_reply_tokens
         self.temperature = temperature
         self._openai = openai
         self._client = openai.OpenAI(

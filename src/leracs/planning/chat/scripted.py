@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from leracs.errors import read_json_file
-from leracs.planning.chat.base import ChatError, ChatMessage, ChatReply, FormatUsed, ReplyFormat
+from leracs.planning.chat.base import ChatError, ChatMessage, ChatModelBase, ChatReply, FormatUsed, ReplyFormat
 
 
 @dataclass(frozen=True)
@@ -28,7 +28,7 @@ class ScriptedRequest:
 ScriptItem = str | ChatReply | ChatError
 
 
-class ScriptedChatModel:
+class ScriptedChatModel(ChatModelBase):
     """Gives the scripted replies one per call; raises :class:`ChatError` when they run out."""
 
     def __init__(
@@ -39,9 +39,7 @@ class ScriptedChatModel:
         context_tokens: int = 32768,
         max_reply_tokens: int = 4096,
     ) -> None:
-        self.name = name
-        self.context_tokens = context_tokens
-        self.max_reply_tokens = max_reply_tokens
+        super().__init__(name, context_tokens=context_tokens, max_reply_tokens=max_reply_tokens)
         self._script: deque[ScriptItem] = deque(replies)
         self._given = len(self._script)
         self.requests: list[ScriptedRequest] = []
