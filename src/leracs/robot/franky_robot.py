@@ -9,6 +9,7 @@ anything moves. Install with ``pip install -e '.[real]'``.
 
 from __future__ import annotations
 
+import math
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -22,9 +23,9 @@ from leracs.robot.base import (
     RobotError,
     UnreachableError,
     Workspace,
-    WorkspaceError,
 )
 from leracs.robot.mount import CameraMount
+from leracs.robot.upright import check_upright
 
 T = TypeVar("T")
 
@@ -182,12 +183,7 @@ class FrankyRobot:
         """Refuse a target outside the workspace, or not upright once constraints are on."""
         self.workspace.check(pose.position_m)
         if self.upright:
-            tilt = _tilt_deg(pose.quat_wxyz)
-            if tilt > self.config.upright_tolerance_deg:
-                raise WorkspaceError(
-                    f"target orientation is {tilt:.0f}° from upright; "
-                    f"at most {self.config.upright_tolerance_deg:g}° allowed"
-                )
+            check_upright(pose.quat_wxyz, math.radians(self.config.upright_tolerance_deg))
 
     def open_gripper(self, width_m: float = 0.08) -> None:
         gripper = self._gripper
@@ -257,9 +253,3 @@ def _quat_to_matrix(q: np.ndarray) -> np.ndarray:
     from mink.lie import SO3  # imported when first needed: mink takes seconds to import
 
     return np.asarray(SO3(wxyz=np.asarray(q, float) / np.linalg.norm(q)).as_matrix())
-
-
-def _tilt_deg(q: np.ndarray) -> float:
-    """Angle between the tool's approach axis and straight down, in degrees."""
-    approach = _quat_to_matrix(q)[:, 2]
-    return float(np.degrees(np.arccos(np.clip(-approach[2], -1.0, 1.0))))

@@ -35,12 +35,12 @@ from leracs.robot.base import (
     RobotError,
     UnreachableError,
     Workspace,
-    WorkspaceError,
 )
 from leracs.robot.ik import ARM_JOINTS, HOME_RAD, ArmIK
 from leracs.robot.mujoco_bodies import RobotBodies
 from leracs.robot.mujoco_gripper import GripperMode, MujocoGripper
 from leracs.robot.trajectory import CartesianSegment, JointSegment, quat_angle_rad, quat_normalized
+from leracs.robot.upright import check_upright
 
 APPROACHES = ("direct", "lift")
 #: A grasp holds something only if the fingers stop at least this far apart (m).
@@ -221,7 +221,8 @@ class MujocoRobot:
         if not 0.0 < speed <= 1.0:
             raise UsageError(f"speed {speed} is not allowed; use 0 < speed <= 1")
         self.workspace.check(target_p)
-        self._check_upright(target_q)
+        if self.upright:
+            check_upright(target_q, self.limits.upright_tolerance_rad)
         self._start_realtime()
         self._sync()
         if approach == "direct":
@@ -313,18 +314,6 @@ class MujocoRobot:
         if not self.gripper.force_mode or self.gripper.width_m <= MIN_GRASP_WIDTH_M:
             return None
         return self.bodies.held_body(self.data)
-
-    def _check_upright(self, quat_wxyz: np.ndarray) -> None:
-        if not self.upright:
-            return
-        R = np.zeros(9)
-        mujoco.mju_quat2Mat(R, quat_wxyz)
-        tilt = math.acos(float(np.clip(-R.reshape(3, 3)[2, 2], -1.0, 1.0)))
-        if tilt > self.limits.upright_tolerance_rad:
-            raise WorkspaceError(
-                f"target orientation is {math.degrees(tilt):.0f} deg from upright (gripper down); "
-                f"at most {math.degrees(self.limits.upright_tolerance_rad):.0f} deg allowed"
-            )
 
     def _actuator_of(self, joint_id: int) -> int:
         m = self.model
