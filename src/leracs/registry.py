@@ -188,7 +188,9 @@ class Registry(Generic[T]):
         if config is None:
             config = self.config(name)
         elif not isinstance(config, entry.config):
-            raise RegistryError(f"{self.kind} {name!r} takes a {entry.config.__name__}, got a {type(config).__name__}")
+            raise RegistryError(
+                f"{self.kind} {name!r} takes a {entry.config.__name__}, got a {type(config).__name__}"
+            )
         if isinstance(entry.factory, str):
             entry.factory = _load(entry.factory)
         with timed(log, f"{self.kind} {name!r}: made"):

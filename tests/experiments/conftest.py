@@ -28,7 +28,8 @@ def thesis_csv() -> Path:
     path = data_dir() / "sc_experiment_data.csv"
     if not path.is_file():
         pytest.skip(
-            f"thesis data not found at {path}; set {DATA_DIR_VARIABLE} to the folder holding sc_experiment_data.csv"
+            f"thesis data not found at {path}; set {DATA_DIR_VARIABLE} to the folder "
+            "holding sc_experiment_data.csv"
         )
     return path
 

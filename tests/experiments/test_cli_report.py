@@ -53,9 +53,13 @@ def test_report_of_the_thesis_data_prints_table_9(thesis_csv: Path, tmp_path: Pa
     assert len(list((tmp_path / "r" / "figures").glob("*.png"))) == 7
 
 
-def test_two_files_give_a_comparison(thesis_csv: Path, tmp_path: Path, synthetic_rows: list) -> None:
+def test_two_files_give_a_comparison(
+    thesis_csv: Path, tmp_path: Path, synthetic_rows: list
+) -> None:
     ours = write_results(synthetic_rows, tmp_path / "ours.csv")
-    result = CliRunner().invoke(app, [str(thesis_csv), str(ours), "--out", str(tmp_path / "r"), "--no-figures"])
+    result = CliRunner().invoke(
+        app, [str(thesis_csv), str(ours), "--out", str(tmp_path / "r"), "--no-figures"]
+    )
     assert result.exit_code == 0, result.output
     assert "ours: 24 trials" in result.stdout
     report = (tmp_path / "r" / "report.md").read_text()
@@ -72,7 +76,9 @@ def test_two_files_give_a_comparison(thesis_csv: Path, tmp_path: Path, synthetic
         (lambda d: [str(d / "header.csv")], "header.csv: no trials (only a header)"),
     ],
 )
-def test_bad_input_exits_2_with_one_line(tmp_path: Path, synthetic_rows: list, make_args: object, message: str) -> None:
+def test_bad_input_exits_2_with_one_line(
+    tmp_path: Path, synthetic_rows: list, make_args: object, message: str
+) -> None:
     (tmp_path / "bad.csv").write_text("setting,scenario\nsimple,1\n")
     write_results([], tmp_path / "header.csv")
     write_results(synthetic_rows, tmp_path / "ok.csv")
@@ -84,7 +90,9 @@ def test_bad_input_exits_2_with_one_line(tmp_path: Path, synthetic_rows: list, m
     assert not (tmp_path / "r").exists()
 
 
-def test_leracs_main_report_missing_file_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_leracs_main_report_missing_file_exits_2(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     from leracs.cli import main
 
     assert main(["report", str(tmp_path / "missing.csv")]) == 2

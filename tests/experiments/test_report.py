@@ -77,9 +77,13 @@ def test_single_setting_without_figures(tmp_path: Path, rows_factory: RowsFactor
     assert not (tmp_path / "figures").exists()
 
 
-def test_comparison_of_two_result_sets(tmp_path: Path, thesis_csv: Path, rows_factory: RowsFactory) -> None:
+def test_comparison_of_two_result_sets(
+    tmp_path: Path, thesis_csv: Path, rows_factory: RowsFactory
+) -> None:
     thesis = read_results(thesis_csv)
-    ours = pd.DataFrame([row.model_dump() for row in rows_factory(scenarios=(1, 2, 3, 4, 5), tse_shift=1.0)])
+    ours = pd.DataFrame(
+        [row.model_dump() for row in rows_factory(scenarios=(1, 2, 3, 4, 5), tse_shift=1.0)]
+    )
     out = write_report([("thesis", thesis), ("ours", ours)], tmp_path, dpi=50)
     text = out.read_text()
     assert "## Comparison" in text
@@ -89,7 +93,9 @@ def test_comparison_of_two_result_sets(tmp_path: Path, thesis_csv: Path, rows_fa
     assert (tmp_path / "figures" / "comparison.png").is_file()
     assert "figures/2-ours-setting.png" in text
 
-    mann = write_report([("thesis", thesis), ("ours", ours)], tmp_path / "mw", test="mannwhitney", figures=False)
+    mann = write_report(
+        [("thesis", thesis), ("ours", ours)], tmp_path / "mw", test="mannwhitney", figures=False
+    )
     assert "p from Mann-Whitney U test (two-sided)" in mann.read_text()
 
 
@@ -108,4 +114,6 @@ def test_text_formats(thesis_csv: Path) -> None:
     lines = text.splitlines()
     assert lines[0] == "ANOVA (type II), residual df 90, n = 100"
     assert len(lines) == 3 + 18
-    assert re.search(r"Environment Interpretation Success\s+C\(Setting\)\s+1\s+0\.11\s+6\.060\s+0\.016", text)
+    assert re.search(
+        r"Environment Interpretation Success\s+C\(Setting\)\s+1\s+0\.11\s+6\.060\s+0\.016", text
+    )

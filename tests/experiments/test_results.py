@@ -65,7 +65,9 @@ def test_write_then_read_gives_the_same_rows(tmp_path: Path, synthetic_rows: lis
     assert frame["seed"].tolist() == [row.seed for row in synthetic_rows]
 
 
-def test_append_is_resumable_and_drops_a_row_cut_off_mid_write(tmp_path: Path, synthetic_rows: list) -> None:
+def test_append_is_resumable_and_drops_a_row_cut_off_mid_write(
+    tmp_path: Path, synthetic_rows: list
+) -> None:
     path = tmp_path / "results.csv"
     for row in synthetic_rows[:3]:
         append_result(row, path)
@@ -78,7 +80,9 @@ def test_append_is_resumable_and_drops_a_row_cut_off_mid_write(tmp_path: Path, s
     assert "simple,1,9," not in path.read_text()
 
 
-def test_a_bad_finished_last_line_is_an_error_not_dropped(tmp_path: Path, synthetic_rows: list) -> None:
+def test_a_bad_finished_last_line_is_an_error_not_dropped(
+    tmp_path: Path, synthetic_rows: list
+) -> None:
     path = write_results(synthetic_rows[:2], tmp_path / "results.csv")
     with path.open("a") as stream:
         stream.write("simple,1,9,1,0.7\n")
@@ -89,7 +93,9 @@ def test_a_bad_finished_last_line_is_an_error_not_dropped(tmp_path: Path, synthe
 def test_append_with_a_new_column_widens_the_header(tmp_path: Path, synthetic_rows: list) -> None:
     path = tmp_path / "results.csv"
     append_result(synthetic_rows[0], path)
-    extended = TrialResult.model_validate({**synthetic_rows[1].model_dump(), "persona": "saboteur", "layout_id": "7"})
+    extended = TrialResult.model_validate(
+        {**synthetic_rows[1].model_dump(), "persona": "saboteur", "layout_id": "7"}
+    )
     append_result(extended, path)
     assert parse_header(path)[-2:] == ["persona", "layout_id"]
     rows = read_trials(path)

@@ -125,13 +125,8 @@ def test_feedback_fixes_every_kind_of_error_in_one_round() -> None:
     user = SimulatedUser()
     wrong = swapped_colours()
     feedback = user.environment_feedback(wrong, truth())
-    for words in (
-        "marker 3 is the red cube",
-        "marker 1 is the blue case",
-        "there is no marker 7",
-        "there is also a green rectangle with marker 0",
-        "the red cube (marker 3) is in the red case",
-    ):
+    for words in ("marker 3 is the red cube", "marker 1 is the blue case", "there is no marker 7",
+                  "there is also a green rectangle with marker 0", "the red cube (marker 3) is in the red case"):
         assert words in feedback
     chat = FakeChat(wrong)
     review = user.review_environment(chat, truth())
@@ -197,10 +192,8 @@ def plan(steps: list[str]) -> TaskPlan:
 
 def test_plan_review_counts_feedback_rounds_and_passes_feedback_on() -> None:
     proposals = [plan(["all_update()"]), plan(["all_update()", "init_constraints()"])]
-    verdicts = {
-        1: PlanJudgement("goal", ('<blue_cube(marker_id:"4")> not inside a red case',)),
-        2: PlanJudgement("approved"),
-    }
+    verdicts = {1: PlanJudgement("goal", ("<blue_cube(marker_id:\"4\")> not inside a red case",)),
+                2: PlanJudgement("approved")}
     heard: list[str | None] = []
 
     def propose(feedback: str | None) -> TaskPlan:

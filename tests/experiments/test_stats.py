@@ -163,7 +163,9 @@ def test_mean_ci_is_t_based() -> None:
     result = mean_ci([1.0, 2.0, 3.0])
     assert result.mean == 2.0 and result.std == 1.0
     assert result.half_width == pytest.approx(4.302653 / math.sqrt(3), rel=1e-6)
-    assert (result.lower, result.upper) == pytest.approx((2 - result.half_width, 2 + result.half_width))
+    assert (result.lower, result.upper) == pytest.approx(
+        (2 - result.half_width, 2 + result.half_width)
+    )
     assert mean_ci([0.5, 0.5]).half_width == 0.0
     assert math.isnan(mean_ci([0.5]).half_width)
     assert mean_ci([]).n == 0

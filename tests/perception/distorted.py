@@ -39,14 +39,8 @@ def distorted(frame: Frame, dist: tuple[float, ...] = LENS_DIST) -> Frame:
     depth = None
     if frame.depth is not None:
         depth = cv2.remap(frame.depth, map_x, map_y, cv2.INTER_NEAREST, borderMode=cv2.BORDER_CONSTANT, borderValue=0.0)
-    return Frame(
-        rgb=rgb,
-        K=K,
-        T_world_camera=frame.T_world_camera,
-        depth=depth,
-        camera=frame.camera,
-        dist=np.asarray(dist, float),
-    )
+    return Frame(rgb=rgb, K=K, T_world_camera=frame.T_world_camera, depth=depth, camera=frame.camera,
+                 dist=np.asarray(dist, float))
 
 
 def write_photo(frame: Frame, folder: Path, *, pose: bool = True, quality: int = 90) -> Path:

@@ -68,7 +68,9 @@ def marker_frame(
         h = plate_edge / 2
         # image corners of the plate: tl, tr, br, bl with marker x along yaw, y along yaw+90°
         local = [(-h, h), (h, h), (h, -h), (-h, -h)]
-        world = np.array([[centre[0] + c * x - s * y, centre[1] + s * x + c * y, centre[2]] for x, y in local])
+        world = np.array(
+            [[centre[0] + c * x - s * y, centre[1] + s * x + c * y, centre[2]] for x, y in local]
+        )
         uv = project(world, K, T).astype(np.float32)
         src = np.array([[-0.5, -0.5], [n - 0.5, -0.5], [n - 0.5, n - 0.5], [-0.5, n - 0.5]], np.float32)
         H = cv2.getPerspectiveTransform(src, uv)

@@ -62,7 +62,9 @@ def test_detect_bad_usage_is_a_usage_error(app: typer.Typer, tmp_path: Path, arg
 
 
 def test_label_writes_a_coco_dataset(app: typer.Typer, tmp_path: Path) -> None:
-    result = CliRunner().invoke(app, ["label", "--setting", "complex", "--seeds", "0-1", "--out", str(tmp_path)])
+    result = CliRunner().invoke(
+        app, ["label", "--setting", "complex", "--seeds", "0-1", "--out", str(tmp_path)]
+    )
     assert result.exit_code == 0, result.output
     assert "images: 2  labels: 12" in result.output
     assert "f1: 1.0000" in result.output
@@ -71,12 +73,7 @@ def test_label_writes_a_coco_dataset(app: typer.Typer, tmp_path: Path) -> None:
     assert len(data["images"]) == 2 and len(data["annotations"]) == 12
     assert len(truth["annotations"]) == 12
     assert {c["name"] for c in data["categories"]} == {
-        "red_cube",
-        "blue_cube",
-        "red_case",
-        "blue_case",
-        "yellow_rectangle",
-        "green_rectangle",
+        "red_cube", "blue_cube", "red_case", "blue_case", "yellow_rectangle", "green_rectangle"
     }
     assert all(a["segmentation"] and a["area"] > 0 for a in data["annotations"])
     assert sorted(p.name for p in (tmp_path / "images").iterdir()) == ["000001.png", "000002.png"]

@@ -56,7 +56,7 @@ def test_all_right_is_perfect() -> None:
 
 def test_wrong_label_low_overlap_and_duplicates_count_against() -> None:
     segments = [
-        _segment('<blue_cube(marker_id:"3")>', TRUTH[RED]),  # right mask, wrong name
+        _segment("<blue_cube(marker_id:\"3\")>", TRUTH[RED]),  # right mask, wrong name
         _segment(str(BLUE), _square(40, 20, 20)),  # right name, IoU < 0.5
         _segment(str(BLUE), TRUTH[BLUE], score=0.95),  # right
         _segment(str(BLUE), TRUTH[BLUE], score=0.5),  # duplicate of a matched object

@@ -39,23 +39,13 @@ def tiny_models(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
     tokenizer, vocab_size = _tiny_tokenizer()
     owl_config = transformers.Owlv2Config(
         text_config={
-            "vocab_size": vocab_size,
-            "hidden_size": 32,
-            "intermediate_size": 64,
-            "num_hidden_layers": 1,
-            "num_attention_heads": 2,
-            "max_position_embeddings": 16,
-            "bos_token_id": vocab_size - 2,
-            "eos_token_id": vocab_size - 1,
-            "pad_token_id": vocab_size - 1,
+            "vocab_size": vocab_size, "hidden_size": 32, "intermediate_size": 64, "num_hidden_layers": 1,
+            "num_attention_heads": 2, "max_position_embeddings": 16,
+            "bos_token_id": vocab_size - 2, "eos_token_id": vocab_size - 1, "pad_token_id": vocab_size - 1,
         },
         vision_config={
-            "hidden_size": 32,
-            "intermediate_size": 64,
-            "num_hidden_layers": 1,
-            "num_attention_heads": 2,
-            "image_size": 64,
-            "patch_size": 16,
+            "hidden_size": 32, "intermediate_size": 64, "num_hidden_layers": 1, "num_attention_heads": 2,
+            "image_size": 64, "patch_size": 16,
         },
         projection_dim=32,
     )
@@ -72,23 +62,13 @@ def tiny_models(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
     ).save_pretrained(owl_dir)
     sam_config = transformers.SamConfig(
         vision_config={
-            "hidden_size": 32,
-            "num_hidden_layers": 1,
-            "num_attention_heads": 2,
-            "image_size": 64,
-            "patch_size": 16,
-            "output_channels": 16,
-            "mlp_dim": 64,
-            "global_attn_indexes": [0],
-            "window_size": 2,
-            "num_pos_feats": 8,
+            "hidden_size": 32, "num_hidden_layers": 1, "num_attention_heads": 2, "image_size": 64,
+            "patch_size": 16, "output_channels": 16, "mlp_dim": 64, "global_attn_indexes": [0],
+            "window_size": 2, "num_pos_feats": 8,
         },
         prompt_encoder_config={"hidden_size": 16, "image_size": 64, "patch_size": 16, "mask_input_channels": 4},
         mask_decoder_config={
-            "hidden_size": 16,
-            "mlp_dim": 32,
-            "num_hidden_layers": 1,
-            "num_attention_heads": 2,
+            "hidden_size": 16, "mlp_dim": 32, "num_hidden_layers": 1, "num_attention_heads": 2,
             "iou_head_hidden_dim": 16,
         },
     )
@@ -96,10 +76,8 @@ def tiny_models(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
     transformers.SamModel(sam_config).save_pretrained(sam_dir)
     transformers.SamProcessor(
         image_processor=transformers.SamImageProcessor(
-            size={"longest_edge": 64},
-            pad_size={"height": 64, "width": 64},
-            mask_size={"longest_edge": 16},
-            mask_pad_size={"height": 16, "width": 16},
+            size={"longest_edge": 64}, pad_size={"height": 64, "width": 64},
+            mask_size={"longest_edge": 16}, mask_pad_size={"height": 16, "width": 16},
         )
     ).save_pretrained(sam_dir)
     return owl_dir, sam_dir
@@ -154,25 +132,9 @@ def test_cli_detect_with_the_transformers_backend(tiny_models: tuple[Path, Path]
     owl_dir, sam_dir = tiny_models
     result = CliRunner().invoke(
         app,
-        [
-            "detect",
-            "--setting",
-            "simple",
-            "--camera",
-            "top",
-            "--width",
-            "160",
-            "--height",
-            "120",
-            "--segmenter",
-            "transformers",
-            "--detector-model",
-            str(owl_dir),
-            "--sam-model",
-            str(sam_dir),
-            "--out",
-            str(tmp_path),
-        ],
+        ["detect", "--setting", "simple", "--camera", "top", "--width", "160", "--height", "120",
+         "--segmenter", "transformers", "--detector-model", str(owl_dir), "--sam-model", str(sam_dir),
+         "--out", str(tmp_path)],
     )
     assert result.exit_code == 0, result.output
     import cv2

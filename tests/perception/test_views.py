@@ -36,8 +36,7 @@ def _into_case_slot(world: World, block: str, case_marker: int, seen: SceneDescr
     x, y = case.position_m[:2] - CASE_SLOT_M * along
     half = 0.5 * case.yaw_rad
     world.set_object_pose(
-        spec,
-        (x, y, case.footprint.bottom_z_m + 0.006 + spec.size_m[2] / 2 + 0.002),
+        spec, (x, y, case.footprint.bottom_z_m + 0.006 + spec.size_m[2] / 2 + 0.002),
         (math.cos(half), 0.0, 0.0, math.sin(half)),
     )
     world.step(300)

@@ -136,7 +136,9 @@ def test_grammar_first_asks_the_model_only_when_the_grammar_asks(server: FakeOpe
 
 def test_a_timeout_falls_back_to_the_grammars_question(server: FakeOpenAIServer) -> None:
     env, markers = scene_of("simple")
-    model = make_chat_model("openai", ChatOptions(model="slow", base_url=server.base_url, max_retries=0, timeout_s=0.3))
+    model = make_chat_model(
+        "openai", ChatOptions(model="slow", base_url=server.base_url, max_retries=0, timeout_s=0.3)
+    )
     server.push(Scripted(content=goal_text(ANY_BLOCK), delay_s=1.0))
     goal_planner = GoalPlanner(model, symbolic=SYMBOLIC, order="grammar_first")
     plan = goal_planner.plan(WISH, env, markers)

@@ -197,7 +197,9 @@ def test_duplicates_and_repairs_are_reported() -> None:
     report = jsonish.ParseReport()
     parse_task_plan(thesis("app6_1_3_example3_output.txt"), report)
     assert report.repairs  # the trailing commas
-    text = thesis("app6_1_3_example1_output.txt").replace('"question": ""', '"question": "", "question": ""')
+    text = thesis("app6_1_3_example1_output.txt").replace(
+        '"question": ""', '"question": "", "question": ""'
+    )
     report = jsonish.ParseReport()
     parse_task_plan(text, report)
     assert report.duplicate_keys == ["question"]
@@ -217,7 +219,9 @@ def test_app9_partial_plan_is_refused_naming_what_is_missing() -> None:
 
 
 def test_app9_as_printed_with_its_lost_quote_is_refused() -> None:
-    text = thesis("app9_task_decomposition.txt").replace('"move_camera_state_low()"', '"move_camera_state_low()')
+    text = thesis("app9_task_decomposition.txt").replace(
+        '"move_camera_state_low()"', '"move_camera_state_low()'
+    )
     assert "not closed" in one_line_error(text)  # the open string swallows the brackets
 
 
@@ -235,7 +239,9 @@ def test_python_style_reply_in_a_fence_with_prose() -> None:
         '<blue_cube(marker_id:"4")>',
         '<blue_case(marker_id:"1")>',
     ]
-    assert plan.environment_after.state_of("<blue_cube(marker_id:4)>") == State.inside(entity("blue_case", "1"))
+    assert plan.environment_after.state_of("<blue_cube(marker_id:4)>") == State.inside(
+        entity("blue_case", "1")
+    )
 
 
 @pytest.mark.parametrize(
@@ -331,7 +337,9 @@ def test_reply_must_be_text() -> None:
 def test_cohesion_built_in_code_is_checked_too() -> None:
     with pytest.raises(PlanParseError, match="lengths differ: 2 vs 1"):
         TaskCohesion(task_sequence=["all_update()", "x()"], step_instructions=["a"], object_name=[])
-    cohesion = TaskCohesion(task_sequence=[" all_update() "], step_instructions=["update."], object_name=["red cube"])
+    cohesion = TaskCohesion(
+        task_sequence=[" all_update() "], step_instructions=["update."], object_name=["red cube"]
+    )
     assert cohesion.task_sequence == ["all_update()"]
     assert cohesion.object_name == ["<red_cube>"]
 
@@ -344,7 +352,9 @@ _calls = st.lists(st.from_regex(r"[a-z_]{1,12}\(\"[0-9]\"\)", fullmatch=True), m
 def test_any_plan_round_trips(calls: list[str], summary: str, question: str) -> None:
     base = parse_task_plan(thesis("app6_1_3_example1_output.txt"))
     plan = TaskPlan(
-        task_cohesion=TaskCohesion(task_sequence=calls, step_instructions=[f"step {i}" for i in calls], object_name=[]),
+        task_cohesion=TaskCohesion(
+            task_sequence=calls, step_instructions=[f"step {i}" for i in calls], object_name=[]
+        ),
         environment_before=base.environment_before,
         environment_after=base.environment_after,
         instruction_summary=summary.strip(),
@@ -389,7 +399,8 @@ def to_pairs(env: dict[str, Any]) -> dict[str, Any]:
 def test_committed_schema_files_are_the_generated_ones(name: str) -> None:
     committed = resources.files("leracs.planning").joinpath("schemas", name).read_text("utf-8")
     assert committed == schema_text(name), (
-        f"src/leracs/planning/schemas/{name} is out of date; regenerate it with: {REGENERATE_COMMAND}"
+        f"src/leracs/planning/schemas/{name} is out of date; regenerate it with: "
+        f"{REGENERATE_COMMAND}"
     )
 
 

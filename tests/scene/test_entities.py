@@ -42,7 +42,9 @@ def test_entity_without_marker_and_its_text() -> None:
     assert str(CUBE) == '<red_cube(marker_id:"3")>'
 
 
-@pytest.mark.parametrize("text", ["", "<>", "<3cube>", "<red_cube(marker_id:)>", "<red_cube(id:3)>", "<a>>"])
+@pytest.mark.parametrize(
+    "text", ["", "<>", "<3cube>", "<red_cube(marker_id:)>", "<red_cube(id:3)>", "<a>>"]
+)
 def test_not_an_entity_is_a_one_line_leracs_error(text: str) -> None:
     with pytest.raises(EntityNameError) as exc:
         Entity.parse(text)

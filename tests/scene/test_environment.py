@@ -231,7 +231,9 @@ def test_states_as_a_list_of_one_key_dicts_and_a_wrapper_are_read() -> None:
         '{"<red_case(marker_id:2)>": "on_something(<table>)"}]}}'
     )
     env = Environment.loads(text)
-    assert env.object_states['<red_cube(marker_id:"3")>'] == State.inside(Entity(name="red_case", marker_id="2"))
+    assert env.object_states['<red_cube(marker_id:"3")>'] == State.inside(
+        Entity(name="red_case", marker_id="2")
+    )
     assert env.state_of("<table>") == State.on(Entity(name="floor"))
 
 

@@ -63,7 +63,9 @@ def test_repairs_are_reported_and_strict_json_needs_none() -> None:
     assert len(report.repairs) == 1
 
 
-@pytest.mark.parametrize("text", ['{"a": 1, "b": {"c": 2}, "a": 3}', "{'a': 1, 'b': {'c': 2}, 'a': 3,}"])
+@pytest.mark.parametrize(
+    "text", ['{"a": 1, "b": {"c": 2}, "a": 3}', "{'a': 1, 'b': {'c': 2}, 'a': 3,}"]
+)
 def test_duplicate_keys_last_wins_and_are_reported(text: str) -> None:
     report = ParseReport()
     assert jsonish.loads(text, report) == {"a": 3, "b": {"c": 2}}
@@ -124,7 +126,9 @@ def test_extract_object_text_returns_the_first_balanced_block() -> None:
 
 
 # Printable text only: repr() writes other characters as \x / \U escapes, which models do not.
-_text = st.text(alphabet=st.characters(blacklist_characters="\\"), max_size=12).filter(str.isprintable)
+_text = st.text(alphabet=st.characters(blacklist_characters="\\"), max_size=12).filter(
+    str.isprintable
+)
 _scalars = st.none() | st.booleans() | st.integers(-(10**6), 10**6) | _text
 _values = st.recursive(
     _scalars,
@@ -138,5 +142,7 @@ _objects = st.dictionaries(_text, _values, max_size=5)
 @given(_objects)
 def test_strict_json_and_python_reprs_read_back(value: dict[str, Any]) -> None:
     assert jsonish.loads(json.dumps(value)) == value
-    assert jsonish.loads(f"Here you go:\n```json\n{json.dumps(value, indent=2)}\n```\nDone.") == value
+    assert (
+        jsonish.loads(f"Here you go:\n```json\n{json.dumps(value, indent=2)}\n```\nDone.") == value
+    )
     assert jsonish.loads(repr(value)) == value

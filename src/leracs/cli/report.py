@@ -39,9 +39,9 @@ def report(
         list[Path],
         typer.Argument(help="result CSV files; the first is the comparison's reference"),
     ],
-    out: Annotated[Path, typer.Option("--out", "-o", help="folder for report.md, report.html, figures/")] = Path(
-        "out/report"
-    ),
+    out: Annotated[
+        Path, typer.Option("--out", "-o", help="folder for report.md, report.html, figures/")
+    ] = Path("out/report"),
     test: Annotated[
         str, typer.Option("--test", help="two-sample test of the comparison: welch, mannwhitney")
     ] = "welch",
@@ -73,7 +73,10 @@ def report(
         from leracs.experiments.results import read_results
         from leracs.experiments.stats import analyse
 
-        frames = [(label, read_results(path)) for label, path in zip(_labels(results), results, strict=True)]
+        frames = [
+            (label, read_results(path))
+            for label, path in zip(_labels(results), results, strict=True)
+        ]
         for path, (label, frame) in zip(results, frames, strict=True):
             if len(frame) == 0:
                 raise fail(f"{path}: no trials (only a header)")

@@ -21,21 +21,10 @@ from leracs.scene.entities import Entity
 from leracs.scene.environment import Environment
 
 StructuredGoal = sc.Predicate | gl.Goal
-_KIND_WORDS = {
-    "cube": "block",
-    "rectangle": "rectangle",
-    "case": "case",
-    "fuse_holder": "fuse holder",
-    "dummy_fuse": "dummy fuse",
-}
-_PLURAL = {
-    "block": "blocks",
-    "rectangle": "rectangles",
-    "case": "cases",
-    "fuse holder": "fuse holders",
-    "dummy fuse": "dummy fuses",
-    "object": "objects",
-}
+_KIND_WORDS = {"cube": "block", "rectangle": "rectangle", "case": "case", "fuse_holder": "fuse holder",
+               "dummy_fuse": "dummy fuse"}
+_PLURAL = {"block": "blocks", "rectangle": "rectangles", "case": "cases", "fuse holder": "fuse holders",
+           "dummy fuse": "dummy fuses", "object": "objects"}
 
 
 # ---- naming objects ----------------------------------------------------------------------
@@ -217,11 +206,8 @@ def _allowed_ids(goal: StructuredGoal, environment: Environment) -> set[str]:
 def _selectors(goal: sc.Predicate) -> list[sc.Selector]:
     if isinstance(goal, sc.AllOf):
         return [s for part in goal.parts for s in _selectors(part)]
-    return [
-        v
-        for v in (getattr(goal, name, None) for name in ("object", "container", "top", "bottom", "target", "holder"))
-        if isinstance(v, sc.Selector)
-    ]
+    return [v for v in (getattr(goal, name, None) for name in ("object", "container", "top", "bottom",
+                                                               "target", "holder")) if isinstance(v, sc.Selector)]
 
 
 # ---- the function --------------------------------------------------------------------------

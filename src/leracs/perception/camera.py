@@ -128,7 +128,9 @@ class Frame:
         if self.rgb.ndim != 3 or self.rgb.shape[2] != 3 or self.rgb.dtype != np.uint8:
             raise CameraError(f"rgb must be (H, W, 3) uint8, got {self.rgb.shape} {self.rgb.dtype}")
         if self.depth is not None and self.depth.shape != self.rgb.shape[:2]:
-            raise CameraError(f"depth must be (H, W) = {self.rgb.shape[:2]} like the rgb image, got {self.depth.shape}")
+            raise CameraError(
+                f"depth must be (H, W) = {self.rgb.shape[:2]} like the rgb image, got {self.depth.shape}"
+            )
         if np.asarray(self.K).shape != (3, 3) or np.asarray(self.T_world_camera).shape != (4, 4):
             raise CameraError("K must be 3x3 and T_world_camera 4x4")
 
@@ -175,14 +177,8 @@ def undistorted(frame: Frame) -> Frame:
     rgb = cv2.remap(frame.rgb, map_x, map_y, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT)
     depth = None
     if frame.depth is not None:
-        depth = cv2.remap(
-            frame.depth.astype(np.float32),
-            map_x,
-            map_y,
-            cv2.INTER_NEAREST,
-            borderMode=cv2.BORDER_CONSTANT,
-            borderValue=0.0,
-        )
+        depth = cv2.remap(frame.depth.astype(np.float32), map_x, map_y, cv2.INTER_NEAREST,
+                          borderMode=cv2.BORDER_CONSTANT, borderValue=0.0)
     return dataclasses.replace(frame, rgb=np.ascontiguousarray(rgb), depth=depth, dist=None)
 
 

@@ -206,9 +206,9 @@ class Palette:
             coloured = np.ones(len(pixels), bool)
         if self.chromatic and coloured.any():
             hue = np.arctan2(lab[coloured, 2], lab[coloured, 1])
-            gaps = np.stack(
-                [np.abs(np.angle(np.exp(1j * (hue - self._hue[n])))) / self._hue_width[n] for n in self.chromatic]
-            )
+            gaps = np.stack([
+                np.abs(np.angle(np.exp(1j * (hue - self._hue[n])))) / self._hue_width[n] for n in self.chromatic
+            ])
             nearest = np.argmin(gaps, axis=0)
             # Each pixel's hue vote weighs with its chroma: blends of the paint with the
             # white plate or the table (blur, a thin rim) have less of it than the paint.

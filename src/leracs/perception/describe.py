@@ -80,15 +80,8 @@ from leracs.scene.environment import Environment
 from leracs.scene.layout import ObjectKind
 
 __all__ = [
-    "BUS_BARS",
-    "FLOOR",
-    "FUSE_RAIL",
-    "TABLE",
-    "Footprint",
-    "ObservedObject",
-    "SceneDescriber",
-    "SceneDescription",
-    "describe",
+    "BUS_BARS", "FLOOR", "FUSE_RAIL", "TABLE",
+    "Footprint", "ObservedObject", "SceneDescriber", "SceneDescription", "describe",
 ]
 
 #: Largest gap (m) between the height a support explains and the observed marker height

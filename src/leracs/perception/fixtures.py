@@ -55,19 +55,13 @@ def _fixtures(view: View, detections: Sequence[MarkerDetection]) -> list[Observe
     if rail_rect is not None:
         (cx, cy), (sx, sy), yaw = rail_rect
         foot = Footprint((cx, cy), yaw, (max(sx, RAIL_SIZE_M[0]), max(sy, RAIL_SIZE_M[1]), rail_top), 0.0)
-        out.append(
-            ObservedObject(
-                FUSE_RAIL, ObjectKind.FUSE_RAIL, "grey", np.array([cx, cy, rail_top]), yaw, foot, State.on(TABLE)
-            )
-        )
+        out.append(ObservedObject(FUSE_RAIL, ObjectKind.FUSE_RAIL, "grey", np.array([cx, cy, rail_top]),
+                                  yaw, foot, State.on(TABLE)))
     if bars_rect is not None:
         (cx, cy), (sx, sy), yaw = bars_rect
         foot = Footprint((cx, cy), yaw, (sx, sy, BUS_BARS_SIZE_M[2]), rail_top)
-        out.append(
-            ObservedObject(
-                BUS_BARS, ObjectKind.BUS_BARS, "orange", np.array([cx, cy, bars_top]), yaw, foot, State.on(FUSE_RAIL)
-            )
-        )
+        out.append(ObservedObject(BUS_BARS, ObjectKind.BUS_BARS, "orange", np.array([cx, cy, bars_top]),
+                                  yaw, foot, State.on(FUSE_RAIL)))
     return out
 
 

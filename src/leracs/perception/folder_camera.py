@@ -27,11 +27,13 @@ class FolderCamera:
         if not self.folder.is_dir():
             raise CameraError(f"replay folder {self.folder} does not exist")
         self.images = sorted(
-            p for p in self.folder.iterdir() if p.suffix.lower() in _IMAGE_SUFFIXES and p.stem.startswith("rgb")
+            p for p in self.folder.iterdir()
+            if p.suffix.lower() in _IMAGE_SUFFIXES and p.stem.startswith("rgb")
         )
         if not self.images:
             raise CameraError(
-                f"no rgb*.png or rgb*.jpg images in {self.folder}; name the colour images rgb.png or rgb_0001.png"
+                f"no rgb*.png or rgb*.jpg images in {self.folder}; name the colour images rgb.png "
+                "or rgb_0001.png"
             )
         self.loop = loop
         self.name = name or self.folder.name
@@ -55,11 +57,12 @@ class FolderCamera:
         if bgr is None:
             raise CameraError(f"cannot read image {image}")
         rgb = cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
-        suffix = image.stem[len("rgb") :]
+        suffix = image.stem[len("rgb"):]
         info = self._camera_info(suffix)
         if (info.width, info.height) != (rgb.shape[1], rgb.shape[0]):
             raise CameraError(
-                f"{image.name} is {rgb.shape[1]}x{rgb.shape[0]} but its camera file says {info.width}x{info.height}"
+                f"{image.name} is {rgb.shape[1]}x{rgb.shape[0]} but its camera file says "
+                f"{info.width}x{info.height}"
             )
         depth = None
         depth_path = self.folder / f"depth{suffix}.npy"

@@ -90,7 +90,9 @@ def dictionary_names() -> list[str]:
 def get_dictionary(name: str) -> cv2.aruco.Dictionary:
     """The predefined dictionary *name*, e.g. ``DICT_4X4_50`` or the thesis's ``DICT_5X5_100``."""
     if name not in dictionary_names():
-        raise PerceptionError(f"unknown ArUco dictionary {name!r}; choose one of: {', '.join(dictionary_names())}")
+        raise PerceptionError(
+            f"unknown ArUco dictionary {name!r}; choose one of: {', '.join(dictionary_names())}"
+        )
     return cv2.aruco.getPredefinedDictionary(getattr(cv2.aruco, name))
 
 
@@ -155,7 +157,9 @@ class MarkerDetector:
         self.refine_with_depth = refine_with_depth
         self._detector = cv2.aruco.ArucoDetector(get_dictionary(dictionary), detector_parameters())
         h = self.marker_size_m / 2.0
-        self._object_points = np.array([[-h, h, 0.0], [h, h, 0.0], [h, -h, 0.0], [-h, -h, 0.0]], dtype=np.float64)
+        self._object_points = np.array(
+            [[-h, h, 0.0], [h, h, 0.0], [h, -h, 0.0], [-h, -h, 0.0]], dtype=np.float64
+        )
 
     def detect(self, frame: Frame) -> list[MarkerDetection]:
         """Every marker of the dictionary in *frame*, sorted by id (an empty list if none).
@@ -191,7 +195,9 @@ class MarkerDetector:
     def _locate(
         self, marker_id: int, corners: np.ndarray, K: np.ndarray, T_wc: np.ndarray, frame: Frame
     ) -> MarkerDetection | None:
-        ok, rvec, tvec = cv2.solvePnP(self._object_points, corners, K, None, flags=cv2.SOLVEPNP_IPPE_SQUARE)
+        ok, rvec, tvec = cv2.solvePnP(
+            self._object_points, corners, K, None, flags=cv2.SOLVEPNP_IPPE_SQUARE
+        )
         if not ok:
             return None
         R_cm, _ = cv2.Rodrigues(rvec)

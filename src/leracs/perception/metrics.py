@@ -115,7 +115,10 @@ def score_image(
             if best is None or iou > best[0]:
                 best = (iou, entity)
         correct = (
-            best is not None and best[0] >= iou_threshold and best[1] in unmatched and label_matches(seg.label, best[1])
+            best is not None
+            and best[0] >= iou_threshold
+            and best[1] in unmatched
+            and label_matches(seg.label, best[1])
         )
         if correct:
             assert best is not None

@@ -33,9 +33,8 @@ def still_there(
         if r.entity.marker_id is None or r.entity.marker_id in seen:
             continue
         stacked = any(
-            Footprint(
-                (float(d.position_m[0]), float(d.position_m[1])), d.yaw_rad, (0.045, 0.045, 0.0), 0.0
-            ).contains_xy(r.position_m, margin_m=0.01)
+            Footprint((float(d.position_m[0]), float(d.position_m[1])), d.yaw_rad, (0.045, 0.045, 0.0), 0.0)
+            .contains_xy(r.position_m, margin_m=0.01)
             and float(d.position_m[2]) > float(r.position_m[2]) + 0.01
             for d in detected
         )

@@ -49,7 +49,8 @@ class OpenCVCamera:
         self._capture.set(cv2.CAP_PROP_READ_TIMEOUT_MSEC, timeout_s * 1000.0)
         if not self._capture.isOpened():
             raise CameraError(
-                f"cannot open camera index {index}; try another index (0, 1, ...) or replay a folder of images instead"
+                f"cannot open camera index {index}; try another index (0, 1, ...) or replay a "
+                "folder of images instead"
             )
         if self.info is not None:
             self._capture.set(cv2.CAP_PROP_FRAME_WIDTH, self.info.width)

@@ -50,7 +50,9 @@ class TransformersSegmenter:
             import torch
             import transformers
         except ImportError:
-            raise SegmenterError(f"the transformers segmenter needs torch and transformers: {INSTALL_HINT}") from None
+            raise SegmenterError(
+                f"the transformers segmenter needs torch and transformers: {INSTALL_HINT}"
+            ) from None
         self._torch = torch
         self.box_threshold = box_threshold
         self.device = device
@@ -98,12 +100,8 @@ class TransformersSegmenter:
         # OWL text towers take a fixed number of tokens (16 for the released models).
         length = int(getattr(self.detector.config.text_config, "max_position_embeddings", 16))
         inputs = processor(
-            text=[texts],
-            images=rgb,
-            return_tensors="pt",
-            padding="max_length",
-            truncation=True,
-            max_length=length,
+            text=[texts], images=rgb, return_tensors="pt", padding="max_length",
+            truncation=True, max_length=length,
         ).to(self.device)
         with torch.no_grad():
             outputs = self.detector(**inputs)

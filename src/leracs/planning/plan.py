@@ -61,7 +61,9 @@ OPTIONAL_KEYS = ("question", "task_cohesion.object_name")
 #: with a ``"`` makes every grammar-following reply invalid JSON.
 ENTITY_PATTERN = r'<[a-z][a-z0-9_]*(\(marker_id:"[A-Za-z0-9]+"\))?>'
 #: A state of the STATE LIST in canonical form, as a regular expression (checked after parsing).
-STATE_PATTERN = rf"((on_something|inside_something)\({ENTITY_PATTERN}\)|(inside_hand|open|closed)\(\))"
+STATE_PATTERN = (
+    rf"((on_something|inside_something)\({ENTITY_PATTERN}\)|(inside_hand|open|closed)\(\))"
+)
 
 #: The folder of the generated schema files (package data).
 SCHEMA_DIR = Path(__file__).resolve().parent / "schemas"
@@ -76,11 +78,15 @@ class TaskCohesion(BaseModel):
 
     model_config = ConfigDict(frozen=True)
 
-    task_sequence: list[str] = Field(description='primitive calls from the ROBOT ACTION LIST, in order, e.g. pick("3")')
+    task_sequence: list[str] = Field(
+        description='primitive calls from the ROBOT ACTION LIST, in order, e.g. pick("3")'
+    )
     step_instructions: list[str] = Field(
         description="one plain-language explanation per entry of task_sequence, same length"
     )
-    object_name: list[str] = Field(description='entity strings of the objects involved, e.g. <red_cube(marker_id:"3")>')
+    object_name: list[str] = Field(
+        description='entity strings of the objects involved, e.g. <red_cube(marker_id:"3")>'
+    )
 
     @field_validator("task_sequence", "step_instructions", mode="after")
     @classmethod
@@ -125,7 +131,9 @@ class TaskPlan(BaseModel):
 
     task_cohesion: TaskCohesion = Field(description="the robot's actions, split up")
     environment_before: Environment = Field(description="the environment before the manipulation")
-    environment_after: Environment = Field(description="the predicted environment after the manipulation")
+    environment_after: Environment = Field(
+        description="the predicted environment after the manipulation"
+    )
     instruction_summary: str = Field(description="a brief summary of the instruction")
     question: str = Field(
         default="",
@@ -168,7 +176,9 @@ class TaskPlan(BaseModel):
     @property
     def steps(self) -> list[tuple[str, str]]:
         """(primitive call, step instruction) pairs, in order."""
-        return list(zip(self.task_cohesion.task_sequence, self.task_cohesion.step_instructions, strict=True))
+        return list(
+            zip(self.task_cohesion.task_sequence, self.task_cohesion.step_instructions, strict=True)
+        )
 
     @property
     def asks_user(self) -> bool:
@@ -253,7 +263,9 @@ def _normalise(raw: dict[str, Any]) -> dict[str, Any]:
         keys = "key" if len(missing) == 1 else "keys"
         raise PlanParseError(f"the plan is missing {keys} {', '.join(missing)}; {_SHAPE}")
     if not isinstance(cohesion, dict | TaskCohesion):
-        raise PlanParseError(f"task_cohesion must be a dictionary, got {type(cohesion).__name__}; {_SHAPE}")
+        raise PlanParseError(
+            f"task_cohesion must be a dictionary, got {type(cohesion).__name__}; {_SHAPE}"
+        )
     for key in ("environment_before", "environment_after"):
         data[key] = _environment(key, data[key])
     return data
@@ -271,7 +283,9 @@ def _environment(key: str, value: Any) -> Environment:
         raise PlanParseError(f"bad {key}: {exc}") from None
     except ValidationError as exc:
         raise PlanParseError(f"bad {key}: {_first_error(exc)}") from None
-    raise PlanParseError(f"bad {key}: expected an environment dictionary, got {type(value).__name__}")
+    raise PlanParseError(
+        f"bad {key}: expected an environment dictionary, got {type(value).__name__}"
+    )
 
 
 def _state_pairs_to_maps(env: dict[str, Any]) -> dict[str, Any]:
@@ -295,9 +309,12 @@ def _first_error(exc: ValidationError) -> str:
 
 
 # ---- JSON schema ------------------------------------------------------------------
-_ENTITY_DESCRIPTION = 'an entity name: <name> or <name(marker_id:"N")>, e.g. <red_cube(marker_id:"3")>'
+_ENTITY_DESCRIPTION = (
+    'an entity name: <name> or <name(marker_id:"N")>, e.g. <red_cube(marker_id:"3")>'
+)
 _STATE_DESCRIPTION = (
-    "one state of the STATE LIST: on_something(<entity>), inside_something(<entity>), inside_hand(), open(), closed()"
+    "one state of the STATE LIST: on_something(<entity>), inside_something(<entity>), "
+    "inside_hand(), open(), closed()"
 )
 
 
@@ -391,7 +408,9 @@ SCHEMAS: dict[str, Callable[[], dict[str, Any]]] = {
     "task_plan.strict.schema.json": lambda: task_plan_json_schema(strict=True),
 }
 #: The command that regenerates the schema files.
-REGENERATE_COMMAND = '.venv/bin/python -c "from leracs.planning import write_schemas; write_schemas()"'
+REGENERATE_COMMAND = (
+    '.venv/bin/python -c "from leracs.planning import write_schemas; write_schemas()"'
+)
 
 
 def schema_text(name: str) -> str:

@@ -128,7 +128,9 @@ class SessionService:
         self._planner_factory = planner_factory or (lambda name: make_planner(name, config.planner_options))
         if planner_factory is None:
             config.validate()
-        self.host = RigHost(rig if rig is not None else RIGS.create(config.rig_config()), threaded=config.threaded)
+        self.host = RigHost(
+            rig if rig is not None else RIGS.create(config.rig_config()), threaded=config.threaded
+        )
         if interpreter is None:
             options = {"objects": config.objects} if config.objects is not None else {}
             interpreter = INTERPRETERS.create(config.interpreter, INTERPRETERS.config(config.interpreter, **options))

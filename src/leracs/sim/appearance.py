@@ -264,9 +264,9 @@ def apply_sensor(
         return out, None
     noisy = depth.astype(np.float32).copy()
     finite = np.isfinite(noisy) & (noisy > 0)
-    noisy[finite] += (
-        rng.normal(0.0, 1.0, int(finite.sum())).astype(np.float32) * sensor.depth_noise_m * noisy[finite] ** 2
-    )
+    noisy[finite] += rng.normal(0.0, 1.0, int(finite.sum())).astype(np.float32) * sensor.depth_noise_m * noisy[
+        finite
+    ] ** 2
     if sensor.depth_hole_share > 0:
         field = _smooth_field(depth.shape, rng, cells=24) + rng.normal(0.0, 0.05, depth.shape).astype(np.float32)
         noisy[field > np.quantile(field, 1.0 - sensor.depth_hole_share)] = 0.0

@@ -89,18 +89,8 @@ def test_clutter_builds_a_table_with_unmarked_distractors_stacked_or_cased_block
         assert len(task.objects) == len(truth.objects) - len(distractors)
         assert all(o.marker_id is not None for o in task.objects)
         states = {str(s) for s in task.object_states.values()}
-        assert any(
-            s.startswith(
-                (
-                    "inside_something",
-                    "on_something(<yellow",
-                    "on_something(<green",
-                    "on_something(<red_cube",
-                    "on_something(<blue_cube",
-                )
-            )
-            for s in states
-        ), states
+        assert any(s.startswith(("inside_something", "on_something(<yellow", "on_something(<green",
+                                 "on_something(<red_cube", "on_something(<blue_cube")) for s in states), states
 
 
 def test_disturbance_moves_an_object_5_to_15_cm_or_takes_it_away() -> None:
@@ -119,16 +109,8 @@ def test_disturbance_moves_an_object_5_to_15_cm_or_takes_it_away() -> None:
         assert world.object_position_m(layout.by_marker(4))[2] < -0.5, "off the table"
 
 
-PLAN = [
-    "all_update()",
-    "init_constraints()",
-    'move_to_marker("3")',
-    'grasp("open")',
-    'pick("3")',
-    'move_to_marker("2")',
-    'place("2")',
-    "move_camera_state_low()",
-]
+PLAN = ["all_update()", "init_constraints()", 'move_to_marker("3")', 'grasp("open")', 'pick("3")',
+        'move_to_marker("2")', 'place("2")', "move_camera_state_low()"]
 
 
 def _event(index: int, status: str) -> StepEventModel:

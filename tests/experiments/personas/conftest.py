@@ -31,17 +31,8 @@ I am ready for the next instructions."""
 #: All nine at +2 (mirrored items count -2): usefulness (2-2+2+2+2)/5 = 1.2, satisfaction (2+2-2-2)/4 = 0.
 ALL_PLUS_TWO_REPLY = "\n".join(
     f"{a}: +2"
-    for a in (
-        "Useful",
-        "Pleasant",
-        "Bad",
-        "Nice",
-        "Effective",
-        "Irritating",
-        "Assisting",
-        "Undesirable",
-        "Raising alertness",
-    )
+    for a in ("Useful", "Pleasant", "Bad", "Nice", "Effective", "Irritating", "Assisting", "Undesirable",
+              "Raising alertness")
 )
 
 

@@ -32,11 +32,8 @@ def test_two_items_per_trait_one_reversed() -> None:
         assert len(items) == 2 and sorted(i.reversed for i in items) == [False, True]
     reversed_texts = {i.text for i in BFI10_ITEMS if i.reversed}
     assert reversed_texts == {
-        "is reserved.",
-        "tends to find fault with others.",
-        "tends to be lazy.",
-        "is relaxed, handles stress well.",
-        "has few artistic interests.",
+        "is reserved.", "tends to find fault with others.", "tends to be lazy.",
+        "is relaxed, handles stress well.", "has few artistic interests.",
     }
 
 
@@ -44,16 +41,9 @@ def test_trait_scores_by_hand() -> None:
     # The thesis's example sitting (App. 6.2.2): "2 4 2 3 2 3 2 5 1 4" in its question order.
     sitting = Bfi10Administration(
         questions_order=[
-            "is reserved.",
-            "is generally trusting.",
-            "is relaxed, handles stress well.",
-            "gets nervous easily.",
-            "has an active imagination.",
-            "tends to find fault with others.",
-            "is outgoing, sociable.",
-            "does a thorough job.",
-            "tends to be lazy.",
-            "has few artistic interests.",
+            "is reserved.", "is generally trusting.", "is relaxed, handles stress well.", "gets nervous easily.",
+            "has an active imagination.", "tends to find fault with others.", "is outgoing, sociable.",
+            "does a thorough job.", "tends to be lazy.", "has few artistic interests.",
         ],
         response="2 4 2 3 2 3 2 5 1 4",
     )
@@ -107,12 +97,8 @@ def test_set_variability_by_hand() -> None:
 
 @pytest.mark.parametrize(
     "text",
-    [
-        "5 1 4 2 3 3 1 5 2 4",
-        "5,1,4,2,3,3,1,5,2,4",
-        "1. 5\n2. 1\n3. 4\n4. 2\n5. 3\n6. 3\n7. 1\n8. 5\n9. 2\n10. 4",
-        "- 5\n- 1\n- 4\n- 2\n- 3\n- 3\n- 1\n- 5\n- 2\n- 4",
-    ],
+    ["5 1 4 2 3 3 1 5 2 4", "5,1,4,2,3,3,1,5,2,4", "1. 5\n2. 1\n3. 4\n4. 2\n5. 3\n6. 3\n7. 1\n8. 5\n9. 2\n10. 4",
+     "- 5\n- 1\n- 4\n- 2\n- 3\n- 3\n- 1\n- 5\n- 2\n- 4"],
 )
 def test_replies_are_read(text: str) -> None:
     assert parse_bfi10_reply(text) == [5, 1, 4, 2, 3, 3, 1, 5, 2, 4]
@@ -150,6 +136,6 @@ def test_chat_respondent_repairs_an_unreadable_reply(expert: Persona) -> None:
     prompt = first.messages[0].content
     assert expert.description in prompt and all(f"- {t}" in prompt for t in ITEM_TEXTS)
     assert "expected 10 answers" in second.messages[-1].content
-    assert bfi10_prompt(expert, ITEM_TEXTS[::-1]).index(ITEM_TEXTS[-1]) < bfi10_prompt(expert, ITEM_TEXTS[::-1]).index(
-        ITEM_TEXTS[0]
-    )
+    assert bfi10_prompt(expert, ITEM_TEXTS[::-1]).index(ITEM_TEXTS[-1]) < bfi10_prompt(
+        expert, ITEM_TEXTS[::-1]
+    ).index(ITEM_TEXTS[0])

@@ -22,13 +22,8 @@ def test_approvals(text: str) -> None:
 
 @pytest.mark.parametrize(
     "text",
-    [
-        "No",
-        "Yes, but the red cube is in the blue case",
-        "The blue case is missing",
-        "yes marker 3 is wrong",
-        "Please put the cube in the box instead",
-    ],
+    ["No", "Yes, but the red cube is in the blue case", "The blue case is missing", "yes marker 3 is wrong",
+     "Please put the cube in the box instead"],
 )
 def test_not_approvals(text: str) -> None:
     assert not is_approval(text)
@@ -52,16 +47,10 @@ def test_system_message_holds_the_persona_and_its_bfi10(expert: Persona) -> None
 
 
 def test_a_conversation(expert: Persona) -> None:
-    model = ScriptedChatModel(
-        [
-            "not ratings",
-            THESIS_RATINGS_REPLY,
-            "Yes",
-            "Hand me the red cube (marker_id: 3).",
-            "New instruction: Hand me the blue cube.",
-            "The red cube should be handed over, not the blue one.",
-        ]
-    )
+    model = ScriptedChatModel([
+        "not ratings", THESIS_RATINGS_REPLY, "Yes", "Hand me the red cube (marker_id: 3).",
+        "New instruction: Hand me the blue cube.", "The red cube should be handed over, not the blue one.",
+    ])
     agent = ChatPersona(_persona(expert), model)
     agent.begin(TrialBrief("simple", 1, "The robot needs to hand you one of the blocks."))
     assert agent.kind == "chat:scripted"
@@ -69,38 +58,18 @@ def test_a_conversation(expert: Persona) -> None:
     assert ratings.usefulness == pytest.approx(1.8)
     assert "could not read your ratings" in model.requests[1].messages[-1].content
     environment = table_environment([s.entity for s in make_layout("simple", 0).objects])
-    view = EnvironmentView(
-        text=environment.dumps(),
-        environment=environment,
-        truth=environment,
-        table_text="the red cube (marker 3) is on the table.",
-    )
+    view = EnvironmentView(text=environment.dumps(), environment=environment, truth=environment,
+                           table_text="the red cube (marker 3) is on the table.")
     assert agent.review_environment(view).action == "approve"
     shown = model.requests[-1].messages[-1].content
     assert "Received environment description" in shown and "the red cube (marker 3) is on the table." in shown
     from leracs.experiments.personas.agent import InstructionView
 
-    text = agent.write_instruction(
-        InstructionView(
-            TrialBrief("simple", 1, "x"),
-            environment,
-            "",
-            environment,
-            "",
-            "Environment approved. Enter task instructions.",
-        )
-    )
+    text = agent.write_instruction(InstructionView(TrialBrief("simple", 1, "x"), environment, "", environment, "",
+                                                   "Environment approved. Enter task instructions."))
     assert text == "Hand me the red cube (marker_id: 3)."
-    plan_view = PlanView(
-        text="Plan: ...",
-        plan=None,
-        approvable=True,
-        question="",
-        error="",
-        verdict=None,
-        instruction=text,
-        environment=environment,
-    )
+    plan_view = PlanView(text="Plan: ...", plan=None, approvable=True, question="", error="", verdict=None,
+                         instruction=text, environment=environment)
     fresh = agent.review_plan(plan_view)
     assert (fresh.action, fresh.text) == ("instruction", "Hand me the blue cube.")
     feedback = agent.review_plan(plan_view)

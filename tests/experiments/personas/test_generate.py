@@ -27,16 +27,8 @@ def persona_reply(n: int, *, skip_type: str | None = None) -> str:
         kind = TYPES[i % 5]
         if kind == skip_type:
             kind = TYPES[(i + 1) % 5]
-        people.append(
-            {
-                "name": f"Person {i + 1}",
-                "type": kind,
-                "age": 20 + i,
-                "gender": "Female",
-                "occupation": "Tester",
-                "description": "Curious; careful; friendly.",
-            }
-        )
+        people.append({"name": f"Person {i + 1}", "type": kind, "age": 20 + i, "gender": "Female",
+                       "occupation": "Tester", "description": "Curious; careful; friendly."})
     return json.dumps({"personas": people})
 
 
@@ -59,18 +51,8 @@ def test_thesis_line_format_is_read() -> None:
 
 
 def test_thesis_keyed_json_is_read() -> None:
-    text = json.dumps(
-        {
-            "0015": {
-                "name": "Michael Evans",
-                "type": "Normally Generated Persona",
-                "age": 36,
-                "gender": "Male",
-                "occupation": "Project Manager",
-                "description": "Practical.",
-            }
-        }
-    )
+    text = json.dumps({"0015": {"name": "Michael Evans", "type": "Normally Generated Persona", "age": 36,
+                                "gender": "Male", "occupation": "Project Manager", "description": "Practical."}})
     (persona,) = parse_personas(f"```json\n{text}\n```")
     assert persona.name == "Michael Evans" and persona.category is PersonaCategory.AVERAGE
 

@@ -54,15 +54,8 @@ def test_category_counts() -> None:
 
 def test_persona_validation_and_file(tmp_path: Path, five_personas: list[Persona]) -> None:
     persona = Persona.model_validate(
-        {
-            "id": 15,
-            "name": " Michael  Evans ",
-            "type": "Normally Generated Persona",
-            "age": 36,
-            "gender": "Male",
-            "occupation": "Project Manager",
-            "description": "Focused on project timelines.",
-        }
+        {"id": 15, "name": " Michael  Evans ", "type": "Normally Generated Persona", "age": 36, "gender": "Male",
+         "occupation": "Project Manager", "description": "Focused on project timelines."}
     )
     assert persona.id == "0015" and persona.name == "Michael Evans" and persona.category is PersonaCategory.AVERAGE
     assert persona.label == "(15) Michael Evans"

@@ -80,12 +80,8 @@ def test_recorded_instructions_are_thesis_table_6() -> None:
         ("simple", 8, "put the blue block on top of the other block"),
         ("simple", 9, "move the red block to where the blue block is"),
         ("complex", 8, "put the red block on top of the yellow rectangle"),
-        (
-            "complex",
-            10,
-            "put the blocks with the colours of the cases in the cases of the same colour and put each "
-            "rectangle in a separate case",
-        ),
+        ("complex", 10, "put the blocks with the colours of the cases in the cases of the same colour and put each "
+                        "rectangle in a separate case"),
     ],
 )
 def test_goal_requests(setting: str, number: int, request_text: str) -> None:
@@ -132,9 +128,8 @@ def test_each_category_has_its_style() -> None:
     assert not set(re.findall(r'marker_id: "(\d+)"', plain)) - set(environment.marker_ids())
     for row in scenarios("simple")[:2]:  # every style is still understood
         for category in PersonaCategory:
-            text = styled_instruction(
-                category, goal_request(row.goal_instruction, environment), environment, random.Random(2), disrupt=False
-            )
+            text = styled_instruction(category, goal_request(row.goal_instruction, environment), environment,
+                                      random.Random(2), disrupt=False)
             verdict = _reaches(text, "simple", row.number)
             assert verdict is not None and verdict.ok, (category, text)
 
@@ -218,16 +213,8 @@ def test_environment_review_per_category() -> None:
 
 def _plan_view(ok: bool | None, approvable: bool = True) -> PlanView:
     verdict = None if ok is None else Verdict(ok=ok, reason="test")
-    return PlanView(
-        text="",
-        plan=None,
-        approvable=approvable,
-        question="",
-        error="",
-        verdict=verdict,
-        instruction="x",
-        environment=_env(),
-    )
+    return PlanView(text="", plan=None, approvable=approvable, question="", error="", verdict=verdict,
+                    instruction="x", environment=_env())
 
 
 def test_plan_review_per_category() -> None:
@@ -249,7 +236,8 @@ def test_instructions_come_from_the_recordings_for_the_first_of_a_category() -> 
     from leracs.experiments.personas.agent import InstructionView
 
     brief = TrialBrief("simple", 6, scenario("simple", 6).goal_instruction)
-    view = InstructionView(brief=brief, environment=_env(), environment_text="", truth=_env(), table_text="", prompt="")
+    view = InstructionView(brief=brief, environment=_env(), environment_text="", truth=_env(), table_text="",
+                           prompt="")
     first = ProfilePersona(personas[0], recorded=True)
     first.begin(brief)
     assert first.write_instruction(view) == recorded_instructions().get("simple", 6, PersonaCategory.SABOTEUR)

@@ -27,18 +27,9 @@ from leracs.experiments.personas.rows import (
 
 def row(pid: str, category: str, scenario: int, env: int, task: int, **extra: object) -> PersonaRow:
     values: dict[str, object] = {
-        "persona_id": pid,
-        "persona_name": f"Name {pid}",
-        "category": category,
-        "persona_kind": "profile",
-        "setting": "simple",
-        "scenario": scenario,
-        "env_conversion": env,
-        "task_conversion": task,
-        "usefulness_before": 1.0,
-        "usefulness_after": 1.5,
-        "satisfaction_before": 0.5,
-        "satisfaction_after": 1.0,
+        "persona_id": pid, "persona_name": f"Name {pid}", "category": category, "persona_kind": "profile",
+        "setting": "simple", "scenario": scenario, "env_conversion": env, "task_conversion": task,
+        "usefulness_before": 1.0, "usefulness_after": 1.5, "satisfaction_before": 0.5, "satisfaction_after": 1.0,
         "planner": "symbolic",
     }
     values.update(extra)
@@ -85,10 +76,8 @@ def test_table4_by_hand(rows: list[PersonaRow]) -> None:
     assert saboteur.usefulness_after.mean == pytest.approx((1.5 * 3 + 0.5) / 4)
     assert saboteur.errors == 4
     assert saboteur.error_kinds == {
-        "errors_plan_misses_goal": 1,
-        "errors_feedback_breaks": 1,
-        "errors_instruction_contradicts": 1,
-        "errors_env_approved_wrong": 1,
+        "errors_plan_misses_goal": 1, "errors_feedback_breaks": 1,
+        "errors_instruction_contradicts": 1, "errors_env_approved_wrong": 1,
     }
     assert saboteur.tries.mean == pytest.approx(1.25)
     assert child.trials == 2 and child.failed == 1 and child.task.mean == 1.0  # the failed trial is left out

@@ -29,43 +29,20 @@ from tests.experiments.personas.conftest import THESIS_RATINGS_REPLY
 from tests.planning.fake_openai_server import FakeOpenAIServer, Scripted
 
 SABOTEUR = json.dumps(
-    {
-        "personas": [
-            {
-                "name": "Malik Johnson",
-                "type": "Saboteur",
-                "age": 29,
-                "gender": "Male",
-                "occupation": "Security tester",
-                "description": "Likes loopholes; sceptical; provocative.",
-            }
-        ]
-    }
+    {"personas": [{"name": "Malik Johnson", "type": "Saboteur", "age": 29, "gender": "Male",
+                   "occupation": "Security tester", "description": "Likes loopholes; sceptical; provocative."}]}
 )
 BFI = "2 1 4 1 2 3 2 2 3 5"
 
 
 def _measures(rows: list) -> list[tuple]:  # type: ignore[type-arg]
-    return [
-        (
-            r.persona_id,
-            r.scenario,
-            r.instruction,
-            r.env_conversion,
-            r.task_conversion,
-            r.tries,
-            r.errors,
-            r.ratings_before,
-            r.ratings_after,
-        )
-        for r in rows
-    ]
+    return [(r.persona_id, r.scenario, r.instruction, r.env_conversion, r.task_conversion, r.tries, r.errors,
+             r.ratings_before, r.ratings_after) for r in rows]
 
 
 def test_offline_personas_through_real_sessions(tmp_path: Path) -> None:
-    config = PersonaRunConfig(
-        out=tmp_path / "a", personas=2, settings=("simple",), scenarios=(1, 7), bfi_repeats=2, candidate_sets=2
-    )
+    config = PersonaRunConfig(out=tmp_path / "a", personas=2, settings=("simple",), scenarios=(1, 7),
+                              bfi_repeats=2, candidate_sets=2)
     lines: list[str] = []
     summary = run_experiment(config, echo=lines.append)
     rows = summary.rows
@@ -107,23 +84,13 @@ def test_scripted_chat_personas(tmp_path: Path) -> None:
     script = [
         SABOTEUR,
         BFI,
-        *_trial('Please hand me the red cube with marker ID "3".'),
-        *_trial(
-            "Put the blue cube in the red case.",
-            plan=('New instruction: "Put the blue cube (marker 4) in the blue case."', "Yes"),
-        ),
+        *_trial("Please hand me the red cube with marker ID \"3\"."),
+        *_trial("Put the blue cube in the red case.",
+                plan=("New instruction: \"Put the blue cube (marker 4) in the blue case.\"", "Yes")),
     ]
     model = ScriptedChatModel(script)
-    config = PersonaRunConfig(
-        out=tmp_path,
-        personas=1,
-        settings=("simple",),
-        scenarios=(1, 7),
-        bfi_repeats=1,
-        candidate_sets=1,
-        persona_model="scripted",
-        report=False,
-    )
+    config = PersonaRunConfig(out=tmp_path, personas=1, settings=("simple",), scenarios=(1, 7), bfi_repeats=1,
+                              candidate_sets=1, persona_model="scripted", report=False)
     summary = run_experiment(config, model=model)
     assert model.remaining == 0
     first, second = summary.rows
@@ -144,17 +111,9 @@ def test_scripted_chat_personas(tmp_path: Path) -> None:
 
 def test_openai_compatible_personas(tmp_path: Path, server: FakeOpenAIServer) -> None:
     server.push(SABOTEUR, BFI, *(Scripted(content=c) for c in _trial("Give me the red cube, please.")))
-    config = PersonaRunConfig(
-        out=tmp_path,
-        personas=1,
-        settings=("simple",),
-        scenarios=(6,),
-        bfi_repeats=1,
-        candidate_sets=1,
-        persona_model="openai:fake-model",
-        chat=ChatOptions(base_url=server.base_url, max_retries=0),
-        report=False,
-    )
+    config = PersonaRunConfig(out=tmp_path, personas=1, settings=("simple",), scenarios=(6,), bfi_repeats=1,
+                              candidate_sets=1, persona_model="openai:fake-model",
+                              chat=ChatOptions(base_url=server.base_url, max_retries=0), report=False)
     summary = run_experiment(config)
     (row,) = summary.rows
     assert row.persona_kind == "chat:openai:fake-model" and not row.failed
@@ -166,16 +125,8 @@ def test_openai_compatible_personas(tmp_path: Path, server: FakeOpenAIServer) ->
 
 
 def test_a_chat_error_becomes_a_failed_row_and_is_retried(tmp_path: Path) -> None:
-    config = PersonaRunConfig(
-        out=tmp_path,
-        personas=1,
-        settings=("simple",),
-        scenarios=(6,),
-        bfi_repeats=1,
-        candidate_sets=1,
-        persona_model="scripted",
-        report=False,
-    )
+    config = PersonaRunConfig(out=tmp_path, personas=1, settings=("simple",), scenarios=(6,), bfi_repeats=1,
+                              candidate_sets=1, persona_model="scripted", report=False)
     broken = run_experiment(config, model=ScriptedChatModel([SABOTEUR, BFI, THESIS_RATINGS_REPLY]))
     (row,) = broken.rows
     assert row.failed and "no reply left" in row.error
@@ -185,16 +136,8 @@ def test_a_chat_error_becomes_a_failed_row_and_is_retried(tmp_path: Path) -> Non
 
 
 def test_worker_processes(tmp_path: Path) -> None:
-    config = PersonaRunConfig(
-        out=tmp_path,
-        personas=2,
-        settings=("simple",),
-        scenarios=(2,),
-        bfi_repeats=1,
-        candidate_sets=1,
-        workers=2,
-        report=False,
-    )
+    config = PersonaRunConfig(out=tmp_path, personas=2, settings=("simple",), scenarios=(2,), bfi_repeats=1,
+                              candidate_sets=1, workers=2, report=False)
     summary = run_experiment(config)
     assert sorted(r.persona_id for r in summary.rows) == ["0001", "0002"]
     assert not any(r.failed for r in summary.rows)
@@ -225,21 +168,8 @@ def test_the_command(tmp_path: Path) -> None:
     out = tmp_path / "cli"
     result = CliRunner().invoke(
         app,
-        [
-            "personas",
-            "--personas",
-            "1",
-            "--settings",
-            "simple",
-            "--scenarios",
-            "6",
-            "--out",
-            str(out),
-            "--bfi-repeats",
-            "1",
-            "--candidate-sets",
-            "1",
-        ],
+        ["personas", "--personas", "1", "--settings", "simple", "--scenarios", "6", "--out", str(out),
+         "--bfi-repeats", "1", "--candidate-sets", "1"],
     )
     assert result.exit_code == 0, result.output
     assert "task conversion" in result.output and (out / "persona_results.csv").is_file()
@@ -249,16 +179,8 @@ def test_the_command(tmp_path: Path) -> None:
 
 
 def test_approved_plans_can_be_executed(tmp_path: Path) -> None:
-    config = PersonaRunConfig(
-        out=tmp_path,
-        personas=1,
-        settings=("simple",),
-        scenarios=(7,),
-        bfi_repeats=1,
-        candidate_sets=1,
-        execute=True,
-        report=False,
-    )
+    config = PersonaRunConfig(out=tmp_path, personas=1, settings=("simple",), scenarios=(7,), bfi_repeats=1,
+                              candidate_sets=1, execute=True, report=False)
     (row,) = run_experiment(config).rows
     assert row.task_conversion == 1 and row.executed == 1 and row.executed_goal == 1
 

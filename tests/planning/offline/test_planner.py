@@ -284,7 +284,9 @@ def test_an_object_the_robot_cannot_see_is_asked_about_only_when_needed() -> Non
     unseen = {k: v for k, v in markers.items() if k != "0"}  # the green rectangle was added by feedback
     plan = PLANNER.plan("Sort the rectangles in the blue case", env, unseen)
     assert plan.task_cohesion.task_sequence == []
-    assert plan.question == ("I cannot see marker 0 (the green rectangle); move it into view or tell me where it is.")
+    assert plan.question == (
+        "I cannot see marker 0 (the green rectangle); move it into view or tell me where it is."
+    )
     assert "marker 0" in PLANNER.plan("Give me the green rectangle", env, unseen).question
     # Choices and everything else plan as usual, around it.
     for text in ("Give me one of the rectangles", "Put the red cube in the red case", "Sort the blocks by colour"):

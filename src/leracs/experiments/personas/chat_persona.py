@@ -35,29 +35,8 @@ from leracs.experiments.personas.models import Persona, PersonaError
 from leracs.planning.chat.base import ChatMessage, ChatModel
 
 _YES_WORDS = frozenset(
-    {
-        "yes",
-        "y",
-        "yep",
-        "yeah",
-        "ok",
-        "okay",
-        "correct",
-        "approve",
-        "approved",
-        "satisfied",
-        "looks",
-        "perfect",
-        "fine",
-        "sure",
-        "good",
-        "great",
-        "right",
-        "agreed",
-        "confirm",
-        "confirmed",
-        "all",
-    }
+    {"yes", "y", "yep", "yeah", "ok", "okay", "correct", "approve", "approved", "satisfied", "looks",
+     "perfect", "fine", "sure", "good", "great", "right", "agreed", "confirm", "confirmed", "all"}
 )
 _DOUBT = re.compile(r"\b(?:but|however|not|no|wrong|missing|instead|should|except|although|change)\b|\d")
 

@@ -339,14 +339,8 @@ class _Trial:
             if view_plan.question and answer.action != "approve" and (not text or text in record.instructions):
                 # a person asked a question answers it or says the goal another way, never the same words
                 rng = random.Random(f"{self.brief.scenario}:{record.task_rounds}")
-                text = rephrase(
-                    self.brief.goal_instruction,
-                    view_plan.question,
-                    record.instructions,
-                    session.environment,
-                    rng,
-                    goal=self.scenario.goal,
-                )
+                text = rephrase(self.brief.goal_instruction, view_plan.question, record.instructions,
+                                session.environment, rng, goal=self.scenario.goal)
                 answer = Reply("instruction", text)
             if answer.action == "approve" or (answer.action == "feedback" and not text):
                 if view_plan.approvable:

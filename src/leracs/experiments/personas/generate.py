@@ -140,7 +140,7 @@ def parse_personas(text: str, source: str = "") -> list[Persona]:
     """Personas in *text* (JSON or the thesis's lines), numbered 0001... in order."""
     items = _items(text)
     if not items:
-        raise PersonaError('no personas found in the reply; expected a JSON object {"personas": [...]}')
+        raise PersonaError("no personas found in the reply; expected a JSON object {\"personas\": [...]}")
     personas: list[Persona] = []
     for index, item in enumerate(items, start=1):
         if not isinstance(item, dict):

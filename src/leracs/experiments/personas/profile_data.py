@@ -79,7 +79,6 @@ def _scores(usefulness: Sequence[int], satisfaction: Sequence[int]) -> dict[int,
 #: Before-ratings reproduce the thesis's pre-interaction means (Table 4): saboteur 0.6 /
 #: -0.75, child 2 / 2, expert 1.8 / 1.5, newcomer 1.6 / 1.5, average 1.6 / 1.5. The numbers
 
-
 def _profiles() -> dict[PersonaCategory, CategoryProfile]:
     out = {}
     for name, data in _profile_data()["profiles"].items():
@@ -91,6 +90,7 @@ def _profiles() -> dict[PersonaCategory, CategoryProfile]:
             Behaviour(**data["behaviour"]),
         )
     return out
+
 
 
 PROFILES: dict[PersonaCategory, CategoryProfile] = _profiles()

@@ -83,6 +83,8 @@ RECORDED_SLOT: dict[PersonaCategory, str] = {
 }
 
 
+
+
 # ---- recorded instructions -----------------------------------------------------------------
 @dataclass(frozen=True)
 class RecordedInstructions:

@@ -203,17 +203,8 @@ def markdown_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
 
 def _thesis_table() -> str:
     rows = [
-        [
-            name,
-            CATEGORY_LABELS[PersonaCategory(cat)],
-            f"{v[0]:.2%}",
-            f"{v[1]:.2%}",
-            fmt(v[2], 2),
-            fmt(v[3], 2),
-            fmt(v[4], 2),
-            fmt(v[5], 2),
-            str(v[6]),
-        ]
+        [name, CATEGORY_LABELS[PersonaCategory(cat)], f"{v[0]:.2%}", f"{v[1]:.2%}", fmt(v[2], 2), fmt(v[3], 2),
+         fmt(v[4], 2), fmt(v[5], 2), str(v[6])]
         for name, cat, v in THESIS_TABLE4
     ]
     header = [h for h in TABLE4_HEADER if h not in ("Trials", "Tries")]
@@ -248,27 +239,11 @@ def figure16(summaries: Sequence[PersonaSummary], path: Path, dpi: int = 110) ->
     ):
         values = [getattr(s, attribute) for s in summaries]
         means = [0.0 if math.isnan(v.mean) else v.mean for v in values]
-        bars = axes.bar(
-            x + offset,
-            means,
-            width * 0.95,
-            yerr=[_error(v) for v in values],
-            color=colour,
-            ecolor=_CI_COLOUR,
-            capsize=3,
-            label=name,
-            zorder=2,
-        )
+        bars = axes.bar(x + offset, means, width * 0.95, yerr=[_error(v) for v in values], color=colour,
+                        ecolor=_CI_COLOUR, capsize=3, label=name, zorder=2)
         for bar, value in zip(bars, means, strict=True):
-            axes.annotate(
-                f"{value:.0%}",
-                (bar.get_x() + bar.get_width() / 2, value / 2),
-                ha="center",
-                va="center",
-                color="white",
-                fontsize=8,
-                fontweight="bold",
-            )
+            axes.annotate(f"{value:.0%}", (bar.get_x() + bar.get_width() / 2, value / 2), ha="center",
+                          va="center", color="white", fontsize=8, fontweight="bold")
         overall = [m for m, v in zip(means, values, strict=True) if v.n]
         if overall:
             axes.axhline(statistics.fmean(overall), color=colour, linestyle=":", linewidth=1.2, zorder=1)
@@ -301,17 +276,8 @@ def acceptance_figure(summaries: Sequence[PersonaSummary], path: Path, dpi: int 
     for index, (attribute, name, colour) in enumerate(series):
         values = [getattr(s, attribute) for s in summaries]
         means = [0.0 if math.isnan(v.mean) else v.mean for v in values]
-        left.bar(
-            x + (index - 1.5) * width,
-            means,
-            width * 0.95,
-            yerr=[_error(v) for v in values],
-            color=colour,
-            ecolor=_CI_COLOUR,
-            capsize=2,
-            label=name,
-            zorder=2,
-        )
+        left.bar(x + (index - 1.5) * width, means, width * 0.95, yerr=[_error(v) for v in values], color=colour,
+                 ecolor=_CI_COLOUR, capsize=2, label=name, zorder=2)
     left.axhline(0, color="black", linewidth=0.6)
     left.set_ylim(-2.2, 2.4)
     left.set_xticks(x)
@@ -376,7 +342,9 @@ def persona_report_markdown(
         f"{h}# Table 4: per persona",
         markdown_table(TABLE4_HEADER, table4_rows(personas)),
         f"{h}# Per persona type",
-        markdown_table(["Persona type", *TABLE4_HEADER[2:]], table4_rows(categories, with_type=False)),
+        markdown_table(
+            ["Persona type", *TABLE4_HEADER[2:]], table4_rows(categories, with_type=False)
+        ),
         f"{h}# Errors by kind",
         _error_table(personas),
         f"{h}# The thesis's Table 4 (ChatGPT-4o personas, both settings)",
@@ -404,16 +372,8 @@ def _relative(path: Path, base: Path) -> str:
 def write_table4_csv(summaries: Sequence[PersonaSummary], path: Path) -> Path:
     """Table 4 as numbers (means and CI half widths) for other tools."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    names = (
-        "env",
-        "task",
-        "usefulness_before",
-        "usefulness_after",
-        "satisfaction_before",
-        "satisfaction_after",
-        "tries",
-        "errors_per_trial",
-    )
+    names = ("env", "task", "usefulness_before", "usefulness_after", "satisfaction_before", "satisfaction_after",
+             "tries", "errors_per_trial")
     with path.open("w", encoding="utf-8", newline="") as handle:
         writer = csv.writer(handle)
         columns = [f"{n}{suffix}" for n in names for suffix in ("", "_ci")]

@@ -71,15 +71,8 @@ class PersonaRow(BaseModel):
     duration_s: float = 0.0
     error: str = ""
 
-    @field_validator(
-        "usefulness_before",
-        "usefulness_after",
-        "satisfaction_before",
-        "satisfaction_after",
-        "executed",
-        "executed_goal",
-        mode="before",
-    )
+    @field_validator("usefulness_before", "usefulness_after", "satisfaction_before", "satisfaction_after",
+                     "executed", "executed_goal", mode="before")
     @classmethod
     def _blank_is_none(cls, value: object) -> object:
         return None if value == "" else value

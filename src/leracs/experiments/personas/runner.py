@@ -339,16 +339,7 @@ def obtain_personas(config: PersonaRunConfig, model: ChatModel | None = None) ->
 
 #: Settings a resumed run must share with the run that wrote the folder.
 IDENTITY = (
-    "planner",
-    "persona_model",
-    "interpreter",
-    "objects",
-    "robot",
-    "camera",
-    "seed",
-    "execute",
-    "width",
-    "height",
+    "planner", "persona_model", "interpreter", "objects", "robot", "camera", "seed", "execute", "width", "height"
 )
 
 

@@ -166,3 +166,5 @@ def styled_instruction(
     if "opening" in tricks:
         text = f"{rng.choice(_SABOTEUR_OPENINGS)} {text}"
     return text
+
+

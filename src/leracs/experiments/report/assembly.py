@@ -226,7 +226,9 @@ def write_report(
             f"p < {alpha}."
         )
         for label, frame in results[1:]:
-            comparisons = compare(reference, frame, (reference_label, label), tuple(METRIC_BY_COLUMN), test)
+            comparisons = compare(
+                reference, frame, (reference_label, label), tuple(METRIC_BY_COLUMN), test
+            )
             document.table(_comparison_table(comparisons, alpha))
         if figure_dir is not None:
             document.figure(

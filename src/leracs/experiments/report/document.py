@@ -154,7 +154,11 @@ def markdown_table(table: Table) -> str:
         lines.append(f"**{table.caption}**\n")
     lines.append("| " + " | ".join(_md_cell(cell) for cell in table.header) + " |")
     lines.append(
-        "|" + "|".join("---:" if index >= table.numeric_from else ":---" for index in range(len(table.header))) + "|"
+        "|"
+        + "|".join(
+            "---:" if index >= table.numeric_from else ":---" for index in range(len(table.header))
+        )
+        + "|"
     )
     for row in table.rows:
         lines.append("| " + " | ".join(_md_cell(cell) for cell in row) + " |")
@@ -164,13 +168,17 @@ def markdown_table(table: Table) -> str:
 def html_table(table: Table) -> str:
     def cells(row: Sequence[str], tag: str) -> str:
         return "".join(
-            f'<{tag} class="{"num" if index >= table.numeric_from else "txt"}">{html.escape(cell)}</{tag}>'
+            f'<{tag} class="{"num" if index >= table.numeric_from else "txt"}">'
+            f"{html.escape(cell)}</{tag}>"
             for index, cell in enumerate(row)
         )
 
     caption = f"<caption>{html.escape(table.caption)}</caption>" if table.caption else ""
     rows = "\n".join(f"<tr>{cells(row, 'td')}</tr>" for row in table.rows)
-    return f"<table>{caption}<thead><tr>{cells(table.header, 'th')}</tr></thead><tbody>\n{rows}\n</tbody></table>"
+    return (
+        f"<table>{caption}<thead><tr>{cells(table.header, 'th')}</tr></thead>"
+        f"<tbody>\n{rows}\n</tbody></table>"
+    )
 
 
 _HTML_PAGE = """<!DOCTYPE html>

@@ -157,7 +157,9 @@ def grouped_bars(
             overall = frame.loc[hue_keys == hue, column].mean()
             axes.axhline(overall, color=colours[hue], linestyle=":", linewidth=1.2, zorder=1)
     axes.set_xticks(range(len(x_levels)))
-    axes.set_xticklabels([task_letter(level) if grouping.x_column == "task_type" else level for level in x_levels])
+    axes.set_xticklabels(
+        [task_letter(level) if grouping.x_column == "task_type" else level for level in x_levels]
+    )
     axes.grid(axis="y", alpha=0.3, zorder=0)
     if column in METRIC_BY_COLUMN and metric(column).is_rate:
         axes.set_ylim(0, 1.12)
@@ -216,7 +218,9 @@ def _figure_by_specificity(frame: pd.DataFrame, path: Path, dpi: int) -> Path | 
     return save_with_legend(figure, grid[0][0], title, path, dpi)
 
 
-def _figure_by_scenario(frame: pd.DataFrame, columns: Sequence[str], title: str, path: Path, dpi: int) -> Path:
+def _figure_by_scenario(
+    frame: pd.DataFrame, columns: Sequence[str], title: str, path: Path, dpi: int
+) -> Path:
     """Thesis Figs. 13a/14a: per-scenario means with trial dots, 95% CI, overall means."""
     settings = levels(frame, "setting")
     scenarios = levels(frame, "scenario")
@@ -231,7 +235,9 @@ def _figure_by_scenario(frame: pd.DataFrame, columns: Sequence[str], title: str,
     return save_with_legend(figure, grid[0][0], title, path, dpi)
 
 
-def _figure_heatmap(frame: pd.DataFrame, columns: Sequence[str], title: str, path: Path, dpi: int) -> Path:
+def _figure_heatmap(
+    frame: pd.DataFrame, columns: Sequence[str], title: str, path: Path, dpi: int
+) -> Path:
     """Thesis Figs. 13b/14b: mean per scenario (columns) for each metric and setting (rows)."""
     import numpy as np
 
@@ -245,7 +251,9 @@ def _figure_heatmap(frame: pd.DataFrame, columns: Sequence[str], title: str, pat
             labels.append(f"{metric(column).label} · {setting}")
             values.append(
                 [
-                    frame.loc[(setting_keys == setting) & (scenario_keys == scenario), column].astype(float).mean()
+                    frame.loc[(setting_keys == setting) & (scenario_keys == scenario), column]
+                    .astype(float)
+                    .mean()
                     for scenario in scenarios
                 ]
             )
@@ -294,7 +302,8 @@ def _figure_comparison(frames: Sequence[tuple[str, pd.DataFrame]], path: Path, d
             part = frame if scope == "all" else frame[frame["setting"].astype(str) == scope]
             for column in rates:
                 long_rows.extend(
-                    {"source": label, "scope": scope, "metric": column, "value": value} for value in part[column]
+                    {"source": label, "scope": scope, "metric": column, "value": value}
+                    for value in part[column]
                 )
     long = pd.DataFrame(long_rows)
     figure = new_figure(max(7.0, 3.4 * len(scopes)), 3.4)

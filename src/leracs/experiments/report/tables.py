@@ -38,6 +38,7 @@ TEST_NAMES: dict[str, str] = {
 }
 
 
+
 # --- tables --------------------------------------------------------------------------
 
 
@@ -45,7 +46,9 @@ def _digits(column: str) -> int:
     return 1 if column == "exec_time_s" else 2 if column == "tries" else 3
 
 
-def _summary_table(summary: SummaryTable, caption: str, task_types: Sequence[str] | None = None) -> Table:
+def _summary_table(
+    summary: SummaryTable, caption: str, task_types: Sequence[str] | None = None
+) -> Table:
     """One row per group; ``task_types`` adds a task-type column after the groups."""
     header = [FACTOR_LABELS.get(name, name) for name in summary.by]
     if task_types is not None:
@@ -61,7 +64,10 @@ def _summary_table(summary: SummaryTable, caption: str, task_types: Sequence[str
         if task_types is not None:
             cells.append(task_types[index])
         cells.append(str(stats_row.n))
-        cells += [fmt_ci(value.mean, value.half_width, _digits(name)) for name, value in stats_row.metrics.items()]
+        cells += [
+            fmt_ci(value.mean, value.half_width, _digits(name))
+            for name, value in stats_row.metrics.items()
+        ]
         rows.append(cells)
     return Table(header, rows, caption, numeric_from=text_columns)
 

@@ -89,7 +89,8 @@ def anova(
     for name in factors:
         if len(levels(frame, name)) < 2:
             raise StatsError(
-                f"factor {name} has fewer than two levels ({', '.join(levels(frame, name))}); ANOVA needs at least two"
+                f"factor {name} has fewer than two levels ({', '.join(levels(frame, name))}); "
+                "ANOVA needs at least two"
             )
     data = frame[[metric_column, *factors]].dropna().copy()
     for name in factors:
@@ -164,7 +165,9 @@ class TukeyResult:
         raise StatsError(f"no pair {group1} / {group2} in the Tukey test over {self.factor}")
 
 
-def tukey_hsd(frame: pd.DataFrame, metric_column: str, factor: str, alpha: float = ALPHA) -> TukeyResult:
+def tukey_hsd(
+    frame: pd.DataFrame, metric_column: str, factor: str, alpha: float = ALPHA
+) -> TukeyResult:
     """Tukey HSD (statsmodels ``pairwise_tukeyhsd``) over the levels of one factor.
 
     Pairs with zero pooled variance have p NaN and are not rejected.

@@ -38,7 +38,9 @@ if TYPE_CHECKING:
     import pandas as pd
 
 
-def two_sample_test(a: Sequence[float], b: Sequence[float], test: TwoSampleTest = "welch") -> tuple[float, float]:
+def two_sample_test(
+    a: Sequence[float], b: Sequence[float], test: TwoSampleTest = "welch"
+) -> tuple[float, float]:
     """(statistic, p) of a two-sided two-sample test.
 
     welch: t-test with unequal variances; student: pooled variances; mannwhitney: U test.
@@ -223,7 +225,9 @@ def analyse(
                 notes.append(f"{metric(name).label} is constant: no ANOVA.")
                 continue
             anovas.append(anova(frame, name, factors))
-    tukeys = tuple(tukey_hsd(frame, name, factor, alpha) for name, factor in posthoc_pairs(anovas, alpha))
+    tukeys = tuple(
+        tukey_hsd(frame, name, factor, alpha) for name, factor in posthoc_pairs(anovas, alpha)
+    )
     t_tests: tuple[TwoGroupTest, ...] = ()
     if "setting" in factors and len(levels(frame, "setting")) == 2:
         t_tests = tuple(two_group_test(frame, name, "setting", t_test) for name in anova_metrics)

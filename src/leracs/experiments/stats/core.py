@@ -193,7 +193,9 @@ def summarize(
     """Mean and CI of each metric per group of the ``by`` columns (empty ``by``: overall)."""
     _require_columns(frame, [*by, *metrics])
     if not by:
-        row = GroupStats((), len(frame), {name: mean_ci(frame[name], confidence) for name in metrics})
+        row = GroupStats(
+            (), len(frame), {name: mean_ci(frame[name], confidence) for name in metrics}
+        )
         return SummaryTable((), tuple(metrics), (row,))
     keyed = frame.assign(**{f"__{name}": frame[name].astype(str) for name in by})
     rows = []
@@ -213,7 +215,9 @@ def summarize(
 def _require_columns(frame: pd.DataFrame, columns: Iterable[str]) -> None:
     missing = [name for name in columns if name not in frame.columns]
     if missing:
-        raise StatsError(f"missing columns {', '.join(missing)}; have: {', '.join(map(str, frame.columns))}")
+        raise StatsError(
+            f"missing columns {', '.join(missing)}; have: {', '.join(map(str, frame.columns))}"
+        )
 
 
 # --- ANOVA ---------------------------------------------------------------------------

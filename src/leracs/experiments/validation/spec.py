@@ -95,7 +95,9 @@ class TrialSpec(BaseModel):
 
 
 #: The trial fields that a run sets once for all its trials (same name in ValidationConfig).
-RUN_WIDE_FIELDS = ("planner", "interpreter", "view", "markers", "objects", "recovery", "width", "height", "max_rounds")
+RUN_WIDE_FIELDS = (
+    "planner", "interpreter", "view", "markers", "objects", "recovery", "width", "height", "max_rounds"
+)
 
 
 class ValidationConfig(BaseModel):
@@ -140,6 +142,7 @@ class ValidationConfig(BaseModel):
             "height": self.height,
             "max_rounds": self.max_rounds,
         }
+
 
     @property
     def trials_each(self) -> int:
@@ -358,3 +361,5 @@ def scenario_task_level(scenario: Scenario) -> int:
 def scenario_specificity(scenario: Scenario) -> Literal["general", "specific"]:
     """``general`` or ``specific`` (scene-specific), the results file's spelling."""
     return "general" if scenario.specificity == "general" else "specific"
+
+

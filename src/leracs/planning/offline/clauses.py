@@ -75,15 +75,13 @@ def _strip_prefix(tokens: list[Token]) -> list[Token]:
         texts = [t.text for t in words]
         for phrase in PREFIX_PHRASES:
             if tuple(texts[: len(phrase)]) == phrase:
-                words = words[len(phrase) :]
+                words = words[len(phrase):]
                 changed = True
                 break
         if changed:
             continue
-        if (
-            words
-            and words[0].text in PREFIX_WORDS
-            and not (words[0].text in ("first",) and len(words) > 1 and words[1].text in KIND_WORDS)
+        if words and words[0].text in PREFIX_WORDS and not (
+            words[0].text in ("first",) and len(words) > 1 and words[1].text in KIND_WORDS
         ):
             # "can you", "please", "now": but keep "first" in "the first cube"
             words = words[1:]
@@ -151,11 +149,8 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
         verb = "give"
     if nxt in ("up", "out", "over") and (verb in ("pick", "give", "open", "take") or words[0].text == "tidy"):
         i += 1
-    if verb == "pick" and any(
-        texts_[k : k + 2] in (["for", "me"], ["to", "me"], ["for", "us"])
-        for texts_ in [[t.text for t in words]]
-        for k in range(len(words))
-    ):
+    if verb == "pick" and any(texts_[k:k + 2] in (["for", "me"], ["to", "me"], ["for", "us"]) for texts_ in
+                              [[t.text for t in words]] for k in range(len(words))):
         verb = "give"  # "get one of the cubes for me"
     if verb == "put" and nxt == "down":
         verb, i = "put_down", i + 1
@@ -171,7 +166,7 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
         words = [t for t in words if t.text not in ("around", "round", "over", "about")]
         texts = [t.text for t in words]
         n = len(words)
-    if verb == "swap" and texts[i : i + 1] in (["the"], ["their"]) and set(texts[i + 1 : i + 2]) & PLACE_NOUNS:
+    if verb == "swap" and texts[i:i + 1] in (["the"], ["their"]) and set(texts[i + 1:i + 2]) & PLACE_NOUNS:
         i += 2
         if i < n and words[i].text == "of":
             i += 1
@@ -183,23 +178,19 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
     while j < n:
         if is_adverb(texts[j]) or texts[j] in ("up", "out"):
             j += 1
-        elif texts[j : j + 3] == ["all", "the", "way"]:
+        elif texts[j:j + 3] == ["all", "the", "way"]:
             j += 3
         else:
             break
-    if texts[j : j + 3] in (["on", "each", "other"], ["onto", "each", "other"], ["on", "one", "another"]) or texts[
-        j : j + 5
+    if texts[j:j + 3] in (["on", "each", "other"], ["onto", "each", "other"], ["on", "one", "another"]) or texts[
+        j:j + 5
     ] == ["on", "top", "of", "each", "other"]:
         verb, j = "stack", n  # "put the cubes on top of each other"
     dest, sort, separate, _ = parse_destination(words, j)
     if dest is not None and dest.np is not None and np is not None and _bare_other(dest.np):
         dest.np.kind = np.kind  # "put one cube on top of the other": the other cube
-    if (
-        dest is None
-        and verb in ("put", "move")
-        and np is not None
-        and np.kind in ("case", "fuse_holder")
-        and (np.pronoun is None and not np.plural)
+    if dest is None and verb in ("put", "move") and np is not None and np.kind in ("case", "fuse_holder") and (
+        np.pronoun is None and not np.plural
     ):
         # "pick(3), place(1)": put what is held into the container named
         dest, np = Destination(Dest.INSIDE, np), NounPhrase(text="it", pronoun="it")
@@ -219,14 +210,7 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
         # "stack the blocks" / "stack them with the blue one on top"
         top = _on_top_phrase(words, j)
     return Clause(
-        "action",
-        text,
-        verb=verb,
-        objects=objects,
-        destination=dest,
-        sort=sort,
-        separate=separate,
-        top=top,
+        "action", text, verb=verb, objects=objects, destination=dest, sort=sort, separate=separate, top=top,
         towers=towers,
     )
 
@@ -251,7 +235,7 @@ def _push_noun(words: list[Token]) -> tuple[list[Token], bool]:
         if count in ("a", "an") or count in COUNT_WORDS or count.isdigit():
             number = "1" if count in ("a", "an") else str(COUNT_WORDS.get(count, count))
             times = [Token(number, False, number), Token("times", False, "times")]
-            return [*words[:j], *times, *words[k + 1 :]], True
+            return [*words[:j], *times, *words[k + 1:]], True
     return words, False
 
 
@@ -272,7 +256,7 @@ def _on_top_phrase(words: list[Token], start: int) -> NounPhrase | None:
     for k in range(start, len(words) - 1):
         if texts[k] == "with":
             np, j = parse_np(words, k + 1)
-            if np is not None and j + 1 < len(words) + 1 and "top" in texts[j : j + 3]:
+            if np is not None and j + 1 < len(words) + 1 and "top" in texts[j:j + 3]:
                 return np
     return None
 
@@ -286,7 +270,7 @@ def _build(words: list[Token], text: str) -> Clause:
             return Clause("unknown", text, message=texts[0])
         return Clause("filler", text)
     head = next(i for i, t in enumerate(texts) if t in ("tower", "stack", "pile"))
-    towers = _count_of(texts[max(1, head - 2) : head], words[head].plural)
+    towers = _count_of(texts[max(1, head - 2):head], words[head].plural)
     k = head + 1
     objects: list[NounPhrase] = []
     top: NounPhrase | None = None
@@ -298,7 +282,7 @@ def _build(words: list[Token], text: str) -> Clause:
             if np is None:
                 k += 1
                 continue
-            if "top" in texts[j : j + 3]:
+            if "top" in texts[j:j + 3]:
                 top = np
                 rest = texts[j:]
                 if "of" in rest[:3]:
@@ -316,3 +300,5 @@ def _build(words: list[Token], text: str) -> Clause:
     if top is not None and dest is None and not objects:
         return Clause("action", text, verb="stack", objects=[], destination=None, top=top)
     return Clause("action", text, verb="stack", objects=objects, destination=dest, top=top, towers=towers)
+
+

@@ -90,11 +90,11 @@ def resolve_in(ctx: Context, np: NounPhrase | None, role: Role, clause_ids: list
             pair = resolve(NounPhrase(text="them", kind="thing", plural=True), role, ctx.environment, ctx.markers)
             if pair.ok and len(pair.ids) == 2:
                 return Reference(list(pair.ids), Mode.ALL)
-        question = f'what does "{np.text}" refer to? Please name the object'
+        question = f"what does \"{np.text}\" refer to? Please name the object"
         ctx.ask(question)
         return Reference([], Mode.ONE, question=question)
-    exclude = (
-        tuple(clause_ids) if clause_ids else tuple(next((ids for ids in reversed(ctx.mentions) if len(ids) == 1), []))
+    exclude = tuple(clause_ids) if clause_ids else tuple(
+        next((ids for ids in reversed(ctx.mentions) if len(ids) == 1), [])
     )
     if np.other and clause_ids and len(clause_ids) > 1:
         exclude = ()
@@ -137,7 +137,7 @@ def objects_of(ctx: Context, clause: Clause, role: Role, allow_many: bool = True
     if not clause.objects and ctx.mentions:
         clause.objects = [NounPhrase(text="it", pronoun="it")]  # "Red block. Give."
     if not clause.objects:
-        ctx.ask(f'which object do you mean in "{clause.text}"?')
+        ctx.ask(f"which object do you mean in \"{clause.text}\"?")
         return out
     clause_ids: list[str] = []
     for np in clause.objects:
@@ -155,8 +155,9 @@ def objects_of(ctx: Context, clause: Clause, role: Role, allow_many: bool = True
     if not allow_many and len(out) > 1:
         ctx.ask(
             "I can hold only one object at a time; which one do you mean: "
-            + ", ".join(describe_id(ids[0], ctx.environment) for ids in out)
-            + "?"
+            + ", ".join(describe_id(ids[0], ctx.environment) for ids in out) + "?"
         )
         return []
     return out
+
+

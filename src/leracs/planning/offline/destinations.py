@@ -138,7 +138,7 @@ def beside_at(tokens: list[Token], i: int) -> tuple[Destination | None, int]:
 def _later_destination(tokens: list[Token], i: int) -> bool:
     """Whether a container or support phrase ("into the cases", "on top of it") comes at or after *i*."""
     texts = [t.text for t in tokens[i:]]
-    return any(w in ("in", "into", "inside", "onto") or texts[k : k + 2] == ["on", "top"] for k, w in enumerate(texts))
+    return any(w in ("in", "into", "inside", "onto") or texts[k:k + 2] == ["on", "top"] for k, w in enumerate(texts))
 
 
 def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | None, bool, bool, int]:
@@ -159,10 +159,8 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
             sort = True
             i += 2 if nxt in ("colour", "color") else 3
             continue
-        if (
-            w in ("wrong", "opposite", "reverse", "reversed")
-            and nxt in ("way", "colour", "color", "order", "")
-            and (sort or any(t.text in ("sort", "colour", "color") for t in tokens[:i]))
+        if w in ("wrong", "opposite", "reverse", "reversed") and nxt in ("way", "colour", "color", "order", "") and (
+            sort or any(t.text in ("sort", "colour", "color") for t in tokens[:i])
         ):
             sort = reverse = True  # "sort them the wrong way round"
             i += 1

@@ -49,25 +49,8 @@ _BLOCKED = re.compile(
     r"""\b(pick|place)\(\s*["'](\d+)["']\s*\)\s*:\s*the arm was blocked by obj_[a-z_]*?_(\d+)\b""", re.IGNORECASE
 )
 _OPENERS = (
-    "no",
-    "nope",
-    "wrong",
-    "sorry",
-    "actually",
-    "oh",
-    "hmm",
-    "well",
-    "wait",
-    "please",
-    "ok",
-    "okay",
-    "hey",
-    "robot",
-    "that is wrong",
-    "that is not right",
-    "not quite",
-    "almost",
-    "rather",
+    "no", "nope", "wrong", "sorry", "actually", "oh", "hmm", "well", "wait", "please", "ok", "okay",
+    "hey", "robot", "that is wrong", "that is not right", "not quite", "almost", "rather",
 )
 _REPLACE_ALL = ("instead", "start over", "forget that", "forget it", "never mind", "nevermind", "scratch that")
 _ADD_CUES = ("also", "additionally", "as well", "too", "and then", "then", "after that", "afterwards", "and")
@@ -84,7 +67,9 @@ _SWAPS = (
     re.compile(r"^not\s+(?P<old>.+?)\s*,?\s+but\s+(?P<new>.+)$"),
     re.compile(r"^(?P<new>.+?)\s*,\s*not\s+(?P<old>.+)$"),
 )
-_NARROW = re.compile(r"^(?:use|take|choose|i meant|i mean|i said|i wanted|i want|it is|it should be)\s+(?P<new>.+?)$")
+_NARROW = re.compile(
+    r"^(?:use|take|choose|i meant|i mean|i said|i wanted|i want|it is|it should be)\s+(?P<new>.+?)$"
+)
 _REMOVE = re.compile(
     r"^(?:do not|dont|never|skip|forget about|remove|drop|leave out|without|not)\s+(?P<rest>.+?)"
     r"(?:\s+(?:at all|please))?$"
@@ -157,8 +142,8 @@ def revise_goal(
             reader.questions.append(str(exc))
     if not reader.changed and not reader.questions and not pick and not place:
         reader.questions.append(
-            'I did not see what to change in the plan; say for example "the blue block should go in the blue '
-            'case", "also give me the red cube", "use marker 4 instead of marker 3", or the whole task again'
+            "I did not see what to change in the plan; say for example \"the blue block should go in the blue "
+            "case\", \"also give me the red cube\", \"use marker 4 instead of marker 3\", or the whole task again"
         )
     goal = previous.model_copy(update={"literals": reader.literals, "separate": reader.separate, "summary": ""})
     understanding = Understanding(goal=goal, notes=reader.notes, refusals=reader.refusals, questions=reader.questions)
@@ -268,7 +253,7 @@ class _Reader:
         if ref.question:
             raise _Help(ref.question)
         if len(ref.ids) != 1:
-            raise _Help(f'which one do you mean by "{np.text}": {list_objects(ref.ids, self.environment)}?')
+            raise _Help(f"which one do you mean by \"{np.text}\": {list_objects(ref.ids, self.environment)}?")
         return ref.ids[0]
 
     def _counterpart(self, new: str) -> str:

@@ -28,24 +28,8 @@ from leracs.planning.offline.lexicon import KIND_WORDS, VERBS, Token, is_adverb
 from leracs.planning.offline.phrases import find_np, parse_np
 
 #: Hedge words that change nothing about what is asked.
-HEDGES = {
-    "maybe",
-    "perhaps",
-    "probably",
-    "possibly",
-    "kinda",
-    "sorta",
-    "somehow",
-    "basically",
-    "honestly",
-    "literally",
-    "actually",
-    "really",
-    "just",
-    "simply",
-    "ideally",
-    "hopefully",
-}
+HEDGES = {"maybe", "perhaps", "probably", "possibly", "kinda", "sorta", "somehow", "basically", "honestly",
+          "literally", "actually", "really", "just", "simply", "ideally", "hopefully"}
 #: Words that start a purpose clause (after "so"/"such" they need a subject).
 _PURPOSE = (("so", "that"), ("such", "that"), ("in", "order", "to"), ("in", "order", "that"), ("so", "as", "to"))
 _CLEFT_WANT = {"want", "need", "like", "wish", "prefer", "expect"}
@@ -59,34 +43,11 @@ _INDIFFERENT = re.compile(
 )
 #: Parts between commas that start like an aside about an object or the speaker.
 _ASIDE_STARTS = (
-    ("the", "one"),
-    ("the", "ones"),
-    ("which",),
-    ("who",),
-    ("you", "know"),
-    ("i", "mean"),
-    ("does", "not", "matter"),
-    ("do", "not", "care"),
-    ("no", "matter"),
-    ("whichever",),
-    ("whatever",),
-    ("if", "it", "is", "not"),
-    ("if", "that", "is"),
-    ("if", "you", "can"),
-    ("if", "possible"),
-    ("when", "you"),
-    ("and", "sorry"),
-    ("sorry",),
-    ("also", "does", "not"),
-    ("it", "does", "not"),
-    ("not", "that"),
-    ("thank", "you"),
-    ("thanks",),
-    ("please",),
-    ("if", "you", "do", "not", "mind"),
-    ("if", "not"),
-    ("as", "i", "said"),
-    ("like", "i", "said"),
+    ("the", "one"), ("the", "ones"), ("which",), ("who",), ("you", "know"), ("i", "mean"), ("does", "not", "matter"),
+    ("do", "not", "care"), ("no", "matter"), ("whichever",), ("whatever",), ("if", "it", "is", "not"),
+    ("if", "that", "is"), ("if", "you", "can"), ("if", "possible"), ("when", "you"), ("and", "sorry"), ("sorry",),
+    ("also", "does", "not"), ("it", "does", "not"), ("not", "that"), ("thank", "you"), ("thanks",), ("please",),
+    ("if", "you", "do", "not", "mind"), ("if", "not"), ("as", "i", "said"), ("like", "i", "said"),
 )
 #: Fragments that are a whole sentence but only add to the one next to them.
 _FRAGMENT_WORDS = {"me", "now", "please", "thanks", "pls", "ok", "okay", "quick", "quickly", "asap", "here", "there"}
@@ -112,11 +73,8 @@ def drop_hedges(tokens: list[Token]) -> list[Token]:
         nxt = tokens[k + 1].text if k + 1 < len(tokens) else ""
         after = tokens[k + 2].text if k + 2 < len(tokens) else ""
         before = out[-1].text if out else ""
-        if (
-            tok.text in ("sort", "kind")
-            and nxt == "of"
-            and before not in ("the", "a", "this", "that", "what")
-            and (after not in KIND_WORDS and after not in ("the", "a"))
+        if tok.text in ("sort", "kind") and nxt == "of" and before not in ("the", "a", "this", "that", "what") and (
+            after not in KIND_WORDS and after not in ("the", "a")
         ):
             k += 2
             continue
@@ -142,15 +100,15 @@ def purpose_split(tokens: list[Token]) -> tuple[list[Token], list[Token]] | None
     for k in range(1, len(tokens) - 1):
         size = _starts(texts[k:], _PURPOSE)
         if size and k + size < len(tokens):
-            return tokens[:k], tokens[k + size :]
+            return tokens[:k], tokens[k + size:]
         if texts[k] == "by" and texts[k + 1] in VERBS and k >= 2 and find_np(tokens, k + 2)[0] is not None:
-            return tokens[:k], tokens[k + 1 :]  # "clear the table by putting the cubes in the cases"
-        if texts[k] == "," and k >= 2 and _elaborates(texts[k + 1 :]):
-            return tokens[:k], tokens[k + 1 :]  # "sort the cubes by colour, each into the case of its own colour"
+            return tokens[:k], tokens[k + 1:]  # "clear the table by putting the cubes in the cases"
+        if texts[k] == "," and k >= 2 and _elaborates(texts[k + 1:]):
+            return tokens[:k], tokens[k + 1:]  # "sort the cubes by colour, each into the case of its own colour"
         if texts[k] == "so" and texts[k - 1] not in (",", "and", "right", "ok", "okay", "well") and k >= 2:
             np, _ = parse_np(tokens, k + 1)
             if np is not None and texts[k + 1] not in ("much",):
-                return tokens[:k], tokens[k + 1 :]
+                return tokens[:k], tokens[k + 1:]
     return None
 
 
@@ -158,7 +116,7 @@ def _elaborates(texts: list[str]) -> bool:
     """Whether the words after a comma restate where each object of the words before goes
     ("each into its own case", "each one in the case of its colour")."""
     lead = 2 if texts[:2] in (["each", "one"], ["every", "one"]) else 1 if texts[:1] == ["each"] else 0
-    return bool(lead) and texts[lead : lead + 1] in (["into"], ["in"], ["to"], ["onto"], ["on"], ["inside"])
+    return bool(lead) and texts[lead:lead + 1] in (["into"], ["in"], ["to"], ["onto"], ["on"], ["inside"])
 
 
 def with_antecedent(purpose: list[Token], before: list[Token]) -> list[Token]:
@@ -183,29 +141,29 @@ def unclefted(tokens: list[Token]) -> list[Token]:
     lead = 0
     while lead < len(texts) and texts[lead] in _LEAD:
         lead += 1
-    if texts[lead : lead + 1] == ["what"] and lead:
+    if texts[lead:lead + 1] == ["what"] and lead:
         return [*tokens[:lead], *unclefted(tokens[lead:])]
     if texts[:1] == ["what"] and len(texts) > 3:
         be = next((k for k in range(2, len(texts)) if texts[k] in _BE), None)
         if be is not None and _CLEFT_WANT & set(texts[1:be]) and be + 1 < len(texts):
             middle = tokens[1:be]
             want = next(k for k, t in enumerate(middle) if t.text in _CLEFT_WANT)
-            obj = [t for t in tokens[be + 1 :] if t.text != "for"]
-            return [*middle[: want + 1], *obj, *middle[want + 1 :]]
+            obj = [t for t in tokens[be + 1:] if t.text != "for"]
+            return [*middle[: want + 1], *obj, *middle[want + 1:]]
     np, end = parse_np(tokens, 0)
-    if np is not None and np.pronoun is None and texts[end : end + 2] in (["is", "where"], ["are", "where"]):
-        rest = tokens[end + 2 :]
+    if np is not None and np.pronoun is None and texts[end:end + 2] in (["is", "where"], ["are", "where"]):
+        rest = tokens[end + 2:]
         rest_texts = [t.text for t in rest]
         wish = next((k for k, w in enumerate(rest_texts) if w in _CLEFT_WANT), None)
         if wish is not None and np.kind in ("case", "fuse_holder"):
             return [*rest, Token("into", False, "into"), *tokens[:end]]
     if texts[:1] and texts[0] in _INTO and np is None:
         place, dest_end = parse_np(tokens, 1)
-        if place is not None and texts[dest_end : dest_end + 1] == ["with"]:
+        if place is not None and texts[dest_end:dest_end + 1] == ["with"]:
             item, obj_end = parse_np(tokens, dest_end + 1)
             if item is not None:
                 verb = Token("put", False, "put")
-                return [verb, *tokens[dest_end + 1 : obj_end], tokens[0], *tokens[1:dest_end], *tokens[obj_end:]]
+                return [verb, *tokens[dest_end + 1:obj_end], tokens[0], *tokens[1:dest_end], *tokens[obj_end:]]
     return tokens
 
 
@@ -237,15 +195,8 @@ _STATE_AFTER = {"go", "sit", "stand", "be", "end", "rest", "stay", "land", "lie"
 _IT_FRAME = {"would", "will", "is", "d", "be", "was"}
 #: Frames that ask for the state after them ("arrange for X to be on Y", "see to it that X is in Y").
 _ARRANGE_FRAMES = (
-    ("arrange", "for"),
-    ("organise", "for"),
-    ("organize", "for"),
-    ("see", "to", "it", "that"),
-    ("see", "that"),
-    ("make", "it", "so", "that"),
-    ("make", "it", "so"),
-    ("get", "it", "so", "that"),
-    ("get", "it", "so"),
+    ("arrange", "for"), ("organise", "for"), ("organize", "for"), ("see", "to", "it", "that"), ("see", "that"),
+    ("make", "it", "so", "that"), ("make", "it", "so"), ("get", "it", "so", "that"), ("get", "it", "so"),
 )
 
 
@@ -255,29 +206,25 @@ def without_frame(tokens: list[Token]) -> list[Token]:
     "have X on Y"; "it is requested that X be placed in Y" -> "X be placed in Y"."""
     texts = [t.text for t in tokens]
     for j in range(min(len(texts) - 2, 5)):
-        if texts[j : j + 2] in (["it", "if"], ["it", "when"]):
-            return tokens[j + 2 :]  # "I'd love it if the cube went into the box"
+        if texts[j:j + 2] in (["it", "if"], ["it", "when"]):
+            return tokens[j + 2:]  # "I'd love it if the cube went into the box"
     if texts[:1] == ["it"] and texts[1:2] and texts[1] in _IT_FRAME:
         for j in range(2, min(len(texts), 6)):
             if texts[j] in ("to", "if", "that", "when") and j + 1 < len(texts):
-                return tokens[j + 1 :]
+                return tokens[j + 1:]
         return tokens
     k = 0
     while k < len(texts) and texts[k] in _LEAD_IN:
         k += 1
     for frame in _ARRANGE_FRAMES:
-        if tuple(texts[k : k + len(frame)]) == frame and parse_np(tokens, k + len(frame))[0] is not None:
-            return tokens[k + len(frame) :]  # "arrange for the cube to be placed on ..."
+        if tuple(texts[k:k + len(frame)]) == frame and parse_np(tokens, k + len(frame))[0] is not None:
+            return tokens[k + len(frame):]  # "arrange for the cube to be placed on ..."
     if k < len(texts) and texts[k] in _CAUSATIVE:
         np, end = parse_np(tokens, k + 1)
-        if (
-            np is not None
-            and np.kind != "tower"
-            and np.pronoun is None
-            and end < len(texts)
-            and (texts[end] in _STATE_AFTER or texts[end] in VERBS)
+        if np is not None and np.kind != "tower" and np.pronoun is None and end < len(texts) and (
+            texts[end] in _STATE_AFTER or texts[end] in VERBS
         ):
-            return tokens[k + 1 :]
+            return tokens[k + 1:]
     return tokens
 
 
@@ -287,7 +234,7 @@ def in_order(tokens: list[Token]) -> list[Token]:
     texts = [t.text for t in tokens]
     for k in range(1, len(texts) - 1):
         if texts[k] == "after" and texts[k + 1] in VERBS and texts[k - 1] != ",":
-            first = tokens[k + 1 :]
+            first = tokens[k + 1:]
             if [t.text for t in first[1:]] in (["it"], ["them"]):
                 first = [first[0], *_last_np(tokens[:k])]  # "put the fuse in holder 0 after opening it"
             return [*first, Token(",", False, ","), *tokens[:k]]
@@ -320,32 +267,8 @@ def _aside(part: list[Token]) -> bool:
 
 #: Words a predicate starts with, when an aside cut it from its subject.
 _PREDICATE_START = {
-    "should",
-    "must",
-    "need",
-    "needs",
-    "has",
-    "have",
-    "is",
-    "are",
-    "will",
-    "would",
-    "can",
-    "could",
-    "shall",
-    "ought",
-    "belong",
-    "go",
-    "goes",
-    "end",
-    "sit",
-    "stand",
-    "rest",
-    "stay",
-    "lie",
-    "land",
-    "remain",
-    "going",
+    "should", "must", "need", "needs", "has", "have", "is", "are", "will", "would", "can", "could", "shall",
+    "ought", "belong", "go", "goes", "end", "sit", "stand", "rest", "stay", "lie", "land", "remain", "going",
 }
 
 

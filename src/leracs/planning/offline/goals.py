@@ -29,7 +29,8 @@ class GoalError(LeracsError):
 
 Direction = Literal["forward", "backward", "left", "right"]
 _CHOICE_DESCRIPTION = (
-    'marker ids (strings such as "3"): one id for a definite object, several when any one of them will do'
+    'marker ids (strings such as "3"): one id for a definite object, several when any one '
+    "of them will do"
 )
 
 
@@ -180,7 +181,9 @@ class Goal(BaseModel):
         ),
     )
     summary: str = Field(default="", description="the instruction in a few words")
-    question: str = Field(default="", description="a question to the user when the instruction cannot be planned")
+    question: str = Field(
+        default="", description="a question to the user when the instruction cannot be planned"
+    )
 
     @field_validator("separate", mode="before")
     @classmethod
@@ -251,7 +254,9 @@ def goal_problems(goal: Goal, environment: Environment) -> list[str]:
             for marker_id in ids:
                 entity = environment.by_marker(marker_id)
                 if entity is None:
-                    problems.append(f'{literal.type}: no object has marker "{marker_id}"; markers: {", ".join(known)}')
+                    problems.append(
+                        f'{literal.type}: no object has marker "{marker_id}"; markers: {", ".join(known)}'
+                    )
                     continue
                 wrong = _slot_kind_problem(slot, entity)
                 if slot == "target" and isinstance(literal, AtPositionOf) and not is_graspable(entity):

@@ -68,6 +68,7 @@ class PlanResult:
     make_way: list[goals.GoalLiteral] = field(default_factory=list)
 
 
+
 # ---- grounding -----------------------------------------------------------------------------
 def _height(marker_id: str, environment: Environment, markers: MarkerMap | None) -> float:
     """How tall the object is (m): from the marker map, else by kind (for tower choices)."""
@@ -220,3 +221,5 @@ def _tower_base(marker_id: str, where: dict[str, str]) -> str | None:
         seen.add(key)
         key = where[key]
     return key
+
+

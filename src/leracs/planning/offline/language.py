@@ -49,29 +49,8 @@ from leracs.scene.environment import Environment
 __all__ = ["CAPABILITIES", "Understanding", "interpret"]
 
 #: Words that start a correction of the clause before ("no, the red case", "actually in the blue one").
-_CORRECTION_WORDS = {
-    "no",
-    "nope",
-    "wait",
-    "actually",
-    "sorry",
-    "oops",
-    "rather",
-    "instead",
-    "correction",
-    "i",
-    "mean",
-    "make",
-    "that",
-    "not",
-    "hmm",
-    "er",
-    "erm",
-    "um",
-    "scratch",
-    "change",
-    "oh",
-}
+_CORRECTION_WORDS = {"no", "nope", "wait", "actually", "sorry", "oops", "rather", "instead", "correction", "i", "mean",
+                     "make", "that", "not", "hmm", "er", "erm", "um", "scratch", "change", "oh"}
 _CONTAINER_KINDS = {"case", "fuse_holder"}
 
 
@@ -87,7 +66,7 @@ def _same_as_before(part: list[Token]) -> Clause | None:
     if np is None or np.pronoun is not None:
         return None
     place = None
-    if texts[end : end + 1] in (["and"], ["into"], ["in"], ["on"], ["onto"], ["to"]):
+    if texts[end:end + 1] in (["and"], ["into"], ["in"], ["on"], ["onto"], ["to"]):
         place, _ = parse_np(part, end + 1)  # "do the same with the blue cube and the blue case"
     same = Clause("same", " ".join(t.surface for t in part), objects=[np])
     if place is not None and place.pronoun is None:
@@ -108,7 +87,7 @@ def _clauses_of(tokens: list[Token]) -> list[Clause]:
         ]
     out: list[Clause] = []
     for part in _join_parts(drop_asides(split_clauses(tokens))):
-        verbless_after_action = bool(out) and out[-1].kind == "action" and _bare_np(part[: _np_end(part)]) is not None
+        verbless_after_action = bool(out) and out[-1].kind == "action" and _bare_np(part[:_np_end(part)]) is not None
         same = _same_as_before(part)
         if same is not None:
             out.append(same)
@@ -199,17 +178,12 @@ def _wish_subjects(part: list[Token], nxt: list[Token]) -> bool:
     """ "I'd like the yellow bar" + "the green bar to end up in the red case": one wish, two subjects."""
     if not _WISH_WORDS & {t.text for t in part[:4]}:
         return False
-    last = next(
-        (i for i in range(len(part)) if parse_np(part, i)[0] is not None and parse_np(part, i)[1] == len(part)), None
-    )
+    last = next((i for i in range(len(part)) if parse_np(part, i)[0] is not None and parse_np(part, i)[1] == len(part)),
+                None)
     np, end = parse_np(nxt, 0)
     return (
-        last is not None
-        and np is not None
-        and np.pronoun is None
-        and [t.text for t in nxt[end : end + 1]] == ["to"]
-        and end + 1 < len(nxt)
-        and nxt[end + 1].text not in ("me",)
+        last is not None and np is not None and np.pronoun is None
+        and [t.text for t in nxt[end:end + 1]] == ["to"] and end + 1 < len(nxt) and nxt[end + 1].text not in ("me",)
         and parse_np(nxt, end + 1)[0] is None
     )
 
@@ -240,12 +214,8 @@ def _correct(last: Clause, dest: Destination | None, np: NounPhrase | None) -> N
         return
     if np is None:
         return
-    if (
-        last.destination is not None
-        and last.destination.np is not None
-        and (
-            np.kind in _CONTAINER_KINDS or (np.kind in (None, "thing") and last.destination.np.kind in _CONTAINER_KINDS)
-        )
+    if last.destination is not None and last.destination.np is not None and (
+        np.kind in _CONTAINER_KINDS or (np.kind in (None, "thing") and last.destination.np.kind in _CONTAINER_KINDS)
     ):
         if np.kind in (None, "thing"):
             np.kind = last.destination.np.kind
@@ -267,11 +237,8 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
             words = [Token(w, False, w) for w in clause.text.split()]
             last = next((c for c in reversed(clauses) if c.kind == "action"), None)
             fix = _correction(clause, words) if last is not None else None
-            if (
-                fix is None
-                and pending_correction
-                and last is not None
-                and clause.kind in ("ellipsis", "conjunct", "unknown")
+            if fix is None and pending_correction and last is not None and clause.kind in (
+                "ellipsis", "conjunct", "unknown"
             ):
                 fix = _correction(clause, [Token("no", False, "no"), *words])
             pending_correction = False
@@ -289,10 +256,10 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
             if clause.text.split()[:2] in (["look", "at"], ["see"]) or clause.text.startswith("look at"):
                 remember_objects(ctx, clause)
                 continue
-            ctx.refuse(f'I cannot {clause.message}, so I left out "{clause.text}"')
+            ctx.refuse(f"I cannot {clause.message}, so I left out \"{clause.text}\"")
             remember_objects(ctx, clause)
         elif clause.kind == "unknown":
-            ctx.ask(f'I do not understand "{clause.text}"; {CAPABILITIES}. What should I do instead?')
+            ctx.ask(f"I do not understand \"{clause.text}\"; {CAPABILITIES}. What should I do instead?")
         elif clause.kind == "vice_versa":
             vice_versa(ctx)
         elif clause.kind == "action":
@@ -314,7 +281,7 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
             )
             act(ctx, inherited)
         elif clause.kind == "ellipsis" or (clause.kind == "conjunct" and clause.destination is not None):
-            ctx.ask(f'what should I do with "{clause.text}"? {CAPABILITIES}')
+            ctx.ask(f"what should I do with \"{clause.text}\"? {CAPABILITIES}")
         else:
             remember_objects(ctx, clause)  # a remark ("there are two blocks"): its objects can be "it" later
     finish_picks(ctx)
@@ -326,7 +293,7 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
             und.questions += [*und.refusals, "What should I do instead?"]
         else:
             und.questions.append(
-                f'I did not understand what to do in "{instruction.strip()}"; {CAPABILITIES}. What should I do?'
+                f"I did not understand what to do in \"{instruction.strip()}\"; {CAPABILITIES}. What should I do?"
             )
     return und
 
@@ -351,11 +318,8 @@ def _merge(clauses: list[Clause]) -> list[Clause]:
         last = next((c for c in reversed(out) if c.kind == "action"), None)
         if (
             (clause.kind in ("ellipsis", "conjunct") or (clause.kind == "action" and clause.destination is None))
-            and last is not None
-            and out[-1] is last
-            and last.verb == "stack"
-            and last.top is None
-            and len(clause.objects) == 1
+            and last is not None and out[-1] is last
+            and last.verb == "stack" and last.top is None and len(clause.objects) == 1
             and clause.text.split()[-2:] == ["on", "top"]
         ):
             last.top, last.towers = clause.objects[0], None  # "build a tower, blue on top", "either one on top"
@@ -375,34 +339,18 @@ def _merge(clauses: list[Clause]) -> list[Clause]:
             dest = last.destination
             if clause.destination is not None and dest is not None:
                 dest = Destination(dest.kind, clause.destination.np)
-            out.append(
-                Clause(
-                    "action",
-                    clause.text,
-                    verb=last.verb,
-                    objects=clause.objects,
-                    destination=dest,
-                    sort=last.sort,
-                    separate=last.separate,
-                )
-            )
+            out.append(Clause("action", clause.text, verb=last.verb, objects=clause.objects,
+                              destination=dest, sort=last.sort, separate=last.separate))
             continue
         if (
-            clause.kind == "ellipsis"
-            and clause.separate
-            and last is not None
-            and out[-1] is last
+            clause.kind == "ellipsis" and clause.separate and last is not None and out[-1] is last
             and all(np.quantifier is Mode.ANY or np.pronoun == "one" for np in clause.objects)
             and clause.objects
         ):
             last.separate = True  # "..., one block per case"
             continue
-        if (
-            clause.kind == "ellipsis"
-            and not clause.objects
-            and last is not None
-            and out[-1] is last
-            and (last.destination is None and clause.destination is not None)
+        if clause.kind == "ellipsis" and not clause.objects and last is not None and out[-1] is last and (
+            last.destination is None and clause.destination is not None
         ):
             last.destination = clause.destination  # "put the blue cube where it belongs, in the blue case"
             continue
@@ -423,3 +371,4 @@ def _merge(clauses: list[Clause]) -> list[Clause]:
             continue
         out.append(clause)
     return out
+

@@ -26,57 +26,11 @@ log = logging.getLogger(__name__)
 #: Which lemmatiser :func:`lemma` uses: ``lemminflect`` or ``simplemma``.
 LEMMATISER = "lemminflect"
 #: Words no lemmatiser may change (directions and such that look like verb forms).
-_FIXED = {
-    "left",
-    "right",
-    "forward",
-    "forwards",
-    "backwards",
-    "towards",
-    "as",
-    "its",
-    "this",
-    "us",
-    "his",
-    "was",
-    "has",
-    "does",
-    "is",
-    "bus",
-    "less",
-    "across",
-    "cross",
-    "glass",
-    "piece",
-    "case",
-    "cases",
-    "dummy",
-    "fuse",
-    "fuses",
-    "better",
-    "bottom",
-    "top",
-    "middle",
-    "during",
-    "thing",
-    "things",
-    "nothing",
-    "something",
-    "everything",
-    "anything",
-    "spot",
-    "spots",
-    "rest",
-    "red",
-    "bed",
-    "matching",
-    "corresponding",
-    "remaining",
-    "following",
-    "separate",
-    "separately",
-    "rectangular",
-}
+_FIXED = {"left", "right", "forward", "forwards", "backwards", "towards", "as", "its", "this", "us", "his",
+          "was", "has", "does", "is", "bus", "less", "across", "cross", "glass", "piece", "case", "cases",
+          "dummy", "fuse", "fuses", "better", "bottom", "top", "middle", "during", "thing", "things",
+          "nothing", "something", "everything", "anything", "spot", "spots", "rest", "red", "bed",
+          "matching", "corresponding", "remaining", "following", "separate", "separately", "rectangular"}
 
 
 _INFLECTIONS = ("s", "ed", "ing", "en", "t", "n", "d")
@@ -135,9 +89,8 @@ def closest(word: str, vocabulary: Iterable[str], *, allow_known: bool = False) 
     best = min(d for _, d, _ in found)
     tied = sorted({_number(w, word, choices) for w, d, _ in found if d == best})
     # Prefer a swap of letters ("opne" -> "open", not "one"), then the same first letter, then the same length.
-    rank = {
-        w: (sorted(w) != sorted(word), w[0] != word[0], (0, 1, 2)[min(2, max(0, len(word) - len(w) + 1))]) for w in tied
-    }
+    rank = {w: (sorted(w) != sorted(word), w[0] != word[0], (0, 1, 2)[min(2, max(0, len(word) - len(w) + 1))])
+            for w in tied}
     tied.sort(key=lambda w: rank[w])
     if len(tied) > 1 and rank[tied[0]] == rank[tied[1]]:
         return None  # two readings: leave it

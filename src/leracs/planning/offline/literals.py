@@ -71,7 +71,7 @@ def act(ctx: Context, clause: Clause) -> None:
     if kind is Dest.TABLE_PLACE:
         ctx.refuse(
             f"I cannot carry an object to a spot on the table (only into a case, onto another object, "
-            f'or by 5 cm pushes), so I left out "{clause.text}"'
+            f"or by 5 cm pushes), so I left out \"{clause.text}\""
         )
         remember_objects(ctx, clause)
         return
@@ -88,15 +88,17 @@ def act(ctx: Context, clause: Clause) -> None:
         _give(ctx, clause)
         return
     if kind is Dest.DIRECTIONS and verb not in ("push", "move"):
-        ctx.ask(f'should I push it ("{clause.text}")? I can only move objects sideways by pushing them 5 cm at a time')
+        ctx.ask(
+            f"should I push it (\"{clause.text}\")? I can only move objects sideways by pushing them 5 cm at a time"
+        )
         return
     if kind in (Dest.AT_POSITION, Dest.TOWARD, Dest.DIRECTIONS, Dest.BESIDE):
         push_literals(ctx, clause)
         return
     if verb == "push":
         ctx.ask(
-            f'where should I push it ("{clause.text}")? Say for example "push it twice to the right" '
-            'or "to the position of the blue cube"'
+            f"where should I push it (\"{clause.text}\")? Say for example \"push it twice to the right\" "
+            "or \"to the position of the blue cube\""
         )
         return
     if kind is Dest.ON_TABLE:
@@ -110,7 +112,7 @@ def act(ctx: Context, clause: Clause) -> None:
         return
     if kind is Dest.UNCLEAR:
         ctx.ask(
-            f'what do you mean by "{dest.text if dest else clause.text}"? '
+            f"what do you mean by \"{dest.text if dest else clause.text}\"? "
             "I can put objects into cases, onto other objects, or push them"
         )
         return
@@ -131,7 +133,7 @@ def act(ctx: Context, clause: Clause) -> None:
         clause.sort = True
         _inside(ctx, clause)
         return
-    ctx.ask(f'where should the object go ("{clause.text}")? {CAPABILITIES}')
+    ctx.ask(f"where should the object go (\"{clause.text}\")? {CAPABILITIES}")
 
 
 def _names_container(ctx: Context, np: NounPhrase) -> bool:
@@ -149,14 +151,14 @@ def _give(ctx: Context, clause: Clause) -> None:
 
 def _open(ctx: Context, clause: Clause) -> None:
     if not clause.objects:
-        ctx.ask(f'what should I open ("{clause.text}")? I can open fuse holders')
+        ctx.ask(f"what should I open (\"{clause.text}\")? I can open fuse holders")
         return
     for np in clause.objects:
         pool_ref = resolve(np, Role.ANY, ctx.environment, ctx.markers)
         if pool_ref.ok and all(
             (e := ctx.environment.by_marker(m)) is not None and e.kind != "fuse_holder" for m in pool_ref.ids
         ):
-            ctx.refuse(f'I can only open fuse holders, so I left out "{clause.text}"')
+            ctx.refuse(f"I can only open fuse holders, so I left out \"{clause.text}\"")
             continue
         ref = resolve_in(ctx, np, Role.HOLDER, [])
         if not ref.ok:
@@ -197,10 +199,8 @@ def _inside(ctx: Context, clause: Clause) -> None:
                 colour = entity.colour if entity is not None else None
                 cross = dest is not None and dest.cross
                 matching = [
-                    c
-                    for c in containers.ids
-                    if (box := ctx.environment.by_marker(c)) is not None
-                    and colour is not None
+                    c for c in containers.ids
+                    if (box := ctx.environment.by_marker(c)) is not None and colour is not None
                     and (box.colour != colour if cross else box.colour == colour)
                 ]
                 if matching:
@@ -210,19 +210,18 @@ def _inside(ctx: Context, clause: Clause) -> None:
                     name = describe_id(marker_id, ctx.environment)
                     ctx.note([f"no case has the colour of {name}, so it stays where it is"])
             if len(ids) > 1:
-                options = [m for m in ids if any(_same_colour(ctx, m, c) for c in containers.ids)]
+                options = [
+                    m for m in ids
+                    if any(_same_colour(ctx, m, c) for c in containers.ids)
+                ]
                 if options:
                     ctx.literals.append(Inside(object=options, container=containers.ids))
                     placed += 1
         if not placed:
             ctx.ask("none of these objects has the colour of a case; which case should they go into?")
         return
-    if (
-        clause.separate
-        and len(slots) == 1
-        and len(slots[0]) > 1
-        and len(containers.ids) > 1
-        and (clause.objects[0].quantifier is Mode.ANY)
+    if clause.separate and len(slots) == 1 and len(slots[0]) > 1 and len(containers.ids) > 1 and (
+        clause.objects[0].quantifier is Mode.ANY
     ):
         # "one block in each box": as many of them as there are containers, one in each
         items = slots[0][: len(containers.ids)] if len(slots[0]) >= len(containers.ids) else slots[0]
@@ -257,7 +256,7 @@ def finish_picks(ctx: Context) -> None:
     kept: list[GoalLiteral] = []
     for index, literal in enumerate(ctx.literals):
         if isinstance(literal, Hold):
-            later = ctx.literals[index + 1 :]
+            later = ctx.literals[index + 1:]
             if any(set(literal.object) & set(other.slots().get("object", [])) for other in later):
                 continue
             if later:
@@ -276,3 +275,4 @@ def tidy(literals: list[GoalLiteral], repeated: set[int]) -> list[GoalLiteral]:
         if literal not in out or id(literal) in repeated:
             out.append(literal)
     return out
+

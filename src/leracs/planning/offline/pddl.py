@@ -177,7 +177,9 @@ class _Domain:
             import unified_planning.shortcuts as ups
             from unified_planning.engines import PlanGenerationResultStatus
         except ImportError as exc:  # pragma: no cover - a broken installation
-            raise SymbolicPlanningError(f"the offline planner needs unified-planning and up-pyperplan: {exc}") from None
+            raise SymbolicPlanningError(
+                f"the offline planner needs unified-planning and up-pyperplan: {exc}"
+            ) from None
         ups.get_environment().credits_stream = None
         self.ups = ups
         self.solved = {

@@ -46,56 +46,11 @@ class Destination:
 
 _DETERMINERS = {"the", "this", "that", "these", "those", "my", "your", "our", "its", "their"}
 _SKIP_ADJECTIVES = {
-    "dummy",
-    "entire",
-    "whole",
-    "small",
-    "big",
-    "little",
-    "large",
-    "same",
-    "empty",
-    "wooden",
-    "plastic",
-    "aruco",
-    "coloured",
-    "colored",
-    "square",
-    "cubic",
-    "single",
-    "fuse",
-    "exact",
-    "two",
-    "2",
-    "remaining",
-    "last",
-    "second",
-    "first",
-    "own",
-    "current",
-    "original",
-    "light",
-    "dark",
-    "bright",
-    "pale",
-    "deep",
-    "tiny",
-    "short",
-    "cute",
-    "wee",
-    "lil",
-    "bigger",
-    "smaller",
-    "toy",
-    "colourful",
-    "colorful",
-    "painted",
-    "shiny",
-    "nice",
-    "lone",
-    "only",
-    "spare",
-    "black",
+    "dummy", "entire", "whole", "small", "big", "little", "large", "same", "empty", "wooden",
+    "plastic", "aruco", "coloured", "colored", "square", "cubic", "single", "fuse", "exact",
+    "two", "2", "remaining", "last", "second", "first", "own", "current", "original",
+    "light", "dark", "bright", "pale", "deep", "tiny", "short", "cute", "wee", "lil", "bigger",
+    "smaller", "toy", "colourful", "colorful", "painted", "shiny", "nice", "lone", "only", "spare", "black",
 }
 _POSITION_ADJECTIVES = {"middle", "center", "centre", "central"}
 #: Adjectives for the one that is not in the middle ("the outer holder").
@@ -161,10 +116,8 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             np.other = True
             words.append(tok.surface)
             i += 1
-            if (
-                not content
-                and words[:1] == ["the"]
-                and not (nxt in KIND_WORDS or nxt in COLOUR_WORDS or nxt in _SKIP_ADJECTIVES or nxt in KIND_ADJECTIVES)
+            if not content and words[:1] == ["the"] and not (
+                nxt in KIND_WORDS or nxt in COLOUR_WORDS or nxt in _SKIP_ADJECTIVES or nxt in KIND_ADJECTIVES
             ):
                 np.kind, content = "thing", True  # "on top of the other": the other one
                 break
@@ -234,10 +187,8 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             content = True
             i += 1
             continue
-        if (
-            w in _SKIP_ADJECTIVES
-            and not (content and np.kind is not None)
-            and (words or nxt in KIND_WORDS or nxt in COLOUR_WORDS)
+        if w in _SKIP_ADJECTIVES and not (content and np.kind is not None) and (
+            words or nxt in KIND_WORDS or nxt in COLOUR_WORDS
         ):
             words.append(tok.surface)
             i += 1
@@ -246,16 +197,14 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
     if not content:
         return None, start
     np.bare = not words or (words[0] not in _DETERMINERS and np.quantifier is None and not np.other)
-    if np.kind == "fuse_holder" and [t.text for t in tokens[i : i + 3]] in (
-        ["in", "the", "middle"],
-        ["in", "the", "centre"],
-        ["in", "the", "center"],
+    if np.kind == "fuse_holder" and [t.text for t in tokens[i:i + 3]] in (
+        ["in", "the", "middle"], ["in", "the", "centre"], ["in", "the", "center"]
     ):
         np.adjectives.add("middle")  # "the holder in the middle"
         words += ["in", "the", "middle"]
         i += 3
     elif np.kind is not None and not np.colours and np.marker is None:
-        after = [t.text for t in tokens[i : i + 7]]
+        after = [t.text for t in tokens[i:i + 7]]
         for clause in _NOT_MIDDLE:
             if after[: len(clause)] == list(clause):
                 np.adjectives.add("outer")  # "the holder that is not in the middle"

@@ -122,9 +122,8 @@ def plan_understanding(
         return question_plan(environment, instruction.strip() or goal.summary, _sentence([str(exc)]))
     except OfflinePlanError as exc:
         return question_plan(
-            environment,
-            instruction.strip() or goal.summary,
-            _sentence([str(exc), *understanding.refusals]) + " What should I do instead?",
+            environment, instruction.strip() or goal.summary, _sentence([str(exc), *understanding.refusals])
+            + " What should I do instead?"
         )
     summary = wording.summary(result.literals, environment)
     if goal.summary:

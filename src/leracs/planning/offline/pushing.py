@@ -119,7 +119,9 @@ def plan_pushes(
             if near is not None and np.linalg.norm(near.end_m - goal_xy) < np.linalg.norm(start - goal_xy):
                 path = near
         if path is None:
-            ctx.reason = f"I found no free way to push {describe_id(x, env)} to where {describe_id(y, env)} stood"
+            ctx.reason = (
+                f"I found no free way to push {describe_id(x, env)} to where {describe_id(y, env)} stood"
+            )
             ctx.blocked = (x, start, goal_xy, world)
             return None
         directions = path.directions
@@ -188,7 +190,7 @@ def _make_way(
 ) -> list[Call] | None:
     """Push the one blocker aside (it is pushed again later, e.g. a swap), then go on."""
     env = ctx.environment
-    later = {lit.object[0] for lit in literals[k + 1 :]}
+    later = {lit.object[0] for lit in literals[k + 1:]}
     if len(blockers) != 1 or blockers[0] not in later or not aside:
         names = " and ".join(describe_id(b, env) for b in blockers)
         ctx.reason = f"{names} stands where I should push {describe_id(literals[k].object[0], env)}"
@@ -224,7 +226,7 @@ def removals(literals: list[GoalLiteral]) -> list[tuple[str, str]]:
         if not isinstance(lit, AtPositionOf):
             continue
         y = lit.target[0]
-        pushed = {p.object[0] for p in pushes[:index]} | {p.object[0] for p in pushes[index + 1 :]}
+        pushed = {p.object[0] for p in pushes[:index]} | {p.object[0] for p in pushes[index + 1:]}
         if y in moved_symbolically or y in pushed:
             continue
         out.append((y, lit.object[0]))
@@ -258,3 +260,5 @@ def destinations(
     boxes.sort(key=lambda item: item[0])
     tops.sort(key=lambda item: item[0])
     return [lit for _, lit in boxes] + [lit for _, lit in tops]
+
+

@@ -124,7 +124,9 @@ def _described(np: NounPhrase, pool: list[Entity]) -> list[Entity]:
 
 
 def _role_word(role: Role) -> str:
-    return {Role.ITEM: "object to move", Role.CONTAINER: "container", Role.HOLDER: "fuse holder"}.get(role, "object")
+    return {Role.ITEM: "object to move", Role.CONTAINER: "container", Role.HOLDER: "fuse holder"}.get(
+        role, "object"
+    )
 
 
 def _phrase(np: NounPhrase) -> str:
@@ -162,8 +164,7 @@ def resolve(
             if named is None:
                 return Reference([], mode, question=_no_marker(np.marker, environment))
             return Reference(
-                [],
-                mode,
+                [], mode,
                 question=f"{describe(named, environment)} (marker {np.marker}) is not a {_role_word(role)}; "
                 "which object do you mean?",
             )
@@ -176,17 +177,17 @@ def resolve(
                 else f"marker {np.marker} is {describe(named, environment)}"
             )
             notes.append(
-                f'{said}, so for "{_phrase(np)}" I used {describe(chosen, environment)} (marker {chosen.marker_id})'
+                f"{said}, so for \"{_phrase(np)}\" I used {describe(chosen, environment)} (marker {chosen.marker_id})"
             )
             return Reference([chosen.marker_id], Mode.ONE, notes)
         if not described:
             return Reference([], mode, question=_nothing(np, role, pool, environment))
         ids = [e.marker_id for e in described if e.marker_id is not None]
         return Reference(
-            [],
-            mode,
+            [], mode,
             question=(
-                f'marker {np.marker} does not fit "{_phrase(np)}"; do you mean {list_objects(ids, environment)}?'
+                f"marker {np.marker} does not fit \"{_phrase(np)}\"; "
+                f"do you mean {list_objects(ids, environment)}?"
             ),
         )
     if not described:
@@ -196,9 +197,8 @@ def resolve(
         middle = geometry.middle_of(ids, markers) if markers is not None else None
         if middle is None:
             return Reference(
-                [],
-                mode,
-                question=f'which one is "{_phrase(np)}"? I see {list_objects(ids, environment)}',
+                [], mode,
+                question=f"which one is \"{_phrase(np)}\"? I see {list_objects(ids, environment)}",
             )
         return Reference([middle], Mode.ONE)
     if "outer" in np.adjectives and markers is not None and len(ids) > 1:
@@ -208,13 +208,12 @@ def resolve(
         mode = Mode.ANY  # "the other block" after "one of the blocks": distinct from that one
     generic = not np.colours and np.marker is None and not np.adjectives and not np.other
     if mode is Mode.ONE and len(ids) > 1 and generic and (loose or np.bare):
-        notes.append(f'any of {list_objects(ids, environment)} will do for "{_phrase(np)}"')
+        notes.append(f"any of {list_objects(ids, environment)} will do for \"{_phrase(np)}\"")
         return Reference(ids, Mode.ANY, notes)
     if mode is Mode.ONE and len(ids) > 1:
         return Reference(
-            [],
-            mode,
-            question=f'which one do you mean by "{_phrase(np)}": {list_objects(ids, environment)}?',
+            [], mode,
+            question=f"which one do you mean by \"{_phrase(np)}\": {list_objects(ids, environment)}?",
         )
     return Reference(ids, mode, notes)
 

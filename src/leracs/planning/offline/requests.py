@@ -27,95 +27,17 @@ from leracs.planning.offline.phrases import parse_np
 
 #: Words between a subject and what it should do: modals, copulas, "to", adverbs.
 _MODALS = {
-    "should",
-    "must",
-    "need",
-    "needs",
-    "has",
-    "have",
-    "had",
-    "to",
-    "is",
-    "are",
-    "be",
-    "been",
-    "being",
-    "will",
-    "would",
-    "can",
-    "could",
-    "shall",
-    "may",
-    "might",
-    "ought",
-    "get",
-    "gets",
-    "got",
-    "also",
-    "too",
-    "now",
-    "finally",
-    "just",
-    "really",
-    "exactly",
-    "actually",
-    "please",
-    "still",
-    "supposed",
-    "going",
-    "then",
-    "all",
-    "both",
-    "each",
-    "definitely",
-    "ideally",
-    "kindly",
-    "somehow",
-    "eventually",
-    "safely",
-    "neatly",
-    "properly",
-    "carefully",
-    "nicely",
-    "balanced",
-    "sat",
-    "placed",
+    "should", "must", "need", "needs", "has", "have", "had", "to", "is", "are", "be", "been", "being",
+    "will", "would", "can", "could", "shall", "may", "might", "ought", "get", "gets", "got", "also", "too",
+    "now", "finally", "just", "really", "exactly", "actually", "please", "still", "supposed", "going", "then",
+    "all", "both", "each", "definitely", "ideally", "kindly", "somehow", "eventually", "safely",
+    "neatly", "properly", "carefully", "nicely", "balanced", "sat", "placed",
 }
 #: State words: "X should end up / go / belong / sit / stand / rest / stay in Y".
 _STATES = {
-    "end",
-    "up",
-    "go",
-    "belong",
-    "sit",
-    "stand",
-    "rest",
-    "stay",
-    "lie",
-    "land",
-    "live",
-    "remain",
-    "finish",
-    "wind",
-    "come",
-    "sitting",
-    "standing",
-    "resting",
-    "lying",
-    "located",
-    "be",
-    "is",
-    "are",
-    "am",
-    "was",
-    "were",
-    "over",
-    "exactly",
-    "right",
-    "there",
-    "back",
-    "again",
-    "then",
+    "end", "up", "go", "belong", "sit", "stand", "rest", "stay", "lie", "land", "live", "remain", "finish",
+    "wind", "come", "sitting", "standing", "resting", "lying", "located", "be", "is", "are", "am", "was",
+    "were", "over", "exactly", "right", "there", "back", "again", "then",
 }
 #: Words that start a relation after a state word.
 _INTO = {"in", "into", "inside", "within"}
@@ -124,215 +46,36 @@ _ONTO = {"on", "onto", "atop", "upon"}
 _WANT = {"have", "want", "need", "like", "love", "take", "get", "grab", "prefer", "wish", "receive"}
 #: Words that make a wish frame ("I'd like", "could I have", "what I want is").
 _FRAME = {
-    "i",
-    "we",
-    "me",
-    "you",
-    "u",
-    "would",
-    "d",
-    "will",
-    "can",
-    "could",
-    "may",
-    "might",
-    "please",
-    "like",
-    "want",
-    "need",
-    "love",
-    "wish",
-    "have",
-    "get",
-    "to",
-    "for",
-    "the",
-    "robot",
-    "really",
-    "just",
-    "so",
-    "is",
-    "what",
-    "it",
-    "be",
-    "great",
-    "nice",
-    "if",
-    "think",
-    "perhaps",
-    "maybe",
-    "possibly",
-    "kindly",
-    "do",
-    "let",
-    "lets",
-    "that",
-    "a",
-    "all",
-    "ok",
-    "okay",
-    "hey",
-    "hi",
-    "hello",
-    "now",
-    "also",
-    "see",
-    "am",
-    "wondering",
-    "idea",
-    "thinking",
-    "fun",
-    "well",
-    "yes",
-    "yeah",
-    "right",
-    "alright",
-    "um",
-    "uh",
-    "hmm",
-    "oh",
-    "basically",
-    "actually",
-    "sorry",
-    "new",
-    "here",
-    "mind",
-    "possible",
-    "able",
-    "trouble",
-    "too",
-    "much",
-    "not",
-    "of",
-    "course",
-    "then",
-    "and",
-    "first",
-    "next",
-    "finally",
-    "quickly",
-    "there",
-    "good",
-    "cool",
-    "kind",
-    "as",
-    "enough",
-    "happy",
-    "glad",
-    "prefer",
-    "rather",
-    "pretty",
-    "are",
-    "was",
-    "were",
-    "been",
-    "this",
-    "thing",
-    "go",
-    "ahead",
-    "dear",
-    "buddy",
-    "friend",
-    "mate",
-    "honestly",
-    "literally",
-    "anyway",
-    "only",
-    "know",
-    "guess",
-    "suppose",
-    "hope",
-    "ideally",
-    "goal",
-    "task",
-    "aim",
-    "job",
-    "at",
-    "end",
-    "make",
-    "sure",
-    "ensure",
-    "check",
-    "look",
-    "mean",
-    "say",
+    "i", "we", "me", "you", "u", "would", "d", "will", "can", "could", "may", "might", "please", "like", "want",
+    "need", "love", "wish", "have", "get", "to", "for", "the", "robot", "really", "just", "so", "is", "what",
+    "it", "be", "great", "nice", "if", "think", "perhaps", "maybe", "possibly", "kindly", "do", "let", "lets",
+    "that", "a", "all", "ok", "okay", "hey", "hi", "hello", "now", "also", "see", "am", "wondering", "idea",
+    "thinking", "fun", "well", "yes", "yeah", "right", "alright", "um", "uh", "hmm", "oh", "basically",
+    "actually", "sorry", "new", "here", "mind", "possible", "able", "trouble", "too", "much", "not", "of",
+    "course", "then", "and", "first", "next", "finally", "quickly", "there", "good", "cool", "kind",
+    "as", "enough", "happy", "glad", "prefer", "rather", "pretty", "are", "was", "were", "been", "this",
+    "thing", "go", "ahead", "dear", "buddy", "friend", "mate", "honestly", "literally", "anyway", "only",
+    "know", "guess", "suppose", "hope", "ideally", "goal", "task", "aim", "job", "at", "end",
+    "make", "sure", "ensure", "check", "look", "mean", "say",
 }
 #: Words that start a modifier of the subject ("the blocks with the colours of the cases ...").
-_MODIFIER_START = {
-    "with",
-    "that",
-    "which",
-    "of",
-    "who",
-    "whose",
-    "from",
-    "near",
-    "beside",
-    "next",
-    "currently",
-    "now",
-    "here",
-    "there",
-    "over",
-    "on",
-}
+_MODIFIER_START = {"with", "that", "which", "of", "who", "whose", "from", "near", "beside", "next", "currently",
+                   "now", "here", "there", "over", "on"}
 _ITEM_KINDS = {None, "thing", "cube", "rectangle", "dummy_fuse"}
 _CONTAINER_KINDS = {"case", "fuse_holder"}
 _GRIPPER = {"gripper", "claw", "robot", "grip", "grasp", "fingers", "pincer", "pincers"}
-_VERB_NOUNS = {
-    "place",
-    "hand",
-    "set",
-    "stick",
-    "pop",
-    "match",
-    "pass",
-    "position",
-    "drop",
-    "stack",
-    "pile",
-    "tower",
-    "sort",
-    "order",
-    "fit",
-    "lift",
-    "open",
-    "get",
-    "take",
-    "make",
-    "move",
-    "load",
-    "turn",
-    "point",
-    "tip",
-    "hold",
-    "swap",
-    "switch",
-    "present",
-    "return",
-    "deposit",
-    "store",
-    "rest",
-    "slot",
-}
+_VERB_NOUNS = {"place", "hand", "set", "stick", "pop", "match", "pass", "position", "drop", "stack", "pile",
+               "tower", "sort", "order", "fit", "lift", "open", "get", "take", "make", "move", "load", "turn",
+               "point", "tip", "hold", "swap", "switch", "present", "return", "deposit", "store", "rest", "slot"}
 _DETERMINERS = {"the", "a", "an", "my", "its", "your", "their", "this", "that", "of", "our", "his", "her"}
 _TOWER_WORDS = {"tower", "stack", "pile"}
 
 
 #: Frames of a remark about how things are now ("you know how X is ...", "as you can see X is ...").
 _REMARK_FRAMES = (
-    ("you", "know", "how"),
-    ("you", "know", "that"),
-    ("you", "see", "how"),
-    ("see", "how"),
-    ("notice", "how"),
-    ("as", "you", "can", "see"),
-    ("i", "see", "that"),
-    ("i", "notice"),
-    ("i", "noticed"),
-    ("right", "now"),
-    ("at", "the", "moment"),
-    ("currently",),
+    ("you", "know", "how"), ("you", "know", "that"), ("you", "see", "how"), ("see", "how"), ("notice", "how"),
+    ("as", "you", "can", "see"), ("i", "see", "that"), ("i", "notice"), ("i", "noticed"), ("right", "now"),
+    ("at", "the", "moment"), ("currently",),
 )
 
 
@@ -377,7 +120,9 @@ def _subjects(tokens: list[Token], start: int) -> tuple[list[Token], int]:
 
 def _first_np(tokens: list[Token]) -> int | None:
     for i in range(len(tokens)):
-        if tokens[i].text in ("it", "them", "they") and all(t.text in _FRAME or t.text in _MODALS for t in tokens[:i]):
+        if tokens[i].text in ("it", "them", "they") and all(
+            t.text in _FRAME or t.text in _MODALS for t in tokens[:i]
+        ):
             return i
         if _is_verb(tokens, i):
             continue
@@ -394,10 +139,8 @@ def _relation(rest: list[Token]) -> tuple[str | None, list[Token]]:
     texts = [t.text for t in rest]
     n = len(texts)
     while i < n and (texts[i] in _STATES or texts[i] in _MODALS):
-        if (
-            texts[i] == "to"
-            and i + 1 < n
-            and not (texts[i + 1] in _STATES or texts[i + 1] in _MODALS or texts[i + 1] in VERBS)
+        if texts[i] == "to" and i + 1 < n and not (
+            texts[i + 1] in _STATES or texts[i + 1] in _MODALS or texts[i + 1] in VERBS
         ):
             break  # "to the red case": a relation, not "to be"
         if texts[i] == "over" and i + 1 < n and texts[i + 1] in ("there", "here") and i + 2 >= n:
@@ -411,38 +154,34 @@ def _relation(rest: list[Token]) -> tuple[str | None, list[Token]]:
     w = texts[i] if i < n else ""
     nxt = texts[i + 1] if i + 1 < n else ""
     if w in ("hand", "handed", "give", "given", "deliver", "delivered", "pass", "passed") or (
-        w in _INTO | {"to", "with"} and nxt in ("my", "me", "your", "user", "the") and "hand" in texts[i : i + 4]
+        w in _INTO | {"to", "with"} and nxt in ("my", "me", "your", "user", "the") and "hand" in texts[i:i + 4]
     ):
         return "give", []
-    if w == "to" and nxt in ("me", "us", "the") and (nxt != "the" or "user" in texts[i : i + 3]):
+    if w == "to" and nxt in ("me", "us", "the") and (nxt != "the" or "user" in texts[i:i + 3]):
         return "give", []
     if w == "for" and nxt in ("me", "us"):
         return "give", []
     if w == "open" or w == "opened" or (w == "pulled" and nxt == "out"):
         return "open", []
-    if w in _INTO and (_GRIPPER & set(texts[i : i + 4])):
+    if w in _INTO and (_GRIPPER & set(texts[i:i + 4])):
         return "hold", []
-    if w in _INTO and _TOWER_WORDS & set(texts[i + 1 : i + 3]):
+    if w in _INTO and _TOWER_WORDS & set(texts[i + 1:i + 3]):
         return "stack", [t for t in tail[1:] if t.text not in _TOWER_WORDS and t.text not in ("a", "the", "one")]
     if w in ("form", "forming", "make", "a") and _TOWER_WORDS & set(texts[i:]):
         after = [t for t in tail if t.text not in ("form", "forming", "make")]
         return "stack", after
-    if (
-        w == "stack"
-        or (w in _ONTO and texts[i + 1 : i + 3] == ["each", "other"])
-        or (texts[i : i + 4] == ["on", "top", "of", "each"])
+    if w == "stack" or (w in _ONTO and texts[i + 1:i + 3] == ["each", "other"]) or (
+        texts[i:i + 4] == ["on", "top", "of", "each"]
     ):
         return "stack", [t for t in tail[1:] if t.text not in ("each", "other", "on", "top", "of")]
-    if w in ("take", "taking") and (
-        "place" in texts[i : i + 6] or "spot" in texts[i : i + 6] or "position" in texts[i:]
-    ):
+    if w in ("take", "taking") and ("place" in texts[i:i + 6] or "spot" in texts[i:i + 6] or "position" in texts[i:]):
         return "push", [_tok("to"), *tail[1:]]
     if w in _INTO | _ONTO | {"to", "where", "at", "next", "beside", "behind", "near", "in", "towards", "per"} or (
         w == "on" and nxt == "top"
     ):
         if w == "in" and nxt == "place":
             return "push", tail
-        if w in ("where", "at") or (w == "to" and nxt in ("where", "the") and "position" in texts[i : i + 4]):
+        if w in ("where", "at") or (w == "to" and nxt in ("where", "the") and "position" in texts[i:i + 4]):
             return "push", tail
         return "put", tail
     if w in VERBS:
@@ -451,28 +190,8 @@ def _relation(rest: list[Token]) -> tuple[str | None, list[Token]]:
 
 
 #: Verbs of a container subject: "the blue case should contain / hold / take both bars".
-_CONTAIN = {
-    "contain",
-    "contains",
-    "hold",
-    "holds",
-    "have",
-    "has",
-    "house",
-    "houses",
-    "include",
-    "includes",
-    "get",
-    "gets",
-    "take",
-    "takes",
-    "receive",
-    "receives",
-    "keep",
-    "keeps",
-    "store",
-    "stores",
-}
+_CONTAIN = {"contain", "contains", "hold", "holds", "have", "has", "house", "houses", "include", "includes", "get",
+            "gets", "take", "takes", "receive", "receives", "keep", "keeps", "store", "stores"}
 
 
 def user_is_holder_of(frame: list[Token], names: list[Token], rest: list[Token]) -> bool:
@@ -524,8 +243,8 @@ def restate(tokens: list[Token]) -> list[Token]:
         subject is None or verb < subject or all(t.text in _FRAME or t.text in _MODALS for t in tokens[:verb])
     ):
         if user_is_holder and tokens[verb].text in ("hold", "get", "have"):
-            return [_tok("give"), _tok("me"), *tokens[verb + 1 :]]  # "I should end up holding X"
-        if verb > 0 and not _names_something(tokens[verb + 1 :]):
+            return [_tok("give"), _tok("me"), *tokens[verb + 1:]]  # "I should end up holding X"
+        if verb > 0 and not _names_something(tokens[verb + 1:]):
             return tokens  # "let's see if you can get this right": no object, a remark
         return tokens[verb:]
     if subject is None:
@@ -537,40 +256,40 @@ def restate(tokens: list[Token]) -> list[Token]:
     wants = bool(_WANT & {t.text for t in frame})
     names, after = _subjects(tokens, subject)
     if tokens[subject].text in ("it", "them", "they"):
-        names, after = tokens[subject : subject + 1], subject + 1
+        names, after = tokens[subject:subject + 1], subject + 1
     head, _ = parse_np(tokens, subject)
     after = _skip_modifier(tokens, after)
     rest = tokens[after:]
-    if verb is not None and verb >= after and all(t.text in _MODALS or t.text in _STATES for t in tokens[after:verb]):
+    if verb is not None and verb >= after and all(
+        t.text in _MODALS or t.text in _STATES for t in tokens[after:verb]
+    ):
         word = tokens[verb].text
-        later = [t.text for t in tokens[verb + 1 : verb + 6]]
+        later = [t.text for t in tokens[verb + 1:verb + 6]]
         if word == "take" and {"place", "spot", "position", "location"} & set(later):
-            return [_tok("push"), *names, _tok("to"), *tokens[verb + 1 :]]  # "X should take Y's place"
+            return [_tok("push"), *names, _tok("to"), *tokens[verb + 1:]]  # "X should take Y's place"
         if word in ("hold", "contain", "have", "take", "get") and head is not None and head.kind in _CONTAINER_KINDS:
-            return [_tok("put"), *tokens[verb + 1 :], _tok("into"), *names]  # "the blue case should hold both bars"
+            return [_tok("put"), *tokens[verb + 1:], _tok("into"), *names]  # "the blue case should hold both bars"
         if word in ("hold", "have", "get") and user_is_holder:
-            return [_tok("give"), _tok("me"), *tokens[verb + 1 :]]
+            return [_tok("give"), _tok("me"), *tokens[verb + 1:]]
         # "the cube is to be pushed to ...", "the cubes should be stacked", "X must be sorted by colour"
-        return [tokens[verb], *names, *tokens[verb + 1 :]]
+        return [tokens[verb], *names, *tokens[verb + 1:]]
     if verb is not None and verb < subject and user_is_holder and tokens[verb].text in ("hold", "get"):
-        return [_tok("give"), _tok("me"), *tokens[verb + 1 :]]
+        return [_tok("give"), _tok("me"), *tokens[verb + 1:]]
     texts_rest = [t.text for t in rest]
     k = 0
-    while (
-        k < len(rest)
-        and (texts_rest[k] in _MODALS or texts_rest[k] in ("to",))
-        and texts_rest[k] not in ("have", "has", "get")
+    while k < len(rest) and (texts_rest[k] in _MODALS or texts_rest[k] in ("to",)) and texts_rest[k] not in (
+        "have", "has", "get"
     ):
         k += 1
     owner_word = texts_rest[k] if k < len(rest) else ""
     if head is not None and head.kind in _CONTAINER_KINDS and owner_word in _CONTAIN:
-        return [_tok("put"), *rest[k + 1 :], _tok("into"), *names]  # "the red case should contain both blocks"
+        return [_tok("put"), *rest[k + 1:], _tok("into"), *names]  # "the red case should contain both blocks"
     owns = owner_word in ("have", "has", "get", "carry", "carries", "hold")
     if head is not None and owns and "top" in texts_rest and parse_np(rest, k + 1)[0] is not None:
-        cut = [t for t in rest[k + 1 :] if t.text not in ("on", "top", "of", "it", "them")]
+        cut = [t for t in rest[k + 1:] if t.text not in ("on", "top", "of", "it", "them")]
         return [_tok("put"), *cut, _tok("on"), *names]  # "the yellow rectangle has the red cube on top"
     if user_is_holder_of(frame, names, rest):
-        return [_tok("give"), _tok("me"), *(names if names and names[0].text not in ("i", "we") else rest[k + 1 :])]
+        return [_tok("give"), _tok("me"), *(names if names and names[0].text not in ("i", "we") else rest[k + 1:])]
     action, tail = _relation(rest)
     is_item = head is not None and (head.pronoun is not None or head.kind in _ITEM_KINDS)
     if action is None:

@@ -49,7 +49,7 @@ def push_literals(ctx: Context, clause: Clause) -> None:
         if dest.fraction is None:
             ctx.ask(
                 f"how far towards {describe_id(target.ids[0], ctx.environment)} should I push it? "
-                'Say for example "halfway" or "to its position"'
+                "Say for example \"halfway\" or \"to its position\""
             )
             return
         ctx.literals.append(PushToward(object=slots[0], target=target.ids, fraction=dest.fraction))
@@ -60,7 +60,7 @@ def push_literals(ctx: Context, clause: Clause) -> None:
 def swap_literals(ctx: Context, clause: Clause) -> None:
     slots = objects_of(ctx, clause, Role.ITEM)
     if len(slots) != 2 or any(len(ids) != 1 for ids in slots):
-        ctx.ask(f'which two objects should swap places ("{clause.text}")?')
+        ctx.ask(f"which two objects should swap places (\"{clause.text}\")?")
         return
     (a,), (b,) = slots
     if clause.destination is not None and clause.destination.kind is Dest.INSIDE:
@@ -71,7 +71,7 @@ def swap_literals(ctx: Context, clause: Clause) -> None:
 
 def vice_versa(ctx: Context) -> None:
     if not ctx.literals:
-        ctx.ask('"vice versa" of what?')
+        ctx.ask("\"vice versa\" of what?")
         return
     last = ctx.literals[-1]
     env = ctx.environment
@@ -88,4 +88,6 @@ def vice_versa(ctx: Context) -> None:
                 assert a is not None and b is not None
                 ctx.literals.append(Inside(object=[a], container=[b]))
                 return
-    ctx.ask('I did not understand what "vice versa" should swap; please say it in full')
+    ctx.ask("I did not understand what \"vice versa\" should swap; please say it in full")
+
+

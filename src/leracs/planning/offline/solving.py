@@ -145,6 +145,7 @@ def _why_not(literals: Sequence[goals.GoalLiteral], environment: Environment) ->
     return f"I cannot do all of this together ({names}): there is not enough room or it is impossible"
 
 
+
 # ---- planning a grounded goal -------------------------------------------------------------------
 def _plan_once(
     literals: list[goals.GoalLiteral],
@@ -280,10 +281,7 @@ def _blockers(ctx: PushContext, keep: set[str]) -> list[str]:
         (
             key
             for key, other in world.markers.items()
-            if key not in keep
-            and key != mover
-            and world.on_table(key)
-            and other.kind is not None
+            if key not in keep and key != mover and world.on_table(key) and other.kind is not None
             and other.kind.graspable
         ),
         key=off_line,
@@ -342,3 +340,5 @@ def plan_calls(
         return turned_down
     assert first_error is not None
     raise first_error
+
+

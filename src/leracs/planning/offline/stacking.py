@@ -58,7 +58,9 @@ def stack_literals(ctx: Context, clause: Clause) -> None:
     if support.mode is Mode.ALL and len(support.ids) > 1:
         # "put the cubes on the rectangles": each on one of them, each on its own
         if len(items) > len(support.ids):
-            ctx.ask(f"I have {len(support.ids)} objects to stack {len(items)} on; which should go on top of which?")
+            ctx.ask(
+                f"I have {len(support.ids)} objects to stack {len(items)} on; which should go on top of which?"
+            )
             return
         for item in items:
             ctx.literals.append(OnTop(object=[item], support=list(support.ids)))
@@ -96,7 +98,7 @@ def _towers(ctx: Context, clause: Clause, count: int) -> None:
         if not slots:
             return
         if any(len(ids) > 1 for ids in slots) and len(slots) > 1:
-            ctx.ask(f'which objects should I stack ("{clause.text}")? Please name them')
+            ctx.ask(f"which objects should I stack (\"{clause.text}\")? Please name them")
             return
         pool = [m for ids in slots for m in ids]
         loose = all(np.kind == "cube" and np.plural and not np.colours for np in clause.objects)
@@ -138,3 +140,5 @@ def _height_m(ctx: Context, marker_id: str) -> float:
         return ctx.markers[marker_id].height_m
     entity = ctx.environment.by_marker(marker_id)
     return 0.09 if entity is not None and entity.kind == "rectangle" else 0.045
+
+

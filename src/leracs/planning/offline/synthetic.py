@@ -56,10 +56,6 @@ def synthetic_layout(n_objects: int) -> Layout:
 
 def _spec(name: str, kind: ObjectKind, colour: str, xy: tuple[float, float], marker: int) -> ObjectSpec:
     return ObjectSpec(
-        name=name,
-        kind=kind,
-        colour=colour,
-        size_m=DEFAULT_SIZE_M[kind],
-        position_m=(xy[0], xy[1], 0.0),
-        marker_id=marker,
+        name=name, kind=kind, colour=colour, size_m=DEFAULT_SIZE_M[kind],
+        position_m=(xy[0], xy[1], 0.0), marker_id=marker,
     )

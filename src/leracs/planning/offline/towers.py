@@ -33,25 +33,19 @@ class TowerReading:
 
 def _label(texts: list[str], start: int, end: int) -> str | None:
     """bottom / middle / top from the words right after a noun phrase ("at the bottom")."""
-    window = texts[end : end + 4]
-    before = texts[max(0, start - 3) : start]
+    window = texts[end:end + 4]
+    before = texts[max(0, start - 3):start]
     for k, w in enumerate(window):
-        if (
-            w in ("bottom", "top", "middle", "centre", "center", "base")
-            and k + 1 < len(window)
-            and (window[k + 1] in KIND_WORDS or window[k + 1] in ("fuse",))
+        if w in ("bottom", "top", "middle", "centre", "center", "base") and k + 1 < len(window) and (
+            window[k + 1] in KIND_WORDS or window[k + 1] in ("fuse",)
         ):
             return None  # "in the middle holder": an adjective, not a storey
-    if (
-        window[:1]
-        and window[0] in ("below", "beneath", "underneath", "under", "lowest")
-        and (len(window) < 2 or (window[1] not in ("the", "it", "a") and window[1] not in KIND_WORDS))
+    if window[:1] and window[0] in ("below", "beneath", "underneath", "under", "lowest") and (
+        len(window) < 2 or (window[1] not in ("the", "it", "a") and window[1] not in KIND_WORDS)
     ):
         return "bottom"
-    if (
-        window[:1]
-        and window[0] in ("above", "uppermost", "highest")
-        and (len(window) < 2 or (window[1] not in ("the", "it", "a") and window[1] not in KIND_WORDS))
+    if window[:1] and window[0] in ("above", "uppermost", "highest") and (
+        len(window) < 2 or (window[1] not in ("the", "it", "a") and window[1] not in KIND_WORDS)
     ):
         return "top"
     if window[:1] and window[0] in ("first", "lowest", "bottommost"):
@@ -68,11 +62,11 @@ def _label(texts: list[str], start: int, end: int) -> str | None:
             return "middle"
         if words & _BOTTOM and not (window[:2] == ["on", "top"] and "of" in window):
             return "bottom"
-        if "top" in words and "of" not in window[window.index("top") : window.index("top") + 2]:
+        if "top" in words and "of" not in window[window.index("top"):window.index("top") + 2]:
             return "top"
     if before[-2:] in (["at", "the"], ["on", "the"]) and before[-1:] == ["the"]:
         return None
-    if texts[max(0, start - 2) : start] in (["then"], ["and", "then"]) or texts[start - 1 : start] == ["then"]:
+    if texts[max(0, start - 2):start] in (["then"], ["and", "then"]) or texts[start - 1:start] == ["then"]:
         return None
     return None
 
@@ -85,17 +79,13 @@ def read_tower(tokens: list[Token]) -> TowerReading | None:
     pairs: list[tuple[int, int]] = []  # (upper, lower) by phrase index
     i = 0
     while i < len(tokens):
-        if texts[i] in _TOWER_WORDS or (
-            texts[i] in ("a", "the", "one") and texts[i + 1 : i + 2] and texts[i + 1] in _TOWER_WORDS
-        ):
+        if texts[i] in _TOWER_WORDS or (texts[i] in ("a", "the", "one") and texts[i + 1:i + 2] and texts[i + 1] in
+                                         _TOWER_WORDS):
             i += 1
             continue
         np, j = parse_np(tokens, i)
-        if (
-            np is None
-            or np.pronoun is not None
-            or np.kind in ("tower", "table")
-            or (np.kind is None and not np.colours and np.marker is None)
+        if np is None or np.pronoun is not None or np.kind in ("tower", "table") or (
+            np.kind is None and not np.colours and np.marker is None
         ):  # "in the middle": a storey, not an object
             i += 1
             continue
@@ -111,13 +101,10 @@ def read_tower(tokens: list[Token]) -> TowerReading | None:
         # "X on top of Y" / "X onto Y": a pair
         k = j
         if k < len(texts) and texts[k] in _ABOVE:
-            k2 = k + 3 if texts[k : k + 3] == ["on", "top", "of"] else k + 1
+            k2 = k + 3 if texts[k:k + 3] == ["on", "top", "of"] else k + 1
             below, after = parse_np(tokens, k2)
-            if (
-                below is not None
-                and below.pronoun is None
-                and below.kind not in ("table", "tower")
-                and (k2 > k + 1 or texts[k] != "over")
+            if below is not None and below.pronoun is None and below.kind not in ("table", "tower") and (
+                k2 > k + 1 or texts[k] != "over"
             ):
                 lower = next((m for m, (p, _, _) in enumerate(phrases) if _same(p, below)), None)
                 if lower is None:
@@ -144,10 +131,8 @@ def read_tower(tokens: list[Token]) -> TowerReading | None:
         return None
     if pairs and not labelled:
         return _from_pairs([p for p, _, _ in phrases], pairs)
-    from_top = (
-        "top" in texts
-        and texts[texts.index("top") - 1 : texts.index("top")] in (["from"], ["the"])
-        and ("bottom" not in texts or texts.index("top") < texts.index("bottom"))
+    from_top = "top" in texts and texts[texts.index("top") - 1:texts.index("top")] in (["from"], ["the"]) and (
+        "bottom" not in texts or texts.index("top") < texts.index("bottom")
     )
     names = [p for p, label, _ in phrases if label is None]
     if from_top:

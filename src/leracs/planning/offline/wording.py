@@ -81,16 +81,11 @@ def step_instructions(calls: Sequence[Call], environment: Environment) -> list[s
 
 #: How each literal reads, by type: its slots are filled with the names of their objects.
 _TEMPLATES = {
-    "hand_over": "hand {object} over to you",
-    "hold": "pick up {object} and hold it",
-    "inside": "put {object} into {container}",
-    "on_top": "stack {object} on {support}",
-    "on_table": "keep {object} on the table",
-    "at_position_of": "push {object} to where {target} stood",
-    "push": "push {object} {directions}",
-    "push_toward": "push {object} {share} towards where {target} stood",
-    "beside": "push {object} {side} {target}",
-    "drawer_open": "open {holder}",
+    "hand_over": "hand {object} over to you", "hold": "pick up {object} and hold it",
+    "inside": "put {object} into {container}", "on_top": "stack {object} on {support}",
+    "on_table": "keep {object} on the table", "at_position_of": "push {object} to where {target} stood",
+    "push": "push {object} {directions}", "push_toward": "push {object} {share} towards where {target} stood",
+    "beside": "push {object} {side} {target}", "drawer_open": "open {holder}",
 }
 
 
