@@ -151,6 +151,13 @@ class _Predicate(BaseModel):
         return ""
 
 
+class _ObjectsAndContainers(_Predicate):
+    """A predicate about the selected objects and the selected containers they go into."""
+
+    object: Selector
+    container: Selector
+
+
 class HandedOver(_Predicate):
     """One of the selected objects is held out at the hand-over pose."""
 
@@ -171,12 +178,10 @@ class HandedOver(_Predicate):
         return Verdict(ok=True, reason=f"{handed} is handed over")
 
 
-class Inside(_Predicate):
+class Inside(_ObjectsAndContainers):
     """The selected objects (all, or any one) stand inside one of the selected containers."""
 
     type: Literal["inside"] = "inside"
-    object: Selector
-    container: Selector
     quantifier: Literal["all", "any"] = "all"
 
     def check(self, outcome: WorldOutcome) -> Verdict:
@@ -260,13 +265,11 @@ class InPlaceOf(_Predicate):
         return Verdict(ok=False, reason=best[1] or f"no {self.object} stands on the table where a {self.target} stood")
 
 
-class SortedByColour(_Predicate):
+class SortedByColour(_ObjectsAndContainers):
     """Each selected object whose colour matches a container is in that container; with
     *only*, the others are in no container."""
 
     type: Literal["sorted_by_colour"] = "sorted_by_colour"
-    object: Selector
-    container: Selector
     only: bool = True
 
     def check(self, outcome: WorldOutcome) -> Verdict:
@@ -286,12 +289,10 @@ class SortedByColour(_Predicate):
         return Verdict(ok=True, reason=f"{matched} object(s) sorted by colour")
 
 
-class SeparateContainers(_Predicate):
+class SeparateContainers(_ObjectsAndContainers):
     """Every selected object stands in a selected container, each in a different one."""
 
     type: Literal["separate_containers"] = "separate_containers"
-    object: Selector
-    container: Selector
 
     def check(self, outcome: WorldOutcome) -> Verdict:
         env = outcome.environment
