@@ -84,6 +84,13 @@ class RevisingInterpreter(Protocol):
     def revise(self, environment: Environment, feedback: str) -> Environment: ...
 
 
+@runtime_checkable
+class LocatingInterpreter(Protocol):
+    """An interpreter that finds, in its last snapshot, objects whose marker is covered."""
+
+    def locate_covered(self, estimates: MarkerMap, environment: Environment) -> MarkerMap: ...
+
+
 class ChatSession(ImagesMixin, ExecutionMixin):
     """A conversation with the robot; create it through :class:`~leracs.session.service.SessionService`."""
 
@@ -230,7 +237,11 @@ class ChatSession(ImagesMixin, ExecutionMixin):
             turns.append(self._say(Role.ROBOT, TurnKind.TEXT, PROMPT_ENVIRONMENT))
             return turns
         self.environment = revised
-        self.markers = markers_follow(self.markers, revised)
+        followed = markers_follow(self.markers, revised)
+        estimated = {k: v for k, v in followed.items() if k not in self.markers}
+        if estimated and isinstance(interpreter, LocatingInterpreter):
+            followed.update(interpreter.locate_covered(estimated, revised))
+        self.markers = followed
         self.environment_id = self.store.add_environment(
             self.id, "corrected", revised.to_thesis_dict(), markers_to_json(self.markers)
         )

@@ -14,8 +14,10 @@ is found. The first frame stays the one the user sees; each further one is shown
 With ``survey`` (the default), a snapshot also looks from the rig's survey poses (the
 wrist camera moved to either side of the low camera state, :meth:`Rig.survey`): an
 object outside the view from the low camera state, near the table's edge or the reach
-limit, is found there instead of being left for the user to report. The frames are
-shown as ``annotated_wrist_1``, ``annotated_wrist_2``, ...
+limit, is found there instead of being left for the user to report. A later look (after
+an execution) surveys only when a marker seen last time is not seen again, and the
+survey's frames join the description only where they show a marker the first frames do
+not. They are shown as ``annotated_wrist_1``, ``annotated_wrist_2``, ...
 """
 
 from __future__ import annotations
@@ -26,8 +28,9 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from leracs.perception.camera import Camera, Frame
+from leracs.perception.camera import Camera, Frame, undistorted
 from leracs.perception.describe import ObservedObject, SceneDescriber, SceneDescription
+from leracs.perception.locate import locate_box
 from leracs.perception.markers import annotate, no_markers_message
 from leracs.robot.markers import MarkerInfo, MarkerMap
 from leracs.scene.environment import Environment
@@ -46,6 +49,12 @@ class ViewingRig(Protocol):
     def cameras(self) -> tuple[str, ...]: ...
 
     def camera_view(self, name: str | None = None) -> Camera: ...
+
+
+def _all_seen_again(remembered: Sequence[ObservedObject], description: SceneDescription) -> bool:
+    """Whether every marker seen last time is seen again (never so on the first look)."""
+    before = {o.entity.marker_id for o in remembered if o.seen and o.entity.marker_id is not None}
+    return bool(before) and before <= set(description.seen_ids)
 
 
 def _image_name(images: dict[str, np.ndarray], camera: str, first: str) -> str:
@@ -84,6 +93,7 @@ class PerceptionInterpreter:
         self.fused_cameras = tuple(fused_cameras)
         self.survey = survey
         self._remembered: Sequence[ObservedObject] = ()
+        self._frames: list[Frame] = []
         self._lock = threading.Lock()
 
     def describe(self, frame: Frame, more: Sequence[Frame] = ()) -> SceneDescription:
@@ -101,8 +111,21 @@ class PerceptionInterpreter:
         return [rig.camera_view(name).frame() for name in names]
 
     def observe(self, frame: Frame, rig: Rig) -> Observation:
-        more = self.more_frames(frame, rig) + (rig.survey() if self.survey else [])
-        description = self.describe(frame, more)
+        more = self.more_frames(frame, rig)
+        with self._lock:
+            remembered = self._remembered
+            description = self.describer.describe_views([frame, *more], remembered=remembered)
+            extra: list[Frame] = []
+            used = False
+            if self.survey and not _all_seen_again(remembered, description):
+                extra = rig.survey()
+                found = [self.describer.detector.detect(undistorted(f)) for f in extra]
+                if {d.key for ds in found for d in ds} - set(description.seen_ids):
+                    per_frame = [description.detections, *description.more_detections, *found]
+                    more, used = more + extra, True
+                    description = self.describer.describe_views([frame, *more], per_frame, remembered=remembered)
+            self._remembered = description.objects
+            self._frames = [frame, *more] if used else [frame, *more, *extra]
         notes = [] if description.seen_ids else [no_markers_message(frame)]
         images = {"rgb": frame.rgb, "annotated": annotate(frame.rgb, description.detections)}
         for other, detections in zip(more, description.more_detections, strict=True):
@@ -116,6 +139,21 @@ class PerceptionInterpreter:
             notes,
             description.seen_ids,
         )
+
+    def locate_covered(self, estimates: MarkerMap, environment: Environment) -> MarkerMap:
+        """*estimates* of covered case markers (see
+        :func:`leracs.session.marker_json.markers_beneath`) moved to where the last
+        snapshot's frames show the case by its colour; others as given."""
+        out = dict(estimates)
+        for key, info in estimates.items():
+            entity = environment.by_marker(key)
+            if not info.is_container or entity is None or entity.colour is None or info.size_m is None:
+                continue
+            found = locate_box(self._frames, entity.colour, info.position_m[:2], info.size_m)
+            if found is not None:
+                position_m = np.array([*found.centre_xy_m, info.position_m[2]])
+                out[key] = MarkerInfo(key, position_m, found.yaw_rad, info.kind, info.size_m)
+        return out
 
     def detect(self, frame: Frame, environment: Environment) -> np.ndarray:
         from leracs.perception.marker_segmenter import MarkerSegmenter
