@@ -59,3 +59,12 @@ def test_a_cartesian_segment_turns_at_a_constant_axis_and_ends_at_rest() -> None
         position, quat = segment.sample(float(t))
         s = position[0] / 0.1
         assert np.allclose(quat, _reference_slerp(q_a, q_b, s), atol=1e-6)
+
+
+def test_slerp_takes_a_rounding_error_past_the_end_as_the_end() -> None:
+    """A validation trial under `sensor` failed with mink's "alpha within [0.0, 1.0]" at
+    s = 1.0000000000000007; the ends stay the ends."""
+    q_a = quat_normalized(np.array([1.0, 0.0, 0.0, 0.0]))
+    q_b = quat_normalized(np.array([1.0, 1.0, 0.0, 0.0]))  # a quarter turn about x
+    assert np.allclose(slerp(q_a, q_b, 1.0 + 7e-16), q_b)
+    assert np.allclose(slerp(q_a, q_b, -1e-16), q_a)

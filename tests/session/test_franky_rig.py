@@ -50,6 +50,15 @@ def test_franky_rig_takes_snapshots_at_the_low_camera_state(monkeypatch: pytest.
         assert np.allclose(frame.T_world_camera, rig.robot.T_base_camera(), atol=1e-3)
         assert frame.T_world_camera[2, 2] < -0.9
         assert rig.ground_truth() is None
+        # The survey looks from either side of the low camera state and comes back to it.
+        looks = rig.survey()
+        offsets = franky_rig.MotionConfig().survey_offsets_m
+        assert len(looks) == len(offsets)
+        for look, offset in zip(looks, offsets, strict=True):
+            moved_m = look.T_world_camera[:3, 3] - frame.T_world_camera[:3, 3]
+            assert np.allclose(moved_m, offset, atol=0.01)
+        tcp = rig.robot.tcp_pose().position_m
+        assert np.linalg.norm(tcp - np.array(franky_rig.MotionConfig().low_camera)) < 0.01
         with pytest.raises(UsageError, match="choose one of: 0, 1, 2, 3"):
             rig.set_camera("wrist")
         rig.close()

@@ -46,9 +46,11 @@ def quat_angle_rad(q_a: np.ndarray, q_b: np.ndarray) -> float:
 
 
 def slerp(q_a: np.ndarray, q_b: np.ndarray, s: float) -> np.ndarray:
-    """Spherical interpolation along the shorter arc from unit q_a (s=0) to q_b (s=1)."""
+    """Spherical interpolation along the shorter arc from unit q_a (s=0) to q_b (s=1);
+    *s* a rounding error outside 0..1 (a timed profile's last sample) is taken as the end."""
     from mink.lie import SO3  # imported when first needed: mink takes seconds to import
 
+    s = min(1.0, max(0.0, float(s)))
     return np.asarray(SO3(wxyz=np.asarray(q_a, float)).interpolate(SO3(wxyz=np.asarray(q_b, float)), s).wxyz)
 
 
