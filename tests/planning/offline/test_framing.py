@@ -76,3 +76,26 @@ def test_the_block_still_gets_a_question_otherwise(text: str) -> None:
     understanding = interpret(text, *SIMPLE)
     assert understanding.questions
     assert not understanding.goal.literals
+
+
+@pytest.mark.parametrize(
+    ("restated", "plain"),
+    [
+        # The simulated user's restatement of complex 10 (validation, clutter): "each" is
+        # the two blocks named, not "the cases"; a "then" step after it is a step of its own.
+        (
+            "Sort the red block and the blue block into the cases by colour, each into the case of its own colour",
+            "Sort the red block and the blue block into the cases by colour",
+        ),
+        (
+            "Sort the red block and the blue block into the cases by colour, each into the case of its own colour, "
+            "then put the green rectangle and the yellow rectangle each into a separate case.",
+            "Sort the red block and the blue block into the cases by colour, then put the green rectangle and the "
+            "yellow rectangle each into a separate case.",
+        ),
+    ],
+)
+def test_a_restatement_after_a_comma_means_the_objects_named_before_it(restated: str, plain: str) -> None:
+    read, expected = interpret(restated, *COMPLEX), interpret(plain, *COMPLEX)
+    assert not read.questions and not expected.questions, (read.questions, expected.questions)
+    assert read.goal.literals == expected.goal.literals and read.goal.literals

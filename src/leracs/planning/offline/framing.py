@@ -128,9 +128,23 @@ def with_antecedent(purpose: list[Token], before: list[Token]) -> list[Token]:
         return purpose
     for i in range(len(before)):
         np, end = parse_np(before, i)
-        if np is not None and np.pronoun is None and np.plural:
-            return [*before[i:end], *purpose[lead:]]
+        if np is None or np.pronoun is not None:
+            continue
+        joined = _joined_end(before, end)
+        if np.plural or joined > end:  # "the cubes", "the red cube and the blue cube"
+            return [*before[i:joined], *purpose[lead:]]
     return purpose
+
+
+def _joined_end(tokens: list[Token], end: int) -> int:
+    """The index after the noun phrases joined by "and" / "," to the one ending at *end*."""
+    while end + 1 < len(tokens) and tokens[end].text in ("and", ","):
+        k = end + 1 if tokens[end + 1].text != "and" else end + 2
+        more, after = parse_np(tokens, k)
+        if more is None or more.pronoun is not None:
+            break
+        end = after
+    return end
 
 
 def unclefted(tokens: list[Token]) -> list[Token]:

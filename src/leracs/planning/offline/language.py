@@ -111,11 +111,23 @@ def _sentence_clauses(tokens: list[Token]) -> list[Clause]:
     if split is None:
         return _clauses_of(tokens)
     before, purpose = split
+    purpose, rest = _then_split(purpose)
+    tail = _sentence_clauses(rest) if rest else []
     wanted = _clauses_of(with_antecedent(purpose, before))
     if not any(c.kind == "action" for c in wanted):
-        return _clauses_of(before)
+        return [*_clauses_of(before), *tail]
     named = [Clause("filler", c.text, objects=c.objects) for c in _clauses_of(before) if c.kind != "refuse"]
-    return [*named, *wanted]
+    return [*named, *wanted, *tail]
+
+
+def _then_split(tokens: list[Token]) -> tuple[list[Token], list[Token]]:
+    """(the words up to a following "then" step, the words of that step): "..., each into
+    the case of its own colour, then put the rectangles ..." ends the restatement there."""
+    for j in range(1, len(tokens) - 1):
+        if tokens[j].text == "then":
+            end = j - 1 if tokens[j - 1].text in (",", "and") else j
+            return tokens[:end], tokens[j + 1:]
+    return tokens, []
 
 
 def _np_end(part: list[Token]) -> int:
