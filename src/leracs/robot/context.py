@@ -37,6 +37,11 @@ class MotionConfig:
     handle_open_width_m: float = 0.036
     workspace: Workspace = field(default_factory=Workspace)
 
+    def survey_poses(self) -> list[Pose]:
+        """The camera poses of a survey: the low camera state moved by each survey offset."""
+        low = np.asarray(self.low_camera, float)
+        return [Pose.at(*(low + np.asarray(offset, float))) for offset in self.survey_offsets_m]
+
 
 #: Half the Franka hand's length along its finger axis (m).
 HAND_HALF_SPAN_M = 0.11

@@ -79,9 +79,8 @@ class FrankyRig:
 
     def survey(self) -> list[Frame]:
         frames = []
-        for offset in self.motion.survey_offsets_m:
-            pose = np.asarray(self.motion.low_camera, float) + np.asarray(offset, float)
-            self.robot.move_to(Pose.at(*pose), approach="lift")
+        for pose in self.motion.survey_poses():
+            self.robot.move_to(pose, approach="lift")
             frames.append(self._look())
         self.robot.move_to(Pose.at(*self.motion.low_camera), approach="lift")
         return frames

@@ -77,9 +77,8 @@ class SimRig:
         if self._camera != "wrist":
             return []
         frames = []
-        for offset in self.motion.survey_offsets_m:
-            pose = np.asarray(self.motion.low_camera, float) + np.asarray(offset, float)
-            self.robot.move_to(Pose.at(*pose), approach="lift")
+        for pose in self.motion.survey_poses():
+            self.robot.move_to(pose, approach="lift")
             frames.append(self.camera_view().frame())
         self._to_low_camera_state()
         return frames

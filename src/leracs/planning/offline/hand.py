@@ -88,7 +88,9 @@ def overlap(a: Footprint, b: Footprint, margin_m: float = 0.0) -> bool:
     return all(abs(float(delta @ axis)) < reach(a, axis) + reach(b, axis) + margin_m for axis in axes)
 
 
-def _blockers(boxes: list[tuple[Footprint, float, float]], standing: dict[str, Footprint]) -> list[str]:
+def _blockers(
+    boxes: list[tuple[Footprint, float, float]], standing: dict[str, Footprint]
+) -> list[str]:
     out = []
     for key, footprint in standing.items():
         for box, bottom_z, _ in boxes:
@@ -122,7 +124,9 @@ def place_blockers(world: PredictedWorld, target: str, yaw_rad: float) -> list[s
     goal, item = world.markers[target], world.markers[held]
     contents = [world.markers[k] for k in world.contents(target) if k != held]
     xy, bottom_z = placement_m(goal, contents)
-    offset = max(item.top_z_m - min(_MOTION.grasp_depth_m, 0.5 * item.height_m), 0.012) - (item.top_z_m - item.height_m)
+    offset = max(item.top_z_m - min(_MOTION.grasp_depth_m, 0.5 * item.height_m), 0.012) - (
+        item.top_z_m - item.height_m
+    )
     tcp_z = bottom_z + _MOTION.release_gap_m + offset
     skip = [held]
     base = world.column_base(target)
