@@ -95,6 +95,39 @@ def test_the_survey_finds_a_block_outside_the_view_from_the_low_camera_state() -
         rig.close()
 
 
+def test_a_later_look_surveys_for_a_marker_moved_away_not_for_one_covered(monkeypatch: pytest.MonkeyPatch) -> None:
+    """After the first look: a cube put into a case hides the case's marker, which stays
+    listed without a survey (another view would not show it); a cube moved out of the view
+    from the low camera state leaves its place empty, and the survey finds it there."""
+    from leracs.scene.settings import make_layout
+
+    layout = make_layout("complex", 3)
+    rig = SimRig(World.from_layout(layout), RigConfig("complex", 3, "wrist"))
+    surveys: list[int] = []
+    survey = rig.survey
+    monkeypatch.setattr(rig, "survey", lambda: surveys.append(1) or survey())
+    spec = {o.name: o for o in layout.objects}
+    try:
+        interpreter = PerceptionInterpreter(fused_cameras=())
+        first = interpreter.observe(rig.frame(), rig)
+        assert len(surveys) == 1 and {"1", "4"} <= set(first.seen or [])
+        case_xy = first.markers["1"].position_m[:2]
+        rig.world.set_object_pose(spec["blue_cube"], [*case_xy, 0.05])
+        rig.world.step(400)
+        covered = interpreter.observe(rig.frame(), rig)
+        assert "1" not in (covered.seen or []) and "1" in covered.markers
+        assert len(surveys) == 1
+        rig.world.set_object_pose(spec["red_cube"], [0.42, 0.34, 0.03])
+        rig.world.step(200)
+        moved = interpreter.observe(rig.frame(), rig)
+        assert len(surveys) == 2
+        true_markers = rig.ground_truth_markers()
+        assert true_markers is not None
+        assert np.linalg.norm(moved.markers["3"].position_m - true_markers["3"].position_m) < 0.005
+    finally:
+        rig.close()
+
+
 def test_a_rig_that_cannot_render_other_views_is_described_from_its_frame(make_rig: MakeRig) -> None:
     sim = make_rig(0)
     frame = sim.frame()

@@ -248,8 +248,12 @@ def background_colour(rgb: np.ndarray, *, stride_px: int = 4) -> np.ndarray | No
         return None
     lab = _lab(pixels.reshape(-1, 1, 3).astype(np.float32)).reshape(-1, 3)
     bins = np.round(lab / np.asarray(BACKGROUND_BIN, np.float32)).astype(np.int32)
-    values, counts = np.unique(bins, axis=0, return_counts=True)
-    mode = values[int(np.argmax(counts))]
+    # One int64 key per bin, ordered as the rows are (np.unique over rows sorts far slower).
+    low = bins.min(axis=0)
+    span = int((bins - low).max()) + 1
+    keys = ((bins[:, 0] - low[0]).astype(np.int64) * span + (bins[:, 1] - low[1])) * span + (bins[:, 2] - low[2])
+    _, first, counts = np.unique(keys, return_index=True, return_counts=True)
+    mode = bins[first[int(np.argmax(counts))]]
     near = np.all(np.abs(bins - mode) <= 1, axis=1)
     if near.mean() < MIN_BACKGROUND_SHARE:
         return None

@@ -71,14 +71,18 @@ class RobotBodies:
 
     def table_contact(self, data: mujoco.MjData, depth_m: float = 5e-4) -> tuple[str, np.ndarray] | None:
         """(robot body, contact point (3,)) of a moving link touching the table > depth_m deep."""
+        # Checked every control tick: most ticks have no contact that deep, so that is asked first.
+        if data.ncon == 0 or float(data.contact.dist[: data.ncon].min()) >= -depth_m:
+            return None
         g1, g2, dist = self._contact_geoms(data)
-        hits = ((self.moving_geom[g1] & self.table_geom[g2]) | (self.moving_geom[g2] & self.table_geom[g1])) & (
-            dist < -depth_m
-        )
+        deep = np.flatnonzero(dist < -depth_m)
+        a, b = g1[deep], g2[deep]
+        hits = (self.moving_geom[a] & self.table_geom[b]) | (self.moving_geom[b] & self.table_geom[a])
         if not np.any(hits):
             return None
-        i = int(np.flatnonzero(hits)[0])
-        robot_geom = int(g1[i]) if self.moving_geom[g1[i]] else int(g2[i])
+        k = int(np.flatnonzero(hits)[0])
+        i = int(deep[k])
+        robot_geom = int(a[k]) if self.moving_geom[a[k]] else int(b[k])
         body = mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_BODY, int(self.model.geom_bodyid[robot_geom]))
         return body or "robot", np.array(data.contact.pos[i])
 

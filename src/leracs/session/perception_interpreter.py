@@ -15,7 +15,8 @@ With ``survey`` (the default), a snapshot also looks from the rig's survey poses
 wrist camera moved to either side of the low camera state, :meth:`Rig.survey`): an
 object outside the view from the low camera state, near the table's edge or the reach
 limit, is found there instead of being left for the user to report. A later look (after
-an execution) surveys only when a marker seen last time is not seen again, and the
+an execution) surveys only when a marker seen last time is not seen again and no marker
+now seen stands on or in its object (then another view would not show it either); the
 survey's frames join the description only where they show a marker the first frames do
 not. They are shown as ``annotated_wrist_1``, ``annotated_wrist_2``, ...
 """
@@ -39,6 +40,8 @@ from leracs.session.rig import Rig
 
 #: Cameras whose frames join the snapshot camera's, where the rig has them.
 FUSED_CAMERAS = ("wrist", "top")
+#: How much higher (m) than a missing marker a seen one must be to stand on or in it.
+_ABOVE_M = 0.01
 
 
 @runtime_checkable
@@ -51,10 +54,27 @@ class ViewingRig(Protocol):
     def camera_view(self, name: str | None = None) -> Camera: ...
 
 
-def _all_seen_again(remembered: Sequence[ObservedObject], description: SceneDescription) -> bool:
-    """Whether every marker seen last time is seen again (never so on the first look)."""
-    before = {o.entity.marker_id for o in remembered if o.seen and o.entity.marker_id is not None}
-    return bool(before) and before <= set(description.seen_ids)
+def _beneath_seen(missing: ObservedObject, objects: Sequence[ObservedObject]) -> bool:
+    """Whether a marker now seen stands higher within *missing*'s footprint: something was
+    put on it or into it, so another view would not show it either."""
+    return any(
+        o.seen
+        and o.entity != missing.entity
+        and float(o.position_m[2]) > float(missing.position_m[2]) + _ABOVE_M
+        and missing.footprint.contains_xy(o.position_m)
+        for o in objects
+    )
+
+
+def _needs_survey(remembered: Sequence[ObservedObject], description: SceneDescription) -> bool:
+    """Always on the first look; later, when a marker seen last time is not seen again and
+    no marker now seen stands on or in it (a marker moved out of view, or the view's edge
+    cut it)."""
+    before = [o for o in remembered if o.seen and o.entity.marker_id is not None]
+    if not before:
+        return True
+    seen = set(description.seen_ids)
+    return any(o.entity.marker_id not in seen and not _beneath_seen(o, description.objects) for o in before)
 
 
 def _image_name(images: dict[str, np.ndarray], camera: str, first: str) -> str:
@@ -117,7 +137,7 @@ class PerceptionInterpreter:
             description = self.describer.describe_views([frame, *more], remembered=remembered)
             extra: list[Frame] = []
             used = False
-            if self.survey and not _all_seen_again(remembered, description):
+            if self.survey and _needs_survey(remembered, description):
                 extra = rig.survey()
                 found = [self.describer.detector.detect(undistorted(f)) for f in extra]
                 if {d.key for ds in found for d in ds} - set(description.seen_ids):
