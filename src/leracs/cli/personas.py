@@ -6,6 +6,7 @@ Hooked into the ``experiment`` group with :func:`register` (or
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import typer
@@ -14,6 +15,7 @@ from leracs.cli.common import parse_int_list, parse_settings
 
 
 def personas(
+    ctx: typer.Context,
     personas: int = typer.Option(5, "--personas", min=1, help="number of personas (spread over the five types)"),
     settings: str = typer.Option("simple,complex", help="settings, comma-separated"),
     planner: str = typer.Option("symbolic", help="planner registry name: symbolic (offline), openai, llamacpp"),
@@ -44,27 +46,16 @@ def personas(
     from leracs.experiments.personas.runner import PersonaRunConfig, rates_text, run_experiment
     from leracs.planning.chat.registry import ChatOptions
 
-    config = PersonaRunConfig(
-        out=out,
-        personas=personas,
+    # The options are named as the config's fields: taken by name, not copied one by one.
+    names = {f.name for f in dataclasses.fields(PersonaRunConfig)}
+    given = {name: value for name, value in ctx.params.items() if name in names}
+    given.update(
         settings=parse_settings(settings),
         scenarios=parse_int_list("--scenarios", scenarios),
-        planner=planner,
-        persona_model=persona_model,
         chat=ChatOptions(base_url=base_url or None, api_key=api_key or None, timeout_s=timeout),
-        interpreter=interpreter,
         objects=objects.strip() or None,
-        robot=robot,
-        camera=camera,
-        seed=seed,
-        bfi_repeats=bfi_repeats,
-        candidate_sets=candidate_sets,
-        execute=execute,
-        personas_file=personas_file,
-        workers=workers,
-        executor=executor,
-        report=report,
     )
+    config = PersonaRunConfig(**given)
     config.validate()
     typer.echo(f"personas: {personas} x {', '.join(config.settings)}; planner {planner}; persona model {persona_model}")
     summary = run_experiment(config, echo=typer.echo)

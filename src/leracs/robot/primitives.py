@@ -16,7 +16,7 @@ import numpy as np
 
 from leracs.robot.base import Pose, RobotError
 from leracs.robot.calls import Call
-from leracs.robot.context import ExecutionContext, down_quat, square_yaw
+from leracs.robot.context import ExecutionContext, MotionConfig, down_quat, square_yaw
 from leracs.robot.markers import MarkerInfo
 from leracs.robot.registry import ArgSpec, ArgType, Pre, PrimitiveRegistry
 from leracs.robot.symbolic import SymbolicState, capacity, is_graspable
@@ -350,6 +350,16 @@ def _push_pre(state: SymbolicState, marker_id: str, entity: Entity) -> list[str]
     return _above(state, marker_id, "push")
 
 
+#: A push's end is looked at again and corrected while it is further than this (m) along
+#: x or y from where the push means to put the object, at most PUSH_CORRECTIONS times.
+#: The scenario goal "in place of" allows 3 cm per axis, of which the 5 cm push lattice
+#: may use 2.5 cm; set from the pushes of tests/robot (not from any experiment's trials).
+PUSH_END_TOLERANCE_M = 0.008
+PUSH_CORRECTIONS = 2
+#: Room (m) kept around the fingers where a correction goes down beside other objects.
+HAND_CLEARANCE_M = 0.03
+
+
 @REGISTRY.register(
     "push", args=(MARKER, ArgSpec("direction", ArgType.DIRECTIONS)), preconditions=_on_known_marker(_push_pre)
 )
@@ -359,29 +369,87 @@ def push(ctx: ExecutionContext, call: Call) -> None:
     marker_id = _marker_arg(call)
     directions = call.args[1]
     assert isinstance(directions, tuple)
-    cfg = ctx.config
     ctx.robot.grasp(width_m=0.0)
-    for direction in directions:
-        info = ctx.marker(marker_id)
+    info = ctx.marker(marker_id)
+    goal_xy = info.position_m[:2].copy()
+    # Each step after the first starts from a fresh look, not from where the last should
+    # have left the object: a turned block slides and turns as it goes.
+    for k, direction in enumerate(directions):
         d = DIRECTION_VECTORS[direction]
-        half = half_extent_along(info.size_m or (0.045, 0.045), info.yaw_rad, d)
-        centre = info.position_m[:2]
-        z = min(cfg.push_height_m, 0.5 * info.height_m) + float(info.top_z_m - info.height_m)
-        # The closed fingers (hand unturned) are thin along x and wider along y.
-        tool = cfg.tool_half_m if abs(d[0]) > 0 else cfg.tool_half_finger_axis_m
-        start = centre - d * (half + tool + cfg.push_standoff_m)
-        end = centre + d * (cfg.push_step_m - half - tool)
-        quat = down_quat(0.0)
-        ctx.robot.move_to(Pose(np.array([start[0], start[1], info.top_z_m + 0.05]), quat), approach="lift")
-        ctx.robot.move_to(Pose(np.array([start[0], start[1], z]), quat))
-        ctx.robot.move_to(Pose(np.array([end[0], end[1], z]), quat), speed=0.3)
-        back = end - d * 0.02
-        ctx.robot.move_to(Pose(np.array([back[0], back[1], z]), quat))
-        ctx.robot.move_to(Pose(np.array([back[0], back[1], info.top_z_m + 0.05]), quat))
-        moved = info.position_m.copy()
-        moved[:2] = centre + d * cfg.push_step_m
-        ctx.markers[marker_id] = info.moved_to(moved)
+        goal_xy = goal_xy + d * ctx.config.push_step_m
+        if k:
+            info = _look_at(ctx, marker_id)
+        _push_once(ctx, marker_id, info, d, float((goal_xy - info.position_m[:2]) @ d))
+    for _ in range(PUSH_CORRECTIONS):
+        info = _look_at(ctx, marker_id)
+        off = goal_xy - info.position_m[:2]
+        axis = int(np.argmax(np.abs(off)))
+        if abs(off[axis]) <= PUSH_END_TOLERANCE_M:
+            break
+        d = np.zeros(2)
+        d[axis] = math.copysign(1.0, off[axis])
+        if not _room_to_push_from(ctx, info, d):
+            break
+        _push_once(ctx, marker_id, info, d, abs(float(off[axis])))
+    # Where the push means the object to be: the executor's check looks and compares.
+    goal = ctx.marker(marker_id).position_m.copy()
+    goal[:2] = goal_xy
+    ctx.markers[marker_id] = ctx.marker(marker_id).moved_to(goal)
     ctx.at = marker_id
+
+
+def _look_at(ctx: ExecutionContext, marker_id: str) -> MarkerInfo:
+    """The marker as a fresh look sees it (as stored where the look misses it)."""
+    ctx.update_markers()
+    return ctx.marker(marker_id)
+
+
+def _push_once(ctx: ExecutionContext, marker_id: str, info: MarkerInfo, d: np.ndarray, distance_m: float) -> None:
+    """Push the object of *info* *distance_m* along the unit direction *d* (x, y); the
+    stored marker moves by that much (a prediction until the next look)."""
+    cfg = ctx.config
+    distance_m = min(max(distance_m, 0.0), 2.0 * cfg.push_step_m)
+    if distance_m <= 0.0:
+        return
+    centre = info.position_m[:2]
+    z = min(cfg.push_height_m, 0.5 * info.height_m) + float(info.top_z_m - info.height_m)
+    start = _push_start(cfg, info, d)
+    end = centre + d * (distance_m - _reach_along(cfg, info, d))
+    quat = down_quat(0.0)
+    ctx.robot.move_to(Pose(np.array([start[0], start[1], info.top_z_m + 0.05]), quat), approach="lift")
+    ctx.robot.move_to(Pose(np.array([start[0], start[1], z]), quat))
+    ctx.robot.move_to(Pose(np.array([end[0], end[1], z]), quat), speed=0.3)
+    back = end - d * 0.02
+    ctx.robot.move_to(Pose(np.array([back[0], back[1], z]), quat))
+    ctx.robot.move_to(Pose(np.array([back[0], back[1], info.top_z_m + 0.05]), quat))
+    moved = info.position_m.copy()
+    moved[:2] = centre + d * distance_m
+    ctx.markers[marker_id] = info.moved_to(moved)
+
+
+def _reach_along(cfg: MotionConfig, info: MarkerInfo, d: np.ndarray) -> float:
+    """From the object's centre to the middle of the closed fingers touching it from behind (m)."""
+    # The closed fingers (hand unturned) are thin along x and wider along y.
+    tool = cfg.tool_half_m if abs(d[0]) > 0 else cfg.tool_half_finger_axis_m
+    return half_extent_along(info.size_m or (0.045, 0.045), info.yaw_rad, d) + tool
+
+
+def _push_start(cfg: MotionConfig, info: MarkerInfo, d: np.ndarray) -> np.ndarray:
+    """Where the closed fingers go down to push the object of *info* along *d* (x, y; m)."""
+    return np.asarray(info.position_m[:2] - d * (_reach_along(cfg, info, d) + cfg.push_standoff_m))
+
+
+def _room_to_push_from(ctx: ExecutionContext, info: MarkerInfo, d: np.ndarray) -> bool:
+    """Whether no other stored object stands where the fingers go down to push along *d*
+    (a correction goes a way the plan did not check)."""
+    start = _push_start(ctx.config, info, d)
+    for other in ctx.markers.values():
+        if other.marker_id == info.marker_id:
+            continue
+        reach = 0.5 * math.hypot(*(other.size_m or (0.045, 0.045))[:2]) + HAND_CLEARANCE_M
+        if float(np.linalg.norm(other.position_m[:2] - start)) < reach:
+            return False
+    return True
 
 
 def half_extent_along(size_m: Sequence[float], yaw_rad: float, direction: np.ndarray) -> float:
