@@ -1,5 +1,6 @@
-"""What perception reports: footprints, observed objects, scene descriptions, and the
-per-frame view (image, colour classes, world points) the describers read from."""
+"""What perception reports: observed objects (each with its :class:`Footprint`), scene
+descriptions, and the per-frame view (image, colour classes, world points) the
+describers read from."""
 
 from __future__ import annotations
 
@@ -13,40 +14,15 @@ from leracs.perception.camera import Frame, project
 from leracs.perception.markers import MarkerDetection
 from leracs.scene.entities import Entity, State
 from leracs.scene.environment import Environment
+from leracs.scene.footprint import Footprint
 from leracs.scene.layout import MARKER_SIZE_M, ObjectKind
 
 TABLE = Entity(name="table")
 FLOOR = Entity(name="floor")
 FUSE_RAIL = Entity(name="fuse_rail")
 BUS_BARS = Entity(name="bus_bars")
-#: Slack (m) on footprints when asking whether a point lies over an object.
-FOOTPRINT_MARGIN_M = 0.006
 #: Edge of a marker plate (black square and white quiet zone), m.
 MARKER_PLATE_M = MARKER_SIZE_M * 8.0 / 6.0
-
-
-@dataclass(frozen=True)
-class Footprint:
-    """An upright box on the table: centre (x, y) m, yaw rad, size (x, y, z) m, bottom z m."""
-
-    centre_xy_m: tuple[float, float]
-    yaw_rad: float
-    size_m: tuple[float, float, float]
-    bottom_z_m: float
-
-    @property
-    def top_z_m(self) -> float:
-        return self.bottom_z_m + self.size_m[2]
-
-    def local(self, xy: np.ndarray) -> np.ndarray:
-        """Coordinates (.., 2) of world points xy (.., 2) in the footprint's frame."""
-        c, s = math.cos(self.yaw_rad), math.sin(self.yaw_rad)
-        d = np.asarray(xy, float)[..., :2] - np.asarray(self.centre_xy_m)
-        return np.stack([c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1]], axis=-1)
-
-    def contains_xy(self, xy: np.ndarray, margin_m: float = FOOTPRINT_MARGIN_M) -> bool:
-        lx, ly = self.local(np.asarray(xy, float)[:2])
-        return abs(lx) <= self.size_m[0] / 2 + margin_m and abs(ly) <= self.size_m[1] / 2 + margin_m
 
 
 @dataclass(frozen=True)

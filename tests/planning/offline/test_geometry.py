@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from leracs.planning.offline import geometry
-from leracs.planning.offline.geometry import Footprint, PushSpace, markers_from_layout, middle_of, plan_push, predict
+from leracs.planning.offline.geometry import PushSpace, footprint_of, markers_from_layout, middle_of, plan_push, predict
 from leracs.planning.offline.synthetic import synthetic_layout
 from leracs.robot.calls import Call
 from leracs.robot.markers import MarkerInfo
@@ -46,7 +46,7 @@ def test_a_free_push_goes_straight_and_lands_within_half_a_step() -> None:
 
 def test_a_push_goes_around_an_obstacle_and_keeps_clear_of_it() -> None:
     red, blue = cube("3", 0.45, 0.20), cube("4", 0.45, 0.05)
-    obstacles = [Footprint.of(blue)]
+    obstacles = [footprint_of(blue)]
     path = plan_push(red, red.position_m, np.array([0.45, -0.10]), obstacles)
     assert path is not None
     assert set(path.directions) > {"right"}
@@ -60,7 +60,7 @@ def test_a_push_goes_around_an_obstacle_and_keeps_clear_of_it() -> None:
 def test_no_push_path_into_a_walled_spot_or_off_the_table() -> None:
     red = cube("3", 0.45, 0.0)
     walls = [
-        Footprint.of(case(str(k), 0.45 + dx, dy))
+        footprint_of(case(str(k), 0.45 + dx, dy))
         for k, (dx, dy) in enumerate([(0.17, 0), (-0.17, 0), (0, 0.17), (0, -0.17)])
     ]
     assert plan_push(red, red.position_m, np.array([0.45, 0.40]), walls) is None
@@ -110,8 +110,8 @@ def test_tall_neighbours_must_clear_the_hand_and_low_ones_only_the_fingers() -> 
     tall = MarkerInfo("5", np.array([0.50, 0.09, rectangle_size[2]]), 0.0, ObjectKind.RECTANGLE, rectangle_size)
     low = cube("4", 0.50, 0.09)
     # Pushing forward (+x) sweeps the hand, 21 cm wide across y, past the neighbour 9 cm to the side.
-    assert not PushSpace(red, red.position_m, [Footprint.of(tall)]).walk(["forward", "forward"])
-    assert PushSpace(red, red.position_m, [Footprint.of(low)]).walk(["forward", "forward"])
+    assert not PushSpace(red, red.position_m, [footprint_of(tall)]).walk(["forward", "forward"])
+    assert PushSpace(red, red.position_m, [footprint_of(low)]).walk(["forward", "forward"])
     # A case is lower than the hand, but a rectangle standing in it is not.
     box = case("2", 0.50, 0.17)
     world = predict([], {"2": box, "3": red})

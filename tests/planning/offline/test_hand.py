@@ -10,7 +10,7 @@ import pytest
 
 from leracs.experiments.scenarios import predicted_outcome, scenario
 from leracs.planning.offline import SymbolicPlanner
-from leracs.planning.offline.geometry import Footprint, PredictedWorld
+from leracs.planning.offline.geometry import PredictedWorld
 from leracs.planning.offline.hand import first_blocked, grasp_yaw_rad, pick_blockers
 from leracs.robot.base import Robot
 from leracs.robot.context import ExecutionContext
@@ -18,6 +18,7 @@ from leracs.robot.markers import MarkerInfo, StaticMarkers
 from leracs.robot.primitives import REGISTRY
 from leracs.scene.entities import Entity
 from leracs.scene.environment import table_environment
+from leracs.scene.footprint import Footprint
 from leracs.scene.layout import DEFAULT_SIZE_M, ObjectKind
 
 from .helpers import scene
@@ -43,11 +44,11 @@ def test_the_grasp_yaw_is_the_robots_own_choice() -> None:
 
 
 def test_rectangles_overlap_by_separating_axes() -> None:
-    a = Footprint(np.array([0.0, 0.0]), (0.02, 0.10), 0.0)
-    assert a.overlaps(Footprint(np.array([0.0, 0.11]), (0.0225, 0.0225), 0.0))
-    assert not a.overlaps(Footprint(np.array([0.0, 0.13]), (0.0225, 0.0225), 0.0))
+    a = Footprint.box(np.array([0.0, 0.0]), (0.02, 0.10), 0.0)
+    assert a.overlaps(Footprint.box(np.array([0.0, 0.11]), (0.0225, 0.0225), 0.0))
+    assert not a.overlaps(Footprint.box(np.array([0.0, 0.13]), (0.0225, 0.0225), 0.0))
     # Turned by 45 degrees its corner reaches 3.2 cm: still clear at 13.3 cm, not with a 2 cm margin.
-    turned = Footprint(np.array([0.0, 0.133]), (0.0225, 0.0225), math.pi / 4)
+    turned = Footprint.box(np.array([0.0, 0.133]), (0.0225, 0.0225), math.pi / 4)
     assert not a.overlaps(turned) and a.overlaps(turned, margin_m=0.02)
 
 

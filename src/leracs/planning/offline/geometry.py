@@ -26,6 +26,7 @@ from leracs.robot.calls import Call
 from leracs.robot.context import MotionConfig
 from leracs.robot.markers import MarkerInfo, MarkerMap
 from leracs.robot.primitives import DIRECTION_VECTORS, half_extent_along
+from leracs.scene.footprint import Footprint
 from leracs.scene.layout import (
     DEFAULT_SIZE_M,
     FUSE_HOLDER_SLOT_FROM_MARKER_M,
@@ -76,53 +77,11 @@ def size_of(info: MarkerInfo) -> tuple[float, float, float]:
     return DEFAULT_SIZE_M.get(info.kind or ObjectKind.CUBE, DEFAULT_SIZE_M[ObjectKind.CUBE])
 
 
-@dataclass(frozen=True)
-class Footprint:
-    """A yawed rectangle on the table: centre (2,) m, half extents (m), yaw (rad), and the
-    height (m) of whatever stands there (with what stands on or in it)."""
-
-    centre_m: np.ndarray
-    half_m: tuple[float, float]
-    yaw_rad: float
-    height_m: float = 0.045
-
-    @classmethod
-    def of(cls, info: MarkerInfo, xy_m: np.ndarray | None = None, height_m: float | None = None) -> Footprint:
-        sx, sy, sz = size_of(info)
-        centre = info.position_m[:2] if xy_m is None else xy_m
-        return cls(np.asarray(centre, float), (sx / 2, sy / 2), info.yaw_rad, sz if height_m is None else height_m)
-
-    def grown(self, half_m: tuple[float, float]) -> Footprint:
-        """This rectangle grown by an axis-aligned rectangle of *half_m*: a point of the
-        grown one stands for that rectangle touching this one (slightly conservative)."""
-        c, s = abs(math.cos(self.yaw_rad)), abs(math.sin(self.yaw_rad))
-        hx = self.half_m[0] + half_m[0] * c + half_m[1] * s
-        hy = self.half_m[1] + half_m[0] * s + half_m[1] * c
-        return Footprint(self.centre_m, (hx, hy), self.yaw_rad, self.height_m)
-
-    def overlaps(self, other: Footprint, margin_m: float = 0.0) -> bool:
-        """True when the two rectangles come closer than *margin_m* (separating axes: exact
-        for overlap, and the gap measured along the rectangles' own axes)."""
-        delta = other.centre_m - self.centre_m
-        a, b = self._axes(), other._axes()
-        for axis in (*a, *b):
-            reach = sum(h * abs(float(u @ axis)) for h, u in zip(self.half_m, a, strict=True))
-            reach += sum(h * abs(float(u @ axis)) for h, u in zip(other.half_m, b, strict=True))
-            if abs(float(delta @ axis)) >= reach + margin_m:
-                return False
-        return True
-
-    def _axes(self) -> tuple[np.ndarray, np.ndarray]:
-        c, s = math.cos(self.yaw_rad), math.sin(self.yaw_rad)
-        return np.array([c, s]), np.array([-s, c])
-
-    def distance_m(self, point_m: np.ndarray) -> float:
-        """Distance from *point_m* (2,) to the rectangle (0 inside)."""
-        c, s = math.cos(self.yaw_rad), math.sin(self.yaw_rad)
-        dx, dy = float(point_m[0] - self.centre_m[0]), float(point_m[1] - self.centre_m[1])
-        lx, ly = c * dx + s * dy, -s * dx + c * dy
-        ox, oy = max(abs(lx) - self.half_m[0], 0.0), max(abs(ly) - self.half_m[1], 0.0)
-        return math.hypot(ox, oy)
+def footprint_of(info: MarkerInfo, xy_m: np.ndarray | None = None, height_m: float | None = None) -> Footprint:
+    """The footprint of *info*'s object, or of it moved to *xy_m*, or of *height_m* with what stands on it."""
+    sx, sy, sz = size_of(info)
+    centre = info.position_m[:2] if xy_m is None else xy_m
+    return Footprint.box(centre, (sx / 2, sy / 2), info.yaw_rad, sz if height_m is None else height_m)
 
 
 def footprint_radius_m(info: MarkerInfo) -> float:
@@ -243,9 +202,9 @@ class PredictedWorld:
                 continue
             if info.is_container:
                 if self.support.get(key) is None:
-                    out[key] = Footprint.of(info)
+                    out[key] = footprint_of(info)
             elif key in tops:
-                out[key] = Footprint.of(info, height_m=tops[key])
+                out[key] = footprint_of(info, height_m=tops[key])
         return out
 
     def obstacles(self, exclude: Iterable[str] = ()) -> list[Footprint]:
@@ -338,8 +297,8 @@ class PushSpace:
         *end_m* along x or y: each sweeps a box."""
         centre = 0.5 * (start_m + end_m)
         dx, dy = (abs(float(v)) / 2 for v in end_m - start_m)
-        fingers = Footprint(centre, (FINGERS_HALF_M[0] + dx, FINGERS_HALF_M[1] + dy), 0.0)
-        hand = Footprint(centre, (HAND_HALF_M[0] + dx, HAND_HALF_M[1] + dy), 0.0)
+        fingers = Footprint.box(centre, (FINGERS_HALF_M[0] + dx, FINGERS_HALF_M[1] + dy), 0.0)
+        hand = Footprint.box(centre, (HAND_HALF_M[0] + dx, HAND_HALF_M[1] + dy), 0.0)
         return not any(fingers.overlaps(o, PUSH_MARGIN_M) for o in self.obstacles) and not any(
             hand.overlaps(o, PUSH_MARGIN_M) for o in self._tall
         )

@@ -21,10 +21,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from leracs.planning.offline.geometry import Footprint, PredictedWorld, placement_m
+from leracs.planning.offline.geometry import PredictedWorld, placement_m
 from leracs.robot.calls import Call
 from leracs.robot.context import MotionConfig, grasp_yaw, square_yaw
 from leracs.robot.markers import MarkerInfo, MarkerMap
+from leracs.scene.footprint import Footprint
 from leracs.scene.layout import ObjectKind
 
 
@@ -67,25 +68,9 @@ def hand_boxes(xy_m: np.ndarray, yaw_rad: float, tcp_z_m: float) -> list[tuple[F
     out = []
     for part in HAND_PARTS:
         centre = np.asarray(xy_m[:2], float) + part.along_m * along
-        box = Footprint(centre, (part.half_across_m, part.half_along_m), yaw_rad)
+        box = Footprint.box(centre, (part.half_across_m, part.half_along_m), yaw_rad)
         out.append((box, tcp_z_m + part.bottom_m, tcp_z_m + part.top_m))
     return out
-
-
-def overlap(a: Footprint, b: Footprint, margin_m: float = 0.0) -> bool:
-    """True when the two rectangles come closer than *margin_m* (separating axes)."""
-    delta = b.centre_m - a.centre_m
-    axes = []
-    for box in (a, b):
-        c, s = math.cos(box.yaw_rad), math.sin(box.yaw_rad)
-        axes += [np.array([c, s]), np.array([-s, c])]
-
-    def reach(box: Footprint, axis: np.ndarray) -> float:
-        c, s = math.cos(box.yaw_rad), math.sin(box.yaw_rad)
-        ux, uy = np.array([c, s]), np.array([-s, c])
-        return box.half_m[0] * abs(float(ux @ axis)) + box.half_m[1] * abs(float(uy @ axis))
-
-    return all(abs(float(delta @ axis)) < reach(a, axis) + reach(b, axis) + margin_m for axis in axes)
 
 
 def _blockers(
@@ -94,7 +79,7 @@ def _blockers(
     out = []
     for key, footprint in standing.items():
         for box, bottom_z, _ in boxes:
-            if footprint.height_m > bottom_z and overlap(box, footprint, HAND_MARGIN_M):
+            if footprint.height_m > bottom_z and box.overlaps(footprint, HAND_MARGIN_M):
                 out.append(key)
                 break
     return out

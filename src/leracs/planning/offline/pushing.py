@@ -145,7 +145,7 @@ def _beside_path(
     within half a push of *y*'s centre line on that side."""
     base = world.column_base(y)
     assert base is not None
-    target = world.footprints().get(base) or geometry.Footprint.of(world.markers[y])
+    target = world.footprints().get(base) or geometry.footprint_of(world.markers[y])
     spots: list[tuple[int, np.ndarray]] = []
     half = geometry.PUSH_STEP_M / 2
     for name in [side] if side else list(DIRECTION_VECTORS):
@@ -175,7 +175,7 @@ def _occupants(world: geometry.PredictedWorld, mover: str, spot_xy: np.ndarray) 
     for key, info in world.markers.items():
         if key == mover or not world.on_table(key):
             continue
-        if geometry.Footprint.of(info).distance_m(spot_xy) < radius:
+        if geometry.footprint_of(info).distance_m(spot_xy) < radius:
             out.append(key)
     return out
 
