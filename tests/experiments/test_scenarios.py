@@ -165,6 +165,7 @@ def test_sorted_by_colour() -> None:
     extra = in_case((RED, RED_CASE), (BLUE, BLUE_CASE), (YELLOW, RED_CASE))
     assert not SortedByColour(object=everything, container=CASE, only=True).check(extra).ok
     assert SortedByColour(object=CUBE, container=CASE, only=False).check(extra).ok
+    assert SortedByColour(object=everything, container=CASE).check(extra).ok  # the thesis's goal: only those
     assert not SortedByColour(object=RECT, container=CASE).check(extra).ok  # no rectangle has a case colour
 
 

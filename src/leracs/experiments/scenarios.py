@@ -267,10 +267,13 @@ class InPlaceOf(_Predicate):
 
 class SortedByColour(_ObjectsAndContainers):
     """Each selected object whose colour matches a container is in that container; with
-    *only*, the others are in no container."""
+    *only*, the others are in no container. The thesis's goal of "Sort the blocks in the
+    cases by color" (Tables 2-3, scenario 5) asks nothing of the others ("Only the blocks
+    with the colors of the cases need to be standing in the corresponding cases"), so
+    *only* is off by default."""
 
     type: Literal["sorted_by_colour"] = "sorted_by_colour"
-    only: bool = True
+    only: bool = False
 
     def check(self, outcome: WorldOutcome) -> Verdict:
         env = outcome.environment

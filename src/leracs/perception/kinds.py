@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from leracs.scene.layout import DEFAULT_SIZE_M, ObjectKind
+from leracs.scene.layout import CASE_WALL_M, DEFAULT_SIZE_M, ObjectKind
 
 #: Thickness of the printed marker plate standing proud of the face it is on (m).
 PLATE_PROUD_M = 0.0005
@@ -43,7 +43,6 @@ class KindModel:
         return self.size_m[2]
 
 
-CASE_WALL_M = 0.006
 #: Fuse holder: the marker sits on the drawer's solid front block (HOLDER_FRONT_BLOCK_M
 #: long); the handle reaches HOLDER_HANDLE_REACH_M in front of that block; the static
 #: cover starts at the holder's centre; the compartment runs from the front block to the

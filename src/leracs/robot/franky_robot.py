@@ -159,7 +159,8 @@ class FrankyRobot:
         current = self.tcp_pose()
         targets = [pose]
         if approach == "lift":
-            up = max(self.config.safe_height_m, float(current.position_m[2]), float(pose.position_m[2]))
+            # Travel at the safe height or the lower end's height (see MujocoRobot.move_to).
+            up = max(self.config.safe_height_m, min(float(current.position_m[2]), float(pose.position_m[2])))
             targets = [
                 Pose(np.array([current.position_m[0], current.position_m[1], up]), current.quat_wxyz),
                 Pose(np.array([pose.position_m[0], pose.position_m[1], up]), pose.quat_wxyz),

@@ -207,7 +207,8 @@ class MujocoRobot:
         """Move the TCP to *pose*; ``speed`` scales the peak speeds, 0 < speed <= 1.
 
         ``"lift"`` rises to a safe height (lift_height_m, or higher to clear the tallest
-        object on the table with what the hand holds), moves over and descends.
+        object on the table with what the hand holds, or the lower of the start's and the
+        target's heights), moves over and goes down (or up) to the target.
         """
         target_p = np.asarray(pose.position_m, dtype=float).reshape(3)
         if not np.all(np.isfinite(target_p)):
@@ -536,10 +537,12 @@ class MujocoRobot:
         near = np.hypot(d.geom_xpos[:, 0], d.geom_xpos[:, 1]) < 1.2
         _, tops = self.bodies.geom_z_extent(d, mask & near)
         tallest = float(tops.max()) if tops.size else 0.0
+        # Travel no higher than the lower end needs: far out, a high start (the low camera
+        # state) or a high target is left or reached vertically, where travelling at its
+        # height may leave the arm's reach.
         z = max(
             self.limits.lift_height_m,
             tallest + hang + self.limits.clearance_m,
-            float(start_m[2]),
-            float(target_m[2]),
+            min(float(start_m[2]), float(target_m[2])),
         )
         return min(z, self.workspace.max_m[2])

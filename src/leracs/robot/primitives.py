@@ -21,7 +21,12 @@ from leracs.robot.markers import MarkerInfo
 from leracs.robot.registry import ArgSpec, ArgType, Pre, PrimitiveRegistry
 from leracs.robot.symbolic import SymbolicState, capacity, is_graspable
 from leracs.scene.entities import Entity, State, StateKind
-from leracs.scene.layout import FUSE_HOLDER_HANDLE_FROM_MARKER_M, FUSE_HOLDER_SLOT_FROM_MARKER_M, ObjectKind
+from leracs.scene.layout import (
+    CASE_WALL_M,
+    FUSE_HOLDER_HANDLE_FROM_MARKER_M,
+    FUSE_HOLDER_SLOT_FROM_MARKER_M,
+    ObjectKind,
+)
 
 REGISTRY = PrimitiveRegistry()
 
@@ -321,15 +326,40 @@ def _placement(ctx: ExecutionContext, target: MarkerInfo) -> tuple[np.ndarray, f
         # Fingers along the drawer's long (x) side of the compartment.
         return target.position_m[:2] + dx * along_x, float(target.position_m[2]) + dz, target.yaw_rad + math.pi / 2
     if target.is_container:
-        # A case takes two objects side by side along its x axis; fingers along its y.
-        taken = [m for m in ctx.case_contents.get(target.marker_id, []) if m != ctx.held and m in ctx.markers]
-        side = -1.0
-        if taken:
-            first = ctx.markers[taken[0]].position_m[:2] - target.position_m[:2]
-            side = -1.0 if float(first @ along_x) > 0 else 1.0
-        xy = target.position_m[:2] + side * ctx.config.case_slot_offset_m * along_x
+        inside = ctx.case_contents.get(target.marker_id, [])
+        taken = [ctx.markers[m] for m in inside if m != ctx.held and m in ctx.markers]
+        held = ctx.markers.get(ctx.held) if ctx.held is not None else None
+        xy = case_slot_xy(target, taken, held, ctx.config)
         return xy, float(target.position_m[2]), square_yaw(target.yaw_rad)
     return target.position_m[:2].copy(), target.top_z_m, _current_yaw(ctx)
+
+
+#: Least gap (m) between an object put into a case and the one already there.
+CASE_SLOT_GAP_M = 0.006
+
+
+def case_slot_xy(
+    case: MarkerInfo, contents: Sequence[MarkerInfo], held: MarkerInfo | None = None, config: MotionConfig | None = None
+) -> np.ndarray:
+    """Where an object goes into a case (x, y; m): a case takes two side by side along its x
+    axis (fingers along its y). The first goes to one slot; the next to the other side of
+    what is there, at its slot or further where that object stands off its own slot (one
+    put there by a person), but inside the case's walls."""
+    cfg = config or MotionConfig()
+    c, s = math.cos(case.yaw_rad), math.sin(case.yaw_rad)
+    along_x = np.array([c, s])
+    if not contents:
+        return np.asarray(case.position_m[:2] - cfg.case_slot_offset_m * along_x)
+    first = contents[0]
+    u = float((first.position_m[:2] - case.position_m[:2]) @ along_x)
+    side = -1.0 if u > 0 else 1.0
+    held_half = 0.5 * float((held.size_m if held is not None and held.size_m else (0.045, 0.045))[0])
+    # How far what is there reaches along the case's x axis (it may be turned in the case).
+    first_half = half_extent_along(first.size_m or (0.045, 0.045), first.yaw_rad, along_x)
+    clear = u + side * (first_half + held_half + CASE_SLOT_GAP_M)
+    inner = 0.5 * float((case.size_m or (0.15, 0.15))[0]) - CASE_WALL_M - held_half
+    offset = min(max(cfg.case_slot_offset_m, side * clear), inner)
+    return np.asarray(case.position_m[:2] + side * offset * along_x)
 
 
 # ---- push -----------------------------------------------------------------------------

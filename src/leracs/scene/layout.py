@@ -84,6 +84,9 @@ class ObjectKind(StrEnum):
         return self in (ObjectKind.CASE, ObjectKind.FUSE_HOLDER)
 
 
+#: Thickness (m) of a case's walls and floor.
+CASE_WALL_M = 0.006
+
 #: Outer size (x, y, z) in metres of each kind as the settings use it.
 DEFAULT_SIZE_M: dict[ObjectKind, tuple[float, float, float]] = {
     ObjectKind.CUBE: (0.045, 0.045, 0.045),

@@ -14,8 +14,7 @@ import math
 from typing import TYPE_CHECKING
 
 from leracs.experiments.conditions.base import Condition
-from leracs.scene.layout import REACH_MAX_M, REACH_MIN_M, VISIBLE_AREA_M, ObjectKind, ObjectSpec
-from leracs.sim.objects.case import CASE_WALL_M
+from leracs.scene.layout import CASE_WALL_M, REACH_MAX_M, REACH_MIN_M, VISIBLE_AREA_M, ObjectKind, ObjectSpec
 from leracs.sim.perturb import footprint_clear, moved, replace_objects, rotated
 
 if TYPE_CHECKING:

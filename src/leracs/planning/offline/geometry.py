@@ -25,7 +25,7 @@ import numpy as np
 from leracs.robot.calls import Call
 from leracs.robot.context import MotionConfig
 from leracs.robot.markers import MarkerInfo, MarkerMap
-from leracs.robot.primitives import DIRECTION_VECTORS, half_extent_along
+from leracs.robot.primitives import DIRECTION_VECTORS, case_slot_xy, half_extent_along
 from leracs.scene.footprint import Footprint
 from leracs.scene.layout import (
     DEFAULT_SIZE_M,
@@ -148,7 +148,7 @@ class PredictedWorld:
         item = self.markers.get(held)
         if goal is None or item is None:
             return
-        xy, bottom = placement_m(goal, [self.markers[k] for k in self.contents(target) if k != held])
+        xy, bottom = placement_m(goal, [self.markers[k] for k in self.contents(target) if k != held], item)
         self.markers[held] = item.moved_to(np.array([xy[0], xy[1], bottom + item.height_m]))
         self.support[held] = target
 
@@ -212,7 +212,9 @@ class PredictedWorld:
         return list(self.footprints(exclude).values())
 
 
-def placement_m(target: MarkerInfo, contents: Sequence[MarkerInfo] = ()) -> tuple[np.ndarray, float]:
+def placement_m(
+    target: MarkerInfo, contents: Sequence[MarkerInfo] = (), held: MarkerInfo | None = None
+) -> tuple[np.ndarray, float]:
     """Where ``place`` puts an object on or into *target*: centre (2,) and the height of its
     bottom (m), as the primitive does (a two-slot case fills the slot away from *contents*)."""
     c, s = math.cos(target.yaw_rad), math.sin(target.yaw_rad)
@@ -221,11 +223,7 @@ def placement_m(target: MarkerInfo, contents: Sequence[MarkerInfo] = ()) -> tupl
         dx, _, dz = FUSE_HOLDER_SLOT_FROM_MARKER_M
         return target.position_m[:2] + dx * along_x, float(target.position_m[2]) + dz
     if target.is_container:
-        side = -1.0
-        if contents:
-            first = contents[0].position_m[:2] - target.position_m[:2]
-            side = -1.0 if float(first @ along_x) > 0 else 1.0
-        return target.position_m[:2] + side * _MOTION.case_slot_offset_m * along_x, float(target.position_m[2])
+        return case_slot_xy(target, contents, held, _MOTION), float(target.position_m[2])
     return target.position_m[:2].copy(), target.top_z_m
 
 

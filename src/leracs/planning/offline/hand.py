@@ -108,7 +108,7 @@ def place_blockers(world: PredictedWorld, target: str, yaw_rad: float) -> list[s
         return []
     goal, item = world.markers[target], world.markers[held]
     contents = [world.markers[k] for k in world.contents(target) if k != held]
-    xy, bottom_z = placement_m(goal, contents)
+    xy, bottom_z = placement_m(goal, contents, item)
     offset = max(item.top_z_m - min(_MOTION.grasp_depth_m, 0.5 * item.height_m), 0.012) - (
         item.top_z_m - item.height_m
     )

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import mujoco
 
-from leracs.scene.layout import ObjectKind, ObjectSpec
+from leracs.scene.layout import CASE_WALL_M, ObjectKind, ObjectSpec
 from leracs.sim.objects.common import (
     MASS_KG,
     BuiltObject,
@@ -16,9 +16,6 @@ from leracs.sim.objects.common import (
     half_size,
     main_body,
 )
-
-#: Case walls and floor (m).
-CASE_WALL_M = 0.006
 
 
 def build_case(spec: mujoco.MjSpec, obj: ObjectSpec) -> BuiltObject:
