@@ -186,6 +186,21 @@ def test_what_is_in_the_way_or_in_the_hand_is_moved_first() -> None:
     assert str(plan.environment_after.state_of(red)).startswith(("inside_something", "on_something(<blue_cube"))
 
 
+def test_a_block_lifted_off_the_one_to_push_is_put_down_before_the_push() -> None:
+    """Regression (clutter): the red cube stands on the blue cube that must be pushed; the
+    plan lifted it off and would have dropped it to push. A push needs an empty hand."""
+    env, markers = scene("complex", 0)
+    red, blue = env.by_marker("3"), env.by_marker("4")
+    assert red is not None and blue is not None
+    stacked = env.with_states({red: State.on(blue)})
+    markers["3"] = markers["3"].moved_to(markers["4"].position_m + np.array([0.0, 0.0, 0.045]))
+    plan = PLANNER.plan("Push the blue block to the position of the yellow rectangle.", stacked, markers)
+    assert_well_formed(plan)
+    steps = names(plan)
+    assert steps.index("pick") < steps.index("place") < steps.index("push")
+    assert not str(plan.environment_after.state_of(red)).startswith("inside_hand")
+
+
 def test_a_full_case_and_an_impossible_goal_give_a_question() -> None:
     env, markers = scene("complex", 0)
     plan = PLANNER.plan("put the cubes and the rectangles in the red case", env, markers)

@@ -38,7 +38,7 @@ class Atom:
     """A goal condition over marker ids, e.g. ``Atom("inside", ("3", "2"))``.
 
     Names: ``inside(item, container)``, ``on(item, item)``, ``on_table(item)``,
-    ``clear(item)``, ``holding(item)``, ``handed(item)``, ``open(container)``.
+    ``clear(item)``, ``holding(item)``, ``handed(item)``, ``open(container)``, ``hand_free()``.
     """
 
     name: str
@@ -53,7 +53,7 @@ class Step:
     args: tuple[str, ...]
 
 
-ATOM_NAMES = ("inside", "on", "on_table", "clear", "holding", "handed", "open")
+ATOM_NAMES = ("inside", "on", "on_table", "clear", "holding", "handed", "open", "hand_free")
 
 
 @dataclass(frozen=True)

@@ -57,8 +57,10 @@ def _atoms(literals: Sequence[goals.GoalLiteral]) -> list[pddl.Atom]:
         elif isinstance(lit, goals.Hold):
             out.append(pddl.Atom("holding", (lit.object[0],)))
         elif isinstance(lit, goals.PUSH_LITERALS):
+            # A push needs the object on the table with nothing on it, and an empty hand:
+            # what is lifted off it is put somewhere, not held through the push.
             x = lit.object[0]
-            out += [pddl.Atom("on_table", (x,)), pddl.Atom("clear", (x,))]
+            out += [pddl.Atom("on_table", (x,)), pddl.Atom("clear", (x,)), pddl.Atom("hand_free", ())]
     return list(dict.fromkeys(out))
 
 
