@@ -207,8 +207,10 @@ class MujocoRobot:
         """Move the TCP to *pose*; ``speed`` scales the peak speeds, 0 < speed <= 1.
 
         ``"lift"`` rises to a safe height (lift_height_m, or higher to clear the tallest
-        object on the table with what the hand holds, or the lower of the start's and the
-        target's heights), moves over and goes down (or up) to the target.
+        object on the table with what the hand holds), moves over and goes down to the
+        target. It travels at the start's or the target's height where that is higher, and
+        where that path leaves the arm's reach (a high start or target far out), at the
+        safe height, rising or going down at the ends.
         """
         target_p = np.asarray(pose.position_m, dtype=float).reshape(3)
         if not np.all(np.isfinite(target_p)):
@@ -227,16 +229,28 @@ class MujocoRobot:
         self._start_realtime()
         self._sync()
         if approach == "direct":
-            waypoints = [(target_p, target_q)]
-        else:
-            start_p, start_q = self.ik.tcp_pose()
-            z = self._safe_height_m(start_p, target_p)
+            self._move_cartesian([(target_p, target_q)], speed=speed, target=target_p)
+            return
+        start_p, start_q = self.ik.tcp_pose()
+        low = self._safe_height_m(start_p, target_p)
+        high = max(low, float(start_p[2]), float(target_p[2]))
+        waypoints: list[tuple[np.ndarray, np.ndarray]] = []
+        planned: tuple[np.ndarray, np.ndarray] | None = None
+        for z in dict.fromkeys((high, low)):
             waypoints = [
                 (np.array([start_p[0], start_p[1], z]), start_q),
                 (np.array([target_p[0], target_p[1], z]), target_q),
                 (target_p, target_q),
             ]
-        self._move_cartesian(waypoints, speed=speed, target=target_p)
+            if z == low:
+                break
+            start_q_rad = self._sync()
+            try:  # travelling at the higher end's height is shorter, but far out it may leave the reach
+                planned = self._plan(waypoints, speed)
+                break
+            except UnreachableError:
+                self.ik.set_q(start_q_rad)
+        self._move_cartesian(waypoints, speed=speed, target=target_p, planned=planned)
 
     def open_gripper(self, width_m: float = 0.08) -> None:
         """Servo the fingers apart to *width_m* (m); returns when they stop."""
@@ -489,14 +503,24 @@ class MujocoRobot:
         return np.array(ticks).reshape(-1, 7), np.array(tcp).reshape(-1, 3)
 
     def _move_cartesian(
-        self, waypoints: list[tuple[np.ndarray, np.ndarray]], *, speed: float, target: np.ndarray
+        self,
+        waypoints: list[tuple[np.ndarray, np.ndarray]],
+        *,
+        speed: float,
+        target: np.ndarray,
+        planned: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> None:
-        start = self._sync()
-        try:
-            ticks, tcp = self._plan(waypoints, speed)
-        except UnreachableError:
-            self.ik.set_q(start)
-            raise
+        """Follow *waypoints*, along the joint targets and TCP positions *planned* for them if given."""
+        if planned is not None:  # planned from the present joints just now
+            start = self.joint_positions()
+            ticks, tcp = planned
+        else:
+            start = self._sync()
+            try:
+                ticks, tcp = self._plan(waypoints, speed)
+            except UnreachableError:
+                self.ik.set_q(start)
+                raise
         what = f"the move to {_fmt(target)}"
         self._execute(ticks, tcp, what)
         q_final = ticks[-1] if len(ticks) else start
@@ -537,9 +561,7 @@ class MujocoRobot:
         near = np.hypot(d.geom_xpos[:, 0], d.geom_xpos[:, 1]) < 1.2
         _, tops = self.bodies.geom_z_extent(d, mask & near)
         tallest = float(tops.max()) if tops.size else 0.0
-        # Travel no higher than the lower end needs: far out, a high start (the low camera
-        # state) or a high target is left or reached vertically, where travelling at its
-        # height may leave the arm's reach.
+        # The lowest travel height: no higher than the lower end needs (see move_to).
         z = max(
             self.limits.lift_height_m,
             tallest + hang + self.limits.clearance_m,
