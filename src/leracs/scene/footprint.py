@@ -85,6 +85,9 @@ class Footprint:
 
     def distance_m(self, point_m: np.ndarray) -> float:
         """Distance from *point_m* (2,) to the rectangle (0 inside)."""
-        lx, ly = (float(v) for v in self.local(np.asarray(point_m, float)[:2]))
+        # Plain floats: the planner asks this in its search loops.
+        c, s = math.cos(self.yaw_rad), math.sin(self.yaw_rad)
+        dx, dy = float(point_m[0]) - self.centre_xy_m[0], float(point_m[1]) - self.centre_xy_m[1]
+        lx, ly = c * dx + s * dy, -s * dx + c * dy
         ox, oy = max(abs(lx) - self.half_m[0], 0.0), max(abs(ly) - self.half_m[1], 0.0)
         return math.hypot(ox, oy)
