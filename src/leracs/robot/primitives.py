@@ -382,8 +382,8 @@ def _push_pre(state: SymbolicState, marker_id: str, entity: Entity) -> list[str]
 
 #: A push's end is looked at again and corrected while it is further than this (m) along
 #: x or y from where the push means to put the object, at most PUSH_CORRECTIONS times.
-#: The scenario goal "in place of" allows 3 cm per axis, of which the 5 cm push lattice
-#: may use 2.5 cm; set from the pushes of tests/robot (not from any experiment's trials).
+#: Chosen, not tuned on any trial: a push lands within 3-5 mm in simulation (DESIGN.md),
+#: so a smaller tolerance would chase the push's own scatter.
 PUSH_END_TOLERANCE_M = 0.008
 PUSH_CORRECTIONS = 2
 #: Room (m) kept around the fingers where a correction goes down beside other objects.
