@@ -227,29 +227,28 @@ class MujocoRobot:
         if self.upright:
             check_upright(target_q, self.limits.upright_tolerance_rad)
         self._start_realtime()
-        self._sync()
+        start_rad = self._sync()
         if approach == "direct":
             self._move_cartesian([(target_p, target_q)], speed=speed, target=target_p)
             return
         start_p, start_q = self.ik.tcp_pose()
-        low = self._safe_height_m(start_p, target_p)
-        high = max(low, float(start_p[2]), float(target_p[2]))
-        waypoints: list[tuple[np.ndarray, np.ndarray]] = []
-        planned: tuple[np.ndarray, np.ndarray] | None = None
-        for z in dict.fromkeys((high, low)):
-            waypoints = [
+
+        def over(z: float) -> list[tuple[np.ndarray, np.ndarray]]:
+            return [
                 (np.array([start_p[0], start_p[1], z]), start_q),
                 (np.array([target_p[0], target_p[1], z]), target_q),
                 (target_p, target_q),
             ]
-            if z == low:
-                break
-            start_q_rad = self._sync()
+
+        low = self._safe_height_m(start_p, target_p)
+        high = max(low, float(start_p[2]), float(target_p[2]))
+        waypoints, planned = over(high), None
+        if high > low:
             try:  # travelling at the higher end's height is shorter, but far out it may leave the reach
                 planned = self._plan(waypoints, speed)
-                break
             except UnreachableError:
-                self.ik.set_q(start_q_rad)
+                self.ik.set_q(start_rad)
+                waypoints = over(low)
         self._move_cartesian(waypoints, speed=speed, target=target_p, planned=planned)
 
     def open_gripper(self, width_m: float = 0.08) -> None:

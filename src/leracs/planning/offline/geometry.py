@@ -331,8 +331,7 @@ class PushSpace:
             return False
         samples = max(1, math.ceil(PUSH_STEP_M / SAMPLE_STEP_M))
         return all(
-            self._clearance(a + (k / samples) * (b - a), self.radius) >= self.allowed
-            for k in range(1, samples + 1)
+            self._clearance(a + (k / samples) * (b - a), self.radius) >= self.allowed for k in range(1, samples + 1)
         )
 
     def walk(self, directions: Sequence[str]) -> bool:
@@ -372,9 +371,7 @@ class PushSpace:
                 if new_cost >= best.get((nxt, direction), math.inf) or not self.step_ok(node, direction):
                     continue
                 best[(nxt, direction)] = new_cost
-                heapq.heappush(
-                    queue, (new_cost + estimate(nxt), counter, new_cost, nxt, direction, (*path, direction))
-                )
+                heapq.heappush(queue, (new_cost + estimate(nxt), counter, new_cost, nxt, direction, (*path, direction)))
                 counter += 1
         return None
 

@@ -73,9 +73,7 @@ def hand_boxes(xy_m: np.ndarray, yaw_rad: float, tcp_z_m: float) -> list[tuple[F
     return out
 
 
-def _blockers(
-    boxes: list[tuple[Footprint, float, float]], standing: dict[str, Footprint]
-) -> list[str]:
+def _blockers(boxes: list[tuple[Footprint, float, float]], standing: dict[str, Footprint]) -> list[str]:
     out = []
     for key, footprint in standing.items():
         for box, bottom_z, _ in boxes:
@@ -109,9 +107,7 @@ def place_blockers(world: PredictedWorld, target: str, yaw_rad: float) -> list[s
     goal, item = world.markers[target], world.markers[held]
     contents = [world.markers[k] for k in world.contents(target) if k != held]
     xy, bottom_z = placement_m(goal, contents, item)
-    offset = max(item.top_z_m - min(_MOTION.grasp_depth_m, 0.5 * item.height_m), 0.012) - (
-        item.top_z_m - item.height_m
-    )
+    offset = max(item.top_z_m - min(_MOTION.grasp_depth_m, 0.5 * item.height_m), 0.012) - (item.top_z_m - item.height_m)
     tcp_z = bottom_z + _MOTION.release_gap_m + offset
     skip = [held]
     base = world.column_base(target)

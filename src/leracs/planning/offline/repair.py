@@ -37,7 +37,6 @@ class PlanHints:
     spots: dict[str, tuple[float, float]] = field(default_factory=dict)
 
 
-
 #: At most this many times a grounded goal is planned again to make room for the hand.
 MAX_REPAIRS = 4
 #: How far an object may be pushed clear of a tall neighbour before it is picked (pushes).
@@ -95,7 +94,7 @@ class Repair:
             index = next((i for i, c in enumerate(out) if c.name == "pick" and c.args[:1] == (x,)), None)
             if index is None or index < 2 or out[index - 2] != Call("move_to_marker", (x,)):
                 continue
-            out[index - 2:index - 2] = push_call(x, directions)
+            out[index - 2 : index - 2] = push_call(x, directions)
         return out
 
     def _supports(self, blockers: Sequence[str], freed: Sequence[str]) -> frozenset[str]:
@@ -126,9 +125,7 @@ class Repair:
         """Change the order or the pushes so that *blocked* goes free; False when nothing is left to try."""
         env = self.environment
         key = blocked.marker_id
-        movable = [
-            b for b in blocked.blockers if b != key and (e := env.by_marker(b)) is not None and is_graspable(e)
-        ]
+        movable = [b for b in blocked.blockers if b != key and (e := env.by_marker(b)) is not None and is_graspable(e)]
         all_movable = len(movable) == len(blocked.blockers)
         movers = self.movers | {lit.object[0] for lit in make_way if isinstance(lit, Inside | OnTop)}
         picking = blocked.call.name == "pick"
