@@ -27,6 +27,7 @@ from __future__ import annotations
 import argparse
 import os
 import shutil
+import signal
 import sys
 import time
 from pathlib import Path
@@ -123,6 +124,8 @@ def main() -> int:
     config = resolve_seed(config, args.out)
     print(f"run_seed: {config.seed}", flush=True)
 
+    # A plain kill ends the run through the finally below, so the workers end with it.
+    signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
     started = time.perf_counter()
     pool = make_executor(args.executor, args.workers)
     clean_wall_s: float | None = None

@@ -84,5 +84,5 @@ def save_png(path: Path, image: np.ndarray) -> None:
     if array.dtype != np.uint8:
         array = np.clip(array, 0, 255).astype(np.uint8)
     tmp = path.with_name(f".{path.name}.tmp.png")
-    Image.fromarray(array).save(tmp)
+    Image.fromarray(array).save(tmp, compress_level=1)
     tmp.replace(path)

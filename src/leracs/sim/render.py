@@ -1,6 +1,7 @@
 """Offscreen rendering of RGB, depth and segmentation images.
 
-One OpenGL context per image size, made once and reused. The GL back end follows
+One OpenGL context per image size, made once and reused (and kept after a world closes
+for the next world with the same meshes and textures: see ``render_contexts``). The GL back end follows
 ``MUJOCO_GL`` (``egl`` when unset, or ``osmesa``, ``glfw``) and is chosen here rather than
 by mujoco.Renderer, so rendering works whatever imported mujoco first.
 
@@ -17,6 +18,7 @@ from typing import Any, Literal
 import mujoco
 import numpy as np
 
+from leracs.sim import render_contexts
 from leracs.sim.errors import SimError
 
 ImageKind = Literal["rgb", "depth", "segmentation"]
@@ -54,10 +56,15 @@ class OffscreenRenderer:
     def __init__(self, model: mujoco.MjModel, width: int, height: int, max_geom: int = 2000) -> None:
         self._model = model
         self.width, self.height = width, height
+        self._key = render_contexts.assets_key(model, width, height) if render_contexts.pooling_enabled() else None
+        kept = render_contexts.take(self._key) if self._key is not None else None
         try:
-            self._gl = gl_context_class()(width, height)
-            self._gl.make_current()
-            self._context = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_100)
+            if kept is not None:
+                self._gl, self._context = kept
+            else:
+                self._gl = gl_context_class()(width, height)
+                self._gl.make_current()
+                self._context = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_100)
         except SimError:
             raise
         except Exception as exc:  # GL back ends raise many types
@@ -136,9 +143,10 @@ class OffscreenRenderer:
     def close(self) -> None:
         if self._gl is None:
             return
-        self._gl.make_current()
-        self._context.free()
-        self._gl.free()
+        if self._key is not None:
+            render_contexts.give(self._key, self._gl, self._context)
+        else:
+            render_contexts.free(self._gl, self._context)
         self._gl = None
 
 
