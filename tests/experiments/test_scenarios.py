@@ -167,6 +167,11 @@ def test_sorted_by_colour() -> None:
     assert SortedByColour(object=CUBE, container=CASE, only=False).check(extra).ok
     assert SortedByColour(object=everything, container=CASE).check(extra).ok  # the thesis's goal: only those
     assert not SortedByColour(object=RECT, container=CASE).check(extra).ok  # no rectangle has a case colour
+    # Scenario 5 of both tables is that goal: the blocks of no case's colour are free.
+    for setting in ("simple", "complex"):
+        row = scenario(setting, 5)
+        assert isinstance(row.goal, SortedByColour) and isinstance(row.textual_goal, SortedByColour)
+        assert not row.goal.only and not row.textual_goal.only
 
 
 def test_separate_containers() -> None:
