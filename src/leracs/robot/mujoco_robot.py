@@ -227,7 +227,7 @@ class MujocoRobot:
         if self.upright:
             check_upright(target_q, self.limits.upright_tolerance_rad)
         self._start_realtime()
-        start_rad = self._sync()
+        self._sync()
         if approach == "direct":
             self._move_cartesian([(target_p, target_q)], speed=speed, target=target_p)
             return
@@ -247,8 +247,7 @@ class MujocoRobot:
             try:  # travelling at the higher end's height is shorter, but far out it may leave the reach
                 planned = self._plan(waypoints, speed)
             except UnreachableError:
-                self.ik.set_q(start_rad)
-                waypoints = over(low)
+                waypoints = over(low)  # planned afresh from the measured joints by _move_cartesian
         self._move_cartesian(waypoints, speed=speed, target=target_p, planned=planned)
 
     def open_gripper(self, width_m: float = 0.08) -> None:

@@ -1,9 +1,9 @@
 """Offscreen rendering of RGB, depth and segmentation images.
 
-One OpenGL context per image size, made once and reused (and kept after a world closes
-for the next world with the same meshes and textures: see ``render_contexts``). The GL back end follows
-``MUJOCO_GL`` (``egl`` when unset, or ``osmesa``, ``glfw``) and is chosen here rather than
-by mujoco.Renderer, so rendering works whatever imported mujoco first.
+One OpenGL context per image size, made once and reused, and kept after a world closes
+for the next world with the same meshes and textures (``render_contexts``). The GL back
+end follows ``MUJOCO_GL`` (``egl`` when unset, or ``osmesa``, ``glfw``) and is chosen here
+rather than by mujoco.Renderer, so rendering works whatever imported mujoco first.
 
 Images: RGB (H, W, 3) uint8; depth (H, W) float32, metres along the optical axis (the
 far clipping plane where nothing is hit); segmentation (H, W) int32, the id of the
@@ -12,7 +12,6 @@ object each pixel shows (see ``geom_segment``), -1 for anything else.
 
 from __future__ import annotations
 
-import os
 from typing import Any, Literal
 
 import mujoco
@@ -28,7 +27,7 @@ GL_BACKENDS = ("egl", "osmesa", "glfw")
 
 def gl_context_class() -> Any:
     """The GLContext class of the back end ``MUJOCO_GL`` names (default egl)."""
-    backend = os.environ.get("MUJOCO_GL", "").strip().lower() or "egl"
+    backend = render_contexts.gl_backend()
     try:
         if backend == "egl":
             from mujoco.egl import GLContext as egl_context
@@ -57,8 +56,8 @@ class OffscreenRenderer:
         self._model = model
         self.width, self.height = width, height
         self._key = render_contexts.assets_key(model, width, height) if render_contexts.pooling_enabled() else None
-        kept = render_contexts.take(self._key) if self._key is not None else None
         try:
+            kept = render_contexts.take(self._key) if self._key is not None else None
             if kept is not None:
                 self._gl, self._context = kept
             else:

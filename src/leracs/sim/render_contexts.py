@@ -31,8 +31,13 @@ _idle: list[tuple[bytes, Any, mujoco.MjrContext]] = []
 _exit_hook = False
 
 
+def gl_backend() -> str:
+    """The OpenGL back end ``MUJOCO_GL`` names (``egl`` when unset)."""
+    return os.environ.get("MUJOCO_GL", "").strip().lower() or "egl"
+
+
 def pooling_enabled() -> bool:
-    return (os.environ.get("MUJOCO_GL", "").strip().lower() or "egl") == "egl"
+    return gl_backend() == "egl"
 
 
 def assets_key(model: mujoco.MjModel, width: int, height: int) -> bytes:
