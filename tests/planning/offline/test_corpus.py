@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from leracs.planning.corpus import load_corpus
@@ -11,9 +13,13 @@ from leracs.planning.offline import Goal, SymbolicPlanner, interpret
 from leracs.planning.offline.goals import HandOver, Inside
 
 PLANNER = SymbolicPlanner()
-#: Goal accuracy on dev when the corpus was last grown (0.992, 868 lines); the floor leaves room for
-#: changes elsewhere (layouts, the planner) without hiding a real loss.
-DEV_FLOOR = 0.95
+#: Dev lines known to fail (one id a line; ``#`` starts a comment). Each other dev line is a
+#: test of its own, so a phrasing that stops working is named, not hidden in a total.
+KNOWN_DEV_FAILURES = frozenset(
+    word
+    for raw in (Path(__file__).parent / "dev_known_failures.txt").read_text("utf-8").splitlines()
+    if (word := raw.split("#", 1)[0].strip())
+)
 
 
 def _right(line) -> bool:  # type: ignore[no-untyped-def]
@@ -32,10 +38,15 @@ def test_corpus_is_split_and_large_enough() -> None:
     assert {line.setting for line in dev} == {"simple", "complex", "fuse_rack"}
 
 
-def test_dev_goal_accuracy() -> None:
-    lines = load_corpus("dev")
-    right = sum(_right(line) for line in lines)
-    assert right / len(lines) >= DEV_FLOOR
+def test_known_failures_are_dev_lines() -> None:
+    assert KNOWN_DEV_FAILURES <= {line.id for line in load_corpus("dev")}
+
+
+@pytest.mark.parametrize(
+    "line", [x for x in load_corpus("dev") if x.id not in KNOWN_DEV_FAILURES], ids=lambda x: x.id
+)
+def test_dev_line_stays_right(line) -> None:  # type: ignore[no-untyped-def]
+    assert _right(line), f"{line.id} {line.instruction!r} no longer reaches its goal"
 
 
 @pytest.mark.parametrize("line", [x for x in load_corpus("dev") if x.expects_question], ids=lambda x: x.id)
