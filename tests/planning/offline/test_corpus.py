@@ -39,12 +39,10 @@ def test_corpus_is_split_and_large_enough() -> None:
 
 
 def test_known_failures_are_dev_lines() -> None:
-    assert KNOWN_DEV_FAILURES <= {line.id for line in load_corpus("dev")}
+    assert KNOWN_DEV_FAILURES.issubset(line.id for line in load_corpus("dev"))
 
 
-@pytest.mark.parametrize(
-    "line", [x for x in load_corpus("dev") if x.id not in KNOWN_DEV_FAILURES], ids=lambda x: x.id
-)
+@pytest.mark.parametrize("line", [x for x in load_corpus("dev") if x.id not in KNOWN_DEV_FAILURES], ids=lambda x: x.id)
 def test_dev_line_stays_right(line) -> None:  # type: ignore[no-untyped-def]
     assert _right(line), f"{line.id} {line.instruction!r} no longer reaches its goal"
 
