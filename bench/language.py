@@ -10,9 +10,8 @@ goal the planner produced (or its question).
     .venv/bin/python bench/language.py [--list test,fresh] [--lemmatiser simplemma]
         [--instructions FILE.tsv]
 
-``--list`` names the splits whose failures are listed (default: the held-out ``test`` and
-``fresh``). Whoever tunes the planner runs it with ``--list dev`` and reads the held-out
-splits only as totals and per style.
+``--list`` names the splits whose failures are listed (default: ``dev``). The held-out
+splits are read only as totals and per style; nobody tunes on their failures.
 
 With ``--instructions`` (the TSV of ``leracs experiment validation --instructions``:
 setting, scenario, instruction[, persona]) it also prints ``instructions_goal_rate``: the
@@ -25,6 +24,7 @@ from __future__ import annotations
 import argparse
 import collections
 import json
+import time
 from pathlib import Path
 
 from leracs.experiments.scenarios import predicted_outcome, scenario
@@ -34,23 +34,27 @@ from leracs.planning.corpus.judge import judge, scene_of
 from leracs.planning.offline import SymbolicPlanner, interpret, lemmas
 
 
-def run(line: CorpusLine, planner: SymbolicPlanner) -> tuple[bool, str]:
-    """Whether the planner gets *line* right, and what it produced (for the failure list)."""
+def run(line: CorpusLine, planner: SymbolicPlanner) -> tuple[bool, bool, float, str]:
+    """Whether the planner gets *line* right, whether it planned (did not only ask), the
+    plan's wall time (ms), and what it produced (for the failure list)."""
     env, markers = scene_of(line.setting, line.seed)
     understanding = interpret(line.instruction, env, markers)
+    start = time.perf_counter()
     plan = planner.plan(line.instruction, env, markers)
+    plan_ms = (time.perf_counter() - start) * 1000.0
     ok = judge(line.goal, understanding.goal, plan, markers)
+    planned = bool(plan.task_cohesion.task_sequence)
     if plan.question and not plan.task_cohesion.task_sequence:
         produced = f"question: {plan.question}"
     else:
         literals = [lit.model_dump(exclude_defaults=False) for lit in understanding.goal.literals]
         produced = json.dumps(literals) + (f" (question: {plan.question})" if plan.question else "")
-    return ok, produced
+    return ok, planned, plan_ms, produced
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--list", default="test,fresh", help="splits whose failures are listed (comma-separated)")
+    parser.add_argument("--list", default="dev", help="splits whose failures are listed (comma-separated)")
     parser.add_argument("--lemmatiser", default=lemmas.LEMMATISER, help="lemminflect or simplemma")
     parser.add_argument("--instructions", type=Path, help="a validation instructions TSV to judge as well")
     args = parser.parse_args()
@@ -73,19 +77,23 @@ def main() -> None:
             if not ok:
                 print(f"MISS {row.setting}/{row.scenario} {row.instruction!r}: {plan.question or 'goal not reached'}")
         print(f"instructions_goal_rate: {reached / len(rows):.3f} ({reached}/{len(rows)})")
+    times_ms: list[float] = []
     for split in SPLITS:
         lines = load_corpus(split)
-        right = 0
+        right = wrong = 0
         by_style: dict[str, list[int]] = collections.defaultdict(lambda: [0, 0])
         failures = []
         for line in lines:
-            ok, produced = run(line, planner)
+            ok, planned, plan_ms, produced = run(line, planner)
+            times_ms.append(plan_ms)
             right += ok
+            wrong += planned and not ok
             by_style[line.style][0] += ok
             by_style[line.style][1] += 1
             if not ok:
                 failures.append((line, produced))
         print(f"goal_accuracy_{split}: {right / len(lines):.3f}")
+        print(f"wrong_goal_rate_{split}: {wrong / len(lines):.3f}")
         print(f"lines_{split}: {len(lines)}")
         if split != "dev" or split in listed:
             for style, (good, total) in sorted(by_style.items()):
@@ -96,6 +104,7 @@ def main() -> None:
                 print(f"FAIL {split} {line.id} [{line.setting}/{line.style}] {line.instruction!r}")
                 print(f"     expected {expected if line.goal.literals else 'a question'}")
                 print(f"     produced {produced}")
+    print(f"plan_ms: {sum(times_ms) / len(times_ms):.1f}")
 
 
 if __name__ == "__main__":

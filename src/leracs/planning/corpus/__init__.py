@@ -19,6 +19,14 @@ neither the planner's code nor the corpus (only the scenarios and the goal schem
 lines that repeat a dev or test line word for word were removed (two short ones, "Sort the
 cubes by colour." and "Red at the bottom, blue on top.", were later written into dev
 independently and left fresh). Nobody tunes on it.
+
+``fresh2.jsonl`` is a third held-out split of 320 lines by two more writers who had read
+neither the planner nor the corpus, only the thesis's scenarios, what the robot can do and
+the goal schema, each in their own styles (one short and sloppy, a child, a formal office
+worker; the other long and thinking aloud, non-native English, key=value notation, end
+states). It holds references by place, size and order, seen from behind the robot's base
+(left is the robot's left). Lines repeating an earlier split word for word were dropped (10).
+It was measured once before the language redesign, and is never tuned on.
 """
 
 from __future__ import annotations
@@ -32,7 +40,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from leracs.errors import LeracsError, UsageError
 from leracs.planning.offline.goals import Goal
 
-SPLITS = ("dev", "test", "fresh")
+SPLITS = ("dev", "test", "fresh", "fresh2")
 
 
 class CorpusError(LeracsError):
@@ -74,7 +82,7 @@ def _load(split: str) -> tuple[CorpusLine, ...]:
 
 
 def load_corpus(split: str) -> list[CorpusLine]:
-    """The lines of *split* (``dev``, ``test`` or ``fresh``), in file order."""
+    """The lines of *split* (one of :data:`SPLITS`), in file order."""
     if split not in SPLITS:
         raise UsageError(f"unknown corpus split {split!r}; choose one of: {', '.join(SPLITS)}")
     return list(_load(split))
