@@ -31,7 +31,7 @@ from leracs.experiments.scenarios import predicted_outcome, scenario
 from leracs.experiments.validation import read_instructions
 from leracs.planning.corpus import SPLITS, CorpusLine, load_corpus
 from leracs.planning.corpus.judge import judge, scene_of
-from leracs.planning.offline import SymbolicPlanner, interpret, lemmas
+from leracs.planning.symbolic import SymbolicPlanner, interpret, lemmas
 
 
 def run(line: CorpusLine, planner: SymbolicPlanner) -> tuple[bool, str]:

@@ -3,7 +3,7 @@
 Plans each line of the instruction corpus's test split (few-shot examples come from the
 dev split) with the goal planner in both orders, judged like ``bench/language.py``
 (:func:`leracs.planning.corpus.judge.judge`), and prints, for the default order
-(:data:`leracs.planning.goal.planner.DEFAULT_ORDER`):
+(:data:`leracs.planning.llm.goal_planner.DEFAULT_ORDER`):
 
     goal_accuracy: V    goal_ms: V    (mean wall-clock ms per instruction)
 
@@ -33,8 +33,8 @@ from leracs.planning.chat.base import ChatModel
 from leracs.planning.chat.registry import ChatOptions, make_chat_model
 from leracs.planning.corpus import CorpusLine, load_corpus
 from leracs.planning.corpus.judge import judge, scene_of
-from leracs.planning.goal import DEFAULT_ORDER, ORDERS, GoalPlanner
-from leracs.planning.offline import SymbolicPlanner
+from leracs.planning.llm import DEFAULT_ORDER, ORDERS, GoalPlanner
+from leracs.planning.symbolic import SymbolicPlanner
 
 
 def model_from(args: argparse.Namespace) -> ChatModel:

@@ -18,8 +18,8 @@ import statistics
 import time
 
 from leracs.experiments.scenarios import predicted_outcome, scenarios
-from leracs.planning.offline import SymbolicPlanner, markers_from_layout
-from leracs.planning.offline.synthetic import synthetic_layout
+from leracs.planning.symbolic import SymbolicPlanner, markers_from_layout
+from leracs.planning.symbolic.synthetic import synthetic_layout
 from leracs.robot.markers import MarkerMap
 from leracs.scene.entities import Entity, State, StateKind
 from leracs.scene.environment import Environment, table_environment

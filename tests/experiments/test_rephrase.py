@@ -9,7 +9,7 @@ import pytest
 from leracs.experiments.rephrase import rephrase
 from leracs.experiments.scenarios import scenarios
 from leracs.planning.corpus.judge import scene_of
-from leracs.planning.offline.goals import Goal, HandOver
+from leracs.planning.goal import Goal, HandOver
 
 
 @pytest.mark.parametrize("row", scenarios(), ids=lambda s: s.key)

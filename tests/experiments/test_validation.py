@@ -238,7 +238,7 @@ class _WrongThenRight:
     name = "test_wrong_then_right"
 
     def __init__(self, learns: bool) -> None:
-        from leracs.planning.offline.planner import SymbolicPlanner
+        from leracs.planning.symbolic.planner import SymbolicPlanner
 
         self.inner = SymbolicPlanner()
         self.heard: list[str] = []

@@ -23,9 +23,9 @@ from leracs.planning.chat.base import ChatMessage, ChatTimeoutError, ReplyFormat
 from leracs.planning.chat.llamacpp_backend import LlamaCppChatModel
 from leracs.planning.check import check_plan
 from leracs.planning.corpus.judge import scene_of
-from leracs.planning.goal import GoalPlanner, reply_schema
-from leracs.planning.offline import SymbolicPlanner, parse_goal
+from leracs.planning.llm import GoalPlanner, reply_schema
 from leracs.planning.plan import ENTITY_PATTERN, PlanParseError, parse_task_plan, task_plan_json_schema
+from leracs.planning.symbolic import SymbolicPlanner, parse_goal
 from leracs.robot.primitives import REGISTRY
 
 INSTRUCTIONS = {

@@ -25,7 +25,7 @@ from leracs.planning.chat.base import (
 from leracs.planning.chat.llamacpp_backend import LlamaCppChatModel
 from leracs.planning.chat.registry import ChatOptions, chat_model_names, make_chat_model
 from leracs.planning.chat.scripted import ScriptedChatModel
-from leracs.planning.decomposer import LLMPlanner
+from leracs.planning.llm.decomposer import LLMPlanner
 from leracs.planning.registry import PLANNERS, Planner, PlannerOptions, make_planner, planner_names
 from tests.planning.fake_openai_server import FakeOpenAIServer
 

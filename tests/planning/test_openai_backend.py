@@ -20,8 +20,8 @@ from leracs.planning.chat.base import (
 )
 from leracs.planning.chat.openai_backend import LOCAL_API_KEY, OpenAIChatModel, OpenAISettings
 from leracs.planning.chat.registry import ChatOptions, make_chat_model
-from leracs.planning.decomposer import Decomposer
 from leracs.planning.interpreter import Interpreter
+from leracs.planning.llm.decomposer import Decomposer
 from leracs.planning.plan import task_plan_json_schema
 from tests.planning.conftest import recorded, setting_environment, thesis
 from tests.planning.fake_openai_server import FakeOpenAIServer, Scripted

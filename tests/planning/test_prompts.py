@@ -11,8 +11,8 @@ from leracs.planning import prompts
 from leracs.planning.chat.base import ChatImage
 from leracs.planning.chat.scripted import ScriptedChatModel
 from leracs.planning.check import check_plan
-from leracs.planning.decomposer import Decomposer, asks_user
 from leracs.planning.interpreter import Interpreter
+from leracs.planning.llm.decomposer import Decomposer, asks_user
 from leracs.planning.plan import plan_from_dict
 from leracs.robot.calls import Call
 from leracs.robot.primitives import REGISTRY

@@ -16,7 +16,7 @@ import pytest
 pytest.importorskip("franky", reason="franky-control is not installed (pip install -e '.[real]')")
 
 from leracs.perception.camera import Frame
-from leracs.planning.offline import SymbolicPlanner
+from leracs.planning.symbolic import SymbolicPlanner
 from leracs.robot.franky_robot import FrankyConfig, FrankyRobot
 from leracs.robot.markers import MarkerInfo, MarkerMap
 from leracs.scene.entities import Entity, State

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from leracs.perception.camera import Frame
-from leracs.planning.offline import SymbolicPlanner
+from leracs.planning.symbolic import SymbolicPlanner
 from leracs.session.chat import ChatSession
 from leracs.session.components import Observation
 from leracs.session.events import Message, StepEventModel, Turn, TurnKind

@@ -42,7 +42,7 @@ def plan(
 ) -> None:
     """Plan an instruction on a seeded setting, check the plan and save it as JSON."""
     from leracs.planning.check import check_plan
-    from leracs.planning.decomposer import asks_user
+    from leracs.planning.llm.decomposer import asks_user
     from leracs.planning.registry import PLANNERS
     from leracs.robot.primitives import REGISTRY
 

@@ -6,7 +6,7 @@ with the marker ids, then step by step, then as the end state. :func:`rephrase` 
 function of its inputs (the rng gives the variety) and never returns a text it returned
 before for the same conversation (*previous*). The goal can be given as a scenario
 predicate (:mod:`leracs.experiments.scenarios`), as an offline-planner
-:class:`~leracs.planning.offline.goals.Goal`, or only as text.
+:class:`~leracs.planning.goal.Goal`, or only as text.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import re
 from collections.abc import Callable, Sequence
 
 from leracs.experiments import scenarios as sc
-from leracs.planning.offline import goals as gl
+from leracs.planning import goal as gl
 from leracs.scene.entities import Entity
 from leracs.scene.environment import Environment
 
@@ -107,7 +107,7 @@ def _other(selector: sc.Selector, first: sc.Selector, namer: _Namer) -> str:
 
 
 #: What the simulated user says for each kind of goal literal: ``{slot}`` names the
-#: objects of that slot (see :meth:`~leracs.planning.offline.goals.Inside.slots`) and
+#: objects of that slot (see :meth:`~leracs.planning.goal.Inside.slots`) and
 #: ``{directions}`` a push's directions; any other literal (a push toward) is the last.
 _COMMANDS: dict[type, str] = {
     gl.HandOver: "give me {object}",

@@ -415,14 +415,12 @@ def positions_of(markers: MarkerMap) -> dict[str, Position]:
 def predicted_outcome(plan: TaskPlan, markers: MarkerMap) -> WorldOutcome:
     """The outcome *plan* predicts from *markers* (the marker map at its start): its
     environment_after, the nominal marker positions after its calls (see
-    :func:`leracs.planning.offline.geometry.predict`) and what it hands over."""
-    from leracs.planning.offline.geometry import predict
-    from leracs.robot.primitives import REGISTRY
+    :func:`leracs.planning.forward.predict_plan`) and what it hands over."""
+    from leracs.planning.forward import predict_plan
 
-    calls = REGISTRY.parse_all(list(plan.task_cohesion.task_sequence))
-    start = plan.environment_before.held()
-    world = predict(calls, markers, start.marker_id if start is not None else None)
-    handed = world.handed if calls and calls[-1].name == "hand_over" else None
+    world = predict_plan(plan, markers)
+    steps = plan.task_cohesion.task_sequence
+    handed = world.handed if steps and steps[-1].startswith("hand_over") else None
     return WorldOutcome(
         environment=plan.environment_after,
         positions_m=positions_of(world.markers),

@@ -52,10 +52,10 @@ PlannerFactory = Callable[[PlannerOptions], Planner]
 
 #: The registered planners; ``symbolic`` (the offline planner) is every command's default.
 PLANNERS: Registry[Planner] = Registry("planner", config=PlannerOptions)
-PLANNERS.register("symbolic", "leracs.planning.offline.planner:symbolic_planner")
-PLANNERS.register("openai", "leracs.planning.decomposer:openai_planner")
-PLANNERS.register("llamacpp", "leracs.planning.decomposer:llamacpp_planner")
-PLANNERS.register("goal", "leracs.planning.goal.planner:goal_planner")
+PLANNERS.register("symbolic", "leracs.planning.symbolic.planner:symbolic_planner")
+PLANNERS.register("openai", "leracs.planning.llm.decomposer:openai_planner")
+PLANNERS.register("llamacpp", "leracs.planning.llm.decomposer:llamacpp_planner")
+PLANNERS.register("goal", "leracs.planning.llm.goal_planner:goal_planner")
 
 
 def planner_names() -> list[str]:

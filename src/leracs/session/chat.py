@@ -15,8 +15,8 @@ from collections.abc import Callable
 from typing import Any, Protocol, runtime_checkable
 
 from leracs.errors import LeracsError, UsageError
-from leracs.planning.offline import Goal
 from leracs.planning.plan import TaskPlan, plan_from_dict
+from leracs.planning.symbolic import Goal
 from leracs.robot.executor import Executor
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment

@@ -19,8 +19,8 @@ from collections.abc import Callable
 from typing import Any
 
 from leracs.errors import LeracsError
-from leracs.planning.offline import Goal
 from leracs.planning.plan import TaskPlan
+from leracs.planning.symbolic import Goal
 from leracs.robot.base import Workspace
 from leracs.robot.checks import EffectChecks
 from leracs.robot.context import ExecutionContext

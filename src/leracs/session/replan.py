@@ -2,7 +2,7 @@
 
 The symbolic planner plans instruction -> Goal -> plan and remembers the goal of each plan
 it made; a re-plan keeps that Goal (not the words) and plans it on what is observed now
-(:func:`leracs.planning.offline.plan_from_goal`). A planner without goals (an LLM) gets
+(:func:`leracs.planning.symbolic.plan_from_goal`). A planner without goals (an LLM) gets
 the original instruction again with a note of what changed.
 """
 
@@ -11,9 +11,9 @@ from __future__ import annotations
 import logging
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
-from leracs.planning.offline import Goal, PlanHints, goal_problems, plan_from_goal
-from leracs.planning.offline.goals import AtPositionOf, PushToward
+from leracs.planning.goal import AtPositionOf, PushToward
 from leracs.planning.plan import TaskPlan
+from leracs.planning.symbolic import Goal, PlanHints, goal_problems, plan_from_goal
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
 

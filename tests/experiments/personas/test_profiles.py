@@ -27,7 +27,7 @@ from leracs.experiments.personas.profiles import (
     uses_recorded,
 )
 from leracs.experiments.scenarios import Verdict, scenario, scenarios
-from leracs.planning.offline.geometry import markers_from_layout
+from leracs.planning.forward import markers_from_layout
 from leracs.planning.registry import make_planner
 from leracs.scene.entities import State
 from leracs.scene.environment import Environment, table_environment

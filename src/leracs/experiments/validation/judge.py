@@ -5,7 +5,7 @@ snapshot: the Environment and the marker centres) and the plan as the chat shows
 its steps and the environment it predicts afterwards. :func:`judge_plan` runs the plan
 in the symbolic model (the primitive registry's preconditions and effects, no physics)
 from the *true* environment, moves the markers the way the steps say
-(:func:`leracs.planning.offline.geometry.predict`, for positional goals such as "in
+(:func:`leracs.planning.forward.predict`, for positional goals such as "in
 place of"), and approves the plan when
 
 1. that run reaches the scenario's goal, and
@@ -99,7 +99,7 @@ def _moved_sentences(before: Environment, after: Environment) -> list[str]:
 def judge_plan(plan: TaskPlan | None, table: TableView, predicate: Any, error: str = "") -> PlanJudgement:
     """The user's verdict on *plan* (None: the planner gave none, *error* says why)."""
     from leracs.experiments.scenarios import WorldOutcome, positions_of
-    from leracs.planning.offline.geometry import predict
+    from leracs.planning.forward import predict
     from leracs.robot.dryrun import dry_run
     from leracs.robot.primitives import REGISTRY
 

@@ -5,7 +5,7 @@ written for one of the settings (``simple``, ``complex``, ``fuse_rack``, default
 seed 0 unless the line says otherwise), in one of many styles (plain, a child's talk, an
 expert's marker ids, a newcomer's hedges, typos, no punctuation, several sentences, goal
 descriptions without a verb, a saboteur's impossible parts, ...), and the
-:class:`~leracs.planning.offline.goals.Goal` it asks for, over the setting's marker ids.
+:class:`~leracs.planning.goal.Goal` it asks for, over the setting's marker ids.
 A goal with a ``question`` and no literals means the planner must ask (an ambiguous
 reference, an absent object, an impossible request) instead of acting.
 
@@ -30,7 +30,7 @@ from importlib import resources
 from pydantic import BaseModel, ConfigDict, Field
 
 from leracs.errors import LeracsError, UsageError
-from leracs.planning.offline.goals import Goal
+from leracs.planning.goal import Goal
 
 SPLITS = ("dev", "test", "fresh")
 

@@ -3,7 +3,7 @@
 A line is right when the goal the planner read equals the expected one (ids compared as
 sets, literals in any order), or when the plan made from it reaches the expected goal in
 the symbolic model: the registry's dry run gives the final states, the push geometry
-(:func:`leracs.planning.offline.geometry.predict`) the final marker positions. A line
+(:func:`leracs.planning.forward.predict_plan`, the forward model) the final marker positions. A line
 that expects a question is right when the planner asks and plans nothing.
 """
 
@@ -11,10 +11,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from leracs.planning.offline import geometry, goals
+from leracs.planning import forward
+from leracs.planning import goal as goals
 from leracs.planning.plan import TaskPlan
 from leracs.robot.markers import MarkerMap
-from leracs.robot.primitives import DIRECTION_VECTORS, REGISTRY
+from leracs.robot.primitives import DIRECTION_VECTORS
 from leracs.scene.entities import StateKind
 from leracs.scene.environment import Environment
 
@@ -41,13 +42,12 @@ class Outcome:
     """The end of a plan in the symbolic model: final environment and marker positions."""
 
     def __init__(self, plan: TaskPlan, markers: MarkerMap) -> None:
-        calls = REGISTRY.parse_all(list(plan.task_cohesion.task_sequence))
-        start = plan.environment_before.held()
-        world = geometry.predict(calls, markers, start.marker_id if start is not None else None)
+        world = forward.predict_plan(plan, markers)
+        steps = plan.task_cohesion.task_sequence
         self.environment: Environment = plan.environment_after
         self.start = markers
         self.end = world.markers
-        self.handed = world.handed if calls and calls[-1].name == "hand_over" else None
+        self.handed = world.handed if steps and steps[-1].startswith("hand_over") else None
 
     def target_of(self, marker_id: str) -> str | None:
         entity = self.environment.by_marker(marker_id)
@@ -144,4 +144,4 @@ def scene_of(setting: str, seed: int = 0) -> tuple[Environment, MarkerMap]:
         elif spec.name == "bus_bars" and rail is not None:
             states[spec.entity] = State.on(rail)
     env = table_environment([spec.entity for spec in layout.objects], states)
-    return env, geometry.markers_from_layout(layout)
+    return env, forward.markers_from_layout(layout)

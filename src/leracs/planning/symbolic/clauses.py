@@ -1,0 +1,304 @@
+"""Clauses: an instruction split at commas, "and", "then" and "but", each classified.
+
+A clause is an action (a verb class with its objects and destination), a remark that asks
+nothing of the robot (politeness, "make sure ...", "don't move the other objects"), an
+action the robot cannot do (rotate, crush, point), an elliptic continuation ("... and the
+blue block in the blue case"), a bare noun phrase that joins the clause before, or "vice
+versa".
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from leracs.planning.symbolic.destinations import PLACE_NOUNS, count_at, directions_at, parse_destination
+from leracs.planning.symbolic.lexicon import (
+    COLOUR_WORDS,
+    COUNT_WORDS,
+    DIRECTION_WORDS,
+    FILLER_STARTS,
+    IMPOSSIBLE_NOUNS,
+    IMPOSSIBLE_VERBS,
+    KIND_WORDS,
+    NEGATIONS,
+    PREFIX_PHRASES,
+    PREFIX_WORDS,
+    VERBS,
+    Token,
+    is_adverb,
+    keeps_in_place,
+)
+from leracs.planning.symbolic.phrases import Dest, Destination, find_np, parse_np
+from leracs.planning.symbolic.references import Mode, NounPhrase
+
+
+@dataclass
+class Clause:
+    """One clause: an action class with its objects and destination, or a non-action."""
+
+    kind: str  # action | filler | refuse | unknown | ellipsis | conjunct | vice_versa
+    text: str
+    verb: str | None = None
+    objects: list[NounPhrase] = field(default_factory=list)
+    destination: Destination | None = None
+    sort: bool = False
+    separate: bool = False
+    top: NounPhrase | None = None  # "a tower with X on top"
+    message: str = ""
+    towers: int | None = None  # "build two towers": how many (0: as many as the objects make)
+
+
+# ---- clauses ---------------------------------------------------------------------------
+def split_clauses(tokens: list[Token]) -> list[list[Token]]:
+    """Split a sentence's tokens at commas, "and" (not between colours), "then" and "but"."""
+    out: list[list[Token]] = [[]]
+    for k, tok in enumerate(tokens):
+        w = tok.text
+        before = tokens[k - 1].text if k > 0 else ""
+        after = tokens[k + 1].text if k + 1 < len(tokens) else ""
+        between_colours = before in COLOUR_WORDS and after in COLOUR_WORDS
+        if w == "," or w in ("then", "but") or (w == "and" and not between_colours):
+            if w == "then" and out[-1] and out[-1][-1].text in ("and",):
+                out[-1].pop()
+            if out[-1]:
+                out.append([])
+            continue
+        out[-1].append(tok)
+    return [c for c in out if c]
+
+
+def _strip_prefix(tokens: list[Token]) -> list[Token]:
+    words = list(tokens)
+    changed = True
+    while words and changed:
+        changed = False
+        texts = [t.text for t in words]
+        for phrase in PREFIX_PHRASES:
+            if tuple(texts[: len(phrase)]) == phrase:
+                words = words[len(phrase):]
+                changed = True
+                break
+        if changed:
+            continue
+        if words and words[0].text in PREFIX_WORDS and not (
+            words[0].text in ("first",) and len(words) > 1 and words[1].text in KIND_WORDS
+        ):
+            # "can you", "please", "now": but keep "first" in "the first cube"
+            words = words[1:]
+            changed = True
+    return words
+
+
+def classify(tokens: list[Token], text: str) -> Clause:
+    """What one clause is: an action (verb class and arguments) or not."""
+    words = _strip_prefix(tokens)
+    if not words:
+        return Clause("filler", text)
+    w = words[0].text
+    nxt = words[1].text if len(words) > 1 else ""
+    if w in NEGATIONS or (w in ("do", "does", "did") and nxt == "not"):
+        return Clause("filler", text, message="constraint")
+    if w == "make" and nxt == "sure":
+        return Clause("filler", text)
+    if keeps_in_place([t.text for t in words]):
+        return Clause("filler", text, message="constraint")  # "the rectangles can stay where they are"
+    if w == "vice" and nxt == "versa":
+        return Clause("vice_versa", text)
+    if (w in ("as", "the") and "vice" in [t.text for t in words]) or w == "viceversa":
+        return Clause("vice_versa", text)
+    if w in IMPOSSIBLE_VERBS and not (w == "turn" and nxt == "on"):
+        return Clause("refuse", text, message=IMPOSSIBLE_VERBS[w])
+    impossible = next((t.text for t in words if t.text in IMPOSSIBLE_NOUNS), None)
+    if impossible is not None:
+        return Clause("refuse", text, message=IMPOSSIBLE_NOUNS[impossible])
+    if w in VERBS:
+        return _action(VERBS[w], words, text)
+    if w in FILLER_STARTS:
+        return Clause("filler", text)
+    np, _ = parse_np(words, 0)
+    if (np is not None and np.pronoun is None) or words[0].marker is not None:
+        dest, sort, separate, _ = parse_destination(words, _np_end(words))
+        objects = [np] if np is not None else []
+        if dest is not None or sort or separate:
+            return Clause("ellipsis", text, objects=objects, destination=dest, sort=sort, separate=separate)
+        return Clause("conjunct", text, objects=objects)
+    if w in ("in", "into", "inside", "on", "onto") and len(words) > 1:
+        dest, sort, separate, _ = parse_destination(words, 0)
+        if dest is not None and dest.np is not None:
+            return Clause("ellipsis", text, destination=dest, sort=sort, separate=separate)  # "..., in the blue case"
+    if w in DIRECTION_WORDS or count_at(words, 0)[0] is not None:
+        directions, _ = directions_at(words, 0)
+        if directions:
+            return Clause("ellipsis", text, destination=Destination(Dest.DIRECTIONS, directions=directions))
+    mentions = find_np(words, 0)[0]
+    if mentions is not None and mentions.kind not in (None, "thing", "table", "tower"):
+        return Clause("unknown", text, message=w)
+    return Clause("filler", text)
+
+
+def _np_end(words: list[Token]) -> int:
+    _, end = parse_np(words, 0)
+    return end
+
+
+def _action(verb: str, words: list[Token], text: str) -> Clause:
+    i = 1
+    n = len(words)
+    nxt = words[1].text if n > 1 else ""
+    if verb == "pick" and words[0].text == "get" and nxt == "me":
+        verb = "give"
+    if nxt in ("up", "out", "over") and (verb in ("pick", "give", "open", "take") or words[0].text == "tidy"):
+        i += 1
+    if verb == "pick" and any(texts_[k:k + 2] in (["for", "me"], ["to", "me"], ["for", "us"]) for texts_ in
+                              [[t.text for t in words]] for k in range(len(words))):
+        verb = "give"  # "get one of the cubes for me"
+    if verb == "put" and nxt == "down":
+        verb, i = "put_down", i + 1
+    if verb == "give":
+        words, pushed = _push_noun(words)  # "give the cube a push forward", "give it two nudges"
+        if pushed:
+            verb, n = "push", len(words)
+    if verb in ("give", "build") or words[0].text in ("get", "pass", "bring", "hand"):
+        while i < n and words[i].text in ("me", "us", "you", "the user"):
+            i += 1
+    texts = [t.text for t in words]
+    if verb == "swap":
+        words = [t for t in words if t.text not in ("around", "round", "over", "about")]
+        texts = [t.text for t in words]
+        n = len(words)
+    if verb == "swap" and texts[i:i + 1] in (["the"], ["their"]) and set(texts[i + 1:i + 2]) & PLACE_NOUNS:
+        i += 2
+        if i < n and words[i].text == "of":
+            i += 1
+    if verb == "build":
+        return _build(words, text)
+    np, j = parse_np(words, i)
+    if np is None:
+        np, j = find_np(words, i, min(n, i + 4))
+    while j < n:
+        if is_adverb(texts[j]) or texts[j] in ("up", "out"):
+            j += 1
+        elif texts[j:j + 3] == ["all", "the", "way"]:
+            j += 3
+        else:
+            break
+    if texts[j:j + 3] in (["on", "each", "other"], ["onto", "each", "other"], ["on", "one", "another"]) or texts[
+        j:j + 5
+    ] == ["on", "top", "of", "each", "other"]:
+        verb, j = "stack", n  # "put the cubes on top of each other"
+    dest, sort, separate, _ = parse_destination(words, j)
+    if dest is not None and dest.np is not None and np is not None and _bare_other(dest.np):
+        dest.np.kind = np.kind  # "put one cube on top of the other": the other cube
+    if dest is None and verb in ("put", "move") and np is not None and np.kind in ("case", "fuse_holder") and (
+        np.pronoun is None and not np.plural
+    ):
+        # "pick(3), place(1)": put what is held into the container named
+        dest, np = Destination(Dest.INSIDE, np), NounPhrase(text="it", pronoun="it")
+    tidy = words[0].text == "tidy" and (dest is None or dest.kind is Dest.INSIDE)
+    if (verb == "empty" and np is not None and np.kind == "table") or (tidy and (np is None or np.kind == "table")):
+        # "empty the table", "clear the table (into the red case)", "tidy up": everything into a case
+        verb, np = "put", NounPhrase(text="everything", quantifier=Mode.ALL, kind="thing", plural=True)
+    if np is not None and (tidy or (verb == "put" and words[0].text in ("empty", "clear"))):
+        dest = dest or Destination(Dest.INSIDE, NounPhrase(text="the cases", kind="case", plural=True))
+    objects = [np] if np is not None else []
+    top = None
+    towers = None
+    if verb == "stack" and dest is not None and dest.np is not None and dest.np.kind == "tower":
+        # "stack the blocks into two towers"
+        towers, dest = _count_of(dest.np.text.split(), dest.np.plural), None
+    if verb == "stack" and dest is None:
+        # "stack the blocks" / "stack them with the blue one on top"
+        top = _on_top_phrase(words, j)
+    return Clause(
+        "action", text, verb=verb, objects=objects, destination=dest, sort=sort, separate=separate, top=top,
+        towers=towers,
+    )
+
+
+def _bare_other(np: NounPhrase) -> bool:
+    return np.other and np.kind == "thing" and not np.colours and np.marker is None and np.text == "the other"
+
+
+_PUSH_NOUNS = {"push", "nudge", "shove", "tap", "poke", "bump"}
+
+
+def _push_noun(words: list[Token]) -> tuple[list[Token], bool]:
+    """ "give X a push left" / "give X two nudges" -> "X 1 times left" / "X 2 times" (True: it was one)."""
+    texts = [t.text for t in words]
+    for k in range(2, len(words)):
+        if texts[k] not in _PUSH_NOUNS:
+            continue
+        j = k - 1
+        while j > 1 and texts[j] in ("little", "small", "tiny", "gentle", "quick", "short", "more"):
+            j -= 1
+        count = texts[j]
+        if count in ("a", "an") or count in COUNT_WORDS or count.isdigit():
+            number = "1" if count in ("a", "an") else str(COUNT_WORDS.get(count, count))
+            times = [Token(number, False, number), Token("times", False, "times")]
+            return [*words[:j], *times, *words[k + 1:]], True
+    return words, False
+
+
+def _count_of(words: list[str], plural: bool) -> int:
+    """How many towers the words before "tower(s)" ask for: "two" -> 2, "a" -> 1, plural -> 0 (as many as fit)."""
+    for word in reversed(words):
+        if word in ("a", "an", "one", "single"):
+            return 1
+        if word in COUNT_WORDS and word not in ("once", "twice", "thrice"):
+            return COUNT_WORDS[word]
+        if word.isdigit():
+            return int(word)
+    return 0 if plural else 1
+
+
+def _on_top_phrase(words: list[Token], start: int) -> NounPhrase | None:
+    texts = [t.text for t in words]
+    for k in range(start, len(words) - 1):
+        if texts[k] == "with":
+            np, j = parse_np(words, k + 1)
+            if np is not None and j + 1 < len(words) + 1 and "top" in texts[j:j + 3]:
+                return np
+    return None
+
+
+def _build(words: list[Token], text: str) -> Clause:
+    """ "build a tower with the blue block on top (of the red block)", "make a tower of the cubes"."""
+    texts = [t.text for t in words]
+    if "tower" not in texts and "stack" not in texts and "pile" not in texts:
+        mentions, _ = find_np(words, 1)
+        if mentions is not None and mentions.kind not in (None, "thing", "table"):
+            return Clause("unknown", text, message=texts[0])
+        return Clause("filler", text)
+    head = next(i for i, t in enumerate(texts) if t in ("tower", "stack", "pile"))
+    towers = _count_of(texts[max(1, head - 2):head], words[head].plural)
+    k = head + 1
+    objects: list[NounPhrase] = []
+    top: NounPhrase | None = None
+    dest: Destination | None = None
+    while k < len(words):
+        w = texts[k]
+        if w in ("with", "of", "from", "using", "out"):
+            np, j = parse_np(words, k + 1)
+            if np is None:
+                k += 1
+                continue
+            if "top" in texts[j:j + 3]:
+                top = np
+                rest = texts[j:]
+                if "of" in rest[:3]:
+                    support, jj = find_np(words, j + rest[:3].index("of") + 1)
+                    if support is not None:
+                        dest = Destination(Dest.ON, support)
+                        j = jj
+            else:
+                objects.append(np)
+            k = j
+            continue
+        if w == "on" and k + 1 < len(words) and texts[k + 1] == "top" and objects and top is None:
+            top = objects.pop()
+        k += 1
+    if top is not None and dest is None and not objects:
+        return Clause("action", text, verb="stack", objects=[], destination=None, top=top)
+    return Clause("action", text, verb="stack", objects=objects, destination=dest, top=top, towers=towers)
+
+

@@ -1,0 +1,163 @@
+"""What the parser knows while it reads: the Environment, earlier mentions (for "it",
+"them", "one"), the literals so far, and what to tell or ask the user; resolving a noun
+phrase in that context."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from leracs.planning.goal import (
+    Goal,
+    GoalLiteral,
+)
+from leracs.planning.symbolic.clauses import Clause
+from leracs.planning.symbolic.references import (
+    Mode,
+    NounPhrase,
+    Reference,
+    Role,
+    describe_id,
+    resolve,
+)
+from leracs.robot.markers import MarkerMap
+from leracs.scene.environment import Environment
+
+CAPABILITIES = (
+    "I can hand objects over, put them into cases or fuse holders, stack them, push them "
+    "5 cm at a time, and open fuse holders"
+)
+
+
+@dataclass
+class Understanding:
+    """What the parser understood: the goal, and what it has to tell or ask the user."""
+
+    goal: Goal
+    notes: list[str] = field(default_factory=list)
+    refusals: list[str] = field(default_factory=list)
+    questions: list[str] = field(default_factory=list)
+
+
+@dataclass
+class Context:
+    environment: Environment
+    markers: MarkerMap | None
+    mentions: list[list[str]] = field(default_factory=list)
+    understanding: Understanding = field(default_factory=lambda: Understanding(Goal()))
+    literals: list[GoalLiteral] = field(default_factory=list)
+    separate: list[list[str]] = field(default_factory=list)
+    #: Literals that repeat on purpose (one per tower of "two towers"): kept by _tidy.
+    repeated: set[int] = field(default_factory=set)
+    #: The instruction says any one will do ("whichever", "one of the cases"): "the block" may be either.
+    loose: bool = False
+
+    def ask(self, text: str) -> None:
+        if text not in self.understanding.questions:
+            self.understanding.questions.append(text)
+
+    def refuse(self, text: str) -> None:
+        if text not in self.understanding.refusals:
+            self.understanding.refusals.append(text)
+
+    def note(self, notes: list[str]) -> None:
+        for text in notes:
+            if text not in self.understanding.notes:
+                self.understanding.notes.append(text)
+
+
+def resolve_in(ctx: Context, np: NounPhrase | None, role: Role, clause_ids: list[str]) -> Reference:
+    if np is None:
+        return Reference([], Mode.ONE, question="which object do you mean?")
+    if np.pronoun == "one":
+        # "hand me one": any one of the objects named last ("a block ... one")
+        for ids in reversed(ctx.mentions):
+            if not (set(ids) <= set(clause_ids) and clause_ids):
+                return Reference(list(ids), Mode.ANY)
+        question = "which one do you mean? Please name the object"
+        ctx.ask(question)
+        return Reference([], Mode.ONE, question=question)
+    if np.pronoun is not None:
+        want_many = np.pronoun == "them"
+        for ids in reversed(ctx.mentions):
+            if ids == clause_ids or (set(ids) <= set(clause_ids) and clause_ids):
+                continue
+            if (want_many and len(ids) > 1) or (not want_many and len(ids) == 1):
+                return Reference(list(ids), Mode.ALL if want_many else Mode.ONE)
+            if not want_many and len(ids) > 1:
+                return Reference(list(ids), Mode.ANY)
+        if want_many and not any(len(ids) > 1 for ids in ctx.mentions):
+            # "stack em", "swap them" with nothing named before: the two objects there are
+            pair = resolve(NounPhrase(text="them", kind="thing", plural=True), role, ctx.environment, ctx.markers)
+            if pair.ok and len(pair.ids) == 2:
+                return Reference(list(pair.ids), Mode.ALL)
+        question = f"what does \"{np.text}\" refer to? Please name the object"
+        ctx.ask(question)
+        return Reference([], Mode.ONE, question=question)
+    exclude = tuple(clause_ids) if clause_ids else tuple(
+        next((ids for ids in reversed(ctx.mentions) if len(ids) == 1), [])
+    )
+    if np.other and clause_ids and len(clause_ids) > 1:
+        exclude = ()
+    ref = resolve(np, role, ctx.environment, ctx.markers, exclude=exclude, loose=ctx.loose)
+    if ref.question:
+        ctx.ask(ref.question)
+    ctx.note(ref.notes)
+    return ref
+
+
+def mention(ctx: Context, ref: Reference) -> None:
+    if ref.ok:
+        ctx.mentions.append(list(ref.ids))
+
+
+def remember_objects(ctx: Context, clause: Clause) -> None:
+    """Record the objects a clause names (a remark, a refused part) for later pronouns."""
+    from leracs.planning.symbolic.lexicon import normalise, tokenize
+    from leracs.planning.symbolic.phrases import find_np
+
+    nps = list(clause.objects)
+    if not nps:
+        tokens = tokenize(normalise(clause.text))
+        i = 0
+        while i < len(tokens):
+            np, j = find_np(tokens, i)
+            if np is None:
+                break
+            nps.append(np)
+            i = max(j, i + 1)
+    for np in reversed(nps):  # the first one named (the object) is the one "it" means later
+        ref = resolve(np, Role.ANY, ctx.environment, ctx.markers) if np.pronoun is None else None
+        if ref is not None and ref.ok:
+            ctx.mentions.append(ref.ids)
+
+
+def objects_of(ctx: Context, clause: Clause, role: Role, allow_many: bool = True) -> list[list[str]]:
+    """The objects of *clause*, as one id list per object slot (a choice holds several ids)."""
+    out: list[list[str]] = []
+    if not clause.objects and ctx.mentions:
+        clause.objects = [NounPhrase(text="it", pronoun="it")]  # "Red block. Give."
+    if not clause.objects:
+        ctx.ask(f"which object do you mean in \"{clause.text}\"?")
+        return out
+    clause_ids: list[str] = []
+    for np in clause.objects:
+        ref = resolve_in(ctx, np, role, clause_ids)
+        if not ref.ok:
+            continue
+        if clause_ids and set(ref.ids) <= set(clause_ids) and not np.other:
+            continue  # "the red block, the red one": the same object again
+        mention(ctx, ref)
+        clause_ids += ref.ids
+        if ref.mode is Mode.ALL:
+            out += [[m] for m in ref.ids]
+        else:
+            out.append(list(ref.ids))
+    if not allow_many and len(out) > 1:
+        ctx.ask(
+            "I can hold only one object at a time; which one do you mean: "
+            + ", ".join(describe_id(ids[0], ctx.environment) for ids in out) + "?"
+        )
+        return []
+    return out
+
+

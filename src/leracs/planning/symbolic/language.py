@@ -1,0 +1,386 @@
+"""Language -> goal: a rule-based semantic parser for tabletop and fuse-rack instructions.
+
+The instruction is normalised and tokenised (:mod:`lexicon`: marker ids in any form,
+lemmas, typo correction), split into sentences and clauses; a sentence that describes a
+tower by order is read whole (:mod:`towers`); every other clause is restated as a
+command whatever its form -- a wish, an end state, a passive, a bare description
+(:mod:`requests`) -- and classified (:mod:`clauses`, reading noun phrases and
+destinations with :mod:`phrases`). Each clause adds goal literals (:mod:`literals`);
+noun phrases are resolved against the Environment (:mod:`references`): pronouns ("it",
+"them", "one") refer back to earlier objects, "the other block" excludes the one just
+named, an elliptic clause inherits the verb before it, and "no, the red case" corrects
+the clause before. The result is an :class:`Understanding`: the :class:`Goal`, notes,
+refusals of parts the robot cannot do, and questions when something is ambiguous or not
+understood (then the goal is empty and nothing is planned).
+"""
+
+from __future__ import annotations
+
+from leracs.planning.goal import Goal
+from leracs.planning.symbolic.clauses import Clause, classify, split_clauses
+from leracs.planning.symbolic.destinations import parse_destination
+from leracs.planning.symbolic.framing import (
+    drop_asides,
+    indifferent,
+    join_fragments,
+    purpose_split,
+    reframed,
+    tower_command,
+    with_antecedent,
+)
+from leracs.planning.symbolic.lexicon import Token, normalise, sentences, tokenize
+from leracs.planning.symbolic.literals import (
+    CAPABILITIES,
+    Context,
+    Understanding,
+    act,
+    finish_picks,
+    remember_objects,
+    tidy,
+    vice_versa,
+)
+from leracs.planning.symbolic.phrases import Dest, Destination, parse_np
+from leracs.planning.symbolic.references import Mode, NounPhrase
+from leracs.planning.symbolic.requests import restate
+from leracs.planning.symbolic.towers import read_tower
+from leracs.robot.markers import MarkerMap
+from leracs.scene.environment import Environment
+
+__all__ = ["CAPABILITIES", "Understanding", "interpret"]
+
+#: Words that start a correction of the clause before ("no, the red case", "actually in the blue one").
+_CORRECTION_WORDS = {"no", "nope", "wait", "actually", "sorry", "oops", "rather", "instead", "correction", "i", "mean",
+                     "make", "that", "not", "hmm", "er", "erm", "um", "scratch", "change", "oh"}
+_CONTAINER_KINDS = {"case", "fuse_holder"}
+
+
+def _same_as_before(part: list[Token]) -> Clause | None:
+    """ "do the same with the green one", "same for the blue block", "likewise the green one"."""
+    texts = [t.text for t in part]
+    if "same" not in texts[:4] and texts[:1] not in (["likewise"], ["ditto"]):
+        return None
+    k = texts.index("same") + 1 if "same" in texts[:4] else 1
+    while k < len(part) and texts[k] in ("thing", "with", "for", "to", "goes", "go", "applies", "again"):
+        k += 1
+    np, end = parse_np(part, k)
+    if np is None or np.pronoun is not None:
+        return None
+    place = None
+    if texts[end:end + 1] in (["and"], ["into"], ["in"], ["on"], ["onto"], ["to"]):
+        place, _ = parse_np(part, end + 1)  # "do the same with the blue cube and the blue case"
+    same = Clause("same", " ".join(t.surface for t in part), objects=[np])
+    if place is not None and place.pronoun is None:
+        same.destination = Destination(Dest.UNCLEAR, place)  # its kind: the one of the clause it repeats
+    return same
+
+
+def _clauses_of(tokens: list[Token]) -> list[Clause]:
+    """The clauses of one sentence (a tower described by order is one clause per storey)."""
+    tower = read_tower(tokens)
+    text = " ".join(t.surface for t in tokens)
+    if tower is not None:
+        if tower.top is not None:
+            return [Clause("action", text, verb="stack", objects=tower.rest, top=tower.top)]
+        return [
+            Clause("action", text, verb="stack", objects=[upper], destination=Destination(Dest.ON, lower))
+            for lower, upper in zip(tower.chain, tower.chain[1:], strict=False)
+        ]
+    out: list[Clause] = []
+    for part in _join_parts(drop_asides(split_clauses(tokens))):
+        verbless_after_action = bool(out) and out[-1].kind == "action" and _bare_np(part[:_np_end(part)]) is not None
+        same = _same_as_before(part)
+        if same is not None:
+            out.append(same)
+            continue
+        place = _bare_np(part) if out and out[-1].kind == "same" and out[-1].destination is None else None
+        if place is not None and place.kind in _CONTAINER_KINDS:
+            out[-1].destination = Destination(Dest.UNCLEAR, place)  # "the same with the blue cube and the blue case"
+            continue
+        restated = part if verbless_after_action and not _has_verb(part) else restate(part)
+        pieces = [part] if restated is part else split_clauses(restated)
+        part_text = " ".join(t.surface for t in part)
+        for piece in pieces:
+            out.append(classify(piece, part_text if len(pieces) == 1 else " ".join(t.surface for t in piece)))
+    return out
+
+
+def _sentence_clauses(tokens: list[Token]) -> list[Clause]:
+    """The clauses of one sentence; with a purpose clause that asks for something, the
+    words before it only name objects ("move the cube so that it ends up in the box")."""
+    split = purpose_split(tokens)
+    if split is None:
+        return _clauses_of(tokens)
+    before, purpose = split
+    purpose, rest = _then_split(purpose)
+    tail = _sentence_clauses(rest) if rest else []
+    wanted = _clauses_of(with_antecedent(purpose, before))
+    if not any(c.kind == "action" for c in wanted):
+        return [*_clauses_of(before), *tail]
+    named = [Clause("filler", c.text, objects=c.objects) for c in _clauses_of(before) if c.kind != "refuse"]
+    return [*named, *wanted, *tail]
+
+
+def _then_split(tokens: list[Token]) -> tuple[list[Token], list[Token]]:
+    """(the words up to a following "then" step, the words of that step): "..., each into
+    the case of its own colour, then put the rectangles ..." ends the restatement there."""
+    for j in range(1, len(tokens) - 1):
+        if tokens[j].text == "then":
+            end = j - 1 if tokens[j - 1].text in (",", "and") else j
+            return tokens[:end], tokens[j + 1:]
+    return tokens, []
+
+
+def _np_end(part: list[Token]) -> int:
+    return parse_np(part, 0)[1]
+
+
+def _has_verb(part: list[Token]) -> bool:
+    from leracs.planning.symbolic.requests import _is_verb
+
+    return any(_is_verb(part, i) for i in range(len(part))) or any(
+        t.text in ("should", "must", "need", "needs", "belong", "go", "end") for t in part
+    )
+
+
+def _bare_np(part: list[Token]) -> NounPhrase | None:
+    np, end = parse_np(part, 0)
+    if np is None or np.pronoun is not None or end < len(part):
+        return None
+    return np
+
+
+def _join_parts(parts: list[list[Token]]) -> list[list[Token]]:
+    """Join what the split at "and" / "," cut apart: a list of subjects ("the yellow
+    rectangle and the red block need to ..."), and "red block, blue case" (an object and
+    where it goes, with no verb)."""
+    out: list[list[Token]] = []
+    k = 0
+    while k < len(parts):
+        part = parts[k]
+        nxt = parts[k + 1] if k + 1 < len(parts) else None
+        if nxt is not None and _wish_subjects(part, nxt):
+            parts[k + 1] = [*part, Token("and", False, "and"), *nxt]  # "I'd like X and Y to end up in Z"
+            k += 1
+            continue
+        first = _bare_np(part)
+        if first is not None and nxt is not None and [t.text for t in nxt] in (["me"], ["to", "me"], ["for", "me"]):
+            out.append([Token("give", False, "give"), Token("me", False, "me"), *part])  # "block, me"
+            k += 2
+            continue
+        if first is not None and nxt is not None:
+            second = _bare_np(nxt)
+            if second is not None and second.kind in _CONTAINER_KINDS and first.kind not in _CONTAINER_KINDS:
+                out.append([*part, Token("into", False, "into"), *nxt])
+                k += 2
+                continue
+            np_next, _ = parse_np(nxt, 0)
+            if np_next is not None and np_next.pronoun is None and restate(nxt) is not nxt:
+                parts[k + 1] = [*part, Token("and", False, "and"), *nxt]
+                k += 1
+                continue
+        out.append(part)
+        k += 1
+    return out
+
+
+_WISH_WORDS = {"like", "want", "love", "need", "prefer", "wish", "expect"}
+
+
+def _wish_subjects(part: list[Token], nxt: list[Token]) -> bool:
+    """ "I'd like the yellow bar" + "the green bar to end up in the red case": one wish, two subjects."""
+    if not _WISH_WORDS & {t.text for t in part[:4]}:
+        return False
+    last = next((i for i in range(len(part)) if parse_np(part, i)[0] is not None and parse_np(part, i)[1] == len(part)),
+                None)
+    np, end = parse_np(nxt, 0)
+    return (
+        last is not None and np is not None and np.pronoun is None
+        and [t.text for t in nxt[end:end + 1]] == ["to"] and end + 1 < len(nxt) and nxt[end + 1].text not in ("me",)
+        and parse_np(nxt, end + 1)[0] is None
+    )
+
+
+def _correction(clause: Clause, tokens: list[Token]) -> tuple[Destination | None, NounPhrase | None] | None:
+    """What a correction clause puts right: a new destination or a new object (None: not one)."""
+    i = 0
+    while i < len(tokens) and tokens[i].text in _CORRECTION_WORDS:
+        i += 1
+    if i == 0 or clause.kind not in ("filler", "conjunct", "ellipsis", "unknown"):
+        return None
+    rest = tokens[i:]
+    if not rest:
+        return (None, None)
+    dest, _, _, _ = parse_destination(rest, 0)
+    if dest is not None and dest.np is not None and rest[0].text in ("in", "into", "on", "onto", "inside", "to"):
+        return (dest, None)
+    np, end = parse_np(rest, 0)
+    vague = np is not None and np.kind in (None, "thing") and not np.colours and np.marker is None and not np.other
+    if np is not None and np.pronoun is None and end >= len(rest) - 2 and not vague:
+        return (None, np)  # not "that's all": it names nothing new
+    return None
+
+
+def _correct(last: Clause, dest: Destination | None, np: NounPhrase | None) -> None:
+    if dest is not None:
+        last.destination = dest
+        return
+    if np is None:
+        return
+    if last.destination is not None and last.destination.np is not None and (
+        np.kind in _CONTAINER_KINDS or (np.kind in (None, "thing") and last.destination.np.kind in _CONTAINER_KINDS)
+    ):
+        if np.kind in (None, "thing"):
+            np.kind = last.destination.np.kind
+        last.destination = Destination(last.destination.kind, np)
+    elif last.objects:
+        if np.kind in (None, "thing"):
+            np.kind = last.objects[-1].kind
+        last.objects[-1] = np
+
+
+def interpret(instruction: str, environment: Environment, markers: MarkerMap | None = None) -> Understanding:
+    """Parse *instruction* into a goal over *environment* (markers give "middle" and such)."""
+    text = normalise(instruction)
+    ctx = Context(environment, markers, loose=indifferent(text))
+    clauses: list[Clause] = []
+    pending_correction = False
+    for tokens in join_fragments([reframed(tokenize(s)) for s in sentences(text)]):
+        for clause in _sentence_clauses(tower_command(tokens)):
+            words = [Token(w, False, w) for w in clause.text.split()]
+            last = next((c for c in reversed(clauses) if c.kind == "action"), None)
+            fix = _correction(clause, words) if last is not None else None
+            if fix is None and pending_correction and last is not None and clause.kind in (
+                "ellipsis", "conjunct", "unknown"
+            ):
+                fix = _correction(clause, [Token("no", False, "no"), *words])
+            pending_correction = False
+            if fix is not None and last is not None:
+                if fix == (None, None):
+                    pending_correction = True
+                else:
+                    _correct(last, *fix)
+                continue
+            clauses.append(clause)
+    clauses = _merge(clauses)
+    previous: Clause | None = None
+    for clause in clauses:
+        if clause.kind == "refuse":
+            if clause.text.split()[:2] in (["look", "at"], ["see"]) or clause.text.startswith("look at"):
+                remember_objects(ctx, clause)
+                continue
+            ctx.refuse(f"I cannot {clause.message}, so I left out \"{clause.text}\"")
+            remember_objects(ctx, clause)
+        elif clause.kind == "unknown":
+            ctx.ask(f"I do not understand \"{clause.text}\"; {CAPABILITIES}. What should I do instead?")
+        elif clause.kind == "vice_versa":
+            vice_versa(ctx)
+        elif clause.kind == "action":
+            act(ctx, clause)
+            previous = clause
+        elif clause.kind == "ellipsis" and previous is not None:
+            verb = previous.verb
+            dest = clause.destination
+            if verb in ("open", "give", "pick", "take") and dest is not None and dest.kind in (Dest.INSIDE, Dest.ON):
+                verb = "put"  # "open the drawers and the fuse in the middle one"
+            inherited = Clause(
+                "action",
+                clause.text,
+                verb=verb,
+                objects=clause.objects or [NounPhrase(text="it", pronoun="it")],
+                destination=clause.destination,
+                sort=clause.sort,
+                separate=clause.separate,
+            )
+            act(ctx, inherited)
+        elif clause.kind == "ellipsis" or (clause.kind == "conjunct" and clause.destination is not None):
+            ctx.ask(f"what should I do with \"{clause.text}\"? {CAPABILITIES}")
+        else:
+            remember_objects(ctx, clause)  # a remark ("there are two blocks"): its objects can be "it" later
+    finish_picks(ctx)
+    und = ctx.understanding
+    literals = [] if und.questions else tidy(ctx.literals, ctx.repeated)
+    und.goal = Goal(literals=literals, separate=[] if und.questions else ctx.separate)
+    if not literals and not und.questions:
+        if und.refusals:
+            und.questions += [*und.refusals, "What should I do instead?"]
+        else:
+            und.questions.append(
+                f"I did not understand what to do in \"{instruction.strip()}\"; {CAPABILITIES}. What should I do?"
+            )
+    return und
+
+
+def _refines_destination(last: Clause, clause: Clause) -> bool:
+    """Whether *clause* is only "the blue one" after an action whose container is not yet
+    named ("in the same case") while its objects are."""
+    dest = last.destination
+    if dest is None or dest.np is None or dest.np.kind not in _CONTAINER_KINDS or dest.np.colours or dest.np.marker:
+        return False
+    if len(clause.objects) != 1 or not last.objects:
+        return False
+    place = clause.objects[0]
+    named = all(np.colours or np.marker or np.plural or np.quantifier is not None for np in last.objects)
+    return named and bool(place.colours) and place.kind in (None, "thing", dest.np.kind) and place.pronoun is None
+
+
+def _merge(clauses: list[Clause]) -> list[Clause]:
+    """Attach bare noun phrases to the clause before; share a destination with a clause that lacks one."""
+    out: list[Clause] = []
+    for clause in clauses:
+        last = next((c for c in reversed(out) if c.kind == "action"), None)
+        if (
+            (clause.kind in ("ellipsis", "conjunct") or (clause.kind == "action" and clause.destination is None))
+            and last is not None and out[-1] is last
+            and last.verb == "stack" and last.top is None and len(clause.objects) == 1
+            and clause.text.split()[-2:] == ["on", "top"]
+        ):
+            last.top, last.towers = clause.objects[0], None  # "build a tower, blue on top", "either one on top"
+            continue
+        if clause.kind == "conjunct" and last is not None and out[-1] is last and _refines_destination(last, clause):
+            assert last.destination is not None and last.destination.np is not None
+            place = clause.objects[0]
+            place.kind = last.destination.np.kind  # "put both cubes in the same case, the blue one"
+            last.destination = Destination(last.destination.kind, place)
+            continue
+        if clause.kind == "conjunct" and last is not None and out and out[-1] is last:
+            generic = all(np.kind in (None, "thing") and not np.colours and np.marker is None for np in clause.objects)
+            if not (generic and all(np.quantifier is not None or np.pronoun == "one" for np in clause.objects)):
+                last.objects += clause.objects  # not "..., either one": that says any will do
+            continue
+        if clause.kind == "same" and last is not None:
+            dest = last.destination
+            if clause.destination is not None and dest is not None:
+                dest = Destination(dest.kind, clause.destination.np)
+            out.append(Clause("action", clause.text, verb=last.verb, objects=clause.objects,
+                              destination=dest, sort=last.sort, separate=last.separate))
+            continue
+        if (
+            clause.kind == "ellipsis" and clause.separate and last is not None and out[-1] is last
+            and all(np.quantifier is Mode.ANY or np.pronoun == "one" for np in clause.objects)
+            and clause.objects
+        ):
+            last.separate = True  # "..., one block per case"
+            continue
+        if clause.kind == "ellipsis" and not clause.objects and last is not None and out[-1] is last and (
+            last.destination is None and clause.destination is not None
+        ):
+            last.destination = clause.destination  # "put the blue cube where it belongs, in the blue case"
+            continue
+        shares = (
+            clause.kind == "ellipsis"
+            and last is not None
+            and out[-1] is last
+            and last.destination is None
+            and not last.sort
+            and clause.objects
+            and last.verb not in ("give", "pick", "take", "open")
+        )
+        if shares and last is not None:
+            last.objects += clause.objects
+            last.destination = clause.destination
+            last.sort = last.sort or clause.sort
+            last.separate = last.separate or clause.separate
+            continue
+        out.append(clause)
+    return out
+

@@ -1,0 +1,410 @@
+"""The offline planner's vocabulary: words for objects, colours, actions, and text clean-up.
+
+:func:`tokenize` turns an instruction into lower-case word tokens: marker references
+("(marker_id: 3)", "with the number '3' on it", "marker 3", "block 4", "(id 2)") become
+``#3`` tokens, emoticons and emoji are dropped, contractions are split, plurals are
+reduced (the token keeps a ``plural`` flag) and misspelt content words are corrected with
+:mod:`difflib` against the lexicon (only words the planner needs: colours, kinds, verbs).
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+from leracs.planning.symbolic import lemmas
+from leracs.scene.entities import COLOURS
+
+# ---- objects -----------------------------------------------------------------------------
+#: Head nouns -> the entity kind they name ("block" is a cube; "box" is a case).
+KIND_WORDS: dict[str, str] = {
+    "cube": "cube", "block": "cube", "brick": "cube", "dice": "cube",
+    "rectangle": "rectangle", "cuboid": "rectangle", "bar": "rectangle", "pillar": "rectangle",
+    "prism": "rectangle", "beam": "rectangle", "plank": "rectangle", "rod": "rectangle", "column": "rectangle",
+    "slab": "rectangle", "rectangular": "rectangle", "oblong": "rectangle",
+    "bucket": "case", "bowl": "case", "receptacle": "case", "pot": "case", "tub": "case",
+    "slot": "fuse_holder", "socket": "fuse_holder", "compartment": "fuse_holder",
+    "case": "case", "box": "case", "container": "case", "bin": "case", "tray": "case",
+    "crate": "case", "basket": "case", "landmark": "case",
+    "holder": "fuse_holder", "drawer": "fuse_holder",
+    "fuse": "dummy_fuse",
+    "object": "thing", "thing": "thing", "item": "thing", "piece": "thing", "one": "thing",
+    "table": "table", "tower": "tower", "stack": "tower",
+}
+#: Adjectives that change the kind of the head noun ("rectangular block").
+KIND_ADJECTIVES = {"rectangular": "rectangle", "tall": "rectangle", "long": "rectangle", "oblong": "rectangle"}
+COLOUR_WORDS: dict[str, str] = {c: c for c in COLOURS} | {"gray": "grey", "pink": "pink", "brown": "brown"}
+#: Kinds that stand for any graspable object.
+GENERIC_KINDS = ("thing",)
+
+# ---- actions -----------------------------------------------------------------------------
+#: Verbs -> the action class they start.
+VERBS: dict[str, str] = {
+    "give": "give", "hand": "give", "bring": "give", "pass": "give", "fetch": "give",
+    "deliver": "give", "return": "give",
+    "put": "put", "place": "put", "sort": "put", "set": "put", "drop": "put", "insert": "put",
+    "lay": "put", "store": "put", "transfer": "put", "load": "put", "position": "put",
+    "deposit": "put", "organize": "put", "organise": "put", "arrange": "put",
+    "move": "move", "take": "take", "carry": "move", "relocate": "move",
+    "stack": "stack", "pile": "stack", "build": "build", "make": "build", "form": "build",
+    "create": "build",
+    "push": "push", "slide": "push", "shove": "push", "nudge": "push", "drag": "push",
+    "pick": "pick", "grab": "pick", "lift": "pick", "grasp": "pick", "collect": "pick",
+    "hold": "pick", "get": "pick",
+    "open": "open", "prepare": "open", "pull": "open", "unlock": "open",
+    "swap": "swap", "switch": "swap", "exchange": "swap", "interchange": "swap", "trade": "swap",
+    "pop": "put", "stick": "put", "fit": "put", "tidy": "put", "match": "put", "plop": "put", "park": "put",
+    "slip": "put", "tuck": "put", "stash": "put", "dump": "put", "group": "put", "file": "put", "rest": "put",
+    "seat": "put", "nest": "put", "shift": "move", "transport": "move", "haul": "move",
+    "send": "give", "present": "give",
+    "distribute": "put", "spread": "put", "split": "put", "divide": "put", "offer": "give", "retrieve": "pick",
+    "construct": "build",
+    "assemble": "build", "erect": "build", "balance": "stack", "mount": "stack", "shunt": "push",
+    "scoot": "push", "bump": "push", "poke": "push", "budge": "push", "slot": "put",
+    "empty": "empty", "clear": "empty", "declutter": "empty", "release": "put", "lower": "put",
+    "stow": "put",
+}
+#: Things the robot has no primitive for; the clause is refused, never turned into a step.
+IMPOSSIBLE_VERBS: dict[str, str] = {
+    "crush": "crush objects", "smash": "smash objects", "squash": "squash objects",
+    "squeeze": "squeeze objects", "break": "break objects", "destroy": "destroy objects",
+    "throw": "throw objects", "toss": "throw objects", "rotate": "rotate objects",
+    "turn": "turn objects around", "spin": "spin objects", "flip": "flip objects",
+    "twist": "twist objects", "fly": "fly", "jump": "jump", "dance": "dance",
+    "point": "point at things", "wave": "wave", "paint": "paint", "cut": "cut objects",
+    "eat": "eat", "shake": "shake objects", "kick": "kick objects", "juggle": "juggle",
+    "sing": "sing", "clean": "clean", "wipe": "wipe",
+    "weigh": "weigh objects", "measure": "measure objects", "fold": "fold objects",
+    "melt": "melt objects", "tilt": "tilt objects", "roll": "roll objects",
+    "close": "close drawers", "shut": "close drawers", "count": "count objects",
+    "show": "show things", "tell": "talk about the scene", "describe": "describe the scene",
+    "look": "look around", "find": "search for objects", "search": "search for objects",
+    "scan": "scan the scene", "hide": "hide objects", "bend": "bend objects",
+    "hit": "hit objects", "knock": "knock objects over", "tip": "tip objects over",
+}
+#: Words that start a clause which asks nothing of the robot (politeness, remarks).
+FILLER_STARTS = {
+    "i", "im", "that", "this", "these", "those", "lets", "let", "any", "alright", "ok", "okay",
+    "wow", "thanks", "thank", "cool", "great", "good", "nice", "yes", "yeah", "so", "we",
+    "you", "it", "its", "there", "what", "how", "why", "when", "if", "ensure", "be",
+    "careful", "watch", "remember", "note", "avoid", "keep", "try", "see", "maybe", "hmm",
+    "oh", "well", "awesome", "amazing", "wonderful", "fantastic", "perfect", "fine", "like", "right",
+    "know", "notice", "noticed", "currently", "as",
+}
+#: Words that negate a clause ("don't move the other objects"): a constraint, not a task.
+NEGATIONS = {"not", "never", "no", "without", "nothing"}
+#: Polite or framing words dropped at the start of a clause.
+PREFIX_WORDS = {
+    "robot", "hey", "hi", "hello", "please", "kindly", "pretty", "now", "just", "first",
+    "firstly", "then", "finally", "next", "also", "and", "afterwards", "lastly", "after",
+    "can", "could", "would", "will", "you", "u", "mind", "go", "ahead", "dear", "buddy",
+    "second", "secondly", "third", "thirdly", "last", "again", "quickly", "carefully",
+    "gently", "slowly", "precisely", "ok", "okay", "alright", "well", "oh",
+}
+#: Word sequences dropped at the start of a clause.
+PREFIX_PHRASES = (
+    ("i", "want", "you", "to"), ("i", "would", "like", "you", "to"), ("i", "d", "like", "you", "to"),
+    ("id", "like", "you", "to"), ("i", "need", "you", "to"), ("i", "ask", "you", "to"),
+    ("be", "so", "kind", "and"), ("be", "so", "kind", "as", "to"), ("try", "to"),
+    ("lets", "see", "you"), ("let", "us", "see", "you"), ("go", "ahead", "and"),
+    ("after", "that"), ("and", "then"), ("is", "it", "possible", "to"),
+    ("do", "you", "think", "you", "can"), ("are", "you", "able", "to"), ("you", "should"),
+    ("you", "need", "to"), ("you", "have", "to"), ("you", "must"), ("make", "sure", "to"),
+    ("target", "state"), ("goal", "state"), ("final", "state"), ("desired", "state"), ("end", "state"),
+)
+#: Ordinal-free counts for pushes.
+COUNT_WORDS = {
+    "once": 1, "twice": 2, "thrice": 3, "one": 1, "two": 2, "three": 3, "four": 4,
+    "five": 5, "six": 6, "seven": 7, "eight": 8, "nine": 9, "ten": 10,
+}
+#: Direction words -> registry directions (robot base frame: forward = +x, left = +y).
+DIRECTION_WORDS = {
+    "forward": "forward", "forwards": "forward", "ahead": "forward", "front": "forward",
+    "backward": "backward", "backwards": "backward", "back": "backward",
+    "left": "left", "right": "right",
+}
+#: Places on the table the robot cannot carry an object to (there is no such primitive).
+TABLE_PLACES = {
+    "edge", "side", "corner", "middle", "center", "centre", "end", "border", "opposite",
+    "other", "front", "back", "spot", "place", "location", "somewhere", "elsewhere", "away",
+    "there", "here", "top",
+}
+ADVERB_STOP = {"only", "early", "daily", "family", "fly", "apply", "reply", "supply"}
+
+#: State words of end-state requests ("X belongs in Y", "X should end up in Y").
+STATE_VERBS = {"belong", "end", "go", "sit", "stand", "rest", "stay", "lie", "land", "remain", "form", "need",
+               "have", "be", "take", "like", "want", "love", "hand", "give", "open", "stack", "place", "put"}
+#: Words the typo corrector may produce (content words whose spelling matters).
+_CORRECTABLE = sorted(
+    set(KIND_WORDS) | set(KIND_ADJECTIVES) | set(COLOUR_WORDS) | set(VERBS) | set(IMPOSSIBLE_VERBS)
+    | {w + "s" for w in KIND_WORDS} | {"boxes"}
+    | set(DIRECTION_WORDS) | {"colour", "color", "dummy", "separate", "position", "marker",
+                             "middle", "halfway", "other", "each", "inside", "into", "onto",
+                             "please", "robot", "where", "vice", "versa", "tower", "rectangles",
+                             "matching", "corresponding", "both", "holders", "open", "bottom", "top"}
+)
+#: Nouns a misspelt head noun may stand for ("cubs" after "the red").
+_NOUNS = sorted(set(KIND_WORDS) | {w + "s" for w in KIND_WORDS} | {"boxes"} | set(COLOUR_WORDS))
+#: Words after which a noun (or a colour) is expected.
+_NOUN_BEFORE = {"the", "a", "an", "of", "both", "two", "each", "every", "any", "either", "all", "my", "that",
+                "this", "those", "these", *COLOUR_WORDS}
+#: Common words that look like lexicon words but must never be "corrected".
+_KEEP = {
+    "make", "made", "sure", "case", "cases", "base", "red", "bed", "blew", "glue", "true",
+    "clue", "cute", "tube", "hope", "home", "hole", "role", "pole", "some", "same",
+    "came", "game", "name", "take", "took", "lake", "cake", "wake", "puts", "push", "pull",
+    "full", "fall", "fell", "feel", "fill", "will", "well", "tell", "sell", "yell", "bell",
+    "hello", "help", "held", "hold", "told", "cold", "gold", "bold", "fold", "sold", "green",
+    "greet", "great", "treat", "trees", "there", "their", "three", "these", "those", "whose",
+    "where", "were", "here", "hear", "near", "wear", "year", "dear", "clear", "other",
+    "order", "outer", "after", "offer", "often", "over", "ever", "even", "every", "very",
+    "sort", "sorted", "short", "shirt", "start", "part", "port", "post", "most", "must",
+    "move", "more", "mode", "mole", "love", "live", "give", "five", "dive", "hive", "drive",
+    "place", "plane", "plate", "blame", "flame", "frame", "glass", "class", "brass", "grass",
+    "black", "block", "clock", "flock", "knock", "lock", "rock", "sock", "stock", "stick",
+    "slick", "quick", "trick", "thick", "brick", "bricks", "stand", "stands", "standing",
+    "hand", "band", "land", "sand", "send", "bend", "lend", "mend", "tend", "wind", "kind",
+    "mind", "find", "bind", "blind", "behind", "beside", "besides", "inside", "outside",
+    "aside", "side", "wide", "ride", "hide", "tide", "slide", "guide", "pride", "bride",
+    "right", "light", "might", "night", "sight", "tight", "fight", "eight", "weight",
+    "height", "bright", "fright", "left", "lift", "gift", "soft", "loft", "theft", "shift",
+    "drift", "swift", "doing", "done", "gone", "tone", "bone", "zone", "stone", "phone",
+    "alone", "clone", "prone", "drone", "table", "cable", "fable", "able", "stable",
+    "enable", "label", "level", "towel", "vowel", "novel", "power", "lower", "tower",
+    "flower", "shower", "mower", "cover", "lover", "rover", "colour", "color", "colors",
+    "colours", "cooler", "collar", "dollar", "robot", "robots", "reboot", "about", "abort",
+    "into", "onto", "unto", "undo", "upon", "open", "oven", "with", "without",
+    "within", "wish", "wash", "fish", "dish", "each", "reach", "teach", "beach", "peach",
+    "pick", "pink", "link", "sink", "think", "drink", "wink", "brink", "point", "paint",
+    "print", "front", "frontal", "frost", "cost", "lost", "host", "ghost", "roast", "toast",
+    "coast", "boast", "vase", "chase", "phase", "ease", "lease", "tease", "cease",
+    "please", "pleased", "release", "grease", "crease", "increase", "decrease", "drop",
+    "crop", "prop", "shop", "stop", "step", "steps", "shape", "shapes", "share", "spare",
+    "stare", "scare", "square", "squared", "spot", "slot", "plot", "shot", "lot", "hot",
+    "not", "note", "noted", "vote", "quote", "ones", "once", "twice", "nice", "mice",
+    "rice", "dice", "slice", "price", "grab", "crab", "drab", "grid", "grip", "trip",
+    "strip", "ship", "chip", "clip", "flip", "slip", "tip", "ensure", "insure", "unsure",
+    "closely", "close", "closer", "closest", "watching", "mistakes", "mistake", "bump",
+    "jump", "pump", "dump", "lump", "rump", "hump", "stump", "want", "went", "wont",
+    "wait", "what", "that", "this", "then", "than", "them", "they", "theyre", "its",
+    "lets", "wobble", "bubble", "noble", "fits", "fit", "fix", "mix", "six", "box",
+    "fox", "boxes", "corresponding", "responding", "properly", "property", "proper",
+    "placed", "pushed", "moved", "located", "stacked", "picked", "handed", "opened",
+    "given", "taken", "lifted", "holds", "holding", "stood", "positioned", "cubes", "blocks",
+    "things", "objects", "items", "pieces", "times", "time", "tome", "come", "cone", "code",
+    "towards", "toward", "onwards", "upwards", "downwards", "afterwards", "inwards", "words",
+    "forwards", "backwards", "sideways", "halfway", "anyway", "always", "away", "today", "from",
+    "form", "next", "alongside",
+}
+#: Frequent misspellings difflib cannot fix safely (too short, or too far).
+TYPOS = {
+    "teh": "the", "hte": "the", "th": "the", "plz": "please", "pls": "please", "plase": "please",
+    "pleas": "please", "blu": "blue", "rd": "red", "cse": "case", "csae": "case", "cub": "cube",
+    "bloc": "block", "blok": "block", "int": "into", "ontop": "on top", "u": "you", "ur": "your",
+    "giv": "give", "gimme": "give me", "eachother": "each other", "pas": "pass", "fuze": "fuse",
+    "em": "them", "thx": "thanks", "rectangel": "rectangle", "rectangels": "rectangles",
+    "colur": "colour", "pls.": "please", "wanna": "want to", "gonna": "going to",
+    "wherever": "where", "opendrawer": "open", "da": "the", "tha": "the", "handover": "hand over",
+}
+#: Nouns that name an action the robot cannot do ("make a full rotation").
+IMPOSSIBLE_NOUNS: dict[str, str] = {
+    "rotation": "rotate objects", "revolution": "rotate objects", "degree": "rotate objects",
+    "degrees": "rotate objects", "flip": "flip objects", "somersault": "flip objects",
+    "spin": "spin objects", "backflip": "flip objects", "dance": "dance",
+}
+
+
+@dataclass(frozen=True)
+class Token:
+    """One word of an instruction: its lexicon form, plural flag and original spelling."""
+
+    text: str
+    plural: bool = False
+    surface: str = ""
+
+    @property
+    def marker(self) -> str | None:
+        return self.text[1:] if self.text.startswith("#") else None
+
+
+_MARKER_WORDS = (
+    r"(?:marker[\s_-]*id|marker[\s_-]*number|aruco(?:[\s_-]*marker)?(?:[\s_-]*id)?|marker|id"
+    r"|number|no\.?|label|tag|#)"
+)
+_QUOTED_NUMBER = r"""[\s:=]*["'`]*\s*(\d{1,3})(?!\d)\s*["'`]*"""
+_MARKER_PATTERNS = (
+    # (marker_id: 3), (id 2), (#4), (3)
+    re.compile(r"\(\s*(?:" + _MARKER_WORDS + r")?" + _QUOTED_NUMBER + r"\s*\)"),
+    # with the number '3' on it, with marker 3
+    re.compile(
+        r"\b(?:with|having|bearing|showing)\s+(?:the\s+|a\s+)?" + _MARKER_WORDS + _QUOTED_NUMBER
+        + r"(?:\s+(?:on\s+it|written\s+on\s+it|printed\s+on\s+it))?"
+    ),
+    # labelled 3, marked with number 3
+    re.compile(
+        r"\b(?:labell?ed|marked|tagged|numbered)\s+(?:with\s+)?(?:the\s+|a\s+)?(?:" + _MARKER_WORDS
+        + r")?" + _QUOTED_NUMBER
+    ),
+    # marker 3, marker id 3, number 3, id 3
+    re.compile(r"\b" + _MARKER_WORDS + _QUOTED_NUMBER),
+)
+#: Kind words a number can follow as a marker id: "block 4", "case 1", "container two".
+_NUMBERED_KINDS = ("cube", "block", "brick", "box", "case", "container", "bin", "tray", "holder", "drawer", "slot",
+                   "rectangle", "bar", "fuse", "object", "item")
+# A kind word followed by its number (not "cube 2 times", "case 1 push").
+_KIND_NUMBER = re.compile(
+    r"\b((?:" + "|".join(_NUMBERED_KINDS) + r")(?:es|s)?)\s+[\"'`]*(\d{1,3})(?!\d)[\"'`]*"
+    r"(?!\s*(?:(?:little|small|tiny|gentle|quick|short|more)\s+)?"
+    r"(?:times?|x\b|cm|centimet|mm|steps?|inch|push(?:es)?|nudges?|shoves?|taps?|degrees?|deg\b))"
+)
+#: "x2", "2x", "x 3": a count of pushes ("push it right x2").
+_TIMES = re.compile(r"(?:\bx\s?(\d{1,2})\b|\b(\d{1,2})\s?x\b)")
+#: Bare numbers on both sides of a relation are marker ids ("target state: 3 in 1, 4 on 5").
+_ID_RELATION = re.compile(r"(?<![\w#.])(\d{1,3})\s+(in|into|inside|on|onto)\s+(\d{1,3})(?!\w|\.\d|\s*(?:cm|mm|times?))")
+_ARROW = re.compile(r"\s*(?:->|=>|-->|→|⟶)\s*")
+_DIGITS = {w: str(k) for k, w in enumerate(("zero", "one", "two", "three", "four", "five", "six", "seven",
+                                             "eight", "nine", "ten"))}
+_NUMBER_WORD = re.compile(
+    r"\b(marker|number|id|no\.?|label|tag|#|" + "|".join(_NUMBERED_KINDS) + r")\s+(" + "|".join(_DIGITS) + r")\b"
+)
+# "markers 5 and 0", "ids 3 and 4", "marker ids 3, 4": one #N each
+_ID_LIST = re.compile(r"\b(markers|ids|marker ids|numbers|tags)\s+((?:\d{1,3}(?:\s*(?:,|and|&|or)\s*)?)+)")
+# "holders 0 and 4", "cubes 3 or 4": the kind stays, each number is a marker
+_KIND_LIST = re.compile(
+    r"\b(holders|cases|cubes|blocks|boxes|drawers|rectangles|objects|items)\s+(\d{1,3}\s*(?:,|and|&|or)\s*\d{1,3}"
+    r"(?:\s*(?:,|and|&|or)\s*\d{1,3})*)"
+)
+_EMOTICON = re.compile(
+    r"(?:(?<=\s)|^)(?:[:;=8x][-o^']?[)(\]\[dp/\\|*@3]+|<3|\^_?\^|:'\()(?=\s|$|[.!?,'\"])"
+)
+_NON_TEXT = re.compile(r"[^a-z0-9#\s.,;!?'\-]")
+_CONTRACTIONS = (
+    (r"\bcan't\b", "can not"), (r"\bwon't\b", "will not"), (r"n't\b", " not"),
+    (r"\blet's\b", "lets"), (r"'re\b", " are"), (r"'m\b", " am"), (r"'ll\b", " will"),
+    (r"'ve\b", " have"), (r"'d\b", " would"), (r"\bit's\b", "it is"), (r"'s\b", ""),
+)
+#: "where the cube happens to be" / "currently is": where it is.
+_HAPPENS = re.compile(r"\b(?:happens?|happened|seems?) to be\b|\bis currently\b|\bcurrently is\b")
+#: "the spot (that is) occupied by the cube": the spot of the cube.
+_OCCUPIED = re.compile(
+    r"\b(position|spot|place|location)\s+(?:that\s+is\s+|which\s+is\s+)?(?:currently\s+|now\s+)?"
+    r"(?:occupied|taken|held)\s+by\b"
+)
+#: "#3's position" after the marker pattern ate the quote: "#3 position".
+_MARKER_POSSESSIVE = re.compile(r"(#\d+)\s*'?s\b")
+#: Goal literals written out ("inside(5, 1)", "on_top(3, 5)", "at_position_of(4, 3)", "opendrawer(0)").
+_LITERAL = re.compile(r"\b(inside|in|on_top|on|ontop|at_position_of|drawer_open|opendrawer|open_drawer)\s*"
+                      r"\(\s*(\d{1,3})\s*(?:,\s*(\d{1,3})\s*)?\)")
+
+
+def _literal_words(match: re.Match[str]) -> str:
+    name, first, second = match.group(1), match.group(2), match.group(3)
+    if name in ("drawer_open", "opendrawer", "open_drawer"):
+        return f" open holder #{int(first)} "
+    if second is None:
+        return match.group(0)
+    relation = {"inside": "into", "in": "into", "at_position_of": "to the position of"}.get(name, "onto")
+    verb = "push" if name == "at_position_of" else "put"
+    return f" {verb} #{int(first)} {relation} #{int(second)} "
+
+
+_SENTENCE_END = re.compile(r"[.!?;\n]+")
+_WORD = re.compile(r"#\d+|\d+(?:\.\d+)?|[a-z]+")
+
+
+def normalise(text: str) -> str:
+    """Lower-case text with marker references as ``#N`` and without emoticons or emoji."""
+    out = text.replace("’", "'").replace("‘", "'").replace("“", '"').replace("”", '"')
+    out = out.replace("\\", " ").lower()
+    out = _ARROW.sub(" to ", out)
+    out = _ID_RELATION.sub(lambda m: f" #{int(m.group(1))} {m.group(2)} #{int(m.group(3))} ", out)
+    out = _TIMES.sub(lambda m: f" {m.group(1) or m.group(2)} times ", out)
+    out = _NUMBER_WORD.sub(lambda m: f"{m.group(1)} {_DIGITS[m.group(2)]}", out)
+    out = _ID_LIST.sub(lambda m: " " + " and ".join(f"#{int(d)}" for d in re.findall(r"\d+", m.group(2))) + " ", out)
+    out = _KIND_LIST.sub(
+        lambda m: f" {m.group(1)} " + " and ".join(f"#{int(d)}" for d in re.findall(r"\d+", m.group(2))) + " ", out
+    )
+    for pattern in _MARKER_PATTERNS:
+        out = pattern.sub(lambda m: f" #{int(m.group(1))} ", out)
+    out = _KIND_NUMBER.sub(lambda m: f"{m.group(1)} #{int(m.group(2))}", out)
+    out = _EMOTICON.sub(" ", out)
+    out = _HAPPENS.sub(" is ", out)
+    out = _OCCUPIED.sub(lambda m: f" {m.group(1)} of ", out)
+    out = _MARKER_POSSESSIVE.sub(r"\1 ", out)
+    out = _LITERAL.sub(_literal_words, out)
+    for contraction, replacement in _CONTRACTIONS:
+        out = re.sub(contraction, replacement, out)
+    out = _NON_TEXT.sub(" ", out)
+    return re.sub(r"[ \t]+", " ", out).strip()
+
+
+def sentences(text: str) -> list[str]:
+    """Split normalised text at sentence ends (. ! ? ; and new lines); decimals stay whole."""
+    protected = re.sub(r"(\d)\.(\d)", r"\1<dot>\2", text)
+    return [s.replace("<dot>", ".").strip() for s in _SENTENCE_END.split(protected) if s.strip()]
+
+
+def _singular(word: str) -> tuple[str, bool]:
+    if word in KIND_WORDS or word in COLOUR_WORDS or len(word) < 4 or not word.endswith("s"):
+        return word, False
+    for stem in (word[:-2], word[:-1]) if word.endswith("es") else (word[:-1],):
+        if stem in KIND_WORDS:
+            return stem, True
+    return word, False
+
+
+def correct(word: str, *, noun_slot: bool = False) -> str:
+    """The lexicon word *word* is a typo of, or *word* itself (:func:`lemmas.closest`);
+    in a noun slot (after "the", a colour) a known English word may be corrected too
+    ("the red cubs")."""
+    if word in _KEEP or word in _CORRECTABLE or word.isdigit() or word.startswith("#"):
+        return word
+    fixed = lemmas.closest(word, _CORRECTABLE)
+    if fixed is None and noun_slot:
+        fixed = lemmas.closest(word, _NOUNS, allow_known=True)
+    return fixed or word
+
+
+def _lexical(word: str) -> str | None:
+    """The lexicon form of an inflected word ("putting" -> "put", "belongs" -> "belong")."""
+    base = lemmas.lemma(word)
+    if base != word and (base in VERBS or base in IMPOSSIBLE_VERBS or base in STATE_VERBS):
+        return base
+    return None
+
+
+def tokenize(sentence: str) -> list[Token]:
+    """Tokens of one normalised sentence (commas become ``,`` tokens)."""
+    out: list[Token] = []
+    for piece in re.split(r"(,)", sentence):
+        if piece == ",":
+            out.append(Token(",", surface=","))
+            continue
+        words: list[str] = []
+        for raw in _WORD.findall(piece):
+            words += TYPOS.get(raw, raw).split()
+        for raw in words:
+            word, plural = _singular(raw)
+            if not plural and not word.startswith("#") and word not in KIND_WORDS:
+                base = _lexical(word)
+                fixed = base or correct(word, noun_slot=bool(out) and out[-1].text in _NOUN_BEFORE)
+                word, plural = _singular(fixed) if fixed != word else (word, False)
+            out.append(Token(word, plural, raw))
+    return out
+
+
+def keeps_in_place(texts: list[str]) -> bool:
+    """ "X can stay where they are", "leave the rest as it is", "X remain in place": nothing to do."""
+    for k, w in enumerate(texts):
+        if w in ("stay", "remain", "leave", "keep") and (
+            texts[k + 1:k + 2] in (["where"], ["as"], ["put"], ["untouched"], ["still"], ["alone"])
+            or texts[k + 1:k + 3] == ["in", "place"]
+            or (w in ("leave", "keep") and any(x in ("where", "as", "alone", "untouched") for x in texts[k + 2:k + 6]))
+        ):
+            return True
+    return False
+
+
+def is_adverb(word: str) -> bool:
+    """A manner word such as "precisely" or "gently", which changes nothing."""
+    return len(word) >= 6 and word.endswith("ly") and word not in ADVERB_STOP

@@ -1,0 +1,232 @@
+"""Noun phrases and what they refer to: "the red block", "one of the cases", "marker 3".
+
+A :class:`NounPhrase` is what the parser read; :func:`resolve` finds the objects of the
+Environment it names, for a role (something to move, a container, a fuse holder). A marker
+id the user gave wins when it fits the description; when it does not (or does not exist)
+and the description alone names one object, the description wins and a note says so;
+otherwise the reference is ambiguous and the result carries a question.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import StrEnum
+
+from leracs.planning.symbolic import geometry
+from leracs.robot.markers import MarkerMap
+from leracs.robot.symbolic import capacity, is_graspable
+from leracs.scene.entities import Entity
+from leracs.scene.environment import Environment
+
+
+class Role(StrEnum):
+    """What a reference must be to fill its slot."""
+
+    ITEM = "item"  # something the gripper can move
+    CONTAINER = "container"
+    HOLDER = "holder"
+    ANY = "any"
+
+
+class Mode(StrEnum):
+    """How many of the candidates are meant."""
+
+    ONE = "one"  # the one object the phrase names ("the red cube")
+    ANY = "any"  # any one of them ("one of the blocks")
+    ALL = "all"  # every one of them ("the blocks", "both cases")
+
+
+@dataclass
+class NounPhrase:
+    """A reference as written: quantifier, colours, kind, marker id, pronoun, adjectives."""
+
+    text: str = ""
+    quantifier: Mode | None = None
+    other: bool = False
+    colours: list[str] = field(default_factory=list)
+    kind: str | None = None
+    plural: bool = False
+    marker: str | None = None
+    pronoun: str | None = None
+    adjectives: set[str] = field(default_factory=set)
+    bare: bool = False  # no article or quantifier ("cube to me"): as loose as "a cube"
+
+    @property
+    def described(self) -> bool:
+        """True when the phrase says more than a marker id (colour or a specific kind)."""
+        return bool(self.colours) or self.kind not in (None, "thing")
+
+
+@dataclass
+class Reference:
+    """The objects a noun phrase names, or why it names none."""
+
+    ids: list[str]
+    mode: Mode
+    notes: list[str] = field(default_factory=list)
+    question: str | None = None
+
+    @property
+    def ok(self) -> bool:
+        return self.question is None and bool(self.ids)
+
+
+def describe(entity: Entity, environment: Environment | None = None) -> str:
+    """Words for an entity: "the red cube", or "the fuse holder (marker 0)" when names repeat."""
+    words = entity.name.replace("_", " ")
+    if environment is not None and entity.marker_id is not None:
+        same = [o for o in environment.objects if o.name == entity.name]
+        if len(same) > 1:
+            return f"the {words} (marker {entity.marker_id})"
+    return f"the {words}"
+
+
+def describe_id(marker_id: str, environment: Environment) -> str:
+    entity = environment.by_marker(marker_id)
+    return describe(entity, environment) if entity is not None else f"marker {marker_id}"
+
+
+def list_objects(ids: list[str], environment: Environment, conjunction: str = "or") -> str:
+    words = []
+    for m in ids:
+        text = describe_id(m, environment)
+        words.append(text if "(marker" in text else f"{text} (marker {m})")
+    if len(words) <= 1:
+        return "".join(words)
+    return ", ".join(words[:-1]) + f" {conjunction} " + words[-1]
+
+
+def _fits_role(entity: Entity, role: Role) -> bool:
+    if entity.marker_id is None:
+        return False
+    if role is Role.ITEM:
+        return is_graspable(entity)
+    if role is Role.CONTAINER:
+        return capacity(entity) is not None
+    if role is Role.HOLDER:
+        return entity.kind == "fuse_holder"
+    return True
+
+
+def _kind_matches(entity: Entity, kind: str | None) -> bool:
+    if kind in (None, "thing"):
+        return True
+    if kind == "dummy_fuse":
+        return entity.kind in ("dummy_fuse", "fuse")
+    return entity.kind == kind
+
+
+def _described(np: NounPhrase, pool: list[Entity]) -> list[Entity]:
+    out = [e for e in pool if _kind_matches(e, np.kind)]
+    if np.colours:
+        out = [e for e in out if e.colour in np.colours]
+    return out
+
+
+def _role_word(role: Role) -> str:
+    return {Role.ITEM: "object to move", Role.CONTAINER: "container", Role.HOLDER: "fuse holder"}.get(
+        role, "object"
+    )
+
+
+def _phrase(np: NounPhrase) -> str:
+    return np.text.strip() or "that"
+
+
+def resolve(
+    np: NounPhrase,
+    role: Role,
+    environment: Environment,
+    markers: MarkerMap | None = None,
+    exclude: tuple[str, ...] = (),
+    loose: bool = False,
+) -> Reference:
+    """The objects of *environment* that *np* names in *role*; *exclude* drops ids ("other");
+    with *loose* (the instruction says any one will do) "the block" may be any of the blocks."""
+    pool = [o for o in environment.objects if _fits_role(o, role)]
+    if role is Role.ITEM and np.kind == "case" and "box" in np.text.replace("boxes", "box").split():
+        # "box" is a block when it is the thing moved ("put the red box in the blue case")
+        np = NounPhrase(**{**np.__dict__, "kind": "cube", "adjectives": set(np.adjectives)})
+    mode = np.quantifier or (Mode.ALL if np.plural else Mode.ONE)
+    described = _described(np, pool)
+    # "block" means cube; when no cube has that colour, a rectangle of that colour will do.
+    if not described and np.kind == "cube" and np.colours:
+        as_rectangle = NounPhrase(colours=np.colours, kind="rectangle")
+        described = _described(as_rectangle, pool)
+    if np.other:
+        described = [e for e in described if e.marker_id not in exclude] or described
+    notes: list[str] = []
+    if np.marker is not None:
+        named = environment.by_marker(np.marker)
+        if named is not None and named in described and (np.described or _fits_role(named, role)):
+            return Reference([np.marker], Mode.ONE)
+        if not np.described:
+            if named is None:
+                return Reference([], mode, question=_no_marker(np.marker, environment))
+            return Reference(
+                [], mode,
+                question=f"{describe(named, environment)} (marker {np.marker}) is not a {_role_word(role)}; "
+                "which object do you mean?",
+            )
+        if len(described) == 1:
+            chosen = described[0]
+            assert chosen.marker_id is not None
+            said = (
+                f"there is no marker {np.marker}"
+                if named is None
+                else f"marker {np.marker} is {describe(named, environment)}"
+            )
+            notes.append(
+                f"{said}, so for \"{_phrase(np)}\" I used {describe(chosen, environment)} (marker {chosen.marker_id})"
+            )
+            return Reference([chosen.marker_id], Mode.ONE, notes)
+        if not described:
+            return Reference([], mode, question=_nothing(np, role, pool, environment))
+        ids = [e.marker_id for e in described if e.marker_id is not None]
+        return Reference(
+            [], mode,
+            question=(
+                f"marker {np.marker} does not fit \"{_phrase(np)}\"; "
+                f"do you mean {list_objects(ids, environment)}?"
+            ),
+        )
+    if not described:
+        return Reference([], mode, question=_nothing(np, role, pool, environment))
+    ids = [e.marker_id for e in described if e.marker_id is not None]
+    if "middle" in np.adjectives:
+        middle = geometry.middle_of(ids, markers) if markers is not None else None
+        if middle is None:
+            return Reference(
+                [], mode,
+                question=f"which one is \"{_phrase(np)}\"? I see {list_objects(ids, environment)}",
+            )
+        return Reference([middle], Mode.ONE)
+    if "outer" in np.adjectives and markers is not None and len(ids) > 1:
+        middle = geometry.middle_of(ids, markers)
+        ids = [m for m in ids if m != middle]  # "the outer holder": not the one in the middle
+    if np.other and mode is Mode.ONE and len(ids) > 1:
+        mode = Mode.ANY  # "the other block" after "one of the blocks": distinct from that one
+    generic = not np.colours and np.marker is None and not np.adjectives and not np.other
+    if mode is Mode.ONE and len(ids) > 1 and generic and (loose or np.bare):
+        notes.append(f"any of {list_objects(ids, environment)} will do for \"{_phrase(np)}\"")
+        return Reference(ids, Mode.ANY, notes)
+    if mode is Mode.ONE and len(ids) > 1:
+        return Reference(
+            [], mode,
+            question=f"which one do you mean by \"{_phrase(np)}\": {list_objects(ids, environment)}?",
+        )
+    return Reference(ids, mode, notes)
+
+
+def _no_marker(marker: str, environment: Environment) -> str:
+    known = ", ".join(environment.marker_ids())
+    return f"there is no marker {marker} on the table (markers: {known}); which object do you mean?"
+
+
+def _nothing(np: NounPhrase, role: Role, pool: list[Entity], environment: Environment) -> str:
+    fitting = ", ".join(describe(e, environment) for e in pool) or "nothing of that kind"
+    table = ", ".join(describe(e, environment) for e in environment.objects if e.marker_id is not None)
+    return (
+        f"I see no {_phrase(np).removeprefix('the ')} here (as the {_role_word(role)}: {fitting}); "
+        f"on the table are {table}. Which one do you mean?"
+    )

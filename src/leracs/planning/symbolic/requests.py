@@ -1,0 +1,313 @@
+"""Requests in any form, restated as commands: what the clause wants, not which words it uses.
+
+People ask for the same thing in many shapes: a command ("drop the cube in the box"), a
+hedged or polite one ("could you maybe pop the cube into the box?"), a wish ("I'd like
+the cube to end up in the box", "I want the blue block on the red one"), an end state
+("the cube should be inside the box", "the cube belongs in the box", "the red one goes
+on the yellow one", "let the cube take the box's place"), a passive ("the cube is to be
+pushed to ...") or a bare description ("red cube in the blue case", "blue cube -> red
+case", "the red block for me"). :func:`restate` finds the parts of a clause -- the
+request frame, the subject noun phrases, the verb or state word and the relation -- and
+returns the clause as a verb-first command that :mod:`clauses` reads. A clause that asks
+nothing keeps its words.
+"""
+
+from __future__ import annotations
+
+from leracs.planning.symbolic.lexicon import (
+    COLOUR_WORDS,
+    IMPOSSIBLE_VERBS,
+    KIND_WORDS,
+    NEGATIONS,
+    VERBS,
+    Token,
+    keeps_in_place,
+)
+from leracs.planning.symbolic.phrases import parse_np
+
+#: Words between a subject and what it should do: modals, copulas, "to", adverbs.
+_MODALS = {
+    "should", "must", "need", "needs", "has", "have", "had", "to", "is", "are", "be", "been", "being",
+    "will", "would", "can", "could", "shall", "may", "might", "ought", "get", "gets", "got", "also", "too",
+    "now", "finally", "just", "really", "exactly", "actually", "please", "still", "supposed", "going", "then",
+    "all", "both", "each", "definitely", "ideally", "kindly", "somehow", "eventually", "safely",
+    "neatly", "properly", "carefully", "nicely", "balanced", "sat", "placed",
+}
+#: State words: "X should end up / go / belong / sit / stand / rest / stay in Y".
+_STATES = {
+    "end", "up", "go", "belong", "sit", "stand", "rest", "stay", "lie", "land", "live", "remain", "finish",
+    "wind", "come", "sitting", "standing", "resting", "lying", "located", "be", "is", "are", "am", "was",
+    "were", "over", "exactly", "right", "there", "back", "again", "then",
+}
+#: Words that start a relation after a state word.
+_INTO = {"in", "into", "inside", "within"}
+_ONTO = {"on", "onto", "atop", "upon"}
+#: Words of a request frame that ask for the object itself ("can I have", "I want").
+_WANT = {"have", "want", "need", "like", "love", "take", "get", "grab", "prefer", "wish", "receive"}
+#: Words that make a wish frame ("I'd like", "could I have", "what I want is").
+_FRAME = {
+    "i", "we", "me", "you", "u", "would", "d", "will", "can", "could", "may", "might", "please", "like", "want",
+    "need", "love", "wish", "have", "get", "to", "for", "the", "robot", "really", "just", "so", "is", "what",
+    "it", "be", "great", "nice", "if", "think", "perhaps", "maybe", "possibly", "kindly", "do", "let", "lets",
+    "that", "a", "all", "ok", "okay", "hey", "hi", "hello", "now", "also", "see", "am", "wondering", "idea",
+    "thinking", "fun", "well", "yes", "yeah", "right", "alright", "um", "uh", "hmm", "oh", "basically",
+    "actually", "sorry", "new", "here", "mind", "possible", "able", "trouble", "too", "much", "not", "of",
+    "course", "then", "and", "first", "next", "finally", "quickly", "there", "good", "cool", "kind",
+    "as", "enough", "happy", "glad", "prefer", "rather", "pretty", "are", "was", "were", "been", "this",
+    "thing", "go", "ahead", "dear", "buddy", "friend", "mate", "honestly", "literally", "anyway", "only",
+    "know", "guess", "suppose", "hope", "ideally", "goal", "task", "aim", "job", "at", "end",
+    "make", "sure", "ensure", "check", "look", "mean", "say",
+}
+#: Words that start a modifier of the subject ("the blocks with the colours of the cases ...").
+_MODIFIER_START = {"with", "that", "which", "of", "who", "whose", "from", "near", "beside", "next", "currently",
+                   "now", "here", "there", "over", "on"}
+_ITEM_KINDS = {None, "thing", "cube", "rectangle", "dummy_fuse"}
+_CONTAINER_KINDS = {"case", "fuse_holder"}
+_GRIPPER = {"gripper", "claw", "robot", "grip", "grasp", "fingers", "pincer", "pincers"}
+_VERB_NOUNS = {"place", "hand", "set", "stick", "pop", "match", "pass", "position", "drop", "stack", "pile",
+               "tower", "sort", "order", "fit", "lift", "open", "get", "take", "make", "move", "load", "turn",
+               "point", "tip", "hold", "swap", "switch", "present", "return", "deposit", "store", "rest", "slot"}
+_DETERMINERS = {"the", "a", "an", "my", "its", "your", "their", "this", "that", "of", "our", "his", "her"}
+_TOWER_WORDS = {"tower", "stack", "pile"}
+
+
+#: Frames of a remark about how things are now ("you know how X is ...", "as you can see X is ...").
+_REMARK_FRAMES = (
+    ("you", "know", "how"), ("you", "know", "that"), ("you", "see", "how"), ("see", "how"), ("notice", "how"),
+    ("as", "you", "can", "see"), ("i", "see", "that"), ("i", "notice"), ("i", "noticed"), ("right", "now"),
+    ("at", "the", "moment"), ("currently",),
+)
+
+
+def _tok(text: str) -> Token:
+    return Token(text, False, text)
+
+
+def _is_verb(tokens: list[Token], i: int) -> bool:
+    w = tokens[i].text
+    if w not in VERBS and w not in IMPOSSIBLE_VERBS:
+        return False
+    before = tokens[i - 1].text if i > 0 else ""
+    after = tokens[i + 1].text if i + 1 < len(tokens) else ""
+    if w in _VERB_NOUNS and (before in _DETERMINERS or (before.endswith("s") and before in KIND_WORDS)):
+        return False  # "the place of", "in my hand", "a stack"
+    if w in ("hand", "hands") and before in ("my", "your", "the", "in"):
+        return False
+    if w == "open" and before in ("be", "is", "are", "stay", "remain", "all", "both"):
+        return False  # "should be open": a state, read below
+    if w in ("set", "place", "position", "spot") and after in ("of",):
+        return False
+    return not (w == "turn" and after == "on")
+
+
+def _subjects(tokens: list[Token], start: int) -> tuple[list[Token], int]:
+    """Noun phrases joined by "and" / "," / "or" from *start*: their tokens and the index after."""
+    i = start
+    np, j = parse_np(tokens, i)
+    if np is None:
+        return [], start
+    end = j
+    while end < len(tokens) and tokens[end].text in ("and", ",", "or", "as", "well"):
+        k = end
+        while k < len(tokens) and tokens[k].text in ("and", ",", "or", "as", "well"):
+            k += 1
+        more, jj = parse_np(tokens, k)
+        if more is None or more.pronoun is not None:
+            break
+        end = jj
+    return tokens[start:end], end
+
+
+def _first_np(tokens: list[Token]) -> int | None:
+    for i in range(len(tokens)):
+        if tokens[i].text in ("it", "them", "they") and all(
+            t.text in _FRAME or t.text in _MODALS for t in tokens[:i]
+        ):
+            return i
+        if _is_verb(tokens, i):
+            continue
+        np, _ = parse_np(tokens, i)
+        if np is not None and np.pronoun is None:
+            return i
+    return None
+
+
+def _relation(rest: list[Token]) -> tuple[str | None, list[Token]]:
+    """What a state part asks for ("in the box" -> put, "handed to me" -> give ...), and
+    the words that carry on after the verb that is made."""
+    i = 0
+    texts = [t.text for t in rest]
+    n = len(texts)
+    while i < n and (texts[i] in _STATES or texts[i] in _MODALS):
+        if texts[i] == "to" and i + 1 < n and not (
+            texts[i + 1] in _STATES or texts[i + 1] in _MODALS or texts[i + 1] in VERBS
+        ):
+            break  # "to the red case": a relation, not "to be"
+        if texts[i] == "over" and i + 1 < n and texts[i + 1] in ("there", "here") and i + 2 >= n:
+            i += 1
+            continue
+        if texts[i] == "there" and i + 1 >= n:
+            # "X should end up there": where the object just named is
+            return "push", [_tok("to"), _tok("where"), _tok("it"), _tok("is")]
+        i += 1
+    tail = rest[i:]
+    w = texts[i] if i < n else ""
+    nxt = texts[i + 1] if i + 1 < n else ""
+    if w in ("hand", "handed", "give", "given", "deliver", "delivered", "pass", "passed") or (
+        w in _INTO | {"to", "with"} and nxt in ("my", "me", "your", "user", "the") and "hand" in texts[i:i + 4]
+    ):
+        return "give", []
+    if w == "to" and nxt in ("me", "us", "the") and (nxt != "the" or "user" in texts[i:i + 3]):
+        return "give", []
+    if w == "for" and nxt in ("me", "us"):
+        return "give", []
+    if w == "open" or w == "opened" or (w == "pulled" and nxt == "out"):
+        return "open", []
+    if w in _INTO and (_GRIPPER & set(texts[i:i + 4])):
+        return "hold", []
+    if w in _INTO and _TOWER_WORDS & set(texts[i + 1:i + 3]):
+        return "stack", [t for t in tail[1:] if t.text not in _TOWER_WORDS and t.text not in ("a", "the", "one")]
+    if w in ("form", "forming", "make", "a") and _TOWER_WORDS & set(texts[i:]):
+        after = [t for t in tail if t.text not in ("form", "forming", "make")]
+        return "stack", after
+    if w == "stack" or (w in _ONTO and texts[i + 1:i + 3] == ["each", "other"]) or (
+        texts[i:i + 4] == ["on", "top", "of", "each"]
+    ):
+        return "stack", [t for t in tail[1:] if t.text not in ("each", "other", "on", "top", "of")]
+    if w in ("take", "taking") and ("place" in texts[i:i + 6] or "spot" in texts[i:i + 6] or "position" in texts[i:]):
+        return "push", [_tok("to"), *tail[1:]]
+    if w in _INTO | _ONTO | {"to", "where", "at", "next", "beside", "behind", "near", "in", "towards", "per"} or (
+        w == "on" and nxt == "top"
+    ):
+        if w == "in" and nxt == "place":
+            return "push", tail
+        if w in ("where", "at") or (w == "to" and nxt in ("where", "the") and "position" in texts[i:i + 4]):
+            return "push", tail
+        return "put", tail
+    if w in VERBS:
+        return VERBS[w], tail[1:]
+    return None, tail
+
+
+#: Verbs of a container subject: "the blue case should contain / hold / take both bars".
+_CONTAIN = {"contain", "contains", "hold", "holds", "have", "has", "house", "houses", "include", "includes", "get",
+            "gets", "take", "takes", "receive", "receives", "keep", "keeps", "store", "stores"}
+
+
+def user_is_holder_of(frame: list[Token], names: list[Token], rest: list[Token]) -> bool:
+    """ "X ends up with me", "I end up with X", "I get one of the rectangles": the user has it."""
+    texts = [t.text for t in rest]
+    return bool(names) and names[0].text not in ("i", "we") and texts[-2:] in (["with", "me"], ["with", "us"])
+
+
+def _names_something(tokens: list[Token]) -> bool:
+    """Whether *tokens* hold a noun phrase with content or a pronoun ("it", "them")."""
+    return any(t.text in ("it", "them", "they", "everything", "all") for t in tokens) or any(
+        (np := parse_np(tokens, i)[0]) is not None and (np.described or np.marker is not None or np.quantifier)
+        for i in range(len(tokens))
+    )
+
+
+def _skip_modifier(tokens: list[Token], after: int) -> int:
+    """Past "with the colours of the cases" / "that are red" after a subject, up to the modal
+    or state word that carries on the sentence (or *after* when there is none)."""
+    if after >= len(tokens) or tokens[after].text not in _MODIFIER_START:
+        return after
+    for k in range(after + 1, min(len(tokens), after + 9)):
+        w = tokens[k].text
+        if w in ("should", "must", "need", "needs", "has", "have", "is", "are", "will", "belong", "go", "end"):
+            return k
+        if w in VERBS and _is_verb(tokens, k):
+            return after
+    return after
+
+
+def restate(tokens: list[Token]) -> list[Token]:
+    """The clause as a verb-first command (its own words when it asks nothing)."""
+    if not tokens or tokens[0].text in NEGATIONS:
+        return tokens
+    texts = [t.text for t in tokens]
+    if {"not", "never", "dont"} & set(texts[:4]):
+        return tokens
+    if any(tuple(texts[: len(frame)]) == frame for frame in _REMARK_FRAMES):
+        return tokens  # "you know how the red cube is sitting on the table": a remark, not a wish
+    if keeps_in_place(texts):
+        return tokens  # "the rectangles can stay where they are": a constraint
+    verb = next((i for i in range(len(tokens)) if _is_verb(tokens, i)), None)
+    subject = _first_np(tokens)
+    frame = tokens[: min(x for x in (verb, subject, len(tokens)) if x is not None)]
+    if any(t.text in KIND_WORDS or t.text in COLOUR_WORDS or t.marker is not None for t in frame):
+        return tokens  # something before the request that we do not read: leave it to the clause reader
+    user_is_holder = any(t.text in ("i", "me", "we") for t in tokens[: verb if verb is not None else 0])
+    if verb is not None and (
+        subject is None or verb < subject or all(t.text in _FRAME or t.text in _MODALS for t in tokens[:verb])
+    ):
+        if user_is_holder and tokens[verb].text in ("hold", "get", "have"):
+            return [_tok("give"), _tok("me"), *tokens[verb + 1:]]  # "I should end up holding X"
+        if verb > 0 and not _names_something(tokens[verb + 1:]):
+            return tokens  # "let's see if you can get this right": no object, a remark
+        return tokens[verb:]
+    if subject is None:
+        if tokens[0].text in _STATES and tokens[0].text not in ("be", "is", "are", "there", "right", "back"):
+            action, tail = _relation(tokens)
+            if action in ("put", "push", "stack"):
+                return [_tok(action), _tok("it"), *tail]  # "... going into the blue case"
+        return tokens
+    wants = bool(_WANT & {t.text for t in frame})
+    names, after = _subjects(tokens, subject)
+    if tokens[subject].text in ("it", "them", "they"):
+        names, after = tokens[subject:subject + 1], subject + 1
+    head, _ = parse_np(tokens, subject)
+    after = _skip_modifier(tokens, after)
+    rest = tokens[after:]
+    if verb is not None and verb >= after and all(
+        t.text in _MODALS or t.text in _STATES for t in tokens[after:verb]
+    ):
+        word = tokens[verb].text
+        later = [t.text for t in tokens[verb + 1:verb + 6]]
+        if word == "take" and {"place", "spot", "position", "location"} & set(later):
+            return [_tok("push"), *names, _tok("to"), *tokens[verb + 1:]]  # "X should take Y's place"
+        if word in ("hold", "contain", "have", "take", "get") and head is not None and head.kind in _CONTAINER_KINDS:
+            return [_tok("put"), *tokens[verb + 1:], _tok("into"), *names]  # "the blue case should hold both bars"
+        if word in ("hold", "have", "get") and user_is_holder:
+            return [_tok("give"), _tok("me"), *tokens[verb + 1:]]
+        # "the cube is to be pushed to ...", "the cubes should be stacked", "X must be sorted by colour"
+        return [tokens[verb], *names, *tokens[verb + 1:]]
+    if verb is not None and verb < subject and user_is_holder and tokens[verb].text in ("hold", "get"):
+        return [_tok("give"), _tok("me"), *tokens[verb + 1:]]
+    texts_rest = [t.text for t in rest]
+    k = 0
+    while k < len(rest) and (texts_rest[k] in _MODALS or texts_rest[k] in ("to",)) and texts_rest[k] not in (
+        "have", "has", "get"
+    ):
+        k += 1
+    owner_word = texts_rest[k] if k < len(rest) else ""
+    if head is not None and head.kind in _CONTAINER_KINDS and owner_word in _CONTAIN:
+        return [_tok("put"), *rest[k + 1:], _tok("into"), *names]  # "the red case should contain both blocks"
+    owns = owner_word in ("have", "has", "get", "carry", "carries", "hold")
+    if head is not None and owns and "top" in texts_rest and parse_np(rest, k + 1)[0] is not None:
+        cut = [t for t in rest[k + 1:] if t.text not in ("on", "top", "of", "it", "them")]
+        return [_tok("put"), *cut, _tok("on"), *names]  # "the yellow rectangle has the red cube on top"
+    if user_is_holder_of(frame, names, rest):
+        return [_tok("give"), _tok("me"), *(names if names and names[0].text not in ("i", "we") else rest[k + 1:])]
+    action, tail = _relation(rest)
+    is_item = head is not None and (head.pronoun is not None or head.kind in _ITEM_KINDS)
+    if action is None:
+        second, end = parse_np(rest, 0) if rest else (None, 0)
+        if second is not None and second.kind in _CONTAINER_KINDS and is_item and end >= len(rest) - 1:
+            return [_tok("put"), *names, _tok("into"), *rest]  # "blue cube red case"
+        if not is_item:
+            return tokens
+        user_gets = any(t.text in ("i", "we") for t in frame) and any(t.text in ("with", "receive") for t in frame)
+        if (wants or user_gets or any(t.text in ("please", "me") for t in [*frame, *rest])) and all(
+            t.text in _FRAME or t.text in _MODALS or t.text in ("me", "please", "for", "now", "thanks") for t in rest
+        ):
+            return [_tok("give"), _tok("me"), *names]  # "I want the red block", "one rectangle please"
+        return tokens
+    if action == "give" or (action == "hold" and user_is_holder):
+        return [_tok("give"), _tok("me"), *names]
+    if action == "hold":
+        return [_tok("pick"), *names]
+    if action == "open":
+        return [_tok("open"), *names]
+    return [_tok(action), *names, *tail]

@@ -1,0 +1,93 @@
+"""Pushing literals: directions, to where an object stood, next to one, part of the way;
+swaps and "vice versa"."""
+
+from __future__ import annotations
+
+from leracs.planning.goal import (
+    AtPositionOf,
+    Beside,
+    Direction,
+    Inside,
+    Push,
+    PushToward,
+)
+from leracs.planning.symbolic.clauses import Clause
+from leracs.planning.symbolic.context import Context, mention, objects_of, resolve_in
+from leracs.planning.symbolic.phrases import Dest
+from leracs.planning.symbolic.references import (
+    Role,
+    describe_id,
+)
+
+_SIDES: dict[str, Direction] = {"forward": "forward", "backward": "backward", "left": "left", "right": "right"}
+
+
+def push_literals(ctx: Context, clause: Clause) -> None:
+    dest = clause.destination
+    assert dest is not None
+    slots = objects_of(ctx, clause, Role.ITEM, allow_many=dest.kind in (Dest.DIRECTIONS, Dest.BESIDE))
+    if not slots:
+        return
+    if dest.kind is Dest.DIRECTIONS:
+        for ids in slots:
+            ctx.literals.append(Push(object=ids, directions=dest.directions))
+        return
+    clause_ids = [m for ids in slots for m in ids]
+    role = Role.ITEM if dest.kind in (Dest.AT_POSITION, Dest.TOWARD) else Role.ANY
+    target = resolve_in(ctx, dest.np, role, clause_ids)
+    if not target.ok:
+        return
+    mention(ctx, target)
+    if dest.kind is Dest.BESIDE:
+        if clause.verb != "push":
+            ctx.note(["I move it there by pushing: I can only move objects along the table in 5 cm pushes"])
+        side = _SIDES.get(dest.side or "")
+        for ids in slots:
+            ctx.literals.append(Beside(object=ids, target=target.ids, side=side))
+        return
+    if dest.kind is Dest.TOWARD:
+        if dest.fraction is None:
+            ctx.ask(
+                f"how far towards {describe_id(target.ids[0], ctx.environment)} should I push it? "
+                "Say for example \"halfway\" or \"to its position\""
+            )
+            return
+        ctx.literals.append(PushToward(object=slots[0], target=target.ids, fraction=dest.fraction))
+        return
+    ctx.literals.append(AtPositionOf(object=slots[0], target=target.ids))
+
+
+def swap_literals(ctx: Context, clause: Clause) -> None:
+    slots = objects_of(ctx, clause, Role.ITEM)
+    if len(slots) != 2 or any(len(ids) != 1 for ids in slots):
+        ctx.ask(f"which two objects should swap places (\"{clause.text}\")?")
+        return
+    (a,), (b,) = slots
+    if clause.destination is not None and clause.destination.kind is Dest.INSIDE:
+        ctx.ask("I did not understand what to swap; please name the two objects")
+        return
+    ctx.literals += [AtPositionOf(object=[a], target=[b]), AtPositionOf(object=[b], target=[a])]
+
+
+def vice_versa(ctx: Context) -> None:
+    if not ctx.literals:
+        ctx.ask("\"vice versa\" of what?")
+        return
+    last = ctx.literals[-1]
+    env = ctx.environment
+    if isinstance(last, AtPositionOf) and len(last.object) == 1 and len(last.target) == 1:
+        ctx.literals.append(AtPositionOf(object=last.target, target=last.object))
+        return
+    if isinstance(last, Inside) and len(last.object) == 1 and len(last.container) == 1:
+        item, box = env.by_marker(last.object[0]), env.by_marker(last.container[0])
+        if item is not None and box is not None:
+            other_item = [o for o in env.objects if o.colour == box.colour and o.kind == item.kind and o != item]
+            other_box = [o for o in env.objects if o.colour == item.colour and o.kind == box.kind and o != box]
+            if len(other_item) == 1 and len(other_box) == 1:
+                a, b = other_item[0].marker_id, other_box[0].marker_id
+                assert a is not None and b is not None
+                ctx.literals.append(Inside(object=[a], container=[b]))
+                return
+    ctx.ask("I did not understand what \"vice versa\" should swap; please say it in full")
+
+
