@@ -70,8 +70,7 @@ def grammar_breakdown(symbolic: SymbolicPlanner, lines: list[CorpusLine]) -> tup
     for line in lines:
         env, markers = scene_of(line.setting, line.seed)
         plan = symbolic.plan(line.instruction, env, markers)
-        remembered = symbolic.memory.recall(plan)
-        ok = judge(line.goal, remembered.goal if remembered is not None else None, plan, markers)
+        ok = judge(line.goal, plan.goal, plan, markers)
         question = bool(plan.question.strip())
         right += ok
         asked += question
@@ -92,8 +91,7 @@ def measure(planner: GoalPlanner | SymbolicPlanner, lines: list[CorpusLine]) -> 
             produced = planner.trace.goal
             calls += planner.trace.model_calls
         else:
-            remembered = planner.memory.recall(plan)
-            produced = remembered.goal if remembered is not None else None
+            produced = plan.goal
         right += judge(line.goal, produced, plan, markers)
     return right / len(lines), 1000.0 * elapsed_s / len(lines), calls
 

@@ -162,3 +162,42 @@ def test_a_crashing_planner_is_reported_not_fatal(tmp_path: Path) -> None:
     assert session.machine.state is State.PLAN_REVIEW and session.plan is None
     with pytest.raises(UsageError, match="no plan to approve"):
         session.approve()
+
+
+def test_a_killed_session_resumes_and_corrects_the_plan_from_its_stored_goal(tmp_path: Path) -> None:
+    from leracs.planning.goal import Inside, Intent
+    from leracs.planning.symbolic import SymbolicPlanner
+    from leracs.session.service import ServiceConfig
+    from tests.session.fakes import FakeInterpreter, FakeRig
+
+    def symbolic_service() -> SessionService:
+        return SessionService(
+            ServiceConfig(root=tmp_path, threaded=False, planner="symbolic"),
+            rig=FakeRig(),
+            planner_factory=lambda name: SymbolicPlanner(),
+            interpreter=FakeInterpreter(),
+        )
+
+    first = symbolic_service()
+    session = _ready(first, "Sort the blue block in the red case")
+    assert session.plan is not None and session.plan.goal is not None
+    assert session.plan.goal.literals == [Inside(object=["4"], container=["2"])]
+    # The process dies here: nothing is closed, a new process opens the same folder.
+    second = symbolic_service()
+    try:
+        resumed = second.session(session.id)
+        assert resumed.machine.state is State.PLAN_REVIEW
+        assert resumed.plan is not None and resumed.plan.intent == session.plan.intent  # read from the store
+        resumed.feedback("No, the blue block should end in the blue case")
+        assert resumed.plan is not None
+        moves = [s for s in resumed.plan.task_cohesion.task_sequence if s.startswith(("pick", "place"))]
+        assert moves == ['pick("4")', 'place("1")'] and resumed.plan.question == ""
+        assert resumed.plan_id is not None
+        stored = second.store.plan(resumed.id, resumed.plan_id).intent
+        assert stored is not None
+        assert Intent.model_validate(stored).goal.literals == [Inside(object=["4"], container=["1"])]
+        resumed.approve()
+        assert resumed.execute().goal_reached
+    finally:
+        second.close()
+        first.close()

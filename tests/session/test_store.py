@@ -69,3 +69,24 @@ def test_sessions_are_listed_newest_first(tmp_path: Path) -> None:
     store.add_turn("old", Role.SYSTEM, TurnKind.TEXT, "touched later")
     assert [s.id for s in store.sessions()] == ["old", "new"]
     assert store.sessions()[0].turns == 1
+
+
+def test_a_database_made_before_plans_kept_their_goal_gets_the_column(tmp_path: Path) -> None:
+    from leracs.session import store as store_module
+
+    old_schema = store_module._SCHEMA.replace(",\n    intent TEXT", "")
+    assert "intent" not in old_schema
+    db = sqlite3.connect(tmp_path / DB_NAME)
+    db.executescript(old_schema)
+    db.execute("PRAGMA user_version=1")
+    db.execute(
+        "INSERT INTO sessions (id, title, created_at, updated_at, config, state) VALUES ('s1', 't', 0, 0, '{}', 'new')"
+    )
+    db.execute("INSERT INTO plans (session_id, at, instruction, body) VALUES ('s1', 0, 'old', '{}')")
+    db.commit()
+    db.close()
+    store = Store(tmp_path)
+    assert store.plan("s1", 1).intent is None
+    intent = {"goal": {"literals": [], "separate": [], "summary": "", "question": ""}, "instruction": "x"}
+    plan_id = store.add_plan("s1", "new", {}, intent)
+    assert Store(tmp_path).plan("s1", plan_id).intent == intent

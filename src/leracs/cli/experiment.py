@@ -23,6 +23,7 @@ import typer
 
 from leracs.cli.common import command_group, parse_choice, parse_int_list, parse_seed, parse_settings
 from leracs.errors import UsageError
+from leracs.planning.registry import planner_names
 
 #: The ``experiment`` command group.
 experiment_app = command_group("experiment", "Run the thesis's experiments in simulation.")
@@ -44,7 +45,7 @@ def validation(
     trials: int = typer.Option(
         0, min=0, help="trials per scenario (per instruction with --instructions); 0: 5, or 1 with --instructions"
     ),
-    planner: str = typer.Option("symbolic", help="planner registry name: symbolic (offline), openai, ..."),
+    planner: str = typer.Option("symbolic", help="registered planner: " + ", ".join(planner_names())),
     seed: str = typer.Option("", help="run seed; each trial's layout seed derives from it (default: drawn fresh)"),
     out: Path = typer.Option(Path("out/validation"), help="output folder (results.csv, trials/); a rerun resumes"),
     scenarios: str = typer.Option("", help="scenario ids, e.g. 1,2 or 1-5 (default: all)"),

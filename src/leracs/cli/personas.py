@@ -12,13 +12,14 @@ from pathlib import Path
 import typer
 
 from leracs.cli.common import parse_int_list, parse_settings
+from leracs.planning.registry import planner_names
 
 
 def personas(
     ctx: typer.Context,
     personas: int = typer.Option(5, "--personas", min=1, help="number of personas (spread over the five types)"),
     settings: str = typer.Option("simple,complex", help="settings, comma-separated"),
-    planner: str = typer.Option("symbolic", help="planner registry name: symbolic (offline), openai, llamacpp"),
+    planner: str = typer.Option("symbolic", help="registered planner: " + ", ".join(planner_names())),
     persona_model: str = typer.Option(
         "offline", help="who plays the personas: offline (profiles, no LLM) or BACKEND[:MODEL], e.g. openai:gpt-4o"
     ),

@@ -16,6 +16,7 @@ import typer
 from leracs.cli import options
 from leracs.cli.common import load_deployment, parse_seed, parse_setting
 from leracs.errors import LeracsError, UsageError
+from leracs.planning.registry import planner_names
 
 if TYPE_CHECKING:
     from leracs.robot.markers import MarkerMap
@@ -30,7 +31,9 @@ def plan(
     ),
     setting: options.Setting = "complex",
     seed: options.Seed = "0",
-    planner: str | None = typer.Option(None, help="symbolic (default), openai or llamacpp"),
+    planner: str | None = typer.Option(
+        None, help="registered planner: " + ", ".join(planner_names()) + " (default: symbolic)"
+    ),
     base_url: str | None = typer.Option(None, help="OpenAI-compatible server URL (default: OPENAI_BASE_URL)"),
     model: str | None = typer.Option(None, help="model name, or GGUF file for llamacpp (default: LERACS_MODEL)"),
     out: Path | None = typer.Option(None, help="plan file to write (default: out/plan/<n>.json)"),

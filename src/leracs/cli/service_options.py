@@ -20,6 +20,7 @@ import typer
 
 from leracs.cli.common import load_deployment, parse_seed, parse_setting
 from leracs.errors import UsageError
+from leracs.planning.registry import planner_names
 
 if TYPE_CHECKING:
     from leracs.session.service import SessionService
@@ -50,7 +51,7 @@ _HELP: dict[str, str] = {
     "robot_address": "FCI address of the real arm (--robot franky)",
     "camera_mount": "camera_mount.json from leracs calibrate (--robot franky)",
     "realtime": "enforce real-time scheduling on a real-time kernel (--robot franky)",
-    "planner": "registered planner (of new sessions): symbolic (default), openai, llamacpp",
+    "planner": "registered planner (of new sessions): " + ", ".join(planner_names()) + " (default: symbolic)",
     "interpreter": "perception (offline, default) or ground_truth",
     "objects": "object catalogue (JSON/YAML, or thesis, tabletop, fuse_rack) for the perception interpreter",
 }

@@ -1,4 +1,4 @@
-"""Goals: what must hold when a plan is done, the offline planner's input (LLM+P format).
+"""Goals: what must hold when a plan is done, the planners' common contract (LLM+P format).
 
 A :class:`Goal` is an ordered list of literals over marker ids, e.g. ``inside(3, 2)`` (the
 object with marker 3 ends in the container with marker 2) or ``hand_over(3)``. Each object
@@ -8,11 +8,15 @@ naming positions (``at_position_of``, ``push_toward``) refer to where objects st
 plan starts (the marker map of ``all_update()``), and are carried out in the order given.
 
 :func:`goal_json_schema` is the JSON schema an LLM fills instead of writing primitives;
-:func:`goal_problems` checks a goal against an Environment before planning.
+:func:`goal_problems` checks a goal against an Environment before planning. An
+:class:`Intent` is what a plan was made for (its Goal and what feedback taught); planners
+that plan from goals attach it to the plans they return
+(:attr:`leracs.planning.plan.TaskPlan.intent`), and a session stores it with the plan.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
@@ -28,6 +32,9 @@ class GoalError(LeracsError):
 
 
 Direction = Literal["forward", "backward", "left", "right"]
+#: Where push targets stood when a goal was first planned: marker id -> (x, y) in m, robot
+#: base frame (a re-plan after someone moved a target keeps these spots).
+Spots = Mapping[str, tuple[float, float]]
 _CHOICE_DESCRIPTION = (
     'marker ids (strings such as "3"): one id for a definite object, several when any one '
     "of them will do"
@@ -201,6 +208,21 @@ class Goal(BaseModel):
         for group in self.separate:
             out.update(dict.fromkeys(group))
         return list(out)
+
+
+class Intent(BaseModel):
+    """What a plan was made for: the Goal, the instruction it was read from, and what the
+    user's feedback has taught so far, by marker id: what to move out of the way before
+    picking an object (``pick_after``) or placing onto or into one (``place_after``), and
+    the step sequences turned down (``avoid``). The thesis's plan JSON leaves it out."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    goal: Goal
+    instruction: str = ""
+    pick_after: dict[str, frozenset[str]] = Field(default_factory=dict)
+    place_after: dict[str, frozenset[str]] = Field(default_factory=dict)
+    avoid: frozenset[tuple[str, ...]] = frozenset()
 
 
 def parse_goal(data: str | dict[str, Any]) -> Goal:

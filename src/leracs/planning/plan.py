@@ -30,8 +30,10 @@ from pathlib import Path
 from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic.json_schema import SkipJsonSchema
 
 from leracs.errors import LeracsError
+from leracs.planning.goal import Goal, Intent
 from leracs.scene import jsonish
 from leracs.scene.entities import Entity
 from leracs.scene.environment import Environment
@@ -139,6 +141,9 @@ class TaskPlan(BaseModel):
         default="",
         description="a request to rephrase the instruction; empty when it was understood",
     )
+    #: What the plan was made for, from a planner that plans goals (None from one that
+    #: writes whole plans, such as the LLM decomposer); not part of the thesis's JSON.
+    intent: SkipJsonSchema[Intent | None] = Field(default=None, exclude=True, repr=False)
 
     @model_validator(mode="before")
     @classmethod
@@ -181,6 +186,15 @@ class TaskPlan(BaseModel):
         )
 
     @property
+    def goal(self) -> Goal | None:
+        """The Goal the plan was made for (None when its planner gave none)."""
+        return None if self.intent is None else self.intent.goal
+
+    def with_intent(self, intent: Intent | None) -> TaskPlan:
+        """This plan, made for *intent*."""
+        return self.model_copy(update={"intent": intent})
+
+    @property
     def asks_user(self) -> bool:
         """True when the model asked the user to rephrase instead of (only) planning."""
         return bool(self.question.strip())
@@ -206,8 +220,11 @@ def parse_task_plan(text: str, report: jsonish.ParseReport | None = None) -> Tas
 
 
 def plan_from_dict(data: dict[str, Any]) -> TaskPlan:
-    """Validate an already decoded dictionary (e.g. from structured output) into a TaskPlan."""
+    """Validate an already decoded dictionary (e.g. from structured output) into a TaskPlan
+    (a model's text never carries an intent: an ``intent`` key is dropped)."""
     try:
+        if isinstance(data, dict) and "intent" in data:
+            data = {k: v for k, v in data.items() if k != "intent"}
         return TaskPlan.model_validate(data)
     except PlanParseError:
         raise

@@ -1,4 +1,4 @@
-"""Planners by name: ``--planner symbolic|openai|llamacpp|goal``.
+"""Planners by name: ``--planner symbolic|openai|llamacpp|goal`` (see :func:`planner_names`).
 
 A :class:`Planner` turns an instruction and the Environment (plus the robot's marker map)
 into a :class:`~leracs.planning.plan.TaskPlan`. When it cannot, it returns a plan with a
@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 from typing import Protocol, runtime_checkable
 
 from leracs.planning.chat.registry import ChatOptions
+from leracs.planning.goal import Goal, Spots
 from leracs.planning.plan import TaskPlan
 from leracs.registry import Registry
 from leracs.robot.markers import MarkerMap
@@ -33,6 +34,21 @@ class Planner(Protocol):
 
     def plan(self, instruction: str, environment: Environment, markers: MarkerMap | None = None) -> TaskPlan:
         """A plan for *instruction*, or a plan whose ``question`` asks the user to rephrase."""
+        ...
+
+
+@runtime_checkable
+class GoalPlanning(Protocol):
+    """A planner that plans from goals: its plans carry their :class:`~leracs.planning.goal.Intent`
+    (``TaskPlan.intent``), and it plans a given Goal again (a re-plan toward the same goal).
+
+    Planners that write whole plans (the LLM decomposer) give plans with no intent and
+    do not plan goals; a session then re-plans from the instruction."""
+
+    def plan_goal(
+        self, goal: Goal, environment: Environment, markers: MarkerMap | None = None, spots: Spots | None = None
+    ) -> TaskPlan:
+        """A plan for *goal*; *spots* pin where push targets stood (x, y in m) when it was first planned."""
         ...
 
 

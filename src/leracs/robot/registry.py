@@ -139,6 +139,15 @@ class PrimitiveRegistry:
     def parse(self, text: str) -> Call:
         """Read one task-sequence step into a validated :class:`Call` (never eval)."""
         name, raw = read_call(text)
+        return self._call(name, list(raw), text)
+
+    def validate(self, call: Call) -> Call:
+        """*call* checked and normalised as :meth:`parse` checks a step (for calls a planner
+        builds, with no round trip through text)."""
+        raw = [list(arg) if isinstance(arg, tuple) else arg for arg in call.args]
+        return self._call(call.name, raw, str(call))
+
+    def _call(self, name: str, raw: list[Any], text: str) -> Call:
         primitive = self.get(name)
         if len(raw) != len(primitive.args):
             want = len(primitive.args)

@@ -15,8 +15,9 @@ from collections.abc import Callable
 from typing import Any, Protocol, runtime_checkable
 
 from leracs.errors import LeracsError, UsageError
+from leracs.planning.goal import Goal, Intent
 from leracs.planning.plan import TaskPlan, plan_from_dict
-from leracs.planning.symbolic import Goal
+from leracs.planning.registry import GoalPlanning
 from leracs.robot.executor import Executor
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
@@ -271,8 +272,14 @@ class ChatSession(ImagesMixin, ExecutionMixin):
         planner = self.components.planner
         environment, markers, previous = self.environment, self.markers, self.plan
         self._move(Action.FEEDBACK)
-        self.goal, self.spots = None, {}  # the feedback may change the goal: recall it from the revised plan
-        if isinstance(planner, RevisingPlanner):
+        self.goal, self.spots = None, {}  # the feedback may change the goal: the revised plan carries it
+        # A planner that revises goals needs the goal of the previous plan; a plan made for
+        # none (stored before plans kept their goal) is planned again with the feedback joined on.
+        revises = isinstance(planner, RevisingPlanner) and not (
+            isinstance(planner, GoalPlanning) and previous is not None and previous.intent is None
+        )
+        if revises:
+            assert isinstance(planner, RevisingPlanner)
 
             def make() -> TaskPlan:
                 return planner.revise(feedback, previous, environment, markers)
@@ -413,7 +420,9 @@ class ChatSession(ImagesMixin, ExecutionMixin):
             session.environment = Environment.model_validate(record.environment)
             session.markers = markers_from_json(record.markers or {})
         if record.plan is not None:
-            session.plan = plan_from_dict(record.plan.body)
+            plan = plan_from_dict(record.plan.body)
+            intent = record.plan.intent
+            session.plan = plan.with_intent(None if intent is None else Intent.model_validate(intent))
             session.instruction_text = record.plan.instruction
             summary = record.plan.check or CheckSummary(ok=False, issues=["the plan was never checked"])
             predicted = Environment.model_validate(summary.predicted) if summary.predicted else None

@@ -19,8 +19,8 @@ from collections.abc import Callable
 from typing import Any
 
 from leracs.errors import LeracsError
+from leracs.planning.goal import Goal
 from leracs.planning.plan import TaskPlan
-from leracs.planning.symbolic import Goal
 from leracs.robot.base import Workspace
 from leracs.robot.checks import EffectChecks
 from leracs.robot.context import ExecutionContext
@@ -252,7 +252,7 @@ class ExecutionMixin:
             )
             planner = self.components.planner
             if self.goal is None:
-                self.goal = replan.goal_of(planner, plan)
+                self.goal = replan.goal_to_keep(planner, plan)
                 # "To where X stood" keeps the spot X stood on when the plan was made.
                 self.spots = replan.target_spots(self.goal, plan_markers)
         started = time.perf_counter()
@@ -289,7 +289,8 @@ class ExecutionMixin:
         assert self.environment is not None
         report = self.components.checker.check(plan, self.environment, self.markers)
         self.plan = plan
-        self.plan_id = self.store.add_plan(self.id, self.instruction_text, plan.to_thesis_dict())
+        intent = None if plan.intent is None else plan.intent.model_dump(mode="json")
+        self.plan_id = self.store.add_plan(self.id, self.instruction_text, plan.to_thesis_dict(), intent)
         self.check_report = report
         self.store.add_check(self.id, self.plan_id, report.summary)
         self._persist_state()

@@ -21,8 +21,8 @@ from typing import TYPE_CHECKING, Any
 from pydantic import BaseModel, ConfigDict, Field
 
 from leracs.errors import LeracsError
+from leracs.planning.goal import Goal
 from leracs.planning.plan import TaskPlan
-from leracs.planning.symbolic import Goal
 from leracs.robot.base import Workspace
 from leracs.robot.checks import markers_used
 from leracs.robot.executor import RECOVERABLE_REASONS, ExecutionResult, StepStatus

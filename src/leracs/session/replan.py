@@ -1,19 +1,19 @@
-"""Planning again toward the same goal, through the planners' public functions.
+"""Planning again toward the same goal, through the planning contract.
 
-The symbolic planner plans instruction -> Goal -> plan and remembers the goal of each plan
-it made; a re-plan keeps that Goal (not the words) and plans it on what is observed now
-(:func:`leracs.planning.symbolic.plan_from_goal`). A planner without goals (an LLM) gets
-the original instruction again with a note of what changed.
+A plan from a planner that plans goals carries its Goal (``TaskPlan.intent``); a re-plan
+keeps that Goal (not the words) and plans it on what is observed now, through the
+planner's ``plan_goal`` (:class:`leracs.planning.registry.GoalPlanning`). A planner that
+writes whole plans (an LLM) gets the original instruction again with a note of what changed.
 """
 
 from __future__ import annotations
 
 import logging
-from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
+from typing import TYPE_CHECKING
 
-from leracs.planning.goal import AtPositionOf, PushToward
+from leracs.planning.goal import AtPositionOf, Goal, PushToward, goal_problems
 from leracs.planning.plan import TaskPlan
-from leracs.planning.symbolic import Goal, PlanHints, goal_problems, plan_from_goal
+from leracs.planning.registry import GoalPlanning
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
 
@@ -23,24 +23,10 @@ if TYPE_CHECKING:
 log = logging.getLogger(__name__)
 
 
-@runtime_checkable
-class GoalPlanner(Protocol):
-    """A planner that plans a Goal directly (the symbolic planner's ``plan_goal``)."""
-
-    def plan_goal(
-        self, goal: Goal, environment: Environment, markers: MarkerMap | None = None, hints: PlanHints | None = None
-    ) -> TaskPlan: ...
-
-
-def goal_of(planner: Planner, plan: TaskPlan) -> Goal | None:
-    """The Goal *planner* made *plan* for, where it remembers one (None otherwise)."""
-    memory: Any = getattr(planner, "memory", None)
-    recall = getattr(memory, "recall", None)
-    if not callable(recall):
-        return None
-    remembered = recall(plan)
-    goal = getattr(remembered, "goal", None)
-    return goal if isinstance(goal, Goal) else None
+def goal_to_keep(planner: Planner, plan: TaskPlan) -> Goal | None:
+    """The Goal a re-plan of *plan* keeps: the one it was made for, where *planner* plans
+    goals (None for a planner that writes whole plans, or a plan made for no goal)."""
+    return plan.goal if isinstance(planner, GoalPlanning) else None
 
 
 def plan_goal(
@@ -50,12 +36,11 @@ def plan_goal(
     markers: MarkerMap | None,
     spots: dict[str, tuple[float, float]] | None = None,
 ) -> TaskPlan:
-    """Plan *goal* on *environment* (through the planner where it plans goals, so it
-    remembers), with the push targets' *spots* pinned where they stood at first."""
-    hints = PlanHints(spots=dict(spots)) if spots else None
-    if isinstance(planner, GoalPlanner):
-        return planner.plan_goal(goal, environment, markers, hints)
-    return plan_from_goal(goal, environment, markers, hints)
+    """Plan *goal* on *environment* through *planner* (a :class:`GoalPlanning` planner),
+    with the push targets' *spots* pinned where they stood at first."""
+    if not isinstance(planner, GoalPlanning):
+        raise TypeError(f"the planner {getattr(planner, 'name', planner)!r} does not plan goals")
+    return planner.plan_goal(goal, environment, markers, spots or None)
 
 
 def target_spots(goal: Goal | None, markers: MarkerMap) -> dict[str, tuple[float, float]]:
@@ -94,9 +79,13 @@ def without_markers(environment: Environment, marker_ids: set[str]) -> Environme
     if not marker_ids:
         return environment
     gone = {str(o) for o in environment.objects if o.marker_id in marker_ids}
-    data = environment.to_thesis_dict()
-    data["objects"] = [o for o in data["objects"] if o not in gone]
-    data["object_states"] = {
-        k: v for k, v in data["object_states"].items() if k not in gone and not any(g in str(v) for g in gone)
-    }
-    return Environment.model_validate(data)
+    return Environment(
+        assets=list(environment.assets),
+        asset_states=dict(environment.asset_states),
+        objects=[o for o in environment.objects if str(o) not in gone],
+        object_states={
+            key: state
+            for key, state in environment.object_states.items()
+            if key not in gone and (state.target is None or str(state.target) not in gone)
+        },
+    )

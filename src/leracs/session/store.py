@@ -91,7 +91,8 @@ CREATE TABLE IF NOT EXISTS plans (
     body TEXT NOT NULL,
     approved_no INTEGER,
     approved_at REAL,
-    path TEXT
+    path TEXT,
+    intent TEXT
 );
 CREATE TABLE IF NOT EXISTS checks (
     id INTEGER PRIMARY KEY AUTOINCREMENT,
@@ -175,6 +176,7 @@ class PlanRow:
     approved_no: int | None
     path: str | None
     check: CheckSummary | None = None
+    intent: dict[str, Any] | None = None  # what the plan was made for (a planning Intent)
 
 
 @dataclass
@@ -203,6 +205,7 @@ class Store:
             self._db.execute("PRAGMA synchronous=FULL")
             self._db.execute("PRAGMA foreign_keys=ON")
             self._db.executescript(_SCHEMA)
+            _add_missing_columns(self._db)
             version = self._db.execute("PRAGMA user_version").fetchone()[0]
             if version == 0:
                 self._db.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
@@ -377,11 +380,15 @@ class Store:
             raise StoreError(f"no environment {environment_id}")
         return json.loads(row["body"]), None if row["markers"] is None else json.loads(row["markers"])
 
-    def add_plan(self, session_id: str, instruction: str, plan: dict[str, Any]) -> int:
+    def add_plan(
+        self, session_id: str, instruction: str, plan: dict[str, Any], intent: dict[str, Any] | None = None
+    ) -> int:
+        """Store a plan (its thesis dictionary) and what it was made for (its Intent, None
+        from a planner that writes whole plans); returns the plan's id."""
         with self._write() as db:
             cursor = db.execute(
-                "INSERT INTO plans (session_id, at, instruction, body) VALUES (?, ?, ?, ?)",
-                (session_id, time.time(), instruction, json.dumps(plan)),
+                "INSERT INTO plans (session_id, at, instruction, body, intent) VALUES (?, ?, ?, ?, ?)",
+                (session_id, time.time(), instruction, json.dumps(plan), _json_or_none(intent)),
             )
         return int(cursor.lastrowid or 0)
 
@@ -423,6 +430,7 @@ class Store:
             approved_no=row["approved_no"],
             path=row["path"],
             check=CheckSummary.model_validate_json(check["body"]) if check else None,
+            intent=None if row["intent"] is None else json.loads(row["intent"]),
         )
 
     def approved_plans(self, session_id: str) -> list[PlanRow]:
@@ -534,6 +542,23 @@ def _model(cls: type[ModelT], row: sqlite3.Row, **columns: str) -> ModelT:
     present = set(row.keys())
     names = {name: columns.get(name, name) for name in cls.model_fields}
     return cls.model_validate({name: row[column] for name, column in names.items() if column in present})
+
+
+#: Columns added after the first release of a table, with their SQL type: a database made
+#: before gets them (empty) when it is opened.
+_ADDED_COLUMNS = {"plans": {"intent": "TEXT"}}
+
+
+def _json_or_none(value: Any) -> str | None:
+    return None if value is None else json.dumps(value)
+
+
+def _add_missing_columns(db: sqlite3.Connection) -> None:
+    for table, columns in _ADDED_COLUMNS.items():
+        present = {row[1] for row in db.execute(f"PRAGMA table_info({table})")}
+        for name, kind in columns.items():
+            if name not in present:
+                db.execute(f"ALTER TABLE {table} ADD COLUMN {name} {kind}")
 
 
 def _write_atomic(path: Path, text: str) -> None:

@@ -2,14 +2,15 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
 
-from leracs.planning.goal import Goal, HandOver, Inside, OnTop
-from leracs.planning.plan import TaskPlan
+from leracs.planning.goal import Goal, HandOver, Inside, Intent, OnTop
+from leracs.planning.plan import TaskPlan, plan_from_dict
 from leracs.planning.symbolic import SymbolicPlanner
-from leracs.planning.symbolic.feedback import failure_hints, goal_of, revise_goal
+from leracs.planning.symbolic.feedback import failure_hints, revise_goal
 from leracs.robot.markers import MarkerMap
 from leracs.robot.primitives import REGISTRY
 from leracs.scene.environment import Environment
@@ -150,12 +151,18 @@ def test_the_same_plan_is_not_proposed_twice_when_another_way_exists() -> None:
     }
 
 
-def test_a_plan_from_another_process_is_read_back_from_its_summary() -> None:
+def test_a_plan_from_another_process_keeps_its_goal() -> None:
     env, markers = SIMPLE
     plan = SymbolicPlanner().plan("Sort the blue block in the red case", env, markers)
-    assert goal_of(plan, env, markers).goal.literals == [Inside(object=["4"], container=["2"])]
-    fresh = SymbolicPlanner().revise("No, the blue block should end in the blue case", plan, env, markers)
+    assert plan.goal is not None and plan.goal.literals == [Inside(object=["4"], container=["2"])]
+    assert "intent" not in plan.to_thesis_dict() and "intent" not in plan.dumps()
+    # Written as the thesis's JSON and the intent's JSON (as a session stores them), read back.
+    assert plan.intent is not None
+    stored = Intent.model_validate_json(plan.intent.model_dump_json())
+    read_back = plan_from_dict(json.loads(plan.dumps())).with_intent(stored)
+    fresh = SymbolicPlanner().revise("No, the blue block should end in the blue case", read_back, env, markers)
     assert moves(fresh) == ['pick("4")', 'place("1")']
+    assert fresh.goal is not None and fresh.goal.literals == [Inside(object=["4"], container=["1"])]
 
 
 def test_the_session_revises_the_symbolic_plan_with_the_feedback(tmp_path: Path) -> None:

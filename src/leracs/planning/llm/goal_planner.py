@@ -32,10 +32,11 @@ from typing import TYPE_CHECKING, Literal
 from leracs.errors import LeracsError, UsageError
 from leracs.planning.chat.base import ChatError, ChatMessage, ChatModel, ReplyFormat
 from leracs.planning.chat.registry import make_chat_model
+from leracs.planning.goal import Goal, GoalError, Spots, goal_problems, parse_goal
 from leracs.planning.llm import goal_prompting as prompting
 from leracs.planning.llm.goal_prompting import GoalExample
 from leracs.planning.plan import TaskPlan
-from leracs.planning.symbolic import Goal, GoalError, SymbolicPlanner, goal_problems, parse_goal
+from leracs.planning.symbolic import SymbolicPlanner
 from leracs.registry import UnknownNameError
 from leracs.robot.markers import MarkerMap
 from leracs.scene import jsonish
@@ -85,8 +86,8 @@ class GoalPlanner:
     """The goal planner: a chat model fills the Goal, the symbolic planner plans it.
 
     ``symbolic`` is the grammar parser and planner (made when not given); ``examples`` the
-    few-shot pool (the corpus dev split when None). :meth:`revise` reads feedback as a
-    change of the last goal, whichever side filled it (the symbolic planner remembers both).
+    few-shot pool (the corpus dev split when None). Its plans carry their goal, whichever
+    side filled it, so :meth:`revise` reads feedback as a change of that goal.
     """
 
     def __init__(
@@ -143,11 +144,16 @@ class GoalPlanner:
     def revise(
         self, feedback: str, plan: TaskPlan | None, environment: Environment, markers: MarkerMap | None = None
     ) -> TaskPlan:
-        """The plan changed by *feedback*: the symbolic planner revises the remembered goal."""
+        """The plan changed by *feedback*: the symbolic planner revises the goal *plan* was made for."""
         revised = self.symbolic.revise(feedback, plan, environment, markers)
-        remembered = self.symbolic.memory.recall(revised)
-        self.trace = GoalTrace(source="grammar", goal=remembered.goal if remembered else None)
+        self.trace = GoalTrace(source="grammar", goal=revised.goal)
         return revised
+
+    def plan_goal(
+        self, goal: Goal, environment: Environment, markers: MarkerMap | None = None, spots: Spots | None = None
+    ) -> TaskPlan:
+        """A plan for *goal* (a re-plan toward the goal of an earlier plan), by the symbolic planner."""
+        return self.symbolic.plan_goal(goal, environment, markers, spots)
 
     def warm_up(self) -> None:
         self.symbolic.warm_up()
@@ -155,9 +161,8 @@ class GoalPlanner:
     # ---- the two sides -----------------------------------------------------------------
     def _grammar(self, instruction: str, environment: Environment, markers: MarkerMap | None) -> TaskPlan:
         plan = self.symbolic.plan(instruction, environment, markers)
-        remembered = self.symbolic.memory.recall(plan)
         self.trace.source = "grammar"
-        self.trace.goal = remembered.goal if remembered is not None else None
+        self.trace.goal = plan.goal
         return plan
 
     def _ask_model(self, instruction: str, environment: Environment, markers: MarkerMap | None) -> _ModelAnswer:

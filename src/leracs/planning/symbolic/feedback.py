@@ -25,14 +25,10 @@ plan was made for instead:
 
 from __future__ import annotations
 
-import hashlib
 import re
-import threading
-from collections import OrderedDict
 from dataclasses import dataclass, field
 
 from leracs.planning.goal import TERMINAL_LITERALS, Goal, GoalLiteral
-from leracs.planning.plan import TaskPlan
 from leracs.planning.symbolic import wording
 from leracs.planning.symbolic.language import Understanding, interpret
 from leracs.planning.symbolic.lexicon import normalise, sentences, tokenize
@@ -378,52 +374,3 @@ def _as_instruction(text: str) -> str:
             where = re.sub(r"^up\s+", "", match.group("where"))
             return f"put {match.group('what')} {where}"
     return text
-
-
-# ---- what each plan was made for ------------------------------------------------------------
-@dataclass(frozen=True)
-class Remembered:
-    """The goal a plan was made for, the instruction it came from, and the hints so far
-    (marker ids: what to move before picking or placing, step sequences turned down)."""
-
-    goal: Goal
-    instruction: str
-    pick_after: dict[str, frozenset[str]] = field(default_factory=dict)
-    place_after: dict[str, frozenset[str]] = field(default_factory=dict)
-    avoid: frozenset[tuple[str, ...]] = frozenset()
-
-
-class GoalMemory:
-    """The goals of the last *size* plans, by the plan's content (thread-safe: a planner
-    serves several sessions)."""
-
-    def __init__(self, size: int = 256) -> None:
-        self.size = size
-        self._items: OrderedDict[str, Remembered] = OrderedDict()
-        self._lock = threading.Lock()
-
-    @staticmethod
-    def key(plan: TaskPlan) -> str:
-        return hashlib.sha256(plan.dumps().encode("utf-8")).hexdigest()
-
-    def remember(self, plan: TaskPlan, item: Remembered) -> None:
-        key = self.key(plan)
-        with self._lock:
-            self._items[key] = item
-            self._items.move_to_end(key)
-            while len(self._items) > self.size:
-                self._items.popitem(last=False)
-
-    def recall(self, plan: TaskPlan) -> Remembered | None:
-        key = self.key(plan)
-        with self._lock:
-            return self._items.get(key)
-
-
-def goal_of(plan: TaskPlan, environment: Environment, markers: MarkerMap | None = None) -> Remembered:
-    """The goal of a plan this process did not make (e.g. one read back from a session's
-    store): its summary's first sentence read again (the instruction, for a question)."""
-    summary = plan.instruction_summary.strip()
-    first = summary if plan.question and not plan.task_cohesion.task_sequence else summary.split(". ")[0]
-    understanding = interpret(first, environment, markers)
-    return Remembered(understanding.goal, first)

@@ -19,8 +19,9 @@
    with the primitive registry's :func:`~leracs.robot.dryrun.dry_run`, whose final state
    is the plan's ``environment_after``.
 
-:class:`SymbolicPlanner` remembers each plan's goal, so that ``revise`` reads feedback as
-a change to it (:mod:`feedback`).
+Every plan carries what it was made for (:class:`~leracs.planning.goal.Intent`: the goal,
+the instruction, the hints from feedback), so that ``revise`` reads feedback as a change
+to that goal (:mod:`feedback`), in this process or after the plan was stored and read back.
 """
 
 from __future__ import annotations
@@ -28,10 +29,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
-from leracs.planning.goal import (
-    Goal,
-    GoalLiteral,
-)
+from leracs.planning.goal import Goal, GoalLiteral, Intent, Spots
 from leracs.planning.plan import TaskCohesion, TaskPlan
 from leracs.planning.symbolic import feedback as plan_feedback
 from leracs.planning.symbolic import pddl, wording
@@ -74,8 +72,7 @@ def task_plan(
     literals: Sequence[GoalLiteral] = (),
 ) -> TaskPlan:
     """A TaskPlan for *calls*, checked by the registry's dry run (its end state is environment_after)."""
-    sequence = [str(call) for call in calls]
-    parsed = REGISTRY.parse_all(sequence)
+    parsed = [REGISTRY.validate(call) for call in calls]
     result = dry_run(parsed, environment, REGISTRY)
     if not result.ok:
         raise OfflinePlanError(f"the plan failed its own check: {result.issues[0]}")
@@ -83,7 +80,7 @@ def task_plan(
     assert after is not None
     return TaskPlan(
         task_cohesion=TaskCohesion(
-            task_sequence=sequence,
+            task_sequence=[str(call) for call in parsed],
             step_instructions=wording.step_instructions(parsed, environment),
             object_name=_object_names(parsed, literals, environment),
         ),
@@ -111,8 +108,22 @@ def plan_understanding(
     markers: MarkerMap | None = None,
     instruction: str = "",
     hints: PlanHints | None = None,
+    intent: Intent | None = None,
 ) -> TaskPlan:
-    """The TaskPlan for a parsed instruction: a verified plan, or a question."""
+    """The TaskPlan for a parsed instruction: a verified plan, or a question; made for
+    *intent* (by default: the understood goal and *instruction*)."""
+    goal = understanding.goal
+    made_for = intent if intent is not None else Intent(goal=goal, instruction=instruction)
+    return _plan_understanding(understanding, environment, markers, instruction, hints).with_intent(made_for)
+
+
+def _plan_understanding(
+    understanding: Understanding,
+    environment: Environment,
+    markers: MarkerMap | None,
+    instruction: str,
+    hints: PlanHints | None,
+) -> TaskPlan:
     if understanding.questions:
         return question_plan(environment, instruction.strip(), _sentence(understanding.questions))
     goal = understanding.goal
@@ -141,35 +152,31 @@ def plan_from_goal(
     """LLM+P: plan a goal an LLM filled in (see :func:`goal_json_schema`); a question when
     the goal names unknown objects or cannot be reached."""
     if goal.question.strip():
-        return question_plan(environment, goal.summary, goal.question.strip())
+        plan = question_plan(environment, goal.summary, goal.question.strip())
+        return plan.with_intent(Intent(goal=goal, instruction=goal.summary))
     return plan_understanding(Understanding(goal=goal), environment, markers, goal.summary, hints)
 
 
 class SymbolicPlanner:
     """The offline planner, registered as ``symbolic``: no LLM, no network, no GPU.
 
-    It remembers the goal of each plan it made (by the plan's content), so that
-    :meth:`revise` can read the user's feedback as a change to that goal.
+    It keeps no state: each plan carries its :class:`~leracs.planning.goal.Intent`, and
+    :meth:`revise` reads the user's feedback as a change to the goal of the plan it is given.
     """
 
     name = "symbolic"
 
-    def __init__(self) -> None:
-        self.memory = plan_feedback.GoalMemory()
-
     def plan(self, instruction: str, environment: Environment, markers: MarkerMap | None = None) -> TaskPlan:
         """A verified TaskPlan for *instruction*, or one whose ``question`` asks the user."""
         understanding = interpret(instruction, environment, markers)
-        plan = plan_understanding(understanding, environment, markers, instruction)
-        self.memory.remember(plan, plan_feedback.Remembered(understanding.goal, instruction))
-        return plan
+        return plan_understanding(understanding, environment, markers, instruction)
 
     def plan_goal(
-        self, goal: Goal, environment: Environment, markers: MarkerMap | None = None, hints: PlanHints | None = None
+        self, goal: Goal, environment: Environment, markers: MarkerMap | None = None, spots: Spots | None = None
     ) -> TaskPlan:
-        plan = plan_from_goal(goal, environment, markers, hints)
-        self.memory.remember(plan, plan_feedback.Remembered(goal, goal.summary))
-        return plan
+        """A plan for *goal*; *spots* pin where push targets stood (x, y in m) when the goal
+        was first planned (a re-plan keeps them)."""
+        return plan_from_goal(goal, environment, markers, PlanHints(spots=dict(spots)) if spots else None)
 
     def revise(
         self, feedback: str, plan: TaskPlan | None, environment: Environment, markers: MarkerMap | None = None
@@ -177,28 +184,27 @@ class SymbolicPlanner:
         """The plan changed by the user's *feedback* on *plan* (the previous one):
         corrections change its goal (:func:`leracs.planning.symbolic.feedback.revise_goal`),
         reported failures become hints, and the same steps are not proposed again when
-        another way exists. Without a previous plan the feedback is a new instruction."""
-        if plan is None:
+        another way exists. Without a previous plan, or one made for no goal (its
+        ``intent`` is None), the feedback is a new instruction."""
+        if plan is None or plan.intent is None:
             return self.plan(feedback, environment, markers)
-        before = self.memory.recall(plan) or plan_feedback.goal_of(plan, environment, markers)
+        before = plan.intent
         revision = plan_feedback.revise_goal(
             feedback, before.goal, environment, markers, before.instruction, plan.question
         )
         steps = tuple(plan.task_cohesion.task_sequence)
-        remembered = plan_feedback.Remembered(
-            revision.goal,
-            revision.instruction or before.instruction,
-            _joined(before.pick_after, revision.pick_after),
-            _joined(before.place_after, revision.place_after),
-            before.avoid | ({steps} if steps and not revision.agreed else set()),
+        intent = Intent(
+            goal=revision.goal,
+            instruction=revision.instruction or before.instruction,
+            pick_after=_joined(before.pick_after, revision.pick_after),
+            place_after=_joined(before.place_after, revision.place_after),
+            avoid=before.avoid | ({steps} if steps and not revision.agreed else set()),
         )
         understanding = revision.understanding
         if not understanding.questions and revision.changes:
             understanding.notes = [*understanding.notes, "changed: " + "; ".join(revision.changes)]
-        hints = PlanHints(remembered.pick_after, remembered.place_after, remembered.avoid)
-        revised = plan_understanding(understanding, environment, markers, remembered.instruction, hints)
-        self.memory.remember(revised, remembered)
-        return revised
+        hints = PlanHints(dict(intent.pick_after), dict(intent.place_after), intent.avoid)
+        return plan_understanding(understanding, environment, markers, intent.instruction, hints, intent)
 
     def warm_up(self) -> None:
         """Load the planning engine now (about a second, once per process)."""
