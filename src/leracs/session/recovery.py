@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 from pydantic import BaseModel, ConfigDict, Field
 
 from leracs.errors import LeracsError
-from leracs.planning.offline import Goal
+from leracs.planning.goal import Goal
 from leracs.planning.plan import TaskPlan
 from leracs.robot.base import Workspace
 from leracs.robot.checks import markers_used
