@@ -19,23 +19,25 @@ from collections.abc import Callable
 from typing import Any
 
 from leracs.errors import LeracsError
-from leracs.planning.goal import Goal
 from leracs.planning.plan import TaskPlan
-from leracs.robot.base import Workspace
 from leracs.robot.checks import EffectChecks
 from leracs.robot.context import ExecutionContext
 from leracs.robot.executor import ExecutionResult, Executor, StepEvent
 from leracs.robot.markers import MarkerMap, MarkerSource
+from leracs.robot.primitives import REGISTRY
 from leracs.scene.environment import Environment
 from leracs.session import recovery as rec
-from leracs.session import replan
-from leracs.session.components import CheckReport, Components, Observation
+from leracs.session.components import Components, Observation
 from leracs.session.events import Message, Outcome, Role, StepEventModel, Turn, TurnKind
-from leracs.session.formatting import format_check, format_plan, step_model
-from leracs.session.machine import Action, Machine, State
+from leracs.session.formatting import step_model
+from leracs.session.images import Snapshots
+from leracs.session.machine import Action, State
+from leracs.session.planning_turn import PlanningTurn
 from leracs.session.recording import Recording, start_recording
+from leracs.session.recoverer import Recoverer
 from leracs.session.recovery import RecoveryPolicy
-from leracs.session.store import Store
+from leracs.session.state import SessionState
+from leracs.session.transcript import Transcript
 
 PROMPT_NEXT = "Enter the next task instructions, or take a new snapshot."
 
@@ -44,76 +46,61 @@ PROMPT_NEXT = "Enter the next task instructions, or take a new snapshot."
 MOVED_TOLERANCE_M = 0.03
 
 
-class ExecutionMixin:
-    """start_execution / run_execution / execute / cancel of :class:`~leracs.session.chat.ChatSession`."""
+class Execution:
+    """Runs a session's approved plan closed-loop, recovering as its RecoveryPolicy says."""
 
-    id: str
-    store: Store
-    components: Components
-    machine: Machine
-    recovery: RecoveryPolicy
-    environment: Environment | None
-    markers: MarkerMap
-    instruction_text: str
-    plan: TaskPlan | None
-    plan_id: int | None
-    check_report: CheckReport | None
-    runs: int
-    outcome: Outcome | None
-    recoveries: int
-    goal: Goal | None
-    spots: dict[str, tuple[float, float]]
-    _lock: threading.RLock
-    _executor: Executor | None
-    _recording: Recording | None = None
-    _cancel_requested: bool = False
-
-    def _say(self, role: Role, kind: TurnKind, text: str, data: dict[str, Any] | None = None) -> Turn:
-        raise NotImplementedError
-
-    def _emit(self, message: Message) -> None:
-        raise NotImplementedError
-
-    def _move(self, action: Action) -> None:
-        raise NotImplementedError
-
-    def _persist_state(self) -> None:
-        raise NotImplementedError
-
-    def _record_observation(self, observation: Observation, role: str) -> list[Turn]:
-        raise NotImplementedError
+    def __init__(
+        self,
+        transcript: Transcript,
+        state: SessionState,
+        components: Components,
+        planning: PlanningTurn,
+        snapshots: Snapshots,
+        lock: threading.RLock,
+    ) -> None:
+        self.transcript = transcript
+        self.state = state
+        self.components = components
+        self.planning = planning
+        self.snapshots = snapshots
+        self._lock = lock
+        self._executor: Executor | None = None
+        self._recording: Recording | None = None
+        self._cancel_requested = False
+        self._moved: list[str] = []
+        self.recoverer = Recoverer(transcript, state, components, planning, snapshots, lock)
 
     # ---- execution -------------------------------------------------------------------
-    def start_execution(self) -> list[Turn]:
-        """Take the robot and enter ``executing``; then call :meth:`run_execution`."""
+    def start(self) -> list[Turn]:
+        """Take the robot and enter ``executing``; then call :meth:`run`."""
         with self._lock:
-            self.machine.check(Action.EXECUTE)
-            assert self.plan is not None
-            self.components.host.begin_execution(self.id)
+            self.state.machine.check(Action.EXECUTE)
+            assert self.state.plan is not None
+            self.components.host.begin_execution(self.transcript.session_id)
             try:
-                self._move(Action.EXECUTE)
-                steps = len(self.plan.task_cohesion.task_sequence)
+                self.transcript.move(Action.EXECUTE)
+                steps = len(self.state.plan.task_cohesion.task_sequence)
                 return [
-                    self._say(
+                    self.transcript.say(
                         Role.ROBOT,
                         TurnKind.TEXT,
                         f"Executing the plan: {steps} steps.",
-                        {"run": self.runs, "plan_id": self.plan_id},
+                        {"run": self.state.runs, "plan_id": self.state.plan_id},
                     )
                 ]
             except Exception:
                 self.components.host.end_execution()
                 raise
 
-    def run_execution(self, on_step: Callable[[StepEventModel], None] | None = None) -> Outcome:
+    def run(self, on_step: Callable[[StepEventModel], None] | None = None) -> Outcome:
         """Execute the approved plan step by step, look again and compare (blocks until done);
         on a mismatch recover as the session's RecoveryPolicy says.
 
         Runs on the rig's thread; always leaves ``executing`` and frees the robot."""
-        assert self.plan is not None and self.machine.state is State.EXECUTING
-        run = self.runs
-        policy = self.recovery
-        plan, markers, predicted = self.plan, dict(self.markers), self._predicted()
+        assert self.state.plan is not None and self.state.machine.state is State.EXECUTING
+        run = self.state.runs
+        policy = self.state.recovery
+        plan, markers, predicted = self.state.plan, dict(self.state.markers), self._predicted()
         started = time.perf_counter()
         failure, stop_note = "", ""
         completed = 0
@@ -122,7 +109,8 @@ class ExecutionMixin:
         review = False  # a new plan waits for the user's approval
         self._cancel_requested = False
         recorded = False  # the last look was shown in the chat already
-        recording = start_recording(self.components.host, self.store.session_dir(self.id) / "recordings" / f"{run}.mp4")
+        self._moved = []
+        recording = start_recording(self.components.host, self.snapshots.folder / "recordings" / f"{run}.mp4")
         self._recording = recording
         try:
             while True:
@@ -139,25 +127,26 @@ class ExecutionMixin:
                         failure = mismatch.text
                 if mismatch is None or observation is None or not policy.enabled or self._cancel_requested:
                     break
-                if self.recoveries >= policy.max_recoveries:
+                if self.state.recoveries >= policy.max_recoveries:
                     stop_note = rec.exhausted_text(mismatch, policy)
-                    info = {"number": self.recoveries, "max": policy.max_recoveries, "exhausted": True}
+                    info = {"number": self.state.recoveries, "max": policy.max_recoveries, "exhausted": True}
                     with self._lock:
-                        self._say(Role.ROBOT, TurnKind.ERROR, stop_note, {"recovery": {**info, **mismatch.data()}})
+                        data = {"recovery": {**info, **mismatch.data()}}
+                        self.transcript.say(Role.ROBOT, TurnKind.ERROR, stop_note, data)
                     break
-                next_plan, stop_note = self._recover(mismatch, observation, plan, markers)
+                next_plan, stop_note = self.recoverer.recover(mismatch, observation, plan, markers)
                 recorded = True  # the recovery showed this look already
                 if next_plan is None:
                     break
-                plan, markers, predicted = next_plan, dict(self.markers), self._predicted()
+                plan, markers, predicted = next_plan, dict(self.state.markers), self._predicted()
                 if not policy.auto_approve:
                     review = True
                     break
                 if self._cancel_requested:
                     failure = failure or "cancelled by the user before the new plan ran"
                     break
-                assert self.plan_id is not None
-                self.store.approve_plan(self.id, self.plan_id)
+                assert self.state.plan_id is not None
+                self.transcript.store.approve_plan(self.transcript.session_id, self.state.plan_id)
                 failure, recorded = "", False
         except LeracsError as exc:
             failure = f"execution stopped: {exc}"
@@ -178,7 +167,7 @@ class ExecutionMixin:
             predicted,
             review,
             duration_s,
-            recording.relative_to(self.store.session_dir(self.id)),
+            recording.relative_to(self.snapshots.folder),
         )
 
     def _run_steps(
@@ -209,10 +198,13 @@ class ExecutionMixin:
 
         def event(e: StepEvent) -> None:
             model = step_model(run, e)
-            self.store.add_event(self.id, model, self.plan_id)
-            self._emit(Message(type="step", session_id=self.id, step=model))
+            self.transcript.store.add_event(self.transcript.session_id, model, self.state.plan_id)
+            self.transcript.emit(Message(type="step", session_id=self.transcript.session_id, step=model))
             if self._recording is not None:
                 self._recording.step(model)
+            moved = _moved_marker(model)
+            if moved is not None:
+                self._moved.append(moved)
             if on_step is not None:
                 on_step(model)
 
@@ -229,84 +221,8 @@ class ExecutionMixin:
             return None, f"could not look at the table again: {exc}"
         if executor is None or executor.context.held is None or not rig.robot.gripper_state().is_grasped:
             return observation, ""
-        known = predicted or plan.environment_after or self.environment
+        known = predicted or plan.environment_after or self.state.environment
         return rec.with_held(observation, executor.context.held, known, executor.context.markers), ""
-
-    def _recover(
-        self, mismatch: rec.Mismatch, observation: Observation, plan: TaskPlan, plan_markers: MarkerMap
-    ) -> tuple[TaskPlan | None, str]:
-        """Tell the user, record the new look and plan again; (new plan, '') or (None, why not).
-        *plan_markers* is the marker map *plan* was made on."""
-        policy = self.recovery
-        with self._lock:
-            self.recoveries += 1
-            number = self.recoveries
-            info = {"number": number, "max": policy.max_recoveries, **mismatch.data()}
-            self._say(Role.ROBOT, TurnKind.TEXT, rec.noticed_text(mismatch, number, policy), {"recovery": info})
-            self._record_observation(observation, "observed")
-            self._say(
-                Role.ROBOT,
-                TurnKind.ENVIRONMENT,
-                observation.environment.dumps(),
-                {"environment": observation.environment.to_thesis_dict(), "source": observation.source},
-            )
-            planner = self.components.planner
-            if self.goal is None:
-                self.goal = replan.goal_to_keep(planner, plan)
-                # "To where X stood" keeps the spot X stood on when the plan was made.
-                self.spots = replan.target_spots(self.goal, plan_markers)
-        started = time.perf_counter()
-        workspace = getattr(self.components.rig.robot, "workspace", None)
-        again = rec.plan_again(
-            planner,
-            self.goal,
-            self.instruction_text,
-            observation,
-            mismatch,
-            workspace if isinstance(workspace, Workspace) else None,
-            self.spots,
-        )
-        planning_s = time.perf_counter() - started
-        with self._lock:
-            if again.plan is None:
-                text = rec.unreachable_text(again.reason)
-                self._say(Role.ROBOT, TurnKind.ERROR, text, {"recovery": {**info, "unreachable": again.reason}})
-                return None, text
-            self.environment, self.markers = again.environment, again.markers
-            report, _ = self._store_plan(again.plan, planning_s, {"recovery": info})
-            if not report.summary.ok:
-                text = f"I stop here: the new plan fails the check ({'; '.join(report.summary.issues[:3])})."
-                self._say(Role.ROBOT, TurnKind.ERROR, text, {"recovery": info})
-                return None, text
-            if policy.auto_approve:
-                self._say(Role.ROBOT, TurnKind.TEXT, rec.new_plan_text(policy), {"recovery": info})
-            return again.plan, ""
-
-    def _store_plan(
-        self, plan: TaskPlan, planning_s: float, extra: dict[str, Any] | None = None
-    ) -> tuple[CheckReport, list[Turn]]:
-        """Check *plan* on the present environment, store it and show it (plan and check turns)."""
-        assert self.environment is not None
-        report = self.components.checker.check(plan, self.environment, self.markers)
-        self.plan = plan
-        intent = None if plan.intent is None else plan.intent.model_dump(mode="json")
-        self.plan_id = self.store.add_plan(self.id, self.instruction_text, plan.to_thesis_dict(), intent)
-        self.check_report = report
-        self.store.add_check(self.id, self.plan_id, report.summary)
-        self._persist_state()
-        data = {
-            "plan_id": self.plan_id,
-            "plan": plan.to_thesis_dict(),
-            "check": report.summary.model_dump(),
-            "planning_s": round(planning_s, 4),
-            **(extra or {}),
-        }
-        turns = [self._say(Role.ROBOT, TurnKind.PLAN, format_plan(plan), data)]
-        if plan.asks_user:
-            turns.append(self._say(Role.ROBOT, TurnKind.QUESTION, plan.question))
-        if plan.task_cohesion.task_sequence:
-            turns.append(self._say(Role.ROBOT, TurnKind.TEXT, format_check(report.summary)))
-        return report, turns
 
     def _finish(
         self,
@@ -323,11 +239,11 @@ class ExecutionMixin:
     ) -> Outcome:
         with self._lock:
             try:
-                self.runs += 1
+                self.state.runs += 1
                 differences: list[str] = []
                 if observation is not None:
                     if not recorded:
-                        self._record_observation(observation, "observed")
+                        self.snapshots.record(observation, "observed")
                     differences = predicted.differences(observation.environment) if predicted is not None else []
                 executed = completed == total and not failure and not review
                 outcome = Outcome(
@@ -341,34 +257,26 @@ class ExecutionMixin:
                     duration_s=round(duration_s, 3),
                     predicted=None if predicted is None else predicted.to_thesis_dict(),
                     observed=None if observation is None else observation.environment.to_thesis_dict(),
-                    recoveries=self.recoveries,
+                    recoveries=self.state.recoveries,
                     recording=recording,
                 )
-                self.outcome = outcome
-                self._move(Action.OBSERVED)
-                self._say(Role.ROBOT, TurnKind.OUTCOME, outcome.summary(), outcome.model_dump())
+                self.state.outcome = outcome
+                self.transcript.move(Action.OBSERVED)
+                self.transcript.say(Role.ROBOT, TurnKind.OUTCOME, outcome.summary(), outcome.model_dump())
+                self.state.dialogue.executed(self._moved)
                 if observation is not None and not recorded:
-                    self._say(
-                        Role.ROBOT,
-                        TurnKind.ENVIRONMENT,
-                        observation.environment.dumps(),
-                        {"environment": observation.environment.to_thesis_dict(), "source": observation.source},
-                    )
+                    self.snapshots.show(observation)
                 if review:
                     # The new plan is for the same instruction: it is reviewed like any plan.
-                    self._move(Action.INSTRUCTION)
-                    info = {"number": self.recoveries, "max": self.recovery.max_recoveries, "review": True}
-                    self._say(Role.ROBOT, TurnKind.TEXT, rec.new_plan_text(self.recovery), {"recovery": info})
+                    self.transcript.move(Action.INSTRUCTION)
+                    policy = self.state.recovery
+                    info = {"number": self.state.recoveries, "max": policy.max_recoveries, "review": True}
+                    self.transcript.say(Role.ROBOT, TurnKind.TEXT, rec.new_plan_text(policy), {"recovery": info})
                 else:
-                    self._say(Role.ROBOT, TurnKind.TEXT, PROMPT_NEXT)
+                    self.transcript.say(Role.ROBOT, TurnKind.TEXT, PROMPT_NEXT)
             finally:
                 self.components.host.end_execution()
         return outcome
-
-    def execute(self, on_step: Callable[[StepEventModel], None] | None = None) -> Outcome:
-        """start_execution() and run_execution() on the rig's thread, waiting for the outcome."""
-        self.start_execution()
-        return self.components.host.call(lambda: self.run_execution(on_step))
 
     def cancel(self) -> bool:
         """Stop the running execution before its next step; False when none runs."""
@@ -380,9 +288,26 @@ class ExecutionMixin:
         return True
 
     def _predicted(self) -> Environment | None:
-        if self.check_report is not None and self.check_report.predicted is not None:
-            return self.check_report.predicted
-        return self.plan.environment_after if self.plan is not None else None
+        if self.state.check_report is not None and self.state.check_report.predicted is not None:
+            return self.state.check_report.predicted
+        return self.state.plan.environment_after if self.state.plan is not None else None
+
+
+#: The primitives whose first argument is the marker of the object they move.
+MOVING_PRIMITIVES = frozenset({"pick", "push"})
+
+
+def _moved_marker(step: StepEventModel) -> str | None:
+    """The marker a finished pick or push step moved (None for any other step)."""
+    if step.status != "done":
+        return None
+    try:
+        call = REGISTRY.parse(step.call)
+    except LeracsError:
+        return None
+    if call.name not in MOVING_PRIMITIVES or not call.args or not isinstance(call.args[0], str):
+        return None
+    return call.args[0]
 
 
 def _failure_text(result: ExecutionResult) -> str:

@@ -1,0 +1,105 @@
+"""What a chat session knows between two user actions, in one place.
+
+:class:`SessionState` is the data the session's collaborators share (the state machine,
+the reviewed environment and marker map, the plan under review and its check, counters,
+the goal a recovery keeps); :class:`DialogueState` is what the conversation so far means
+for the next turn (the goal, the question waiting for an answer, the objects talked
+about, the last plan and whether it was approved, what the last execution moved).
+:class:`InState` makes a field of the state an attribute of the session.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Generic, TypeVar, overload
+
+from leracs.planning.goal import Goal
+from leracs.planning.plan import TaskPlan
+from leracs.robot.markers import MarkerMap
+from leracs.scene.environment import Environment
+from leracs.session.components import CheckReport
+from leracs.session.events import Outcome
+from leracs.session.machine import Machine
+from leracs.session.recovery import RecoveryPolicy
+
+
+@dataclass
+class DialogueState:
+    """What the conversation so far means for the next turn.
+
+    goal: the Goal of the last plan (None when its planner gave none); question: what the
+    robot asked and the user has not answered yet; slot: the part of the goal that answer
+    fills (an object, a place; empty while nothing says which); focus: marker ids of the
+    objects the last plan is about, in order of mention; plan_id and approved: the last
+    plan and whether the user approved it; moved: marker ids the last execution picked or
+    pushed. The session keeps these up to date; reading them to understand the next turn
+    is the conversation's work.
+    """
+
+    goal: Goal | None = None
+    question: str = ""
+    slot: str = ""
+    focus: list[str] = field(default_factory=list)
+    plan_id: int | None = None
+    approved: bool = False
+    moved: list[str] = field(default_factory=list)
+
+    def planned(self, plan: TaskPlan, plan_id: int) -> None:
+        """A new plan is under review."""
+        self.goal = plan.goal
+        self.question, self.slot = plan.question.strip(), ""
+        self.focus = [] if plan.goal is None else plan.goal.marker_ids()
+        self.plan_id, self.approved = plan_id, False
+
+    def executed(self, moved: list[str]) -> None:
+        """An execution ended; *moved* are the markers its steps picked or pushed."""
+        self.moved = list(dict.fromkeys(moved))
+
+
+@dataclass
+class SessionState:
+    """The data a chat session's collaborators share (one per session, under its lock)."""
+
+    machine: Machine = field(default_factory=Machine)
+    recovery: RecoveryPolicy = field(default_factory=RecoveryPolicy)
+    environment: Environment | None = None
+    markers: MarkerMap = field(default_factory=dict)
+    environment_id: int | None = None
+    instruction_text: str = ""
+    plan: TaskPlan | None = None
+    plan_id: int | None = None
+    check_report: CheckReport | None = None
+    snapshots: int = 0
+    runs: int = 0
+    outcome: Outcome | None = None
+    #: Re-plans after mismatches since the user's instruction, and the goal they keep.
+    recoveries: int = 0
+    goal: Goal | None = None
+    #: Where the goal's push targets stood when it was first planned (kept by re-plans).
+    spots: dict[str, tuple[float, float]] = field(default_factory=dict)
+    dialogue: DialogueState = field(default_factory=DialogueState)
+
+
+T = TypeVar("T")
+
+
+class InState(Generic[T]):
+    """An attribute of the owner that is the field of the same name of its ``state``."""
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.name = name
+
+    @overload
+    def __get__(self, obj: None, objtype: type | None = None) -> InState[T]: ...
+
+    @overload
+    def __get__(self, obj: Any, objtype: type | None = None) -> T: ...
+
+    def __get__(self, obj: Any, objtype: type | None = None) -> T | InState[T]:
+        if obj is None:
+            return self
+        value: T = getattr(obj.state, self.name)
+        return value
+
+    def __set__(self, obj: Any, value: T) -> None:
+        setattr(obj.state, self.name, value)
