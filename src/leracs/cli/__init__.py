@@ -46,7 +46,7 @@ def _options(
 
 
 def _register() -> None:
-    from leracs.cli import calibrate, experiment, perception, personas, plan, report, robot, session, world
+    from leracs.cli import calibrate, experiment, export, perception, personas, plan, report, robot, session, world
 
     session.register(app)
     world.register(app)
@@ -55,6 +55,7 @@ def _register() -> None:
     robot.register(app)
     calibrate.register(app)
     report.register(app)
+    export.register(app)
     experiment.add_experiment("personas", personas.personas)
     experiment.register(app)
 

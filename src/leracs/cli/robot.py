@@ -36,8 +36,11 @@ def execute(
     seed: str = typer.Option("0", help="simulated layout seed (mujoco)"),
     realtime: bool = typer.Option(False, help="enforce real-time scheduling (real-time kernels only)"),
     camera_mount: Path | None = typer.Option(None, help="camera_mount.json written by leracs calibrate (franky)"),
+    out: Path = typer.Option(Path("out"), help="folder for the recording: OUT/PLAN-NAME/recordings/N.mp4 and .mcap"),
 ) -> None:
-    """Run a saved plan step by step; exit 0 when every step succeeded, 1 otherwise."""
+    """Run a saved plan step by step; exit 0 when every step succeeded, 1 otherwise.
+
+    The simulated run is recorded under OUT (never beside the plan), numbered from 0."""
     from leracs.robot import REGISTRY, ExecutionContext, Executor, StepStatus
     from leracs.robot.backends import ROBOTS
     from leracs.robot.dryrun import dry_run
@@ -75,7 +78,7 @@ def execute(
     arm = ROBOTS.create(ROBOTS.config_from(robot, offered))
     context = ExecutionContext(robot=arm, source=source)
     _preflight(context, calls)
-    recording = record_world(world, arm, plan.with_suffix(".mp4")) if world is not None else None
+    recording = record_world(world, arm, next_recording(out, plan)) if world is not None else None
 
     def show(event: Any) -> None:
         if recording is not None:
@@ -90,11 +93,23 @@ def execute(
     recorded = recording.stop() if recording is not None else None
     if recorded is not None:
         typer.echo(f"recording: {recorded.path} ({recorded.frames} frames)")
+    mcap = recording.close() if recording is not None else None
+    if mcap is not None:
+        typer.echo(f"mcap: {mcap}")
     if world is not None:
         typer.echo(world.ground_truth_environment().dumps())
         world.close()
     typer.echo(f"{result.completed} of {result.total} steps done")
     raise typer.Exit(0 if result.ok else 1)
+
+
+def next_recording(out: Path, plan: Path) -> Path:
+    """``OUT/<plan name>/recordings/<n>.mp4`` with the first n that has neither an MP4 nor an MCAP."""
+    folder = out / (plan.stem or "plan") / "recordings"
+    n = 0
+    while (folder / f"{n}.mp4").exists() or (folder / f"{n}.mcap").exists():
+        n += 1
+    return folder / f"{n}.mp4"
 
 
 def _preflight(context: Any, calls: list[Any]) -> None:

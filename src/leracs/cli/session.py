@@ -10,18 +10,26 @@ Also runnable as ``python -m leracs COMMAND``.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import io
 import os
 import sys
+from collections.abc import Iterator
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import typer
 
 from leracs.cli.service_options import ServiceOptions, make_service, service_options
 from leracs.errors import UsageError
 
+if TYPE_CHECKING:
+    from leracs.session.service import SessionService
+
 DEMO_INSTRUCTION = "Sort the blocks in the cases by color"
+DEFAULT_FOXGLOVE_PORT = 8765
+FOXGLOVE_HELP = "stream the arm, camera, plan and chat live to Foxglove (WebSocket on 127.0.0.1)"
 
 
 @service_options()
@@ -29,6 +37,8 @@ def chat(
     out: Path = typer.Option(Path("out"), help="folder of the session database, images and plans"),
     resume: str = typer.Option("", help="id of a stored session to continue"),
     json_plan: bool = typer.Option(False, "--json", help="print plans as the thesis's JSON"),
+    foxglove: bool = typer.Option(False, "--foxglove", help=FOXGLOVE_HELP),
+    foxglove_port: int = typer.Option(DEFAULT_FOXGLOVE_PORT, min=0, max=65535, help="port of --foxglove (0: any)"),
     *,
     options: ServiceOptions,
 ) -> None:
@@ -37,8 +47,10 @@ def chat(
 
     service = make_service(out, options, threaded=False)
     try:
-        session = service.session(resume) if resume else None
-        result = TerminalChat(service, show_json=json_plan).run(session)
+        # The terminal's rig runs on this thread: the live server streams executions only.
+        with _foxglove(service, foxglove, foxglove_port, idle_hz=0.0):
+            session = service.session(resume) if resume else None
+            result = TerminalChat(service, show_json=json_plan).run(session)
         typer.echo(f"session {result.session_id}: {result.turns} turns stored in {service.store.root / 'sessions.db'}")
     finally:
         service.close()
@@ -50,6 +62,8 @@ def serve(
     port: int = typer.Option(8000, min=0, max=65535),
     token: str = typer.Option("", envvar="LERACS_TOKEN", help="token every request must carry (or LERACS_TOKEN)"),
     out: Path = typer.Option(Path("out"), help="folder of the session database, images and plans"),
+    foxglove: bool = typer.Option(False, "--foxglove", help=FOXGLOVE_HELP),
+    foxglove_port: int = typer.Option(DEFAULT_FOXGLOVE_PORT, min=0, max=65535, help="port of --foxglove (0: any)"),
     *,
     options: ServiceOptions,
 ) -> None:
@@ -65,7 +79,8 @@ def serve(
         app = create_app(service, token=secret)
         shown = f"[{host}]" if ":" in host else host
         typer.echo(f"LERACS serving on http://{shown}:{port}/ ({service.rig.describe()}; sessions in {out})", err=True)
-        uvicorn.run(app, host=host, port=port, log_level="warning", access_log=False)
+        with _foxglove(service, foxglove, foxglove_port, idle_hz=2.0):
+            uvicorn.run(app, host=host, port=port, log_level="warning", access_log=False)
     finally:
         service.close()
 
@@ -93,12 +108,30 @@ def demo(
         typer.echo(f"session database: {database} (session {result.session_id}, {result.turns} turns)")
         typer.echo(f"images: {folder / 'images'}")
         typer.echo(f"plans: {', '.join(str(folder / p) for p in plans) or 'none approved'}")
+        for mcap in sorted((folder / "recordings").glob("*.mcap"), key=lambda p: int(p.stem)):
+            typer.echo(f"mcap: {mcap}")
         if not result.goal_reached:
             typer.echo("demo: the goal was not reached", err=True)
             raise typer.Exit(1)
         typer.echo("demo: goal reached")
     finally:
         service.close()
+
+
+@contextlib.contextmanager
+def _foxglove(service: SessionService, enabled: bool, port: int, *, idle_hz: float) -> Iterator[None]:
+    """The Foxglove WebSocket server on loopback *port* while the block runs, when *enabled*."""
+    if not enabled:
+        yield
+        return
+    from leracs.session.foxglove_live import FoxgloveLive
+
+    live = FoxgloveLive(service, port, idle_hz=idle_hz)
+    typer.echo(f"Foxglove live on {live.url} (open it in Foxglove: Open connection, Foxglove WebSocket)", err=True)
+    try:
+        yield
+    finally:
+        live.close()
 
 
 def register(app: typer.Typer) -> None:

@@ -33,6 +33,7 @@ from leracs.session.components import CheckReport, Components, Observation
 from leracs.session.events import Message, Outcome, Role, StepEventModel, Turn, TurnKind
 from leracs.session.formatting import format_check, format_plan, step_model
 from leracs.session.machine import Action, Machine, State
+from leracs.session.mcap_journal import StoreJournal
 from leracs.session.recording import Recording, start_recording
 from leracs.session.recovery import RecoveryPolicy
 from leracs.session.store import Store
@@ -122,7 +123,11 @@ class ExecutionMixin:
         review = False  # a new plan waits for the user's approval
         self._cancel_requested = False
         recorded = False  # the last look was shown in the chat already
-        recording = start_recording(self.components.host, self.store.session_dir(self.id) / "recordings" / f"{run}.mp4")
+        recording = start_recording(
+            self.components.host,
+            self.store.session_dir(self.id) / "recordings" / f"{run}.mp4",
+            journal=StoreJournal(self.store, self.id, run),
+        )
         self._recording = recording
         try:
             while True:
@@ -168,18 +173,21 @@ class ExecutionMixin:
         duration_s = time.perf_counter() - started
         if stop_note:
             failure = f"{failure} — {stop_note}" if failure else stop_note
-        return self._finish(
-            run,
-            completed,
-            total,
-            failure,
-            observation,
-            recorded,
-            predicted,
-            review,
-            duration_s,
-            recording.relative_to(self.store.session_dir(self.id)),
-        )
+        try:
+            return self._finish(
+                run,
+                completed,
+                total,
+                failure,
+                observation,
+                recorded,
+                predicted,
+                review,
+                duration_s,
+                recording.relative_to(self.store.session_dir(self.id)),
+            )
+        finally:
+            recording.close()  # the MCAP, with the outcome's turns and the last look
 
     def _run_steps(
         self,

@@ -17,7 +17,9 @@ as a GIF. The frames come from a :class:`FrameSource` that the rig provides:
 
 The recorder also publishes its frames to the live view's :class:`~leracs.session.live.FrameBus`,
 so the page's stream shows the arm moving while the rig's thread is busy executing.
-``LERACS_RECORD=0`` turns recording off; ``LERACS_RECORD=gif`` also writes a GIF.
+``LERACS_RECORD=0`` turns recording off; ``LERACS_RECORD=gif`` also writes a GIF. Beside
+the MP4 goes an MCAP file for Foxglove (:mod:`leracs.session.mcap_log`; ``LERACS_MCAP=0``
+turns it off), made of the same frames and the arm's joint states.
 """
 
 from __future__ import annotations
@@ -37,6 +39,8 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 
 from leracs.session.live import FrameBus
+from leracs.session.mcap_journal import Journal, MemoryJournal, Scene
+from leracs.session.mcap_log import RunLog, open_run_log
 from leracs.session.overlay import draw_caption
 from leracs.session.sim_view import LightScene
 
@@ -257,6 +261,8 @@ class Recorder:
         self.bus = bus
         #: The caption drawn on the frames (the running step).
         self.label = ""
+        #: Called with each captioned frame and its time (s) on the recorder's thread (the MCAP log).
+        self.frame_listeners: list[Callable[[np.ndarray, float], None]] = []
         self._queue: queue.Queue[tuple[Any, float, str] | None] = queue.Queue(
             maxsize=max(4, round(config.max_backlog_s * config.fps))
         )
@@ -299,6 +305,8 @@ class Recorder:
             if self._t0_s is None:
                 self._t0_s = t_s
             captioned = draw_caption(image, label, f"t = {t_s - self._t0_s:5.1f} s")
+            for listener in self.frame_listeners:
+                listener(captioned, t_s)
             if self._video is None:
                 height, width = captioned.shape[:2]
                 self._video = VideoFile(self.path, width, height, self.config.fps, self.config.crf)
@@ -353,14 +361,21 @@ class Recorder:
 
 
 class Recording:
-    """One execution's recording as the session sees it (a no-op when there is no camera)."""
+    """One execution's recording as the session sees it (a no-op when there is no camera):
+    the video, and the MCAP *log* beside it (finished by :meth:`close`)."""
 
-    def __init__(self, recorder: Recorder | None) -> None:
+    def __init__(self, recorder: Recorder | None, log: RunLog | None = None) -> None:
         self.recorder = recorder
+        self.log = log
         self.result: RecordingResult | None = None
+        self.mcap: Path | None = None
+        if recorder is not None and log is not None:
+            recorder.frame_listeners.append(log.offer_frame)
 
     def step(self, event: Any) -> None:
         """Caption the frames with the step *event* (a StepEventModel) while it runs."""
+        if self.log is not None:
+            self.log.step(event)
         if self.recorder is not None and getattr(event, "status", "") == "running":
             self.recorder.label = f"{event.index + 1}/{event.total} {event.call}"
 
@@ -369,9 +384,19 @@ class Recording:
             self.recorder.label = text
 
     def stop(self) -> RecordingResult | None:
+        """Stop taking frames and samples (on the rig's thread); the video, if one was recorded."""
         if self.recorder is not None and self.result is None:
             self.result = self.recorder.stop()
+        if self.log is not None:
+            self.log.stop()
         return self.result
+
+    def close(self) -> Path | None:
+        """stop(), then finish the MCAP with what the journal holds; its path (None: none)."""
+        self.stop()
+        if self.log is not None and self.mcap is None:
+            self.mcap = self.log.close()
+        return self.mcap
 
     def relative_to(self, folder: Path) -> str | None:
         """The recording's path relative to *folder* once stopped (None if nothing was recorded)."""
@@ -384,8 +409,12 @@ class Recording:
             return str(result.path)
 
 
-def start_recording(host: Any, path: Path, config: RecordingConfig | str | None = "env") -> Recording:
-    """Start recording the rig of *host* (a RigHost) to *path*; call on the rig's thread.
+def start_recording(
+    host: Any, path: Path, config: RecordingConfig | str | None = "env", journal: Journal | None = None
+) -> Recording:
+    """Start recording the rig of *host* (a RigHost) to *path* and the MCAP beside it (with
+    *journal*'s turns, steps and scenes; also to the host's live Foxglove channels); call
+    on the rig's thread.
 
     Returns a no-op Recording where the rig has no camera to record with or recording is off."""
     chosen = RecordingConfig.from_env() if config == "env" else config
@@ -397,7 +426,14 @@ def start_recording(host: Any, path: Path, config: RecordingConfig | str | None 
         if source is None:
             return Recording(None)
         bus = getattr(host, "frames", None)
-        return Recording(Recorder(path, source, chosen, bus if isinstance(bus, FrameBus) else None).start())
+        live = getattr(host, "foxglove", ())
+        robot = getattr(rig, "robot", None)
+        world = getattr(rig, "world", None)
+        run_log = open_run_log(path, world, robot, source.camera, chosen, journal, live) if robot is not None else None
+        recorder = Recorder(path, source, chosen, bus if isinstance(bus, FrameBus) else None)
+        recording = Recording(recorder, run_log)
+        recorder.start()
+        return recording
     except Exception as exc:  # no recording is better than no execution
         log.warning("not recording %s: %s", path, exc)
         return Recording(None)
@@ -410,4 +446,16 @@ def record_world(world: Any, robot: Any, path: Path, config: RecordingConfig | s
     if not isinstance(chosen, RecordingConfig):
         return Recording(None)
     source = SimFrameSource(world, robot, "front", chosen.width, chosen.height, chosen.detail)
-    return Recording(Recorder(path, source, chosen).start())
+    scene = Scene(time.time(), world.ground_truth_environment().to_thesis_dict(), _markers_json(world))
+    run_log = open_run_log(path, world, robot, source.camera, chosen, MemoryJournal(scene))
+    recorder = Recorder(path, source, chosen)
+    recording = Recording(recorder, run_log)
+    recorder.start()
+    return recording
+
+
+def _markers_json(world: Any) -> dict[str, Any]:
+    from leracs.robot.markers import GroundTruthMarkers
+    from leracs.session.marker_json import markers_to_json
+
+    return markers_to_json(GroundTruthMarkers(world).markers())

@@ -15,7 +15,7 @@ import threading
 from collections.abc import Callable
 from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Protocol, TypeVar
+from typing import TYPE_CHECKING, Any, Protocol, TypeVar
 
 import numpy as np
 
@@ -168,6 +168,8 @@ class RigHost:
         self.executing_session: str | None = None
         #: The latest image per camera, for the live view (the recorder publishes here too).
         self.frames = FrameBus()
+        #: Live Foxglove channel sets (leracs.session.foxglove_live) an execution's MCAP log feeds too.
+        self.foxglove: list[Any] = []
 
     def _mark_worker(self) -> None:
         self._worker = threading.get_ident()

@@ -34,6 +34,7 @@ from leracs.session.events import (
     Turn,
     TurnKind,
 )
+from leracs.session.store_recordings import RECORDING_SCHEMA, RecordingTables
 
 DB_NAME = "sessions.db"
 SCHEMA_VERSION = 1
@@ -190,7 +191,7 @@ class SessionRecord:
     events: list[StepEventModel] = field(default_factory=list)
 
 
-class Store:
+class Store(RecordingTables):
     """The session database under *root*; safe to share between threads."""
 
     def __init__(self, root: Path) -> None:
@@ -202,7 +203,7 @@ class Store:
             mode = self._db.execute("PRAGMA journal_mode=WAL").fetchone()[0]
             self._db.execute("PRAGMA synchronous=FULL")
             self._db.execute("PRAGMA foreign_keys=ON")
-            self._db.executescript(_SCHEMA)
+            self._db.executescript(_SCHEMA + RECORDING_SCHEMA)
             version = self._db.execute("PRAGMA user_version").fetchone()[0]
             if version == 0:
                 self._db.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
