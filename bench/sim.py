@@ -12,10 +12,14 @@ Run as ``.venv/bin/python bench/sim.py``. For the complex setting (seed 0) it pr
     recording_overhead: V x wall time of executing the demo plan ("Sort the blocks in the
                             cases by color", 13 steps) with the recording (front camera,
                             480x360, 10 fps of simulated time, MP4) over the time without
+    mcap_overhead: V x      wall time of executing the demo plan with the recording and its
+                            MCAP file (joint states at the control rate, the recorder's frames
+                            as JPEG, transforms, steps, scene) over the recording without MCAP
     load_average: V         the machine's 1-minute load average when the figures were taken
 
 Targets on 2 CPU cores: RGB <= 40 ms, physics >= 20x real time, stream >= 10 fps,
-recording overhead <= 2.
+recording overhead <= 2, MCAP overhead <= 1.2. ``--only mcap_overhead`` (or any of the
+names above, comma-separated) takes only those figures.
 """
 
 from __future__ import annotations
@@ -72,9 +76,12 @@ def demo_steps(setting: str, seed: int) -> list[str]:
     return list(plan.task_cohesion.task_sequence)
 
 
-def execute_s(setting: str, seed: int, steps: list[str], record_to: Path | None) -> tuple[float, int]:
+def execute_s(
+    setting: str, seed: int, steps: list[str], record_to: Path | None, mcap: bool = False
+) -> tuple[float, int]:
     """Wall time (s) of executing *steps* on a fresh simulated rig, recording to *record_to*
-    (the recording's frames are written before the clock stops); and the frames recorded."""
+    (the recording's frames, and with *mcap* its MCAP file, are written before the clock
+    stops); and the frames recorded."""
     from leracs.robot import ExecutionContext, Executor
     from leracs.robot.markers import GroundTruthMarkers
     from leracs.session.recording import RecordingConfig, start_recording
@@ -82,6 +89,7 @@ def execute_s(setting: str, seed: int, steps: list[str], record_to: Path | None)
     from leracs.session.sim_rig import SimRig
 
     rig = SimRig.create(SimRigConfig(setting=setting, seed=seed, markers="ground_truth"))
+    os.environ["LERACS_MCAP"] = "1" if mcap else "0"
     try:
         rig.world.render("wrist", "rgb", 640, 480)  # the renderer's start-up is not execution time
         started = time.perf_counter()
@@ -92,6 +100,8 @@ def execute_s(setting: str, seed: int, steps: list[str], record_to: Path | None)
         if recording is not None:
             done = recording.stop()
             frames = 0 if done is None else done.frames
+            if mcap and recording.close() is None:
+                raise SystemExit("no MCAP file was written")
         elapsed = time.perf_counter() - started
         if not result.ok:
             raise SystemExit(f"the demo plan failed: {result.failure}")
@@ -112,6 +122,23 @@ def recording_overhead(setting: str, seed: int, repeats: int) -> tuple[float, in
             bar.advance()
             ratios.append(recorded / plain)
     return statistics.median(ratios), frames
+
+
+def mcap_overhead(setting: str, seed: int, repeats: int) -> float:
+    """Median over *repeats* of (time recording with MCAP) / (time recording without), in one
+    process, interleaved."""
+    steps = demo_steps(setting, seed)
+    ratios = []
+    with tempfile.TemporaryDirectory() as folder, progress(2 * repeats, "MCAP overhead") as bar:
+        for i in range(repeats):
+            # Off-on, then on-off: a machine getting busier or quieter favours neither.
+            order = (False, True) if i % 2 == 0 else (True, False)
+            times: dict[bool, float] = {}
+            for mcap in order:
+                times[mcap], _ = execute_s(setting, seed, steps, Path(folder) / f"{i}-{int(mcap)}.mp4", mcap=mcap)
+                bar.advance()
+            ratios.append(times[True] / times[False])
+    return statistics.median(ratios)
 
 
 @contextmanager
@@ -185,20 +212,31 @@ def main() -> None:
     parser.add_argument("--physics-s", type=float, default=20.0, help="simulated seconds to step")
     parser.add_argument("--stream-frames", type=int, default=60, help="frames read from the live stream")
     parser.add_argument("--overhead-repeats", type=int, default=3, help="executions with and without recording")
+    parser.add_argument("--only", default="", help="comma-separated figures to take (default: all)")
     args = parser.parse_args()
-    with World.from_layout(make_layout(args.setting, 0)) as world:
-        rgb = render_ms(world, "rgb", args.camera, args.repeats, 640, 480)
-        depth = render_ms(world, "depth", args.camera, args.repeats, 640, 480)
-        factor = realtime_factor(world, args.physics_s)
-    print(f"rgb_ms: {rgb:.1f} ms")
-    print(f"depth_ms: {depth:.1f} ms")
-    print(f"realtime_factor: {factor:.1f} x")
-    idle, executing = streams(args.setting, args.stream_frames)
-    print(f"stream_fps: {idle:.1f}")
-    print(f"stream_fps_executing: {executing:.1f}")
-    overhead, frames = recording_overhead(args.setting, 0, args.overhead_repeats)
-    print(f"recording_overhead: {overhead:.2f} x")
-    print(f"recording_frames: {frames}")
+    only = {name.strip() for name in args.only.split(",") if name.strip()}
+
+    def wanted(*names: str) -> bool:
+        return not only or bool(only & set(names))
+
+    if wanted("rgb_ms", "depth_ms", "realtime_factor"):
+        with World.from_layout(make_layout(args.setting, 0)) as world:
+            rgb = render_ms(world, "rgb", args.camera, args.repeats, 640, 480)
+            depth = render_ms(world, "depth", args.camera, args.repeats, 640, 480)
+            factor = realtime_factor(world, args.physics_s)
+        print(f"rgb_ms: {rgb:.1f} ms")
+        print(f"depth_ms: {depth:.1f} ms")
+        print(f"realtime_factor: {factor:.1f} x")
+    if wanted("stream_fps", "stream_fps_executing"):
+        idle, executing = streams(args.setting, args.stream_frames)
+        print(f"stream_fps: {idle:.1f}")
+        print(f"stream_fps_executing: {executing:.1f}")
+    if wanted("recording_overhead", "recording_frames"):
+        overhead, frames = recording_overhead(args.setting, 0, args.overhead_repeats)
+        print(f"recording_overhead: {overhead:.2f} x")
+        print(f"recording_frames: {frames}")
+    if wanted("mcap_overhead"):
+        print(f"mcap_overhead: {mcap_overhead(args.setting, 0, args.overhead_repeats):.2f} x")
     print(f"load_average: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
 
 

@@ -15,7 +15,7 @@ import pytest
 
 SRC = Path(__file__).resolve().parents[2] / "src"
 SCRIPT = Path(sys.executable).parent / "leracs"
-COMMANDS = ["chat", "serve", "demo", "snapshot", "detect", "label", "plan", "execute", "calibrate", "report"]
+COMMANDS = ["chat", "serve", "demo", "snapshot", "detect", "label", "plan", "execute", "export", "calibrate", "report"]
 
 
 def leracs(*args: str) -> subprocess.CompletedProcess[str]:

@@ -9,6 +9,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from tests.session.mcap_read import read_mcap
+
 ENV = {**os.environ, "MUJOCO_GL": "egl"}
 
 
@@ -47,12 +49,31 @@ def test_demo_reaches_the_goal_and_writes_everything(tmp_path: Path) -> None:
     video = Path(line.removeprefix("recording: "))
     assert video == out / sid / "recordings" / "0.mp4"
     assert _frames(video) >= 20
-    # `leracs execute` replays the saved plan and records it beside the plan.
-    replay = leracs("execute", str(out / sid / "0.json"), "--setting", "complex", "--seed", "0")
+    # ... and beside the video the MCAP file for Foxglove, with every channel.
+    (line,) = [ln for ln in text.splitlines() if ln.startswith("mcap: ")]
+    mcap = Path(line.removeprefix("mcap: "))
+    assert mcap == video.with_suffix(".mcap")
+    logged = read_mcap(mcap)
+    assert set(logged.schemas) == {
+        "/joint_states",
+        "/tf",
+        "/camera/front/image",
+        "/camera/front/calibration",
+        "/plan/steps",
+        "/chat",
+        "/scene",
+    }
+    assert len(logged.times("/camera/front/image")) >= 20
+    joints = logged.times("/joint_states")
+    assert (len(joints) - 1) / ((joints[-1] - joints[0]) / 1e9) >= 50  # Hz of simulated time
+    # `leracs execute` replays the saved plan and records it under --out, not beside the plan.
+    replays = tmp_path / "replays"
+    replay = leracs("execute", str(out / sid / "0.json"), "--setting", "complex", "--seed", "0", "--out", str(replays))
     assert replay.returncode == 0, replay.stdout[-2000:] + replay.stderr[-2000:]
     (line,) = [ln for ln in replay.stdout.splitlines() if ln.startswith("recording: ")]
-    assert line.startswith(f"recording: {out / sid / '0.mp4'} (")
-    assert _frames(out / sid / "0.mp4") >= 20
+    assert line.startswith(f"recording: {replays / '0' / 'recordings' / '0.mp4'} (")
+    assert _frames(replays / "0" / "recordings" / "0.mp4") >= 20
+    assert not (out / sid / "0.mp4").exists() and not (out / sid / "0.mcap").exists()
 
 
 def _frames(video: Path) -> int:
