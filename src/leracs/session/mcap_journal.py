@@ -40,6 +40,9 @@ class History:
 
 
 class Journal(Protocol):
+    def begin(self) -> None:
+        """Forget what an earlier, unfinished try of the same run left."""
+
     def step(self, event: Any) -> None: ...
 
     def save_samples(self, rows: list[Sample]) -> None: ...
@@ -66,6 +69,10 @@ class MemoryJournal:
     def __init__(self, scene: Scene | None = None) -> None:
         self.scene = scene
         self.steps: list[StepEventModel] = []
+        self.samples = 0
+
+    def begin(self) -> None:
+        self.steps.clear()
         self.samples = 0
 
     def step(self, event: Any) -> None:
@@ -99,6 +106,9 @@ class StoreJournal:
 
     def __init__(self, store: Store, session_id: str, run: int) -> None:
         self.store, self.session_id, self.run = store, session_id, run
+
+    def begin(self) -> None:
+        self.store.clear_recording(self.session_id, self.run)
 
     def step(self, event: Any) -> None:
         return None

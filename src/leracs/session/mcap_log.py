@@ -315,9 +315,10 @@ class RunLog:
         self._saved_at = time.monotonic()
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._work, name="leracs-mcap", daemon=True)
-        self._stopped = self._closed = False
+        self._stopped = self._closed = self._failed = False
 
     def start(self) -> RunLog:
+        self.journal.begin()
         self._thread.start()
         self.motion.start(self.offer_sample)
         return self
@@ -339,6 +340,10 @@ class RunLog:
         self._drain()
 
     def _drain(self) -> None:
+        if self._failed:
+            self._samples.clear()
+            self._frames.clear()
+            return
         try:
             while self._samples:
                 sample = self._samples.popleft()
@@ -354,9 +359,8 @@ class RunLog:
             if self._unsaved and time.monotonic() - self._saved_at >= SAVE_PERIOD_S:
                 self._save()
         except Exception as exc:  # the MCAP must never stop an execution
-            log.warning("mcap %s: %s", self.path, exc)
-            self._samples.clear()
-            self._frames.clear()
+            log.warning("mcap %s stopped taking samples and frames: %s", self.path, exc)
+            self._failed = True
 
     def _save(self) -> None:
         rows, self._unsaved = self._unsaved, []

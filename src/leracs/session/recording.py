@@ -171,13 +171,12 @@ class PollingFrameSource:
         self._thread: threading.Thread | None = None
 
     def start(self, offer: Callable[[Any, float], None], period_s: float) -> None:
-        started = time.monotonic()
-
+        # Frames are timed on time.monotonic(), the clock of the MCAP's polled joint states.
         def poll() -> None:
             while not self._stop.is_set():
                 at = time.monotonic()
                 try:
-                    offer(np.asarray(self._grab()), at - started)
+                    offer(np.asarray(self._grab()), at)
                 except Exception as exc:  # a camera hiccup must not stop the arm
                     log.warning("recording: could not grab a frame: %s", exc)
                 self._stop.wait(max(0.0, period_s - (time.monotonic() - at)))

@@ -52,6 +52,12 @@ class RecordingTables:
                 (session_id, run, time.time(), info),
             )
 
+    def clear_recording(self, session_id: str, run: int) -> None:
+        """Delete a run's description and samples (a run that starts again)."""
+        with self._write() as db:
+            db.execute("DELETE FROM samples WHERE session_id = ? AND run = ?", (session_id, run))
+            db.execute("DELETE FROM recordings WHERE session_id = ? AND run = ?", (session_id, run))
+
     def recording(self, session_id: str, run: int) -> str | None:
         with self._lock:
             row = self._db.execute(
