@@ -2,8 +2,10 @@
 
 ``leracs demo`` is the main job: a scripted conversation on the simulated complex
 setting ("Sort the blocks in the cases by color", approve, execute) that prints the
-conversation and the outcome and writes the images, the plan and the session database
-under ``out/demo``. It exits 1 when the goal is not reached.
+conversation and the outcome and writes the images, the plan, the session database and
+the execution's recording (MP4, and MCAP for Foxglove: ``mcap: PATH``) under ``out/demo``.
+It exits 1 when the goal is not reached. ``serve --foxglove`` and ``chat --foxglove`` also
+stream to Foxglove live on a loopback WebSocket (:mod:`leracs.session.foxglove_live`).
 
 Also runnable as ``python -m leracs COMMAND``.
 """
