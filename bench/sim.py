@@ -18,7 +18,8 @@ Run as ``.venv/bin/python bench/sim.py``. For the complex setting (seed 0) it pr
     load_average: V         the machine's 1-minute load average when the figures were taken
 
 Targets on 2 CPU cores: RGB <= 40 ms, physics >= 20x real time, stream >= 10 fps,
-recording overhead <= 2, MCAP overhead <= 1.2. ``--only mcap_overhead`` (or any of the
+recording overhead <= 2, MCAP overhead <= 1.2 (median of ``--mcap-repeats`` pairs, default
+5). ``--only mcap_overhead`` (or any of the
 names above, comma-separated) takes only those figures.
 """
 
@@ -212,6 +213,9 @@ def main() -> None:
     parser.add_argument("--physics-s", type=float, default=20.0, help="simulated seconds to step")
     parser.add_argument("--stream-frames", type=int, default=60, help="frames read from the live stream")
     parser.add_argument("--overhead-repeats", type=int, default=3, help="executions with and without recording")
+    parser.add_argument(
+        "--mcap-repeats", type=int, default=5, help="pairs of executions with and without MCAP (median)"
+    )
     parser.add_argument("--only", default="", help="comma-separated figures to take (default: all)")
     args = parser.parse_args()
     only = {name.strip() for name in args.only.split(",") if name.strip()}
@@ -236,7 +240,7 @@ def main() -> None:
         print(f"recording_overhead: {overhead:.2f} x")
         print(f"recording_frames: {frames}")
     if wanted("mcap_overhead"):
-        print(f"mcap_overhead: {mcap_overhead(args.setting, 0, args.overhead_repeats):.2f} x")
+        print(f"mcap_overhead: {mcap_overhead(args.setting, 0, args.mcap_repeats):.2f} x")
     print(f"load_average: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
 
 
