@@ -19,8 +19,8 @@ Run as ``.venv/bin/python bench/sim.py``. For the complex setting (seed 0) it pr
 
 Targets on 2 CPU cores: RGB <= 40 ms, physics >= 20x real time, stream >= 10 fps,
 recording overhead <= 2, MCAP overhead <= 1.2 (median of ``--mcap-repeats`` pairs, default
-5). ``--only mcap_overhead`` (or any of the
-names above, comma-separated) takes only those figures.
+5). ``--only mcap_overhead`` (or any of the names above, comma-separated) takes only those
+figures.
 """
 
 from __future__ import annotations
