@@ -32,6 +32,7 @@ from leracs.session.events import Message, Outcome, Role, StepEventModel, Turn, 
 from leracs.session.formatting import step_model
 from leracs.session.images import Snapshots
 from leracs.session.machine import Action, State
+from leracs.session.mcap_journal import StoreJournal
 from leracs.session.planning_turn import PlanningTurn
 from leracs.session.recording import Recording, start_recording
 from leracs.session.recoverer import Recoverer
@@ -110,7 +111,11 @@ class Execution:
         self._cancel_requested = False
         recorded = False  # the last look was shown in the chat already
         self._moved = []
-        recording = start_recording(self.components.host, self.snapshots.folder / "recordings" / f"{run}.mp4")
+        recording = start_recording(
+            self.components.host,
+            self.snapshots.folder / "recordings" / f"{run}.mp4",
+            journal=StoreJournal(self.transcript.store, self.transcript.session_id, run),
+        )
         self._recording = recording
         try:
             while True:
@@ -157,18 +162,21 @@ class Execution:
         duration_s = time.perf_counter() - started
         if stop_note:
             failure = f"{failure} — {stop_note}" if failure else stop_note
-        return self._finish(
-            run,
-            completed,
-            total,
-            failure,
-            observation,
-            recorded,
-            predicted,
-            review,
-            duration_s,
-            recording.relative_to(self.snapshots.folder),
-        )
+        try:
+            return self._finish(
+                run,
+                completed,
+                total,
+                failure,
+                observation,
+                recorded,
+                predicted,
+                review,
+                duration_s,
+                recording.relative_to(self.snapshots.folder),
+            )
+        finally:
+            recording.close()  # the MCAP, with the outcome's turns and the last look
 
     def _run_steps(
         self,
