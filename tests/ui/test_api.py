@@ -114,7 +114,7 @@ def test_bad_json_oversized_bodies_and_bad_fields(client: TestClient) -> None:
     assert long.status_code == 422 and "text" in long.json()["error"]
     extra = client.post("/api/sessions", json={"planner": None, "nonsense": 1})
     assert extra.status_code == 422
-    wrong = client.post(f"/api/sessions/{sid}/instruction", json={"text": "now"})
+    wrong = client.post(f"/api/sessions/{sid}/execute")
     assert wrong.status_code == 409 and "allowed: snapshot, feedback, approve, close" in wrong.json()["error"]
     planner = client.post("/api/sessions", json={"planner": "nope"})
     assert planner.status_code == 422 and "unknown planner" in planner.json()["error"]

@@ -35,8 +35,8 @@ def test_piped_conversation_like_fig_17(tmp_path: Path) -> None:
 
 
 def test_q_quits_and_errors_are_one_line(tmp_path: Path) -> None:
-    text, result, _ = _chat(tmp_path, "paint the table\n\nq\nnever read\n")
-    assert "Robot: (!) I could not apply that: cannot read 'paint the table'" in text
+    text, result, _ = _chat(tmp_path, "marker 9 is the green cube\n\nq\nnever read\n")
+    assert "Robot: (!) I could not apply that: no object has marker 9" in text
     assert "Robot: Goodbye." in text and "never read" not in text
     assert not result.goal_reached  # type: ignore[attr-defined]
 
@@ -70,8 +70,9 @@ def test_the_terminal_shows_a_recovery_as_it_happens(tmp_path: Path) -> None:
     result = TerminalChat(service, input_stream=io.StringIO(script), output=out).run()
     lines = out.getvalue().splitlines()
     noticed = next(i for i, line in enumerate(lines) if line.startswith("Robot: Something is not as planned"))
+    # Worded for people: the step by what it does, the object by its name.
     assert (
-        'all_update() failed (moved): the table changed since the plan was made: marker "3" moved 10 cm'
+        "step 1 (looking at the markers) failed: the table changed since the plan was made: the red cube moved 10 cm"
         in (lines[noticed])
     )
     # Then, in order: the new look, the new plan, the outcome so far, the question, the user's approval.

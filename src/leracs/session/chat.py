@@ -34,7 +34,7 @@ from leracs.session.events import (
 from leracs.session.execution import PROMPT_NEXT, ExecutionMixin
 from leracs.session.formatting import format_check, format_plan, join_text, marker_text, step_model
 from leracs.session.images import ImagesMixin
-from leracs.session.machine import Action, Machine, State
+from leracs.session.machine import Action, Machine, SessionStateError, State
 from leracs.session.marker_json import markers_follow, markers_from_json, markers_to_json, save_png
 from leracs.session.recovery import RecoveryPolicy
 from leracs.session.store import SessionRecord, Store
@@ -66,6 +66,10 @@ Listener = Callable[[Message], None]
 
 class SessionInputError(UsageError):
     """Text the session cannot take (empty, too long)."""
+
+
+class NothingToApproveError(SessionStateError, UsageError):
+    """Approve while the plan under review cannot be executed (none, a question, failed check)."""
 
 
 @runtime_checkable
@@ -129,7 +133,11 @@ class ChatSession(ImagesMixin, ExecutionMixin):
 
     # ---- helpers ---------------------------------------------------------------------
     def allowed(self) -> list[str]:
-        return [a.value for a in self.machine.allowed()]
+        """Actions accepted now; ``approve`` only where there is something to approve."""
+        actions = [a.value for a in self.machine.allowed()]
+        if self.machine.state is State.PLAN_REVIEW and self.approval_blocker():
+            actions.remove(Action.APPROVE.value)
+        return actions
 
     def _say(self, role: Role, kind: TurnKind, text: str, data: dict[str, Any] | None = None) -> Turn:
         turn = self.store.add_turn(self.id, role, kind, text, data)
@@ -287,14 +295,15 @@ class ChatSession(ImagesMixin, ExecutionMixin):
         turns += self._make_plan(make)
         return turns
 
-    def approve(self) -> list[Turn]:
-        """Approve the environment or the plan under review (an empty line in the chat)."""
+    def approve(self, *, because: str = "") -> list[Turn]:
+        """Approve the environment or the plan under review (an empty line in the chat);
+        *because* replaces the prompt that follows an approved environment."""
         with self._lock:
             self.machine.check(Action.APPROVE)
             if self.machine.state is State.ENVIRONMENT_REVIEW:
                 turns = [self._say(Role.USER, TurnKind.APPROVAL, "", {"on": "environment"})]
                 self._move(Action.APPROVE)
-                turns.append(self._say(Role.ROBOT, TurnKind.TEXT, PROMPT_INSTRUCTION))
+                turns.append(self._say(Role.ROBOT, TurnKind.TEXT, because or PROMPT_INSTRUCTION))
                 return turns
             self._require_executable_plan()
             assert self.plan_id is not None
@@ -312,16 +321,21 @@ class ChatSession(ImagesMixin, ExecutionMixin):
             )
             return turns
 
-    def _require_executable_plan(self) -> None:
+    def approval_blocker(self) -> str:
+        """Why the plan under review cannot be approved ('' when it can)."""
         if self.plan is None or self.check_report is None:
-            raise UsageError("there is no plan to approve: answer the question or give a new instruction")
+            return "there is no plan to approve: answer the question or give a new instruction"
         if self.plan.asks_user and not self.plan.task_cohesion.task_sequence:
-            raise UsageError(
-                f"the planner asks: {self.plan.question} — answer it as feedback or give a new instruction"
-            )
+            return f"the planner asks: {self.plan.question} — answer it as feedback or give a new instruction"
         if not self.check_report.summary.ok:
             issues = "; ".join(self.check_report.summary.issues[:3])
-            raise UsageError(f"the plan did not pass the check ({issues}); give feedback or a new instruction")
+            return f"the plan did not pass the check ({issues}); give feedback or a new instruction"
+        return ""
+
+    def _require_executable_plan(self) -> None:
+        blocker = self.approval_blocker()
+        if blocker:
+            raise NothingToApproveError(blocker)
 
     # ---- instruction and planning ----------------------------------------------------
     def instruction(self, text: str) -> list[Turn]:
@@ -333,14 +347,21 @@ class ChatSession(ImagesMixin, ExecutionMixin):
             self.machine.check(Action.INSTRUCTION)
             assert self.environment is not None
             turns = [self._say(Role.USER, TurnKind.INSTRUCTION, instruction)]
-            if self.store.session(self.id).title.startswith("session "):
-                self.store.update_session(self.id, title=instruction[:80])
             self.instruction_text = instruction
             self.recoveries, self.goal, self.spots = 0, None, {}
             self._move(Action.INSTRUCTION)
             environment, markers = self.environment, self.markers
             turns += self._make_plan(lambda: self.components.planner.plan(instruction, environment, markers))
+            if self.plan is not None and self.plan.task_cohesion.task_sequence:
+                self._title_from(instruction)
             return turns
+
+    def _title_from(self, instruction: str) -> None:
+        """The first instruction that was planned names the session (one line, <= 60 characters)."""
+        if not self.store.session(self.id).title.startswith("session "):
+            return
+        line = " ".join(instruction.split())
+        self.store.update_session(self.id, title=line if len(line) <= 60 else line[:59].rstrip() + "…")
 
     def _make_plan(self, make: Callable[[], TaskPlan]) -> list[Turn]:
         assert self.environment is not None

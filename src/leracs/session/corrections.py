@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 
 from leracs.errors import LeracsError
 from leracs.scene.entities import Entity, State, StateKind
-from leracs.scene.environment import Environment
+from leracs.scene.environment import Environment, table_environment
 
 HELP = (
     "say e.g. 'the cube is marker 4', 'marker 4 is the blue cube', 'the red cube is in the blue case', "
@@ -49,6 +49,11 @@ _SYNONYMS: dict[str, tuple[str, ...]] = {
     "brick": ("rectangle", "cube"),
 }
 _FILLER = {"the", "a", "an", "this", "that", "one", "object", "thing", "actually", "no", "but", "please", "so"}
+#: Verbs an instruction starts with ("put the red cube in the blue case"), never a correction.
+_ACTION_VERBS = frozenset(
+    "put place move sort pick push take bring stack give grab lift drop clear collect gather arrange swap "
+    "empty fill return tidy organise organize separate group insert transfer carry".split()
+)
 _MARKER = r"(?:marker|id|marker\s+id|aruco)\s*[:#=]?\s*\"?(\d+)\"?"
 
 
@@ -78,6 +83,19 @@ def revise_environment(environment: Environment, feedback: str) -> Revision:
     if not editor.changes:
         raise EnvironmentFeedbackError(f"nothing to change in {feedback!r}; {HELP}")
     return Revision(editor.build(), editor.changes)
+
+
+def reads_as_correction(feedback: str) -> bool:
+    """Whether *feedback* has the form of a correction (a sentence above, or JSON), whether
+    or not it fits the environment; an instruction ("put the red cube in the blue case") has not."""
+    text = feedback.strip()
+    if "{" in text:
+        return True
+    first = re.match(r"\s*(?:please\s+|now\s+|then\s+)*([a-z']+)", text.lower())
+    if first is not None and first.group(1) in _ACTION_VERBS:
+        return False
+    patterns = [pattern for pattern, _ in _Editor(table_environment([], {})).rules()]
+    return any(re.fullmatch(p, re.sub(r"\s+", " ", s).strip()) for s in _sentences(text) for p in patterns)
 
 
 def _sentences(text: str) -> list[str]:
@@ -138,14 +156,14 @@ class _Editor:
     # ---- sentences -----------------------------------------------------------------
     def apply(self, sentence: str) -> None:
         s = re.sub(r"\s+", " ", sentence).strip()
-        for pattern, handler in self._rules():
+        for pattern, handler in self.rules():
             match = re.fullmatch(pattern, s)
             if match:
                 handler(match)
                 return
         raise EnvironmentFeedbackError(f"cannot read {sentence!r}; {HELP}")
 
-    def _rules(self) -> list[tuple[str, Callable[[re.Match[str]], None]]]:
+    def rules(self) -> list[tuple[str, Callable[[re.Match[str]], None]]]:
         return [
             (r"(?:there is no|there's no|remove|delete|forget) (?P<what>.+?)(?: on the table)?", self._remove),
             (r"(?P<what>.+?) (?:is not there|is missing|does not exist|is gone)", self._remove),

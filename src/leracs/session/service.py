@@ -32,20 +32,29 @@ from leracs.robot.markers import MarkerMap
 from leracs.robot.primitives import REGISTRY
 from leracs.scene.environment import Environment
 from leracs.scene.settings import setting_names
-from leracs.session.chat import ChatSession, Listener
+from leracs.session.chat import ChatSession, Listener, RevisingInterpreter
 from leracs.session.components import CheckReport, Components, Interpreter, Planner
-from leracs.session.events import CheckSummary, Message, SessionSummary, StepEventModel
+from leracs.session.corrections import reads_as_correction
+from leracs.session.events import CheckSummary, Message, SessionSummary, StepEventModel, Turn
 from leracs.session.interpret import INTERPRETERS
 from leracs.session.machine import State
 from leracs.session.recovery import RecoveryPolicy
-from leracs.session.rig import RIGS, AnyRigConfig, Rig, RigHost, SimRigConfig
+from leracs.session.rig import RIGS, AnyRigConfig, Rig, RigHost, RobotBusyError, SimRigConfig
 from leracs.session.store import Store, check_session_id
+from leracs.session.wording import names_of
 
 log = logging.getLogger(__name__)
 
 DEFAULT_PLANNER = "symbolic"
 DEFAULT_ROBOT = "mujoco"
 DEFAULT_INTERPRETER = "perception"
+
+#: What the chat says when an instruction arrives while the environment is under review.
+APPROVED_BY_INSTRUCTION = "You gave an instruction, so I take the environment as approved as shown and plan it."
+
+
+class HandNotEmptyError(RobotBusyError):
+    """Re-initialising would open the gripper on the object it holds."""
 
 
 @dataclass(frozen=True)
@@ -216,6 +225,11 @@ class SessionService:
             session = self._attach(ChatSession.restore(record, self.store, self._components(planner)))
         return session
 
+    def object_names(self, session_id: str) -> dict[str, str]:
+        """Marker id -> the words for that object in the live session's environment ({} if none)."""
+        session = self._sessions.get(session_id)
+        return names_of(None if session is None else session.environment)
+
     def summaries(self) -> list[SessionSummary]:
         return [row.summary() for row in self.store.sessions()]
 
@@ -244,6 +258,35 @@ class SessionService:
         self.host.submit(work)
         return session, turns
 
+    # ---- what the user types ---------------------------------------------------------
+    def say(self, session_id: str, text: str) -> list[Turn]:
+        """The chat's Send: empty text approves; during the review of the environment a
+        correction is feedback and anything else an instruction (which approves the
+        environment first); during the review of a plan text is feedback while rounds are
+        left; otherwise it is an instruction."""
+        session = self.session(session_id)
+        words = text.strip() if isinstance(text, str) else text
+        if not words:
+            return session.approve()
+        state = session.machine.state
+        if state is State.ENVIRONMENT_REVIEW:
+            revising = isinstance(session.components.interpreter, RevisingInterpreter)
+            if revising or reads_as_correction(words):
+                return session.feedback(words)
+            return self.instruction(session_id, words)
+        if state is State.PLAN_REVIEW and "feedback" in session.allowed():
+            return session.feedback(words)
+        return self.instruction(session_id, words)
+
+    def instruction(self, session_id: str, text: str) -> list[Turn]:
+        """Plan *text*; during the review of the environment that approves it first (one line says so)."""
+        session = self.session(session_id)
+        turns: list[Turn] = []
+        if session.machine.state is State.ENVIRONMENT_REVIEW:
+            session._text(text, "the instruction")  # refuse bad text before approving anything
+            turns += session.approve(because=APPROVED_BY_INSTRUCTION)
+        return turns + session.instruction(text)
+
     # ---- the rig's buttons -----------------------------------------------------------
     def set_camera(self, name: str) -> str:
         """Switch the snapshot camera (the thesis's "change camera index")."""
@@ -251,11 +294,33 @@ class SessionService:
         self.host.call(lambda: self.rig.set_camera(name))
         return self.rig.camera
 
-    def reinitialise_robot(self) -> str:
-        """Restart the arm's controller and send it home."""
+    def reinitialise_robot(self, session_id: str | None = None, *, release: bool = False) -> str:
+        """Restart the arm's controller and send it home; the sentence for the chat (also a
+        note in *session_id*'s chat). While the hand holds something, this raises
+        HandNotEmptyError unless *release* says to open the hand where the arm is; the
+        sentence then says where the object was put down."""
         self.host.ensure_idle()
+        session = self.session(session_id) if session_id else None
+        robot = self.rig.robot
+        held = bool(self.host.call(lambda: robot.gripper_state().is_grasped))
+        what = _held_words(session)
+        if held and not release:
+            raise HandNotEmptyError(
+                f"the hand is holding {what}: re-initialising opens the gripper and drops it where the arm is; "
+                "put it down with an instruction first, or re-initialise again to drop it"
+            )
+        where_m = self.host.call(lambda: robot.tcp_pose().position_m) if held else None
         self.host.call(self.rig.reinitialise)
-        return f"robot re-initialised: {self.rig.describe()}"
+        text = "Robot re-initialised: the controller restarted and the arm is back at home."
+        if where_m is not None:
+            near = _nearest_words(session, where_m)
+            text += (
+                f" The gripper opened {near}, so {what} was put down there; press Snapshot to see where it is now."
+            )
+            log.info("re-initialised holding %s; opened at %s m", what, np.round(where_m, 3).tolist())
+        if session is not None:
+            session.note(text)
+        return text
 
     def live_png(self, max_age_s: float = 0.5, wait_s: float = 2.0) -> bytes:
         """The present camera image as PNG; during an execution the latest one taken
@@ -293,6 +358,31 @@ class SessionService:
     def close(self) -> None:
         self.host.close()
         self.store.close()
+
+
+def _held_words(session: ChatSession | None) -> str:
+    """The object the session believes is in the hand, in words."""
+    environment = None if session is None else session.environment
+    if environment is not None:
+        names = names_of(environment)
+        for entity in environment.objects:
+            state = environment.state_of(entity)
+            if state is not None and state.kind.value == "inside_hand":
+                return names.get(entity.marker_id or "", "the " + entity.name.replace("_", " "))
+    return "an object"
+
+
+def _nearest_words(session: ChatSession | None, where_m: np.ndarray) -> str:
+    """Where *where_m* is, by the nearest object of the session's markers ("above the blue case")."""
+    if session is None or not session.markers:
+        return "where the arm was"
+    names = names_of(session.environment)
+    key, info = min(
+        session.markers.items(), key=lambda kv: float(np.linalg.norm(np.asarray(kv[1].position_m)[:2] - where_m[:2]))
+    )
+    distance_m = float(np.linalg.norm(np.asarray(info.position_m)[:2] - where_m[:2]))
+    name = names.get(key, f"marker {key}")
+    return f"above {name}" if distance_m < 0.06 else f"about {distance_m * 100:.0f} cm from {name}"
 
 
 def new_session_id() -> str:

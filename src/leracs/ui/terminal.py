@@ -19,6 +19,7 @@ from leracs.session.chat import ChatSession, format_plan
 from leracs.session.events import Message, Outcome, Role, StepEventModel, Turn, TurnKind
 from leracs.session.machine import State
 from leracs.session.service import SessionService
+from leracs.session.wording import step_for_people, turn_for_people
 
 QUIT = {"q", "quit", "exit"}
 BAR_WIDTH = 24
@@ -56,15 +57,19 @@ class TerminalChat:
         self.show_json = show_json
         self._bar = _is_tty(self.out)
         self._lines: Iterator[str] = iter(self.input.readline, "")
+        self._session_id = ""
 
     # ---- printing --------------------------------------------------------------------
     def say(self, text: str) -> None:
         print(text, file=self.out, flush=True)
 
     def show(self, turns: list[Turn]) -> None:
-        for turn in turns:
-            if turn.role is Role.USER:
+        """Print *turns* as the page words them (the prompts in the terminal's keys)."""
+        names = self.service.object_names(self._session_id)
+        for raw in turns:
+            if raw.role is Role.USER:
                 continue  # the user's own line is on the screen already (or echoed)
+            turn = turn_for_people(raw, names, "terminal")
             if turn.kind is TurnKind.PLAN and self.show_json:
                 self.say("Robot: " + _plan_json(turn))
             elif turn.kind is TurnKind.PLAN:
@@ -95,7 +100,7 @@ class TerminalChat:
         bar = "#" * filled + "-" * (BAR_WIDTH - filled)
         line = f"[{bar}] {done:>2}/{step.total} {step.status:<9} {step.call}"
         if step.status in ("failed", "cancelled"):
-            line += f" — {step.reason}: {step.message}"
+            line += f" — {step_for_people(step, self.service.object_names(self._session_id)).message}"
         if self._bar:
             finished = (step.status == "done" and done == step.total) or step.status in ("failed", "cancelled")
             end = "\n" if finished else ""
@@ -107,6 +112,7 @@ class TerminalChat:
     def run(self, session: ChatSession | None = None) -> ChatResult:
         """Talk until the user quits or the input ends; returns what happened."""
         chat = session or self.service.create_session()
+        self._session_id = chat.id
         result = ChatResult(chat.id)
         self.show(self.service.store.turns(chat.id))
         if chat.machine.state is State.NEW:
@@ -147,6 +153,8 @@ class TerminalChat:
             return chat.instruction(text[5:])
         if not text:
             return chat.approve()
+        if state is State.ENVIRONMENT_REVIEW:
+            return self.service.say(chat.id, text)  # a correction, or an instruction that approves
         return chat.feedback(text)
 
     def _execute(self, chat: ChatSession) -> Outcome | None:

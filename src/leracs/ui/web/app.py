@@ -12,8 +12,14 @@ camera.
 Safety: :func:`check_bind` refuses to serve on a non-loopback address without a token;
 with a token every request must carry it (see :mod:`~leracs.ui.web.guard`).
 Bodies over ``max_body_bytes`` get 413, malformed JSON 400, invalid fields 422, unknown
-sessions 404, and actions the session or the robot cannot take now 409 — each with a
-one-line ``error``.
+sessions 404, and actions the session or the robot cannot take now 409 (approve with no
+plan to approve, execute with nothing approved, re-initialise with an object in the hand)
+— each with a one-line ``error``.
+
+The chat's turns and step events leave the server worded for people
+(:mod:`leracs.session.wording`): object names as in the environment table, no internal
+names, raw predicates or coordinates; the original text is in the turn's
+``data["details"]``. Every request is logged (:mod:`~leracs.ui.web.access`).
 """
 
 from __future__ import annotations
@@ -43,6 +49,8 @@ from leracs.session.machine import SessionStateError
 from leracs.session.rig import RobotBusyError
 from leracs.session.service import SessionService
 from leracs.session.store import UnknownSessionError
+from leracs.session.wording import step_for_people, turn_for_people
+from leracs.ui.web.access import AccessLog
 from leracs.ui.web.camera import camera_router
 from leracs.ui.web.guard import TOKEN_COOKIE, Guard
 from leracs.ui.web.scene import EnvironmentRow, environment_rows
@@ -110,6 +118,13 @@ class MessageResponse(BaseModel):
     message: str
 
 
+class ReinitialiseBody(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    session_id: str | None = Field(default=None, max_length=64, description="the session whose chat hears of it")
+    release: bool = Field(default=False, description="open the hand even if it holds an object (it is put down)")
+
+
 class ErrorResponse(BaseModel):
     error: str
 
@@ -125,9 +140,10 @@ _ERRORS: dict[int | str, dict[str, Any]] = {
 
 # ---- WebSocket hub --------------------------------------------------------------------
 class Hub:
-    """Fans session messages out to the WebSocket clients of that session."""
+    """Fans session messages out to the WebSocket clients of that session, worded for people."""
 
-    def __init__(self) -> None:
+    def __init__(self, service: SessionService) -> None:
+        self.service = service
         self.loop: asyncio.AbstractEventLoop | None = None
         self._queues: dict[str, set[asyncio.Queue[str]]] = {}
 
@@ -136,6 +152,11 @@ class Hub:
         loop = self.loop
         if loop is None or loop.is_closed():
             return
+        names = self.service.object_names(message.session_id)
+        if message.turn is not None:
+            message = message.model_copy(update={"turn": turn_for_people(message.turn, names)})
+        if message.step is not None:
+            message = message.model_copy(update={"step": step_for_people(message.step, names)})
         text = message.model_dump_json()
         with contextlib.suppress(RuntimeError):  # the loop is shutting down
             loop.call_soon_threadsafe(self._deliver, message.session_id, text)
@@ -164,7 +185,7 @@ def _error(status: int, message: str) -> JSONResponse:
 
 def create_app(service: SessionService, *, token: str | None = None, max_body_bytes: int = MAX_BODY_BYTES) -> FastAPI:
     """The FastAPI app serving *service*; see the module docstring for the rules."""
-    hub = Hub()
+    hub = Hub(service)
     service.listeners.append(hub.publish)
 
     @asynccontextmanager
@@ -206,6 +227,10 @@ def create_app(service: SessionService, *, token: str | None = None, max_body_by
     static = _static_dir()
     app.mount("/static", StaticFiles(directory=static), name="static")
 
+    @app.get("/favicon.ico", include_in_schema=False)
+    def favicon() -> Response:
+        return FileResponse(static / "favicon.svg", media_type="image/svg+xml")
+
     @app.get("/", include_in_schema=False)
     def index(request: Request) -> Response:
         response = HTMLResponse((static / "index.html").read_text(encoding="utf-8"))
@@ -214,10 +239,17 @@ def create_app(service: SessionService, *, token: str | None = None, max_body_by
         return response
 
     # ---- API -------------------------------------------------------------------------
+    def worded(session_id: str, turns: list[Turn]) -> list[Turn]:
+        names = service.object_names(session_id)
+        return [turn_for_people(t, names) for t in turns]
+
     def act(session_id: str, turns: list[Turn]) -> ActionResponse:
         session = service.session(session_id)
         return ActionResponse(
-            session_id=session.id, state=session.machine.state.value, allowed=session.allowed(), turns=turns
+            session_id=session.id,
+            state=session.machine.state.value,
+            allowed=session.allowed(),
+            turns=worded(session_id, turns),
         )
 
     @app.get("/api/health", response_model=MessageResponse)
@@ -252,13 +284,20 @@ def create_app(service: SessionService, *, token: str | None = None, max_body_by
     @app.get("/api/sessions/{session_id}", response_model=SessionDetail, responses=_ERRORS)
     def get_session(session_id: str) -> SessionDetail:
         """Everything about a session: turns, environment, plan, images, latest run (resumes it)."""
-        return service.session(session_id).detail()
+        detail = service.session(session_id).detail()
+        names = service.object_names(session_id)
+        return detail.model_copy(
+            update={
+                "turns": [turn_for_people(t, names) for t in detail.turns],
+                "steps": [step_for_people(s, names) for s in detail.steps],
+            }
+        )
 
     @app.get("/api/sessions/{session_id}/turns", response_model=list[Turn], responses=_ERRORS)
     def get_turns(session_id: str, after: int = 0) -> list[Turn]:
         """The session's turns after sequence number *after*."""
         service.session(session_id)
-        return service.store.turns(session_id, after_seq=max(0, after))
+        return worded(session_id, service.store.turns(session_id, after_seq=max(0, after)))
 
     @app.post("/api/sessions/{session_id}/snapshot", response_model=ActionResponse, responses=_ERRORS)
     def snapshot(session_id: str) -> ActionResponse:
@@ -276,10 +315,17 @@ def create_app(service: SessionService, *, token: str | None = None, max_body_by
         table = [] if session.environment is None else environment_rows(session.environment, markers)
         return EnvironmentResponse(session_id=session.id, environment=env, markers=markers, table=table)
 
+    @app.post("/api/sessions/{session_id}/say", response_model=ActionResponse, responses=_ERRORS)
+    def say(session_id: str, body: TextBody) -> ActionResponse:
+        """What the user typed (the page's Send): empty approves; a correction of the
+        environment or feedback on the plan under review is feedback; anything else is an
+        instruction (during the review of the environment it approves the environment first)."""
+        return act(session_id, service.say(session_id, body.text))
+
     @app.post("/api/sessions/{session_id}/instruction", response_model=ActionResponse, responses=_ERRORS)
     def instruction(session_id: str, body: TextBody) -> ActionResponse:
-        """Plan an instruction on the approved environment."""
-        return act(session_id, service.session(session_id).instruction(body.text))
+        """Plan an instruction; during the review of the environment this approves it first."""
+        return act(session_id, service.instruction(session_id, body.text))
 
     @app.post("/api/sessions/{session_id}/feedback", response_model=ActionResponse, responses=_ERRORS)
     def feedback(session_id: str, body: TextBody) -> ActionResponse:
@@ -288,7 +334,8 @@ def create_app(service: SessionService, *, token: str | None = None, max_body_by
 
     @app.post("/api/sessions/{session_id}/approve", response_model=ActionResponse, responses=_ERRORS)
     def approve(session_id: str) -> ActionResponse:
-        """Approve the environment or the plan under review (an approved plan is saved as JSON)."""
+        """Approve the environment or the plan under review (an approved plan is saved as JSON);
+        409 when there is nothing to approve (no plan, a question, a plan that fails the check)."""
         return act(session_id, service.session(session_id).approve())
 
     @app.post("/api/sessions/{session_id}/execute", status_code=202, response_model=ActionResponse, responses=_ERRORS)
@@ -328,9 +375,11 @@ def create_app(service: SessionService, *, token: str | None = None, max_body_by
     app.include_router(camera_router(service, _ERRORS))
 
     @app.post("/api/robot/reinitialise", response_model=MessageResponse, responses=_ERRORS)
-    def reinitialise() -> MessageResponse:
-        """Restart the robot's controller and send the arm home."""
-        return MessageResponse(message=service.reinitialise_robot())
+    def reinitialise(body: ReinitialiseBody | None = None) -> MessageResponse:
+        """Restart the robot's controller and send the arm home; the message says what it did
+        (also in the session's chat). 409 while the hand holds an object, unless ``release``."""
+        request = body or ReinitialiseBody()
+        return MessageResponse(message=service.reinitialise_robot(request.session_id, release=request.release))
 
     @app.websocket("/api/sessions/{session_id}/ws")
     async def stream(websocket: WebSocket, session_id: str) -> None:
@@ -361,6 +410,7 @@ def create_app(service: SessionService, *, token: str | None = None, max_body_by
             hub.unsubscribe(session_id, queue)
 
     app.add_middleware(Guard, token=token, max_body_bytes=max_body_bytes)
+    app.add_middleware(AccessLog)
     return app
 
 
