@@ -126,6 +126,7 @@ class FakeRig:
         return self.markers_now()
 
     def reinitialise(self) -> None:
+        self._robot.open_gripper()  # as the real rigs do
         self._robot.home()
 
     def describe(self) -> str:

@@ -8,30 +8,17 @@ up and complete, the final comparison shows, and the execution's recording plays
 
 from __future__ import annotations
 
-import os
-import shutil
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
 
 import httpx
 import pytest
 
 from leracs.session.service import ServiceConfig, SessionService
 from leracs.ui.web.app import create_app
+from tests.ui.browser import ARGS, CHROMIUM, keep_screenshot
 from tests.ui.server import serving
 
-CHROMIUM = Path("/usr/bin/chromium")
-ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-]
 INSTRUCTION = "Sort the blocks in the cases by color"
 
 pytestmark = [
@@ -114,17 +101,6 @@ def real_service(tmp_path_factory: pytest.TempPathFactory) -> Iterator[SessionSe
     service.close()
 
 
-def keep_screenshot(page: Any, folder: Path, name: str) -> Path:
-    """A full-page screenshot in *folder*, copied to LERACS_SCREENSHOT_DIR when that is set."""
-    shot = folder / name
-    page.screenshot(path=str(shot), full_page=True)
-    keep = os.environ.get("LERACS_SCREENSHOT_DIR")
-    if keep:
-        Path(keep).mkdir(parents=True, exist_ok=True)
-        shutil.copy(shot, Path(keep) / name)
-    return shot
-
-
 def test_the_page_drives_a_session_to_the_goal(real_service: SessionService, tmp_path: Path) -> None:
     with serving(create_app(real_service)) as url, playwright_sync.sync_playwright() as p:
         context = p.chromium.launch_persistent_context(
@@ -140,7 +116,7 @@ def test_the_page_drives_a_session_to_the_goal(real_service: SessionService, tmp
             page.on("pageerror", lambda exc: errors.append(str(exc)))
             page.goto(url + "/")
             page.click("#btn-start")
-            page.wait_for_selector("text=Feedback for environment", timeout=30_000)
+            page.wait_for_selector("text=Is this what is on the table?", timeout=30_000)
             page.wait_for_function(
                 "() => { const i = document.getElementById('view-annotated');"
                 " return i.complete && i.naturalWidth >= 320; }",
@@ -204,7 +180,7 @@ def test_the_page_drives_a_session_to_the_goal(real_service: SessionService, tmp
             rows = page.locator("#comparison tbody tr")
             assert rows.count() == 6 and page.locator("#comparison tbody tr.differs").count() == 0
             assert "in red case (marker 2)" in page.inner_text("#comparison")
-            page.wait_for_selector("text=Enter the next task instructions")
+            page.wait_for_selector("text=Type the next instruction")
 
             # The recording of the execution plays in the page.
             page.wait_for_selector("#fig-recording:not([hidden])")

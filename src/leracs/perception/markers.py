@@ -342,7 +342,7 @@ def annotate(rgb: np.ndarray, detections: Iterable[MarkerDetection], *, show_xyz
         if show_xyz:
             px, py, pz = d.position_m
             xyz = f"{px:.2f} {py:.2f} {pz:.2f}"
-            small = 0.6 * scale
+            small = 0.75 * scale  # readable where the page shows the 640 px image ~400 px wide
             xyz_w = cv2.getTextSize(xyz, cv2.FONT_HERSHEY_SIMPLEX, small, max(1, round(1.6 * small)))[0][0]
             _text(image, xyz, (x - xyz_w // 2, y + int(d.side_px / 2) + int(24 * small)), small)
     return image

@@ -84,14 +84,16 @@ def overlay(rgb: np.ndarray, segments: Sequence[Segment], alpha: float = 0.5) ->
         colour = _PALETTE[i % len(_PALETTE)].astype(np.float32)
         image[seg.mask] = (1 - alpha) * image[seg.mask] + alpha * colour
     out = np.ascontiguousarray(np.clip(image, 0, 255).astype(np.uint8))
+    scale = max(0.4, out.shape[0] / 800.0)  # 0.6 at 480 px high: readable where the page shrinks the image
+    thick = max(1, round(1.6 * scale))
     for i, seg in enumerate(segments):
         colour = tuple(int(c) for c in _PALETTE[i % len(_PALETTE)])
         x0, y0, x1, y1 = seg.box_xyxy
         cv2.rectangle(out, (x0, y0), (x1, y1), colour, 2)
         text = f"{label_text(seg.label)} {seg.score:.2f}"
-        org = (x0, max(12, y0 - 4))
-        cv2.putText(out, text, org, cv2.FONT_HERSHEY_SIMPLEX, 0.4, (0, 0, 0), 3, cv2.LINE_AA)
-        cv2.putText(out, text, org, cv2.FONT_HERSHEY_SIMPLEX, 0.4, colour, 1, cv2.LINE_AA)
+        org = (x0, max(round(30 * scale), y0 - 4))
+        cv2.putText(out, text, org, cv2.FONT_HERSHEY_SIMPLEX, scale, (0, 0, 0), thick + 2, cv2.LINE_AA)
+        cv2.putText(out, text, org, cv2.FONT_HERSHEY_SIMPLEX, scale, colour, thick, cv2.LINE_AA)
     return out
 
 

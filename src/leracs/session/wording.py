@@ -37,6 +37,8 @@ _AT_COORDS = re.compile(r"\s*\b(?:at|to|near|from)\s+" + _COORDS)
 _BARE_COORDS = re.compile(r"\s*" + _COORDS)
 _MILLIMETRES = re.compile(r"\s*\([^()]*\b\d+(?:\.\d+)?\s*mm\b[^()]*\)")
 _CALL = re.compile(r"\b([a-z][a-z0-9_]*)\(((?:\"[^\"]*\"(?:\s*,\s*)?|[^()\"]*)*)\)")
+#: A primitive call on a marker (or the gripper) anywhere in a sentence: said as what it does.
+_KNOWN_CALL = re.compile(r'\b(pick|place|push|move_to_marker|grasp)\(("(?:\d+|open|close)"(?:\s*,\s*[^()]*)?)\)')
 _STEP_FAILED = re.compile(r"\b(failed|cancelled)(?: \(([a-z_]+)\))?:\s*(?:([a-z_]+) —\s*)?(?=(.?))")
 
 #: What a failure reason means, where the step's own message says nothing.
@@ -138,7 +140,9 @@ def for_people(text: str, names: Mapping[str, str] | None = None) -> str:
         out,
     )
     out = _STEP_FAILED.sub(_failed, out)
+    out = _KNOWN_CALL.sub(lambda m: _call_words(m.group(1), m.group(2), known) or m.group(0), out)
     out = re.sub(r"\b(the|a) (held|same|other) the\b", r"\1 \2", out)
+    out = re.sub(r"\.\s*;", ";", out)
     out = re.sub(r"\s{2,}", " ", out).replace(" ,", ",").replace(" .", ".").strip()
     return out[:1].upper() + out[1:]
 
@@ -193,13 +197,19 @@ def prompt_words(text: str, medium: Medium) -> str:
 
 
 def turn_for_people(turn: Turn, names: Mapping[str, str] | None = None, medium: Medium = "page") -> Turn:
-    """*turn* as a person reads it; the original text goes to ``data["details"]`` when it changed."""
+    """*turn* as a person reads it; the original text goes to ``data["details"]`` when more
+    than its prompt changed."""
+    if turn.kind is TurnKind.PLAN:
+        summary = str((turn.data.get("plan") or {}).get("instruction_summary", ""))
+        return turn.model_copy(update={"data": {**turn.data, "summary_words": for_people(summary, names)}})
     if turn.role is Role.USER or turn.kind not in _WORDED or not turn.text:
         return turn
-    worded = prompt_words(for_people(turn.text, names), medium)
+    plain = for_people(turn.text, names)
+    worded = prompt_words(plain, medium)
     if worded == turn.text:
         return turn
-    return turn.model_copy(update={"text": worded, "data": {**turn.data, "details": turn.text}})
+    data = turn.data if plain == turn.text else {**turn.data, "details": turn.text}
+    return turn.model_copy(update={"text": worded, "data": data})
 
 
 def step_for_people(step: StepEventModel, names: Mapping[str, str] | None = None) -> StepEventModel:

@@ -1,38 +1,22 @@
 // LERACS page: talks to /api/ over fetch and follows one session over a WebSocket.
+// The server words the chat for people; this file shows it, says what happens next in the
+// status line, and answers every button in the chat.
 "use strict";
 
 const params = new URLSearchParams(location.search);
 if (params.get("token")) sessionStorage.setItem("leracs-token", params.get("token"));
 const TOKEN = sessionStorage.getItem("leracs-token") || "";
+const $ = (id) => document.getElementById(id);
 
 const ui = {
-  log: document.getElementById("log"),
-  state: document.getElementById("state"),
-  sid: document.getElementById("session-id"),
-  error: document.getElementById("error"),
-  text: document.getElementById("text"),
-  steps: document.getElementById("steps"),
-  progress: document.getElementById("progress"),
-  planSummary: document.getElementById("plan-summary"),
-  outcome: document.getElementById("outcome"),
-  outcomeSummary: document.getElementById("outcome-summary"),
-  comparison: document.querySelector("#comparison tbody"),
-  live: document.getElementById("view-live"),
-  annotated: document.getElementById("view-annotated"),
-  overlay: document.getElementById("view-overlay"),
-  camera: document.getElementById("camera"),
-  liveCamera: document.getElementById("live-camera"),
-  figAnnotated: document.getElementById("fig-annotated"),
-  figOverlay: document.getElementById("fig-overlay"),
-  overlayHint: document.getElementById("overlay-hint"),
-  envPanel: document.getElementById("environment-panel"),
-  envTable: document.querySelector("#env-table tbody"),
-  envJson: document.querySelector("#env-json pre"),
-  envSource: document.getElementById("env-source"),
-  figRecording: document.getElementById("fig-recording"),
-  recording: document.getElementById("recording"),
-  recordingLink: document.getElementById("recording-link"),
-  sessions: document.getElementById("sessions"),
+  log: $("log"), status: $("status-line"), sid: $("session-id"), text: $("text"),
+  steps: $("steps"), progress: $("progress"), planSummary: $("plan-summary"),
+  outcome: $("outcome"), outcomeSummary: $("outcome-summary"), comparison: document.querySelector("#comparison tbody"),
+  live: $("view-live"), annotated: $("view-annotated"), overlay: $("view-overlay"),
+  camera: $("camera"), liveCamera: $("live-camera"), figAnnotated: $("fig-annotated"), figOverlay: $("fig-overlay"),
+  overlayHint: $("overlay-hint"), envPanel: $("environment-panel"), envTable: document.querySelector("#env-table tbody"),
+  envJson: document.querySelector("#env-json pre"), figRecording: $("fig-recording"), recording: $("recording"),
+  recordingLink: $("recording-link"), sessions: $("sessions"), zoom: $("zoom"), zoomImg: $("zoom-img"),
 };
 
 let session = null;      // id of the session shown
@@ -41,6 +25,9 @@ let allowed = [];        // actions it accepts now
 let seen = new Set();    // turn seq numbers already shown
 let socket = null;
 let run = -1;            // the run whose steps the plan panel shows
+let busy = "";           // what the page is waiting for ("Planning…"), "" when idle
+let running = null;      // the latest step event of the run being executed
+let hasEnvironment = false;
 
 function headers(json) {
   const h = {};
@@ -54,20 +41,17 @@ function withToken(url) {
   return url + (url.includes("?") ? "&" : "?") + "token=" + encodeURIComponent(TOKEN);
 }
 
+class ApiError extends Error {
+  constructor(status, message) { super(message); this.status = status; }
+}
+
 async function api(method, path, body) {
-  ui.error.textContent = "";
   const response = await fetch(path, {
-    method,
-    headers: headers(body !== undefined),
-    body: body === undefined ? undefined : JSON.stringify(body),
+    method, headers: headers(body !== undefined), body: body === undefined ? undefined : JSON.stringify(body),
   });
   let data = null;
   try { data = await response.json(); } catch (e) { data = null; }
-  if (!response.ok) {
-    const message = (data && (data.error || data.detail)) || response.statusText;
-    ui.error.textContent = message;
-    throw new Error(message);
-  }
+  if (!response.ok) throw new ApiError(response.status, (data && (data.error || data.detail)) || response.statusText);
   return data;
 }
 
@@ -75,7 +59,99 @@ function fileUrl(path) {
   return withToken(`/api/sessions/${session}/files/${path}?t=${Date.now()}`);
 }
 
+// ---- the status line: always says what happens next -------------------------------------
+function statusText() {
+  if (busy) return busy;
+  if (state === "executing") {
+    if (!running) return "Executing the plan…";
+    const n = running.index + 1;
+    return running.status === "running" ? `Executing step ${n} of ${running.total}…` : `Executing: step ${n} of ${running.total} ${running.status}`;
+  }
+  const can = (a) => allowed.includes(a);
+  switch (session ? state : "") {
+    case "": return "Press Start system to begin (or choose a session and press Resume).";
+    case "new": return "Press Snapshot to look at the table.";
+    case "environment_review":
+      return "Check the environment: press Approve, correct it, or type your instruction and press Send.";
+    case "awaiting_instruction": return "Type what the robot should do and press Send.";
+    case "plan_review":
+      return can("approve") ? "Waiting for your approval: press Approve, or type feedback on the plan."
+        : "This plan cannot be executed: type feedback or a new instruction and press Send.";
+    case "plan_approved": return "Plan approved: press Execute to run it.";
+    case "closed": return "This session is closed: press Start system for a new one.";
+    default: return `Session ${state.replace(/_/g, " ")}.`;
+  }
+}
+
+function refreshControls() {
+  const can = (a) => allowed.includes(a);
+  const idle = !busy;
+  $("btn-approve").disabled = !idle || !can("approve");
+  $("btn-execute").disabled = !idle || !can("execute");
+  $("btn-snapshot").disabled = !idle || !session || !can("snapshot");
+  $("btn-send").disabled = !idle || !session || !(can("feedback") || can("instruction") || can("approve"));
+  $("btn-detect").disabled = !idle || !session || !hasEnvironment || state === "executing";
+  $("btn-start").disabled = !idle;
+  $("btn-reinit").disabled = !idle || state === "executing";
+  $("btn-resume").disabled = !idle || !ui.sessions.value;
+  for (const select of ui.envTable.querySelectorAll("select.correct")) select.disabled = !idle || !can("feedback");
+  document.body.dataset.state = state;
+  document.body.classList.toggle("busy", Boolean(busy) || state === "executing");
+  ui.status.textContent = statusText();
+}
+
+function setState(newState, newAllowed) {
+  state = newState || state;
+  allowed = newAllowed || allowed;
+  if (state !== "executing") running = null;
+  refreshControls();
+}
+
+// Runs *fn* with the status line saying *what*; an error becomes a line in the chat.
+async function doing(what, fn) {
+  busy = what;
+  refreshControls();
+  try { return await fn(); }
+  catch (e) { say(String(e.message || e), "error"); return undefined; }
+  finally { busy = ""; refreshControls(); }
+}
+
 // ---- chat ---------------------------------------------------------------------------
+// The chat follows its newest line unless the reader scrolled up, also when the log
+// shrinks (a longer status line, a narrower window).
+let followLog = true;
+function scrollChat() { if (followLog) ui.log.scrollTop = ui.log.scrollHeight; }
+ui.log.addEventListener("scroll", () => {
+  followLog = ui.log.scrollTop + ui.log.clientHeight >= ui.log.scrollHeight - 24;
+});
+new ResizeObserver(scrollChat).observe(ui.log);
+
+// A line of the page itself (a button's answer, an error): shown, not stored.
+function say(text, kind = "", extra = null) {
+  const div = document.createElement("div");
+  div.className = `turn local ${kind}`;
+  const span = document.createElement("span");
+  span.className = "text";
+  span.textContent = text;
+  div.appendChild(span);
+  if (extra) div.appendChild(extra);
+  ui.log.appendChild(div);
+  scrollChat();
+  return div;
+}
+
+function detailsOf(text, label = "details") {
+  const details = document.createElement("details");
+  const summary = document.createElement("summary");
+  summary.textContent = label;
+  const pre = document.createElement("pre");
+  pre.textContent = text;
+  details.append(summary, pre);
+  return details;
+}
+
+let replaying = false;   // load(): turns are drawn, their side effects are done once afterwards
+
 function addTurn(turn) {
   if (seen.has(turn.seq)) return;
   seen.add(turn.seq);
@@ -86,69 +162,53 @@ function addTurn(turn) {
   who.className = "who";
   who.textContent = turn.role === "user" ? "You:" : turn.role === "robot" ? "Robot:" : "";
   div.appendChild(who);
-  if (turn.kind === "environment" && turn.data && turn.data.environment) {
-    const label = document.createElement("span");
-    label.className = "text";
-    label.textContent = "Environment:";
+  const data = turn.data || {};
+  const label = document.createElement("span");
+  label.className = "text";
+  div.appendChild(label);
+  if (turn.kind === "environment" && data.environment) {
+    label.textContent = data.source === "corrected" ? "Corrected environment:" : "What I see on the table:";
     const list = document.createElement("ul");
     list.className = "env-lines";
-    const env = turn.data.environment;
+    const env = data.environment;
     for (const name of env.objects || []) {
       const li = document.createElement("li");
       li.textContent = `${entityWords(name)}: ${stateWords((env.object_states || {})[name] || "")}`;
       list.appendChild(li);
     }
-    const details = document.createElement("details");
-    const summary = document.createElement("summary");
-    summary.textContent = "JSON";
-    const pre = document.createElement("pre");
-    pre.textContent = turn.text;
-    details.append(summary, pre);
-    div.append(label, list, details);
-  } else if (turn.kind === "environment" || turn.kind === "plan") {
-    const label = document.createElement("span");
-    label.className = "text";
-    label.textContent = turn.kind === "plan" ? "Plan:" : "Environment:";
-    div.appendChild(label);
-    const pre = document.createElement("pre");
-    pre.textContent = turn.text;
-    div.appendChild(pre);
+    div.append(list, detailsOf(turn.text, "JSON"));
+  } else if (turn.kind === "plan") {
+    const steps = ((data.plan || {}).task_cohesion || {}).step_instructions || [];
+    label.textContent = steps.length ? `Plan with ${steps.length} steps (shown under Plan).` : "No steps in this plan.";
+    div.appendChild(detailsOf(turn.text, "steps"));
+  } else if (turn.kind === "approval") {
+    label.textContent = data.on === "plan" ? "(approved the plan)" : "(approved the environment)";
   } else {
-    const text = document.createElement("span");
-    text.className = "text";
-    text.textContent = turn.kind === "approval" ? "(approved)" : turn.text;
-    div.appendChild(text);
+    label.textContent = turn.text;
+    if (data.details) div.appendChild(detailsOf(data.details));
   }
   ui.log.appendChild(div);
-  ui.log.scrollTop = ui.log.scrollHeight;
-  if (turn.kind === "plan") showPlan(turn.data.plan, turn.data.check);
-  if (turn.kind === "image") showImages(turn.data.images || {});
-  if (turn.kind === "environment") showEnvironment().catch((e) => { ui.error.textContent = String(e.message || e); });
-  if (turn.kind === "outcome") showOutcome(turn.data);
-  if (turn.kind === "text" && turn.data && turn.data.run !== undefined) startRun(turn.data.run);
-}
-
-function setState(newState, newAllowed) {
-  state = newState || state;
-  allowed = newAllowed || allowed;
-  ui.state.textContent = state.replace(/_/g, " ");
-  const can = (a) => allowed.includes(a);
-  document.getElementById("btn-approve").disabled = !can("approve");
-  document.getElementById("btn-execute").disabled = !can("execute");
-  document.getElementById("btn-snapshot").disabled = !session || !can("snapshot");
-  document.getElementById("btn-send").disabled = !session || !(can("feedback") || can("instruction") || can("approve"));
-  document.getElementById("btn-detect").disabled = !session;
-  for (const select of ui.envTable.querySelectorAll("select.correct")) select.disabled = !can("feedback");
-  document.body.dataset.state = state;
+  scrollChat();
+  if (turn.kind === "plan") showPlan(data.plan, data.summary_words);
+  if (turn.kind === "outcome") showOutcome(data, turn.text);
+  if (turn.kind === "text" && data.run !== undefined) startRun(data.run);
+  if (replaying) return;
+  if (turn.kind === "plan") listSessions().catch(() => {});  // the first planned instruction names the session
+  if (turn.kind === "image") showImages(data.images || {});
+  if (turn.kind === "environment") showEnvironment().catch((e) => say(String(e.message || e), "error"));
 }
 
 // ---- plan, progress, outcome ---------------------------------------------------------
-function showPlan(plan, check) {
+function showPlan(plan, summary) {
   ui.steps.replaceChildren();
   ui.outcome.hidden = true;
+  run = -1;
+  ui.planSummary.textContent = "";
+  ui.progress.value = 0;
   if (!plan) return;
   const cohesion = plan.task_cohesion;
-  ui.planSummary.textContent = plan.instruction_summary ? "— " + plan.instruction_summary : "";
+  const words = summary ?? plan.instruction_summary;
+  ui.planSummary.textContent = words ? "— " + words : "";
   cohesion.task_sequence.forEach((call, i) => {
     const li = document.createElement("li");
     li.id = `step-${i}`;
@@ -162,34 +222,38 @@ function showPlan(plan, check) {
     ui.steps.appendChild(li);
   });
   ui.progress.max = Math.max(1, cohesion.task_sequence.length);
-  ui.progress.value = 0;
-  if (check && !check.ok) ui.error.textContent = "The plan fails the check: " + check.issues.join("; ");
 }
 
 function startRun(number) {
   run = number;
   ui.outcome.hidden = true;
-  for (const li of ui.steps.children) li.className = "pending";
+  for (const li of ui.steps.children) { li.className = "pending"; li.querySelector(".why")?.remove(); }
   ui.progress.value = 0;
 }
 
 function showStep(step) {
   if (step.run !== run) startRun(step.run);
-  const li = document.getElementById(`step-${step.index}`);
+  running = step;
+  const li = $(`step-${step.index}`);
   if (li) {
     li.className = step.status;
-    li.title = step.message || "";
+    li.querySelector(".why")?.remove();
+    if (step.message && step.status !== "done" && step.status !== "running") {
+      const why = document.createElement("span");
+      why.className = "why";
+      why.textContent = step.message;
+      li.appendChild(why);
+    }
+    if (!replaying && step.status === "running") li.scrollIntoView({ block: "nearest" });
   }
-  const done = ui.steps.querySelectorAll("li.done").length;
-  ui.progress.value = done;
+  ui.progress.value = ui.steps.querySelectorAll("li.done").length;
+  refreshControls();
 }
 
-function showOutcome(outcome) {
+function showOutcome(outcome, text) {
   ui.outcome.hidden = false;
   ui.outcome.className = outcome.goal_reached ? "reached" : "missed";
-  ui.outcomeSummary.textContent = outcome.goal_reached
-    ? `Goal reached: ${outcome.completed}/${outcome.total} steps, the observed environment matches the prediction.`
-    : (outcome.failure ? `Stopped: ${outcome.failure}` : `Differences: ${outcome.differences.join("; ")}`);
+  ui.outcomeSummary.textContent = text;
   if (outcome.recording) {
     const url = fileUrl(outcome.recording);
     if (ui.recording.dataset.path !== outcome.recording) {
@@ -204,18 +268,14 @@ function showOutcome(outcome) {
   ui.comparison.replaceChildren();
   const predicted = (outcome.predicted || {}).object_states || {};
   const observed = (outcome.observed || {}).object_states || {};
-  const names = [...new Set([...Object.keys(predicted), ...Object.keys(observed)])];
-  for (const name of names) {
+  for (const name of [...new Set([...Object.keys(predicted), ...Object.keys(observed)])]) {
     const tr = document.createElement("tr");
     const same = sameState(predicted[name], observed[name]);
     tr.className = same ? "same" : "differs";
-    const words = (state) => (state ? stateWords(state) : "—");
-    const cells = [entityWords(name), words(predicted[name]), words(observed[name]), same ? "✓" : "✗"];
-    const titles = [name, predicted[name] || "", observed[name] || "", ""];
-    for (const [i, value] of cells.entries()) {
+    const words = (s) => (s ? stateWords(s) : "—");
+    for (const value of [entityWords(name), words(predicted[name]), words(observed[name]), same ? "✓" : "✗"]) {
       const td = document.createElement("td");
       td.textContent = value;
-      td.title = titles[i];
       tr.appendChild(td);
     }
     ui.comparison.appendChild(tr);
@@ -237,12 +297,21 @@ function showImages(images) {
 
 // An image's figure is shown once its image has loaded, and hidden again if it fails.
 for (const [img, fig] of [[ui.annotated, ui.figAnnotated], [ui.overlay, ui.figOverlay]]) {
-  img.addEventListener("load", () => {
-    fig.hidden = false;
-    if (img === ui.overlay) ui.overlayHint.hidden = true;
-  });
+  img.addEventListener("load", () => { fig.hidden = false; if (img === ui.overlay) ui.overlayHint.hidden = true; });
   img.addEventListener("error", () => { fig.hidden = true; });
 }
+
+// Images open large on click; the dialog closes on a click anywhere or on Close.
+for (const img of document.querySelectorAll("img.zoomable")) {
+  img.addEventListener("click", () => {
+    if (!img.getAttribute("src")) return;
+    ui.zoomImg.src = img.src;
+    ui.zoomImg.alt = img.alt;
+    ui.zoom.showModal();
+  });
+}
+ui.zoom.addEventListener("click", () => ui.zoom.close());
+ui.zoom.addEventListener("close", () => ui.zoomImg.removeAttribute("src"));
 
 // ---- live view: an MJPEG stream (frames from the recorder while the arm executes) --------
 let liveRetry = null;
@@ -265,11 +334,11 @@ function entityWords(name) {
   return m[1].replace(/_/g, " ") + (m[2] !== undefined ? ` (marker ${m[2]})` : "");
 }
 
-function stateWords(state) {
-  const m = /^([a-z_]+)\((.*)\)$/.exec(state || "");
-  if (!m) return state || "unknown";
-  const where = { on_something: "on", inside_something: "in", inside_hand: "in the hand" }[m[1]];
-  if (m[1] === "inside_hand") return where;
+function stateWords(s) {
+  const m = /^([a-z_]+)\((.*)\)$/.exec(s || "");
+  if (!m) return s || "unknown";
+  if (m[1] === "inside_hand") return "in the hand";
+  const where = { on_something: "on", inside_something: "in" }[m[1]];
   return where ? `${where} ${entityWords(m[2])}` : m[1];
 }
 
@@ -278,81 +347,83 @@ async function showEnvironment() {
   const shown = session;
   const env = await api("GET", `/api/sessions/${shown}/environment`);
   if (shown !== session) return;
+  hasEnvironment = Boolean(env.environment);
   ui.envTable.replaceChildren();
   ui.envPanel.hidden = !env.environment;
   ui.envJson.textContent = env.environment ? JSON.stringify(env.environment, null, 2) : "";
-  for (const row of env.table) {
-    const tr = document.createElement("tr");
-    tr.dataset.object = row.object;
-    const name = document.createElement("td");
-    name.textContent = row.name.replace(/_/g, " ");
-    name.title = row.object + (row.position_m ? ` at ${row.position_m.map((v) => v.toFixed(3)).join(", ")} m` : "");
-    const colour = document.createElement("td");
-    if (row.colour) {
-      const swatch = document.createElement("span");
-      swatch.className = "swatch";
-      swatch.style.background = SWATCH[row.colour] || row.colour;
-      colour.append(swatch, document.createTextNode(" " + row.colour));
-    } else colour.textContent = "—";
-    const kind = document.createElement("td");
-    kind.textContent = row.kind.replace(/_/g, " ");
-    const marker = document.createElement("td");
-    marker.textContent = row.marker_id ?? "—";
-    const state = document.createElement("td");
-    state.textContent = row.state_words;
-    state.title = row.state;
-    const fix = document.createElement("td");
-    if (row.corrections.length) {
-      const select = document.createElement("select");
-      select.className = "correct";
-      select.setAttribute("aria-label", `correct ${row.name}`);
-      select.appendChild(new Option("…", ""));
-      for (const c of row.corrections) select.appendChild(new Option(c.label, c.feedback));
-      select.disabled = !allowed.includes("feedback");
-      select.title = "sends the correction as feedback, as if typed in the chat";
-      select.onchange = guard(async () => {
-        const text = select.value;
-        if (!text) return;
-        apply(await api("POST", `/api/sessions/${session}/feedback`, { text }));
-      });
-      fix.appendChild(select);
-    }
-    tr.append(name, colour, kind, marker, state, fix);
-    ui.envTable.appendChild(tr);
+  for (const row of env.table) ui.envTable.appendChild(environmentRow(row));
+  refreshControls();
+}
+
+function environmentRow(row) {
+  const tr = document.createElement("tr");
+  tr.dataset.object = row.object;
+  const cell = (text) => { const td = document.createElement("td"); td.textContent = text; return td; };
+  const name = cell(row.name.replace(/_/g, " "));
+  name.title = row.object;
+  const colour = cell(row.colour ? " " + row.colour : "—");
+  if (row.colour) {
+    const swatch = document.createElement("span");
+    swatch.className = "swatch";
+    swatch.style.background = SWATCH[row.colour] || row.colour;
+    colour.prepend(swatch);
   }
+  const marker = cell(row.marker_id ?? "—");
+  if (row.position_m) {
+    const where = document.createElement("span");
+    where.className = "where";
+    where.textContent = row.position_m.slice(0, 2).map((v) => v.toFixed(2)).join(", ") + " m";
+    where.title = "x, y of the marker in the robot's frame";
+    marker.appendChild(where);
+  }
+  const fix = document.createElement("td");
+  if (row.corrections.length) {
+    const select = document.createElement("select");
+    select.className = "correct";
+    select.setAttribute("aria-label", `correct ${row.name}`);
+    select.appendChild(new Option("…", ""));
+    for (const c of row.corrections) select.appendChild(new Option(c.label, c.feedback));
+    select.title = "sends the correction as feedback, as if typed in the chat";
+    select.onchange = () => {
+      const text = select.value;
+      if (text) doing("Correcting the environment…", async () => apply(await post("feedback", { text })));
+    };
+    fix.appendChild(select);
+  }
+  const stateCell = cell(row.state_words);
+  tr.append(name, colour, cell(row.kind.replace(/_/g, " ")), marker, stateCell, fix);
+  return tr;
 }
 
 // ---- sessions --------------------------------------------------------------------------
+// Shows session *id*: its turns in order; the plan panel shows the latest plan, and the
+// steps and outcome only of a run that came after it (never a mix of two runs).
 async function load(id) {
   const detail = await api("GET", `/api/sessions/${id}`);
   if (socket) socket.close();
   session = id;
   seen = new Set();
   run = -1;
+  running = null;
+  hasEnvironment = Boolean(detail.environment);
   ui.log.replaceChildren();
-  ui.steps.replaceChildren();
-  ui.outcome.hidden = true;
-  ui.annotated.removeAttribute("src");
-  ui.overlay.removeAttribute("src");
-  ui.figAnnotated.hidden = true;
-  ui.figOverlay.hidden = true;
+  followLog = true;
+  showPlan(null);
+  for (const img of [ui.annotated, ui.overlay]) img.removeAttribute("src");
+  ui.figAnnotated.hidden = ui.figOverlay.hidden = ui.envPanel.hidden = ui.figRecording.hidden = true;
   ui.overlayHint.hidden = false;
-  ui.envPanel.hidden = true;
-  ui.figRecording.hidden = true;
   delete ui.recording.dataset.path;
   ui.sid.textContent = id;
-  for (const turn of detail.turns) addTurn(turn);
-  if (detail.plan) showPlan(detail.plan, detail.check);
-  if (detail.steps.length) {
-    startRun(detail.steps[0].run);
-    for (const step of detail.steps) showStep(step);
-  }
-  if (detail.outcome && detail.steps.length && detail.outcome.run === detail.steps[0].run) showOutcome(detail.outcome);
+  replaying = true;
+  try { for (const turn of detail.turns) addTurn(turn); } finally { replaying = false; }
+  const latestRun = detail.steps.length ? detail.steps[0].run : -1;
+  if (latestRun >= 0 && latestRun === run) for (const step of detail.steps) showStep(step);
   if (detail.images) showImages(detail.images);
   setState(detail.summary.state, detail.allowed);
   if (detail.environment) await showEnvironment();
   connect(id);
   await listSessions();
+  return detail;
 }
 
 function connect(id) {
@@ -377,17 +448,18 @@ function apply(result) {
   setState(result.state, result.allowed);
 }
 
+function post(action, body) { return api("POST", `/api/sessions/${session}/${action}`, body); }
+
 async function listSessions() {
   const list = await api("GET", "/api/sessions");
   ui.sessions.replaceChildren();
   for (const s of list) {
-    const option = document.createElement("option");
-    option.value = s.id;
-    option.textContent = `${s.title} (${s.state.replace(/_/g, " ")})`;
-    if (s.id === session) option.selected = true;
+    const option = new Option(`${s.title} (${s.state.replace(/_/g, " ")})`, s.id, false, s.id === session);
+    option.title = s.title;
     ui.sessions.appendChild(option);
   }
   if (!list.length) ui.sessions.appendChild(new Option("(none)", ""));
+  refreshControls();
 }
 
 async function loadOptions() {
@@ -401,59 +473,61 @@ async function loadOptions() {
   }
 }
 
-// ---- buttons -------------------------------------------------------------------------
-function guard(fn) {
-  return async (event) => {
-    if (event) event.preventDefault();
-    try { await fn(); } catch (e) { if (!ui.error.textContent) ui.error.textContent = String(e.message || e); }
-  };
-}
+// ---- buttons: each one answers in the chat -------------------------------------------------
+const click = (id, what, fn) => { $(id).onclick = (event) => { event.preventDefault(); doing(what, fn); }; };
 
-document.getElementById("btn-start").onclick = guard(async () => {
+click("btn-start", "Starting the system and looking at the table…", async () => {
   const result = await api("POST", "/api/sessions", { snapshot: true });
   await load(result.session_id);
 });
-document.getElementById("btn-refresh").onclick = guard(async () => {
+click("btn-refresh", "Reloading…", async () => {
   await loadOptions();
-  if (session) await load(session); else await listSessions();
+  if (!session) { await listSessions(); say("Reloaded the list of sessions; press Start system to begin."); return; }
+  const detail = await load(session);
+  say(`Reloaded this session from the server: ${detail.turns.length} messages.`);
 });
-document.getElementById("btn-reinit").onclick = guard(async () => {
-  return await api("POST", "/api/robot/reinitialise");
-});
-document.getElementById("btn-detect").onclick = guard(async () => {
-  apply(await api("POST", `/api/sessions/${session}/detection`));
-});
-document.getElementById("btn-camera").onclick = guard(async () => {
-  await api("POST", "/api/camera", { camera: ui.camera.value });
-});
-document.getElementById("btn-resume").onclick = guard(async () => {
-  if (ui.sessions.value) await load(ui.sessions.value);
-});
-document.getElementById("btn-snapshot").onclick = guard(async () => {
-  apply(await api("POST", `/api/sessions/${session}/snapshot`));
-});
-document.getElementById("btn-approve").onclick = guard(async () => {
-  apply(await api("POST", `/api/sessions/${session}/approve`));
-});
-document.getElementById("btn-execute").onclick = guard(async () => {
-  apply(await api("POST", `/api/sessions/${session}/execute`));
-});
-document.getElementById("say").onsubmit = guard(async () => {
-  if (!session) throw new Error("start the system first");
-  const text = ui.text.value.trim();
-  let result;
-  if (!text) result = await api("POST", `/api/sessions/${session}/approve`);
-  else if (allowed.includes("feedback")) result = await api("POST", `/api/sessions/${session}/feedback`, { text });
-  else result = await api("POST", `/api/sessions/${session}/instruction`, { text });
-  ui.text.value = "";
-  apply(result);
-});
-ui.text.addEventListener("keydown", (event) => {
-  if (event.key === "Enter" && !event.shiftKey) {
-    event.preventDefault();
-    document.getElementById("say").requestSubmit();
+async function reinitialise(release) {
+  try {
+    const result = await api("POST", "/api/robot/reinitialise", { session_id: session, release });
+    if (!session) say(result.message);  // with a session, its chat has the line already
+  } catch (e) {
+    if (!(e instanceof ApiError) || e.status !== 409 || !/hand is holding/.test(e.message)) throw e;
+    const button = document.createElement("button");
+    button.className = "inline";
+    button.textContent = "Drop it and re-initialise";
+    button.onclick = () => { button.disabled = true; doing("Re-initialising the robot…", () => reinitialise(true)); };
+    say(e.message[0].toUpperCase() + e.message.slice(1) + ".", "error", button);
   }
+}
+click("btn-reinit", "Re-initialising the robot…", () => reinitialise(false));
+click("btn-detect", "Running detection…", async () => apply(await post("detection")));
+click("btn-camera", "Changing the camera…", async () => {
+  const result = await api("POST", "/api/camera", { camera: ui.camera.value });
+  say(`Snapshots now come from the ${result.camera} camera; press Snapshot to look through it.`);
 });
+click("btn-resume", "Loading the session…", async () => {
+  if (!ui.sessions.value) return;
+  const detail = await load(ui.sessions.value);
+  say(`Resumed “${detail.summary.title}”.`);
+});
+click("btn-snapshot", "Looking at the table…", async () => apply(await post("snapshot")));
+click("btn-approve", "Approving…", async () => apply(await post("approve")));
+click("btn-execute", "Starting the execution…", async () => apply(await post("execute")));
+$("say").onsubmit = (event) => {
+  event.preventDefault();
+  if (!session) { say("Press Start system first.", "error"); return; }
+  const text = ui.text.value.trim();
+  const what = !text ? "Approving…" : state === "plan_review" && allowed.includes("feedback") ? "Planning again…"
+    : state === "environment_review" ? "Reading your message…" : "Planning…";
+  ui.text.value = "";
+  doing(what, async () => {
+    try { apply(await post("say", { text })); } catch (e) { if (!ui.text.value) ui.text.value = text; throw e; }
+  });
+};
+ui.text.addEventListener("keydown", (event) => {
+  if (event.key === "Enter" && !event.shiftKey) { event.preventDefault(); $("say").requestSubmit(); }
+});
+ui.sessions.addEventListener("change", refreshControls);
 
 setState("", []);
-guard(async () => { await loadOptions(); await listSessions(); refreshLive(); })();
+doing("Connecting to the server…", async () => { await loadOptions(); await listSessions(); refreshLive(); });
