@@ -29,7 +29,10 @@ def test_the_websocket_carries_the_recovery_turns_and_the_new_plan_is_approved_o
                 seen.append(ws.receive_json())
         turns = [m["turn"] for m in seen if m["type"] == "turn"]
         recovery = [t for t in turns if "recovery" in t["data"]]
-        assert recovery[0]["text"].startswith("Something is not as planned: step 1 all_update() failed (moved)")
+        # Worded for people over the WebSocket; the session's own text is behind "details".
+        assert recovery[0]["text"].startswith("Something is not as planned: step 1 (looking at the markers) failed:")
+        details = recovery[0]["data"]["details"]
+        assert details.startswith("Something is not as planned: step 1 all_update() failed (moved)")
         assert recovery[0]["data"]["recovery"] == {
             "number": 1,
             "max": 2,

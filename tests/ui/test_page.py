@@ -61,9 +61,11 @@ class Browser:
         page.on("console", self._console)
         page.on(
             "response",
-            lambda r: self.bad_responses.append(f"{r.status} {r.url}")
-            if r.status >= 400 and not any(e in r.url for e in self.expected)
-            else None,
+            lambda r: (
+                self.bad_responses.append(f"{r.status} {r.url}")
+                if r.status >= 400 and not any(e in r.url for e in self.expected)
+                else None
+            ),
         )
         page.add_init_script(WATCH_STATUS)
         page.goto(self.url + "/")

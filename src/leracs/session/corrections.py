@@ -50,10 +50,11 @@ _SYNONYMS: dict[str, tuple[str, ...]] = {
 }
 _FILLER = {"the", "a", "an", "this", "that", "one", "object", "thing", "actually", "no", "but", "please", "so"}
 #: Verbs an instruction starts with ("put the red cube in the blue case"), never a correction.
-_ACTION_VERBS = frozenset(
+_ACTION_WORDS = (
     "put place move sort pick push take bring stack give grab lift drop clear collect gather arrange swap "
-    "empty fill return tidy organise organize separate group insert transfer carry".split()
+    "empty fill return tidy organise organize separate group insert transfer carry"
 )
+_ACTION_VERBS = frozenset(_ACTION_WORDS.split())
 _MARKER = r"(?:marker|id|marker\s+id|aruco)\s*[:#=]?\s*\"?(\d+)\"?"
 
 

@@ -218,4 +218,3 @@ def step_for_people(step: StepEventModel, names: Mapping[str, str] | None = None
     if not message and step.status in ("failed", "cancelled"):
         message = REASONS.get(step.reason, step.reason.replace("_", " "))
     return step if message == step.message else step.model_copy(update={"message": message})
-

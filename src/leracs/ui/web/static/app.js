@@ -120,9 +120,16 @@ async function doing(what, fn) {
 // The chat follows its newest line unless the reader scrolled up, also when the log
 // shrinks (a longer status line, a narrower window).
 let followLog = true;
-function scrollChat() { if (followLog) ui.log.scrollTop = ui.log.scrollHeight; }
+let scrolledTo = 0;      // where scrollChat() put the log (its own scroll events are not the reader's)
+function scrollChat() {
+  if (!followLog) return;
+  ui.log.scrollTop = ui.log.scrollHeight;
+  scrolledTo = ui.log.scrollTop;
+}
 ui.log.addEventListener("scroll", () => {
+  if (Math.abs(ui.log.scrollTop - scrolledTo) < 2) return;
   followLog = ui.log.scrollTop + ui.log.clientHeight >= ui.log.scrollHeight - 24;
+  if (followLog) scrolledTo = ui.log.scrollTop;
 });
 new ResizeObserver(scrollChat).observe(ui.log);
 
