@@ -3,7 +3,7 @@
 Plans each line of the instruction corpus's test split (few-shot examples come from the
 dev split) with the goal planner in both orders, judged like ``bench/language.py``
 (:func:`leracs.planning.corpus.judge.judge`), and prints, for the default order
-(:data:`leracs.planning.goal.planner.DEFAULT_ORDER`):
+(:data:`leracs.planning.llm.goal_planner.DEFAULT_ORDER`):
 
     goal_accuracy: V    goal_ms: V    (mean wall-clock ms per instruction)
 
@@ -33,8 +33,8 @@ from leracs.planning.chat.base import ChatModel
 from leracs.planning.chat.registry import ChatOptions, make_chat_model
 from leracs.planning.corpus import CorpusLine, load_corpus
 from leracs.planning.corpus.judge import judge, scene_of
-from leracs.planning.goal import DEFAULT_ORDER, ORDERS, GoalPlanner
-from leracs.planning.offline import SymbolicPlanner
+from leracs.planning.llm import DEFAULT_ORDER, ORDERS, GoalPlanner
+from leracs.planning.symbolic import SymbolicPlanner
 
 
 def model_from(args: argparse.Namespace) -> ChatModel:
@@ -70,8 +70,7 @@ def grammar_breakdown(symbolic: SymbolicPlanner, lines: list[CorpusLine]) -> tup
     for line in lines:
         env, markers = scene_of(line.setting, line.seed)
         plan = symbolic.plan(line.instruction, env, markers)
-        remembered = symbolic.memory.recall(plan)
-        ok = judge(line.goal, remembered.goal if remembered is not None else None, plan, markers)
+        ok = judge(line.goal, plan.goal, plan, markers)
         question = bool(plan.question.strip())
         right += ok
         asked += question
@@ -92,8 +91,7 @@ def measure(planner: GoalPlanner | SymbolicPlanner, lines: list[CorpusLine]) -> 
             produced = planner.trace.goal
             calls += planner.trace.model_calls
         else:
-            remembered = planner.memory.recall(plan)
-            produced = remembered.goal if remembered is not None else None
+            produced = plan.goal
         right += judge(line.goal, produced, plan, markers)
     return right / len(lines), 1000.0 * elapsed_s / len(lines), calls
 
