@@ -9,6 +9,7 @@ it provokes; and the status line is never empty. Screenshots go to each test's t
 from __future__ import annotations
 
 import re
+import time
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,6 +19,7 @@ import httpx
 import pytest
 
 from leracs.robot.base import CollisionError, Pose
+from leracs.session.machine import State
 from leracs.session.service import SessionService
 from leracs.ui.web.app import create_app
 from tests.session.conftest import fake_service
@@ -30,6 +32,8 @@ pytestmark = pytest.mark.skipif(
 playwright_sync = pytest.importorskip("playwright.sync_api", reason="needs the playwright package")
 
 VIEWPORTS = {"wide": (1400, 900), "narrow": (800, 900)}
+#: How long a wait for the page may take: generous, the machine running the tests may be busy.
+WAIT_MS = 90_000
 #: What a person would not understand: simulator body names and the thesis's predicates.
 INTERNAL = re.compile(r"obj_|<[a-z_]+\(marker_id|\b(?:on_something|inside_something|inside_hand)\(|\(\s*-?\d\.\d+, ")
 
@@ -91,6 +95,7 @@ def browser(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFac
     with serving(create_app(service)) as url, playwright_sync.sync_playwright() as p:
         chromium = p.chromium.launch(executable_path=str(CHROMIUM), headless=True, args=ARGS)
         context = chromium.new_context(viewport={"width": width, "height": height})
+        context.set_default_timeout(WAIT_MS)
         try:
             yield Browser(url, service, context, (width, height))
         finally:
@@ -124,14 +129,14 @@ def _turns(page: Any) -> int:
 
 def _start(page: Any) -> None:
     page.click("#btn-start")
-    page.wait_for_function("() => document.body.dataset.state === 'environment_review'", timeout=15_000)
+    page.wait_for_function("() => document.body.dataset.state === 'environment_review'")
     page.wait_for_selector("#env-table tbody tr")
 
 
 def _send(page: Any, text: str) -> None:
     page.fill("#text", text)
     page.click("#btn-send")
-    page.wait_for_function("() => !document.body.classList.contains('busy')", timeout=15_000)
+    page.wait_for_function("() => !document.body.classList.contains('busy')")
 
 
 def _in_viewport(page: Any, selector: str, height: int) -> bool:
@@ -162,7 +167,7 @@ def test_a_new_user_instructs_during_the_review_and_reads_failures_in_words(b: B
     keep_screenshot(page, tmp_path, f"review_{b.viewport[0]}.png")
     # The first thing a new user does: type the instruction while the environment is under review.
     _send(page, "put the red cube in the blue case")
-    page.wait_for_selector("#steps li", timeout=15_000)
+    page.wait_for_selector("#steps li")
     assert page.locator("#steps li").count() == 8
     chat = page.inner_text("#log")
     assert "so I take the environment as approved" in chat
@@ -188,8 +193,8 @@ def test_a_new_user_instructs_during_the_review_and_reads_failures_in_words(b: B
     assert page.is_disabled("#btn-approve") and not page.is_disabled("#btn-execute")
     _collide_while_holding(b.service.rig.robot)
     page.click("#btn-execute")
-    page.wait_for_function("() => document.body.dataset.state === 'executing'", timeout=20_000)
-    page.wait_for_function("() => document.body.dataset.state !== 'executing'", timeout=20_000)
+    page.wait_for_function("() => document.body.dataset.state === 'executing'")
+    page.wait_for_function("() => document.body.dataset.state !== 'executing'")
     page.wait_for_selector("#outcome:not([hidden])")
     keep_screenshot(page, tmp_path, f"failed_{b.viewport[0]}.png")
 
@@ -216,11 +221,13 @@ def test_each_button_leaves_a_chat_line(b: Browser, tmp_path: Path) -> None:
     def answered(selector: str, *, state: str | None = None) -> None:
         before = _turns(page)
         page.click(selector)
-        page.wait_for_function(f"() => document.querySelectorAll('#log .turn').length > {before}", timeout=15_000)
-        page.wait_for_function("() => !document.body.classList.contains('busy')", timeout=15_000)
+        page.wait_for_function(f"() => document.querySelectorAll('#log .turn').length > {before}")
+        page.wait_for_function("() => !document.body.classList.contains('busy')")
         if state is not None:
-            page.wait_for_function(f"() => document.body.dataset.state === '{state}'", timeout=15_000)
+            page.wait_for_function(f"() => document.body.dataset.state === '{state}'")
 
+    # Nothing to approve or execute before a session, nor once the environment is approved.
+    assert page.is_disabled("#btn-approve") and page.is_disabled("#btn-execute")
     answered("#btn-start", state="environment_review")
     answered("#btn-refresh")
     answered("#btn-detect")
@@ -229,11 +236,14 @@ def test_each_button_leaves_a_chat_line(b: Browser, tmp_path: Path) -> None:
     assert "wrist camera" in page.inner_text("#log")
     answered("#btn-snapshot", state="environment_review")
     answered("#btn-approve", state="awaiting_instruction")
+    assert page.is_disabled("#btn-approve") and page.is_disabled("#btn-execute")
+    refused = httpx.post(f"{b.url}/api/sessions/{page.inner_text('#session-id')}/approve", timeout=10)
+    assert refused.status_code == 409 and "cannot approve now" in refused.json()["error"], refused.text
     page.fill("#text", "put the red cube in the red case")
     answered("#btn-send", state="plan_review")
     answered("#btn-approve", state="plan_approved")
     answered("#btn-execute")
-    page.wait_for_function("() => document.body.dataset.state === 'awaiting_instruction'", timeout=20_000)
+    page.wait_for_function("() => document.body.dataset.state === 'awaiting_instruction'")
     answered("#btn-reinit")
     assert "the arm is back at home" in page.inner_text("#log")
 
@@ -303,7 +313,7 @@ def test_panels_stack_on_narrow_screens_and_refresh_shows_one_run(b: Browser, tm
     page.click("#btn-approve")
     page.wait_for_function("() => document.body.dataset.state === 'plan_approved'")
     page.click("#btn-execute")
-    page.wait_for_selector("#outcome:not([hidden])", timeout=20_000)
+    page.wait_for_selector("#outcome:not([hidden])")
     page.wait_for_function("() => document.body.dataset.state === 'awaiting_instruction'")
     _send(page, "crush the cube")  # a plan with no steps after the run
     page.click("#btn-refresh")
@@ -317,4 +327,35 @@ def test_panels_stack_on_narrow_screens_and_refresh_shows_one_run(b: Browser, tm
     else:
         assert chat["x"] >= vision["x"] + vision["width"]  # side by side
     keep_screenshot(page, tmp_path, f"refresh_{width}.png")
+    b.check_clean(page)
+
+
+def test_an_execution_that_ends_before_its_answer_leaves_the_page_ready(b: Browser, tmp_path: Path) -> None:
+    """Execute's answer ("executing") reaches the page after the WebSocket said the run ended."""
+    page = b.page()
+    _start(page)
+    _send(page, "put the red cube in the red case")
+    page.click("#btn-approve")
+    page.wait_for_function("() => document.body.dataset.state === 'plan_approved'")
+    session = b.service.session(page.inner_text("#session-id"))
+    answered: list[str] = []
+
+    def late(route: Any) -> None:
+        response = route.fetch()
+        answered.append(response.json()["state"])
+        deadline = time.monotonic() + 60
+        while session.machine.state is State.EXECUTING and time.monotonic() < deadline:
+            time.sleep(0.05)
+        time.sleep(1.0)  # the WebSocket's state message reaches the page first
+        route.fulfill(response=response)
+
+    page.route("**/execute", late)
+    page.click("#btn-execute")
+    page.wait_for_selector("#outcome:not([hidden])")
+    page.wait_for_function("() => !document.body.classList.contains('busy')")
+    assert answered == ["executing"]
+    assert page.evaluate("document.body.dataset.state") == "awaiting_instruction"
+    assert page.inner_text("#status-line").startswith("Type what the robot should do")
+    assert not page.is_disabled("#btn-send") and page.is_disabled("#btn-execute")
+    keep_screenshot(page, tmp_path, f"late_answer_{b.viewport[0]}.png")
     b.check_clean(page)

@@ -28,6 +28,8 @@ let run = -1;            // the run whose steps the plan panel shows
 let busy = "";           // what the page is waiting for ("Planning…"), "" when idle
 let running = null;      // the latest step event of the run being executed
 let hasEnvironment = false;
+let stateMessages = 0;   // state messages heard over the WebSocket, and the last one's state
+let heardState = "";
 
 function headers(json) {
   const h = {};
@@ -442,20 +444,31 @@ function connect(id) {
     if (message.session_id !== session) return;
     if (message.type === "turn") addTurn(message.turn);
     else if (message.type === "step") showStep(message.step);
-    else if (message.type === "state" || message.type === "hello") setState(message.state, message.allowed);
-    else if (message.type === "frame") showImages(message.images || {});
+    else if (message.type === "state" || message.type === "hello") {
+      stateMessages += 1;
+      heardState = message.state;
+      setState(message.state, message.allowed);
+    } else if (message.type === "frame") showImages(message.images || {});
   };
   socket.onclose = () => {
     if (mine === socket && session === id) setTimeout(() => { if (session === id) connect(id); }, 1500);
   };
 }
 
+// An action's answer: its turns, and its state, unless that says "executing" of a run the
+// WebSocket has already told the end of while the request was under way.
 function apply(result) {
   for (const turn of result.turns) addTurn(turn);
-  setState(result.state, result.allowed);
+  if (result.stale) refreshControls();
+  else setState(result.state, result.allowed);
 }
 
-function post(action, body) { return api("POST", `/api/sessions/${session}/${action}`, body); }
+async function post(action, body) {
+  const before = stateMessages;
+  const result = await api("POST", `/api/sessions/${session}/${action}`, body);
+  const ended = stateMessages !== before && heardState !== "executing";
+  return { ...result, stale: result.state === "executing" && ended };
+}
 
 async function listSessions() {
   const list = await api("GET", "/api/sessions");
