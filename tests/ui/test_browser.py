@@ -134,7 +134,9 @@ def test_the_page_drives_a_session_to_the_goal(real_service: SessionService, tmp
             assert len(objects) == 6
             listed = page.eval_on_selector_all("#env-table tbody tr", "rows => rows.map(r => r.dataset.object)")
             assert listed == objects
-            markers = page.eval_on_selector_all("#env-table td:nth-child(4)", "cells => cells.map(c => c.textContent)")
+            markers = page.eval_on_selector_all(
+                "#env-table td:nth-child(4)", "cells => cells.map(c => c.firstChild.textContent)"
+            )
             assert sorted(markers) == sorted(o.split('"')[1] for o in objects)
             assert page.locator("#env-table .swatch").count() == 6
             page.click("#env-json summary")
