@@ -46,7 +46,7 @@ from leracs.session.formatting import format_check, format_plan, step_model
 from leracs.session.images import Snapshots
 from leracs.session.machine import Action, Machine, State
 from leracs.session.marker_json import markers_from_json, markers_to_json, save_png
-from leracs.session.planning_turn import PROMPT_PLAN, PlanningTurn, RevisingPlanner
+from leracs.session.planning_turn import PROMPT_PLAN, NothingToApproveError, PlanningTurn, RevisingPlanner
 from leracs.session.recovery import RecoveryPolicy
 from leracs.session.state import DialogueState, InState, SessionState
 from leracs.session.store import SessionRecord, Store
@@ -65,6 +65,7 @@ __all__ = [
     "ChatSession",
     "Listener",
     "LocatingInterpreter",
+    "NothingToApproveError",
     "RevisingInterpreter",
     "RevisingPlanner",
     "format_check",
@@ -179,13 +180,18 @@ class ChatSession:
                 return self.review.feedback(feedback)
             return self.planning.feedback(feedback)
 
-    def approve(self) -> list[Turn]:
-        """Approve the environment or the plan under review (an empty line in the chat)."""
+    def approve(self, *, because: str = "") -> list[Turn]:
+        """Approve the environment or the plan under review (an empty line in the chat);
+        *because* replaces the prompt that follows an approved environment."""
         with self._lock:
             self.machine.check(Action.APPROVE)
             if self.machine.state is State.ENVIRONMENT_REVIEW:
-                return self.review.approve()
+                return self.review.approve(because=because)
             return self.planning.approve()
+
+    def approval_blocker(self) -> str:
+        """Why the plan under review cannot be approved ('' when it can)."""
+        return self.state.approval_blocker()
 
     # ---- instruction and planning ----------------------------------------------------
     def instruction(self, text: str) -> list[Turn]:

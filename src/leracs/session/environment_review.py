@@ -83,10 +83,11 @@ class EnvironmentReview:
         turns.append(transcript.say(Role.ROBOT, TurnKind.TEXT, PROMPT_ENVIRONMENT))
         return turns
 
-    def approve(self) -> list[Turn]:
-        """Approve the environment under review (the machine allows it)."""
+    def approve(self, *, because: str = "") -> list[Turn]:
+        """Approve the environment under review (the machine allows it); *because* replaces
+        the prompt that follows."""
         transcript = self.transcript
         turns = [transcript.say(Role.USER, TurnKind.APPROVAL, "", {"on": "environment"})]
         transcript.move(Action.APPROVE)
-        turns.append(transcript.say(Role.ROBOT, TurnKind.TEXT, PROMPT_INSTRUCTION))
+        turns.append(transcript.say(Role.ROBOT, TurnKind.TEXT, because or PROMPT_INSTRUCTION))
         return turns

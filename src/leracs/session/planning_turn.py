@@ -21,7 +21,7 @@ from leracs.scene.environment import Environment
 from leracs.session.components import CheckReport, Components
 from leracs.session.events import Role, Turn, TurnKind
 from leracs.session.formatting import format_check, format_plan, join_text
-from leracs.session.machine import Action
+from leracs.session.machine import Action, SessionStateError
 from leracs.session.state import SessionState
 from leracs.session.transcript import Transcript
 
@@ -40,6 +40,10 @@ class RevisingPlanner(Protocol):
     ) -> TaskPlan: ...
 
 
+class NothingToApproveError(SessionStateError, UsageError):
+    """Approve while the plan under review cannot be executed (none, a question, failed check)."""
+
+
 class PlanningTurn:
     """Plans for a session: its instruction, the user's feedback on and approval of the
     plan under review, and storing the plans a recovery makes."""
@@ -54,15 +58,22 @@ class PlanningTurn:
         state, transcript = self.state, self.transcript
         assert state.environment is not None
         turns = [transcript.say(Role.USER, TurnKind.INSTRUCTION, instruction)]
-        store, session_id = transcript.store, transcript.session_id
-        if store.session(session_id).title.startswith("session "):
-            store.update_session(session_id, title=instruction[:80])
         state.instruction_text = instruction
         state.recoveries, state.goal, state.spots = 0, None, {}
         transcript.move(Action.INSTRUCTION)
         environment, markers, planner = state.environment, state.markers, self.components.planner
         turns += self.make(lambda: planner.plan(instruction, environment, markers))
+        if state.plan is not None and state.plan.task_cohesion.task_sequence:
+            self._title_from(instruction)
         return turns
+
+    def _title_from(self, instruction: str) -> None:
+        """The first instruction that was planned names the session (one line, <= 60 characters)."""
+        store, session_id = self.transcript.store, self.transcript.session_id
+        if not store.session(session_id).title.startswith("session "):
+            return
+        line = " ".join(instruction.split())
+        store.update_session(session_id, title=line if len(line) <= 60 else line[:59].rstrip() + "…")
 
     def feedback(self, feedback: str) -> list[Turn]:
         """Plan again with the user's *feedback* on the plan under review."""
@@ -111,14 +122,9 @@ class PlanningTurn:
         return turns
 
     def _require_executable_plan(self) -> None:
-        plan, report = self.state.plan, self.state.check_report
-        if plan is None or report is None:
-            raise UsageError("there is no plan to approve: answer the question or give a new instruction")
-        if plan.asks_user and not plan.task_cohesion.task_sequence:
-            raise UsageError(f"the planner asks: {plan.question} — answer it as feedback or give a new instruction")
-        if not report.summary.ok:
-            issues = "; ".join(report.summary.issues[:3])
-            raise UsageError(f"the plan did not pass the check ({issues}); give feedback or a new instruction")
+        blocker = self.state.approval_blocker()
+        if blocker:
+            raise NothingToApproveError(blocker)
 
     def make(self, make: Callable[[], TaskPlan]) -> list[Turn]:
         """Run the planner (*make*), then check, store and show its plan."""

@@ -79,6 +79,18 @@ class SessionState:
     spots: dict[str, tuple[float, float]] = field(default_factory=dict)
     dialogue: DialogueState = field(default_factory=DialogueState)
 
+    def approval_blocker(self) -> str:
+        """Why the plan under review cannot be approved ('' when it can)."""
+        plan, report = self.plan, self.check_report
+        if plan is None or report is None:
+            return "there is no plan to approve: answer the question or give a new instruction"
+        if plan.asks_user and not plan.task_cohesion.task_sequence:
+            return f"the planner asks: {plan.question} — answer it as feedback or give a new instruction"
+        if not report.summary.ok:
+            issues = "; ".join(report.summary.issues[:3])
+            return f"the plan did not pass the check ({issues}); give feedback or a new instruction"
+        return ""
+
 
 T = TypeVar("T")
 

@@ -11,7 +11,7 @@ from collections.abc import Callable
 from typing import Any
 
 from leracs.session.events import Message, Role, Turn, TurnKind
-from leracs.session.machine import Action
+from leracs.session.machine import Action, State
 from leracs.session.state import SessionState
 from leracs.session.store import Store
 
@@ -28,8 +28,12 @@ class Transcript:
         self.listeners: list[Listener] = []
 
     def allowed(self) -> list[str]:
-        """The actions the state machine allows now (their names)."""
-        return [a.value for a in self.state.machine.allowed()]
+        """The actions the state machine allows now (their names); ``approve`` only where
+        there is something to approve."""
+        actions = [a.value for a in self.state.machine.allowed()]
+        if self.state.machine.state is State.PLAN_REVIEW and self.state.approval_blocker():
+            actions.remove(Action.APPROVE.value)
+        return actions
 
     def say(self, role: Role, kind: TurnKind, text: str, data: dict[str, Any] | None = None) -> Turn:
         """Store a turn, then tell the listeners."""
