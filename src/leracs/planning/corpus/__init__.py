@@ -12,7 +12,9 @@ reference, an absent object, an impossible request) instead of acting.
 The corpus was written by hand and split once, at random (``random.Random(13)``, 35%
 test), before any tuning of the offline planner; tests read ``dev`` only, the language
 benchmark (``bench/language.py``) reads ``test``. New lines are appended to either
-split; a failing test line is never moved into dev.
+split; a failing test line is never moved into dev. The lines on references by place, size
+and order (ids ``P0001``-``P0072``, layout seeds 0-2) were written before the planner
+read them and split once at random (``random.Random(29)``, 35% test).
 
 ``fresh.jsonl`` is a second held-out split, written later by an engineer who had read
 neither the planner's code nor the corpus (only the scenarios and the goal schema); its

@@ -98,11 +98,25 @@ def resolve_in(ctx: Context, np: NounPhrase | None, role: Role, clause_ids: list
     )
     if np.other and clause_ids and len(clause_ids) > 1:
         exclude = ()
+    for place in np.places:  # "the case next to it": the object named last
+        if place.anchor is not None and place.anchor.pronoun is not None and place.anchor_ids is None:
+            place.anchor_ids = next((ids for ids in reversed(ctx.mentions) if ids), None)
     ref = resolve(np, role, ctx.environment, ctx.markers, exclude=exclude, loose=ctx.loose)
     if ref.question:
         ctx.ask(ref.question)
     ctx.note(ref.notes)
     return ref
+
+
+def anchor_on_object(ctx: Context, np: NounPhrase, clause: Clause) -> None:
+    """ "put the fuse in the holder next to it": "it" is the clause's object, even before
+    that object is resolved."""
+    for place in np.places:
+        if place.anchor is not None and place.anchor.pronoun == "it" and clause.objects:
+            first = clause.objects[0]
+            ref = resolve(first, Role.ANY, ctx.environment, ctx.markers) if first.pronoun is None else None
+            if ref is not None and ref.ok and len(ref.ids) == 1:
+                place.anchor_ids = list(ref.ids)
 
 
 def mention(ctx: Context, ref: Reference) -> None:

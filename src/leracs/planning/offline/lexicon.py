@@ -13,6 +13,7 @@ import re
 from dataclasses import dataclass
 
 from leracs.planning.offline import lemmas
+from leracs.planning.offline.spatial import BEFORE as PLACE_WORDS
 from leracs.scene.entities import COLOURS
 
 # ---- objects -----------------------------------------------------------------------------
@@ -195,7 +196,7 @@ _KEEP = {
     "towards", "toward", "onwards", "upwards", "downwards", "afterwards", "inwards", "words",
     "forwards", "backwards", "sideways", "halfway", "anyway", "always", "away", "today", "from",
     "form", "next", "alongside",
-}
+} | set(PLACE_WORDS)
 #: Frequent misspellings difflib cannot fix safely (too short, or too far).
 TYPOS = {
     "teh": "the", "hte": "the", "th": "the", "plz": "please", "pls": "please", "plase": "please",

@@ -15,6 +15,7 @@ from leracs.planning.offline.context import (
     CAPABILITIES,
     Context,
     Understanding,
+    anchor_on_object,
     mention,
     objects_of,
     remember_objects,
@@ -176,6 +177,7 @@ def _inside(ctx: Context, clause: Clause) -> None:
         if clause.sort and not dest.np.colours and dest.np.marker is None:
             dest.np.quantifier = Mode.ALL  # "in the case of its own colour": any case, by colour
         # Resolve the container first so "the other" and pronouns see the right mentions.
+        anchor_on_object(ctx, dest.np, clause)
         containers = resolve_in(ctx, dest.np, Role.CONTAINER, [])
         if not containers.ok:
             return

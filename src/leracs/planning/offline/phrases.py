@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from enum import StrEnum
 
+from leracs.planning.offline import spatial
 from leracs.planning.offline.lexicon import (
     COLOUR_WORDS,
     KIND_ADJECTIVES,
@@ -71,6 +72,7 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
     i = start
     words: list[str] = []
     content = False
+    rank: int | None = None  # "the second cube from the left"
     n = len(tokens)
     while i < n:
         tok = tokens[i]
@@ -122,6 +124,14 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
                 np.kind, content = "thing", True  # "on top of the other": the other one
                 break
             continue
+        place = spatial.read_before(w, nxt, _noun_like) if not content else None
+        if place is not None:
+            np.places.append(place)  # "the leftmost cube", "the biggest block"
+            words.append(tok.surface)
+            i += 1
+            continue
+        if w in spatial.ORDINALS and not content and _noun_like(nxt):
+            rank = spatial.ORDINALS[w]
         if w in COLOUR_WORDS and np.kind is not None and np.kind != "thing":
             break  # "a tower red block": a new noun phrase starts
         if w in COLOUR_WORDS:
@@ -211,8 +221,17 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
                 words += list(clause)
                 i += len(clause)
                 break
+    if np.kind is not None:
+        places, j = spatial.read_after(tokens, start, i, parse_np, rank)
+        np.places += places
+        words += [t.surface for t in tokens[i:j]]
+        i = j
     np.text = " ".join(words)
     return np, i
+
+
+def _noun_like(word: str) -> bool:
+    return word in KIND_WORDS or word in COLOUR_WORDS or word in _SKIP_ADJECTIVES or word in KIND_ADJECTIVES
 
 
 def find_np(tokens: list[Token], start: int, stop: int | None = None) -> tuple[NounPhrase | None, int]:

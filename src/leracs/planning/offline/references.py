@@ -9,10 +9,11 @@ otherwise the reference is ambiguous and the result carries a question.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from enum import StrEnum
 
-from leracs.planning.offline import geometry
+from leracs.planning.offline import geometry, spatial
+from leracs.planning.offline.spatial import Qualifier
 from leracs.robot.markers import MarkerMap
 from leracs.robot.symbolic import capacity, is_graspable
 from leracs.scene.entities import Entity
@@ -50,6 +51,7 @@ class NounPhrase:
     pronoun: str | None = None
     adjectives: set[str] = field(default_factory=set)
     bare: bool = False  # no article or quantifier ("cube to me"): as loose as "a cube"
+    places: list[Qualifier] = field(default_factory=list)  # "on the left", "the biggest", "next to X"
 
     @property
     def described(self) -> bool:
@@ -153,6 +155,9 @@ def resolve(
     if not described and np.kind == "cube" and np.colours:
         as_rectangle = NounPhrase(colours=np.colours, kind="rectangle")
         described = _described(as_rectangle, pool)
+    if np.kind == "cube" and "cube" not in np.text and any(q.measure in spatial.SIZES for q in np.places):
+        # "the biggest block": a block may be a rectangle when sizes are compared
+        described = [e for e in pool if e.kind in ("cube", "rectangle") and (not np.colours or e.colour in np.colours)]
     if np.other:
         described = [e for e in described if e.marker_id not in exclude] or described
     notes: list[str] = []
@@ -204,6 +209,8 @@ def resolve(
     if "outer" in np.adjectives and markers is not None and len(ids) > 1:
         middle = geometry.middle_of(ids, markers)
         ids = [m for m in ids if m != middle]  # "the outer holder": not the one in the middle
+    if np.places and mode is Mode.ONE and len(ids) > 1:
+        return _by_place(np, ids, environment, markers)
     if np.other and mode is Mode.ONE and len(ids) > 1:
         mode = Mode.ANY  # "the other block" after "one of the blocks": distinct from that one
     generic = not np.colours and np.marker is None and not np.adjectives and not np.other
@@ -216,6 +223,36 @@ def resolve(
             question=f"which one do you mean by \"{_phrase(np)}\": {list_objects(ids, environment)}?",
         )
     return Reference(ids, mode, notes)
+
+
+def _by_place(np: NounPhrase, ids: list[str], environment: Environment, markers: MarkerMap | None) -> Reference:
+    """The one of *ids* that *np*'s place, size or order words pick (:mod:`.spatial`),
+    with a note naming it; a tie or an unknown anchor is a question."""
+    phrase = _phrase(np)
+    if markers is None:
+        return Reference([], Mode.ONE, question=f"I cannot see where things are; by \"{phrase}\" do you mean "
+                         f"{list_objects(ids, environment)}?")
+    places: list[Qualifier] = []
+    anchor_words = ""
+    for q in np.places:
+        if q.anchor is not None and q.anchor_ids is None:
+            anchor = resolve(q.anchor, Role.ANY, environment, markers)
+            if not anchor.ok:
+                return Reference([], Mode.ONE, question=anchor.question)
+            q = replace(q, anchor_ids=anchor.ids)
+        if q.anchor_ids:
+            anchor_words = list_objects(q.anchor_ids, environment, "and")
+        places.append(q)
+    left = spatial.rank(places, ids, markers)
+    if len(left) != 1:
+        return Reference(
+            [], Mode.ONE,
+            question=f"which one do you mean by \"{phrase}\": {list_objects(left or ids, environment)}? "
+            "From where I stand they are about the same",
+        )
+    chosen = left[0]
+    said = ", ".join(q.said(anchor_words) for q in places)
+    return Reference([chosen], Mode.ONE, [f"by \"{phrase}\" I took {list_objects([chosen], environment)}, {said}"])
 
 
 def _no_marker(marker: str, environment: Environment) -> str:

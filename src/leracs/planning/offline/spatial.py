@@ -1,0 +1,307 @@
+"""References by place, size and order: "the cube on the left", "the one closest to me",
+"the case furthest from you", "the block next to the red case", "the biggest one", "the
+second cube from the left".
+
+Viewpoint: the user stands behind the robot's base and looks the way the robot looks, so
+directions are the robot base frame's (the frame of the push directions): left is the
+robot's left (+y), right is -y, far / away / "furthest from you" is +x, near / "closest
+to me" / "closest to you" is the smallest x. "My left" and "your left" are the same side.
+
+:func:`read_before` reads a word in front of the head noun ("the leftmost cube", "the
+biggest block"), :func:`read_after` a phrase behind it ("on your left", "closest to me",
+"next to the red case", "from the left"); each gives :class:`Qualifier` s. :func:`rank`
+orders the candidates of a noun phrase by its qualifiers, using the marker map's positions
+and object sizes, and keeps every candidate within a tolerance of the best one: one left
+is the object meant, several are a tie the planner asks about. This module reads tokens and
+numbers only; :mod:`.references` words the question and the reply.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from leracs.planning.offline.geometry import size_of
+from leracs.robot.markers import MarkerMap
+
+if TYPE_CHECKING:
+    from leracs.planning.offline.lexicon import Token
+    from leracs.planning.offline.references import NounPhrase
+
+#: Two objects whose positions along the compared axis (or distances to the anchor) differ
+#: by less than this are a tie (m). A person judging by eye calls two objects side by side
+#: when their centres are closer than about a cube's width (4.5 cm) along that axis; 3 cm
+#: is two thirds of it, and the marker map's position error (< 1 mm after back-projection,
+#: DESIGN.md section 4) is small against it. Chosen before the corpus lines were run.
+POSITION_TIE_M = 0.03
+#: Two sizes within this fraction of the larger are a tie (the layouts' objects come in
+#: equal pairs; a cube and a rectangle differ by a factor of two in height and volume).
+SIZE_TIE = 0.1
+
+#: Words in front of a head noun: what they compare and whether the largest value wins.
+BEFORE: dict[str, tuple[str, bool]] = {
+    "left": ("y", True),
+    "leftmost": ("y", True),
+    "right": ("y", False),
+    "rightmost": ("y", False),
+    "near": ("x", False),
+    "nearer": ("x", False),
+    "nearest": ("x", False),
+    "closer": ("x", False),
+    "closest": ("x", False),
+    "far": ("x", True),
+    "farther": ("x", True),
+    "farthest": ("x", True),
+    "further": ("x", True),
+    "furthest": ("x", True),
+    "furthermost": ("x", True),
+    "biggest": ("volume", True),
+    "bigger": ("volume", True),
+    "largest": ("volume", True),
+    "larger": ("volume", True),
+    "smallest": ("volume", False),
+    "smaller": ("volume", False),
+    "tallest": ("height", True),
+    "taller": ("height", True),
+    "shortest": ("height", False),
+    "shorter": ("height", False),
+    "highest": ("top", True),
+    "higher": ("top", True),
+    "lowest": ("top", False),
+    "longest": ("length", True),
+    "longer": ("length", True),
+}
+#: Measures that compare sizes, not places.
+SIZES = ("volume", "height", "length")
+#: Ordinals, completed by "from the left", "from me"; -1 counts from the other end.
+ORDINALS = {"first": 1, "second": 2, "third": 3, "last": -1}
+_NEAR = {"closest", "nearest", "closer", "nearer", "near", "close", "next"}
+_FAR = {"furthest", "farthest", "further", "farther", "far", "furthermost"}
+#: Words for the user or the robot: both stand behind the robot's base.
+_VIEWER = {"me", "you", "us", "robot", "user", "base", "yourself", "myself", "arm"}
+_SIDES = {"left": True, "right": False}
+_RELATIVE = (("that", "is"), ("which", "is"), ("that", "are"), ("which", "are"), ("thats",))
+_PLACING_VERBS = {
+    "put",
+    "place",
+    "move",
+    "push",
+    "slide",
+    "drop",
+    "set",
+    "stack",
+    "insert",
+    "shove",
+    "nudge",
+    "drag",
+    "carry",
+    "lay",
+    "transfer",
+    "pop",
+    "stick",
+}
+#: Words that start a destination: after them, "next to X" / "on the left" belong to the noun before.
+_DESTINATION_WORDS = {
+    "in",
+    "into",
+    "inside",
+    "on",
+    "onto",
+    "to",
+    "toward",
+    "towards",
+    "forward",
+    "forwards",
+    "backward",
+    "backwards",
+    "left",
+    "right",
+    "beside",
+    "next",
+    "over",
+    "atop",
+    "under",
+}
+
+
+@dataclass
+class Qualifier:
+    """One comparison a noun phrase asks for: along *measure*, the *rank*-th from the
+    largest value (*most*) or the smallest; "distance" compares with *anchor*'s objects."""
+
+    measure: str  # y (left), x (away from the viewer), volume, height, top, length, distance
+    most: bool
+    rank: int = 1
+    anchor: NounPhrase | None = None
+    anchor_ids: list[str] | None = None
+
+    @property
+    def tolerance(self) -> float:
+        return POSITION_TIE_M if self.measure in ("x", "y", "distance", "top") else SIZE_TIE
+
+    def said(self, anchor_words: str = "") -> str:
+        """Where the chosen object is, as the reply puts it ("on your left")."""
+        words = {
+            ("y", True): "on your left",
+            ("y", False): "on your right",
+            ("x", False): "closest to you",
+            ("x", True): "furthest from you",
+            ("volume", True): "the biggest",
+            ("volume", False): "the smallest",
+            ("height", True): "the tallest",
+            ("height", False): "the shortest",
+            ("top", True): "the highest",
+            ("top", False): "the lowest",
+            ("length", True): "the longest",
+            ("length", False): "the shortest",
+            ("distance", False): f"next to {anchor_words}",
+            ("distance", True): f"furthest from {anchor_words}",
+        }[(self.measure, self.most)]
+        if self.rank == 1:
+            return words
+        place = "first" if self.rank == -1 else {2: "second", 3: "third"}.get(self.rank, f"number {self.rank}")
+        side = {"y": "from the left" if self.most else "from the right"}.get(self.measure, "from your side")
+        return f"{place} {side}"
+
+
+def read_before(word: str, following: str, noun_like: Callable[[str], bool]) -> Qualifier | None:
+    """The qualifier a word in front of the head noun gives ("leftmost", "biggest"), if
+    the next word continues the noun phrase."""
+    if word not in BEFORE or not (noun_like(following) or following in BEFORE):
+        return None
+    measure, most = BEFORE[word]
+    return Qualifier(measure, most)
+
+
+def _placing_object(tokens: list[Token], start: int) -> bool:
+    """Whether the noun phrase at *start* is the object of a placing verb ("put the cube
+    ..."), so that a place phrase after it may be the destination instead."""
+    for tok in reversed(tokens[:start]):
+        if tok.text in _DESTINATION_WORDS or tok.text in ("of", "from", "with"):
+            return False
+        if tok.text in _PLACING_VERBS:
+            return True
+    return False
+
+
+def read_after(
+    tokens: list[Token],
+    start: int,
+    end: int,
+    parse_np: Callable[[list[Token], int], tuple[NounPhrase | None, int]],
+    pending_rank: int | None = None,
+) -> tuple[list[Qualifier], int]:
+    """Qualifiers behind a noun phrase that spans ``tokens[start:end]``, and the index
+    after them. A side ("on the left") or a neighbour ("next to the red case") after the
+    object of a placing verb counts only when a destination still follows it ("put the
+    cube on the left into the red case"); otherwise it is the destination itself."""
+    texts = [t.text for t in tokens]
+
+    def at(k: int) -> str:
+        return texts[k] if 0 <= k < len(texts) else ""
+
+    i = end
+    for lead in _RELATIVE:
+        if tuple(texts[i : i + len(lead)]) == lead:
+            i += len(lead)
+            break
+    w = at(i)
+    if pending_rank is not None and w == "from":
+        if at(i + 1) in ("the", "your", "my") and at(i + 2) in _SIDES:
+            return [Qualifier("y", _SIDES[at(i + 2)], pending_rank)], i + 3
+        if at(i + 1) in _VIEWER:
+            return [Qualifier("x", False, pending_rank)], i + 2
+        return [], end
+    if w in _NEAR | _FAR and (w != "next" or at(i + 1) == "to"):
+        most = w in _FAR
+        k = i + 1
+        if at(k) == "away":
+            k += 1
+            most = True
+        if at(k) in ("to", "from"):
+            k += 1
+        if at(k) in _VIEWER or (at(k) == "the" and at(k + 1) in _VIEWER):
+            return [Qualifier("x", most)], k + (1 if at(k) in _VIEWER else 2)
+        if at(k) == "the" and at(k + 1) in _SIDES:
+            return [Qualifier("y", _SIDES[at(k + 1)])], k + 2
+        if at(k - 1) in ("to", "from") or w in ("near", "nearest", "closest"):
+            anchor, j = parse_np(tokens, k)
+            if anchor is not None and (w not in ("next", "near") or _settled(tokens, start, j)):
+                return [Qualifier("distance", most, anchor=anchor)], j
+            return [], end
+        if k > i + 1 and at(k - 1) == "away":
+            return [Qualifier("x", True)], k  # "the cube furthest away"
+        return [], end
+    if w == "beside":
+        anchor, j = parse_np(tokens, i + 1)
+        if anchor is not None and _settled(tokens, start, j):
+            return [Qualifier("distance", False, anchor=anchor)], j
+        return [], end
+    if w in ("on", "at") and at(i + 1) in ("the", "your", "my", "our"):
+        k = i + 2 + (at(i + 2) == "far")
+        if at(k) in _SIDES and at(k + 1) != "of":
+            j = k + 1
+            j += at(j) == "hand"
+            j += at(j) == "side"
+            if texts[j : j + 3] == ["of", "the", "table"]:
+                j += 3
+            if _settled(tokens, start, j) or i > end:
+                return [Qualifier("y", _SIDES[at(k)])], j
+    return [], end
+
+
+def _settled(tokens: list[Token], start: int, after: int) -> bool:
+    """A place phrase ending at *after* modifies the noun phrase at *start* unless that
+    phrase is a placing verb's object and no destination follows."""
+    if not _placing_object(tokens, start):
+        return True
+    return any(t.text in _DESTINATION_WORDS for t in tokens[after:])
+
+
+def _value(q: Qualifier, info_of: Callable[[str], np.ndarray | None], marker_id: str, markers: MarkerMap) -> float:
+    info = markers[marker_id]
+    size = size_of(info)
+    if q.measure == "x":
+        return float(info.position_m[0])
+    if q.measure == "y":
+        return float(info.position_m[1])
+    if q.measure == "top":
+        return float(info.position_m[2])
+    if q.measure == "volume":
+        return float(size[0] * size[1] * size[2])
+    if q.measure == "height":
+        return float(size[2])
+    if q.measure == "length":
+        return float(max(size))
+    here = np.asarray(info.position_m[:2], dtype=float)
+    anchors = [p for p in (info_of(a) for a in q.anchor_ids or []) if p is not None]
+    return min(float(np.linalg.norm(here - p)) for p in anchors) if anchors else float("inf")
+
+
+def rank(qualifiers: list[Qualifier], ids: list[str], markers: MarkerMap) -> list[str]:
+    """The candidates the qualifiers leave, in order: one id is the object meant, several
+    are a tie. A qualifier keeps the candidate at its rank and every one within its
+    tolerance of it; the next qualifier orders those that are left."""
+
+    def info_of(marker_id: str) -> np.ndarray | None:
+        info = markers.get(marker_id)
+        return None if info is None else np.asarray(info.position_m[:2], dtype=float)
+
+    left = [m for m in ids if m in markers]
+    for q in qualifiers:
+        if len(left) <= 1:
+            break
+        if q.measure == "distance":
+            left = [m for m in left if m not in (q.anchor_ids or [])] or left
+        values = {m: _value(q, info_of, m, markers) for m in left}
+        order = sorted(left, key=lambda m: values[m], reverse=q.most)
+        if q.rank == -1:
+            order.reverse()
+        index = min(abs(q.rank), len(order)) - 1
+        chosen = values[order[index]]
+        scale = 1.0 if q.tolerance == POSITION_TIE_M else max(abs(chosen), 1e-9)
+        left = [m for m in order if abs(values[m] - chosen) < q.tolerance * scale]
+    return left
