@@ -345,6 +345,14 @@ def sentences(text: str) -> list[str]:
     return [s.replace("<dot>", ".").strip() for s in _SENTENCE_END.split(protected) if s.strip()]
 
 
+def in_vocabulary(word: str) -> bool:
+    """Whether the planner reads *word* somewhere (or keeps it from typo correction)."""
+    return word in _VOCABULARY
+
+
+_VOCABULARY = frozenset(_CORRECTABLE) | _KEEP | TABLE_PLACES
+
+
 def _singular(word: str) -> tuple[str, bool]:
     if word in KIND_WORDS or word in COLOUR_WORDS or len(word) < 4 or not word.endswith("s"):
         return word, False

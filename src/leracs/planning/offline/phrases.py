@@ -17,6 +17,7 @@ from leracs.planning.offline.lexicon import (
     KIND_ADJECTIVES,
     KIND_WORDS,
     Token,
+    in_vocabulary,
 )
 from leracs.planning.offline.references import Mode, NounPhrase
 
@@ -200,6 +201,12 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
         if w in _SKIP_ADJECTIVES and not (content and np.kind is not None) and (
             words or nxt in KIND_WORDS or nxt in COLOUR_WORDS
         ):
+            words.append(tok.surface)
+            i += 1
+            continue
+        unknown_modifier = words and not content and w.isalpha() and not in_vocabulary(w)
+        if unknown_modifier and (nxt in KIND_WORDS or nxt in COLOUR_WORDS):
+            np.unknown.append(tok.surface)  # "the crimson cube": a word that may matter
             words.append(tok.surface)
             i += 1
             continue

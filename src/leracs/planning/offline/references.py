@@ -52,6 +52,7 @@ class NounPhrase:
     adjectives: set[str] = field(default_factory=set)
     bare: bool = False  # no article or quantifier ("cube to me"): as loose as "a cube"
     places: list[Qualifier] = field(default_factory=list)  # "on the left", "the biggest", "next to X"
+    unknown: list[str] = field(default_factory=list)  # modifiers not in the lexicon ("the crimson cube")
 
     @property
     def described(self) -> bool:
@@ -209,6 +210,12 @@ def resolve(
     if "outer" in np.adjectives and markers is not None and len(ids) > 1:
         middle = geometry.middle_of(ids, markers)
         ids = [m for m in ids if m != middle]  # "the outer holder": not the one in the middle
+    if np.unknown and len(ids) > 1:
+        said = ", ".join(f'"{w}"' for w in np.unknown)
+        return Reference(
+            [], mode,
+            question=f'I do not know the word {said} in "{_phrase(np)}"; do you mean {list_objects(ids, environment)}?',
+        )
     if np.places and mode is Mode.ONE and len(ids) > 1:
         return _by_place(np, ids, environment, markers)
     if np.other and mode is Mode.ONE and len(ids) > 1:
