@@ -28,7 +28,7 @@ from leracs.planning.symbolic.lexicon import (
     is_adverb,
     keeps_in_place,
 )
-from leracs.planning.symbolic.phrases import Dest, Destination, find_np, parse_np
+from leracs.planning.symbolic.phrases import Dest, Destination, exclusion, find_np, parse_np
 from leracs.planning.symbolic.references import Mode, NounPhrase
 
 
@@ -36,7 +36,7 @@ from leracs.planning.symbolic.references import Mode, NounPhrase
 class Clause:
     """One clause: an action class with its objects and destination, or a non-action."""
 
-    kind: str  # action | filler | refuse | unknown | ellipsis | conjunct | vice_versa
+    kind: str  # action | filler | refuse | unknown | ellipsis | conjunct | vice_versa | same | condition
     text: str
     verb: str | None = None
     objects: list[NounPhrase] = field(default_factory=list)
@@ -186,7 +186,9 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
         j:j + 5
     ] == ["on", "top", "of", "each", "other"]:
         verb, j = "stack", n  # "put the cubes on top of each other"
-    dest, sort, separate, _ = parse_destination(words, j)
+    dest, sort, separate, end = parse_destination(words, j)
+    if np is not None and np.pronoun is None and (np.plural or np.quantifier is Mode.ALL):
+        exclusion(words, end, np)  # "put all the cubes in the blue case except the red one"
     if dest is not None and dest.np is not None and np is not None and _bare_other(dest.np):
         dest.np.kind = np.kind  # "put one cube on top of the other": the other cube
     if dest is None and verb in ("put", "move") and np is not None and np.kind in ("case", "fuse_holder") and (

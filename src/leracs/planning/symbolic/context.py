@@ -17,6 +17,7 @@ from leracs.planning.symbolic.references import (
     Reference,
     Role,
     describe_id,
+    kind_matches,
     resolve,
 )
 from leracs.robot.markers import MarkerMap
@@ -94,7 +95,8 @@ def resolve_in(ctx: Context, np: NounPhrase | None, role: Role, clause_ids: list
         ctx.ask(question)
         return Reference([], Mode.ONE, question=question)
     exclude = tuple(clause_ids) if clause_ids else tuple(
-        next((ids for ids in reversed(ctx.mentions) if len(ids) == 1), [])
+        next((ids for ids in reversed(ctx.mentions) if len(ids) == 1 and _same_kind(ctx, ids[0], np)), [])
+        or next((ids for ids in reversed(ctx.mentions) if len(ids) == 1), [])
     )
     if np.other and clause_ids and len(clause_ids) > 1:
         exclude = ()
@@ -175,3 +177,8 @@ def objects_of(ctx: Context, clause: Clause, role: Role, allow_many: bool = True
     return out
 
 
+def _same_kind(ctx: Context, marker: str, np: NounPhrase) -> bool:
+    """Whether the object with *marker* is of the kind *np* names ("the other cube" excludes
+    the cube named last, not the case it went into)."""
+    entity = ctx.environment.by_marker(marker)
+    return entity is not None and np.kind not in (None, "thing") and kind_matches(entity, np.kind)

@@ -11,6 +11,7 @@ from __future__ import annotations
 from leracs.planning.symbolic.lexicon import (
     COUNT_WORDS,
     DIRECTION_WORDS,
+    EXCEPT_LEADS,
     KIND_WORDS,
     TABLE_PLACES,
     Token,
@@ -151,7 +152,7 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
         w = tokens[i].text
         nxt = tokens[i + 1].text if i + 1 < n else ""
         nxt2 = tokens[i + 2].text if i + 2 < n else ""
-        if w in _STOP_WORDS:
+        if w in _STOP_WORDS or any(tuple(t.text for t in tokens[i : i + len(lead)]) == lead for lead in EXCEPT_LEADS):
             break
         if (w == "to" and nxt in ("form", "make", "build", "create", "get")) or (w == "in" and nxt == "order"):
             break

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import re
 
-from leracs.planning.symbolic.lexicon import KIND_WORDS, VERBS, Token, is_adverb
+from leracs.planning.symbolic.lexicon import CORRECTION_WORDS, KIND_WORDS, VERBS, Token, is_adverb
 from leracs.planning.symbolic.phrases import find_np, parse_np
 
 #: Hedge words that change nothing about what is asked.
@@ -271,6 +271,8 @@ def _last_np(tokens: list[Token]) -> list[Token]:
 
 def _aside(part: list[Token]) -> bool:
     texts = [t.text for t in part]
+    if texts[:2] in (["i", "mean"], ["i", "meant"]) and _names_only(part[2:]):
+        return False  # "..., I mean the yellow bar": a correction, read by the caller
     if _starts(texts, _ASIDE_STARTS):
         # not "please put it in the box": an aside asks for nothing
         conditional = texts[0] in ("if", "when")
@@ -286,6 +288,20 @@ _PREDICATE_START = {
 }
 
 
+def _names_only(part: list[Token]) -> bool:
+    """Whether *part* is only a noun phrase, maybe after a preposition ("the red case", "in the red case")."""
+    k = 1 if part[:1] and part[0].text in _INTO else 0
+    np, end = parse_np(part, k)
+    return np is not None and np.pronoun is None and end == len(part)
+
+
+def _corrects_next(parts: list[list[Token]], k: int) -> bool:
+    """ "sorry" / "no wait" / "I mean" as a part of its own before a part that only names
+    an object: the start of a correction, which the caller reads, not an aside."""
+    words = {t.text for t in parts[k]}
+    return words <= CORRECTION_WORDS and k + 1 < len(parts) and _names_only(parts[k + 1])
+
+
 def drop_asides(parts: list[list[Token]]) -> list[list[Token]]:
     """The comma parts without asides, and the parts an aside cut apart joined again: a
     subject and its predicate ("the red block, ..., belongs in the blue case"), a verb and
@@ -293,6 +309,10 @@ def drop_asides(parts: list[list[Token]]) -> list[list[Token]]:
     out: list[list[Token]] = []
     cut = False
     for k, part in enumerate(parts):
+        if k > 0 and _corrects_next(parts, k):
+            out.append(part)
+            cut = False
+            continue
         if k > 0 and (_aside(part) or _restates(parts[k - 1], part)) and len(parts) > 1:
             cut = True
             continue

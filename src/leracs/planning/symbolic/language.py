@@ -28,7 +28,16 @@ from leracs.planning.symbolic.framing import (
     tower_command,
     with_antecedent,
 )
-from leracs.planning.symbolic.lexicon import Token, normalise, sentences, tokenize
+from leracs.planning.symbolic.lexicon import (
+    CONDITION_WORDS,
+    CORRECTION_WORDS,
+    EXCEPT_WORDS,
+    Token,
+    normalise,
+    sentences,
+    tokenize,
+    unknown_words,
+)
 from leracs.planning.symbolic.literals import (
     CAPABILITIES,
     Context,
@@ -40,7 +49,7 @@ from leracs.planning.symbolic.literals import (
     vice_versa,
 )
 from leracs.planning.symbolic.phrases import Dest, Destination, parse_np
-from leracs.planning.symbolic.references import Mode, NounPhrase
+from leracs.planning.symbolic.references import Mode, NounPhrase, on_the_table
 from leracs.planning.symbolic.requests import restate
 from leracs.planning.symbolic.towers import read_tower
 from leracs.robot.markers import MarkerMap
@@ -48,9 +57,6 @@ from leracs.scene.environment import Environment
 
 __all__ = ["CAPABILITIES", "Understanding", "interpret"]
 
-#: Words that start a correction of the clause before ("no, the red case", "actually in the blue one").
-_CORRECTION_WORDS = {"no", "nope", "wait", "actually", "sorry", "oops", "rather", "instead", "correction", "i", "mean",
-                     "make", "that", "not", "hmm", "er", "erm", "um", "scratch", "change", "oh"}
 _CONTAINER_KINDS = {"case", "fuse_holder"}
 
 
@@ -88,6 +94,9 @@ def _clauses_of(tokens: list[Token]) -> list[Clause]:
     out: list[Clause] = []
     for part in _join_parts(drop_asides(split_clauses(tokens))):
         verbless_after_action = bool(out) and out[-1].kind == "action" and _bare_np(part[:_np_end(part)]) is not None
+        if _condition(part):
+            out.append(Clause("condition", " ".join(t.surface for t in part)))
+            continue
         same = _same_as_before(part)
         if same is not None:
             out.append(same)
@@ -102,6 +111,16 @@ def _clauses_of(tokens: list[Token]) -> list[Clause]:
         for piece in pieces:
             out.append(classify(piece, part_text if len(pieces) == 1 else " ".join(t.surface for t in piece)))
     return out
+
+
+def _condition(part: list[Token]) -> bool:
+    """ "if the red cube is in the blue case", "unless the box is full": a condition on the
+    scene (not "if you can", "if possible"), which the planner cannot check before acting."""
+    texts = [t.text for t in part]
+    if not texts or texts[0] not in CONDITION_WORDS:
+        return False
+    np, end = parse_np(part, 1)
+    return np is not None and np.pronoun is None and texts[end : end + 1] in (["is"], ["are"], ["has"], ["was"])
 
 
 def _sentence_clauses(tokens: list[Token]) -> list[Clause]:
@@ -203,8 +222,10 @@ def _wish_subjects(part: list[Token], nxt: list[Token]) -> bool:
 def _correction(clause: Clause, tokens: list[Token]) -> tuple[Destination | None, NounPhrase | None] | None:
     """What a correction clause puts right: a new destination or a new object (None: not one)."""
     i = 0
-    while i < len(tokens) and tokens[i].text in _CORRECTION_WORDS:
+    while i < len(tokens) and tokens[i].text in CORRECTION_WORDS:
         i += 1
+    if tokens[:1] and tokens[0].text == "not" and i == 1:
+        return None  # "..., not the red one": rules an object out, names no new one
     if i == 0 or clause.kind not in ("filler", "conjunct", "ellipsis", "unknown"):
         return None
     rest = tokens[i:]
@@ -264,12 +285,16 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
     clauses = _merge(clauses)
     previous: Clause | None = None
     for clause in clauses:
+        if _asks_unknown(ctx, clause):
+            continue
         if clause.kind == "refuse":
             if clause.text.split()[:2] in (["look", "at"], ["see"]) or clause.text.startswith("look at"):
                 remember_objects(ctx, clause)
                 continue
             ctx.refuse(f"I cannot {clause.message}, so I left out \"{clause.text}\"")
             remember_objects(ctx, clause)
+        elif clause.kind == "condition":
+            ctx.ask(f'I cannot check a condition such as "{clause.text}" before I act; what should I do now?')
         elif clause.kind == "unknown":
             ctx.ask(f"I do not understand \"{clause.text}\"; {CAPABILITIES}. What should I do instead?")
         elif clause.kind == "vice_versa":
@@ -308,6 +333,31 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
                 f"I did not understand what to do in \"{instruction.strip()}\"; {CAPABILITIES}. What should I do?"
             )
     return und
+
+
+#: Clause kinds whose words become goal literals: an unknown word in them may change the goal.
+_ACTING = ("action", "ellipsis", "same", "conjunct")
+
+
+def _asks_unknown(ctx: Context, clause: Clause) -> bool:
+    """Ask about the words of an acting clause the lexicon does not know ("turn it upside
+    down", "on the gizmo"): they may change what is meant, so nothing is guessed."""
+    if clause.kind not in _ACTING:
+        return False
+    tokens = tokenize(clause.text.lower())
+    unknown = unknown_words(tokens)
+    phrases = [*clause.objects, *([clause.destination.np] if clause.destination and clause.destination.np else [])]
+    if not any(np.excluded for np in phrases):
+        unknown += [t.surface for t in tokens if t.text in EXCEPT_WORDS]  # "except" that left nothing out
+    if not unknown:
+        return False
+    said = ", ".join(f'"{w}"' for w in unknown)
+    word = "word" if len(unknown) == 1 else "words"
+    ctx.ask(
+        f'I do not know the {word} {said} in "{clause.text}"; on the table are {on_the_table(ctx.environment)}. '
+        "Could you say it in other words?"
+    )
+    return True
 
 
 def _refines_destination(last: Clause, clause: Clause) -> bool:

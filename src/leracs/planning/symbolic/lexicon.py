@@ -9,12 +9,111 @@ reduced (the token keeps a ``plural`` flag) and misspelt content words are corre
 
 from __future__ import annotations
 
+import json
 import re
 from dataclasses import dataclass
+from importlib import resources
+from typing import Any, Literal
 
+from pydantic import BaseModel, ConfigDict, ValidationError
+
+from leracs.errors import LeracsError
 from leracs.planning.symbolic import lemmas
 from leracs.planning.symbolic.spatial import BEFORE as PLACE_WORDS
 from leracs.scene.entities import COLOURS
+
+
+class LexiconError(LeracsError):
+    """The lexicon data file cannot be read."""
+
+
+class _WordList(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+    source: str
+    words: list[str]
+
+
+class _Shades(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+    source: str
+    shades: dict[str, str]
+
+
+class _Table(BaseModel):
+    """A word table of one reading rule: a set of words, an ordered tuple of words, word
+    sequences (phrases), or words mapped to a word, a flag, a number or a measure."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+    source: str
+    kind: Literal["words", "sequence", "phrases", "mapping", "flags", "numbers", "measures"]
+    value: list[str] | list[list[str]] | dict[str, str] | dict[str, bool] | dict[str, int] | dict[str, list[str | bool]]
+
+
+class LexiconData(BaseModel):
+    """``lexicon.json``: the word lists kept as data, each with where it came from."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+    about: str
+    function: _WordList
+    grammar: _WordList
+    harmless: _WordList
+    colour_shades: _Shades
+    tables: dict[str, _Table] = {}
+
+
+def _load_data() -> LexiconData:
+    try:
+        raw = resources.files("leracs.planning.symbolic").joinpath("lexicon.json").read_text("utf-8")
+        return LexiconData.model_validate(json.loads(raw))
+    except (OSError, ValueError, ValidationError) as exc:
+        raise LexiconError(f"cannot read the planner's lexicon.json: {exc}") from None
+
+
+DATA = _load_data()
+
+
+def _table(key: str, kind: str) -> Any:
+    table = DATA.tables.get(key)
+    if table is None or table.kind != kind:
+        raise LexiconError(f"lexicon.json has no {kind} table {key!r}")
+    return table.value
+
+
+def word_set(key: str) -> frozenset[str]:
+    """The words of table *key* ("module.NAME") of ``lexicon.json``."""
+    return frozenset(_table(key, "words"))
+
+
+def word_tuple(key: str) -> tuple[str, ...]:
+    """The words of table *key*, in order."""
+    return tuple(_table(key, "sequence"))
+
+
+def phrase_tuple(key: str) -> tuple[tuple[str, ...], ...]:
+    """The word sequences of table *key* ("i want you to", ...)."""
+    return tuple(tuple(phrase) for phrase in _table(key, "phrases"))
+
+
+def word_map(key: str) -> dict[str, str]:
+    """Table *key*: words to the word they stand for."""
+    return dict(_table(key, "mapping"))
+
+
+def flag_map(key: str) -> dict[str, bool]:
+    """Table *key*: words to a flag (a side: True is left)."""
+    return dict(_table(key, "flags"))
+
+
+def number_map(key: str) -> dict[str, int]:
+    """Table *key*: words to a number (an ordinal, a count)."""
+    return dict(_table(key, "numbers"))
+
+
+def measure_map(key: str) -> dict[str, tuple[str, bool]]:
+    """Table *key*: words to (the measure they rank by, whether the most of it is meant)."""
+    return {word: (str(pair[0]), bool(pair[1])) for word, pair in _table(key, "measures").items()}
+if bad := {c for c in DATA.colour_shades.shades.values() if c not in COLOURS}:
+    raise LexiconError(f"lexicon.json maps shades to unknown colours {sorted(bad)}; allowed: {', '.join(COLOURS)}")
 
 # ---- objects -----------------------------------------------------------------------------
 #: Head nouns -> the entity kind they name ("block" is a cube; "box" is a case).
@@ -35,6 +134,8 @@ KIND_WORDS: dict[str, str] = {
 #: Adjectives that change the kind of the head noun ("rectangular block").
 KIND_ADJECTIVES = {"rectangular": "rectangle", "tall": "rectangle", "long": "rectangle", "oblong": "rectangle"}
 COLOUR_WORDS: dict[str, str] = {c: c for c in COLOURS} | {"gray": "grey", "pink": "pink", "brown": "brown"}
+#: Shades read as the scene colour nearest to them ("crimson" is red); never typo targets.
+COLOUR_SHADES: dict[str, str] = dict(DATA.colour_shades.shades)
 #: Kinds that stand for any graspable object.
 GENERIC_KINDS = ("thing",)
 
@@ -113,6 +214,20 @@ PREFIX_PHRASES = (
     ("you", "need", "to"), ("you", "have", "to"), ("you", "must"), ("make", "sure", "to"),
     ("target", "state"), ("goal", "state"), ("final", "state"), ("desired", "state"), ("end", "state"),
 )
+#: Words that open a relative clause behind a noun ("the cube that is not red").
+RELATIVE_LEADS = (("that", "is"), ("which", "is"), ("that", "are"), ("which", "are"), ("that",), ("which",))
+#: Words that leave objects out of a noun phrase ("all the cubes except the red one").
+EXCEPT_LEADS = (
+    ("except", "for"), ("except",), ("but", "not"), ("other", "than"), ("apart", "from"), ("excluding",),
+    ("but", "for"), ("save", "for"), ("aside", "from"),
+)
+#: Words that start a correction of the clause before ("no, the red case", "actually in the blue one").
+CORRECTION_WORDS = {"no", "nope", "wait", "actually", "sorry", "oops", "rather", "instead", "correction", "i", "mean",
+                     "make", "that", "not", "hmm", "er", "erm", "um", "scratch", "change", "oh"}
+#: Words that start a condition on the scene ("if the red cube is in the blue case, ...").
+CONDITION_WORDS = frozenset({"if", "unless", "whenever", "when", "once"})
+#: The words of :data:`EXCEPT_LEADS` that say something is left out.
+EXCEPT_WORDS = frozenset({"except", "excluding", "apart", "save", "aside"})
 #: Ordinal-free counts for pushes.
 COUNT_WORDS = {
     "once": 1, "twice": 2, "thrice": 3, "one": 1, "two": 2, "three": 3, "four": 4,
@@ -309,6 +424,7 @@ def _literal_words(match: re.Match[str]) -> str:
     return f" {verb} #{int(first)} {relation} #{int(second)} "
 
 
+_STRETCHED = re.compile(r"([a-z])\1{2,}")
 _SENTENCE_END = re.compile(r"[.!?;\n]+")
 _WORD = re.compile(r"#\d+|\d+(?:\.\d+)?|[a-z]+")
 
@@ -336,6 +452,7 @@ def normalise(text: str) -> str:
     for contraction, replacement in _CONTRACTIONS:
         out = re.sub(contraction, replacement, out)
     out = _NON_TEXT.sub(" ", out)
+    out = _STRETCHED.sub(r"\1", out)  # "pleeeease", "sooo"
     return re.sub(r"[ \t]+", " ", out).strip()
 
 
@@ -351,6 +468,34 @@ def in_vocabulary(word: str) -> bool:
 
 
 _VOCABULARY = frozenset(_CORRECTABLE) | _KEEP | TABLE_PLACES
+#: Every word the reader knows: the typed tables above and the lists of ``lexicon.json``.
+KNOWN_WORDS: frozenset[str] = (
+    _VOCABULARY
+    | set(VERBS) | set(IMPOSSIBLE_VERBS) | set(IMPOSSIBLE_NOUNS) | FILLER_STARTS | NEGATIONS | PREFIX_WORDS
+    | {w for phrase in PREFIX_PHRASES for w in phrase} | set(COUNT_WORDS) | set(DIRECTION_WORDS) | STATE_VERBS
+    | ADVERB_STOP | set(COLOUR_SHADES) | {w for fixed in TYPOS.values() for w in fixed.split()}
+    | set(DATA.function.words) | set(DATA.grammar.words) | set(DATA.harmless.words)
+    | {w for lead in (*EXCEPT_LEADS, *RELATIVE_LEADS) for w in lead}
+)
+
+
+def known(token: Token) -> bool:
+    """Whether the reader knows *token* (a number, a marker id, a manner adverb, or a
+    lexicon word in any inflection)."""
+    w = token.text
+    if not w.isalpha() or len(w) < 2 or w in KNOWN_WORDS or is_adverb(w):
+        return True
+    surface = token.surface.lower()
+    return surface in KNOWN_WORDS or lemmas.lemma(w) in KNOWN_WORDS or _singular(w + "s")[0] in KNOWN_WORDS
+
+
+def unknown_words(tokens: list[Token]) -> list[str]:
+    """The words of *tokens* the reader does not know, in order, once each."""
+    out: list[str] = []
+    for token in tokens:
+        if not known(token) and token.surface not in out:
+            out.append(token.surface)
+    return out
 
 
 def _singular(word: str) -> tuple[str, bool]:
@@ -393,6 +538,9 @@ def tokenize(sentence: str) -> list[Token]:
         for raw in _WORD.findall(piece):
             words += TYPOS.get(raw, raw).split()
         for raw in words:
+            if raw in COLOUR_SHADES:
+                out.append(Token(COLOUR_SHADES[raw], False, raw))  # "crimson" is read as red
+                continue
             word, plural = _singular(raw)
             if not plural and not word.startswith("#") and word not in KIND_WORDS:
                 base = _lexical(word)

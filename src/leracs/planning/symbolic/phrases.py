@@ -14,8 +14,10 @@ from enum import StrEnum
 from leracs.planning.symbolic import spatial
 from leracs.planning.symbolic.lexicon import (
     COLOUR_WORDS,
+    EXCEPT_LEADS,
     KIND_ADJECTIVES,
     KIND_WORDS,
+    RELATIVE_LEADS,
     Token,
     in_vocabulary,
 )
@@ -68,7 +70,47 @@ _PRONOUNS = {"it": "it", "itself": "it", "them": "them", "they": "them", "both":
 
 # ---- noun phrases ----------------------------------------------------------------------
 def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
-    """A noun phrase starting at *start*, and the index after it (None when there is none)."""
+    """A noun phrase starting at *start*, and the index after it (None when there is none),
+    with what follows its head: a colour said in a relative clause ("the cube that isn't
+    red", "the bar which is green") and the objects it leaves out ("except the red one")."""
+    np, i = _parse_np(tokens, start)
+    if np is None or np.pronoun is not None:
+        return np, i
+    texts = [t.text for t in tokens]
+    k = next((i + len(lead) for lead in RELATIVE_LEADS if tuple(texts[i : i + len(lead)]) == lead), None)
+    if k is not None:
+        negated = texts[k : k + 1] == ["not"]
+        colour = texts[k + negated] if k + negated < len(texts) else ""
+        after = texts[k + negated + 1] if k + negated + 1 < len(texts) else ""
+        if colour in COLOUR_WORDS and after not in KIND_WORDS:
+            (np.not_colours if negated else np.colours).append(COLOUR_WORDS[colour])
+            np.text = " ".join([np.text, *(t.surface for t in tokens[i : k + negated + 1])])
+            i = k + negated + 1
+    if np.plural or np.quantifier is Mode.ALL:
+        i = exclusion(tokens, i, np)  # only a set can leave something out
+    return np, i
+
+
+def exclusion(tokens: list[Token], i: int, np: NounPhrase) -> int:
+    """Read "except (for) X", "but not X", "other than X", "apart from X" at *i* into
+    ``np.excluded``; the index after it (*i* when there is none)."""
+    texts = [t.text for t in tokens]
+    lead = next((len(w) for w in EXCEPT_LEADS if tuple(texts[i : i + len(w)]) == w), 0)
+    if not lead:
+        return i
+    other, j = parse_np(tokens, i + lead)
+    if other is None or other.pronoun is not None:
+        return i
+    np.excluded.append(other)
+    while texts[j : j + 1] in (["and"], ["or"], [","]) and (more := parse_np(tokens, j + 1))[0] is not None:
+        extra, j = more
+        assert extra is not None
+        np.excluded.append(extra)  # "except the red one and the blue one"
+    np.text = " ".join([np.text, *(t.surface for t in tokens[i:j])])
+    return j
+
+
+def _parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
     np = NounPhrase()
     i = start
     words: list[str] = []
@@ -93,7 +135,8 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             words += ["one", "of"]
             i += 2
             continue
-        if w in ("everything", "all") and not content and nxt in ("", ",", "in", "into", "on", "onto", "to", "please"):
+        if w in ("everything", "all") and not content and nxt in ("", ",", "in", "into", "on", "onto", "to", "please",
+                                                                 "except", "but", "apart", "excluding"):
             np.quantifier, np.kind, np.plural = Mode.ALL, "thing", True
             np.text = tok.surface
             return np, i + 1

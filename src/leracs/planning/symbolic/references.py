@@ -53,6 +53,8 @@ class NounPhrase:
     bare: bool = False  # no article or quantifier ("cube to me"): as loose as "a cube"
     places: list[Qualifier] = field(default_factory=list)  # "on the left", "the biggest", "next to X"
     unknown: list[str] = field(default_factory=list)  # modifiers not in the lexicon ("the crimson cube")
+    not_colours: list[str] = field(default_factory=list)  # "the cube that isn't red"
+    excluded: list[NounPhrase] = field(default_factory=list)  # "all the cubes except the red one"
 
     @property
     def described(self) -> bool:
@@ -111,7 +113,8 @@ def _fits_role(entity: Entity, role: Role) -> bool:
     return True
 
 
-def _kind_matches(entity: Entity, kind: str | None) -> bool:
+def kind_matches(entity: Entity, kind: str | None) -> bool:
+    """Whether *entity* is of the kind a noun names ("thing" and no kind fit anything)."""
     if kind in (None, "thing"):
         return True
     if kind == "dummy_fuse":
@@ -120,9 +123,27 @@ def _kind_matches(entity: Entity, kind: str | None) -> bool:
 
 
 def _described(np: NounPhrase, pool: list[Entity]) -> list[Entity]:
-    out = [e for e in pool if _kind_matches(e, np.kind)]
+    out = [e for e in pool if kind_matches(e, np.kind)]
     if np.colours:
         out = [e for e in out if e.colour in np.colours]
+    if np.not_colours:
+        out = [e for e in out if e.colour not in np.not_colours]
+    return out
+
+
+def _without_excluded(
+    np: NounPhrase, described: list[Entity], environment: Environment, markers: MarkerMap | None
+) -> list[Entity] | Reference:
+    """*described* less the objects *np*'s "except ..." phrases name (a question when one
+    of them names nothing or is itself unclear)."""
+    out = described
+    for other in np.excluded:
+        if other.kind in (None, "thing") and np.kind not in (None, "thing"):
+            other = replace(other, kind=np.kind)  # "the cubes except the red one": the red cube
+        ref = resolve(other, Role.ANY, environment, markers)
+        if not ref.ok:
+            return Reference([], Mode.ONE, question=ref.question)
+        out = [e for e in out if e.marker_id not in ref.ids]
     return out
 
 
@@ -161,6 +182,11 @@ def resolve(
         described = [e for e in pool if e.kind in ("cube", "rectangle") and (not np.colours or e.colour in np.colours)]
     if np.other:
         described = [e for e in described if e.marker_id not in exclude] or described
+    if np.excluded:
+        kept = _without_excluded(np, described, environment, markers)
+        if isinstance(kept, Reference):
+            return kept
+        described = kept
     notes: list[str] = []
     if np.marker is not None:
         named = environment.by_marker(np.marker)
@@ -267,9 +293,14 @@ def _no_marker(marker: str, environment: Environment) -> str:
     return f"there is no marker {marker} on the table (markers: {known}); which object do you mean?"
 
 
+def on_the_table(environment: Environment) -> str:
+    """The objects with markers, in words ("the red cube, the blue cube, the red case")."""
+    return ", ".join(describe(e, environment) for e in environment.objects if e.marker_id is not None)
+
+
 def _nothing(np: NounPhrase, role: Role, pool: list[Entity], environment: Environment) -> str:
     fitting = ", ".join(describe(e, environment) for e in pool) or "nothing of that kind"
-    table = ", ".join(describe(e, environment) for e in environment.objects if e.marker_id is not None)
+    table = on_the_table(environment)
     return (
         f"I see no {_phrase(np).removeprefix('the ')} here (as the {_role_word(role)}: {fitting}); "
         f"on the table are {table}. Which one do you mean?"
