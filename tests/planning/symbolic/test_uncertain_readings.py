@@ -33,10 +33,10 @@ def _question(text: str, where: tuple = SIMPLE) -> str:  # type: ignore[type-arg
 @pytest.mark.parametrize(
     ("text", "word"),
     [
-        ("Turn the red cube upside down and put it in the blue case.", "upside"),
+        ("Put the red cube upside down in the blue case.", "upside"),
         ("Put the blue cube on the gizmo.", "gizmo"),
         ("Put the red cube into the teal case.", "teal"),
-        ("Put the red cube in the blue case diagonally, like a wedge.", "wedge"),
+        ("Put the red cube lengthwise in the blue case.", "lengthwise"),
     ],
 )
 def test_an_unknown_word_in_a_request_is_asked_about_quoting_it(text: str, word: str) -> None:

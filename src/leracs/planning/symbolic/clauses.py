@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.destinations import PLACE_NOUNS, count_at, directions_at, parse_destination
 from leracs.planning.symbolic.lexicon import (
     COLOUR_WORDS,
@@ -221,7 +222,7 @@ def _bare_other(np: NounPhrase) -> bool:
     return np.other and np.kind == "thing" and not np.colours and np.marker is None and np.text == "the other"
 
 
-_PUSH_NOUNS = {"push", "nudge", "shove", "tap", "poke", "bump"}
+_PUSH_NOUNS: frozenset[str] = lexicon.word_set("clauses._PUSH_NOUNS")
 
 
 def _push_noun(words: list[Token]) -> tuple[list[Token], bool]:

@@ -17,6 +17,7 @@ from leracs.planning.symbolic.references import (
     Reference,
     Role,
     describe_id,
+    fits_role,
     kind_matches,
     resolve,
 )
@@ -82,6 +83,8 @@ def resolve_in(ctx: Context, np: NounPhrase | None, role: Role, clause_ids: list
         for ids in reversed(ctx.mentions):
             if ids == clause_ids or (set(ids) <= set(clause_ids) and clause_ids):
                 continue
+            if role is Role.ITEM and not all(_fits(ctx, m, role) for m in ids):
+                continue  # "it" as the thing moved is not the case named last
             if (want_many and len(ids) > 1) or (not want_many and len(ids) == 1):
                 return Reference(list(ids), Mode.ALL if want_many else Mode.ONE)
             if not want_many and len(ids) > 1:
@@ -182,3 +185,8 @@ def _same_kind(ctx: Context, marker: str, np: NounPhrase) -> bool:
     the cube named last, not the case it went into)."""
     entity = ctx.environment.by_marker(marker)
     return entity is not None and np.kind not in (None, "thing") and kind_matches(entity, np.kind)
+
+
+def _fits(ctx: Context, marker: str, role: Role) -> bool:
+    entity = ctx.environment.by_marker(marker)
+    return entity is not None and fits_role(entity, role)

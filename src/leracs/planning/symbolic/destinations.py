@@ -8,6 +8,7 @@ after it; they never look at the Environment.
 
 from __future__ import annotations
 
+from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.lexicon import (
     COUNT_WORDS,
     DIRECTION_WORDS,
@@ -77,13 +78,13 @@ def directions_at(tokens: list[Token], start: int) -> tuple[list[str], int]:
     return out, i
 
 
-_CONTAINER_START = {"its", "their"}
+_CONTAINER_START: frozenset[str] = lexicon.word_set("destinations._CONTAINER_START")
 #: Words that turn sorting round: each object into a case of another colour.
-_CROSS_WORDS = {"other", "opposite", "wrong", "mismatched", "mismatching", "another"}
-_COLOUR_NOUNS = {"colour", "color", "coloured", "colored"}
-_SORT_WORDS = {"matching", "corresponding", "respective", "correct", "right", "proper"}
-_STOP_WORDS = {"without", "so", "making", "while", "because", "such", "before", "ensuring", "but"}
-PLACE_NOUNS = {"position", "location", "place", "spot", "positions", "locations", "places", "spots"}
+_CROSS_WORDS: frozenset[str] = lexicon.word_set("destinations._CROSS_WORDS")
+_COLOUR_NOUNS: frozenset[str] = lexicon.word_set("destinations._COLOUR_NOUNS")
+_SORT_WORDS: frozenset[str] = lexicon.word_set("destinations._SORT_WORDS")
+_STOP_WORDS: frozenset[str] = lexicon.word_set("destinations._STOP_WORDS")
+PLACE_NOUNS: frozenset[str] = lexicon.word_set("destinations.PLACE_NOUNS")
 
 
 def _colour_phrase(tokens: list[Token], i: int) -> int:
@@ -98,8 +99,8 @@ def _colour_phrase(tokens: list[Token], i: int) -> int:
     return i
 
 
-_NEAR_WORDS = {"beside", "besides", "alongside", "near"}
-_SIDE_WORDS = {"left": "left", "right": "right", "front": "forward", "back": "backward"}
+_NEAR_WORDS: frozenset[str] = lexicon.word_set("destinations._NEAR_WORDS")
+_SIDE_WORDS: dict[str, str] = lexicon.word_map("destinations._SIDE_WORDS")
 
 
 def beside_at(tokens: list[Token], i: int) -> tuple[Destination | None, int]:

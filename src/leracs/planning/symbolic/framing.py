@@ -24,33 +24,27 @@ from __future__ import annotations
 
 import re
 
+from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.lexicon import CORRECTION_WORDS, KIND_WORDS, VERBS, Token, is_adverb
 from leracs.planning.symbolic.phrases import find_np, parse_np
 
 #: Hedge words that change nothing about what is asked.
-HEDGES = {"maybe", "perhaps", "probably", "possibly", "kinda", "sorta", "somehow", "basically", "honestly",
-          "literally", "actually", "really", "just", "simply", "ideally", "hopefully"}
+HEDGES: frozenset[str] = lexicon.word_set("framing.HEDGES")
 #: Words that start a purpose clause (after "so"/"such" they need a subject).
-_PURPOSE = (("so", "that"), ("such", "that"), ("in", "order", "to"), ("in", "order", "that"), ("so", "as", "to"))
-_CLEFT_WANT = {"want", "need", "like", "wish", "prefer", "expect"}
-_BE = {"is", "are", "be", "was"}
-_INTO = {"in", "into", "inside", "on", "onto"}
-_LEAD = {",", "so", "right", "ok", "okay", "well", "now", "and", "alright", "um", "uh", "hmm", "oh"}
+_PURPOSE: tuple[tuple[str, ...], ...] = lexicon.phrase_tuple("framing._PURPOSE")
+_CLEFT_WANT: frozenset[str] = lexicon.word_set("framing._CLEFT_WANT")
+_BE: frozenset[str] = lexicon.word_set("framing._BE")
+_INTO: frozenset[str] = lexicon.word_set("framing._INTO")
+_LEAD: frozenset[str] = lexicon.word_set("framing._LEAD")
 #: Words that say any one will do.
 _INDIFFERENT = re.compile(
     r"\b(?:whichever|whatever|either|any|no matter which|does not matter which|do not care which"
     r"|not matter which|one of the|one or the other|any of|you choose|your choice|up to you)\b"
 )
 #: Parts between commas that start like an aside about an object or the speaker.
-_ASIDE_STARTS = (
-    ("the", "one"), ("the", "ones"), ("which",), ("who",), ("you", "know"), ("i", "mean"), ("does", "not", "matter"),
-    ("do", "not", "care"), ("no", "matter"), ("whichever",), ("whatever",), ("if", "it", "is", "not"),
-    ("if", "that", "is"), ("if", "you", "can"), ("if", "possible"), ("when", "you"), ("and", "sorry"), ("sorry",),
-    ("also", "does", "not"), ("it", "does", "not"), ("not", "that"), ("thank", "you"), ("thanks",), ("please",),
-    ("if", "you", "do", "not", "mind"), ("if", "not"), ("as", "i", "said"), ("like", "i", "said"),
-)
+_ASIDE_STARTS: tuple[tuple[str, ...], ...] = lexicon.phrase_tuple("framing._ASIDE_STARTS")
 #: Fragments that are a whole sentence but only add to the one next to them.
-_FRAGMENT_WORDS = {"me", "now", "please", "thanks", "pls", "ok", "okay", "quick", "quickly", "asap", "here", "there"}
+_FRAGMENT_WORDS: frozenset[str] = lexicon.word_set("framing._FRAGMENT_WORDS")
 
 
 def reframed(tokens: list[Token]) -> list[Token]:
@@ -203,15 +197,12 @@ def tower_command(tokens: list[Token]) -> list[Token]:
     return tokens
 
 
-_LEAD_IN = {"please", "can", "could", "would", "will", "you", "u", "robot", ",", "now", "just", "so", "ok", "okay"}
-_CAUSATIVE = {"make", "let", "have", "get", "see", "watch"}
-_STATE_AFTER = {"go", "sit", "stand", "be", "end", "rest", "stay", "land", "lie", "get", "move", "belong", "open"}
-_IT_FRAME = {"would", "will", "is", "d", "be", "was"}
+_LEAD_IN: frozenset[str] = lexicon.word_set("framing._LEAD_IN")
+_CAUSATIVE: frozenset[str] = lexicon.word_set("framing._CAUSATIVE")
+_STATE_AFTER: frozenset[str] = lexicon.word_set("framing._STATE_AFTER")
+_IT_FRAME: frozenset[str] = lexicon.word_set("framing._IT_FRAME")
 #: Frames that ask for the state after them ("arrange for X to be on Y", "see to it that X is in Y").
-_ARRANGE_FRAMES = (
-    ("arrange", "for"), ("organise", "for"), ("organize", "for"), ("see", "to", "it", "that"), ("see", "that"),
-    ("make", "it", "so", "that"), ("make", "it", "so"), ("get", "it", "so", "that"), ("get", "it", "so"),
-)
+_ARRANGE_FRAMES: tuple[tuple[str, ...], ...] = lexicon.phrase_tuple("framing._ARRANGE_FRAMES")
 
 
 def without_frame(tokens: list[Token]) -> list[Token]:
@@ -273,6 +264,8 @@ def _aside(part: list[Token]) -> bool:
     texts = [t.text for t in part]
     if texts[:2] in (["i", "mean"], ["i", "meant"]) and _names_only(part[2:]):
         return False  # "..., I mean the yellow bar": a correction, read by the caller
+    if texts[:2] in (["the", "one"], ["the", "ones"]) and _names_only(part):
+        return True  # "the red cube, the one on the left, goes ...": it says again which one
     if _starts(texts, _ASIDE_STARTS):
         # not "please put it in the box": an aside asks for nothing
         conditional = texts[0] in ("if", "when")
@@ -282,10 +275,7 @@ def _aside(part: list[Token]) -> bool:
 
 
 #: Words a predicate starts with, when an aside cut it from its subject.
-_PREDICATE_START = {
-    "should", "must", "need", "needs", "has", "have", "is", "are", "will", "would", "can", "could", "shall",
-    "ought", "belong", "go", "goes", "end", "sit", "stand", "rest", "stay", "lie", "land", "remain", "going",
-}
+_PREDICATE_START: frozenset[str] = lexicon.word_set("framing._PREDICATE_START")
 
 
 def _names_only(part: list[Token]) -> bool:

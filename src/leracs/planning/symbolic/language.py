@@ -17,6 +17,7 @@ understood (then the goal is empty and nothing is planned).
 from __future__ import annotations
 
 from leracs.planning.goal import Goal
+from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.clauses import Clause, classify, split_clauses
 from leracs.planning.symbolic.destinations import parse_destination
 from leracs.planning.symbolic.framing import (
@@ -57,7 +58,7 @@ from leracs.scene.environment import Environment
 
 __all__ = ["CAPABILITIES", "Understanding", "interpret"]
 
-_CONTAINER_KINDS = {"case", "fuse_holder"}
+_CONTAINER_KINDS: frozenset[str] = lexicon.word_set("language._CONTAINER_KINDS")
 
 
 def _same_as_before(part: list[Token]) -> Clause | None:
@@ -202,7 +203,7 @@ def _join_parts(parts: list[list[Token]]) -> list[list[Token]]:
     return out
 
 
-_WISH_WORDS = {"like", "want", "love", "need", "prefer", "wish", "expect"}
+_WISH_WORDS: frozenset[str] = lexicon.word_set("language._WISH_WORDS")
 
 
 def _wish_subjects(part: list[Token], nxt: list[Token]) -> bool:
@@ -247,11 +248,15 @@ def _correct(last: Clause, dest: Destination | None, np: NounPhrase | None) -> N
         return
     if np is None:
         return
-    if last.destination is not None and last.destination.np is not None and (
-        np.kind in _CONTAINER_KINDS or (np.kind in (None, "thing") and last.destination.np.kind in _CONTAINER_KINDS)
+    dest_np = last.destination.np if last.destination is not None else None
+    if dest_np is not None and (
+        np.kind in _CONTAINER_KINDS
+        or (np.kind in (None, "thing") and dest_np.kind in _CONTAINER_KINDS)
+        or (np.kind == dest_np.kind and np.kind not in (None, "thing"))  # the last noun of that kind
     ):
+        assert last.destination is not None
         if np.kind in (None, "thing"):
-            np.kind = last.destination.np.kind
+            np.kind = dest_np.kind
         last.destination = Destination(last.destination.kind, np)
     elif last.objects:
         if np.kind in (None, "thing"):
@@ -284,8 +289,11 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
             clauses.append(clause)
     clauses = _merge(clauses)
     previous: Clause | None = None
-    for clause in clauses:
+    for k, clause in enumerate(clauses):
         if _asks_unknown(ctx, clause):
+            continue
+        if _only_picks_up_for(clause, clauses[k + 1 : k + 2]):
+            remember_objects(ctx, clause)  # "take both cubes and put them in the blue case"
             continue
         if clause.kind == "refuse":
             if clause.text.split()[:2] in (["look", "at"], ["see"]) or clause.text.startswith("look at"):
@@ -333,6 +341,22 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
                 f"I did not understand what to do in \"{instruction.strip()}\"; {CAPABILITIES}. What should I do?"
             )
     return und
+
+
+def _only_picks_up_for(clause: Clause, after: list[Clause]) -> bool:
+    """Whether *clause* only picks objects up ("take both cubes") for the next clause to
+    place them ("and put them in the blue case"): the objects are named, nothing is held."""
+    if clause.kind != "action" or clause.verb not in ("take", "pick") or clause.destination is not None:
+        return False
+    nxt = after[0] if after else None
+    return (
+        nxt is not None
+        and nxt.kind == "action"
+        and nxt.verb in ("put", "move", "stack")
+        and nxt.destination is not None
+        and bool(nxt.objects)
+        and nxt.objects[0].pronoun in ("it", "them")
+    )
 
 
 #: Clause kinds whose words become goal literals: an unknown word in them may change the goal.

@@ -25,12 +25,6 @@ log = logging.getLogger(__name__)
 
 #: Which lemmatiser :func:`lemma` uses: ``lemminflect`` or ``simplemma``.
 LEMMATISER = "lemminflect"
-#: Words no lemmatiser may change (directions and such that look like verb forms).
-_FIXED = {"left", "right", "forward", "forwards", "backwards", "towards", "as", "its", "this", "us", "his",
-          "was", "has", "does", "is", "bus", "less", "across", "cross", "glass", "piece", "case", "cases",
-          "dummy", "fuse", "fuses", "better", "bottom", "top", "middle", "during", "thing", "things",
-          "nothing", "something", "everything", "anything", "spot", "spots", "rest", "red", "bed",
-          "matching", "corresponding", "remaining", "following", "separate", "separately", "rectangular"}
 
 
 _INFLECTIONS = ("s", "ed", "ing", "en", "t", "n", "d")
@@ -46,9 +40,17 @@ def use_lemmatiser(name: str) -> None:
 
 
 @cache
+def _fixed() -> frozenset[str]:
+    """Words no lemmatiser may change (directions and such that look like verb forms)."""
+    from leracs.planning.symbolic import lexicon  # the lexicon reads lemmas when it loads
+
+    return lexicon.word_set("lemmas.FIXED")
+
+
+@cache
 def lemma(word: str) -> str:
     """The dictionary form of *word* (a verb reading first, then a noun), or *word*."""
-    if word in _FIXED or len(word) < 4 or not word.isalpha() or not word.endswith(_INFLECTIONS):
+    if word in _fixed() or len(word) < 4 or not word.isalpha() or not word.endswith(_INFLECTIONS):
         return word  # only inflected forms change ("for" is not a form of "form")
     if LEMMATISER == "simplemma":
         import simplemma

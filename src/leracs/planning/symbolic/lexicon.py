@@ -19,7 +19,6 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 
 from leracs.errors import LeracsError
 from leracs.planning.symbolic import lemmas
-from leracs.planning.symbolic.spatial import BEFORE as PLACE_WORDS
 from leracs.scene.entities import COLOURS
 
 
@@ -164,7 +163,7 @@ VERBS: dict[str, str] = {
     "assemble": "build", "erect": "build", "balance": "stack", "mount": "stack", "shunt": "push",
     "scoot": "push", "bump": "push", "poke": "push", "budge": "push", "slot": "put",
     "empty": "empty", "clear": "empty", "declutter": "empty", "release": "put", "lower": "put",
-    "stow": "put",
+    "stow": "put", "plonk": "put",
 }
 #: Things the robot has no primitive for; the clause is refused, never turned into a step.
 IMPOSSIBLE_VERBS: dict[str, str] = {
@@ -223,7 +222,7 @@ EXCEPT_LEADS = (
 )
 #: Words that start a correction of the clause before ("no, the red case", "actually in the blue one").
 CORRECTION_WORDS = {"no", "nope", "wait", "actually", "sorry", "oops", "rather", "instead", "correction", "i", "mean",
-                     "make", "that", "not", "hmm", "er", "erm", "um", "scratch", "change", "oh"}
+                    "meant", "make", "that", "not", "hmm", "er", "erm", "um", "scratch", "change", "oh"}
 #: Words that start a condition on the scene ("if the red cube is in the blue case, ...").
 CONDITION_WORDS = frozenset({"if", "unless", "whenever", "when", "once"})
 #: The words of :data:`EXCEPT_LEADS` that say something is left out.
@@ -311,7 +310,7 @@ _KEEP = {
     "towards", "toward", "onwards", "upwards", "downwards", "afterwards", "inwards", "words",
     "forwards", "backwards", "sideways", "halfway", "anyway", "always", "away", "today", "from",
     "form", "next", "alongside",
-} | set(PLACE_WORDS)
+} | set(measure_map("spatial.BEFORE"))
 #: Frequent misspellings difflib cannot fix safely (too short, or too far).
 TYPOS = {
     "teh": "the", "hte": "the", "th": "the", "plz": "please", "pls": "please", "plase": "please",
@@ -397,7 +396,7 @@ _NON_TEXT = re.compile(r"[^a-z0-9#\s.,;!?'\-]")
 _CONTRACTIONS = (
     (r"\bcan't\b", "can not"), (r"\bwon't\b", "will not"), (r"n't\b", " not"),
     (r"\blet's\b", "lets"), (r"'re\b", " are"), (r"'m\b", " am"), (r"'ll\b", " will"),
-    (r"'ve\b", " have"), (r"'d\b", " would"), (r"\bit's\b", "it is"), (r"'s\b", ""),
+    (r"'ve\b", " have"), (r"'d\b", " would"), (r"\bit's\b", "it is"), (r"\bthat's\b", "that is"), (r"'s\b", ""),
 )
 #: "where the cube happens to be" / "currently is": where it is.
 _HAPPENS = re.compile(r"\b(?:happens?|happened|seems?) to be\b|\bis currently\b|\bcurrently is\b")

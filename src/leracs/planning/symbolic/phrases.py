@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from enum import StrEnum
 
-from leracs.planning.symbolic import spatial
+from leracs.planning.symbolic import lexicon, spatial
 from leracs.planning.symbolic.lexicon import (
     COLOUR_WORDS,
     EXCEPT_LEADS,
@@ -48,24 +48,14 @@ class Destination:
     cross: bool = False  # sorting into a case of another colour ("each in the case of the other colour")
 
 
-_DETERMINERS = {"the", "this", "that", "these", "those", "my", "your", "our", "its", "their"}
-_SKIP_ADJECTIVES = {
-    "dummy", "entire", "whole", "small", "big", "little", "large", "same", "empty", "wooden",
-    "plastic", "aruco", "coloured", "colored", "square", "cubic", "single", "fuse", "exact",
-    "two", "2", "remaining", "last", "second", "first", "own", "current", "original",
-    "light", "dark", "bright", "pale", "deep", "tiny", "short", "cute", "wee", "lil", "bigger",
-    "smaller", "toy", "colourful", "colorful", "painted", "shiny", "nice", "lone", "only", "spare", "black",
-}
-_POSITION_ADJECTIVES = {"middle", "center", "centre", "central"}
+_DETERMINERS: frozenset[str] = lexicon.word_set("phrases._DETERMINERS")
+_SKIP_ADJECTIVES: frozenset[str] = lexicon.word_set("phrases._SKIP_ADJECTIVES")
+_POSITION_ADJECTIVES: frozenset[str] = lexicon.word_set("phrases._POSITION_ADJECTIVES")
 #: Adjectives for the one that is not in the middle ("the outer holder").
-_OUTER_ADJECTIVES = {"outer", "outermost", "outside", "edge", "end"}
+_OUTER_ADJECTIVES: frozenset[str] = lexicon.word_set("phrases._OUTER_ADJECTIVES")
 #: Relative clauses that say the same ("the holder that is not in the middle").
-_NOT_MIDDLE = tuple(
-    (*lead, "not", *place)
-    for lead in (("that", "is"), ("which", "is"), ("is",), ())
-    for place in (("in", "the", "middle"), ("the", "middle", "one"), ("in", "the", "centre"), ("in", "the", "center"))
-)
-_PRONOUNS = {"it": "it", "itself": "it", "them": "them", "they": "them", "both": "them"}
+_NOT_MIDDLE: tuple[tuple[str, ...], ...] = lexicon.phrase_tuple("phrases._NOT_MIDDLE")
+_PRONOUNS: dict[str, str] = lexicon.word_map("phrases._PRONOUNS")
 
 
 # ---- noun phrases ----------------------------------------------------------------------
@@ -116,6 +106,7 @@ def _parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
     words: list[str] = []
     content = False
     rank: int | None = None  # "the second cube from the left"
+    shape: str | None = None  # a kind adjective before a colour ("long yellow piece")
     n = len(tokens)
     while i < n:
         tok = tokens[i]
@@ -189,6 +180,12 @@ def _parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
                     np.quantifier = Mode.ALL if nxt == "and" else Mode.ANY
                 i += 1
             continue
+        third = tokens[i + 2].text if i + 2 < n else ""
+        if w in KIND_ADJECTIVES and nxt in COLOUR_WORDS and KIND_WORDS.get(third) == "thing" and not content:
+            shape = KIND_ADJECTIVES[w]  # "the long yellow piece": a rectangle
+            words.append(tok.surface)
+            i += 1
+            continue
         if w in KIND_ADJECTIVES and nxt in KIND_WORDS:
             np.kind = KIND_ADJECTIVES[w]
             words += [tok.surface, tokens[i + 1].surface]
@@ -227,7 +224,7 @@ def _parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             if w == "one" and (content or np.quantifier is not None or words):
                 np.kind = np.kind or "thing"
             elif w != "one":
-                np.kind = KIND_WORDS[w]
+                np.kind = shape if shape and KIND_WORDS[w] == "thing" else KIND_WORDS[w]
                 np.plural = tok.plural
             else:
                 break

@@ -101,7 +101,8 @@ def list_objects(ids: list[str], environment: Environment, conjunction: str = "o
     return ", ".join(words[:-1]) + f" {conjunction} " + words[-1]
 
 
-def _fits_role(entity: Entity, role: Role) -> bool:
+def fits_role(entity: Entity, role: Role) -> bool:
+    """Whether *entity* can fill a slot of *role* (the gripper can move it, it holds things)."""
     if entity.marker_id is None:
         return False
     if role is Role.ITEM:
@@ -167,7 +168,7 @@ def resolve(
 ) -> Reference:
     """The objects of *environment* that *np* names in *role*; *exclude* drops ids ("other");
     with *loose* (the instruction says any one will do) "the block" may be any of the blocks."""
-    pool = [o for o in environment.objects if _fits_role(o, role)]
+    pool = [o for o in environment.objects if fits_role(o, role)]
     if role is Role.ITEM and np.kind == "case" and "box" in np.text.replace("boxes", "box").split():
         # "box" is a block when it is the thing moved ("put the red box in the blue case")
         np = NounPhrase(**{**np.__dict__, "kind": "cube", "adjectives": set(np.adjectives)})
@@ -190,7 +191,7 @@ def resolve(
     notes: list[str] = []
     if np.marker is not None:
         named = environment.by_marker(np.marker)
-        if named is not None and named in described and (np.described or _fits_role(named, role)):
+        if named is not None and named in described and (np.described or fits_role(named, role)):
             return Reference([np.marker], Mode.ONE)
         if not np.described:
             if named is None:

@@ -14,6 +14,7 @@ nothing keeps its words.
 
 from __future__ import annotations
 
+from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.lexicon import (
     COLOUR_WORDS,
     IMPOSSIBLE_VERBS,
@@ -26,57 +27,28 @@ from leracs.planning.symbolic.lexicon import (
 from leracs.planning.symbolic.phrases import parse_np
 
 #: Words between a subject and what it should do: modals, copulas, "to", adverbs.
-_MODALS = {
-    "should", "must", "need", "needs", "has", "have", "had", "to", "is", "are", "be", "been", "being",
-    "will", "would", "can", "could", "shall", "may", "might", "ought", "get", "gets", "got", "also", "too",
-    "now", "finally", "just", "really", "exactly", "actually", "please", "still", "supposed", "going", "then",
-    "all", "both", "each", "definitely", "ideally", "kindly", "somehow", "eventually", "safely",
-    "neatly", "properly", "carefully", "nicely", "balanced", "sat", "placed",
-}
+_MODALS: frozenset[str] = lexicon.word_set("requests._MODALS")
 #: State words: "X should end up / go / belong / sit / stand / rest / stay in Y".
-_STATES = {
-    "end", "up", "go", "belong", "sit", "stand", "rest", "stay", "lie", "land", "live", "remain", "finish",
-    "wind", "come", "sitting", "standing", "resting", "lying", "located", "be", "is", "are", "am", "was",
-    "were", "over", "exactly", "right", "there", "back", "again", "then",
-}
+_STATES: frozenset[str] = lexicon.word_set("requests._STATES")
 #: Words that start a relation after a state word.
-_INTO = {"in", "into", "inside", "within"}
-_ONTO = {"on", "onto", "atop", "upon"}
+_INTO: frozenset[str] = lexicon.word_set("requests._INTO")
+_ONTO: frozenset[str] = lexicon.word_set("requests._ONTO")
 #: Words of a request frame that ask for the object itself ("can I have", "I want").
-_WANT = {"have", "want", "need", "like", "love", "take", "get", "grab", "prefer", "wish", "receive"}
+_WANT: frozenset[str] = lexicon.word_set("requests._WANT")
 #: Words that make a wish frame ("I'd like", "could I have", "what I want is").
-_FRAME = {
-    "i", "we", "me", "you", "u", "would", "d", "will", "can", "could", "may", "might", "please", "like", "want",
-    "need", "love", "wish", "have", "get", "to", "for", "the", "robot", "really", "just", "so", "is", "what",
-    "it", "be", "great", "nice", "if", "think", "perhaps", "maybe", "possibly", "kindly", "do", "let", "lets",
-    "that", "a", "all", "ok", "okay", "hey", "hi", "hello", "now", "also", "see", "am", "wondering", "idea",
-    "thinking", "fun", "well", "yes", "yeah", "right", "alright", "um", "uh", "hmm", "oh", "basically",
-    "actually", "sorry", "new", "here", "mind", "possible", "able", "trouble", "too", "much", "not", "of",
-    "course", "then", "and", "first", "next", "finally", "quickly", "there", "good", "cool", "kind",
-    "as", "enough", "happy", "glad", "prefer", "rather", "pretty", "are", "was", "were", "been", "this",
-    "thing", "go", "ahead", "dear", "buddy", "friend", "mate", "honestly", "literally", "anyway", "only",
-    "know", "guess", "suppose", "hope", "ideally", "goal", "task", "aim", "job", "at", "end",
-    "make", "sure", "ensure", "check", "look", "mean", "say",
-}
+_FRAME: frozenset[str] = lexicon.word_set("requests._FRAME")
 #: Words that start a modifier of the subject ("the blocks with the colours of the cases ...").
-_MODIFIER_START = {"with", "that", "which", "of", "who", "whose", "from", "near", "beside", "next", "currently",
-                   "now", "here", "there", "over", "on"}
+_MODIFIER_START: frozenset[str] = lexicon.word_set("requests._MODIFIER_START")
 _ITEM_KINDS = {None, "thing", "cube", "rectangle", "dummy_fuse"}
-_CONTAINER_KINDS = {"case", "fuse_holder"}
-_GRIPPER = {"gripper", "claw", "robot", "grip", "grasp", "fingers", "pincer", "pincers"}
-_VERB_NOUNS = {"place", "hand", "set", "stick", "pop", "match", "pass", "position", "drop", "stack", "pile",
-               "tower", "sort", "order", "fit", "lift", "open", "get", "take", "make", "move", "load", "turn",
-               "point", "tip", "hold", "swap", "switch", "present", "return", "deposit", "store", "rest", "slot"}
-_DETERMINERS = {"the", "a", "an", "my", "its", "your", "their", "this", "that", "of", "our", "his", "her"}
-_TOWER_WORDS = {"tower", "stack", "pile"}
+_CONTAINER_KINDS: frozenset[str] = lexicon.word_set("requests._CONTAINER_KINDS")
+_GRIPPER: frozenset[str] = lexicon.word_set("requests._GRIPPER")
+_VERB_NOUNS: frozenset[str] = lexicon.word_set("requests._VERB_NOUNS")
+_DETERMINERS: frozenset[str] = lexicon.word_set("requests._DETERMINERS")
+_TOWER_WORDS: frozenset[str] = lexicon.word_set("requests._TOWER_WORDS")
 
 
 #: Frames of a remark about how things are now ("you know how X is ...", "as you can see X is ...").
-_REMARK_FRAMES = (
-    ("you", "know", "how"), ("you", "know", "that"), ("you", "see", "how"), ("see", "how"), ("notice", "how"),
-    ("as", "you", "can", "see"), ("i", "see", "that"), ("i", "notice"), ("i", "noticed"), ("right", "now"),
-    ("at", "the", "moment"), ("currently",),
-)
+_REMARK_FRAMES: tuple[tuple[str, ...], ...] = lexicon.phrase_tuple("requests._REMARK_FRAMES")
 
 
 def _tok(text: str) -> Token:
@@ -190,8 +162,7 @@ def _relation(rest: list[Token]) -> tuple[str | None, list[Token]]:
 
 
 #: Verbs of a container subject: "the blue case should contain / hold / take both bars".
-_CONTAIN = {"contain", "contains", "hold", "holds", "have", "has", "house", "houses", "include", "includes", "get",
-            "gets", "take", "takes", "receive", "receives", "keep", "keeps", "store", "stores"}
+_CONTAIN: frozenset[str] = lexicon.word_set("requests._CONTAIN")
 
 
 def user_is_holder_of(frame: list[Token], names: list[Token], rest: list[Token]) -> bool:

@@ -6,11 +6,11 @@ from __future__ import annotations
 from leracs.planning.goal import (
     AtPositionOf,
     Beside,
-    Direction,
     Inside,
     Push,
     PushToward,
 )
+from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.clauses import Clause
 from leracs.planning.symbolic.context import Context, mention, objects_of, resolve_in
 from leracs.planning.symbolic.phrases import Dest
@@ -19,7 +19,7 @@ from leracs.planning.symbolic.references import (
     describe_id,
 )
 
-_SIDES: dict[str, Direction] = {"forward": "forward", "backward": "backward", "left": "left", "right": "right"}
+_SIDES: dict[str, str] = lexicon.word_map("sliding._SIDES")
 
 
 def push_literals(ctx: Context, clause: Clause) -> None:

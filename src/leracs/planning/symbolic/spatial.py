@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from leracs.planning.forward import size_of
+from leracs.planning.symbolic import lexicon
 from leracs.robot.markers import MarkerMap
 
 if TYPE_CHECKING:
@@ -42,89 +43,20 @@ POSITION_TIE_M = 0.03
 SIZE_TIE = 0.1
 
 #: Words in front of a head noun: what they compare and whether the largest value wins.
-BEFORE: dict[str, tuple[str, bool]] = {
-    "left": ("y", True),
-    "leftmost": ("y", True),
-    "right": ("y", False),
-    "rightmost": ("y", False),
-    "near": ("x", False),
-    "nearer": ("x", False),
-    "nearest": ("x", False),
-    "closer": ("x", False),
-    "closest": ("x", False),
-    "far": ("x", True),
-    "farther": ("x", True),
-    "farthest": ("x", True),
-    "further": ("x", True),
-    "furthest": ("x", True),
-    "furthermost": ("x", True),
-    "biggest": ("volume", True),
-    "bigger": ("volume", True),
-    "largest": ("volume", True),
-    "larger": ("volume", True),
-    "smallest": ("volume", False),
-    "smaller": ("volume", False),
-    "tallest": ("height", True),
-    "taller": ("height", True),
-    "shortest": ("height", False),
-    "shorter": ("height", False),
-    "highest": ("top", True),
-    "higher": ("top", True),
-    "lowest": ("top", False),
-    "longest": ("length", True),
-    "longer": ("length", True),
-}
+BEFORE: dict[str, tuple[str, bool]] = lexicon.measure_map("spatial.BEFORE")
 #: Measures that compare sizes, not places.
-SIZES = ("volume", "height", "length")
+SIZES: tuple[str, ...] = lexicon.word_tuple("spatial.SIZES")
 #: Ordinals, completed by "from the left", "from me"; -1 counts from the other end.
-ORDINALS = {"first": 1, "second": 2, "third": 3, "last": -1}
-_NEAR = {"closest", "nearest", "closer", "nearer", "near", "close", "next"}
-_FAR = {"furthest", "farthest", "further", "farther", "far", "furthermost"}
+ORDINALS: dict[str, int] = lexicon.number_map("spatial.ORDINALS")
+_NEAR: frozenset[str] = lexicon.word_set("spatial._NEAR")
+_FAR: frozenset[str] = lexicon.word_set("spatial._FAR")
 #: Words for the user or the robot: both stand behind the robot's base.
-_VIEWER = {"me", "you", "us", "robot", "user", "base", "yourself", "myself", "arm"}
-_SIDES = {"left": True, "right": False}
-_RELATIVE = (("that", "is"), ("which", "is"), ("that", "are"), ("which", "are"), ("thats",))
-_PLACING_VERBS = {
-    "put",
-    "place",
-    "move",
-    "push",
-    "slide",
-    "drop",
-    "set",
-    "stack",
-    "insert",
-    "shove",
-    "nudge",
-    "drag",
-    "carry",
-    "lay",
-    "transfer",
-    "pop",
-    "stick",
-}
+_VIEWER: frozenset[str] = lexicon.word_set("spatial._VIEWER")
+_SIDES: dict[str, bool] = lexicon.flag_map("spatial._SIDES")
+_RELATIVE: tuple[tuple[str, ...], ...] = lexicon.phrase_tuple("spatial._RELATIVE")
+_PLACING_VERBS: frozenset[str] = lexicon.word_set("spatial._PLACING_VERBS")
 #: Words that start a destination: after them, "next to X" / "on the left" belong to the noun before.
-_DESTINATION_WORDS = {
-    "in",
-    "into",
-    "inside",
-    "on",
-    "onto",
-    "to",
-    "toward",
-    "towards",
-    "forward",
-    "forwards",
-    "backward",
-    "backwards",
-    "left",
-    "right",
-    "beside",
-    "next",
-    "over",
-    "atop",
-    "under",
-}
+_DESTINATION_WORDS: frozenset[str] = lexicon.word_set("spatial._DESTINATION_WORDS")
 
 
 @dataclass

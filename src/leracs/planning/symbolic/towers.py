@@ -12,14 +12,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.lexicon import KIND_WORDS, Token
 from leracs.planning.symbolic.phrases import parse_np
 from leracs.planning.symbolic.references import NounPhrase
 
-_TOWER_WORDS = {"tower", "stack", "pile", "stacked", "piled"}
-_BOTTOM = {"bottom", "base", "foundation", "underneath", "below", "under", "lowest", "first"}
-_TOP = {"top", "uppermost", "highest", "last"}
-_ABOVE = {"on", "onto", "atop", "upon", "above", "over"}
+_TOWER_WORDS: frozenset[str] = lexicon.word_set("towers._TOWER_WORDS")
+_BOTTOM: frozenset[str] = lexicon.word_set("towers._BOTTOM")
+_TOP: frozenset[str] = lexicon.word_set("towers._TOP")
+_ABOVE: frozenset[str] = lexicon.word_set("towers._ABOVE")
 
 
 @dataclass
