@@ -122,3 +122,34 @@ def test_a_condition_on_the_scene_is_a_question() -> None:
 def test_the_other_one_excludes_the_object_of_its_kind_named_last() -> None:
     goal = _goal("Pop the red one into the blue box, then hand me the other cube.")
     assert goal == [("inside", ["3"], ["1"]), ("hand_over", ["4"])]
+
+
+@pytest.mark.parametrize(
+    ("text", "goal"),
+    [
+        ("Give me a cube, but not the blue one.", [("hand_over", ["3"])]),
+        ("Hand me any cube other than the red one.", [("hand_over", ["4"])]),
+        ("Put the red cube in the blue case -- scratch that, in the red case.", [("inside", ["3"], ["2"])]),
+        ("cna you put the red cube on the blue cube", [("on_top", ["3"], ["4"])]),
+        ("Pass me the block that's sitting on the right.", [("hand_over", ["4"])]),
+    ],
+)
+def test_exceptions_dashes_and_swapped_letters(text: str, goal: list) -> None:  # type: ignore[type-arg]
+    assert _goal(text) == goal
+
+
+def test_everything_but_one_object() -> None:
+    goal = _goal("Put everything but the yellow rectangle into the red case.", COMPLEX)
+    assert sorted(goal) == [("inside", ["0"], ["2"]), ("inside", ["3"], ["2"]), ("inside", ["4"], ["2"])]
+
+
+@pytest.mark.parametrize(
+    ("text", "quoted"),
+    [
+        ("Put the red cube in the blue case and wiggle it.", '"wiggle"'),
+        ("Hand me whichever cube is closer to the red case.", '"closer"'),
+        ("Give me the blue cube, or actually the red one.", "or the red one"),
+    ],
+)
+def test_what_the_rules_cannot_finish_is_asked(text: str, quoted: str) -> None:
+    assert quoted in _question(text)

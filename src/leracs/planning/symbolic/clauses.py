@@ -58,6 +58,9 @@ def split_clauses(tokens: list[Token]) -> list[list[Token]]:
         before = tokens[k - 1].text if k > 0 else ""
         after = tokens[k + 1].text if k + 1 < len(tokens) else ""
         between_colours = before in COLOUR_WORDS and after in COLOUR_WORDS
+        if w == "but" and before in ("everything", "all", "anything"):
+            out[-1].append(tok)  # "everything but the yellow rectangle": an exception, not a new clause
+            continue
         if w == "," or w in ("then", "but") or (w == "and" and not between_colours):
             if w == "then" and out[-1] and out[-1][-1].text in ("and",):
                 out[-1].pop()

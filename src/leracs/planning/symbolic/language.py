@@ -49,7 +49,7 @@ from leracs.planning.symbolic.literals import (
     tidy,
     vice_versa,
 )
-from leracs.planning.symbolic.phrases import Dest, Destination, parse_np
+from leracs.planning.symbolic.phrases import Dest, Destination, find_np, parse_np
 from leracs.planning.symbolic.references import Mode, NounPhrase, on_the_table
 from leracs.planning.symbolic.requests import restate
 from leracs.planning.symbolic.towers import read_tower
@@ -222,6 +222,8 @@ def _wish_subjects(part: list[Token], nxt: list[Token]) -> bool:
 
 def _correction(clause: Clause, tokens: list[Token]) -> tuple[Destination | None, NounPhrase | None] | None:
     """What a correction clause puts right: a new destination or a new object (None: not one)."""
+    if len(tokens) > 1 and tokens[0].text in ("or", "but", "and") and tokens[1].text in CORRECTION_WORDS:
+        tokens = tokens[1:]  # "..., or actually the red one"
     i = 0
     while i < len(tokens) and tokens[i].text in CORRECTION_WORDS:
         i += 1
@@ -240,6 +242,31 @@ def _correction(clause: Clause, tokens: list[Token]) -> tuple[Destination | None
     if np is not None and np.pronoun is None and end >= len(rest) - 2 and not vague:
         return (None, np)  # not "that's all": it names nothing new
     return None
+
+
+def _alternative(words: list[Token]) -> bool:
+    """ "..., or the red one" after an action: another object offered instead (a choice
+    or a correction; which, the words alone do not say)."""
+    if not words or words[0].text != "or":
+        return False
+    np, end = parse_np(words, 1)
+    return np is not None and np.pronoun is None and end == len(words)
+
+
+def _excludes_from(last: Clause, words: list[Token]) -> bool:
+    """ "(but) not the blue one" after an action on any one or all of a kind: the object
+    of *last* leaves that one out (True when it was read so)."""
+    lead = 2 if [t.text for t in words[:2]] == ["but", "not"] else 1 if words[:1] and words[0].text == "not" else 0
+    if not lead or not last.objects:
+        return False
+    target = last.objects[-1]
+    if target.pronoun is not None or not (target.plural or target.quantifier is not None or target.bare):
+        return False
+    np, end = parse_np(words, lead)
+    if np is None or np.pronoun is not None or end != len(words):
+        return False
+    target.excluded.append(np)
+    return True
 
 
 def _correct(last: Clause, dest: Destination | None, np: NounPhrase | None) -> None:
@@ -274,6 +301,11 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
         for clause in _sentence_clauses(tower_command(tokens)):
             words = [Token(w, False, w) for w in clause.text.split()]
             last = next((c for c in reversed(clauses) if c.kind == "action"), None)
+            if last is not None and _excludes_from(last, words):
+                continue  # "give me a cube, but not the blue one"
+            if last is not None and clause.kind == "filler" and _alternative(words):
+                ctx.ask(f'do you mean "{last.text}" or "{clause.text}"? Please say which one')
+                continue
             fix = _correction(clause, words) if last is not None else None
             if fix is None and pending_correction and last is not None and clause.kind in (
                 "ellipsis", "conjunct", "unknown"
@@ -359,6 +391,7 @@ def _only_picks_up_for(clause: Clause, after: list[Clause]) -> bool:
     )
 
 
+_DEGREE_WORDS = lexicon.word_set("language.DEGREE_WORDS")
 #: Clause kinds whose words become goal literals: an unknown word in them may change the goal.
 _ACTING = ("action", "ellipsis", "same", "conjunct")
 
@@ -366,13 +399,17 @@ _ACTING = ("action", "ellipsis", "same", "conjunct")
 def _asks_unknown(ctx: Context, clause: Clause) -> bool:
     """Ask about the words of an acting clause the lexicon does not know ("turn it upside
     down", "on the gizmo"): they may change what is meant, so nothing is guessed."""
+    tokens = tokenize(clause.text.lower())
+    if clause.kind == "filler" and tokens and unknown_words(tokens[:1]) and find_np(tokens, 1)[0] is not None:
+        clause = Clause("action", clause.text)  # "... and wiggle it": an unknown verb on an object
     if clause.kind not in _ACTING:
         return False
-    tokens = tokenize(clause.text.lower())
     unknown = unknown_words(tokens)
     phrases = [*clause.objects, *([clause.destination.np] if clause.destination and clause.destination.np else [])]
     if not any(np.excluded for np in phrases):
         unknown += [t.surface for t in tokens if t.text in EXCEPT_WORDS]  # "except" that left nothing out
+    if not any(np.places for np in phrases) and clause.verb != "push":
+        unknown += [t.surface for t in tokens if t.text in _DEGREE_WORDS]  # "whichever cube is closer to ..."
     if not unknown:
         return False
     said = ", ".join(f'"{w}"' for w in unknown)

@@ -423,6 +423,7 @@ def _literal_words(match: re.Match[str]) -> str:
     return f" {verb} #{int(first)} {relation} #{int(second)} "
 
 
+_DASH = re.compile(r"\s+-{1,2}\s+|\s*[\u2013\u2014]\s*")
 _STRETCHED = re.compile(r"([a-z])\1{2,}")
 _SENTENCE_END = re.compile(r"[.!?;\n]+")
 _WORD = re.compile(r"#\d+|\d+(?:\.\d+)?|[a-z]+")
@@ -433,6 +434,7 @@ def normalise(text: str) -> str:
     out = text.replace("’", "'").replace("‘", "'").replace("“", '"').replace("”", '"')
     out = out.replace("\\", " ").lower()
     out = _ARROW.sub(" to ", out)
+    out = _DASH.sub(", ", out)  # "... -- scratch that, in the red case"
     out = _ID_RELATION.sub(lambda m: f" #{int(m.group(1))} {m.group(2)} #{int(m.group(3))} ", out)
     out = _TIMES.sub(lambda m: f" {m.group(1) or m.group(2)} times ", out)
     out = _NUMBER_WORD.sub(lambda m: f"{m.group(1)} {_DIGITS[m.group(2)]}", out)
@@ -515,7 +517,21 @@ def correct(word: str, *, noun_slot: bool = False) -> str:
     fixed = lemmas.closest(word, _CORRECTABLE)
     if fixed is None and noun_slot:
         fixed = lemmas.closest(word, _NOUNS, allow_known=True)
-    return fixed or word
+    return fixed or _swapped(word) or word
+
+
+def _swapped(word: str) -> str | None:
+    """The function word *word* is with two neighbouring letters swapped ("cna" -> "can"), if any."""
+    if word in _FUNCTION or len(word) < 3:
+        return None
+    for k in range(len(word) - 1):
+        candidate = word[:k] + word[k + 1] + word[k] + word[k + 2 :]
+        if candidate in _FUNCTION:
+            return candidate
+    return None
+
+
+_FUNCTION = frozenset(DATA.function.words)
 
 
 def _lexical(word: str) -> str | None:

@@ -76,8 +76,8 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             (np.not_colours if negated else np.colours).append(COLOUR_WORDS[colour])
             np.text = " ".join([np.text, *(t.surface for t in tokens[i : k + negated + 1])])
             i = k + negated + 1
-    if np.plural or np.quantifier is Mode.ALL:
-        i = exclusion(tokens, i, np)  # only a set can leave something out
+    if np.plural or np.quantifier is not None:
+        i = exclusion(tokens, i, np)  # only a set, or any one of it, can leave something out
     return np, i
 
 
@@ -86,6 +86,8 @@ def exclusion(tokens: list[Token], i: int, np: NounPhrase) -> int:
     ``np.excluded``; the index after it (*i* when there is none)."""
     texts = [t.text for t in tokens]
     lead = next((len(w) for w in EXCEPT_LEADS if tuple(texts[i : i + len(w)]) == w), 0)
+    if not lead and texts[i : i + 1] == ["but"] and np.kind == "thing" and np.quantifier is Mode.ALL:
+        lead = 1  # "everything but the yellow rectangle"
     if not lead:
         return i
     other, j = parse_np(tokens, i + lead)
@@ -149,6 +151,8 @@ def _parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             words.append(tok.surface)
             i += 1
             continue
+        if w == "other" and nxt == "than":
+            break  # "any cube other than the red one": an exception (see exclusion)
         if w == "other":
             np.other = True
             words.append(tok.surface)

@@ -49,6 +49,7 @@ SIZES: tuple[str, ...] = lexicon.word_tuple("spatial.SIZES")
 #: Ordinals, completed by "from the left", "from me"; -1 counts from the other end.
 ORDINALS: dict[str, int] = lexicon.number_map("spatial.ORDINALS")
 _NEAR: frozenset[str] = lexicon.word_set("spatial._NEAR")
+_POSTURES: frozenset[str] = lexicon.word_set("spatial.POSTURES")
 _FAR: frozenset[str] = lexicon.word_set("spatial._FAR")
 #: Words for the user or the robot: both stand behind the robot's base.
 _VIEWER: frozenset[str] = lexicon.word_set("spatial._VIEWER")
@@ -139,6 +140,8 @@ def read_after(
     for lead in _RELATIVE:
         if tuple(texts[i : i + len(lead)]) == lead:
             i += len(lead)
+            if at(i) in _POSTURES:
+                i += 1  # "the block that is sitting on the right"
             break
     w = at(i)
     if pending_rank is not None and w == "from":
