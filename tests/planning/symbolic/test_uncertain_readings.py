@@ -153,3 +153,19 @@ def test_everything_but_one_object() -> None:
 )
 def test_what_the_rules_cannot_finish_is_asked(text: str, quoted: str) -> None:
     assert quoted in _question(text)
+
+
+@pytest.mark.parametrize(
+    ("text", "quoted"),
+    [
+        ("Put the red cube green side up in the blue case.", '"green"'),
+        ("Put the red cube in the blue case with the green side up.", '"green"'),
+        ("Put the red cube into the case with marker 9 in it.", "marker 9"),
+    ],
+)
+def test_a_colour_or_marker_no_phrase_read_is_asked_about(text: str, quoted: str) -> None:
+    assert quoted in _question(text)
+
+
+def test_a_colour_that_only_rules_out_is_read() -> None:
+    assert _goal("Put the red cube in the red case instead of the blue one.") == [("inside", ["3"], ["2"])]

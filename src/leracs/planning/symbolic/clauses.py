@@ -47,6 +47,7 @@ class Clause:
     top: NounPhrase | None = None  # "a tower with X on top"
     message: str = ""
     towers: int | None = None  # "build two towers": how many (0: as many as the objects make)
+    corrected: bool = False  # a later "I mean ..." replaced one of its phrases
 
 
 # ---- clauses ---------------------------------------------------------------------------

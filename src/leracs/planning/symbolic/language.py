@@ -30,6 +30,7 @@ from leracs.planning.symbolic.framing import (
     with_antecedent,
 )
 from leracs.planning.symbolic.lexicon import (
+    COLOUR_WORDS,
     CONDITION_WORDS,
     CORRECTION_WORDS,
     EXCEPT_WORDS,
@@ -270,6 +271,7 @@ def _excludes_from(last: Clause, words: list[Token]) -> bool:
 
 
 def _correct(last: Clause, dest: Destination | None, np: NounPhrase | None) -> None:
+    last.corrected = True
     if dest is not None:
         last.destination = dest
         return
@@ -375,6 +377,31 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
     return und
 
 
+def _unread_colours(tokens: list[Token], phrases: list[NounPhrase]) -> list[str]:
+    """Colour words of an acting clause that none of its noun phrases read ("put the cube
+    in the case green"): dropped words that may change the goal. A colour after "not",
+    "instead of" or "rather than" only rules something out."""
+    read = _colours_read(phrases)
+    out = []
+    for k, token in enumerate(tokens):
+        ruled_out = any(t.text in ("not", "instead", "than") for t in tokens[max(0, k - 4) : k])
+        if token.text in COLOUR_WORDS and COLOUR_WORDS[token.text] not in read and not ruled_out:
+            out.append(token.surface)
+        elif token.marker is not None and token.marker not in read and not ruled_out:
+            out.append(f"marker {token.marker}")
+    return out
+
+
+def _colours_read(phrases: list[NounPhrase]) -> set[str]:
+    """Every colour and marker id the noun phrases read (their own, those they rule out,
+    their anchors')."""
+    out: set[str] = set()
+    for np in phrases:
+        out |= {*np.colours, *np.not_colours, *([np.marker] if np.marker is not None else [])}
+        out |= _colours_read(np.excluded + [q.anchor for q in np.places if q.anchor is not None])
+    return out
+
+
 def _only_picks_up_for(clause: Clause, after: list[Clause]) -> bool:
     """Whether *clause* only picks objects up ("take both cubes") for the next clause to
     place them ("and put them in the blue case"): the objects are named, nothing is held."""
@@ -410,6 +437,11 @@ def _asks_unknown(ctx: Context, clause: Clause) -> bool:
         unknown += [t.surface for t in tokens if t.text in EXCEPT_WORDS]  # "except" that left nothing out
     if not any(np.places for np in phrases) and clause.verb != "push":
         unknown += [t.surface for t in tokens if t.text in _DEGREE_WORDS]  # "whichever cube is closer to ..."
+    unread = [] if clause.corrected or clause.sort or clause.verb == "stack" else _unread_colours(tokens, phrases)
+    if unread and not unknown:
+        said = ", ".join(f'"{w}"' for w in unread)
+        ctx.ask(f'I did not see what {said} belongs to in "{clause.text}"; could you say it another way?')
+        return True
     if not unknown:
         return False
     said = ", ".join(f'"{w}"' for w in unknown)
