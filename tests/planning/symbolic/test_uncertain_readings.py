@@ -161,6 +161,7 @@ def test_what_the_rules_cannot_finish_is_asked(text: str, quoted: str) -> None:
         ("Put the red cube green side up in the blue case.", '"green"'),
         ("Put the red cube in the blue case with the green side up.", '"green"'),
         ("Put the red cube into the case with marker 9 in it.", "marker 9"),
+        ("Put the red cube in the blue case next to marker 9.", "marker 9"),
     ],
 )
 def test_a_colour_or_marker_no_phrase_read_is_asked_about(text: str, quoted: str) -> None:

@@ -380,11 +380,12 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
 def _unread_colours(tokens: list[Token], phrases: list[NounPhrase]) -> list[str]:
     """Colour words of an acting clause that none of its noun phrases read ("put the cube
     in the case green"): dropped words that may change the goal. A colour after "not",
-    "instead of" or "rather than" only rules something out."""
+    "instead of" or "rather than" only rules something out; one after "or" offers an
+    alternative (any one will do)."""
     read = _colours_read(phrases)
     out = []
     for k, token in enumerate(tokens):
-        ruled_out = any(t.text in ("not", "instead", "than") for t in tokens[max(0, k - 4) : k])
+        ruled_out = any(t.text in ("not", "instead", "than", "or") for t in tokens[max(0, k - 4) : k])
         if token.text in COLOUR_WORDS and COLOUR_WORDS[token.text] not in read and not ruled_out:
             out.append(token.surface)
         elif token.marker is not None and token.marker not in read and not ruled_out:

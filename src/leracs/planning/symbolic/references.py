@@ -245,6 +245,11 @@ def resolve(
         )
     if np.places and mode is Mode.ONE and len(ids) > 1:
         return _by_place(np, ids, environment, markers)
+    for q in np.places:  # "the blue case next to marker 9": the anchor must exist even when one case fits
+        if q.anchor is not None and q.anchor_ids is None and q.anchor.pronoun is None:
+            anchor = resolve(q.anchor, Role.ANY, environment, markers)
+            if not anchor.ok:
+                return Reference([], mode, question=anchor.question)
     if np.other and mode is Mode.ONE and len(ids) > 1:
         mode = Mode.ANY  # "the other block" after "one of the blocks": distinct from that one
     generic = not np.colours and np.marker is None and not np.adjectives and not np.other
