@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.destinations import PLACE_NOUNS, count_at, directions_at, parse_destination
 from leracs.planning.symbolic.lexicon import (
     COLOUR_WORDS,
@@ -28,7 +29,7 @@ from leracs.planning.symbolic.lexicon import (
     is_adverb,
     keeps_in_place,
 )
-from leracs.planning.symbolic.phrases import Dest, Destination, find_np, parse_np
+from leracs.planning.symbolic.phrases import Dest, Destination, exclusion, find_np, parse_np
 from leracs.planning.symbolic.references import Mode, NounPhrase
 
 
@@ -36,7 +37,7 @@ from leracs.planning.symbolic.references import Mode, NounPhrase
 class Clause:
     """One clause: an action class with its objects and destination, or a non-action."""
 
-    kind: str  # action | filler | refuse | unknown | ellipsis | conjunct | vice_versa
+    kind: str  # action | filler | refuse | unknown | ellipsis | conjunct | vice_versa | same | condition
     text: str
     verb: str | None = None
     objects: list[NounPhrase] = field(default_factory=list)
@@ -46,6 +47,7 @@ class Clause:
     top: NounPhrase | None = None  # "a tower with X on top"
     message: str = ""
     towers: int | None = None  # "build two towers": how many (0: as many as the objects make)
+    corrected: bool = False  # a later "I mean ..." replaced one of its phrases
 
 
 # ---- clauses ---------------------------------------------------------------------------
@@ -57,6 +59,9 @@ def split_clauses(tokens: list[Token]) -> list[list[Token]]:
         before = tokens[k - 1].text if k > 0 else ""
         after = tokens[k + 1].text if k + 1 < len(tokens) else ""
         between_colours = before in COLOUR_WORDS and after in COLOUR_WORDS
+        if w == "but" and before in ("everything", "all", "anything"):
+            out[-1].append(tok)  # "everything but the yellow rectangle": an exception, not a new clause
+            continue
         if w == "," or w in ("then", "but") or (w == "and" and not between_colours):
             if w == "then" and out[-1] and out[-1][-1].text in ("and",):
                 out[-1].pop()
@@ -186,7 +191,9 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
         j:j + 5
     ] == ["on", "top", "of", "each", "other"]:
         verb, j = "stack", n  # "put the cubes on top of each other"
-    dest, sort, separate, _ = parse_destination(words, j)
+    dest, sort, separate, end = parse_destination(words, j)
+    if np is not None and np.pronoun is None and (np.plural or np.quantifier is Mode.ALL):
+        exclusion(words, end, np)  # "put all the cubes in the blue case except the red one"
     if dest is not None and dest.np is not None and np is not None and _bare_other(dest.np):
         dest.np.kind = np.kind  # "put one cube on top of the other": the other cube
     if dest is None and verb in ("put", "move") and np is not None and np.kind in ("case", "fuse_holder") and (
@@ -219,7 +226,7 @@ def _bare_other(np: NounPhrase) -> bool:
     return np.other and np.kind == "thing" and not np.colours and np.marker is None and np.text == "the other"
 
 
-_PUSH_NOUNS = {"push", "nudge", "shove", "tap", "poke", "bump"}
+_PUSH_NOUNS: frozenset[str] = lexicon.word_set("clauses._PUSH_NOUNS")
 
 
 def _push_noun(words: list[Token]) -> tuple[list[Token], bool]:

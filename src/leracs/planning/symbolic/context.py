@@ -17,6 +17,8 @@ from leracs.planning.symbolic.references import (
     Reference,
     Role,
     describe_id,
+    fits_role,
+    kind_matches,
     resolve,
 )
 from leracs.robot.markers import MarkerMap
@@ -81,6 +83,8 @@ def resolve_in(ctx: Context, np: NounPhrase | None, role: Role, clause_ids: list
         for ids in reversed(ctx.mentions):
             if ids == clause_ids or (set(ids) <= set(clause_ids) and clause_ids):
                 continue
+            if role is Role.ITEM and not all(_fits(ctx, m, role) for m in ids):
+                continue  # "it" as the thing moved is not the case named last
             if (want_many and len(ids) > 1) or (not want_many and len(ids) == 1):
                 return Reference(list(ids), Mode.ALL if want_many else Mode.ONE)
             if not want_many and len(ids) > 1:
@@ -94,15 +98,30 @@ def resolve_in(ctx: Context, np: NounPhrase | None, role: Role, clause_ids: list
         ctx.ask(question)
         return Reference([], Mode.ONE, question=question)
     exclude = tuple(clause_ids) if clause_ids else tuple(
-        next((ids for ids in reversed(ctx.mentions) if len(ids) == 1), [])
+        next((ids for ids in reversed(ctx.mentions) if len(ids) == 1 and _same_kind(ctx, ids[0], np)), [])
+        or next((ids for ids in reversed(ctx.mentions) if len(ids) == 1), [])
     )
     if np.other and clause_ids and len(clause_ids) > 1:
         exclude = ()
+    for place in np.places:  # "the case next to it": the object named last
+        if place.anchor is not None and place.anchor.pronoun is not None and place.anchor_ids is None:
+            place.anchor_ids = next((ids for ids in reversed(ctx.mentions) if ids), None)
     ref = resolve(np, role, ctx.environment, ctx.markers, exclude=exclude, loose=ctx.loose)
     if ref.question:
         ctx.ask(ref.question)
     ctx.note(ref.notes)
     return ref
+
+
+def anchor_on_object(ctx: Context, np: NounPhrase, clause: Clause) -> None:
+    """ "put the fuse in the holder next to it": "it" is the clause's object, even before
+    that object is resolved."""
+    for place in np.places:
+        if place.anchor is not None and place.anchor.pronoun == "it" and clause.objects:
+            first = clause.objects[0]
+            ref = resolve(first, Role.ANY, ctx.environment, ctx.markers) if first.pronoun is None else None
+            if ref is not None and ref.ok and len(ref.ids) == 1:
+                place.anchor_ids = list(ref.ids)
 
 
 def mention(ctx: Context, ref: Reference) -> None:
@@ -161,3 +180,13 @@ def objects_of(ctx: Context, clause: Clause, role: Role, allow_many: bool = True
     return out
 
 
+def _same_kind(ctx: Context, marker: str, np: NounPhrase) -> bool:
+    """Whether the object with *marker* is of the kind *np* names ("the other cube" excludes
+    the cube named last, not the case it went into)."""
+    entity = ctx.environment.by_marker(marker)
+    return entity is not None and np.kind not in (None, "thing") and kind_matches(entity, np.kind)
+
+
+def _fits(ctx: Context, marker: str, role: Role) -> bool:
+    entity = ctx.environment.by_marker(marker)
+    return entity is not None and fits_role(entity, role)

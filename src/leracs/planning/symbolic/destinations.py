@@ -8,9 +8,11 @@ after it; they never look at the Environment.
 
 from __future__ import annotations
 
+from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.lexicon import (
     COUNT_WORDS,
     DIRECTION_WORDS,
+    EXCEPT_LEADS,
     KIND_WORDS,
     TABLE_PLACES,
     Token,
@@ -76,13 +78,13 @@ def directions_at(tokens: list[Token], start: int) -> tuple[list[str], int]:
     return out, i
 
 
-_CONTAINER_START = {"its", "their"}
+_CONTAINER_START: frozenset[str] = lexicon.word_set("destinations._CONTAINER_START")
 #: Words that turn sorting round: each object into a case of another colour.
-_CROSS_WORDS = {"other", "opposite", "wrong", "mismatched", "mismatching", "another"}
-_COLOUR_NOUNS = {"colour", "color", "coloured", "colored"}
-_SORT_WORDS = {"matching", "corresponding", "respective", "correct", "right", "proper"}
-_STOP_WORDS = {"without", "so", "making", "while", "because", "such", "before", "ensuring", "but"}
-PLACE_NOUNS = {"position", "location", "place", "spot", "positions", "locations", "places", "spots"}
+_CROSS_WORDS: frozenset[str] = lexicon.word_set("destinations._CROSS_WORDS")
+_COLOUR_NOUNS: frozenset[str] = lexicon.word_set("destinations._COLOUR_NOUNS")
+_SORT_WORDS: frozenset[str] = lexicon.word_set("destinations._SORT_WORDS")
+_STOP_WORDS: frozenset[str] = lexicon.word_set("destinations._STOP_WORDS")
+PLACE_NOUNS: frozenset[str] = lexicon.word_set("destinations.PLACE_NOUNS")
 
 
 def _colour_phrase(tokens: list[Token], i: int) -> int:
@@ -97,8 +99,8 @@ def _colour_phrase(tokens: list[Token], i: int) -> int:
     return i
 
 
-_NEAR_WORDS = {"beside", "besides", "alongside", "near"}
-_SIDE_WORDS = {"left": "left", "right": "right", "front": "forward", "back": "backward"}
+_NEAR_WORDS: frozenset[str] = lexicon.word_set("destinations._NEAR_WORDS")
+_SIDE_WORDS: dict[str, str] = lexicon.word_map("destinations._SIDE_WORDS")
 
 
 def beside_at(tokens: list[Token], i: int) -> tuple[Destination | None, int]:
@@ -151,7 +153,7 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
         w = tokens[i].text
         nxt = tokens[i + 1].text if i + 1 < n else ""
         nxt2 = tokens[i + 2].text if i + 2 < n else ""
-        if w in _STOP_WORDS:
+        if w in _STOP_WORDS or any(tuple(t.text for t in tokens[i : i + len(lead)]) == lead for lead in EXCEPT_LEADS):
             break
         if (w == "to" and nxt in ("form", "make", "build", "create", "get")) or (w == "in" and nxt == "order"):
             break

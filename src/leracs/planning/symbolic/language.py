@@ -17,6 +17,7 @@ understood (then the goal is empty and nothing is planned).
 from __future__ import annotations
 
 from leracs.planning.goal import Goal
+from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.clauses import Clause, classify, split_clauses
 from leracs.planning.symbolic.destinations import parse_destination
 from leracs.planning.symbolic.framing import (
@@ -28,7 +29,17 @@ from leracs.planning.symbolic.framing import (
     tower_command,
     with_antecedent,
 )
-from leracs.planning.symbolic.lexicon import Token, normalise, sentences, tokenize
+from leracs.planning.symbolic.lexicon import (
+    COLOUR_WORDS,
+    CONDITION_WORDS,
+    CORRECTION_WORDS,
+    EXCEPT_WORDS,
+    Token,
+    normalise,
+    sentences,
+    tokenize,
+    unknown_words,
+)
 from leracs.planning.symbolic.literals import (
     CAPABILITIES,
     Context,
@@ -39,8 +50,8 @@ from leracs.planning.symbolic.literals import (
     tidy,
     vice_versa,
 )
-from leracs.planning.symbolic.phrases import Dest, Destination, parse_np
-from leracs.planning.symbolic.references import Mode, NounPhrase
+from leracs.planning.symbolic.phrases import Dest, Destination, find_np, parse_np
+from leracs.planning.symbolic.references import Mode, NounPhrase, on_the_table
 from leracs.planning.symbolic.requests import restate
 from leracs.planning.symbolic.towers import read_tower
 from leracs.robot.markers import MarkerMap
@@ -48,10 +59,7 @@ from leracs.scene.environment import Environment
 
 __all__ = ["CAPABILITIES", "Understanding", "interpret"]
 
-#: Words that start a correction of the clause before ("no, the red case", "actually in the blue one").
-_CORRECTION_WORDS = {"no", "nope", "wait", "actually", "sorry", "oops", "rather", "instead", "correction", "i", "mean",
-                     "make", "that", "not", "hmm", "er", "erm", "um", "scratch", "change", "oh"}
-_CONTAINER_KINDS = {"case", "fuse_holder"}
+_CONTAINER_KINDS: frozenset[str] = lexicon.word_set("language._CONTAINER_KINDS")
 
 
 def _same_as_before(part: list[Token]) -> Clause | None:
@@ -88,6 +96,9 @@ def _clauses_of(tokens: list[Token]) -> list[Clause]:
     out: list[Clause] = []
     for part in _join_parts(drop_asides(split_clauses(tokens))):
         verbless_after_action = bool(out) and out[-1].kind == "action" and _bare_np(part[:_np_end(part)]) is not None
+        if _condition(part):
+            out.append(Clause("condition", " ".join(t.surface for t in part)))
+            continue
         same = _same_as_before(part)
         if same is not None:
             out.append(same)
@@ -102,6 +113,16 @@ def _clauses_of(tokens: list[Token]) -> list[Clause]:
         for piece in pieces:
             out.append(classify(piece, part_text if len(pieces) == 1 else " ".join(t.surface for t in piece)))
     return out
+
+
+def _condition(part: list[Token]) -> bool:
+    """ "if the red cube is in the blue case", "unless the box is full": a condition on the
+    scene (not "if you can", "if possible"), which the planner cannot check before acting."""
+    texts = [t.text for t in part]
+    if not texts or texts[0] not in CONDITION_WORDS:
+        return False
+    np, end = parse_np(part, 1)
+    return np is not None and np.pronoun is None and texts[end : end + 1] in (["is"], ["are"], ["has"], ["was"])
 
 
 def _sentence_clauses(tokens: list[Token]) -> list[Clause]:
@@ -183,7 +204,7 @@ def _join_parts(parts: list[list[Token]]) -> list[list[Token]]:
     return out
 
 
-_WISH_WORDS = {"like", "want", "love", "need", "prefer", "wish", "expect"}
+_WISH_WORDS: frozenset[str] = lexicon.word_set("language._WISH_WORDS")
 
 
 def _wish_subjects(part: list[Token], nxt: list[Token]) -> bool:
@@ -202,9 +223,13 @@ def _wish_subjects(part: list[Token], nxt: list[Token]) -> bool:
 
 def _correction(clause: Clause, tokens: list[Token]) -> tuple[Destination | None, NounPhrase | None] | None:
     """What a correction clause puts right: a new destination or a new object (None: not one)."""
+    if len(tokens) > 1 and tokens[0].text in ("or", "but", "and") and tokens[1].text in CORRECTION_WORDS:
+        tokens = tokens[1:]  # "..., or actually the red one"
     i = 0
-    while i < len(tokens) and tokens[i].text in _CORRECTION_WORDS:
+    while i < len(tokens) and tokens[i].text in CORRECTION_WORDS:
         i += 1
+    if tokens[:1] and tokens[0].text == "not" and i == 1:
+        return None  # "..., not the red one": rules an object out, names no new one
     if i == 0 or clause.kind not in ("filler", "conjunct", "ellipsis", "unknown"):
         return None
     rest = tokens[i:]
@@ -220,17 +245,47 @@ def _correction(clause: Clause, tokens: list[Token]) -> tuple[Destination | None
     return None
 
 
+def _alternative(words: list[Token]) -> bool:
+    """ "..., or the red one" after an action: another object offered instead (a choice
+    or a correction; which, the words alone do not say)."""
+    if not words or words[0].text != "or":
+        return False
+    np, end = parse_np(words, 1)
+    return np is not None and np.pronoun is None and end == len(words)
+
+
+def _excludes_from(last: Clause, words: list[Token]) -> bool:
+    """ "(but) not the blue one" after an action on any one or all of a kind: the object
+    of *last* leaves that one out (True when it was read so)."""
+    lead = 2 if [t.text for t in words[:2]] == ["but", "not"] else 1 if words[:1] and words[0].text == "not" else 0
+    if not lead or not last.objects:
+        return False
+    target = last.objects[-1]
+    if target.pronoun is not None or not (target.plural or target.quantifier is not None or target.bare):
+        return False
+    np, end = parse_np(words, lead)
+    if np is None or np.pronoun is not None or end != len(words):
+        return False
+    target.excluded.append(np)
+    return True
+
+
 def _correct(last: Clause, dest: Destination | None, np: NounPhrase | None) -> None:
+    last.corrected = True
     if dest is not None:
         last.destination = dest
         return
     if np is None:
         return
-    if last.destination is not None and last.destination.np is not None and (
-        np.kind in _CONTAINER_KINDS or (np.kind in (None, "thing") and last.destination.np.kind in _CONTAINER_KINDS)
+    dest_np = last.destination.np if last.destination is not None else None
+    if dest_np is not None and (
+        np.kind in _CONTAINER_KINDS
+        or (np.kind in (None, "thing") and dest_np.kind in _CONTAINER_KINDS)
+        or (np.kind == dest_np.kind and np.kind not in (None, "thing"))  # the last noun of that kind
     ):
+        assert last.destination is not None
         if np.kind in (None, "thing"):
-            np.kind = last.destination.np.kind
+            np.kind = dest_np.kind
         last.destination = Destination(last.destination.kind, np)
     elif last.objects:
         if np.kind in (None, "thing"):
@@ -248,6 +303,11 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
         for clause in _sentence_clauses(tower_command(tokens)):
             words = [Token(w, False, w) for w in clause.text.split()]
             last = next((c for c in reversed(clauses) if c.kind == "action"), None)
+            if last is not None and _excludes_from(last, words):
+                continue  # "give me a cube, but not the blue one"
+            if last is not None and clause.kind == "filler" and _alternative(words):
+                ctx.ask(f'do you mean "{last.text}" or "{clause.text}"? Please say which one')
+                continue
             fix = _correction(clause, words) if last is not None else None
             if fix is None and pending_correction and last is not None and clause.kind in (
                 "ellipsis", "conjunct", "unknown"
@@ -263,13 +323,20 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
             clauses.append(clause)
     clauses = _merge(clauses)
     previous: Clause | None = None
-    for clause in clauses:
+    for k, clause in enumerate(clauses):
+        if _asks_unknown(ctx, clause):
+            continue
+        if _only_picks_up_for(clause, clauses[k + 1 : k + 2]):
+            remember_objects(ctx, clause)  # "take both cubes and put them in the blue case"
+            continue
         if clause.kind == "refuse":
             if clause.text.split()[:2] in (["look", "at"], ["see"]) or clause.text.startswith("look at"):
                 remember_objects(ctx, clause)
                 continue
             ctx.refuse(f"I cannot {clause.message}, so I left out \"{clause.text}\"")
             remember_objects(ctx, clause)
+        elif clause.kind == "condition":
+            ctx.ask(f'I cannot check a condition such as "{clause.text}" before I act; what should I do now?')
         elif clause.kind == "unknown":
             ctx.ask(f"I do not understand \"{clause.text}\"; {CAPABILITIES}. What should I do instead?")
         elif clause.kind == "vice_versa":
@@ -308,6 +375,83 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
                 f"I did not understand what to do in \"{instruction.strip()}\"; {CAPABILITIES}. What should I do?"
             )
     return und
+
+
+def _unread_colours(tokens: list[Token], phrases: list[NounPhrase]) -> list[str]:
+    """Colour words of an acting clause that none of its noun phrases read ("put the cube
+    in the case green"): dropped words that may change the goal. A colour after "not",
+    "instead of" or "rather than" only rules something out; one after "or" offers an
+    alternative (any one will do)."""
+    read = _colours_read(phrases)
+    out = []
+    for k, token in enumerate(tokens):
+        ruled_out = any(t.text in ("not", "instead", "than", "or") for t in tokens[max(0, k - 4) : k])
+        if token.text in COLOUR_WORDS and COLOUR_WORDS[token.text] not in read and not ruled_out:
+            out.append(token.surface)
+        elif token.marker is not None and token.marker not in read and not ruled_out:
+            out.append(f"marker {token.marker}")
+    return out
+
+
+def _colours_read(phrases: list[NounPhrase]) -> set[str]:
+    """Every colour and marker id the noun phrases read (their own, those they rule out,
+    their anchors')."""
+    out: set[str] = set()
+    for np in phrases:
+        out |= {*np.colours, *np.not_colours, *([np.marker] if np.marker is not None else [])}
+        out |= _colours_read(np.excluded + [q.anchor for q in np.places if q.anchor is not None])
+    return out
+
+
+def _only_picks_up_for(clause: Clause, after: list[Clause]) -> bool:
+    """Whether *clause* only picks objects up ("take both cubes") for the next clause to
+    place them ("and put them in the blue case"): the objects are named, nothing is held."""
+    if clause.kind != "action" or clause.verb not in ("take", "pick") or clause.destination is not None:
+        return False
+    nxt = after[0] if after else None
+    return (
+        nxt is not None
+        and nxt.kind == "action"
+        and nxt.verb in ("put", "move", "stack")
+        and nxt.destination is not None
+        and bool(nxt.objects)
+        and nxt.objects[0].pronoun in ("it", "them")
+    )
+
+
+_DEGREE_WORDS = lexicon.word_set("language.DEGREE_WORDS")
+#: Clause kinds whose words become goal literals: an unknown word in them may change the goal.
+_ACTING = ("action", "ellipsis", "same", "conjunct")
+
+
+def _asks_unknown(ctx: Context, clause: Clause) -> bool:
+    """Ask about the words of an acting clause the lexicon does not know ("turn it upside
+    down", "on the gizmo"): they may change what is meant, so nothing is guessed."""
+    tokens = tokenize(clause.text.lower())
+    if clause.kind == "filler" and tokens and unknown_words(tokens[:1]) and find_np(tokens, 1)[0] is not None:
+        clause = Clause("action", clause.text)  # "... and wiggle it": an unknown verb on an object
+    if clause.kind not in _ACTING:
+        return False
+    unknown = unknown_words(tokens)
+    phrases = [*clause.objects, *([clause.destination.np] if clause.destination and clause.destination.np else [])]
+    if not any(np.excluded for np in phrases):
+        unknown += [t.surface for t in tokens if t.text in EXCEPT_WORDS]  # "except" that left nothing out
+    if not any(np.places for np in phrases) and clause.verb != "push":
+        unknown += [t.surface for t in tokens if t.text in _DEGREE_WORDS]  # "whichever cube is closer to ..."
+    unread = [] if clause.corrected or clause.sort or clause.verb == "stack" else _unread_colours(tokens, phrases)
+    if unread and not unknown:
+        said = ", ".join(f'"{w}"' for w in unread)
+        ctx.ask(f'I did not see what {said} belongs to in "{clause.text}"; could you say it another way?')
+        return True
+    if not unknown:
+        return False
+    said = ", ".join(f'"{w}"' for w in unknown)
+    word = "word" if len(unknown) == 1 else "words"
+    ctx.ask(
+        f'I do not know the {word} {said} in "{clause.text}"; on the table are {on_the_table(ctx.environment)}. '
+        "Could you say it in other words?"
+    )
+    return True
 
 
 def _refines_destination(last: Clause, clause: Clause) -> bool:

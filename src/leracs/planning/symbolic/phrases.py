@@ -11,11 +11,15 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from enum import StrEnum
 
+from leracs.planning.symbolic import lexicon, spatial
 from leracs.planning.symbolic.lexicon import (
     COLOUR_WORDS,
+    EXCEPT_LEADS,
     KIND_ADJECTIVES,
     KIND_WORDS,
+    RELATIVE_LEADS,
     Token,
+    in_vocabulary,
 )
 from leracs.planning.symbolic.references import Mode, NounPhrase
 
@@ -44,33 +48,67 @@ class Destination:
     cross: bool = False  # sorting into a case of another colour ("each in the case of the other colour")
 
 
-_DETERMINERS = {"the", "this", "that", "these", "those", "my", "your", "our", "its", "their"}
-_SKIP_ADJECTIVES = {
-    "dummy", "entire", "whole", "small", "big", "little", "large", "same", "empty", "wooden",
-    "plastic", "aruco", "coloured", "colored", "square", "cubic", "single", "fuse", "exact",
-    "two", "2", "remaining", "last", "second", "first", "own", "current", "original",
-    "light", "dark", "bright", "pale", "deep", "tiny", "short", "cute", "wee", "lil", "bigger",
-    "smaller", "toy", "colourful", "colorful", "painted", "shiny", "nice", "lone", "only", "spare", "black",
-}
-_POSITION_ADJECTIVES = {"middle", "center", "centre", "central"}
+_DETERMINERS: frozenset[str] = lexicon.word_set("phrases._DETERMINERS")
+_SKIP_ADJECTIVES: frozenset[str] = lexicon.word_set("phrases._SKIP_ADJECTIVES")
+_POSITION_ADJECTIVES: frozenset[str] = lexicon.word_set("phrases._POSITION_ADJECTIVES")
 #: Adjectives for the one that is not in the middle ("the outer holder").
-_OUTER_ADJECTIVES = {"outer", "outermost", "outside", "edge", "end"}
+_OUTER_ADJECTIVES: frozenset[str] = lexicon.word_set("phrases._OUTER_ADJECTIVES")
 #: Relative clauses that say the same ("the holder that is not in the middle").
-_NOT_MIDDLE = tuple(
-    (*lead, "not", *place)
-    for lead in (("that", "is"), ("which", "is"), ("is",), ())
-    for place in (("in", "the", "middle"), ("the", "middle", "one"), ("in", "the", "centre"), ("in", "the", "center"))
-)
-_PRONOUNS = {"it": "it", "itself": "it", "them": "them", "they": "them", "both": "them"}
+_NOT_MIDDLE: tuple[tuple[str, ...], ...] = lexicon.phrase_tuple("phrases._NOT_MIDDLE")
+_PRONOUNS: dict[str, str] = lexicon.word_map("phrases._PRONOUNS")
 
 
 # ---- noun phrases ----------------------------------------------------------------------
 def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
-    """A noun phrase starting at *start*, and the index after it (None when there is none)."""
+    """A noun phrase starting at *start*, and the index after it (None when there is none),
+    with what follows its head: a colour said in a relative clause ("the cube that isn't
+    red", "the bar which is green") and the objects it leaves out ("except the red one")."""
+    np, i = _parse_np(tokens, start)
+    if np is None or np.pronoun is not None:
+        return np, i
+    texts = [t.text for t in tokens]
+    k = next((i + len(lead) for lead in RELATIVE_LEADS if tuple(texts[i : i + len(lead)]) == lead), None)
+    if k is not None:
+        negated = texts[k : k + 1] == ["not"]
+        colour = texts[k + negated] if k + negated < len(texts) else ""
+        after = texts[k + negated + 1] if k + negated + 1 < len(texts) else ""
+        if colour in COLOUR_WORDS and after not in KIND_WORDS:
+            (np.not_colours if negated else np.colours).append(COLOUR_WORDS[colour])
+            np.text = " ".join([np.text, *(t.surface for t in tokens[i : k + negated + 1])])
+            i = k + negated + 1
+    if np.plural or np.quantifier is not None:
+        i = exclusion(tokens, i, np)  # only a set, or any one of it, can leave something out
+    return np, i
+
+
+def exclusion(tokens: list[Token], i: int, np: NounPhrase) -> int:
+    """Read "except (for) X", "but not X", "other than X", "apart from X" at *i* into
+    ``np.excluded``; the index after it (*i* when there is none)."""
+    texts = [t.text for t in tokens]
+    lead = next((len(w) for w in EXCEPT_LEADS if tuple(texts[i : i + len(w)]) == w), 0)
+    if not lead and texts[i : i + 1] == ["but"] and np.kind == "thing" and np.quantifier is Mode.ALL:
+        lead = 1  # "everything but the yellow rectangle"
+    if not lead:
+        return i
+    other, j = parse_np(tokens, i + lead)
+    if other is None or other.pronoun is not None:
+        return i
+    np.excluded.append(other)
+    while texts[j : j + 1] in (["and"], ["or"], [","]) and (more := parse_np(tokens, j + 1))[0] is not None:
+        extra, j = more
+        assert extra is not None
+        np.excluded.append(extra)  # "except the red one and the blue one"
+    np.text = " ".join([np.text, *(t.surface for t in tokens[i:j])])
+    return j
+
+
+def _parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
     np = NounPhrase()
     i = start
     words: list[str] = []
     content = False
+    rank: int | None = None  # "the second cube from the left"
+    shape: str | None = None  # a kind adjective before a colour ("long yellow piece")
     n = len(tokens)
     while i < n:
         tok = tokens[i]
@@ -90,7 +128,8 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             words += ["one", "of"]
             i += 2
             continue
-        if w in ("everything", "all") and not content and nxt in ("", ",", "in", "into", "on", "onto", "to", "please"):
+        if w in ("everything", "all") and not content and nxt in ("", ",", "in", "into", "on", "onto", "to", "please",
+                                                                 "except", "but", "apart", "excluding"):
             np.quantifier, np.kind, np.plural = Mode.ALL, "thing", True
             np.text = tok.surface
             return np, i + 1
@@ -112,6 +151,8 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             words.append(tok.surface)
             i += 1
             continue
+        if w == "other" and nxt == "than":
+            break  # "any cube other than the red one": an exception (see exclusion)
         if w == "other":
             np.other = True
             words.append(tok.surface)
@@ -122,6 +163,14 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
                 np.kind, content = "thing", True  # "on top of the other": the other one
                 break
             continue
+        place = spatial.read_before(w, nxt, _noun_like) if not content else None
+        if place is not None:
+            np.places.append(place)  # "the leftmost cube", "the biggest block"
+            words.append(tok.surface)
+            i += 1
+            continue
+        if w in spatial.ORDINALS and not content and _noun_like(nxt):
+            rank = spatial.ORDINALS[w]
         if w in COLOUR_WORDS and np.kind is not None and np.kind != "thing":
             break  # "a tower red block": a new noun phrase starts
         if w in COLOUR_WORDS:
@@ -134,6 +183,12 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
                 if np.quantifier is None:
                     np.quantifier = Mode.ALL if nxt == "and" else Mode.ANY
                 i += 1
+            continue
+        third = tokens[i + 2].text if i + 2 < n else ""
+        if w in KIND_ADJECTIVES and nxt in COLOUR_WORDS and KIND_WORDS.get(third) == "thing" and not content:
+            shape = KIND_ADJECTIVES[w]  # "the long yellow piece": a rectangle
+            words.append(tok.surface)
+            i += 1
             continue
         if w in KIND_ADJECTIVES and nxt in KIND_WORDS:
             np.kind = KIND_ADJECTIVES[w]
@@ -173,7 +228,7 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             if w == "one" and (content or np.quantifier is not None or words):
                 np.kind = np.kind or "thing"
             elif w != "one":
-                np.kind = KIND_WORDS[w]
+                np.kind = shape if shape and KIND_WORDS[w] == "thing" else KIND_WORDS[w]
                 np.plural = tok.plural
             else:
                 break
@@ -190,6 +245,12 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
         if w in _SKIP_ADJECTIVES and not (content and np.kind is not None) and (
             words or nxt in KIND_WORDS or nxt in COLOUR_WORDS
         ):
+            words.append(tok.surface)
+            i += 1
+            continue
+        unknown_modifier = words and not content and w.isalpha() and not in_vocabulary(w)
+        if unknown_modifier and (nxt in KIND_WORDS or nxt in COLOUR_WORDS):
+            np.unknown.append(tok.surface)  # "the crimson cube": a word that may matter
             words.append(tok.surface)
             i += 1
             continue
@@ -211,8 +272,17 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
                 words += list(clause)
                 i += len(clause)
                 break
+    if np.kind is not None:
+        places, j = spatial.read_after(tokens, start, i, parse_np, rank)
+        np.places += places
+        words += [t.surface for t in tokens[i:j]]
+        i = j
     np.text = " ".join(words)
     return np, i
+
+
+def _noun_like(word: str) -> bool:
+    return word in KIND_WORDS or word in COLOUR_WORDS or word in _SKIP_ADJECTIVES or word in KIND_ADJECTIVES
 
 
 def find_np(tokens: list[Token], start: int, stop: int | None = None) -> tuple[NounPhrase | None, int]:

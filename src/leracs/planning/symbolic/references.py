@@ -9,10 +9,11 @@ otherwise the reference is ambiguous and the result carries a question.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from enum import StrEnum
 
-from leracs.planning.symbolic import geometry
+from leracs.planning.symbolic import geometry, spatial
+from leracs.planning.symbolic.spatial import Qualifier
 from leracs.robot.markers import MarkerMap
 from leracs.robot.symbolic import capacity, is_graspable
 from leracs.scene.entities import Entity
@@ -50,6 +51,10 @@ class NounPhrase:
     pronoun: str | None = None
     adjectives: set[str] = field(default_factory=set)
     bare: bool = False  # no article or quantifier ("cube to me"): as loose as "a cube"
+    places: list[Qualifier] = field(default_factory=list)  # "on the left", "the biggest", "next to X"
+    unknown: list[str] = field(default_factory=list)  # modifiers not in the lexicon ("the crimson cube")
+    not_colours: list[str] = field(default_factory=list)  # "the cube that isn't red"
+    excluded: list[NounPhrase] = field(default_factory=list)  # "all the cubes except the red one"
 
     @property
     def described(self) -> bool:
@@ -96,7 +101,8 @@ def list_objects(ids: list[str], environment: Environment, conjunction: str = "o
     return ", ".join(words[:-1]) + f" {conjunction} " + words[-1]
 
 
-def _fits_role(entity: Entity, role: Role) -> bool:
+def fits_role(entity: Entity, role: Role) -> bool:
+    """Whether *entity* can fill a slot of *role* (the gripper can move it, it holds things)."""
     if entity.marker_id is None:
         return False
     if role is Role.ITEM:
@@ -108,7 +114,8 @@ def _fits_role(entity: Entity, role: Role) -> bool:
     return True
 
 
-def _kind_matches(entity: Entity, kind: str | None) -> bool:
+def kind_matches(entity: Entity, kind: str | None) -> bool:
+    """Whether *entity* is of the kind a noun names ("thing" and no kind fit anything)."""
     if kind in (None, "thing"):
         return True
     if kind == "dummy_fuse":
@@ -117,9 +124,27 @@ def _kind_matches(entity: Entity, kind: str | None) -> bool:
 
 
 def _described(np: NounPhrase, pool: list[Entity]) -> list[Entity]:
-    out = [e for e in pool if _kind_matches(e, np.kind)]
+    out = [e for e in pool if kind_matches(e, np.kind)]
     if np.colours:
         out = [e for e in out if e.colour in np.colours]
+    if np.not_colours:
+        out = [e for e in out if e.colour not in np.not_colours]
+    return out
+
+
+def _without_excluded(
+    np: NounPhrase, described: list[Entity], environment: Environment, markers: MarkerMap | None
+) -> list[Entity] | Reference:
+    """*described* less the objects *np*'s "except ..." phrases name (a question when one
+    of them names nothing or is itself unclear)."""
+    out = described
+    for other in np.excluded:
+        if other.kind in (None, "thing") and np.kind not in (None, "thing"):
+            other = replace(other, kind=np.kind)  # "the cubes except the red one": the red cube
+        ref = resolve(other, Role.ANY, environment, markers)
+        if not ref.ok:
+            return Reference([], Mode.ONE, question=ref.question)
+        out = [e for e in out if e.marker_id not in ref.ids]
     return out
 
 
@@ -143,7 +168,7 @@ def resolve(
 ) -> Reference:
     """The objects of *environment* that *np* names in *role*; *exclude* drops ids ("other");
     with *loose* (the instruction says any one will do) "the block" may be any of the blocks."""
-    pool = [o for o in environment.objects if _fits_role(o, role)]
+    pool = [o for o in environment.objects if fits_role(o, role)]
     if role is Role.ITEM and np.kind == "case" and "box" in np.text.replace("boxes", "box").split():
         # "box" is a block when it is the thing moved ("put the red box in the blue case")
         np = NounPhrase(**{**np.__dict__, "kind": "cube", "adjectives": set(np.adjectives)})
@@ -153,12 +178,20 @@ def resolve(
     if not described and np.kind == "cube" and np.colours:
         as_rectangle = NounPhrase(colours=np.colours, kind="rectangle")
         described = _described(as_rectangle, pool)
+    if np.kind == "cube" and "cube" not in np.text and any(q.measure in spatial.SIZES for q in np.places):
+        # "the biggest block": a block may be a rectangle when sizes are compared
+        described = [e for e in pool if e.kind in ("cube", "rectangle") and (not np.colours or e.colour in np.colours)]
     if np.other:
         described = [e for e in described if e.marker_id not in exclude] or described
+    if np.excluded:
+        kept = _without_excluded(np, described, environment, markers)
+        if isinstance(kept, Reference):
+            return kept
+        described = kept
     notes: list[str] = []
     if np.marker is not None:
         named = environment.by_marker(np.marker)
-        if named is not None and named in described and (np.described or _fits_role(named, role)):
+        if named is not None and named in described and (np.described or fits_role(named, role)):
             return Reference([np.marker], Mode.ONE)
         if not np.described:
             if named is None:
@@ -204,6 +237,19 @@ def resolve(
     if "outer" in np.adjectives and markers is not None and len(ids) > 1:
         middle = geometry.middle_of(ids, markers)
         ids = [m for m in ids if m != middle]  # "the outer holder": not the one in the middle
+    if np.unknown and len(ids) > 1:
+        said = ", ".join(f'"{w}"' for w in np.unknown)
+        return Reference(
+            [], mode,
+            question=f'I do not know the word {said} in "{_phrase(np)}"; do you mean {list_objects(ids, environment)}?',
+        )
+    if np.places and mode is Mode.ONE and len(ids) > 1:
+        return _by_place(np, ids, environment, markers)
+    for q in np.places:  # "the blue case next to marker 9": the anchor must exist even when one case fits
+        if q.anchor is not None and q.anchor_ids is None and q.anchor.pronoun is None:
+            anchor = resolve(q.anchor, Role.ANY, environment, markers)
+            if not anchor.ok:
+                return Reference([], mode, question=anchor.question)
     if np.other and mode is Mode.ONE and len(ids) > 1:
         mode = Mode.ANY  # "the other block" after "one of the blocks": distinct from that one
     generic = not np.colours and np.marker is None and not np.adjectives and not np.other
@@ -218,14 +264,49 @@ def resolve(
     return Reference(ids, mode, notes)
 
 
+def _by_place(np: NounPhrase, ids: list[str], environment: Environment, markers: MarkerMap | None) -> Reference:
+    """The one of *ids* that *np*'s place, size or order words pick (:mod:`.spatial`),
+    with a note naming it; a tie or an unknown anchor is a question."""
+    phrase = _phrase(np)
+    if markers is None:
+        return Reference([], Mode.ONE, question=f"I cannot see where things are; by \"{phrase}\" do you mean "
+                         f"{list_objects(ids, environment)}?")
+    places: list[Qualifier] = []
+    anchor_words = ""
+    for q in np.places:
+        if q.anchor is not None and q.anchor_ids is None:
+            anchor = resolve(q.anchor, Role.ANY, environment, markers)
+            if not anchor.ok:
+                return Reference([], Mode.ONE, question=anchor.question)
+            q = replace(q, anchor_ids=anchor.ids)
+        if q.anchor_ids:
+            anchor_words = list_objects(q.anchor_ids, environment, "and")
+        places.append(q)
+    left = spatial.rank(places, ids, markers)
+    if len(left) != 1:
+        return Reference(
+            [], Mode.ONE,
+            question=f"which one do you mean by \"{phrase}\": {list_objects(left or ids, environment)}? "
+            "From where I stand they are about the same",
+        )
+    chosen = left[0]
+    said = ", ".join(q.said(anchor_words) for q in places)
+    return Reference([chosen], Mode.ONE, [f"by \"{phrase}\" I took {list_objects([chosen], environment)}, {said}"])
+
+
 def _no_marker(marker: str, environment: Environment) -> str:
     known = ", ".join(environment.marker_ids())
     return f"there is no marker {marker} on the table (markers: {known}); which object do you mean?"
 
 
+def on_the_table(environment: Environment) -> str:
+    """The objects with markers, in words ("the red cube, the blue cube, the red case")."""
+    return ", ".join(describe(e, environment) for e in environment.objects if e.marker_id is not None)
+
+
 def _nothing(np: NounPhrase, role: Role, pool: list[Entity], environment: Environment) -> str:
     fitting = ", ".join(describe(e, environment) for e in pool) or "nothing of that kind"
-    table = ", ".join(describe(e, environment) for e in environment.objects if e.marker_id is not None)
+    table = on_the_table(environment)
     return (
         f"I see no {_phrase(np).removeprefix('the ')} here (as the {_role_word(role)}: {fitting}); "
         f"on the table are {table}. Which one do you mean?"
