@@ -89,7 +89,7 @@ def test_a_second_execute_while_one_runs_is_409(tmp_path: Path) -> None:
         if not done["outcome"]["goal_reached"]:
             # The cancel landed while the first run held the cube: the second run finds the
             # table changed, looks again and offers a new plan toward the same goal.
-            assert done["outcome"]["recoveries"] == 1 and done["state"] == "plan_review", done["outcome"]
+            assert done["outcome"]["recoveries"] == 1 and done["summary"]["state"] == "plan_review", done["outcome"]
             assert client.post(f"/api/sessions/{second}/approve").status_code == 200
             assert client.post(f"/api/sessions/{second}/execute").status_code == 202
             done = _wait_until_idle(client, second)
