@@ -1,0 +1,212 @@
+"""Dialogues through the chat session: does the conversation end with the goal the user meant?
+
+Every line of the dialogue corpus (:mod:`leracs.planning.corpus.dialogues`) is played
+through a :class:`~leracs.session.chat.ChatSession` with the ``symbolic`` planner, on its
+setting's table (layout seed 0, the ground-truth environment): snapshot, approve the
+environment, the first turn as the instruction, each later turn as the terminal sends it
+(feedback while a plan or question is under review; an empty turn presses Enter). When a
+turn approves the plan, the plan "runs" in the symbolic model (the registry's dry run for
+the states, the push geometry for the positions), the session takes a new snapshot of the
+table as it is then, and the next turn is the next instruction.
+
+A dialogue is right when, after its last turn, the plan under discussion reaches the
+expected goal (:func:`leracs.planning.corpus.judge.judge`: the same goal read, or the plan
+reaches it in the symbolic model), and, when the last turn approves, the session approved
+it; a dialogue that expects a question is right when the session holds no plan to run.
+Prints per split ``dialogue_accuracy_<split>``, ``turns_to_goal_<split>`` (mean user turns
+until the plan first reaches the goal, over the right dialogues), ``wrong_goal_rate_<split>``
+(the share that end approving a plan that does not reach the expected goal), the accuracy
+per kind, and ``plan_ms`` (mean and 95th percentile of one turn through the session). The
+failures of ``dev`` only are listed: nobody tunes on the held-out splits.
+
+    .venv/bin/python bench/dialogue.py [--splits dev,test,fresh] [--quiet]
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import statistics
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from leracs.errors import LeracsError
+from leracs.perception.camera import Frame
+from leracs.planning.corpus.dialogues import DIALOGUE_SPLITS, DialogueLine, load_dialogues
+from leracs.planning.corpus.judge import Outcome as PlanOutcome
+from leracs.planning.corpus.judge import judge, scene_of
+from leracs.planning.registry import make_planner
+from leracs.robot.markers import MarkerMap
+from leracs.scene.environment import Environment
+from leracs.session.chat import ChatSession
+from leracs.session.components import Observation
+from leracs.session.events import Role, TurnKind
+from leracs.session.machine import State
+from leracs.session.service import ServiceConfig, SessionService
+
+
+class TableRig:
+    """The table of one dialogue: what a snapshot sees; the plan's effects are applied by
+    :meth:`ran` (the symbolic model), not by an arm."""
+
+    name = "table"
+    world = None
+    cameras = ("top",)
+    camera = "top"
+
+    def __init__(self, environment: Environment, markers: MarkerMap) -> None:
+        self.environment, self.markers = environment, markers
+
+    def ran(self, environment: Environment, markers: MarkerMap) -> None:
+        self.environment, self.markers = environment, markers
+
+    def set_camera(self, name: str) -> None:
+        self.camera = name
+
+    def frame(self) -> Frame:
+        return Frame(rgb=np.zeros((8, 8, 3), np.uint8), K=np.eye(3), camera="top")
+
+    def survey(self) -> list[Frame]:
+        return []
+
+    def describe(self) -> str:
+        return "table of the dialogue benchmark"
+
+    def close(self) -> None:
+        pass
+
+
+class TableInterpreter:
+    """Reads the TableRig's table (the ground truth)."""
+
+    name = "table"
+
+    def observe(self, frame: Frame, rig: TableRig) -> Observation:  # type: ignore[override]
+        images = {"rgb": frame.rgb, "annotated": frame.rgb}
+        return Observation(rig.environment, dict(rig.markers), images, frame.camera, self.name)
+
+    def detect(self, frame: Frame, environment: Environment) -> np.ndarray:
+        return frame.rgb
+
+
+class Played:
+    """What one dialogue did."""
+
+    def __init__(self) -> None:
+        self.right = False
+        self.wrong_goal = False
+        self.turns_to_goal: int | None = None
+        self.turn_ms: list[float] = []
+        self.replies: list[str] = []
+
+
+def _holds(line: DialogueLine, session: ChatSession, markers: MarkerMap) -> bool:
+    plan = session.plan
+    if line.expects_question:
+        return plan is None or not plan.task_cohesion.task_sequence
+    if plan is None:
+        return False
+    produced = getattr(getattr(session, "dialogue", None), "goal", None)
+    return judge(line.goal, produced, plan, markers)
+
+
+def play(line: DialogueLine, service: SessionService, rig: TableRig) -> Played:
+    out = Played()
+    session = service.create_session()
+    session.snapshot()
+    session.approve()
+    for number, text in enumerate(line.turns, 1):
+        seen = len(service.store.turns(session.id))
+        started = time.perf_counter()
+        try:
+            state = session.machine.state
+            if state is State.PLAN_APPROVED:
+                assert session.plan is not None
+                after = PlanOutcome(session.plan, rig.markers)
+                rig.ran(session.plan.environment_after, after.end)
+                session.snapshot()
+                session.approve()
+                state = session.machine.state
+            if state is State.AWAITING_INSTRUCTION:
+                if text.strip():
+                    session.instruction(text)
+            elif text.strip():
+                session.feedback(text)
+            else:
+                session.approve()
+        except LeracsError as exc:
+            out.replies.append(f"(!) {exc}")
+        out.turn_ms.append((time.perf_counter() - started) * 1000.0)
+        for turn in service.store.turns(session.id)[seen:]:
+            if turn.role is Role.ROBOT and turn.kind in (TurnKind.TEXT, TurnKind.ERROR):
+                out.replies.append(turn.text)
+        if out.turns_to_goal is None and _holds(line, session, rig.markers):
+            out.turns_to_goal = number
+    right = _holds(line, session, rig.markers)
+    approved = session.machine.state is State.PLAN_APPROVED
+    if line.kind == "approval" and not approved:
+        right = False
+    out.right = right
+    out.wrong_goal = approved and not right
+    return out
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--splits", default=",".join(DIALOGUE_SPLITS), help="splits to play (comma-separated)")
+    parser.add_argument("--quiet", action="store_true", help="do not list the failures of dev")
+    args = parser.parse_args()
+    splits = [s.strip() for s in args.splits.split(",") if s.strip()]
+    planner = make_planner("symbolic")
+    warm = getattr(planner, "warm_up", None)
+    if callable(warm):
+        warm()
+    all_ms: list[float] = []
+    with tempfile.TemporaryDirectory() as folder:
+        for split in splits:
+            lines = load_dialogues(split)
+            if not lines:
+                print(f"dialogue_accuracy_{split}: n/a (no dialogues)")
+                continue
+            results = []
+            by_kind: dict[str, list[int]] = collections.defaultdict(lambda: [0, 0])
+            for line in lines:
+                env, markers = scene_of(line.setting)
+                rig = TableRig(env, markers)
+                service = SessionService(
+                    ServiceConfig(root=Path(folder) / split / line.id, threaded=False, planner="symbolic"),
+                    rig=rig,  # type: ignore[arg-type]
+                    planner_factory=lambda name: planner,
+                    interpreter=TableInterpreter(),  # type: ignore[arg-type]
+                )
+                played = play(line, service, rig)
+                service.close()
+                results.append((line, played))
+                by_kind[line.kind][0] += played.right
+                by_kind[line.kind][1] += 1
+                all_ms += played.turn_ms
+            right = [p for _, p in results if p.right]
+            reached = [p.turns_to_goal for p in right if p.turns_to_goal is not None]
+            print(f"dialogue_accuracy_{split}: {len(right) / len(results):.3f} ({len(right)}/{len(results)})")
+            print(f"turns_to_goal_{split}: {statistics.fmean(reached) if reached else float('nan'):.2f}")
+            wrong = sum(p.wrong_goal for _, p in results)
+            print(f"wrong_goal_rate_{split}: {wrong / len(results):.3f} ({wrong}/{len(results)})")
+            for kind, (good, total) in sorted(by_kind.items()):
+                print(f"  kind {kind}: {good}/{total}")
+            if split == "dev" and not args.quiet:
+                for line, played in results:
+                    if played.right:
+                        continue
+                    print(f"FAIL dev {line.id} [{line.setting}/{line.style}/{line.kind}] {line.turns!r}")
+                    print(f"     expected {[lit.model_dump() for lit in line.goal.literals] or 'a question'}")
+                    print(f"     robot said {played.replies[-3:]!r}")
+    if all_ms:
+        print(f"plan_ms: {statistics.fmean(all_ms):.1f}")
+        print(f"plan_ms_p95: {float(np.percentile(all_ms, 95)):.1f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,85 @@
+"""A dialogue corpus: short conversations and the goal each one must end with (package data).
+
+Each line of ``dialogues_<split>.jsonl`` is a :class:`DialogueLine`: 2-4 user turns in one
+setting (``simple``, ``complex``, ``fuse_rack``; layout seed 0), in one style of the
+instruction corpus, of one kind (answer, correction, addition, removal, reorder,
+constraint, confirmation, approval, new, follow_up). The first turn is an instruction;
+each later turn answers the robot's question, corrects or confirms the plan shown,
+approves it in words ("looks good"), or, after an approval, asks for the next task. An
+empty turn is the user pressing Enter.
+
+``goal`` is the goal of the plan under discussion after the last turn; for a follow-up,
+the goal of the follow-up task on the table after the approved plan ran. A goal with a
+``question`` and no literals means the robot must ask or explain instead of acting.
+
+``dev`` and ``test`` were drawn from hand-written patterns (``bench/data/make_dialogues.py``,
+seed 2027) and split once at random (seed 27, half each) before the dialogue reader was
+tuned; tuning reads ``dev`` only. ``fresh`` comes from two writers who had read neither
+the planner nor these splits, only the scenarios and what the robot can do; nobody tunes
+on it.
+"""
+
+from __future__ import annotations
+
+import json
+from functools import cache
+from importlib import resources
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from leracs.errors import UsageError
+from leracs.planning.corpus import CorpusError
+from leracs.planning.offline.goals import Goal
+
+DIALOGUE_SPLITS = ("dev", "test", "fresh")
+KINDS = (
+    "answer", "correction", "addition", "removal", "reorder", "constraint", "confirmation",
+    "approval", "new", "follow_up",
+)  # fmt: skip
+
+
+class DialogueLine(BaseModel):
+    """One short conversation and the goal it must end with."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    id: str
+    setting: str = Field(description="simple, complex or fuse_rack")
+    style: str = Field(description="how the turns are written (a style of the instruction corpus)")
+    kind: str = Field(description="what the later turns do: " + ", ".join(KINDS))
+    turns: list[str] = Field(min_length=2, max_length=4, description="the user's turns; '' presses Enter")
+    goal: Goal = Field(description="the goal after the last turn; a question and no literals: the robot asks")
+    keep: bool = Field(default=False, description="the writer insists on the line as written")
+
+    @property
+    def expects_question(self) -> bool:
+        return not self.goal.literals
+
+
+def read_dialogues(text: str, where: str) -> list[DialogueLine]:
+    """The dialogue lines of JSONL *text*; a :class:`CorpusError` names the bad line."""
+    out = []
+    for number, line in enumerate(text.splitlines(), 1):
+        if not line.strip():
+            continue
+        try:
+            out.append(DialogueLine.model_validate(json.loads(line)))
+        except ValueError as exc:
+            raise CorpusError(f"{where} line {number}: {exc}") from None
+    return out
+
+
+@cache
+def _load(split: str) -> tuple[DialogueLine, ...]:
+    name = f"dialogues_{split}.jsonl"
+    folder = resources.files("leracs.planning.corpus")
+    if not folder.joinpath(name).is_file():
+        return ()
+    return tuple(read_dialogues(folder.joinpath(name).read_text("utf-8"), name))
+
+
+def load_dialogues(split: str) -> list[DialogueLine]:
+    """The dialogues of *split* (``dev``, ``test`` or ``fresh``; empty when not written yet)."""
+    if split not in DIALOGUE_SPLITS:
+        raise UsageError(f"unknown dialogue split {split!r}; choose one of: {', '.join(DIALOGUE_SPLITS)}")
+    return list(_load(split))
