@@ -16,7 +16,8 @@ it; a dialogue that expects a question is right when the session holds no plan t
 Prints per split ``dialogue_accuracy_<split>``, ``turns_to_goal_<split>`` (mean user turns
 until the plan first reaches the goal, over the right dialogues), ``wrong_goal_rate_<split>``
 (the share that end approving a plan that does not reach the expected goal), the accuracy
-per kind, and ``plan_ms`` (mean and 95th percentile of one turn through the session). The
+per kind, and ``plan_ms`` (mean and 95th percentile, per user turn, of the time spent in
+the planner: reading the turn and planning; the store's writes are not counted). The
 failures of ``dev`` only are listed: nobody tunes on the held-out splits.
 
     .venv/bin/python bench/dialogue.py [--splits dev,test,fresh] [--quiet]
@@ -30,6 +31,7 @@ import statistics
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -92,6 +94,33 @@ class TableInterpreter:
         return frame.rgb
 
 
+class TimedPlanner:
+    """The planner, with the time spent in its calls (reading a turn and planning) added up."""
+
+    def __init__(self, planner: Any) -> None:
+        self.planner = planner
+        self.spent_s = 0.0
+
+    def _timed(self, name: str, *args: Any) -> Any:
+        started = time.perf_counter()
+        try:
+            return getattr(self.planner, name)(*args)
+        finally:
+            self.spent_s += time.perf_counter() - started
+
+    def plan(self, *args: Any) -> Any:
+        return self._timed("plan", *args)
+
+    def plan_goal(self, *args: Any) -> Any:
+        return self._timed("plan_goal", *args)
+
+    def revise(self, *args: Any) -> Any:
+        return self._timed("revise", *args)
+
+    def read_turn(self, *args: Any) -> Any:
+        return self._timed("read_turn", *args)
+
+
 class Played:
     """What one dialogue did."""
 
@@ -103,8 +132,8 @@ class Played:
         self.replies: list[str] = []
 
 
-def _holds(line: DialogueLine, session: ChatSession, markers: MarkerMap) -> bool:
-    plan = session.plan
+def _holds(line: DialogueLine, session: ChatSession, markers: MarkerMap, ran: int | None) -> bool:
+    plan = None if session.plan_id is not None and session.plan_id == ran else session.plan
     if line.expects_question:
         return plan is None or not plan.task_cohesion.task_sequence
     if plan is None:
@@ -113,20 +142,22 @@ def _holds(line: DialogueLine, session: ChatSession, markers: MarkerMap) -> bool
     return judge(line.goal, produced, plan, markers)
 
 
-def play(line: DialogueLine, service: SessionService, rig: TableRig) -> Played:
+def play(line: DialogueLine, service: SessionService, rig: TableRig, planner: TimedPlanner) -> Played:
     out = Played()
+    ran: int | None = None  # the plan that ran: no longer under discussion
     session = service.create_session()
     session.snapshot()
     session.approve()
     for number, text in enumerate(line.turns, 1):
         seen = len(service.store.turns(session.id))
-        started = time.perf_counter()
+        spent_s = planner.spent_s
         try:
             state = session.machine.state
             if state is State.PLAN_APPROVED:
                 assert session.plan is not None
                 after = PlanOutcome(session.plan, rig.markers)
                 rig.ran(session.plan.environment_after, after.end)
+                ran = session.plan_id
                 session.snapshot()
                 session.approve()
                 state = session.machine.state
@@ -139,13 +170,13 @@ def play(line: DialogueLine, service: SessionService, rig: TableRig) -> Played:
                 session.approve()
         except LeracsError as exc:
             out.replies.append(f"(!) {exc}")
-        out.turn_ms.append((time.perf_counter() - started) * 1000.0)
+        out.turn_ms.append((planner.spent_s - spent_s) * 1000.0)
         for turn in service.store.turns(session.id)[seen:]:
             if turn.role is Role.ROBOT and turn.kind in (TurnKind.TEXT, TurnKind.ERROR):
                 out.replies.append(turn.text)
-        if out.turns_to_goal is None and _holds(line, session, rig.markers):
+        if out.turns_to_goal is None and _holds(line, session, rig.markers, ran):
             out.turns_to_goal = number
-    right = _holds(line, session, rig.markers)
+    right = _holds(line, session, rig.markers, ran)
     approved = session.machine.state is State.PLAN_APPROVED
     if line.kind == "approval" and not approved:
         right = False
@@ -160,10 +191,11 @@ def main() -> None:
     parser.add_argument("--quiet", action="store_true", help="do not list the failures of dev")
     args = parser.parse_args()
     splits = [s.strip() for s in args.splits.split(",") if s.strip()]
-    planner = make_planner("symbolic")
-    warm = getattr(planner, "warm_up", None)
+    symbolic = make_planner("symbolic")
+    warm = getattr(symbolic, "warm_up", None)
     if callable(warm):
         warm()
+    planner = TimedPlanner(symbolic)
     all_ms: list[float] = []
     with tempfile.TemporaryDirectory() as folder:
         for split in splits:
@@ -179,10 +211,10 @@ def main() -> None:
                 service = SessionService(
                     ServiceConfig(root=Path(folder) / split / line.id, threaded=False, planner="symbolic"),
                     rig=rig,  # type: ignore[arg-type]
-                    planner_factory=lambda name: planner,
+                    planner_factory=lambda name: planner,  # type: ignore[arg-type,return-value]
                     interpreter=TableInterpreter(),  # type: ignore[arg-type]
                 )
-                played = play(line, service, rig)
+                played = play(line, service, rig, planner)
                 service.close()
                 results.append((line, played))
                 by_kind[line.kind][0] += played.right

@@ -270,7 +270,8 @@ def fuse_patterns(setting: str, rng: random.Random, style: str) -> Iterator[Dial
         yield Dialogue("answer", ["Open the holder.", ans], {"literals": goal}, set())
     go = rng.choice(["go ahead", "ok", "do it"])
     yield Dialogue("follow_up", [f"Open {holder(h1)}.", go, "The other one too."], {"literals": [opened(h2)]}, {1})
-    yield Dialogue("follow_up", [put, go, "Now give it to me."], {"literals": [hand("2")]}, {1})
+    # the fuse cannot be taken out of a holder (the holder is in the gripper's way): the robot explains
+    yield Dialogue("follow_up", [put, go, "Now give it to me."], QUESTION, {1})
     yield Dialogue("removal", [f"Open both holders and put {fuse} in {holder(h1)}.", f"don't open {holder(h2)}"],
                    {"literals": [inside("2", h1)]}, set())  # fmt: skip
 

@@ -15,13 +15,15 @@ from collections.abc import Callable
 from typing import Any, Protocol, runtime_checkable
 
 from leracs.errors import LeracsError, UsageError
-from leracs.planning.offline import Goal
+from leracs.planning.dialogue_state import Act, Goal, Reading
 from leracs.planning.plan import TaskPlan, plan_from_dict
 from leracs.robot.executor import Executor
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
+from leracs.session import replan
 from leracs.session.components import CheckReport, Components, Observation
 from leracs.session.corrections import revise_environment
+from leracs.session.dialogue import Dialogue
 from leracs.session.events import (
     CheckSummary,
     Message,
@@ -126,6 +128,8 @@ class ChatSession(ImagesMixin, ExecutionMixin):
         self.goal: Goal | None = None
         #: Where the goal's push targets stood when it was first planned (kept by re-plans).
         self.spots: dict[str, tuple[float, float]] = {}
+        #: The conversation's state: the goal under discussion, the open question, the focus.
+        self.dialogue = Dialogue(store, session_id)
 
     # ---- helpers ---------------------------------------------------------------------
     def allowed(self) -> list[str]:
@@ -214,6 +218,8 @@ class ChatSession(ImagesMixin, ExecutionMixin):
         """Feedback on the environment or on the plan, depending on what is under review."""
         with self._lock:
             feedback = self._text(text, "feedback")
+            if self.machine.state is State.PLAN_REVIEW and Dialogue.reads(self.components.planner):
+                return self._dialogue_turn(feedback)
             if not feedback:
                 return self.approve()
             self.machine.check(Action.FEEDBACK)
@@ -287,8 +293,9 @@ class ChatSession(ImagesMixin, ExecutionMixin):
         turns += self._make_plan(make)
         return turns
 
-    def approve(self) -> list[Turn]:
-        """Approve the environment or the plan under review (an empty line in the chat)."""
+    def approve(self, words: str = "") -> list[Turn]:
+        """Approve the environment or the plan under review (an empty line in the chat, or
+        *words* such as "looks good")."""
         with self._lock:
             self.machine.check(Action.APPROVE)
             if self.machine.state is State.ENVIRONMENT_REVIEW:
@@ -298,9 +305,10 @@ class ChatSession(ImagesMixin, ExecutionMixin):
                 return turns
             self._require_executable_plan()
             assert self.plan_id is not None
-            turns = [self._say(Role.USER, TurnKind.APPROVAL, "", {"on": "plan", "plan_id": self.plan_id})]
+            turns = [self._say(Role.USER, TurnKind.APPROVAL, words, {"on": "plan", "plan_id": self.plan_id})]
             path = self.store.approve_plan(self.id, self.plan_id)
             self._move(Action.APPROVE)
+            self.dialogue.approved()
             shown = str(path)
             turns.append(
                 self._say(
@@ -332,6 +340,9 @@ class ChatSession(ImagesMixin, ExecutionMixin):
                 raise SessionInputError("the instruction is empty; say what the robot should do")
             self.machine.check(Action.INSTRUCTION)
             assert self.environment is not None
+            if Dialogue.reads(self.components.planner):
+                return self._dialogue_turn(instruction, review=False)
+            self.dialogue.new_instruction(instruction)
             turns = [self._say(Role.USER, TurnKind.INSTRUCTION, instruction)]
             if self.store.session(self.id).title.startswith("session "):
                 self.store.update_session(self.id, title=instruction[:80])
@@ -341,6 +352,63 @@ class ChatSession(ImagesMixin, ExecutionMixin):
             environment, markers = self.environment, self.markers
             turns += self._make_plan(lambda: self.components.planner.plan(instruction, environment, markers))
             return turns
+
+    # ---- one turn of the conversation, read against the dialogue state ----------------
+    def _dialogue_turn(self, text: str, review: bool = True) -> list[Turn]:
+        """Read *text* through the planner (answer, edit, confirmation, approval, follow-up
+        or instruction) and act on it; a turn that plans nothing keeps the plan."""
+        assert self.environment is not None
+        environment, markers, planner = self.environment, self.markers, self.components.planner
+        reading = self.dialogue.read(planner, text, environment, markers, self.plan)
+        assert reading is not None
+        act = reading.act
+        if act is Act.APPROVE:
+            return self.approve(words=text)
+        kind = TurnKind.FEEDBACK if review else TurnKind.INSTRUCTION
+        data = {"on": "plan", "read_as": act.value} if review else {"read_as": act.value}
+        turns = [self._say(Role.USER, kind, text, data)] if text else []
+        if act in (Act.ASK, Act.CONFIRM):
+            self.dialogue.take(reading)
+            turns.append(self._say(Role.ROBOT, TurnKind.TEXT, reading.reply))
+            if review and self.plan is not None and self.plan.task_cohesion.task_sequence:
+                turns.append(self._say(Role.ROBOT, TurnKind.TEXT, PROMPT_PLAN))
+            return turns
+        if act is Act.INSTRUCTION or not review:
+            self.machine.check(Action.INSTRUCTION)
+            if act is Act.INSTRUCTION and self.store.session(self.id).title.startswith("session "):
+                self.store.update_session(self.id, title=text[:80])
+            self.recoveries, self.goal, self.spots = 0, None, {}
+            self._move(Action.INSTRUCTION)
+        else:
+            self.machine.check(Action.FEEDBACK)
+            self._move(Action.FEEDBACK)
+            self.goal, self.spots = None, {}
+        self.dialogue.take(reading)
+        if reading.reply and act is not Act.INSTRUCTION:
+            turns.append(self._say(Role.ROBOT, TurnKind.TEXT, reading.reply, {"read_as": act.value}))
+        turns += self._make_plan(self._planning(reading, planner, environment, markers))
+        return turns
+
+    def _planning(
+        self, reading: Reading, planner: Any, environment: Environment, markers: MarkerMap
+    ) -> Callable[[], TaskPlan]:
+        """How to make the plan for *reading*: its goal where it has one to keep, else its words."""
+        goal = reading.goal
+        if reading.act in (Act.EDIT, Act.FOLLOW_UP) and goal is not None:
+            self.instruction_text = reading.instruction or self.instruction_text
+
+            def from_goal() -> TaskPlan:
+                assert goal is not None
+                return replan.plan_goal(planner, goal, environment, markers)
+
+            return from_goal
+        words = reading.instruction
+        self.instruction_text = words
+
+        def from_words() -> TaskPlan:
+            return planner.plan(words, environment, markers)
+
+        return from_words
 
     def _make_plan(self, make: Callable[[], TaskPlan]) -> list[Turn]:
         assert self.environment is not None
@@ -418,6 +486,7 @@ class ChatSession(ImagesMixin, ExecutionMixin):
             summary = record.plan.check or CheckSummary(ok=False, issues=["the plan was never checked"])
             predicted = Environment.model_validate(summary.predicted) if summary.predicted else None
             session.check_report = CheckReport(summary, predicted)
+        session.dialogue = Dialogue.load(store, row.id)
         outcomes = [t for t in record.turns if t.kind is TurnKind.OUTCOME]
         if outcomes:
             session.outcome = Outcome.model_validate(outcomes[-1].data)

@@ -30,6 +30,7 @@ from leracs.scene.environment import Environment
 from leracs.session import recovery as rec
 from leracs.session import replan
 from leracs.session.components import CheckReport, Components, Observation
+from leracs.session.dialogue import Dialogue
 from leracs.session.events import Message, Outcome, Role, StepEventModel, Turn, TurnKind
 from leracs.session.formatting import format_check, format_plan, step_model
 from leracs.session.machine import Action, Machine, State
@@ -63,6 +64,7 @@ class ExecutionMixin:
     recoveries: int
     goal: Goal | None
     spots: dict[str, tuple[float, float]]
+    dialogue: Dialogue
     _lock: threading.RLock
     _executor: Executor | None
     _recording: Recording | None = None
@@ -345,6 +347,8 @@ class ExecutionMixin:
                 )
                 self.outcome = outcome
                 self._move(Action.OBSERVED)
+                if self.plan is not None:
+                    self.dialogue.ran(self.plan, completed)
                 self._say(Role.ROBOT, TurnKind.OUTCOME, outcome.summary(), outcome.model_dump())
                 if observation is not None and not recorded:
                     self._say(

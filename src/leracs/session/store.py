@@ -115,6 +115,11 @@ CREATE TABLE IF NOT EXISTS events (
     message TEXT NOT NULL,
     at REAL NOT NULL
 );
+CREATE TABLE IF NOT EXISTS dialogues (
+    session_id TEXT PRIMARY KEY REFERENCES sessions(id),
+    updated_at REAL NOT NULL,
+    state TEXT NOT NULL
+);
 CREATE INDEX IF NOT EXISTS events_by_run ON events(session_id, run);
 CREATE INDEX IF NOT EXISTS images_by_session ON images(session_id, snapshot);
 """
@@ -325,6 +330,22 @@ class Store:
             )
             for r in rows
         ]
+
+    # ---- the dialogue state ----------------------------------------------------------
+    def save_dialogue(self, session_id: str, state: dict[str, Any]) -> None:
+        """Keep the session's dialogue state (goal, open question, focus; JSON)."""
+        with self._write() as db:
+            db.execute(
+                "INSERT INTO dialogues (session_id, updated_at, state) VALUES (?, ?, ?) "
+                "ON CONFLICT(session_id) DO UPDATE SET updated_at = excluded.updated_at, state = excluded.state",
+                (session_id, time.time(), json.dumps(state)),
+            )
+
+    def dialogue(self, session_id: str) -> dict[str, Any] | None:
+        """The session's dialogue state as saved, or None."""
+        with self._lock:
+            row = self._db.execute("SELECT state FROM dialogues WHERE session_id = ?", (session_id,)).fetchone()
+        return None if row is None else dict(json.loads(row["state"]))
 
     # ---- images, environments, plans, checks, events ---------------------------------
     def add_image(self, session_id: str, image: ImageRef) -> None:

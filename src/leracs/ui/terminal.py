@@ -145,7 +145,7 @@ class TerminalChat:
             return chat.instruction(text)
         if state is State.PLAN_REVIEW and text.startswith("/new "):
             return chat.instruction(text[5:])
-        if not text:
+        if not text and state is State.ENVIRONMENT_REVIEW:
             return chat.approve()
         return chat.feedback(text)
 

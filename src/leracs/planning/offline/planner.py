@@ -46,6 +46,7 @@ from leracs.robot.primitives import REGISTRY
 from leracs.scene.environment import Environment
 
 if TYPE_CHECKING:
+    from leracs.planning.dialogue_state import DialogueState, Reading
     from leracs.planning.registry import PlannerOptions
 
 
@@ -199,6 +200,19 @@ class SymbolicPlanner:
         revised = plan_understanding(understanding, environment, markers, remembered.instruction, hints)
         self.memory.remember(revised, remembered)
         return revised
+
+    def read_turn(
+        self,
+        state: DialogueState,
+        text: str,
+        environment: Environment,
+        markers: MarkerMap | None = None,
+        plan: TaskPlan | None = None,
+    ) -> Reading:
+        """What the user's turn *text* does to the conversation in *state* (:mod:`.turns`)."""
+        from leracs.planning.offline import turns  # imports the dialogue contract, which imports the Goal from here
+
+        return turns.read_turn(state, text, environment, markers, plan)
 
     def warm_up(self) -> None:
         """Load the planning engine now (about a second, once per process)."""

@@ -1,0 +1,368 @@
+"""Short edits of a goal, read from one sentence of feedback on a plan.
+
+Each function takes one cleaned sentence (lower case, openers such as "no," and "sorry"
+gone) and the goal's literals, and returns the edited literals, or None when the sentence
+is not that kind of edit:
+
+* :func:`stack_order` -- "red on top", "the blue one at the bottom" (the one tower of the goal);
+* :func:`reorder` -- "blue first", "do the red cube first";
+* :func:`drop_kind` -- "skip the hand-over", "don't give me anything", "only the first part";
+* :func:`drop_literal` -- "don't put it in the red case", "don't open holder 0";
+* :func:`narrow` -- "not the red one", "anything but the blue cube" (a choice loses one);
+* :func:`other` -- "use the other case", "the other cube" (the one object of that kind swapped);
+* :func:`destination` -- "no, into the blue case", "it should be on the red cube";
+* :func:`too` -- "the yellow rectangle too" (the last literal again, for another object).
+
+Objects are read by the offline planner's noun phrases (:mod:`.phrases`, :mod:`.references`).
+"""
+
+from __future__ import annotations
+
+import re
+
+from leracs.planning.offline.goals import (
+    TERMINAL_LITERALS,
+    DrawerOpen,
+    GoalLiteral,
+    HandOver,
+    Hold,
+    Inside,
+    OnTop,
+)
+from leracs.planning.offline.language import interpret
+from leracs.planning.offline.lexicon import normalise, tokenize
+from leracs.planning.offline.phrases import parse_np
+from leracs.planning.offline.references import Role, _described, describe_id, resolve
+from leracs.robot.markers import MarkerMap
+from leracs.robot.symbolic import capacity, is_graspable
+from leracs.scene.environment import Environment
+
+Literals = list[GoalLiteral]
+
+_PREPOSITION = r"(?P<prep>into|inside|in|onto|on top of|on|to)"
+#: Words that may stand before a destination in a correction ("no, I want it in ...").
+_LEAD_WORDS = frozenset(
+    re.findall(
+        r"[a-z]+",
+        "i want it them that this should must has to have needs need be go goes put place move drop "
+        "instead rather please meant mean but is are wrong one actually would like d end up belongs belong stand sit",
+    )
+)
+_DROP_HAND = re.compile(
+    r"^(?:(?:skip|forget|drop|cancel|leave out|without|no|remove)\s+(?:about\s+)?(?:the\s+)?"
+    r"hand\s*-?\s*(?:over|off|ing over)(?:\s+part)?"
+    r"|do not (?:give|hand|pass) (?:me )?(?:anything|it over|anything over)|i do not need (?:it|anything))$"
+)
+_ONLY = re.compile(r"^(?:just|only)\s+(?:do\s+)?the\s+(?P<which>first|second|last)\s+(?:part|step|one|half|thing)$")
+_DONT = re.compile(r"^(?:do not|never|dont)\s+(?P<rest>(?:put|place|move|open|give|hand|stack|drop|pass)\b.+)$")
+_NOT = re.compile(r"^(?:not|anything but|any but|except|everything but|but not|any except)\s+(?P<np>.+)$")
+_FIRST = re.compile(r"^(?:(?:do|start with|begin with|take|move|put)\s+)?(?P<np>.+?)\s+(?:goes\s+)?first$")
+_STACK = re.compile(
+    r"^(?P<np>.+?)\s+(?:one\s+)?(?:goes\s+|go\s+|should go\s+|should be\s+|is\s+|must be\s+|comes\s+|on\s+)?"
+    r"(?P<where>on top|at the top|at the bottom|on the bottom|underneath|below|at the base)$"
+)
+_TOO = re.compile(r"^(?:and\s+|also\s+|and also\s+|now\s+|then\s+)*(?P<np>.+?)(?:\s+(?:too|as well|also))$")
+_SWAP = re.compile(r"^not\s+(?P<old>[^,]+?)\s*,\s*(?:but\s+|rather\s+)?(?P<new>[^,]+)$")
+_SAME = re.compile(r"^(?:and\s+|now\s+|then\s+)*(?:do\s+)?(?:the same|same|likewise)\s+(?:with|for|to)\s+(?P<np>.+)$")
+_OTHER = re.compile(r"^(?:(?:use|take|choose|pick|i meant|i mean|rather)\s+)?the other (?P<kind>[a-z_]+)$")
+
+
+def ids_of(
+    phrase: str, environment: Environment, markers: MarkerMap | None, among: list[str] | None = None
+) -> list[str]:
+    """The marker ids a bare noun phrase names (all candidates of an ambiguous one), kept to
+    *among* when given; [] when the phrase is not one noun phrase."""
+    tokens = [t for t in tokenize(normalise(phrase)) if t.text != ","]
+    np, end = parse_np(tokens, 0)
+    if np is None or end != len(tokens) or np.pronoun is not None:
+        return []
+    if np.marker is not None:
+        found = [np.marker] if environment.by_marker(np.marker) is not None else []
+    else:
+        ref = resolve(np, Role.ANY, environment, markers)
+        found = list(ref.ids)
+        if ref.question or np.other:
+            found = [str(e.marker_id) for e in _described(np, list(environment.objects)) if e.marker_id is not None]
+    if among is not None:
+        found = [m for m in found if m in among]
+    return found
+
+
+def goal_ids(literals: Literals) -> list[str]:
+    return list(dict.fromkeys(m for lit in literals for ids in lit.slots().values() for m in ids))
+
+
+def stack_order(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
+    match = _STACK.match(text)
+    towers = [lit for lit in literals if isinstance(lit, OnTop)]
+    if match is None or len(towers) != 1:
+        return None
+    tower = towers[0]
+    members = list(dict.fromkeys(tower.object + tower.support))
+    chosen = ids_of(match.group("np"), env, markers, members)
+    if len(chosen) != 1:
+        return None
+    rest = [m for m in members if m != chosen[0]]
+    if not rest:
+        return None
+    top = match.group("where") in ("on top", "at the top")
+    edited = OnTop(object=chosen, support=rest) if top else OnTop(object=rest, support=chosen)
+    return [edited if lit is tower else lit for lit in literals]
+
+
+def reorder(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
+    match = _FIRST.match(text)
+    if match is None or len(literals) < 2:
+        return None
+    chosen = ids_of(match.group("np"), env, markers, goal_ids(literals))
+    if not chosen:
+        return None
+    first = [lit for lit in literals if set(lit.slots().get("object", [])) & set(chosen)]
+    if not first or len(first) == len(literals):
+        return None
+    rest = [lit for lit in literals if lit not in first]
+    return _terminal_last(first + rest)
+
+
+def drop_kind(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
+    if _DROP_HAND.match(text):
+        kept: Literals = [lit for lit in literals if not isinstance(lit, TERMINAL_LITERALS)]
+        return kept if kept and len(kept) < len(literals) else None
+    match = _ONLY.match(text)
+    if match is None or len(literals) < 2:
+        return None
+    which = match.group("which")
+    return literals[:1] if which == "first" else literals[1:2] if which == "second" else literals[-1:]
+
+
+def drop_literal(
+    text: str, literals: Literals, env: Environment, markers: MarkerMap | None, focus: list[str]
+) -> Literals | None:
+    match = _DONT.match(text)
+    if match is None:
+        return None
+    rest = with_focus(match.group("rest"), focus, env)
+    said = interpret(rest, env, markers).goal.literals
+    if not said:
+        return None
+    kept = [lit for lit in literals if not any(_covers(s, lit) for s in said)]
+    return kept if kept and len(kept) < len(literals) else None
+
+
+def _covers(said: GoalLiteral, lit: GoalLiteral) -> bool:
+    """*said* names the same kind of literal as *lit*, with overlapping ids in every slot."""
+    if said.type != lit.type:
+        return False
+    mine, theirs = said.slots(), lit.slots()
+    return all(set(ids) & set(theirs.get(slot, [])) for slot, ids in mine.items())
+
+
+def narrow(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
+    match = _NOT.match(text)
+    if match is None:
+        return None
+    phrase = match.group("np")
+    if "," in phrase:  # "not the red case, the blue case": a swap, read elsewhere
+        return None
+    ruled_out = set(ids_of(phrase, env, markers, goal_ids(literals)))
+    if not ruled_out:
+        return None
+    out: Literals = []
+    changed = False
+    for lit in literals:
+        update = {}
+        for slot, ids in lit.slots().items():
+            kept = [m for m in ids if m not in ruled_out]
+            if len(kept) < len(ids):
+                if not kept:
+                    kept = _alternatives(ids, env, literals)
+                if not kept:
+                    return None
+                update[slot] = kept
+        if update:
+            changed = True
+            out.append(lit.model_copy(update=update))
+        else:
+            out.append(lit)
+    return out if changed else None
+
+
+def _alternatives(ids: list[str], env: Environment, literals: Literals) -> list[str]:
+    """The other objects of the same kind as *ids* that the goal does not use."""
+    kinds = {e.kind for m in ids if (e := env.by_marker(m)) is not None}
+    used = set(goal_ids(literals))
+    return [
+        str(e.marker_id) for e in env.objects if e.kind in kinds and e.marker_id and e.marker_id not in used | set(ids)
+    ]
+
+
+def other(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
+    match = _OTHER.match(text)
+    if match is None:
+        return None
+    tokens = tokenize(normalise("the " + match.group("kind")))
+    np, _ = parse_np(tokens, 0)
+    if np is None or np.kind in (None, "thing"):
+        return None
+    kind_ids = [str(e.marker_id) for e in _described(np, list(env.objects)) if e.marker_id is not None]
+    used = [m for m in goal_ids(literals) if m in kind_ids]
+    spare = [m for m in kind_ids if m not in used]
+    if len(used) != 1 or len(spare) != 1:
+        return None
+    return replace_id(literals, used[0], spare[0])
+
+
+def replace_id(literals: Literals, old: str, new: str) -> Literals:
+    out: Literals = []
+    for lit in literals:
+        update = {slot: [new if m == old else m for m in ids] for slot, ids in lit.slots().items() if old in ids}
+        out.append(lit.model_copy(update=update) if update else lit)
+    return out
+
+
+def destination(
+    text: str, literals: Literals, env: Environment, markers: MarkerMap | None, focus: list[str]
+) -> Literals | None:
+    """ "into the blue case": the one moved object's destination replaced."""
+    words = text.replace(",", " ").split()
+    for k, word in enumerate(words):
+        if not re.fullmatch(_PREPOSITION, word) and " ".join(words[k : k + 3]) != "on top of":
+            continue
+        if any(w not in _LEAD_WORDS for w in words[:k]):
+            return None
+        size = 3 if " ".join(words[k : k + 3]) == "on top of" else 1
+        prep = " ".join(words[k : k + size])
+        phrase = " ".join(w for w in words[k + size :] if w not in ("instead", "rather", "please"))
+        target = ids_of(phrase, env, markers)
+        if len(target) != 1:
+            return None
+        return _move_to(literals, target[0], prep, env, focus)
+    return None
+
+
+def _move_to(literals: Literals, target: str, prep: str, env: Environment, focus: list[str]) -> Literals | None:
+    entity = env.by_marker(target)
+    if entity is None:
+        return None
+    into = prep in ("into", "inside", "in") or (prep == "to" and capacity(entity) is not None)
+    moving = [i for i, lit in enumerate(literals) if isinstance(lit, Inside | OnTop | HandOver | Hold)]
+    if len(moving) > 1:
+        moving = [i for i in moving if set(literals[i].slots().get("object", [])) & set(focus)] or moving
+        at_kind = [
+            i
+            for i in moving
+            if any(
+                (e := env.by_marker(m)) is not None and e.kind == entity.kind
+                for m in literals[i].slots().get("container", []) + literals[i].slots().get("support", [])
+            )
+        ]
+        moving = at_kind if len(at_kind) == 1 else moving
+    if len(moving) != 1:
+        return None
+    lit = literals[moving[0]]
+    obj = lit.slots()["object"]
+    if target in obj:
+        return None
+    if into and capacity(entity) is None:
+        return None
+    edited: GoalLiteral = Inside(object=obj, container=[target]) if into else OnTop(object=obj, support=[target])
+    out = list(literals)
+    out[moving[0]] = edited
+    return _terminal_last(out)
+
+
+def swap(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
+    """ "not the red case, the blue case": one object of the goal for another."""
+    match = _SWAP.match(text)
+    if match is None:
+        return None
+    old = ids_of(match.group("old"), env, markers, goal_ids(literals))
+    new = ids_of(match.group("new"), env, markers)
+    if len(old) != 1 or len(new) != 1 or old == new or not _same_role(old[0], new[0], env):
+        return None
+    return replace_id(literals, old[0], new[0])
+
+
+def _same_role(a: str, b: str, env: Environment) -> bool:
+    """Both objects are moved things, both containers, or both fuse holders."""
+    ea, eb = env.by_marker(a), env.by_marker(b)
+    if ea is None or eb is None:
+        return False
+    return (is_graspable(ea), capacity(ea) is not None, ea.kind == "fuse_holder") == (
+        is_graspable(eb),
+        capacity(eb) is not None,
+        eb.kind == "fuse_holder",
+    )
+
+
+def too(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
+    """ "the yellow rectangle too": the last literal that moves something, for that object as well."""
+    if _TOO.match(text) is None:
+        return None
+    new = again_for(text, literals, env, markers)
+    if new is None:
+        return None
+    return _terminal_last(literals + [lit for lit in new if lit not in literals])
+
+
+def again_for(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
+    """The literals of *literals* about one object, for the object *text* names ("the blue
+    cube too", "the other one", "do the same with the red one")."""
+    match = _TOO.match(text)
+    phrase = match.group("np") if match else text
+    same = _SAME.match(phrase)
+    phrase = same.group("np") if same else phrase
+    if match is None and same is None and not re.match(r"^(?:and\s+)?(?:the\s+)?other\b", phrase):
+        return None
+    subjects = [m for lit in literals for m in (lit.slots().get("object") or lit.slots().get("holder") or [])]
+    subjects = list(dict.fromkeys(subjects))
+    if len(subjects) != 1:
+        return None
+    old = subjects[0]
+    phrase = re.sub(r"^and\s+", "", phrase)
+    if re.fullmatch(r"(?:the )?other(?: one)?|(?:the )?other [a-z_]+", phrase):
+        spare = _alternatives([old], env, [])
+        if len(spare) != 1:
+            return None
+        new = spare[0]
+    else:
+        found = ids_of(phrase, env, markers)
+        if len(found) != 1 or found[0] == old or not _same_role(old, found[0], env):
+            return None
+        new = found[0]
+    about = [lit for lit in literals if old in (lit.slots().get("object") or lit.slots().get("holder") or [])]
+    return replace_id(about, old, new)
+
+
+def with_focus(text: str, focus: list[str], env: Environment) -> str:
+    """*text* with "it", "them" and "that one" standing for the objects of *focus*."""
+    if not focus:
+        return text
+    words = " and ".join(describe_id(m, env) for m in focus)
+    out = re.sub(r"\b(?:that one|this one|that|it)\b", words, text)
+    return re.sub(r"\b(?:them|those|both of them)\b", words, out)
+
+
+def _terminal_last(literals: Literals) -> Literals:
+    return [lit for lit in literals if not isinstance(lit, TERMINAL_LITERALS)] + [
+        lit for lit in literals if isinstance(lit, TERMINAL_LITERALS)
+    ]
+
+
+__all__ = [
+    "DrawerOpen",
+    "again_for",
+    "destination",
+    "drop_kind",
+    "drop_literal",
+    "goal_ids",
+    "ids_of",
+    "narrow",
+    "other",
+    "reorder",
+    "replace_id",
+    "stack_order",
+    "swap",
+    "too",
+    "with_focus",
+]

@@ -1,0 +1,400 @@
+"""Reading one user turn against the dialogue state (the symbolic planner's ``read_turn``).
+
+In the order of DESIGN.md §1: an answer to the open question (the answer stands for the
+words the question quoted, and the instruction is read again); an edit of the goal under
+review (:mod:`.goal_edits`, then the feedback reader :mod:`.feedback`, then the instruction
+and the feedback read as one text); a confirmation (the edit leaves a goal the plan
+already reaches: the plan stays); an approval in words; a follow-up about the objects in
+focus after a plan was approved ("now give it to me", "do the same with the blue one");
+and only then a new instruction. Nothing is thrown away: a turn that cannot be read keeps
+the plan, and the reply quotes it and says what the robot can do.
+"""
+
+from __future__ import annotations
+
+import re
+
+from leracs.planning.dialogue_state import Act, DialogueState, Pending, Reading
+from leracs.planning.offline import goal_edits as edits
+from leracs.planning.offline.context import CAPABILITIES
+from leracs.planning.offline.feedback import _strip_openers, revise_goal
+from leracs.planning.offline.goals import Goal, GoalLiteral
+from leracs.planning.offline.language import Understanding, interpret
+from leracs.planning.offline.lexicon import normalise, sentences, tokenize
+from leracs.planning.offline.references import describe_id, list_objects
+from leracs.planning.offline.wording import literal_in_words
+from leracs.planning.plan import TaskPlan
+from leracs.robot.markers import MarkerMap
+from leracs.scene.environment import Environment
+
+_APPROVAL = re.compile(
+    r"^(?:(?:yes|yeah|yep|yup|sure|ok|okay|k|fine|good|great|perfect|correct|right|exactly|alright|all right|"
+    r"looks good|looks fine|looks great|sounds good|sounds fine|that works|that is fine|that is good|"
+    r"that is right|that is correct|that is it|go|go ahead|go on|go for it|do it|proceed|run it|execute it|"
+    r"execute|start|let us go|lets go|approved|approve|please|thanks|thank you|cheers|ta|lgtm|nice|cool)\b"
+    r"[\s,.!]*)+$"
+)
+_CLOSERS = ("please", "thanks", "thank you", "ta", "cheers", "ok", "okay", "pleeease", "pls", "plz", "then")
+_ANSWER_LEADS = re.compile(
+    r"^(?:i mean|i meant|i said|i want|i would like|it is|it was|that is|the one i mean is|use|take|choose|"
+    r"pick|go with|yes|well)\b\s*,?\s*"
+)
+_BOTH = re.compile(r"^(?:both|all|all of them|both of them|each|every one)$")
+_BACK = re.compile(r"\b(?:put|place|move|bring|take)\b.*\bback\b(?!\s+to\s+me)|\bundo\b|\bwhere it was\b")
+_AGAIN = re.compile(r"^(?:(?:do it|do that|the same)\s+)?again$|^once more$|^repeat(?: that)?$")
+_NEW_TASK = re.compile(r"\b(?:forget (?:that|it|this)|start over|never ?mind|scratch that|new task|instead of that)\b")
+
+
+_FILLERS = re.compile(r"^(?:so|like|um+|uh+|er+|erm|well|and so|you know|i think|hm+)\b\s*,?\s*")
+
+
+def _strip_all(text: str) -> str:
+    previous = None
+    while previous != text:
+        previous = text
+        text = _strip_openers(_FILLERS.sub("", text).strip(" ,"))
+    return text
+
+
+def _spelled(sentence: str) -> str:
+    """*sentence* with typos corrected by the lexicon ("teh" -> "the"); plurals and
+    inflections stay as written."""
+    words = []
+    for token in tokenize(sentence):
+        typo = token.text != token.surface and not token.plural and token.text.isalpha() and token.surface.isalpha()
+        typo = typo and lemmas_differ(token.surface, token.text)
+        words.append(token.text if typo else token.surface)
+    return re.sub(r"\s+,", ",", " ".join(words))
+
+
+def lemmas_differ(surface: str, text: str) -> bool:
+    """A correction, not an inflection: the corrected word does not start the written one."""
+    return not surface.startswith(text[: max(1, len(text) - 1)])
+
+
+def clean(text: str) -> list[str]:
+    """The sentences of *text*, normalised, with openers ("no,", "sorry", "so, like") and
+    closers ("please", "thanks") gone; sentences that were only those are dropped."""
+    out = []
+    for sentence in sentences(normalise(text)):
+        body = _strip_all(_spelled(sentence))
+        changed = True
+        while changed and body:
+            changed = False
+            for closer in _CLOSERS:
+                if body == closer or body.endswith(" " + closer) or body.endswith("," + closer):
+                    body = body[: -len(closer)].rstrip(" ,")
+                    changed = True
+            stripped = re.sub(r"\b(ple+a+se|pl+e+z+)\b", "", body).strip(" ,")
+            if stripped != body:
+                body, changed = stripped, True
+            body = _strip_all(body) if body else body
+        if body:
+            out.append(body)
+    return out
+
+
+def read_turn(
+    state: DialogueState,
+    text: str,
+    environment: Environment,
+    markers: MarkerMap | None = None,
+    plan: TaskPlan | None = None,
+) -> Reading:
+    """What *text* does to the conversation (see the module doc)."""
+    parts = clean(text)
+    pending = state.pending
+    steps = plan is not None and bool(plan.task_cohesion.task_sequence) and not state.approved
+    if not text.strip():
+        if pending is not None:
+            return _how_to_go_on(pending, environment)
+        return Reading(act=Act.APPROVE) if steps else _ask("There is no plan to approve yet; say what I should do.")
+    if (parts and all(_APPROVAL.match(p) for p in parts)) or _APPROVAL.match(normalise(text)):
+        if steps:
+            return Reading(act=Act.APPROVE, goal=state.goal, focus=state.focus)
+        if pending is not None:
+            return _reask(pending, text, environment)
+        return _ask("There is no plan waiting for approval; say what I should do next.")
+    if pending is not None and parts:
+        answered = _answer(pending, parts, environment, markers)
+        if answered is not None:
+            return answered
+    if not parts:
+        if pending is not None:
+            return _reask(pending, text, environment)
+        return _ask(f'I did not understand "{text.strip()}". {_can_do()}')
+    whole = " ".join(parts)
+    if state.goal is not None and state.goal.literals and steps and not _NEW_TASK.search(whole):
+        edited = _edit(state, parts, environment, markers, plan)
+        if edited is not None:
+            return edited
+    if state.approved and state.goal is not None and state.goal.literals:
+        follow = _follow_up(state, whole, environment, markers)
+        if follow is not None:
+            return follow
+    understanding = interpret(text, environment, markers)
+    if not understanding.goal.literals and pending is not None and not _looks_like_task(understanding):
+        return _reask(pending, text, environment)
+    if not understanding.goal.literals and steps:
+        return _unreadable(whole, understanding)
+    return Reading(
+        act=Act.INSTRUCTION,
+        goal=understanding.goal if understanding.goal.literals else None,
+        instruction=text.strip(),
+        pending=pending_of(understanding, text.strip(), environment),
+        focus=edits.goal_ids(understanding.goal.literals),
+    )
+
+
+# ---- answers ---------------------------------------------------------------------------------
+def pending_of(understanding: Understanding, instruction: str, environment: Environment) -> Pending | None:
+    """The open question of a reading that asks (the first question), or None."""
+    if understanding.goal.literals or not understanding.questions:
+        return None
+    question = understanding.questions[0]
+    quoted = re.search(r'"([^"]+)"', question)
+    options = list(dict.fromkeys(re.findall(r"\(marker (\d+)\)", question)))
+    slot = "task"
+    if options:
+        from leracs.robot.symbolic import capacity
+
+        entities = [environment.by_marker(m) for m in options]
+        containers = all(e is not None and capacity(e) is not None for e in entities)
+        slot = "destination" if containers else "object"
+    phrase = quoted.group(1) if quoted else ""
+    return Pending(question=question, slot=slot, phrase=phrase, options=options, instruction=instruction)
+
+
+def _answer(pending: Pending, parts: list[str], env: Environment, markers: MarkerMap | None) -> Reading | None:
+    answer = _ANSWER_LEADS.sub("", " ".join(parts)).strip(" ,")
+    if not answer or not pending.phrase or not pending.instruction:
+        return _whole_answer(answer, env, markers) if answer else None
+    if re.fullmatch(r"[a-z]+", answer) and answer not in ("both", "all", "each", "either"):
+        answer = f"the {answer} one"  # a colour alone: "red"
+    elif re.fullmatch(r"the [a-z]+", answer):
+        answer += " one"
+    base = " . ".join(" ".join(t.text for t in tokenize(s)) for s in sentences(normalise(pending.instruction)))
+    phrase = " ".join(t.text for t in tokenize(pending.phrase))
+    found = re.search(rf"(?<![a-z#]){re.escape(phrase)}(?![a-z])", base)
+    if found is None:
+        return _whole_answer(answer, env, markers)
+    before, after = base[: found.start()].rstrip(), base[found.end() :].split()
+    said = answer
+    if re.search(r"\b(?:in|into|inside|on|onto|to)$", before):
+        said = re.sub(r"^(?:in|into|inside|on|onto|to|on top of)\s+", "", said)
+    if _BOTH.match(said):
+        said = "both " + re.sub(r"^(?:the|a|an|one of the)\s+", "", phrase) + ("" if phrase.endswith("s") else "s")
+    partial: Reading | None = None
+    for extra in range(0, min(3, len(after)) + 1):
+        redone = f"{before} {said} {' '.join(after[extra:])}".strip()
+        understanding = interpret(redone, env, markers)
+        if understanding.goal.literals:
+            return Reading(
+                act=Act.ANSWER,
+                goal=understanding.goal,
+                instruction=redone,
+                reply=f"Understood: {redone}.",
+                focus=edits.goal_ids(understanding.goal.literals),
+            )
+        asked = pending_of(understanding, redone, env)
+        if partial is None and asked is not None and asked.phrase != pending.phrase and asked.phrase:
+            partial = Reading(act=Act.ANSWER, instruction=redone, pending=asked)
+    return _whole_answer(answer, env, markers) or partial
+
+
+def _whole_answer(answer: str, env: Environment, markers: MarkerMap | None) -> Reading | None:
+    """An answer that says the whole task ("marker 4 on marker 0")."""
+    understanding = interpret(answer, env, markers)
+    if not understanding.goal.literals:
+        return None
+    return Reading(
+        act=Act.ANSWER,
+        goal=understanding.goal,
+        instruction=answer,
+        focus=edits.goal_ids(understanding.goal.literals),
+    )
+
+
+def _options_text(pending: Pending, env: Environment) -> str:
+    return list_objects(pending.options, env) if pending.options else ""
+
+
+def _example(pending: Pending, env: Environment) -> str:
+    if not pending.options:
+        return "put the red cube in the blue case"
+    entity = env.by_marker(pending.options[0])
+    colour = entity.colour if entity is not None else None
+    return f"the {colour} one" if colour else f"marker {pending.options[0]}"
+
+
+def _reask(pending: Pending, text: str, env: Environment) -> Reading:
+    """The question again in other words, naming the options."""
+    options = _options_text(pending, env)
+    what = f'"{pending.phrase}"' if pending.phrase else "that"
+    said = f'"{text.strip()}" does not tell me' if text.strip() else "I still need to know"
+    if options:
+        example = _example(pending, env)
+        reply = f'{said} which one you mean by {what}: {options}. Say its colour or its marker, e.g. "{example}".'
+    else:
+        reply = f"{said} what to do. {_can_do()} Say the task again in other words."
+    return Reading(act=Act.ASK, reply=reply, pending=pending.model_copy(update={"asked": pending.asked + 1}))
+
+
+def _how_to_go_on(pending: Pending, env: Environment) -> Reading:
+    """An empty line on an open question: how to go on (never the same line twice running)."""
+    options = _options_text(pending, env)
+    example = _example(pending, env)
+    if pending.asked % 2:
+        reply = (
+            f'I am waiting for an answer to my question ({options or "what should I do"}): type e.g. "{example}", '
+            "give a new instruction, or type q to quit."
+        )
+    else:
+        reply = (
+            f"To go on, answer with the object you mean{' (' + options + ')' if options else ''}, "
+            "or say the whole task again in other words; q quits."
+        )
+    return Reading(act=Act.ASK, reply=reply, pending=pending.model_copy(update={"asked": pending.asked + 1}))
+
+
+# ---- edits of the goal under review ------------------------------------------------------------
+def _edit(
+    state: DialogueState, parts: list[str], env: Environment, markers: MarkerMap | None, plan: TaskPlan | None
+) -> Reading | None:
+    assert state.goal is not None
+    literals: list[GoalLiteral] = list(state.goal.literals)
+    unread: list[str] = []
+    reordered = False
+    focus = list(state.focus)
+    for part in parts:
+        body = re.sub(r"^(?:yes|yeah|right|correct|exactly|ok|okay)\b\s*,?\s*", "", part).strip()
+        if not body:
+            continue
+        new = (
+            edits.swap(body, literals, env, markers)
+            or edits.stack_order(body, literals, env, markers)
+            or edits.drop_kind(body, literals, env, markers)
+            or edits.drop_literal(body, literals, env, markers, focus)
+            or edits.narrow(body, literals, env, markers)
+            or edits.other(body, literals, env, markers)
+            or edits.destination(body, literals, env, markers, focus)
+            or edits.too(body, literals, env, markers)
+        )
+        if new is None and (moved := edits.reorder(body, literals, env, markers)) is not None:
+            new, reordered = moved, True
+        if new is None and _same_as(body, literals, env, markers):
+            new = literals
+        if new is None:
+            unread.append(body)
+        else:
+            literals = new
+    if unread:
+        previous = state.goal.model_copy(update={"literals": literals})
+        revision = revise_goal(". ".join(unread), previous, env, markers, state.instruction)
+        if revision.agreed:
+            pass
+        elif revision.goal.literals and not revision.understanding.questions and revision.changes:
+            literals = list(revision.goal.literals)
+        else:
+            joined = interpret(f"{state.instruction}. {'. '.join(unread)}", env, markers)
+            if not joined.goal.literals or joined.questions or _same(joined.goal.literals, literals):
+                return _unreadable(". ".join(unread), revision.understanding)
+            literals = list(joined.goal.literals)
+    goal = Goal(literals=literals, separate=[g for g in state.goal.separate if set(g) <= set(edits.goal_ids(literals))])
+    focus = edits.goal_ids(literals)
+    if not reordered and (_same(literals, state.goal.literals) or _plan_reaches(goal, plan, markers)):
+        said = "; ".join(literal_in_words(lit, env) for lit in literals)
+        return Reading(
+            act=Act.CONFIRM, goal=goal, reply=f"The plan already does that ({said}); I kept it.", focus=focus
+        )
+    return Reading(act=Act.EDIT, goal=goal, reply=_changes(state.goal.literals, literals, env), focus=focus)
+
+
+def _same_as(body: str, literals: list[GoalLiteral], env: Environment, markers: MarkerMap | None) -> bool:
+    """The sentence restates (part of) the goal ("the red cube goes in the red case", "the red case")."""
+    said = interpret(body, env, markers).goal.literals
+    if said:
+        return all(lit in literals for lit in said)
+    named = edits.ids_of(body, env, markers)
+    return len(named) == 1 and named[0] in edits.goal_ids(literals)
+
+
+def _same(a: list[GoalLiteral], b: list[GoalLiteral]) -> bool:
+    return sorted(lit.model_dump_json() for lit in a) == sorted(lit.model_dump_json() for lit in b)
+
+
+def _plan_reaches(goal: Goal, plan: TaskPlan | None, markers: MarkerMap | None) -> bool:
+    if plan is None or markers is None or not plan.task_cohesion.task_sequence:
+        return False
+    from leracs.planning.corpus.judge import reaches
+
+    return reaches(goal, plan, markers)
+
+
+def _changes(before: list[GoalLiteral], after: list[GoalLiteral], env: Environment) -> str:
+    new = [lit for lit in after if lit not in before]
+    gone = [lit for lit in before if lit not in after]
+    out = []
+    if new:
+        out.append("now " + "; ".join(literal_in_words(lit, env) for lit in new))
+    if gone:
+        out.append("no longer " + "; ".join(literal_in_words(lit, env) for lit in gone))
+    if not out:
+        return "Changed the order: " + "; then ".join(literal_in_words(lit, env) for lit in after) + "."
+    return "Changed: " + ", ".join(out) + "."
+
+
+def _unreadable(part: str, understanding: Understanding) -> Reading:
+    return _ask(
+        f'I kept the plan: I did not understand "{part}". {_can_do()} Say e.g. "no, into the blue case", '
+        '"also give me the red cube" or "leave the blue cube where it is", or press Enter to approve.'
+    )
+
+
+def _can_do() -> str:
+    return CAPABILITIES[0].upper() + CAPABILITIES[1:] + "."
+
+
+def _ask(reply: str) -> Reading:
+    return Reading(act=Act.ASK, reply=reply)
+
+
+def _looks_like_task(understanding: Understanding) -> bool:
+    return bool(understanding.refusals)
+
+
+# ---- follow-ups ---------------------------------------------------------------------------------
+def _follow_up(state: DialogueState, text: str, env: Environment, markers: MarkerMap | None) -> Reading | None:
+    assert state.goal is not None
+    focus = state.moved or state.focus or edits.goal_ids(state.goal.literals)
+    if _BACK.search(text):
+        return _ask(
+            "I cannot put things back where they stood: "
+            + CAPABILITIES[0].lower()
+            + CAPABILITIES[1:]
+            + '. Say where it should go instead, e.g. "put it in the blue case" or "give it to me".'
+        )
+    if _AGAIN.match(text):
+        return Reading(act=Act.FOLLOW_UP, goal=state.goal, reply="The same task again.", focus=focus)
+    same = edits.again_for(text, list(state.goal.literals), env, markers)
+    if same:
+        goal = Goal(literals=same)
+        said = "; ".join(literal_in_words(lit, env) for lit in same)
+        return Reading(act=Act.FOLLOW_UP, goal=goal, reply=f"Next: {said}.", focus=edits.goal_ids(same))
+    if not re.search(r"\b(?:it|them|that one|this one|those|that)\b", text):
+        return None
+    movable = [m for m in focus if (e := env.by_marker(m)) is not None and e.kind not in ("case",)]
+    subject = movable[:1] if len(movable) >= 1 and not re.search(r"\bthem\b", text) else movable
+    resolved = edits.with_focus(re.sub(r"\bback to me\b", "to me", text), subject, env)
+    understanding = interpret(resolved, env, markers)
+    if not understanding.goal.literals:
+        return None
+    said = "; ".join(literal_in_words(lit, env) for lit in understanding.goal.literals)
+    focus_words = ", ".join(describe_id(m, env) for m in subject)
+    return Reading(
+        act=Act.FOLLOW_UP,
+        goal=understanding.goal,
+        instruction=resolved,
+        reply=f"Next ({focus_words}): {said}.",
+        focus=edits.goal_ids(understanding.goal.literals),
+    )
