@@ -13,8 +13,9 @@ the goal of the follow-up task on the table after the approved plan ran. A goal 
 ``question`` and no literals means the robot must ask or explain instead of acting.
 
 ``dev`` and ``test`` were drawn from hand-written patterns (``bench/data/make_dialogues.py``,
-seed 2027) and split once at random (seed 27, half each) before the dialogue reader was
-tuned; tuning reads ``dev`` only. ``fresh`` comes from two writers who had read neither
+seed 2027) and split by pattern family (``family``: one template of feedback or answer
+wording; each group's templates split in half, seed 27), so no test line uses a wording
+template of dev; tuning reads ``dev`` only. ``fresh`` comes from two writers who had read neither
 the planner nor these splits, only the scenarios and what the robot can do; nobody tunes
 on it.
 """
@@ -47,6 +48,7 @@ class DialogueLine(BaseModel):
     setting: str = Field(description="simple, complex or fuse_rack")
     style: str = Field(description="how the turns are written (a style of the instruction corpus)")
     kind: str = Field(description="what the later turns do: " + ", ".join(KINDS))
+    family: str = Field(default="", description="the pattern family (template) the line was drawn from")
     turns: list[str] = Field(min_length=2, max_length=4, description="the user's turns; '' presses Enter")
     goal: Goal = Field(description="the goal after the last turn; a question and no literals: the robot asks")
     keep: bool = Field(default=False, description="the writer insists on the line as written")
