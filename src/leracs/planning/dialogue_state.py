@@ -1,9 +1,9 @@
 """The state of a conversation about a plan, and how a planner reads one user turn against it.
 
-Dialogue state tracking, kept small (DESIGN.md §1, "The conversation on top of the loop"):
-the Goal under discussion, the robot's open question (the slot it waits for and the
-options it offered), the objects the last turns talked about or the last execution moved,
-and whether the plan shown was approved. A :class:`TurnReader` (the symbolic planner is
+Dialogue state tracking, kept small: the robot's open question (the slot it waits for and
+the options it offered), the objects the last turns talked about or the last execution
+moved, and whether the plan shown was approved. The Goal under discussion is the one the
+plan shown was made for (``TaskPlan.intent``), so it is not kept twice. A :class:`TurnReader` (the symbolic planner is
 one) reads a turn in this order: an answer to the open question, an edit of the goal, a
 confirmation, an approval in words, a follow-up about the focus, and only then a new
 instruction; the :class:`Reading` says which, and gives the new Goal to plan.
@@ -16,7 +16,7 @@ from typing import Protocol, runtime_checkable
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from leracs.planning.offline.goals import Goal  # the planning contract's Goal (one place to import it from)
+from leracs.planning.goal import Goal
 from leracs.planning.plan import TaskPlan
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
@@ -54,8 +54,6 @@ class DialogueState(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    goal: Goal | None = None
-    instruction: str = Field(default="", description="the words the goal was read from")
     pending: Pending | None = None
     focus: list[str] = Field(default_factory=list, description="marker ids the last turns talked about")
     moved: list[str] = Field(default_factory=list, description="marker ids the last execution moved")

@@ -15,15 +15,15 @@ from collections.abc import Callable
 from typing import Any, Protocol, runtime_checkable
 
 from leracs.errors import LeracsError, UsageError
-from leracs.planning.dialogue_state import Act, Goal, Reading
+from leracs.planning.goal import Goal, Intent
 from leracs.planning.plan import TaskPlan, plan_from_dict
+from leracs.planning.registry import GoalPlanning
 from leracs.robot.executor import Executor
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
-from leracs.session import replan
 from leracs.session.components import CheckReport, Components, Observation
 from leracs.session.corrections import revise_environment
-from leracs.session.dialogue import Dialogue
+from leracs.session.dialogue import Dialogue, dialogue_turn
 from leracs.session.events import (
     CheckSummary,
     Message,
@@ -36,7 +36,7 @@ from leracs.session.events import (
 from leracs.session.execution import PROMPT_NEXT, ExecutionMixin
 from leracs.session.formatting import format_check, format_plan, join_text, marker_text, step_model
 from leracs.session.images import ImagesMixin
-from leracs.session.machine import Action, Machine, State
+from leracs.session.machine import Action, Machine, SessionStateError, State
 from leracs.session.marker_json import markers_follow, markers_from_json, markers_to_json, save_png
 from leracs.session.recovery import RecoveryPolicy
 from leracs.session.store import SessionRecord, Store
@@ -64,6 +64,10 @@ __all__ = [
 ]
 
 Listener = Callable[[Message], None]
+
+
+class NoPlanError(SessionStateError, UsageError):
+    """Approve with no plan that can run (the API answers 409 with the reason)."""
 
 
 class SessionInputError(UsageError):
@@ -133,7 +137,11 @@ class ChatSession(ImagesMixin, ExecutionMixin):
 
     # ---- helpers ---------------------------------------------------------------------
     def allowed(self) -> list[str]:
-        return [a.value for a in self.machine.allowed()]
+        """The actions the session takes now; approving a plan needs one that can run."""
+        actions = [a.value for a in self.machine.allowed()]
+        if self.machine.state is State.PLAN_REVIEW and self._why_not_approvable() is not None:
+            actions.remove(Action.APPROVE.value)
+        return actions
 
     def _say(self, role: Role, kind: TurnKind, text: str, data: dict[str, Any] | None = None) -> Turn:
         turn = self.store.add_turn(self.id, role, kind, text, data)
@@ -219,7 +227,7 @@ class ChatSession(ImagesMixin, ExecutionMixin):
         with self._lock:
             feedback = self._text(text, "feedback")
             if self.machine.state is State.PLAN_REVIEW and Dialogue.reads(self.components.planner):
-                return self._dialogue_turn(feedback)
+                return dialogue_turn(self, feedback)
             if not feedback:
                 return self.approve()
             self.machine.check(Action.FEEDBACK)
@@ -277,8 +285,14 @@ class ChatSession(ImagesMixin, ExecutionMixin):
         planner = self.components.planner
         environment, markers, previous = self.environment, self.markers, self.plan
         self._move(Action.FEEDBACK)
-        self.goal, self.spots = None, {}  # the feedback may change the goal: recall it from the revised plan
-        if isinstance(planner, RevisingPlanner):
+        self.goal, self.spots = None, {}  # the feedback may change the goal: the revised plan carries it
+        # A planner that revises goals needs the goal of the previous plan; a plan made for
+        # none (stored before plans kept their goal) is planned again with the feedback joined on.
+        revises = isinstance(planner, RevisingPlanner) and not (
+            isinstance(planner, GoalPlanning) and previous is not None and previous.intent is None
+        )
+        if revises:
+            assert isinstance(planner, RevisingPlanner)
 
             def make() -> TaskPlan:
                 return planner.revise(feedback, previous, environment, markers)
@@ -321,15 +335,20 @@ class ChatSession(ImagesMixin, ExecutionMixin):
             return turns
 
     def _require_executable_plan(self) -> None:
+        why = self._why_not_approvable()
+        if why is not None:
+            raise NoPlanError(why)
+
+    def _why_not_approvable(self) -> str | None:
+        """Why the plan under review cannot be approved (None when it can)."""
         if self.plan is None or self.check_report is None:
-            raise UsageError("there is no plan to approve: answer the question or give a new instruction")
+            return "there is no plan to approve: answer the question or give a new instruction"
         if self.plan.asks_user and not self.plan.task_cohesion.task_sequence:
-            raise UsageError(
-                f"the planner asks: {self.plan.question} — answer it as feedback or give a new instruction"
-            )
+            return f"the planner asks: {self.plan.question} — answer it as feedback or give a new instruction"
         if not self.check_report.summary.ok:
             issues = "; ".join(self.check_report.summary.issues[:3])
-            raise UsageError(f"the plan did not pass the check ({issues}); give feedback or a new instruction")
+            return f"the plan did not pass the check ({issues}); give feedback or a new instruction"
+        return None
 
     # ---- instruction and planning ----------------------------------------------------
     def instruction(self, text: str) -> list[Turn]:
@@ -341,8 +360,8 @@ class ChatSession(ImagesMixin, ExecutionMixin):
             self.machine.check(Action.INSTRUCTION)
             assert self.environment is not None
             if Dialogue.reads(self.components.planner):
-                return self._dialogue_turn(instruction, review=False)
-            self.dialogue.new_instruction(instruction)
+                return dialogue_turn(self, instruction, review=False)
+            self.dialogue.new_instruction()
             turns = [self._say(Role.USER, TurnKind.INSTRUCTION, instruction)]
             if self.store.session(self.id).title.startswith("session "):
                 self.store.update_session(self.id, title=instruction[:80])
@@ -352,63 +371,6 @@ class ChatSession(ImagesMixin, ExecutionMixin):
             environment, markers = self.environment, self.markers
             turns += self._make_plan(lambda: self.components.planner.plan(instruction, environment, markers))
             return turns
-
-    # ---- one turn of the conversation, read against the dialogue state ----------------
-    def _dialogue_turn(self, text: str, review: bool = True) -> list[Turn]:
-        """Read *text* through the planner (answer, edit, confirmation, approval, follow-up
-        or instruction) and act on it; a turn that plans nothing keeps the plan."""
-        assert self.environment is not None
-        environment, markers, planner = self.environment, self.markers, self.components.planner
-        reading = self.dialogue.read(planner, text, environment, markers, self.plan)
-        assert reading is not None
-        act = reading.act
-        if act is Act.APPROVE:
-            return self.approve(words=text)
-        kind = TurnKind.FEEDBACK if review else TurnKind.INSTRUCTION
-        data = {"on": "plan", "read_as": act.value} if review else {"read_as": act.value}
-        turns = [self._say(Role.USER, kind, text, data)] if text else []
-        if act in (Act.ASK, Act.CONFIRM):
-            self.dialogue.take(reading)
-            turns.append(self._say(Role.ROBOT, TurnKind.TEXT, reading.reply))
-            if review and self.plan is not None and self.plan.task_cohesion.task_sequence:
-                turns.append(self._say(Role.ROBOT, TurnKind.TEXT, PROMPT_PLAN))
-            return turns
-        if act is Act.INSTRUCTION or not review:
-            self.machine.check(Action.INSTRUCTION)
-            if act is Act.INSTRUCTION and self.store.session(self.id).title.startswith("session "):
-                self.store.update_session(self.id, title=text[:80])
-            self.recoveries, self.goal, self.spots = 0, None, {}
-            self._move(Action.INSTRUCTION)
-        else:
-            self.machine.check(Action.FEEDBACK)
-            self._move(Action.FEEDBACK)
-            self.goal, self.spots = None, {}
-        self.dialogue.take(reading)
-        if reading.reply and act is not Act.INSTRUCTION:
-            turns.append(self._say(Role.ROBOT, TurnKind.TEXT, reading.reply, {"read_as": act.value}))
-        turns += self._make_plan(self._planning(reading, planner, environment, markers))
-        return turns
-
-    def _planning(
-        self, reading: Reading, planner: Any, environment: Environment, markers: MarkerMap
-    ) -> Callable[[], TaskPlan]:
-        """How to make the plan for *reading*: its goal where it has one to keep, else its words."""
-        goal = reading.goal
-        if reading.act in (Act.EDIT, Act.FOLLOW_UP) and goal is not None:
-            self.instruction_text = reading.instruction or self.instruction_text
-
-            def from_goal() -> TaskPlan:
-                assert goal is not None
-                return replan.plan_goal(planner, goal, environment, markers)
-
-            return from_goal
-        words = reading.instruction
-        self.instruction_text = words
-
-        def from_words() -> TaskPlan:
-            return planner.plan(words, environment, markers)
-
-        return from_words
 
     def _make_plan(self, make: Callable[[], TaskPlan]) -> list[Turn]:
         assert self.environment is not None
@@ -481,7 +443,9 @@ class ChatSession(ImagesMixin, ExecutionMixin):
             session.environment = Environment.model_validate(record.environment)
             session.markers = markers_from_json(record.markers or {})
         if record.plan is not None:
-            session.plan = plan_from_dict(record.plan.body)
+            plan = plan_from_dict(record.plan.body)
+            intent = record.plan.intent
+            session.plan = plan.with_intent(None if intent is None else Intent.model_validate(intent))
             session.instruction_text = record.plan.instruction
             summary = record.plan.check or CheckSummary(ok=False, issues=["the plan was never checked"])
             predicted = Environment.model_validate(summary.predicted) if summary.predicted else None

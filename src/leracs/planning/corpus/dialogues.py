@@ -30,7 +30,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from leracs.errors import UsageError
 from leracs.planning.corpus import CorpusError
-from leracs.planning.offline.goals import Goal
+from leracs.planning.goal import Goal
 
 DIALOGUE_SPLITS = ("dev", "test", "fresh")
 KINDS = (
