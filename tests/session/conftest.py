@@ -5,12 +5,13 @@ from pathlib import Path
 
 import pytest
 
+from leracs.planning.registry import Planner
 from leracs.session.service import ServiceConfig, SessionService
 from tests.session.fakes import FakeInterpreter, FakePlanner, FakeRig
 
 
 def fake_service(
-    root: Path, *, threaded: bool = False, move_s: float = 0.0, planner: FakePlanner | None = None
+    root: Path, *, threaded: bool = False, move_s: float = 0.0, planner: FakePlanner | Planner | None = None
 ) -> SessionService:
     chosen = planner or FakePlanner()
     return SessionService(

@@ -138,15 +138,22 @@ def drop_kind(text: str, literals: Literals, env: Environment, markers: MarkerMa
 def drop_literal(
     text: str, literals: Literals, env: Environment, markers: MarkerMap | None, focus: list[str]
 ) -> Literals | None:
+    """ "don't put it in the red case": the literals it names gone (None when it names none, or all)."""
+    gone = dropped(text, literals, env, markers, focus)
+    kept = [lit for lit in literals if lit not in gone]
+    return kept if gone and kept else None
+
+
+def dropped(text: str, literals: Literals, env: Environment, markers: MarkerMap | None, focus: list[str]) -> Literals:
+    """The literals of the goal that a "don't ..." sentence names ([] when it is not one)."""
     match = _DONT.match(text)
     if match is None:
-        return None
-    rest = with_focus(match.group("rest"), focus, env)
+        return []
+    moved = list(dict.fromkeys(m for lit in literals for m in lit.slots().get("object", [])))
+    subject = [m for m in focus if m in moved] or moved  # "it" is a moved object, not its case
+    rest = with_focus(match.group("rest"), subject[:1] if len(subject) > 1 else subject, env)
     said = interpret(rest, env, markers).goal.literals
-    if not said:
-        return None
-    kept = [lit for lit in literals if not any(_covers(s, lit) for s in said)]
-    return kept if kept and len(kept) < len(literals) else None
+    return [lit for lit in literals if any(_covers(s, lit) for s in said)]
 
 
 def _covers(said: GoalLiteral, lit: GoalLiteral) -> bool:
@@ -355,6 +362,7 @@ __all__ = [
     "destination",
     "drop_kind",
     "drop_literal",
+    "dropped",
     "goal_ids",
     "ids_of",
     "narrow",

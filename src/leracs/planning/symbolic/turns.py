@@ -107,10 +107,12 @@ def read_turn(
     goal = plan.goal if plan is not None else None  # the Goal under discussion: the one the plan was made for
     instruction = plan.intent.instruction if plan is not None and plan.intent is not None else ""
     steps = plan is not None and bool(plan.task_cohesion.task_sequence) and not state.approved
-    if not text.strip():
+    if not text.strip():  # Enter approves a plan that can run; on an open question, it says how to go on
+        if steps:
+            return Reading(act=Act.APPROVE)
         if pending is not None:
             return _how_to_go_on(pending, environment)
-        return Reading(act=Act.APPROVE) if steps else _ask("There is no plan to approve yet; say what I should do.")
+        return _ask("There is no plan to approve yet; say what I should do.")
     if (parts and all(_APPROVAL.match(p) for p in parts)) or _APPROVAL.match(normalise(text)):
         if steps:
             return Reading(act=Act.APPROVE, goal=goal, focus=state.focus)
@@ -274,10 +276,17 @@ def _edit(
     unread: list[str] = []
     reordered = False
     focus = list(state.focus)
+    answers: list[str] = []
     for part in parts:
         body = re.sub(r"^(?:yes|yeah|right|correct|exactly|ok|okay)\b\s*,?\s*", "", part).strip()
         if not body:
             continue
+        if _WHY.match(body):  # a question about the plan: say where its goal comes from
+            answers.append(f'The plan does that because the instruction was "{instruction or current.summary}".')
+            continue
+        gone = edits.dropped(body, literals, env, markers, focus)
+        if gone and len(gone) == len(literals):
+            return _instead(gone, answers, instruction, env)
         new = (
             edits.swap(body, literals, env, markers)
             or edits.stack_order(body, literals, env, markers)
@@ -308,6 +317,8 @@ def _edit(
             if not joined.goal.literals or joined.questions or _same(joined.goal.literals, literals):
                 return _unreadable(". ".join(unread), revision.understanding)
             literals = list(joined.goal.literals)
+    if answers and _same(literals, current.literals):
+        return Reading(act=Act.CONFIRM, reply=" ".join(answers) + " I kept it.", focus=focus)
     goal = Goal(literals=literals, separate=[g for g in current.separate if set(g) <= set(edits.goal_ids(literals))])
     focus = edits.goal_ids(literals)
     if not reordered and (_same(literals, current.literals) or _plan_reaches(goal, plan, markers)):
@@ -316,6 +327,32 @@ def _edit(
             act=Act.CONFIRM, goal=goal, reply=f"The plan already does that ({said}); I kept it.", focus=focus
         )
     return Reading(act=Act.EDIT, goal=goal, reply=_changes(current.literals, literals, env), focus=focus)
+
+
+_WHY = re.compile(r"^(?:why|how come|what for|what is the reason)\b")
+
+
+def _instead(gone: list[GoalLiteral], answers: list[str], instruction: str, env: Environment) -> Reading:
+    """ "don't put it in the red case" where that is the whole goal: ask what to do instead,
+    and wait for the destination (an answer such as "the blue case" fills it)."""
+    lit = gone[0]
+    slots = lit.slots()
+    where = slots.get("container") or slots.get("support") or []
+    said = literal_in_words(lit, env)
+    if len(gone) != 1 or len(where) != 1:
+        reply = f"Then there is nothing left to do. What should I do instead of: {said}?"
+        return Reading(act=Act.ASK, reply=" ".join([*answers, reply]))
+    phrase = describe_id(where[0], env)
+    kind = env.by_marker(where[0])
+    options = [
+        str(e.marker_id)
+        for e in env.objects
+        if kind is not None and e.kind == kind.kind and e.marker_id is not None and str(e.marker_id) != where[0]
+    ]
+    listed = f" ({list_objects(options, env)})" if options else ""
+    question = f"Where should it go instead of {phrase}{listed}?"
+    pending = Pending(question=question, slot="destination", phrase=phrase, options=options, instruction=said)
+    return Reading(act=Act.ASK, reply=" ".join([*answers, f"I kept the plan ({said}).", question]), pending=pending)
 
 
 def _same_as(body: str, literals: list[GoalLiteral], env: Environment, markers: MarkerMap | None) -> bool:
