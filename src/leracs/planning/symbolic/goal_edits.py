@@ -302,6 +302,44 @@ def _same_role(a: str, b: str, env: Environment) -> bool:
     )
 
 
+_MEANT = re.compile(
+    r"^(?:(?:i meant|i mean|i wanted|i want|rather|take|use|choose|pick)\s+)?(?P<np>.+?)(?:\s+(?:instead|rather))?$"
+)
+
+
+def meant(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
+    """ "I meant the blue one": the one object *text* may name that is not in the goal and can
+    take the part of exactly one object of the goal (a cube for a cube, a case for a case)."""
+    match = _MEANT.match(text)
+    if match is None:
+        return None
+    used = goal_ids(literals)
+    named = [m for m in ids_of(match.group("np"), env, markers) if m not in used]
+    swaps = [(old, new) for new in named for old in used if _same_role(old, new, env)]
+    if len(swaps) != 1:
+        return None
+    return replace_id(literals, *swaps[0])
+
+
+def choose(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
+    """ "the yellow one" on a goal that leaves a choice (one of the rectangles): the choice made."""
+    match = _MEANT.match(text)
+    if match is None:
+        return None
+    named = set(ids_of(match.group("np"), env, markers))
+    out: Literals = []
+    changed = False
+    for lit in literals:
+        update = {}
+        for slot, ids in lit.slots().items():
+            kept = [m for m in ids if m in named]
+            if len(ids) > 1 and kept and len(kept) < len(ids):
+                update[slot] = kept
+        changed = changed or bool(update)
+        out.append(lit.model_copy(update=update) if update else lit)
+    return out if changed else None
+
+
 def too(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
     """ "the yellow rectangle too": the last literal that moves something, for that object as well."""
     if _TOO.match(text) is None:
@@ -332,9 +370,9 @@ def again_for(text: str, literals: Literals, env: Environment, markers: MarkerMa
         if len(spare) != 1:
             return None
         new = spare[0]
-    else:
-        found = ids_of(phrase, env, markers)
-        if len(found) != 1 or found[0] == old or not _same_role(old, found[0], env):
+    else:  # "the blue one": of the objects it may name, the one that can take the old one's part
+        found = [m for m in ids_of(phrase, env, markers) if m != old and _same_role(old, m, env)]
+        if len(found) != 1:
             return None
         new = found[0]
     about = [lit for lit in literals if old in (lit.slots().get("object") or lit.slots().get("holder") or [])]
@@ -359,12 +397,14 @@ def _terminal_last(literals: Literals) -> Literals:
 __all__ = [
     "DrawerOpen",
     "again_for",
+    "choose",
     "destination",
     "drop_kind",
     "drop_literal",
     "dropped",
     "goal_ids",
     "ids_of",
+    "meant",
     "narrow",
     "other",
     "reorder",

@@ -45,6 +45,10 @@ _AGAIN = re.compile(r"^(?:(?:do it|do that|the same)\s+)?again$|^once more$|^rep
 _NEW_TASK = re.compile(r"\b(?:forget (?:that|it|this)|start over|never ?mind|scratch that|new task|instead of that)\b")
 
 
+_NEW_TASK_LEAD = re.compile(
+    r"^.*?\b(?:forget (?:that|it|this)|start over|never ?mind|scratch that|new task|instead of that)\b[\s,.:;]*"
+    r"(?:(?:just|then|and|instead|now)\s+)*"
+)
 _FILLERS = re.compile(r"^(?:so|like|um+|uh+|er+|erm|well|and so|you know|i think|hm+)\b\s*,?\s*")
 
 
@@ -136,7 +140,8 @@ def read_turn(
         follow = _follow_up(state, goal, whole, environment, markers)
         if follow is not None:
             return follow
-    understanding = interpret(text, environment, markers)
+    said = _NEW_TASK_LEAD.sub("", whole) if _NEW_TASK.search(whole) else text
+    understanding = interpret(said, environment, markers)
     if not understanding.goal.literals and pending is not None and not _looks_like_task(understanding):
         return _reask(pending, text, environment)
     if not understanding.goal.literals and steps:
@@ -144,8 +149,8 @@ def read_turn(
     return Reading(
         act=Act.INSTRUCTION,
         goal=understanding.goal if understanding.goal.literals else None,
-        instruction=text.strip(),
-        pending=pending_of(understanding, text.strip(), environment),
+        instruction=said.strip(),
+        pending=pending_of(understanding, said.strip(), environment),
         focus=edits.goal_ids(understanding.goal.literals),
     )
 
@@ -296,6 +301,8 @@ def _edit(
             or edits.other(body, literals, env, markers)
             or edits.destination(body, literals, env, markers, focus)
             or edits.too(body, literals, env, markers)
+            or edits.choose(body, literals, env, markers)
+            or edits.meant(body, literals, env, markers)
         )
         if new is None and (moved := edits.reorder(body, literals, env, markers)) is not None:
             new, reordered = moved, True
