@@ -63,7 +63,15 @@ _STACK = re.compile(
 )
 _TOO = re.compile(r"^(?:and\s+|also\s+|and also\s+|now\s+|then\s+)*(?P<np>.+?)(?:\s+(?:too|as well|also))$")
 _SWAP = re.compile(r"^not\s+(?P<old>[^,]+?)\s*,\s*(?:but\s+|rather\s+)?(?P<new>[^,]+)$")
-_SAME = re.compile(r"^(?:and\s+|now\s+|then\s+)*(?:do\s+)?(?:the same|same|likewise)\s+(?:with|for|to)\s+(?P<np>.+)$")
+_SAME = re.compile(
+    r"^(?:and\s+|now\s+|then\s+)*(?:do\s+)?(?:(?:do\s+)?(?:that|it|the same)\s+again|again|the same|same|likewise)"
+    r"\s+(?:with|for|to)\s+(?P<np>.+)$"
+)
+_FLIP = re.compile(
+    r"^(?:the\s+)?other way (?:round|around)$|^(?:swap|switch|flip|reverse) (?:them|it|the order|the two)$"
+)
+_INSTEAD = re.compile(r"\b(?:instead|actually|rather)\b")
+_AFTER = re.compile(r"^(?:and\s+|also\s+|then\s+|after that\s*,?\s+|afterwards\s*,?\s+)+")
 _OTHER = re.compile(r"^(?:(?:use|take|choose|pick|i meant|i mean|rather)\s+)?the other (?P<kind>[a-z_]+)$")
 
 
@@ -108,6 +116,38 @@ def stack_order(text: str, literals: Literals, env: Environment, markers: Marker
     top = match.group("where") in ("on top", "at the top")
     edited = OnTop(object=chosen, support=rest) if top else OnTop(object=rest, support=chosen)
     return [edited if lit is tower else lit for lit in literals]
+
+
+def flip(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
+    """ "the other way round": the one tower of the goal upside down."""
+    towers = [lit for lit in literals if isinstance(lit, OnTop)]
+    if _FLIP.match(text) is None or len(towers) != 1:
+        return None
+    tower = towers[0]
+    flipped = OnTop(object=list(tower.support), support=list(tower.object))
+    return [flipped if lit is tower else lit for lit in literals]
+
+
+def about_it(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
+    """ "actually, give it to me" (the task for the one moved object replaced) or "then give it
+    to me" (a task for it added), where "it" is the one object the goal moves."""
+    if not re.search(r"\bit\b", text):
+        return None
+    moved = list(dict.fromkeys(m for lit in literals for m in lit.slots().get("object", [])))
+    if len(moved) != 1:
+        return None
+    replace = _INSTEAD.search(text) is not None
+    add = _AFTER.match(text) is not None
+    if replace == add:
+        return None
+    body = _AFTER.sub("", _INSTEAD.sub("", text)).strip(" ,")
+    said = interpret(with_focus(body, moved, env), env, markers).goal.literals
+    if not said or any(lit.slots().get("object", []) != moved for lit in said):
+        return None
+    if replace:
+        kept = [lit for lit in literals if moved[0] not in lit.slots().get("object", [])]
+        return _terminal_last(kept + list(said))
+    return _terminal_last(literals + [lit for lit in said if lit not in literals])
 
 
 def reorder(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
@@ -396,12 +436,14 @@ def _terminal_last(literals: Literals) -> Literals:
 
 __all__ = [
     "DrawerOpen",
+    "about_it",
     "again_for",
     "choose",
     "destination",
     "drop_kind",
     "drop_literal",
     "dropped",
+    "flip",
     "goal_ids",
     "ids_of",
     "meant",

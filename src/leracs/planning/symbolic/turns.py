@@ -295,6 +295,8 @@ def _edit(
         new = (
             edits.swap(body, literals, env, markers)
             or edits.stack_order(body, literals, env, markers)
+            or edits.flip(body, literals, env, markers)
+            or edits.about_it(body, literals, env, markers)
             or edits.drop_kind(body, literals, env, markers)
             or edits.drop_literal(body, literals, env, markers, focus)
             or edits.narrow(body, literals, env, markers)
