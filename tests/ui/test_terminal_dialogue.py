@@ -99,7 +99,7 @@ def test_a_question_and_a_negation_keep_the_plan_approvable(tmp_path: Path, symb
     session = service.session(service.store.sessions()[0].id)
     assert session.plan is not None and len(session.plan.task_cohesion.task_sequence) == 8
     assert "approve" in session.allowed()
-    assert session.dialogue.state.pending is not None and session.dialogue.state.pending.slot == "destination"
+    assert session.dialogue.pending is not None and session.dialogue.pending.slot == "destination"
     # the awaited destination, answered in a few words
     session.feedback("into the blue case")
     assert session.plan is not None and session.plan.goal is not None
@@ -126,7 +126,7 @@ def test_a_resumed_session_keeps_the_open_question(tmp_path: Path, symbolic: Pla
     service.close()
     again = fake_service(tmp_path, planner=symbolic)
     session = again.session(sid)
-    assert session.dialogue.state.pending is not None and session.dialogue.state.pending.slot == "object"
+    assert session.dialogue.pending is not None and session.dialogue.pending.slot == "object"
     session.feedback("the red one")
     assert session.plan is not None and session.plan.goal is not None
     assert [lit.slots() for lit in session.plan.goal.literals] == [{"object": ["3"], "container": ["2"]}]
