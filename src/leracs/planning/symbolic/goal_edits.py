@@ -67,6 +67,7 @@ _SAME = re.compile(
     r"^(?:and\s+|now\s+|then\s+)*(?:do\s+)?(?:(?:do\s+)?(?:that|it|the same)\s+again|again|the same|same|likewise)"
     r"\s+(?:with|for|to)\s+(?P<np>.+)$"
 )
+_NOW = re.compile(r"^(?:and\s+)?(?:now|next)\s+(?P<np>.+)$")  # a follow-up: "now the blue one"
 _FLIP = re.compile(
     r"^(?:the\s+)?other way (?:round|around)$|^(?:swap|switch|flip|reverse) (?:them|it|the order|the two)$"
 )
@@ -395,7 +396,7 @@ def again_for(text: str, literals: Literals, env: Environment, markers: MarkerMa
     cube too", "the other one", "do the same with the red one")."""
     match = _TOO.match(text)
     phrase = match.group("np") if match else text
-    same = _SAME.match(phrase)
+    same = _SAME.match(phrase) or (_NOW.match(phrase) if match is None else None)
     phrase = same.group("np") if same else phrase
     if match is None and same is None and not re.match(r"^(?:and\s+)?(?:the\s+)?other\b", phrase):
         return None

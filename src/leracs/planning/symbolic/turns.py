@@ -184,6 +184,7 @@ def _answer(pending: Pending, parts: list[str], env: Environment, markers: Marke
         answer += " one"
     base = " . ".join(" ".join(t.text for t in tokenize(s)) for s in sentences(normalise(pending.instruction)))
     phrase = " ".join(t.text for t in tokenize(pending.phrase))
+    phrase = _other_phrase(answer, pending, base, env, markers) or phrase
     found = re.search(rf"(?<![a-z#]){re.escape(phrase)}(?![a-z])", base)
     if found is None:
         return _whole_answer(answer, env, markers)
@@ -206,9 +207,23 @@ def _answer(pending: Pending, parts: list[str], env: Environment, markers: Marke
                 focus=edits.goal_ids(understanding.goal.literals),
             )
         asked = pending_of(understanding, redone, env)
-        if partial is None and asked is not None and asked.phrase != pending.phrase and asked.phrase:
+        if partial is None and asked is not None and asked.phrase and asked.phrase != phrase:
             partial = Reading(act=Act.ANSWER, instruction=redone, pending=asked)
     return _whole_answer(answer, env, markers) or partial
+
+
+def _other_phrase(answer: str, pending: Pending, base: str, env: Environment, markers: MarkerMap | None) -> str:
+    """Where an answer names none of the options but one object of another kind that the
+    instruction left open ("the red cube" when asked which case, for "put the cube in the
+    case"), the words it stands for ("the cube"); "" otherwise."""
+    named = edits.ids_of(answer, env, markers)
+    if not pending.options or not named or set(named) & set(pending.options):
+        return ""
+    kinds = {e.kind for m in named if (e := env.by_marker(m)) is not None}
+    if len(kinds) != 1:
+        return ""
+    phrase = f"the {kinds.pop()}"
+    return phrase if re.search(rf"(?<![a-z#]){re.escape(phrase)}(?![a-z])", base) else ""
 
 
 def _whole_answer(answer: str, env: Environment, markers: MarkerMap | None) -> Reading | None:
