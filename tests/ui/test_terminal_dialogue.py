@@ -130,3 +130,19 @@ def test_a_resumed_session_keeps_the_open_question(tmp_path: Path, symbolic: Pla
     session.feedback("the red one")
     assert session.plan is not None and session.plan.goal is not None
     assert [lit.slots() for lit in session.plan.goal.literals] == [{"object": ["3"], "container": ["2"]}]
+
+
+def test_feedback_that_may_mean_two_edits_asks_and_keeps_the_plan(tmp_path: Path, symbolic: Planner) -> None:
+    service = fake_service(tmp_path, planner=symbolic)
+    lines, _ = _talk(
+        service, "Put the red cube in the red case", "no, the blue one", "the other one", "the blue case", "q"
+    )
+    asks = [line for line in lines if line.startswith("Robot: I kept the plan. Which do you mean:")]
+    assert len(asks) == 2
+    assert all(
+        "the blue cube instead of the red cube" in a and "the blue case instead of the red case" in a for a in asks
+    )
+    assert _plans(lines) == [
+        "Robot: Plan: Put the red cube into the red case.",
+        "Robot: Plan: Put the red cube into the blue case.",
+    ]

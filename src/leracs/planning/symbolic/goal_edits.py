@@ -45,7 +45,8 @@ _LEAD_WORDS = frozenset(
     re.findall(
         r"[a-z]+",
         "i want it them that this should must has to have needs need be go goes put place move drop "
-        "instead rather please meant mean but is are wrong one actually would like d end up belongs belong stand sit",
+        "instead rather please meant mean but is are wrong one actually would like d end up belongs belong stand sit "
+        "change switch make set",
     )
 )
 _DROP_HAND = re.compile(
@@ -260,6 +261,22 @@ def other(text: str, literals: Literals, env: Environment, markers: MarkerMap | 
     return replace_id(literals, used[0], spare[0])
 
 
+_OTHER_ONE = re.compile(r"^(?:(?:use|take|i meant|i mean|rather)\s+)?(?:the\s+)?other\s+one(?:\s+instead)?$")
+
+
+def other_swaps(text: str, literals: Literals, env: Environment) -> list[tuple[str, str]] | None:
+    """ "the other one": each (old, new) it may mean, an object of the goal for the one other
+    object of its kind (None when *text* is not that)."""
+    if _OTHER_ONE.match(text) is None:
+        return None
+    swaps = []
+    for old in goal_ids(literals):
+        spare = _alternatives([old], env, literals)
+        if len(spare) == 1:
+            swaps.append((old, spare[0]))
+    return swaps
+
+
 def replace_id(literals: Literals, old: str, new: str) -> Literals:
     out: Literals = []
     for lit in literals:
@@ -324,8 +341,9 @@ def swap(text: str, literals: Literals, env: Environment, markers: MarkerMap | N
     match = _SWAP.match(text)
     if match is None:
         return None
-    old = ids_of(match.group("old"), env, markers, goal_ids(literals))
-    new = ids_of(match.group("new"), env, markers)
+    bare = re.compile(r"^(?:in|into|inside|on|onto|to|on top of)\s+")
+    old = ids_of(bare.sub("", match.group("old")), env, markers, goal_ids(literals))
+    new = ids_of(bare.sub("", match.group("new")), env, markers)
     if len(old) != 1 or len(new) != 1 or old == new or not _same_role(old[0], new[0], env):
         return None
     return replace_id(literals, old[0], new[0])
@@ -351,15 +369,25 @@ _MEANT = re.compile(
 def meant(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
     """ "I meant the blue one": the one object *text* may name that is not in the goal and can
     take the part of exactly one object of the goal (a cube for a cube, a case for a case)."""
+    swaps = meant_swaps(text, literals, env, markers)
+    if swaps is None or len(swaps) != 1:
+        return None
+    return replace_id(literals, *swaps[0])
+
+
+def meant_swaps(
+    text: str, literals: Literals, env: Environment, markers: MarkerMap | None
+) -> list[tuple[str, str]] | None:
+    """The (old, new) swaps a bare noun phrase of feedback may mean (None: *text* is not one)."""
     match = _MEANT.match(text)
     if match is None:
         return None
     used = goal_ids(literals)
-    named = [m for m in ids_of(match.group("np"), env, markers) if m not in used]
-    swaps = [(old, new) for new in named for old in used if _same_role(old, new, env)]
-    if len(swaps) != 1:
+    found = ids_of(match.group("np"), env, markers)
+    if not found:
         return None
-    return replace_id(literals, *swaps[0])
+    named = [m for m in found if m not in used]
+    return [(old, new) for new in named for old in used if _same_role(old, new, env)]
 
 
 def choose(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
@@ -382,9 +410,23 @@ def choose(text: str, literals: Literals, env: Environment, markers: MarkerMap |
 
 
 def too(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
-    """ "the yellow rectangle too": the last literal that moves something, for that object as well."""
-    if _TOO.match(text) is None:
+    """ "the yellow rectangle too": the last literal that moves something, for that object as
+    well; "put the blue cube there too": "there" is where the goal's one placed object goes."""
+    match = _TOO.match(text)
+    if match is None:
         return None
+    if re.search(r"\bthere\b", match.group("np")):
+        places = [lit for lit in literals if isinstance(lit, Inside | OnTop)]
+        if len(places) != 1:
+            return None
+        place = places[0]
+        where = place.container if isinstance(place, Inside) else place.support
+        if len(where) != 1:
+            return None
+        prep = "in" if isinstance(place, Inside) else "on"
+        said = interpret(re.sub(r"\bthere\b", f"{prep} {describe_id(where[0], env)}", match.group("np")), env, markers)
+        new_lits = [lit for lit in said.goal.literals if lit not in literals]
+        return _terminal_last(literals + new_lits) if new_lits and not said.questions else None
     new = again_for(text, literals, env, markers)
     if new is None:
         return None
@@ -448,8 +490,10 @@ __all__ = [
     "goal_ids",
     "ids_of",
     "meant",
+    "meant_swaps",
     "narrow",
     "other",
+    "other_swaps",
     "reorder",
     "replace_id",
     "stack_order",

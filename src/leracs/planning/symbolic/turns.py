@@ -49,7 +49,7 @@ _NEW_TASK_LEAD = re.compile(
     r"^.*?\b(?:forget (?:that|it|this)|start over|never ?mind|scratch that|new task|instead of that)\b[\s,.:;]*"
     r"(?:(?:just|then|and|instead|now)\s+)*"
 )
-_FILLERS = re.compile(r"^(?:so|like|um+|uh+|er+|erm|well|and so|you know|i think|hm+)\b\s*,?\s*")
+_FILLERS = re.compile(r"^(?:so|like|um+|uh+|er+|erm|well|and so|you know|i think|hm+|nah|nope)\b\s*,?\s*")
 
 
 def _strip_all(text: str) -> str:
@@ -298,8 +298,14 @@ def _edit(
     focus = list(state.focus)
     answers: list[str] = []
     for part in parts:
-        body = re.sub(r"^(?:yes|yeah|right|correct|exactly|ok|okay)\b\s*,?\s*", "", part).strip()
+        body = re.sub(r"^(?:(?:yes|yeah|right|correct|exactly|ok|okay)\b\s*,?\s*)?(?:but\s+)?", "", part).strip()
         if not body:
+            continue
+        swaps = edits.other_swaps(body, literals, env)
+        if swaps is not None and len(swaps) != 1:  # "the other one": which one, when it may mean several
+            return _which_other(swaps, env)
+        if swaps:
+            literals = edits.replace_id(literals, *swaps[0])
             continue
         if _WHY.match(body):  # a question about the plan: say where its goal comes from
             answers.append(f'The plan does that because the instruction was "{instruction or current.summary}".')
@@ -326,6 +332,9 @@ def _edit(
         if new is None and _same_as(body, literals, env, markers):
             new = literals
         if new is None:
+            meant = edits.meant_swaps(body, literals, env, markers)
+            if meant is not None and len(meant) > 1:  # "the blue one": the blue cube or the blue case?
+                return _which_other(meant, env)
             unread.append(body)
         else:
             literals = new
@@ -351,6 +360,13 @@ def _edit(
             act=Act.CONFIRM, goal=goal, reply=f"The plan already does that ({said}); I kept it.", focus=focus
         )
     return Reading(act=Act.EDIT, goal=goal, reply=_changes(current.literals, literals, env), focus=focus)
+
+
+def _which_other(swaps: list[tuple[str, str]], env: Environment) -> Reading:
+    if not swaps:
+        return _ask('I kept the plan: "the other one" names nothing else on the table. Say which object you mean.')
+    said = " or ".join(f"{describe_id(new, env)} instead of {describe_id(old, env)}" for old, new in swaps)
+    return _ask(f"I kept the plan. Which do you mean: {said}?")
 
 
 _WHY = re.compile(r"^(?:why|how come|what for|what is the reason)\b")
