@@ -130,6 +130,8 @@ def read_turn(
     whole = " ".join(parts)
     if goal is not None and goal.literals and steps and not _NEW_TASK.search(whole):
         edited = _edit(state, goal, instruction, parts, environment, markers, plan)
+        if edited is not None and edited.act is Act.EDIT and edited.goal is not None:
+            edited = _not_an_addition(text, goal, edited)
         if edited is not None:
             return edited
     if state.approved and goal is not None and goal.literals:
@@ -230,6 +232,23 @@ def _edit(
             act=Act.CONFIRM, goal=goal, reply=f"The plan already does that ({said}); I kept it.", focus=focus
         )
     return Reading(act=Act.EDIT, goal=goal, reply=_changes(current.literals, literals, env), focus=focus)
+
+
+_CORRECTING = re.compile(r"^\W*(?:no|nope|nah|not|wrong|sorry|actually|wait|oops|rather)\b")
+
+
+def _not_an_addition(text: str, current: Goal, edited: Reading) -> Reading:
+    """A correction ("no, ...", "sorry, ...") read as an addition to the goal is a guess:
+    keep the plan and ask (a wrong goal is worse than a question)."""
+    assert edited.goal is not None
+    new = edited.goal.literals
+    grew = len(new) > len(current.literals) and all(lit in new for lit in current.literals)
+    if not grew or _CORRECTING.match(normalise(text)) is None:
+        return edited
+    return _ask(
+        f'I kept the plan: I am not sure whether "{text.strip()}" replaces part of it or adds to it. '
+        'Say e.g. "no, the blue cube instead" or "the blue cube too".'
+    )
 
 
 def _which_other(swaps: list[tuple[str, str]], env: Environment) -> Reading:
