@@ -33,6 +33,7 @@ from leracs.planning.plan import TaskPlan, plan_from_dict
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
 from leracs.session.components import CheckReport, Components
+from leracs.session.dialogue import Conversation
 from leracs.session.environment_review import (
     PROMPT_ENVIRONMENT,
     PROMPT_INSTRUCTION,
@@ -123,6 +124,7 @@ class ChatSession:
         self.review = EnvironmentReview(self.transcript, self.state, components)
         self.planning = PlanningTurn(self.transcript, self.state, components)
         self.execution = Execution(self.transcript, self.state, components, self.planning, self.looks, self._lock)
+        self.conversation = Conversation(self.transcript, self.state, components, self.planning)
 
     @property
     def listeners(self) -> list[Listener]:
@@ -173,6 +175,8 @@ class ChatSession:
         """Feedback on the environment or on the plan, depending on what is under review."""
         with self._lock:
             feedback = self._text(text, "feedback")
+            if self.machine.state is State.PLAN_REVIEW and self.conversation.reads():
+                return self.conversation.turn(feedback)
             if not feedback:
                 return self.approve()
             self.machine.check(Action.FEEDBACK)
@@ -201,6 +205,8 @@ class ChatSession:
             if not instruction:
                 raise SessionInputError("the instruction is empty; say what the robot should do")
             self.machine.check(Action.INSTRUCTION)
+            if self.conversation.reads():
+                return self.conversation.turn(instruction, review=False)
             return self.planning.instruction(instruction)
 
     # ---- execution -------------------------------------------------------------------
@@ -210,7 +216,9 @@ class ChatSession:
 
     def run_execution(self, on_step: Callable[[StepEventModel], None] | None = None) -> Outcome:
         """Execute the approved plan closed-loop (blocks until done; runs on the rig's thread)."""
-        return self.execution.run(on_step)
+        outcome = self.execution.run(on_step)
+        self.conversation.save()  # what the run moved is what a follow-up refers to
+        return outcome
 
     def execute(self, on_step: Callable[[StepEventModel], None] | None = None) -> Outcome:
         """start_execution() and run_execution() on the rig's thread, waiting for the outcome."""
@@ -274,6 +282,7 @@ class ChatSession:
             session.check_report = CheckReport(summary, predicted)
             session.dialogue.planned(session.plan, record.plan.id)
             session.dialogue.approved = record.plan.approved_no is not None
+            session.conversation.load()
         outcomes = [t for t in record.turns if t.kind is TurnKind.OUTCOME]
         if outcomes:
             session.outcome = Outcome.model_validate(outcomes[-1].data)

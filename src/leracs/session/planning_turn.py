@@ -105,14 +105,15 @@ class PlanningTurn:
         turns += self.make(make)
         return turns
 
-    def approve(self) -> list[Turn]:
-        """Approve the plan under review and save it (the machine allows it); refused with
+    def approve(self, words: str = "") -> list[Turn]:
+        """Approve the plan under review (*words*: how the user said so, e.g. "looks good")
+        and save it (the machine allows it); refused with
         a one-line reason when there is no plan, it only asks, or it failed the check."""
         state, transcript = self.state, self.transcript
         self._require_executable_plan()
         assert state.plan_id is not None
         store, session_id = transcript.store, transcript.session_id
-        turns = [transcript.say(Role.USER, TurnKind.APPROVAL, "", {"on": "plan", "plan_id": state.plan_id})]
+        turns = [transcript.say(Role.USER, TurnKind.APPROVAL, words, {"on": "plan", "plan_id": state.plan_id})]
         path = store.approve_plan(session_id, state.plan_id)
         state.dialogue.approved = True
         transcript.move(Action.APPROVE)

@@ -13,6 +13,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Generic, TypeVar, overload
 
+from leracs.planning.dialogue_state import DialogueState as ReaderState
+from leracs.planning.dialogue_state import Pending
 from leracs.planning.goal import Goal
 from leracs.planning.plan import TaskPlan
 from leracs.robot.markers import MarkerMap
@@ -43,11 +45,43 @@ class DialogueState:
     plan_id: int | None = None
     approved: bool = False
     moved: list[str] = field(default_factory=list)
+    #: The open question as a turn reader asked it (slot, the words it is about, the options).
+    pending: Pending | None = None
+
+    def reader_state(self) -> ReaderState:
+        """What a planner that reads turns gets (:class:`~leracs.planning.dialogue_state.TurnReader`)."""
+        return ReaderState(pending=self.pending, focus=list(self.focus), moved=list(self.moved), approved=self.approved)
+
+    def asked(self, pending: Pending | None) -> None:
+        """The question the robot asked now (None: none is open)."""
+        self.pending = pending
+        self.question = "" if pending is None else pending.question
+        self.slot = "" if pending is None else pending.slot
+
+    def to_json(self) -> dict[str, Any]:
+        """What is stored with the session (the goal is stored with the plan)."""
+        return {
+            "plan_id": self.plan_id,
+            "focus": self.focus,
+            "moved": self.moved,
+            "approved": self.approved,
+            "pending": None if self.pending is None else self.pending.model_dump(mode="json"),
+        }
+
+    def load_json(self, data: dict[str, Any]) -> None:
+        """The stored state, where it is about the plan under review (plan_id as stored)."""
+        if data.get("plan_id") != self.plan_id:
+            return
+        self.focus = [str(m) for m in data.get("focus") or []] or self.focus
+        self.moved = [str(m) for m in data.get("moved") or []]
+        self.approved = bool(data.get("approved", self.approved))
+        pending = data.get("pending")
+        self.asked(None if pending is None else Pending.model_validate(pending))
 
     def planned(self, plan: TaskPlan, plan_id: int) -> None:
         """A new plan is under review."""
         self.goal = plan.goal
-        self.question, self.slot = plan.question.strip(), ""
+        self.question, self.slot, self.pending = plan.question.strip(), "", None
         self.focus = [] if plan.goal is None else plan.goal.marker_ids()
         self.plan_id, self.approved = plan_id, False
 

@@ -65,3 +65,4 @@ class Transcript:
             snapshots=state.snapshots,
             runs=state.runs,
         )
+

@@ -151,7 +151,7 @@ class TerminalChat:
             return chat.instruction(text)
         if state is State.PLAN_REVIEW and text.startswith("/new "):
             return chat.instruction(text[5:])
-        if not text:
+        if not text and state is State.ENVIRONMENT_REVIEW:
             return chat.approve()
         if state is State.ENVIRONMENT_REVIEW:
             return self.service.say(chat.id, text)  # a correction, or an instruction that approves

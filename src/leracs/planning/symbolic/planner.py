@@ -44,6 +44,7 @@ from leracs.robot.primitives import REGISTRY
 from leracs.scene.environment import Environment
 
 if TYPE_CHECKING:
+    from leracs.planning.dialogue_state import DialogueState, Reading
     from leracs.planning.registry import PlannerOptions
 
 
@@ -158,7 +159,7 @@ def plan_from_goal(
 
 
 class SymbolicPlanner:
-    """The offline planner, registered as ``symbolic``: no LLM, no network, no GPU.
+    """The symbolic planner, registered as ``symbolic``: no LLM, no network, no GPU.
 
     It keeps no state: each plan carries its :class:`~leracs.planning.goal.Intent`, and
     :meth:`revise` reads the user's feedback as a change to the goal of the plan it is given.
@@ -205,6 +206,19 @@ class SymbolicPlanner:
             understanding.notes = [*understanding.notes, "changed: " + "; ".join(revision.changes)]
         hints = PlanHints(dict(intent.pick_after), dict(intent.place_after), intent.avoid)
         return plan_understanding(understanding, environment, markers, intent.instruction, hints, intent)
+
+    def read_turn(
+        self,
+        state: DialogueState,
+        text: str,
+        environment: Environment,
+        markers: MarkerMap | None = None,
+        plan: TaskPlan | None = None,
+    ) -> Reading:
+        """What the user's turn *text* does to the conversation in *state* (:mod:`.turns`)."""
+        from leracs.planning.symbolic import turns  # imports the dialogue contract, which imports the Goal from here
+
+        return turns.read_turn(state, text, environment, markers, plan)
 
     def warm_up(self) -> None:
         """Load the planning engine now (about a second, once per process)."""

@@ -1,0 +1,372 @@
+"""Reading one user turn against the dialogue state (the symbolic planner's ``read_turn``).
+
+In the order of DESIGN.md §1: an answer to the open question (the answer stands for the
+words the question quoted, and the instruction is read again); an edit of the goal under
+review (:mod:`.goal_edits`, then the feedback reader :mod:`.feedback`, then the instruction
+and the feedback read as one text); a confirmation (the edit leaves a goal the plan
+already reaches: the plan stays); an approval in words; a follow-up about the objects in
+focus after a plan was approved ("now give it to me", "do the same with the blue one");
+and only then a new instruction. Nothing is thrown away: a turn that cannot be read keeps
+the plan, and the reply quotes it and says what the robot can do.
+"""
+
+from __future__ import annotations
+
+import re
+
+from leracs.planning.dialogue_state import Act, DialogueState, Pending, Reading
+from leracs.planning.goal import Goal, GoalLiteral
+from leracs.planning.plan import TaskPlan
+from leracs.planning.symbolic import answers
+from leracs.planning.symbolic import goal_edits as edits
+from leracs.planning.symbolic.context import CAPABILITIES
+from leracs.planning.symbolic.feedback import _strip_openers, revise_goal
+from leracs.planning.symbolic.language import Understanding, interpret
+from leracs.planning.symbolic.lexicon import normalise, sentences, tokenize
+from leracs.planning.symbolic.references import describe_id, list_objects
+from leracs.planning.symbolic.wording import literal_in_words
+from leracs.robot.markers import MarkerMap
+from leracs.scene.environment import Environment
+
+_APPROVAL = re.compile(
+    r"^(?:(?:yes|yeah|yep|yup|sure|ok|okay|k|fine|good|great|perfect|correct|right|exactly|alright|all right|"
+    r"looks good|looks fine|looks great|sounds good|sounds fine|that works|that is fine|that is good|"
+    r"that is right|that is correct|that is it|go|go ahead|go on|go for it|do it|proceed|run it|execute it|"
+    r"execute|start|let us go|lets go|approved|approve|please|thanks|thank you|cheers|ta|lgtm|nice|cool)\b"
+    r"[\s,.!]*)+$"
+)
+_CLOSERS = ("please", "thanks", "thank you", "ta", "cheers", "ok", "okay", "pleeease", "pls", "plz", "then")
+_BACK = re.compile(r"\b(?:put|place|move|bring|take)\b.*\bback\b(?!\s+to\s+me)|\bundo\b|\bwhere it was\b")
+_AGAIN = re.compile(r"^(?:(?:do it|do that|the same)\s+)?again$|^once more$|^repeat(?: that)?$")
+_NEW_TASK = re.compile(r"\b(?:forget (?:that|it|this)|start over|never ?mind|scratch that|new task|instead of that)\b")
+
+
+_NEW_TASK_LEAD = re.compile(
+    r"^.*?\b(?:forget (?:that|it|this)|start over|never ?mind|scratch that|new task|instead of that)\b[\s,.:;]*"
+    r"(?:(?:just|then|and|instead|now)\s+)*"
+)
+_FILLERS = re.compile(r"^(?:so|like|um+|uh+|er+|erm|well|and so|you know|i think|hm+|nah|nope)\b\s*,?\s*")
+
+
+def _strip_all(text: str) -> str:
+    previous = None
+    while previous != text:
+        previous = text
+        text = _strip_openers(_FILLERS.sub("", text).strip(" ,"))
+    return text
+
+
+def _spelled(sentence: str) -> str:
+    """*sentence* with typos corrected by the lexicon ("teh" -> "the"); plurals and
+    inflections stay as written."""
+    words = []
+    for token in tokenize(sentence):
+        typo = token.text != token.surface and not token.plural and token.text.isalpha() and token.surface.isalpha()
+        typo = typo and lemmas_differ(token.surface, token.text)
+        words.append(token.text if typo else token.surface)
+    return re.sub(r"\s+,", ",", " ".join(words))
+
+
+def lemmas_differ(surface: str, text: str) -> bool:
+    """A correction, not an inflection: the corrected word does not start the written one."""
+    return not surface.startswith(text[: max(1, len(text) - 1)])
+
+
+def clean(text: str) -> list[str]:
+    """The sentences of *text*, normalised, with openers ("no,", "sorry", "so, like") and
+    closers ("please", "thanks") gone; sentences that were only those are dropped."""
+    out = []
+    for sentence in sentences(normalise(text)):
+        body = _strip_all(_spelled(sentence))
+        changed = True
+        while changed and body:
+            changed = False
+            for closer in _CLOSERS:
+                if body == closer or body.endswith(" " + closer) or body.endswith("," + closer):
+                    body = body[: -len(closer)].rstrip(" ,")
+                    changed = True
+            stripped = re.sub(r"\b(ple+a+se|pl+e+z+)\b", "", body).strip(" ,")
+            if stripped != body:
+                body, changed = stripped, True
+            body = _strip_all(body) if body else body
+        if body:
+            out.append(body)
+    return out
+
+
+def read_turn(
+    state: DialogueState,
+    text: str,
+    environment: Environment,
+    markers: MarkerMap | None = None,
+    plan: TaskPlan | None = None,
+) -> Reading:
+    """What *text* does to the conversation (see the module doc)."""
+    parts = clean(text)
+    pending = state.pending
+    goal = plan.goal if plan is not None else None  # the Goal under discussion: the one the plan was made for
+    instruction = plan.intent.instruction if plan is not None and plan.intent is not None else ""
+    steps = plan is not None and bool(plan.task_cohesion.task_sequence) and not state.approved
+    if not text.strip():  # Enter approves a plan that can run; on an open question, it says how to go on
+        if steps:
+            return Reading(act=Act.APPROVE)
+        if pending is not None:
+            return answers.how_to_go_on(pending, environment)
+        return _ask("There is no plan to approve yet; say what I should do.")
+    if (parts and all(_APPROVAL.match(p) for p in parts)) or _APPROVAL.match(normalise(text)):
+        if steps:
+            return Reading(act=Act.APPROVE, goal=goal, focus=state.focus)
+        if pending is not None:
+            return answers.reask(pending, text, environment)
+        return _ask("There is no plan waiting for approval; say what I should do next.")
+    if pending is not None and parts:
+        answered = answers.answer(pending, parts, environment, markers)
+        if answered is not None:
+            return answered
+    if not parts:
+        if pending is not None:
+            return answers.reask(pending, text, environment)
+        return _ask(f'I did not understand "{text.strip()}". {answers.can_do()}')
+    whole = " ".join(parts)
+    if goal is not None and goal.literals and steps and not _NEW_TASK.search(whole):
+        edited = _edit(state, goal, instruction, parts, environment, markers, plan)
+        if edited is not None and edited.act is Act.EDIT and edited.goal is not None:
+            edited = _not_an_addition(text, goal, edited)
+        if edited is not None:
+            return edited
+    if state.approved and goal is not None and goal.literals:
+        follow = _follow_up(state, goal, whole, environment, markers)
+        if follow is not None:
+            return follow
+    said = _NEW_TASK_LEAD.sub("", whole) if _NEW_TASK.search(whole) else text
+    understanding = interpret(said, environment, markers)
+    if not understanding.goal.literals and pending is not None and not _looks_like_task(understanding):
+        return answers.reask(pending, text, environment)
+    if not understanding.goal.literals and steps:
+        return _unreadable(whole, understanding)
+    return Reading(
+        act=Act.INSTRUCTION,
+        goal=understanding.goal if understanding.goal.literals else None,
+        instruction=said.strip(),
+        pending=answers.pending_of(understanding, said.strip(), environment),
+        focus=edits.goal_ids(understanding.goal.literals),
+    )
+
+
+# ---- edits of the goal under review ------------------------------------------------------------
+def _edit(
+    state: DialogueState,
+    current: Goal,
+    instruction: str,
+    parts: list[str],
+    env: Environment,
+    markers: MarkerMap | None,
+    plan: TaskPlan | None,
+) -> Reading | None:
+    """*parts* as edits of the *current* goal (read from *instruction*), or None."""
+    literals: list[GoalLiteral] = list(current.literals)
+    unread: list[str] = []
+    reordered = False
+    focus = list(state.focus)
+    answers: list[str] = []
+    for part in parts:
+        body = re.sub(r"^(?:(?:yes|yeah|right|correct|exactly|ok|okay)\b\s*,?\s*)?(?:but\s+)?", "", part).strip()
+        if not body:
+            continue
+        swaps = edits.other_swaps(body, literals, env)
+        if swaps is not None and len(swaps) != 1:  # "the other one": which one, when it may mean several
+            return _which_other(swaps, env)
+        if swaps:
+            literals = edits.replace_id(literals, *swaps[0])
+            continue
+        if _WHY.match(body):  # a question about the plan: say where its goal comes from
+            answers.append(f'The plan does that because the instruction was "{instruction or current.summary}".')
+            continue
+        gone = edits.dropped(body, literals, env, markers, focus)
+        if gone and len(gone) == len(literals):
+            return _instead(gone, answers, instruction, env)
+        new = (
+            edits.swap(body, literals, env, markers)
+            or edits.stack_order(body, literals, env, markers)
+            or edits.flip(body, literals, env, markers)
+            or edits.about_it(body, literals, env, markers)
+            or edits.drop_kind(body, literals, env, markers)
+            or edits.drop_literal(body, literals, env, markers, focus)
+            or edits.narrow(body, literals, env, markers)
+            or edits.other(body, literals, env, markers)
+            or edits.destination(body, literals, env, markers, focus)
+            or edits.too(body, literals, env, markers)
+            or edits.choose(body, literals, env, markers)
+            or edits.meant(body, literals, env, markers)
+        )
+        if new is None and (moved := edits.reorder(body, literals, env, markers)) is not None:
+            new, reordered = moved, True
+        if new is None and _same_as(body, literals, env, markers):
+            new = literals
+        if new is None:
+            meant = edits.meant_swaps(body, literals, env, markers)
+            if meant is not None and len(meant) > 1:  # "the blue one": the blue cube or the blue case?
+                return _which_other(meant, env)
+            unread.append(body)
+        else:
+            literals = new
+    if unread:
+        previous = current.model_copy(update={"literals": literals})
+        revision = revise_goal(". ".join(unread), previous, env, markers, instruction)
+        if revision.agreed:
+            pass
+        elif revision.goal.literals and not revision.understanding.questions and revision.changes:
+            literals = list(revision.goal.literals)
+        else:
+            joined = interpret(f"{instruction}. {'. '.join(unread)}", env, markers)
+            if not joined.goal.literals or joined.questions or _same(joined.goal.literals, literals):
+                return _unreadable(". ".join(unread), revision.understanding)
+            literals = list(joined.goal.literals)
+    if answers and _same(literals, current.literals):
+        return Reading(act=Act.CONFIRM, reply=" ".join(answers) + " I kept it.", focus=focus)
+    goal = Goal(literals=literals, separate=[g for g in current.separate if set(g) <= set(edits.goal_ids(literals))])
+    focus = edits.goal_ids(literals)
+    if not reordered and (_same(literals, current.literals) or _plan_reaches(goal, plan, markers)):
+        said = "; ".join(literal_in_words(lit, env) for lit in literals)
+        return Reading(
+            act=Act.CONFIRM, goal=goal, reply=f"The plan already does that ({said}); I kept it.", focus=focus
+        )
+    return Reading(act=Act.EDIT, goal=goal, reply=_changes(current.literals, literals, env), focus=focus)
+
+
+_CORRECTING = re.compile(r"^\W*(?:no|nope|nah|not|wrong|sorry|actually|wait|oops|rather)\b")
+
+
+def _not_an_addition(text: str, current: Goal, edited: Reading) -> Reading:
+    """A correction ("no, ...", "sorry, ...") read as an addition to the goal is a guess:
+    keep the plan and ask (a wrong goal is worse than a question)."""
+    assert edited.goal is not None
+    new = edited.goal.literals
+    grew = len(new) > len(current.literals) and all(lit in new for lit in current.literals)
+    if not grew or _CORRECTING.match(normalise(text)) is None:
+        return edited
+    return _ask(
+        f'I kept the plan: I am not sure whether "{text.strip()}" replaces part of it or adds to it. '
+        'Say e.g. "no, the blue cube instead" or "the blue cube too".'
+    )
+
+
+def _which_other(swaps: list[tuple[str, str]], env: Environment) -> Reading:
+    if not swaps:
+        return _ask('I kept the plan: "the other one" names nothing else on the table. Say which object you mean.')
+    said = " or ".join(f"{describe_id(new, env)} instead of {describe_id(old, env)}" for old, new in swaps)
+    return _ask(f"I kept the plan. Which do you mean: {said}?")
+
+
+_WHY = re.compile(r"^(?:why|how come|what for|what is the reason)\b")
+
+
+def _instead(gone: list[GoalLiteral], answers: list[str], instruction: str, env: Environment) -> Reading:
+    """ "don't put it in the red case" where that is the whole goal: ask what to do instead,
+    and wait for the destination (an answer such as "the blue case" fills it)."""
+    lit = gone[0]
+    slots = lit.slots()
+    where = slots.get("container") or slots.get("support") or []
+    said = literal_in_words(lit, env)
+    if len(gone) != 1 or len(where) != 1:
+        reply = f"Then there is nothing left to do. What should I do instead of: {said}?"
+        return Reading(act=Act.ASK, reply=" ".join([*answers, reply]))
+    phrase = describe_id(where[0], env)
+    kind = env.by_marker(where[0])
+    options = [
+        str(e.marker_id)
+        for e in env.objects
+        if kind is not None and e.kind == kind.kind and e.marker_id is not None and str(e.marker_id) != where[0]
+    ]
+    listed = f" ({list_objects(options, env)})" if options else ""
+    question = f"Where should it go instead of {phrase}{listed}?"
+    pending = Pending(question=question, slot="destination", phrase=phrase, options=options, instruction=said)
+    return Reading(act=Act.ASK, reply=" ".join([*answers, f"I kept the plan ({said}).", question]), pending=pending)
+
+
+def _same_as(body: str, literals: list[GoalLiteral], env: Environment, markers: MarkerMap | None) -> bool:
+    """The sentence restates (part of) the goal ("the red cube goes in the red case", "the red case")."""
+    said = interpret(body, env, markers).goal.literals
+    if said:
+        return all(lit in literals for lit in said)
+    named = edits.ids_of(body, env, markers)
+    return len(named) == 1 and named[0] in edits.goal_ids(literals)
+
+
+def _same(a: list[GoalLiteral], b: list[GoalLiteral]) -> bool:
+    return sorted(lit.model_dump_json() for lit in a) == sorted(lit.model_dump_json() for lit in b)
+
+
+def _plan_reaches(goal: Goal, plan: TaskPlan | None, markers: MarkerMap | None) -> bool:
+    if plan is None or markers is None or not plan.task_cohesion.task_sequence:
+        return False
+    from leracs.planning.corpus.judge import reaches
+
+    return reaches(goal, plan, markers)
+
+
+def _changes(before: list[GoalLiteral], after: list[GoalLiteral], env: Environment) -> str:
+    new = [lit for lit in after if lit not in before]
+    gone = [lit for lit in before if lit not in after]
+    out = []
+    if new:
+        out.append("now " + "; ".join(literal_in_words(lit, env) for lit in new))
+    if gone:
+        out.append("no longer " + "; ".join(literal_in_words(lit, env) for lit in gone))
+    if not out:
+        return "Changed the order: " + "; then ".join(literal_in_words(lit, env) for lit in after) + "."
+    return "Changed: " + ", ".join(out) + "."
+
+
+def _unreadable(part: str, understanding: Understanding) -> Reading:
+    return _ask(
+        f'I kept the plan: I did not understand "{part}". {answers.can_do()} Say e.g. "no, into the blue case", '
+        '"also give me the red cube" or "leave the blue cube where it is", or press Enter to approve.'
+    )
+
+
+def _ask(reply: str) -> Reading:
+    return Reading(act=Act.ASK, reply=reply)
+
+
+def _looks_like_task(understanding: Understanding) -> bool:
+    return bool(understanding.refusals)
+
+
+# ---- follow-ups ---------------------------------------------------------------------------------
+def _follow_up(
+    state: DialogueState, current: Goal, text: str, env: Environment, markers: MarkerMap | None
+) -> Reading | None:
+    """*text* as the next task after the plan for *current* ran, about what it moved, or None."""
+    focus = state.moved or state.focus or edits.goal_ids(current.literals)
+    if _BACK.search(text):
+        return _ask(
+            "I cannot put things back where they stood: "
+            + CAPABILITIES[0].lower()
+            + CAPABILITIES[1:]
+            + '. Say where it should go instead, e.g. "put it in the blue case" or "give it to me".'
+        )
+    if _AGAIN.match(text):
+        return Reading(act=Act.FOLLOW_UP, goal=current, reply="The same task again.", focus=focus)
+    same = edits.again_for(text, list(current.literals), env, markers)
+    if same:
+        goal = Goal(literals=same)
+        said = "; ".join(literal_in_words(lit, env) for lit in same)
+        return Reading(act=Act.FOLLOW_UP, goal=goal, reply=f"Next: {said}.", focus=edits.goal_ids(same))
+    if not re.search(r"\b(?:it|them|that one|this one|those|that)\b", text):
+        return None
+    movable = [m for m in focus if (e := env.by_marker(m)) is not None and e.kind not in ("case",)]
+    subject = movable[:1] if len(movable) >= 1 and not re.search(r"\bthem\b", text) else movable
+    resolved = edits.with_focus(re.sub(r"\bback to me\b", "to me", text), subject, env)
+    understanding = interpret(resolved, env, markers)
+    if not understanding.goal.literals:
+        return None
+    said = "; ".join(literal_in_words(lit, env) for lit in understanding.goal.literals)
+    focus_words = ", ".join(describe_id(m, env) for m in subject)
+    return Reading(
+        act=Act.FOLLOW_UP,
+        goal=understanding.goal,
+        instruction=resolved,
+        reply=f"Next ({focus_words}): {said}.",
+        focus=edits.goal_ids(understanding.goal.literals),
+    )
