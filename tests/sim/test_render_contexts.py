@@ -1,5 +1,5 @@
-"""A closed world's rendering context serves the next world with the same assets, and renders
-exactly what a fresh context renders."""
+"""A closed world's rendering context serves the next world with the same assets on the same
+thread, and renders exactly what a fresh context renders."""
 
 from __future__ import annotations
 
@@ -34,27 +34,22 @@ def test_same_assets_share_a_key_and_other_assets_or_sizes_do_not() -> None:
             world.close()
 
 
-def test_a_kept_context_renders_what_a_fresh_one_does(monkeypatch: pytest.MonkeyPatch) -> None:
+def keep_one_context() -> None:
+    """Empty the pool, then leave one closed world's context in it."""
     render_contexts.free_all()
     first = World.from_layout(make_layout("complex", 3))
     first.render("top", "rgb", 160, 120)
     first.close()
     assert render_contexts.idle_count() == 1
 
-    # Taken up and given back on another thread, as a chat session's rig thread does.
-    reused: list[np.ndarray] = []
-    idle_while_open: list[int] = []
+
+def test_a_kept_context_renders_what_a_fresh_one_does(monkeypatch: pytest.MonkeyPatch) -> None:
+    keep_one_context()
+
     second = World.from_layout(make_layout("complex", 4))
-
-    def on_rig_thread() -> None:
-        reused.extend(images(second))
-        idle_while_open.append(render_contexts.idle_count())
-        second.close()
-
-    worker = threading.Thread(target=on_rig_thread)
-    worker.start()
-    worker.join()
-    assert idle_while_open == [0]
+    reused = images(second)
+    assert render_contexts.idle_count() == 0  # taken up by the second world on the same thread
+    second.close()
     assert render_contexts.idle_count() == 1
 
     monkeypatch.setattr(render_contexts, "pooling_enabled", lambda: False)
@@ -67,6 +62,27 @@ def test_a_kept_context_renders_what_a_fresh_one_does(monkeypatch: pytest.Monkey
     for got, want in zip(reused, fresh, strict=True):
         np.testing.assert_array_equal(got, want)
     assert render_contexts.idle_count() == 1
+
+
+def test_a_kept_context_is_never_handed_to_another_thread() -> None:
+    """Contexts stay on the thread that made them (a rig thread keeps its own), and a
+    renderer closed on a foreign thread is set aside, not pooled or freed there."""
+    keep_one_context()
+    second = World.from_layout(make_layout("complex", 4))
+    seen: list[int] = []
+
+    def on_rig_thread() -> None:
+        second.render("top", "rgb", 160, 120)
+        seen.append(render_contexts.idle_count())  # the main thread's context was not taken
+
+    worker = threading.Thread(target=on_rig_thread)
+    worker.start()
+    worker.join()
+    assert seen == [1]
+    stranded = len(render_contexts._stranded)
+    second.close()  # on the main thread: the rig thread's context is set aside
+    assert render_contexts.idle_count() == 1 and len(render_contexts._stranded) == stranded + 1
+    render_contexts.free_all()
 
 
 def test_at_most_max_idle_contexts_are_kept() -> None:

@@ -7,9 +7,9 @@ line. Leaving the iteration early (an interrupt, an error in the caller) cancels
 items not started yet.
 
 * ``local`` with one worker runs in the calling process (no start-up cost, easy to debug);
-  with more it uses a :class:`concurrent.futures.ProcessPoolExecutor` whose workers are
-  *spawned* (or started by a fork server), never forked: MuJoCo's EGL contexts and
-  OpenGL state do not survive a fork.
+  with more it uses a pool of worker processes that are *spawned* (or started by a fork
+  server), never forked (MuJoCo's EGL contexts and OpenGL state do not survive a fork),
+  and that replaces a worker that died and runs its item once more.
 * ``ray`` submits one task per item (one CPU each) to a local Ray instance started for the
   run (``num_cpus`` = workers, no dashboard, session files in a temporary folder that is
   removed afterwards) or, with an address, to a running cluster (``ray.init(address)``).
@@ -18,8 +18,7 @@ items not started yet.
 
 from __future__ import annotations
 
-import concurrent.futures as futures
-import multiprocessing
+import functools
 import os
 import shutil
 import tempfile
@@ -30,6 +29,7 @@ from types import TracebackType
 from typing import Any, Generic, Protocol, Self, TypeVar
 
 from leracs.errors import LeracsError, UsageError
+from leracs.experiments.worker_pool import WorkerPool
 from leracs.registry import BackendConfig, Registry, UnknownNameError, field_names
 
 T = TypeVar("T")
@@ -57,6 +57,8 @@ class Outcome(Generic[T, R]):
     item: T
     result: R | None = None
     error: str | None = None
+    #: How the worker running the item died on every attempt (``SIGSEGV``); None if it did not.
+    crash: str | None = None
 
     @property
     def ok(self) -> bool:
@@ -117,7 +119,12 @@ def _prepare_worker(environment: dict[str, str]) -> None:
 
 
 class LocalProcessExecutor(_Closing):
-    """A pool of *workers* spawned processes (``start_method`` spawn or forkserver)."""
+    """A pool of *workers* spawned processes (``start_method`` spawn or forkserver).
+
+    A worker that dies (a segfault, SIGKILL) is replaced and its item run once more; an
+    item whose worker dies twice comes back with ``crash`` set to the signal, and the
+    other items go on (:mod:`leracs.experiments.worker_pool`).
+    """
 
     name = "local"
 
@@ -128,39 +135,31 @@ class LocalProcessExecutor(_Closing):
             raise UnknownNameError("start method", start_method, list(START_METHODS))
         self.workers = workers
         self.start_method = start_method
-        self._pool: futures.ProcessPoolExecutor | None = None
+        self._pool: WorkerPool | None = None
 
-    def _ensure_pool(self) -> futures.ProcessPoolExecutor:
+    def _ensure_pool(self) -> WorkerPool:
         if self._pool is None:
-            self._pool = futures.ProcessPoolExecutor(
-                max_workers=self.workers,
-                mp_context=multiprocessing.get_context(self.start_method),
-                initializer=_prepare_worker,
-                initargs=(dict(WORKER_ENVIRONMENT),),
-            )
+            prepare = functools.partial(_prepare_worker, dict(WORKER_ENVIRONMENT))
+            self._pool = WorkerPool(self.workers, self.start_method, prepare, error_line)
         return self._pool
+
+    def worker_pids(self) -> list[int]:
+        """The process ids of the live workers."""
+        return self._pool.pids() if self._pool is not None else []
 
     def map_unordered(self, fn: Callable[[T], R], items: Sequence[T]) -> Iterator[Outcome[T, R]]:
         if not items:
             return
-        pool = self._ensure_pool()
-        pending: dict[futures.Future[R], T] = {pool.submit(fn, item): item for item in items}
-        try:
-            for future in futures.as_completed(list(pending)):
-                item = pending.pop(future)
-                try:
-                    result = future.result()
-                except Exception as exc:  # includes BrokenProcessPool when a worker died
-                    yield Outcome(item, error=error_line(exc))
-                else:
-                    yield Outcome(item, result)
-        finally:
-            for future in pending:
-                future.cancel()
+        for answer in self._ensure_pool().run(fn, items):
+            item = items[answer.index]
+            if answer.error is None:
+                yield Outcome(item, answer.result)
+            else:
+                yield Outcome(item, error=answer.error, crash=answer.crash)
 
     def close(self) -> None:
         if self._pool is not None:
-            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool.close()
             self._pool = None
 
 
@@ -225,7 +224,8 @@ class RayExecutor(_Closing):
         if not items:
             return
         ray = self._ray
-        task = ray.remote(num_cpus=1, max_retries=0)(_ray_call)
+        # A task whose worker process died is run once more (max_retries counts only those).
+        task = ray.remote(num_cpus=1, max_retries=1)(_ray_call)
         pending: dict[Any, T] = {task.remote(fn, item): item for item in items}
         try:
             while pending:

@@ -137,8 +137,8 @@ class TrialResult(BaseModel):
     error: str | None = None
     condition: str | None = Field(default=None, description="the trial's condition (clean, sensor, a+b, ...)")
     view: str | None = Field(default=None, description="wrist, fused or top")
-    stage: Literal["", "perception", "plan", "execution"] | None = Field(
-        default=None, description="where a failed trial failed; empty when it succeeded"
+    stage: Literal["", "perception", "plan", "execution", "crash"] | None = Field(
+        default=None, description="where a failed trial failed (crash: its worker died twice); empty if it succeeded"
     )
     reason: str | None = Field(default=None, description="why it failed, in words")
     disturbance: str | None = Field(default=None, description="moved, slip or taken (disturbance condition)")

@@ -12,6 +12,7 @@ object each pixel shows (see ``geom_segment``), -1 for anything else.
 
 from __future__ import annotations
 
+import threading
 from typing import Any, Literal
 
 import mujoco
@@ -55,6 +56,9 @@ class OffscreenRenderer:
     def __init__(self, model: mujoco.MjModel, width: int, height: int, max_geom: int = 2000) -> None:
         self._model = model
         self.width, self.height = width, height
+        #: The thread that made the GL context: the only one that may free or keep it.
+        self._thread = threading.get_ident()
+        self._gl: Any = None
         self._key = render_contexts.assets_key(model, width, height) if render_contexts.pooling_enabled() else None
         try:
             kept = render_contexts.take(self._key) if self._key is not None else None
@@ -140,13 +144,24 @@ class OffscreenRenderer:
         return table[np.clip(code, 0, len(table) - 1)]
 
     def close(self) -> None:
-        if self._gl is None:
+        """Keep the contexts for a later renderer on this thread, or free them; closed on
+        another thread than the one that made them, they are kept aside, never freed there."""
+        gl, self._gl = self._gl, None
+        if gl is None:
             return
-        if self._key is not None:
-            render_contexts.give(self._key, self._gl, self._context)
+        if threading.get_ident() != self._thread:
+            render_contexts.strand(gl, self._context)
+        elif self._key is not None:
+            render_contexts.give(self._key, gl, self._context)
         else:
-            render_contexts.free(self._gl, self._context)
-        self._gl = None
+            render_contexts.free(gl, self._context)
+
+    def __del__(self) -> None:
+        # A renderer dropped without close(): its MjrContext must not be freed by the
+        # garbage collector while some other GL context is current.
+        if getattr(self, "_gl", None) is not None:
+            render_contexts.strand(self._gl, getattr(self, "_context", None))
+            self._gl = None
 
 
 class RendererPool:

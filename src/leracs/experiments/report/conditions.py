@@ -16,7 +16,7 @@ if TYPE_CHECKING:
 
 #: The thesis's means over both settings (DESIGN.md §3: the mean of simple and complex).
 THESIS_MEANS: dict[str, float] = {"tse": 0.93, "ei": 0.8875, "tsg": 0.9475, "tries": 1.66, "f1": 0.759}
-STAGES = ("perception", "plan", "execution")
+STAGES = ("perception", "plan", "execution", "crash")
 _METRICS = ("tse", "ei", "tsg", "tries", "f1")
 
 
@@ -35,7 +35,7 @@ def _counted(group: pd.DataFrame) -> pd.DataFrame:
 
 def condition_summary_table(frame: pd.DataFrame) -> Table:
     header = ["condition", "trials", "TSE", "EI", "TSG", "tries", "F1", *[f"failed: {s}" for s in STAGES], "excluded"]
-    rows = [["thesis (real arm)", "100", *(fmt(THESIS_MEANS[m], 3) for m in _METRICS), "", "", "", ""]]
+    rows = [["thesis (real arm)", "100", *(fmt(THESIS_MEANS[m], 3) for m in _METRICS), *([""] * len(STAGES)), ""]]
     for name in _conditions(frame):
         group = frame[frame["condition"].fillna("clean").astype(str) == name]
         counted = _counted(group)

@@ -20,7 +20,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from leracs.experiments.executors import SerialExecutor, TrialExecutor
+from leracs.experiments.executors import Outcome, SerialExecutor, TrialExecutor
 from leracs.experiments.results import TrialResult, append_result, read_trials, write_results
 from leracs.experiments.validation.spec import (
     RESULTS_FILE,
@@ -31,7 +31,7 @@ from leracs.experiments.validation.spec import (
     fresh_seed,
     plan_trials,
 )
-from leracs.experiments.validation.trial import TrialRecord, run_trial
+from leracs.experiments.validation.trial import TrialRecord, crashed_trial, run_trial
 
 logger = logging.getLogger(__name__)
 
@@ -140,8 +140,9 @@ def run_validation(
 
     Each finished trial is appended (and synced) as soon as it returns, so an interrupt
     loses no finished row. A trial that raised is reported in ``failed`` and written
-    nowhere: a rerun tries it again. When every trial is in the file it is rewritten
-    sorted by setting, scenario and trial.
+    nowhere: a rerun tries it again. A trial whose worker process died twice (a crash in
+    a driver) gets a row with stage ``crash`` and the signal, and the others go on. When
+    every trial is in the file it is rewritten sorted by setting, scenario and trial.
     """
     started = time.perf_counter()
     out = Path(out)
@@ -156,6 +157,9 @@ def run_validation(
         run = ValidationRun(results, list(existing), skipped=len(specs) - len(todo), seed=config.seed)
         pool = executor or SerialExecutor()
         for finished, outcome in enumerate(pool.map_unordered(trial_fn, todo), start=1):
+            if outcome.crash is not None:
+                # Its worker died on every attempt: a row with stage "crash", not a rerun.
+                outcome = Outcome(outcome.item, crashed_trial(outcome.item, outcome.crash))
             if outcome.result is not None:
                 append_result(outcome.result.result, results)
                 run.rows.append(outcome.result.result)

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from leracs.experiments.results import TrialResult
 
 #: Failure stages a row may record (empty: the trial succeeded).
-STAGES = ("perception", "plan", "execution")
+STAGES = ("perception", "plan", "execution", "crash")
 
 
 def condition_of(row: TrialResult) -> str:
@@ -84,7 +84,8 @@ def name_value_lines(rows: Sequence[TrialResult], order: Sequence[str] = ()) -> 
     return lines
 
 
-_HEADER = ["condition", "trials", "TSE", "EI", "TSG", "tries", "F1", "wall s", "failed at (perc/plan/exec)", "excluded"]
+_HEADER = ["condition", "trials", "TSE", "EI", "TSG", "tries", "F1", "wall s", "failed at (perc/plan/exec/crash)",
+           "excluded"]
 
 
 def condition_rows(rows: Sequence[TrialResult], order: Sequence[str] = ()) -> list[list[str]]:

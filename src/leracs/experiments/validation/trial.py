@@ -254,12 +254,7 @@ def run_trial(spec: TrialSpec) -> TrialRecord:
         f1=round(scores[2], 4),
         task_type=scenario_task_level(scenario),
         specificity=scenario_specificity(scenario),
-        planner=spec.planner,
-        seed=spec.seed,
-        persona=spec.persona,
-        instruction=spec.instruction,
-        condition=spec.condition,
-        view=spec.view,
+        **_spec_columns(spec),
         stage=stage,
         reason=reason[:300],
         disturbance=condition.disturbance,
@@ -329,3 +324,45 @@ def _plan_log(review: PlanReview) -> dict[str, Any]:
             for p in review.proposals
         ],
     }
+
+
+def _spec_columns(spec: TrialSpec) -> dict[str, Any]:
+    """The row's columns that the trial's spec sets."""
+    return {
+        "planner": spec.planner,
+        "seed": spec.seed,
+        "persona": spec.persona,
+        "instruction": spec.instruction,
+        "condition": spec.condition,
+        "view": spec.view,
+    }
+
+
+def crashed_trial(spec: TrialSpec, cause: str) -> TrialRecord:
+    """The row of a trial whose worker process died on every attempt (stage ``crash``)."""
+    from leracs.experiments.scenarios import scenario as get_scenario
+
+    scenario = get_scenario(spec.setting, spec.scenario)
+    reason = f"the worker process died running this trial ({cause})"
+    row = TrialResult(
+        setting=spec.setting,
+        scenario=spec.scenario,
+        trial=spec.trial,
+        tse=0.0,
+        ei=0.0,
+        tsg=0.0,
+        exec_time_s=0.0,
+        tries=1,
+        precision=0.0,
+        recall=0.0,
+        f1=0.0,
+        task_type=scenario_task_level(scenario),
+        specificity=scenario_specificity(scenario),
+        **_spec_columns(spec),
+        stage="crash",
+        reason=reason,
+        excluded=False,
+        recoveries=0,
+    )
+    TrialFiles(Path(spec.folder) if spec.folder else None).json("trial.json", row.model_dump())
+    return TrialRecord(row, 0.0, 0.0, reason)
