@@ -19,6 +19,8 @@ from leracs.robot.base import (
     Workspace,
     WorkspaceError,
 )
+from leracs.robot.clearance import surroundings_of
+from leracs.robot.markers import GroundTruthMarkers, MarkerInfo
 from leracs.robot.mujoco_robot import MotionLimits, MujocoRobot, SimWorld
 from leracs.robot.trajectory import quat_angle_rad
 from leracs.scene.entities import State
@@ -183,6 +185,9 @@ def test_lift_carries_a_held_block_over_a_case() -> None:
     robot = MujocoRobot(world, limits=MotionLimits(lift_height_m=0.0))  # only the clearance rule lifts it
     assert _pick(robot, body_position(world, cube)) is True
     robot.move_to(Pose.at(0.50, 0.22, 0.06))
+    # What the executor would report: the located markers and how far the block hangs.
+    hang_m = robot.tcp_pose().position_m[2] - (body_position(world, cube)[2] - CUBE_HALF_M)
+    robot.surroundings = surroundings_of(GroundTruthMarkers(world).markers(), "3", hang_m)
     case_body = np.zeros(world.model.nbody, dtype=bool)
     case_body[world.model.body("obj_blue_case_1").id] = True
     touches = record_contacts(world, "obj_red_cube_3", case_body)
@@ -226,7 +231,8 @@ def test_grasp_lift_and_carry_a_block(kind: str) -> None:
     robot.move_to(Pose.at(start[0], start[1], start[2]), speed=0.5)
     assert robot.grasp(width_m=0.045, force_n=30.0) is True
     assert robot.gripper_state().is_grasped
-    assert robot.held_body_name() == "obj_red_cube_3"
+    held = robot.bodies.held_body(world.data)  # the simulator's truth, to check the width's verdict
+    assert held is not None and world.model.body(held).name == "obj_red_cube_3"
     grip_offset = body_position(world, RED_CUBE) - robot.tcp_pose().position_m
     robot.move_to(Pose.at(start[0], start[1], start[2] + 0.10))
     assert body_position(world, RED_CUBE)[2] == pytest.approx(start[2] + 0.10, abs=0.01)
@@ -363,8 +369,14 @@ def test_pressing_onto_an_object_stops_with_collision_error(kind: str) -> None:
     robot = MujocoRobot(world)
     wall_x = 0.50 + DEFAULT_SIZE_M[ObjectKind.CASE][0] / 2 - 0.003
     robot.move_to(Pose.at(wall_x, 0.0, 0.12))
-    # Straight down onto the rim of the case wall: the fingertips land on it.
-    with pytest.raises(CollisionError, match="blocked by obj_blue_case_1"):
+    # Straight down onto the rim of the case wall: the fingertips land on it. Without
+    # surroundings the arm knows nothing there; told of the case's marker, it names it.
+    with pytest.raises(CollisionError, match="blocked by an unknown obstacle"):
+        robot.move_to(Pose.at(wall_x, 0.0, 0.02))
+    robot.move_to(Pose.at(wall_x, 0.0, 0.12))
+    marker = MarkerInfo("1", np.array([0.50, 0.0, 0.003]), 0.0, ObjectKind.CASE, DEFAULT_SIZE_M[ObjectKind.CASE])
+    robot.surroundings = surroundings_of({"1": marker})
+    with pytest.raises(CollisionError, match='blocked by the case with marker "1"'):
         robot.move_to(Pose.at(wall_x, 0.0, 0.02))
     rim_z = DEFAULT_SIZE_M[ObjectKind.CASE][2]
     # Stopped on the rim instead of pressing on through the case.

@@ -9,11 +9,14 @@ in newtons, durations in seconds.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 import numpy as np
 
 from leracs.errors import LeracsError
+
+if TYPE_CHECKING:
+    from leracs.robot.clearance import Surroundings
 
 #: Gripper pointing straight down (TCP z axis = world -z), fingers along world y.
 Q_DOWN = np.array([0.0, 1.0, 0.0, 0.0])
@@ -97,6 +100,9 @@ class Robot(Protocol):
     workspace: Workspace
     #: True: refuse targets that do not point the gripper down (set by init_constraints).
     upright: bool
+    #: What is known of the table (set by the executor before every step): the "lift"
+    #: travel height and blocked-motion messages come from it (leracs.robot.clearance).
+    surroundings: Surroundings
 
     def home(self) -> None:
         """Move to the home joint configuration."""

@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from leracs.robot.base import Q_DOWN, Pose, Robot, Workspace
+from leracs.robot.clearance import Obstacle, Surroundings, surroundings_of
 from leracs.robot.markers import MarkerError, MarkerInfo, MarkerMap, MarkerSource
 
 
@@ -89,6 +90,8 @@ class ExecutionContext:
     held_offset_m: float = 0.0
     at: str | None = None
     case_contents: dict[str, list[str]] = field(default_factory=dict)
+    #: Obstacles perception reported that carry no marker (depth regions above the table).
+    obstacles: tuple[Obstacle, ...] = ()
 
     def marker(self, marker_id: str) -> MarkerInfo:
         if marker_id not in self.markers:
@@ -116,6 +119,11 @@ class ExecutionContext:
                 and m.position_m[2] < case.top_z_m + 0.05
             ]
             self.case_contents[case.marker_id] = inside
+
+    def surroundings(self) -> Surroundings:
+        """What the robot is told of the table: the stored markers, the unknown obstacles
+        and what the hand holds (:mod:`leracs.robot.clearance`)."""
+        return surroundings_of(self.markers, self.held, self.held_offset_m, self.obstacles)
 
     def grasp_yaw(self, info: MarkerInfo) -> float:
         """The grasp yaw of *info* among the stored markers (see :func:`grasp_yaw`)."""

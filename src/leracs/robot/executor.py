@@ -127,6 +127,7 @@ class Executor:
             try:
                 call: Call = self.registry.parse(step) if isinstance(step, str) else step
                 before = dict(self.context.markers)
+                self.context.robot.surroundings = self.context.surroundings()
                 self.registry.get(call.name).run(self.context, call)
                 self._check_still_held()
                 check_effect(self.context, call, before, self.checks, lambda: markers_used(rest, self.registry))  # noqa: B023

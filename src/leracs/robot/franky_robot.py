@@ -24,6 +24,7 @@ from leracs.robot.base import (
     UnreachableError,
     Workspace,
 )
+from leracs.robot.clearance import Surroundings, travel_height_m
 from leracs.robot.mount import CameraMount
 from leracs.robot.upright import check_upright
 
@@ -42,7 +43,10 @@ class FrankyConfig:
     dynamics_factor: float = 0.2
     timeout_s: float = 20.0
     connect_timeout_s: float = 10.0
+    #: Least TCP height of a "lift" move; higher to clear the tallest known object.
     safe_height_m: float = 0.25
+    #: Gap kept between the fingertips (or what the hand holds) and the tallest known object.
+    clearance_m: float = 0.05
     reach_tolerance_m: float = 0.01
     upright_tolerance_deg: float = 10.0
     gripper_speed_mps: float = 0.05
@@ -75,6 +79,8 @@ class FrankyRobot:
         self.workspace = workspace or Workspace()
         self.mount = mount or CameraMount.default()
         self.upright = False
+        #: What the executor reports of the table (perceived objects, what the hand holds).
+        self.surroundings = Surroundings()
         self._franky = _require_franky()
         self._robot: Any = None
         self._gripper: Any = None
@@ -159,8 +165,15 @@ class FrankyRobot:
         current = self.tcp_pose()
         targets = [pose]
         if approach == "lift":
-            # Travel at the safe height or the lower end's height (see MujocoRobot.move_to).
-            up = max(self.config.safe_height_m, min(float(current.position_m[2]), float(pose.position_m[2])))
+            # The same travel height as MujocoRobot's, from what perception reported.
+            up = travel_height_m(
+                current.position_m,
+                pose.position_m,
+                floor_m=self.config.safe_height_m,
+                clearance_m=self.config.clearance_m,
+                surroundings=self.surroundings,
+                max_z_m=self.workspace.max_m[2],
+            )
             targets = [
                 Pose(np.array([current.position_m[0], current.position_m[1], up]), current.quat_wxyz),
                 Pose(np.array([pose.position_m[0], pose.position_m[1], up]), pose.quat_wxyz),

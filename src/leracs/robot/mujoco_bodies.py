@@ -57,9 +57,6 @@ class RobotBodies:
         self.table_geom = np.array([any(w in n.lower() for w in TABLE_WORDS) for n in names], dtype=bool)
         if model.ngeom:
             self.table_geom &= ~self.robot_geom
-        # Geometry that can block the arm when lifting over things (what stands on the table).
-        collides = (model.geom_contype != 0) | (model.geom_conaffinity != 0)
-        self.obstacle_geom = collides & ~self.robot_geom & ~self.table_geom
 
     def _contact_geoms(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         n = data.ncon
@@ -96,47 +93,8 @@ class RobotBodies:
             touching.update(int(b) for b in other[sel])
         return touching
 
-    def deepest_contact(
-        self, data: mujoco.MjData, *, exclude: int | None = None, of_body: int | None = None
-    ) -> int | None:
-        """The non-robot, non-table body in the deepest contact with the robot (or, with
-        *of_body*, with that body), leaving out *exclude*."""
-        g1, g2, dist = self._contact_geoms(data)
-        geom_body = self.model.geom_bodyid
-        best: tuple[float, int] | None = None
-        for a, b, depth in zip(g1, g2, dist, strict=True):
-            if of_body is None:
-                if self.robot_geom[a] == self.robot_geom[b]:
-                    continue
-                other = int(b if self.robot_geom[a] else a)
-            else:
-                if of_body not in (geom_body[a], geom_body[b]):
-                    continue
-                other = int(b if geom_body[a] == of_body else a)
-            body = int(geom_body[other])
-            if self.table_geom[other] or self.robot_geom[other] or body in (exclude, of_body):
-                continue
-            if best is None or depth < best[0]:
-                best = (float(depth), body)
-        return None if best is None else best[1]
-
     def held_body(self, data: mujoco.MjData) -> int | None:
         """The body both fingers touch (the held object), or None."""
         left, right = (self.bodies_touching(data, f) for f in self.finger_ids)
         both = left & right
         return min(both) if both else None
-
-    def geom_z_extent(self, data: mujoco.MjData, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Bottom and top world z (m) of the bounding boxes of the geoms in *mask*."""
-        ids = np.flatnonzero(mask)
-        if ids.size == 0:
-            return np.zeros(0), np.zeros(0)
-        aabb = self.model.geom_aabb[ids]
-        rot = data.geom_xmat[ids].reshape(-1, 3, 3)
-        centre_z = data.geom_xpos[ids, 2] + np.einsum("nj,nj->n", rot[:, 2, :], aabb[:, :3])
-        half_z = np.einsum("nj,nj->n", np.abs(rot[:, 2, :]), aabb[:, 3:])
-        return centre_z - half_z, centre_z + half_z
-
-    def body_geoms(self, body_id: int) -> np.ndarray:
-        """Mask (ngeom,) of the geoms of *body_id* and its descendants."""
-        return _subtree(self.model, body_id)[self.model.geom_bodyid]

@@ -7,10 +7,18 @@ every other control tick; a target the IK cannot reach raises UnreachableError b
 anything moves. Execution sets the arm's position-actuator targets once per control tick
 (with velocity feed-forward, and gravity compensation where the model has none, as the
 real arm's controller does) and steps physics in between. A moving link touching the
-table, or the TCP pushed more than ``blocked_tolerance_m`` off its planned path (normal
-tracking error is ~2 mm), stops the arm and raises CollisionError. After the motion the
-measured TCP must be within 5 mm / 3 degrees of the target, else UnreachableError.
+table (the simulated stand-in for the real arm's collision reflex), or the TCP pushed more
+than ``blocked_tolerance_m`` off its planned path (normal tracking error is ~2 mm), stops
+the arm and raises CollisionError. After the motion the measured TCP must be within
+5 mm / 3 degrees of the target, else UnreachableError.
 The gripper is :mod:`leracs.robot.mujoco_gripper`.
+
+Like the real arm, it plans and explains with what it was told and what it measures, not
+with the simulator's geometry: the "lift" travel height comes from the surroundings the
+executor reports (:mod:`leracs.robot.clearance`: perceived markers with their sizes, depth
+obstacles, what the hand holds), a grasp holds when the fingers squeeze and stopped apart
+(the measured width), and a blocked motion names the nearest object perception knows, or
+"an unknown obstacle".
 
 Frames and units: the world frame is the robot base frame; metres, radians, seconds,
 newtons; quaternions (w, x, y, z). Nothing is rendered during motions.
@@ -36,6 +44,7 @@ from leracs.robot.base import (
     UnreachableError,
     Workspace,
 )
+from leracs.robot.clearance import Surroundings, travel_height_m
 from leracs.robot.ik import ARM_JOINTS, HOME_RAD, ArmIK
 from leracs.robot.mujoco_bodies import RobotBodies
 from leracs.robot.mujoco_gripper import GripperMode, MujocoGripper
@@ -47,8 +56,6 @@ APPROACHES = ("direct", "lift")
 MIN_GRASP_WIDTH_M = 0.01
 #: With a requested width, the fingers must stop within this of it (m).
 GRASP_WIDTH_EPSILON_M = 0.01
-#: How far the fingertips reach below the TCP (m), for lift clearance.
-FINGERTIP_BELOW_TCP_M = 0.012
 # A path the IK cannot follow closer than this is treated as unreachable.
 _MAX_PATH_DEVIATION_M = 0.03
 _MAX_PATH_DEVIATION_RAD = math.radians(10.0)
@@ -86,8 +93,8 @@ class MotionLimits:
     max_angular_speed_rps: peak rotation speed of the TCP at speed=1 (rad/s).
     max_joint_speed_rps: peak joint speed of home() (rad/s).
     lift_height_m: least TCP height of the "lift" approach (above the table top).
-    clearance_m: gap kept between a held object or the fingertips and the tallest object
-    on the table during "lift".
+    clearance_m: gap kept between a held object or the fingertips and the tallest known
+    object on the table during "lift".
     position_tolerance_m, angle_tolerance_rad: how close a motion must end.
     blocked_tolerance_m: how far something may push the TCP off its planned path before
     the motion stops with CollisionError (tracking error is ~2 mm).
@@ -148,6 +155,8 @@ class MujocoRobot:
         self.upright = False
         #: Called after every control tick's physics steps (e.g. a recorder taking frames).
         self.tick_listeners: list[Callable[[], None]] = []
+        #: What the executor reports of the table (perceived objects, what the hand holds).
+        self.surroundings = Surroundings()
 
         m = self.model
         joints = [m.joint(n) for n in ARM_JOINTS]
@@ -207,10 +216,10 @@ class MujocoRobot:
         """Move the TCP to *pose*; ``speed`` scales the peak speeds, 0 < speed <= 1.
 
         ``"lift"`` rises to a safe height (lift_height_m, or higher to clear the tallest
-        object on the table with what the hand holds), moves over and goes down to the
-        target. It travels at the start's or the target's height where that is higher, and
-        where that path leaves the arm's reach (a high start or target far out), at the
-        safe height, rising or going down at the ends.
+        known object with what the hand holds, :func:`~leracs.robot.clearance.travel_height_m`),
+        moves over and goes down to the target. It travels at the start's or the target's
+        height where that is higher, and where that path leaves the arm's reach (a high
+        start or target far out), at the safe height, rising or going down at the ends.
         """
         target_p = np.asarray(pose.position_m, dtype=float).reshape(3)
         if not np.all(np.isfinite(target_p)):
@@ -240,7 +249,14 @@ class MujocoRobot:
                 (target_p, target_q),
             ]
 
-        low = self._safe_height_m(start_p, target_p)
+        low = travel_height_m(
+            start_p,
+            target_p,
+            floor_m=self.limits.lift_height_m,
+            clearance_m=self.limits.clearance_m,
+            surroundings=self.surroundings,
+            max_z_m=self.workspace.max_m[2],
+        )
         high = max(low, float(start_p[2]), float(target_p[2]))
         waypoints, planned = over(high), None
         if high > low:
@@ -288,7 +304,11 @@ class MujocoRobot:
         return width_m == 0.0 or abs(state.width_m - width_m) <= GRASP_WIDTH_EPSILON_M
 
     def gripper_state(self) -> GripperState:
-        return GripperState(width_m=self.gripper.width_m, is_grasped=self._held_body() is not None)
+        """The measured width; grasped while the fingers squeeze and stopped apart (as the
+        real hand reports it: from the width, not from what touches the fingers)."""
+        width = self.gripper.width_m
+        holding = self.gripper.mode is GripperMode.SQUEEZING and width > MIN_GRASP_WIDTH_M
+        return GripperState(width_m=width, is_grasped=holding)
 
     def joint_positions(self) -> np.ndarray:
         """Measured arm joint angles (7,) in radians."""
@@ -313,20 +333,7 @@ class MujocoRobot:
         T[:3, 3] = self.data.cam_xpos[cam]
         return T
 
-    # ------------------------------------------------------------ extra queries
-
-    def held_body_name(self) -> str | None:
-        """Name of the body between the fingers while grasping, else None."""
-        body = self._held_body()
-        return None if body is None else self._body_name(body)
-
     # ----------------------------------------------------------------- internals
-
-    def _held_body(self) -> int | None:
-        """The body held in a grasp: both fingers touch it and they stopped apart."""
-        if not self.gripper.force_mode or self.gripper.width_m <= MIN_GRASP_WIDTH_M:
-            return None
-        return self.bodies.held_body(self.data)
 
     def _actuator_of(self, joint_id: int) -> int:
         m = self.model
@@ -390,40 +397,27 @@ class MujocoRobot:
         for listener in self.tick_listeners:
             listener()
         if what is not None:
-            hit = self.bodies.table_contact(d)
-            if hit is not None:
+            if self.bodies.table_contact(d) is not None:
+                tcp = np.array(d.site_xpos[self._site])
                 self._halt()
-                body, point = hit
-                raise CollisionError(f"{body} hit the table at {_fmt(point)} during {what}")
+                raise CollisionError(f"the arm hit the table (TCP at {_fmt(tcp)}) during {what}")
             if tcp_m is not None:
-                off_m = float(np.linalg.norm(d.site_xpos[self._site] - tcp_m))
+                tcp = np.array(d.site_xpos[self._site])
+                off_m = float(np.linalg.norm(tcp - tcp_m))
                 if off_m > self.limits.blocked_tolerance_m:
-                    blocker = self._blocking_body()
                     self._halt()
-                    raise CollisionError(
-                        f"the arm was blocked by {blocker} ({off_m * 1000:.0f} mm off its path) during {what}"
-                    )
+                    raise CollisionError(self._blocked_text(tcp, off_m, what))
         if self.realtime:
             sim0, wall0 = self._rt_origin
             ahead = (d.time - sim0) - (time.perf_counter() - wall0)
             if ahead > 0:
                 time.sleep(ahead)
 
-    def _blocking_body(self) -> str:
-        """What pressed deepest into the arm or into what it holds, for error messages."""
-        name = self._body_name
-        held = self._held_body()
-        body = self.bodies.deepest_contact(self.data, exclude=held)
-        if body is not None:
-            return name(body)
-        if held is not None:
-            under = self.bodies.deepest_contact(self.data, of_body=held)
-            if under is not None:
-                return f"{name(under)} (touching the held {name(held)})"
-        return "something"
-
-    def _body_name(self, body: int) -> str:
-        return mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_BODY, body) or f"body {body}"
+    def _blocked_text(self, tcp_m: np.ndarray, off_m: float, what: str) -> str:
+        """A blocked motion in the words of what the arm knows: the nearest perceived object."""
+        blocker = self.surroundings.describe_near(tcp_m)
+        held = f" holding {self.surroundings.held_label}" if self.surroundings.held_label else ""
+        return f"the arm{held} was blocked by {blocker} ({off_m * 1000:.0f} mm off its path) during {what}"
 
     def _halt(self) -> None:
         """Stop where the arm is (after a collision)."""
@@ -543,26 +537,3 @@ class MujocoRobot:
         p = self.data.site_xpos[self._site]
         q = _mat_to_quat(self.data.site_xmat[self._site])
         return float(np.linalg.norm(p - position_m)), quat_angle_rad(q, quat_wxyz)
-
-    def _safe_height_m(self, start_m: np.ndarray, target_m: np.ndarray) -> float:
-        """TCP height (m) that clears everything on the table, with what the hand holds."""
-        d = self.data
-        mask = self.bodies.obstacle_geom.copy()
-        hang = FINGERTIP_BELOW_TCP_M
-        held = self._held_body()
-        if held is not None:
-            held_geoms = self.bodies.body_geoms(held)
-            mask &= ~held_geoms
-            bottoms, _ = self.bodies.geom_z_extent(d, held_geoms & self.bodies.obstacle_geom)
-            if bottoms.size:
-                hang = max(hang, float(d.site_xpos[self._site][2] - bottoms.min()))
-        near = np.hypot(d.geom_xpos[:, 0], d.geom_xpos[:, 1]) < 1.2
-        _, tops = self.bodies.geom_z_extent(d, mask & near)
-        tallest = float(tops.max()) if tops.size else 0.0
-        # The lowest travel height: no higher than the lower end needs (see move_to).
-        z = max(
-            self.limits.lift_height_m,
-            tallest + hang + self.limits.clearance_m,
-            min(float(start_m[2]), float(target_m[2])),
-        )
-        return min(z, self.workspace.max_m[2])

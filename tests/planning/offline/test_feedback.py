@@ -119,7 +119,7 @@ def test_revise_goal_is_a_change_of_the_previous_goal() -> None:
 
 def test_a_reported_blocked_grasp_becomes_an_order() -> None:
     text = (
-        'Trying the plan, it failed at step 5 pick("3"): the arm was blocked by obj_yellow_rectangle_5 '
+        'Trying the plan, it failed at step 5 pick("3"): the arm was blocked by the rectangle with marker "5" '
         "(23 mm off its path) during the move to (0.541, -0.177, 0.024) m. What I want: Sort the blocks in the "
         "cases by color and the rectangles in each a separate case."
     )

@@ -16,7 +16,7 @@ plan was made for instead:
 * an answer to the previous question fills the phrase it asked about ("which one do you
   mean by "the block"?" -- "the red one");
 * a report of a failed try ("it failed at step 5 pick("3"): the arm was blocked by
-  obj_yellow_rectangle_5 ...") becomes a hint: move the yellow rectangle before picking
+  the rectangle with marker "5" ...") becomes a hint: move the yellow rectangle before picking
   marker 3.
 
 :func:`revise_goal` gives the new goal with what changed, in words; the symbolic planner's
@@ -44,9 +44,12 @@ from leracs.scene.environment import Environment
 
 #: How the simulated user (and a person pasting it) restates the goal after a failed try.
 _RESTATE = re.compile(r"what i want\s*:\s*(.+)$", re.IGNORECASE | re.DOTALL)
-#: A failed step the arm was blocked at, and by what (a simulator body "obj_<name>_<marker>").
+#: A failed step the arm was blocked at, and by what ("the cube with marker "5"", as the
+#: robots word it from what perception knows; an unknown obstacle names no marker).
 _BLOCKED = re.compile(
-    r"""\b(pick|place)\(\s*["'](\d+)["']\s*\)\s*:\s*the arm was blocked by obj_[a-z_]*?_(\d+)\b""", re.IGNORECASE
+    r"""\b(pick|place)\(\s*["'](\d+)["']\s*\)\s*:\s*the arm(?: holding [^()]*?)? was blocked by """
+    r"""the [a-z ]+ with marker ["'](\d+)["']""",
+    re.IGNORECASE,
 )
 _OPENERS = (
     "no", "nope", "wrong", "sorry", "actually", "oh", "hmm", "well", "wait", "please", "ok", "okay",
