@@ -6,7 +6,9 @@ from __future__ import annotations
 import contextlib
 import math
 import time
+from pathlib import Path
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -78,6 +80,34 @@ def record_contacts(world: SimWorld, body: str, others: np.ndarray) -> list[floa
 
     world.step = recording_step  # type: ignore[method-assign]
     return touches
+
+
+def robot_body_mask(model: mujoco.MjModel) -> np.ndarray:
+    """Mask (nbody,) of the FR3's bodies (the subtree of fr3_link0): the simulator's truth
+    the tests check the arm against, which the arm itself never reads."""
+    mask = np.zeros(model.nbody, dtype=bool)
+    mask[model.body("fr3_link0").id] = True
+    for b in range(1, model.nbody):
+        mask[b] |= bool(mask[model.body_parentid[b]])
+    return mask
+
+
+def held_body(world: SimWorld) -> int | None:
+    """The body both fingers touch (the simulator's truth of what is held), or None."""
+    m, d = world.model, world.data
+    robot = robot_body_mask(m)
+    touching: list[set[int]] = []
+    for finger in ("left_finger", "right_finger"):
+        fid = m.body(finger).id
+        found: set[int] = set()
+        for g1, g2 in d.contact.geom[: d.ncon]:
+            b1, b2 = int(m.geom_bodyid[g1]), int(m.geom_bodyid[g2])
+            for mine, other in ((b1, b2), (b2, b1)):
+                if mine == fid and not robot[other] and other != 0:
+                    found.add(other)
+        touching.append(found)
+    both = touching[0] & touching[1]
+    return min(both) if both else None
 
 
 RED_CUBE = _spec("red_cube", ObjectKind.CUBE, "red", 3, 0.50, 0.0)
@@ -231,7 +261,7 @@ def test_grasp_lift_and_carry_a_block(kind: str) -> None:
     robot.move_to(Pose.at(start[0], start[1], start[2]), speed=0.5)
     assert robot.grasp(width_m=0.045, force_n=30.0) is True
     assert robot.gripper_state().is_grasped
-    held = robot.bodies.held_body(world.data)  # the simulator's truth, to check the width's verdict
+    held = held_body(world)  # the simulator's truth, to check the width's verdict
     assert held is not None and world.model.body(held).name == "obj_red_cube_3"
     grip_offset = body_position(world, RED_CUBE) - robot.tcp_pose().position_m
     robot.move_to(Pose.at(start[0], start[1], start[2] + 0.10))
@@ -254,7 +284,7 @@ def test_lift_approach_clears_a_box_in_the_way(kind: str) -> None:
     robot = MujocoRobot(world)
     case_start = body_position(world, wall)
     robot.move_to(Pose.at(0.50, 0.20, 0.04))
-    touches = record_contacts(world, "obj_blue_case_1", robot.bodies.robot_body)
+    touches = record_contacts(world, "obj_blue_case_1", robot_body_mask(world.model))
     robot.move_to(Pose.at(0.50, -0.20, 0.04), approach="lift")
     assert not touches
     assert np.linalg.norm(body_position(world, wall) - case_start) < 0.002
@@ -400,3 +430,15 @@ def test_motion_limits_refuse_a_speed_that_is_not_positive() -> None:
     for field in ("max_speed_mps", "max_angular_speed_rps", "max_joint_speed_rps"):
         with pytest.raises(UsageError, match="maximum speeds must be positive"):
             MotionLimits(**{field: 0.0})
+
+
+def test_motion_planning_and_messages_use_no_simulator_geometry() -> None:
+    """The arm plans and explains with what the rig observes: its own kinematics (the TCP
+    site, the hand, the wrist camera), the surroundings the executor reports and the
+    reflex's yes or no; never the world's contacts, geoms or other bodies."""
+    import leracs.robot.mujoco_robot as module
+
+    source = Path(module.__file__).read_text(encoding="utf-8").lower()
+    for word in ("contact", "geom", "mjobj_body", "nbody", "body_", "bodies"):
+        found = [n for n, line in enumerate(source.splitlines(), 1) if word in line]
+        assert not found, f"mujoco_robot.py uses {word!r} on lines {found}"

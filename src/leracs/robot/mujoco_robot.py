@@ -6,15 +6,16 @@ runs mink differential IK along it on a kinematic copy of the arm (:mod:`leracs.
 every other control tick; a target the IK cannot reach raises UnreachableError before
 anything moves. Execution sets the arm's position-actuator targets once per control tick
 (with velocity feed-forward, and gravity compensation where the model has none, as the
-real arm's controller does) and steps physics in between. A moving link touching the
-table (the simulated stand-in for the real arm's collision reflex), or the TCP pushed more
-than ``blocked_tolerance_m`` off its planned path (normal tracking error is ~2 mm), stops
-the arm and raises CollisionError. After the motion the measured TCP must be within
+real arm's controller does) and steps physics in between. A tripped collision reflex
+(:mod:`leracs.robot.mujoco_reflex`, the simulated stand-in for the real arm's: a moving
+link pressed into the table; it says only that it tripped), or the TCP pushed more than
+``blocked_tolerance_m`` off its planned path (normal tracking error is ~2 mm), stops the
+arm and raises CollisionError. After the motion the measured TCP must be within
 5 mm / 3 degrees of the target, else UnreachableError.
 The gripper is :mod:`leracs.robot.mujoco_gripper`.
 
 Like the real arm, it plans and explains with what it was told and what it measures, not
-with the simulator's geometry: the "lift" travel height comes from the surroundings the
+with what only the simulator knows: the "lift" travel height comes from the surroundings the
 executor reports (:mod:`leracs.robot.clearance`: perceived markers with their sizes, depth
 obstacles, what the hand holds), a grasp holds when the fingers squeeze and stopped apart
 (the measured width), and a blocked motion names the nearest object perception knows, or
@@ -46,8 +47,8 @@ from leracs.robot.base import (
 )
 from leracs.robot.clearance import Surroundings, travel_height_m
 from leracs.robot.ik import ARM_JOINTS, HOME_RAD, ArmIK
-from leracs.robot.mujoco_bodies import RobotBodies
 from leracs.robot.mujoco_gripper import GripperMode, MujocoGripper
+from leracs.robot.mujoco_reflex import TableReflex
 from leracs.robot.trajectory import CartesianSegment, JointSegment, quat_angle_rad, quat_normalized
 from leracs.robot.upright import check_upright
 
@@ -168,7 +169,7 @@ class MujocoRobot:
         # ctrl = q + (kv / kp) qd turns the actuators' damping into velocity tracking.
         self._velocity_ff_s = np.where(kp > 0, kv / np.maximum(kp, 1e-9), 0.0)
         self._ctrl_range = m.actuator_ctrlrange[self._arm_act].copy()
-        # Bodies with gravcomp are compensated by MuJoCo itself.
+        # Links with gravcomp are compensated by MuJoCo itself.
         self._gravity_ff = int(getattr(m, "ngravcomp", 0)) == 0
         self._site = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "tcp")
         if self._site < 0:
@@ -176,7 +177,7 @@ class MujocoRobot:
         key = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, "home")
         self.home_rad = np.array(m.key_qpos[key][self._arm_qadr]) if key >= 0 else np.array(HOME_RAD, dtype=float)
 
-        self.bodies = RobotBodies(m)
+        self.reflex = TableReflex(m)
         self.gripper = MujocoGripper(m, self.data)
         self._forward()
         hand = m.body("hand").id
@@ -384,8 +385,8 @@ class MujocoRobot:
 
     def _tick(self, q_cmd: np.ndarray, qd_cmd: np.ndarray, what: str | None, tcp_m: np.ndarray | None = None) -> None:
         """One control period: set targets, step physics. With *what* (a motion's name) a
-        moving link touching the table, or the TCP pushed more than blocked_tolerance_m off
-        its planned position *tcp_m*, stops the arm and raises CollisionError."""
+        tripped reflex, or the TCP pushed more than blocked_tolerance_m off its planned
+        position *tcp_m*, stops the arm and raises CollisionError."""
         d = self.data
         lo, hi = self._ctrl_range.T
         d.ctrl[self._arm_act] = np.clip(q_cmd + self._velocity_ff_s * qd_cmd, lo, hi)
@@ -397,10 +398,13 @@ class MujocoRobot:
         for listener in self.tick_listeners:
             listener()
         if what is not None:
-            if self.bodies.table_contact(d) is not None:
+            if self.reflex.tripped(d):
                 tcp = np.array(d.site_xpos[self._site])
                 self._halt()
-                raise CollisionError(f"the arm hit the table (TCP at {_fmt(tcp)}) during {what}")
+                raise CollisionError(
+                    f"the arm's collision reflex stopped it (TCP at {_fmt(tcp)}, "
+                    f"{tcp[2] * 1000:.0f} mm above the table top) during {what}"
+                )
             if tcp_m is not None:
                 tcp = np.array(d.site_xpos[self._site])
                 off_m = float(np.linalg.norm(tcp - tcp_m))
