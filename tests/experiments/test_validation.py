@@ -132,9 +132,7 @@ def test_an_instructions_file_runs_against_the_goals(tmp_path: Path) -> None:
     assert all(s.goal == "goal" for s in specs)
     assert specs[2].instruction == "Give me the red block with marker 3."
     assert specs[0].folder is not None and specs[0].folder.endswith("simple-s06-t01-p001")
-    only = plan_trials(
-        ValidationConfig(settings=("simple", "complex"), scenarios=(1,), instructions=tsv, seed=0), None
-    )
+    only = plan_trials(ValidationConfig(settings=("simple", "complex"), scenarios=(1,), instructions=tsv, seed=0), None)
     assert [s.key for s in only] == [("clean", "complex", 1, 1)]
 
 
@@ -351,9 +349,20 @@ def test_a_wrong_interpretation_is_corrected_and_costs_a_round() -> None:
 
 def fake_record(spec: TrialSpec) -> TrialRecord:
     row = TrialResult(
-        setting=spec.setting, scenario=spec.scenario, trial=spec.trial, tse=1.0, ei=1.0, tsg=0.75,
-        exec_time_s=10.0, tries=2, precision=1.0, recall=1.0, f1=1.0, task_type=1 + (spec.scenario - 1) % 5,
-        planner=spec.planner, seed=spec.seed,
+        setting=spec.setting,
+        scenario=spec.scenario,
+        trial=spec.trial,
+        tse=1.0,
+        ei=1.0,
+        tsg=0.75,
+        exec_time_s=10.0,
+        tries=2,
+        precision=1.0,
+        recall=1.0,
+        f1=1.0,
+        task_type=1 + (spec.scenario - 1) % 5,
+        planner=spec.planner,
+        seed=spec.seed,
     )
     return TrialRecord(row, wall_s=0.01, sim_s=10.0)
 
@@ -423,6 +432,9 @@ def test_trials_whose_object_was_taken_away_are_not_counted_in_tse() -> None:
     summary = summarise(rows, "disturbance")
     assert summary.trials == len(rows) and summary.counted == len(rows) - 1 and summary.tse == 1.0
     assert "tse_disturbance: 1.000" in name_value_lines(rows)
+    # Beside the headline: every excluded trial counted as a failure.
+    assert summary.tse_all == (len(rows) - 1) / len(rows)
+    assert f"tse_all_disturbance: {(len(rows) - 1) / len(rows):.3f}" in name_value_lines(rows)
 
 
 def test_a_reduced_experiment_writes_the_csv_and_the_report(tmp_path: Path) -> None:
@@ -440,14 +452,20 @@ def test_a_reduced_experiment_writes_the_csv_and_the_report(tmp_path: Path) -> N
     rows = read_trials(run.results)
     assert all(r.condition == "clean" and r.stage in (None, "", "perception", "plan", "execution") for r in rows)
     assert [(r.setting, r.scenario, r.trial) for r in rows] == [
-        ("simple", 6, 1), ("simple", 6, 2), ("complex", 6, 1), ("complex", 6, 2)
+        ("simple", 6, 1),
+        ("simple", 6, 2),
+        ("complex", 6, 1),
+        ("complex", 6, 2),
     ]
     for row in rows:
         assert row.tries == round(1 + 4 * (1 - row.ei) + 4 * (1 - row.tsg))
         assert row.task_type == 1 and row.planner == "symbolic"
     assert sum(r.tse for r in rows) >= 3, metrics_table(rows)
     assert sorted(p.name for p in (tmp_path / "run" / "trials" / "clean").iterdir()) == [
-        "complex-s06-t01", "complex-s06-t02", "simple-s06-t01", "simple-s06-t02"
+        "complex-s06-t01",
+        "complex-s06-t02",
+        "simple-s06-t01",
+        "simple-s06-t02",
     ]
 
     from leracs.experiments.report import write_report
@@ -484,8 +502,21 @@ def test_the_experiment_command(tmp_path: Path) -> None:
     app = typer.Typer()
     register(app)
     runner = CliRunner()
-    args = ["experiment", "validation", "--settings", "simple", "--scenarios", "6", "--trials", "1",
-            "--workers", "1", "--no-files", "--out", str(tmp_path)]
+    args = [
+        "experiment",
+        "validation",
+        "--settings",
+        "simple",
+        "--scenarios",
+        "6",
+        "--trials",
+        "1",
+        "--workers",
+        "1",
+        "--no-files",
+        "--out",
+        str(tmp_path),
+    ]
     result = runner.invoke(app, args)
     assert result.exit_code == 0, result.output
     assert "[1/1] clean simple s6 t1: TSE 1  EI 1.00  TSG 1.00  tries 1" in result.output

@@ -88,3 +88,24 @@ def test_goal_problems_name_unknown_markers_and_wrong_kinds() -> None:
     assert "cannot be moved" in problems[2]
     assert "only fuse holders open" in problems[3]
     assert goal_problems(Goal.model_validate({"literals": [{"type": "hand_over", "object": "3"}]}), SIMPLE) == []
+
+
+def test_a_goal_without_a_lost_object_keeps_its_alternatives() -> None:
+    from leracs.planning.goal import without_markers
+
+    goal = parse_goal(
+        {
+            "literals": [
+                {"type": "inside", "object": ["3", "4"], "container": ["1", "2"]},
+                {"type": "hand_over", "object": ["5"]},
+            ],
+            "separate": [["3", "4", "6"]],
+        }
+    )
+    reduced, lost = without_markers(goal, {"3"})
+    assert not lost
+    assert reduced.literals[0].slots() == {"object": ["4"], "container": ["1", "2"]}
+    assert reduced.separate == [["4", "6"]] and goal.literals[0].slots()["object"] == ["3", "4"]
+    reduced, lost = without_markers(goal, {"5"})
+    assert lost == ['hand_over names marker "5"'] and [lit.type for lit in reduced.literals] == ["inside"]
+    assert without_markers(goal, set()) == (goal, [])

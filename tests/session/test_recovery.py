@@ -278,3 +278,36 @@ def test_a_plan_made_again_while_holding_starts_with_the_object_in_hand(tmp_path
     assert state["failed"] and outcome.recoveries == 1
     assert outcome.goal_reached, outcome.summary()  # the new plan places the held cube, not "hand empty"
     assert _case_holds(service, "3", "2")
+
+
+def _first_pick(session: ChatSession) -> str:
+    assert session.plan is not None
+    for step in session.plan.task_cohesion.task_sequence:
+        if step.startswith("pick("):
+            return step.split('"')[1]
+    raise AssertionError("the plan picks nothing")
+
+
+@pytest.mark.parametrize("instruction", ["put one of the cubes in the blue case", "give me one of the cubes"])
+def test_a_goal_with_an_alternative_is_reached_through_the_other_object(tmp_path: Path, instruction: str) -> None:
+    service = _service(tmp_path, RecoveryPolicy(auto_approve=True), SymbolicPlanner())
+    session = _approved(service, instruction)
+    taken = _first_pick(session)
+    del _robot(service).objects[taken]  # someone takes the cube the plan picks away
+    outcome = session.execute()
+    assert outcome.goal_reached and outcome.recoveries == 1, outcome.summary()
+    other = ({"3", "4"} - {taken}).pop()
+    assert session.plan is not None and f'pick("{other}")' in session.plan.task_cohesion.task_sequence
+    if "case" in instruction:
+        assert _case_holds(service, other, "1")
+    else:
+        assert _robot(service).held == other
+
+
+def test_a_goal_naming_the_taken_object_says_so_plainly(tmp_path: Path) -> None:
+    service = _service(tmp_path, RecoveryPolicy(auto_approve=True), SymbolicPlanner())
+    session = _approved(service, "give me the red cube")
+    del _robot(service).objects["3"]
+    outcome = session.execute()
+    assert not outcome.goal_reached
+    assert 'the goal names marker "3", which is no longer on the table' in outcome.failure

@@ -142,7 +142,7 @@ class TrialResult(BaseModel):
     )
     reason: str | None = Field(default=None, description="why it failed, in words")
     disturbance: str | None = Field(default=None, description="moved, slip or taken (disturbance condition)")
-    excluded: bool | None = Field(default=None, description="not counted in TSE (an object was taken away)")
+    excluded: bool | None = Field(default=None, description="not in TSE (see the validation trial)")
     recoveries: int | None = Field(default=None, ge=0, description="recoveries during the execution")
 
     @field_validator("setting")
@@ -172,9 +172,7 @@ class TrialResult(BaseModel):
     def _extra_names(self) -> TrialResult:
         for name in self.model_extra or {}:
             if not _EXTRA_NAME.match(name):
-                raise ValueError(
-                    f"extra column name {name!r} is not allowed; use lower-case snake_case"
-                )
+                raise ValueError(f"extra column name {name!r} is not allowed; use lower-case snake_case")
         return self
 
     @property
@@ -241,9 +239,7 @@ def _parse(path: Path) -> tuple[list[str], list[TrialResult]]:
         if len(record) > len(header):
             problem = f"{len(record)} fields, the header has {len(header)}"
         else:
-            fields = {
-                name: value for name, value in zip(header, record, strict=False) if value != ""
-            }
+            fields = {name: value for name, value in zip(header, record, strict=False) if value != ""}
             try:
                 rows.append(TrialResult.model_validate(fields))
             except ValidationError as exc:
@@ -279,13 +275,10 @@ def read_results(path: Path | str) -> pd.DataFrame:
     frame = pd.DataFrame([row.model_dump() for row in rows], columns=columns)
     if not rows:
         integers = ("scenario", "trial", "tries", "task_type")
-        frame = frame.astype(
-            {name: "int64" if name in integers else "float64" for name in RESULT_COLUMNS[1:]}
-        )
+        frame = frame.astype({name: "int64" if name in integers else "float64" for name in RESULT_COLUMNS[1:]})
     if "specificity" not in header:
         frame["specificity"] = [
-            ("general" if row.scenario <= 5 else "specific") if row.scenario <= 10 else None
-            for row in rows
+            ("general" if row.scenario <= 5 else "specific") if row.scenario <= 10 else None for row in rows
         ]
     return frame
 

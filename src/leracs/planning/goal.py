@@ -36,8 +36,7 @@ Direction = Literal["forward", "backward", "left", "right"]
 #: base frame (a re-plan after someone moved a target keeps these spots).
 Spots = Mapping[str, tuple[float, float]]
 _CHOICE_DESCRIPTION = (
-    'marker ids (strings such as "3"): one id for a definite object, several when any one '
-    "of them will do"
+    'marker ids (strings such as "3"): one id for a definite object, several when any one of them will do'
 )
 
 
@@ -188,9 +187,7 @@ class Goal(BaseModel):
         ),
     )
     summary: str = Field(default="", description="the instruction in a few words")
-    question: str = Field(
-        default="", description="a question to the user when the instruction cannot be planned"
-    )
+    question: str = Field(default="", description="a question to the user when the instruction cannot be planned")
 
     @field_validator("separate", mode="before")
     @classmethod
@@ -267,6 +264,31 @@ def _literal_docs() -> list[str]:
     return out
 
 
+def without_markers(goal: Goal, gone: set[str] | frozenset[str]) -> tuple[Goal, list[str]]:
+    """*goal* over what is left when the objects of *gone* are no longer on the table, and
+    the literals that named only such an object (those can no longer be reached).
+
+    A slot with alternatives ("one of the blocks", "a case") keeps the others; a literal
+    whose slot had no other object is listed (in words) and left out of the goal returned.
+    Separate groups lose the gone ids."""
+    if not gone:
+        return goal, []
+    kept: list[Any] = []
+    lost: list[str] = []
+    for literal in goal.literals:
+        slots = literal.slots()
+        reduced = {name: [i for i in ids if i not in gone] for name, ids in slots.items()}
+        empty = [name for name, ids in reduced.items() if not ids]
+        if empty:
+            named = ", ".join(f'marker "{i}"' for name in empty for i in slots[name])
+            lost.append(f"{literal.type} names {named}")
+            continue
+        kept.append(literal.model_copy(update=reduced) if reduced != slots else literal)
+    groups = [[i for i in group if i not in gone] for group in goal.separate]
+    update = {"literals": kept, "separate": [g for g in groups if len(g) > 1]}
+    return goal.model_copy(update=update), lost
+
+
 def goal_problems(goal: Goal, environment: Environment) -> list[str]:
     """Why *goal* cannot be planned in *environment* (unknown ids, wrong kinds); empty if fine."""
     problems: list[str] = []
@@ -276,9 +298,7 @@ def goal_problems(goal: Goal, environment: Environment) -> list[str]:
             for marker_id in ids:
                 entity = environment.by_marker(marker_id)
                 if entity is None:
-                    problems.append(
-                        f'{literal.type}: no object has marker "{marker_id}"; markers: {", ".join(known)}'
-                    )
+                    problems.append(f'{literal.type}: no object has marker "{marker_id}"; markers: {", ".join(known)}')
                     continue
                 wrong = _slot_kind_problem(slot, entity)
                 if slot == "target" and isinstance(literal, AtPositionOf) and not is_graspable(entity):

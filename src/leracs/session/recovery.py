@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 from pydantic import BaseModel, ConfigDict, Field
 
 from leracs.errors import LeracsError
-from leracs.planning.goal import Goal
+from leracs.planning.goal import Goal, without_markers
 from leracs.planning.plan import TaskPlan
 from leracs.robot.base import Workspace
 from leracs.robot.checks import markers_used
@@ -185,6 +185,14 @@ def plan_again(
     if far:
         return Replanned(None, environment, markers, f"the goal can no longer be reached: {'; '.join(far)}", gone)
     if goal is not None:
+        # Objects the goal names that are not on the table now: a slot with alternatives
+        # ("one of the blocks") keeps the others; a literal naming only a lost one ends here.
+        missing = set(goal.marker_ids()) - set(environment.marker_ids())
+        goal, lost = without_markers(goal, missing)
+        if lost:
+            named = ", ".join(f'marker "{key}"' for key in sorted(missing))
+            why = f"the goal names {named}, which is no longer on the table ({'; '.join(lost)})"
+            return Replanned(None, environment, markers, f"the goal can no longer be reached: {why}", gone)
         problems = replan.unreachable(goal, environment)
         if problems:
             why = "; ".join(problems)

@@ -89,8 +89,18 @@ def test_clutter_builds_a_table_with_unmarked_distractors_stacked_or_cased_block
         assert len(task.objects) == len(truth.objects) - len(distractors)
         assert all(o.marker_id is not None for o in task.objects)
         states = {str(s) for s in task.object_states.values()}
-        assert any(s.startswith(("inside_something", "on_something(<yellow", "on_something(<green",
-                                 "on_something(<red_cube", "on_something(<blue_cube")) for s in states), states
+        assert any(
+            s.startswith(
+                (
+                    "inside_something",
+                    "on_something(<yellow",
+                    "on_something(<green",
+                    "on_something(<red_cube",
+                    "on_something(<blue_cube",
+                )
+            )
+            for s in states
+        ), states
 
 
 def test_disturbance_moves_an_object_5_to_15_cm_or_takes_it_away() -> None:
@@ -101,16 +111,25 @@ def test_disturbance_moves_an_object_5_to_15_cm_or_takes_it_away() -> None:
         before = world.object_position_m(spec)
         moved.before_execution(world, ["3"])
         after = world.object_position_m(spec)
-        assert moved.disturbance == "moved" and not moved.excluded
+        assert moved.disturbance == "moved" and not moved.excluded and not moved.taken
         assert 0.045 <= float(np.linalg.norm(after[:2] - before[:2])) <= 0.155
         taken = Disturbance(3, kind="taken")
         taken.before_execution(world, ["4"])
-        assert taken.excluded and taken.disturbance == "taken"
+        # The trial decides the exclusion from its goal: an alternative may still reach it.
+        assert taken.taken == {"4"} and not taken.excluded and taken.disturbance == "taken"
         assert world.object_position_m(layout.by_marker(4))[2] < -0.5, "off the table"
 
 
-PLAN = ["all_update()", "init_constraints()", 'move_to_marker("3")', 'grasp("open")', 'pick("3")',
-        'move_to_marker("2")', 'place("2")', "move_camera_state_low()"]
+PLAN = [
+    "all_update()",
+    "init_constraints()",
+    'move_to_marker("3")',
+    'grasp("open")',
+    'pick("3")',
+    'move_to_marker("2")',
+    'place("2")',
+    "move_camera_state_low()",
+]
 
 
 def _event(index: int, status: str) -> StepEventModel:

@@ -15,7 +15,9 @@ A :class:`Condition` changes the trial at fixed points, each a no-op by default:
 Each condition draws from its own :class:`random.Random`, seeded from the trial's seed and
 the condition's name, so a trial's trouble is the same on every rerun and differs between
 trials. What a condition did is written to :attr:`~Condition.applied` (the trial folder
-keeps it), and one that makes a goal unreachable sets :attr:`~Condition.excluded`.
+keeps it); one that makes a goal unreachable sets :attr:`~Condition.excluded`, and one
+that takes objects away lists their markers in :attr:`~Condition.taken` (the trial then
+excludes it only when its goal names one of them with no alternative).
 """
 
 from __future__ import annotations
@@ -44,6 +46,8 @@ class Condition:
         self.applied: dict[str, Any] = {}
         #: set when the trial's goal may have become unreachable (reported apart, not in TSE)
         self.excluded = False
+        #: marker ids of the objects taken off the table during the trial
+        self.taken: set[str] = set()
         #: the kind of disturbance that happened ("" when none)
         self.disturbance = ""
 
@@ -116,4 +120,5 @@ class Combined(Condition):
         """Gather the parts' records into this one."""
         self.applied = {p.name: p.applied for p in self.parts}
         self.excluded = any(p.excluded for p in self.parts)
+        self.taken = set().union(*(p.taken for p in self.parts))
         self.disturbance = ",".join(p.disturbance for p in self.parts if p.disturbance)

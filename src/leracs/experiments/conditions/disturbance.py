@@ -11,9 +11,11 @@ stale. One of three things happens per trial, drawn by the trial's seed:
   20-60 control ticks into the motion after the pick, and lands upright on the table
   below the hand (or on the nearest clear spot). A plan that picks nothing (a push) gets
   ``moved`` instead;
-* ``taken`` — at the same moment as ``moved`` a person takes that object away. The goal
-  may then be unreachable, so such trials are reported apart and not counted in TSE
-  (:attr:`~leracs.experiments.conditions.base.Condition.excluded`).
+* ``taken`` — at the same moment as ``moved`` a person takes that object away
+  (:attr:`~leracs.experiments.conditions.base.Condition.taken`). A goal with an
+  alternative ("one of the blocks") is still reachable through another object; only a
+  trial whose goal names the taken object with no alternative is reported apart and not
+  counted in TSE (decided by the trial, from the approved plan's goal).
 
 The object is drawn among those the plan picks or pushes that stand on the table when the
 plan is approved. Every change is written to :attr:`applied`.
@@ -148,7 +150,8 @@ class Disturbance(Condition):
         self._done = True
         if self.kind == "taken":
             take_away(world, spec)
-            self.disturbance, self.excluded = "taken", True
+            self.disturbance = "taken"
+            self.taken.add(str(spec.marker_id))
             self.applied = {"kind": "taken", "object": spec.name}
             return
         here = world.object_position_m(spec)

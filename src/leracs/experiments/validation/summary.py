@@ -1,7 +1,8 @@
 """Figures of a validation run per condition: the means the bench prints and the README shows.
 
-TSE leaves out the trials whose goal a condition may have made unreachable (an object
-taken away: ``excluded``); they are counted apart. EI, TSG, tries and F1 are over every
+TSE leaves out the ``excluded`` trials (a goal out of the primitives' reach, met at the
+start, or naming an object taken away); they are counted apart, and ``tse_all`` counts
+each of them as a failure. EI, TSG, tries and F1 are over every
 trial. Wall time is the sum of the trials' own wall-clock times (s).
 """
 
@@ -33,6 +34,8 @@ class ConditionSummary:
     trials: int
     counted: int
     tse: float
+    #: TSE over every trial, each excluded one counted as a failure
+    tse_all: float
     ei: float
     tsg: float
     tries: float
@@ -52,6 +55,7 @@ def summarise(rows: Sequence[TrialResult], condition: str) -> ConditionSummary:
         trials=len(group),
         counted=len(counted),
         tse=sum(r.tse for r in counted) / max(len(counted), 1),
+        tse_all=sum(r.tse for r in counted) / n,
         ei=sum(r.ei for r in group) / n,
         tsg=sum(r.tsg for r in group) / n,
         tries=sum(r.tries for r in group) / n,
@@ -75,6 +79,7 @@ def name_value_lines(rows: Sequence[TrialResult], order: Sequence[str] = ()) -> 
         key = name.replace("+", "_")
         lines += [
             f"tse_{key}: {s.tse:.3f}",
+            f"tse_all_{key}: {s.tse_all:.3f}",
             f"ei_{key}: {s.ei:.3f}",
             f"tsg_{key}: {s.tsg:.3f}",
             f"tries_{key}: {s.tries:.2f}",
@@ -84,8 +89,19 @@ def name_value_lines(rows: Sequence[TrialResult], order: Sequence[str] = ()) -> 
     return lines
 
 
-_HEADER = ["condition", "trials", "TSE", "EI", "TSG", "tries", "F1", "wall s", "failed at (perc/plan/exec/crash)",
-           "excluded"]
+_HEADER = [
+    "condition",
+    "trials",
+    "TSE",
+    "TSE (excluded as failed)",
+    "EI",
+    "TSG",
+    "tries",
+    "F1",
+    "wall s",
+    "failed at (perc/plan/exec/crash)",
+    "excluded",
+]
 
 
 def condition_rows(rows: Sequence[TrialResult], order: Sequence[str] = ()) -> list[list[str]]:
@@ -99,6 +115,7 @@ def condition_rows(rows: Sequence[TrialResult], order: Sequence[str] = ()) -> li
                 name,
                 str(s.trials),
                 f"{100 * s.tse:.1f}%",
+                f"{100 * s.tse_all:.1f}%",
                 f"{100 * s.ei:.1f}%",
                 f"{100 * s.tsg:.1f}%",
                 f"{s.tries:.2f}",

@@ -16,7 +16,10 @@ page do, and lets the :class:`~leracs.experiments.simulated_user.SimulatedUser` 
    afterwards (TSE).
 
 Each row records where a failed trial failed (``stage``: perception, plan or execution)
-and why (``reason``). ``exec_time_s`` is the simulated time of the execution (what the
+and why (``reason``). A trial is ``excluded`` from TSE (and counted apart) when its goal
+is out of the primitives' reach from the start, holds before anything moves, or names an
+object a condition took away with no alternative ("the red cube"; "one of the blocks"
+is still reachable through the other). ``exec_time_s`` is the simulated time of the execution (what the
 real arm would take, including the look afterwards); ``wall_time_s`` the whole trial's.
 The trial folder holds the session (its store, images, plans, events), the condition's
 draws and the user's feedback.
@@ -184,12 +187,15 @@ def run_trial(spec: TrialSpec) -> TrialRecord:
         interpreter=make_interpreter(spec),
     )
     outcome: Outcome | None = None
-    tse, sim_s, stage, reason, unreachable = 0.0, 0.0, "", "", ""
+    tse, sim_s, stage, reason, unreachable, lost = 0.0, 0.0, "", "", "", ""
+    met_at_start = False
     try:
         session = service.create_session(planner=spec.planner, title=spec.label)
         table = TableView(world)
         unreachable = predicate.unreachable(table.environment)
         goal = GoalCheck(predicate, table)
+        # A goal that holds before anything moves measures nothing: reported apart.
+        met_at_start = goal(world)[0]
         user = SimulatedUser(spec.max_rounds, rephraser(spec, predicate, session))
         session.snapshot()
         scores = _label_scores(rig, session)
@@ -213,6 +219,8 @@ def run_trial(spec: TrialSpec) -> TrialRecord:
                     at_end.append(goal(world))
 
             outcome = session.execute(on_step=step)
+            parts = condition.parts if isinstance(condition, Combined) else [condition]
+            lost = _goal_lost(approved, set().union(*(p.taken for p in parts)))
             sim_s = world.time_s - start_s
             # The latest plan (a recovery's, if any) that ran to its last step decides.
             ok, why = at_end[-1] if at_end else goal(world)
@@ -230,6 +238,10 @@ def run_trial(spec: TrialSpec) -> TrialRecord:
             reason = f"environment still wrong after {len(env_review.rounds)} rounds; " + (reason or "")
         if unreachable and stage:
             reason = f"excluded, the goal is out of the primitives' reach: {unreachable}; {reason}"
+        if lost:
+            reason = f"excluded, {lost}; {reason}"
+        if met_at_start:
+            reason = f"excluded, the goal held at the start; {reason}"
     finally:
         if isinstance(condition, Combined):
             condition.collect()
@@ -258,7 +270,7 @@ def run_trial(spec: TrialSpec) -> TrialRecord:
         stage=stage,
         reason=reason[:300],
         disturbance=condition.disturbance,
-        excluded=condition.excluded or bool(unreachable),
+        excluded=condition.excluded or bool(unreachable) or bool(lost) or met_at_start,
         recoveries=_recoveries(outcome),
         env_rounds=env_rounds,
         task_rounds=task_rounds,
@@ -266,6 +278,22 @@ def run_trial(spec: TrialSpec) -> TrialRecord:
     )
     files.json("trial.json", {**row.model_dump(), "sim_time_s": sim_s})
     return TrialRecord(row, wall_s, sim_s, reason, time.process_time() - cpu_started)
+
+
+def _goal_lost(plan: TaskPlan, taken: set[str]) -> str:
+    """Why the goal of the approved *plan* can no longer be reached after the objects of
+    *taken* were taken away ("" when it can: every literal naming one has an alternative).
+    A plan made for no Goal (a planner writing whole plans) counts as naming them."""
+    if not taken:
+        return ""
+    from leracs.planning.goal import without_markers
+
+    names = ", ".join(f'marker "{key}"' for key in sorted(taken))
+    goal = plan.goal
+    if goal is None:
+        return f"{names} was taken away and the plan names no goal with alternatives"
+    _, lost = without_markers(goal, taken)
+    return f"the goal names {names}, which was taken away ({'; '.join(lost)})" if lost else ""
 
 
 def _recoveries(outcome: Outcome | None) -> int:
