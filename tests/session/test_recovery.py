@@ -311,3 +311,40 @@ def test_a_goal_naming_the_taken_object_says_so_plainly(tmp_path: Path) -> None:
     outcome = session.execute()
     assert not outcome.goal_reached
     assert 'the goal names marker "3", which is no longer on the table' in outcome.failure
+
+
+def test_a_collision_while_holding_is_recovered_holding_the_object(tmp_path: Path) -> None:
+    """The web page's case: the place into the case collides with the cube in the hand.
+    The new plan starts with the cube in the hand (no "the hand is empty"), the look keeps
+    it "in the hand", and no move of the new run repeats the one that collided."""
+    from leracs.robot.base import CollisionError
+    from leracs.scene.entities import StateKind
+
+    service = _service(tmp_path, RecoveryPolicy(auto_approve=True), SymbolicPlanner())
+    session = _approved(service)
+    robot = _robot(service)
+    move_to = robot.move_to
+    moves: list[tuple[tuple[float, ...], str]] = []
+    collided: list[tuple[tuple[float, ...], str]] = []
+
+    def blocked_once(pose, approach="direct", **options):  # type: ignore[no-untyped-def]
+        move = (tuple(np.round(pose.position_m, 3)), approach)
+        moves.append(move)
+        # Going down into the red case with the cube: blocked once (the rig's words).
+        if robot.held == "3" and pose.position_m[0] > 0.55 and pose.position_m[2] < 0.1 and not collided:
+            collided.append(move)
+            raise CollisionError('the arm holding the cube with marker "3" was blocked by an unknown obstacle')
+        return move_to(pose, approach=approach, **options)
+
+    robot.move_to = blocked_once
+    outcome = session.execute()
+    assert collided and outcome.recoveries == 1, outcome.summary()
+    assert outcome.goal_reached, outcome.summary()
+    assert _case_holds(service, "3", "2")
+    assert session.plan is not None
+    before = session.plan.environment_before
+    cube = before.by_marker("3")
+    assert cube is not None and before.state_of(cube).kind is StateKind.INSIDE_HAND  # type: ignore[union-attr]
+    assert not any(s.startswith('pick("3")') for s in session.plan.task_cohesion.task_sequence)
+    after = moves[moves.index(collided[0]) + 1 :]
+    assert collided[0] not in after, "the new run repeats the move that collided"

@@ -14,7 +14,8 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from leracs.robot.base import Pose, RobotError
+from leracs.robot import blocked
+from leracs.robot.base import CollisionError, Pose, RobotError
 from leracs.robot.calls import Call
 from leracs.robot.context import ExecutionContext, MotionConfig, down_quat, square_yaw
 from leracs.robot.markers import MarkerInfo
@@ -303,11 +304,22 @@ def place(ctx: ExecutionContext, target: MarkerInfo) -> None:
         raise RobotError(f'cannot place on "{marker_id}": the hand is empty', reason="hand_empty")
     held = ctx.markers[ctx.held]
     xy, bottom_z, yaw = _placement(ctx, target)
+    slotted = target.is_container and target.kind is not ObjectKind.FUSE_HOLDER
+    if slotted:  # not the slot a move was blocked at before (leracs.robot.blocked)
+        others = [m for m in ctx.case_contents.get(marker_id, []) if m != ctx.held]
+        xy = blocked.avoid(ctx.robot, target, xy, other_free=not others)
     quat = down_quat(yaw)
     z_release = bottom_z + ctx.config.release_gap_m + ctx.held_offset_m
     hover_z = max(ctx.robot.tcp_pose().position_m[2], z_release + 0.05)
-    ctx.robot.move_to(Pose(np.array([xy[0], xy[1], hover_z]), quat))
-    ctx.robot.move_to(Pose(np.array([xy[0], xy[1], z_release]), quat))
+    try:
+        ctx.robot.move_to(Pose(np.array([xy[0], xy[1], hover_z]), quat))
+        ctx.robot.move_to(Pose(np.array([xy[0], xy[1], z_release]), quat))
+    except CollisionError:
+        if slotted:
+            blocked.remember(ctx.robot, marker_id, xy)
+        raise
+    if slotted:
+        blocked.forget(ctx.robot, marker_id)
     ctx.robot.open_gripper(width_m=ctx.config.release_width_m)
     ctx.robot.move_to(Pose(np.array([xy[0], xy[1], hover_z]), quat))
     ctx.markers[held.marker_id] = held.moved_to(np.array([xy[0], xy[1], bottom_z + held.height_m]))

@@ -1,0 +1,57 @@
+"""Placements the arm was blocked on, kept with the arm so the next run does not repeat them.
+
+When lowering a held object into a case is stopped (CollisionError: the arm felt it, as the
+real arm's reflex or a TCP pushed off its path), :func:`remember` keeps the slot it was
+going for. A recovery's new plan runs in a new execution context on the same arm; its
+place into that case asks :func:`avoid` for the slot and gets the case's other slot instead
+(mirrored about the case's centre), so no step repeats the move that collided. A case whose
+other slot is taken already has no other way in: the place stops with a CollisionError that
+says so, and the session asks. A placement that succeeds forgets the case's blocked slots.
+Lengths in metres, robot base frame.
+"""
+
+from __future__ import annotations
+
+import weakref
+from typing import Any
+
+import numpy as np
+
+from leracs.robot.base import CollisionError
+from leracs.robot.markers import MarkerInfo
+
+#: A slot this close (m) to a blocked one is the same slot.
+SAME_SLOT_M = 0.01
+
+_BLOCKED: weakref.WeakKeyDictionary[Any, dict[str, list[np.ndarray]]] = weakref.WeakKeyDictionary()
+
+
+def remember(robot: Any, target_marker: str, slot_xy_m: np.ndarray) -> None:
+    """The place into *target_marker* at *slot_xy_m* was blocked."""
+    _BLOCKED.setdefault(robot, {}).setdefault(target_marker, []).append(np.asarray(slot_xy_m, float)[:2].copy())
+
+
+def forget(robot: Any, target_marker: str) -> None:
+    """A place into *target_marker* went through: its blocked slots are history."""
+    _BLOCKED.get(robot, {}).pop(target_marker, None)
+
+
+def _was_blocked(robot: Any, target_marker: str, xy: np.ndarray) -> bool:
+    slots = _BLOCKED.get(robot, {}).get(target_marker, [])
+    return any(float(np.linalg.norm(xy - s)) < SAME_SLOT_M for s in slots)
+
+
+def avoid(robot: Any, case: MarkerInfo, slot_xy_m: np.ndarray, other_free: bool) -> np.ndarray:
+    """*slot_xy_m*, or the case's other slot where the arm was blocked at this one before.
+
+    *other_free*: whether the mirrored slot is empty (nothing stands in the case yet)."""
+    xy = np.asarray(slot_xy_m, float)[:2]
+    if not _was_blocked(robot, case.marker_id, xy):
+        return xy
+    mirrored = 2.0 * np.asarray(case.position_m[:2], float) - xy
+    if other_free and not _was_blocked(robot, case.marker_id, mirrored):
+        return mirrored
+    raise CollisionError(
+        f'the arm was blocked at this slot of the case with marker "{case.marker_id}" before and its other '
+        "slot is not free: clear the case or say where to put it"
+    )
