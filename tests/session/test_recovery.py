@@ -348,3 +348,30 @@ def test_a_collision_while_holding_is_recovered_holding_the_object(tmp_path: Pat
     assert not any(s.startswith('pick("3")') for s in session.plan.task_cohesion.task_sequence)
     after = moves[moves.index(collided[0]) + 1 :]
     assert collided[0] not in after, "the new run repeats the move that collided"
+
+
+def test_a_new_plan_approved_later_starts_with_the_object_still_in_hand(tmp_path: Path) -> None:
+    """The chat's default: the new plan waits for approval, so it runs in a new execution;
+    the gripper still holds the cube, and the run starts holding it (no "the hand is empty")."""
+    from leracs.robot.base import UnreachableError
+
+    service = _service(tmp_path, RecoveryPolicy(auto_approve=False), SymbolicPlanner())
+    session = _approved(service)
+    robot = _robot(service)
+    move_to = robot.move_to
+    state = {"failed": False}
+
+    def stuck_once(pose, **options):  # type: ignore[no-untyped-def]
+        if robot.held == "3" and not state["failed"]:
+            state["failed"] = True
+            raise UnreachableError("the arm cannot follow the line")
+        return move_to(pose, **options)
+
+    robot.move_to = stuck_once
+    first = session.execute()
+    assert state["failed"] and first.recoveries == 1 and session.machine.state is State.PLAN_REVIEW
+    assert robot.held == "3"
+    session.approve()
+    second = session.execute()
+    assert second.goal_reached, second.summary()
+    assert _case_holds(service, "3", "2")

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 
 from leracs.errors import LeracsError
+from leracs.robot import hand_memory
 from leracs.robot.base import RobotError
 from leracs.robot.calls import Call
 from leracs.robot.checks import EffectChecks, check_effect, markers_used
@@ -94,6 +95,7 @@ class Executor:
         self.registry = registry
         self.checks = checks if checks is not None else EffectChecks()
         self._cancel = threading.Event()
+        hand_memory.restore(context)  # still in the hand from the run before
 
     def cancel(self) -> None:
         self._cancel.set()
@@ -144,6 +146,8 @@ class Executor:
                     )
                 )
                 break
+            finally:
+                hand_memory.keep(self.context)
             record(StepEvent(index, len(steps), label, StepStatus.DONE, time.perf_counter() - start))
             result.completed += 1
         return result
