@@ -109,3 +109,9 @@ def test_a_goal_without_a_lost_object_keeps_its_alternatives() -> None:
     reduced, lost = without_markers(goal, {"5"})
     assert lost == ['hand_over names marker "5"'] and [lit.type for lit in reduced.literals] == ["inside"]
     assert without_markers(goal, set()) == (goal, [])
+    # "One of the blocks on top of the other": with one block left there is no other.
+    tower = parse_goal({"literals": [{"type": "on_top", "object": ["3", "4"], "support": ["3", "4"]}]})
+    reduced, lost = without_markers(tower, {"3"})
+    assert lost == ['on_top needs two different objects and names marker "3"'] and not reduced.literals
+    three = parse_goal({"literals": [{"type": "on_top", "object": ["3", "4", "5"], "support": ["3", "4", "5"]}]})
+    assert not without_markers(three, {"3"})[1]

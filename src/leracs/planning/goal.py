@@ -283,6 +283,13 @@ def without_markers(goal: Goal, gone: set[str] | frozenset[str]) -> tuple[Goal, 
             named = ", ".join(f'marker "{i}"' for name in empty for i in slots[name])
             lost.append(f"{literal.type} names {named}")
             continue
+        # An object on top of, or pushed to, or beside a different one: one object left
+        # for both is no choice at all ("one of the blocks on the other" with one block).
+        pair = [ids for name, ids in reduced.items() if name in ("object", "support", "target")]
+        if len(pair) == 2 and len(pair[0]) == 1 and pair[0] == pair[1]:
+            named = ", ".join(f'marker "{i}"' for i in sorted(set(slots["object"]) & gone))
+            lost.append(f"{literal.type} needs two different objects and names {named}")
+            continue
         kept.append(literal.model_copy(update=reduced) if reduced != slots else literal)
     groups = [[i for i in group if i not in gone] for group in goal.separate]
     update = {"literals": kept, "separate": [g for g in groups if len(g) > 1]}
