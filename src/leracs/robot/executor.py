@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 
 from leracs.errors import LeracsError
+from leracs.robot import hand_memory
 from leracs.robot.base import RobotError
 from leracs.robot.calls import Call
 from leracs.robot.checks import EffectChecks, check_effect, markers_used
@@ -94,6 +95,7 @@ class Executor:
         self.registry = registry
         self.checks = checks if checks is not None else EffectChecks()
         self._cancel = threading.Event()
+        hand_memory.restore(context)  # still in the hand from the run before
 
     def cancel(self) -> None:
         self._cancel.set()
@@ -127,6 +129,7 @@ class Executor:
             try:
                 call: Call = self.registry.parse(step) if isinstance(step, str) else step
                 before = dict(self.context.markers)
+                self.context.robot.surroundings = self.context.surroundings()
                 self.registry.get(call.name).run(self.context, call)
                 self._check_still_held()
                 check_effect(self.context, call, before, self.checks, lambda: markers_used(rest, self.registry))  # noqa: B023
@@ -143,6 +146,8 @@ class Executor:
                     )
                 )
                 break
+            finally:
+                hand_memory.keep(self.context)
             record(StepEvent(index, len(steps), label, StepStatus.DONE, time.perf_counter() - start))
             result.completed += 1
         return result
