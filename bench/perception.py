@@ -44,7 +44,24 @@ top camera, simple / complex / fuse_rack in turn, the thesis catalogue:
                                          parameters were tuned on seeds from 1_000_000 on,
                                          both outside the validation experiment's 0..999_999
 
-and last the layouts that went wrong, if any.
+Then the sim-to-real split (``--sim-to-real 60``, simple and complex in turn): the same
+randomised scenes seen as the thesis's photographs were taken, without depth: a camera
+0.5-0.78 m straight above the objects (a few degrees off) with the photographs' field of
+view (f = 1070 px at 1920x1080, rendered at 1280x720), so side faces show in perspective;
+a white paper table; soft shadows around each object; the paint given a brush texture;
+then the sensor's noise and JPEG:
+
+    kind_colour_accuracy_sim_to_real     share of detected markers whose object is named
+    markers_detected_sim_to_real         right, and of markers detected (tuning seeds
+    ..._heldout                          from 1_000_000; held out from 2_000_000)
+
+and last the layouts that went wrong, if any. ``--folder DIR`` instead scores a folder
+of real photographs with a ``truth.json`` (:mod:`leracs.perception.photo_set`):
+
+    real_photo_accuracy: V (n objects)   share of the detected truth markers whose object
+                                         is named right (n: how many were detected)
+    real_photo_markers_detected: V (k of N)
+    gpt4o_accuracy_same_markers: V       the thesis's GPT-4o on the same markers, when given
 """
 
 from __future__ import annotations
@@ -55,7 +72,9 @@ import os
 import statistics
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
+from typing import TypeVar
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
@@ -73,6 +92,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from tests.perception.poses import set_low_camera_state
 
 SETTINGS = ("simple", "complex", "fuse_rack")
+T = TypeVar("T")
+R = TypeVar("R")
 #: Where the robot sets the first block down in a case: this far from its marker (m).
 CASE_SLOT_M = 0.036
 SORTING = {"simple": (("red_cube", 2), ("blue_cube", 1)), "complex": (("red_cube", 2), ("blue_cube", 1))}
@@ -90,9 +111,19 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=1, help="processes for the randomised scenes")
     parser.add_argument("--split", choices=("both", "tuning", "heldout"), default="both",
                         help="which randomised split to run")
+    parser.add_argument("--sim-to-real", type=int, default=60, help="sim-to-real scenes per split (0: none)")
+    parser.add_argument("--only-sim-to-real", action="store_true", help="run only the sim-to-real split")
+    parser.add_argument("--folder", type=Path, default=None, help="score this folder of photos (truth.json) only")
     args = parser.parse_args()
+    if args.folder is not None:
+        _real_photos(args.folder)
+        return
+    if args.only_sim_to_real:
+        _sim_to_real(args)
+        return
     if args.only_randomised:
         _randomised(args)
+        _sim_to_real(args)
         return
 
     timings: dict[str, list[float]] = {"detect_ms": [], "describe_ms": [], "segment_ms": []}
@@ -156,6 +187,7 @@ def main() -> None:
     for line in problems[:40]:
         print(f"  {line}")
     _randomised(args)
+    _sim_to_real(args)
 
 
 #: First layout seed of the tuning and of the held-out randomised scenes.
@@ -163,25 +195,34 @@ TUNING_SEED = 1_000_000
 HELD_OUT_SEED = 2_000_000
 
 
+def _splits(args: argparse.Namespace) -> tuple[tuple[str, int], ...]:
+    """(figure suffix, first seed) of the splits ``--split`` asks for."""
+    splits = (("", TUNING_SEED), ("_heldout", HELD_OUT_SEED))
+    if args.split == "both":
+        return splits
+    return tuple(sp for sp in splits if (sp[0] == "_heldout") == (args.split == "heldout"))
+
+
+def _run(job: Callable[[T], R], jobs: list[T], workers: int) -> list[R]:
+    """*job* over *jobs*, in *workers* spawned processes when more than one."""
+    if workers <= 1:
+        return [job(j) for j in jobs]
+    import multiprocessing
+
+    with multiprocessing.get_context("spawn").Pool(workers) as pool:
+        return list(pool.imap(job, jobs))
+
+
 def _randomised(args: argparse.Namespace) -> None:
     if args.randomised <= 0:
         return
-    splits = (("", TUNING_SEED), ("_heldout", HELD_OUT_SEED))
-    if args.split != "both":
-        splits = tuple(sp for sp in splits if (sp[0] == "_heldout") == (args.split == "heldout"))
-    for suffix, base in splits:
+    for suffix, base in _splits(args):
         problems: list[str] = []
         right = named = found = expected = 0
         scores = []
         jobs = [(SETTINGS[i % len(SETTINGS)], base + i, args.width, args.height, args.segmenter)
                 for i in range(args.randomised)]
-        if args.workers > 1:
-            import multiprocessing
-
-            with multiprocessing.get_context("spawn").Pool(args.workers) as pool:
-                results = list(pool.imap(_randomised_job, jobs))
-        else:
-            results = [_randomised_job(job) for job in jobs]
+        results = _run(_randomised_job, jobs, args.workers)
         for ok, total, det, exp, score, lines in results:
             right, named, found, expected = right + ok, named + total, found + det, expected + exp
             problems += lines
@@ -242,6 +283,64 @@ def _randomised_scene(
         return ok, len(both), len(both), len(truth), score
     finally:
         world.close()
+
+
+def _real_photos(folder: Path) -> None:
+    import tempfile
+
+    from leracs.perception.photo_set import read_photo_set, score_photo
+
+    photos = read_photo_set(folder)
+    right = detected = total = gpt_right = 0
+    problems: list[str] = []
+    with tempfile.TemporaryDirectory() as work:
+        for name in sorted(photos.photos):
+            score = score_photo(photos, folder, name, Path(work))
+            right, detected, total = right + score.right, detected + len(score.detected), total + len(score.truth)
+            gpt = photos.photos[name].gpt4o
+            gpt_right += sum(gpt.get(k) == score.truth[k] for k in score.detected)
+            problems += score.misses
+    print(f"real_photo_accuracy: {right / max(detected, 1):.4f} ({detected} objects)")
+    print(f"real_photo_markers_detected: {detected / max(total, 1):.4f} ({detected} of {total})")
+    if any(p.gpt4o for p in photos.photos.values()):
+        print(f"gpt4o_accuracy_same_markers: {gpt_right / max(detected, 1):.4f}")
+    for line in problems:
+        print(f"  {line}")
+
+
+def _sim_to_real(args: argparse.Namespace) -> None:
+    if args.sim_to_real <= 0:
+        return
+    for suffix, base in _splits(args):
+        jobs = [(("simple", "complex")[i % 2], base + i) for i in range(args.sim_to_real)]
+        results = _run(_sim_to_real_job, jobs, args.workers)
+        right = sum(r[0] for r in results)
+        named = sum(r[1] for r in results)
+        expected = sum(r[2] for r in results)
+        print(f"kind_colour_accuracy_sim_to_real{suffix}: {right / max(named, 1):.4f}")
+        print(f"markers_detected_sim_to_real{suffix}: {named / max(expected, 1):.4f}")
+        for line in [line for r in results for line in r[3]][:20]:
+            print(f"  {line}")
+
+
+def _sim_to_real_job(job: tuple[str, int]) -> tuple[int, int, int, list[str]]:
+    from sim_to_real import sim_to_real_frame
+
+    setting, seed = job
+    frame, layout, world = sim_to_real_frame(setting, seed)
+    try:
+        result = perceive(frame)
+    finally:
+        world.close()
+    truth = {str(s.marker_id): s.name for s in layout.objects if s.marker_id is not None}
+    seen = {o.entity.marker_id: o.entity.name for o in result.description.objects if o.entity.marker_id}
+    both = sorted(set(truth) & set(seen), key=int)
+    problems = [f"{setting} {seed} (sim to real): marker {k} {truth[k]} read as {seen[k]}"
+                for k in both if truth[k] != seen[k]]
+    missing = sorted(set(truth) - set(seen), key=int)
+    if missing:
+        problems.append(f"{setting} {seed} (sim to real): markers {missing} not detected")
+    return sum(truth[k] == seen[k] for k in both), len(both), len(truth), problems
 
 
 class _SessionFigures:

@@ -49,6 +49,7 @@ from leracs.perception.colour import (
     white_balance_gains,
 )
 from leracs.perception.errors import PerceptionError
+from leracs.perception.face_reading import read_top_face, white_balance, white_ring
 from leracs.perception.fixtures import fixtures_of
 from leracs.perception.kind_fit import COLOUR_MISMATCH_M, Support, fit_kind, share_for
 from leracs.perception.kinds import (
@@ -103,9 +104,6 @@ RECTANGLE_EXTENT_M = 0.0675
 #: Without depth: a marker whose same-coloured surroundings cover this many times the
 #: plate's area is on a case's floor.
 CASE_PATCH_RATIO = 4.0
-#: The white quiet zone around a marker's black square, as scales of the square about
-#: its centre (the plate's edge is at 8/6): its pixels give the white balance.
-WHITE_RING_SCALES = (1.10, 1.22)
 
 
 class SceneDescriber:
@@ -149,7 +147,7 @@ class SceneDescriber:
         for i, raw in enumerate(frames):
             frame = undistorted(raw)
             found.append(list(self.detector.detect(frame) if detections is None else detections[i]))
-            balanced = balance(frame.rgb, _white_balance(frame, found[-1]))
+            balanced = balance(frame.rgb, white_balance(frame, found[-1]))
             points = frame.points_world() if frame.depth is not None else None
             view = View(frame, colour_classes(balanced), points, balanced, background_colour(balanced))
             views.append(view)
@@ -192,22 +190,6 @@ def _quality(d: MarkerDetection) -> tuple[bool, bool, float]:
     return (not d.at_image_edge, d.depth_refined, d.side_px)
 
 
-def _white_balance(frame: Frame, detections: Sequence[MarkerDetection]) -> np.ndarray | None:
-    """Linear gains that make the markers' white quiet zones grey (None without markers)."""
-    if not detections:
-        return None
-    return white_balance_gains(frame.rgb[_white_ring(frame.rgb.shape[:2], detections)])
-
-
-def _white_ring(shape: tuple[int, int], detections: Sequence[MarkerDetection]) -> np.ndarray:
-    """Mask (H, W) of the white quiet zones of *detections*."""
-    ring = np.zeros(shape, bool)
-    for d in detections:
-        inner, outer = (plate_mask(d, shape, scale=s, grow_px=0) for s in WHITE_RING_SCALES)
-        ring |= outer & ~inner
-    return ring
-
-
 def _marker_colour(view: View, d: MarkerDetection, catalogue: Catalogue) -> tuple[str | None, float, ColourShares]:
     """Palette colour (and its confidence) of the object just around marker *d*, and every
     palette colour's share of the pixels that decided it."""
@@ -220,7 +202,7 @@ def _marker_colour(view: View, d: MarkerDetection, catalogue: Catalogue) -> tupl
     # Balanced to this marker's own white where it shows unclipped (lights of several
     # colours and directions tint each part of the table differently), else to the
     # frame's markers together.
-    local = white_balance_gains(view.frame.rgb[_white_ring(view.frame.rgb.shape[:2], [d])])
+    local = white_balance_gains(view.frame.rgb[white_ring(view.frame.rgb.shape[:2], [d])])
     if local is not None:
         pixels = balance(view.frame.rgb[window], local)
     else:
@@ -292,9 +274,17 @@ def _interior_footprint(o: ObservedObject) -> Footprint:
 def _resolve(
     view: View, d: MarkerDetection, resolved: Sequence[ObservedObject], catalogue: Catalogue
 ) -> ObservedObject:
-    colour, confidence, shares = _marker_colour(view, d, catalogue)
     z = float(d.position_m[2])
     supports = _supports(d.position_m, resolved)
+    face_read = read_top_face(view, d, supports, catalogue) if view.points is None else None
+    if face_read is not None:
+        support = face_read.support
+        state = State.inside(support.entity) if support.inside else State.on(support.entity)
+        return _observed(
+            view, d, face_read.kind, face_read.colour, face_read.confidence, face_read.footprint, state,
+            face_read.residual_m,
+        )
+    colour, confidence, shares = _marker_colour(view, d, catalogue)
     entries = catalogue.candidates(colour, d.marker_id)
     if view.points is None and colour in CHROMATIC:
         # Without depth the marker's height is too coarse to tell a case's floor from a
@@ -343,8 +333,6 @@ def _resolve(
         float(d.position_m[1]) + math.sin(yaw) * model.centre_from_marker_x_m,
     )
     footprint = Footprint(centre, yaw, size, bottom)
-    name = kind.value if (colour is None or model.colours != "chromatic") else f"{colour}_{kind.value}"
-    entity = Entity(name=name, marker_id=d.key)
     opening: float | None = None
     if kind is ObjectKind.FUSE_HOLDER:
         opening = _drawer_opening(view, d)
@@ -356,16 +344,32 @@ def _resolve(
         state = State.inside(support.entity)
     else:
         state = State.on(support.entity)
+    return _observed(view, d, kind, colour, confidence, footprint, state, residual, opening)
+
+
+def _observed(
+    view: View,
+    d: MarkerDetection,
+    kind: ObjectKind,
+    colour: str | None,
+    confidence: float,
+    footprint: Footprint,
+    state: State,
+    residual_m: float,
+    opening_m: float | None = None,
+) -> ObservedObject:
+    """The object on marker *d*, named by its colour (chromatic kinds) and kind."""
+    chromatic = colour is not None and KIND_MODELS[kind].colours == "chromatic"
     return ObservedObject(
-        entity=entity,
+        entity=Entity(name=f"{colour}_{kind.value}" if chromatic else kind.value, marker_id=d.key),
         kind=kind,
         colour=colour,
         position_m=np.asarray(d.position_m, float).copy(),
-        yaw_rad=yaw,
+        yaw_rad=d.yaw_rad,
         footprint=footprint,
         state=state,
-        opening_m=opening,
-        height_residual_m=residual,
+        opening_m=opening_m,
+        height_residual_m=residual_m,
         camera=view.frame.camera,
         colour_confidence=confidence,
     )

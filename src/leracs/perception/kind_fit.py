@@ -3,6 +3,7 @@ its height, its face (width, rim) and the colour read around it."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from leracs.perception.catalogue import Catalogue, CatalogueKind
@@ -108,3 +109,47 @@ def share_for(entry: CatalogueKind, shares: ColourShares, catalogue: Catalogue) 
     if all(c in palette.achromatic for c in entry.colours):
         return sum(shares.own.get(c, 0.0) for c in palette.achromatic)
     return max(shares.get(c, 0.0) for c in entry.colours)
+
+
+#: Without depth, the kind comes from the top face measured in the marker's plane
+#: (:mod:`leracs.perception.top_face`): each way a kind can lie (a rectangle standing or
+#: on its side) is a face (short, long) and a height. The cost adds the log gaps of the
+#: face's aspect (weighted: it does not depend on the objects' real size, which is not the
+#: catalogue's), of its short side, and of the marker's height above its support (weighted
+#: less: a photo's marker heights come from PnP alone and are off by 1-2 cm); heights
+#: below TOP_FACE_MIN_HEIGHT_M count as that. Set on the two shared photographs
+#: (../shared/data/real_photos), whose objects are about 1.5 times the catalogue's size.
+TOP_FACE_ASPECT_WEIGHT = 2.0
+TOP_FACE_HEIGHT_WEIGHT = 0.5
+TOP_FACE_MIN_HEIGHT_M = 0.01
+
+
+def fit_top_face(entry: CatalogueKind, support: Support, z: float, short_m: float, long_m: float) -> Fit:
+    """How well *entry* on *support* explains a marker at height *z* on a painted top face
+    of sides *short_m* <= *long_m* (m); the best way for the kind to lie."""
+    model = KIND_MODELS[entry.kind]
+    observed = max(z - support.top_z_m, TOP_FACE_MIN_HEIGHT_M)
+    a, b, c = entry.size_m
+    if entry.kind is ObjectKind.CASE:
+        poses = [(min(a, b), max(a, b), model.marker_height_m)]
+    else:
+        poses = [(min(p, q), max(p, q), r + PLATE_PROUD_M) for p, q, r in ((a, b, c), (a, c, b), (b, c, a))]
+    best: Fit | None = None
+    aspect = long_m / max(short_m, 1e-6)
+    for face_short, face_long, height in poses:
+        scale = short_m / face_short
+        expected = height if entry.kind is ObjectKind.CASE else height * scale
+        cost = (
+            TOP_FACE_ASPECT_WEIGHT * abs(math.log(aspect / (face_long / face_short)))
+            + abs(math.log(scale))
+            + TOP_FACE_HEIGHT_WEIGHT * abs(math.log(observed / max(expected, TOP_FACE_MIN_HEIGHT_M)))
+        )
+        if support.inside:
+            cost -= INSIDE_PREFERENCE_M
+        elif support.entity != TABLE:
+            cost -= ON_OBJECT_PREFERENCE_M
+        fit = Fit(cost, entry, support, abs(z - support.top_z_m - expected), expected, scale)
+        if best is None or fit.score < best.score:
+            best = fit
+    assert best is not None
+    return best

@@ -21,14 +21,22 @@ import cv2
 import numpy as np
 
 from leracs.perception.camera import Frame, project
-from leracs.perception.colour import CHROMATIC, COLOUR_NAMES, colour_classes, colour_share
+from leracs.perception.colour import (
+    CHROMATIC,
+    COLOUR_NAMES,
+    background_colour,
+    balance,
+    colour_classes,
+    colour_share,
+)
 from leracs.perception.describe import (
     ObservedObject,
     SceneDescriber,
     SceneDescription,
 )
+from leracs.perception.face_reading import top_face_of, white_balance
 from leracs.perception.kinds import CASE_WALL_M, HOLDER_FRONT_BLOCK_M, HOLDER_HANDLE_REACH_M, model_of
-from leracs.perception.markers import MarkerDetector
+from leracs.perception.markers import MarkerDetection, MarkerDetector
 from leracs.perception.segmenter import Segment, box_of, label_entity
 from leracs.scene.entities import Entity
 from leracs.scene.layout import ObjectKind
@@ -67,7 +75,7 @@ class MarkerSegmenter:
         """One segment per label that fits an object of *frame* (in label order)."""
         scene = description if description is not None else self.describer.describe(frame)
         objects = [o for o in scene.objects if o.seen]
-        masks = object_masks(frame, objects)
+        masks = object_masks(frame, objects, scene.detections)
         classes = colour_classes(frame.rgb)
         out: list[Segment] = []
         for label in labels:
@@ -118,18 +126,27 @@ def _best_match(entity: Entity, objects: Sequence[ObservedObject]) -> tuple[int,
     return best
 
 
-def object_masks(frame: Frame, objects: Sequence[ObservedObject]) -> list[np.ndarray]:
-    """Mask (H, W) bool of each object; overlaps go to blocks, then containers, then the rail."""
+def object_masks(
+    frame: Frame, objects: Sequence[ObservedObject], detections: Sequence[MarkerDetection] = ()
+) -> list[np.ndarray]:
+    """Mask (H, W) bool of each object; overlaps go to blocks, then containers, then the rail.
+    Without depth, a painted object's mask is grown from its marker's plate (*detections*)
+    over its paint, else cut from its projected box by colour."""
     shape = frame.rgb.shape[:2]
     owner = np.full(shape, -1, np.int32)
     rank = np.full(shape, np.iinfo(np.int32).max, np.int32)
     points = frame.points_world() if frame.depth is not None else None
     classes = colour_classes(frame.rgb) if points is None else None
+    background = background_colour(balance(frame.rgb, white_balance(frame, detections))) if points is None else None
+    by_id = {d.key: d for d in detections}
     for i, o in enumerate(objects):
         window = _window(frame, o)
         if window is None:
             continue
-        if points is not None:
+        grown = _grown_mask(frame, o, by_id, background) if points is None else None
+        if grown is not None:
+            inside = grown[window]
+        elif points is not None:
             local = points[window]
             inside = _inside(o, local)
         else:
@@ -140,6 +157,17 @@ def object_masks(frame: Frame, objects: Sequence[ObservedObject]) -> list[np.nda
         take = inside & (priority < sub_rank)
         sub_rank[take], sub_owner[take] = priority, i
     return [owner == i for i in range(len(objects))]
+
+
+def _grown_mask(
+    frame: Frame, o: ObservedObject, detections: dict[str, MarkerDetection], background_lab: np.ndarray | None
+) -> np.ndarray | None:
+    """The silhouette (H, W) of a painted object grown from its marker's plate, or None."""
+    d = detections.get(o.marker_id or "")
+    if d is None or o.colour not in CHROMATIC:
+        return None
+    face = top_face_of(frame, d, background_lab)
+    return None if face is None else face.silhouette
 
 
 def _extent(o: ObservedObject) -> tuple[float, float, float, float]:
