@@ -5,7 +5,7 @@ written for one of the settings (``simple``, ``complex``, ``fuse_rack``, default
 seed 0 unless the line says otherwise), in one of many styles (plain, a child's talk, an
 expert's marker ids, a newcomer's hedges, typos, no punctuation, several sentences, goal
 descriptions without a verb, a saboteur's impossible parts, ...), and the
-:class:`~leracs.planning.offline.goals.Goal` it asks for, over the setting's marker ids.
+:class:`~leracs.planning.goal.Goal` it asks for, over the setting's marker ids.
 A goal with a ``question`` and no literals means the planner must ask (an ambiguous
 reference, an absent object, an impossible request) instead of acting.
 
@@ -19,6 +19,14 @@ neither the planner's code nor the corpus (only the scenarios and the goal schem
 lines that repeat a dev or test line word for word were removed (two short ones, "Sort the
 cubes by colour." and "Red at the bottom, blue on top.", were later written into dev
 independently and left fresh). Nobody tunes on it.
+
+``fresh2.jsonl`` is a third held-out split of 320 lines by two more writers who had read
+neither the planner nor the corpus, only the thesis's scenarios, what the robot can do and
+the goal schema, each in their own styles (one short and sloppy, a child, a formal office
+worker; the other long and thinking aloud, non-native English, key=value notation, end
+states). It holds references by place, size and order, seen from behind the robot's base
+(left is the robot's left). Lines repeating an earlier split word for word were dropped (10).
+It was measured once before the language redesign, and is never tuned on.
 """
 
 from __future__ import annotations
@@ -30,9 +38,9 @@ from importlib import resources
 from pydantic import BaseModel, ConfigDict, Field
 
 from leracs.errors import LeracsError, UsageError
-from leracs.planning.offline.goals import Goal
+from leracs.planning.goal import Goal
 
-SPLITS = ("dev", "test", "fresh")
+SPLITS = ("dev", "test", "fresh", "fresh2")
 
 
 class CorpusError(LeracsError):
@@ -74,7 +82,7 @@ def _load(split: str) -> tuple[CorpusLine, ...]:
 
 
 def load_corpus(split: str) -> list[CorpusLine]:
-    """The lines of *split* (``dev``, ``test`` or ``fresh``), in file order."""
+    """The lines of *split* (one of :data:`SPLITS`), in file order."""
     if split not in SPLITS:
         raise UsageError(f"unknown corpus split {split!r}; choose one of: {', '.join(SPLITS)}")
     return list(_load(split))
