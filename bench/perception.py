@@ -109,8 +109,9 @@ def main() -> None:
     parser.add_argument("--only-randomised", action="store_true", help="skip the clean-scene figures")
     parser.add_argument("--segmenter", default=None, help="also score this segmenter (e.g. owlv2) on them")
     parser.add_argument("--workers", type=int, default=1, help="processes for the randomised scenes")
-    parser.add_argument("--split", choices=("both", "tuning", "heldout"), default="both",
-                        help="which randomised split to run")
+    parser.add_argument(
+        "--split", choices=("both", "tuning", "heldout"), default="both", help="which randomised split to run"
+    )
     parser.add_argument("--sim-to-real", type=int, default=60, help="sim-to-real scenes per split (0: none)")
     parser.add_argument("--only-sim-to-real", action="store_true", help="run only the sim-to-real split")
     parser.add_argument("--folder", type=Path, default=None, help="score this folder of photos (truth.json) only")
@@ -220,8 +221,10 @@ def _randomised(args: argparse.Namespace) -> None:
         problems: list[str] = []
         right = named = found = expected = 0
         scores = []
-        jobs = [(SETTINGS[i % len(SETTINGS)], base + i, args.width, args.height, args.segmenter)
-                for i in range(args.randomised)]
+        jobs = [
+            (SETTINGS[i % len(SETTINGS)], base + i, args.width, args.height, args.segmenter)
+            for i in range(args.randomised)
+        ]
         results = _run(_randomised_job, jobs, args.workers)
         for ok, total, det, exp, score, lines in results:
             right, named, found, expected = right + ok, named + total, found + det, expected + exp
@@ -335,8 +338,9 @@ def _sim_to_real_job(job: tuple[str, int]) -> tuple[int, int, int, list[str]]:
     truth = {str(s.marker_id): s.name for s in layout.objects if s.marker_id is not None}
     seen = {o.entity.marker_id: o.entity.name for o in result.description.objects if o.entity.marker_id}
     both = sorted(set(truth) & set(seen), key=int)
-    problems = [f"{setting} {seed} (sim to real): marker {k} {truth[k]} read as {seen[k]}"
-                for k in both if truth[k] != seen[k]]
+    problems = [
+        f"{setting} {seed} (sim to real): marker {k} {truth[k]} read as {seen[k]}" for k in both if truth[k] != seen[k]
+    ]
     missing = sorted(set(truth) - set(seen), key=int)
     if missing:
         problems.append(f"{setting} {seed} (sim to real): markers {missing} not detected")
@@ -369,8 +373,9 @@ class _SessionFigures:
             fused = describer.describe_views([wrist, top])
             self.fused_ms.append(1e3 * (time.perf_counter() - started))
             self.fused_found += len(set(fused.marker_map()) & set(truth))
-            self._exact_to(world.ground_truth_environment(), fused, self.fused_exact, f"{setting} {seed} fused",
-                           problems)
+            self._exact_to(
+                world.ground_truth_environment(), fused, self.fused_exact, f"{setting} {seed} fused", problems
+            )
             if setting not in SORTING:
                 return
             looks = {"top": [top_home], "session_wrist": [wrist], "fused": [wrist, top]}
@@ -389,8 +394,9 @@ class _SessionFigures:
             world.close()
 
     @staticmethod
-    def _exact_to(truth: Environment, description: SceneDescription, out: list[bool], what: str,
-                  problems: list[str]) -> None:
+    def _exact_to(
+        truth: Environment, description: SceneDescription, out: list[bool], what: str, problems: list[str]
+    ) -> None:
         same = description.environment.canonical() == truth.canonical()
         out.append(same)
         if not same:

@@ -81,8 +81,15 @@ from leracs.scene.environment import Environment
 from leracs.scene.layout import ObjectKind
 
 __all__ = [
-    "BUS_BARS", "FLOOR", "FUSE_RAIL", "TABLE",
-    "Footprint", "ObservedObject", "SceneDescriber", "SceneDescription", "describe",
+    "BUS_BARS",
+    "FLOOR",
+    "FUSE_RAIL",
+    "TABLE",
+    "Footprint",
+    "ObservedObject",
+    "SceneDescriber",
+    "SceneDescription",
+    "describe",
 ]
 
 #: Largest gap (m) between the height a support explains and the observed marker height
@@ -281,7 +288,13 @@ def _resolve(
         support = face_read.support
         state = State.inside(support.entity) if support.inside else State.on(support.entity)
         return _observed(
-            view, d, face_read.kind, face_read.colour, face_read.confidence, face_read.footprint, state,
+            view,
+            d,
+            face_read.kind,
+            face_read.colour,
+            face_read.confidence,
+            face_read.footprint,
+            state,
             face_read.residual_m,
         )
     colour, confidence, shares = _marker_colour(view, d, catalogue)

@@ -219,9 +219,11 @@ def _inside(o: ObservedObject, points: np.ndarray) -> np.ndarray:
         local = _local(o, points)
         lx, ly, lz = local[..., 0], local[..., 1], local[..., 2]
         inside = (
-            (lx >= x0 - BOX_SLACK_M) & (lx <= x1 + BOX_SLACK_M)
+            (lx >= x0 - BOX_SLACK_M)
+            & (lx <= x1 + BOX_SLACK_M)
             & (np.abs(ly) <= hy + BOX_SLACK_M)
-            & (lz >= SUPPORT_CLEARANCE_M) & (lz <= hz + BOX_SLACK_M)
+            & (lz >= SUPPORT_CLEARANCE_M)
+            & (lz <= hz + BOX_SLACK_M)
         )
         if o.kind is ObjectKind.CASE:
             inner_x, inner_y = o.footprint.size_m[0] / 2 - CASE_WALL_M, o.footprint.size_m[1] / 2 - CASE_WALL_M
@@ -243,10 +245,14 @@ def _projected(frame: Frame, o: ObservedObject, window: tuple[slice, slice], cla
     x0, x1, hy, hz = _extent(o)
     cx, cy = o.footprint.centre_xy_m if o.kind is not ObjectKind.FUSE_HOLDER else (o.position_m[0], o.position_m[1])
     c, s = math.cos(o.yaw_rad), math.sin(o.yaw_rad)
-    corners = np.asarray([
-        [cx + c * lx - s * ly, cy + s * lx + c * ly, o.footprint.bottom_z_m + z]
-        for lx in (x0, x1) for ly in (-hy, hy) for z in (0.0, hz)
-    ])
+    corners = np.asarray(
+        [
+            [cx + c * lx - s * ly, cy + s * lx + c * ly, o.footprint.bottom_z_m + z]
+            for lx in (x0, x1)
+            for ly in (-hy, hy)
+            for z in (0.0, hz)
+        ]
+    )
     uv = project(corners, frame.K, frame.T_world_camera)
     rows, cols = window
     hull = cv2.convexHull(np.round(uv - [cols.start, rows.start]).astype(np.int32))
