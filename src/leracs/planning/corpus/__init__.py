@@ -16,7 +16,7 @@ split; a failing test line is never moved into dev. The lines on references by p
 and order (ids ``P0001``-``P0072``, layout seeds 0-2) were written before the planner
 read them and split once at random (``random.Random(29)``, 35% test).
 
-``fresh.jsonl`` is a second held-out split, written later by an engineer who had read
+``fresh.jsonl`` is a second held-out split, written later by a writer who had read
 neither the planner's code nor the corpus (only the scenarios and the goal schema); its
 lines that repeat a dev or test line word for word were removed (two short ones, "Sort the
 cubes by colour." and "Red at the bottom, blue on top.", were later written into dev
