@@ -143,7 +143,7 @@ def test_an_object_taken_away_ends_with_a_clear_message(service: SessionService)
     world.set_object_pose(_spec(world, CUBE), [1.6, 1.6, -0.72])  # on the floor, out of every view
     outcome = session.execute()
     assert not outcome.goal_reached and outcome.recoveries == 1
-    assert 'marker "3" is no longer on the table' in outcome.failure
+    assert 'marker "3", which is no longer on the table' in outcome.failure
     last = [t for t in service.store.turns(session.id) if "recovery" in t.data][-1]
     assert last.kind is TurnKind.ERROR and "the goal can no longer be reached" in last.text
     assert session.machine.state is State.AWAITING_INSTRUCTION
