@@ -14,13 +14,11 @@ from typing import Protocol, runtime_checkable
 from leracs.errors import LeracsError
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
-from leracs.session.components import Components
 from leracs.session.corrections import revise_environment
 from leracs.session.events import Role, Turn, TurnKind
 from leracs.session.machine import Action
 from leracs.session.marker_json import markers_follow, markers_to_json
-from leracs.session.state import SessionState
-from leracs.session.transcript import Transcript
+from leracs.session.parts import SessionParts
 
 PROMPT_ENVIRONMENT = "Feedback for environment (return empty if satisfied, type 'q' to quit)"
 PROMPT_INSTRUCTION = "Environment approved. Enter task instructions."
@@ -40,13 +38,8 @@ class LocatingInterpreter(Protocol):
     def locate_covered(self, estimates: MarkerMap, environment: Environment) -> MarkerMap: ...
 
 
-class EnvironmentReview:
+class EnvironmentReview(SessionParts):
     """Takes the user's feedback on, and approval of, the environment under review."""
-
-    def __init__(self, transcript: Transcript, state: SessionState, components: Components) -> None:
-        self.transcript = transcript
-        self.state = state
-        self.components = components
 
     def feedback(self, feedback: str) -> list[Turn]:
         """Revise the environment with *feedback* (the machine allows it), store and show it."""

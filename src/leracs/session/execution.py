@@ -13,7 +13,6 @@ with a message saying why.
 
 from __future__ import annotations
 
-import threading
 import time
 from collections.abc import Callable
 from typing import Any
@@ -27,18 +26,15 @@ from leracs.robot.markers import MarkerMap, MarkerSource
 from leracs.robot.primitives import REGISTRY
 from leracs.scene.environment import Environment
 from leracs.session import recovery as rec
-from leracs.session.components import Components, Observation
+from leracs.session.components import Observation
 from leracs.session.events import Message, Outcome, Role, StepEventModel, Turn, TurnKind
 from leracs.session.formatting import step_model
-from leracs.session.images import Snapshots
 from leracs.session.machine import Action, State
 from leracs.session.mcap_journal import StoreJournal
-from leracs.session.planning_turn import PlanningTurn
+from leracs.session.parts import RunParts
 from leracs.session.recording import Recording, start_recording
 from leracs.session.recoverer import Recoverer
 from leracs.session.recovery import RecoveryPolicy
-from leracs.session.state import SessionState
-from leracs.session.transcript import Transcript
 
 PROMPT_NEXT = "Enter the next task instructions, or take a new snapshot."
 
@@ -47,34 +43,28 @@ PROMPT_NEXT = "Enter the next task instructions, or take a new snapshot."
 MOVED_TOLERANCE_M = 0.03
 
 
-class Execution:
+class Execution(RunParts):
     """Runs a session's approved plan closed-loop, recovering as its RecoveryPolicy says."""
 
-    def __init__(
-        self,
-        transcript: Transcript,
-        state: SessionState,
-        components: Components,
-        planning: PlanningTurn,
-        snapshots: Snapshots,
-        lock: threading.RLock,
-    ) -> None:
-        self.transcript = transcript
-        self.state = state
-        self.components = components
-        self.planning = planning
-        self.snapshots = snapshots
-        self._lock = lock
-        self._executor: Executor | None = None
-        self._recording: Recording | None = None
+    _executor: Executor | None
+    _recording: Recording | None
+    _cancel_requested: bool
+    _moved: list[str]
+    recoverer: Recoverer
+
+    def __post_init__(self) -> None:
+        self._executor = None
+        self._recording = None
         self._cancel_requested = False
-        self._moved: list[str] = []
-        self.recoverer = Recoverer(transcript, state, components, planning, snapshots, lock)
+        self._moved = []
+        self.recoverer = Recoverer(
+            self.transcript, self.state, self.components, self.planning, self.snapshots, self.lock
+        )
 
     # ---- execution -------------------------------------------------------------------
     def start(self) -> list[Turn]:
         """Take the robot and enter ``executing``; then call :meth:`run`."""
-        with self._lock:
+        with self.lock:
             self.state.machine.check(Action.EXECUTE)
             assert self.state.plan is not None
             self.components.host.begin_execution(self.transcript.session_id)
@@ -135,7 +125,7 @@ class Execution:
                 if self.state.recoveries >= policy.max_recoveries:
                     stop_note = rec.exhausted_text(mismatch, policy)
                     info = {"number": self.state.recoveries, "max": policy.max_recoveries, "exhausted": True}
-                    with self._lock:
+                    with self.lock:
                         data = {"recovery": {**info, **mismatch.data()}}
                         self.transcript.say(Role.ROBOT, TurnKind.ERROR, stop_note, data)
                     break
@@ -245,7 +235,7 @@ class Execution:
         duration_s: float,
         recording: str | None = None,
     ) -> Outcome:
-        with self._lock:
+        with self.lock:
             try:
                 self.state.runs += 1
                 differences: list[str] = []

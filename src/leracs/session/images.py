@@ -8,21 +8,15 @@ from pathlib import Path
 import numpy as np
 
 from leracs.errors import UsageError
-from leracs.session.components import Components, Observation
+from leracs.session.components import Observation
 from leracs.session.events import ImageRef, Message, Role, Turn, TurnKind
 from leracs.session.formatting import marker_text
 from leracs.session.marker_json import markers_to_json, save_png
-from leracs.session.state import SessionState
-from leracs.session.transcript import Transcript
+from leracs.session.parts import SessionParts
 
 
-class Snapshots:
+class Snapshots(SessionParts):
     """Records what the session sees: images under ``images/``, the environment in the store."""
-
-    def __init__(self, transcript: Transcript, state: SessionState, components: Components) -> None:
-        self.transcript = transcript
-        self.state = state
-        self.components = components
 
     @property
     def folder(self) -> Path:

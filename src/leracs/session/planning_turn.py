@@ -18,12 +18,11 @@ from leracs.planning.plan import TaskPlan
 from leracs.planning.registry import GoalPlanning
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
-from leracs.session.components import CheckReport, Components
+from leracs.session.components import CheckReport
 from leracs.session.events import Role, Turn, TurnKind
 from leracs.session.formatting import format_check, format_plan, join_text
 from leracs.session.machine import Action, SessionStateError
-from leracs.session.state import SessionState
-from leracs.session.transcript import Transcript
+from leracs.session.parts import SessionParts
 
 log = logging.getLogger(__name__)
 
@@ -44,14 +43,9 @@ class NothingToApproveError(SessionStateError, UsageError):
     """Approve while the plan under review cannot be executed (none, a question, failed check)."""
 
 
-class PlanningTurn:
+class PlanningTurn(SessionParts):
     """Plans for a session: its instruction, the user's feedback on and approval of the
     plan under review, and storing the plans a recovery makes."""
-
-    def __init__(self, transcript: Transcript, state: SessionState, components: Components) -> None:
-        self.transcript = transcript
-        self.state = state
-        self.components = components
 
     def instruction(self, instruction: str) -> list[Turn]:
         """Plan *instruction* on the approved environment (the machine allows it)."""

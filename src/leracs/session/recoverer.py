@@ -9,7 +9,6 @@ is out of reach.
 
 from __future__ import annotations
 
-import threading
 import time
 
 from leracs.planning.plan import TaskPlan
@@ -17,32 +16,13 @@ from leracs.robot.base import Workspace
 from leracs.robot.markers import MarkerMap
 from leracs.session import recovery as rec
 from leracs.session import replan
-from leracs.session.components import Components, Observation
+from leracs.session.components import Observation
 from leracs.session.events import Role, TurnKind
-from leracs.session.images import Snapshots
-from leracs.session.planning_turn import PlanningTurn
-from leracs.session.state import SessionState
-from leracs.session.transcript import Transcript
+from leracs.session.parts import RunParts
 
 
-class Recoverer:
+class Recoverer(RunParts):
     """Plans a session again after a mismatch, toward the same goal."""
-
-    def __init__(
-        self,
-        transcript: Transcript,
-        state: SessionState,
-        components: Components,
-        planning: PlanningTurn,
-        snapshots: Snapshots,
-        lock: threading.RLock,
-    ) -> None:
-        self.transcript = transcript
-        self.state = state
-        self.components = components
-        self.planning = planning
-        self.snapshots = snapshots
-        self._lock = lock
 
     def recover(
         self, mismatch: rec.Mismatch, observation: Observation, plan: TaskPlan, plan_markers: MarkerMap
@@ -50,7 +30,7 @@ class Recoverer:
         """Tell the user, record the new look and plan again; (new plan, '') or (None, why not).
         *plan_markers* is the marker map *plan* was made on."""
         policy = self.state.recovery
-        with self._lock:
+        with self.lock:
             self.state.recoveries += 1
             number = self.state.recoveries
             info = {"number": number, "max": policy.max_recoveries, **mismatch.data()}
@@ -75,7 +55,7 @@ class Recoverer:
             self.state.spots,
         )
         planning_s = time.perf_counter() - started
-        with self._lock:
+        with self.lock:
             if again.plan is None:
                 text = rec.unreachable_text(again.reason)
                 data = {"recovery": {**info, "unreachable": again.reason}}
