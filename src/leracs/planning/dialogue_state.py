@@ -11,6 +11,7 @@ instruction; the :class:`Reading` says which, and gives the new Goal to plan.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from enum import StrEnum
 from typing import Protocol, runtime_checkable
 
@@ -21,7 +22,7 @@ from leracs.planning.plan import TaskPlan
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
 
-__all__ = ["Act", "DialogueState", "Goal", "Pending", "Reading", "TurnReader"]
+__all__ = ["Act", "DialogueState", "Goal", "Pending", "Reading", "TurnContext", "TurnReader"]
 
 
 class Act(StrEnum):
@@ -74,15 +75,17 @@ class Reading(BaseModel):
     focus: list[str] = Field(default_factory=list)
 
 
+@dataclass(frozen=True)
+class TurnContext:
+    """What a user turn is read against: the table, its markers and the plan under discussion."""
+
+    environment: Environment
+    markers: MarkerMap | None = None
+    plan: TaskPlan | None = None
+
+
 @runtime_checkable
 class TurnReader(Protocol):
     """A planner that reads a user turn against the dialogue state."""
 
-    def read_turn(
-        self,
-        state: DialogueState,
-        text: str,
-        environment: Environment,
-        markers: MarkerMap | None = None,
-        plan: TaskPlan | None = None,
-    ) -> Reading: ...
+    def read_turn(self, state: DialogueState, text: str, context: TurnContext) -> Reading: ...

@@ -19,7 +19,7 @@ from __future__ import annotations
 import logging
 from collections.abc import Callable
 
-from leracs.planning.dialogue_state import Act, Reading, TurnReader
+from leracs.planning.dialogue_state import Act, Reading, TurnContext, TurnReader
 from leracs.planning.plan import TaskPlan
 from leracs.planning.registry import Planner
 from leracs.robot.markers import MarkerMap
@@ -73,7 +73,7 @@ class Conversation:
         assert state.environment is not None and isinstance(planner, TurnReader)
         environment, markers = state.environment, state.markers
         previous, previous_id, previous_report = state.plan, state.plan_id, state.check_report
-        reading = planner.read_turn(state.dialogue.reader_state(), text, environment, markers, previous)
+        reading = planner.read_turn(state.dialogue.reader_state(), text, TurnContext(environment, markers, previous))
         act = reading.act
         if act is Act.APPROVE:
             state.machine.check(Action.APPROVE)

@@ -44,7 +44,7 @@ from leracs.robot.primitives import REGISTRY
 from leracs.scene.environment import Environment
 
 if TYPE_CHECKING:
-    from leracs.planning.dialogue_state import DialogueState, Reading
+    from leracs.planning.dialogue_state import DialogueState, Reading, TurnContext
     from leracs.planning.registry import PlannerOptions
 
 
@@ -134,8 +134,9 @@ def _plan_understanding(
         return question_plan(environment, instruction.strip() or goal.summary, _sentence([str(exc)]))
     except OfflinePlanError as exc:
         return question_plan(
-            environment, instruction.strip() or goal.summary, _sentence([str(exc), *understanding.refusals])
-            + " What should I do instead?"
+            environment,
+            instruction.strip() or goal.summary,
+            _sentence([str(exc), *understanding.refusals]) + " What should I do instead?",
         )
     summary = wording.summary(result.literals, environment)
     if goal.summary:
@@ -207,18 +208,11 @@ class SymbolicPlanner:
         hints = PlanHints(dict(intent.pick_after), dict(intent.place_after), intent.avoid)
         return plan_understanding(understanding, environment, markers, intent.instruction, hints, intent)
 
-    def read_turn(
-        self,
-        state: DialogueState,
-        text: str,
-        environment: Environment,
-        markers: MarkerMap | None = None,
-        plan: TaskPlan | None = None,
-    ) -> Reading:
+    def read_turn(self, state: DialogueState, text: str, context: TurnContext) -> Reading:
         """What the user's turn *text* does to the conversation in *state* (:mod:`.turns`)."""
         from leracs.planning.symbolic import turns  # imports the dialogue contract, which imports the Goal from here
 
-        return turns.read_turn(state, text, environment, markers, plan)
+        return turns.read_turn(state, text, context)
 
     def warm_up(self) -> None:
         """Load the planning engine now (about a second, once per process)."""

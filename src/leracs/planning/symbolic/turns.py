@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import re
 
-from leracs.planning.dialogue_state import Act, DialogueState, Pending, Reading
+from leracs.planning.dialogue_state import Act, DialogueState, Pending, Reading, TurnContext
 from leracs.planning.goal import Goal, GoalLiteral
 from leracs.planning.plan import TaskPlan
 from leracs.planning.symbolic import answers
@@ -94,14 +94,9 @@ def clean(text: str) -> list[str]:
     return out
 
 
-def read_turn(
-    state: DialogueState,
-    text: str,
-    environment: Environment,
-    markers: MarkerMap | None = None,
-    plan: TaskPlan | None = None,
-) -> Reading:
+def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
     """What *text* does to the conversation (see the module doc)."""
+    environment, markers, plan = context.environment, context.markers, context.plan
     parts = clean(text)
     pending = state.pending
     goal = plan.goal if plan is not None else None  # the Goal under discussion: the one the plan was made for
