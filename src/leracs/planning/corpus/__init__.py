@@ -36,6 +36,7 @@ from __future__ import annotations
 import json
 from functools import cache
 from importlib import resources
+from typing import TypeVar
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -43,6 +44,8 @@ from leracs.errors import LeracsError, UsageError
 from leracs.planning.goal import Goal
 
 SPLITS = ("dev", "test", "fresh", "fresh2")
+
+_Line = TypeVar("_Line", bound=BaseModel)
 
 
 class CorpusError(LeracsError):
@@ -72,15 +75,21 @@ def _load(split: str) -> tuple[CorpusLine, ...]:
         text = resources.files("leracs.planning.corpus").joinpath(f"{split}.jsonl").read_text("utf-8")
     except OSError as exc:
         raise CorpusError(f"cannot read the {split} corpus: {exc}") from None
+    return tuple(read_jsonl(text, CorpusLine, f"{split}.jsonl"))
+
+
+def read_jsonl(text: str, model: type[_Line], where: str) -> list[_Line]:
+    """The *model* lines of JSONL *text* (blank lines skipped); a :class:`CorpusError` names
+    the bad line of *where*."""
     out = []
     for number, line in enumerate(text.splitlines(), 1):
         if not line.strip():
             continue
         try:
-            out.append(CorpusLine.model_validate(json.loads(line)))
+            out.append(model.model_validate(json.loads(line)))
         except ValueError as exc:
-            raise CorpusError(f"{split}.jsonl line {number}: {exc}") from None
-    return tuple(out)
+            raise CorpusError(f"{where} line {number}: {exc}") from None
+    return out
 
 
 def load_corpus(split: str) -> list[CorpusLine]:
@@ -90,4 +99,4 @@ def load_corpus(split: str) -> list[CorpusLine]:
     return list(_load(split))
 
 
-__all__ = ["SPLITS", "CorpusError", "CorpusLine", "load_corpus"]
+__all__ = ["SPLITS", "CorpusError", "CorpusLine", "load_corpus", "read_jsonl"]

@@ -22,14 +22,13 @@ on it.
 
 from __future__ import annotations
 
-import json
 from functools import cache
 from importlib import resources
 
 from pydantic import BaseModel, ConfigDict, Field
 
 from leracs.errors import UsageError
-from leracs.planning.corpus import CorpusError
+from leracs.planning.corpus import read_jsonl
 from leracs.planning.goal import Goal
 
 DIALOGUE_SPLITS = ("dev", "test", "fresh")
@@ -60,15 +59,7 @@ class DialogueLine(BaseModel):
 
 def read_dialogues(text: str, where: str) -> list[DialogueLine]:
     """The dialogue lines of JSONL *text*; a :class:`CorpusError` names the bad line."""
-    out = []
-    for number, line in enumerate(text.splitlines(), 1):
-        if not line.strip():
-            continue
-        try:
-            out.append(DialogueLine.model_validate(json.loads(line)))
-        except ValueError as exc:
-            raise CorpusError(f"{where} line {number}: {exc}") from None
-    return out
+    return read_jsonl(text, DialogueLine, where)
 
 
 @cache
