@@ -25,6 +25,18 @@ _ANSWER_LEADS = re.compile(
 _BOTH = re.compile(r"^(?:both|all|all of them|both of them|each|every one)$")
 
 
+def planned(act: Act, understanding: Understanding, instruction: str, reply: str = "") -> Reading:
+    """The reading that plans the goal *understanding* found in *instruction*; the objects
+    of that goal become the focus."""
+    return Reading(
+        act=act,
+        goal=understanding.goal,
+        instruction=instruction,
+        reply=reply,
+        focus=edits.goal_ids(understanding.goal.literals),
+    )
+
+
 def can_do() -> str:
     """What the robot can do, as a sentence."""
     return CAPABILITIES[0].upper() + CAPABILITIES[1:] + "."
@@ -73,13 +85,7 @@ def answer(pending: Pending, parts: list[str], env: Environment, markers: Marker
         redone = f"{before} {said} {' '.join(after[extra:])}".strip()
         understanding = interpret(redone, env, markers)
         if understanding.goal.literals:
-            return Reading(
-                act=Act.ANSWER,
-                goal=understanding.goal,
-                instruction=redone,
-                reply=f"Understood: {redone}.",
-                focus=edits.goal_ids(understanding.goal.literals),
-            )
+            return planned(Act.ANSWER, understanding, redone, reply=f"Understood: {redone}.")
         asked = pending_of(understanding, redone, env)
         if partial is None and asked is not None and asked.phrase and asked.phrase != phrase:
             partial = Reading(act=Act.ANSWER, instruction=redone, pending=asked)
@@ -105,12 +111,7 @@ def _whole_answer(answer: str, env: Environment, markers: MarkerMap | None) -> R
     understanding = interpret(answer, env, markers)
     if not understanding.goal.literals:
         return None
-    return Reading(
-        act=Act.ANSWER,
-        goal=understanding.goal,
-        instruction=answer,
-        focus=edits.goal_ids(understanding.goal.literals),
-    )
+    return planned(Act.ANSWER, understanding, answer)
 
 
 def _options_text(pending: Pending, env: Environment) -> str:

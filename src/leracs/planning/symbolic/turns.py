@@ -358,10 +358,4 @@ def _follow_up(
         return None
     said = "; ".join(literal_in_words(lit, env) for lit in understanding.goal.literals)
     focus_words = ", ".join(describe_id(m, env) for m in subject)
-    return Reading(
-        act=Act.FOLLOW_UP,
-        goal=understanding.goal,
-        instruction=resolved,
-        reply=f"Next ({focus_words}): {said}.",
-        focus=edits.goal_ids(understanding.goal.literals),
-    )
+    return answers.planned(Act.FOLLOW_UP, understanding, resolved, reply=f"Next ({focus_words}): {said}.")
