@@ -38,11 +38,13 @@ _APPROVAL = re.compile(
 _CLOSERS = ("please", "thanks", "thank you", "ta", "cheers", "ok", "okay", "pleeease", "pls", "plz", "then")
 _BACK = re.compile(r"\b(?:put|place|move|bring|take)\b.*\bback\b(?!\s+to\s+me)|\bundo\b|\bwhere it was\b")
 _AGAIN = re.compile(r"^(?:(?:do it|do that|the same)\s+)?again$|^once more$|^repeat(?: that)?$")
-_NEW_TASK = re.compile(r"\b(?:forget (?:that|it|this)|start over|never ?mind|scratch that|new task|instead of that)\b")
+#: Words that drop the task under discussion for a new one.
+_NEW_TASK_WORDS = r"forget (?:that|it|this)|start over|never ?mind|scratch that|new task|instead of that"
+_NEW_TASK = re.compile(rf"\b(?:{_NEW_TASK_WORDS})\b")
 
 
 _NEW_TASK_LEAD = re.compile(
-    r"^.*?\b(?:forget (?:that|it|this)|start over|never ?mind|scratch that|new task|instead of that)\b[\s,.:;]*"
+    rf"^.*?\b(?:{_NEW_TASK_WORDS})\b[\s,.:;]*"
     r"(?:(?:just|then|and|instead|now)\s+)*"
 )
 _FILLERS = re.compile(r"^(?:so|like|um+|uh+|er+|erm|well|and so|you know|i think|hm+|nah|nope)\b\s*,?\s*")
