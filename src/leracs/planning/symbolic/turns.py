@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import re
 
-from leracs.planning.dialogue_state import Act, DialogueState, Pending, Reading
+from leracs.planning.dialogue_state import Act, DialogueState, Pending, Reading, TurnContext
 from leracs.planning.goal import Goal, GoalLiteral
 from leracs.planning.plan import TaskPlan
 from leracs.planning.symbolic import answers
@@ -38,11 +38,13 @@ _APPROVAL = re.compile(
 _CLOSERS = ("please", "thanks", "thank you", "ta", "cheers", "ok", "okay", "pleeease", "pls", "plz", "then")
 _BACK = re.compile(r"\b(?:put|place|move|bring|take)\b.*\bback\b(?!\s+to\s+me)|\bundo\b|\bwhere it was\b")
 _AGAIN = re.compile(r"^(?:(?:do it|do that|the same)\s+)?again$|^once more$|^repeat(?: that)?$")
-_NEW_TASK = re.compile(r"\b(?:forget (?:that|it|this)|start over|never ?mind|scratch that|new task|instead of that)\b")
+#: Words that drop the task under discussion for a new one.
+_NEW_TASK_WORDS = r"forget (?:that|it|this)|start over|never ?mind|scratch that|new task|instead of that"
+_NEW_TASK = re.compile(rf"\b(?:{_NEW_TASK_WORDS})\b")
 
 
 _NEW_TASK_LEAD = re.compile(
-    r"^.*?\b(?:forget (?:that|it|this)|start over|never ?mind|scratch that|new task|instead of that)\b[\s,.:;]*"
+    rf"^.*?\b(?:{_NEW_TASK_WORDS})\b[\s,.:;]*"
     r"(?:(?:just|then|and|instead|now)\s+)*"
 )
 _FILLERS = re.compile(r"^(?:so|like|um+|uh+|er+|erm|well|and so|you know|i think|hm+|nah|nope)\b\s*,?\s*")
@@ -94,14 +96,9 @@ def clean(text: str) -> list[str]:
     return out
 
 
-def read_turn(
-    state: DialogueState,
-    text: str,
-    environment: Environment,
-    markers: MarkerMap | None = None,
-    plan: TaskPlan | None = None,
-) -> Reading:
+def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
     """What *text* does to the conversation (see the module doc)."""
+    environment, markers, plan = context.environment, context.markers, context.plan
     parts = clean(text)
     pending = state.pending
     goal = plan.goal if plan is not None else None  # the Goal under discussion: the one the plan was made for
@@ -363,10 +360,4 @@ def _follow_up(
         return None
     said = "; ".join(literal_in_words(lit, env) for lit in understanding.goal.literals)
     focus_words = ", ".join(describe_id(m, env) for m in subject)
-    return Reading(
-        act=Act.FOLLOW_UP,
-        goal=understanding.goal,
-        instruction=resolved,
-        reply=f"Next ({focus_words}): {said}.",
-        focus=edits.goal_ids(understanding.goal.literals),
-    )
+    return answers.planned(Act.FOLLOW_UP, understanding, resolved, reply=f"Next ({focus_words}): {said}.")
