@@ -17,7 +17,7 @@ import re
 from leracs.planning.dialogue_state import Act, DialogueState, Pending, Reading, TurnContext
 from leracs.planning.goal import Goal, GoalLiteral
 from leracs.planning.plan import TaskPlan
-from leracs.planning.symbolic import answers
+from leracs.planning.symbolic import answers, lexicon
 from leracs.planning.symbolic import goal_edits as edits
 from leracs.planning.symbolic.context import CAPABILITIES
 from leracs.planning.symbolic.feedback import _strip_openers, revise_goal
@@ -35,7 +35,7 @@ _APPROVAL = re.compile(
     r"execute|start|let us go|lets go|approved|approve|please|thanks|thank you|cheers|ta|lgtm|nice|cool)\b"
     r"[\s,.!]*)+$"
 )
-_CLOSERS = ("please", "thanks", "thank you", "ta", "cheers", "ok", "okay", "pleeease", "pls", "plz", "then")
+_CLOSERS = lexicon.word_tuple("turns._CLOSERS")
 _BACK = re.compile(r"\b(?:put|place|move|bring|take)\b.*\bback\b(?!\s+to\s+me)|\bundo\b|\bwhere it was\b")
 _AGAIN = re.compile(r"^(?:(?:do it|do that|the same)\s+)?again$|^once more$|^repeat(?: that)?$")
 #: Words that drop the task under discussion for a new one.
