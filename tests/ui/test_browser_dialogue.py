@@ -40,8 +40,9 @@ def test_the_page_corrects_the_plan_and_keeps_it_approvable(tmp_path: Path) -> N
             page.on("pageerror", lambda exc: errors.append(str(exc)))
             page.goto(url + "/")
             page.click("#btn-start")
-            page.wait_for_selector("text=Feedback for environment", timeout=30_000)
-            page.click("#btn-send")  # an empty line approves the environment
+            page.wait_for_function("() => document.body.dataset.state === 'environment_review'", timeout=30_000)
+            page.wait_for_selector("#env-table tbody tr")
+            page.click("#btn-approve")  # the environment is right
             page.wait_for_function("() => document.body.dataset.state === 'awaiting_instruction'")
             page.fill("#text", "Put the red cube in the red case")
             page.click("#btn-send")
