@@ -31,14 +31,14 @@ from leracs.experiments.scenarios import predicted_outcome, scenario
 from leracs.experiments.validation import read_instructions
 from leracs.planning.corpus import SPLITS, CorpusLine, load_corpus
 from leracs.planning.corpus.judge import judge, scene_of
-from leracs.planning.symbolic import SymbolicPlanner, interpret, lemmas
+from leracs.planning.symbolic import SymbolicPlanner, lemmas, read_instruction
 
 
 def run(line: CorpusLine, planner: SymbolicPlanner) -> tuple[bool, bool, float, str]:
     """Whether the planner gets *line* right, whether it planned (did not only ask), the
     plan's wall time (ms), and what it produced (for the failure list)."""
     env, markers = scene_of(line.setting, line.seed)
-    understanding = interpret(line.instruction, env, markers)
+    understanding = read_instruction(line.instruction, env, markers)
     start = time.perf_counter()
     plan = planner.plan(line.instruction, env, markers)
     plan_ms = (time.perf_counter() - start) * 1000.0

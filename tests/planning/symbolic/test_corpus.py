@@ -10,7 +10,7 @@ import pytest
 from leracs.planning.corpus import load_corpus
 from leracs.planning.corpus.judge import judge, reaches, same_goal, scene_of
 from leracs.planning.goal import HandOver, Inside
-from leracs.planning.symbolic import Goal, SymbolicPlanner, interpret
+from leracs.planning.symbolic import Goal, SymbolicPlanner, read_instruction
 
 PLANNER = SymbolicPlanner()
 #: Dev lines known to fail (one id a line; ``#`` starts a comment). Each other dev line is a
@@ -25,7 +25,7 @@ KNOWN_DEV_FAILURES = frozenset(
 def _right(line) -> bool:  # type: ignore[no-untyped-def]
     env, markers = scene_of(line.setting, line.seed)
     plan = PLANNER.plan(line.instruction, env, markers)
-    return judge(line.goal, interpret(line.instruction, env, markers).goal, plan, markers)
+    return judge(line.goal, read_instruction(line.instruction, env, markers).goal, plan, markers)
 
 
 def test_corpus_is_split_and_large_enough() -> None:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from leracs.planning.goal import HandOver, Inside, OnTop
-from leracs.planning.symbolic.language import interpret
+from leracs.planning.symbolic.language import read_instruction
 from leracs.planning.symbolic.lexicon import normalise, tokenize
 from leracs.planning.symbolic.phrases import parse_np
 from leracs.planning.symbolic.spatial import POSITION_TIE_M, Qualifier, rank
@@ -102,7 +102,7 @@ def test_a_side_after_a_placing_verbs_object_is_its_destination() -> None:
     ],
 )
 def test_the_reply_names_the_object_chosen(setting, text, expected, said) -> None:  # type: ignore[no-untyped-def]
-    understanding = interpret(text, *setting)
+    understanding = read_instruction(text, *setting)
     assert understanding.goal.literals == expected, understanding.questions
     assert any(said in note for note in understanding.notes), understanding.notes
 
@@ -116,7 +116,7 @@ def test_the_reply_names_the_object_chosen(setting, text, expected, said) -> Non
     ],
 )
 def test_a_tie_is_a_question_naming_the_candidates(setting, text, named) -> None:  # type: ignore[no-untyped-def]
-    understanding = interpret(text, *setting)
+    understanding = read_instruction(text, *setting)
     assert not understanding.goal.literals
     question = " ".join(understanding.questions)
     assert all(name in question for name in named), question

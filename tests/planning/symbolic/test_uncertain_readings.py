@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from leracs.planning.symbolic.language import interpret
+from leracs.planning.symbolic.language import read_instruction
 from leracs.planning.symbolic.lexicon import DATA, KNOWN_WORDS, normalise, tokenize, unknown_words
 
 from .helpers import scene
@@ -16,7 +16,7 @@ COMPLEX = scene("complex", 0)  # as simple, plus the yellow (5) and green (0) re
 
 def _goal(text: str, where: tuple = SIMPLE) -> list:  # type: ignore[type-arg]
     env, markers = where
-    und = interpret(text, env, markers)
+    und = read_instruction(text, env, markers)
     assert not und.questions, und.questions
     return [
         (lit.type, *(sorted(v) for k, v in lit.model_dump().items() if k not in ("type",))) for lit in und.goal.literals
@@ -25,7 +25,7 @@ def _goal(text: str, where: tuple = SIMPLE) -> list:  # type: ignore[type-arg]
 
 def _question(text: str, where: tuple = SIMPLE) -> str:  # type: ignore[type-arg]
     env, markers = where
-    und = interpret(text, env, markers)
+    und = read_instruction(text, env, markers)
     assert und.questions and not und.goal.literals
     return " ".join(und.questions)
 

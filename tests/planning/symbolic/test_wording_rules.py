@@ -10,7 +10,7 @@ import pytest
 
 from leracs.planning.corpus.judge import same_goal
 from leracs.planning.goal import DrawerOpen, Goal, HandOver, Inside, OnTop, Push
-from leracs.planning.symbolic.language import interpret
+from leracs.planning.symbolic.language import read_instruction
 from leracs.planning.symbolic.lexicon import normalise
 
 from .helpers import scene
@@ -103,7 +103,7 @@ EVERYTHING = [Inside(object=m, container=["1", "2"]) for m in ("3", "4", "5", "0
     ],
 )
 def test_general_wording_rules(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
-    understanding = interpret(text, *setting)
+    understanding = read_instruction(text, *setting)
     assert not understanding.questions, understanding.questions
     assert same_goal(Goal(literals=expected), understanding.goal), understanding.goal.literals
 
@@ -122,5 +122,5 @@ def test_a_push_count_is_not_a_marker_id() -> None:
     ],
 )
 def test_what_stays_a_question(text: str) -> None:
-    understanding = interpret(text, *COMPLEX)
+    understanding = read_instruction(text, *COMPLEX)
     assert understanding.questions and not understanding.goal.literals

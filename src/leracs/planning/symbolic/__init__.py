@@ -18,7 +18,7 @@ from leracs.planning.goal import (
     parse_goal,
 )
 from leracs.planning.symbolic.feedback import revise_goal
-from leracs.planning.symbolic.language import Understanding, interpret
+from leracs.planning.symbolic.language import Understanding, read_instruction
 from leracs.planning.symbolic.planner import (
     OfflinePlanError,
     SymbolicPlanner,
@@ -39,10 +39,10 @@ __all__ = [
     "goal_json_schema",
     "goal_problems",
     "goal_response_format",
-    "interpret",
     "markers_from_layout",
     "parse_goal",
     "plan_calls",
     "plan_from_goal",
+    "read_instruction",
     "revise_goal",
 ]

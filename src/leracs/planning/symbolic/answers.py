@@ -12,7 +12,7 @@ import re
 from leracs.planning.dialogue_state import Act, Pending, Reading
 from leracs.planning.symbolic import goal_edits as edits
 from leracs.planning.symbolic.context import CAPABILITIES
-from leracs.planning.symbolic.language import Understanding, interpret
+from leracs.planning.symbolic.language import Understanding, read_instruction
 from leracs.planning.symbolic.lexicon import normalise, sentences, tokenize
 from leracs.planning.symbolic.references import list_objects
 from leracs.robot.markers import MarkerMap
@@ -83,7 +83,7 @@ def answer(pending: Pending, parts: list[str], env: Environment, markers: Marker
     partial: Reading | None = None
     for extra in range(0, min(3, len(after)) + 1):
         redone = f"{before} {said} {' '.join(after[extra:])}".strip()
-        understanding = interpret(redone, env, markers)
+        understanding = read_instruction(redone, env, markers)
         if understanding.goal.literals:
             return planned(Act.ANSWER, understanding, redone, reply=f"Understood: {redone}.")
         asked = pending_of(understanding, redone, env)
@@ -108,7 +108,7 @@ def _other_phrase(answer: str, pending: Pending, base: str, env: Environment, ma
 
 def _whole_answer(answer: str, env: Environment, markers: MarkerMap | None) -> Reading | None:
     """An answer that says the whole task ("marker 4 on marker 0")."""
-    understanding = interpret(answer, env, markers)
+    understanding = read_instruction(answer, env, markers)
     if not understanding.goal.literals:
         return None
     return planned(Act.ANSWER, understanding, answer)

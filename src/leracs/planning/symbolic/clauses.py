@@ -10,6 +10,7 @@ versa".
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from enum import StrEnum
 
 from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.destinations import PLACE_NOUNS, count_at, directions_at, parse_destination
@@ -33,11 +34,25 @@ from leracs.planning.symbolic.phrases import Dest, Destination, exclusion, find_
 from leracs.planning.symbolic.references import Mode, NounPhrase
 
 
+class ClauseKind(StrEnum):
+    """What a clause asks of the robot, if anything."""
+
+    ACTION = "action"  # a verb class with its objects and destination
+    FILLER = "filler"  # politeness or a remark that asks nothing ("make sure ...")
+    REFUSE = "refuse"  # an action the robot cannot do (rotate, crush, point)
+    UNKNOWN = "unknown"  # a word the reader does not know
+    ELLIPSIS = "ellipsis"  # "... and the blue block in the blue case"
+    CONJUNCT = "conjunct"  # a bare noun phrase that joins the clause before
+    VICE_VERSA = "vice_versa"
+    SAME = "same"  # "the same with the blue one"
+    CONDITION = "condition"  # "if ...": a condition the robot cannot check first
+
+
 @dataclass
 class Clause:
     """One clause: an action class with its objects and destination, or a non-action."""
 
-    kind: str  # action | filler | refuse | unknown | ellipsis | conjunct | vice_versa | same | condition
+    kind: ClauseKind
     text: str
     verb: str | None = None
     objects: list[NounPhrase] = field(default_factory=list)
@@ -80,13 +95,15 @@ def _strip_prefix(tokens: list[Token]) -> list[Token]:
         texts = [t.text for t in words]
         for phrase in PREFIX_PHRASES:
             if tuple(texts[: len(phrase)]) == phrase:
-                words = words[len(phrase):]
+                words = words[len(phrase) :]
                 changed = True
                 break
         if changed:
             continue
-        if words and words[0].text in PREFIX_WORDS and not (
-            words[0].text in ("first",) and len(words) > 1 and words[1].text in KIND_WORDS
+        if (
+            words
+            and words[0].text in PREFIX_WORDS
+            and not (words[0].text in ("first",) and len(words) > 1 and words[1].text in KIND_WORDS)
         ):
             # "can you", "please", "now": but keep "first" in "the first cube"
             words = words[1:]
@@ -98,47 +115,49 @@ def classify(tokens: list[Token], text: str) -> Clause:
     """What one clause is: an action (verb class and arguments) or not."""
     words = _strip_prefix(tokens)
     if not words:
-        return Clause("filler", text)
+        return Clause(ClauseKind.FILLER, text)
     w = words[0].text
     nxt = words[1].text if len(words) > 1 else ""
     if w in NEGATIONS or (w in ("do", "does", "did") and nxt == "not"):
-        return Clause("filler", text, message="constraint")
+        return Clause(ClauseKind.FILLER, text, message="constraint")
     if w == "make" and nxt == "sure":
-        return Clause("filler", text)
+        return Clause(ClauseKind.FILLER, text)
     if keeps_in_place([t.text for t in words]):
-        return Clause("filler", text, message="constraint")  # "the rectangles can stay where they are"
+        return Clause(ClauseKind.FILLER, text, message="constraint")  # "the rectangles can stay where they are"
     if w == "vice" and nxt == "versa":
-        return Clause("vice_versa", text)
+        return Clause(ClauseKind.VICE_VERSA, text)
     if (w in ("as", "the") and "vice" in [t.text for t in words]) or w == "viceversa":
-        return Clause("vice_versa", text)
+        return Clause(ClauseKind.VICE_VERSA, text)
     if w in IMPOSSIBLE_VERBS and not (w == "turn" and nxt == "on"):
-        return Clause("refuse", text, message=IMPOSSIBLE_VERBS[w])
+        return Clause(ClauseKind.REFUSE, text, message=IMPOSSIBLE_VERBS[w])
     impossible = next((t.text for t in words if t.text in IMPOSSIBLE_NOUNS), None)
     if impossible is not None:
-        return Clause("refuse", text, message=IMPOSSIBLE_NOUNS[impossible])
+        return Clause(ClauseKind.REFUSE, text, message=IMPOSSIBLE_NOUNS[impossible])
     if w in VERBS:
         return _action(VERBS[w], words, text)
     if w in FILLER_STARTS:
-        return Clause("filler", text)
+        return Clause(ClauseKind.FILLER, text)
     np, _ = parse_np(words, 0)
     if (np is not None and np.pronoun is None) or words[0].marker is not None:
         dest, sort, separate, _ = parse_destination(words, _np_end(words))
         objects = [np] if np is not None else []
         if dest is not None or sort or separate:
-            return Clause("ellipsis", text, objects=objects, destination=dest, sort=sort, separate=separate)
-        return Clause("conjunct", text, objects=objects)
+            return Clause(ClauseKind.ELLIPSIS, text, objects=objects, destination=dest, sort=sort, separate=separate)
+        return Clause(ClauseKind.CONJUNCT, text, objects=objects)
     if w in ("in", "into", "inside", "on", "onto") and len(words) > 1:
         dest, sort, separate, _ = parse_destination(words, 0)
         if dest is not None and dest.np is not None:
-            return Clause("ellipsis", text, destination=dest, sort=sort, separate=separate)  # "..., in the blue case"
+            return Clause(
+                ClauseKind.ELLIPSIS, text, destination=dest, sort=sort, separate=separate
+            )  # "..., in the blue case"
     if w in DIRECTION_WORDS or count_at(words, 0)[0] is not None:
         directions, _ = directions_at(words, 0)
         if directions:
-            return Clause("ellipsis", text, destination=Destination(Dest.DIRECTIONS, directions=directions))
+            return Clause(ClauseKind.ELLIPSIS, text, destination=Destination(Dest.DIRECTIONS, directions=directions))
     mentions = find_np(words, 0)[0]
     if mentions is not None and mentions.kind not in (None, "thing", "table", "tower"):
-        return Clause("unknown", text, message=w)
-    return Clause("filler", text)
+        return Clause(ClauseKind.UNKNOWN, text, message=w)
+    return Clause(ClauseKind.FILLER, text)
 
 
 def _np_end(words: list[Token]) -> int:
@@ -154,8 +173,11 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
         verb = "give"
     if nxt in ("up", "out", "over") and (verb in ("pick", "give", "open", "take") or words[0].text == "tidy"):
         i += 1
-    if verb == "pick" and any(texts_[k:k + 2] in (["for", "me"], ["to", "me"], ["for", "us"]) for texts_ in
-                              [[t.text for t in words]] for k in range(len(words))):
+    if verb == "pick" and any(
+        texts_[k : k + 2] in (["for", "me"], ["to", "me"], ["for", "us"])
+        for texts_ in [[t.text for t in words]]
+        for k in range(len(words))
+    ):
         verb = "give"  # "get one of the cubes for me"
     if verb == "put" and nxt == "down":
         verb, i = "put_down", i + 1
@@ -171,7 +193,7 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
         words = [t for t in words if t.text not in ("around", "round", "over", "about")]
         texts = [t.text for t in words]
         n = len(words)
-    if verb == "swap" and texts[i:i + 1] in (["the"], ["their"]) and set(texts[i + 1:i + 2]) & PLACE_NOUNS:
+    if verb == "swap" and texts[i : i + 1] in (["the"], ["their"]) and set(texts[i + 1 : i + 2]) & PLACE_NOUNS:
         i += 2
         if i < n and words[i].text == "of":
             i += 1
@@ -183,12 +205,12 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
     while j < n:
         if is_adverb(texts[j]) or texts[j] in ("up", "out"):
             j += 1
-        elif texts[j:j + 3] == ["all", "the", "way"]:
+        elif texts[j : j + 3] == ["all", "the", "way"]:
             j += 3
         else:
             break
-    if texts[j:j + 3] in (["on", "each", "other"], ["onto", "each", "other"], ["on", "one", "another"]) or texts[
-        j:j + 5
+    if texts[j : j + 3] in (["on", "each", "other"], ["onto", "each", "other"], ["on", "one", "another"]) or texts[
+        j : j + 5
     ] == ["on", "top", "of", "each", "other"]:
         verb, j = "stack", n  # "put the cubes on top of each other"
     dest, sort, separate, end = parse_destination(words, j)
@@ -196,8 +218,12 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
         exclusion(words, end, np)  # "put all the cubes in the blue case except the red one"
     if dest is not None and dest.np is not None and np is not None and _bare_other(dest.np):
         dest.np.kind = np.kind  # "put one cube on top of the other": the other cube
-    if dest is None and verb in ("put", "move") and np is not None and np.kind in ("case", "fuse_holder") and (
-        np.pronoun is None and not np.plural
+    if (
+        dest is None
+        and verb in ("put", "move")
+        and np is not None
+        and np.kind in ("case", "fuse_holder")
+        and (np.pronoun is None and not np.plural)
     ):
         # "pick(3), place(1)": put what is held into the container named
         dest, np = Destination(Dest.INSIDE, np), NounPhrase(text="it", pronoun="it")
@@ -217,7 +243,14 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
         # "stack the blocks" / "stack them with the blue one on top"
         top = _on_top_phrase(words, j)
     return Clause(
-        "action", text, verb=verb, objects=objects, destination=dest, sort=sort, separate=separate, top=top,
+        ClauseKind.ACTION,
+        text,
+        verb=verb,
+        objects=objects,
+        destination=dest,
+        sort=sort,
+        separate=separate,
+        top=top,
         towers=towers,
     )
 
@@ -242,7 +275,7 @@ def _push_noun(words: list[Token]) -> tuple[list[Token], bool]:
         if count in ("a", "an") or count in COUNT_WORDS or count.isdigit():
             number = "1" if count in ("a", "an") else str(COUNT_WORDS.get(count, count))
             times = [Token(number, False, number), Token("times", False, "times")]
-            return [*words[:j], *times, *words[k + 1:]], True
+            return [*words[:j], *times, *words[k + 1 :]], True
     return words, False
 
 
@@ -263,7 +296,7 @@ def _on_top_phrase(words: list[Token], start: int) -> NounPhrase | None:
     for k in range(start, len(words) - 1):
         if texts[k] == "with":
             np, j = parse_np(words, k + 1)
-            if np is not None and j + 1 < len(words) + 1 and "top" in texts[j:j + 3]:
+            if np is not None and j + 1 < len(words) + 1 and "top" in texts[j : j + 3]:
                 return np
     return None
 
@@ -274,10 +307,10 @@ def _build(words: list[Token], text: str) -> Clause:
     if "tower" not in texts and "stack" not in texts and "pile" not in texts:
         mentions, _ = find_np(words, 1)
         if mentions is not None and mentions.kind not in (None, "thing", "table"):
-            return Clause("unknown", text, message=texts[0])
-        return Clause("filler", text)
+            return Clause(ClauseKind.UNKNOWN, text, message=texts[0])
+        return Clause(ClauseKind.FILLER, text)
     head = next(i for i, t in enumerate(texts) if t in ("tower", "stack", "pile"))
-    towers = _count_of(texts[max(1, head - 2):head], words[head].plural)
+    towers = _count_of(texts[max(1, head - 2) : head], words[head].plural)
     k = head + 1
     objects: list[NounPhrase] = []
     top: NounPhrase | None = None
@@ -289,7 +322,7 @@ def _build(words: list[Token], text: str) -> Clause:
             if np is None:
                 k += 1
                 continue
-            if "top" in texts[j:j + 3]:
+            if "top" in texts[j : j + 3]:
                 top = np
                 rest = texts[j:]
                 if "of" in rest[:3]:
@@ -305,7 +338,5 @@ def _build(words: list[Token], text: str) -> Clause:
             top = objects.pop()
         k += 1
     if top is not None and dest is None and not objects:
-        return Clause("action", text, verb="stack", objects=[], destination=None, top=top)
-    return Clause("action", text, verb="stack", objects=objects, destination=dest, top=top, towers=towers)
-
-
+        return Clause(ClauseKind.ACTION, text, verb="stack", objects=[], destination=None, top=top)
+    return Clause(ClauseKind.ACTION, text, verb="stack", objects=objects, destination=dest, top=top, towers=towers)

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 
 from leracs.planning.goal import TERMINAL_LITERALS, Goal, GoalLiteral
 from leracs.planning.symbolic import wording
-from leracs.planning.symbolic.language import Understanding, interpret
+from leracs.planning.symbolic.language import Understanding, read_instruction
 from leracs.planning.symbolic.lexicon import normalise, sentences, tokenize
 from leracs.planning.symbolic.phrases import find_np, parse_np
 from leracs.planning.symbolic.references import Role, describe_id, list_objects, resolve
@@ -48,8 +48,25 @@ _BLOCKED = re.compile(
     re.IGNORECASE,
 )
 _OPENERS = (
-    "no", "nope", "wrong", "sorry", "actually", "oh", "hmm", "well", "wait", "please", "ok", "okay",
-    "hey", "robot", "that is wrong", "that is not right", "not quite", "almost", "rather",
+    "no",
+    "nope",
+    "wrong",
+    "sorry",
+    "actually",
+    "oh",
+    "hmm",
+    "well",
+    "wait",
+    "please",
+    "ok",
+    "okay",
+    "hey",
+    "robot",
+    "that is wrong",
+    "that is not right",
+    "not quite",
+    "almost",
+    "rather",
 )
 _REPLACE_ALL = ("instead", "start over", "forget that", "forget it", "never mind", "nevermind", "scratch that")
 _ADD_CUES = ("also", "additionally", "as well", "too", "and then", "then", "after that", "afterwards", "and")
@@ -66,9 +83,7 @@ _SWAPS = (
     re.compile(r"^not\s+(?P<old>.+?)\s*,?\s+but\s+(?P<new>.+)$"),
     re.compile(r"^(?P<new>.+?)\s*,\s*not\s+(?P<old>.+)$"),
 )
-_NARROW = re.compile(
-    r"^(?:use|take|choose|i meant|i mean|i said|i wanted|i want|it is|it should be)\s+(?P<new>.+?)$"
-)
+_NARROW = re.compile(r"^(?:use|take|choose|i meant|i mean|i said|i wanted|i want|it is|it should be)\s+(?P<new>.+?)$")
 _REMOVE = re.compile(
     r"^(?:do not|dont|never|skip|forget about|remove|drop|leave out|without|not)\s+(?P<rest>.+?)"
     r"(?:\s+(?:at all|please))?$"
@@ -131,7 +146,7 @@ def revise_goal(
     restated = _RESTATE.search(feedback)
     if restated:
         text = restated.group(1).strip()
-        understanding = interpret(text, environment, markers)
+        understanding = read_instruction(text, environment, markers)
         return Revision(understanding.goal, understanding, ["planned again for: " + text], pick, place, text)
     reader = _Reader(previous, environment, markers, instruction, question)
     for sentence in sentences(normalise(feedback)):
@@ -141,8 +156,8 @@ def revise_goal(
             reader.questions.append(str(exc))
     if not reader.changed and not reader.questions and not pick and not place:
         reader.questions.append(
-            "I did not see what to change in the plan; say for example \"the blue block should go in the blue "
-            "case\", \"also give me the red cube\", \"use marker 4 instead of marker 3\", or the whole task again"
+            'I did not see what to change in the plan; say for example "the blue block should go in the blue '
+            'case", "also give me the red cube", "use marker 4 instead of marker 3", or the whole task again'
         )
     goal = previous.model_copy(update={"literals": reader.literals, "separate": reader.separate, "summary": ""})
     understanding = Understanding(goal=goal, notes=reader.notes, refusals=reader.refusals, questions=reader.questions)
@@ -189,7 +204,7 @@ class _Reader:
         )
         statement = re.sub(r"^(?:first|before that|before|" + "|".join(_ADD_CUES) + r")\b\s*,?\s*", "", statement)
         statement = re.sub(r"\s+(?:too|as well)$", "", statement)
-        understanding = interpret(statement, self.environment, self.markers)
+        understanding = read_instruction(statement, self.environment, self.markers)
         if understanding.questions:
             raise _Help(" ".join(understanding.questions))
         self.notes += [n for n in understanding.notes if n not in self.notes]
@@ -252,7 +267,7 @@ class _Reader:
         if ref.question:
             raise _Help(ref.question)
         if len(ref.ids) != 1:
-            raise _Help(f"which one do you mean by \"{np.text}\": {list_objects(ref.ids, self.environment)}?")
+            raise _Help(f'which one do you mean by "{np.text}": {list_objects(ref.ids, self.environment)}?')
         return ref.ids[0]
 
     def _counterpart(self, new: str) -> str:
@@ -334,7 +349,7 @@ class _Reader:
         redone, count = re.subn(rf"\b{phrase}\b", text, normalise(self.instruction), count=1)
         if not count:
             return False
-        understanding = interpret(redone, self.environment, self.markers)
+        understanding = read_instruction(redone, self.environment, self.markers)
         if understanding.questions:
             raise _Help(" ".join(understanding.questions))
         self.literals, self.separate = list(understanding.goal.literals), list(understanding.goal.separate)

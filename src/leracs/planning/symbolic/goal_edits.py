@@ -29,7 +29,7 @@ from leracs.planning.goal import (
     Inside,
     OnTop,
 )
-from leracs.planning.symbolic.language import interpret
+from leracs.planning.symbolic.language import read_instruction
 from leracs.planning.symbolic.lexicon import normalise, tokenize
 from leracs.planning.symbolic.phrases import parse_np
 from leracs.planning.symbolic.references import Role, _described, describe_id, resolve
@@ -143,7 +143,7 @@ def about_it(text: str, literals: Literals, env: Environment, markers: MarkerMap
     if replace == add:
         return None
     body = _AFTER.sub("", _INSTEAD.sub("", text)).strip(" ,")
-    said = interpret(with_focus(body, moved, env), env, markers).goal.literals
+    said = read_instruction(with_focus(body, moved, env), env, markers).goal.literals
     if not said or any(lit.slots().get("object", []) != moved for lit in said):
         return None
     if replace:
@@ -194,7 +194,7 @@ def dropped(text: str, literals: Literals, env: Environment, markers: MarkerMap 
     moved = list(dict.fromkeys(m for lit in literals for m in lit.slots().get("object", [])))
     subject = [m for m in focus if m in moved] or moved  # "it" is a moved object, not its case
     rest = with_focus(match.group("rest"), subject[:1] if len(subject) > 1 else subject, env)
-    said = interpret(rest, env, markers).goal.literals
+    said = read_instruction(rest, env, markers).goal.literals
     return [lit for lit in literals if any(_covers(s, lit) for s in said)]
 
 
@@ -424,7 +424,9 @@ def too(text: str, literals: Literals, env: Environment, markers: MarkerMap | No
         if len(where) != 1:
             return None
         prep = "in" if isinstance(place, Inside) else "on"
-        said = interpret(re.sub(r"\bthere\b", f"{prep} {describe_id(where[0], env)}", match.group("np")), env, markers)
+        said = read_instruction(
+            re.sub(r"\bthere\b", f"{prep} {describe_id(where[0], env)}", match.group("np")), env, markers
+        )
         new_lits = [lit for lit in said.goal.literals if lit not in literals]
         return _terminal_last(literals + new_lits) if new_lits and not said.questions else None
     new = again_for(text, literals, env, markers)

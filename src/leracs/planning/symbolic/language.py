@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from leracs.planning.goal import Goal
 from leracs.planning.symbolic import lexicon
-from leracs.planning.symbolic.clauses import Clause, classify, split_clauses
+from leracs.planning.symbolic.clauses import Clause, ClauseKind, classify, split_clauses
 from leracs.planning.symbolic.destinations import parse_destination
 from leracs.planning.symbolic.framing import (
     drop_asides,
@@ -57,7 +57,7 @@ from leracs.planning.symbolic.towers import read_tower
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
 
-__all__ = ["CAPABILITIES", "Understanding", "interpret"]
+__all__ = ["CAPABILITIES", "Understanding", "read_instruction"]
 
 _CONTAINER_KINDS: frozenset[str] = lexicon.word_set("language._CONTAINER_KINDS")
 
@@ -74,9 +74,9 @@ def _same_as_before(part: list[Token]) -> Clause | None:
     if np is None or np.pronoun is not None:
         return None
     place = None
-    if texts[end:end + 1] in (["and"], ["into"], ["in"], ["on"], ["onto"], ["to"]):
+    if texts[end : end + 1] in (["and"], ["into"], ["in"], ["on"], ["onto"], ["to"]):
         place, _ = parse_np(part, end + 1)  # "do the same with the blue cube and the blue case"
-    same = Clause("same", " ".join(t.surface for t in part), objects=[np])
+    same = Clause(ClauseKind.SAME, " ".join(t.surface for t in part), objects=[np])
     if place is not None and place.pronoun is None:
         same.destination = Destination(Dest.UNCLEAR, place)  # its kind: the one of the clause it repeats
     return same
@@ -88,22 +88,24 @@ def _clauses_of(tokens: list[Token]) -> list[Clause]:
     text = " ".join(t.surface for t in tokens)
     if tower is not None:
         if tower.top is not None:
-            return [Clause("action", text, verb="stack", objects=tower.rest, top=tower.top)]
+            return [Clause(ClauseKind.ACTION, text, verb="stack", objects=tower.rest, top=tower.top)]
         return [
-            Clause("action", text, verb="stack", objects=[upper], destination=Destination(Dest.ON, lower))
+            Clause(ClauseKind.ACTION, text, verb="stack", objects=[upper], destination=Destination(Dest.ON, lower))
             for lower, upper in zip(tower.chain, tower.chain[1:], strict=False)
         ]
     out: list[Clause] = []
     for part in _join_parts(drop_asides(split_clauses(tokens))):
-        verbless_after_action = bool(out) and out[-1].kind == "action" and _bare_np(part[:_np_end(part)]) is not None
+        verbless_after_action = (
+            bool(out) and out[-1].kind == ClauseKind.ACTION and _bare_np(part[: _np_end(part)]) is not None
+        )
         if _condition(part):
-            out.append(Clause("condition", " ".join(t.surface for t in part)))
+            out.append(Clause(ClauseKind.CONDITION, " ".join(t.surface for t in part)))
             continue
         same = _same_as_before(part)
         if same is not None:
             out.append(same)
             continue
-        place = _bare_np(part) if out and out[-1].kind == "same" and out[-1].destination is None else None
+        place = _bare_np(part) if out and out[-1].kind == ClauseKind.SAME and out[-1].destination is None else None
         if place is not None and place.kind in _CONTAINER_KINDS:
             out[-1].destination = Destination(Dest.UNCLEAR, place)  # "the same with the blue cube and the blue case"
             continue
@@ -135,9 +137,11 @@ def _sentence_clauses(tokens: list[Token]) -> list[Clause]:
     purpose, rest = _then_split(purpose)
     tail = _sentence_clauses(rest) if rest else []
     wanted = _clauses_of(with_antecedent(purpose, before))
-    if not any(c.kind == "action" for c in wanted):
+    if not any(c.kind == ClauseKind.ACTION for c in wanted):
         return [*_clauses_of(before), *tail]
-    named = [Clause("filler", c.text, objects=c.objects) for c in _clauses_of(before) if c.kind != "refuse"]
+    named = [
+        Clause(ClauseKind.FILLER, c.text, objects=c.objects) for c in _clauses_of(before) if c.kind != ClauseKind.REFUSE
+    ]
     return [*named, *wanted, *tail]
 
 
@@ -147,7 +151,7 @@ def _then_split(tokens: list[Token]) -> tuple[list[Token], list[Token]]:
     for j in range(1, len(tokens) - 1):
         if tokens[j].text == "then":
             end = j - 1 if tokens[j - 1].text in (",", "and") else j
-            return tokens[:end], tokens[j + 1:]
+            return tokens[:end], tokens[j + 1 :]
     return tokens, []
 
 
@@ -211,12 +215,17 @@ def _wish_subjects(part: list[Token], nxt: list[Token]) -> bool:
     """ "I'd like the yellow bar" + "the green bar to end up in the red case": one wish, two subjects."""
     if not _WISH_WORDS & {t.text for t in part[:4]}:
         return False
-    last = next((i for i in range(len(part)) if parse_np(part, i)[0] is not None and parse_np(part, i)[1] == len(part)),
-                None)
+    last = next(
+        (i for i in range(len(part)) if parse_np(part, i)[0] is not None and parse_np(part, i)[1] == len(part)), None
+    )
     np, end = parse_np(nxt, 0)
     return (
-        last is not None and np is not None and np.pronoun is None
-        and [t.text for t in nxt[end:end + 1]] == ["to"] and end + 1 < len(nxt) and nxt[end + 1].text not in ("me",)
+        last is not None
+        and np is not None
+        and np.pronoun is None
+        and [t.text for t in nxt[end : end + 1]] == ["to"]
+        and end + 1 < len(nxt)
+        and nxt[end + 1].text not in ("me",)
         and parse_np(nxt, end + 1)[0] is None
     )
 
@@ -230,7 +239,7 @@ def _correction(clause: Clause, tokens: list[Token]) -> tuple[Destination | None
         i += 1
     if tokens[:1] and tokens[0].text == "not" and i == 1:
         return None  # "..., not the red one": rules an object out, names no new one
-    if i == 0 or clause.kind not in ("filler", "conjunct", "ellipsis", "unknown"):
+    if i == 0 or clause.kind not in (ClauseKind.FILLER, ClauseKind.CONJUNCT, ClauseKind.ELLIPSIS, ClauseKind.UNKNOWN):
         return None
     rest = tokens[i:]
     if not rest:
@@ -293,7 +302,7 @@ def _correct(last: Clause, dest: Destination | None, np: NounPhrase | None) -> N
         last.objects[-1] = np
 
 
-def interpret(instruction: str, environment: Environment, markers: MarkerMap | None = None) -> Understanding:
+def read_instruction(instruction: str, environment: Environment, markers: MarkerMap | None = None) -> Understanding:
     """Parse *instruction* into a goal over *environment* (markers give "middle" and such)."""
     text = normalise(instruction)
     ctx = Context(environment, markers, loose=indifferent(text))
@@ -302,15 +311,18 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
     for tokens in join_fragments([reframed(tokenize(s)) for s in sentences(text)]):
         for clause in _sentence_clauses(tower_command(tokens)):
             words = [Token(w, False, w) for w in clause.text.split()]
-            last = next((c for c in reversed(clauses) if c.kind == "action"), None)
+            last = next((c for c in reversed(clauses) if c.kind == ClauseKind.ACTION), None)
             if last is not None and _excludes_from(last, words):
                 continue  # "give me a cube, but not the blue one"
-            if last is not None and clause.kind == "filler" and _alternative(words):
+            if last is not None and clause.kind == ClauseKind.FILLER and _alternative(words):
                 ctx.ask(f'do you mean "{last.text}" or "{clause.text}"? Please say which one')
                 continue
             fix = _correction(clause, words) if last is not None else None
-            if fix is None and pending_correction and last is not None and clause.kind in (
-                "ellipsis", "conjunct", "unknown"
+            if (
+                fix is None
+                and pending_correction
+                and last is not None
+                and clause.kind in (ClauseKind.ELLIPSIS, ClauseKind.CONJUNCT, ClauseKind.UNKNOWN)
             ):
                 fix = _correction(clause, [Token("no", False, "no"), *words])
             pending_correction = False
@@ -329,28 +341,28 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
         if _only_picks_up_for(clause, clauses[k + 1 : k + 2]):
             remember_objects(ctx, clause)  # "take both cubes and put them in the blue case"
             continue
-        if clause.kind == "refuse":
+        if clause.kind == ClauseKind.REFUSE:
             if clause.text.split()[:2] in (["look", "at"], ["see"]) or clause.text.startswith("look at"):
                 remember_objects(ctx, clause)
                 continue
-            ctx.refuse(f"I cannot {clause.message}, so I left out \"{clause.text}\"")
+            ctx.refuse(f'I cannot {clause.message}, so I left out "{clause.text}"')
             remember_objects(ctx, clause)
-        elif clause.kind == "condition":
+        elif clause.kind == ClauseKind.CONDITION:
             ctx.ask(f'I cannot check a condition such as "{clause.text}" before I act; what should I do now?')
-        elif clause.kind == "unknown":
-            ctx.ask(f"I do not understand \"{clause.text}\"; {CAPABILITIES}. What should I do instead?")
-        elif clause.kind == "vice_versa":
+        elif clause.kind == ClauseKind.UNKNOWN:
+            ctx.ask(f'I do not understand "{clause.text}"; {CAPABILITIES}. What should I do instead?')
+        elif clause.kind == ClauseKind.VICE_VERSA:
             vice_versa(ctx)
-        elif clause.kind == "action":
+        elif clause.kind == ClauseKind.ACTION:
             act(ctx, clause)
             previous = clause
-        elif clause.kind == "ellipsis" and previous is not None:
+        elif clause.kind == ClauseKind.ELLIPSIS and previous is not None:
             verb = previous.verb
             dest = clause.destination
             if verb in ("open", "give", "pick", "take") and dest is not None and dest.kind in (Dest.INSIDE, Dest.ON):
                 verb = "put"  # "open the drawers and the fuse in the middle one"
             inherited = Clause(
-                "action",
+                ClauseKind.ACTION,
                 clause.text,
                 verb=verb,
                 objects=clause.objects or [NounPhrase(text="it", pronoun="it")],
@@ -359,8 +371,10 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
                 separate=clause.separate,
             )
             act(ctx, inherited)
-        elif clause.kind == "ellipsis" or (clause.kind == "conjunct" and clause.destination is not None):
-            ctx.ask(f"what should I do with \"{clause.text}\"? {CAPABILITIES}")
+        elif clause.kind == ClauseKind.ELLIPSIS or (
+            clause.kind == ClauseKind.CONJUNCT and clause.destination is not None
+        ):
+            ctx.ask(f'what should I do with "{clause.text}"? {CAPABILITIES}')
         else:
             remember_objects(ctx, clause)  # a remark ("there are two blocks"): its objects can be "it" later
     finish_picks(ctx)
@@ -372,7 +386,7 @@ def interpret(instruction: str, environment: Environment, markers: MarkerMap | N
             und.questions += [*und.refusals, "What should I do instead?"]
         else:
             und.questions.append(
-                f"I did not understand what to do in \"{instruction.strip()}\"; {CAPABILITIES}. What should I do?"
+                f'I did not understand what to do in "{instruction.strip()}"; {CAPABILITIES}. What should I do?'
             )
     return und
 
@@ -406,12 +420,12 @@ def _colours_read(phrases: list[NounPhrase]) -> set[str]:
 def _only_picks_up_for(clause: Clause, after: list[Clause]) -> bool:
     """Whether *clause* only picks objects up ("take both cubes") for the next clause to
     place them ("and put them in the blue case"): the objects are named, nothing is held."""
-    if clause.kind != "action" or clause.verb not in ("take", "pick") or clause.destination is not None:
+    if clause.kind != ClauseKind.ACTION or clause.verb not in ("take", "pick") or clause.destination is not None:
         return False
     nxt = after[0] if after else None
     return (
         nxt is not None
-        and nxt.kind == "action"
+        and nxt.kind == ClauseKind.ACTION
         and nxt.verb in ("put", "move", "stack")
         and nxt.destination is not None
         and bool(nxt.objects)
@@ -428,8 +442,8 @@ def _asks_unknown(ctx: Context, clause: Clause) -> bool:
     """Ask about the words of an acting clause the lexicon does not know ("turn it upside
     down", "on the gizmo"): they may change what is meant, so nothing is guessed."""
     tokens = tokenize(clause.text.lower())
-    if clause.kind == "filler" and tokens and unknown_words(tokens[:1]) and find_np(tokens, 1)[0] is not None:
-        clause = Clause("action", clause.text)  # "... and wiggle it": an unknown verb on an object
+    if clause.kind == ClauseKind.FILLER and tokens and unknown_words(tokens[:1]) and find_np(tokens, 1)[0] is not None:
+        clause = Clause(ClauseKind.ACTION, clause.text)  # "... and wiggle it": an unknown verb on an object
     if clause.kind not in _ACTING:
         return False
     unknown = unknown_words(tokens)
@@ -471,47 +485,74 @@ def _merge(clauses: list[Clause]) -> list[Clause]:
     """Attach bare noun phrases to the clause before; share a destination with a clause that lacks one."""
     out: list[Clause] = []
     for clause in clauses:
-        last = next((c for c in reversed(out) if c.kind == "action"), None)
+        last = next((c for c in reversed(out) if c.kind == ClauseKind.ACTION), None)
         if (
-            (clause.kind in ("ellipsis", "conjunct") or (clause.kind == "action" and clause.destination is None))
-            and last is not None and out[-1] is last
-            and last.verb == "stack" and last.top is None and len(clause.objects) == 1
+            (
+                clause.kind in (ClauseKind.ELLIPSIS, ClauseKind.CONJUNCT)
+                or (clause.kind == ClauseKind.ACTION and clause.destination is None)
+            )
+            and last is not None
+            and out[-1] is last
+            and last.verb == "stack"
+            and last.top is None
+            and len(clause.objects) == 1
             and clause.text.split()[-2:] == ["on", "top"]
         ):
             last.top, last.towers = clause.objects[0], None  # "build a tower, blue on top", "either one on top"
             continue
-        if clause.kind == "conjunct" and last is not None and out[-1] is last and _refines_destination(last, clause):
+        if (
+            clause.kind == ClauseKind.CONJUNCT
+            and last is not None
+            and out[-1] is last
+            and _refines_destination(last, clause)
+        ):
             assert last.destination is not None and last.destination.np is not None
             place = clause.objects[0]
             place.kind = last.destination.np.kind  # "put both cubes in the same case, the blue one"
             last.destination = Destination(last.destination.kind, place)
             continue
-        if clause.kind == "conjunct" and last is not None and out and out[-1] is last:
+        if clause.kind == ClauseKind.CONJUNCT and last is not None and out and out[-1] is last:
             generic = all(np.kind in (None, "thing") and not np.colours and np.marker is None for np in clause.objects)
             if not (generic and all(np.quantifier is not None or np.pronoun == "one" for np in clause.objects)):
                 last.objects += clause.objects  # not "..., either one": that says any will do
             continue
-        if clause.kind == "same" and last is not None:
+        if clause.kind == ClauseKind.SAME and last is not None:
             dest = last.destination
             if clause.destination is not None and dest is not None:
                 dest = Destination(dest.kind, clause.destination.np)
-            out.append(Clause("action", clause.text, verb=last.verb, objects=clause.objects,
-                              destination=dest, sort=last.sort, separate=last.separate))
+            out.append(
+                Clause(
+                    ClauseKind.ACTION,
+                    clause.text,
+                    verb=last.verb,
+                    objects=clause.objects,
+                    destination=dest,
+                    sort=last.sort,
+                    separate=last.separate,
+                )
+            )
             continue
         if (
-            clause.kind == "ellipsis" and clause.separate and last is not None and out[-1] is last
+            clause.kind == ClauseKind.ELLIPSIS
+            and clause.separate
+            and last is not None
+            and out[-1] is last
             and all(np.quantifier is Mode.ANY or np.pronoun == "one" for np in clause.objects)
             and clause.objects
         ):
             last.separate = True  # "..., one block per case"
             continue
-        if clause.kind == "ellipsis" and not clause.objects and last is not None and out[-1] is last and (
-            last.destination is None and clause.destination is not None
+        if (
+            clause.kind == ClauseKind.ELLIPSIS
+            and not clause.objects
+            and last is not None
+            and out[-1] is last
+            and (last.destination is None and clause.destination is not None)
         ):
             last.destination = clause.destination  # "put the blue cube where it belongs, in the blue case"
             continue
         shares = (
-            clause.kind == "ellipsis"
+            clause.kind == ClauseKind.ELLIPSIS
             and last is not None
             and out[-1] is last
             and last.destination is None
@@ -527,4 +568,3 @@ def _merge(clauses: list[Clause]) -> list[Clause]:
             continue
         out.append(clause)
     return out
-

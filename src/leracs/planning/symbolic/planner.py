@@ -1,6 +1,6 @@
 """The ``symbolic`` planner: instruction -> goal -> PDDL plan + pushes -> verified TaskPlan.
 
-1. :func:`~leracs.planning.symbolic.language.interpret` reads the instruction into a
+1. :func:`~leracs.planning.symbolic.language.read_instruction` reads the instruction into a
    :class:`Goal` (or questions).
 2. Choices ("one of the blocks", "two towers") are grounded: every combination is scored
    by a cheap estimate (fewest moves, shortest carries, matching colours, a cube on a
@@ -34,7 +34,7 @@ from leracs.planning.plan import TaskCohesion, TaskPlan
 from leracs.planning.symbolic import feedback as plan_feedback
 from leracs.planning.symbolic import pddl, wording
 from leracs.planning.symbolic.grounding import OfflinePlanError, UnseenMarkerError, groundings
-from leracs.planning.symbolic.language import Understanding, interpret
+from leracs.planning.symbolic.language import Understanding, read_instruction
 from leracs.planning.symbolic.repair import PlanHints
 from leracs.planning.symbolic.solving import plan_calls, plan_grounded
 from leracs.robot.calls import Call
@@ -170,7 +170,7 @@ class SymbolicPlanner:
 
     def plan(self, instruction: str, environment: Environment, markers: MarkerMap | None = None) -> TaskPlan:
         """A verified TaskPlan for *instruction*, or one whose ``question`` asks the user."""
-        understanding = interpret(instruction, environment, markers)
+        understanding = read_instruction(instruction, environment, markers)
         return plan_understanding(understanding, environment, markers, instruction)
 
     def plan_goal(

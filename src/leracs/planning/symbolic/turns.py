@@ -21,7 +21,7 @@ from leracs.planning.symbolic import answers, lexicon
 from leracs.planning.symbolic import goal_edits as edits
 from leracs.planning.symbolic.context import CAPABILITIES
 from leracs.planning.symbolic.feedback import _strip_openers, revise_goal
-from leracs.planning.symbolic.language import Understanding, interpret
+from leracs.planning.symbolic.language import Understanding, read_instruction
 from leracs.planning.symbolic.lexicon import normalise, sentences, tokenize
 from leracs.planning.symbolic.references import describe_id, list_objects
 from leracs.planning.symbolic.wording import literal_in_words
@@ -136,7 +136,7 @@ def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
         if follow is not None:
             return follow
     said = _NEW_TASK_LEAD.sub("", whole) if _NEW_TASK.search(whole) else text
-    understanding = interpret(said, environment, markers)
+    understanding = read_instruction(said, environment, markers)
     if not understanding.goal.literals and pending is not None and not _looks_like_task(understanding):
         return answers.reask(pending, text, environment)
     if not understanding.goal.literals and steps:
@@ -215,7 +215,7 @@ def _edit(
         elif revision.goal.literals and not revision.understanding.questions and revision.changes:
             literals = list(revision.goal.literals)
         else:
-            joined = interpret(f"{instruction}. {'. '.join(unread)}", env, markers)
+            joined = read_instruction(f"{instruction}. {'. '.join(unread)}", env, markers)
             if not joined.goal.literals or joined.questions or _same(joined.goal.literals, literals):
                 return _unreadable(". ".join(unread), revision.understanding)
             literals = list(joined.goal.literals)
@@ -283,7 +283,7 @@ def _instead(gone: list[GoalLiteral], answers: list[str], instruction: str, env:
 
 def _same_as(body: str, literals: list[GoalLiteral], env: Environment, markers: MarkerMap | None) -> bool:
     """The sentence restates (part of) the goal ("the red cube goes in the red case", "the red case")."""
-    said = interpret(body, env, markers).goal.literals
+    said = read_instruction(body, env, markers).goal.literals
     if said:
         return all(lit in literals for lit in said)
     named = edits.ids_of(body, env, markers)
@@ -355,7 +355,7 @@ def _follow_up(
     movable = [m for m in focus if (e := env.by_marker(m)) is not None and e.kind not in ("case",)]
     subject = movable[:1] if len(movable) >= 1 and not re.search(r"\bthem\b", text) else movable
     resolved = edits.with_focus(re.sub(r"\bback to me\b", "to me", text), subject, env)
-    understanding = interpret(resolved, env, markers)
+    understanding = read_instruction(resolved, env, markers)
     if not understanding.goal.literals:
         return None
     said = "; ".join(literal_in_words(lit, env) for lit in understanding.goal.literals)
