@@ -36,62 +36,16 @@ from typing import Any
 import numpy as np
 
 from leracs.errors import LeracsError
-from leracs.perception.camera import Frame
+from leracs.experiments.table_rig import TableRig, table_service
 from leracs.planning.corpus.dialogues import DIALOGUE_SPLITS, DialogueLine, load_dialogues
 from leracs.planning.corpus.judge import Outcome as PlanOutcome
 from leracs.planning.corpus.judge import judge, scene_of
 from leracs.planning.registry import make_planner
 from leracs.robot.markers import MarkerMap
-from leracs.scene.environment import Environment
 from leracs.session.chat import ChatSession
-from leracs.session.components import Observation
 from leracs.session.events import Role, TurnKind
 from leracs.session.machine import State
-from leracs.session.service import ServiceConfig, SessionService
-
-
-class TableRig:
-    """The table of one dialogue: what a snapshot sees; the plan's effects are applied by
-    :meth:`ran` (the symbolic model), not by an arm."""
-
-    name = "table"
-    world = None
-    cameras = ("top",)
-    camera = "top"
-
-    def __init__(self, environment: Environment, markers: MarkerMap) -> None:
-        self.environment, self.markers = environment, markers
-
-    def ran(self, environment: Environment, markers: MarkerMap) -> None:
-        self.environment, self.markers = environment, markers
-
-    def set_camera(self, name: str) -> None:
-        self.camera = name
-
-    def frame(self) -> Frame:
-        return Frame(rgb=np.zeros((8, 8, 3), np.uint8), K=np.eye(3), camera="top")
-
-    def survey(self) -> list[Frame]:
-        return []
-
-    def describe(self) -> str:
-        return "table of the dialogue benchmark"
-
-    def close(self) -> None:
-        pass
-
-
-class TableInterpreter:
-    """Reads the TableRig's table (the ground truth)."""
-
-    name = "table"
-
-    def observe(self, frame: Frame, rig: TableRig) -> Observation:  # type: ignore[override]
-        images = {"rgb": frame.rgb, "annotated": frame.rgb}
-        return Observation(rig.environment, dict(rig.markers), images, frame.camera, self.name)
-
-    def detect(self, frame: Frame, environment: Environment) -> np.ndarray:
-        return frame.rgb
+from leracs.session.service import SessionService
 
 
 class TimedPlanner:
@@ -208,12 +162,7 @@ def main() -> None:
             for line in lines:
                 env, markers = scene_of(line.setting)
                 rig = TableRig(env, markers)
-                service = SessionService(
-                    ServiceConfig(root=Path(folder) / split / line.id, threaded=False, planner="symbolic"),
-                    rig=rig,  # type: ignore[arg-type]
-                    planner_factory=lambda name: planner,  # type: ignore[arg-type,return-value]
-                    interpreter=TableInterpreter(),  # type: ignore[arg-type]
-                )
+                service = table_service(Path(folder) / split / line.id, line.setting, planner, rig)  # type: ignore[arg-type]
                 played = play(line, service, rig, planner)
                 service.close()
                 results.append((line, played))

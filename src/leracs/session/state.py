@@ -25,6 +25,12 @@ from leracs.session.machine import Machine
 from leracs.session.recovery import RecoveryPolicy
 
 
+class StoredDialogue(ReaderState):
+    """The dialogue state as stored with the session, with the plan it is about."""
+
+    plan_id: int | None = None
+
+
 @dataclass
 class DialogueState:
     """What the conversation so far means for the next turn.
@@ -60,23 +66,17 @@ class DialogueState:
 
     def to_json(self) -> dict[str, Any]:
         """What is stored with the session (the goal is stored with the plan)."""
-        return {
-            "plan_id": self.plan_id,
-            "focus": self.focus,
-            "moved": self.moved,
-            "approved": self.approved,
-            "pending": None if self.pending is None else self.pending.model_dump(mode="json"),
-        }
+        stored = StoredDialogue(plan_id=self.plan_id, **self.reader_state().model_dump())
+        return stored.model_dump(mode="json", exclude={"executed"})
 
     def load_json(self, data: dict[str, Any]) -> None:
         """The stored state, where it is about the plan under review (plan_id as stored)."""
-        if data.get("plan_id") != self.plan_id:
+        stored = StoredDialogue.model_validate(data)
+        if stored.plan_id != self.plan_id:
             return
-        self.focus = [str(m) for m in data.get("focus") or []] or self.focus
-        self.moved = [str(m) for m in data.get("moved") or []]
-        self.approved = bool(data.get("approved", self.approved))
-        pending = data.get("pending")
-        self.asked(None if pending is None else Pending.model_validate(pending))
+        self.focus = stored.focus or self.focus
+        self.moved, self.approved = stored.moved, stored.approved
+        self.asked(stored.pending)
 
     def planned(self, plan: TaskPlan, plan_id: int) -> None:
         """A new plan is under review."""

@@ -3,7 +3,7 @@
 Each line of ``dialogues_<split>.jsonl`` is a :class:`DialogueLine`: 2-4 user turns in one
 setting (``simple``, ``complex``, ``fuse_rack``; layout seed 0), in one style of the
 instruction corpus, of one kind (answer, correction, addition, removal, reorder,
-constraint, confirmation, approval, new, follow_up). The first turn is an instruction;
+constraint, confirmation, approval, new, follow_up, unreadable). The first turn is an instruction;
 each later turn answers the robot's question, corrects or confirms the plan shown,
 approves it in words ("looks good"), or, after an approval, asks for the next task. An
 empty turn is the user pressing Enter.
@@ -17,7 +17,9 @@ seed 2027) and split by pattern family (``family``: one template of feedback or 
 wording; each group's templates split in half, seed 27), so no test line uses a wording
 template of dev; tuning reads ``dev`` only. ``fresh`` comes from two writers who had read neither
 the planner nor these splits, only the scenarios and what the robot can do; nobody tunes
-on it.
+on it. ``fresh2`` (110 lines) comes from one more such writer, who was also told only the
+line format and the three tables; it was measured once before the reader's next change and
+is never tuned on either.
 """
 
 from __future__ import annotations
@@ -31,10 +33,10 @@ from leracs.errors import UsageError
 from leracs.planning.corpus import read_jsonl
 from leracs.planning.goal import Goal
 
-DIALOGUE_SPLITS = ("dev", "test", "fresh")
+DIALOGUE_SPLITS = ("dev", "test", "fresh", "fresh2")
 KINDS = (
     "answer", "correction", "addition", "removal", "reorder", "constraint", "confirmation",
-    "approval", "new", "follow_up",
+    "approval", "new", "follow_up", "unreadable",
 )  # fmt: skip
 
 
@@ -72,7 +74,7 @@ def _load(split: str) -> tuple[DialogueLine, ...]:
 
 
 def load_dialogues(split: str) -> list[DialogueLine]:
-    """The dialogues of *split* (``dev``, ``test`` or ``fresh``; empty when not written yet)."""
+    """The dialogues of *split* (``dev``, ``test``, ``fresh`` or ``fresh2``; empty when not written yet)."""
     if split not in DIALOGUE_SPLITS:
         raise UsageError(f"unknown dialogue split {split!r}; choose one of: {', '.join(DIALOGUE_SPLITS)}")
     return list(_load(split))

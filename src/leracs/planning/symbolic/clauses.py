@@ -243,16 +243,9 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
         # "stack the blocks" / "stack them with the blue one on top"
         top = _on_top_phrase(words, j)
     return Clause(
-        ClauseKind.ACTION,
-        text,
-        verb=verb,
-        objects=objects,
-        destination=dest,
-        sort=sort,
-        separate=separate,
-        top=top,
-        towers=towers,
-    )
+        ClauseKind.ACTION, text, verb=verb, objects=objects, destination=dest, sort=sort, separate=separate,
+        top=top, towers=towers,
+    )  # fmt: skip
 
 
 def _bare_other(np: NounPhrase) -> bool:
