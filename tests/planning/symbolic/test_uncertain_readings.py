@@ -170,3 +170,32 @@ def test_a_colour_or_marker_no_phrase_read_is_asked_about(text: str, quoted: str
 
 def test_a_colour_that_only_rules_out_is_read() -> None:
     assert _goal("Put the red cube in the red case instead of the blue one.") == [("inside", ["3"], ["2"])]
+
+
+@pytest.mark.parametrize(
+    ("text", "surface", "word"),
+    [("pu the red cube in the red case", "pu", "put"), ("put the red cub in the red bo", "bo", "box")],
+)
+def test_an_unknown_word_one_edit_from_one_word_of_the_class_expected_is_read_and_said(
+    text: str, surface: str, word: str
+) -> None:
+    env, markers = SIMPLE
+    und = read_instruction(text, env, markers)
+    assert not und.questions and und.goal.literals
+    assert f'reading "{surface}" as "{word}"' in und.notes
+
+
+def test_an_unknown_word_one_edit_from_two_verbs_is_asked_about() -> None:
+    assert "pash" in _question("pash the red cube into the red case")  # push or pass: not chosen
+
+
+def test_an_action_after_a_correction_marker_replaces_the_one_before() -> None:
+    assert _goal("Put the red cube in the red case, no wait, hand it to me") == [("hand_over", ["3"])]
+    assert _goal("Put the red cube in the red case, no wait, also give me the blue cube") == [
+        ("inside", ["3"], ["2"]),
+        ("hand_over", ["4"]),
+    ]
+
+
+def test_by_and_an_object_is_not_sorting_by_colour() -> None:
+    assert "blue" in _question("Put the red cube by the blue case")

@@ -157,7 +157,9 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
             break
         if (w == "to" and nxt in ("form", "make", "build", "create", "get")) or (w == "in" and nxt == "order"):
             break
-        if w == "by" and nxt in ("colour", "color", "their", "its", "the"):
+        colour_next = nxt2 in ("colour", "color", "colours", "colors")
+        if w == "by" and (nxt in ("colour", "color") or (nxt in ("their", "its", "the") and colour_next)):
+            # "by colour", "by their colour"; not "by the blue case"
             sort = True
             i += 2 if nxt in ("colour", "color") else 3
             continue

@@ -62,7 +62,7 @@ _STACK = re.compile(
     r"^(?P<np>.+?)\s+(?:one\s+)?(?:goes\s+|go\s+|should go\s+|should be\s+|is\s+|must be\s+|comes\s+|on\s+)?"
     r"(?P<where>on top|at the top|at the bottom|on the bottom|underneath|below|at the base)$"
 )
-_TOO = re.compile(r"^(?:and\s+|also\s+|and also\s+|now\s+|then\s+)*(?P<np>.+?)(?:\s+(?:too|as well|also))$")
+_TOO = re.compile(r"^(?:and\s+|also\s+|and also\s+|now\s+|then\s+|do\s+)*(?P<np>.+?)(?:\s+(?:too|as well|also))$")
 _SWAP = re.compile(r"^not\s+(?P<old>[^,]+?)\s*,\s*(?:but\s+|rather\s+)?(?P<new>[^,]+)$")
 _SAME = re.compile(
     r"^(?:and\s+|now\s+|then\s+)*(?:do\s+)?(?:(?:do\s+)?(?:that|it|the same)\s+again|again|the same|same|likewise)"

@@ -209,6 +209,8 @@ def _join_parts(parts: list[list[Token]]) -> list[list[Token]]:
 
 
 _WISH_WORDS: frozenset[str] = lexicon.word_set("language._WISH_WORDS")
+#: Words that add a task rather than replace one ("no wait, also give me the red cube").
+_ADDING: frozenset[str] = lexicon.word_set("language._ADDING")
 
 
 def _wish_subjects(part: list[Token], nxt: list[Token]) -> bool:
@@ -308,7 +310,9 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
     ctx = Context(environment, markers, loose=indifferent(text))
     clauses: list[Clause] = []
     pending_correction = False
-    for tokens in join_fragments([reframed(tokenize(s)) for s in sentences(text)]):
+    read = [tokenize(s) for s in sentences(text)]
+    ctx.note([f'reading "{t.surface}" as "{t.text}"' for tokens in read for t in tokens if t.guessed])
+    for tokens in join_fragments([reframed(tokens) for tokens in read]):
         for clause in _sentence_clauses(tower_command(tokens)):
             words = [Token(w, False, w) for w in clause.text.split()]
             last = next((c for c in reversed(clauses) if c.kind == ClauseKind.ACTION), None)
@@ -325,6 +329,14 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
                 and clause.kind in (ClauseKind.ELLIPSIS, ClauseKind.CONJUNCT, ClauseKind.UNKNOWN)
             ):
                 fix = _correction(clause, [Token("no", False, "no"), *words])
+            if (
+                fix is None
+                and pending_correction
+                and last is not None
+                and clause.kind == ClauseKind.ACTION
+                and not _ADDING & {w.text for w in words}
+            ):
+                last.kind = ClauseKind.FILLER  # "..., no wait, hand it to me": retracted; its objects stay for "it"
             pending_correction = False
             if fix is not None and last is not None:
                 if fix == (None, None):

@@ -11,11 +11,13 @@ from __future__ import annotations
 
 import json
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass
 from importlib import resources
 from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, ValidationError
+from rapidfuzz.distance import OSA
 
 from leracs.errors import LeracsError
 from leracs.planning.symbolic import lemmas
@@ -336,6 +338,9 @@ class Token:
     text: str
     plural: bool = False
     surface: str = ""
+    #: The word was read by its position: an unknown word one edit from one lexicon word of
+    #: the class expected there ("pu the red cube": "put"); the reply says so.
+    guessed: bool = False
 
     @property
     def marker(self) -> str | None:
@@ -561,8 +566,30 @@ def tokenize(sentence: str) -> list[Token]:
                 base = _lexical(word)
                 fixed = base or correct(word, noun_slot=bool(out) and out[-1].text in _NOUN_BEFORE)
                 word, plural = _singular(fixed) if fixed != word else (word, False)
-            out.append(Token(word, plural, raw))
+            guess = _by_position(word, out) if word == raw else None
+            if guess is not None:
+                word, plural = _singular(guess)
+            out.append(Token(word, plural, raw, guessed=guess is not None))
     return out
+
+
+def _by_position(word: str, before: list[Token]) -> str | None:
+    """The one verb (at the start of a clause) or head noun (after "the", a colour) an
+    unknown *word* is one edit away from ("pu" -> "put"), or None: none, or two of them."""
+    if not word.isalpha() or known(Token(word, False, word)):
+        return None
+    since = next((k for k in range(len(before) - 1, -1, -1) if before[k].text == ","), -1)
+    if all(t.text in PREFIX_WORDS for t in before[since + 1 :]):
+        vocabulary: Sequence[str] = _VERB_FORMS
+    elif before and before[-1].text in _NOUN_BEFORE:
+        vocabulary = _NOUNS
+    else:
+        return None
+    near = [w for w in vocabulary if abs(len(w) - len(word)) <= 1 and OSA.distance(word, w) <= 1]
+    return near[0] if len(near) == 1 else None
+
+
+_VERB_FORMS = sorted(set(VERBS))
 
 
 def keeps_in_place(texts: list[str]) -> bool:

@@ -17,7 +17,7 @@ import re
 from leracs.planning.dialogue_state import Act, DialogueState, Pending, Reading, TurnContext
 from leracs.planning.goal import Goal, GoalLiteral
 from leracs.planning.plan import TaskPlan
-from leracs.planning.symbolic import answers, lexicon
+from leracs.planning.symbolic import answers, discourse, lexicon
 from leracs.planning.symbolic import goal_edits as edits
 from leracs.planning.symbolic.context import CAPABILITIES
 from leracs.planning.symbolic.feedback import _strip_openers, revise_goal
@@ -64,7 +64,7 @@ def _spelled(sentence: str) -> str:
     words = []
     for token in tokenize(sentence):
         typo = token.text != token.surface and not token.plural and token.text.isalpha() and token.surface.isalpha()
-        typo = typo and lemmas_differ(token.surface, token.text)
+        typo = token.guessed or (typo and lemmas_differ(token.surface, token.text))
         words.append(token.text if typo else token.surface)
     return re.sub(r"\s+,", ",", " ".join(words))
 
@@ -79,7 +79,7 @@ def clean(text: str) -> list[str]:
     closers ("please", "thanks") gone; sentences that were only those are dropped."""
     out = []
     for sentence in sentences(normalise(text)):
-        body = _strip_all(_spelled(sentence))
+        body = _strip_all(discourse.rewrite(_spelled(sentence)))
         changed = True
         while changed and body:
             changed = False
@@ -91,6 +91,9 @@ def clean(text: str) -> list[str]:
             if stripped != body:
                 body, changed = stripped, True
             body = _strip_all(body) if body else body
+            rewritten = discourse.rewrite(body) if body else body
+            if rewritten != body:
+                body, changed = rewritten, True
         if body:
             out.append(body)
     return out
@@ -110,7 +113,8 @@ def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
         if pending is not None:
             return answers.how_to_go_on(pending, environment)
         return _ask("There is no plan to approve yet; say what I should do.")
-    if (parts and all(_APPROVAL.match(p) for p in parts)) or _APPROVAL.match(normalise(text)):
+    approves = parts and all(_APPROVAL.match(p) for p in parts)
+    if approves or _APPROVAL.match(normalise(text)) or discourse.assents(text):
         if steps:
             return Reading(act=Act.APPROVE, goal=goal, focus=state.focus)
         if pending is not None:

@@ -1,0 +1,126 @@
+"""Discourse markers of a feedback turn: a turn put in the plain shape the edit readers know.
+
+Feedback on a plan is a discourse marker and a phrase that edits one slot of the goal under
+review. The markers vary more than the edits, so they are read here, by their place in the
+sentence, and the sentence is rewritten into one shape per edit:
+
+* an approval in words: only approval words and the words that may stand beside them
+  ("sure, do it", "that works", "yeah that looks right to me, off you go") -- :func:`assents`;
+* a request frame around the edit ("could you use the red case instead?") is dropped;
+* an additive marker ("plus ...", "one more thing: ...") reads as "also ...";
+* an evaluative tail ("the blue case would be better", "the blue cube goes there") is
+  dropped, so that the phrase before it is read as the correction;
+* "wrong case, the red one": the phrase takes the kind the marker names ("the red case");
+* "change the case to the blue one" and "the red cube, not the blue one" read as
+  "not the case, the blue case" and "not the blue cube, the red cube" (a swap);
+* "any of them except the red one" reads as "not the red one".
+
+Every word list is in ``lexicon.json`` (tables ``discourse.*``).
+"""
+
+from __future__ import annotations
+
+import re
+
+from leracs.planning.symbolic import lexicon
+from leracs.planning.symbolic.lexicon import KIND_WORDS, normalise, tokenize
+from leracs.planning.symbolic.phrases import parse_np
+
+_ASSENT = lexicon.word_set("discourse.ASSENT")
+_ASSENT_FRAME = lexicon.word_set("discourse.ASSENT_FRAME")
+_NEGATING = lexicon.word_set("discourse.NEGATING")
+
+
+def _alternation(key: str) -> str:
+    phrases = sorted((" ".join(p) for p in lexicon.phrase_tuple(key)), key=len, reverse=True)
+    return "|".join(re.escape(p) for p in phrases)
+
+
+_FRAMES = _alternation("discourse.FRAMES")
+_ADDITIVES = _alternation("discourse.ADDITIVE")
+_TAILS = _alternation("discourse.PREFERENCE_TAILS")
+_ANY = _alternation("discourse.ANY")
+_EXCEPTING = _alternation("discourse.EXCEPTING")
+_FRAME = re.compile(rf"^(?:{_FRAMES})\b\s*,?\s*")
+_ADDITIVE = re.compile(rf"^(?:{_ADDITIVES})\b\s*[,:]?\s*")
+_TAIL = re.compile(rf"\s*,?\s*\b(?:{_TAILS})$")
+_EXCEPT = re.compile(rf"^(?:{_ANY})\s+(?:{_EXCEPTING})\s+(?P<np>.+)$")
+_WRONG = re.compile(r"\bwrong\s+(?P<kind>[a-z]+)\s*,?\s*(?P<rest>.+)$")
+_CHANGE = re.compile(r"^(?:change|switch|swap|make)\s+(?P<old>.+?)\s+(?:to|into|for)\s+(?P<new>.+)$")
+_NOT_AFTER = re.compile(r"^(?P<new>.+?)\s*,?\s+(?:and\s+)?not\s+(?P<old>.+)$")
+
+
+def assents(text: str) -> bool:
+    """Whether *text* only approves the plan: at least one approval word, every other word
+    one that may stand beside an approval, and no negation ("not quite", "no, wait")."""
+    words = re.findall(r"#?\w+", normalise(text))
+    if not words or any(w in _NEGATING for w in words):
+        return False
+    return any(w in _ASSENT for w in words) and all(w in _ASSENT or w in _ASSENT_FRAME for w in words)
+
+
+def _bare_np(phrase: str) -> bool:
+    """Whether *phrase* is one noun phrase and nothing else ("the red one", "marker 4")."""
+    tokens = [t for t in tokenize(normalise(phrase)) if t.text != ","]
+    if not tokens:
+        return False
+    np, end = parse_np(tokens, 0)
+    return np is not None and end == len(tokens) and np.pronoun is None
+
+
+def _kind_word(phrase: str) -> str | None:
+    """The head noun of *phrase* when it names a kind ("case" in "the red case")."""
+    for token in reversed(tokenize(normalise(phrase))):
+        if token.text in KIND_WORDS and KIND_WORDS[token.text] != "thing":
+            return token.surface if token.surface in KIND_WORDS else token.text
+    return None
+
+
+def with_kind(phrase: str, other: str) -> str:
+    """*phrase* with the kind of *other* when it names none itself ("the blue one" beside
+    "the case" is "the blue case")."""
+    if _kind_word(phrase) is not None:
+        return phrase
+    kind = _kind_word(other)
+    if kind is None:
+        return phrase
+    if re.search(r"\bone\b", phrase):
+        return re.sub(r"\bone\b", kind, phrase, count=1)
+    return f"{phrase} {kind}" if _bare_np(f"{phrase} {kind}") else phrase
+
+
+def _unstretched(text: str) -> str:
+    """*text* with a stretched first marker written plainly ("noo, the red one", "yess")."""
+    first, _, rest = text.partition(" ")
+    plain = re.sub(r"([a-z])\1+", r"\1", first.rstrip(","))
+    if first.rstrip(",") in _ASSENT | _NEGATING or plain not in _ASSENT | _NEGATING:
+        return text
+    return f"{plain}{first[len(first.rstrip(',')):]} {rest}".strip()
+
+
+def rewrite(sentence: str) -> str:
+    """*sentence* (one cleaned sentence of feedback) in its plain shape (see the module doc)."""
+    text = _unstretched(sentence.strip(" ,.!?"))
+    previous = None
+    while previous != text:
+        previous = text
+        text = _FRAME.sub("", text).strip(" ,")
+        text = _ADDITIVE.sub("also ", text) if _ADDITIVE.match(text) and not text.startswith("also ") else text
+        stripped = _TAIL.sub("", text).strip(" ,")
+        text = stripped if stripped else text
+    wrong = _WRONG.search(text)
+    if wrong is not None and wrong.group("kind") in KIND_WORDS and _bare_np(wrong.group("rest")):
+        text = with_kind(wrong.group("rest"), "the " + wrong.group("kind"))
+    change = _CHANGE.match(text)
+    if change is not None and _bare_np(change.group("old")) and _bare_np(change.group("new")):
+        old = change.group("old")
+        return f"not {old}, {with_kind(change.group('new'), old)}"
+    excepting = _EXCEPT.match(text)
+    if excepting is not None and _bare_np(excepting.group("np")):
+        return f"not {excepting.group('np')}"
+    after = _NOT_AFTER.match(text)
+    new = _TAIL.sub("", after.group("new")).strip(" ,") if after is not None else ""
+    if after is not None and _bare_np(new) and _bare_np(after.group("old")):
+        old = after.group("old")
+        return f"not {with_kind(old, new)}, {with_kind(new, old)}"
+    return text
