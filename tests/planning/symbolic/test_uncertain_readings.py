@@ -199,3 +199,29 @@ def test_an_action_after_a_correction_marker_replaces_the_one_before() -> None:
 
 def test_by_and_an_object_is_not_sorting_by_colour() -> None:
     assert "blue" in _question("Put the red cube by the blue case")
+
+
+@pytest.mark.parametrize(
+    ("text", "asked"),
+    [
+        ("Put the red cube on the blue cube and then give it to me", "the red cube or the blue cube"),
+        ("Take the red cube and the blue cube and put it in the red case", '"it"'),
+        ("Put the red cube between the two cases", "where should the object go"),
+        ("Give the red cube to the blue case", "hand it to you, or put it into the blue case"),
+        ("Put the red cube in the red case and the blue cube next to it", "the blue cube next to it"),
+    ],
+)
+def test_a_reading_with_two_meanings_is_asked_about(text: str, asked: str) -> None:
+    assert asked in _question(text)
+
+
+def test_the_other_one_after_a_destination_is_the_other_object_not_the_case() -> None:
+    assert _goal("Put the red cube in the blue case and then the other one in the red case") == [
+        ("inside", ["3"], ["1"]),
+        ("inside", ["4"], ["2"]),
+    ]
+
+
+def test_distributing_between_the_cases_still_shares_them_out() -> None:
+    goal = _goal("Split the cubes between the two cases")
+    assert [lit[0] for lit in goal] == ["inside", "inside"]

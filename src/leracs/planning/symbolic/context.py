@@ -52,6 +52,17 @@ class Context:
     repeated: set[int] = field(default_factory=set)
     #: The instruction says any one will do ("whichever", "one of the cases"): "the block" may be either.
     loose: bool = False
+    #: Where each clause's mentions start in :attr:`mentions` (the clause read now is the last).
+    starts: list[int] = field(default_factory=list)
+
+    def begin_clause(self) -> None:
+        self.starts.append(len(self.mentions))
+
+    def previous_clause_mentions(self) -> list[list[str]]:
+        """The mentions of the clause before the one read now."""
+        if len(self.starts) < 2:
+            return []
+        return self.mentions[self.starts[-2] : self.starts[-1]]
 
     def ask(self, text: str) -> None:
         if text not in self.understanding.questions:
@@ -78,6 +89,13 @@ def resolve_in(ctx: Context, np: NounPhrase | None, role: Role, clause_ids: list
         question = "which one do you mean? Please name the object"
         ctx.ask(question)
         return Reference([], Mode.ONE, question=question)
+    if np.pronoun == "it" and role is Role.ITEM and not clause_ids:
+        before = [ids[0] for ids in ctx.previous_clause_mentions() if len(ids) == 1 and _fits(ctx, ids[0], role)]
+        if len(set(before)) > 1:  # "put the red cube on the blue cube and give it to me": which one?
+            names = " or ".join(describe_id(m, ctx.environment) for m in dict.fromkeys(before))
+            question = f'what does "{np.text}" refer to: {names}?'
+            ctx.ask(question)
+            return Reference([], Mode.ONE, question=question)
     if np.pronoun is not None:
         want_many = np.pronoun == "them"
         for ids in reversed(ctx.mentions):
@@ -99,6 +117,7 @@ def resolve_in(ctx: Context, np: NounPhrase | None, role: Role, clause_ids: list
         return Reference([], Mode.ONE, question=question)
     exclude = tuple(clause_ids) if clause_ids else tuple(
         next((ids for ids in reversed(ctx.mentions) if len(ids) == 1 and _same_kind(ctx, ids[0], np)), [])
+        or next((ids for ids in reversed(ctx.mentions) if len(ids) == 1 and np.other and _fits(ctx, ids[0], role)), [])
         or next((ids for ids in reversed(ctx.mentions) if len(ids) == 1), [])
     )
     if np.other and clause_ids and len(clause_ids) > 1:

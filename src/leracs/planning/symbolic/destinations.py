@@ -143,6 +143,10 @@ def _later_destination(tokens: list[Token], i: int) -> bool:
     return any(w in ("in", "into", "inside", "onto") or texts[k:k + 2] == ["on", "top"] for k, w in enumerate(texts))
 
 
+#: Verbs after which "between the cases" shares objects out ("split the cubes between the cases").
+_SHARE_VERBS = lexicon.word_set("destinations._SHARE_VERBS")
+
+
 def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | None, bool, bool, int]:
     """The destination after the object: (destination, sort by colour, separate, index)."""
     sort = separate = reverse = False
@@ -198,7 +202,8 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
                 dest = Destination(Dest.AT_POSITION, owner, text="to the position of")
                 i = k + 1
                 continue
-        if w in ("over", "across", "among", "amongst", "between") and dest is None:
+        shared = w != "between" or bool(_SHARE_VERBS & {t.text for t in tokens[:i]})
+        if w in ("over", "across", "among", "amongst", "between") and dest is None and shared:
             np, k = parse_np(tokens, i + 1)
             if np is not None and np.kind in ("case", "fuse_holder") and (np.plural or np.quantifier is not None):
                 np.quantifier = Mode.ALL  # "distribute the cubes over the two cases"

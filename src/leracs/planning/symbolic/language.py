@@ -348,6 +348,7 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
     clauses = _merge(clauses)
     previous: Clause | None = None
     for k, clause in enumerate(clauses):
+        ctx.begin_clause()
         if _asks_unknown(ctx, clause):
             continue
         if _only_picks_up_for(clause, clauses[k + 1 : k + 2]):
@@ -522,6 +523,17 @@ def _merge(clauses: list[Clause]) -> list[Clause]:
             place = clause.objects[0]
             place.kind = last.destination.np.kind  # "put both cubes in the same case, the blue one"
             last.destination = Destination(last.destination.kind, place)
+            continue
+        if (
+            clause.kind == ClauseKind.CONJUNCT
+            and last is not None
+            and out
+            and out[-1] is last
+            and last.destination is not None
+            and any(np.places for np in clause.objects)
+        ):
+            clause.kind = ClauseKind.UNKNOWN  # "..., and the blue cube next to it": an object or a destination?
+            out.append(clause)
             continue
         if clause.kind == ClauseKind.CONJUNCT and last is not None and out and out[-1] is last:
             generic = all(np.kind in (None, "thing") and not np.colours and np.marker is None for np in clause.objects)

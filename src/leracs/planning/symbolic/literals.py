@@ -85,6 +85,13 @@ def act(ctx: Context, clause: Clause) -> None:
     if verb == "open":
         _open(ctx, clause)
         return
+    placed = dest is not None and dest.np is not None and kind in (Dest.INSIDE, Dest.ON) and dest.np.kind != "table"
+    if verb == "give" and placed and dest is not None and dest.np is not None:
+        ctx.ask(  # "give the red cube to the blue case": handed over, or put there?
+            f"should I hand it to you, or put it {'into' if kind is Dest.INSIDE else 'onto'} {dest.np.text} "
+            f'("{clause.text}")? {CAPABILITIES}'
+        )
+        return
     if verb == "give" or kind is Dest.TO_USER:
         _give(ctx, clause)
         return
