@@ -39,6 +39,10 @@ def _inside(obj: str, case: str) -> dict[str, object]:
     return {"type": "inside", "object": [obj], "container": [case]}
 
 
+def _on(obj: str, support: str) -> dict[str, object]:
+    return {"type": "on_top", "object": [obj], "support": [support]}
+
+
 def _hand(obj: str) -> dict[str, object]:
     return {"type": "hand_over", "object": [obj]}
 
@@ -93,3 +97,36 @@ def test_an_exception_after_any_rules_one_object_out(tmp_path: Path, symbolic: P
     session = _session(tmp_path, symbolic, "Give me a block.")
     session.feedback("any of them except the red one")
     assert _goal(session) == [_hand("4")]
+
+
+@pytest.mark.parametrize(
+    ("feedback", "expected"),
+    [
+        ("sorry is wrong, the blue cube must be on the red cube", [_on("4", "3")]),
+        ("on the blue cube, not the red case", [_on("3", "4")]),
+    ],
+)
+def test_a_correction_that_restates_a_slot_replaces_it(
+    tmp_path: Path, symbolic: Planner, feedback: str, expected: list[dict[str, object]]
+) -> None:
+    first = "Put the red cube on the blue cube." if "must" in feedback else "Put the red cube in the red case."
+    session = _session(tmp_path, symbolic, first)
+    session.feedback(feedback)
+    assert _goal(session) == expected
+
+
+def test_do_not_use_rules_one_object_out(tmp_path: Path, symbolic: Planner) -> None:
+    session = _session(tmp_path, symbolic, "Give me a block.")
+    session.feedback("Please do not use the red cube.")
+    assert _goal(session) == [_hand("4")]
+
+
+@pytest.mark.parametrize("follow_up", ["now the other cube in the same case", "now put the blue cube in there too"])
+def test_a_follow_up_names_the_place_of_the_task_that_ran(tmp_path: Path, symbolic: Planner, follow_up: str) -> None:
+    session = _session(tmp_path, symbolic, "Put the red cube in the red case.")
+    session.approve()
+    assert session.execute().goal_reached
+    session.snapshot()
+    session.approve()
+    session.instruction(follow_up)
+    assert _goal(session) == [_inside("4", "2")]

@@ -22,9 +22,12 @@ from __future__ import annotations
 
 import re
 
+from leracs.planning.goal import GoalLiteral
 from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.lexicon import KIND_WORDS, normalise, tokenize
 from leracs.planning.symbolic.phrases import parse_np
+from leracs.planning.symbolic.references import describe_id, kind_matches
+from leracs.scene.environment import Environment
 
 _ASSENT = lexicon.word_set("discourse.ASSENT")
 _ASSENT_FRAME = lexicon.word_set("discourse.ASSENT_FRAME")
@@ -47,6 +50,10 @@ _TAIL = re.compile(rf"\s*,?\s*\b(?:{_TAILS})$")
 _EXCEPT = re.compile(rf"^(?:{_ANY})\s+(?:{_EXCEPTING})\s+(?P<np>.+)$")
 _WRONG = re.compile(r"\bwrong\s+(?P<kind>[a-z]+)\s*,?\s*(?P<rest>.+)$")
 _CHANGE = re.compile(r"^(?:change|switch|swap|make)\s+(?P<old>.+?)\s+(?:to|into|for)\s+(?P<new>.+)$")
+#: A remark about the object after the edit ("not holder 0, that one is reserved").
+_REMARK = re.compile(r"\s*,\s*(?:that|this|it)(?: one)?\s+(?!(?:in|into|on|onto|to|instead)\b)[a-z]+[^,]*$")
+_DONT_USE = re.compile(r"^(?:do not|dont|never)\s+(?:use|take|choose|pick)\s+(?P<np>.+)$")
+_PLACE_LEAD = re.compile(r"^(?:in|into|inside|on|onto|on top of)\s+")
 _NOT_AFTER = re.compile(r"^(?P<new>.+?)\s*,?\s+(?:and\s+)?not\s+(?P<old>.+)$")
 
 
@@ -106,7 +113,7 @@ def rewrite(sentence: str) -> str:
         previous = text
         text = _FRAME.sub("", text).strip(" ,")
         text = _ADDITIVE.sub("also ", text) if _ADDITIVE.match(text) and not text.startswith("also ") else text
-        stripped = _TAIL.sub("", text).strip(" ,")
+        stripped = _REMARK.sub("", _TAIL.sub("", text)).strip(" ,")
         text = stripped if stripped else text
     wrong = _WRONG.search(text)
     if wrong is not None and wrong.group("kind") in KIND_WORDS and _bare_np(wrong.group("rest")):
@@ -118,9 +125,56 @@ def rewrite(sentence: str) -> str:
     excepting = _EXCEPT.match(text)
     if excepting is not None and _bare_np(excepting.group("np")):
         return f"not {excepting.group('np')}"
+    unwanted = _DONT_USE.match(text)
+    if unwanted is not None and _bare_np(unwanted.group("np")):
+        return f"not {unwanted.group('np')}"  # "please do not use the yellow rectangle"
     after = _NOT_AFTER.match(text)
     new = _TAIL.sub("", after.group("new")).strip(" ,") if after is not None else ""
     if after is not None and _bare_np(new) and _bare_np(after.group("old")):
         old = after.group("old")
         return f"not {with_kind(old, new)}, {with_kind(new, old)}"
+    if after is not None and _PLACE_LEAD.match(new) and _bare_np(_PLACE_LEAD.sub("", new)):
+        return new  # "on the green rectangle, not the yellow one": the new destination says it all
     return text
+
+
+_SAME_PLACE = re.compile(
+    r"\b(?P<prep>in|into|inside|on|onto|to)\s+(?:(?P<there>there)|(?:the\s+)?same\s+(?P<kind>[a-z]+)|that\s+(?P<that>[a-z]+))\b"
+)
+_OTHER = re.compile(r"\bthe other (?P<kind>[a-z]+)\b")
+_JUST_DONE = re.compile(r"\bthe (?P<kind>[a-z]+) (?:that |which )?you (?:just |have just )?[a-z]+ed\b")
+
+
+def with_places(text: str, literals: list[GoalLiteral], environment: Environment) -> str:
+    """*text* with references to the last goal's places and objects named: "in the same
+    case", "in there", "the holder you just opened" (unchanged where they fit no one object)."""
+    places = [m for lit in literals for slot, ids in lit.slots().items() if slot != "object" for m in ids]
+    everything = [m for lit in literals for ids in lit.slots().values() for m in ids]
+
+    def one(ids: list[str], word: str | None) -> str | None:
+        kind = KIND_WORDS.get(word, word) if word else None
+        found = [
+            m for m in dict.fromkeys(ids)
+            if (e := environment.by_marker(m)) is not None and (kind in (None, "thing", "one") or kind_matches(e, kind))
+        ]  # fmt: skip
+        return describe_id(found[0], environment) if len(found) == 1 else None
+
+    def place(match: re.Match[str]) -> str:
+        named = one(places, match.group("kind") or match.group("that"))
+        return f"{match.group('prep')} {named}" if named else match.group(0)
+
+    def done(match: re.Match[str]) -> str:
+        named = one(everything, match.group("kind"))
+        return named or match.group(0)
+
+    def other(match: re.Match[str]) -> str:
+        kind = KIND_WORDS.get(match.group("kind"))
+        moved = {m for lit in literals for m in lit.slots().get("object", [])}
+        spare = [
+            str(e.marker_id) for e in environment.objects
+            if e.marker_id is not None and kind not in (None, "thing") and kind_matches(e, kind)
+            and str(e.marker_id) not in moved
+        ]  # fmt: skip
+        return describe_id(spare[0], environment) if len(spare) == 1 and moved else match.group(0)
+
+    return _OTHER.sub(other, _JUST_DONE.sub(done, _SAME_PLACE.sub(place, text)))

@@ -222,7 +222,9 @@ class _Reader:
         kept: list[GoalLiteral] = []
         slot: int | None = None
         for lit in self.literals:
-            same_object = bool(set(lit.slots().get("object", [])) & moved)
+            same_object = bool(set(lit.slots().get("object", [])) & moved) or any(
+                n.type == lit.type and set(_ids(lit)) <= set(_ids(n)) for n in new
+            )  # "red cube must be on the blue cube": the same tower, the other way round
             both_terminal = isinstance(lit, TERMINAL_LITERALS) and any(isinstance(n, TERMINAL_LITERALS) for n in new)
             if same_object or both_terminal:
                 slot = len(kept) if slot is None else slot
@@ -369,6 +371,10 @@ class _Reader:
         if gone:
             out.append("no longer: " + "; ".join(wording.literal_in_words(lit, env) for lit in gone))
         return out
+
+
+def _ids(lit: GoalLiteral) -> list[str]:
+    return [m for ids in lit.slots().values() for m in ids]
 
 
 def _strip_openers(sentence: str) -> str:

@@ -322,6 +322,7 @@ TYPOS = {
     "em": "them", "thx": "thanks", "rectangel": "rectangle", "rectangels": "rectangles",
     "colur": "colour", "pls.": "please", "wanna": "want to", "gonna": "going to",
     "wherever": "where", "opendrawer": "open", "da": "the", "tha": "the", "handover": "hand over",
+    "rect": "rectangle", "rects": "rectangles",
 }
 #: Nouns that name an action the robot cannot do ("make a full rotation").
 IMPOSSIBLE_NOUNS: dict[str, str] = {

@@ -39,7 +39,7 @@ _CLOSERS = lexicon.word_tuple("turns._CLOSERS")
 _BACK = re.compile(r"\b(?:put|place|move|bring|take)\b.*\bback\b(?!\s+to\s+me)|\bundo\b|\bwhere it was\b")
 _AGAIN = re.compile(r"^(?:(?:do it|do that|the same)\s+)?again$|^once more$|^repeat(?: that)?$")
 #: Words that drop the task under discussion for a new one.
-_NEW_TASK_WORDS = r"forget (?:that|it|this)|start over|never ?mind|scratch that|new task|instead of that"
+_NEW_TASK_WORDS = r"forget (?:that|it|this)|start over|never ?mind|scratch that|new (?:task|plan)|instead of that"
 _NEW_TASK = re.compile(rf"\b(?:{_NEW_TASK_WORDS})\b")
 
 
@@ -354,6 +354,12 @@ def _follow_up(
         goal = Goal(literals=same)
         said = "; ".join(literal_in_words(lit, env) for lit in same)
         return Reading(act=Act.FOLLOW_UP, goal=goal, reply=f"Next: {said}.", focus=edits.goal_ids(same))
+    placed = discourse.with_places(text, list(current.literals), env)
+    if placed != text:  # "now put the blue cube in the same case", "the holder you just opened"
+        understanding = read_instruction(placed, env, markers)
+        if understanding.goal.literals and not understanding.questions:
+            said = "; ".join(literal_in_words(lit, env) for lit in understanding.goal.literals)
+            return answers.planned(Act.FOLLOW_UP, understanding, placed, reply=f"Next: {said}.")
     if not re.search(r"\b(?:it|them|that one|this one|those|that)\b", text):
         return None
     movable = [m for m in focus if (e := env.by_marker(m)) is not None and e.kind not in ("case",)]
