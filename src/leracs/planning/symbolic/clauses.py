@@ -28,7 +28,6 @@ from leracs.planning.symbolic.lexicon import (
     VERBS,
     Token,
     is_adverb,
-    keeps_in_place,
 )
 from leracs.planning.symbolic.phrases import Dest, Destination, exclusion, find_np, parse_np
 from leracs.planning.symbolic.references import Mode, NounPhrase
@@ -63,6 +62,18 @@ class Clause:
     message: str = ""
     towers: int | None = None  # "build two towers": how many (0: as many as the objects make)
     corrected: bool = False  # a later "I mean ..." replaced one of its phrases
+
+
+def keeps_in_place(texts: list[str]) -> bool:
+    """ "X can stay where they are", "leave the rest as it is", "X remain in place": nothing to do."""
+    for k, w in enumerate(texts):
+        if w in ("stay", "remain", "leave", "keep") and (
+            texts[k + 1:k + 2] in (["where"], ["as"], ["put"], ["untouched"], ["still"], ["alone"])
+            or texts[k + 1:k + 3] == ["in", "place"]
+            or (w in ("leave", "keep") and any(x in ("where", "as", "alone", "untouched") for x in texts[k + 2:k + 6]))
+        ):
+            return True
+    return False
 
 
 # ---- clauses ---------------------------------------------------------------------------

@@ -593,18 +593,6 @@ def _by_position(word: str, before: list[Token]) -> str | None:
 _VERB_FORMS = sorted(set(VERBS))
 
 
-def keeps_in_place(texts: list[str]) -> bool:
-    """ "X can stay where they are", "leave the rest as it is", "X remain in place": nothing to do."""
-    for k, w in enumerate(texts):
-        if w in ("stay", "remain", "leave", "keep") and (
-            texts[k + 1:k + 2] in (["where"], ["as"], ["put"], ["untouched"], ["still"], ["alone"])
-            or texts[k + 1:k + 3] == ["in", "place"]
-            or (w in ("leave", "keep") and any(x in ("where", "as", "alone", "untouched") for x in texts[k + 2:k + 6]))
-        ):
-            return True
-    return False
-
-
 def is_adverb(word: str) -> bool:
     """A manner word such as "precisely" or "gently", which changes nothing."""
     return len(word) >= 6 and word.endswith("ly") and word not in ADVERB_STOP

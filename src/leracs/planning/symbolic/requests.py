@@ -15,6 +15,7 @@ nothing keeps its words.
 from __future__ import annotations
 
 from leracs.planning.symbolic import lexicon
+from leracs.planning.symbolic.clauses import keeps_in_place
 from leracs.planning.symbolic.lexicon import (
     COLOUR_WORDS,
     IMPOSSIBLE_VERBS,
@@ -22,7 +23,6 @@ from leracs.planning.symbolic.lexicon import (
     NEGATIONS,
     VERBS,
     Token,
-    keeps_in_place,
 )
 from leracs.planning.symbolic.phrases import parse_np
 
