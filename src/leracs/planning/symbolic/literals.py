@@ -35,6 +35,7 @@ from leracs.planning.symbolic.references import (
     NounPhrase,
     Role,
     describe_id,
+    kind_matches,
     resolve,
 )
 from leracs.planning.symbolic.sliding import push_literals, swap_literals, vice_versa
@@ -84,6 +85,13 @@ def act(ctx: Context, clause: Clause) -> None:
         return
     if verb == "open":
         _open(ctx, clause)
+        return
+    placed = dest is not None and dest.np is not None and kind in (Dest.INSIDE, Dest.ON) and dest.np.kind != "table"
+    if verb == "give" and placed and dest is not None and dest.np is not None:
+        ctx.ask(  # "give the red cube to the blue case": handed over, or put there?
+            f"should I hand it to you, or put it {'into' if kind is Dest.INSIDE else 'onto'} {dest.np.text} "
+            f'("{clause.text}")? {CAPABILITIES}'
+        )
         return
     if verb == "give" or kind is Dest.TO_USER:
         _give(ctx, clause)
@@ -210,7 +218,10 @@ def _inside(ctx: Context, clause: Clause) -> None:
                     placed += 1
                 elif entity is not None:
                     name = describe_id(marker_id, ctx.environment)
-                    ctx.note([f"no case has the colour of {name}, so it stays where it is"])
+                    if any(np.kind not in (None, "thing") and kind_matches(entity, np.kind) for np in clause.objects):
+                        ctx.ask(f"no case has the colour of {name}, which you named; which case should it go into?")
+                    else:  # "sort everything by colour": what has no case of its colour stays
+                        ctx.note([f"no case has the colour of {name}, so it stays where it is"])
             if len(ids) > 1:
                 options = [
                     m for m in ids
