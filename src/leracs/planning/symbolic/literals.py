@@ -35,7 +35,6 @@ from leracs.planning.symbolic.references import (
     NounPhrase,
     Role,
     describe_id,
-    kind_matches,
     resolve,
 )
 from leracs.planning.symbolic.sliding import push_literals, swap_literals, vice_versa
@@ -218,10 +217,7 @@ def _inside(ctx: Context, clause: Clause) -> None:
                     placed += 1
                 elif entity is not None:
                     name = describe_id(marker_id, ctx.environment)
-                    if any(np.kind not in (None, "thing") and kind_matches(entity, np.kind) for np in clause.objects):
-                        ctx.ask(f"no case has the colour of {name}, which you named; which case should it go into?")
-                    else:  # "sort everything by colour": what has no case of its colour stays
-                        ctx.note([f"no case has the colour of {name}, so it stays where it is"])
+                    ctx.note([f"no case has the colour of {name}, so it stays where it is"])
             if len(ids) > 1:
                 options = [
                     m for m in ids
