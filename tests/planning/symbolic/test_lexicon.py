@@ -13,7 +13,7 @@ from leracs.planning.symbolic import lexicon
 
 PACKAGE = Path(lexicon.__file__).parent
 #: Modules that speak (replies, PDDL names, the feedback reader) rather than read instructions.
-NOT_READERS = {"lexicon.py", "wording.py", "pddl.py", "feedback.py", "planner.py", "__init__.py", "geometry.py"}
+NOT_READERS = {"wording.py", "pddl.py", "feedback.py", "planner.py", "__init__.py", "geometry.py"}
 #: Tables of internal tags, not words: clause kinds, entity kinds, inflection endings.
 TAGS = {"_ACTING", "_ITEM_KINDS", "_INFLECTIONS"}
 READERS = sorted(p for p in PACKAGE.glob("*.py") if p.name not in NOT_READERS)

@@ -118,23 +118,10 @@ if bad := {c for c in DATA.colour_shades.shades.values() if c not in COLOURS}:
 
 # ---- objects -----------------------------------------------------------------------------
 #: Head nouns -> the entity kind they name ("block" is a cube; "box" is a case).
-KIND_WORDS: dict[str, str] = {
-    "cube": "cube", "block": "cube", "brick": "cube", "dice": "cube",
-    "rectangle": "rectangle", "cuboid": "rectangle", "bar": "rectangle", "pillar": "rectangle",
-    "prism": "rectangle", "beam": "rectangle", "plank": "rectangle", "rod": "rectangle", "column": "rectangle",
-    "slab": "rectangle", "rectangular": "rectangle", "oblong": "rectangle",
-    "bucket": "case", "bowl": "case", "receptacle": "case", "pot": "case", "tub": "case",
-    "slot": "fuse_holder", "socket": "fuse_holder", "compartment": "fuse_holder",
-    "case": "case", "box": "case", "container": "case", "bin": "case", "tray": "case",
-    "crate": "case", "basket": "case", "landmark": "case",
-    "holder": "fuse_holder", "drawer": "fuse_holder",
-    "fuse": "dummy_fuse",
-    "object": "thing", "thing": "thing", "item": "thing", "piece": "thing", "one": "thing",
-    "table": "table", "tower": "tower", "stack": "tower",
-}
+KIND_WORDS: dict[str, str] = word_map("lexicon.KIND_WORDS")
 #: Adjectives that change the kind of the head noun ("rectangular block").
-KIND_ADJECTIVES = {"rectangular": "rectangle", "tall": "rectangle", "long": "rectangle", "oblong": "rectangle"}
-COLOUR_WORDS: dict[str, str] = {c: c for c in COLOURS} | {"gray": "grey", "pink": "pink", "brown": "brown"}
+KIND_ADJECTIVES = word_map("lexicon.KIND_ADJECTIVES")
+COLOUR_WORDS: dict[str, str] = {c: c for c in COLOURS} | word_map("lexicon.COLOUR_WORDS")
 #: Shades read as the scene colour nearest to them ("crimson" is red); never typo targets.
 COLOUR_SHADES: dict[str, str] = dict(DATA.colour_shades.shades)
 #: Kinds that stand for any graspable object.
@@ -142,194 +129,53 @@ GENERIC_KINDS = ("thing",)
 
 # ---- actions -----------------------------------------------------------------------------
 #: Verbs -> the action class they start.
-VERBS: dict[str, str] = {
-    "give": "give", "hand": "give", "bring": "give", "pass": "give", "fetch": "give",
-    "deliver": "give", "return": "give",
-    "put": "put", "place": "put", "sort": "put", "set": "put", "drop": "put", "insert": "put",
-    "lay": "put", "store": "put", "transfer": "put", "load": "put", "position": "put",
-    "deposit": "put", "organize": "put", "organise": "put", "arrange": "put",
-    "move": "move", "take": "take", "carry": "move", "relocate": "move",
-    "stack": "stack", "pile": "stack", "build": "build", "make": "build", "form": "build",
-    "create": "build",
-    "push": "push", "slide": "push", "shove": "push", "nudge": "push", "drag": "push",
-    "pick": "pick", "grab": "pick", "lift": "pick", "grasp": "pick", "collect": "pick",
-    "hold": "pick", "get": "pick",
-    "open": "open", "prepare": "open", "pull": "open", "unlock": "open",
-    "swap": "swap", "switch": "swap", "exchange": "swap", "interchange": "swap", "trade": "swap",
-    "pop": "put", "stick": "put", "fit": "put", "tidy": "put", "match": "put", "plop": "put", "park": "put",
-    "slip": "put", "tuck": "put", "stash": "put", "dump": "put", "group": "put", "file": "put", "rest": "put",
-    "seat": "put", "nest": "put", "shift": "move", "transport": "move", "haul": "move",
-    "send": "give", "present": "give",
-    "distribute": "put", "spread": "put", "split": "put", "divide": "put", "offer": "give", "retrieve": "pick",
-    "construct": "build",
-    "assemble": "build", "erect": "build", "balance": "stack", "mount": "stack", "shunt": "push",
-    "scoot": "push", "bump": "push", "poke": "push", "budge": "push", "slot": "put",
-    "empty": "empty", "clear": "empty", "declutter": "empty", "release": "put", "lower": "put",
-    "stow": "put", "plonk": "put",
-}
+VERBS: dict[str, str] = word_map("lexicon.VERBS")
 #: Things the robot has no primitive for; the clause is refused, never turned into a step.
-IMPOSSIBLE_VERBS: dict[str, str] = {
-    "crush": "crush objects", "smash": "smash objects", "squash": "squash objects",
-    "squeeze": "squeeze objects", "break": "break objects", "destroy": "destroy objects",
-    "throw": "throw objects", "toss": "throw objects", "rotate": "rotate objects",
-    "turn": "turn objects around", "spin": "spin objects", "flip": "flip objects",
-    "twist": "twist objects", "fly": "fly", "jump": "jump", "dance": "dance",
-    "point": "point at things", "wave": "wave", "paint": "paint", "cut": "cut objects",
-    "eat": "eat", "shake": "shake objects", "kick": "kick objects", "juggle": "juggle",
-    "sing": "sing", "clean": "clean", "wipe": "wipe",
-    "weigh": "weigh objects", "measure": "measure objects", "fold": "fold objects",
-    "melt": "melt objects", "tilt": "tilt objects", "roll": "roll objects",
-    "close": "close drawers", "shut": "close drawers", "count": "count objects",
-    "show": "show things", "tell": "talk about the scene", "describe": "describe the scene",
-    "look": "look around", "find": "search for objects", "search": "search for objects",
-    "scan": "scan the scene", "hide": "hide objects", "bend": "bend objects",
-    "hit": "hit objects", "knock": "knock objects over", "tip": "tip objects over",
-}
+IMPOSSIBLE_VERBS: dict[str, str] = word_map("lexicon.IMPOSSIBLE_VERBS")
 #: Words that start a clause which asks nothing of the robot (politeness, remarks).
-FILLER_STARTS = {
-    "i", "im", "that", "this", "these", "those", "lets", "let", "any", "alright", "ok", "okay",
-    "wow", "thanks", "thank", "cool", "great", "good", "nice", "yes", "yeah", "so", "we",
-    "you", "it", "its", "there", "what", "how", "why", "when", "if", "ensure", "be",
-    "careful", "watch", "remember", "note", "avoid", "keep", "try", "see", "maybe", "hmm",
-    "oh", "well", "awesome", "amazing", "wonderful", "fantastic", "perfect", "fine", "like", "right",
-    "know", "notice", "noticed", "currently", "as",
-}
+FILLER_STARTS = word_set("lexicon.FILLER_STARTS")
 #: Words that negate a clause ("don't move the other objects"): a constraint, not a task.
-NEGATIONS = {"not", "never", "no", "without", "nothing"}
+NEGATIONS = word_set("lexicon.NEGATIONS")
 #: Polite or framing words dropped at the start of a clause.
-PREFIX_WORDS = {
-    "robot", "hey", "hi", "hello", "please", "kindly", "pretty", "now", "just", "first",
-    "firstly", "then", "finally", "next", "also", "and", "afterwards", "lastly", "after",
-    "can", "could", "would", "will", "you", "u", "mind", "go", "ahead", "dear", "buddy",
-    "second", "secondly", "third", "thirdly", "last", "again", "quickly", "carefully",
-    "gently", "slowly", "precisely", "ok", "okay", "alright", "well", "oh",
-}
+PREFIX_WORDS = word_set("lexicon.PREFIX_WORDS")
 #: Word sequences dropped at the start of a clause.
-PREFIX_PHRASES = (
-    ("i", "want", "you", "to"), ("i", "would", "like", "you", "to"), ("i", "d", "like", "you", "to"),
-    ("id", "like", "you", "to"), ("i", "need", "you", "to"), ("i", "ask", "you", "to"),
-    ("be", "so", "kind", "and"), ("be", "so", "kind", "as", "to"), ("try", "to"),
-    ("lets", "see", "you"), ("let", "us", "see", "you"), ("go", "ahead", "and"),
-    ("after", "that"), ("and", "then"), ("is", "it", "possible", "to"),
-    ("do", "you", "think", "you", "can"), ("are", "you", "able", "to"), ("you", "should"),
-    ("you", "need", "to"), ("you", "have", "to"), ("you", "must"), ("make", "sure", "to"),
-    ("target", "state"), ("goal", "state"), ("final", "state"), ("desired", "state"), ("end", "state"),
-)
+PREFIX_PHRASES = phrase_tuple("lexicon.PREFIX_PHRASES")
 #: Words that open a relative clause behind a noun ("the cube that is not red").
-RELATIVE_LEADS = (("that", "is"), ("which", "is"), ("that", "are"), ("which", "are"), ("that",), ("which",))
+RELATIVE_LEADS = phrase_tuple("lexicon.RELATIVE_LEADS")
 #: Words that leave objects out of a noun phrase ("all the cubes except the red one").
-EXCEPT_LEADS = (
-    ("except", "for"), ("except",), ("but", "not"), ("other", "than"), ("apart", "from"), ("excluding",),
-    ("but", "for"), ("save", "for"), ("aside", "from"),
-)
+EXCEPT_LEADS = phrase_tuple("lexicon.EXCEPT_LEADS")
 #: Words that start a correction of the clause before ("no, the red case", "actually in the blue one").
-CORRECTION_WORDS = {"no", "nope", "wait", "actually", "sorry", "oops", "rather", "instead", "correction", "i", "mean",
-                    "meant", "make", "that", "not", "hmm", "er", "erm", "um", "scratch", "change", "oh"}
+CORRECTION_WORDS = word_set("lexicon.CORRECTION_WORDS")
 #: Words that start a condition on the scene ("if the red cube is in the blue case, ...").
-CONDITION_WORDS = frozenset({"if", "unless", "whenever", "when", "once"})
+CONDITION_WORDS = word_set("lexicon.CONDITION_WORDS")
 #: The words of :data:`EXCEPT_LEADS` that say something is left out.
-EXCEPT_WORDS = frozenset({"except", "excluding", "apart", "save", "aside"})
+EXCEPT_WORDS = word_set("lexicon.EXCEPT_WORDS")
 #: Ordinal-free counts for pushes.
-COUNT_WORDS = {
-    "once": 1, "twice": 2, "thrice": 3, "one": 1, "two": 2, "three": 3, "four": 4,
-    "five": 5, "six": 6, "seven": 7, "eight": 8, "nine": 9, "ten": 10,
-}
+COUNT_WORDS = number_map("lexicon.COUNT_WORDS")
 #: Direction words -> registry directions (robot base frame: forward = +x, left = +y).
-DIRECTION_WORDS = {
-    "forward": "forward", "forwards": "forward", "ahead": "forward", "front": "forward",
-    "backward": "backward", "backwards": "backward", "back": "backward",
-    "left": "left", "right": "right",
-}
+DIRECTION_WORDS = word_map("lexicon.DIRECTION_WORDS")
 #: Places on the table the robot cannot carry an object to (there is no such primitive).
-TABLE_PLACES = {
-    "edge", "side", "corner", "middle", "center", "centre", "end", "border", "opposite",
-    "other", "front", "back", "spot", "place", "location", "somewhere", "elsewhere", "away",
-    "there", "here", "top",
-}
-ADVERB_STOP = {"only", "early", "daily", "family", "fly", "apply", "reply", "supply"}
+TABLE_PLACES = word_set("lexicon.TABLE_PLACES")
+ADVERB_STOP = word_set("lexicon.ADVERB_STOP")
 
 #: State words of end-state requests ("X belongs in Y", "X should end up in Y").
-STATE_VERBS = {"belong", "end", "go", "sit", "stand", "rest", "stay", "lie", "land", "remain", "form", "need",
-               "have", "be", "take", "like", "want", "love", "hand", "give", "open", "stack", "place", "put"}
+STATE_VERBS = word_set("lexicon.STATE_VERBS")
 #: Words the typo corrector may produce (content words whose spelling matters).
 _CORRECTABLE = sorted(
     set(KIND_WORDS) | set(KIND_ADJECTIVES) | set(COLOUR_WORDS) | set(VERBS) | set(IMPOSSIBLE_VERBS)
     | {w + "s" for w in KIND_WORDS} | {"boxes"}
-    | set(DIRECTION_WORDS) | {"colour", "color", "dummy", "separate", "position", "marker",
-                             "middle", "halfway", "other", "each", "inside", "into", "onto",
-                             "please", "robot", "where", "vice", "versa", "tower", "rectangles",
-                             "matching", "corresponding", "both", "holders", "open", "bottom", "top"}
+    | set(DIRECTION_WORDS) | word_set("lexicon._CORRECTABLE")
 )
 #: Nouns a misspelt head noun may stand for ("cubs" after "the red").
 _NOUNS = sorted(set(KIND_WORDS) | {w + "s" for w in KIND_WORDS} | {"boxes"} | set(COLOUR_WORDS))
 #: Words after which a noun (or a colour) is expected.
-_NOUN_BEFORE = {"the", "a", "an", "of", "both", "two", "each", "every", "any", "either", "all", "my", "that",
-                "this", "those", "these", *COLOUR_WORDS}
+_NOUN_BEFORE = word_set("lexicon._NOUN_BEFORE") | set(COLOUR_WORDS)
 #: Common words that look like lexicon words but must never be "corrected".
-_KEEP = {
-    "make", "made", "sure", "case", "cases", "base", "red", "bed", "blew", "glue", "true",
-    "clue", "cute", "tube", "hope", "home", "hole", "role", "pole", "some", "same",
-    "came", "game", "name", "take", "took", "lake", "cake", "wake", "puts", "push", "pull",
-    "full", "fall", "fell", "feel", "fill", "will", "well", "tell", "sell", "yell", "bell",
-    "hello", "help", "held", "hold", "told", "cold", "gold", "bold", "fold", "sold", "green",
-    "greet", "great", "treat", "trees", "there", "their", "three", "these", "those", "whose",
-    "where", "were", "here", "hear", "near", "wear", "year", "dear", "clear", "other",
-    "order", "outer", "after", "offer", "often", "over", "ever", "even", "every", "very",
-    "sort", "sorted", "short", "shirt", "start", "part", "port", "post", "most", "must",
-    "move", "more", "mode", "mole", "love", "live", "give", "five", "dive", "hive", "drive",
-    "place", "plane", "plate", "blame", "flame", "frame", "glass", "class", "brass", "grass",
-    "black", "block", "clock", "flock", "knock", "lock", "rock", "sock", "stock", "stick",
-    "slick", "quick", "trick", "thick", "brick", "bricks", "stand", "stands", "standing",
-    "hand", "band", "land", "sand", "send", "bend", "lend", "mend", "tend", "wind", "kind",
-    "mind", "find", "bind", "blind", "behind", "beside", "besides", "inside", "outside",
-    "aside", "side", "wide", "ride", "hide", "tide", "slide", "guide", "pride", "bride",
-    "right", "light", "might", "night", "sight", "tight", "fight", "eight", "weight",
-    "height", "bright", "fright", "left", "lift", "gift", "soft", "loft", "theft", "shift",
-    "drift", "swift", "doing", "done", "gone", "tone", "bone", "zone", "stone", "phone",
-    "alone", "clone", "prone", "drone", "table", "cable", "fable", "able", "stable",
-    "enable", "label", "level", "towel", "vowel", "novel", "power", "lower", "tower",
-    "flower", "shower", "mower", "cover", "lover", "rover", "colour", "color", "colors",
-    "colours", "cooler", "collar", "dollar", "robot", "robots", "reboot", "about", "abort",
-    "into", "onto", "unto", "undo", "upon", "open", "oven", "with", "without",
-    "within", "wish", "wash", "fish", "dish", "each", "reach", "teach", "beach", "peach",
-    "pick", "pink", "link", "sink", "think", "drink", "wink", "brink", "point", "paint",
-    "print", "front", "frontal", "frost", "cost", "lost", "host", "ghost", "roast", "toast",
-    "coast", "boast", "vase", "chase", "phase", "ease", "lease", "tease", "cease",
-    "please", "pleased", "release", "grease", "crease", "increase", "decrease", "drop",
-    "crop", "prop", "shop", "stop", "step", "steps", "shape", "shapes", "share", "spare",
-    "stare", "scare", "square", "squared", "spot", "slot", "plot", "shot", "lot", "hot",
-    "not", "note", "noted", "vote", "quote", "ones", "once", "twice", "nice", "mice",
-    "rice", "dice", "slice", "price", "grab", "crab", "drab", "grid", "grip", "trip",
-    "strip", "ship", "chip", "clip", "flip", "slip", "tip", "ensure", "insure", "unsure",
-    "closely", "close", "closer", "closest", "watching", "mistakes", "mistake", "bump",
-    "jump", "pump", "dump", "lump", "rump", "hump", "stump", "want", "went", "wont",
-    "wait", "what", "that", "this", "then", "than", "them", "they", "theyre", "its",
-    "lets", "wobble", "bubble", "noble", "fits", "fit", "fix", "mix", "six", "box",
-    "fox", "boxes", "corresponding", "responding", "properly", "property", "proper",
-    "placed", "pushed", "moved", "located", "stacked", "picked", "handed", "opened",
-    "given", "taken", "lifted", "holds", "holding", "stood", "positioned", "cubes", "blocks",
-    "things", "objects", "items", "pieces", "times", "time", "tome", "come", "cone", "code",
-    "towards", "toward", "onwards", "upwards", "downwards", "afterwards", "inwards", "words",
-    "forwards", "backwards", "sideways", "halfway", "anyway", "always", "away", "today", "from",
-    "form", "next", "alongside",
-} | set(measure_map("spatial.BEFORE"))
+_KEEP = word_set("lexicon._KEEP") | set(measure_map("spatial.BEFORE"))
 #: Frequent misspellings difflib cannot fix safely (too short, or too far).
-TYPOS = {
-    "teh": "the", "hte": "the", "th": "the", "plz": "please", "pls": "please", "plase": "please",
-    "pleas": "please", "blu": "blue", "rd": "red", "cse": "case", "csae": "case", "cub": "cube",
-    "bloc": "block", "blok": "block", "int": "into", "ontop": "on top", "u": "you", "ur": "your",
-    "giv": "give", "gimme": "give me", "eachother": "each other", "pas": "pass", "fuze": "fuse",
-    "em": "them", "thx": "thanks", "rectangel": "rectangle", "rectangels": "rectangles",
-    "colur": "colour", "pls.": "please", "wanna": "want to", "gonna": "going to",
-    "wherever": "where", "opendrawer": "open", "da": "the", "tha": "the", "handover": "hand over",
-    "rect": "rectangle", "rects": "rectangles",
-}
+TYPOS = word_map("lexicon.TYPOS")
 #: Nouns that name an action the robot cannot do ("make a full rotation").
-IMPOSSIBLE_NOUNS: dict[str, str] = {
-    "rotation": "rotate objects", "revolution": "rotate objects", "degree": "rotate objects",
-    "degrees": "rotate objects", "flip": "flip objects", "somersault": "flip objects",
-    "spin": "spin objects", "backflip": "flip objects", "dance": "dance",
-}
+IMPOSSIBLE_NOUNS: dict[str, str] = word_map("lexicon.IMPOSSIBLE_NOUNS")
 
 
 @dataclass(frozen=True)
@@ -370,8 +216,7 @@ _MARKER_PATTERNS = (
     re.compile(r"\b" + _MARKER_WORDS + _QUOTED_NUMBER),
 )
 #: Kind words a number can follow as a marker id: "block 4", "case 1", "container two".
-_NUMBERED_KINDS = ("cube", "block", "brick", "box", "case", "container", "bin", "tray", "holder", "drawer", "slot",
-                   "rectangle", "bar", "fuse", "object", "item")
+_NUMBERED_KINDS = word_tuple("lexicon._NUMBERED_KINDS")
 # A kind word followed by its number (not "cube 2 times", "case 1 push").
 _KIND_NUMBER = re.compile(
     r"\b((?:" + "|".join(_NUMBERED_KINDS) + r")(?:es|s)?)\s+[\"'`]*(\d{1,3})(?!\d)[\"'`]*"
@@ -399,11 +244,8 @@ _EMOTICON = re.compile(
     r"(?:(?<=\s)|^)(?:[:;=8x][-o^']?[)(\]\[dp/\\|*@3]+|<3|\^_?\^|:'\()(?=\s|$|[.!?,'\"])"
 )
 _NON_TEXT = re.compile(r"[^a-z0-9#\s.,;!?'\-]")
-_CONTRACTIONS = (
-    (r"\bcan't\b", "can not"), (r"\bwon't\b", "will not"), (r"n't\b", " not"),
-    (r"\blet's\b", "lets"), (r"'re\b", " are"), (r"'m\b", " am"), (r"'ll\b", " will"),
-    (r"'ve\b", " have"), (r"'d\b", " would"), (r"\bit's\b", "it is"), (r"\bthat's\b", "that is"), (r"'s\b", ""),
-)
+#: Contractions (a pattern and what it becomes), applied in order.
+_CONTRACTIONS = tuple(word_map("lexicon._CONTRACTIONS").items())
 #: "where the cube happens to be" / "currently is": where it is.
 _HAPPENS = re.compile(r"\b(?:happens?|happened|seems?) to be\b|\bis currently\b|\bcurrently is\b")
 #: "the spot (that is) occupied by the cube": the spot of the cube.
