@@ -32,6 +32,7 @@ it gone.
 
 from __future__ import annotations
 
+import logging
 import math
 from collections.abc import Sequence
 from dataclasses import replace
@@ -74,6 +75,7 @@ from leracs.perception.observed import (
     box_corners,
     plate_mask,
 )
+from leracs.perception.obstacles import unknown_obstacles
 from leracs.perception.occlusion import still_there
 from leracs.perception.shape import colour_patch_ratio, face_evidence, visible_extent
 from leracs.scene.entities import Entity, State, StateKind
@@ -92,6 +94,8 @@ __all__ = [
     "describe",
 ]
 
+_LOG = logging.getLogger(__name__)
+
 #: Largest gap (m) between the height a support explains and the observed marker height
 #: (or this share of the height, for tall objects whose height comes from their width).
 MAX_HEIGHT_RESIDUAL_M = 0.012
@@ -108,6 +112,10 @@ MIXED_CONFIDENCE = 0.75
 NEAR_RIM_M = 0.003
 #: Seen side faces longer than this (m) belong to a rectangle, not a cube.
 RECTANGLE_EXTENT_M = 0.0675
+#: A fuse holder's cover stands at most this high above its drawer's marker (m); and the
+#: stretch (m) just before the first cover point seen that must show for the reading to hold.
+COVER_TOP_M = 0.02
+HIDDEN_STRETCH_M = 0.01
 #: Without depth: a marker whose same-coloured surroundings cover this many times the
 #: plate's area is on a case's floor.
 CASE_PATCH_RATIO = 4.0
@@ -169,12 +177,13 @@ class SceneDescriber:
         kept = still_there(views, remembered, [d for d, _ in detected])
         resolved.extend(kept)
         fixed = list(resolved)
-        first = [_resolve(view, d, fixed, self.catalogue) for d, view in detected]
+        last = {o.marker_id: o for o in remembered if o.marker_id is not None}
+        first = [_resolve(view, d, fixed, self.catalogue, last.get(d.key)) for d, view in detected]
         # Second pass: each object against all the others, so that two markers at the
         # same height (a fuse in a drawer) still find each other.
         for i, (d, view) in enumerate(detected):
             others = fixed + [o for j, o in enumerate(first) if j != i]
-            resolved.append(_resolve(view, d, others, self.catalogue))
+            resolved.append(_resolve(view, d, others, self.catalogue, last.get(d.key)))
         order = {id(o): i for i, o in enumerate(resolved)}
         objects = sorted(
             resolved,
@@ -184,6 +193,7 @@ class SceneDescriber:
             objects=tuple(objects),
             detections=tuple(found[0]),
             more_detections=tuple(tuple(more) for more in found[1:]),
+            obstacles=unknown_obstacles(views, objects),
         )
 
 
@@ -279,8 +289,14 @@ def _interior_footprint(o: ObservedObject) -> Footprint:
 
 
 def _resolve(
-    view: View, d: MarkerDetection, resolved: Sequence[ObservedObject], catalogue: Catalogue
+    view: View,
+    d: MarkerDetection,
+    resolved: Sequence[ObservedObject],
+    catalogue: Catalogue,
+    last: ObservedObject | None = None,
 ) -> ObservedObject:
+    """The object on marker *d*; *last*: how an earlier description saw it (a fuse
+    holder whose drawer this view cannot tell keeps its state from there)."""
     z = float(d.position_m[2])
     supports = _supports(d.position_m, resolved)
     face_read = read_top_face(view, d, supports, catalogue) if view.points is None else None
@@ -349,6 +365,11 @@ def _resolve(
     opening: float | None = None
     if kind is ObjectKind.FUSE_HOLDER:
         opening = _drawer_opening(view, d)
+        if opening is None and view.points is not None and last is not None and last.kind is ObjectKind.FUSE_HOLDER:
+            _LOG.info(
+                'the fuse holder with marker "%s" is covered in this view; it stays %s as last seen', d.key, last.state
+            )
+            opening = last.opening_m
         is_open = opening is not None and opening >= DRAWER_OPEN_M - DRAWER_OPEN_SLACK_M
         state = State(kind=StateKind.OPEN if is_open else StateKind.CLOSED)
     elif held:
@@ -389,7 +410,11 @@ def _observed(
 
 
 def _drawer_opening(view: View, d: MarkerDetection) -> float | None:
-    """How far a fuse holder's drawer is out (m), from where the cover starts behind the marker."""
+    """How far a fuse holder's drawer is out (m), from where the cover starts behind the
+    marker; None when the view cannot tell. Points higher than COVER_TOP_M above the
+    marker are something over the holder (the hand, what it holds), not its cover; where
+    they hide the stretch just before the first cover point seen, the cover may start
+    earlier, out of sight, and the view cannot tell."""
     if view.points is None:
         return None
     z = float(d.position_m[2])
@@ -406,9 +431,13 @@ def _drawer_opening(view: View, d: MarkerDetection) -> float | None:
     if not band.any():
         return None
     along, height = local[band, 0], pts[band, 2]
-    covered = along[height >= z + 0.002]
+    over = height > z + COVER_TOP_M
+    covered = along[(height >= z + 0.002) & ~over]
     low = along[height <= z - 0.02]
     if covered.size == 0:
-        return float(along.max()) - DRAWER_COVER_FROM_MARKER_M if low.size else None
+        return float(along.max()) - DRAWER_COVER_FROM_MARKER_M if low.size and not over.any() else None
     edge = float(np.percentile(covered, 2.0))
+    before = (along < edge) & (along >= edge - HIDDEN_STRETCH_M)
+    if (over & (along < edge)).any() and not (before & ~over).any():
+        return None
     return max(0.0, edge - DRAWER_COVER_FROM_MARKER_M)

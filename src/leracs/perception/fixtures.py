@@ -19,6 +19,8 @@ from leracs.scene.layout import ObjectKind
 MIN_FIXTURE_PIXELS = 60
 MIN_RAIL_LENGTH_M = 0.15
 MAX_BARS_WIDTH_M = 0.05
+#: Pieces of a fixture's mask smaller than this share of its largest piece are left out.
+MAIN_REGION_SHARE = 0.25
 
 
 def fixtures_of(views: Sequence[View]) -> list[ObservedObject]:
@@ -39,7 +41,8 @@ def _fixtures(view: View, detections: Sequence[MarkerDetection]) -> list[Observe
     bars_top = rail_top + BUS_BARS_SIZE_M[2]
     copper = (view.classes == COLOUR_NAMES.index("orange")) & (z > bars_top - 0.01) & (z < bars_top + 0.005)
     grey = np.isin(view.classes, [COLOUR_NAMES.index("grey"), COLOUR_NAMES.index("white")])
-    rail = grey & (np.abs(z - rail_top) < 0.004)
+    rail = _largest_region(grey & (np.abs(z - rail_top) < 0.004))
+    copper = _largest_region(copper)
     bars_rect = _rect(view.points[copper]) if copper.sum() >= MIN_FIXTURE_PIXELS else None
     rail_rect = _rect(view.points[rail]) if rail.sum() >= MIN_FIXTURE_PIXELS else None
     if rail_rect is not None and max(rail_rect[1]) < MIN_RAIL_LENGTH_M:
@@ -63,6 +66,19 @@ def _fixtures(view: View, detections: Sequence[MarkerDetection]) -> list[Observe
         out.append(ObservedObject(BUS_BARS, ObjectKind.BUS_BARS, "orange", np.array([cx, cy, bars_top]),
                                   yaw, foot, State.on(FUSE_RAIL)))
     return out
+
+
+def _largest_region(mask: np.ndarray) -> np.ndarray:
+    """The 8-connected regions of *mask* (H, W) bool of at least MAIN_REGION_SHARE of the
+    largest one's pixels: a fixture is one or two large pieces (bus bars split the rail's
+    top), and small patches of its colour at its height elsewhere (a grey box's top) are
+    not part of it."""
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8)
+    if n <= 2:
+        return mask
+    areas = stats[1:, cv2.CC_STAT_AREA]
+    big = 1 + np.nonzero(areas >= MAIN_REGION_SHARE * areas.max())[0]
+    return np.asarray(np.isin(labels, big))
 
 
 def _rect(points: np.ndarray) -> tuple[tuple[float, float], tuple[float, float], float] | None:

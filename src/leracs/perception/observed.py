@@ -65,11 +65,14 @@ class ObservedObject:
 @dataclass(frozen=True)
 class SceneDescription:
     """What the frames show: the objects, the markers of the first frame (pixel corners
-    in that frame) and those of each further frame, in frame order."""
+    in that frame) and those of each further frame, in frame order, and the unknown
+    obstacles (unmarked things standing on the table, seen in depth; see
+    :mod:`leracs.perception.obstacles`)."""
 
     objects: tuple[ObservedObject, ...]
     detections: tuple[MarkerDetection, ...] = field(default=())
     more_detections: tuple[tuple[MarkerDetection, ...], ...] = field(default=())
+    obstacles: tuple[Footprint, ...] = field(default=())
 
     @property
     def seen_ids(self) -> list[str]:

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from leracs.robot.markers import MarkerInfo, MarkerMap
+from leracs.robot.markers import MarkerInfo, MarkerMap, is_unmarked
 
 #: How far the fingertips reach below the TCP (m), for lift clearance.
 FINGERTIP_BELOW_TCP_M = 0.012
@@ -87,6 +87,8 @@ def travel_height_m(
 
 
 def marker_label(info: MarkerInfo) -> str:
+    if is_unmarked(info.marker_id):
+        return f'the unmarked obstacle "{info.marker_id}" perception found on the table'
     kind = info.kind.value.replace("_", " ") if info.kind is not None else "object"
     return f'the {kind} with marker "{info.marker_id}"'
 

@@ -9,7 +9,7 @@ import numpy as np
 
 from leracs.robot.base import Q_DOWN, Pose, Robot, Workspace
 from leracs.robot.clearance import Obstacle, Surroundings, surroundings_of
-from leracs.robot.markers import MarkerError, MarkerInfo, MarkerMap, MarkerSource
+from leracs.robot.markers import MarkerError, MarkerInfo, MarkerMap, MarkerSource, is_unmarked
 
 
 @dataclass
@@ -95,13 +95,18 @@ class ExecutionContext:
 
     def marker(self, marker_id: str) -> MarkerInfo:
         if marker_id not in self.markers:
-            known = ", ".join(sorted(self.markers, key=int)) or "none (run all_update() first)"
+            ids = sorted((k for k in self.markers if not is_unmarked(k)), key=int)
+            known = ", ".join(ids) or "none (run all_update() first)"
             raise MarkerError(f'unknown marker "{marker_id}"; stored markers: {known}')
         return self.markers[marker_id]
 
     def update_markers(self) -> None:
-        """Merge fresh detections in; markers not seen now keep their stored position."""
+        """Merge fresh detections in; markers not seen now keep their stored position.
+        A look that reports unknown obstacles replaces the stored ones (they carry no
+        marker to match them by)."""
         fresh = self.source.markers()
+        if any(is_unmarked(k) for k in fresh):
+            self.markers = {k: v for k, v in self.markers.items() if not is_unmarked(k)}
         self.markers.update(fresh)
         self._recount_cases()
 

@@ -8,6 +8,7 @@ runs without a camera). Positions are the marker centres in the robot base frame
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Protocol
@@ -54,6 +55,45 @@ class MarkerInfo:
 
 
 MarkerMap = dict[str, MarkerInfo]
+
+#: Key prefix of an unknown obstacle in a marker map: something perception saw standing on
+#: the table that carries no marker. It has no kind, so no primitive takes it and the
+#: planner only keeps clear of it; its position is the centre of its top.
+UNMARKED_PREFIX = "obstacle_"
+
+
+def is_unmarked(marker_id: str) -> bool:
+    """Whether *marker_id* is an unknown obstacle's key (see UNMARKED_PREFIX)."""
+    return marker_id.startswith(UNMARKED_PREFIX)
+
+
+def unmarked_obstacle(
+    index: int, centre_xy_m: tuple[float, float], yaw_rad: float, size_m: tuple[float, float, float]
+) -> MarkerInfo:
+    """The marker-map entry of unknown obstacle *index* (1, 2, ...): a box of *size_m*
+    (x, y, height; m) standing on the table at *centre_xy_m*, turned by *yaw_rad*."""
+    key = f"{UNMARKED_PREFIX}{index}"
+    position = np.array([centre_xy_m[0], centre_xy_m[1], size_m[2]], float)
+    return MarkerInfo(key, position, float(yaw_rad), None, (float(size_m[0]), float(size_m[1]), float(size_m[2])))
+
+
+def without_explained(markers: MarkerMap, margin_m: float = 0.01) -> MarkerMap:
+    """*markers* less the unknown obstacles whose centre lies on a marked object's
+    footprint (grown by *margin_m*): that object, seen before its marker was known (a
+    case whose marker a block in it covers, added to the environment later)."""
+    marked = [m for k, m in markers.items() if not is_unmarked(k) and m.size_m is not None]
+
+    def explained(info: MarkerInfo) -> bool:
+        for m in marked:
+            assert m.size_m is not None
+            c, s = math.cos(m.yaw_rad), math.sin(m.yaw_rad)
+            dx, dy = info.position_m[:2] - m.position_m[:2]
+            lx, ly = c * dx + s * dy, -s * dx + c * dy
+            if abs(lx) <= 0.5 * m.size_m[0] + margin_m and abs(ly) <= 0.5 * m.size_m[1] + margin_m:
+                return True
+        return False
+
+    return {k: v for k, v in markers.items() if not (is_unmarked(k) and explained(v))}
 
 
 class MarkerSource(Protocol):

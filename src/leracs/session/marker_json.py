@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 from PIL import Image
 
-from leracs.robot.markers import MarkerInfo, MarkerMap
+from leracs.robot.markers import MarkerInfo, MarkerMap, is_unmarked, without_explained
 from leracs.scene.entities import StateKind
 from leracs.scene.environment import Environment
 from leracs.scene.layout import DEFAULT_SIZE_M, ObjectKind
@@ -43,10 +43,11 @@ def markers_from_json(data: dict[str, Any]) -> MarkerMap:
 def markers_follow(markers: MarkerMap, environment: Environment) -> MarkerMap:
     """Keep the stored markers of the objects the corrected environment still lists, and
     place an unseen object that the environment says lies under a seen one (its marker
-    covered, see :func:`markers_beneath`)."""
+    covered, see :func:`markers_beneath`). Unknown obstacles stay: the environment does
+    not list them."""
     wanted = set(environment.marker_ids())
-    kept = {k: v for k, v in markers.items() if k in wanted} if wanted else dict(markers)
-    return {**kept, **markers_beneath(kept, environment)}
+    kept = {k: v for k, v in markers.items() if k in wanted or is_unmarked(k)} if wanted else dict(markers)
+    return without_explained({**kept, **markers_beneath(kept, environment)})
 
 
 _RESTING = (StateKind.ON_SOMETHING, StateKind.INSIDE_SOMETHING)

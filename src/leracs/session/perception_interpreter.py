@@ -33,7 +33,7 @@ from leracs.perception.camera import Camera, Frame, undistorted
 from leracs.perception.describe import ObservedObject, SceneDescriber, SceneDescription
 from leracs.perception.locate import locate_box
 from leracs.perception.markers import annotate, no_markers_message
-from leracs.robot.markers import MarkerInfo, MarkerMap
+from leracs.robot.markers import MarkerInfo, MarkerMap, unmarked_obstacle
 from leracs.scene.environment import Environment
 from leracs.session.components import Observation
 from leracs.session.rig import Rig
@@ -88,11 +88,17 @@ def _image_name(images: dict[str, np.ndarray], camera: str, first: str) -> str:
 
 
 def marker_map(description: SceneDescription) -> MarkerMap:
-    """The robot-side marker map (positions m, yaw rad, kind, size) of a description."""
-    return {
+    """The robot-side marker map (positions m, yaw rad, kind, size) of a description, with
+    its unknown obstacles as entries without a kind (``obstacle_1``, ...; see
+    :func:`leracs.robot.markers.unmarked_obstacle`)."""
+    out: MarkerMap = {
         key: MarkerInfo(key, np.asarray(o.position_m, float), float(o.yaw_rad), o.kind, tuple(o.size_m))  # type: ignore[arg-type]
         for key, o in description.marker_map().items()
     }
+    for i, f in enumerate(description.obstacles, start=1):
+        info = unmarked_obstacle(i, f.centre_xy_m, f.yaw_rad, f.size_m)
+        out[info.marker_id] = info
+    return out
 
 
 class PerceptionInterpreter:
