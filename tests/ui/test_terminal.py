@@ -1,6 +1,7 @@
 import io
 from pathlib import Path
 
+from leracs.robot.base import Pose
 from leracs.session.machine import State
 from leracs.ui.terminal import TerminalChat
 from tests.session.conftest import fake_service
@@ -85,3 +86,24 @@ def test_the_terminal_shows_a_recovery_as_it_happens(tmp_path: Path) -> None:
     assert rest[asked + 1] == "You: "
     assert any(line.startswith("Robot: Goal reached after 1 recovery: 8/8 steps") for line in rest)
     assert result.goal_reached  # type: ignore[attr-defined]
+
+
+def test_reinit_with_an_object_in_the_hand_asks_first_and_drops_it_only_on_yes(tmp_path: Path) -> None:
+    service = fake_service(tmp_path)
+    robot = service.rig.robot
+    robot.move_to(Pose.at(*robot.objects["3"]))  # type: ignore[attr-defined]
+    assert robot.grasp()
+    out = io.StringIO()
+    TerminalChat(service, input_stream=io.StringIO("/reinit\nn\n/reinit\ny\n"), output=out).run()
+    text = out.getvalue()
+    assert text.count("Drop it and re-initialise? [y/N]") == 2
+    assert "Robot: Not re-initialised; the hand still holds it." in text
+    assert "the hand is holding" in text
+    assert "was put down there" in text
+    assert not robot.gripper_state().is_grasped
+
+
+def test_reinit_with_an_empty_hand_does_not_ask(tmp_path: Path) -> None:
+    text, _, _ = _chat(tmp_path, "/reinit\n")
+    assert "Robot: Robot re-initialised: the controller restarted and the arm is back at home." in text
+    assert "Drop it" not in text

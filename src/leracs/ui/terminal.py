@@ -5,6 +5,11 @@ quits), takes the instruction, prints the plan with its step instructions, asks 
 executes with a progress bar and reports the outcome; then it waits for the next
 instruction. Input may be piped: each line is one answer, the end of input quits, and
 the answers are echoed so the transcript reads like a conversation.
+
+``/snapshot`` takes a new snapshot, ``/detect`` detects the markers again, and
+``/reinit`` re-initialises the robot (the page's "Re-initialise robot"): while the hand
+holds an object it says so and asks first; ``y`` drops the object where the arm is and
+re-initialises (the page's "Drop it and re-initialise"), anything else keeps it.
 """
 
 from __future__ import annotations
@@ -18,7 +23,7 @@ from leracs.errors import LeracsError
 from leracs.session.chat import ChatSession, format_plan
 from leracs.session.events import Message, Outcome, Role, StepEventModel, Turn, TurnKind
 from leracs.session.machine import State
-from leracs.session.service import SessionService
+from leracs.session.service import HandNotEmptyError, SessionService
 from leracs.session.wording import step_for_people, turn_for_people
 
 QUIT = {"q", "quit", "exit"}
@@ -140,7 +145,24 @@ class TerminalChat:
         result.turns = len(self.service.store.turns(chat.id))
         return result
 
+    def _reinitialise(self, chat: ChatSession) -> None:
+        """Re-initialise the robot; while the hand holds an object, ask first (the
+        session-level check of :meth:`SessionService.reinitialise_robot`)."""
+        try:
+            self.say("Robot: " + self.service.reinitialise_robot(chat.id))
+            return
+        except HandNotEmptyError as exc:
+            self.say(f"Robot: (!) {exc}. Drop it and re-initialise? [y/N]")
+        answer = self.ask()
+        if answer is not None and answer.strip().lower() in ("y", "yes"):
+            self.say("Robot: " + self.service.reinitialise_robot(chat.id, release=True))
+        else:
+            self.say("Robot: Not re-initialised; the hand still holds it.")
+
     def _answer(self, chat: ChatSession, state: State, text: str) -> list[Turn]:
+        if text == "/reinit":
+            self._reinitialise(chat)
+            return []
         if text in ("/snapshot", "/refresh"):
             return chat.snapshot()
         if text == "/detect":
