@@ -77,3 +77,10 @@ def test_an_environment_correction_keeps_the_obstacles() -> None:
     beside = unmarked_obstacle(1, (0.40, 0.25), 0.0, (0.04, 0.04, 0.03))
     followed = markers_follow({"3": CUBE, "4": CUBE, "obstacle_1": beside}, env)
     assert sorted(followed) == ["3", "obstacle_1"]
+
+
+def test_a_look_that_cannot_read_a_stored_case_s_marker_does_not_make_the_case_an_obstacle() -> None:
+    ctx = _ctx({"3": CUBE, "obstacle_1": unmarked_obstacle(1, (0.56, 0.11), 0.3, (0.15, 0.15, 0.05))})
+    ctx.markers = {"2": CASE, "3": CUBE}
+    ctx.update_markers()
+    assert sorted(ctx.markers) == ["2", "3"]

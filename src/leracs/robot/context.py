@@ -9,7 +9,7 @@ import numpy as np
 
 from leracs.robot.base import Q_DOWN, Pose, Robot, Workspace
 from leracs.robot.clearance import Obstacle, Surroundings, surroundings_of
-from leracs.robot.markers import MarkerError, MarkerInfo, MarkerMap, MarkerSource, is_unmarked
+from leracs.robot.markers import MarkerError, MarkerInfo, MarkerMap, MarkerSource, is_unmarked, without_explained
 
 
 @dataclass
@@ -103,11 +103,13 @@ class ExecutionContext:
     def update_markers(self) -> None:
         """Merge fresh detections in; markers not seen now keep their stored position.
         A look that reports unknown obstacles replaces the stored ones (they carry no
-        marker to match them by)."""
+        marker to match them by); one on a stored object's footprint is that object with
+        its marker covered (a case with a block in it) and is dropped."""
         fresh = self.source.markers()
         if any(is_unmarked(k) for k in fresh):
             self.markers = {k: v for k, v in self.markers.items() if not is_unmarked(k)}
         self.markers.update(fresh)
+        self.markers = without_explained(self.markers)
         self._recount_cases()
 
     def _recount_cases(self) -> None:
