@@ -60,6 +60,10 @@ _PLACING_VERBS: frozenset[str] = lexicon.word_set("spatial._PLACING_VERBS")
 _DESTINATION_WORDS: frozenset[str] = lexicon.word_set("spatial._DESTINATION_WORDS")
 
 
+#: How a reply names the chosen object's place ("y most": "on your left").
+_SAID: dict[str, str] = lexicon.word_map("spatial.SAID")
+
+
 @dataclass
 class Qualifier:
     """One comparison a noun phrase asks for: along *measure*, the *rank*-th from the
@@ -77,22 +81,8 @@ class Qualifier:
 
     def said(self, anchor_words: str = "") -> str:
         """Where the chosen object is, as the reply puts it ("on your left")."""
-        words = {
-            ("y", True): "on your left",
-            ("y", False): "on your right",
-            ("x", False): "closest to you",
-            ("x", True): "furthest from you",
-            ("volume", True): "the biggest",
-            ("volume", False): "the smallest",
-            ("height", True): "the tallest",
-            ("height", False): "the shortest",
-            ("top", True): "the highest",
-            ("top", False): "the lowest",
-            ("length", True): "the longest",
-            ("length", False): "the shortest",
-            ("distance", False): f"next to {anchor_words}",
-            ("distance", True): f"furthest from {anchor_words}",
-        }[(self.measure, self.most)]
+        extreme = "most" if self.most else "least"
+        words = _SAID[f"{self.measure} {extreme}"].replace("{anchor}", anchor_words)
         if self.rank == 1:
             return words
         place = "first" if self.rank == -1 else {2: "second", 3: "third"}.get(self.rank, f"number {self.rank}")
