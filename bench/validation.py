@@ -4,11 +4,15 @@ Run as ``nice .venv/bin/python bench/validation.py [--out out/bench/validation] 
 [--trials 5] [--scenarios 1,3] [--conditions clean,sensor,...] [--view wrist] [--seed N] [--executor local|ray]
 [--fresh]``. For each condition it runs 2 settings x 10 scenarios x 5 trials (the thesis's
 design) through the chat session, with the offline planner and perception and the
-simulated user, then (for ``disturbance``) the same trials once more without recovery.
+simulated user (``--user human``, the default: short answers and edits, the whole goal
+only after two; ``restating``: the whole goal each time), then (for ``disturbance``)
+the same trials once more without recovery.
 It prints, per condition, ``name: value`` lines
 
     tse_<condition>: V  ei_<condition>: V  tsg_<condition>: V  tries_<condition>: V
     f1_<condition>: V   wall_time_s_<condition>: V   (sum of the trials' wall-clock times)
+    plan_tries_<condition>: V (plans shown until the approved one)  first_plan_<condition>: V (plan tries = 1)
+    feedback_<kind>_<condition>: N (plan feedback given, by kind: approve, answer, destination, ...)
     tse_disturbance_no_recovery: V
     cpu_time_s_<condition>: V  (the trials' CPU seconds; clean_cpu_bound_wall_s: that over the workers)
     clean_wall_time_s: V       load_average_1min: V (the machine may be shared)
@@ -36,9 +40,11 @@ from leracs.experiments.conditions import CONDITION_NAMES, parse_conditions
 from leracs.experiments.executors import make_executor
 from leracs.experiments.results import TrialResult, read_results
 from leracs.experiments.validation import (
+    USER_KINDS,
     Progress,
     ValidationConfig,
     conditions_table,
+    feedback_kind_counts,
     metrics_table,
     name_value_lines,
     resolve_seed,
@@ -106,6 +112,10 @@ def main() -> int:
     parser.add_argument("--seed", type=int, default=None, help="run seed (default: drawn fresh, or the stored one)")
     parser.add_argument("--no-baseline", action="store_true", help="skip disturbance without recovery")
     parser.add_argument("--fresh", action="store_true", help="delete OUT first instead of resuming")
+    parser.add_argument(
+        "--user", default="human", choices=USER_KINDS,
+        help="simulated user: short answers and edits (human) or the whole goal each time (restating)",
+    )
     args = parser.parse_args()
     conditions = parse_conditions(args.conditions)
 
@@ -119,6 +129,7 @@ def main() -> int:
         seed=args.seed,
         view=args.view,
         conditions=conditions,
+        user=args.user,
         save_files=False,
     )
     config = resolve_seed(config, args.out)
@@ -159,6 +170,9 @@ def main() -> int:
     print()
     for line in name_value_lines(rows, conditions):
         print(line)
+    for name in conditions:
+        for kind, count in feedback_kind_counts(rows, name).items():
+            print(f"feedback_{kind}_{name.replace('+', '_')}: {count}")
     if baseline:
         print(f"tse_disturbance_no_recovery: {summarise(baseline, 'disturbance').tse:.3f}")
     for name, cpu_s in CPU_S.items():

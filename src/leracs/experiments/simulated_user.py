@@ -25,18 +25,24 @@ offline interpreter can take them; an interpreter with its own ``revise`` gets t
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Literal, Protocol
+from typing import Any, Literal, Protocol
 
 from leracs.errors import UsageError
+from leracs.experiments.human_feedback import HumanFeedback, Move, Outcome
 from leracs.planning.plan import TaskPlan
 from leracs.scene.entities import Entity, State, StateKind
 from leracs.scene.environment import Environment
 from leracs.session.events import Role, Turn, TurnKind
 
+logger = logging.getLogger(__name__)
+
 #: Feedback rounds allowed per review (thesis: four chances).
 MAX_FEEDBACK_ROUNDS = 4
+#: Short answers or edits in a row before the human-like user says the whole goal again.
+SHORT_MOVES = 2
 #: Score lost per feedback round.
 ROUND_PENALTY = 0.25
 #: The table, where an object added by its marker starts.
@@ -173,6 +179,8 @@ class PlanJudgement:
 
     stage: Stage
     details: tuple[str, ...] = ()
+    #: Where the plan's steps leave the objects, run from the true table (None: they cannot run)
+    outcome: Outcome | None = None
 
     @property
     def ok(self) -> bool:
@@ -186,6 +194,8 @@ class PlanProposal:
     plan: TaskPlan | None
     judgement: PlanJudgement
     feedback: str = ""
+    #: the kind of what the user said about it (approve, answer, destination, ..., restate)
+    kind: str = ""
 
 
 @dataclass
@@ -207,6 +217,16 @@ class PlanReview:
     @property
     def score(self) -> float:
         return review_score(self.success, self.rounds)
+
+    @property
+    def tries(self) -> int:
+        """Plans shown until the approved one (all of them when none was approved)."""
+        return len(self.proposals)
+
+    @property
+    def kinds(self) -> list[str]:
+        """What kind of feedback each proposal got, in order."""
+        return [p.kind for p in self.proposals if p.kind]
 
 
 class ChatLike(Protocol):
@@ -244,11 +264,18 @@ class SimulatedUser:
     question or gives no plan.
     """
 
-    def __init__(self, max_rounds: int = MAX_FEEDBACK_ROUNDS, rephrase: Rephrase | None = None) -> None:
+    def __init__(
+        self,
+        max_rounds: int = MAX_FEEDBACK_ROUNDS,
+        rephrase: Rephrase | None = None,
+        human: HumanFeedback | None = None,
+    ) -> None:
         if max_rounds < 0:
             raise UsageError(f"max_rounds must be 0 or more, got {max_rounds}")
         self.max_rounds = max_rounds
         self.rephrase = rephrase or restate_goal
+        #: short answers and edits (None: the goal is restated on every wrong plan)
+        self.human = human
 
     # ---- environment ----------------------------------------------------------------
     def environment_feedback(self, interpreted: Environment, truth: Environment) -> str:
@@ -307,6 +334,33 @@ class SimulatedUser:
         }.get(judgement.stage, first)
         return " ".join(part for part in (opening, restate) if part)
 
+    def plan_move(self, session: ChatLike, plan: TaskPlan | None, judgement: PlanJudgement, short: int) -> Move | None:
+        """The human-like user's short move on a wrong *plan* (None: restate the goal instead).
+
+        *short* counts the short moves since the goal was last said in full."""
+        if self.human is None or plan is None or short >= SHORT_MOVES:
+            return None
+        if judgement.stage == "question":
+            pending = _pending(session)
+            question = pending.question if pending is not None else plan.question
+            slot = pending.slot if pending is not None else ""
+            options = list(pending.options) if pending is not None else []
+            return self.human.answer(question, slot, options)
+        outcome = judgement.outcome or _predicted(plan)
+        return self.human.correction(outcome)
+
+    def approve_plan(self, session: ChatLike, proposal: PlanProposal) -> None:
+        """Approve the plan shown: in words where the session reads turns, else as the button does."""
+        plan_id = getattr(session, "plan_id", None)
+        if self.human is not None and _reads_turns(session):
+            move = self.human.approval()
+            proposal.feedback, proposal.kind = move.text, move.kind
+            session.feedback(move.text)
+            if _approved(session) or getattr(session, "plan_id", None) != plan_id:
+                return
+            logger.info("approval in words %r was not read as one; approving", move.text)
+        session.approve()
+
     def review_plans(
         self,
         session: ChatLike,
@@ -321,18 +375,56 @@ class SimulatedUser:
         *error* is what the chat said."""
         review = PlanReview(approved=None)
         turns = session.instruction(instruction)
+        short = restated = 0
         while True:
             plan = session.plan
             judgement = judge(plan, _robot_reply(turns) if plan is None else "")
             proposal = PlanProposal(plan, judgement)
             review.proposals.append(proposal)
             if judgement.ok:
-                session.approve()
-                review.approved = plan
-                return review
+                plan_id = getattr(session, "plan_id", None)
+                self.approve_plan(session, proposal)
+                if getattr(session, "plan_id", None) == plan_id:
+                    review.approved = plan
+                    return review
+                if review.rounds >= self.max_rounds:
+                    return review
+                turns = []  # the words were read as something else: the new plan is judged
+                continue
             if review.rounds >= self.max_rounds:
                 return review
-            feedback = self.plan_feedback(judgement, goal_text, review.rounds)
-            proposal.feedback = feedback
+            move = self.plan_move(session, plan, judgement, short)
+            if move is None:
+                move = Move("restate", self.plan_feedback(judgement, goal_text, restated))
+                short, restated = 0, restated + 1
+            else:
+                short += 1
+            proposal.feedback, proposal.kind = move.text, move.kind
             # Nothing to revise without a plan: the goal is said anew, as an instruction.
-            turns = session.instruction(feedback) if plan is None else session.feedback(feedback)
+            turns = session.instruction(move.text) if plan is None else session.feedback(move.text)
+
+
+def _pending(session: ChatLike) -> Any:
+    """The robot's open question as the session holds it (None: none, or no such state)."""
+    dialogue = getattr(getattr(session, "state", None), "dialogue", None)
+    return getattr(dialogue, "pending", None)
+
+
+def _reads_turns(session: ChatLike) -> bool:
+    conversation = getattr(session, "conversation", None)
+    return bool(conversation is not None and conversation.reads())
+
+
+def _approved(session: ChatLike) -> bool:
+    machine = getattr(session, "machine", None)
+    state = getattr(getattr(machine, "state", None), "value", "")
+    return str(state) == "plan_approved"
+
+
+def _predicted(plan: TaskPlan) -> Outcome:
+    """The plan's own prediction of the table after it (what the chat shows)."""
+    after = plan.environment_after
+    steps = list(plan.task_cohesion.task_sequence)
+    held = after.held()
+    handed = held.marker_id if held is not None and steps and steps[-1].startswith("hand_over") else None
+    return Outcome(after, handed)

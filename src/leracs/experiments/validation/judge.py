@@ -24,6 +24,7 @@ import numpy as np
 
 from leracs.errors import LeracsError
 from leracs.experiments.conditions import task_environment
+from leracs.experiments.human_feedback import Outcome
 from leracs.experiments.simulated_user import PlanJudgement, environments_agree, state_sentence
 
 if TYPE_CHECKING:
@@ -127,12 +128,13 @@ def judge_plan(plan: TaskPlan | None, table: TableView, predicate: Any, error: s
         handed=handed,
     )
     verdict = predicate.check(outcome)
+    ran = Outcome(after, handed)
     if not verdict.ok:
         where = _moved_sentences(table.environment, after)
         details = (str(verdict.reason), *(["after it " + "; ".join(where)] if where else []))
-        return PlanJudgement("goal", details)
+        return PlanJudgement("goal", details, ran)
     if not environments_agree(plan.environment_after, after):
         differences = after.differences(plan.environment_after)
         details = tuple(differences[:3]) or ("its environment_after is not what the steps do",)
-        return PlanJudgement("prediction", details)
-    return PlanJudgement("approved")
+        return PlanJudgement("prediction", details, ran)
+    return PlanJudgement("approved", outcome=ran)

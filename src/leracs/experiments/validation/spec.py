@@ -28,6 +28,10 @@ if TYPE_CHECKING:
 #: experiment) or the goal instruction's (instructions written from the goal, personas).
 GoalKind = Literal["textual", "goal"]
 GOAL_KINDS: tuple[str, ...] = ("textual", "goal")
+#: How the simulated user gives feedback on a plan: short answers and edits, falling back to
+#: the whole goal after two (``human``), or the whole goal every time (``restating``).
+UserKind = Literal["human", "restating"]
+USER_KINDS: tuple[str, ...] = ("human", "restating")
 #: Viewpoints: the wrist camera at the low camera state (the thesis's, the default), the
 #: wrist view fused with the fixed top camera, or the top camera alone.
 VIEWS: tuple[str, ...] = ("wrist", "fused", "top")
@@ -77,6 +81,7 @@ class TrialSpec(BaseModel):
     width: int = 640
     height: int = 480
     max_rounds: int = MAX_FEEDBACK_ROUNDS
+    user: UserKind = "human"
     folder: str | None = Field(default=None, description="trial folder for images, plans, events; None: none")
 
     @property
@@ -96,7 +101,7 @@ class TrialSpec(BaseModel):
 
 #: The trial fields that a run sets once for all its trials (same name in ValidationConfig).
 RUN_WIDE_FIELDS = (
-    "planner", "interpreter", "view", "markers", "objects", "recovery", "width", "height", "max_rounds"
+    "planner", "interpreter", "view", "markers", "objects", "recovery", "width", "height", "max_rounds", "user"
 )
 
 
@@ -122,6 +127,7 @@ class ValidationConfig(BaseModel):
     width: int = Field(default=640, ge=64, le=2048)
     height: int = Field(default=480, ge=48, le=2048)
     max_rounds: int = Field(default=MAX_FEEDBACK_ROUNDS, ge=0, le=8)
+    user: UserKind = Field(default="human", description="the simulated user's feedback: human or restating")
     save_files: bool = Field(default=True, description="write the per-trial folder")
 
     def identity(self) -> dict[str, Any]:
@@ -141,6 +147,7 @@ class ValidationConfig(BaseModel):
             "width": self.width,
             "height": self.height,
             "max_rounds": self.max_rounds,
+            "user": self.user,
         }
 
 

@@ -39,6 +39,10 @@ class ConditionSummary:
     ei: float
     tsg: float
     tries: float
+    #: plans shown until the approved one (1 + task feedback rounds), over every trial
+    plan_tries: float
+    #: share of trials whose first plan was approved (plan tries = 1)
+    first_plan: float
     f1: float
     wall_s: float
     stages: dict[str, int]
@@ -59,11 +63,36 @@ def summarise(rows: Sequence[TrialResult], condition: str) -> ConditionSummary:
         ei=sum(r.ei for r in group) / n,
         tsg=sum(r.tsg for r in group) / n,
         tries=sum(r.tries for r in group) / n,
+        plan_tries=sum(_plan_tries(r) for r in group) / n,
+        first_plan=sum(1 for r in group if _first_plan(r)) / n,
         f1=sum(r.f1 for r in group) / n,
         wall_s=sum(float(getattr(r, "wall_time_s", 0.0) or 0.0) for r in group),
         stages=stages,
         recoveries=sum(int(getattr(r, "recoveries", 0) or 0) for r in group),
     )
+
+
+def _plan_tries(row: TrialResult) -> int:
+    """Plans shown in the trial (1 + task rounds where the row predates the column)."""
+    value = getattr(row, "plan_tries", None)
+    return int(value) if value not in (None, "") else 1 + int(getattr(row, "task_rounds", 0) or 0)
+
+
+def _first_plan(row: TrialResult) -> bool:
+    """The first plan shown was approved: no task feedback and a plan that scored."""
+    return _plan_tries(row) == 1 and row.tsg > 0 and getattr(row, "stage", "") != "plan"
+
+
+def feedback_kind_counts(rows: Sequence[TrialResult], condition: str) -> dict[str, int]:
+    """How often each kind of plan feedback was given in *condition* (approve, answer, ...)."""
+    counts: dict[str, int] = {}
+    for row in rows:
+        if condition_of(row) != condition:
+            continue
+        for kind in str(getattr(row, "feedback_kinds", "") or "").split(","):
+            if kind:
+                counts[kind] = counts.get(kind, 0) + 1
+    return dict(sorted(counts.items()))
 
 
 def conditions_in(rows: Sequence[TrialResult], order: Sequence[str] = ()) -> list[str]:
@@ -83,6 +112,8 @@ def name_value_lines(rows: Sequence[TrialResult], order: Sequence[str] = ()) -> 
             f"ei_{key}: {s.ei:.3f}",
             f"tsg_{key}: {s.tsg:.3f}",
             f"tries_{key}: {s.tries:.2f}",
+            f"plan_tries_{key}: {s.plan_tries:.2f}",
+            f"first_plan_{key}: {s.first_plan:.3f}",
             f"f1_{key}: {s.f1:.3f}",
             f"wall_time_s_{key}: {s.wall_s:.1f}",
         ]
@@ -97,6 +128,8 @@ _HEADER = [
     "EI",
     "TSG",
     "tries",
+    "plan tries",
+    "first plan",
     "F1",
     "wall s",
     "failed at (perc/plan/exec/crash)",
@@ -119,6 +152,8 @@ def condition_rows(rows: Sequence[TrialResult], order: Sequence[str] = ()) -> li
                 f"{100 * s.ei:.1f}%",
                 f"{100 * s.tsg:.1f}%",
                 f"{s.tries:.2f}",
+                f"{s.plan_tries:.2f}",
+                f"{100 * s.first_plan:.1f}%",
                 f"{s.f1:.3f}",
                 f"{s.wall_s:.0f}",
                 stages,

@@ -36,6 +36,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from leracs.experiments.conditions import Combined, make_condition
+from leracs.experiments.human_feedback import HumanFeedback
 from leracs.experiments.results import TrialResult
 from leracs.experiments.simulated_user import EnvironmentReview, PlanReview, SimulatedUser
 from leracs.experiments.validation.judge import GoalCheck, TableView, judge_plan
@@ -107,6 +108,15 @@ def rephraser(spec: TrialSpec, predicate: Any, session: Any) -> Any:
         return text
 
     return say
+
+
+def human_user(spec: TrialSpec, predicate: Any, table: TableView) -> HumanFeedback | None:
+    """The short answers and edits of the ``human`` user (None for the ``restating`` one)."""
+    import random
+
+    if spec.user != "human":
+        return None
+    return HumanFeedback(predicate, table.environment, random.Random(f"{spec.seed}/feedback"))
 
 
 def make_interpreter(spec: TrialSpec) -> Interpreter:
@@ -196,7 +206,7 @@ def run_trial(spec: TrialSpec) -> TrialRecord:
         goal = GoalCheck(predicate, table)
         # A goal that holds before anything moves measures nothing: reported apart.
         met_at_start = goal(world)[0]
-        user = SimulatedUser(spec.max_rounds, rephraser(spec, predicate, session))
+        user = SimulatedUser(spec.max_rounds, rephraser(spec, predicate, session), human_user(spec, predicate, table))
         session.snapshot()
         scores = _label_scores(rig, session)
         env_review = user.review_environment(session, table.environment)
@@ -274,6 +284,9 @@ def run_trial(spec: TrialSpec) -> TrialRecord:
         recoveries=_recoveries(outcome),
         env_rounds=env_rounds,
         task_rounds=task_rounds,
+        plan_tries=plan_review.tries,
+        feedback_kinds=",".join(plan_review.kinds),
+        user=spec.user,
         wall_time_s=round(wall_s, 3),
     )
     files.json("trial.json", {**row.model_dump(), "sim_time_s": sim_s})
@@ -347,6 +360,7 @@ def _plan_log(review: PlanReview) -> dict[str, Any]:
                 "stage": p.judgement.stage,
                 "details": list(p.judgement.details),
                 "feedback": p.feedback,
+                "kind": p.kind,
                 "steps": p.plan.task_cohesion.task_sequence if p.plan is not None else None,
             }
             for p in review.proposals
