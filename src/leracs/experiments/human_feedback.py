@@ -172,7 +172,8 @@ class HumanFeedback:
         return Move("remove", self._say("remove", obj=self.name(obj)))
 
     def _edits(self, outcome: Outcome) -> Iterator[_Edit]:
-        """Every single change of *outcome*: object swaps, destinations, additions, removals."""
+        """Every single change of *outcome*, in the order a person would try them: another
+        object, an object left where it is, another destination, the other way round, an addition."""
         env = outcome.environment
         moved = [o for o in self.marked if str(env.state_of(o)) != str(self.truth.state_of(o))]
         still = [o for o in self.marked if o not in moved and o.kind in MOVABLE_KINDS]
@@ -181,6 +182,8 @@ class HumanFeedback:
             for o in still:
                 if m.kind in MOVABLE_KINDS:
                     yield _Edit("object", m, o, self._swap(outcome, m, o))
+        for m in moved:  # leaving an object where it is comes before moving it elsewhere
+            yield _Edit("remove", m, None, self._back(outcome, m))
         for m in moved:
             state = env.state_of(m)
             if state is None or state.target is None or state.target.marker_id is None:
@@ -206,8 +209,6 @@ class HumanFeedback:
             if outcome.handed is None:
                 hand = Outcome(env.with_states({o: State(kind=StateKind.INSIDE_HAND)}), o.marker_id)
                 yield _Edit("add", o, None, hand)
-        for m in moved:
-            yield _Edit("remove", m, None, self._back(outcome, m))
 
     def _put(self, outcome: Outcome, obj: Entity, place: Entity) -> Outcome:
         """*obj* into or onto *place*; an impossible put (onto an occupied block, or onto

@@ -43,6 +43,8 @@ logger = logging.getLogger(__name__)
 MAX_FEEDBACK_ROUNDS = 4
 #: Short answers or edits in a row before the human-like user says the whole goal again.
 SHORT_MOVES = 2
+#: Draws of other words for a short move whose words were already said in this review.
+REDRAWS = 6
 #: Score lost per feedback round.
 ROUND_PENALTY = 0.25
 #: The table, where an object added by its marker starts.
@@ -394,6 +396,11 @@ class SimulatedUser:
             if review.rounds >= self.max_rounds:
                 return review
             move = self.plan_move(session, plan, judgement, short)
+            said = {p.feedback for p in review.proposals}
+            for _ in range(REDRAWS):  # not understood the first time: said in other words
+                if move is None or move.text not in said:
+                    break
+                move = self.plan_move(session, plan, judgement, short)
             if move is None:
                 move = Move("restate", self.plan_feedback(judgement, goal_text, restated))
                 short, restated = 0, restated + 1
