@@ -270,7 +270,7 @@ def _register_planner(name: str, learns: bool) -> list[_WrongThenRight]:
 
 def test_a_symbolically_wrong_plan_is_not_approved(tmp_path: Path) -> None:
     _register_planner("test_stubborn", learns=False)
-    record = run_trial(spec(planner="test_stubborn", folder=tmp_path))
+    record = run_trial(spec(planner="test_stubborn", folder=tmp_path, user="restating"))
     row = record.result
     assert (row.tse, row.tsg, row.ei, row.tries) == (0.0, 0.0, 1.0, 5)
     assert row.stage == "plan"
@@ -287,10 +287,20 @@ def test_a_symbolically_wrong_plan_is_not_approved(tmp_path: Path) -> None:
 
 def test_a_planner_that_takes_feedback_gets_a_second_chance() -> None:
     made = _register_planner("test_learner", learns=True)
-    row = run_trial(spec(planner="test_learner")).result
+    row = run_trial(spec(planner="test_learner", user="restating")).result
     assert (row.tse, row.tsg, row.tries) == (1.0, 0.75, 2)
     assert len(made[0].heard) == 1
     assert "not what I asked" in made[0].heard[0] and "What I want: Give me the red block" in made[0].heard[0]
+
+
+def test_the_human_like_user_corrects_the_wrong_object_in_a_few_words() -> None:
+    made = _register_planner("test_learner_human", learns=True)
+    row = run_trial(spec(planner="test_learner_human")).result
+    assert (row.tse, row.tsg, row.tries, row.plan_tries) == (1.0, 0.75, 2, 2)
+    assert row.feedback_kinds == "object,approve"
+    heard = made[0].heard[0]
+    assert "red" in heard or "other" in heard
+    assert len(heard.split()) <= 8 and "What I want" not in heard
 
 
 class _Heavy(Condition):

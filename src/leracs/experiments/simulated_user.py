@@ -354,6 +354,8 @@ class SimulatedUser:
     def approve_plan(self, session: ChatLike, proposal: PlanProposal) -> None:
         """Approve the plan shown: in words where the session reads turns, else as the button does."""
         plan_id = getattr(session, "plan_id", None)
+        if self.human is not None:
+            proposal.kind = "approve"
         if self.human is not None and _reads_turns(session):
             move = self.human.approval()
             proposal.feedback, proposal.kind = move.text, move.kind
