@@ -194,3 +194,24 @@ def test_every_move_has_several_wordings() -> None:
     for kind in ("approve", "answer_object", "destination_inside", "object_named", "add", "remove"):
         assert len(set(phrases[kind])) >= 3, kind
     assert set(SHORT_KINDS) >= {"answer", "destination", "object", "add", "remove"}
+
+
+def test_a_profile_persona_corrects_a_wrong_plan_in_a_few_words_then_restates() -> None:
+    from leracs.experiments.personas.agent import PlanView, TrialBrief
+    from leracs.experiments.personas.models import PersonaCategory
+    from leracs.experiments.personas.profiles import ProfilePersona, profile_personas
+    from leracs.scene.entities import State
+
+    persona = next(p for p in profile_personas(5) if p.category is PersonaCategory.TECHNICIAN_EXPERT)
+    agent = ProfilePersona(persona)
+    agent.begin(TrialBrief("simple", 7, scenario("simple", 7).goal_instruction))
+    truth, _, _ = table_of("simple")
+    blue_cube, red_case = (next(o for o in truth.objects if o.name == n) for n in ("blue_cube", "red_case"))
+    wrong = Outcome(truth.with_states({blue_cube: State.inside(red_case)}))  # wanted: into the blue case
+    view = PlanView(text="", plan=None, approvable=True, question="", error="",
+                    verdict=sc.Verdict(ok=False, reason="not in the blue case"), instruction="x", environment=truth,
+                    goal=scenario("simple", 7).goal, truth=truth, outcome=wrong)
+    replies = [agent.review_plan(view) for _ in range(SHORT_MOVES + 1)]
+    assert [r.action for r in replies] == ["feedback"] * SHORT_MOVES + ["instruction"]
+    assert all(is_short(r.text) and "blue case" in r.text for r in replies[:SHORT_MOVES])
+    assert agent.moves == ["destination"] * SHORT_MOVES + ["restate"]

@@ -12,8 +12,9 @@ the text; an offline profile persona uses the rest to act like its category.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal, Protocol
+from typing import Any, Literal, Protocol
 
+from leracs.experiments.human_feedback import Outcome
 from leracs.experiments.personas.acceptance import AcceptanceRatings, Phase
 from leracs.experiments.personas.models import Persona
 from leracs.experiments.scenarios import Verdict
@@ -70,6 +71,9 @@ class PlanView:
     text: what the chat shows (the plan, its check, a question or an error); approvable:
     the plan has steps and passes the check (approving anything else is refused);
     verdict: whether the plan would reach the goal (None when there is no plan to run).
+    What a person at the table also knows: goal (the scenario's goal predicate), truth
+    (the table as it is) and outcome (where the plan leaves the objects, in the table's
+    names; None when there is no plan to run).
     """
 
     text: str
@@ -82,6 +86,9 @@ class PlanView:
     environment: Environment
     round: int = 0
     rounds_left: int = 4
+    goal: Any = None
+    truth: Environment | None = None
+    outcome: Outcome | None = None
 
 
 @dataclass(frozen=True)

@@ -31,6 +31,7 @@ import time
 from dataclasses import dataclass, field
 
 from leracs.errors import LeracsError, UsageError
+from leracs.experiments.human_feedback import Outcome
 from leracs.experiments.personas.acceptance import AcceptanceRatings, format_ratings
 from leracs.experiments.personas.agent import (
     EnvironmentView,
@@ -160,6 +161,23 @@ def judge_plan(
     if truth is not None:
         environment = named_as_on_table(environment, truth)
     return scenario.goal.check(outcome.model_copy(update={"environment": environment}))
+
+
+def plan_outcome(
+    plan: TaskPlan | None, report: CheckReport | None, markers: MarkerMap, truth: Environment | None
+) -> Outcome | None:
+    """Where *plan* leaves the objects (in the table's names) and what it hands over; None
+    when it cannot be run."""
+    if plan is None or report is None or not approvable(plan, report):
+        return None
+    try:
+        handed = predicted_outcome(plan, markers).handed
+    except LeracsError:
+        return None
+    environment = report.predicted if report.predicted is not None else plan.environment_after
+    if truth is not None:
+        environment = named_as_on_table(environment, truth)
+    return Outcome(environment, handed)
 
 
 def _robot_text(turns: list[Turn], *skip: str) -> str:
@@ -333,6 +351,9 @@ class _Trial:
                 environment=session.environment,
                 round=record.task_rounds,
                 rounds_left=MAX_ROUNDS - record.task_rounds,
+                goal=self.scenario.goal,
+                truth=self.truth,
+                outcome=plan_outcome(session.plan, session.check_report, session.markers, self.truth),
             )
             answer = self.agent.review_plan(view_plan)
             text = self._fit(answer.text)

@@ -14,6 +14,11 @@ its ChatGPT personas do (Sec. 3.2, 4.2):
   and sometimes misreads a plan;
 * **average person** — corrects what is plainly wrong, one thing at a time.
 
+A persona that reads a wrong plan (or a question) corrects it as people do
+(:class:`~leracs.experiments.human_feedback.HumanFeedback`): a short answer or a short
+edit of the one thing that differs; the instruction is said again, in the category's
+style, only after two short moves did not get there.
+
 Instructions come from the recorded persona instructions of the simple setting (thesis
 Table 6, ``data/persona_instructions_simple.tsv``: persona 001 is the saboteur ... 005
 the average person, thesis Table 4). Where a setting has none (complex), or for a second
@@ -35,6 +40,7 @@ from importlib import resources
 from pathlib import Path
 from typing import NamedTuple
 
+from leracs.experiments.human_feedback import HumanFeedback, Move
 from leracs.experiments.personas.acceptance import (
     HIGH,
     LOW,
@@ -67,7 +73,12 @@ from leracs.experiments.personas.styling import (
     goal_request,
     styled_instruction,
 )
-from leracs.experiments.simulated_user import environment_corrections, environments_agree, state_sentence
+from leracs.experiments.simulated_user import (
+    SHORT_MOVES,
+    environment_corrections,
+    environments_agree,
+    state_sentence,
+)
 from leracs.scene.entities import Entity, State
 from leracs.scene.environment import Environment
 
@@ -232,6 +243,9 @@ class ProfilePersona:
         self._plan_remarked = False
         self._last_instruction = ""
         self._before: dict[int, int] | None = None
+        self._short_moves = 0
+        #: the kinds of plan feedback given in this scenario (answer, destination, ..., restate)
+        self.moves: list[str] = []
 
     # ---- the protocol ---------------------------------------------------------------------
     def begin(self, brief: TrialBrief) -> None:
@@ -241,6 +255,8 @@ class ProfilePersona:
         self._plan_remarked = False
         self._last_instruction = ""
         self._before = None
+        self._short_moves = 0
+        self.moves = []
 
     def rate(self, phase: Phase, experience: Experience | None = None) -> AcceptanceRatings:
         if self._before is None or phase == "before":
@@ -295,18 +311,38 @@ class ProfilePersona:
         if view.rounds_left <= 0:
             return Reply.approve()
         if not view.approvable:
-            return Reply.instruction(self._rephrase(view))
+            return self._short_or_restate(view)
         reaches = view.verdict is not None and view.verdict.ok
         if not reaches:
             if self.rng.random() >= b.reads_plan:
                 return Reply.approve()
-            return Reply.instruction(self._rephrase(view))
+            return self._short_or_restate(view)
         if not self._plan_remarked and self.rng.random() < b.plan_remark:
             self._plan_remarked = True
             return Reply.feedback(self._plan_remark(view))
         return Reply.approve()
 
     # ---- what it says ------------------------------------------------------------------------
+    def _short_or_restate(self, view: PlanView) -> Reply:
+        """A short answer to the question or a short edit of the plan (at most
+        :data:`SHORT_MOVES` in a row), else the instruction said again."""
+        move = self._short_move(view)
+        if move is not None:
+            self._short_moves += 1
+            self.moves.append(move.kind)
+            return Reply.feedback(move.text)
+        self._short_moves = 0
+        self.moves.append("restate")
+        return Reply.instruction(self._rephrase(view))
+
+    def _short_move(self, view: PlanView) -> Move | None:
+        if view.goal is None or view.truth is None or self._short_moves >= SHORT_MOVES:
+            return None
+        human = HumanFeedback(view.goal, view.truth, self.rng)
+        if view.question:
+            return human.answer(view.question)
+        return human.correction(view.outcome) if view.outcome is not None else None
+
     def _false_alarm(self, environment: Environment) -> str:
         objects = [o for o in environment.objects if o.marker_id is not None]
         blocks = [o for o in objects if o.kind in ("cube", "rectangle")]
