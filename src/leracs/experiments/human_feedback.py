@@ -274,10 +274,12 @@ class HumanFeedback:
             return Move("answer", self._say("answer_all"))
         entity = self._entity(self.rng.choice(fitting) if len(fitting) > 1 else fitting[0])
         assert entity is not None
-        if where:
-            move = "answer_inside" if entity.kind in CONTAINER_KINDS else "answer_on"
-            return Move("answer", self._say(move, dest=self.name(entity)))
-        return Move("answer", self._object_answer(entity))
+        marker = str(entity.marker_id)
+        if where and marker in self._picks(("container",)):
+            return Move("answer", self._say("answer_inside", dest=self.name(entity)))
+        if where and marker in self._picks(("bottom",)):
+            return Move("answer", self._say("answer_on", dest=self.name(entity)))
+        return Move("answer", self._object_answer(entity))  # an object, or the one whose place is meant
 
     def _object_answer(self, entity: Entity) -> str:
         moves = ["answer_object", "answer_marker"]
