@@ -215,3 +215,25 @@ def test_a_profile_persona_corrects_a_wrong_plan_in_a_few_words_then_restates() 
     assert [r.action for r in replies] == ["feedback"] * SHORT_MOVES + ["instruction"]
     assert all(is_short(r.text) and "blue case" in r.text for r in replies[:SHORT_MOVES])
     assert agent.moves == ["destination"] * SHORT_MOVES + ["restate"]
+
+
+def test_the_report_gives_plan_tries_first_plan_accuracy_and_feedback_kinds() -> None:
+    from leracs.experiments.results import TrialResult
+    from leracs.experiments.validation import conditions_table, feedback_kind_counts, name_value_lines
+
+    def row(trial: int, task_rounds: int, kinds: str, tsg: float) -> TrialResult:
+        return TrialResult(setting="simple", scenario=1, trial=trial, tse=1.0, ei=1.0, tsg=tsg, exec_time_s=1.0,
+                           tries=1 + task_rounds, precision=1.0, recall=1.0, f1=1.0, task_type=1, condition="clean",
+                           stage="", task_rounds=task_rounds, plan_tries=1 + task_rounds, feedback_kinds=kinds)
+
+    rows = [
+        row(1, 0, "approve", 1.0),
+        row(2, 1, "destination,approve", 0.75),
+        row(3, 3, "object,object,restate,approve", 0.25),
+        row(4, 0, "approve", 1.0),
+    ]
+    lines = name_value_lines(rows, ["clean"])
+    assert "plan_tries_clean: 2.00" in lines and "first_plan_clean: 0.500" in lines
+    assert feedback_kind_counts(rows, "clean") == {"approve": 4, "destination": 1, "object": 2, "restate": 1}
+    table = conditions_table(rows, ["clean"])
+    assert "plan tries" in table and "first plan" in table and "50.0%" in table
