@@ -404,7 +404,10 @@ class SimulatedUser:
                     break
                 move = self.plan_move(session, plan, judgement, short)
             if move is None:
-                move = Move("restate", self.plan_feedback(judgement, goal_text, restated))
+                # The human-like user says the goal again in its own words, as a person would
+                # (not the check's findings); the restating user says what is wrong, then the goal.
+                restatement = self.rephrase(goal_text, restated) if self.human is not None else ""
+                move = Move("restate", restatement or self.plan_feedback(judgement, goal_text, restated))
                 short, restated = 0, restated + 1
             else:
                 short += 1
