@@ -6,7 +6,8 @@ It does what the person at the table did in each trial:
    truth (the simulator's) and, while they differ, give corrective feedback in plain
    language — ``marker 3 is the red cube``, ``there is also a blue case with marker 1``,
    ``there is no marker 5``, ``the red cube (marker 3) is in the red case (marker 2)`` —
-   which the interpreter turns into a corrected Environment.
+   which the interpreter turns into a corrected Environment
+   (:mod:`leracs.experiments.environment_words`).
 2. **Task sequence generation (TSG).** Judge each proposed plan as a person reads it
    (:func:`leracs.experiments.validation.judge.judge_plan`: the steps run in the
    symbolic model from the true table, and the plan's predicted environment after); if
@@ -25,113 +26,41 @@ offline interpreter can take them; an interpreter with its own ``revise`` gets t
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Literal, Protocol
+from typing import Any, Literal, Protocol
 
 from leracs.errors import UsageError
+from leracs.experiments.environment_words import (
+    TABLE,
+    environment_corrections,
+    environments_agree,
+    expressible,
+    mention,
+    object_words,
+    state_sentence,
+)
+from leracs.experiments.human_feedback import HumanFeedback, Move, Outcome
 from leracs.planning.plan import TaskPlan
-from leracs.scene.entities import Entity, State, StateKind
 from leracs.scene.environment import Environment
 from leracs.session.events import Role, Turn, TurnKind
 
+logger = logging.getLogger(__name__)
+
 #: Feedback rounds allowed per review (thesis: four chances).
 MAX_FEEDBACK_ROUNDS = 4
+#: Short answers or edits in a row before the human-like user says the whole goal again.
+SHORT_MOVES = 2
+#: Draws of other words for a short move whose words were already said in this review.
+REDRAWS = 6
 #: Score lost per feedback round.
 ROUND_PENALTY = 0.25
-#: The table, where an object added by its marker starts.
-TABLE = Entity(name="table")
 
 
 def review_score(success: bool, rounds: int) -> float:
     """``1 - 0.25 * rounds`` for a successful review (not below 0), else 0."""
     return max(0.0, 1.0 - ROUND_PENALTY * rounds) if success else 0.0
-
-
-# ---- words --------------------------------------------------------------------------
-def object_words(entity: Entity) -> str:
-    """``red cube`` for ``<red_cube(marker_id:"3")>``."""
-    return entity.name.replace("_", " ")
-
-
-def mention(entity: Entity) -> str:
-    """How the user names an object: ``the red cube (marker 3)``, ``the table``."""
-    if entity.marker_id is None:
-        return f"the {object_words(entity)}"
-    return f"the {object_words(entity)} (marker {entity.marker_id})"
-
-
-def state_sentence(entity: Entity, state: State) -> str:
-    """A sentence that puts *entity* in *state*: ``the red cube (marker 3) is on the table``."""
-    subject = mention(entity)
-    if state.kind is StateKind.INSIDE_SOMETHING and state.target is not None:
-        return f"{subject} is in {mention(state.target)}"
-    if state.kind is StateKind.ON_SOMETHING and state.target is not None:
-        return f"{subject} is on {mention(state.target)}"
-    if state.kind is StateKind.INSIDE_HAND:
-        return f"{subject} is in the hand"
-    return f"{subject} is {state.kind.value}"
-
-
-def _same_state(a: State | None, b: State | None) -> bool:
-    if a is None or b is None:
-        return a is b
-    if a.kind is b.kind and a.target == b.target:
-        return True
-    # The thesis writes on_something(<case>) for a block in a case: the same place.
-    targets = a.target is not None and a.target == b.target and a.target.kind.endswith("case")
-    kinds = {a.kind, b.kind} == {StateKind.ON_SOMETHING, StateKind.INSIDE_SOMETHING}
-    return targets and kinds
-
-
-def environment_corrections(interpreted: Environment, truth: Environment) -> list[str]:
-    """The sentences that turn *interpreted* into *truth* (empty when they agree).
-
-    Objects are fixed first (renamed by their marker, added, removed), then states, in
-    the truth's words, so each sentence names objects the way the previous ones left them.
-    """
-    sentences: list[str] = []
-    seen_by_marker = {o.marker_id: o for o in interpreted.objects if o.marker_id is not None}
-    true_markers = {o.marker_id for o in truth.objects if o.marker_id is not None}
-    unmarked_seen = {o for o in interpreted.objects if o.marker_id is None}
-    for obj in truth.objects:
-        if obj.marker_id is None:
-            continue
-        seen = seen_by_marker.get(obj.marker_id)
-        if seen is None:
-            sentences.append(f"there is also a {object_words(obj)} with marker {obj.marker_id}")
-        elif seen.name != obj.name:
-            sentences.append(f"marker {obj.marker_id} is the {object_words(obj)}")
-    for marker_id in sorted(seen_by_marker):
-        if marker_id not in true_markers:
-            sentences.append(f"there is no marker {marker_id}")
-    for seen in sorted(unmarked_seen - set(truth.objects)):
-        sentences.append(f"there is no {object_words(seen)}")
-    for obj in truth.objects:
-        wanted = truth.object_states.get(str(obj))
-        if wanted is None:
-            continue
-        if obj not in interpreted.objects:
-            # An object added by marker starts on the table; say where else it is.
-            if not (wanted.kind is StateKind.ON_SOMETHING and wanted.target == TABLE):
-                sentences.append(state_sentence(obj, wanted))
-        elif not _same_state(interpreted.object_states.get(str(obj)), wanted):
-            sentences.append(state_sentence(obj, wanted))
-    return sentences
-
-
-def _expressible(interpreted: Environment, truth: Environment) -> bool:
-    """Whether the sentences can describe every fix (unmarked objects cannot be added)."""
-    return all(o.marker_id is not None or o in interpreted.objects for o in truth.objects)
-
-
-def environments_agree(interpreted: Environment, truth: Environment) -> bool:
-    """Same objects (name and marker) in the same states; a block on or in a case is the same."""
-    if set(interpreted.objects) != set(truth.objects):
-        return False
-    return all(
-        _same_state(interpreted.object_states.get(str(o)), truth.object_states.get(str(o))) for o in truth.objects
-    )
 
 
 # ---- reviews ------------------------------------------------------------------------
@@ -173,6 +102,8 @@ class PlanJudgement:
 
     stage: Stage
     details: tuple[str, ...] = ()
+    #: Where the plan's steps leave the objects, run from the true table (None: they cannot run)
+    outcome: Outcome | None = None
 
     @property
     def ok(self) -> bool:
@@ -186,6 +117,8 @@ class PlanProposal:
     plan: TaskPlan | None
     judgement: PlanJudgement
     feedback: str = ""
+    #: the kind of what the user said about it (approve, answer, destination, ..., restate)
+    kind: str = ""
 
 
 @dataclass
@@ -207,6 +140,16 @@ class PlanReview:
     @property
     def score(self) -> float:
         return review_score(self.success, self.rounds)
+
+    @property
+    def tries(self) -> int:
+        """Plans shown until the approved one (all of them when none was approved)."""
+        return len(self.proposals)
+
+    @property
+    def kinds(self) -> list[str]:
+        """What kind of feedback each proposal got, in order."""
+        return [p.kind for p in self.proposals if p.kind]
 
 
 class ChatLike(Protocol):
@@ -244,11 +187,18 @@ class SimulatedUser:
     question or gives no plan.
     """
 
-    def __init__(self, max_rounds: int = MAX_FEEDBACK_ROUNDS, rephrase: Rephrase | None = None) -> None:
+    def __init__(
+        self,
+        max_rounds: int = MAX_FEEDBACK_ROUNDS,
+        rephrase: Rephrase | None = None,
+        human: HumanFeedback | None = None,
+    ) -> None:
         if max_rounds < 0:
             raise UsageError(f"max_rounds must be 0 or more, got {max_rounds}")
         self.max_rounds = max_rounds
         self.rephrase = rephrase or restate_goal
+        #: short answers and edits (None: the goal is restated on every wrong plan)
+        self.human = human
 
     # ---- environment ----------------------------------------------------------------
     def environment_feedback(self, interpreted: Environment, truth: Environment) -> str:
@@ -259,7 +209,7 @@ class SimulatedUser:
         """
         if environments_agree(interpreted, truth):
             return ""
-        if not _expressible(interpreted, truth):
+        if not expressible(interpreted, truth):
             return truth.dumps(indent=None)
         return ". ".join(environment_corrections(interpreted, truth))
 
@@ -307,6 +257,35 @@ class SimulatedUser:
         }.get(judgement.stage, first)
         return " ".join(part for part in (opening, restate) if part)
 
+    def plan_move(self, session: ChatLike, plan: TaskPlan | None, judgement: PlanJudgement, short: int) -> Move | None:
+        """The human-like user's short move on a wrong *plan* (None: restate the goal instead).
+
+        *short* counts the short moves since the goal was last said in full."""
+        if self.human is None or plan is None or short >= SHORT_MOVES:
+            return None
+        if judgement.stage == "question":
+            pending = _pending(session)
+            question = pending.question if pending is not None else plan.question
+            slot = pending.slot if pending is not None else ""
+            options = list(pending.options) if pending is not None else []
+            return self.human.answer(question, slot, options)
+        outcome = judgement.outcome or _predicted(plan)
+        return self.human.correction(outcome)
+
+    def approve_plan(self, session: ChatLike, proposal: PlanProposal) -> None:
+        """Approve the plan shown: in words where the session reads turns, else as the button does."""
+        plan_id = getattr(session, "plan_id", None)
+        if self.human is not None:
+            proposal.kind = "approve"
+        if self.human is not None and _reads_turns(session):
+            move = self.human.approval()
+            proposal.feedback, proposal.kind = move.text, move.kind
+            session.feedback(move.text)
+            if _approved(session) or getattr(session, "plan_id", None) != plan_id:
+                return
+            logger.info("approval in words %r was not read as one; approving", move.text)
+        session.approve()
+
     def review_plans(
         self,
         session: ChatLike,
@@ -321,18 +300,85 @@ class SimulatedUser:
         *error* is what the chat said."""
         review = PlanReview(approved=None)
         turns = session.instruction(instruction)
+        short = restated = 0
         while True:
             plan = session.plan
             judgement = judge(plan, _robot_reply(turns) if plan is None else "")
             proposal = PlanProposal(plan, judgement)
             review.proposals.append(proposal)
             if judgement.ok:
-                session.approve()
-                review.approved = plan
-                return review
+                plan_id = getattr(session, "plan_id", None)
+                self.approve_plan(session, proposal)
+                if getattr(session, "plan_id", None) == plan_id:
+                    review.approved = plan
+                    return review
+                if review.rounds >= self.max_rounds:
+                    return review
+                turns = []  # the words were read as something else: the new plan is judged
+                continue
             if review.rounds >= self.max_rounds:
                 return review
-            feedback = self.plan_feedback(judgement, goal_text, review.rounds)
-            proposal.feedback = feedback
+            move = self.plan_move(session, plan, judgement, short)
+            said = {p.feedback for p in review.proposals}
+            for _ in range(REDRAWS):  # not understood the first time: said in other words
+                if move is None or move.text not in said:
+                    break
+                move = self.plan_move(session, plan, judgement, short)
+            if move is None:
+                # The human-like user says the goal again in its own words, as a person would
+                # (not the check's findings); the restating user says what is wrong, then the goal.
+                restatement = self.rephrase(goal_text, restated) if self.human is not None else ""
+                move = Move("restate", restatement or self.plan_feedback(judgement, goal_text, restated))
+                short, restated = 0, restated + 1
+            else:
+                short += 1
+            proposal.feedback, proposal.kind = move.text, move.kind
             # Nothing to revise without a plan: the goal is said anew, as an instruction.
-            turns = session.instruction(feedback) if plan is None else session.feedback(feedback)
+            turns = session.instruction(move.text) if plan is None else session.feedback(move.text)
+
+
+def _pending(session: ChatLike) -> Any:
+    """The robot's open question as the session holds it (None: none, or no such state)."""
+    dialogue = getattr(getattr(session, "state", None), "dialogue", None)
+    return getattr(dialogue, "pending", None)
+
+
+def _reads_turns(session: ChatLike) -> bool:
+    conversation = getattr(session, "conversation", None)
+    return bool(conversation is not None and conversation.reads())
+
+
+def _approved(session: ChatLike) -> bool:
+    machine = getattr(session, "machine", None)
+    state = getattr(getattr(machine, "state", None), "value", "")
+    return str(state) == "plan_approved"
+
+
+def _predicted(plan: TaskPlan) -> Outcome:
+    """The plan's own prediction of the table after it (what the chat shows)."""
+    after = plan.environment_after
+    steps = list(plan.task_cohesion.task_sequence)
+    held = after.held()
+    handed = held.marker_id if held is not None and steps and steps[-1].startswith("hand_over") else None
+    return Outcome(after, handed)
+
+
+__all__ = [
+    "MAX_FEEDBACK_ROUNDS",
+    "ROUND_PENALTY",
+    "SHORT_MOVES",
+    "TABLE",
+    "ChatLike",
+    "EnvironmentReview",
+    "FeedbackRound",
+    "PlanJudgement",
+    "PlanProposal",
+    "PlanReview",
+    "SimulatedUser",
+    "environment_corrections",
+    "environments_agree",
+    "mention",
+    "object_words",
+    "review_score",
+    "state_sentence",
+]
