@@ -40,6 +40,7 @@ top camera, simple / complex / fuse_rack in turn, the thesis catalogue:
 
     kind_colour_accuracy_randomised      share of detected markers whose object is named right
     markers_detected_randomised          share of markers detected
+    false_markers_randomised             detected ids that no marker of the scene has
     ..._heldout                          the same on held-out seeds (from 2_000_000): the
                                          parameters were tuned on seeds from 1_000_000 on,
                                          both outside the validation experiment's 0..999_999
@@ -58,10 +59,13 @@ then the sensor's noise and JPEG:
 and last the layouts that went wrong, if any. ``--folder DIR`` instead scores a folder
 of real photographs with a ``truth.json`` (:mod:`leracs.perception.photo_set`):
 
-    real_photo_accuracy: V (n objects)   share of the detected truth markers whose object
-                                         is named right (n: how many were detected)
+    real_photo_accuracy: V (N objects)   share of the truth's objects named right (an object
+                                         whose marker is not read counts as wrong)
+    real_photo_accuracy_read_markers: V (k objects)
+                                         the same over the k objects whose marker was read
     real_photo_markers_detected: V (k of N)
-    gpt4o_accuracy_same_markers: V       the thesis's GPT-4o on the same markers, when given
+    gpt4o_accuracy: V (N objects)        the thesis's GPT-4o on all objects, when given
+    gpt4o_accuracy_same_markers: V       ... and on the k objects whose marker was read
 """
 
 from __future__ import annotations
@@ -219,37 +223,43 @@ def _randomised(args: argparse.Namespace) -> None:
         return
     for suffix, base in _splits(args):
         problems: list[str] = []
-        right = named = found = expected = 0
+        right = named = found = expected = false = 0
         scores = []
         jobs = [
             (SETTINGS[i % len(SETTINGS)], base + i, args.width, args.height, args.segmenter)
             for i in range(args.randomised)
         ]
         results = _run(_randomised_job, jobs, args.workers)
-        for ok, total, det, exp, score, lines in results:
+        for ok, total, det, exp, score, lines, extra in results:
             right, named, found, expected = right + ok, named + total, found + det, expected + exp
+            false += extra
             problems += lines
             if score is not None:
                 scores.append(score)
         print(f"kind_colour_accuracy_randomised{suffix}: {right / max(named, 1):.4f}")
         print(f"markers_detected_randomised{suffix}: {found / max(expected, 1):.4f}")
+        print(f"false_markers_randomised{suffix}: {false} ({len(jobs)} scenes)")
         if scores:
             print(f"label_f1_randomised_{args.segmenter}{suffix}: {aggregate(scores).f1:.4f}")
         for line in problems[: 20 if args.workers <= 1 else 200]:
             print(f"  {line}")
 
 
-def _randomised_job(job: tuple[str, int, int, int, str | None]) -> tuple[int, int, int, int, object | None, list[str]]:
+def _randomised_job(
+    job: tuple[str, int, int, int, str | None],
+) -> tuple[int, int, int, int, object | None, list[str], int]:
     setting, seed, width, height, segmenter = job
     problems: list[str] = []
     args = argparse.Namespace(width=width, height=height, segmenter=segmenter)
-    ok, total, det, exp, score = _randomised_scene(setting, seed, args, problems)
-    return ok, total, det, exp, score, problems
+    ok, total, det, exp, score, false = _randomised_scene(setting, seed, args, problems)
+    return ok, total, det, exp, score, problems, false
 
 
 def _randomised_scene(
     setting: str, seed: int, args: argparse.Namespace, problems: list[str]
-) -> tuple[int, int, int, int, object | None]:
+) -> tuple[int, int, int, int, object | None, int]:
+    """(right, named, detected, expected, segmentation score, false markers) of one scene;
+    a false marker is a detected id that no marker of the scene has."""
     from leracs.perception.camera import Frame
     from leracs.sim.appearance import apply_sensor, sample_appearance, scale_sizes
 
@@ -276,6 +286,9 @@ def _randomised_scene(
         missing = sorted(set(truth) - set(seen), key=int)
         if missing:
             problems.append(f"{setting} {seed}: markers {missing} not detected")
+        false = sorted({d.key for d in result.detections} - set(world.ground_truth_markers()), key=int)
+        if false:
+            problems.append(f"{setting} {seed}: markers {false} detected, which the scene does not hold")
         score = None
         if args.segmenter:
             from leracs.perception.segmenter import make_segmenter
@@ -283,7 +296,7 @@ def _randomised_scene(
             labels = [str(s.entity) for s in layout.objects if s.marker_id is not None]
             segments = make_segmenter(args.segmenter).segment(frame, labels)
             score = score_image(segments, ground_truth_masks(camera.segmentation(), world_entities(world)))
-        return ok, len(both), len(both), len(truth), score
+        return ok, len(both), len(both), len(truth), score, len(false)
     finally:
         world.close()
 
@@ -303,9 +316,13 @@ def _real_photos(folder: Path) -> None:
             gpt = photos.photos[name].gpt4o
             gpt_right += sum(gpt.get(k) == score.truth[k] for k in score.detected)
             problems += score.misses
-    print(f"real_photo_accuracy: {right / max(detected, 1):.4f} ({detected} objects)")
+    # Every object of the truth counts: one whose marker is not read is named wrong.
+    print(f"real_photo_accuracy: {right / max(total, 1):.4f} ({total} objects)")
+    print(f"real_photo_accuracy_read_markers: {right / max(detected, 1):.4f} ({detected} objects)")
     print(f"real_photo_markers_detected: {detected / max(total, 1):.4f} ({detected} of {total})")
     if any(p.gpt4o for p in photos.photos.values()):
+        gpt_all = sum(p.gpt4o.get(k) == v for p in photos.photos.values() for k, v in p.objects.items())
+        print(f"gpt4o_accuracy: {gpt_all / max(total, 1):.4f} ({total} objects)")
         print(f"gpt4o_accuracy_same_markers: {gpt_right / max(detected, 1):.4f}")
     for line in problems:
         print(f"  {line}")

@@ -46,6 +46,7 @@ import cv2
 import numpy as np
 
 from leracs.perception.camera import Frame, undistorted
+from leracs.perception.drawn_marks import achromatic_fills, filled_parameters
 from leracs.perception.errors import PerceptionError
 from leracs.scene.layout import MARKER_DICTIONARY, MARKER_SIZE_M
 
@@ -156,6 +157,9 @@ class MarkerDetector:
         self.marker_size_m = float(marker_size_m)
         self.refine_with_depth = refine_with_depth
         self._detector = cv2.aruco.ArucoDetector(get_dictionary(dictionary), detector_parameters())
+        self._filled_detector = cv2.aruco.ArucoDetector(
+            get_dictionary(dictionary), filled_parameters(detector_parameters())
+        )
         h = self.marker_size_m / 2.0
         self._object_points = np.array(
             [[-h, h, 0.0], [h, h, 0.0], [h, -h, 0.0], [-h, -h, 0.0]], dtype=np.float64
@@ -172,15 +176,18 @@ class MarkerDetector:
         K = np.asarray(frame.K, dtype=np.float64)
         T_wc = np.asarray(frame.T_world_camera, dtype=np.float64)
         out = []
-        passes = [(gray, 1.0), (sharp, 1.0), (linear, 1.0)]
+        passes = [(gray, 1.0, self._detector), (sharp, 1.0, self._detector), (linear, 1.0, self._detector)]
         if max(gray.shape) <= UPSCALE_MAX_SIDE_PX:
             # Small images have small markers: read once more at twice the size (linear
             # light), where the adaptive threshold and the corner refinement have more
             # pixels per cell. Pixel centres map as u' = 2u + 0.5.
             big = cv2.resize(gray, None, fx=2.0, fy=2.0, interpolation=cv2.INTER_CUBIC)
-            passes.append((_TO_LINEAR_U8[big], 2.0))
-        for image, scale in passes:
-            corners, ids, _ = self._detector.detectMarkers(image)
+            passes.append((_TO_LINEAR_U8[big], 2.0, self._detector))
+        # Marks drawn over the image in colour (outlines, id digits) filled in from the
+        # black-and-white plate around them (leracs.perception.drawn_marks).
+        passes += [(filled, 1.0, self._filled_detector) for filled in achromatic_fills(frame.rgb)]
+        for image, scale, detector in passes:
+            corners, ids, _ = detector.detectMarkers(image)
             if ids is None or len(ids) == 0:
                 continue
             for quad, marker_id in zip(corners, ids.ravel(), strict=True):
