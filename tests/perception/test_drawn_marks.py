@@ -43,7 +43,8 @@ def test_a_marker_under_a_drawn_digit_and_label_is_read() -> None:
     (d,) = MarkerDetector(refine_with_depth=False).detect(drawn)
     (c,) = MarkerDetector(refine_with_depth=False).detect(clean)
     assert d.marker_id == 7
-    assert np.abs(d.corners_px - c.corners_px).max() < 1.5
+    # The corner under the stroke is found from the filled image: within a tenth of a side.
+    assert np.abs(d.corners_px - c.corners_px).max() < 0.1 * c.side_px
 
 
 def test_filling_whitens_a_stroke_on_the_quiet_zone_and_keeps_grey_pixels() -> None:

@@ -6,7 +6,8 @@ in from their achromatic surroundings (``cv2.inpaint``, Telea) before the detect
 a digit across the white quiet zone becomes white quiet zone again, a coloured outline
 along the black border becomes border, and a label over the bits takes the colour of
 the cells around it. The painted faces of the objects are chromatic too and get filled,
-which leaves each plate a black square in a light surround, as the detector wants it.
+along their edges, which leaves each plate a black square in a light surround, as the
+detector wants it.
 
 Chroma is max(R, G, B) - min(R, G, B) of the 8-bit image; a pixel above a threshold is
 filled. No one threshold fits every drawing (anti-aliased strokes fade into the image,
@@ -27,6 +28,10 @@ import numpy as np
 CHROMA_THRESHOLDS = (45, 60, 80)
 #: Neighbourhood radius (px) of the Telea inpainting.
 INPAINT_RADIUS_PX = 3
+#: Only chromatic pixels at most this far (px) from an achromatic one are filled: a drawn
+#: stroke (up to twice this wide) is filled whole, a painted face only along its edge,
+#: so the filling's cost follows the edges, not the painted area.
+FILL_DEPTH_PX = 32.0
 
 
 def achromatic_fills(rgb: np.ndarray) -> list[np.ndarray]:
@@ -36,7 +41,9 @@ def achromatic_fills(rgb: np.ndarray) -> list[np.ndarray]:
     chroma = rgb.max(axis=2).astype(np.int16) - rgb.min(axis=2).astype(np.int16)
     out = []
     for threshold in CHROMA_THRESHOLDS:
-        mask = (chroma > threshold).astype(np.uint8)
+        chromatic = (chroma > threshold).astype(np.uint8)
+        depth = cv2.distanceTransform(chromatic, cv2.DIST_L2, 3)
+        mask = (chromatic.astype(bool) & (depth <= FILL_DEPTH_PX)).astype(np.uint8)
         out.append(cv2.inpaint(gray, mask, INPAINT_RADIUS_PX, cv2.INPAINT_TELEA) if mask.any() else gray)
     return out
 
