@@ -175,7 +175,6 @@ class MarkerDetector:
         linear = _TO_LINEAR_U8[gray]
         K = np.asarray(frame.K, dtype=np.float64)
         T_wc = np.asarray(frame.T_world_camera, dtype=np.float64)
-        out = []
         passes = [(gray, 1.0, self._detector), (sharp, 1.0, self._detector), (linear, 1.0, self._detector)]
         if max(gray.shape) <= UPSCALE_MAX_SIDE_PX:
             # Small images have small markers: read once more at twice the size (linear
@@ -183,9 +182,25 @@ class MarkerDetector:
             # pixels per cell. Pixel centres map as u' = 2u + 0.5.
             big = cv2.resize(gray, None, fx=2.0, fy=2.0, interpolation=cv2.INTER_CUBIC)
             passes.append((_TO_LINEAR_U8[big], 2.0, self._detector))
+        out = self._read(passes, K, T_wc, frame)
         # Marks drawn over the image in colour (outlines, id digits) filled in from the
-        # black-and-white plate around them (leracs.perception.drawn_marks).
-        passes += [(filled, 1.0, self._filled_detector) for filled in achromatic_fills(frame.rgb)]
+        # black-and-white plate around them (leracs.perception.drawn_marks). Their finds
+        # count only for markers the passes above miss: where both read one, the plain
+        # image's corners are kept (a fill moves an edge by a fraction of a pixel).
+        seen = {d.marker_id for d in out}
+        filled = [(image, 1.0, self._filled_detector) for image in achromatic_fills(frame.rgb)]
+        out += [d for d in self._read(filled, K, T_wc, frame) if d.marker_id not in seen]
+        return _once_each(sorted(out, key=lambda d: (d.marker_id, d.at_image_edge, -d.side_px)))
+
+    def _read(
+        self,
+        passes: list[tuple[np.ndarray, float, cv2.aruco.ArucoDetector]],
+        K: np.ndarray,
+        T_wc: np.ndarray,
+        frame: Frame,
+    ) -> list[MarkerDetection]:
+        """The detections of each (image, scale, detector) pass (pixels mapped back from *scale*)."""
+        out = []
         for image, scale, detector in passes:
             corners, ids, _ = detector.detectMarkers(image)
             if ids is None or len(ids) == 0:
@@ -197,7 +212,7 @@ class MarkerDetector:
                 detection = self._locate(int(marker_id), quad_px, K, T_wc, frame)
                 if detection is not None:
                     out.append(detection)
-        return _once_each(sorted(out, key=lambda d: (d.marker_id, d.at_image_edge, -d.side_px)))
+        return out
 
     def _locate(
         self, marker_id: int, corners: np.ndarray, K: np.ndarray, T_wc: np.ndarray, frame: Frame
