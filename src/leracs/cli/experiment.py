@@ -17,13 +17,16 @@ from __future__ import annotations
 import sys
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import typer
 
 from leracs.cli.common import command_group, parse_choice, parse_int_list, parse_seed, parse_settings
 from leracs.errors import UsageError
 from leracs.planning.registry import planner_names
+
+if TYPE_CHECKING:
+    from leracs.experiments.validation.spec import UserKind
 
 #: The ``experiment`` command group.
 experiment_app = command_group("experiment", "Run the thesis's experiments in simulation.")
@@ -73,12 +76,18 @@ def validation(
     ),
     rounds: int = typer.Option(4, min=0, max=8, help="feedback rounds per review (thesis: 4)"),
     files: bool = typer.Option(True, "--files/--no-files", help="write images, plans and events per trial"),
+    user: str = typer.Option(
+        "human",
+        help="simulated user: human (short answers and edits, the whole goal only after two) "
+        "or restating (the whole goal each time)",
+    ),
 ) -> None:
     """The system-validation experiment: settings x scenarios x trials, scored like the thesis."""
     from leracs.experiments.conditions import parse_conditions
     from leracs.experiments.executors import EXECUTOR_NAMES, default_workers, make_executor
     from leracs.experiments.validation import (
         MARKER_SOURCES,
+        USER_KINDS,
         VIEWS,
         Progress,
         ValidationConfig,
@@ -92,6 +101,7 @@ def validation(
     parse_choice("executor", executor, EXECUTOR_NAMES)
     parse_choice("view", view, VIEWS)
     parse_choice("marker source", markers, MARKER_SOURCES)
+    user_kind = cast("UserKind", parse_choice("simulated user", user, USER_KINDS))
     if instructions is not None and not instructions.is_file():
         raise UsageError(f"instructions file not found: {instructions}")
     config = ValidationConfig(
@@ -109,6 +119,7 @@ def validation(
         recovery=recovery,
         max_rounds=rounds,
         save_files=files,
+        user=user_kind,
     )
     config = resolve_seed(config, out)
     typer.echo(f"run seed: {config.seed} (stored in {out / 'run.json'}; --seed {config.seed} runs the same trials)")
@@ -133,7 +144,9 @@ def validation(
     pool = make_executor(executor, count, ray_address=ray_address or None)
     try:
         where = f"{pool.name} x{pool.workers}"
-        typer.echo(f"validation: {', '.join(config.settings)}; planner {planner}; {where}; out {out}")
+        typer.echo(
+            f"validation: {', '.join(config.settings)}; planner {planner}; {user} user; {where}; out {out}"
+        )
         run = run_validation(config, out, pool, on_progress=show)
     finally:
         bar.close()
