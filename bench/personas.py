@@ -8,6 +8,10 @@ ones elsewhere) against real sessions (perception on the simulated table, the
 
     <category>  task conversion V%  environment conversion V%  (n trials)
     all         task conversion V%  ...
+    plan_tries: V  first_plan: V           plans shown until the approved one; first plan approved and right
+    plan_tries_<category>: V  first_plan_<category>: V
+    feedback_<kind>: N                     the personas' turns on a plan by kind (approve, answer,
+                                           destination, ..., restate, other)
     wall_s: V                              the whole run, persona generation included
 
 and exits with status 1 when the task conversion of any category is at or below the
@@ -19,12 +23,15 @@ from __future__ import annotations
 
 import argparse
 import os
+import statistics
 import sys
 import tempfile
+from collections.abc import Sequence
 from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
+from leracs.experiments.personas.rows import PersonaRow, feedback_kind_counts
 from leracs.experiments.personas.runner import (
     THESIS_TASK_CONVERSION,
     PersonaRunConfig,
@@ -34,6 +41,23 @@ from leracs.experiments.personas.runner import (
 )
 
 BUDGET_S = 300.0
+
+
+def feedback_lines(rows: Sequence[PersonaRow]) -> list[str]:
+    """``name: value`` lines of the plan tries, the first plan and the turns by kind."""
+    ran = [r for r in rows if not r.failed]
+    if not ran:
+        return []
+    lines = [
+        f"plan_tries: {statistics.fmean(r.plan_tries for r in ran):.2f}",
+        f"first_plan: {statistics.fmean(r.first_plan for r in ran):.3f}",
+    ]
+    for category in dict.fromkeys(r.category for r in ran):
+        mine = [r for r in ran if r.category == category]
+        lines.append(f"plan_tries_{category}: {statistics.fmean(r.plan_tries for r in mine):.2f}")
+        lines.append(f"first_plan_{category}: {statistics.fmean(r.first_plan for r in mine):.3f}")
+    lines += [f"feedback_{kind}: {count}" for kind, count in feedback_kind_counts(ran).items()]
+    return lines
 
 
 def main() -> int:
@@ -56,6 +80,8 @@ def main() -> int:
         )
         summary = run_experiment(config)
     print(rates_text(summary.rows))
+    for line in feedback_lines(summary.rows):
+        print(line)
     print(f"wall_s: {summary.wall_s:.1f}")
     best = THESIS_TASK_CONVERSION[1]
     slow = summary.wall_s >= BUDGET_S and args.personas <= 5 and config.settings == ("simple",)

@@ -14,7 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Literal, Protocol
 
-from leracs.experiments.human_feedback import Outcome
+from leracs.experiments.human_feedback import FeedbackKind, Outcome
 from leracs.experiments.personas.acceptance import AcceptanceRatings, Phase
 from leracs.experiments.personas.models import Persona
 from leracs.experiments.scenarios import Verdict
@@ -93,22 +93,27 @@ class PlanView:
 
 @dataclass(frozen=True)
 class Reply:
-    """What the persona does: approve, give feedback (text) or give a new instruction (text)."""
+    """What the persona does: approve, give feedback (text) or give a new instruction (text).
+
+    ``kind`` is the kind of move, where the persona knows it: the classification of
+    :mod:`leracs.experiments.human_feedback` (answer, destination, ..., restate), as the
+    validation experiment's simulated user records it; None for words it does not classify."""
 
     action: Action
     text: str = ""
+    kind: FeedbackKind | None = None
 
     @classmethod
     def approve(cls) -> Reply:
         return cls("approve")
 
     @classmethod
-    def feedback(cls, text: str) -> Reply:
-        return cls("feedback", text)
+    def feedback(cls, text: str, kind: FeedbackKind | None = None) -> Reply:
+        return cls("feedback", text, kind)
 
     @classmethod
-    def instruction(cls, text: str) -> Reply:
-        return cls("instruction", text)
+    def instruction(cls, text: str, kind: FeedbackKind | None = None) -> Reply:
+        return cls("instruction", text, kind)
 
 
 @dataclass(frozen=True)

@@ -21,7 +21,13 @@ What is measured (thesis Sec. 2.2.2):
   one that does not); an instruction that contradicts the goal (its plan passes the
   check but does not reach the goal); an environment approved that differs from the table;
 * **rounds** — feedback messages per review; tries = 1 + environment rounds + task
-  rounds, as in the thesis's data.
+  rounds, as in the thesis's data; plan tries = plans shown (1 + task rounds, as the
+  validation experiment counts them);
+* **feedback kinds** — what each of the persona's turns on a plan was, in order, in the
+  classification of :mod:`leracs.experiments.human_feedback` that the validation
+  experiment records (approve, answer, destination, object, reverse, add, remove,
+  restate), with ``other`` for words the persona does not classify (a remark, a chat
+  model's own words) and ``restate`` for a new instruction that does not say its kind.
 """
 
 from __future__ import annotations
@@ -56,6 +62,18 @@ from leracs.session.machine import MAX_FEEDBACK_ROUNDS
 
 #: Feedback messages a persona may give per review (thesis: four chances).
 MAX_ROUNDS = MAX_FEEDBACK_ROUNDS
+#: The kind of plan feedback whose words the persona does not classify.
+UNCLASSIFIED = "other"
+
+
+def feedback_kind(reply: Reply) -> str:
+    """The kind of *reply* to a plan: approve, the kind the persona gave, ``restate`` for a
+    new instruction, :data:`UNCLASSIFIED` for other words."""
+    if reply.action == "approve" or (reply.action == "feedback" and not reply.text.strip()):
+        return "approve"
+    if reply.kind is not None:
+        return reply.kind
+    return "restate" if reply.action == "instruction" else UNCLASSIFIED
 
 
 @dataclass
@@ -93,6 +111,8 @@ class TrialRecord:
     plan_approved: bool = False
     environment_rounds: int = 0
     task_rounds: int = 0
+    #: the kind of each of the persona's turns on a plan, in order (see :func:`feedback_kind`)
+    feedback_kinds: list[str] = field(default_factory=list)
     errors: ErrorCounts = field(default_factory=ErrorCounts)
     before: AcceptanceRatings | None = None
     after: AcceptanceRatings | None = None
@@ -104,6 +124,11 @@ class TrialRecord:
     @property
     def tries(self) -> int:
         return 1 + self.environment_rounds + self.task_rounds
+
+    @property
+    def plan_tries(self) -> int:
+        """Plans shown until the approved one (all of them when none was approved)."""
+        return 1 + self.task_rounds
 
 
 # ---- what a person at the table knows ----------------------------------------------------------
@@ -363,7 +388,9 @@ class _Trial:
                 text = rephrase(self.brief.goal_instruction, view_plan.question, record.instructions,
                                 session.environment, rng, goal=self.scenario.goal)
                 answer = Reply("instruction", text)
-            if answer.action == "approve" or (answer.action == "feedback" and not text):
+            kind = feedback_kind(Reply(answer.action, text, answer.kind))
+            if kind == "approve":
+                record.feedback_kinds.append(kind)
                 if view_plan.approvable:
                     session.approve()
                     record.plan_approved = True
@@ -380,6 +407,7 @@ class _Trial:
                 break
             reached = verdict is not None and verdict.ok
             record.task_rounds += 1
+            record.feedback_kinds.append(kind)
             if answer.action == "instruction" and text:
                 record.instructions.append(text)
                 turns = session.instruction(text)

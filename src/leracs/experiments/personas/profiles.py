@@ -244,8 +244,6 @@ class ProfilePersona:
         self._last_instruction = ""
         self._before: dict[int, int] | None = None
         self._short_moves = 0
-        #: the kinds of plan feedback given in this scenario (answer, destination, ..., restate)
-        self.moves: list[str] = []
 
     # ---- the protocol ---------------------------------------------------------------------
     def begin(self, brief: TrialBrief) -> None:
@@ -256,7 +254,6 @@ class ProfilePersona:
         self._last_instruction = ""
         self._before = None
         self._short_moves = 0
-        self.moves = []
 
     def rate(self, phase: Phase, experience: Experience | None = None) -> AcceptanceRatings:
         if self._before is None or phase == "before":
@@ -329,11 +326,9 @@ class ProfilePersona:
         move = self._short_move(view)
         if move is not None:
             self._short_moves += 1
-            self.moves.append(move.kind)
-            return Reply.feedback(move.text)
+            return Reply.feedback(move.text, move.kind)
         self._short_moves = 0
-        self.moves.append("restate")
-        return Reply.instruction(self._rephrase(view))
+        return Reply.instruction(self._rephrase(view), "restate")
 
     def _short_move(self, view: PlanView) -> Move | None:
         if view.goal is None or view.truth is None or self._short_moves >= SHORT_MOVES:

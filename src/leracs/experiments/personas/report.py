@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING
 
 from leracs.errors import LeracsError
 from leracs.experiments.personas.models import CATEGORY_LABELS, PersonaCategory
-from leracs.experiments.personas.rows import PersonaRow, read_rows
+from leracs.experiments.personas.rows import PersonaRow, feedback_kind_counts, read_rows
 from leracs.experiments.report import Table, fmt, fmt_ci, new_figure
 from leracs.experiments.report import markdown_table as shared_markdown_table
 from leracs.experiments.stats import MeanCI, mean_ci
@@ -73,6 +73,11 @@ class PersonaSummary:
     errors_per_trial: MeanCI
     error_kinds: dict[str, int] = field(default_factory=dict)
     failed: int = 0
+    #: plans shown until the approved one, and the share of trials whose first plan was approved and right
+    plan_tries: MeanCI = field(default_factory=lambda: mean_ci([]))
+    first_plan: MeanCI = field(default_factory=lambda: mean_ci([]))
+    #: how often each kind of turn on a plan was given (approve, answer, destination, ..., restate, other)
+    feedback_kinds: dict[str, int] = field(default_factory=dict)
 
 
 def _values(rows: Sequence[PersonaRow], column: str) -> list[float]:
@@ -103,6 +108,9 @@ def _summary(key: str, label: str, category: str, rows: Sequence[PersonaRow]) ->
         errors_per_trial=mean_ci(_values(ran, "errors")),
         error_kinds={k: sum(int(getattr(r, k)) for r in ran) for k in ERROR_KINDS},
         failed=len(rows) - len(ran),
+        plan_tries=mean_ci(_values(ran, "plan_tries")),
+        first_plan=mean_ci(_values(ran, "first_plan")),
+        feedback_kinds=feedback_kind_counts(ran),
     )
 
 
@@ -214,6 +222,16 @@ def _thesis_table() -> str:
 def _error_table(summaries: Sequence[PersonaSummary]) -> str:
     header = ["Persona", *ERROR_KINDS.values(), "total"]
     rows = [[s.label, *(str(s.error_kinds.get(k, 0)) for k in ERROR_KINDS), str(s.errors)] for s in summaries]
+    return markdown_table(header, rows)
+
+
+def _feedback_table(summaries: Sequence[PersonaSummary]) -> str:
+    kinds = sorted({k for s in summaries for k in s.feedback_kinds})
+    header = ["Persona type", "Plan tries", "First plan right", *kinds]
+    rows = [
+        [s.label, _ci(s.plan_tries), _pct(s.first_plan), *(str(s.feedback_kinds.get(k, 0)) for k in kinds)]
+        for s in summaries
+    ]
     return markdown_table(header, rows)
 
 
@@ -347,6 +365,12 @@ def persona_report_markdown(
         ),
         f"{h}# Errors by kind",
         _error_table(personas),
+        f"{h}# Turns on the plans by kind",
+        "Plan tries are the plans shown until the approved one; the first plan is right when it was approved "
+        "and reaches the goal. Each column counts the personas' turns on a plan of that kind: approve, a short "
+        "answer or edit (answer, destination, object, reverse, add, remove), the goal said again (restate), "
+        "or words the persona does not classify (other).",
+        _feedback_table(categories),
         f"{h}# The thesis's Table 4 (ChatGPT-4o personas, both settings)",
         _thesis_table(),
     ]

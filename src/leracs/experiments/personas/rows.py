@@ -3,12 +3,14 @@
 Columns (:data:`ROW_COLUMNS`): who (persona id, name, category, kind: ``profile`` or
 ``chat:<model>``), where (setting, scenario, task type, layout seed, planner,
 interpreter), what was said (the first instruction), how it went (environment and task
-conversion 0/1, feedback rounds, tries, whether a plan was approved, the goal
-predicate's verdict), the errors by kind and in total, the van der Laan usefulness and
-satisfaction before and after with the nine ratings (``+2 +1 -2 ...``, items 1-9), the
-session id in the store, the wall time, and an ``error`` text when the trial itself
-failed (no conversion is counted for it). :func:`append_row` syncs each row to disk, so an
-interrupted run keeps every finished row; :func:`read_rows` reads them back.
+conversion 0/1, feedback rounds, tries, plan tries, the kind of each turn on a plan
+(``approve``, ``answer``, ``destination``, ..., ``restate``, ``other``; comma-separated,
+in order), whether a plan was approved, the goal predicate's verdict), the errors by kind
+and in total, the van der Laan usefulness and satisfaction before and after with the nine
+ratings (``+2 +1 -2 ...``, items 1-9), the session id in the store, the wall time, and
+an ``error`` text when the trial itself failed (no conversion is counted for it).
+:func:`append_row` syncs each row to disk, so an interrupted run keeps every finished
+row; :func:`read_rows` reads them back.
 """
 
 from __future__ import annotations
@@ -53,6 +55,8 @@ class PersonaRow(BaseModel):
     env_rounds: int = 0
     task_rounds: int = 0
     tries: int = 1
+    plan_tries: int = 1
+    feedback_kinds: str = ""
     errors: int = 0
     errors_plan_misses_goal: int = 0
     errors_feedback_breaks: int = 0
@@ -84,6 +88,16 @@ class PersonaRow(BaseModel):
         return text.zfill(4) if text.isdigit() else text
 
     @property
+    def kinds(self) -> list[str]:
+        """The kind of each of the persona's turns on a plan, in order."""
+        return [k for k in self.feedback_kinds.split(",") if k]
+
+    @property
+    def first_plan(self) -> bool:
+        """The first plan shown was approved and reaches the goal (plan tries = 1)."""
+        return self.plan_tries == 1 and bool(self.task_conversion)
+
+    @property
     def failed(self) -> bool:
         """The trial itself failed (a chat error, an exception): it has no measurements."""
         return bool(self.error)
@@ -100,7 +114,7 @@ def ratings_text(ratings: AcceptanceRatings | None) -> str:
 #: Columns taken by name from the trial record, and from the scenario brief it was given.
 _FROM_RECORD = (
     *("persona_id", "persona_name", "category", "persona_kind"),
-    *("tries", "verdict", "session_id", "duration_s"),
+    *("tries", "plan_tries", "verdict", "session_id", "duration_s"),
 )
 _FROM_BRIEF = ("setting", "scenario", "seed")
 #: The error columns and the ErrorCounts field each counts.
@@ -145,6 +159,7 @@ def row_from_record(record: TrialRecord, *, planner: str, interpreter: str) -> P
             "plan_approved": int(record.plan_approved),
             "env_rounds": record.environment_rounds,
             "task_rounds": record.task_rounds,
+            "feedback_kinds": ",".join(record.feedback_kinds),
             "errors": record.errors.total,
             "executed": _flag(record.executed),
             "executed_goal": _flag(record.executed_goal),
@@ -174,6 +189,16 @@ def write_rows(path: Path, rows: Iterable[PersonaRow]) -> Path:
             handle.write(_csv_line(row))
     tmp.replace(path)
     return path
+
+
+def has_current_columns(path: Path) -> bool:
+    """Whether *path*'s header is :data:`ROW_COLUMNS` (a file of an older version is not:
+    rewrite it with :func:`write_rows` before appending)."""
+    try:
+        with Path(path).open(encoding="utf-8") as handle:
+            return handle.readline() == _header()
+    except OSError:
+        return False
 
 
 def append_row(path: Path, row: PersonaRow) -> None:
@@ -213,6 +238,16 @@ def read_rows(path: Path) -> list[PersonaRow]:
             where = ".".join(str(p) for p in first.get("loc", ()))
             raise RowsError(f"{path}, line {number}: {where}: {first.get('msg')}") from None
     return rows
+
+
+def feedback_kind_counts(rows: Iterable[PersonaRow]) -> dict[str, int]:
+    """How often each kind of turn on a plan was given over the trials that ran (approve, answer, ...)."""
+    counts: dict[str, int] = {}
+    for row in rows:
+        if not row.failed:
+            for kind in row.kinds:
+                counts[kind] = counts.get(kind, 0) + 1
+    return dict(sorted(counts.items()))
 
 
 def done_keys(rows: Iterable[PersonaRow]) -> set[tuple[str, str, int]]:

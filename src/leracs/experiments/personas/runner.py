@@ -42,6 +42,7 @@ from leracs.experiments.personas.rows import (
     PersonaRow,
     append_row,
     done_keys,
+    has_current_columns,
     read_rows,
     row_from_record,
     write_rows,
@@ -385,7 +386,8 @@ def run_experiment(
     results = out / RESULTS_FILE
     previous = read_rows(results) if results.exists() else []
     skip = done_keys(previous)
-    if any(r.failed for r in previous):  # failed trials are run again
+    # failed trials are run again; a file with older columns is rewritten with the current ones
+    if any(r.failed for r in previous) or (previous and not has_current_columns(results)):
         write_rows(results, [r for r in previous if not r.failed])
     if skip:
         say(f"resuming: {len(skip)} trials already in {results}")
