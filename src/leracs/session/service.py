@@ -260,12 +260,17 @@ class SessionService:
 
     # ---- what the user types ---------------------------------------------------------
     def say(self, session_id: str, text: str) -> list[Turn]:
-        """The chat's Send: empty text approves; during the review of the environment a
+        """The chat's Send: empty text approves (on the plan under review, as the dialogue
+        reads an empty line); during the review of the environment a
         correction is feedback and anything else an instruction (which approves the
         environment first); during the review of a plan text is feedback while rounds are
         left; otherwise it is an instruction."""
         session = self.session(session_id)
         words = text.strip() if isinstance(text, str) else text
+        if not words and session.machine.state is State.PLAN_REVIEW:
+            # as Enter in the terminal: the dialogue approves a plan that can run, and on an
+            # open question says how to go on (never the same line twice running)
+            return session.feedback("")
         if not words:
             return session.approve()
         state = session.machine.state
