@@ -1,8 +1,9 @@
 """More rows of the conversation in the page (headless Chromium driven by Playwright), with
 the symbolic planner: a question the robot asks leaves nothing to approve (the button is
 disabled) until a short answer fills it; Enter on the open question says how to go on, in
-other words each time; an answer naming two objects fills "both"; and feedback that the plan
-already meets keeps the plan shown, with its steps and an enabled Approve."""
+other words each time; an answer naming two objects fills "both"; a follow-up after an
+execution refers to what was moved; and feedback that the plan already meets keeps the plan
+shown, with its steps and an enabled Approve."""
 
 from __future__ import annotations
 
@@ -157,4 +158,27 @@ def test_an_answer_naming_both_objects_fills_the_question_in_the_page(tmp_path: 
         assert 'pick("0")' in steps and 'pick("5")' in steps  # the yellow and the green rectangle
         page.click("#btn-approve")
         page.wait_for_function("() => document.body.dataset.state === 'plan_approved'")
+        assert errors == []
+
+
+def test_a_follow_up_after_execution_refers_to_what_was_moved_in_the_page(tmp_path: Path) -> None:
+    with _page_with_a_session(tmp_path) as (page, say, errors):
+        say("Put the red cube in the blue case")
+        page.wait_for_selector("#steps li", timeout=30_000)
+        page.click("#btn-approve")
+        page.wait_for_function("() => document.body.dataset.state === 'plan_approved'")
+        page.click("#btn-execute")
+        page.wait_for_selector("#outcome:not([hidden])", timeout=120_000)
+        assert page.inner_text("#outcome-summary").startswith("Goal reached")
+        page.wait_for_function("() => document.body.dataset.state === 'awaiting_instruction'", timeout=30_000)
+
+        say("now give it to me")
+        page.wait_for_function(
+            "() => [...document.querySelectorAll('#steps li')].some(li => li.textContent.includes('hand_over'))",
+            timeout=30_000,
+        )
+        steps = "\n".join(_steps(page))
+        assert 'pick("3")' in steps and 'pick("4")' not in steps  # "it" is the red cube just moved
+        assert not any('What does "it" refer to' in t for t in _turn_texts(page))
+        assert page.is_enabled("#btn-approve")
         assert errors == []
