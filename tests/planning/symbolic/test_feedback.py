@@ -10,7 +10,7 @@ import pytest
 from leracs.planning.goal import Goal, HandOver, Inside, Intent, OnTop
 from leracs.planning.plan import TaskPlan, plan_from_dict
 from leracs.planning.symbolic import SymbolicPlanner
-from leracs.planning.symbolic.feedback import failure_hints, revise_goal
+from leracs.planning.symbolic.goal_edits import failure_hints, revise_goal
 from leracs.robot.markers import MarkerMap
 from leracs.robot.primitives import REGISTRY
 from leracs.scene.environment import Environment

@@ -3,7 +3,7 @@
 Language -> goal (:mod:`.language`, rules and a small lexicon), goal -> plan (:mod:`.pddl`,
 unified-planning with pyperplan, plus push geometry from :mod:`.geometry` and room for the
 hand from :mod:`.hand`), plan -> TaskPlan checked by the primitive registry's dry run
-(:mod:`.planner`); feedback on a plan changes its goal (:mod:`.feedback`). An LLM can fill
+(:mod:`.planner`); feedback on a plan changes its goal (:mod:`.goal_edits`). An LLM can fill
 the goal instead (:func:`goal_json_schema`, :func:`plan_from_goal`: the LLM+P pattern).
 Importing this package is light; unified-planning is imported on the first plan.
 """
@@ -17,7 +17,7 @@ from leracs.planning.goal import (
     goal_response_format,
     parse_goal,
 )
-from leracs.planning.symbolic.feedback import revise_goal
+from leracs.planning.symbolic.goal_edits import revise_goal
 from leracs.planning.symbolic.language import Understanding, read_instruction
 from leracs.planning.symbolic.planner import (
     OfflinePlanError,

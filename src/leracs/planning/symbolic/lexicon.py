@@ -42,11 +42,12 @@ class _Shades(BaseModel):
 
 class _Table(BaseModel):
     """A word table of one reading rule: a set of words, an ordered tuple of words, word
-    sequences (phrases), or words mapped to a word, a flag, a number or a measure."""
+    sequences (phrases), words mapped to a word, a flag, a number or a measure, or named
+    sentence patterns (regular expressions)."""
 
     model_config = ConfigDict(frozen=True, extra="forbid")
     source: str
-    kind: Literal["words", "sequence", "phrases", "mapping", "flags", "numbers", "measures"]
+    kind: Literal["words", "sequence", "phrases", "mapping", "flags", "numbers", "measures", "patterns"]
     value: list[str] | list[list[str]] | dict[str, str] | dict[str, bool] | dict[str, int] | dict[str, list[str | bool]]
 
 
@@ -113,6 +114,16 @@ def number_map(key: str) -> dict[str, int]:
 def measure_map(key: str) -> dict[str, tuple[str, bool]]:
     """Table *key*: words to (the measure they rank by, whether the most of it is meant)."""
     return {word: (str(pair[0]), bool(pair[1])) for word, pair in _table(key, "measures").items()}
+
+
+def pattern_map(key: str) -> dict[str, re.Pattern[str]]:
+    """Table *key*: names to compiled sentence patterns (flags written inline, ``(?i)``)."""
+    try:
+        return {name: re.compile(pattern) for name, pattern in _table(key, "patterns").items()}
+    except re.error as exc:
+        raise LexiconError(f"lexicon.json table {key!r} holds a bad pattern: {exc}") from None
+
+
 if bad := {c for c in DATA.colour_shades.shades.values() if c not in COLOURS}:
     raise LexiconError(f"lexicon.json maps shades to unknown colours {sorted(bad)}; allowed: {', '.join(COLOURS)}")
 
@@ -126,6 +137,17 @@ COLOUR_WORDS: dict[str, str] = {c: c for c in COLOURS} | word_map("lexicon.COLOU
 COLOUR_SHADES: dict[str, str] = dict(DATA.colour_shades.shades)
 #: Kinds that stand for any graspable object.
 GENERIC_KINDS = ("thing",)
+
+# ---- feedback on a plan ----------------------------------------------------------------
+#: The sentence shapes of goal edits read from feedback (:mod:`.goal_edits`), by name.
+EDIT_PATTERNS: dict[str, re.Pattern[str]] = pattern_map("goal_edits.PATTERNS")
+#: Openers of feedback that change nothing ("no,", "sorry", "that is wrong").
+EDIT_OPENERS: tuple[str, ...] = word_tuple("goal_edits.OPENERS")
+#: Cues that a sentence of feedback replaces the whole goal, or adds a step to it.
+EDIT_REPLACE_ALL: tuple[str, ...] = word_tuple("goal_edits.REPLACE_ALL")
+EDIT_ADD_CUES: tuple[str, ...] = word_tuple("goal_edits.ADD_CUES")
+#: Words that may stand before a destination in a correction ("no, I want it in ...").
+EDIT_LEAD_WORDS: frozenset[str] = word_set("goal_edits.LEAD_WORDS")
 
 # ---- actions -----------------------------------------------------------------------------
 #: Verbs -> the action class they start.

@@ -31,8 +31,7 @@ from typing import TYPE_CHECKING
 
 from leracs.planning.goal import Goal, GoalLiteral, Intent, Spots
 from leracs.planning.plan import TaskCohesion, TaskPlan
-from leracs.planning.symbolic import feedback as plan_feedback
-from leracs.planning.symbolic import pddl, wording
+from leracs.planning.symbolic import goal_edits, pddl, wording
 from leracs.planning.symbolic.grounding import OfflinePlanError, UnseenMarkerError, groundings
 from leracs.planning.symbolic.language import Understanding, read_instruction
 from leracs.planning.symbolic.repair import PlanHints
@@ -184,14 +183,14 @@ class SymbolicPlanner:
         self, feedback: str, plan: TaskPlan | None, environment: Environment, markers: MarkerMap | None = None
     ) -> TaskPlan:
         """The plan changed by the user's *feedback* on *plan* (the previous one):
-        corrections change its goal (:func:`leracs.planning.symbolic.feedback.revise_goal`),
+        corrections change its goal (:func:`leracs.planning.symbolic.goal_edits.revise_goal`),
         reported failures become hints, and the same steps are not proposed again when
         another way exists. Without a previous plan, or one made for no goal (its
         ``intent`` is None), the feedback is a new instruction."""
         if plan is None or plan.intent is None:
             return self.plan(feedback, environment, markers)
         before = plan.intent
-        revision = plan_feedback.revise_goal(
+        revision = goal_edits.revise_goal(
             feedback, before.goal, environment, markers, before.instruction, plan.question
         )
         steps = tuple(plan.task_cohesion.task_sequence)

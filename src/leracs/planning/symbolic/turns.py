@@ -2,7 +2,7 @@
 
 In the order of DESIGN.md §1: an answer to the open question (the answer stands for the
 words the question quoted, and the instruction is read again); an edit of the goal under
-review (:mod:`.goal_edits`, then the feedback reader :mod:`.feedback`, then the instruction
+review (:mod:`.goal_edits`: its short edits, then its feedback reader, then the instruction
 and the feedback read as one text); a confirmation (the edit leaves a goal the plan
 already reaches: the plan stays); an approval in words; a follow-up about the objects in
 focus after a plan was approved ("now give it to me", "do the same with the blue one");
@@ -20,7 +20,7 @@ from leracs.planning.plan import TaskPlan
 from leracs.planning.symbolic import answers, discourse, lexicon
 from leracs.planning.symbolic import goal_edits as edits
 from leracs.planning.symbolic.context import CAPABILITIES
-from leracs.planning.symbolic.feedback import _strip_openers, revise_goal
+from leracs.planning.symbolic.goal_edits import revise_goal, strip_openers
 from leracs.planning.symbolic.language import Understanding, read_instruction
 from leracs.planning.symbolic.lexicon import normalise, sentences, tokenize
 from leracs.planning.symbolic.references import describe_id, list_objects
@@ -54,7 +54,7 @@ def _strip_all(text: str) -> str:
     previous = None
     while previous != text:
         previous = text
-        text = _strip_openers(_FILLERS.sub("", text).strip(" ,"))
+        text = strip_openers(_FILLERS.sub("", text).strip(" ,"))
     return text
 
 

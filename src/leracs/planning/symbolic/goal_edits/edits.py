@@ -20,90 +20,31 @@ from __future__ import annotations
 
 import re
 
-from leracs.planning.goal import (
-    TERMINAL_LITERALS,
-    DrawerOpen,
-    GoalLiteral,
-    HandOver,
-    Hold,
-    Inside,
-    OnTop,
+from leracs.planning.goal import TERMINAL_LITERALS, GoalLiteral, HandOver, Hold, Inside, OnTop
+from leracs.planning.symbolic.goal_edits.objects import (
+    Literals,
+    alternatives,
+    goal_ids,
+    ids_of,
+    replace_id,
+    same_role,
+    terminal_last,
+    with_focus,
 )
 from leracs.planning.symbolic.language import read_instruction
-from leracs.planning.symbolic.lexicon import normalise, tokenize
+from leracs.planning.symbolic.lexicon import EDIT_LEAD_WORDS, normalise, tokenize
+from leracs.planning.symbolic.lexicon import EDIT_PATTERNS as _P
 from leracs.planning.symbolic.phrases import parse_np
-from leracs.planning.symbolic.references import Role, _described, describe_id, resolve
+from leracs.planning.symbolic.references import _described, describe_id
 from leracs.robot.markers import MarkerMap
-from leracs.robot.symbolic import capacity, is_graspable
+from leracs.robot.symbolic import capacity
 from leracs.scene.environment import Environment
 
-Literals = list[GoalLiteral]
-
 _PREPOSITION = r"(?P<prep>into|inside|in|onto|on top of|on|to)"
-#: Words that may stand before a destination in a correction ("no, I want it in ...").
-_LEAD_WORDS = frozenset(
-    re.findall(
-        r"[a-z]+",
-        "i want it them that this should must has to have needs need be go goes put place move drop "
-        "instead rather please meant mean but is are wrong one actually would like d end up belongs belong stand sit "
-        "change switch make set",
-    )
-)
-_DROP_HAND = re.compile(
-    r"^(?:(?:skip|forget|drop|cancel|leave out|without|no|remove)\s+(?:about\s+)?(?:the\s+)?"
-    r"hand\s*-?\s*(?:over|off|ing over)(?:\s+part)?"
-    r"|do not (?:give|hand|pass) (?:me )?(?:anything|it over|anything over)|i do not need (?:it|anything))$"
-)
-_ONLY = re.compile(r"^(?:just|only)\s+(?:do\s+)?the\s+(?P<which>first|second|last)\s+(?:part|step|one|half|thing)$")
-_DONT = re.compile(r"^(?:do not|never|dont)\s+(?P<rest>(?:put|place|move|open|give|hand|stack|drop|pass)\b.+)$")
-_NOT = re.compile(r"^(?:not|anything but|any but|except|everything but|but not|any except)\s+(?P<np>.+)$")
-_FIRST = re.compile(r"^(?:(?:do|start with|begin with|take|move|put)\s+)?(?P<np>.+?)\s+(?:goes\s+)?first$")
-_STACK = re.compile(
-    r"^(?P<np>.+?)\s+(?:one\s+)?(?:goes\s+|go\s+|should go\s+|should be\s+|is\s+|must be\s+|comes\s+|on\s+)?"
-    r"(?P<where>on top|at the top|at the bottom|on the bottom|underneath|below|at the base)$"
-)
-_TOO = re.compile(r"^(?:and\s+|also\s+|and also\s+|now\s+|then\s+|do\s+)*(?P<np>.+?)(?:\s+(?:too|as well|also))$")
-_SWAP = re.compile(r"^not\s+(?P<old>[^,]+?)\s*,\s*(?:but\s+|rather\s+)?(?P<new>[^,]+)$")
-_SAME = re.compile(
-    r"^(?:and\s+|now\s+|then\s+)*(?:do\s+)?(?:(?:do\s+)?(?:that|it|the same)\s+again|again|the same|same|likewise)"
-    r"\s+(?:with|for|to)\s+(?P<np>.+)$"
-)
-_NOW = re.compile(r"^(?:and\s+)?(?:now|next)\s+(?P<np>.+)$")  # a follow-up: "now the blue one"
-_FLIP = re.compile(
-    r"^(?:the\s+)?other way (?:round|around)$|^(?:swap|switch|flip|reverse) (?:them|it|the order|the two)$"
-)
-_INSTEAD = re.compile(r"\b(?:instead|actually|rather)\b")
-_AFTER = re.compile(r"^(?:and\s+|also\s+|then\s+|after that\s*,?\s+|afterwards\s*,?\s+)+")
-_OTHER = re.compile(r"^(?:(?:use|take|choose|pick|i meant|i mean|rather)\s+)?the other (?P<kind>[a-z_]+)$")
-
-
-def ids_of(
-    phrase: str, environment: Environment, markers: MarkerMap | None, among: list[str] | None = None
-) -> list[str]:
-    """The marker ids a bare noun phrase names (all candidates of an ambiguous one), kept to
-    *among* when given; [] when the phrase is not one noun phrase."""
-    tokens = [t for t in tokenize(normalise(phrase)) if t.text != ","]
-    np, end = parse_np(tokens, 0)
-    if np is None or end != len(tokens) or np.pronoun is not None:
-        return []
-    if np.marker is not None:
-        found = [np.marker] if environment.by_marker(np.marker) is not None else []
-    else:
-        ref = resolve(np, Role.ANY, environment, markers)
-        found = list(ref.ids)
-        if ref.question or np.other:
-            found = [str(e.marker_id) for e in _described(np, list(environment.objects)) if e.marker_id is not None]
-    if among is not None:
-        found = [m for m in found if m in among]
-    return found
-
-
-def goal_ids(literals: Literals) -> list[str]:
-    return list(dict.fromkeys(m for lit in literals for ids in lit.slots().values() for m in ids))
 
 
 def stack_order(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
-    match = _STACK.match(text)
+    match = _P["stack"].match(text)
     towers = [lit for lit in literals if isinstance(lit, OnTop)]
     if match is None or len(towers) != 1:
         return None
@@ -123,7 +64,7 @@ def stack_order(text: str, literals: Literals, env: Environment, markers: Marker
 def flip(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
     """ "the other way round": the one tower of the goal upside down."""
     towers = [lit for lit in literals if isinstance(lit, OnTop)]
-    if _FLIP.match(text) is None or len(towers) != 1:
+    if _P["flip"].match(text) is None or len(towers) != 1:
         return None
     tower = towers[0]
     flipped = OnTop(object=list(tower.support), support=list(tower.object))
@@ -138,22 +79,22 @@ def about_it(text: str, literals: Literals, env: Environment, markers: MarkerMap
     moved = list(dict.fromkeys(m for lit in literals for m in lit.slots().get("object", [])))
     if len(moved) != 1:
         return None
-    replace = _INSTEAD.search(text) is not None
-    add = _AFTER.match(text) is not None
+    replace = _P["instead"].search(text) is not None
+    add = _P["after"].match(text) is not None
     if replace == add:
         return None
-    body = _AFTER.sub("", _INSTEAD.sub("", text)).strip(" ,")
+    body = _P["after"].sub("", _P["instead"].sub("", text)).strip(" ,")
     said = read_instruction(with_focus(body, moved, env), env, markers).goal.literals
     if not said or any(lit.slots().get("object", []) != moved for lit in said):
         return None
     if replace:
         kept = [lit for lit in literals if moved[0] not in lit.slots().get("object", [])]
-        return _terminal_last(kept + list(said))
-    return _terminal_last(literals + [lit for lit in said if lit not in literals])
+        return terminal_last(kept + list(said))
+    return terminal_last(literals + [lit for lit in said if lit not in literals])
 
 
 def reorder(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
-    match = _FIRST.match(text)
+    match = _P["first"].match(text)
     if match is None or len(literals) < 2:
         return None
     chosen = ids_of(match.group("np"), env, markers, goal_ids(literals))
@@ -163,14 +104,14 @@ def reorder(text: str, literals: Literals, env: Environment, markers: MarkerMap 
     if not first or len(first) == len(literals):
         return None
     rest = [lit for lit in literals if lit not in first]
-    return _terminal_last(first + rest)
+    return terminal_last(first + rest)
 
 
 def drop_kind(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
-    if _DROP_HAND.match(text):
+    if _P["drop_hand"].match(text):
         kept: Literals = [lit for lit in literals if not isinstance(lit, TERMINAL_LITERALS)]
         return kept if kept and len(kept) < len(literals) else None
-    match = _ONLY.match(text)
+    match = _P["only"].match(text)
     if match is None or len(literals) < 2:
         return None
     which = match.group("which")
@@ -188,7 +129,7 @@ def drop_literal(
 
 def dropped(text: str, literals: Literals, env: Environment, markers: MarkerMap | None, focus: list[str]) -> Literals:
     """The literals of the goal that a "don't ..." sentence names ([] when it is not one)."""
-    match = _DONT.match(text)
+    match = _P["dont"].match(text)
     if match is None:
         return []
     moved = list(dict.fromkeys(m for lit in literals for m in lit.slots().get("object", [])))
@@ -207,7 +148,7 @@ def _covers(said: GoalLiteral, lit: GoalLiteral) -> bool:
 
 
 def narrow(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
-    match = _NOT.match(text)
+    match = _P["not"].match(text)
     if match is None:
         return None
     phrase = match.group("np")
@@ -224,7 +165,7 @@ def narrow(text: str, literals: Literals, env: Environment, markers: MarkerMap |
             kept = [m for m in ids if m not in ruled_out]
             if len(kept) < len(ids):
                 if not kept:
-                    kept = _alternatives(ids, env, literals)
+                    kept = alternatives(ids, env, literals)
                 if not kept:
                     return None
                 update[slot] = kept
@@ -236,17 +177,8 @@ def narrow(text: str, literals: Literals, env: Environment, markers: MarkerMap |
     return out if changed else None
 
 
-def _alternatives(ids: list[str], env: Environment, literals: Literals) -> list[str]:
-    """The other objects of the same kind as *ids* that the goal does not use."""
-    kinds = {e.kind for m in ids if (e := env.by_marker(m)) is not None}
-    used = set(goal_ids(literals))
-    return [
-        str(e.marker_id) for e in env.objects if e.kind in kinds and e.marker_id and e.marker_id not in used | set(ids)
-    ]
-
-
 def other(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
-    match = _OTHER.match(text)
+    match = _P["other"].match(text)
     if match is None:
         return None
     tokens = tokenize(normalise("the " + match.group("kind")))
@@ -261,28 +193,17 @@ def other(text: str, literals: Literals, env: Environment, markers: MarkerMap | 
     return replace_id(literals, used[0], spare[0])
 
 
-_OTHER_ONE = re.compile(r"^(?:(?:use|take|i meant|i mean|rather)\s+)?(?:the\s+)?other\s+one(?:\s+instead)?$")
-
-
 def other_swaps(text: str, literals: Literals, env: Environment) -> list[tuple[str, str]] | None:
     """ "the other one": each (old, new) it may mean, an object of the goal for the one other
     object of its kind (None when *text* is not that)."""
-    if _OTHER_ONE.match(text) is None:
+    if _P["other_one"].match(text) is None:
         return None
     swaps = []
     for old in goal_ids(literals):
-        spare = _alternatives([old], env, literals)
+        spare = alternatives([old], env, literals)
         if len(spare) == 1:
             swaps.append((old, spare[0]))
     return swaps
-
-
-def replace_id(literals: Literals, old: str, new: str) -> Literals:
-    out: Literals = []
-    for lit in literals:
-        update = {slot: [new if m == old else m for m in ids] for slot, ids in lit.slots().items() if old in ids}
-        out.append(lit.model_copy(update=update) if update else lit)
-    return out
 
 
 def destination(
@@ -293,7 +214,7 @@ def destination(
     for k, word in enumerate(words):
         if not re.fullmatch(_PREPOSITION, word) and " ".join(words[k : k + 3]) != "on top of":
             continue
-        if any(w not in _LEAD_WORDS for w in words[:k]):
+        if any(w not in EDIT_LEAD_WORDS for w in words[:k]):
             return None
         size = 3 if " ".join(words[k : k + 3]) == "on top of" else 1
         prep = " ".join(words[k : k + size])
@@ -333,37 +254,20 @@ def _move_to(literals: Literals, target: str, prep: str, env: Environment, focus
     edited: GoalLiteral = Inside(object=obj, container=[target]) if into else OnTop(object=obj, support=[target])
     out = list(literals)
     out[moving[0]] = edited
-    return _terminal_last(out)
+    return terminal_last(out)
 
 
 def swap(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
     """ "not the red case, the blue case": one object of the goal for another."""
-    match = _SWAP.match(text)
+    match = _P["swap"].match(text)
     if match is None:
         return None
     bare = re.compile(r"^(?:in|into|inside|on|onto|to|on top of)\s+")
     old = ids_of(bare.sub("", match.group("old")), env, markers, goal_ids(literals))
     new = ids_of(bare.sub("", match.group("new")), env, markers)
-    if len(old) != 1 or len(new) != 1 or old == new or not _same_role(old[0], new[0], env):
+    if len(old) != 1 or len(new) != 1 or old == new or not same_role(old[0], new[0], env):
         return None
     return replace_id(literals, old[0], new[0])
-
-
-def _same_role(a: str, b: str, env: Environment) -> bool:
-    """Both objects are moved things, both containers, or both fuse holders."""
-    ea, eb = env.by_marker(a), env.by_marker(b)
-    if ea is None or eb is None:
-        return False
-    return (is_graspable(ea), capacity(ea) is not None, ea.kind == "fuse_holder") == (
-        is_graspable(eb),
-        capacity(eb) is not None,
-        eb.kind == "fuse_holder",
-    )
-
-
-_MEANT = re.compile(
-    r"^(?:(?:i meant|i mean|i wanted|i want|rather|take|use|choose|pick)\s+)?(?P<np>.+?)(?:\s+(?:instead|rather))?$"
-)
 
 
 def meant(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
@@ -379,7 +283,7 @@ def meant_swaps(
     text: str, literals: Literals, env: Environment, markers: MarkerMap | None
 ) -> list[tuple[str, str]] | None:
     """The (old, new) swaps a bare noun phrase of feedback may mean (None: *text* is not one)."""
-    match = _MEANT.match(text)
+    match = _P["meant"].match(text)
     if match is None:
         return None
     used = goal_ids(literals)
@@ -387,12 +291,12 @@ def meant_swaps(
     if not found:
         return None
     named = [m for m in found if m not in used]
-    return [(old, new) for new in named for old in used if _same_role(old, new, env)]
+    return [(old, new) for new in named for old in used if same_role(old, new, env)]
 
 
 def choose(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
     """ "the yellow one" on a goal that leaves a choice (one of the rectangles): the choice made."""
-    match = _MEANT.match(text)
+    match = _P["meant"].match(text)
     if match is None:
         return None
     named = set(ids_of(match.group("np"), env, markers))
@@ -412,7 +316,7 @@ def choose(text: str, literals: Literals, env: Environment, markers: MarkerMap |
 def too(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
     """ "the yellow rectangle too": the last literal that moves something, for that object as
     well; "put the blue cube there too": "there" is where the goal's one placed object goes."""
-    match = _TOO.match(text)
+    match = _P["too"].match(text)
     if match is None:
         return None
     if re.search(r"\bthere\b", match.group("np")):
@@ -428,19 +332,19 @@ def too(text: str, literals: Literals, env: Environment, markers: MarkerMap | No
             re.sub(r"\bthere\b", f"{prep} {describe_id(where[0], env)}", match.group("np")), env, markers
         )
         new_lits = [lit for lit in said.goal.literals if lit not in literals]
-        return _terminal_last(literals + new_lits) if new_lits and not said.questions else None
+        return terminal_last(literals + new_lits) if new_lits and not said.questions else None
     new = again_for(text, literals, env, markers)
     if new is None:
         return None
-    return _terminal_last(literals + [lit for lit in new if lit not in literals])
+    return terminal_last(literals + [lit for lit in new if lit not in literals])
 
 
 def again_for(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
     """The literals of *literals* about one object, for the object *text* names ("the blue
     cube too", "the other one", "do the same with the red one")."""
-    match = _TOO.match(text)
+    match = _P["too"].match(text)
     phrase = match.group("np") if match else text
-    same = _SAME.match(phrase) or (_NOW.match(phrase) if match is None else None)
+    same = _P["same"].match(phrase) or (_P["now"].match(phrase) if match is None else None)
     phrase = same.group("np") if same else phrase
     if match is None and same is None and not re.match(r"^(?:and\s+)?(?:the\s+)?other\b", phrase):
         return None
@@ -451,55 +355,14 @@ def again_for(text: str, literals: Literals, env: Environment, markers: MarkerMa
     old = subjects[0]
     phrase = re.sub(r"^and\s+", "", phrase)
     if re.fullmatch(r"(?:the )?other(?: one)?|(?:the )?other [a-z_]+", phrase):
-        spare = _alternatives([old], env, [])
+        spare = alternatives([old], env, [])
         if len(spare) != 1:
             return None
         new = spare[0]
     else:  # "the blue one": of the objects it may name, the one that can take the old one's part
-        found = [m for m in ids_of(phrase, env, markers) if m != old and _same_role(old, m, env)]
+        found = [m for m in ids_of(phrase, env, markers) if m != old and same_role(old, m, env)]
         if len(found) != 1:
             return None
         new = found[0]
     about = [lit for lit in literals if old in (lit.slots().get("object") or lit.slots().get("holder") or [])]
     return replace_id(about, old, new)
-
-
-def with_focus(text: str, focus: list[str], env: Environment) -> str:
-    """*text* with "it", "them" and "that one" standing for the objects of *focus*."""
-    if not focus:
-        return text
-    words = " and ".join(describe_id(m, env) for m in focus)
-    out = re.sub(r"\b(?:that one|this one|that|it)\b", words, text)
-    return re.sub(r"\b(?:them|those|both of them)\b", words, out)
-
-
-def _terminal_last(literals: Literals) -> Literals:
-    return [lit for lit in literals if not isinstance(lit, TERMINAL_LITERALS)] + [
-        lit for lit in literals if isinstance(lit, TERMINAL_LITERALS)
-    ]
-
-
-__all__ = [
-    "DrawerOpen",
-    "about_it",
-    "again_for",
-    "choose",
-    "destination",
-    "drop_kind",
-    "drop_literal",
-    "dropped",
-    "flip",
-    "goal_ids",
-    "ids_of",
-    "meant",
-    "meant_swaps",
-    "narrow",
-    "other",
-    "other_swaps",
-    "reorder",
-    "replace_id",
-    "stack_order",
-    "swap",
-    "too",
-    "with_focus",
-]

@@ -30,71 +30,25 @@ from dataclasses import dataclass, field
 
 from leracs.planning.goal import TERMINAL_LITERALS, Goal, GoalLiteral
 from leracs.planning.symbolic import wording
+from leracs.planning.symbolic.goal_edits.objects import goal_ids, terminal_last
 from leracs.planning.symbolic.language import Understanding, read_instruction
-from leracs.planning.symbolic.lexicon import normalise, sentences, tokenize
+from leracs.planning.symbolic.lexicon import (
+    EDIT_ADD_CUES,
+    EDIT_OPENERS,
+    EDIT_REPLACE_ALL,
+    normalise,
+    sentences,
+    tokenize,
+)
+from leracs.planning.symbolic.lexicon import EDIT_PATTERNS as _P
 from leracs.planning.symbolic.phrases import find_np, parse_np
 from leracs.planning.symbolic.references import Role, describe_id, list_objects, resolve
 from leracs.robot.markers import MarkerMap
 from leracs.robot.symbolic import capacity
 from leracs.scene.environment import Environment
 
-#: How the simulated user (and a person pasting it) restates the goal after a failed try.
-_RESTATE = re.compile(r"what i want\s*:\s*(.+)$", re.IGNORECASE | re.DOTALL)
-#: A failed step the arm was blocked at, and by what ("the cube with marker "5"", as the
-#: robots word it from what perception knows; an unknown obstacle names no marker).
-_BLOCKED = re.compile(
-    r"""\b(pick|place)\(\s*["'](\d+)["']\s*\)\s*:\s*the arm(?: holding [^()]*?)? was blocked by """
-    r"""the [a-z ]+ with marker ["'](\d+)["']""",
-    re.IGNORECASE,
-)
-_OPENERS = (
-    "no",
-    "nope",
-    "wrong",
-    "sorry",
-    "actually",
-    "oh",
-    "hmm",
-    "well",
-    "wait",
-    "please",
-    "ok",
-    "okay",
-    "hey",
-    "robot",
-    "that is wrong",
-    "that is not right",
-    "not quite",
-    "almost",
-    "rather",
-)
-_REPLACE_ALL = ("instead", "start over", "forget that", "forget it", "never mind", "nevermind", "scratch that")
-_ADD_CUES = ("also", "additionally", "as well", "too", "and then", "then", "after that", "afterwards", "and")
-_STATE = re.compile(
-    r"^(?P<what>.+?)\s+(?:should|must|needs to|need to|has to|have to|is supposed to|ought to|is meant to)"
-    r"(?:\s+rather|\s+instead)?\s+(?:end up|end|go|be put|be placed|be stacked|be pushed|be|stand|stay|sit|land)"
-    r"\s+(?P<where>.+)$"
-)
-_BELONGS = re.compile(r"^(?P<what>.+?)\s+(?:belongs|goes|comes)\s+(?P<where>(?:in|into|on|onto|inside|to)\b.+)$")
-_WANT = re.compile(r"^i (?:want|would like|d like|need)\s+(?P<what>.+?)\s+(?P<where>(?:in|into|on|onto|inside)\b.+)$")
-_SWAPS = (
-    re.compile(r"^(?:use|take|choose|pick|put it (?:in|into|on)|move)?\s*(?P<new>.+?)\s+instead of\s+(?P<old>.+)$"),
-    re.compile(r"^instead of\s+(?P<old>.+?)\s*,?\s*(?:use|take|choose|pick)?\s*(?P<new>.+)$"),
-    re.compile(r"^not\s+(?P<old>.+?)\s*,?\s+but\s+(?P<new>.+)$"),
-    re.compile(r"^(?P<new>.+?)\s*,\s*not\s+(?P<old>.+)$"),
-)
-_NARROW = re.compile(r"^(?:use|take|choose|i meant|i mean|i said|i wanted|i want|it is|it should be)\s+(?P<new>.+?)$")
-_REMOVE = re.compile(
-    r"^(?:do not|dont|never|skip|forget about|remove|drop|leave out|without|not)\s+(?P<rest>.+?)"
-    r"(?:\s+(?:at all|please))?$"
-)
-_LEAVE = re.compile(r"^leave\s+(?P<what>.+?)(?:\s+(?:where it is|where they are|alone|there|as it is|on the table))$")
-
-
-_AGREE = re.compile(
-    r"^(?:(?:yes|yeah|yep|sure|ok|okay|fine|good|great|perfect|correct|right|exactly|looks good|that is fine|"
-    r"that is right|that is correct|go ahead|do it|please|thanks|thank you)\b[\s,.!]*)+$"
-)
+#: How the feedback swaps one object for another ("use X instead of Y", "not Y but X").
+_SWAPS = tuple(_P[name] for name in ("swap_instead_of", "swap_instead_of_first", "swap_not_but", "swap_comma_not"))
 
 
 class _Help(Exception):
@@ -119,7 +73,7 @@ def failure_hints(feedback: str) -> tuple[dict[str, frozenset[str]], dict[str, f
     picking it, target -> what to move before placing onto or into it), by marker id."""
     pick: dict[str, frozenset[str]] = {}
     place: dict[str, frozenset[str]] = {}
-    for action, marker_id, blocker in _BLOCKED.findall(feedback):
+    for action, marker_id, blocker in _P["blocked"].findall(feedback):
         table = pick if action.lower() == "pick" else place
         table[marker_id] = table.get(marker_id, frozenset()) | {blocker}
     return pick, place
@@ -140,10 +94,10 @@ def revise_goal(
     sentence could not be applied, and the goal is then the previous one.
     """
     pick, place = failure_hints(feedback)
-    if _AGREE.match(normalise(feedback)):
+    if _P["agree"].match(normalise(feedback)):
         understanding = Understanding(goal=previous)
         return Revision(previous, understanding, [], {}, {}, instruction, agreed=True)
-    restated = _RESTATE.search(feedback)
+    restated = _P["restate"].search(feedback)
     if restated:
         text = restated.group(1).strip()
         understanding = read_instruction(text, environment, markers)
@@ -184,10 +138,10 @@ class _Reader:
 
     # ---- one sentence -------------------------------------------------------------------
     def read(self, sentence: str) -> None:
-        text = _strip_openers(sentence)
+        text = strip_openers(sentence)
         if not text:
             return
-        replace_all = any(re.search(rf"\b{cue}\b", text) for cue in _REPLACE_ALL)
+        replace_all = any(re.search(rf"\b{cue}\b", text) for cue in EDIT_REPLACE_ALL)
         text = re.sub(r"\b(?:start over|forget that|forget it|never mind|nevermind|scratch that)\b", " ", text)
         text = re.sub(r"\binstead\b(?!\s+of)", " ", text)
         text = re.sub(r"\s+", " ", text).strip(" ,")
@@ -199,10 +153,10 @@ class _Reader:
             return
         statement = _as_instruction(text)
         first = bool(re.match(r"^(?:first|before that|before)\b", statement))
-        added = bool(re.match(r"^(?:" + "|".join(_ADD_CUES) + r")\b", statement)) or statement.endswith(
+        added = bool(re.match(r"^(?:" + "|".join(EDIT_ADD_CUES) + r")\b", statement)) or statement.endswith(
             (" too", " as well")
         )
-        statement = re.sub(r"^(?:first|before that|before|" + "|".join(_ADD_CUES) + r")\b\s*,?\s*", "", statement)
+        statement = re.sub(r"^(?:first|before that|before|" + "|".join(EDIT_ADD_CUES) + r")\b\s*,?\s*", "", statement)
         statement = re.sub(r"\s+(?:too|as well)$", "", statement)
         understanding = read_instruction(statement, self.environment, self.markers)
         if understanding.questions:
@@ -223,7 +177,7 @@ class _Reader:
         slot: int | None = None
         for lit in self.literals:
             same_object = bool(set(lit.slots().get("object", [])) & moved) or any(
-                n.type == lit.type and set(_ids(lit)) <= set(_ids(n)) for n in new
+                n.type == lit.type and set(goal_ids([lit])) <= set(goal_ids([n])) for n in new
             )  # "red cube must be on the blue cube": the same tower, the other way round
             both_terminal = isinstance(lit, TERMINAL_LITERALS) and any(isinstance(n, TERMINAL_LITERALS) for n in new)
             if same_object or both_terminal:
@@ -234,9 +188,7 @@ class _Reader:
             slot = 0 if first else len(kept)
         merged = kept[:slot] + new + kept[slot:]
         # What ends in the hand comes last, whatever the feedback's order.
-        self.literals = [lit for lit in merged if not isinstance(lit, TERMINAL_LITERALS)] + [
-            lit for lit in merged if isinstance(lit, TERMINAL_LITERALS)
-        ]
+        self.literals = terminal_last(merged)
         self.separate = [g for g in self.separate if not set(g) & moved] + [list(g) for g in goal.separate]
         self.changed = True
 
@@ -251,7 +203,7 @@ class _Reader:
                 continue
             self._replace(old, new)
             return True
-        match = _NARROW.match(text)
+        match = _P["narrow_to"].match(text)
         bare = match.group("new") if match is not None else text  # "the blue case" alone
         new = self._object(bare)
         if new is not None:
@@ -316,7 +268,7 @@ class _Reader:
 
     # ---- removing a step -------------------------------------------------------------------
     def _remove(self, text: str) -> bool:
-        match = _LEAVE.match(text) or _REMOVE.match(text)
+        match = _P["leave"].match(text) or _P["remove"].match(text)
         if match is None:
             return False
         rest = match.group("what") if "what" in match.groupdict() else match.group("rest")
@@ -373,26 +325,23 @@ class _Reader:
         return out
 
 
-def _ids(lit: GoalLiteral) -> list[str]:
-    return [m for ids in lit.slots().values() for m in ids]
-
-
-def _strip_openers(sentence: str) -> str:
+def strip_openers(sentence: str) -> str:
+    """*sentence* without the openers that change nothing ("no, sorry, ...")."""
     text = sentence.strip(" ,.!?")
     changed = True
     while changed:
         changed = False
-        for opener in _OPENERS:
+        for opener in EDIT_OPENERS:
             if re.match(rf"^{opener}\b\s*,?\s*", text) and text != opener:
                 text = re.sub(rf"^{opener}\b\s*,?\s*", "", text, count=1)
                 changed = True
-    return "" if text in _OPENERS else text
+    return "" if text in EDIT_OPENERS else text
 
 
 def _as_instruction(text: str) -> str:
     """A statement of where something should be, as an instruction ("the blue block should
     end in the blue case" -> "put the blue block in the blue case")."""
-    for pattern in (_STATE, _BELONGS, _WANT):
+    for pattern in (_P["state"], _P["belongs"], _P["want"]):
         match = pattern.match(text)
         if match is not None:
             where = re.sub(r"^up\s+", "", match.group("where"))

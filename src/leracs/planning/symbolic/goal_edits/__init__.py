@@ -1,0 +1,67 @@
+"""Edits of a goal read from feedback on a plan.
+
+One place reads what the user's answer to a plan changes about its goal:
+
+* :mod:`.objects` -- the objects an edit is about (the ids a noun phrase names, the goal's
+  ids, one id swapped for another, "it" standing for the objects in focus);
+* :mod:`.edits` -- short edits read from one cleaned sentence ("red on top", "blue first",
+  "skip the hand-over", "not the red one", "into the blue case", "the yellow one too");
+* :mod:`.revision` -- whole feedback read sentence by sentence (restatements, replaced and
+  swapped objects, added and removed steps, answers to a question, reports of a failed
+  try) into a :class:`Revision` of the goal.
+
+The sentence shapes and cue words are one table of ``lexicon.json``
+(``goal_edits.PATTERNS`` and its word lists), read through :mod:`..lexicon`.
+"""
+
+from __future__ import annotations
+
+from leracs.planning.symbolic.goal_edits.edits import (
+    about_it,
+    again_for,
+    choose,
+    destination,
+    drop_kind,
+    drop_literal,
+    dropped,
+    flip,
+    meant,
+    meant_swaps,
+    narrow,
+    other,
+    other_swaps,
+    reorder,
+    stack_order,
+    swap,
+    too,
+)
+from leracs.planning.symbolic.goal_edits.objects import goal_ids, ids_of, replace_id, with_focus
+from leracs.planning.symbolic.goal_edits.revision import Revision, failure_hints, revise_goal, strip_openers
+
+__all__ = [
+    "Revision",
+    "about_it",
+    "again_for",
+    "choose",
+    "destination",
+    "drop_kind",
+    "drop_literal",
+    "dropped",
+    "failure_hints",
+    "flip",
+    "goal_ids",
+    "ids_of",
+    "meant",
+    "meant_swaps",
+    "narrow",
+    "other",
+    "other_swaps",
+    "reorder",
+    "replace_id",
+    "revise_goal",
+    "stack_order",
+    "strip_openers",
+    "swap",
+    "too",
+    "with_focus",
+]
