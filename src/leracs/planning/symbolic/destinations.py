@@ -15,6 +15,7 @@ from leracs.planning.symbolic.lexicon import (
     EXCEPT_LEADS,
     KIND_WORDS,
     TABLE_PLACES,
+    WORDS,
     Token,
 )
 from leracs.planning.symbolic.phrases import Dest, Destination, find_np, parse_np
@@ -78,12 +79,6 @@ def directions_at(tokens: list[Token], start: int) -> tuple[list[str], int]:
     return out, i
 
 
-_CONTAINER_START: frozenset[str] = lexicon.word_set("destinations._CONTAINER_START")
-#: Words that turn sorting round: each object into a case of another colour.
-_CROSS_WORDS: frozenset[str] = lexicon.word_set("destinations._CROSS_WORDS")
-_COLOUR_NOUNS: frozenset[str] = lexicon.word_set("destinations._COLOUR_NOUNS")
-_SORT_WORDS: frozenset[str] = lexicon.word_set("destinations._SORT_WORDS")
-_STOP_WORDS: frozenset[str] = lexicon.word_set("destinations._STOP_WORDS")
 PLACE_NOUNS: frozenset[str] = lexicon.word_set("destinations.PLACE_NOUNS")
 
 
@@ -99,7 +94,6 @@ def _colour_phrase(tokens: list[Token], i: int) -> int:
     return i
 
 
-_NEAR_WORDS: frozenset[str] = lexicon.word_set("destinations._NEAR_WORDS")
 _SIDE_WORDS: dict[str, str] = lexicon.word_map("destinations._SIDE_WORDS")
 
 
@@ -117,7 +111,7 @@ def beside_at(tokens: list[Token], i: int) -> tuple[Destination | None, int]:
     w = at(i)
     if w in ("next", "close") and at(i + 1) == "to":
         j = i + 2
-    elif w in _NEAR_WORDS:
+    elif w in WORDS["destinations._NEAR_WORDS"]:
         j = i + 1
     elif w == "behind":
         side, j = "backward", i + 1
@@ -143,10 +137,6 @@ def _later_destination(tokens: list[Token], i: int) -> bool:
     return any(w in ("in", "into", "inside", "onto") or texts[k:k + 2] == ["on", "top"] for k, w in enumerate(texts))
 
 
-#: Verbs after which "between the cases" shares objects out ("split the cubes between the cases").
-_SHARE_VERBS = lexicon.word_set("destinations._SHARE_VERBS")
-
-
 def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | None, bool, bool, int]:
     """The destination after the object: (destination, sort by colour, separate, index)."""
     sort = separate = reverse = False
@@ -157,7 +147,9 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
         w = tokens[i].text
         nxt = tokens[i + 1].text if i + 1 < n else ""
         nxt2 = tokens[i + 2].text if i + 2 < n else ""
-        if w in _STOP_WORDS or any(tuple(t.text for t in tokens[i : i + len(lead)]) == lead for lead in EXCEPT_LEADS):
+        if w in WORDS["destinations._STOP_WORDS"] or any(
+            tuple(t.text for t in tokens[i : i + len(lead)]) == lead for lead in EXCEPT_LEADS
+        ):
             break
         if (w == "to" and nxt in ("form", "make", "build", "create", "get")) or (w == "in" and nxt == "order"):
             break
@@ -177,7 +169,7 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
             sort = True
             i += 4
             continue
-        if w in _SORT_WORDS and (nxt in KIND_WORDS or nxt in ("colour", "color")):
+        if w in WORDS["destinations._SORT_WORDS"] and (nxt in KIND_WORDS or nxt in ("colour", "color")):
             sort = True
             i += 1
             continue
@@ -189,7 +181,7 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
             after = _colour_phrase(tokens, i)
             if after != i:
                 sort = True
-                if (_CROSS_WORDS | {"not", "different"}) & {t.text for t in tokens[i:after]}:
+                if (WORDS["destinations._CROSS_WORDS"] | {"not", "different"}) & {t.text for t in tokens[i:after]}:
                     dest.cross = True
                 i = after
                 continue
@@ -202,7 +194,7 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
                 dest = Destination(Dest.AT_POSITION, owner, text="to the position of")
                 i = k + 1
                 continue
-        shared = w != "between" or bool(_SHARE_VERBS & {t.text for t in tokens[:i]})
+        shared = w != "between" or bool(WORDS["destinations._SHARE_VERBS"] & {t.text for t in tokens[:i]})
         if w in ("over", "across", "among", "amongst", "between") and dest is None and shared:
             np, k = parse_np(tokens, i + 1)
             if np is not None and np.kind in ("case", "fuse_holder") and (np.plural or np.quantifier is not None):
@@ -226,7 +218,7 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
         if beside is not None:
             dest, i = beside, after
             continue
-        if w in ("in", "into", "inside", "within") or (w == "to" and nxt in _CONTAINER_START):
+        if w in ("in", "into", "inside", "within") or (w == "to" and nxt in WORDS["destinations._CONTAINER_START"]):
             if nxt == "place" and nxt2 == "of":
                 np, j = find_np(tokens, i + 3)
                 dest = Destination(Dest.AT_POSITION, np, text="in place of")
@@ -243,8 +235,12 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
             j = i + 1
             cross = False
             while j < n and (
-                (tokens[j].text in _CROSS_WORDS and j + 1 < n and tokens[j + 1].text in _COLOUR_NOUNS)
-                or (tokens[j].text == "the" and j + 1 < n and tokens[j + 1].text in _CROSS_WORDS)
+                (
+                    tokens[j].text in WORDS["destinations._CROSS_WORDS"]
+                    and j + 1 < n
+                    and tokens[j + 1].text in WORDS["destinations._COLOUR_NOUNS"]
+                )
+                or (tokens[j].text == "the" and j + 1 < n and tokens[j + 1].text in WORDS["destinations._CROSS_WORDS"])
                 or tokens[j].text
                 in (
                     "of",
@@ -271,10 +267,10 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
                     separate = True  # "each in its own case": a case each
                 elif tokens[j].text in ("its", "their") and j + 1 < n and tokens[j + 1].text in KIND_WORDS:
                     sort = True
-                if tokens[j].text in _CROSS_WORDS:
+                if tokens[j].text in WORDS["destinations._CROSS_WORDS"]:
                     cross = True
                 if tokens[j].text in ("colour", "color", "matching", "corresponding", "respective") or (
-                    tokens[j].text == "same" and j + 1 < n and tokens[j + 1].text in _COLOUR_NOUNS
+                    tokens[j].text == "same" and j + 1 < n and tokens[j + 1].text in WORDS["destinations._COLOUR_NOUNS"]
                 ):
                     sort = True  # "in the same colour case", not "in the same case"
                 j += 1

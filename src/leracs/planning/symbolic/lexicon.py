@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import json
 import re
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from importlib import resources
 from typing import Any, Literal
@@ -84,6 +84,20 @@ def _table(key: str, kind: str) -> Any:
 def word_set(key: str) -> frozenset[str]:
     """The words of table *key* ("module.NAME") of ``lexicon.json``."""
     return frozenset(_table(key, "words"))
+
+
+class _WordSets(dict[str, frozenset[str]]):
+    """Every words table of ``lexicon.json`` by key ("module.NAME"), each loaded once."""
+
+    def __missing__(self, key: str) -> frozenset[str]:
+        raise LexiconError(f"lexicon.json has no words table {key!r}")
+
+
+#: The word sets the readers compare tokens against, by table key: one table for all of
+#: them, so a reader indexes it (``WORDS["requests._MODALS"]``) instead of declaring its own.
+WORDS: Mapping[str, frozenset[str]] = _WordSets(
+    {key: word_set(key) for key, table in DATA.tables.items() if table.kind == "words"}
+)
 
 
 def word_tuple(key: str) -> tuple[str, ...]:

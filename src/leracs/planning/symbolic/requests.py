@@ -22,29 +22,12 @@ from leracs.planning.symbolic.lexicon import (
     KIND_WORDS,
     NEGATIONS,
     VERBS,
+    WORDS,
     Token,
 )
 from leracs.planning.symbolic.phrases import parse_np
 
-#: Words between a subject and what it should do: modals, copulas, "to", adverbs.
-_MODALS: frozenset[str] = lexicon.word_set("requests._MODALS")
-#: State words: "X should end up / go / belong / sit / stand / rest / stay in Y".
-_STATES: frozenset[str] = lexicon.word_set("requests._STATES")
-#: Words that start a relation after a state word.
-_INTO: frozenset[str] = lexicon.word_set("requests._INTO")
-_ONTO: frozenset[str] = lexicon.word_set("requests._ONTO")
-#: Words of a request frame that ask for the object itself ("can I have", "I want").
-_WANT: frozenset[str] = lexicon.word_set("requests._WANT")
-#: Words that make a wish frame ("I'd like", "could I have", "what I want is").
-_FRAME: frozenset[str] = lexicon.word_set("requests._FRAME")
-#: Words that start a modifier of the subject ("the blocks with the colours of the cases ...").
-_MODIFIER_START: frozenset[str] = lexicon.word_set("requests._MODIFIER_START")
 _ITEM_KINDS = {None, "thing", "cube", "rectangle", "dummy_fuse"}
-_CONTAINER_KINDS: frozenset[str] = lexicon.word_set("requests._CONTAINER_KINDS")
-_GRIPPER: frozenset[str] = lexicon.word_set("requests._GRIPPER")
-_VERB_NOUNS: frozenset[str] = lexicon.word_set("requests._VERB_NOUNS")
-_DETERMINERS: frozenset[str] = lexicon.word_set("requests._DETERMINERS")
-_TOWER_WORDS: frozenset[str] = lexicon.word_set("requests._TOWER_WORDS")
 
 
 #: Frames of a remark about how things are now ("you know how X is ...", "as you can see X is ...").
@@ -61,7 +44,9 @@ def _is_verb(tokens: list[Token], i: int) -> bool:
         return False
     before = tokens[i - 1].text if i > 0 else ""
     after = tokens[i + 1].text if i + 1 < len(tokens) else ""
-    if w in _VERB_NOUNS and (before in _DETERMINERS or (before.endswith("s") and before in KIND_WORDS)):
+    if w in WORDS["requests._VERB_NOUNS"] and (
+        before in WORDS["requests._DETERMINERS"] or (before.endswith("s") and before in KIND_WORDS)
+    ):
         return False  # "the place of", "in my hand", "a stack"
     if w in ("hand", "hands") and before in ("my", "your", "the", "in"):
         return False
@@ -93,7 +78,7 @@ def _subjects(tokens: list[Token], start: int) -> tuple[list[Token], int]:
 def _first_np(tokens: list[Token]) -> int | None:
     for i in range(len(tokens)):
         if tokens[i].text in ("it", "them", "they") and all(
-            t.text in _FRAME or t.text in _MODALS for t in tokens[:i]
+            t.text in WORDS["requests._FRAME"] or t.text in WORDS["requests._MODALS"] for t in tokens[:i]
         ):
             return i
         if _is_verb(tokens, i):
@@ -110,9 +95,11 @@ def _relation(rest: list[Token]) -> tuple[str | None, list[Token]]:
     i = 0
     texts = [t.text for t in rest]
     n = len(texts)
-    while i < n and (texts[i] in _STATES or texts[i] in _MODALS):
+    while i < n and (texts[i] in WORDS["requests._STATES"] or texts[i] in WORDS["requests._MODALS"]):
         if texts[i] == "to" and i + 1 < n and not (
-            texts[i + 1] in _STATES or texts[i + 1] in _MODALS or texts[i + 1] in VERBS
+            texts[i + 1] in WORDS["requests._STATES"]
+            or texts[i + 1] in WORDS["requests._MODALS"]
+            or texts[i + 1] in VERBS
         ):
             break  # "to the red case": a relation, not "to be"
         if texts[i] == "over" and i + 1 < n and texts[i + 1] in ("there", "here") and i + 2 >= n:
@@ -126,7 +113,9 @@ def _relation(rest: list[Token]) -> tuple[str | None, list[Token]]:
     w = texts[i] if i < n else ""
     nxt = texts[i + 1] if i + 1 < n else ""
     if w in ("hand", "handed", "give", "given", "deliver", "delivered", "pass", "passed") or (
-        w in _INTO | {"to", "with"} and nxt in ("my", "me", "your", "user", "the") and "hand" in texts[i:i + 4]
+        w in WORDS["requests._INTO"] | {"to", "with"}
+        and nxt in ("my", "me", "your", "user", "the")
+        and "hand" in texts[i:i + 4]
     ):
         return "give", []
     if w == "to" and nxt in ("me", "us", "the") and (nxt != "the" or "user" in texts[i:i + 3]):
@@ -135,20 +124,24 @@ def _relation(rest: list[Token]) -> tuple[str | None, list[Token]]:
         return "give", []
     if w == "open" or w == "opened" or (w == "pulled" and nxt == "out"):
         return "open", []
-    if w in _INTO and (_GRIPPER & set(texts[i:i + 4])):
+    if w in WORDS["requests._INTO"] and (WORDS["requests._GRIPPER"] & set(texts[i:i + 4])):
         return "hold", []
-    if w in _INTO and _TOWER_WORDS & set(texts[i + 1:i + 3]):
-        return "stack", [t for t in tail[1:] if t.text not in _TOWER_WORDS and t.text not in ("a", "the", "one")]
-    if w in ("form", "forming", "make", "a") and _TOWER_WORDS & set(texts[i:]):
+    if w in WORDS["requests._INTO"] and WORDS["requests._TOWER_WORDS"] & set(texts[i + 1:i + 3]):
+        return "stack", [
+            t for t in tail[1:] if t.text not in WORDS["requests._TOWER_WORDS"] and t.text not in ("a", "the", "one")
+        ]
+    if w in ("form", "forming", "make", "a") and WORDS["requests._TOWER_WORDS"] & set(texts[i:]):
         after = [t for t in tail if t.text not in ("form", "forming", "make")]
         return "stack", after
-    if w == "stack" or (w in _ONTO and texts[i + 1:i + 3] == ["each", "other"]) or (
+    if w == "stack" or (w in WORDS["requests._ONTO"] and texts[i + 1:i + 3] == ["each", "other"]) or (
         texts[i:i + 4] == ["on", "top", "of", "each"]
     ):
         return "stack", [t for t in tail[1:] if t.text not in ("each", "other", "on", "top", "of")]
     if w in ("take", "taking") and ("place" in texts[i:i + 6] or "spot" in texts[i:i + 6] or "position" in texts[i:]):
         return "push", [_tok("to"), *tail[1:]]
-    if w in _INTO | _ONTO | {"to", "where", "at", "next", "beside", "behind", "near", "in", "towards", "per"} or (
+    if w in WORDS["requests._INTO"] | WORDS["requests._ONTO"] | {
+        "to", "where", "at", "next", "beside", "behind", "near", "in", "towards", "per"
+    } or (
         w == "on" and nxt == "top"
     ):
         if w == "in" and nxt == "place":
@@ -159,10 +152,6 @@ def _relation(rest: list[Token]) -> tuple[str | None, list[Token]]:
     if w in VERBS:
         return VERBS[w], tail[1:]
     return None, tail
-
-
-#: Verbs of a container subject: "the blue case should contain / hold / take both bars".
-_CONTAIN: frozenset[str] = lexicon.word_set("requests._CONTAIN")
 
 
 def user_is_holder_of(frame: list[Token], names: list[Token], rest: list[Token]) -> bool:
@@ -182,7 +171,7 @@ def _names_something(tokens: list[Token]) -> bool:
 def _skip_modifier(tokens: list[Token], after: int) -> int:
     """Past "with the colours of the cases" / "that are red" after a subject, up to the modal
     or state word that carries on the sentence (or *after* when there is none)."""
-    if after >= len(tokens) or tokens[after].text not in _MODIFIER_START:
+    if after >= len(tokens) or tokens[after].text not in WORDS["requests._MODIFIER_START"]:
         return after
     for k in range(after + 1, min(len(tokens), after + 9)):
         w = tokens[k].text
@@ -211,7 +200,9 @@ def restate(tokens: list[Token]) -> list[Token]:
         return tokens  # something before the request that we do not read: leave it to the clause reader
     user_is_holder = any(t.text in ("i", "me", "we") for t in tokens[: verb if verb is not None else 0])
     if verb is not None and (
-        subject is None or verb < subject or all(t.text in _FRAME or t.text in _MODALS for t in tokens[:verb])
+        subject is None
+        or verb < subject
+        or all(t.text in WORDS["requests._FRAME"] or t.text in WORDS["requests._MODALS"] for t in tokens[:verb])
     ):
         if user_is_holder and tokens[verb].text in ("hold", "get", "have"):
             return [_tok("give"), _tok("me"), *tokens[verb + 1:]]  # "I should end up holding X"
@@ -219,12 +210,14 @@ def restate(tokens: list[Token]) -> list[Token]:
             return tokens  # "let's see if you can get this right": no object, a remark
         return tokens[verb:]
     if subject is None:
-        if tokens[0].text in _STATES and tokens[0].text not in ("be", "is", "are", "there", "right", "back"):
+        if tokens[0].text in WORDS["requests._STATES"] and tokens[0].text not in (
+            "be", "is", "are", "there", "right", "back"
+        ):
             action, tail = _relation(tokens)
             if action in ("put", "push", "stack"):
                 return [_tok(action), _tok("it"), *tail]  # "... going into the blue case"
         return tokens
-    wants = bool(_WANT & {t.text for t in frame})
+    wants = bool(WORDS["requests._WANT"] & {t.text for t in frame})
     names, after = _subjects(tokens, subject)
     if tokens[subject].text in ("it", "them", "they"):
         names, after = tokens[subject:subject + 1], subject + 1
@@ -232,13 +225,15 @@ def restate(tokens: list[Token]) -> list[Token]:
     after = _skip_modifier(tokens, after)
     rest = tokens[after:]
     if verb is not None and verb >= after and all(
-        t.text in _MODALS or t.text in _STATES for t in tokens[after:verb]
+        t.text in WORDS["requests._MODALS"] or t.text in WORDS["requests._STATES"] for t in tokens[after:verb]
     ):
         word = tokens[verb].text
         later = [t.text for t in tokens[verb + 1:verb + 6]]
         if word == "take" and {"place", "spot", "position", "location"} & set(later):
             return [_tok("push"), *names, _tok("to"), *tokens[verb + 1:]]  # "X should take Y's place"
-        if word in ("hold", "contain", "have", "take", "get") and head is not None and head.kind in _CONTAINER_KINDS:
+        if word in ("hold", "contain", "have", "take", "get") and (
+            head is not None and head.kind in WORDS["requests._CONTAINER_KINDS"]
+        ):
             return [_tok("put"), *tokens[verb + 1:], _tok("into"), *names]  # "the blue case should hold both bars"
         if word in ("hold", "have", "get") and user_is_holder:
             return [_tok("give"), _tok("me"), *tokens[verb + 1:]]
@@ -248,12 +243,18 @@ def restate(tokens: list[Token]) -> list[Token]:
         return [_tok("give"), _tok("me"), *tokens[verb + 1:]]
     texts_rest = [t.text for t in rest]
     k = 0
-    while k < len(rest) and (texts_rest[k] in _MODALS or texts_rest[k] in ("to",)) and texts_rest[k] not in (
+    while k < len(rest) and (
+        texts_rest[k] in WORDS["requests._MODALS"] or texts_rest[k] in ("to",)
+    ) and texts_rest[k] not in (
         "have", "has", "get"
     ):
         k += 1
     owner_word = texts_rest[k] if k < len(rest) else ""
-    if head is not None and head.kind in _CONTAINER_KINDS and owner_word in _CONTAIN:
+    if (
+        head is not None
+        and head.kind in WORDS["requests._CONTAINER_KINDS"]
+        and owner_word in WORDS["requests._CONTAIN"]
+    ):
         return [_tok("put"), *rest[k + 1:], _tok("into"), *names]  # "the red case should contain both blocks"
     owns = owner_word in ("have", "has", "get", "carry", "carries", "hold")
     if head is not None and owns and "top" in texts_rest and parse_np(rest, k + 1)[0] is not None:
@@ -265,13 +266,21 @@ def restate(tokens: list[Token]) -> list[Token]:
     is_item = head is not None and (head.pronoun is not None or head.kind in _ITEM_KINDS)
     if action is None:
         second, end = parse_np(rest, 0) if rest else (None, 0)
-        if second is not None and second.kind in _CONTAINER_KINDS and is_item and end >= len(rest) - 1:
+        if (
+            second is not None
+            and second.kind in WORDS["requests._CONTAINER_KINDS"]
+            and is_item
+            and end >= len(rest) - 1
+        ):
             return [_tok("put"), *names, _tok("into"), *rest]  # "blue cube red case"
         if not is_item:
             return tokens
         user_gets = any(t.text in ("i", "we") for t in frame) and any(t.text in ("with", "receive") for t in frame)
         if (wants or user_gets or any(t.text in ("please", "me") for t in [*frame, *rest])) and all(
-            t.text in _FRAME or t.text in _MODALS or t.text in ("me", "please", "for", "now", "thanks") for t in rest
+            t.text in WORDS["requests._FRAME"]
+            or t.text in WORDS["requests._MODALS"]
+            or t.text in ("me", "please", "for", "now", "thanks")
+            for t in rest
         ):
             return [_tok("give"), _tok("me"), *names]  # "I want the red block", "one rectangle please"
         return tokens
