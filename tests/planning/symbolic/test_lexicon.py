@@ -55,3 +55,28 @@ def test_a_missing_or_mistyped_table_is_a_clear_error() -> None:
         lexicon.word_set("nowhere.X")
     with pytest.raises(lexicon.LexiconError, match="no mapping table"):
         lexicon.word_map("framing.HEDGES")
+
+
+def test_the_words_table_holds_every_words_table_and_names_a_missing_one() -> None:
+    keys = {key for key, table in lexicon.DATA.tables.items() if table.kind == "words"}
+    assert set(lexicon.WORDS) == keys
+    assert lexicon.WORDS["requests._MODALS"] == lexicon.word_set("requests._MODALS")
+    with pytest.raises(lexicon.LexiconError, match=r"no words table 'requests\._NOWHERE'"):
+        lexicon.WORDS["requests._NOWHERE"]
+
+
+def test_edit_patterns_are_compiled_from_the_lexicon_with_their_flags() -> None:
+    restate = lexicon.EDIT_PATTERNS["restate"].search("No. WHAT I WANT:\nsort the blocks")
+    assert restate is not None and restate.group(1) == "sort the blocks"
+    assert lexicon.EDIT_PATTERNS["agree"].match("yes, do it") is not None
+    assert lexicon.EDIT_PATTERNS["agree"].match("YES, do it") is None  # sentences arrive lower case
+    with pytest.raises(lexicon.LexiconError, match="no patterns table"):
+        lexicon.pattern_map("framing.HEDGES")
+
+
+def test_a_bad_pattern_in_the_lexicon_is_a_clear_error(monkeypatch: pytest.MonkeyPatch) -> None:
+    table = lexicon.DATA.tables["goal_edits.PATTERNS"].model_copy(update={"value": {"broken": "(unclosed"}})
+    data = lexicon.DATA.model_copy(update={"tables": {**lexicon.DATA.tables, "goal_edits.PATTERNS": table}})
+    monkeypatch.setattr(lexicon, "DATA", data)
+    with pytest.raises(lexicon.LexiconError, match=r"'goal_edits\.PATTERNS' holds a bad pattern"):
+        lexicon.pattern_map("goal_edits.PATTERNS")
