@@ -2,11 +2,11 @@
 
 Columns (:data:`ROW_COLUMNS`): who (persona id, name, category, kind: ``profile`` or
 ``chat:<model>``), where (setting, scenario, task type, layout seed, planner,
-interpreter), what was said (the first instruction), how it went (environment and task
-conversion 0/1, feedback rounds, tries, plan tries, the kind of each turn on a plan
-(``approve``, ``answer``, ``destination``, ..., ``restate``, ``other``; comma-separated,
-in order), whether a plan was approved, the goal predicate's verdict), the errors by kind
-and in total, the van der Laan usefulness and satisfaction before and after with the nine
+interpreter), what was said (the first instruction, how many instructions, and the kind
+of each turn on a plan: ``approve``, ``answer``, ``destination``, ..., ``restate``,
+``other``; comma-separated, in order), how it went (environment and task conversion 0/1,
+whether a plan was approved, the goal predicate's verdict, feedback rounds, tries, plan
+tries), the errors by kind and in total, the van der Laan usefulness and satisfaction before and after with the nine
 ratings (``+2 +1 -2 ...``, items 1-9), the session id in the store, the wall time, and
 an ``error`` text when the trial itself failed (no conversion is counted for it).
 :func:`append_row` syncs each row to disk, so an interrupted run keeps every finished
@@ -49,14 +49,15 @@ class PersonaRow(BaseModel):
     interpreter: str = ""
     instruction: str = ""
     instructions: int = 0
+    feedback_kinds: str = ""
     env_conversion: int = 0
     task_conversion: int = 0
     plan_approved: int = 0
+    verdict: str = ""
     env_rounds: int = 0
     task_rounds: int = 0
     tries: int = 1
     plan_tries: int = 1
-    feedback_kinds: str = ""
     errors: int = 0
     errors_plan_misses_goal: int = 0
     errors_feedback_breaks: int = 0
@@ -68,7 +69,6 @@ class PersonaRow(BaseModel):
     satisfaction_after: float | None = None
     ratings_before: str = ""
     ratings_after: str = ""
-    verdict: str = ""
     executed: int | None = None
     executed_goal: int | None = None
     session_id: str = ""
