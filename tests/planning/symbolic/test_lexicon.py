@@ -12,11 +12,11 @@ import pytest
 from leracs.planning.symbolic import lexicon
 
 PACKAGE = Path(lexicon.__file__).parent
-#: Modules that speak (replies, PDDL names, the feedback reader) rather than read instructions.
-NOT_READERS = {"wording.py", "pddl.py", "feedback.py", "planner.py", "__init__.py", "geometry.py"}
+#: Modules that speak (replies, PDDL names) or plan rather than read instructions and feedback.
+NOT_READERS = {"wording.py", "pddl.py", "planner.py", "__init__.py", "geometry.py"}
 #: Tables of internal tags, not words: clause kinds, entity kinds, inflection endings.
 TAGS = {"_ACTING", "_ITEM_KINDS", "_INFLECTIONS"}
-READERS = sorted(p for p in PACKAGE.glob("*.py") if p.name not in NOT_READERS)
+READERS = sorted(p for p in PACKAGE.rglob("*.py") if p.name not in NOT_READERS)
 
 
 def _module_tables(path: Path) -> list[str]:
@@ -38,13 +38,13 @@ def _module_tables(path: Path) -> list[str]:
     return out
 
 
-@pytest.mark.parametrize("path", READERS, ids=lambda p: p.name)
+@pytest.mark.parametrize("path", READERS, ids=lambda p: str(p.relative_to(PACKAGE)))
 def test_no_word_table_is_defined_in_a_reader_module(path: Path) -> None:
     assert _module_tables(path) == [], f"{path.name}: move these tables to lexicon.json"
 
 
 def test_every_table_says_where_it_came_from_and_is_read() -> None:
-    code = "".join(p.read_text("utf-8") for p in PACKAGE.glob("*.py"))
+    code = "".join(p.read_text("utf-8") for p in PACKAGE.rglob("*.py"))
     for key, table in lexicon.DATA.tables.items():
         assert table.source.strip(), key
         assert f'"{key}"' in code, f"{key} is in lexicon.json but no rule reads it"
