@@ -6,8 +6,10 @@ import cv2
 import numpy as np
 
 from leracs.perception.camera import Frame
+from leracs.perception.describe import SceneDescriber
 from leracs.perception.drawn_marks import CHROMA_THRESHOLDS, achromatic_fills
 from leracs.perception.markers import MarkerDetector, detector_parameters, get_dictionary
+from leracs.perception.observed import read_marker_ids
 from leracs.scene.layout import MARKER_DICTIONARY
 from tests.perception.synthetic import marker_frame
 
@@ -15,10 +17,12 @@ DARK_GREEN = (0, 110, 0)
 BLUE = (0, 0, 255)
 
 
-def _drawn_over(frame: Frame) -> Frame:
+def _drawn_over(frame: Frame, marker_id: int | None = None) -> Frame:
     """*frame* with a thick green stroke across the plate's quiet zone and black border
-    (as a drawn id digit) and a blue label over its bits."""
-    d = MarkerDetector(refine_with_depth=False).detect(frame)[0]
+    (as a drawn id digit) and a blue label over its bits, on marker *marker_id* (default:
+    the first read)."""
+    found = MarkerDetector(refine_with_depth=False).detect(frame)
+    d = next(d for d in found if marker_id in (None, d.marker_id))
     rgb = frame.rgb.copy()
     tl, tr, br, _ = d.corners_px
     side = d.side_px
@@ -57,3 +61,39 @@ def test_filling_whitens_a_stroke_on_the_quiet_zone_and_keeps_grey_pixels() -> N
         assert filled[30, 15] > 200  # the stroke on the quiet zone is quiet zone again
         assert filled[30, 55] < 60  # ... and on the border, border
         assert filled[5, 5] == 235 and filled[5, 55] == 20  # untouched grey pixels
+
+
+def _one_of_two_drawn_over() -> Frame:
+    """Markers 3 and 7 on a red table, 7 under a drawn digit and label."""
+    clean = marker_frame(
+        [(3, (0.45, -0.07, 0.05), 0.0), (7, (0.55, 0.07, 0.05), 0.3)], with_depth=False, background=(200, 40, 40)
+    )
+    assert sorted(d.marker_id for d in MarkerDetector(refine_with_depth=False).detect(clean)) == [3, 7]
+    return _drawn_over(clean, 7)
+
+
+def test_the_drawn_marks_passes_are_skipped_when_every_expected_marker_is_read() -> None:
+    drawn = _one_of_two_drawn_over()
+    assert _plain_ids(drawn.rgb) == [3]
+    detector = MarkerDetector(refine_with_depth=False)
+    # Only 3 expected, and the plain passes read it: marker 7 (only a fill reads it) stays unread.
+    assert [d.marker_id for d in detector.detect(drawn, expected={3})] == [3]
+
+
+def test_the_drawn_marks_passes_run_when_an_expected_marker_is_missing_or_none_is_expected() -> None:
+    drawn = _one_of_two_drawn_over()
+    detector = MarkerDetector(refine_with_depth=False)
+    assert [d.marker_id for d in detector.detect(drawn, expected={3, 7})] == [3, 7]
+    assert [d.marker_id for d in detector.detect(drawn, expected={3, 5})] == [3, 7]
+    assert [d.marker_id for d in detector.detect(drawn)] == [3, 7]  # a first look
+
+
+def test_a_describer_expects_the_markers_remembered_as_read() -> None:
+    drawn = _one_of_two_drawn_over()
+    describer = SceneDescriber(MarkerDetector(refine_with_depth=False))
+    first = describer.describe(drawn)
+    assert read_marker_ids(first.objects) == {3, 7}
+    # Remembering both, a look that reads 3 plainly still looks for 7 under the drawing.
+    assert read_marker_ids(describer.describe(drawn, remembered=first.objects).objects) == {3, 7}
+    only_three = [o for o in first.objects if o.marker_id == "3"]
+    assert [d.marker_id for d in describer.describe(drawn, remembered=only_three).detections] == [3]

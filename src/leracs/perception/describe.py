@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import logging
 import math
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 from dataclasses import replace
 
 import numpy as np
@@ -74,6 +74,7 @@ from leracs.perception.observed import (
     View,
     box_corners,
     plate_mask,
+    read_marker_ids,
 )
 from leracs.perception.obstacles import unknown_obstacles
 from leracs.perception.occlusion import still_there
@@ -137,9 +138,12 @@ class SceneDescriber:
         detections: Sequence[MarkerDetection] | None = None,
         *,
         remembered: Sequence[ObservedObject] = (),
+        expected: Collection[int] | None = None,
     ) -> SceneDescription:
         """The objects of one frame (*detections* of it, if already found)."""
-        return self.describe_views([frame], None if detections is None else [detections], remembered=remembered)
+        return self.describe_views(
+            [frame], None if detections is None else [detections], remembered=remembered, expected=expected
+        )
 
     def describe_views(
         self,
@@ -147,21 +151,27 @@ class SceneDescriber:
         detections: Sequence[Sequence[MarkerDetection]] | None = None,
         *,
         remembered: Sequence[ObservedObject] = (),
+        expected: Collection[int] | None = None,
     ) -> SceneDescription:
         """The objects of several frames of the same moment (each with its own camera
-        pose); *detections*, if given, has one sequence per frame."""
+        pose); *detections*, if given, has one sequence per frame.
+
+        *expected*: the marker ids the frames should show (see :meth:`MarkerDetector.detect`);
+        None: those *remembered* as seen."""
         if not frames:
             raise PerceptionError("describe_views needs at least one frame")
         if detections is not None and len(detections) != len(frames):
             raise PerceptionError(
                 f"got {len(detections)} detection lists for {len(frames)} frames; give one per frame or none"
             )
+        if expected is None:
+            expected = read_marker_ids(remembered)
         views: list[View] = []
         found: list[list[MarkerDetection]] = []
         best: dict[str, tuple[MarkerDetection, View]] = {}
         for i, raw in enumerate(frames):
             frame = undistorted(raw)
-            found.append(list(self.detector.detect(frame) if detections is None else detections[i]))
+            found.append(list(self.detector.detect(frame, expected=expected) if detections is None else detections[i]))
             balanced = balance(frame.rgb, white_balance(frame, found[-1]))
             points = frame.points_world() if frame.depth is not None else None
             view = View(frame, colour_classes(balanced), points, balanced, background_colour(balanced))

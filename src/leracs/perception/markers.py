@@ -39,7 +39,7 @@ set of seeds from 2_000_000 on. The first was found on ``make_layout("complex",
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Collection, Iterable
 from dataclasses import dataclass
 
 import cv2
@@ -165,10 +165,15 @@ class MarkerDetector:
             [[-h, h, 0.0], [h, h, 0.0], [h, -h, 0.0], [-h, -h, 0.0]], dtype=np.float64
         )
 
-    def detect(self, frame: Frame) -> list[MarkerDetection]:
+    def detect(self, frame: Frame, *, expected: Collection[int] = ()) -> list[MarkerDetection]:
         """Every marker of the dictionary in *frame*, sorted by id (an empty list if none).
         A frame with lens distortion is first resampled to its pinhole image (pixel
-        coordinates of the detections are those of :func:`undistorted` of it)."""
+        coordinates of the detections are those of :func:`undistorted` of it).
+
+        *expected*: marker ids the frame is known to show (those read on the last look at
+        the same scene). When the plain passes read every one of them, the passes for marks
+        drawn over the image are skipped; with none expected (a first look, a photograph)
+        they always run."""
         frame = undistorted(frame)
         gray = cv2.cvtColor(frame.rgb, cv2.COLOR_RGB2GRAY)
         sharp = cv2.addWeighted(gray, 2.0, cv2.GaussianBlur(gray, (0, 0), SHARPEN_SIGMA_PX), -1.0, 0)
@@ -188,8 +193,9 @@ class MarkerDetector:
         # count only for markers the passes above miss: where both read one, the plain
         # image's corners are kept (a fill moves an edge by a fraction of a pixel).
         seen = {d.marker_id for d in out}
-        filled = [(image, 1.0, self._filled_detector) for image in achromatic_fills(frame.rgb)]
-        out += [d for d in self._read(filled, K, T_wc, frame) if d.marker_id not in seen]
+        if not expected or not seen.issuperset(expected):
+            filled = [(image, 1.0, self._filled_detector) for image in achromatic_fills(frame.rgb)]
+            out += [d for d in self._read(filled, K, T_wc, frame) if d.marker_id not in seen]
         return _once_each(sorted(out, key=lambda d: (d.marker_id, d.at_image_edge, -d.side_px)))
 
     def _read(

@@ -57,22 +57,30 @@ def unknown_obstacles(views: Sequence[View], known: Sequence[ObservedObject]) ->
     for view in views:
         if view.points is None:
             continue
-        pts = view.points.reshape(-1, 3)
-        pts = pts[np.all(np.isfinite(pts), axis=1)]
-        pts = pts[(pts[:, 0] >= x0) & (pts[:, 0] < x1) & (pts[:, 1] >= y0) & (pts[:, 1] < y1)]
+        # One contiguous array per coordinate: the masks over the frame's ~3 x 10^5 points
+        # run at memory speed.
+        x, y, z = np.ascontiguousarray(view.points.reshape(-1, 3).T)
+        # NaN coordinates fail every comparison, so this also drops points without depth.
+        area = (x >= x0) & (x < x1) & (y >= y0) & (y < y1) & np.isfinite(z)
+        x, y, z = x[area], y[area], z[area]
+        if len(x) == 0:
+            continue
+        height = z - _table_plane(x, y, z)
+        keep = (height >= MIN_HEIGHT_M) & (z <= MAX_HEIGHT_M)
+        # Most points are the table: the footprint tests run on the few that stand above it.
+        pts, height = np.stack([x[keep], y[keep]], axis=1), height[keep]
+        for region in regions:
+            if len(pts) == 0:
+                break
+            outside = ~_inside(region, pts)
+            pts, height = pts[outside], height[outside]
         if len(pts) == 0:
             continue
-        height = pts[:, 2] - _table_plane(pts)
-        keep = (height >= MIN_HEIGHT_M) & (pts[:, 2] <= MAX_HEIGHT_M)
-        for region in regions:
-            if not keep.any():
-                break
-            keep &= ~_inside(region, pts[:, :2])
-        pts, height = pts[keep], height[keep]
         i = ((pts[:, 0] - x0) / CELL_M).astype(int)
         j = ((pts[:, 1] - y0) / CELL_M).astype(int)
-        np.add.at(counts, (i, j), 1)
-        np.maximum.at(tops, (i, j), height)
+        flat = i * shape[1] + j
+        counts += np.bincount(flat, minlength=counts.size).reshape(shape).astype(np.int32)
+        np.maximum.at(tops.reshape(-1), flat, height)
     occupied = (counts >= MIN_POINTS_PER_CELL).astype(np.uint8)
     occupied = np.asarray(cv2.morphologyEx(occupied, cv2.MORPH_OPEN, np.ones((2, 2), np.uint8)))
     n, labels, stats, _ = cv2.connectedComponentsWithStats(occupied, connectivity=8)
@@ -90,21 +98,29 @@ def unknown_obstacles(views: Sequence[View], known: Sequence[ObservedObject]) ->
     return tuple(sorted(out, key=lambda f: (round(f.centre_xy_m[0], 3), round(f.centre_xy_m[1], 3))))
 
 
-def _table_plane(pts: np.ndarray) -> np.ndarray:
-    """The table's height under each point of *pts* (N, 3): a plane fitted to the points
-    near z = 0, refitted to its inliers (0 where too few points show the table)."""
-    low = pts[np.abs(pts[:, 2]) < PLANE_BAND_M]
-    if len(low) < 100:
-        return np.zeros(len(pts))
+def _table_plane(x: np.ndarray, y: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """The table's height under each point (*x*, *y*, *z*: (N,) each): a plane fitted to
+    the points near z = 0, refitted to its inliers (0 where too few points show the table)."""
+    band = np.abs(z) < PLANE_BAND_M
+    lx, ly, lz = x[band], y[band], z[band]
+    if len(lz) < 100:
+        return np.zeros(len(z))
     coef = np.zeros(3)
     for _ in range(2):
-        a = np.column_stack([low[:, 0], low[:, 1], np.ones(len(low))])
-        coef = np.linalg.lstsq(a, low[:, 2], rcond=None)[0]
-        near = np.abs(a @ coef - low[:, 2]) < PLANE_INLIER_M
+        coef = _plane_fit(lx, ly, lz)
+        near = np.abs(lx * coef[0] + ly * coef[1] + coef[2] - lz) < PLANE_INLIER_M
         if near.sum() < 100:
             break
-        low = low[near]
-    return np.asarray(pts[:, 0] * coef[0] + pts[:, 1] * coef[1] + coef[2])
+        lx, ly, lz = lx[near], ly[near], lz[near]
+    return np.asarray(x * coef[0] + y * coef[1] + coef[2])
+
+
+def _plane_fit(x: np.ndarray, y: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """(a, b, c) of the least-squares plane z = a x + b y + c, from its 3 x 3 normal
+    equations (the same solution as a least-squares solve of the N x 3 system, at a
+    fraction of the cost for the ~10^5 table points of a frame)."""
+    a = np.stack([x, y, np.ones_like(x)])
+    return np.asarray(np.linalg.lstsq(a @ a.T, a @ z, rcond=None)[0])
 
 
 def _known_region(o: ObservedObject) -> Footprint:

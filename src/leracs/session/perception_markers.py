@@ -2,7 +2,9 @@
 
 Each call takes a frame (the rig moves a wrist camera to its low camera state first) and
 describes it with perception; markers not seen keep their stored positions in the
-executor's map (:meth:`leracs.robot.context.ExecutionContext.update_markers`).
+executor's map (:meth:`leracs.robot.context.ExecutionContext.update_markers`). The
+markers read on one call are expected on the next (see
+:meth:`leracs.perception.markers.MarkerDetector.detect`).
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ from collections.abc import Callable
 
 from leracs.perception.camera import Frame
 from leracs.perception.describe import SceneDescriber
+from leracs.perception.observed import read_marker_ids
 from leracs.robot.markers import MarkerMap
 from leracs.session.perception_interpreter import marker_map
 
@@ -19,6 +22,9 @@ class PerceptionMarkers:
     def __init__(self, frame: Callable[[], Frame], describer: SceneDescriber | None = None) -> None:
         self._frame = frame
         self.describer = describer or SceneDescriber()
+        self._read: frozenset[int] = frozenset()
 
     def markers(self) -> MarkerMap:
-        return marker_map(self.describer.describe(self._frame()))
+        description = self.describer.describe(self._frame(), expected=self._read)
+        self._read = read_marker_ids(description.objects)
+        return marker_map(description)
