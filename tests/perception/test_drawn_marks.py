@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import cv2
 import numpy as np
 
@@ -9,7 +11,6 @@ from leracs.perception.camera import Frame
 from leracs.perception.describe import SceneDescriber
 from leracs.perception.drawn_marks import CHROMA_THRESHOLDS, achromatic_fills
 from leracs.perception.markers import MarkerDetector, detector_parameters, get_dictionary
-from leracs.perception.observed import read_marker_ids
 from leracs.scene.layout import MARKER_DICTIONARY
 from tests.perception.synthetic import marker_frame
 
@@ -88,12 +89,17 @@ def test_the_drawn_marks_passes_run_when_an_expected_marker_is_missing_or_none_i
     assert [d.marker_id for d in detector.detect(drawn)] == [3, 7]  # a first look
 
 
-def test_a_describer_expects_the_markers_remembered_as_read() -> None:
+def test_a_describer_reads_drawn_marks_where_a_marker_read_before_is_in_sight_but_unread() -> None:
     drawn = _one_of_two_drawn_over()
     describer = SceneDescriber(MarkerDetector(refine_with_depth=False))
-    first = describer.describe(drawn)
-    assert read_marker_ids(first.objects) == {3, 7}
-    # Remembering both, a look that reads 3 plainly still looks for 7 under the drawing.
-    assert read_marker_ids(describer.describe(drawn, remembered=first.objects).objects) == {3, 7}
+    first = describer.describe(drawn)  # a first look runs every pass
+    assert [d.marker_id for d in first.detections] == [3, 7]
+    # Marker 7 read last time and its plate's place in view: its drawing is looked under.
+    again = describer.describe(drawn, remembered=first.objects)
+    assert [d.marker_id for d in again.detections] == [3, 7]
+    # Only 3 read last time, and read again: no pass for drawn marks.
     only_three = [o for o in first.objects if o.marker_id == "3"]
     assert [d.marker_id for d in describer.describe(drawn, remembered=only_three).detections] == [3]
+    # 7 read last time but now out of every frame's view: nothing to look under.
+    moved = [replace(o, position_m=np.array([2.0, 2.0, 0.05])) if o.marker_id == "7" else o for o in first.objects]
+    assert [d.marker_id for d in describer.describe(drawn, remembered=moved).detections] == [3]

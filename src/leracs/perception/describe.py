@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import logging
 import math
-from collections.abc import Collection, Sequence
+from collections.abc import Sequence
 from dataclasses import replace
 
 import numpy as np
@@ -74,10 +74,9 @@ from leracs.perception.observed import (
     View,
     box_corners,
     plate_mask,
-    read_marker_ids,
 )
 from leracs.perception.obstacles import unknown_obstacles
-from leracs.perception.occlusion import still_there
+from leracs.perception.occlusion import still_there, unread_in_sight
 from leracs.perception.shape import colour_patch_ratio, face_evidence, visible_extent
 from leracs.scene.entities import Entity, State, StateKind
 from leracs.scene.environment import Environment
@@ -138,7 +137,7 @@ class SceneDescriber:
         detections: Sequence[MarkerDetection] | None = None,
         *,
         remembered: Sequence[ObservedObject] = (),
-        expected: Collection[int] | None = None,
+        expected: Sequence[ObservedObject] | None = None,
     ) -> SceneDescription:
         """The objects of one frame (*detections* of it, if already found)."""
         return self.describe_views(
@@ -151,27 +150,27 @@ class SceneDescriber:
         detections: Sequence[Sequence[MarkerDetection]] | None = None,
         *,
         remembered: Sequence[ObservedObject] = (),
-        expected: Collection[int] | None = None,
+        expected: Sequence[ObservedObject] | None = None,
     ) -> SceneDescription:
         """The objects of several frames of the same moment (each with its own camera
         pose); *detections*, if given, has one sequence per frame.
 
-        *expected*: the marker ids the frames should show (see :meth:`MarkerDetector.detect`);
-        None: those *remembered* as seen."""
+        *expected*: the objects the last look at this scene read (None: those of
+        *remembered*); see :meth:`_detect`."""
         if not frames:
             raise PerceptionError("describe_views needs at least one frame")
         if detections is not None and len(detections) != len(frames):
             raise PerceptionError(
                 f"got {len(detections)} detection lists for {len(frames)} frames; give one per frame or none"
             )
-        if expected is None:
-            expected = read_marker_ids(remembered)
+        pinhole = [undistorted(f) for f in frames]
+        if detections is None:
+            detections = self._detect(pinhole, remembered if expected is None else expected)
         views: list[View] = []
         found: list[list[MarkerDetection]] = []
         best: dict[str, tuple[MarkerDetection, View]] = {}
-        for i, raw in enumerate(frames):
-            frame = undistorted(raw)
-            found.append(list(self.detector.detect(frame, expected=expected) if detections is None else detections[i]))
+        for frame, in_frame in zip(pinhole, detections, strict=True):
+            found.append(list(in_frame))
             balanced = balance(frame.rgb, white_balance(frame, found[-1]))
             points = frame.points_world() if frame.depth is not None else None
             view = View(frame, colour_classes(balanced), points, balanced, background_colour(balanced))
@@ -205,6 +204,18 @@ class SceneDescriber:
             more_detections=tuple(tuple(more) for more in found[1:]),
             obstacles=unknown_obstacles(views, objects),
         )
+
+    def _detect(self, frames: Sequence[Frame], expected: Sequence[ObservedObject]) -> list[list[MarkerDetection]]:
+        """The markers of each of *frames*. The passes for marks drawn over an image run on
+        a first look (nothing *expected*) and where a marker the last look read is unread
+        but in sight: no marker read now stands on it and some frame shows its plate's
+        place (a marker out of view, covered or inside something cannot be read by any
+        pass)."""
+        read = [o for o in expected if o.seen and o.entity.marker_id is not None]
+        plain = [self.detector.detect_plain(frame) for frame in frames]
+        if read and not unread_in_sight(frames, read, [d for found in plain for d in found]):
+            return plain
+        return [self.detector.with_drawn_marks(frame, found) for frame, found in zip(frames, plain, strict=True)]
 
 
 def describe(frame: Frame, detections: Sequence[MarkerDetection] | None = None) -> Environment:

@@ -170,16 +170,22 @@ class MarkerDetector:
         A frame with lens distortion is first resampled to its pinhole image (pixel
         coordinates of the detections are those of :func:`undistorted` of it).
 
-        *expected*: marker ids the frame is known to show (those read on the last look at
-        the same scene). When the plain passes read every one of them, the passes for marks
-        drawn over the image are skipped; with none expected (a first look, a photograph)
-        they always run."""
+        *expected*: marker ids the frame is known to show. When the plain passes read
+        every one of them, the passes for marks drawn over the image are skipped; with none
+        expected (a first look, a photograph) they always run."""
+        frame = undistorted(frame)
+        out = self.detect_plain(frame)
+        if not expected or not {d.marker_id for d in out}.issuperset(expected):
+            out = self.with_drawn_marks(frame, out)
+        return out
+
+    def detect_plain(self, frame: Frame) -> list[MarkerDetection]:
+        """The markers of *frame* that the passes over its grey image read (no passes for
+        drawn marks), sorted by id."""
         frame = undistorted(frame)
         gray = cv2.cvtColor(frame.rgb, cv2.COLOR_RGB2GRAY)
         sharp = cv2.addWeighted(gray, 2.0, cv2.GaussianBlur(gray, (0, 0), SHARPEN_SIGMA_PX), -1.0, 0)
         linear = _TO_LINEAR_U8[gray]
-        K = np.asarray(frame.K, dtype=np.float64)
-        T_wc = np.asarray(frame.T_world_camera, dtype=np.float64)
         passes = [(gray, 1.0, self._detector), (sharp, 1.0, self._detector), (linear, 1.0, self._detector)]
         if max(gray.shape) <= UPSCALE_MAX_SIDE_PX:
             # Small images have small markers: read once more at twice the size (linear
@@ -187,25 +193,25 @@ class MarkerDetector:
             # pixels per cell. Pixel centres map as u' = 2u + 0.5.
             big = cv2.resize(gray, None, fx=2.0, fy=2.0, interpolation=cv2.INTER_CUBIC)
             passes.append((_TO_LINEAR_U8[big], 2.0, self._detector))
-        out = self._read(passes, K, T_wc, frame)
-        # Marks drawn over the image in colour (outlines, id digits) filled in from the
-        # black-and-white plate around them (leracs.perception.drawn_marks). Their finds
-        # count only for markers the passes above miss: where both read one, the plain
-        # image's corners are kept (a fill moves an edge by a fraction of a pixel).
-        seen = {d.marker_id for d in out}
-        if not expected or not seen.issuperset(expected):
-            filled = [(image, 1.0, self._filled_detector) for image in achromatic_fills(frame.rgb)]
-            out += [d for d in self._read(filled, K, T_wc, frame) if d.marker_id not in seen]
-        return _once_each(sorted(out, key=lambda d: (d.marker_id, d.at_image_edge, -d.side_px)))
+        return _once_each(sorted(self._read(passes, frame), key=_best_first))
+
+    def with_drawn_marks(self, frame: Frame, plain: list[MarkerDetection]) -> list[MarkerDetection]:
+        """*plain* (:meth:`detect_plain` of *frame*) with the markers that only the passes
+        over *frame* with its marks drawn in colour filled in read
+        (:mod:`leracs.perception.drawn_marks`). Where both read one, the plain image's
+        corners are kept (a fill moves an edge by a fraction of a pixel)."""
+        frame = undistorted(frame)
+        seen = {d.marker_id for d in plain}
+        filled = [(image, 1.0, self._filled_detector) for image in achromatic_fills(frame.rgb)]
+        more = [d for d in self._read(filled, frame) if d.marker_id not in seen]
+        return _once_each(sorted([*plain, *more], key=_best_first))
 
     def _read(
-        self,
-        passes: list[tuple[np.ndarray, float, cv2.aruco.ArucoDetector]],
-        K: np.ndarray,
-        T_wc: np.ndarray,
-        frame: Frame,
+        self, passes: list[tuple[np.ndarray, float, cv2.aruco.ArucoDetector]], frame: Frame
     ) -> list[MarkerDetection]:
         """The detections of each (image, scale, detector) pass (pixels mapped back from *scale*)."""
+        K = np.asarray(frame.K, dtype=np.float64)
+        T_wc = np.asarray(frame.T_world_camera, dtype=np.float64)
         out = []
         for image, scale, detector in passes:
             corners, ids, _ = detector.detectMarkers(image)
@@ -262,6 +268,11 @@ class MarkerDetector:
             reprojection_error_px=error,
             at_image_edge=edge,
         )
+
+
+def _best_first(d: MarkerDetection) -> tuple[int, bool, float]:
+    """Sort key: by id, then a whole detection before one at the image edge, larger first."""
+    return (d.marker_id, d.at_image_edge, -d.side_px)
 
 
 def _once_each(detections: list[MarkerDetection]) -> list[MarkerDetection]:

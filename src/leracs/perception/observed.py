@@ -5,7 +5,6 @@ describers read from."""
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import cv2
@@ -145,11 +144,3 @@ def plate_mask(d: MarkerDetection, shape: tuple[int, int], scale: float = 8.0 / 
         mask = np.asarray(cv2.dilate(mask, np.ones((2 * grow_px + 1, 2 * grow_px + 1), np.uint8)))
     return mask.astype(bool)
 
-
-def read_marker_ids(objects: Sequence[ObservedObject]) -> frozenset[int]:
-    """The marker ids of the *objects* a look read (seen, not kept from an earlier one)."""
-    return frozenset(
-        int(o.entity.marker_id)
-        for o in objects
-        if o.seen and o.entity.marker_id is not None and o.entity.marker_id.isdigit()
-    )

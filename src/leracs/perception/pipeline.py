@@ -17,7 +17,6 @@ from leracs.perception.camera import Camera, Frame, undistorted
 from leracs.perception.catalogue import Catalogue, packaged_catalogue
 from leracs.perception.describe import ObservedObject, SceneDescriber, SceneDescription
 from leracs.perception.markers import MarkerDetection, MarkerDetector, annotate, no_markers_message
-from leracs.perception.observed import read_marker_ids
 from leracs.perception.segmenter import Segment, Segmenter, overlay
 from leracs.perception.table_frame import camera_positions, table_from_camera
 from leracs.scene.entities import Entity
@@ -89,14 +88,13 @@ def perceive(
     detector = detector or MarkerDetector()
     t0 = time.perf_counter()
     frame = undistorted(frame)
-    expected = read_marker_ids(remembered)
-    detections = detector.detect(frame, expected=expected)
+    detections = detector.detect(frame)
     T_table_camera = None
     if not frame.has_pose:
         T_table_camera = table_from_camera(detections, catalogue or packaged_catalogue())
         if T_table_camera is not None:
             frame = replace(frame, T_world_camera=np.linalg.inv(T_table_camera))
-            detections = detector.detect(frame, expected=expected)
+            detections = detector.detect(frame)
     t1 = time.perf_counter()
     description = SceneDescriber(detector, catalogue).describe(frame, detections, remembered=remembered)
     t2 = time.perf_counter()

@@ -185,6 +185,7 @@ class Execution(RunParts):
             approach_source=_approach_source(rig, describer) if policy.enabled else None,
         )
         source = _expecting(rig.marker_source(), describer)
+        _seed_reads([source, checks.approach_source], getattr(self.components.interpreter, "remembered", ()))
         context = ExecutionContext(rig.robot, source, markers=dict(markers))
         previous = self._executor.context if self._executor is not None else None
         if previous is not None and previous.held is not None and rig.robot.gripper_state().is_grasped:
@@ -325,6 +326,17 @@ def _expecting(source: MarkerSource, describer: Any) -> MarkerSource:
     if isinstance(source, PerceptionMarkers) and isinstance(describer, SceneDescriber):
         source.describer = describer
     return source
+
+
+def _seed_reads(sources: list[MarkerSource | None], remembered: Any) -> None:
+    """Give the sources that look through perception the snapshot's objects as what the
+    last look read (so their first look runs the passes for drawn marks only where one
+    of those markers is unread but in sight)."""
+    from leracs.session.perception_markers import PerceptionMarkers
+
+    for source in sources:
+        if isinstance(source, PerceptionMarkers):
+            source.read = tuple(remembered)
 
 
 def _approach_source(rig: Any, describer: Any = None) -> MarkerSource | None:

@@ -122,6 +122,11 @@ class PerceptionInterpreter:
         self._frames: list[Frame] = []
         self._lock = threading.Lock()
 
+    @property
+    def remembered(self) -> Sequence[ObservedObject]:
+        """The objects of the last look (empty before the first)."""
+        return self._remembered
+
     def describe(self, frame: Frame, more: Sequence[Frame] = ()) -> SceneDescription:
         """Describe *frame* (and *more* frames of the same moment) against what was seen last."""
         with self._lock:
