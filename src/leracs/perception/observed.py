@@ -143,3 +143,4 @@ def plate_mask(d: MarkerDetection, shape: tuple[int, int], scale: float = 8.0 / 
     if grow_px > 0:
         mask = np.asarray(cv2.dilate(mask, np.ones((2 * grow_px + 1, 2 * grow_px + 1), np.uint8)))
     return mask.astype(bool)
+
