@@ -214,7 +214,7 @@ def test_a_profile_persona_corrects_a_wrong_plan_in_a_few_words_then_restates() 
     replies = [agent.review_plan(view) for _ in range(SHORT_MOVES + 1)]
     assert [r.action for r in replies] == ["feedback"] * SHORT_MOVES + ["instruction"]
     assert all(is_short(r.text) and "blue case" in r.text for r in replies[:SHORT_MOVES])
-    assert agent.moves == ["destination"] * SHORT_MOVES + ["restate"]
+    assert [r.kind for r in replies] == ["destination"] * SHORT_MOVES + ["restate"]
 
 
 def test_the_report_gives_plan_tries_first_plan_accuracy_and_feedback_kinds() -> None:
