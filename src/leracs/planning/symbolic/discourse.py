@@ -10,7 +10,8 @@ sentence, and the sentence is rewritten into one shape per edit:
 * an additive marker ("plus ...", "one more thing: ...") reads as "also ...";
 * an evaluative tail ("the blue case would be better", "the blue cube goes there") is
   dropped, so that the phrase before it is read as the correction;
-* "wrong case, the red one": the phrase takes the kind the marker names ("the red case");
+* "wrong case, the red one" and "wrong case, into the blue one": the phrase takes the kind the
+  marker names ("the red case", "into the blue case");
 * "change the case to the blue one" and "the red cube, not the blue one" read as
   "not the case, the blue case" and "not the blue cube, the red cube" (a swap);
 * "any of them except the red one" reads as "not the red one".
@@ -116,8 +117,14 @@ def rewrite(sentence: str) -> str:
         stripped = _REMARK.sub("", _TAIL.sub("", text)).strip(" ,")
         text = stripped if stripped else text
     wrong = _WRONG.search(text)
-    if wrong is not None and wrong.group("kind") in KIND_WORDS and _bare_np(wrong.group("rest")):
-        text = with_kind(wrong.group("rest"), "the " + wrong.group("kind"))
+    if wrong is not None and wrong.group("kind") in KIND_WORDS:
+        rest = wrong.group("rest")
+        lead = _PLACE_LEAD.match(rest)
+        place = rest[lead.end() :] if lead is not None else ""
+        if _bare_np(rest):
+            text = with_kind(rest, "the " + wrong.group("kind"))
+        elif lead is not None and _bare_np(place):  # "wrong case, into the blue one"
+            text = lead.group(0) + with_kind(place, "the " + wrong.group("kind"))
     change = _CHANGE.match(text)
     if change is not None and _bare_np(change.group("old")) and _bare_np(change.group("new")):
         old = change.group("old")

@@ -221,13 +221,16 @@ def _edit(
         else:
             joined = read_instruction(f"{instruction}. {'. '.join(unread)}", env, markers)
             if not joined.goal.literals or joined.questions or _same(joined.goal.literals, literals):
+                if not revision.goal.literals and revision.changes and not revision.understanding.questions:
+                    return _nothing_left(literals, answers, env)  # "leave the red cube where it is": all of it
                 return _unreadable(". ".join(unread), revision.understanding)
             literals = list(joined.goal.literals)
     if answers and _same(literals, current.literals):
         return Reading(act=Act.CONFIRM, reply=" ".join(answers) + " I kept it.", focus=focus)
     goal = Goal(literals=literals, separate=[g for g in current.separate if set(g) <= set(edits.goal_ids(literals))])
     focus = edits.goal_ids(literals)
-    if not reordered and (_same(literals, current.literals) or _plan_reaches(goal, plan, markers)):
+    left = _left_in_place(current.literals, literals)
+    if not reordered and not left and (_same(literals, current.literals) or _plan_reaches(goal, plan, markers)):
         said = "; ".join(literal_in_words(lit, env) for lit in literals)
         return Reading(
             act=Act.CONFIRM, goal=goal, reply=f"The plan already does that ({said}); I kept it.", focus=focus
@@ -257,6 +260,13 @@ def _which_other(swaps: list[tuple[str, str]], env: Environment) -> Reading:
         return _ask('I kept the plan: "the other one" names nothing else on the table. Say which object you mean.')
     said = " or ".join(f"{describe_id(new, env)} instead of {describe_id(old, env)}" for old, new in swaps)
     return _ask(f"I kept the plan. Which do you mean: {said}?")
+
+
+def _nothing_left(literals: list[GoalLiteral], answers: list[str], env: Environment) -> Reading:
+    """An edit that would leave nothing to do: keep the plan and ask what to do instead."""
+    said = "; ".join(literal_in_words(lit, env) for lit in literals)
+    reply = f"I kept the plan ({said}): without that there is nothing left to do. What should I do instead?"
+    return Reading(act=Act.ASK, reply=" ".join([*answers, reply]))
 
 
 _WHY = re.compile(r"^(?:why|how come|what for|what is the reason)\b")
@@ -292,6 +302,14 @@ def _same_as(body: str, literals: list[GoalLiteral], env: Environment, markers: 
         return all(lit in literals for lit in said)
     named = edits.ids_of(body, env, markers)
     return len(named) == 1 and named[0] in edits.goal_ids(literals)
+
+
+def _left_in_place(before: list[GoalLiteral], after: list[GoalLiteral]) -> list[str]:
+    """The objects the goal *before* moves that the edited goal *after* no longer names: the plan
+    for *before* still moves them, so it cannot stand for the edit (no confirmation)."""
+    named = set(edits.goal_ids(after))
+    moved = dict.fromkeys(m for lit in before for m in lit.slots().get("object", []))
+    return [m for m in moved if m not in named]
 
 
 def _same(a: list[GoalLiteral], b: list[GoalLiteral]) -> bool:

@@ -195,7 +195,11 @@ def other(text: str, literals: Literals, env: Environment, markers: MarkerMap | 
 
 def other_swaps(text: str, literals: Literals, env: Environment) -> list[tuple[str, str]] | None:
     """ "the other one": each (old, new) it may mean, an object of the goal for the one other
-    object of its kind (None when *text* is not that)."""
+    object of its kind; "the other cube": each cube of the goal for each cube it does not use
+    (None when *text* is not that)."""
+    named = _P["other"].match(text)
+    if named is not None:
+        return _other_of_kind(named.group("kind"), literals, env)
     if _P["other_one"].match(text) is None:
         return None
     swaps = []
@@ -204,6 +208,16 @@ def other_swaps(text: str, literals: Literals, env: Environment) -> list[tuple[s
         if len(spare) == 1:
             swaps.append((old, spare[0]))
     return swaps
+
+
+def _other_of_kind(kind: str, literals: Literals, env: Environment) -> list[tuple[str, str]] | None:
+    """(old, new) for each object of *kind* in the goal and each one of that kind it does not use."""
+    np, _ = parse_np(tokenize(normalise("the " + kind)), 0)
+    if np is None or np.kind in (None, "thing"):
+        return None
+    kind_ids = [str(e.marker_id) for e in _described(np, list(env.objects)) if e.marker_id is not None]
+    used = [m for m in goal_ids(literals) if m in kind_ids]
+    return [(old, new) for old in used for new in kind_ids if new not in used]
 
 
 def destination(
@@ -243,18 +257,25 @@ def _move_to(literals: Literals, target: str, prep: str, env: Environment, focus
             )
         ]
         moving = at_kind if len(at_kind) == 1 else moving
-    if len(moving) != 1:
-        return None
-    lit = literals[moving[0]]
-    obj = lit.slots()["object"]
-    if target in obj:
+    if len(moving) > 1 and len({_place_of(literals[i]) for i in moving}) == 1 and _place_of(literals[moving[0]]):
+        pass  # every object goes to the one place corrected ("no, into the blue case"): all of them move
+    elif len(moving) != 1:
         return None
     if into and capacity(entity) is None:
         return None
-    edited: GoalLiteral = Inside(object=obj, container=[target]) if into else OnTop(object=obj, support=[target])
     out = list(literals)
-    out[moving[0]] = edited
+    for i in moving:
+        obj = literals[i].slots()["object"]
+        if target in obj:
+            return None
+        out[i] = Inside(object=obj, container=[target]) if into else OnTop(object=obj, support=[target])
     return terminal_last(out)
+
+
+def _place_of(lit: GoalLiteral) -> tuple[str, ...]:
+    """Where *lit* puts its objects: its container or support ids (() for a hand-over)."""
+    slots = lit.slots()
+    return tuple(sorted(slots.get("container", []) + slots.get("support", [])))
 
 
 def swap(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
