@@ -162,3 +162,17 @@ def test_feedback_that_names_an_object_or_a_place_is_never_an_approval(feedback:
 @pytest.mark.parametrize("feedback", ["yes", "looks good", "ok, go ahead", "perfect, do it"])
 def test_an_approval_word_alone_approves(feedback: str) -> None:
     assert read("Put both cubes in the red case", feedback).act is Act.APPROVE
+
+
+@pytest.mark.parametrize(
+    ("feedback", "expected"),
+    [
+        ("ok, leave the red cube where it is", [inside("4", "2")]),
+        ("good, but into the blue case", [inside("3", "1"), inside("4", "1")]),
+        ("fine, but don't move the blue cube", [inside("3", "2")]),
+    ],
+)
+def test_an_approval_word_before_an_edit_is_the_edit(feedback: str, expected: list[dict[str, object]]) -> None:
+    reading = read("Put both cubes in the red case", feedback)
+    assert reading.act is Act.EDIT, reading.reply
+    assert sorted(goal_of(reading), key=_key) == sorted(expected, key=_key)

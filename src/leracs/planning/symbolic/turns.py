@@ -36,6 +36,11 @@ _APPROVAL = re.compile(
     r"[\s,.!]*)+$"
 )
 _CLOSERS = lexicon.word_tuple("turns._CLOSERS")
+#: An approval word before an edit ("ok, leave the red cube", "good, but into the blue case").
+_ASSENT_LEAD = re.compile(
+    r"^(?:(?:" + "|".join(sorted(lexicon.word_set("discourse.ASSENT"), key=len, reverse=True)) + r")\b\s*,?\s*)?"
+    r"(?:but\s+)?"
+)
 _BACK = re.compile(r"\b(?:put|place|move|bring|take)\b.*\bback\b(?!\s+to\s+me)|\bundo\b|\bwhere it was\b")
 _AGAIN = re.compile(r"^(?:(?:do it|do that|the same)\s+)?again$|^once more$|^repeat(?: that)?$")
 #: Words that drop the task under discussion for a new one.
@@ -171,7 +176,7 @@ def _edit(
     focus = list(state.focus)
     answers: list[str] = []
     for part in parts:
-        body = re.sub(r"^(?:(?:yes|yeah|right|correct|exactly|ok|okay)\b\s*,?\s*)?(?:but\s+)?", "", part).strip()
+        body = _ASSENT_LEAD.sub("", part).strip()
         if not body:
             continue
         swaps = edits.other_swaps(body, literals, env)
