@@ -104,6 +104,7 @@ def test_the_other_cube_when_the_goal_uses_every_cube_asks_and_keeps_the_plan() 
     reading = read("Stack the red cube on the blue cube", "wrong cube, the other one")
     assert reading.act is Act.ASK
     assert reading.goal is None
+    assert '"the other cube" names nothing else' in reading.reply
 
 
 @pytest.mark.parametrize(

@@ -181,7 +181,7 @@ def _edit(
             continue
         swaps = edits.other_swaps(body, literals, env)
         if swaps is not None and len(swaps) != 1:  # "the other one": which one, when it may mean several
-            return _which_other(swaps, env)
+            return _which_other(swaps, env, body)
         if swaps:
             literals = edits.replace_id(literals, *swaps[0])
             continue
@@ -260,9 +260,9 @@ def _not_an_addition(text: str, current: Goal, edited: Reading) -> Reading:
     )
 
 
-def _which_other(swaps: list[tuple[str, str]], env: Environment) -> Reading:
+def _which_other(swaps: list[tuple[str, str]], env: Environment, said: str = "the other one") -> Reading:
     if not swaps:
-        return _ask('I kept the plan: "the other one" names nothing else on the table. Say which object you mean.')
+        return _ask(f'I kept the plan: "{said}" names nothing else on the table. Say which object you mean.')
     said = " or ".join(f"{describe_id(new, env)} instead of {describe_id(old, env)}" for old, new in swaps)
     return _ask(f"I kept the plan. Which do you mean: {said}?")
 
