@@ -36,6 +36,11 @@ _APPROVAL = re.compile(
     r"[\s,.!]*)+$"
 )
 _CLOSERS = lexicon.word_tuple("turns._CLOSERS")
+#: An approval word before an edit ("ok, leave the red cube", "good, but into the blue case").
+_ASSENT_LEAD = re.compile(
+    r"^(?:(?:" + "|".join(sorted(lexicon.word_set("discourse.ASSENT"), key=len, reverse=True)) + r")\b\s*,?\s*)?"
+    r"(?:but\s+)?"
+)
 _BACK = re.compile(r"\b(?:put|place|move|bring|take)\b.*\bback\b(?!\s+to\s+me)|\bundo\b|\bwhere it was\b")
 _AGAIN = re.compile(r"^(?:(?:do it|do that|the same)\s+)?again$|^once more$|^repeat(?: that)?$")
 #: Words that drop the task under discussion for a new one.
@@ -171,12 +176,12 @@ def _edit(
     focus = list(state.focus)
     answers: list[str] = []
     for part in parts:
-        body = re.sub(r"^(?:(?:yes|yeah|right|correct|exactly|ok|okay)\b\s*,?\s*)?(?:but\s+)?", "", part).strip()
+        body = _ASSENT_LEAD.sub("", part).strip()
         if not body:
             continue
         swaps = edits.other_swaps(body, literals, env)
         if swaps is not None and len(swaps) != 1:  # "the other one": which one, when it may mean several
-            return _which_other(swaps, env)
+            return _which_other(swaps, env, body)
         if swaps:
             literals = edits.replace_id(literals, *swaps[0])
             continue
@@ -221,13 +226,16 @@ def _edit(
         else:
             joined = read_instruction(f"{instruction}. {'. '.join(unread)}", env, markers)
             if not joined.goal.literals or joined.questions or _same(joined.goal.literals, literals):
+                if not revision.goal.literals and revision.changes and not revision.understanding.questions:
+                    return _nothing_left(literals, answers, env)  # "leave the red cube where it is": all of it
                 return _unreadable(". ".join(unread), revision.understanding)
             literals = list(joined.goal.literals)
     if answers and _same(literals, current.literals):
         return Reading(act=Act.CONFIRM, reply=" ".join(answers) + " I kept it.", focus=focus)
     goal = Goal(literals=literals, separate=[g for g in current.separate if set(g) <= set(edits.goal_ids(literals))])
     focus = edits.goal_ids(literals)
-    if not reordered and (_same(literals, current.literals) or _plan_reaches(goal, plan, markers)):
+    left = _left_in_place(current.literals, literals)
+    if not reordered and not left and (_same(literals, current.literals) or _plan_reaches(goal, plan, markers)):
         said = "; ".join(literal_in_words(lit, env) for lit in literals)
         return Reading(
             act=Act.CONFIRM, goal=goal, reply=f"The plan already does that ({said}); I kept it.", focus=focus
@@ -252,11 +260,18 @@ def _not_an_addition(text: str, current: Goal, edited: Reading) -> Reading:
     )
 
 
-def _which_other(swaps: list[tuple[str, str]], env: Environment) -> Reading:
+def _which_other(swaps: list[tuple[str, str]], env: Environment, said: str = "the other one") -> Reading:
     if not swaps:
-        return _ask('I kept the plan: "the other one" names nothing else on the table. Say which object you mean.')
+        return _ask(f'I kept the plan: "{said}" names nothing else on the table. Say which object you mean.')
     said = " or ".join(f"{describe_id(new, env)} instead of {describe_id(old, env)}" for old, new in swaps)
     return _ask(f"I kept the plan. Which do you mean: {said}?")
+
+
+def _nothing_left(literals: list[GoalLiteral], answers: list[str], env: Environment) -> Reading:
+    """An edit that would leave nothing to do: keep the plan and ask what to do instead."""
+    said = "; ".join(literal_in_words(lit, env) for lit in literals)
+    reply = f"I kept the plan ({said}): without that there is nothing left to do. What should I do instead?"
+    return Reading(act=Act.ASK, reply=" ".join([*answers, reply]))
 
 
 _WHY = re.compile(r"^(?:why|how come|what for|what is the reason)\b")
@@ -292,6 +307,14 @@ def _same_as(body: str, literals: list[GoalLiteral], env: Environment, markers: 
         return all(lit in literals for lit in said)
     named = edits.ids_of(body, env, markers)
     return len(named) == 1 and named[0] in edits.goal_ids(literals)
+
+
+def _left_in_place(before: list[GoalLiteral], after: list[GoalLiteral]) -> list[str]:
+    """The objects the goal *before* moves that the edited goal *after* no longer names: the plan
+    for *before* still moves them, so it cannot stand for the edit (no confirmation)."""
+    named = set(edits.goal_ids(after))
+    moved = dict.fromkeys(m for lit in before for m in lit.slots().get("object", []))
+    return [m for m in moved if m not in named]
 
 
 def _same(a: list[GoalLiteral], b: list[GoalLiteral]) -> bool:
