@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from leracs.robot import blocked
 from leracs.robot.base import Q_DOWN, Pose, Robot, Workspace
 from leracs.robot.clearance import Obstacle, Surroundings, surroundings_of
 from leracs.robot.markers import MarkerError, MarkerInfo, MarkerMap, MarkerSource, is_unmarked, without_explained
@@ -60,9 +62,10 @@ def square_yaw(yaw_rad: float) -> float:
     return (yaw_rad + math.pi / 4) % (math.pi / 2) - math.pi / 4
 
 
-def grasp_yaw(info: MarkerInfo, markers: MarkerMap) -> float:
+def grasp_yaw(info: MarkerInfo, markers: MarkerMap, blocked: Callable[[float], bool] | None = None) -> float:
     """Of the two top-down grasps of a square block, the one whose hand (about 22 cm
-    long along the finger axis) stays furthest from the other markers of *markers*."""
+    long along the finger axis) stays furthest from the other markers of *markers*; a
+    grasp *blocked* says the arm was stopped on before gives way to the other one."""
     base = square_yaw(info.yaw_rad)
     others = [m.position_m[:2] - info.position_m[:2] for m in markers.values() if m.marker_id != info.marker_id]
 
@@ -75,7 +78,10 @@ def grasp_yaw(info: MarkerInfo, markers: MarkerMap) -> float:
         return min(gaps, default=1.0)
 
     other = base - math.pi / 2 if base > 0 else base + math.pi / 2
-    return max((base, other), key=clearance)
+    choices = sorted((base, other), key=clearance, reverse=True)
+    if blocked is not None and blocked(choices[0]) and not blocked(choices[1]):
+        return choices[1]
+    return choices[0]
 
 
 @dataclass
@@ -133,8 +139,9 @@ class ExecutionContext:
         return surroundings_of(self.markers, self.held, self.held_offset_m, self.obstacles)
 
     def grasp_yaw(self, info: MarkerInfo) -> float:
-        """The grasp yaw of *info* among the stored markers (see :func:`grasp_yaw`)."""
-        return grasp_yaw(info, self.markers)
+        """The grasp yaw of *info* among the stored markers, away from a grasp of it the
+        arm was blocked on before (see :func:`grasp_yaw`)."""
+        return grasp_yaw(info, self.markers, lambda yaw: blocked.grasp_blocked(self.robot, info.marker_id, yaw))
 
     def grasp_pose(self, info: MarkerInfo, z_m: float) -> Pose:
         return Pose(np.array([info.position_m[0], info.position_m[1], z_m]), down_quat(self.grasp_yaw(info)))

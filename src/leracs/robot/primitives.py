@@ -154,9 +154,27 @@ def move_to_marker(ctx: ExecutionContext, info: MarkerInfo) -> None:
     """Move the gripper above the object with this ArUco marker id (a string: "4", "0", ...)."""
     held_height = ctx.markers[ctx.held].height_m if ctx.held in ctx.markers else 0.0
     z = info.top_z_m + ctx.config.hover_m + held_height
-    yaw = ctx.grasp_yaw(info) if ctx.held is None and not info.is_container else _current_yaw(ctx)
-    ctx.robot.move_to(Pose(np.array([info.position_m[0], info.position_m[1], z]), down_quat(yaw)), approach="lift")
+    to_grasp = ctx.held is None and not info.is_container
+    yaw = _unblocked_grasp_yaw(ctx, info) if to_grasp else _current_yaw(ctx)
+    try:
+        ctx.robot.move_to(Pose(np.array([info.position_m[0], info.position_m[1], z]), down_quat(yaw)), approach="lift")
+    except CollisionError:
+        if to_grasp:
+            blocked.remember_grasp(ctx.robot, info.marker_id, yaw)
+        raise
     ctx.at = info.marker_id
+
+
+def _unblocked_grasp_yaw(ctx: ExecutionContext, info: MarkerInfo) -> float:
+    """The grasp yaw for *info*; a CollisionError that says so where both grasps of it were
+    blocked before."""
+    yaw = ctx.grasp_yaw(info)
+    if blocked.grasp_blocked(ctx.robot, info.marker_id, yaw):
+        raise CollisionError(
+            f'the arm was blocked before on both ways of grasping the object with marker "{info.marker_id}": '
+            "move what stands beside it, or say what to do instead"
+        )
+    return yaw
 
 
 def _current_yaw(ctx: ExecutionContext) -> float:
@@ -222,8 +240,13 @@ def pick(ctx: ExecutionContext, info: MarkerInfo) -> None:
         raise RobotError(f'cannot pick "{marker_id}": the hand holds "{ctx.held}"', reason="hand_full")
     depth = min(ctx.config.grasp_depth_m, 0.5 * info.height_m)
     z_grasp = max(info.top_z_m - depth, 0.012)
+    yaw = _unblocked_grasp_yaw(ctx, info)
     ctx.robot.open_gripper()
-    ctx.robot.move_to(ctx.grasp_pose(info, z_grasp))
+    try:
+        ctx.robot.move_to(ctx.grasp_pose(info, z_grasp))
+    except CollisionError:
+        blocked.remember_grasp(ctx.robot, marker_id, yaw)
+        raise
     held = ctx.robot.grasp(width_m=0.0, force_n=60.0)
     if not held:
         ctx.robot.open_gripper()
@@ -237,6 +260,7 @@ def pick(ctx: ExecutionContext, info: MarkerInfo) -> None:
         ctx.robot.open_gripper()
         ctx.robot.move_to(ctx.grasp_pose(info, info.top_z_m + ctx.config.hover_m))
         raise RobotError(f'grasp failed at marker "{marker_id}": {width_problem}', reason="grasp_failed")
+    blocked.forget_grasps(ctx.robot, marker_id)
     ctx.held = marker_id
     ctx.held_offset_m = z_grasp - (info.top_z_m - info.height_m)
     ctx.robot.move_to(ctx.grasp_pose(info, info.top_z_m + ctx.config.hover_m))

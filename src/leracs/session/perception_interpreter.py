@@ -29,11 +29,14 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from leracs.errors import LeracsError
 from leracs.perception.camera import Camera, Frame, undistorted
 from leracs.perception.describe import ObservedObject, SceneDescriber, SceneDescription
 from leracs.perception.locate import locate_box
 from leracs.perception.markers import annotate, no_markers_message
+from leracs.perception.observed import TABLE
 from leracs.robot.markers import MarkerInfo, MarkerMap, unmarked_obstacle
+from leracs.scene.entities import Entity, State, StateKind
 from leracs.scene.environment import Environment
 from leracs.session.components import Observation
 from leracs.session.rig import Rig
@@ -42,6 +45,8 @@ from leracs.session.rig import Rig
 FUSED_CAMERAS = ("wrist", "top")
 #: How much higher (m) than a missing marker a seen one must be to stand on or in it.
 _ABOVE_M = 0.01
+#: How far (m, in x and y) a marker may stand from the one below it to rest on its object.
+_ON_XY_M = 0.035
 
 
 @runtime_checkable
@@ -101,6 +106,44 @@ def marker_map(description: SceneDescription) -> MarkerMap:
     return out
 
 
+def hand_is_empty(rig: Rig) -> bool:
+    """The rig's gripper measures no grasp (False where the rig has no arm to ask)."""
+    gripper_state = getattr(getattr(rig, "robot", None), "gripper_state", None)
+    if not callable(gripper_state):
+        return False
+    try:
+        return not gripper_state().is_grasped
+    except LeracsError:
+        return False
+
+
+def not_in_an_empty_hand(environment: Environment, markers: MarkerMap) -> Environment:
+    """*environment* where the gripper measures no grasp: an object the cameras see resting
+    on nothing (``inside_hand()``) stands on what it is over, an object whose marker is
+    lower and within a block's half-width of its own (its support's marker is hidden),
+    or else on the table. The gripper's width, not the picture, says what the hand holds."""
+    changes: dict[Entity, State] = {}
+    for obj in environment.objects:
+        state = environment.object_states.get(str(obj))
+        if state is None or state.kind is not StateKind.INSIDE_HAND:
+            continue
+        own = markers.get(obj.marker_id) if obj.marker_id is not None else None
+        below = []
+        if own is not None:
+            for other in environment.objects:
+                info = markers.get(other.marker_id) if other.marker_id is not None else None
+                if info is None or other == obj or info.position_m[2] > own.position_m[2] - _ABOVE_M:
+                    continue
+                if np.all(np.abs(info.position_m[:2] - own.position_m[:2]) <= _ON_XY_M):
+                    below.append((float(info.position_m[2]), other, info.is_container))
+        if not below:
+            changes[obj] = State.on(TABLE)
+            continue
+        _, support, container = max(below, key=lambda found: found[0])
+        changes[obj] = State.inside(support) if container else State.on(support)
+    return environment.with_states(changes)
+
+
 class PerceptionInterpreter:
     """*fused_cameras*: the cameras to look through as well, where the rig can (see the
     module docstring); ``()`` describes the snapshot frame alone. *survey*: look from the
@@ -158,12 +201,16 @@ class PerceptionInterpreter:
             self._remembered = description.objects
             self._frames = [frame, *more] if used else [frame, *more, *extra]
         notes = [] if description.seen_ids else [no_markers_message(frame)]
+        markers = marker_map(description)
+        environment = description.environment
+        if environment.held() is not None and hand_is_empty(rig):
+            environment = not_in_an_empty_hand(environment, markers)
         images = {"rgb": frame.rgb, "annotated": annotate(frame.rgb, description.detections)}
         for other, detections in zip(more, description.more_detections, strict=True):
             images[_image_name(images, other.camera, frame.camera)] = annotate(other.rgb, detections)
         return Observation(
-            description.environment,
-            marker_map(description),
+            environment,
+            markers,
             images,
             frame.camera,
             self.name,
