@@ -86,10 +86,13 @@ class Played:
         self.replies: list[str] = []
 
 
-def _holds(line: DialogueLine, session: ChatSession, markers: MarkerMap, ran: int | None) -> bool:
+def _holds(line: DialogueLine, session: ChatSession, markers: MarkerMap, ran: int | None, kept: bool = False) -> bool:
+    """Whether the dialogue is where *line* expects it after a turn. *kept*: the turn kept the
+    plan shown before it under review, unapproved (feedback that cannot be read keeps the plan
+    and asks, as the conversation's contract says), which is asking too."""
     plan = None if session.plan_id is not None and session.plan_id == ran else session.plan
     if line.expects_question:
-        return plan is None or not plan.task_cohesion.task_sequence
+        return plan is None or not plan.task_cohesion.task_sequence or kept
     if plan is None:
         return False
     produced = getattr(getattr(session, "dialogue", None), "goal", None)
@@ -102,9 +105,11 @@ def play(line: DialogueLine, service: SessionService, rig: TableRig, planner: Ti
     session = service.create_session()
     session.snapshot()
     session.approve()
+    kept = False
     for number, text in enumerate(line.turns, 1):
         seen = len(service.store.turns(session.id))
         spent_s = planner.spent_s
+        shown = session.plan_id if session.machine.state is State.PLAN_REVIEW else None
         try:
             state = session.machine.state
             if state is State.PLAN_APPROVED:
@@ -125,12 +130,13 @@ def play(line: DialogueLine, service: SessionService, rig: TableRig, planner: Ti
         except LeracsError as exc:
             out.replies.append(f"(!) {exc}")
         out.turn_ms.append((planner.spent_s - spent_s) * 1000.0)
+        kept = shown is not None and session.plan_id == shown and session.machine.state is State.PLAN_REVIEW
         for turn in service.store.turns(session.id)[seen:]:
             if turn.role is Role.ROBOT and turn.kind in (TurnKind.TEXT, TurnKind.ERROR):
                 out.replies.append(turn.text)
-        if out.turns_to_goal is None and _holds(line, session, rig.markers, ran):
+        if out.turns_to_goal is None and _holds(line, session, rig.markers, ran, kept):
             out.turns_to_goal = number
-    right = _holds(line, session, rig.markers, ran)
+    right = _holds(line, session, rig.markers, ran, kept)
     approved = session.machine.state is State.PLAN_APPROVED
     if line.kind == "approval" and not approved:
         right = False
