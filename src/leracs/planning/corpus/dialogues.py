@@ -19,7 +19,9 @@ template of dev; tuning reads ``dev`` only. ``fresh`` comes from two writers who
 the planner nor these splits, only the scenarios and what the robot can do; nobody tunes
 on it. ``fresh2`` (110 lines) comes from one more such writer, who was also told only the
 line format and the three tables; it was measured once before the reader's next change and
-is never tuned on either.
+is never tuned on either. The dev lines ``DW4-001``-``DW4-130`` come from one more such writer
+(told the scenarios, what the robot can do and the line format); they were measured once
+before the reader was tuned on them (69/130 right) and are dev from then on.
 """
 
 from __future__ import annotations
