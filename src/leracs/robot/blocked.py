@@ -79,6 +79,8 @@ def forget_grasps(robot: Any, marker_id: str) -> None:
 def grasp_blocked(robot: Any, marker_id: str, yaw_rad: float) -> bool:
     """Whether a pick of *marker_id* at *yaw_rad* (the fingers' axis: modulo a half turn)
     was blocked before."""
+    if robot is None:
+        return False
     for blocked_rad in _GRASPS.get(robot, {}).get(marker_id, []):
         gap = (yaw_rad - blocked_rad + math.pi / 2) % math.pi - math.pi / 2
         if abs(gap) < SAME_GRASP_RAD:

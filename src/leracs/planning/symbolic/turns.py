@@ -21,6 +21,7 @@ from leracs.planning.symbolic import answers, discourse, lexicon
 from leracs.planning.symbolic import goal_edits as edits
 from leracs.planning.symbolic.context import CAPABILITIES
 from leracs.planning.symbolic.goal_edits import revise_goal, strip_openers
+from leracs.planning.symbolic.goal_edits.pushes import push_params
 from leracs.planning.symbolic.language import Understanding, read_instruction
 from leracs.planning.symbolic.lexicon import normalise, sentences, tokenize
 from leracs.planning.symbolic.references import describe_id, list_objects
@@ -135,7 +136,12 @@ def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
         return _ask(f'I did not understand "{text.strip()}". {answers.can_do()}')
     whole = " ".join(parts)
     if goal is not None and goal.literals and steps and not _NEW_TASK.search(whole):
-        edited = _edit(state, goal, instruction, parts, environment, markers, plan)
+        pushed = push_params(normalise(text), list(goal.literals))  # "right, not left": "right," is no opener here
+        edited: Reading | None
+        if pushed is not None:
+            edited = _edited(goal, pushed, environment, plan, markers)
+        else:
+            edited = _edit(state, goal, instruction, parts, environment, markers, plan)
         if edited is not None and edited.act is Act.EDIT and edited.goal is not None:
             edited = _not_an_addition(text, goal, edited)
         if edited is not None:
@@ -171,6 +177,7 @@ def _edit(
 ) -> Reading | None:
     """*parts* as edits of the *current* goal (read from *instruction*), or None."""
     literals: list[GoalLiteral] = list(current.literals)
+    parts = _wrong_then_right(parts)
     unread: list[str] = []
     reordered = False
     focus = list(state.focus)
@@ -192,7 +199,8 @@ def _edit(
         if gone and len(gone) == len(literals):
             return _instead(gone, answers, instruction, env)
         new = (
-            edits.swap(body, literals, env, markers)
+            push_params(body, literals)
+            or edits.swap(body, literals, env, markers)
             or edits.stack_order(body, literals, env, markers)
             or edits.flip(body, literals, env, markers)
             or edits.about_it(body, literals, env, markers)
@@ -232,6 +240,19 @@ def _edit(
             literals = list(joined.goal.literals)
     if answers and _same(literals, current.literals):
         return Reading(act=Act.CONFIRM, reply=" ".join(answers) + " I kept it.", focus=focus)
+    return _edited(current, literals, env, plan, markers, reordered)
+
+
+def _edited(
+    current: Goal,
+    literals: list[GoalLiteral],
+    env: Environment,
+    plan: TaskPlan | None,
+    markers: MarkerMap | None,
+    reordered: bool = False,
+) -> Reading:
+    """The reading of an edit of *current* into *literals*: a confirmation where the plan
+    already does that, else the edit with one sentence of what changed."""
     goal = Goal(literals=literals, separate=[g for g in current.separate if set(g) <= set(edits.goal_ids(literals))])
     focus = edits.goal_ids(literals)
     left = _left_in_place(current.literals, literals)
@@ -241,6 +262,21 @@ def _edit(
             act=Act.CONFIRM, goal=goal, reply=f"The plan already does that ({said}); I kept it.", focus=focus
         )
     return Reading(act=Act.EDIT, goal=goal, reply=_changes(current.literals, literals, env), focus=focus)
+
+
+_WRONG = re.compile(r"^(?:(?:that is|it is|thats|the)\s+)?wrong\s+(?:the\s+)?(?P<what>[a-z]+(?:\s+[a-z]+)?)$")
+
+
+def _wrong_then_right(parts: list[str]) -> list[str]:
+    """ "wrong holder. middle one" as the one correction "not the holder, middle one"."""
+    out: list[str] = []
+    for part in parts:
+        previous = _WRONG.match(out[-1]) if out else None
+        if previous is not None:
+            out[-1] = f"not the {previous.group('what')}, {part}"
+        else:
+            out.append(part)
+    return out
 
 
 _CORRECTING = re.compile(r"^\W*(?:no|nope|nah|not|wrong|sorry|actually|wait|oops|rather)\b")

@@ -32,7 +32,7 @@ from leracs.planning.symbolic.goal_edits.objects import (
     with_focus,
 )
 from leracs.planning.symbolic.language import read_instruction
-from leracs.planning.symbolic.lexicon import EDIT_LEAD_WORDS, normalise, tokenize
+from leracs.planning.symbolic.lexicon import EDIT_LEAD_WORDS, normalise, phrase_tuple, tokenize
 from leracs.planning.symbolic.lexicon import EDIT_PATTERNS as _P
 from leracs.planning.symbolic.phrases import parse_np
 from leracs.planning.symbolic.references import _described, describe_id
@@ -41,6 +41,17 @@ from leracs.robot.symbolic import capacity
 from leracs.scene.environment import Environment
 
 _PREPOSITION = r"(?P<prep>into|inside|in|onto|on top of|on|to)"
+#: Tails that insist on what a correction said ("yellow one I am telling", "the blue one I said").
+INSISTING_TAILS = phrase_tuple("goal_edits.INSISTING_TAILS")
+
+
+def without_tails(text: str, tails: tuple[tuple[str, ...], ...]) -> str:
+    """*text* without one of *tails* at its end."""
+    words = text.split()
+    for tail in tails:
+        if len(words) > len(tail) and tuple(w.strip(",.!") for w in words[-len(tail) :]) == tail:
+            return " ".join(words[: -len(tail)]).rstrip(" ,")
+    return text
 
 
 def stack_order(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
@@ -279,16 +290,39 @@ def _place_of(lit: GoalLiteral) -> tuple[str, ...]:
 
 
 def swap(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
-    """ "not the red case, the blue case": one object of the goal for another."""
+    """ "not the red case, the blue case", "not the red one the yellow one", "not green, yellow
+    one I am telling": one object of the goal for another."""
+    text = without_tails(text, INSISTING_TAILS)
     match = _P["swap"].match(text)
-    if match is None:
+    if match is not None:
+        found = _swapped(match.group("old"), match.group("new"), literals, env, markers)
+        return None if found is None else replace_id(literals, *found)
+    rest = re.match(r"^not\s+(.+)$", text)
+    words = rest.group(1).split() if rest is not None else []
+    swaps = {
+        found
+        for k in range(1, len(words))
+        if (found := _swapped(" ".join(words[:k]), " ".join(words[k:]), literals, env, markers)) is not None
+    }
+    return replace_id(literals, *swaps.pop()) if len(swaps) == 1 else None
+
+
+_BARE = re.compile(r"^(?:in|into|inside|on|onto|to|on top of)\s+")
+
+
+def _swapped(
+    old_said: str, new_said: str, literals: Literals, env: Environment, markers: MarkerMap | None
+) -> tuple[str, str] | None:
+    """(old, new) where *old_said* names one object of the goal and *new_said* one object that
+    can take its part."""
+    old = ids_of(_BARE.sub("", old_said.strip(" ,")), env, markers, goal_ids(literals))
+    new_said = re.sub(r"^(?:but|rather|it is|it should be)\s+", "", new_said.strip(" ,"))
+    new = ids_of(_BARE.sub("", new_said), env, markers)
+    if len(old) == 1:
+        new = [m for m in new if m != old[0] and same_role(old[0], m, env)]
+    if len(old) != 1 or len(new) != 1:
         return None
-    bare = re.compile(r"^(?:in|into|inside|on|onto|to|on top of)\s+")
-    old = ids_of(bare.sub("", match.group("old")), env, markers, goal_ids(literals))
-    new = ids_of(bare.sub("", match.group("new")), env, markers)
-    if len(old) != 1 or len(new) != 1 or old == new or not same_role(old[0], new[0], env):
-        return None
-    return replace_id(literals, old[0], new[0])
+    return old[0], new[0]
 
 
 def meant(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:

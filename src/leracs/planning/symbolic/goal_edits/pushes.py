@@ -1,0 +1,70 @@
+"""Corrections of a push's direction or count: "right, not left", "not 3 times, 2 times is
+enough", "twice", "to the left instead".
+
+A sentence of only directions, counts and the words that may stand beside them
+(``goal_edits.PUSH_FRAME`` in ``lexicon.json``) edits the goal's one push: a direction or
+count said after "not" / "no" / "instead of" is the one being replaced, the other one is the
+new value, and what the sentence leaves unsaid stays as the plan had it.
+"""
+
+from __future__ import annotations
+
+from leracs.planning.goal import Push
+from leracs.planning.symbolic.goal_edits.objects import Literals
+from leracs.planning.symbolic.lexicon import COUNT_WORDS, DIRECTION_WORDS, WORDS, normalise, tokenize
+
+_FRAME = WORDS["goal_edits.PUSH_FRAME"]
+_NEGATING = frozenset({"not", "no", "instead"})
+_TIMES = frozenset({"times", "time"})
+
+
+def _said(text: str) -> tuple[list[str], list[int]] | None:
+    """The directions and counts *text* says outside a negation; None when it says anything else."""
+    directions: list[str] = []
+    counts: list[int] = []
+    negated = False
+    words = [t.text for t in tokenize(normalise(text))]
+    for i, word in enumerate(words):
+        if word in (",", ";", "but", "."):
+            negated = False
+            continue
+        if word in _NEGATING:
+            negated = True
+            continue
+        if word in DIRECTION_WORDS:
+            if not negated:
+                directions.append(DIRECTION_WORDS[word])
+            continue
+        number = int(word) if word.isdigit() else COUNT_WORDS.get(word)
+        if number is not None and (word in ("once", "twice", "thrice") or words[i + 1 : i + 2] == ["times"]):
+            if not negated:
+                counts.append(number)
+            continue
+        if number is not None and word not in ("one",):
+            return None  # a number that counts nothing ("marker 2")
+        if word not in _FRAME and word not in _TIMES:
+            return None
+    return directions, counts
+
+
+def push_params(text: str, literals: Literals) -> Literals | None:
+    """*literals* with their one push's direction or count replaced as *text* says (see the
+    module doc), or None when *text* is not such a correction or the goal has no single push."""
+    pushes = [i for i, lit in enumerate(literals) if isinstance(lit, Push)]
+    said = _said(text)
+    if len(pushes) != 1 or said is None:
+        return None
+    directions, counts = said
+    if len(set(directions)) > 1 or len(set(counts)) > 1 or not (directions or counts):
+        return None
+    old = literals[pushes[0]]
+    assert isinstance(old, Push)
+    if not directions and len(set(old.directions)) != 1:
+        return None  # "twice" on a push of several directions: which one?
+    direction = directions[0] if directions else old.directions[0]
+    count = counts[0] if counts else len(old.directions)
+    if count < 1:
+        return None
+    out = list(literals)
+    out[pushes[0]] = old.model_copy(update={"directions": [direction] * count})
+    return out

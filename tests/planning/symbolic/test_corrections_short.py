@@ -1,0 +1,68 @@
+"""Short corrections of a shown plan: a push's direction or count, one object for another
+without a comma or with an insisting tail, "wrong X. Y", and approvals in chat spelling."""
+
+from __future__ import annotations
+
+import pytest
+
+from leracs.planning.dialogue_state import Act
+from leracs.planning.goal import Push
+from leracs.planning.symbolic.goal_edits.pushes import push_params
+
+from .test_short_feedback import goal_of, read
+
+
+def push(obj: str, *directions: str) -> dict[str, object]:
+    return {"type": "push", "object": [obj], "directions": list(directions)}
+
+
+@pytest.mark.parametrize(
+    ("instruction", "feedback", "expected"),
+    [
+        ("Push the red cube 3 times to the right", "Not 3 times, 2 times is enough", push("3", "right", "right")),
+        ("Push the blue cube left twice", "right, not left", push("4", "right", "right")),
+        ("Push the blue cube left twice", "sorry, not left, to the right two times", push("4", "right", "right")),
+        ("Push the red cube forward", "twice", push("3", "forward", "forward")),
+        ("Push the blue cube forward", "no, backward instead", push("4", "backward")),
+    ],
+)
+def test_a_push_correction_changes_only_what_it_says(instruction: str, feedback: str, expected: dict) -> None:
+    reading = read(instruction, feedback)
+    assert reading.act is Act.EDIT, reading.reply
+    assert goal_of(reading) == [expected]
+
+
+def test_a_push_correction_needs_one_push_and_only_push_words() -> None:
+    one = [Push(object=["3"], directions=["left"])]
+    two = [*one, Push(object=["4"], directions=["right"])]
+    assert push_params("twice", two) is None, "which push?"
+    assert push_params("put it in marker 2", one) is None
+    assert push_params("the red case, not left", one) is None
+    edited = push_params("three times", one)
+    assert edited is not None and edited[0].directions == ["left"] * 3  # type: ignore[union-attr]
+
+
+@pytest.mark.parametrize(
+    ("setting", "instruction", "feedback", "expected"),
+    [
+        ("complex", "Put the green rectangle on top of the blue cube", "Not green, yellow one I am telling", "5"),
+        ("complex", "Push the red cube to where the blue cube is", "not the red one the yellow one", "5"),
+        ("simple", "Put the red cube in the red case", "wrong case. the blue one", "1"),
+    ],
+)
+def test_one_object_for_another(setting: str, instruction: str, feedback: str, expected: str) -> None:
+    reading = read(instruction, feedback, setting)
+    assert reading.act is Act.EDIT, reading.reply
+    assert expected in {m for lit in goal_of(reading) for v in lit.values() if isinstance(v, list) for m in v}
+
+
+@pytest.mark.parametrize(
+    "feedback", ["ya thats it", "exec", "Yes dear, that's fine, off you go.", "great, that's the one"]
+)
+def test_approval_in_chat_spelling(feedback: str) -> None:
+    assert read("Put the red cube in the red case", feedback).act is Act.APPROVE
+
+
+@pytest.mark.parametrize("feedback", ["ya but the blue case", "not the one", "exec the other one"])
+def test_not_an_approval(feedback: str) -> None:
+    assert read("Put the red cube in the red case", feedback).act is not Act.APPROVE
