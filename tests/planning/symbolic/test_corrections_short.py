@@ -57,12 +57,27 @@ def test_one_object_for_another(setting: str, instruction: str, feedback: str, e
 
 
 @pytest.mark.parametrize(
-    "feedback", ["ya thats it", "exec", "Yes dear, that's fine, off you go.", "great, that's the one"]
+    "feedback", ["ya thats it", "exec", "Yes dear, that's fine, off you go.", "yea, go ahead mate"]
 )
 def test_approval_in_chat_spelling(feedback: str) -> None:
     assert read("Put the red cube in the red case", feedback).act is Act.APPROVE
 
 
-@pytest.mark.parametrize("feedback", ["ya but the blue case", "not the one", "exec the other one"])
+@pytest.mark.parametrize(
+    "feedback", ["ya but the blue case", "not the one", "exec the other one", "the one on the right"]
+)
 def test_not_an_approval(feedback: str) -> None:
     assert read("Put the red cube in the red case", feedback).act is not Act.APPROVE
+
+
+@pytest.mark.parametrize(
+    ("setting", "instruction", "feedback", "expected"),
+    [
+        ("fuse_rack", "fuse in holder", "4. the right one", {"type": "inside", "object": ["2"], "container": ["4"]}),
+        ("complex", "rectangle into a case", "5. case 2", {"type": "inside", "object": ["5"], "container": ["2"]}),
+    ],
+)
+def test_a_bare_marker_number_makes_the_choice(setting: str, instruction: str, feedback: str, expected: dict) -> None:
+    reading = read(instruction, feedback, setting)
+    assert reading.act is Act.EDIT, reading.reply
+    assert goal_of(reading) == [expected]

@@ -21,7 +21,7 @@ PLANNER = SymbolicPlanner()
 
 
 def read(instruction: str, feedback: str, setting: str = "simple") -> Reading:
-    env, markers = SIMPLE if setting == "simple" else COMPLEX
+    env, markers = {"simple": SIMPLE, "complex": COMPLEX}.get(setting) or scene(setting, 0)
     plan = PLANNER.plan(instruction, env, markers)
     assert plan.task_cohesion.task_sequence, plan.question
     state = DialogueState(focus=goal_ids(list(plan.goal.literals)))

@@ -13,8 +13,16 @@ from leracs.planning.dialogue_state import Act, Pending, Reading
 from leracs.planning.symbolic import goal_edits as edits
 from leracs.planning.symbolic.context import CAPABILITIES
 from leracs.planning.symbolic.language import Understanding, read_instruction
-from leracs.planning.symbolic.lexicon import normalise, sentences, tokenize
-from leracs.planning.symbolic.references import list_objects
+from leracs.planning.symbolic.lexicon import (
+    DIRECTION_WORDS,
+    VERBS,
+    WORDS,
+    normalise,
+    sentences,
+    tokenize,
+    word_tuple,
+)
+from leracs.planning.symbolic.references import describe_id, list_objects
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
 
@@ -60,10 +68,22 @@ def pending_of(understanding: Understanding, instruction: str, environment: Envi
     return Pending(question=question, slot=slot, phrase=phrase, options=options, instruction=instruction)
 
 
+def numbered(parts: list[str], env: Environment) -> list[str]:
+    """*parts* of a reply where a part that is only a number naming a marker on the table
+    ("0", "4") stands for that marker ("#0")."""
+    return [f"#{p}" if p.isdigit() and env.by_marker(p) is not None else p for p in parts]
+
+
 def answer(pending: Pending, parts: list[str], env: Environment, markers: MarkerMap | None) -> Reading | None:
+    parts = numbered(parts, env)
     answer = _ANSWER_LEADS.sub("", " ".join(parts)).strip(" ,")
     if not answer or not pending.phrase or not pending.instruction:
         return _whole_answer(answer, env, markers) if answer else None
+    chosen = _chosen_option(answer, pending, env, markers)
+    if chosen is not None:
+        reading = _with_option(pending, *chosen, env, markers)
+        if reading is not None:
+            return reading
     if re.fullmatch(r"[a-z]+", answer) and answer not in ("both", "all", "each", "either"):
         answer = f"the {answer} one"  # a colour alone: "red"
     elif re.fullmatch(r"the [a-z]+", answer):
@@ -90,6 +110,77 @@ def answer(pending: Pending, parts: list[str], env: Environment, markers: Marker
         if partial is None and asked is not None and asked.phrase and asked.phrase != phrase:
             partial = Reading(act=Act.ANSWER, instruction=redone, pending=asked)
     return _whole_answer(answer, env, markers) or partial
+
+
+_SEGMENTS = re.compile(r"\s*(?:,|;|\.|\band\b|\bthen\b)\s*")
+
+
+def _chosen_option(
+    answer: str, pending: Pending, env: Environment, markers: MarkerMap | None
+) -> tuple[str, list[str]] | None:
+    """(the option, the other segments) where exactly one segment of *answer* names exactly
+    one of the options offered ("the blue cube, twice, if you would": marker 4 and "twice")."""
+    if not pending.options:
+        return None
+    segments = [seg for seg in _SEGMENTS.split(answer) if seg]
+    named = [edits.ids_of(_ANSWER_LEADS.sub("", seg), env, markers, pending.options) for seg in segments]
+    hits = {i: ids[0] for i, ids in enumerate(named) if len(ids) == 1}
+    if len(set(hits.values())) != 1 or any(len(ids) > 1 for ids in named):
+        return None  # "right one. 4" names marker 4 twice: one option still
+    (option,) = set(hits.values())
+    return option, [seg for i, seg in enumerate(segments) if i not in hits]
+
+
+def _with_option(
+    pending: Pending, option: str, rest: list[str], env: Environment, markers: MarkerMap | None
+) -> Reading | None:
+    """The instruction read again with marker *option* for the words the question quoted,
+    and with what else the answer said ("twice") at its end; None where that reads nothing."""
+    base = " . ".join(" ".join(t.text for t in tokenize(s)) for s in sentences(normalise(pending.instruction)))
+    phrase = " ".join(t.text for t in tokenize(pending.phrase))
+    found = re.search(rf"(?<![a-z#]){re.escape(phrase)}(?![a-z])", base)
+    if found is None:
+        return None
+    before, after = base[: found.start()], base[found.end() :]
+    redone = f"{before}#{option}{after}".strip()
+    said = " ".join(seg for seg in rest if seg not in _POLITE and _says_more(seg))
+    alone = read_instruction(redone, env, markers)
+    if not said:
+        return _planned_with(alone, option, redone, env, None)
+    # What else the answer said ("twice") goes beside the object, or at the end: the first
+    # reading it changes is the one meant.
+    for text in (f"{before}#{option} {said}{after}".strip(), f"{redone} {said}", f"{redone} . {said}"):
+        reading = _planned_with(read_instruction(text, env, markers), option, text, env, alone)
+        if reading is not None:
+            return reading
+    return None
+
+
+def _says_more(segment: str) -> bool:
+    """Whether a segment beside the answer's object says more than which object: an action,
+    a direction or a count ("twice"), not a description again ("the long block", "the one in
+    the middle")."""
+    words = [t.text for t in tokenize(normalise(segment))]
+    return any(w in VERBS or w in DIRECTION_WORDS or w in _MORE for w in words)
+
+
+def _planned_with(
+    understanding: Understanding, option: str, text: str, env: Environment, alone: Understanding | None
+) -> Reading | None:
+    """The answer's reading, where *understanding* plans a goal with *option* in it, without a
+    question, and (with *alone*, the instruction read without the rest of the answer) another goal."""
+    literals = understanding.goal.literals
+    if not literals or understanding.questions or option not in edits.goal_ids(literals):
+        return None
+    if alone is not None and alone.goal.literals == literals:
+        return None
+    return planned(Act.ANSWER, understanding, text, reply=f"Understood: {describe_id(option, env)}.")
+
+
+#: Words beside an answer's object that change the task ("twice", "two more times").
+_MORE = WORDS["answers.SAYS_MORE"]
+#: Segments of an answer that only say it politely ("please", "if you would").
+_POLITE = frozenset(word_tuple("turns._CLOSERS")) | frozenset(word_tuple("answers.POLITE"))
 
 
 def _other_phrase(answer: str, pending: Pending, base: str, env: Environment, markers: MarkerMap | None) -> str:

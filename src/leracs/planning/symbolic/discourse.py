@@ -67,7 +67,7 @@ def assents(text: str) -> bool:
     return any(w in _ASSENT for w in words) and all(w in _ASSENT or w in _ASSENT_FRAME for w in words)
 
 
-def _bare_np(phrase: str) -> bool:
+def bare_np(phrase: str) -> bool:
     """Whether *phrase* is one noun phrase and nothing else ("the red one", "marker 4")."""
     tokens = [t for t in tokenize(normalise(phrase)) if t.text != ","]
     if not tokens:
@@ -94,7 +94,7 @@ def with_kind(phrase: str, other: str) -> str:
         return phrase
     if re.search(r"\bone\b", phrase):
         return re.sub(r"\bone\b", kind, phrase, count=1)
-    return f"{phrase} {kind}" if _bare_np(f"{phrase} {kind}") else phrase
+    return f"{phrase} {kind}" if bare_np(f"{phrase} {kind}") else phrase
 
 
 def _unstretched(text: str) -> str:
@@ -121,26 +121,26 @@ def rewrite(sentence: str) -> str:
         rest = wrong.group("rest")
         lead = _PLACE_LEAD.match(rest)
         place = rest[lead.end() :] if lead is not None else ""
-        if _bare_np(rest):
+        if bare_np(rest):
             text = with_kind(rest, "the " + wrong.group("kind"))
-        elif lead is not None and _bare_np(place):  # "wrong case, into the blue one"
+        elif lead is not None and bare_np(place):  # "wrong case, into the blue one"
             text = lead.group(0) + with_kind(place, "the " + wrong.group("kind"))
     change = _CHANGE.match(text)
-    if change is not None and _bare_np(change.group("old")) and _bare_np(change.group("new")):
+    if change is not None and bare_np(change.group("old")) and bare_np(change.group("new")):
         old = change.group("old")
         return f"not {old}, {with_kind(change.group('new'), old)}"
     excepting = _EXCEPT.match(text)
-    if excepting is not None and _bare_np(excepting.group("np")):
+    if excepting is not None and bare_np(excepting.group("np")):
         return f"not {excepting.group('np')}"
     unwanted = _DONT_USE.match(text)
-    if unwanted is not None and _bare_np(unwanted.group("np")):
+    if unwanted is not None and bare_np(unwanted.group("np")):
         return f"not {unwanted.group('np')}"  # "please do not use the yellow rectangle"
     after = _NOT_AFTER.match(text)
     new = _TAIL.sub("", after.group("new")).strip(" ,") if after is not None else ""
-    if after is not None and _bare_np(new) and _bare_np(after.group("old")):
+    if after is not None and bare_np(new) and bare_np(after.group("old")):
         old = after.group("old")
         return f"not {with_kind(old, new)}, {with_kind(new, old)}"
-    if after is not None and _PLACE_LEAD.match(new) and _bare_np(_PLACE_LEAD.sub("", new)):
+    if after is not None and _PLACE_LEAD.match(new) and bare_np(_PLACE_LEAD.sub("", new)):
         return new  # "on the green rectangle, not the yellow one": the new destination says it all
     return text
 

@@ -108,7 +108,7 @@ def clean(text: str) -> list[str]:
 def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
     """What *text* does to the conversation (see the module doc)."""
     environment, markers, plan = context.environment, context.markers, context.plan
-    parts = clean(text)
+    parts = answers.numbered(clean(text), environment)
     pending = state.pending
     goal = plan.goal if plan is not None else None  # the Goal under discussion: the one the plan was made for
     instruction = plan.intent.instruction if plan is not None and plan.intent is not None else ""

@@ -298,13 +298,21 @@ def swap(text: str, literals: Literals, env: Environment, markers: MarkerMap | N
         found = _swapped(match.group("old"), match.group("new"), literals, env, markers)
         return None if found is None else replace_id(literals, *found)
     rest = re.match(r"^not\s+(.+)$", text)
-    words = rest.group(1).split() if rest is not None else []
+    if rest is None or _one_np(rest.group(1)):
+        return None  # "not the red cube": one object out, not one for another
+    words = rest.group(1).split()
     swaps = {
         found
         for k in range(1, len(words))
         if (found := _swapped(" ".join(words[:k]), " ".join(words[k:]), literals, env, markers)) is not None
     }
     return replace_id(literals, *swaps.pop()) if len(swaps) == 1 else None
+
+
+def _one_np(text: str) -> bool:
+    tokens = [t for t in tokenize(normalise(text)) if t.text != ","]
+    np, end = parse_np(tokens, 0)
+    return np is not None and end == len(tokens)
 
 
 _BARE = re.compile(r"^(?:in|into|inside|on|onto|to|on top of)\s+")

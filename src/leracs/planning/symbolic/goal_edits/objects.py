@@ -55,7 +55,11 @@ def replace_id(literals: Literals, old: str, new: str) -> Literals:
     """*literals* with *new* wherever they name *old*."""
     out: Literals = []
     for lit in literals:
-        update = {slot: [new if m == old else m for m in ids] for slot, ids in lit.slots().items() if old in ids}
+        update = {
+            slot: list(dict.fromkeys(new if m == old else m for m in ids))
+            for slot, ids in lit.slots().items()
+            if old in ids
+        }
         out.append(lit.model_copy(update=update) if update else lit)
     return out
 

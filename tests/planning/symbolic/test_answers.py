@@ -1,0 +1,58 @@
+"""Answers to the robot's question, read by the symbolic planner's turn reader: the option the
+answer names (by colour, place or a bare marker number), with what else it says ("twice")."""
+
+from __future__ import annotations
+
+import pytest
+
+from leracs.planning.dialogue_state import Act, DialogueState, Reading, TurnContext
+from leracs.planning.symbolic import SymbolicPlanner, answers, read_instruction
+
+from .helpers import scene
+from .test_short_feedback import goal_of
+
+PLANNER = SymbolicPlanner()
+
+
+def answered(setting: str, instruction: str, reply: str) -> Reading:
+    env, markers = scene(setting, 0)
+    plan = PLANNER.plan(instruction, env, markers)
+    assert not plan.task_cohesion.task_sequence, "the instruction must ask"
+    pending = answers.pending_of(read_instruction(instruction, env, markers), instruction, env)
+    assert pending is not None
+    return PLANNER.read_turn(DialogueState(pending=pending), reply, TurnContext(env, markers, plan))
+
+
+@pytest.mark.parametrize(
+    ("setting", "instruction", "reply", "expected"),
+    [
+        (
+            "simple",
+            "Would you push the cube to the left, please?",
+            "The blue cube, twice, if you would.",
+            [{"type": "push", "object": ["4"], "directions": ["left", "left"]}],
+        ),
+        ("complex", "hold the rectangle", "0", [{"type": "hold", "object": ["0"]}]),
+        (
+            "fuse_rack",
+            "Could you pop the fuse into the fuse holder?",
+            "oh, the one in the middle, number 0",
+            [{"type": "inside", "object": ["2"], "container": ["0"]}],
+        ),
+        (
+            "simple",
+            "push the block forward",
+            "the one on the right",
+            [{"type": "push", "object": ["4"], "directions": ["forward"]}],
+        ),
+    ],
+)
+def test_the_answer_fills_the_question(setting: str, instruction: str, reply: str, expected: list) -> None:
+    reading = answered(setting, instruction, reply)
+    assert reading.act is Act.ANSWER, reading.reply
+    assert goal_of(reading) == expected
+
+
+def test_a_bare_number_is_a_marker_only_where_the_table_has_one() -> None:
+    env, _ = scene("simple", 0)
+    assert answers.numbered(["4", "7", "put it in 2"], env) == ["#4", "7", "put it in 2"]
