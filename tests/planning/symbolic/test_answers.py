@@ -56,3 +56,14 @@ def test_the_answer_fills_the_question(setting: str, instruction: str, reply: st
 def test_a_bare_number_is_a_marker_only_where_the_table_has_one() -> None:
     env, _ = scene("simple", 0)
     assert answers.numbered(["4", "7", "put it in 2"], env) == ["#4", "7", "put it in 2"]
+
+
+def test_a_follow_up_about_the_other_object_of_a_kind() -> None:
+    env, markers = scene("fuse_rack", 0)
+    plan = PLANNER.plan("Could you put the fuse in holder 0?", env, markers)
+    state = DialogueState(focus=["2", "0"], moved=["2"], approved=True, executed=True)
+    said = "awesome, now could you open the other holder too?"
+    reading = PLANNER.read_turn(state, said, TurnContext(env, markers, plan))
+    assert reading.goal is not None and [lit.model_dump(exclude_none=True) for lit in reading.goal.literals] == [
+        {"type": "drawer_open", "holder": ["4"]}
+    ]

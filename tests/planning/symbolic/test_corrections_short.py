@@ -9,7 +9,7 @@ from leracs.planning.dialogue_state import Act
 from leracs.planning.goal import Push
 from leracs.planning.symbolic.goal_edits.pushes import push_params
 
-from .test_short_feedback import goal_of, read
+from .test_short_feedback import goal_of, inside, read
 
 
 def push(obj: str, *directions: str) -> dict[str, object]:
@@ -81,3 +81,21 @@ def test_a_bare_marker_number_makes_the_choice(setting: str, instruction: str, f
     reading = read(instruction, feedback, setting)
     assert reading.act is Act.EDIT, reading.reply
     assert goal_of(reading) == [expected]
+
+
+@pytest.mark.parametrize(
+    ("instruction", "feedback", "expected"),
+    [
+        ("stack red on blue", "nah. put the blue cube in the red case", [inside("4", "2")]),
+        ("Give me the red cube", "No wait, other thing: push the blue cube left", [push("4", "left")]),
+    ],
+)
+def test_a_rejection_with_an_instruction_replaces_the_goal(instruction: str, feedback: str, expected: list) -> None:
+    reading = read(instruction, feedback)
+    assert reading.act is Act.EDIT, reading.reply
+    assert goal_of(reading) == expected
+
+
+def test_a_rejection_without_an_instruction_keeps_the_plan() -> None:
+    reading = read("Put the red cube in the red case", "no, cancel that")
+    assert reading.act is Act.ASK and reading.goal is None

@@ -23,7 +23,7 @@ from leracs.planning.symbolic.context import CAPABILITIES
 from leracs.planning.symbolic.goal_edits import revise_goal, strip_openers
 from leracs.planning.symbolic.goal_edits.pushes import push_params
 from leracs.planning.symbolic.language import Understanding, read_instruction
-from leracs.planning.symbolic.lexicon import normalise, sentences, tokenize
+from leracs.planning.symbolic.lexicon import KIND_WORDS, normalise, sentences, tokenize
 from leracs.planning.symbolic.references import describe_id, list_objects
 from leracs.planning.symbolic.wording import literal_in_words
 from leracs.robot.markers import MarkerMap
@@ -144,13 +144,18 @@ def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
             edited = _edit(state, goal, instruction, parts, environment, markers, plan)
         if edited is not None and edited.act is Act.EDIT and edited.goal is not None:
             edited = _not_an_addition(text, goal, edited)
+        if edited is not None and edited.act is Act.ASK:
+            edited = _replacement(text, parts, goal, environment, markers) or edited
         if edited is not None:
             return edited
+    said = _NEW_TASK_LEAD.sub("", whole) if _NEW_TASK.search(whole) else text
     if state.approved and goal is not None and goal.literals:
-        follow = _follow_up(state, goal, whole, environment, markers)
+        talked_about = [*(state.moved or state.focus), *edits.goal_ids(goal.literals)]
+        other = _other_than(whole, talked_about, environment)  # "now open the other holder too"
+        follow = _follow_up(state, goal, other, environment, markers)
         if follow is not None:
             return follow
-    said = _NEW_TASK_LEAD.sub("", whole) if _NEW_TASK.search(whole) else text
+        said = other if other != whole else said
     understanding = read_instruction(said, environment, markers)
     if not understanding.goal.literals and pending is not None and not _looks_like_task(understanding):
         return answers.reask(pending, text, environment)
@@ -279,6 +284,43 @@ def _wrong_then_right(parts: list[str]) -> list[str]:
     return out
 
 
+#: A turn that rejects the plan shown before it says something else ("nah. put the blue cube
+#: in the red case", "No wait, other thing: ...", "cancel. 5 -> 1").
+_REJECTING = re.compile(
+    r"^\W*(?:(?:" + "|".join(lexicon.word_tuple("turns.HESITATIONS")) + r")\W+)*"
+    r"(?:" + "|".join(lexicon.word_tuple("turns.REJECTING")) + r")\b"
+)
+_REJECT_ONLY = lexicon.word_set("turns.REJECT_ONLY")
+
+
+def _replacement(
+    text: str, parts: list[str], current: Goal, env: Environment, markers: MarkerMap | None
+) -> Reading | None:
+    """A turn that rejects the plan and gives a whole instruction of its own: that instruction
+    replaces the goal (None where the turn rejects nothing, or its words read to no goal alone)."""
+    if _REJECTING.match(normalise(text)) is None:
+        return None
+    said = [p for p in parts if not set(re.findall(r"[a-z]+", p)) <= _REJECT_ONLY]
+    if said:  # "other thing open only the right holder": the rejecting words before the instruction go
+        words = said[0].split()
+        while words and words[0].strip(",.:;") in _REJECT_ONLY:
+            words.pop(0)
+        said[0] = " ".join(words)
+    said = [p for p in said if p]
+    if not said:
+        return None
+    understanding = read_instruction(". ".join(said), env, markers)
+    if not understanding.goal.literals or understanding.questions:
+        return None
+    goal = understanding.goal
+    return Reading(
+        act=Act.EDIT,
+        goal=goal,
+        reply=_changes(current.literals, list(goal.literals), env),
+        focus=edits.goal_ids(goal.literals),
+    )
+
+
 _CORRECTING = re.compile(r"^\W*(?:no|nope|nah|not|wrong|sorry|actually|wait|oops|rather)\b")
 
 
@@ -394,6 +436,31 @@ def _looks_like_task(understanding: Understanding) -> bool:
 
 
 # ---- follow-ups ---------------------------------------------------------------------------------
+_OTHER = re.compile(r"\bthe other (?P<what>[a-z]+)\b")
+
+
+def _other_than(text: str, talked_about: list[str], env: Environment) -> str:
+    """*text* with "the other X" ("the other holder", "the other one") written as the one
+    object of X's kind (for "one": of the kinds of the movable objects talked about) that the
+    last task did not name; as written where that is not exactly one object."""
+
+    def one(match: re.Match[str]) -> str:
+        word = match.group("what")
+        if word in ("one", "ones"):
+            kinds = {e.kind for m in talked_about if (e := env.by_marker(m)) is not None and e.kind != "case"}
+        elif word in KIND_WORDS or word.rstrip("s") in KIND_WORDS:
+            kinds = {KIND_WORDS.get(word) or KIND_WORDS[word.rstrip("s")]}
+        else:
+            return match.group(0)
+        others = [
+            str(e.marker_id)
+            for e in env.objects
+            if e.kind in kinds and e.marker_id is not None and str(e.marker_id) not in talked_about
+        ]
+        return f"#{others[0]}" if len(others) == 1 else match.group(0)
+
+    return _OTHER.sub(one, text)
+
 def _follow_up(
     state: DialogueState, current: Goal, text: str, env: Environment, markers: MarkerMap | None
 ) -> Reading | None:
