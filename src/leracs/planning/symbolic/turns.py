@@ -5,8 +5,8 @@ words the question quoted, and the instruction is read again); an edit of the go
 review (:mod:`.goal_edits`: its short edits, then its feedback reader, then the instruction
 and the feedback read as one text); a confirmation (the edit leaves a goal the plan
 already reaches: the plan stays); an approval in words; a follow-up about the objects in
-focus after a plan was approved ("now give it to me", "do the same with the blue one");
-and only then a new instruction. Nothing is thrown away: a turn that cannot be read keeps
+focus after a plan was approved (:mod:`.follow_ups`: "now give it to me", "do the same
+with the blue one"); and only then a new instruction. Nothing is thrown away: a turn that cannot be read keeps
 the plan, and the reply quotes it and says what the robot can do.
 """
 
@@ -17,13 +17,12 @@ import re
 from leracs.planning.dialogue_state import Act, DialogueState, Pending, Reading, TurnContext
 from leracs.planning.goal import Goal, GoalLiteral
 from leracs.planning.plan import TaskPlan
-from leracs.planning.symbolic import answers, discourse, lexicon
+from leracs.planning.symbolic import answers, discourse, follow_ups, lexicon
 from leracs.planning.symbolic import goal_edits as edits
-from leracs.planning.symbolic.context import CAPABILITIES
 from leracs.planning.symbolic.goal_edits import revise_goal, strip_openers
 from leracs.planning.symbolic.goal_edits.pushes import push_params
 from leracs.planning.symbolic.language import Understanding, read_instruction
-from leracs.planning.symbolic.lexicon import KIND_WORDS, normalise, sentences, tokenize
+from leracs.planning.symbolic.lexicon import normalise, sentences, tokenize
 from leracs.planning.symbolic.references import describe_id, list_objects
 from leracs.planning.symbolic.wording import literal_in_words
 from leracs.robot.markers import MarkerMap
@@ -42,8 +41,6 @@ _ASSENT_LEAD = re.compile(
     r"^(?:(?:" + "|".join(sorted(lexicon.word_set("discourse.ASSENT"), key=len, reverse=True)) + r")\b\s*,?\s*)?"
     r"(?:but\s+)?"
 )
-_BACK = re.compile(r"\b(?:put|place|move|bring|take)\b.*\bback\b(?!\s+to\s+me)|\bundo\b|\bwhere it was\b")
-_AGAIN = re.compile(r"^(?:(?:do it|do that|the same)\s+)?again$|^once more$|^repeat(?: that)?$")
 #: Words that drop the task under discussion for a new one.
 _NEW_TASK_WORDS = r"forget (?:that|it|this)|start over|never ?mind|scratch that|new (?:task|plan)|instead of that"
 _NEW_TASK = re.compile(rf"\b(?:{_NEW_TASK_WORDS})\b")
@@ -151,8 +148,8 @@ def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
     said = _NEW_TASK_LEAD.sub("", whole) if _NEW_TASK.search(whole) else text
     if state.approved and goal is not None and goal.literals:
         talked_about = [*(state.moved or state.focus), *edits.goal_ids(goal.literals)]
-        other = _other_than(whole, talked_about, environment)  # "now open the other holder too"
-        follow = _follow_up(state, goal, other, environment, markers)
+        other = follow_ups.other_than(whole, talked_about, environment)  # "now open the other holder too"
+        follow = follow_ups.follow_up(state, goal, other, environment, markers)
         if follow is not None:
             return follow
         said = other if other != whole else said
@@ -433,67 +430,3 @@ def _ask(reply: str) -> Reading:
 
 def _looks_like_task(understanding: Understanding) -> bool:
     return bool(understanding.refusals)
-
-
-# ---- follow-ups ---------------------------------------------------------------------------------
-_OTHER = re.compile(r"\bthe other (?P<what>[a-z]+)\b")
-
-
-def _other_than(text: str, talked_about: list[str], env: Environment) -> str:
-    """*text* with "the other X" ("the other holder", "the other one") written as the one
-    object of X's kind (for "one": of the kinds of the movable objects talked about) that the
-    last task did not name; as written where that is not exactly one object."""
-
-    def one(match: re.Match[str]) -> str:
-        word = match.group("what")
-        if word in ("one", "ones"):
-            kinds = {e.kind for m in talked_about if (e := env.by_marker(m)) is not None and e.kind != "case"}
-        elif word in KIND_WORDS or word.rstrip("s") in KIND_WORDS:
-            kinds = {KIND_WORDS.get(word) or KIND_WORDS[word.rstrip("s")]}
-        else:
-            return match.group(0)
-        others = [
-            str(e.marker_id)
-            for e in env.objects
-            if e.kind in kinds and e.marker_id is not None and str(e.marker_id) not in talked_about
-        ]
-        return f"#{others[0]}" if len(others) == 1 else match.group(0)
-
-    return _OTHER.sub(one, text)
-
-def _follow_up(
-    state: DialogueState, current: Goal, text: str, env: Environment, markers: MarkerMap | None
-) -> Reading | None:
-    """*text* as the next task after the plan for *current* ran, about what it moved, or None."""
-    focus = state.moved or state.focus or edits.goal_ids(current.literals)
-    if _BACK.search(text):
-        return _ask(
-            "I cannot put things back where they stood: "
-            + CAPABILITIES[0].lower()
-            + CAPABILITIES[1:]
-            + '. Say where it should go instead, e.g. "put it in the blue case" or "give it to me".'
-        )
-    if _AGAIN.match(text):
-        return Reading(act=Act.FOLLOW_UP, goal=current, reply="The same task again.", focus=focus)
-    same = edits.again_for(text, list(current.literals), env, markers)
-    if same:
-        goal = Goal(literals=same)
-        said = "; ".join(literal_in_words(lit, env) for lit in same)
-        return Reading(act=Act.FOLLOW_UP, goal=goal, reply=f"Next: {said}.", focus=edits.goal_ids(same))
-    placed = discourse.with_places(text, list(current.literals), env)
-    if placed != text:  # "now put the blue cube in the same case", "the holder you just opened"
-        understanding = read_instruction(placed, env, markers)
-        if understanding.goal.literals and not understanding.questions:
-            said = "; ".join(literal_in_words(lit, env) for lit in understanding.goal.literals)
-            return answers.planned(Act.FOLLOW_UP, understanding, placed, reply=f"Next: {said}.")
-    if not re.search(r"\b(?:it|them|that one|this one|those|that)\b", text):
-        return None
-    movable = [m for m in focus if (e := env.by_marker(m)) is not None and e.kind not in ("case",)]
-    subject = movable[:1] if len(movable) >= 1 and not re.search(r"\bthem\b", text) else movable
-    resolved = edits.with_focus(re.sub(r"\bback to me\b", "to me", text), subject, env)
-    understanding = read_instruction(resolved, env, markers)
-    if not understanding.goal.literals:
-        return None
-    said = "; ".join(literal_in_words(lit, env) for lit in understanding.goal.literals)
-    focus_words = ", ".join(describe_id(m, env) for m in subject)
-    return answers.planned(Act.FOLLOW_UP, understanding, resolved, reply=f"Next ({focus_words}): {said}.")

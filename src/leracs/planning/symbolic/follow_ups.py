@@ -1,0 +1,86 @@
+"""Follow-ups after a plan ran: the next task about what it moved ("now give it to me", "do
+the same with the blue one", "again", "the other one too, same case", "now open the other
+holder"); "put it back" says what the primitives allow instead.
+"""
+
+from __future__ import annotations
+
+import re
+
+from leracs.planning.dialogue_state import Act, DialogueState, Reading
+from leracs.planning.goal import Goal
+from leracs.planning.symbolic import answers, discourse
+from leracs.planning.symbolic import goal_edits as edits
+from leracs.planning.symbolic.context import CAPABILITIES
+from leracs.planning.symbolic.language import read_instruction
+from leracs.planning.symbolic.lexicon import KIND_WORDS
+from leracs.planning.symbolic.references import describe_id
+from leracs.planning.symbolic.wording import literal_in_words
+from leracs.robot.markers import MarkerMap
+from leracs.scene.environment import Environment
+
+_BACK = re.compile(r"\b(?:put|place|move|bring|take)\b.*\bback\b(?!\s+to\s+me)|\bundo\b|\bwhere it was\b")
+_AGAIN = re.compile(r"^(?:(?:do it|do that|the same)\s+)?again$|^once more$|^repeat(?: that)?$")
+
+_OTHER = re.compile(r"\bthe other (?P<what>[a-z]+)\b")
+
+
+def other_than(text: str, talked_about: list[str], env: Environment) -> str:
+    """*text* with "the other X" ("the other holder", "the other one") written as the one
+    object of X's kind (for "one": of the kinds of the movable objects talked about) that the
+    last task did not name; as written where that is not exactly one object."""
+
+    def one(match: re.Match[str]) -> str:
+        word = match.group("what")
+        if word in ("one", "ones"):
+            kinds = {e.kind for m in talked_about if (e := env.by_marker(m)) is not None and e.kind != "case"}
+        elif word in KIND_WORDS or word.rstrip("s") in KIND_WORDS:
+            kinds = {KIND_WORDS.get(word) or KIND_WORDS[word.rstrip("s")]}
+        else:
+            return match.group(0)
+        others = [
+            str(e.marker_id)
+            for e in env.objects
+            if e.kind in kinds and e.marker_id is not None and str(e.marker_id) not in talked_about
+        ]
+        return f"#{others[0]}" if len(others) == 1 else match.group(0)
+
+    return _OTHER.sub(one, text)
+
+def follow_up(
+    state: DialogueState, current: Goal, text: str, env: Environment, markers: MarkerMap | None
+) -> Reading | None:
+    """*text* as the next task after the plan for *current* ran, about what it moved, or None."""
+    focus = state.moved or state.focus or edits.goal_ids(current.literals)
+    if _BACK.search(text):
+        reply = (
+            "I cannot put things back where they stood: "
+            + CAPABILITIES[0].lower()
+            + CAPABILITIES[1:]
+            + '. Say where it should go instead, e.g. "put it in the blue case" or "give it to me".'
+        )
+        return Reading(act=Act.ASK, reply=reply)
+    if _AGAIN.match(text):
+        return Reading(act=Act.FOLLOW_UP, goal=current, reply="The same task again.", focus=focus)
+    same = edits.again_for(text, list(current.literals), env, markers)
+    if same:
+        goal = Goal(literals=same)
+        said = "; ".join(literal_in_words(lit, env) for lit in same)
+        return Reading(act=Act.FOLLOW_UP, goal=goal, reply=f"Next: {said}.", focus=edits.goal_ids(same))
+    placed = discourse.with_places(text, list(current.literals), env)
+    if placed != text:  # "now put the blue cube in the same case", "the holder you just opened"
+        understanding = read_instruction(placed, env, markers)
+        if understanding.goal.literals and not understanding.questions:
+            said = "; ".join(literal_in_words(lit, env) for lit in understanding.goal.literals)
+            return answers.planned(Act.FOLLOW_UP, understanding, placed, reply=f"Next: {said}.")
+    if not re.search(r"\b(?:it|them|that one|this one|those|that)\b", text):
+        return None
+    movable = [m for m in focus if (e := env.by_marker(m)) is not None and e.kind not in ("case",)]
+    subject = movable[:1] if len(movable) >= 1 and not re.search(r"\bthem\b", text) else movable
+    resolved = edits.with_focus(re.sub(r"\bback to me\b", "to me", text), subject, env)
+    understanding = read_instruction(resolved, env, markers)
+    if not understanding.goal.literals:
+        return None
+    said = "; ".join(literal_in_words(lit, env) for lit in understanding.goal.literals)
+    focus_words = ", ".join(describe_id(m, env) for m in subject)
+    return answers.planned(Act.FOLLOW_UP, understanding, resolved, reply=f"Next ({focus_words}): {said}.")
