@@ -99,3 +99,18 @@ def test_a_rejection_with_an_instruction_replaces_the_goal(instruction: str, fee
 def test_a_rejection_without_an_instruction_keeps_the_plan() -> None:
     reading = read("Put the red cube in the red case", "no, cancel that")
     assert reading.act is Act.ASK and reading.goal is None
+
+
+def test_two_constraints_in_two_sentences_both_hold() -> None:
+    reading = read("put a rectangle on a cube", "not the green one. and not the red cube", "complex")
+    assert goal_of(reading) == [{"type": "on_top", "object": ["5"], "support": ["4"]}]
+
+
+def test_a_description_the_goals_object_fits_is_no_swap() -> None:
+    reading = read("give me the green long block", "yes the green one! the long one!", "complex")
+    assert reading.act is not Act.EDIT, reading.reply
+
+
+def test_an_addition_to_the_same_place() -> None:
+    reading = read("yellow rect into blue case", "also green rect, same case", "complex")
+    assert goal_of(reading) == [inside("5", "1"), inside("0", "1")]

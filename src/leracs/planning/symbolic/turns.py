@@ -105,7 +105,7 @@ def clean(text: str) -> list[str]:
 def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
     """What *text* does to the conversation (see the module doc)."""
     environment, markers, plan = context.environment, context.markers, context.plan
-    parts = answers.numbered(clean(text), environment)
+    parts = answers.numbered(clean(_wrong_then_right(text)), environment)
     pending = state.pending
     goal = plan.goal if plan is not None else None  # the Goal under discussion: the one the plan was made for
     instruction = plan.intent.instruction if plan is not None and plan.intent is not None else ""
@@ -179,13 +179,12 @@ def _edit(
 ) -> Reading | None:
     """*parts* as edits of the *current* goal (read from *instruction*), or None."""
     literals: list[GoalLiteral] = list(current.literals)
-    parts = _wrong_then_right(parts)
     unread: list[str] = []
     reordered = False
     focus = list(state.focus)
     answers: list[str] = []
     for part in parts:
-        body = _ASSENT_LEAD.sub("", part).strip()
+        body = re.sub(r"^and\s+(?=not\b|no\b)", "", _ASSENT_LEAD.sub("", part).strip())  # "... and not the red cube"
         if not body:
             continue
         swaps = edits.other_swaps(body, literals, env)
@@ -266,19 +265,14 @@ def _edited(
     return Reading(act=Act.EDIT, goal=goal, reply=_changes(current.literals, literals, env), focus=focus)
 
 
-_WRONG = re.compile(r"^(?:(?:that is|it is|thats|the)\s+)?wrong\s+(?:the\s+)?(?P<what>[a-z]+(?:\s+[a-z]+)?)$")
+_WRONG = re.compile(
+    r"^(?:(?:that is|it is|thats|this is)\s+)?(?:the\s+)?wrong\s+(?:the\s+)?(?P<what>[a-z]+)\s*[.,;:!]+\s*(?=\S)(?!(?:the\s+)?other\b)"
+)
 
 
-def _wrong_then_right(parts: list[str]) -> list[str]:
+def _wrong_then_right(text: str) -> str:
     """ "wrong holder. middle one" as the one correction "not the holder, middle one"."""
-    out: list[str] = []
-    for part in parts:
-        previous = _WRONG.match(out[-1]) if out else None
-        if previous is not None:
-            out[-1] = f"not the {previous.group('what')}, {part}"
-        else:
-            out.append(part)
-    return out
+    return _WRONG.sub(lambda m: f"not the {m.group('what')}, ", normalise(text))
 
 
 #: A turn that rejects the plan shown before it says something else ("nah. put the blue cube

@@ -354,6 +354,8 @@ def meant_swaps(
     if not found:
         return None
     named = [m for m in found if m not in used]
+    if any(same_role(m, n, env) for m in found if m in used for n in named):
+        return []  # "the long one" where the goal's rectangle is long too: it says the plan is right
     return [(old, new) for new in named for old in used if same_role(old, new, env)]
 
 
@@ -376,9 +378,15 @@ def choose(text: str, literals: Literals, env: Environment, markers: MarkerMap |
     return out if changed else None
 
 
+_SAME_PLACE = re.compile(r",?\s+(?:in |into |to |on )?(?:the )?same (?:case|box|place|spot|holder|one|container)$")
+
+
 def too(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
     """ "the yellow rectangle too": the last literal that moves something, for that object as
-    well; "put the blue cube there too": "there" is where the goal's one placed object goes."""
+    well ("also the green rectangle, same case"); "put the blue cube there too": "there" is where
+    the goal's one placed object goes."""
+    if re.match(r"^(?:and\s+)?also\b", text):
+        text = _SAME_PLACE.sub(" too", text)
     match = _P["too"].match(text)
     if match is None:
         return None
