@@ -114,3 +114,8 @@ def test_a_description_the_goals_object_fits_is_no_swap() -> None:
 def test_an_addition_to_the_same_place() -> None:
     reading = read("yellow rect into blue case", "also green rect, same case", "complex")
     assert goal_of(reading) == [inside("5", "1"), inside("0", "1")]
+
+
+def test_other_without_its_article() -> None:
+    reading = read("put the red cube in the case on the right", "no. other case")
+    assert goal_of(reading) == [inside("3", "2")]

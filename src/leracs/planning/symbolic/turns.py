@@ -185,6 +185,8 @@ def _edit(
     answers: list[str] = []
     for part in parts:
         body = re.sub(r"^and\s+(?=not\b|no\b)", "", _ASSENT_LEAD.sub("", part).strip())  # "... and not the red cube"
+        # "no. other case", not "other way round"
+        body = re.sub(r"^((?:use|take|choose|pick|try)\s+)?other\b(?!\s+way\b)", r"\1the other", body)
         if not body:
             continue
         swaps = edits.other_swaps(body, literals, env)
@@ -266,7 +268,8 @@ def _edited(
 
 
 _WRONG = re.compile(
-    r"^(?:(?:that is|it is|thats|this is)\s+)?(?:the\s+)?wrong\s+(?:the\s+)?(?P<what>[a-z]+)\s*[.,;:!]+\s*(?=\S)(?!(?:the\s+)?other\b)"
+    r"^(?:(?:that is|it is|thats|this is)\s+)?(?:the\s+)?wrong\s+(?:the\s+)?(?P<what>[a-z]+)\s*[.,;:!]+\s*"
+    r"(?=\S)(?!(?:the\s+)?other\b)"
 )
 
 
