@@ -13,7 +13,8 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 
 from leracs.planning.symbolic import lexicon
-from leracs.planning.symbolic.destinations import PLACE_NOUNS, count_at, directions_at, parse_destination
+from leracs.planning.symbolic.counts import count_at, directions_at
+from leracs.planning.symbolic.destinations import PLACE_NOUNS, parse_destination
 from leracs.planning.symbolic.lexicon import (
     COLOUR_WORDS,
     COUNT_WORDS,

@@ -9,8 +9,8 @@ after it; they never look at the Environment.
 from __future__ import annotations
 
 from leracs.planning.symbolic import lexicon
+from leracs.planning.symbolic.counts import count_at, directions_at, fraction_at
 from leracs.planning.symbolic.lexicon import (
-    COUNT_WORDS,
     DIRECTION_WORDS,
     EXCEPT_LEADS,
     KIND_WORDS,
@@ -21,64 +21,7 @@ from leracs.planning.symbolic.lexicon import (
 from leracs.planning.symbolic.phrases import Dest, Destination, find_np, parse_np
 from leracs.planning.symbolic.references import Mode, NounPhrase
 
-
 # ---- destinations ----------------------------------------------------------------------
-def count_at(tokens: list[Token], i: int) -> tuple[int | None, int]:
-    """A push count at *i* ("twice", "3 times", "10 cm"), and the index after it."""
-    if i >= len(tokens):
-        return None, i
-    w = tokens[i].text
-    nxt = tokens[i + 1].text if i + 1 < len(tokens) else ""
-    if w in ("once", "twice", "thrice"):
-        return COUNT_WORDS[w], i + 1
-    number: float | None = None
-    if w in COUNT_WORDS:
-        number = COUNT_WORDS[w]
-    else:
-        try:
-            number = float(w)
-        except ValueError:
-            return None, i
-    if nxt in ("time", "times", "x", "step", "steps", "push", "pushes"):
-        return int(number), i + 2
-    if nxt in ("cm", "centimeter", "centimetre", "centimeters", "centimetres"):
-        return max(1, round(number / 5.0)), i + 2
-    if nxt in ("mm", "millimeter", "millimetre"):
-        return max(1, round(number / 50.0)), i + 2
-    if nxt in DIRECTION_WORDS or (nxt in ("to", "the") and i + 2 < len(tokens)):
-        return int(number), i + 1
-    return None, i
-
-
-def directions_at(tokens: list[Token], start: int) -> tuple[list[str], int]:
-    """Push directions from *start*: "twice to the right", "forward 3 times", "10 cm left"."""
-    out: list[str] = []
-    pending: int | None = None
-    i = start
-    while i < len(tokens):
-        w = tokens[i].text
-        count, j = count_at(tokens, i)
-        if count is not None:
-            pending = count
-            i = j
-            continue
-        if w in DIRECTION_WORDS:
-            direction = DIRECTION_WORDS[w]
-            after, j = count_at(tokens, i + 1)
-            times = pending or after or 1
-            if pending is None and after is not None:
-                i = j - 1
-            out += [direction] * times
-            pending = None
-            i += 1
-            continue
-        if w in ("to", "the", "and", "then", "side", "direction", "more", "further", "again"):
-            i += 1
-            continue
-        break
-    return out, i
-
-
 PLACE_NOUNS: frozenset[str] = lexicon.word_set("destinations.PLACE_NOUNS")
 
 
@@ -177,6 +120,11 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
             separate = True
             i += 1
             continue
+        part, after_part = fraction_at(tokens, i)
+        if part is not None and dest is not None and dest.kind is Dest.TOWARD and dest.fraction is None:
+            dest.fraction = part  # "towards the yellow rectangle, only half the distance"
+            i = after_part
+            continue
         if dest is not None:
             after = _colour_phrase(tokens, i)
             if after != i:
@@ -214,6 +162,10 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
                 dest = Destination(Dest.INSIDE, np)
                 i = k
                 continue
+        ahead = [t.text for t in tokens[i + 1 : i + 4]]
+        if w == "in" and "of" in ahead and ahead[: ahead.index("of")] in (["direction"], ["the", "direction"]):
+            w, i = "towards", i + ahead.index("of") + 1  # "in (the) direction of the right holder"
+            nxt = tokens[i + 1].text if i + 1 < n else ""
         beside, after = beside_at(tokens, i)
         if beside is not None:
             dest, i = beside, after
@@ -338,10 +290,11 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
             dest = Destination(Dest.AT_POSITION, np, text="to the position of")
             i = k
             continue
-        if w in ("halfway", "half") or (w == "part" and nxt == "of"):
-            np, k = find_np(tokens, i + 1, min(n, i + 6))
-            dest = Destination(Dest.TOWARD, np, fraction=0.5, text="halfway to")
-            i = k if np is not None else i + 1
+        if part is not None or (w == "part" and nxt == "of"):
+            np, k = find_np(tokens, after_part if part else i + 1, min(n, after_part + 6))
+            dest = Destination(Dest.TOWARD, np, fraction=part or 0.5, text="halfway to" if part in (None, 0.5) else
+                               f"{part:.0%} of the way to")
+            i = k if np is not None else max(i + 1, after_part)
             continue
         if w in ("towards", "toward"):
             np, k = parse_np(tokens, i + 1)

@@ -19,6 +19,7 @@ from __future__ import annotations
 from leracs.planning.goal import Goal
 from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.clauses import Clause, ClauseKind, classify, split_clauses
+from leracs.planning.symbolic.counts import push_modifier
 from leracs.planning.symbolic.destinations import parse_destination
 from leracs.planning.symbolic.framing import (
     drop_asides,
@@ -185,6 +186,10 @@ def _join_parts(parts: list[list[Token]]) -> list[list[Token]]:
         nxt = parts[k + 1] if k + 1 < len(parts) else None
         if nxt is not None and _wish_subjects(part, nxt):
             parts[k + 1] = [*part, Token("and", False, "and"), *nxt]  # "I'd like X and Y to end up in Z"
+            k += 1
+            continue
+        if out and push_modifier(part):
+            out[-1] = [*out[-1], *part]  # "push the fuse back, 10 cm"
             k += 1
             continue
         first = _bare_np(part)

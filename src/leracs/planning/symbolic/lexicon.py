@@ -207,7 +207,7 @@ _NOUNS = sorted(set(KIND_WORDS) | {w + "s" for w in KIND_WORDS} | {"boxes"} | se
 #: Words after which a noun (or a colour) is expected.
 _NOUN_BEFORE = word_set("lexicon._NOUN_BEFORE") | set(COLOUR_WORDS)
 #: Common words that look like lexicon words but must never be "corrected".
-_KEEP = word_set("lexicon._KEEP") | set(measure_map("spatial.BEFORE"))
+_KEEP = word_set("lexicon._KEEP") | set(measure_map("spatial.BEFORE")) | set(number_map("destinations.FRACTIONS"))
 #: Frequent misspellings difflib cannot fix safely (too short, or too far).
 TYPOS = word_map("lexicon.TYPOS")
 #: Nouns that name an action the robot cannot do ("make a full rotation").
@@ -257,7 +257,8 @@ _NUMBERED_KINDS = word_tuple("lexicon._NUMBERED_KINDS")
 _KIND_NUMBER = re.compile(
     r"\b((?:" + "|".join(_NUMBERED_KINDS) + r")(?:es|s)?)\s+[\"'`]*(\d{1,3})(?!\d)[\"'`]*"
     r"(?!\s*(?:(?:little|small|tiny|gentle|quick|short|more)\s+)?"
-    r"(?:times?|x\b|cm|centimet|mm|steps?|inch|push(?:es)?|nudges?|shoves?|taps?|degrees?|deg\b))"
+    r"(?:times?|x\b|cm|centimet|mm|steps?|inch|push(?:es)?|nudges?|shoves?|taps?|degrees?|deg\b"
+    + "".join(rf"|{part}\b" for part in number_map("destinations.FRACTIONS")) + "))"
 )
 #: "x2", "2x", "x 3": a count of pushes ("push it right x2").
 _TIMES = re.compile(r"(?:\bx\s?(\d{1,2})\b|\b(\d{1,2})\s?x\b)")

@@ -33,7 +33,7 @@ def push_literals(ctx: Context, clause: Clause) -> None:
             ctx.literals.append(Push(object=ids, directions=dest.directions))
         return
     clause_ids = [m for ids in slots for m in ids]
-    role = Role.ITEM if dest.kind in (Dest.AT_POSITION, Dest.TOWARD) else Role.ANY
+    role = Role.ITEM if dest.kind is Dest.AT_POSITION else Role.ANY  # part of the way towards a holder is fine
     target = resolve_in(ctx, dest.np, role, clause_ids)
     if not target.ok:
         return

@@ -1,0 +1,128 @@
+"""Push counts, directions and parts of the way: "twice to the right", "forward 3 times",
+"10 cm left", "back toward you three times", "a quarter of the way", "half the distance".
+
+The readers take a clause's tokens and an index and give what they read and the index
+after it; they never look at the Environment.
+"""
+
+from __future__ import annotations
+
+from leracs.planning.symbolic import lexicon
+from leracs.planning.symbolic.lexicon import COUNT_WORDS, DIRECTION_WORDS, WORDS, Token
+
+#: Denominators of the parts of the way ("quarter": 4).
+FRACTIONS: dict[str, int] = lexicon.number_map("destinations.FRACTIONS")
+#: Phrases after a direction that restate it ("toward you": backward), by their words.
+_GLOSSES: dict[tuple[str, ...], str] = {
+    tuple(phrase.split()): meant for phrase, meant in lexicon.word_map("destinations._DIRECTION_GLOSSES").items()
+}
+_ORDINALS = frozenset(lexicon.number_map("spatial.ORDINALS"))
+
+
+def count_at(tokens: list[Token], i: int) -> tuple[int | None, int]:
+    """A push count at *i* ("twice", "3 times", "10 cm"), and the index after it."""
+    if i >= len(tokens):
+        return None, i
+    w = tokens[i].text
+    nxt = tokens[i + 1].text if i + 1 < len(tokens) else ""
+    if w in ("once", "twice", "thrice"):
+        return COUNT_WORDS[w], i + 1
+    number: float | None = None
+    if w in COUNT_WORDS:
+        number = COUNT_WORDS[w]
+    else:
+        try:
+            number = float(w)
+        except ValueError:
+            return None, i
+    if nxt in ("time", "times", "x", "step", "steps", "push", "pushes"):
+        return int(number), i + 2
+    if nxt in ("cm", "centimeter", "centimetre", "centimeters", "centimetres"):
+        return max(1, round(number / 5.0)), i + 2
+    if nxt in ("mm", "millimeter", "millimetre"):
+        return max(1, round(number / 50.0)), i + 2
+    if nxt in DIRECTION_WORDS or (nxt in ("to", "the") and i + 2 < len(tokens)):
+        return int(number), i + 1
+    return None, i
+
+
+def gloss_at(tokens: list[Token], i: int, direction: str) -> int:
+    """The index after a phrase at *i* that restates *direction* ("toward you" after
+    "back"), or *i*: none, or one that means another direction."""
+    texts = tuple(t.text for t in tokens[i : i + 4])
+    for phrase, meant in _GLOSSES.items():
+        if texts[: len(phrase)] == phrase and meant == direction:
+            return i + len(phrase)
+    return i
+
+
+def _filler_before_count(tokens: list[Token], i: int) -> int:
+    """The index after fillers at *i* ("um", "so") that a count follows, or *i*."""
+    j = i
+    while j < len(tokens) and tokens[j].text in WORDS["destinations._COUNT_FILLERS"]:
+        j += 1
+    return j if j > i and count_at(tokens, j)[0] is not None else i
+
+
+def directions_at(tokens: list[Token], start: int) -> tuple[list[str], int]:
+    """Push directions from *start*: "twice to the right", "forward 3 times", "10 cm left",
+    "back toward you three times"; a count said again ("twice so two times") counts once."""
+    out: list[str] = []
+    pending: int | None = None
+    i = start
+    while i < len(tokens):
+        w = tokens[i].text
+        count, j = count_at(tokens, i)
+        if count is not None:
+            pending = count
+            i = j
+            continue
+        if w in DIRECTION_WORDS:
+            direction = DIRECTION_WORDS[w]
+            glossed = gloss_at(tokens, i + 1, direction)
+            after, j = count_at(tokens, _filler_before_count(tokens, glossed))
+            if pending is None and after is not None:
+                again, past = count_at(tokens, _filler_before_count(tokens, j))
+                glossed = past if again == after else j  # "twice so two times" is twice
+            out += [direction] * (pending or after or 1)
+            pending = None
+            i = glossed
+            continue
+        if w in ("to", "the", "and", "then", "side", "direction", "more", "further", "again"):
+            i += 1
+            continue
+        break
+    return out, i
+
+
+def fraction_at(tokens: list[Token], i: int) -> tuple[float | None, int]:
+    """A part of the way at *i* ("halfway", "a quarter of the way", "three quarters",
+    "half the distance"), and the index after it (past "of the way", "the distance")."""
+    texts = [t.text for t in tokens[i : i + 2]] + ["", ""]
+    if texts[0] == "halfway":
+        value, j = 0.5, i + 1
+    elif texts[1] in FRACTIONS and (texts[0] in ("a", "an") or texts[0] in COUNT_WORDS or texts[0].isdigit()):
+        share = int(texts[0]) if texts[0].isdigit() else COUNT_WORDS.get(texts[0], 1)
+        value, j = share / FRACTIONS[texts[1]], i + 2
+    elif texts[0] in FRACTIONS and texts[0] not in _ORDINALS:
+        value, j = 1 / FRACTIONS[texts[0]], i + 1
+    else:
+        return None, i
+    if value >= 1.0:
+        return None, i
+    while j < len(tokens) and tokens[j].text in ("of", "the", "way", "distance"):
+        j += 1
+    return value, j
+
+
+def push_modifier(part: list[Token]) -> bool:
+    """Whether a part cut off at a comma only says how far to push: "10 cm", "two times",
+    "only half the distance", "a quarter of the way", "away from you"."""
+    i = 0
+    while i < len(part) and part[i].text in WORDS["destinations._MEASURE_HEDGES"]:
+        i += 1
+    if i >= len(part):
+        return False
+    ends = [count_at(part, i)[1], fraction_at(part, i)[1]]
+    ends += [gloss_at(part, i, meant) for meant in set(_GLOSSES.values())]
+    return len(part) in ends
