@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from leracs.planning.goal import Push, PushToward
+from leracs.planning.goal import AtPositionOf, DrawerOpen, HandOver, Inside, Push, PushToward
 from leracs.planning.symbolic.language import read_instruction
 
 from .helpers import scene
@@ -62,3 +62,36 @@ def test_pushes_are_read(setting: tuple, text: str, expected: list) -> None:  # 
 def test_unsure_pushes_still_ask_or_stay_short(text: str) -> None:
     understanding = read_instruction(text, *FUSE)
     assert not understanding.goal.literals or understanding.goal.literals == [Push(object="2", directions=["forward"])]
+
+
+@pytest.mark.parametrize(
+    ("setting", "text", "expected"),
+    [
+        (
+            FUSE,
+            "Open the holder farthest from the fuse and put the fuse in there.",
+            [DrawerOpen(holder="4"), Inside(object="2", container="4")],
+        ),
+        (
+            FUSE,
+            "The holder nearest the fuse: open it and put the fuse inside.",
+            [DrawerOpen(holder="0"), Inside(object="2", container="0")],
+        ),
+        (FUSE, "opn middle holdr n put fuse in thx", [DrawerOpen(holder="0"), Inside(object="2", container="0")]),
+        (
+            FUSE,
+            "Could you open the right-hand fuse holder and place the fuse in it, please?",
+            [DrawerOpen(holder="4"), Inside(object="2", container="4")],
+        ),
+        (SIMPLE, "3 -> handover", [HandOver(object="3")]),
+        (SIMPLE, "pls giv me 1 of the cubes thx", [HandOver(object=["3", "4"])]),
+        (COMPLEX, "push 3 -> pos of 0", [AtPositionOf(object="3", target="0")]),
+    ],
+)
+def test_places_said_again_and_ids_are_read(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
+    assert read_instruction(text, *setting).goal.literals == expected
+
+
+def test_inside_with_nothing_named_before_asks() -> None:
+    understanding = read_instruction("put the fuse inside", *FUSE)
+    assert not understanding.goal.literals and understanding.questions

@@ -80,6 +80,15 @@ def _later_destination(tokens: list[Token], i: int) -> bool:
     return any(w in ("in", "into", "inside", "onto") or texts[k:k + 2] == ["on", "top"] for k, w in enumerate(texts))
 
 
+#: Words that may end a clause after "in" with no object ("put the fuse in there, thanks").
+_AFTER_BARE_IN = WORDS["framing._FRAGMENT_WORDS"] - {"here", "me"}
+
+
+def _ends_clause(tokens: list[Token], j: int) -> bool:
+    """Whether nothing but "there", "please" or "thanks" follows *j*."""
+    return all(t.text in _AFTER_BARE_IN for t in tokens[j:])
+
+
 def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | None, bool, bool, int]:
     """The destination after the object: (destination, sort by colour, separate, index)."""
     sort = separate = reverse = False
@@ -227,6 +236,8 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
                     sort = True  # "in the same colour case", not "in the same case"
                 j += 1
             np, k = parse_np(tokens, j)
+            if np is None and not separate and j == i + 1 and w != "within" and _ends_clause(tokens, j):
+                np, k = NounPhrase(text="it", pronoun="it"), n  # "open the holder and put the fuse in (there)"
             if np is None and separate:
                 np = NounPhrase(text="the cases", kind="case", plural=True)
                 k = j

@@ -309,6 +309,19 @@ def _literal_words(match: re.Match[str]) -> str:
 
 
 _DASH = re.compile(r"\s+-{1,2}\s+|\s*[\u2013\u2014]\s*")
+_ARROWS = r"(?:->|=>|-->|→|⟶)"
+_CLAUSE_END = r"(?=\s*(?:$|[,.;!?]|(?:and|then|first|as|too|also|now|please|thanks)\b))"
+#: A bare number next to an arrow, or alone after "open", "into" or
+#: "position of", is a marker id ("3 -> 1", "open 0", "pos of 0").
+_BARE_IDS = (
+    re.compile(r"(?<![\w#.])()(\d{1,3})(?=\s*" + _ARROWS + ")"),
+    re.compile(r"(" + _ARROWS + r")\s*(\d{1,3})(?!\w|\.\d)"),
+    re.compile(r"\b(open\s+|into\s+|(?:pos|position|spot|place)\s+of\s+)(\d{1,3})" + _CLAUSE_END),
+)
+#: "1" for "one" after a colour or before "of" ("the red 1", "1 of the cubes").
+_ONE = re.compile(r"(?<![\w#.])()1(?=\s+of\b)|\b((?:" + "|".join(COLOUR_WORDS) + r") )1(?!\w|\.\d)")
+#: "the right-hand holder": the right holder.
+_HAND_SIDE = re.compile(r"\b(left|right)[- ]hand(?:ed)?\b(?!\s+(?:me|it|them|him|her|us|over|the|a|this|that)\b)")
 _STRETCHED = re.compile(r"([a-z])\1{2,}")
 _SENTENCE_END = re.compile(r"[.!?;\n]+")
 _WORD = re.compile(r"#\d+|\d+(?:\.\d+)?|[a-z]+")
@@ -318,6 +331,9 @@ def normalise(text: str) -> str:
     """Lower-case text with marker references as ``#N`` and without emoticons or emoji."""
     out = text.replace("’", "'").replace("‘", "'").replace("“", '"').replace("”", '"')
     out = out.replace("\\", " ").lower()
+    out = _HAND_SIDE.sub(r"\1", _ONE.sub(lambda m: f"{m.group(1) or m.group(2) or ''}one", out))
+    for bare in _BARE_IDS:
+        out = bare.sub(lambda m: f"{m.group(1)} #{int(m.group(2))}", out)
     out = _ARROW.sub(" to ", out)
     out = _DASH.sub(", ", out)  # "... -- scratch that, in the red case"
     out = _ID_RELATION.sub(lambda m: f" #{int(m.group(1))} {m.group(2)} #{int(m.group(3))} ", out)
