@@ -95,3 +95,21 @@ def test_places_said_again_and_ids_are_read(setting: tuple, text: str, expected:
 def test_inside_with_nothing_named_before_asks() -> None:
     understanding = read_instruction("put the fuse inside", *FUSE)
     assert not understanding.goal.literals and understanding.questions
+
+
+@pytest.mark.parametrize(
+    ("setting", "text", "expected"),
+    [
+        (
+            SIMPLE,
+            "put the red cube in the uh blue no wait the red case the red one",
+            [Inside(object="3", container="2")],
+        ),
+        (COMPLEX, "give me the green no the yellow rectangle", [HandOver(object="5")]),
+        (FUSE, "open the right holder no sorry the middle one the middle holder", [DrawerOpen(holder="0")]),
+        (FUSE, "open the right holder, I mean the middle one", [DrawerOpen(holder="0")]),
+        (SIMPLE, "give me the red cube, no, the right one", [HandOver(object="4")]),
+    ],
+)
+def test_spoken_corrections_replace(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
+    assert read_instruction(text, *setting).goal.literals == expected

@@ -19,8 +19,8 @@ from __future__ import annotations
 from leracs.planning.goal import Goal
 from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.clauses import Clause, ClauseKind, classify, split_clauses
+from leracs.planning.symbolic.corrections import alternative, correct, correction, excludes_from, names_again
 from leracs.planning.symbolic.counts import push_modifier
-from leracs.planning.symbolic.destinations import parse_destination
 from leracs.planning.symbolic.framing import (
     drop_asides,
     indifferent,
@@ -33,7 +33,6 @@ from leracs.planning.symbolic.framing import (
 from leracs.planning.symbolic.lexicon import (
     COLOUR_WORDS,
     CONDITION_WORDS,
-    CORRECTION_WORDS,
     EXCEPT_WORDS,
     Token,
     normalise,
@@ -110,7 +109,8 @@ def _clauses_of(tokens: list[Token]) -> list[Clause]:
         if place is not None and place.kind in _CONTAINER_KINDS:
             out[-1].destination = Destination(Dest.UNCLEAR, place)  # "the same with the blue cube and the blue case"
             continue
-        restated = part if verbless_after_action and not _has_verb(part) else restate(part)
+        kept = (verbless_after_action and not _has_verb(part)) or names_again(part)
+        restated = part if kept else restate(part)
         pieces = [part] if restated is part else split_clauses(restated)
         part_text = " ".join(t.surface for t in part)
         for piece in pieces:
@@ -237,78 +237,6 @@ def _wish_subjects(part: list[Token], nxt: list[Token]) -> bool:
     )
 
 
-def _correction(clause: Clause, tokens: list[Token]) -> tuple[Destination | None, NounPhrase | None] | None:
-    """What a correction clause puts right: a new destination or a new object (None: not one)."""
-    if len(tokens) > 1 and tokens[0].text in ("or", "but", "and") and tokens[1].text in CORRECTION_WORDS:
-        tokens = tokens[1:]  # "..., or actually the red one"
-    i = 0
-    while i < len(tokens) and tokens[i].text in CORRECTION_WORDS:
-        i += 1
-    if tokens[:1] and tokens[0].text == "not" and i == 1:
-        return None  # "..., not the red one": rules an object out, names no new one
-    if i == 0 or clause.kind not in (ClauseKind.FILLER, ClauseKind.CONJUNCT, ClauseKind.ELLIPSIS, ClauseKind.UNKNOWN):
-        return None
-    rest = tokens[i:]
-    if not rest:
-        return (None, None)
-    dest, _, _, _ = parse_destination(rest, 0)
-    if dest is not None and dest.np is not None and rest[0].text in ("in", "into", "on", "onto", "inside", "to"):
-        return (dest, None)
-    np, end = parse_np(rest, 0)
-    vague = np is not None and np.kind in (None, "thing") and not np.colours and np.marker is None and not np.other
-    if np is not None and np.pronoun is None and end >= len(rest) - 2 and not vague:
-        return (None, np)  # not "that's all": it names nothing new
-    return None
-
-
-def _alternative(words: list[Token]) -> bool:
-    """ "..., or the red one" after an action: another object offered instead (a choice
-    or a correction; which, the words alone do not say)."""
-    if not words or words[0].text != "or":
-        return False
-    np, end = parse_np(words, 1)
-    return np is not None and np.pronoun is None and end == len(words)
-
-
-def _excludes_from(last: Clause, words: list[Token]) -> bool:
-    """ "(but) not the blue one" after an action on any one or all of a kind: the object
-    of *last* leaves that one out (True when it was read so)."""
-    lead = 2 if [t.text for t in words[:2]] == ["but", "not"] else 1 if words[:1] and words[0].text == "not" else 0
-    if not lead or not last.objects:
-        return False
-    target = last.objects[-1]
-    if target.pronoun is not None or not (target.plural or target.quantifier is not None or target.bare):
-        return False
-    np, end = parse_np(words, lead)
-    if np is None or np.pronoun is not None or end != len(words):
-        return False
-    target.excluded.append(np)
-    return True
-
-
-def _correct(last: Clause, dest: Destination | None, np: NounPhrase | None) -> None:
-    last.corrected = True
-    if dest is not None:
-        last.destination = dest
-        return
-    if np is None:
-        return
-    dest_np = last.destination.np if last.destination is not None else None
-    if dest_np is not None and (
-        np.kind in _CONTAINER_KINDS
-        or (np.kind in (None, "thing") and dest_np.kind in _CONTAINER_KINDS)
-        or (np.kind == dest_np.kind and np.kind not in (None, "thing"))  # the last noun of that kind
-    ):
-        assert last.destination is not None
-        if np.kind in (None, "thing"):
-            np.kind = dest_np.kind
-        last.destination = Destination(last.destination.kind, np)
-    elif last.objects:
-        if np.kind in (None, "thing"):
-            np.kind = last.objects[-1].kind
-        last.objects[-1] = np
-
-
 def read_instruction(instruction: str, environment: Environment, markers: MarkerMap | None = None) -> Understanding:
     """Parse *instruction* into a goal over *environment* (markers give "middle" and such)."""
     text = normalise(instruction)
@@ -321,19 +249,19 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
         for clause in _sentence_clauses(tower_command(tokens)):
             words = [Token(w, False, w) for w in clause.text.split()]
             last = next((c for c in reversed(clauses) if c.kind == ClauseKind.ACTION), None)
-            if last is not None and _excludes_from(last, words):
+            if last is not None and excludes_from(last, words):
                 continue  # "give me a cube, but not the blue one"
-            if last is not None and clause.kind == ClauseKind.FILLER and _alternative(words):
+            if last is not None and clause.kind == ClauseKind.FILLER and alternative(words):
                 ctx.ask(f'do you mean "{last.text}" or "{clause.text}"? Please say which one')
                 continue
-            fix = _correction(clause, words) if last is not None else None
+            fix = correction(clause, words) if last is not None else None
             if (
                 fix is None
                 and pending_correction
                 and last is not None
                 and clause.kind in (ClauseKind.ELLIPSIS, ClauseKind.CONJUNCT, ClauseKind.UNKNOWN)
             ):
-                fix = _correction(clause, [Token("no", False, "no"), *words])
+                fix = correction(clause, [Token("no", False, "no"), *words])
             if (
                 fix is None
                 and pending_correction
@@ -347,7 +275,7 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
                 if fix == (None, None):
                     pending_correction = True
                 else:
-                    _correct(last, *fix)
+                    correct(last, *fix)
                 continue
             clauses.append(clause)
     clauses = _merge(clauses)

@@ -320,6 +320,10 @@ _BARE_IDS = (
 )
 #: "1" for "one" after a colour or before "of" ("the red 1", "1 of the cubes").
 _ONE = re.compile(r"(?<![\w#.])()1(?=\s+of\b)|\b((?:" + "|".join(COLOUR_WORDS) + r") )1(?!\w|\.\d)")
+#: A correction spoken without commas ("in the blue no wait the red case"): commas around it.
+_SPOKEN_CORRECTION = re.compile(
+    r"(?<=[a-z0-9])\s+(" + "|".join(word_tuple("lexicon.SPOKEN_CORRECTIONS")) + r")\s+(?=(?:the|in|into|on|onto)\b)"
+)
 #: "the right-hand holder": the right holder.
 _HAND_SIDE = re.compile(r"\b(left|right)[- ]hand(?:ed)?\b(?!\s+(?:me|it|them|him|her|us|over|the|a|this|that)\b)")
 _STRETCHED = re.compile(r"([a-z])\1{2,}")
@@ -331,6 +335,7 @@ def normalise(text: str) -> str:
     """Lower-case text with marker references as ``#N`` and without emoticons or emoji."""
     out = text.replace("’", "'").replace("‘", "'").replace("“", '"').replace("”", '"')
     out = out.replace("\\", " ").lower()
+    out = _SPOKEN_CORRECTION.sub(r", \1 ", out)
     out = _HAND_SIDE.sub(r"\1", _ONE.sub(lambda m: f"{m.group(1) or m.group(2) or ''}one", out))
     for bare in _BARE_IDS:
         out = bare.sub(lambda m: f"{m.group(1)} #{int(m.group(2))}", out)

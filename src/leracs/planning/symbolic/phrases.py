@@ -293,3 +293,19 @@ def find_np(tokens: list[Token], start: int, stop: int | None = None) -> tuple[N
         if np is not None:
             return np, j
     return None, start
+
+
+def restated_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
+    """A noun phrase at *start*, and the one right after it when it says the same again
+    ("the red case the red one", "the middle one the middle holder"): the one that names a kind."""
+    np, end = parse_np(tokens, start)
+    again, after = parse_np(tokens, end) if np is not None and end < len(tokens) else (None, end)
+    if np is None or again is None or np.pronoun is not None or again.pronoun is not None:
+        return np, end
+    vague = {None, "thing"}
+    same_kind = np.kind == again.kind or np.kind in vague or again.kind in vague
+    if not same_kind or set(np.colours) != set(again.colours) or (np.places and again.places != np.places):
+        return np, end
+    if np.adjectives and again.adjectives and np.adjectives != again.adjectives:
+        return np, end
+    return (again if np.kind in vague else np), after
