@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from leracs.planning.goal import AtPositionOf, DrawerOpen, HandOver, Inside, Push, PushToward
+from leracs.planning.goal import AtPositionOf, Beside, DrawerOpen, HandOver, Inside, Push, PushToward
 from leracs.planning.symbolic.language import read_instruction
 
 from .helpers import scene
@@ -113,3 +113,29 @@ def test_inside_with_nothing_named_before_asks() -> None:
 )
 def test_spoken_corrections_replace(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
     assert read_instruction(text, *setting).goal.literals == expected
+
+
+@pytest.mark.parametrize(
+    ("setting", "text", "expected"),
+    [
+        (SIMPLE, "drop the left block in the box at the back on the right side", [Inside(object="3", container="1")]),
+        (
+            SIMPLE,
+            "The box at the back on the left: put the right-hand cube in it.",
+            [Inside(object="4", container="2")],
+        ),
+        (
+            COMPLEX,
+            "The box on the right at the back: put the block on the far left in it.",
+            [Inside(object="3", container="1")],
+        ),
+        (COMPLEX, "Slide the blue cube right up next to the green rectangle.", [Beside(object="4", target="0")]),
+    ],
+)
+def test_places_in_turn_and_topics_before_a_colon(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
+    assert read_instruction(text, *setting).goal.literals == expected
+
+
+def test_the_back_alone_is_a_tie_between_the_cases() -> None:
+    understanding = read_instruction("put the red cube in the box at the back", *SIMPLE)
+    assert not understanding.goal.literals and understanding.questions

@@ -324,6 +324,11 @@ _ONE = re.compile(r"(?<![\w#.])()1(?=\s+of\b)|\b((?:" + "|".join(COLOUR_WORDS) +
 _SPOKEN_CORRECTION = re.compile(
     r"(?<=[a-z0-9])\s+(" + "|".join(word_tuple("lexicon.SPOKEN_CORRECTIONS")) + r")\s+(?=(?:the|in|into|on|onto)\b)"
 )
+#: "right" that only stresses a place ("right up next to it", "right behind the case").
+_RIGHT_AT = re.compile(
+    r"(?<!the )(?<!to )(?<!your )(?<!my )\bright\s+(?:up\s+)?"
+    r"(?=(?:next\s+to|behind|beside|against|in\s+front\s+of|on\s+top\s+of)\b)"
+)
 #: "the right-hand holder": the right holder.
 _HAND_SIDE = re.compile(r"\b(left|right)[- ]hand(?:ed)?\b(?!\s+(?:me|it|them|him|her|us|over|the|a|this|that)\b)")
 _STRETCHED = re.compile(r"([a-z])\1{2,}")
@@ -335,6 +340,7 @@ def normalise(text: str) -> str:
     """Lower-case text with marker references as ``#N`` and without emoticons or emoji."""
     out = text.replace("’", "'").replace("‘", "'").replace("“", '"').replace("”", '"')
     out = out.replace("\\", " ").lower()
+    out = _RIGHT_AT.sub("", out)
     out = _SPOKEN_CORRECTION.sub(r", \1 ", out)
     out = _HAND_SIDE.sub(r"\1", _ONE.sub(lambda m: f"{m.group(1) or m.group(2) or ''}one", out))
     for bare in _BARE_IDS:
@@ -358,6 +364,7 @@ def normalise(text: str) -> str:
     out = _LITERAL.sub(_literal_words, out)
     for contraction, replacement in _CONTRACTIONS:
         out = re.sub(contraction, replacement, out)
+    out = re.sub(r"(?<!\d):(?!\d)", ", ", out)  # "the box on the left: put the cube in it"
     out = _NON_TEXT.sub(" ", out)
     out = _STRETCHED.sub(r"\1", out)  # "pleeeease", "sooo"
     return re.sub(r"[ \t]+", " ", out).strip()

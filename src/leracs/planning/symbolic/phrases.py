@@ -274,9 +274,11 @@ def _parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
                 break
     if np.kind is not None:
         places, j = spatial.read_after(tokens, start, i, parse_np, rank)
-        np.places += places
-        words += [t.surface for t in tokens[i:j]]
-        i = j
+        while places:  # "the box at the back on the right": each qualifier in turn
+            np.places += places
+            words += [t.surface for t in tokens[i:j]]
+            i = j
+            places, j = spatial.read_after(tokens, start, i, parse_np)
     np.text = " ".join(words)
     return np, i
 

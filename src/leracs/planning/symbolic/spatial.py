@@ -165,6 +165,9 @@ def read_after(
         if anchor is not None and _settled(tokens, start, j):
             return [Qualifier("distance", False, anchor=anchor)], j
         return [], end
+    back = w in ("at", "in") and at(i + 1) == "the" and at(i + 2) in ("back", "front") and at(i + 3) != "of"
+    if back and (_settled(tokens, start, i + 3) or i > end):
+        return [Qualifier("x", at(i + 2) == "back")], i + 3  # "the box at the back": the far end
     if w in ("on", "at") and at(i + 1) in ("the", "your", "my", "our"):
         k = i + 2 + (at(i + 2) == "far")
         if at(k) in _SIDES and at(k + 1) != "of":
