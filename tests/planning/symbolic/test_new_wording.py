@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from leracs.planning.goal import AtPositionOf, Beside, DrawerOpen, HandOver, Inside, Push, PushToward
+from leracs.planning.goal import AtPositionOf, Beside, DrawerOpen, HandOver, Inside, OnTop, Push, PushToward
 from leracs.planning.symbolic.language import read_instruction
 
 from .helpers import scene
@@ -139,3 +139,24 @@ def test_places_in_turn_and_topics_before_a_colon(setting: tuple, text: str, exp
 def test_the_back_alone_is_a_tie_between_the_cases() -> None:
     understanding = read_instruction("put the red cube in the box at the back", *SIMPLE)
     assert not understanding.goal.literals and understanding.questions
+
+
+@pytest.mark.parametrize(
+    ("setting", "text", "expected"),
+    [
+        (SIMPLE, "Please do one thing, keep the red block on top of the blue block.", [OnTop(object="3", support="4")]),
+        (SIMPLE, "Come on, just give me a block, either one, I don't care.", [HandOver(object=["3", "4"])]),
+        (
+            SIMPLE,
+            "Please push the red cube so that it ends up directly to the left of the blue cube, touching it.",
+            [Beside(object="3", target="4", side="left")],
+        ),
+        (
+            COMPLEX,
+            "I need the red case to hold the yellow rectangle and the blue cube. Sort that out, thanks.",
+            [Inside(object="5", container="2"), Inside(object="4", container="2")],
+        ),
+    ],
+)
+def test_parts_that_ask_for_nothing_are_left_out(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
+    assert read_instruction(text, *setting).goal.literals == expected

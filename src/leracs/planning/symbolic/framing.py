@@ -292,6 +292,17 @@ def _corrects_next(parts: list[list[Token]], k: int) -> bool:
     return words <= CORRECTION_WORDS and k + 1 < len(parts) and _names_only(parts[k + 1])
 
 
+_EMPTY_PARTS = frozenset(lexicon.phrase_tuple("framing._EMPTY_PARTS"))
+
+
+def _empty(part: list[Token]) -> bool:
+    """ "come on", "please do one thing", "sort that out": a part that asks for nothing."""
+    texts = [t.text for t in part]
+    while texts and texts[0] in _LEAD_IN:
+        texts = texts[1:]
+    return tuple(texts) in _EMPTY_PARTS
+
+
 def drop_asides(parts: list[list[Token]]) -> list[list[Token]]:
     """The comma parts without asides, and the parts an aside cut apart joined again: a
     subject and its predicate ("the red block, ..., belongs in the blue case"), a verb and
@@ -299,6 +310,8 @@ def drop_asides(parts: list[list[Token]]) -> list[list[Token]]:
     out: list[list[Token]] = []
     cut = False
     for k, part in enumerate(parts):
+        if _empty(part):
+            continue
         if k > 0 and _corrects_next(parts, k):
             out.append(part)
             cut = False
@@ -318,7 +331,7 @@ def drop_asides(parts: list[list[Token]]) -> list[list[Token]]:
                 continue
         cut = False
         out.append(part)
-    return out or parts
+    return out or [part for part in parts if not _empty(part)] or parts
 
 
 def _ends_in_np(tokens: list[Token]) -> bool:
