@@ -160,3 +160,24 @@ def test_the_back_alone_is_a_tie_between_the_cases() -> None:
 )
 def test_parts_that_ask_for_nothing_are_left_out(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
     assert read_instruction(text, *setting).goal.literals == expected
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        (
+            "both cubes in boxes, diff box each",
+            [Inside(object="3", container=["2", "1"]), Inside(object="4", container=["2", "1"])],
+        ),
+        (
+            "put the cubes in the cases, one in each",
+            [Inside(object="3", container=["2", "1"]), Inside(object="4", container=["2", "1"])],
+        ),
+        (
+            "The two cubes should end up as a tower, I don't mind which one is on top.",
+            [OnTop(object=["3", "4"], support=["3", "4"])],
+        ),
+    ],
+)
+def test_one_to_a_case_and_towers_as_an_end_state(text: str, expected: list) -> None:  # type: ignore[type-arg]
+    assert read_instruction(text, *SIMPLE).goal.literals == expected

@@ -390,3 +390,13 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
         dest = dest or Destination(Dest.INSIDE, NounPhrase(text="the cases", kind="case", plural=True))
         dest.cross = True
     return dest, sort, separate, i
+
+
+def shares_out(part: list[Token]) -> bool:
+    """Whether a part cut off at a comma only says the objects go one to a case ("..., a
+    different box each", "..., one in each", "..., a separate case each")."""
+    texts = [t.text for t in part]
+    if not texts or texts[-1] != "each" or not {"different", "separate", "one"} & set(texts):
+        return False
+    return all(w in ("a", "one", "in", "different", "separate", "each") or w in KIND_WORDS for w in texts)
+

@@ -21,6 +21,7 @@ from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.clauses import Clause, ClauseKind, classify, split_clauses
 from leracs.planning.symbolic.corrections import alternative, correct, correction, excludes_from, names_again
 from leracs.planning.symbolic.counts import push_modifier
+from leracs.planning.symbolic.destinations import shares_out
 from leracs.planning.symbolic.framing import (
     drop_asides,
     indifferent,
@@ -188,7 +189,7 @@ def _join_parts(parts: list[list[Token]]) -> list[list[Token]]:
             parts[k + 1] = [*part, Token("and", False, "and"), *nxt]  # "I'd like X and Y to end up in Z"
             k += 1
             continue
-        if out and push_modifier(part):
+        if out and (push_modifier(part) or shares_out(part)):
             out[-1] = [*out[-1], *part]  # "push the fuse back, 10 cm"
             k += 1
             continue

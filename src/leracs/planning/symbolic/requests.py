@@ -130,8 +130,8 @@ def _relation(rest: list[Token]) -> tuple[str | None, list[Token]]:
         return "stack", [
             t for t in tail[1:] if t.text not in WORDS["requests._TOWER_WORDS"] and t.text not in ("a", "the", "one")
         ]
-    if w in ("form", "forming", "make", "a") and WORDS["requests._TOWER_WORDS"] & set(texts[i:]):
-        after = [t for t in tail if t.text not in ("form", "forming", "make")]
+    if w in ("form", "forming", "make", "a", "as") and WORDS["requests._TOWER_WORDS"] & set(texts[i:]):
+        after = [t for t in tail if t.text not in ("form", "forming", "make", "as")]
         return "stack", after
     if w == "stack" or (w in WORDS["requests._ONTO"] and texts[i + 1:i + 3] == ["each", "other"]) or (
         texts[i:i + 4] == ["on", "top", "of", "each"]
