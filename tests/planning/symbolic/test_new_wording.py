@@ -181,3 +181,23 @@ def test_parts_that_ask_for_nothing_are_left_out(setting: tuple, text: str, expe
 )
 def test_one_to_a_case_and_towers_as_an_end_state(text: str, expected: list) -> None:  # type: ignore[type-arg]
     assert read_instruction(text, *SIMPLE).goal.literals == expected
+
+
+@pytest.mark.parametrize(
+    ("setting", "text", "expected"),
+    [
+        (COMPLEX, "0 handover", [HandOver(object="0")]),
+        (
+            FUSE,
+            "fuse to middle drawer, open it first, then open 4 as well",
+            [Inside(object="2", container="0"), DrawerOpen(holder="0"), DrawerOpen(holder="4")],
+        ),
+    ],
+)
+def test_ids_before_a_verb_and_the_middle_holder_as_a_destination(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
+    assert read_instruction(text, *setting).goal.literals == expected
+
+
+def test_the_middle_of_the_table_is_still_a_table_place() -> None:
+    understanding = read_instruction("move the red cube to the middle", *SIMPLE)
+    assert not understanding.goal.literals

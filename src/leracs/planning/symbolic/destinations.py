@@ -359,7 +359,8 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
         if w == "to":
             np, k = parse_np(tokens, i + 1)
             if np is not None:
-                near = TABLE_PLACES & {t.text for t in tokens[i + 1 : k + 4]}
+                container = np.kind in ("case", "fuse_holder")  # "to the middle holder": not the middle of the table
+                near = TABLE_PLACES & {t.text for t in tokens[k if container else i + 1 : k + 4]}
                 if np.other:
                     near -= {"other"}
                 if np.kind == "table" or near:

@@ -318,6 +318,9 @@ _BARE_IDS = (
     re.compile(r"(" + _ARROWS + r")\s*(\d{1,3})(?!\w|\.\d)"),
     re.compile(r"\b(open\s+|into\s+|(?:pos|position|spot|place)\s+of\s+)(\d{1,3})" + _CLAUSE_END),
 )
+_LEAD_VERBS = sorted(set(VERBS) | {typo for typo, fixed in TYPOS.items() if fixed.split()[0] in VERBS}, key=len)
+#: A bare number before a verb at the start of a clause is a marker id ("0 handover").
+_LEAD_ID = re.compile(r"(?:^|(?<=[.!?;,] ))(\d{1,3})\s+(?=(?:" + "|".join(reversed(_LEAD_VERBS)) + r")\b)")
 #: "1" for "one" after a colour or before "of" ("the red 1", "1 of the cubes").
 _ONE = re.compile(r"(?<![\w#.])()1(?=\s+of\b)|\b((?:" + "|".join(COLOUR_WORDS) + r") )1(?!\w|\.\d)")
 #: A correction spoken without commas ("in the blue no wait the red case"): commas around it.
@@ -343,6 +346,7 @@ def normalise(text: str) -> str:
     out = _RIGHT_AT.sub("", out)
     out = _SPOKEN_CORRECTION.sub(r", \1 ", out)
     out = _HAND_SIDE.sub(r"\1", _ONE.sub(lambda m: f"{m.group(1) or m.group(2) or ''}one", out))
+    out = _LEAD_ID.sub(lambda m: f"#{int(m.group(1))} ", out)
     for bare in _BARE_IDS:
         out = bare.sub(lambda m: f"{m.group(1)} #{int(m.group(2))}", out)
     out = _ARROW.sub(" to ", out)
