@@ -201,3 +201,18 @@ def test_ids_before_a_verb_and_the_middle_holder_as_a_destination(setting: tuple
 def test_the_middle_of_the_table_is_still_a_table_place() -> None:
     understanding = read_instruction("move the red cube to the middle", *SIMPLE)
     assert not understanding.goal.literals
+
+
+def test_a_place_after_an_open_is_where_the_next_object_goes() -> None:
+    assert read_instruction("open 0, fuse 2 -> 0", *FUSE).goal.literals == [
+        DrawerOpen(holder="0"),
+        Inside(object="2", container="0"),
+    ]
+
+
+def test_one_in_each_case_after_a_wish() -> None:
+    text = "I'd like the two cubes split up, one in each case, and honestly the rectangles can stay where they are."
+    assert read_instruction(text, *COMPLEX).goal.literals == [
+        Inside(object="3", container=["2", "1"]),
+        Inside(object="4", container=["2", "1"]),
+    ]

@@ -395,9 +395,9 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
 
 def shares_out(part: list[Token]) -> bool:
     """Whether a part cut off at a comma only says the objects go one to a case ("..., a
-    different box each", "..., one in each", "..., a separate case each")."""
+    different box each", "..., one in each (case)", "..., a separate case each")."""
     texts = [t.text for t in part]
-    if not texts or texts[-1] != "each" or not {"different", "separate", "one"} & set(texts):
+    if "each" not in texts or not {"different", "separate", "one"} & set(texts):
         return False
     return all(w in ("a", "one", "in", "different", "separate", "each") or w in KIND_WORDS for w in texts)
 
