@@ -399,5 +399,6 @@ def shares_out(part: list[Token]) -> bool:
     texts = [t.text for t in part]
     if "each" not in texts or not {"different", "separate", "one"} & set(texts):
         return False
-    return all(w in ("a", "one", "in", "different", "separate", "each") or w in KIND_WORDS for w in texts)
+    words = ("a", "one", "in", "different", "separate", "each")
+    return all(w in words or KIND_WORDS.get(w) in ("case", "fuse_holder") for w in texts)  # not "each rectangle"
 

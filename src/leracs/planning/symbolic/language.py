@@ -306,7 +306,8 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
         elif clause.kind == ClauseKind.ELLIPSIS and previous is not None:
             verb = previous.verb
             dest = clause.destination
-            if verb in ("open", "give", "pick", "take") and dest is not None and dest.kind in (Dest.INSIDE, Dest.ON, Dest.UNCLEAR):
+            placed = dest is not None and dest.kind in (Dest.INSIDE, Dest.ON, Dest.UNCLEAR)
+            if verb in ("open", "give", "pick", "take") and placed:
                 verb = "put"  # "open the drawers and the fuse in the middle one"
             inherited = Clause(
                 ClauseKind.ACTION,
