@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from leracs.planning.goal import AtPositionOf, Beside, DrawerOpen, HandOver, Inside, OnTop, Push, PushToward
+from leracs.planning.goal import AtPositionOf, Beside, DrawerOpen, HandOver, Hold, Inside, OnTop, Push, PushToward
 from leracs.planning.symbolic.language import read_instruction
 
 from .helpers import scene
@@ -216,3 +216,8 @@ def test_one_in_each_case_after_a_wish() -> None:
         Inside(object="3", container=["2", "1"]),
         Inside(object="4", container=["2", "1"]),
     ]
+
+
+def test_a_pick_after_a_push_is_not_a_restatement() -> None:
+    literals = read_instruction("Push the red cube forward once, then pick it up and hold it.", *SIMPLE).goal.literals
+    assert literals == [Push(object="3", directions=["forward"]), Hold(object="3")]

@@ -47,7 +47,7 @@ def _restates_earlier(ctx: Context, clause: Clause) -> bool:
     """ "Push it." / "Put it there." after a part that already moves it: nothing new."""
     dest = clause.destination
     vague = dest is None or (dest.kind is Dest.TABLE_PLACE and dest.text.split()[:1] in (["there"], ["here"]))
-    if not vague or not clause.objects or not ctx.literals or clause.verb in ("open", "give", "swap"):
+    if not vague or not clause.objects or not ctx.literals or clause.verb in ("open", "give", "swap", "pick", "take"):
         return False
     moved = {m for lit in ctx.literals for m in lit.slots().get("object", [])}
     for np in clause.objects:
