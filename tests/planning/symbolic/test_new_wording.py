@@ -221,3 +221,10 @@ def test_one_in_each_case_after_a_wish() -> None:
 def test_a_pick_after_a_push_is_not_a_restatement() -> None:
     literals = read_instruction("Push the red cube forward once, then pick it up and hold it.", *SIMPLE).goal.literals
     assert literals == [Push(object="3", directions=["forward"]), Hold(object="3")]
+
+
+def test_a_forbidden_opening_the_goal_needs_is_asked() -> None:
+    understanding = read_instruction("Put the fuse into holder 4, but don't open any drawers.", *FUSE)
+    assert not understanding.goal.literals and understanding.questions
+    kept = read_instruction("open holder 4 and put the fuse in it, don't open the other one", *FUSE)
+    assert kept.goal.literals == [DrawerOpen(holder="4"), Inside(object="2", container="4")]

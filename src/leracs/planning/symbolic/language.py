@@ -16,7 +16,7 @@ understood (then the goal is empty and nothing is planned).
 
 from __future__ import annotations
 
-from leracs.planning.goal import Goal
+from leracs.planning.goal import DrawerOpen, Goal, Inside
 from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.clauses import Clause, ClauseKind, classify, split_clauses
 from leracs.planning.symbolic.corrections import alternative, correct, correction, excludes_from, names_again
@@ -35,6 +35,7 @@ from leracs.planning.symbolic.lexicon import (
     COLOUR_WORDS,
     CONDITION_WORDS,
     EXCEPT_WORDS,
+    VERBS,
     Token,
     normalise,
     sentences,
@@ -56,6 +57,7 @@ from leracs.planning.symbolic.references import Mode, NounPhrase, on_the_table
 from leracs.planning.symbolic.requests import restate
 from leracs.planning.symbolic.towers import read_tower
 from leracs.robot.markers import MarkerMap
+from leracs.scene.entities import StateKind
 from leracs.scene.environment import Environment
 
 __all__ = ["CAPABILITIES", "Understanding", "read_instruction"]
@@ -326,6 +328,7 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
         else:
             remember_objects(ctx, clause)  # a remark ("there are two blocks"): its objects can be "it" later
     finish_picks(ctx)
+    _ask_if_forbidden(ctx, clauses)
     und = ctx.understanding
     literals = [] if und.questions else tidy(ctx.literals, ctx.repeated)
     und.goal = Goal(literals=literals, separate=[] if und.questions else ctx.separate)
@@ -337,6 +340,24 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
                 f'I did not understand what to do in "{instruction.strip()}"; {CAPABILITIES}. What should I do?'
             )
     return und
+
+
+def _ask_if_forbidden(ctx: Context, clauses: list[Clause]) -> None:
+    """ "Put the fuse into holder 4, but don't open any drawers": the goal needs a closed
+    holder opened that the instruction did not ask to open, so it asks instead of planning."""
+    opened = {m for lit in ctx.literals if isinstance(lit, DrawerOpen) for m in lit.holder}
+    needed = set()
+    for literal in ctx.literals:
+        for marker in literal.container if isinstance(literal, Inside) else []:
+            entity = ctx.environment.by_marker(marker)
+            state = ctx.environment.state_of(entity) if entity is not None else None
+            if entity is not None and entity.kind == "fuse_holder" and state is not None:
+                needed |= {marker} if state.kind == StateKind.CLOSED and marker not in opened else set()
+    for clause in clauses:
+        forbids = any(VERBS.get(w) == "open" for w in clause.text.lower().split())
+        if clause.message == "constraint" and forbids and needed:
+            ctx.ask(f'"{clause.text}", but this needs a fuse holder opened; should I open it?')
+            return
 
 
 def _unread_colours(tokens: list[Token], phrases: list[NounPhrase]) -> list[str]:
