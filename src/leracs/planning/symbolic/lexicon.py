@@ -332,6 +332,8 @@ _RIGHT_AT = re.compile(
     r"(?<!the )(?<!to )(?<!your )(?<!my )\bright\s+(?:up\s+)?"
     r"(?=(?:next\s+to|behind|beside|against|in\s+front\s+of|on\s+top\s+of)\b)"
 )
+#: A noun phrase before a colon at the start of a sentence is a topic ("The box on the left: put the cube in it").
+_TOPIC = re.compile(r"(?:^|(?<=[.!?;] ))(the [^:.!?;]*?):(?!\d)")
 #: "the right-hand holder": the right holder.
 _HAND_SIDE = re.compile(r"\b(left|right)[- ]hand(?:ed)?\b(?!\s+(?:me|it|them|him|her|us|over|the|a|this|that)\b)")
 _STRETCHED = re.compile(r"([a-z])\1{2,}")
@@ -368,7 +370,7 @@ def normalise(text: str) -> str:
     out = _LITERAL.sub(_literal_words, out)
     for contraction, replacement in _CONTRACTIONS:
         out = re.sub(contraction, replacement, out)
-    out = re.sub(r"(?<!\d):(?!\d)", ", ", out)  # "the box on the left: put the cube in it"
+    out = _TOPIC.sub(r"\1, ", out)
     out = _NON_TEXT.sub(" ", out)
     out = _STRETCHED.sub(r"\1", out)  # "pleeeease", "sooo"
     return re.sub(r"[ \t]+", " ", out).strip()
