@@ -207,7 +207,7 @@ _NOUNS = sorted(set(KIND_WORDS) | {w + "s" for w in KIND_WORDS} | {"boxes"} | se
 #: Words after which a noun (or a colour) is expected.
 _NOUN_BEFORE = word_set("lexicon._NOUN_BEFORE") | set(COLOUR_WORDS)
 #: Common words that look like lexicon words but must never be "corrected".
-_KEEP = word_set("lexicon._KEEP") | set(measure_map("spatial.BEFORE"))
+_KEEP = word_set("lexicon._KEEP") | set(measure_map("spatial.BEFORE")) | set(number_map("destinations.FRACTIONS"))
 #: Frequent misspellings difflib cannot fix safely (too short, or too far).
 TYPOS = word_map("lexicon.TYPOS")
 #: Nouns that name an action the robot cannot do ("make a full rotation").
@@ -257,7 +257,8 @@ _NUMBERED_KINDS = word_tuple("lexicon._NUMBERED_KINDS")
 _KIND_NUMBER = re.compile(
     r"\b((?:" + "|".join(_NUMBERED_KINDS) + r")(?:es|s)?)\s+[\"'`]*(\d{1,3})(?!\d)[\"'`]*"
     r"(?!\s*(?:(?:little|small|tiny|gentle|quick|short|more)\s+)?"
-    r"(?:times?|x\b|cm|centimet|mm|steps?|inch|push(?:es)?|nudges?|shoves?|taps?|degrees?|deg\b))"
+    r"(?:times?|x\b|cm|centimet|mm|steps?|inch|push(?:es)?|nudges?|shoves?|taps?|degrees?|deg\b"
+    + "".join(rf"|{part}\b" for part in number_map("destinations.FRACTIONS")) + "))"
 )
 #: "x2", "2x", "x 3": a count of pushes ("push it right x2").
 _TIMES = re.compile(r"(?:\bx\s?(\d{1,2})\b|\b(\d{1,2})\s?x\b)")
@@ -308,6 +309,33 @@ def _literal_words(match: re.Match[str]) -> str:
 
 
 _DASH = re.compile(r"\s+-{1,2}\s+|\s*[\u2013\u2014]\s*")
+_ARROWS = r"(?:->|=>|-->|→|⟶)"
+_CLAUSE_END = r"(?=\s*(?:$|[,.;!?]|(?:and|then|first|as|too|also|now|please|thanks)\b))"
+#: A bare number next to an arrow, or alone after "open", "into" or
+#: "position of", is a marker id ("3 -> 1", "open 0", "pos of 0").
+_BARE_IDS = (
+    re.compile(r"(?<![\w#.])()(\d{1,3})(?=\s*" + _ARROWS + ")"),
+    re.compile(r"(" + _ARROWS + r")\s*(\d{1,3})(?!\w|\.\d)"),
+    re.compile(r"\b(open\s+|into\s+|(?:pos|position|spot|place)\s+of\s+)(\d{1,3})" + _CLAUSE_END),
+)
+_LEAD_VERBS = sorted(set(VERBS) | {typo for typo, fixed in TYPOS.items() if fixed.split()[0] in VERBS}, key=len)
+#: A bare number before a verb at the start of a clause is a marker id ("0 handover").
+_LEAD_ID = re.compile(r"(?:^|(?<=[.!?;,] ))(\d{1,3})\s+(?=(?:" + "|".join(reversed(_LEAD_VERBS)) + r")\b)")
+#: "1" for "one" after a colour or before "of" ("the red 1", "1 of the cubes").
+_ONE = re.compile(r"(?<![\w#.])()1(?=\s+of\b)|\b((?:" + "|".join(COLOUR_WORDS) + r") )1(?!\w|\.\d)")
+#: A correction spoken without commas ("in the blue no wait the red case"): commas around it.
+_SPOKEN_CORRECTION = re.compile(
+    r"(?<=[a-z0-9])\s+(" + "|".join(word_tuple("lexicon.SPOKEN_CORRECTIONS")) + r")\s+(?=(?:the|in|into|on|onto)\b)"
+)
+#: "right" that only stresses a place ("right up next to it", "right behind the case").
+_RIGHT_AT = re.compile(
+    r"(?<!the )(?<!to )(?<!your )(?<!my )\bright\s+(?:up\s+)?"
+    r"(?=(?:next\s+to|behind|beside|against|in\s+front\s+of|on\s+top\s+of)\b)"
+)
+#: A noun phrase before a colon at the start of a sentence is a topic ("The box on the left: put the cube in it").
+_TOPIC = re.compile(r"(?:^|(?<=[.!?;] ))(the [^:.!?;]*?):(?!\d)")
+#: "the right-hand holder": the right holder.
+_HAND_SIDE = re.compile(r"\b(left|right)[- ]hand(?:ed)?\b(?!\s+(?:me|it|them|him|her|us|over|the|a|this|that)\b)")
 _STRETCHED = re.compile(r"([a-z])\1{2,}")
 _SENTENCE_END = re.compile(r"[.!?;\n]+")
 _WORD = re.compile(r"#\d+|\d+(?:\.\d+)?|[a-z]+")
@@ -317,6 +345,12 @@ def normalise(text: str) -> str:
     """Lower-case text with marker references as ``#N`` and without emoticons or emoji."""
     out = text.replace("’", "'").replace("‘", "'").replace("“", '"').replace("”", '"')
     out = out.replace("\\", " ").lower()
+    out = _RIGHT_AT.sub("", out)
+    out = _SPOKEN_CORRECTION.sub(r", \1 ", out)
+    out = _HAND_SIDE.sub(r"\1", _ONE.sub(lambda m: f"{m.group(1) or m.group(2) or ''}one", out))
+    out = _LEAD_ID.sub(lambda m: f"#{int(m.group(1))} ", out)
+    for bare in _BARE_IDS:
+        out = bare.sub(lambda m: f"{m.group(1)} #{int(m.group(2))}", out)
     out = _ARROW.sub(" to ", out)
     out = _DASH.sub(", ", out)  # "... -- scratch that, in the red case"
     out = _ID_RELATION.sub(lambda m: f" #{int(m.group(1))} {m.group(2)} #{int(m.group(3))} ", out)
@@ -336,6 +370,7 @@ def normalise(text: str) -> str:
     out = _LITERAL.sub(_literal_words, out)
     for contraction, replacement in _CONTRACTIONS:
         out = re.sub(contraction, replacement, out)
+    out = _TOPIC.sub(r"\1, ", out)
     out = _NON_TEXT.sub(" ", out)
     out = _STRETCHED.sub(r"\1", out)  # "pleeeease", "sooo"
     return re.sub(r"[ \t]+", " ", out).strip()
