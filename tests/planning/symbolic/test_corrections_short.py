@@ -119,3 +119,11 @@ def test_an_addition_to_the_same_place() -> None:
 def test_other_without_its_article() -> None:
     reading = read("put the red cube in the case on the right", "no. other case")
     assert goal_of(reading) == [inside("3", "2")]
+
+
+def test_a_rejection_after_a_remark_replaces_the_goal() -> None:
+    reading = read(
+        "I want the blue cube in the red case and the red cube in the blue case",
+        "hm, no, I got that backwards. each cube in the case of its own colour",
+    )
+    assert sorted(goal_of(reading), key=str) == sorted([inside("3", "2"), inside("4", "1")], key=str)

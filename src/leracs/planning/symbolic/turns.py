@@ -301,10 +301,13 @@ def _replacement(
             words.pop(0)
         said[0] = " ".join(words)
     said = [p for p in said if p]
-    if not said:
-        return None
-    understanding = read_instruction(". ".join(said), env, markers)
-    if not understanding.goal.literals or understanding.questions:
+    # "hm, no, I got that backwards. each cube in the case of its own colour": the sentences
+    # from the first one on that read to a goal by themselves.
+    for start in range(len(said)):
+        understanding = read_instruction(". ".join(said[start:]), env, markers)
+        if understanding.goal.literals and not understanding.questions:
+            break
+    else:
         return None
     goal = understanding.goal
     return Reading(
@@ -324,7 +327,8 @@ def _not_an_addition(text: str, current: Goal, edited: Reading) -> Reading:
     assert edited.goal is not None
     new = edited.goal.literals
     grew = len(new) > len(current.literals) and all(lit in new for lit in current.literals)
-    if not grew or _CORRECTING.match(normalise(text)) is None:
+    said = normalise(text)
+    if not grew or (_CORRECTING.match(said) is None and _REJECTING.match(said) is None):
         return edited
     return _ask(
         f'I kept the plan: I am not sure whether "{text.strip()}" replaces part of it or adds to it. '
