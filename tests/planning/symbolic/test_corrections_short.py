@@ -127,3 +127,8 @@ def test_a_rejection_after_a_remark_replaces_the_goal() -> None:
         "hm, no, I got that backwards. each cube in the case of its own colour",
     )
     assert sorted(goal_of(reading), key=str) == sorted([inside("3", "2"), inside("4", "1")], key=str)
+
+
+def test_spoken_fillers_and_a_restatement_after_the_correction() -> None:
+    reading = read("put the blue cube in the blue case", "no no wait um in the red case I meant red case")
+    assert goal_of(reading) == [inside("4", "2")]

@@ -82,24 +82,38 @@ def clean(text: str) -> list[str]:
     closers ("please", "thanks") gone; sentences that were only those are dropped."""
     out = []
     for sentence in sentences(normalise(text)):
-        body = _strip_all(discourse.rewrite(_spelled(sentence)))
-        changed = True
-        while changed and body:
-            changed = False
-            for closer in _CLOSERS:
-                if body == closer or body.endswith(" " + closer) or body.endswith("," + closer):
-                    body = body[: -len(closer)].rstrip(" ,")
-                    changed = True
-            stripped = re.sub(r"\b(ple+a+se|pl+e+z+)\b", "", body).strip(" ,")
-            if stripped != body:
-                body, changed = stripped, True
-            body = _strip_all(body) if body else body
-            rewritten = discourse.rewrite(body) if body else body
-            if rewritten != body:
-                body, changed = rewritten, True
-        if body:
-            out.append(body)
+        sentence = _HESITATION.sub("", sentence).strip(" ,")  # "and uh then put it in ..."
+        for said in _SELF_CORRECTION.split(sentence):  # "in the red case i meant red case"
+            body = _clean_sentence(said)
+            if body:
+                out.append(body)
     return out
+
+
+#: Hesitations anywhere in a turn: spoken fillers that carry nothing.
+_HESITATION = re.compile(r"(?<![a-z])(?:" + "|".join(lexicon.word_tuple("turns.FILLERS")) + r")(?![a-z])\s*,?")
+#: A restatement after the turn's own words ("... i meant red case"): a sentence of its own.
+_SELF_CORRECTION = re.compile(r"(?<=[a-z])\s+(?=i (?:meant|mean)\s+\S)")
+
+
+def _clean_sentence(sentence: str) -> str:
+    """One sentence with openers, closers and polite words gone ("" when it was only those)."""
+    body = _strip_all(discourse.rewrite(_spelled(sentence)))
+    changed = True
+    while changed and body:
+        changed = False
+        for closer in _CLOSERS:
+            if body == closer or body.endswith(" " + closer) or body.endswith("," + closer):
+                body = body[: -len(closer)].rstrip(" ,")
+                changed = True
+        stripped = re.sub(r"\b(ple+a+se|pl+e+z+)\b", "", body).strip(" ,")
+        if stripped != body:
+            body, changed = stripped, True
+        body = _strip_all(body) if body else body
+        rewritten = discourse.rewrite(body) if body else body
+        if rewritten != body:
+            body, changed = rewritten, True
+    return body
 
 
 def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
@@ -377,11 +391,13 @@ def _instead(gone: list[GoalLiteral], answers: list[str], instruction: str, env:
 
 
 def _same_as(body: str, literals: list[GoalLiteral], env: Environment, markers: MarkerMap | None) -> bool:
-    """The sentence restates (part of) the goal ("the red cube goes in the red case", "the red case")."""
+    """The sentence restates (part of) the goal ("the red cube goes in the red case", "the red
+    case", "i meant red case")."""
     said = read_instruction(body, env, markers).goal.literals
     if said:
         return all(lit in literals for lit in said)
-    named = edits.ids_of(body, env, markers)
+    meant = lexicon.EDIT_PATTERNS["meant"].match(body)
+    named = edits.ids_of(meant.group("np") if meant is not None else body, env, markers)
     return len(named) == 1 and named[0] in edits.goal_ids(literals)
 
 
