@@ -132,3 +132,8 @@ def test_a_rejection_after_a_remark_replaces_the_goal() -> None:
 def test_spoken_fillers_and_a_restatement_after_the_correction() -> None:
     reading = read("put the blue cube in the blue case", "no no wait um in the red case I meant red case")
     assert goal_of(reading) == [inside("4", "2")]
+
+
+def test_just_that_for_the_one_object_replaces_its_task() -> None:
+    reading = read("Give me the red cube", "Oh sorry, not to me — just pick it up and keep holding it.")
+    assert goal_of(reading) == [{"type": "hold", "object": ["3"]}]
