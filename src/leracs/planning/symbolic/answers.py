@@ -26,11 +26,8 @@ from leracs.planning.symbolic.references import describe_id, list_objects
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
 
-_ANSWER_LEADS = re.compile(
-    r"^(?:i mean|i meant|i said|i want|i would like|it is|it was|that is|the one i mean is|use|take|choose|"
-    r"pick|go with|yes|well)\b\s*,?\s*"
-)
-_BOTH = re.compile(r"^(?:both|all|all of them|both of them|each|every one)$")
+_ANSWER_LEADS = re.compile(r"^(?:" + "|".join(word_tuple("answers.LEADS")) + r")\b\s*,?\s*")
+_BOTH = re.compile(r"^(?:" + "|".join(word_tuple("answers.ALL")) + r")$")
 
 
 def planned(act: Act, understanding: Understanding, instruction: str, reply: str = "") -> Reading:

@@ -13,14 +13,14 @@ from leracs.planning.symbolic import answers, discourse
 from leracs.planning.symbolic import goal_edits as edits
 from leracs.planning.symbolic.context import CAPABILITIES
 from leracs.planning.symbolic.language import read_instruction
-from leracs.planning.symbolic.lexicon import KIND_WORDS
+from leracs.planning.symbolic.lexicon import KIND_WORDS, word_tuple
 from leracs.planning.symbolic.references import describe_id
 from leracs.planning.symbolic.wording import literal_in_words
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
 
-_BACK = re.compile(r"\b(?:put|place|move|bring|take)\b.*\bback\b(?!\s+to\s+me)|\bundo\b|\bwhere it was\b")
-_AGAIN = re.compile(r"^(?:(?:do it|do that|the same)\s+)?again$|^once more$|^repeat(?: that)?$")
+_BACK = re.compile("|".join(word_tuple("follow_ups.BACK")))
+_AGAIN = re.compile("|".join(word_tuple("follow_ups.AGAIN")))
 
 _OTHER = re.compile(r"\bthe other (?P<what>[a-z]+)\b")
 

@@ -28,13 +28,7 @@ from leracs.planning.symbolic.wording import literal_in_words
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
 
-_APPROVAL = re.compile(
-    r"^(?:(?:yes|yeah|yep|yup|sure|ok|okay|k|fine|good|great|perfect|correct|right|exactly|alright|all right|"
-    r"looks good|looks fine|looks great|sounds good|sounds fine|that works|that is fine|that is good|"
-    r"that is right|that is correct|that is it|go|go ahead|go on|go for it|do it|proceed|run it|execute it|"
-    r"execute|start|let us go|lets go|approved|approve|please|thanks|thank you|cheers|ta|lgtm|nice|cool)\b"
-    r"[\s,.!]*)+$"
-)
+_APPROVAL = re.compile(r"^(?:(?:" + "|".join(lexicon.word_tuple("turns.APPROVALS")) + r")\b[\s,.!]*)+$")
 _CLOSERS = lexicon.word_tuple("turns._CLOSERS")
 #: An approval word before an edit ("ok, leave the red cube", "good, but into the blue case").
 _ASSENT_LEAD = re.compile(
@@ -42,15 +36,15 @@ _ASSENT_LEAD = re.compile(
     r"(?:but\s+)?"
 )
 #: Words that drop the task under discussion for a new one.
-_NEW_TASK_WORDS = r"forget (?:that|it|this)|start over|never ?mind|scratch that|new (?:task|plan)|instead of that"
+_NEW_TASK_WORDS = "|".join(lexicon.word_tuple("turns.NEW_TASK"))
 _NEW_TASK = re.compile(rf"\b(?:{_NEW_TASK_WORDS})\b")
 
 
 _NEW_TASK_LEAD = re.compile(
     rf"^.*?\b(?:{_NEW_TASK_WORDS})\b[\s,.:;]*"
-    r"(?:(?:just|then|and|instead|now)\s+)*"
+    r"(?:(?:" + "|".join(lexicon.word_tuple("turns.NEW_TASK_GLUE")) + r")\s+)*"
 )
-_FILLERS = re.compile(r"^(?:so|like|um+|uh+|er+|erm|well|and so|you know|i think|hm+|nah|nope)\b\s*,?\s*")
+_FILLERS = re.compile(r"^(?:" + "|".join(lexicon.word_tuple("turns.OPENING_FILLERS")) + r")\b\s*,?\s*")
 
 
 def _strip_all(text: str) -> str:
@@ -332,7 +326,7 @@ def _replacement(
     )
 
 
-_CORRECTING = re.compile(r"^\W*(?:no|nope|nah|not|wrong|sorry|actually|wait|oops|rather)\b")
+_CORRECTING = re.compile(r"^\W*(?:" + "|".join(lexicon.word_tuple("turns.CORRECTING")) + r")\b")
 
 
 def _not_an_addition(text: str, current: Goal, edited: Reading) -> Reading:
@@ -364,7 +358,7 @@ def _nothing_left(literals: list[GoalLiteral], answers: list[str], env: Environm
     return Reading(act=Act.ASK, reply=" ".join([*answers, reply]))
 
 
-_WHY = re.compile(r"^(?:why|how come|what for|what is the reason)\b")
+_WHY = re.compile(r"^(?:" + "|".join(lexicon.word_tuple("turns.WHY")) + r")\b")
 
 
 def _instead(gone: list[GoalLiteral], answers: list[str], instruction: str, env: Environment) -> Reading:

@@ -14,8 +14,8 @@ from leracs.planning.symbolic.goal_edits.objects import Literals
 from leracs.planning.symbolic.lexicon import COUNT_WORDS, DIRECTION_WORDS, WORDS, normalise, tokenize
 
 _FRAME = WORDS["goal_edits.PUSH_FRAME"]
-_NEGATING = frozenset({"not", "no", "instead"})
-_TIMES = frozenset({"times", "time"})
+_NEGATING = WORDS["goal_edits.PUSH_NEGATING"]
+_TIMES = WORDS["goal_edits.PUSH_TIMES"]
 
 
 def _said(text: str) -> tuple[list[str], list[int]] | None:
