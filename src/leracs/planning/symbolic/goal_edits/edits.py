@@ -32,7 +32,7 @@ from leracs.planning.symbolic.goal_edits.objects import (
     with_focus,
 )
 from leracs.planning.symbolic.language import read_instruction
-from leracs.planning.symbolic.lexicon import EDIT_LEAD_WORDS, normalise, phrase_tuple, tokenize
+from leracs.planning.symbolic.lexicon import EDIT_LEAD_WORDS, normalise, phrase_tuple, tokenize, word_tuple
 from leracs.planning.symbolic.lexicon import EDIT_PATTERNS as _P
 from leracs.planning.symbolic.phrases import parse_np
 from leracs.planning.symbolic.references import _described, describe_id
@@ -378,7 +378,9 @@ def choose(text: str, literals: Literals, env: Environment, markers: MarkerMap |
     return out if changed else None
 
 
-_SAME_PLACE = re.compile(r",?\s+(?:in |into |to |on )?(?:the )?same (?:case|box|place|spot|holder|one|container)$")
+_SAME_PLACE = re.compile(
+    r",?\s+(?:in |into |to |on )?(?:the )?same (?:" + "|".join(word_tuple("goal_edits.SAME_PLACE_NOUNS")) + r")$"
+)
 
 
 def too(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
