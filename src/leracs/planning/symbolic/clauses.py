@@ -32,6 +32,7 @@ from leracs.planning.symbolic.lexicon import (
 )
 from leracs.planning.symbolic.phrases import Dest, Destination, exclusion, find_np, parse_np
 from leracs.planning.symbolic.references import Mode, NounPhrase
+from leracs.planning.symbolic.spatial import side_length
 
 
 class ClauseKind(StrEnum):
@@ -89,6 +90,11 @@ def split_clauses(tokens: list[Token]) -> list[list[Token]]:
         if w == "but" and before in ("everything", "all", "anything"):
             out[-1].append(tok)  # "everything but the yellow rectangle": an exception, not a new clause
             continue
+        if _runs_on(tokens, k, out[-1]):
+            out.append([])  # "red cube in red case blue cube in blue case": a new part without a comma
+        if w == "," and side_length([t.text for t in tokens[k + 1 : k + 5]]):
+            out[-1].append(tok)  # "next to 0, right side": the side of the place, not a new clause
+            continue
         if w == "," or w in ("then", "but") or (w == "and" and not between_colours):
             if w == "then" and out[-1] and out[-1][-1].text in ("and",):
                 out[-1].pop()
@@ -97,6 +103,21 @@ def split_clauses(tokens: list[Token]) -> list[list[Token]]:
             continue
         out[-1].append(tok)
     return [c for c in out if c]
+
+
+def _runs_on(tokens: list[Token], k: int, current: list[Token]) -> bool:
+    """Whether a colour and kind at *k*, right after a kind word that ends a placing part,
+    start a new part of the same shape ("... in red case blue cube in blue case")."""
+    texts = [t.text for t in tokens]
+    placing = ("in", "into", "inside", "on", "onto")
+    return (
+        k > 0
+        and texts[k - 1] in KIND_WORDS
+        and texts[k] in COLOUR_WORDS
+        and texts[k + 1 : k + 2] != [] and texts[k + 1] in KIND_WORDS
+        and any(t.text in placing for t in current)
+        and any(w in placing for w in texts[k + 2 :])
+    )
 
 
 def _strip_prefix(tokens: list[Token]) -> list[Token]:
@@ -147,8 +168,8 @@ def classify(tokens: list[Token], text: str) -> Clause:
         return Clause(ClauseKind.REFUSE, text, message=IMPOSSIBLE_NOUNS[impossible])
     if w in VERBS:
         return _action(VERBS[w], words, text)
-    if w in FILLER_STARTS:
-        return Clause(ClauseKind.FILLER, text)
+    if w in FILLER_STARTS or (w == "where" and nxt == "there"):
+        return Clause(ClauseKind.FILLER, text)  # "..., where there's a bit of room": a remark
     np, _ = parse_np(words, 0)
     if (np is not None and np.pronoun is None) or words[0].marker is not None:
         dest, sort, separate, _ = parse_destination(words, _np_end(words))

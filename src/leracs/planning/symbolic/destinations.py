@@ -20,6 +20,7 @@ from leracs.planning.symbolic.lexicon import (
 )
 from leracs.planning.symbolic.phrases import Dest, Destination, find_np, parse_np
 from leracs.planning.symbolic.references import Mode, NounPhrase
+from leracs.planning.symbolic.spatial import side_length
 
 # ---- destinations ----------------------------------------------------------------------
 PLACE_NOUNS: frozenset[str] = lexicon.word_set("destinations.PLACE_NOUNS")
@@ -71,7 +72,17 @@ def beside_at(tokens: list[Token], i: int) -> tuple[Destination | None, int]:
     np, k = parse_np(tokens, j)
     if np is None or np.kind == "table":
         return None, i
+    if side is None:
+        side, k = _side_after(texts, k)
     return Destination(Dest.BESIDE, np, side=side, text=" ".join(texts[i:k])), k
+
+
+def _side_after(texts: list[str], k: int) -> tuple[str | None, int]:
+    """The side said after a place next to an object ("next to 0, right side", "next to the
+    blue cube, on its left side"), and the index after it."""
+    j = k + (texts[k : k + 1] == [","])
+    length = side_length(texts[j : j + 4])
+    return (_SIDE_WORDS[texts[j + length - 2]], j + length) if length else (None, k)
 
 
 def _later_destination(tokens: list[Token], i: int) -> bool:
@@ -121,7 +132,12 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
             sort = True
             i += 4
             continue
-        if w in WORDS["destinations._SORT_WORDS"] and (nxt in KIND_WORDS or nxt in ("colour", "color")):
+        if (
+            w in WORDS["destinations._SORT_WORDS"]
+            and (nxt in KIND_WORDS or nxt in ("colour", "color"))
+            and count_at(tokens, i + 1)[0] is None  # not "push it right one time"
+            and (i == 0 or tokens[i - 1].text not in ("back", "front", "far"))  # "the back right case": a place
+        ):
             sort = True
             i += 1
             continue

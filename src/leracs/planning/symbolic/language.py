@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from leracs.planning.goal import DrawerOpen, Goal, Inside
 from leracs.planning.symbolic import lexicon
+from leracs.planning.symbolic.bare_ids import name_objects
 from leracs.planning.symbolic.clauses import Clause, ClauseKind, classify, split_clauses
 from leracs.planning.symbolic.corrections import alternative, correct, correction, excludes_from, names_again
 from leracs.planning.symbolic.counts import push_modifier
@@ -242,7 +243,7 @@ def _wish_subjects(part: list[Token], nxt: list[Token]) -> bool:
 
 def read_instruction(instruction: str, environment: Environment, markers: MarkerMap | None = None) -> Understanding:
     """Parse *instruction* into a goal over *environment* (markers give "middle" and such)."""
-    text = normalise(instruction)
+    text = name_objects(normalise(instruction), environment)
     ctx = Context(environment, markers, loose=indifferent(text))
     clauses: list[Clause] = []
     pending_correction = False

@@ -461,6 +461,10 @@ def _lexical(word: str) -> str | None:
     return None
 
 
+_HESITATIONS = word_set("lexicon.HESITATIONS")
+_FUNCTION = frozenset(DATA.function.words)
+
+
 def tokenize(sentence: str) -> list[Token]:
     """Tokens of one normalised sentence (commas become ``,`` tokens)."""
     out: list[Token] = []
@@ -470,7 +474,8 @@ def tokenize(sentence: str) -> list[Token]:
             continue
         words: list[str] = []
         for raw in _WORD.findall(piece):
-            words += TYPOS.get(raw, raw).split()
+            if raw not in _HESITATIONS and not (raw in _FUNCTION and words[-1:] == [raw]):
+                words += TYPOS.get(raw, raw).split()  # not "uh", nor "the" said twice ("on the um the front")
         for raw in words:
             if raw in COLOUR_SHADES:
                 out.append(Token(COLOUR_SHADES[raw], False, raw))  # "crimson" is read as red

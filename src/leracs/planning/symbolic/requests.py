@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.clauses import keeps_in_place
+from leracs.planning.symbolic.counts import fraction_at
 from leracs.planning.symbolic.lexicon import (
     COLOUR_WORDS,
     IMPOSSIBLE_VERBS,
@@ -137,6 +138,8 @@ def _relation(rest: list[Token]) -> tuple[str | None, list[Token]]:
         texts[i:i + 4] == ["on", "top", "of", "each"]
     ):
         return "stack", [t for t in tail[1:] if t.text not in ("each", "other", "on", "top", "of")]
+    if fraction_at(rest, i)[0] is not None:
+        return "push", tail  # "4 halfway to 0": part of the way there
     if w in ("take", "taking") and ("place" in texts[i:i + 6] or "spot" in texts[i:i + 6] or "position" in texts[i:]):
         return "push", [_tok("to"), *tail[1:]]
     if w in WORDS["requests._INTO"] | WORDS["requests._ONTO"] | {

@@ -62,6 +62,9 @@ _DESTINATION_WORDS: frozenset[str] = lexicon.word_set("spatial._DESTINATION_WORD
 
 #: How a reply names the chosen object's place ("y most": "on your left").
 _SAID: dict[str, str] = lexicon.word_map("spatial.SAID")
+#: Measures against an anchor (those whose reply names it): the nearest of all ("distance"),
+#: of those behind it ("behind"), of those in front of it ("front").
+_ANCHORED = frozenset(key.split()[0] for key, words in _SAID.items() if "{anchor}" in words)
 
 
 @dataclass
@@ -77,7 +80,7 @@ class Qualifier:
 
     @property
     def tolerance(self) -> float:
-        return POSITION_TIE_M if self.measure in ("x", "y", "distance", "top") else SIZE_TIE
+        return POSITION_TIE_M if self.measure in ("x", "y", "top", *_ANCHORED) else SIZE_TIE
 
     def said(self, anchor_words: str = "") -> str:
         """Where the chosen object is, as the reply puts it ("on your left")."""
@@ -160,12 +163,17 @@ def read_after(
         if k > i + 1 and at(k - 1) == "away":
             return [Qualifier("x", True)], k  # "the cube furthest away"
         return [], end
-    if w == "beside":
-        anchor, j = parse_np(tokens, i + 1)
+    if w == "beside" or w == "behind" or (w == "in" and at(i + 1) == "front" and at(i + 2) == "of"):
+        measure = {"beside": "distance", "behind": "behind"}.get(w, "front")
+        anchor, j = parse_np(tokens, i + (1 if w != "in" else 3))
         if anchor is not None and _settled(tokens, start, j):
-            return [Qualifier("distance", False, anchor=anchor)], j
+            return [Qualifier(measure, False, anchor=anchor)], j
         return [], end
     back = w in ("at", "in") and at(i + 1) == "the" and at(i + 2) in ("back", "front") and at(i + 3) != "of"
+    corner = back and at(i + 3) in _SIDES and at(i + 4) not in lexicon.KIND_WORDS and at(i + 4) != "of"
+    if corner and (_settled(tokens, start, i + 4) or i > end):  # "the box at the back right": far, then right
+        return [Qualifier("x", at(i + 2) == "back"), Qualifier("y", _SIDES[at(i + 3)])], i + 4
+    back = back and at(i + 3) not in BEFORE and at(i + 3) not in lexicon.KIND_WORDS  # not "in the back right case"
     if back and (_settled(tokens, start, i + 3) or i > end):
         return [Qualifier("x", at(i + 2) == "back")], i + 3  # "the box at the back": the far end
     if w in ("on", "at") and at(i + 1) in ("the", "your", "my", "our"):
@@ -186,7 +194,18 @@ def _settled(tokens: list[Token], start: int, after: int) -> bool:
     phrase is a placing verb's object and no destination follows."""
     if not _placing_object(tokens, start):
         return True
-    return any(t.text in _DESTINATION_WORDS for t in tokens[after:])
+    texts = [t.text for t in tokens[after:]]
+    comma = int(texts[:1] == [","])
+    skip = comma + side_length(texts[comma : comma + 4])  # not "next to 0, right side", "... on the front side"
+    return any(w in _DESTINATION_WORDS for w in texts[skip if skip > comma else 0 :])
+
+
+def side_length(texts: list[str]) -> int:
+    """How many words of *texts* say a side ("right side", "on its left side"), or 0."""
+    j = int(texts[0:1] in (["on"], ["to"], ["at"]))
+    j += texts[j : j + 1] in (["the"], ["its"], ["their"])
+    side = texts[j : j + 1] in (["left"], ["right"], ["front"], ["back"]) and texts[j + 1 : j + 2] == ["side"]
+    return j + 2 if side else 0
 
 
 def _value(q: Qualifier, info_of: Callable[[str], np.ndarray | None], marker_id: str, markers: MarkerMap) -> float:
@@ -222,8 +241,14 @@ def rank(qualifiers: list[Qualifier], ids: list[str], markers: MarkerMap) -> lis
     for q in qualifiers:
         if len(left) <= 1:
             break
-        if q.measure == "distance":
+        if q.measure in _ANCHORED:
             left = [m for m in left if m not in (q.anchor_ids or [])] or left
+        if q.measure in ("behind", "front"):  # "the case behind it": further away than it, then the nearest
+            sign = 1.0 if q.measure == "behind" else -1.0
+            rows = [p[0] for p in (info_of(a) for a in q.anchor_ids or []) if p is not None]
+            left = [m for m in left if rows and sign * (markers[m].position_m[0] - max(rows)) > POSITION_TIE_M]
+            if not left:
+                return []
         values = {m: _value(q, info_of, m, markers) for m in left}
         order = sorted(left, key=lambda m: values[m], reverse=q.most)
         if q.rank == -1:
