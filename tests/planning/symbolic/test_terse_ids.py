@@ -99,3 +99,30 @@ def test_behind_and_in_front_of_an_object() -> None:
 
 def test_prep_opens_a_holder() -> None:
     assert read_instruction("prep holder 4", *FUSE).goal.literals == [DrawerOpen(holder="4")]
+
+
+def test_the_front_row_is_the_near_end() -> None:
+    literals = read_instruction("Hand me the second object from the left in the front row.", *COMPLEX).goal.literals
+    assert literals == [HandOver(object="5")]
+
+
+def test_getting_holders_ready_opens_them() -> None:
+    assert read_instruction("get both fuse holders ready", *FUSE).goal.literals == [
+        DrawerOpen(holder="0"),
+        DrawerOpen(holder="4"),
+    ]
+    assert not read_instruction("get the fuse ready", *FUSE).goal.literals
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("push the green rectangle until it touches the blue cube", [Beside(object="0", target="4")]),
+        (
+            "Push the green rectangle so it's touching the blue cube, on the cube's left.",
+            [Beside(object="0", target="4", side="left")],
+        ),
+    ],
+)
+def test_touching_an_object_is_next_to_it(text, expected) -> None:
+    assert read_instruction(text, *COMPLEX).goal.literals == expected

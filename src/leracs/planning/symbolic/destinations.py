@@ -82,7 +82,10 @@ def _side_after(texts: list[str], k: int) -> tuple[str | None, int]:
     blue cube, on its left side"), and the index after it."""
     j = k + (texts[k : k + 1] == [","])
     length = side_length(texts[j : j + 4])
-    return (_SIDE_WORDS[texts[j + length - 2]], j + length) if length else (None, k)
+    if not length:
+        return None, k
+    said = texts[j + length - 1]
+    return _SIDE_WORDS[texts[j + length - 2] if said == "side" else said], j + length
 
 
 def _later_destination(tokens: list[Token], i: int) -> bool:

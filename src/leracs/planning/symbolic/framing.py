@@ -49,7 +49,19 @@ _FRAGMENT_WORDS: frozenset[str] = lexicon.word_set("framing._FRAGMENT_WORDS")
 
 def reframed(tokens: list[Token]) -> list[Token]:
     """One sentence in the plain shape: no hedges, no frame, no cleft, steps in order."""
-    return in_order(unclefted(without_frame(drop_hedges(tokens))))
+    return in_order(unclefted(without_frame(drop_hedges(touching(tokens)))))
+
+
+def touching(tokens: list[Token]) -> list[Token]:
+    """ "push X so it is touching Y" / "until it touches Y" as "push X next to Y"."""
+    texts = [t.text for t in tokens]
+    for k in range(1, len(texts) - 2):
+        j = k + 1 + (texts[k + 1 : k + 2] == ["that"])
+        j += texts[j : j + 1] in (["it"], ["they"])
+        j += texts[j : j + 1] in (["is"], ["are"])
+        if texts[k] in ("so", "until") and texts[j : j + 1] in (["touching"], ["touches"], ["touch"]):
+            return [*tokens[:k], Token("next", False, "next"), Token("to", False, "to"), *tokens[j + 1 :]]
+    return tokens
 
 
 def indifferent(text: str) -> bool:

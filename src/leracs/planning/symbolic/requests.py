@@ -192,6 +192,8 @@ def restate(tokens: list[Token]) -> list[Token]:
     texts = [t.text for t in tokens]
     if {"not", "never", "dont"} & set(texts[:4]):
         return tokens
+    if texts[0] in ("get", "make") and texts[-1] == "ready" and len(texts) > 2:
+        return [_tok("prepare"), *tokens[1:-1]]  # "get both fuse holders ready": prepare them
     if any(tuple(texts[: len(frame)]) == frame for frame in _REMARK_FRAMES):
         return tokens  # "you know how the red cube is sitting on the table": a remark, not a wish
     if keeps_in_place(texts):

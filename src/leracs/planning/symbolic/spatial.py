@@ -174,8 +174,9 @@ def read_after(
     if corner and (_settled(tokens, start, i + 4) or i > end):  # "the box at the back right": far, then right
         return [Qualifier("x", at(i + 2) == "back"), Qualifier("y", _SIDES[at(i + 3)])], i + 4
     back = back and at(i + 3) not in BEFORE and at(i + 3) not in lexicon.KIND_WORDS  # not "in the back right case"
-    if back and (_settled(tokens, start, i + 3) or i > end):
-        return [Qualifier("x", at(i + 2) == "back")], i + 3  # "the box at the back": the far end
+    row = int(at(i + 3) == "row")  # "the last object in the front row": the near end
+    if back and (_settled(tokens, start, i + 3 + row) or i > end):
+        return [Qualifier("x", at(i + 2) == "back")], i + 3 + row  # "the box at the back": the far end
     if w in ("on", "at") and at(i + 1) in ("the", "your", "my", "our"):
         k = i + 2 + (at(i + 2) == "far")
         if at(k) in _SIDES and at(k + 1) != "of":
@@ -201,11 +202,18 @@ def _settled(tokens: list[Token], start: int, after: int) -> bool:
 
 
 def side_length(texts: list[str]) -> int:
-    """How many words of *texts* say a side ("right side", "on its left side"), or 0."""
+    """How many words of *texts* say a side ("right side", "on its left side", "on the
+    cube's left"), or 0; the side is the word before "side" or the last one."""
     j = int(texts[0:1] in (["on"], ["to"], ["at"]))
     j += texts[j : j + 1] in (["the"], ["its"], ["their"])
-    side = texts[j : j + 1] in (["left"], ["right"], ["front"], ["back"]) and texts[j + 1 : j + 2] == ["side"]
-    return j + 2 if side else 0
+    owned = texts[j - 1 : j] == ["its"]
+    if texts[j : j + 1] != [] and texts[j] in lexicon.KIND_WORDS:
+        owned, j = True, j + 1  # "on the cube's left"
+    if texts[j : j + 1] not in (["left"], ["right"], ["front"], ["back"]):
+        return 0
+    if texts[j + 1 : j + 2] == ["side"]:
+        return j + 2
+    return j + 1 if owned and texts[j + 1 : j + 2] in ([], [","]) else 0
 
 
 def _value(q: Qualifier, info_of: Callable[[str], np.ndarray | None], marker_id: str, markers: MarkerMap) -> float:
