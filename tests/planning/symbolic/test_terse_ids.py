@@ -126,3 +126,22 @@ def test_getting_holders_ready_opens_them() -> None:
 )
 def test_touching_an_object_is_next_to_it(text, expected) -> None:
     assert read_instruction(text, *COMPLEX).goal.literals == expected
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("Push the red one 2 to the left", [Push(object="3", directions=["left", "left"])]),
+        ("push the green rectangle left 1, then forward 1", None),
+    ],
+)
+def test_a_number_after_a_noun_or_a_direction_counts(text, expected) -> None:
+    literals = read_instruction(text, *COMPLEX).goal.literals
+    if expected is not None:
+        assert literals == expected
+    assert not any(getattr(lit, "object", None) in (["1"], ["2"]) for lit in literals)
+
+
+def test_behind_an_object_said_of_the_object_moved_is_where_it_goes() -> None:
+    literals = read_instruction("I want the red cube behind the yellow rectangle", *COMPLEX).goal.literals
+    assert literals == [Beside(object="3", target="5", side="backward")]

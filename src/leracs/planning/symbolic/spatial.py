@@ -166,7 +166,8 @@ def read_after(
     if w == "beside" or w == "behind" or (w == "in" and at(i + 1) == "front" and at(i + 2) == "of"):
         measure = {"beside": "distance", "behind": "behind"}.get(w, "front")
         anchor, j = parse_np(tokens, i + (1 if w != "in" else 3))
-        if anchor is not None and _settled(tokens, start, j):
+        as_place = w == "beside" or any(t.text in _DESTINATION_WORDS for t in tokens[:start])
+        if anchor is not None and as_place and _settled(tokens, start, j):  # "the case behind it", not "the cube"
             return [Qualifier(measure, False, anchor=anchor)], j
         return [], end
     back = w in ("at", "in") and at(i + 1) == "the" and at(i + 2) in ("back", "front") and at(i + 3) != "of"
