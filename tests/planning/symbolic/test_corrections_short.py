@@ -137,3 +137,12 @@ def test_spoken_fillers_and_a_restatement_after_the_correction() -> None:
 def test_just_that_for_the_one_object_replaces_its_task() -> None:
     reading = read("Give me the red cube", "Oh sorry, not to me — just pick it up and keep holding it.")
     assert goal_of(reading) == [{"type": "hold", "object": ["3"]}]
+
+
+def test_the_whole_order_said() -> None:
+    reading = read("Push red cube right one time, then push blue cube left one time", "Blue first, then red")
+    assert goal_of(reading) == [push("4", "left"), push("3", "right")]
+
+
+def test_an_approval_that_holds_a_negating_word() -> None:
+    assert read("Put the red cube in the red case", "OK, no problem, you can do").act is Act.APPROVE

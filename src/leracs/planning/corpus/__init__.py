@@ -29,6 +29,10 @@ worker; the other long and thinking aloud, non-native English, key=value notatio
 states). It holds references by place, size and order, seen from behind the robot's base
 (left is the robot's left). Lines repeating an earlier split word for word were dropped (10).
 It was measured once before the language redesign, and is never tuned on.
+
+dev also holds 200 lines by one more such writer (``IW4-001``-``IW4-200``; the scenarios,
+what the robot can do and the goal schema only), measured once before the reader was tuned
+on them (117/200 right), and first turns of dev dialogues (``DF-*``).
 """
 
 from __future__ import annotations

@@ -25,7 +25,7 @@ import re
 
 from leracs.planning.goal import GoalLiteral
 from leracs.planning.symbolic import lexicon
-from leracs.planning.symbolic.lexicon import KIND_WORDS, normalise, tokenize
+from leracs.planning.symbolic.lexicon import KIND_WORDS, normalise, tokenize, word_tuple
 from leracs.planning.symbolic.phrases import parse_np
 from leracs.planning.symbolic.references import describe_id, kind_matches
 from leracs.scene.environment import Environment
@@ -58,10 +58,14 @@ _PLACE_LEAD = re.compile(r"^(?:in|into|inside|on|onto|on top of)\s+")
 _NOT_AFTER = re.compile(r"^(?P<new>.+?)\s*,?\s+(?:and\s+)?not\s+(?P<old>.+)$")
 
 
+#: Approvals that hold a negating word ("no problem", "no worries").
+_ASSENT_PHRASES = re.compile(r"\b(?:" + "|".join(word_tuple("discourse.ASSENT_PHRASES")) + r")\b")
+
+
 def assents(text: str) -> bool:
     """Whether *text* only approves the plan: at least one approval word, every other word
     one that may stand beside an approval, and no negation ("not quite", "no, wait")."""
-    words = re.findall(r"#?\w+", normalise(text))
+    words = re.findall(r"#?\w+", _ASSENT_PHRASES.sub(" ok ", normalise(text)))
     if not words or any(w in _NEGATING for w in words):
         return False
     return any(w in _ASSENT for w in words) and all(w in _ASSENT or w in _ASSENT_FRAME for w in words)

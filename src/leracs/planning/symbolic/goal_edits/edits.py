@@ -105,6 +105,14 @@ def about_it(text: str, literals: Literals, env: Environment, markers: MarkerMap
 
 
 def reorder(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
+    """ "blue first", "do the red cube first", "blue first, then red" (the rest of the order
+    said too: it must name the goal's other objects)."""
+    then = re.match(r"^(?P<head>.+?\bfirst)\s*,?\s*(?:and\s+)?then\s+(?P<np>.+)$", text)
+    if then is not None:
+        later = ids_of(then.group("np"), env, markers, goal_ids(literals))
+        if not later:
+            return None
+        text = then.group("head")
     match = _P["first"].match(text)
     if match is None or len(literals) < 2:
         return None
