@@ -146,3 +146,8 @@ def test_the_whole_order_said() -> None:
 
 def test_an_approval_that_holds_a_negating_word() -> None:
     assert read("Put the red cube in the red case", "OK, no problem, you can do").act is Act.APPROVE
+
+
+def test_the_other_one_that_may_mean_two_swaps_asks() -> None:
+    reading = read("Put the red cube in the red case", "the other one")
+    assert reading.act is Act.ASK and reading.goal is None

@@ -362,7 +362,8 @@ def meant_swaps(
     if not found:
         return None
     named = [m for m in found if m not in used]
-    if any(same_role(m, n, env) for m in found if m in used for n in named):
+    other = re.search(r"\bother\b", match.group("np")) is not None  # "the other one" names every object
+    if not other and any(same_role(m, n, env) for m in found if m in used for n in named):
         return []  # "the long one" where the goal's rectangle is long too: it says the plan is right
     return [(old, new) for new in named for old in used if same_role(old, new, env)]
 
