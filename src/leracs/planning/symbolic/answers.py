@@ -85,10 +85,9 @@ def answer(pending: Pending, parts: list[str], env: Environment, markers: Marker
         answer = f"the {answer} one"  # a colour alone: "red"
     elif re.fullmatch(r"the [a-z]+", answer):
         answer += " one"
-    base = " . ".join(" ".join(t.text for t in tokenize(s)) for s in sentences(normalise(pending.instruction)))
-    phrase = " ".join(t.text for t in tokenize(pending.phrase))
+    base, phrase = _read_forms(pending)
     phrase = _other_phrase(answer, pending, base, env, markers) or phrase
-    found = re.search(rf"(?<![a-z#]){re.escape(phrase)}(?![a-z])", base)
+    found = _find(phrase, base)
     if found is None:
         return _whole_answer(answer, env, markers)
     before, after = base[: found.start()].rstrip(), base[found.end() :].split()
@@ -107,6 +106,17 @@ def answer(pending: Pending, parts: list[str], env: Environment, markers: Marker
         if partial is None and asked is not None and asked.phrase and asked.phrase != phrase:
             partial = Reading(act=Act.ANSWER, instruction=redone, pending=asked)
     return _whole_answer(answer, env, markers) or partial
+
+
+def _read_forms(pending: Pending) -> tuple[str, str]:
+    """The question's instruction and quoted words as the reader's tokens write them."""
+    base = " . ".join(" ".join(t.text for t in tokenize(s)) for s in sentences(normalise(pending.instruction)))
+    return base, " ".join(t.text for t in tokenize(pending.phrase))
+
+
+def _find(phrase: str, base: str) -> re.Match[str] | None:
+    """Where *phrase* stands in *base* as whole words."""
+    return re.search(rf"(?<![a-z#]){re.escape(phrase)}(?![a-z])", base)
 
 
 _SEGMENTS = re.compile(r"\s*(?:,|;|\.|\band\b|\bthen\b)\s*")
@@ -133,9 +143,8 @@ def _with_option(
 ) -> Reading | None:
     """The instruction read again with marker *option* for the words the question quoted,
     and with what else the answer said ("twice") at its end; None where that reads nothing."""
-    base = " . ".join(" ".join(t.text for t in tokenize(s)) for s in sentences(normalise(pending.instruction)))
-    phrase = " ".join(t.text for t in tokenize(pending.phrase))
-    found = re.search(rf"(?<![a-z#]){re.escape(phrase)}(?![a-z])", base)
+    base, phrase = _read_forms(pending)
+    found = _find(phrase, base)
     if found is None:
         return None
     before, after = base[: found.start()], base[found.end() :]
@@ -191,7 +200,7 @@ def _other_phrase(answer: str, pending: Pending, base: str, env: Environment, ma
     if len(kinds) != 1:
         return ""
     phrase = f"the {kinds.pop()}"
-    return phrase if re.search(rf"(?<![a-z#]){re.escape(phrase)}(?![a-z])", base) else ""
+    return phrase if _find(phrase, base) else ""
 
 
 def _whole_answer(answer: str, env: Environment, markers: MarkerMap | None) -> Reading | None:
