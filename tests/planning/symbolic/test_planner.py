@@ -201,6 +201,26 @@ def test_a_block_lifted_off_the_one_to_push_is_put_down_before_the_push() -> Non
     assert not str(plan.environment_after.state_of(red)).startswith("inside_hand")
 
 
+@pytest.mark.parametrize(
+    ("setting", "text", "last"),
+    [
+        ("complex", "push the green rectangle forward once, then hand me the yellow rectangle", "hand_over"),
+        ("fuse_rack", "push the fuse forward once and then hand it to me", "hand_over"),
+        ("simple", "push the blue cube left once, then put it in the red case", "place"),
+        ("simple", "push the red cube forward, then pick up the blue cube and hold it", "pick"),
+    ],
+)
+def test_a_push_then_a_pick_runs_the_push_first(setting: str, text: str, last: str) -> None:
+    """Regression: a push and a hand-over, hold or placement after it planned nothing (the
+    push's empty hand was kept as a goal to the end)."""
+    env, markers = scene(setting, 0)
+    plan = PLANNER.plan(text, env, markers)
+    assert_well_formed(plan)
+    steps = names(plan)
+    assert steps.index("push") < len(steps) - 1 - steps[::-1].index(last)
+    assert "pick" in steps[steps.index("push") :]
+
+
 def test_a_full_case_and_an_impossible_goal_give_a_question() -> None:
     env, markers = scene("complex", 0)
     plan = PLANNER.plan("put the cubes and the rectangles in the red case", env, markers)

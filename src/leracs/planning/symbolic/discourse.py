@@ -59,6 +59,12 @@ _NOT_AFTER = re.compile(r"^(?P<new>.+?)\s*,?\s+(?:and\s+)?not\s+(?P<old>.+)$")
 
 
 #: Approvals that hold a negating word ("no problem", "no worries").
+#: "no pushing", "no more stacking": the opener "no" is the removal itself.
+_NO_ACTION = re.compile(
+    r"^no\s+(?:more\s+)?(?P<kind>"
+    + "|".join(sorted(map(re.escape, lexicon.word_map("goal_edits.ACTION_KINDS")), key=len, reverse=True))
+    + r")(?P<rest>(?:\s+(?:part|parts|step|steps|bit|please|at all))*)$"
+)
 _ASSENT_PHRASES = re.compile(r"\b(?:" + "|".join(word_tuple("discourse.ASSENT_PHRASES")) + r")\b")
 
 
@@ -113,6 +119,7 @@ def _unstretched(text: str) -> str:
 def rewrite(sentence: str) -> str:
     """*sentence* (one cleaned sentence of feedback) in its plain shape (see the module doc)."""
     text = _unstretched(sentence.strip(" ,.!?"))
+    text = _NO_ACTION.sub(r"skip the \g<kind>\g<rest>", text)
     previous = None
     while previous != text:
         previous = text

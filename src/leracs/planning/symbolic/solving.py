@@ -129,6 +129,35 @@ def _solve_in_order(
     return calls
 
 
+def _after_pushes(literals: Sequence[goals.GoalLiteral]) -> list[goals.GoalLiteral]:
+    """Placements of an object the user wants pushed first ("push the blue cube left, then
+    put it in the red case"): they are planned after the pushes, not before."""
+    pushed: set[str] = set()
+    out: list[goals.GoalLiteral] = []
+    for lit in literals:
+        if isinstance(lit, goals.PUSH_LITERALS):
+            pushed.add(lit.object[0])
+        elif not isinstance(lit, goals.TERMINAL_LITERALS) and _subject(lit) in pushed:
+            out.append(lit)
+    return out
+
+
+def _subject(lit: goals.GoalLiteral) -> str:
+    slots = lit.slots()
+    return (slots.get("object") or slots.get("holder") or [""])[0]
+
+
+def _pushed_stay(pushes: Sequence[goals.PushLiteral], last: Sequence[goals.GoalLiteral]) -> list[pddl.Atom]:
+    """What keeps the pushed objects where the pushes left them while the last steps run:
+    on the table and clear, unless a last step moves the object itself."""
+    moved = {_subject(lit) for lit in last}
+    out: list[pddl.Atom] = []
+    for lit in pushes:
+        if lit.object[0] not in moved:
+            out += [pddl.Atom("on_table", (lit.object[0],)), pddl.Atom("clear", (lit.object[0],))]
+    return out
+
+
 def _why_not(literals: Sequence[goals.GoalLiteral], environment: Environment) -> str:
     """Which literal cannot be reached on its own, in words."""
     for lit in literals:
@@ -164,6 +193,8 @@ def _plan_once(
     symbolic: list[goals.GoalLiteral] = [
         lit for lit in literals if not isinstance(lit, goals.TERMINAL_LITERALS + goals.PUSH_LITERALS)
     ]
+    after_push = _after_pushes(literals)
+    symbolic = [lit for lit in symbolic if lit not in after_push]
     if len(terminal) > 1:
         names = " and ".join(describe_id(lit.slots()["object"][0], environment) for lit in terminal)
         raise OfflinePlanError(f"I can hold only one object at the end, not {names}")
@@ -209,13 +240,15 @@ def _plan_once(
                 continue
             calls += push_calls
             notes = [_make_way_note(lit, environment) for lit in extra] + ctx.notes
-            if terminal:
+            if terminal or after_push:
                 middle = dry_run(calls, environment, REGISTRY).environment_after
                 assert middle is not None
                 later = dataclasses.replace(order, moved=order.moved | _picked(calls))
-                stage3 = _solve(middle, _atoms([*terminal, *wanted]), later)
+                last = [*after_push, *terminal]
+                kept = _atoms([*symbolic, *extra]) + _pushed_stay(pushes, last)
+                stage3 = _solve(middle, list(dict.fromkeys(_atoms(last) + kept)), later)
                 if stage3 is None:
-                    reason = _why_not(terminal, middle)
+                    reason = _why_not(last, middle)
                     continue
                 calls += stage3
             return PlanResult(_finish(calls), literals, notes, extra)

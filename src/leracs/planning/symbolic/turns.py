@@ -140,7 +140,10 @@ def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
             return answers.reask(pending, text, environment)
         return _ask(f'I did not understand "{text.strip()}". {answers.can_do()}')
     whole = " ".join(parts)
-    if goal is not None and goal.literals and steps and not _NEW_TASK.search(whole):
+    # A goal the planner read but could not plan ("pushing it twice would hit the case"):
+    # feedback may still edit it ("once then", "to the right instead").
+    refused = plan is not None and not steps and not state.approved and pending is None
+    if goal is not None and goal.literals and (steps or refused) and not _NEW_TASK.search(whole):
         pushed = push_params(normalise(text), list(goal.literals))  # "right, not left": "right," is no opener here
         edited: Reading | None
         if pushed is not None:
@@ -151,6 +154,8 @@ def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
             edited = _not_an_addition(text, goal, edited)
         if edited is not None and edited.act is Act.ASK:
             edited = _replacement(text, parts, goal, environment, markers) or edited
+        if refused and (edited is None or edited.act is not Act.EDIT or _keeps_all(goal, edited)):
+            edited = None  # no plan to keep, confirm or add to: the turn is read as an instruction
         if edited is not None:
             return edited
     said = _NEW_TASK_LEAD.sub("", whole) if _NEW_TASK.search(whole) else text
@@ -209,25 +214,10 @@ def _edit(
         gone = edits.dropped(body, literals, env, markers, focus)
         if gone and len(gone) == len(literals):
             return _instead(gone, answers, instruction, env)
-        new = (
-            push_params(body, literals)
-            or edits.swap(body, literals, env, markers)
-            or edits.stack_order(body, literals, env, markers)
-            or edits.flip(body, literals, env, markers)
-            or edits.about_it(body, literals, env, markers)
-            or edits.drop_kind(body, literals, env, markers)
-            or edits.drop_literal(body, literals, env, markers, focus)
-            or edits.narrow(body, literals, env, markers)
-            or edits.other(body, literals, env, markers)
-            or edits.destination(body, literals, env, markers, focus)
-            or edits.too(body, literals, env, markers)
-            or edits.choose(body, literals, env, markers)
-            or edits.meant(body, literals, env, markers)
-        )
-        if new is None and (moved := edits.reorder(body, literals, env, markers)) is not None:
-            new, reordered = moved, True
-        if new is None and _same_as(body, literals, env, markers):
-            new = literals
+        new, moved = _one_edit(body, literals, env, markers, focus)
+        if new is None and "," in body:  # "only the first part, the pushing is not needed": each clause an edit
+            new, moved = _clauses(body, literals, env, markers, focus)
+        reordered = reordered or moved
         if new is None:
             meant = edits.meant_swaps(body, literals, env, markers)
             if meant is not None and len(meant) > 1:  # "the blue one": the blue cube or the blue case?
@@ -252,6 +242,59 @@ def _edit(
     if answers and _same(literals, current.literals):
         return Reading(act=Act.CONFIRM, reply=" ".join(answers) + " I kept it.", focus=focus)
     return _edited(current, literals, env, plan, markers, reordered)
+
+
+def _keeps_all(current: Goal, edited: Reading) -> bool:
+    """The edit keeps every literal of *current* (it only adds, or changes nothing)."""
+    return edited.goal is None or all(lit in edited.goal.literals for lit in current.literals)
+
+
+def _one_edit(
+    body: str, literals: list[GoalLiteral], env: Environment, markers: MarkerMap | None, focus: list[str]
+) -> tuple[list[GoalLiteral] | None, bool]:
+    """*literals* edited by one sentence of feedback (None when it is no edit), and whether
+    the edit only reordered them."""
+    new = (
+        push_params(body, literals)
+        or edits.swap(body, literals, env, markers)
+        or edits.stack_order(body, literals, env, markers)
+        or edits.flip(body, literals, env, markers)
+        or edits.about_it(body, literals, env, markers)
+        or edits.drop_kind(body, literals, env, markers)
+        or edits.drop_literal(body, literals, env, markers, focus)
+        or edits.narrow(body, literals, env, markers)
+        or edits.other(body, literals, env, markers)
+        or edits.destination(body, literals, env, markers, focus)
+        or edits.too(body, literals, env, markers)
+        or edits.choose(body, literals, env, markers)
+        or edits.meant(body, literals, env, markers)
+    )
+    if new is not None:
+        return new, False
+    moved = edits.reorder(body, literals, env, markers)
+    if moved is not None:
+        return moved, True
+    return (literals, False) if _same_as(body, literals, env, markers) else (None, False)
+
+
+def _clauses(
+    body: str, literals: list[GoalLiteral], env: Environment, markers: MarkerMap | None, focus: list[str]
+) -> tuple[list[GoalLiteral] | None, bool]:
+    """A sentence of comma-joined clauses, each an edit of its own (None unless every one is;
+    a clause that says again what an earlier one did counts: "only the first part, no pushing")."""
+    reordered = False
+    original = literals
+    for clause in (c.strip() for c in body.split(",")):
+        if not clause:
+            continue
+        new, moved = _one_edit(clause, literals, env, markers, focus)
+        if new is None:
+            again, _ = _one_edit(clause, original, env, markers, focus)
+            if again is None or again == original or not all(lit in again for lit in literals):
+                return None, False
+            continue
+        literals, reordered = new, reordered or moved
+    return literals, reordered
 
 
 def _edited(

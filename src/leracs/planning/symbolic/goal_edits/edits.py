@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import re
 
-from leracs.planning.goal import TERMINAL_LITERALS, GoalLiteral, HandOver, Hold, Inside, OnTop
+from leracs.planning.goal import PUSH_LITERALS, TERMINAL_LITERALS, GoalLiteral, HandOver, Hold, Inside, OnTop
 from leracs.planning.symbolic.goal_edits.objects import (
     Literals,
     alternatives,
@@ -32,7 +32,7 @@ from leracs.planning.symbolic.goal_edits.objects import (
     with_focus,
 )
 from leracs.planning.symbolic.language import read_instruction
-from leracs.planning.symbolic.lexicon import EDIT_LEAD_WORDS, normalise, phrase_tuple, tokenize, word_tuple
+from leracs.planning.symbolic.lexicon import EDIT_LEAD_WORDS, normalise, phrase_tuple, tokenize, word_map, word_tuple
 from leracs.planning.symbolic.lexicon import EDIT_PATTERNS as _P
 from leracs.planning.symbolic.phrases import parse_np
 from leracs.planning.symbolic.references import _described, describe_id
@@ -126,7 +126,17 @@ def reorder(text: str, literals: Literals, env: Environment, markers: MarkerMap 
     return terminal_last(first + rest)
 
 
+_ACTION_KINDS = word_map("goal_edits.ACTION_KINDS")
+
+
 def drop_kind(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
+    """ "skip the push", "the stacking is not needed", "only the first part": those steps gone."""
+    action = _P["drop_action"].match(text)
+    said = next((g for g in action.groups() if g), "") if action is not None else ""
+    if said.strip() in _ACTION_KINDS:
+        kind = _ACTION_KINDS[said.strip()]
+        kept = [lit for lit in literals if ("push" if isinstance(lit, PUSH_LITERALS) else lit.type) != kind]
+        return kept if kept and len(kept) < len(literals) else None
     if _P["drop_hand"].match(text):
         kept: Literals = [lit for lit in literals if not isinstance(lit, TERMINAL_LITERALS)]
         return kept if kept and len(kept) < len(literals) else None
