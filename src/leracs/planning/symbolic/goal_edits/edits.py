@@ -135,8 +135,8 @@ def drop_kind(text: str, literals: Literals, env: Environment, markers: MarkerMa
     said = next((g for g in action.groups() if g), "") if action is not None else ""
     if said.strip() in _ACTION_KINDS:
         kind = _ACTION_KINDS[said.strip()]
-        kept = [lit for lit in literals if ("push" if isinstance(lit, PUSH_LITERALS) else lit.type) != kind]
-        return kept if kept and len(kept) < len(literals) else None
+        rest = [lit for lit in literals if ("push" if isinstance(lit, PUSH_LITERALS) else lit.type) != kind]
+        return rest if rest and len(rest) < len(literals) else None
     if _P["drop_hand"].match(text):
         kept: Literals = [lit for lit in literals if not isinstance(lit, TERMINAL_LITERALS)]
         return kept if kept and len(kept) < len(literals) else None
