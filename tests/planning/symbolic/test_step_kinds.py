@@ -55,3 +55,43 @@ def test_a_goal_that_could_not_be_planned_can_still_be_corrected() -> None:
     assert goal_of(reading) == [push("0", "right")]
     again = PLANNER.read_turn(state, "put the red cube in the red case", TurnContext(env, markers, plan))
     assert again.act is Act.INSTRUCTION
+
+
+@pytest.mark.parametrize(
+    ("setting", "instruction", "feedback", "expected"),
+    [
+        ("fuse_rack", "Open holder 0 and put fuse 2 in it.", "Correction: holder 4, not 0.", "4"),
+        ("fuse_rack", "open 4", "0. not 4", "0"),
+        ("fuse_rack", "fuse into a holder", "not 0", "4"),
+        ("simple", "give me the red cube", "no the blue one i said blue", "4"),
+        ("simple", "give me a cube!", "not the red one, red is yucky", "4"),
+        ("fuse_rack", "open a holder and put the fuse in", "use the right one, middle's faulty", "4"),
+    ],
+)
+def test_numbers_after_not_restatements_and_remarks(
+    setting: str, instruction: str, feedback: str, expected: str
+) -> None:
+    reading = read(instruction, feedback, setting)
+    assert reading.act is Act.EDIT, reading.reply
+    ids = {m for lit in goal_of(reading) for v in lit.values() if isinstance(v, list) for m in v}
+    assert expected in ids and len(ids & {"0", "4"} if setting == "fuse_rack" else ids & {"3", "4"}) == 1
+
+
+@pytest.mark.parametrize(
+    ("setting", "instruction", "after", "expected"),
+    [
+        ("simple", "3 in 1", "4 same", inside("4", "1")),
+        ("complex", "5 -> 2", "0 -> same", inside("0", "2")),
+        ("complex", "put the red cube in the red case", "can you put the yellow one in with it?", inside("5", "2")),
+        ("complex", "put the green one in the blue case", "now this one there too, the blue cube", inside("4", "1")),
+    ],
+)
+def test_the_last_task_again_for_another_object(setting: str, instruction: str, after: str, expected: dict) -> None:
+    env, markers = scene(setting, 0)
+    plan = PLANNER.plan(instruction, env, markers)
+    moved = [m for lit in plan.goal.literals for m in lit.slots().get("object", [])]
+    state = DialogueState(focus=goal_ids(list(plan.goal.literals)), moved=moved, approved=True, executed=True)
+    reading = PLANNER.read_turn(state, after, TurnContext(env, markers, plan))
+    assert reading.act is Act.FOLLOW_UP, reading.reply
+    assert goal_of(reading) == [expected]
+

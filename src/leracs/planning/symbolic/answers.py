@@ -68,7 +68,15 @@ def pending_of(understanding: Understanding, instruction: str, environment: Envi
 def numbered(parts: list[str], env: Environment) -> list[str]:
     """*parts* of a reply where a part that is only a number naming a marker on the table
     ("0", "4") stands for that marker ("#0")."""
-    return [f"#{p}" if p.isdigit() and env.by_marker(p) is not None else p for p in parts]
+    out = [f"#{p}" if p.isdigit() and env.by_marker(p) is not None else p for p in parts]
+    # "holder #4, not 0", "not 0": a number after "not" names a marker as the whole part would
+    return [
+        _NOT_NUMBER.sub(lambda m: f"not #{m.group(1)}" if env.by_marker(m.group(1)) else m.group(0), p)
+        for p in out
+    ]
+
+
+_NOT_NUMBER = re.compile(r"\bnot (\d+)\b(?!\s*(?:times|x|cm|mm|%|steps?|push|pushes|more|of)\b)(?!\.\d)")
 
 
 def answer(pending: Pending, parts: list[str], env: Environment, markers: MarkerMap | None) -> Reading | None:

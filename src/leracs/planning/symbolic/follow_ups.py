@@ -8,7 +8,7 @@ from __future__ import annotations
 import re
 
 from leracs.planning.dialogue_state import Act, DialogueState, Reading
-from leracs.planning.goal import Goal
+from leracs.planning.goal import Goal, GoalLiteral
 from leracs.planning.symbolic import answers, discourse
 from leracs.planning.symbolic import goal_edits as edits
 from leracs.planning.symbolic.context import CAPABILITIES
@@ -47,6 +47,32 @@ def other_than(text: str, talked_about: list[str], env: Environment) -> str:
 
     return _OTHER.sub(one, text)
 
+#: Words that say "as before" for another object ("4 same", "the red one, same box", "in with it").
+_SAME = re.compile(
+    r"\b(?:(?:in|into|on|onto|to)\s+)?(?:(?:the\s+)?same(?:\s+(?:" + "|".join(word_tuple("follow_ups.SAME_NOUNS"))
+    + r"))?|in there|there|in with (?:it|them)|with (?:it|them))\b|\b(?:too|as well|also)\b"
+)
+_LEAD = re.compile(r"^(?:(?:" + "|".join(word_tuple("follow_ups.SAME_LEAD")) + r")\b\s*,?\s*)+")
+
+
+def _same_for(
+    text: str, literals: list[GoalLiteral], env: Environment, markers: MarkerMap | None
+) -> list[GoalLiteral] | None:
+    """ "4 same", "now the red one, same box", "put the yellow one in with it": the last task
+    again for the object named (None unless a piece of the turn names one)."""
+    pieces = [p.strip() for p in text.split(",")]
+    if not any(_SAME.search(p) for p in pieces):
+        return None
+    for piece in reversed(pieces):
+        phrase = _LEAD.sub("", re.sub(r"\s+|\s*-+>\s*", " ", _SAME.sub(" ", piece)).strip(" ,"))  # "0 -> same"
+        phrase = answers.numbered([phrase], env)[0]  # "4 same": marker 4
+        if phrase and phrase not in ("it", "this one", "that one", "this", "that"):
+            found = edits.again_for(phrase + " too", literals, env, markers)
+            if found:
+                return found
+    return None
+
+
 def follow_up(
     state: DialogueState, current: Goal, text: str, env: Environment, markers: MarkerMap | None
 ) -> Reading | None:
@@ -62,7 +88,9 @@ def follow_up(
         return Reading(act=Act.ASK, reply=reply)
     if _AGAIN.match(text):
         return Reading(act=Act.FOLLOW_UP, goal=current, reply="The same task again.", focus=focus)
-    same = edits.again_for(text, list(current.literals), env, markers)
+    same = edits.again_for(text, list(current.literals), env, markers) or _same_for(
+        text, list(current.literals), env, markers
+    )
     if same:
         goal = Goal(literals=same)
         said = "; ".join(literal_in_words(lit, env) for lit in same)

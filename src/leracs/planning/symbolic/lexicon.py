@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import re
+import unicodedata
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from importlib import resources
@@ -322,7 +323,7 @@ _LEAD_VERBS = sorted(set(VERBS) | {typo for typo, fixed in TYPOS.items() if fixe
 #: A bare number before a verb at the start of a clause is a marker id ("0 handover").
 _LEAD_ID = re.compile(r"(?:^|(?<=[.!?;,] ))(\d{1,3})\s+(?=(?:" + "|".join(reversed(_LEAD_VERBS)) + r")\b)")
 #: "1" for "one" after a colour or before "of" ("the red 1", "1 of the cubes").
-_ONE = re.compile(r"(?<![\w#.])()1(?=\s+of\b)|\b((?:" + "|".join(COLOUR_WORDS) + r") )1(?!\w|\.\d)")
+_ONE = re.compile(r"(?<![\w#.])()1(?=\s+of\b)|\b((?:" + "|".join((*COLOUR_WORDS, "other")) + r") )1(?!\w|\.\d)")
 #: A correction spoken without commas ("in the blue no wait the red case"): commas around it.
 _SPOKEN_CORRECTION = re.compile(
     r"(?<=[a-z0-9])\s+(" + "|".join(word_tuple("lexicon.SPOKEN_CORRECTIONS")) + r")\s+(?=(?:the|in|into|on|onto)\b)"
@@ -345,6 +346,7 @@ def normalise(text: str) -> str:
     """Lower-case text with marker references as ``#N`` and without emoticons or emoji."""
     out = text.replace("’", "'").replace("‘", "'").replace("“", '"').replace("”", '"')
     out = out.replace("\\", " ").lower()
+    out = "".join(c for c in unicodedata.normalize("NFKD", out) if not unicodedata.combining(c))  # "sí", "olvídalo"
     out = _RIGHT_AT.sub("", out)
     out = _SPOKEN_CORRECTION.sub(r", \1 ", out)
     out = _HAND_SIDE.sub(r"\1", _ONE.sub(lambda m: f"{m.group(1) or m.group(2) or ''}one", out))
