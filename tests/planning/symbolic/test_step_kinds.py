@@ -95,3 +95,32 @@ def test_the_last_task_again_for_another_object(setting: str, instruction: str, 
     assert reading.act is Act.FOLLOW_UP, reading.reply
     assert goal_of(reading) == [expected]
 
+
+
+@pytest.mark.parametrize(
+    ("setting", "instruction", "feedback", "first"),
+    [
+        ("simple", "put the red cube in the blue case, then push the blue cube left", "do the pushing first", "push"),
+        (
+            "simple",
+            "put the red cube in the blue case then push the blue cube left once",
+            "wait do the pushing first yeah push first",
+            "push",
+        ),
+        (
+            "complex",
+            "push the green rectangle forward once, then the yellow one backward once",
+            "begin with the yellow one",
+            "5",
+        ),
+        ("fuse_rack", "open holder 0 and then holder 4", "right one first", "4"),
+    ],
+)
+def test_an_order_by_object_or_kind_of_step(setting: str, instruction: str, feedback: str, first: str) -> None:
+    reading = read(instruction, feedback, setting)
+    assert reading.act is Act.EDIT, reading.reply
+    head = goal_of(reading)[0]
+    if first.isdigit():
+        assert first in str(head.get("object") or head.get("holder"))
+    else:
+        assert head["type"] == first

@@ -25,7 +25,8 @@ from leracs.scene.environment import Environment
 
 #: An approval word before an edit ("ok, leave the red cube", "good, but into the blue case").
 _ASSENT_LEAD = re.compile(
-    r"^(?:(?:" + "|".join(sorted(lexicon.word_set("discourse.ASSENT"), key=len, reverse=True)) + r")\b\s*,?\s*)?"
+    r"^(?:(?:" + "|".join(sorted(lexicon.word_set("discourse.ASSENT") - {"right"}, key=len, reverse=True))
+    + r")\b(?!\s+with\b)\s*,?\s*|right\s*[,.!]\s*)?"  # "right one first", "begin with": no assent
     r"(?:but\s+)?"
 )
 
@@ -68,7 +69,7 @@ def edit_goal(
         if gone and len(gone) == len(literals):
             return _instead(gone, answers, instruction, env)
         new, moved = _one_edit(body, literals, env, markers, focus)
-        if new is None and "," in body:  # "only the first part, the pushing is not needed": each clause an edit
+        if new is None and re.search(r",|\s(?:yeah|yes|yep|ok|okay)\s", body):  # "only the first part, no pushing"
             new, moved = _clauses(body, literals, env, markers, focus)
         reordered = reordered or moved
         if new is None:
@@ -162,7 +163,7 @@ def _clauses(
     a clause that says again what an earlier one did counts: "only the first part, no pushing")."""
     reordered = False
     original = literals
-    for clause in (c.strip() for c in body.split(",")):
+    for clause in (c.strip() for c in re.split(r",|\s+(?:yeah|yes|yep|ok|okay)\s+", body)):
         if not clause:
             continue
         new, moved = _one_edit(clause, literals, env, markers, focus)

@@ -104,6 +104,9 @@ def about_it(text: str, literals: Literals, env: Environment, markers: MarkerMap
     return terminal_last(literals + [lit for lit in said if lit not in literals])
 
 
+_ACTION_KINDS = word_map("goal_edits.ACTION_KINDS")
+
+
 def reorder(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
     """ "blue first", "do the red cube first", "blue first, then red" (the rest of the order
     said too: it must name the goal's other objects)."""
@@ -113,20 +116,28 @@ def reorder(text: str, literals: Literals, env: Environment, markers: MarkerMap 
         if not later:
             return None
         text = then.group("head")
-    match = _P["first"].match(text)
+    match = _P["first"].match(text) or _P["start_with"].match(text)
     if match is None or len(literals) < 2:
         return None
-    chosen = ids_of(match.group("np"), env, markers, goal_ids(literals))
+    phrase = match.group("np") or match.groupdict().get("np2") or ""
+    kind = _ACTION_KINDS.get(re.sub(r"^(?:the|doing|with)\s+", "", phrase))
+    if kind is not None:  # "do the pushing first"
+        first = [lit for lit in literals if _kind_of(lit) == kind]
+        rest = [lit for lit in literals if lit not in first]
+        return terminal_last(first + rest) if first and rest else None
+    chosen = ids_of(phrase, env, markers, goal_ids(literals))
     if not chosen:
         return None
-    first = [lit for lit in literals if set(lit.slots().get("object", [])) & set(chosen)]
+    first = [lit for lit in literals if set(lit.slots().get("object") or lit.slots().get("holder") or []) & set(chosen)]
     if not first or len(first) == len(literals):
         return None
     rest = [lit for lit in literals if lit not in first]
     return terminal_last(first + rest)
 
 
-_ACTION_KINDS = word_map("goal_edits.ACTION_KINDS")
+def _kind_of(lit: GoalLiteral) -> str:
+    """The kind of step a literal is, as ``goal_edits.ACTION_KINDS`` names them."""
+    return "push" if isinstance(lit, PUSH_LITERALS) else lit.type
 
 
 def drop_kind(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
@@ -135,7 +146,7 @@ def drop_kind(text: str, literals: Literals, env: Environment, markers: MarkerMa
     said = next((g for g in action.groups() if g), "") if action is not None else ""
     if said.strip() in _ACTION_KINDS:
         kind = _ACTION_KINDS[said.strip()]
-        rest = [lit for lit in literals if ("push" if isinstance(lit, PUSH_LITERALS) else lit.type) != kind]
+        rest = [lit for lit in literals if _kind_of(lit) != kind]
         return rest if rest and len(rest) < len(literals) else None
     if _P["drop_hand"].match(text):
         kept: Literals = [lit for lit in literals if not isinstance(lit, TERMINAL_LITERALS)]
