@@ -5,12 +5,24 @@ from __future__ import annotations
 
 import pytest
 
-from leracs.planning.dialogue_state import Act, DialogueState, TurnContext
+from leracs.planning.dialogue_state import Act, DialogueState, Reading, TurnContext
 from leracs.planning.symbolic.goal_edits.objects import goal_ids
 
 from .helpers import scene
 from .test_corrections_short import push
 from .test_short_feedback import PLANNER, goal_of, inside, read
+
+
+def followed(setting: str, instruction: str, after: str) -> Reading:
+    """The reading of *after* once the plan for *instruction* ran."""
+    env, markers = scene(setting, 0)
+    plan = PLANNER.plan(instruction, env, markers)
+    moved = [m for lit in plan.goal.literals for m in lit.slots().get("object", [])]
+    state = DialogueState(focus=goal_ids(list(plan.goal.literals)), moved=moved, approved=True, executed=True)
+    reading = PLANNER.read_turn(state, after, TurnContext(env, markers, plan))
+    assert reading.act is Act.FOLLOW_UP, reading.reply
+    return reading
+
 
 PUSH_AND_PLACE = "Put the blue cube in the red case and afterwards push the red cube left two times."
 
@@ -87,14 +99,8 @@ def test_numbers_after_not_restatements_and_remarks(
     ],
 )
 def test_the_last_task_again_for_another_object(setting: str, instruction: str, after: str, expected: dict) -> None:
-    env, markers = scene(setting, 0)
-    plan = PLANNER.plan(instruction, env, markers)
-    moved = [m for lit in plan.goal.literals for m in lit.slots().get("object", [])]
-    state = DialogueState(focus=goal_ids(list(plan.goal.literals)), moved=moved, approved=True, executed=True)
-    reading = PLANNER.read_turn(state, after, TurnContext(env, markers, plan))
-    assert reading.act is Act.FOLLOW_UP, reading.reply
+    reading = followed(setting, instruction, after)
     assert goal_of(reading) == [expected]
-
 
 
 @pytest.mark.parametrize(
@@ -124,3 +130,93 @@ def test_an_order_by_object_or_kind_of_step(setting: str, instruction: str, feed
         assert first in str(head.get("object") or head.get("holder"))
     else:
         assert head["type"] == first
+
+
+def on_top(obj: str, support: str) -> dict[str, object]:
+    return {"type": "on_top", "object": [obj], "support": [support]}
+
+
+def opened(holder: str) -> dict[str, object]:
+    return {"type": "drawer_open", "holder": [holder]}
+
+
+@pytest.mark.parametrize(
+    ("setting", "instruction", "feedback", "expected"),
+    [
+        (
+            "simple",
+            "stack the blue cube on the red one",
+            "ugh, I typed it backwards, obviously. red on blue.",
+            [on_top("3", "4")],
+        ),
+        (
+            "complex",
+            "Kindly stack the green rectangle upon the red cube.",
+            "My apologies, I expressed that backwards: the red cube is to go on top of the green rectangle.",
+            [on_top("3", "0")],
+        ),
+        (
+            "fuse_rack",
+            "open both holders and put the fuse in the middle one",
+            "dont bother opening the right one",
+            [opened("0"), inside("2", "0")],
+        ),
+        (
+            "fuse_rack",
+            "Open the holder in the middle",
+            "Ah no, the right holder. The middle one must stay closed.",
+            [opened("4")],
+        ),
+        (
+            "complex",
+            "red cube in red case, blue cube in blue case, then give me the yellow rectangle",
+            "skip the last bit",
+            [inside("3", "2"), inside("4", "1")],
+        ),
+        (
+            "simple",
+            "Could you hand me the red cube please?",
+            "Sorry, before that could you also push the blue cube a bit to the left?",
+            [push("4", "left"), {"type": "hand_over", "object": ["3"]}],
+        ),
+    ],
+)
+def test_flips_closed_holders_and_parts(setting: str, instruction: str, feedback: str, expected: list) -> None:
+    edit = read(instruction, feedback, setting)
+    assert (edit.act, goal_of(edit)) == (Act.EDIT, expected), edit.reply
+
+
+def test_a_second_correction_of_the_other_slot() -> None:
+    env, markers = scene("complex", 0)
+    plan = PLANNER.plan("put the green rectangle in the red case", env, markers)
+    state = DialogueState(focus=goal_ids(list(plan.goal.literals)))
+    first = PLANNER.read_turn(state, "not green, yellow", TurnContext(env, markers, plan))
+    assert first.goal is not None
+    plan = PLANNER.plan_goal(first.goal, env, markers)
+    second = PLANNER.read_turn(state, "and not the red case either. blue", TurnContext(env, markers, plan))
+    assert second.act is Act.EDIT, second.reply
+    assert goal_of(second) == [inside("5", "1")]
+
+
+@pytest.mark.parametrize(
+    ("setting", "instruction", "after", "expected"),
+    [
+        (
+            "simple",
+            "push the red cube backward twice",
+            "now push it back to where it was",
+            [push("3", "forward", "forward")],
+        ),
+        (
+            "complex",
+            "stack the red cube on the blue cube",
+            "Nice! Now hand me the one on top.",
+            [{"type": "hand_over", "object": ["3"]}],
+        ),
+    ],
+)
+def test_follow_ups_about_pushes_back_and_the_one_on_top(
+    setting: str, instruction: str, after: str, expected: list[dict[str, object]]
+) -> None:
+    reading = followed(setting, instruction, after)
+    assert goal_of(reading) == expected

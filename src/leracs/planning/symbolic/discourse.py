@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import re
 
-from leracs.planning.goal import GoalLiteral
+from leracs.planning.goal import GoalLiteral, OnTop
 from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.lexicon import KIND_WORDS, normalise, tokenize, word_tuple
 from leracs.planning.symbolic.phrases import parse_np
@@ -64,6 +64,10 @@ _NO_ACTION = re.compile(
     r"^no\s+(?:more\s+)?(?P<kind>"
     + "|".join(sorted(map(re.escape, lexicon.word_map("goal_edits.ACTION_KINDS")), key=len, reverse=True))
     + r")(?P<rest>(?:\s+(?:part|parts|step|steps|bit|please|at all))*)$"
+)
+_NO_BOTHER = re.compile(
+    r"^(?:do not|dont|no need to|you do not (?:need|have) to|there is no need to)\s+(?:bother\s+)?(?:with\s+)?"
+    r"(?P<verb>[a-z]+ing)\s+(?P<rest>.+)$"
 )
 _ASSENT_PHRASES = re.compile(r"\b(?:" + "|".join(word_tuple("discourse.ASSENT_PHRASES")) + r")\b")
 
@@ -120,6 +124,10 @@ def rewrite(sentence: str) -> str:
     """*sentence* (one cleaned sentence of feedback) in its plain shape (see the module doc)."""
     text = _unstretched(sentence.strip(" ,.!?"))
     text = _NO_ACTION.sub(r"skip the \g<kind>\g<rest>", text)
+    bother = _NO_BOTHER.match(text)  # "dont bother opening the right one": "do not open the right one"
+    if bother is not None:
+        tokens = tokenize(bother.group("verb"))
+        text = f"do not {tokens[0].text if tokens else bother.group('verb')} {bother.group('rest')}"
     previous = None
     while previous != text:
         previous = text
@@ -160,6 +168,11 @@ _SAME_PLACE = re.compile(
     r"\b(?P<prep>in|into|inside|on|onto|to)\s+(?:(?P<there>there)|(?:the\s+)?same\s+(?P<kind>[a-z]+)|that\s+(?P<that>[a-z]+))\b"
 )
 _OTHER = re.compile(r"\bthe other (?P<kind>[a-z]+)\b")
+#: "the one on top", "the cube you have just placed on top": the object the last task stacked.
+_ON_TOP = re.compile(
+    r"\bthe (?:one|cube|block|rectangle|thing|object|piece|top one)\s+(?:(?:that |which )?(?:is |you )?"
+    r"(?:have )?(?:just )?(?:placed |put |stacked |set )?(?:on top|at the top|up top)(?: of (?:it|the other one))?)"
+)
 _JUST_DONE = re.compile(r"\bthe (?P<kind>[a-z]+) (?:that |which )?you (?:just |have just )?[a-z]+ed\b")
 
 
@@ -195,4 +208,8 @@ def with_places(text: str, literals: list[GoalLiteral], environment: Environment
         ]  # fmt: skip
         return describe_id(spare[0], environment) if len(spare) == 1 and moved else match.group(0)
 
-    return _OTHER.sub(other, _JUST_DONE.sub(done, _SAME_PLACE.sub(place, text)))
+    def top(match: re.Match[str]) -> str:
+        stacked = [lit.object[0] for lit in literals if isinstance(lit, OnTop)]
+        return describe_id(stacked[0], environment) if len(stacked) == 1 else match.group(0)
+
+    return _ON_TOP.sub(top, _OTHER.sub(other, _JUST_DONE.sub(done, _SAME_PLACE.sub(place, text))))

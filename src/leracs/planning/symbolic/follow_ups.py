@@ -7,8 +7,10 @@ from __future__ import annotations
 
 import re
 
+import numpy as np
+
 from leracs.planning.dialogue_state import Act, DialogueState, Reading
-from leracs.planning.goal import Goal, GoalLiteral
+from leracs.planning.goal import Goal, GoalLiteral, Push
 from leracs.planning.symbolic import answers, discourse
 from leracs.planning.symbolic import goal_edits as edits
 from leracs.planning.symbolic.context import CAPABILITIES
@@ -17,6 +19,7 @@ from leracs.planning.symbolic.lexicon import KIND_WORDS, word_tuple
 from leracs.planning.symbolic.references import describe_id
 from leracs.planning.symbolic.wording import literal_in_words
 from leracs.robot.markers import MarkerMap
+from leracs.robot.primitives import DIRECTION_VECTORS
 from leracs.scene.environment import Environment
 
 _BACK = re.compile("|".join(word_tuple("follow_ups.BACK")))
@@ -46,6 +49,26 @@ def other_than(text: str, talked_about: list[str], env: Environment) -> str:
         return f"#{others[0]}" if len(others) == 1 else match.group(0)
 
     return _OTHER.sub(one, text)
+
+def _opposite(direction: str) -> str:
+    """The push direction that undoes one in *direction*."""
+    vector = DIRECTION_VECTORS[direction]
+    return next(d for d, v in DIRECTION_VECTORS.items() if np.allclose(v, -vector))
+
+
+def _pushed_back(
+    literals: list[GoalLiteral], focus: list[str], text: str, env: Environment
+) -> list[GoalLiteral] | None:
+    """ "push it back (to where it was)" after pushes by steps: the same steps reversed (None
+    when the turn is no push, or the last task pushed nothing by steps)."""
+    if not re.search(r"\b(?:push|move|slide|shove|nudge)\b", text):
+        return None
+    pushes = [lit for lit in literals if isinstance(lit, Push) and (not focus or lit.object[0] in focus)]
+    if len(pushes) != 1:
+        return None
+    back = [_opposite(d) for d in reversed(pushes[0].directions)]
+    return [Push(object=list(pushes[0].object), directions=back)]
+
 
 #: Words that say "as before" for another object ("4 same", "the red one, same box", "in with it").
 _SAME = re.compile(
@@ -79,6 +102,10 @@ def follow_up(
     """*text* as the next task after the plan for *current* ran, about what it moved, or None."""
     focus = state.moved or state.focus or edits.goal_ids(current.literals)
     if _BACK.search(text):
+        undone = _pushed_back(list(current.literals), focus, text, env)
+        if undone is not None:  # "now push it back": the same pushes the other way
+            said = "; ".join(literal_in_words(lit, env) for lit in undone)
+            return Reading(act=Act.FOLLOW_UP, goal=Goal(literals=undone), reply=f"Next: {said}.", focus=focus)
         reply = (
             "I cannot put things back where they stood: "
             + CAPABILITIES[0].lower()

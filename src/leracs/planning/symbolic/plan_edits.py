@@ -18,6 +18,7 @@ from leracs.planning.symbolic import goal_edits as edits
 from leracs.planning.symbolic.goal_edits import revise_goal
 from leracs.planning.symbolic.goal_edits.pushes import push_params
 from leracs.planning.symbolic.language import Understanding, read_instruction
+from leracs.planning.symbolic.lexicon import EDIT_PATTERNS
 from leracs.planning.symbolic.references import describe_id, list_objects
 from leracs.planning.symbolic.wording import literal_in_words
 from leracs.robot.markers import MarkerMap
@@ -48,7 +49,7 @@ def edit_goal(
     focus = list(state.focus)
     answers: list[str] = []
     read: list[str] = []  # the sentences read as edits
-    for part in parts:
+    for part in _joined_swaps(parts):
         body = _ASSENT_LEAD.sub("", part).strip()
         body = discourse.rewrite(body) if body != part.strip() else body  # "si, y tambien ...": "also ..."
         body = re.sub(r"^and\s+(?=not\b|no\b)", "", body)  # "... and not the red cube"
@@ -116,11 +117,26 @@ def _already_left_out(
     body: str, read: list[str], literals: list[GoalLiteral], env: Environment, markers: MarkerMap | None
 ) -> bool:
     """ "#0. not #4" after #0 took #4's place: the "not" names only what the goal no longer has."""
-    match = re.match(r"^not\s+(?P<np>.+)$", body)
+    match = re.match(r"^not\s+(?P<np>.+)$", body) or EDIT_PATTERNS["stay_closed"].match(body)
     if not read or match is None:
         return False
     named = edits.ids_of(match.group("np"), env, markers)
     return bool(named) and not set(named) & set(edits.goal_ids(literals))
+
+
+_NOT_EITHER = re.compile(r"^(?:and\s+)?not\s+(?P<np>.+?)(?:\s+either)?$")
+
+
+def _joined_swaps(parts: list[str]) -> list[str]:
+    """ "and not the red case either. blue": one swap, "not the red case, blue"."""
+    out: list[str] = []
+    for part in parts:
+        before = _NOT_EITHER.match(out[-1]) if out else None
+        if before is not None and "," not in out[-1] and len(part.split()) <= 3 and discourse.bare_np(part):
+            out[-1] = f"not {before.group('np')}, {part}"
+        else:
+            out.append(part)
+    return out
 
 
 def keeps_all(current: Goal, edited: Reading) -> bool:
@@ -138,6 +154,7 @@ def _one_edit(
         or edits.swap(body, literals, env, markers)
         or edits.stack_order(body, literals, env, markers)
         or edits.flip(body, literals, env, markers)
+        or edits.restack(body, literals, env, markers)
         or edits.about_it(body, literals, env, markers)
         or edits.drop_kind(body, literals, env, markers)
         or edits.drop_literal(body, literals, env, markers, focus)
@@ -200,7 +217,7 @@ def edited(
     already does that, else the edit with one sentence of what changed."""
     goal = Goal(literals=literals, separate=[g for g in current.separate if set(g) <= set(edits.goal_ids(literals))])
     focus = edits.goal_ids(literals)
-    left = _left_in_place(current.literals, literals)
+    left = _left_in_place(current.literals, literals) or len(literals) < len(current.literals)  # steps dropped
     if not reordered and not left and (same_literals(literals, current.literals) or _plan_reaches(goal, plan, markers)):
         said = "; ".join(literal_in_words(lit, env) for lit in literals)
         return Reading(

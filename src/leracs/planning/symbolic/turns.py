@@ -19,6 +19,7 @@ from leracs.planning.goal import Goal
 from leracs.planning.symbolic import answers, discourse, follow_ups, lexicon, plan_edits
 from leracs.planning.symbolic import goal_edits as edits
 from leracs.planning.symbolic.goal_edits import strip_openers
+from leracs.planning.symbolic.goal_edits.objects import terminal_last
 from leracs.planning.symbolic.goal_edits.pushes import push_params
 from leracs.planning.symbolic.language import Understanding, read_instruction
 from leracs.planning.symbolic.lexicon import normalise, sentences, tokenize
@@ -234,6 +235,11 @@ def _replacement(
 _CORRECTING = re.compile(r"^\W*(?:" + "|".join(lexicon.word_tuple("turns.CORRECTING")) + r")\b")
 
 
+#: Words that mark a turn as adding a task, whatever opens it ("sorry, also ...").
+_ADDING = re.compile(r"\b(?:also|too|as well|in addition|additionally|before that|after that|and then)\b")
+_BEFORE = re.compile(r"\b(?:before (?:that|this|it|you do that)|first of all)\b")
+
+
 def _not_an_addition(text: str, current: Goal, edited: Reading) -> Reading:
     """A correction ("no, ...", "sorry, ...") read as an addition to the goal is a guess:
     keep the plan and ask (a wrong goal is worse than a question)."""
@@ -241,7 +247,11 @@ def _not_an_addition(text: str, current: Goal, edited: Reading) -> Reading:
     new = edited.goal.literals
     grew = len(new) > len(current.literals) and all(lit in new for lit in current.literals)
     said = normalise(text)
-    if not grew or (_CORRECTING.match(said) is None and _REJECTING.match(said) is None):
+    if grew and _BEFORE.search(said):  # "sorry, before that could you also push the blue cube"
+        added = [lit for lit in new if lit not in current.literals]
+        goal = edited.goal.model_copy(update={"literals": terminal_last([*added, *current.literals])})
+        edited = edited.model_copy(update={"goal": goal})
+    if not grew or (_CORRECTING.match(said) is None and _REJECTING.match(said) is None) or _ADDING.search(said):
         return edited
     return plan_edits.ask(
         f'I kept the plan: I am not sure whether "{text.strip()}" replaces part of it or adds to it. '

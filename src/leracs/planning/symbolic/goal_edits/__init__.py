@@ -4,8 +4,9 @@ One place reads what the user's answer to a plan changes about its goal:
 
 * :mod:`.objects` -- the objects an edit is about (the ids a noun phrase names, the goal's
   ids, one id swapped for another, "it" standing for the objects in focus);
-* :mod:`.edits` -- short edits read from one cleaned sentence ("red on top", "blue first",
-  "skip the hand-over", "not the red one", "into the blue case", "the yellow one too");
+* :mod:`.edits` -- short edits read from one cleaned sentence ("red on top", "into the blue
+  case", "the yellow one too"), and :mod:`.removals` those that leave steps out or reorder
+  them ("skip the hand-over", "not the red one", "blue first");
 * :mod:`.revision` -- whole feedback read sentence by sentence (restatements, replaced and
   swapped objects, added and removed steps, answers to a question, reports of a failed
   try) into a :class:`Revision` of the goal.
@@ -21,21 +22,18 @@ from leracs.planning.symbolic.goal_edits.edits import (
     again_for,
     choose,
     destination,
-    drop_kind,
-    drop_literal,
-    dropped,
     flip,
     meant,
     meant_swaps,
-    narrow,
     other,
     other_swaps,
-    reorder,
+    restack,
     stack_order,
     swap,
     too,
 )
 from leracs.planning.symbolic.goal_edits.objects import goal_ids, ids_of, replace_id, with_focus
+from leracs.planning.symbolic.goal_edits.removals import drop_kind, drop_literal, dropped, narrow, reorder
 from leracs.planning.symbolic.goal_edits.revision import Revision, failure_hints, revise_goal, strip_openers
 
 __all__ = [
@@ -58,6 +56,7 @@ __all__ = [
     "other_swaps",
     "reorder",
     "replace_id",
+    "restack",
     "revise_goal",
     "stack_order",
     "strip_openers",

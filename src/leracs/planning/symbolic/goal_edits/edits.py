@@ -5,13 +5,10 @@ gone) and the goal's literals, and returns the edited literals, or None when the
 is not that kind of edit:
 
 * :func:`stack_order` -- "red on top", "the blue one at the bottom" (the one tower of the goal);
-* :func:`reorder` -- "blue first", "do the red cube first";
-* :func:`drop_kind` -- "skip the hand-over", "don't give me anything", "only the first part";
-* :func:`drop_literal` -- "don't put it in the red case", "don't open holder 0";
-* :func:`narrow` -- "not the red one", "anything but the blue cube" (a choice loses one);
 * :func:`other` -- "use the other case", "the other cube" (the one object of that kind swapped);
 * :func:`destination` -- "no, into the blue case", "it should be on the red cube";
-* :func:`too` -- "the yellow rectangle too" (the last literal again, for another object).
+* :func:`too` -- "the yellow rectangle too" (the last literal again, for another object);
+* :mod:`.removals` -- steps left out or in another order ("skip the push", "blue first").
 
 Objects are read by the symbolic planner's noun phrases (:mod:`.phrases`, :mod:`.references`).
 """
@@ -20,7 +17,7 @@ from __future__ import annotations
 
 import re
 
-from leracs.planning.goal import PUSH_LITERALS, TERMINAL_LITERALS, GoalLiteral, HandOver, Hold, Inside, OnTop
+from leracs.planning.goal import GoalLiteral, HandOver, Hold, Inside, OnTop
 from leracs.planning.symbolic.goal_edits.objects import (
     Literals,
     alternatives,
@@ -32,7 +29,7 @@ from leracs.planning.symbolic.goal_edits.objects import (
     with_focus,
 )
 from leracs.planning.symbolic.language import read_instruction
-from leracs.planning.symbolic.lexicon import EDIT_LEAD_WORDS, normalise, phrase_tuple, tokenize, word_map, word_tuple
+from leracs.planning.symbolic.lexicon import EDIT_LEAD_WORDS, normalise, phrase_tuple, tokenize, word_tuple
 from leracs.planning.symbolic.lexicon import EDIT_PATTERNS as _P
 from leracs.planning.symbolic.phrases import parse_np
 from leracs.planning.symbolic.references import _described, describe_id
@@ -82,6 +79,20 @@ def flip(text: str, literals: Literals, env: Environment, markers: MarkerMap | N
     return [flipped if lit is tower else lit for lit in literals]
 
 
+def restack(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
+    """ "red on blue" where the goal stacks blue on red: that tower the other way round (also
+    after "i said it backwards: ...")."""
+    lead = _P["backwards_lead"].match(text)
+    said = read_instruction(lead.group("rest") if lead else text, env, markers).goal.literals
+    if len(said) != 1 or not isinstance(said[0], OnTop):
+        return None
+    new = said[0]
+    for lit in literals:
+        if isinstance(lit, OnTop) and set(lit.object) == set(new.support) and set(lit.support) == set(new.object):
+            return [new if other is lit else other for other in literals]
+    return None
+
+
 def about_it(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
     """ "actually, give it to me" (the task for the one moved object replaced) or "then give it
     to me" (a task for it added), where "it" is the one object the goal moves."""
@@ -102,119 +113,6 @@ def about_it(text: str, literals: Literals, env: Environment, markers: MarkerMap
         kept = [lit for lit in literals if moved[0] not in lit.slots().get("object", [])]
         return terminal_last(kept + list(said))
     return terminal_last(literals + [lit for lit in said if lit not in literals])
-
-
-_ACTION_KINDS = word_map("goal_edits.ACTION_KINDS")
-
-
-def reorder(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
-    """ "blue first", "do the red cube first", "blue first, then red" (the rest of the order
-    said too: it must name the goal's other objects)."""
-    then = re.match(r"^(?P<head>.+?\bfirst)\s*,?\s*(?:and\s+)?then\s+(?P<np>.+)$", text)
-    if then is not None:
-        later = ids_of(then.group("np"), env, markers, goal_ids(literals))
-        if not later:
-            return None
-        text = then.group("head")
-    match = _P["first"].match(text) or _P["start_with"].match(text)
-    if match is None or len(literals) < 2:
-        return None
-    phrase = match.group("np") or match.groupdict().get("np2") or ""
-    kind = _ACTION_KINDS.get(re.sub(r"^(?:the|doing|with)\s+", "", phrase))
-    if kind is not None:  # "do the pushing first"
-        first = [lit for lit in literals if _kind_of(lit) == kind]
-        rest = [lit for lit in literals if lit not in first]
-        return terminal_last(first + rest) if first and rest else None
-    chosen = ids_of(phrase, env, markers, goal_ids(literals))
-    if not chosen:
-        return None
-    first = [lit for lit in literals if set(lit.slots().get("object") or lit.slots().get("holder") or []) & set(chosen)]
-    if not first or len(first) == len(literals):
-        return None
-    rest = [lit for lit in literals if lit not in first]
-    return terminal_last(first + rest)
-
-
-def _kind_of(lit: GoalLiteral) -> str:
-    """The kind of step a literal is, as ``goal_edits.ACTION_KINDS`` names them."""
-    return "push" if isinstance(lit, PUSH_LITERALS) else lit.type
-
-
-def drop_kind(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
-    """ "skip the push", "the stacking is not needed", "only the first part": those steps gone."""
-    action = _P["drop_action"].match(text)
-    said = next((g for g in action.groups() if g), "") if action is not None else ""
-    if said.strip() in _ACTION_KINDS:
-        kind = _ACTION_KINDS[said.strip()]
-        rest = [lit for lit in literals if _kind_of(lit) != kind]
-        return rest if rest and len(rest) < len(literals) else None
-    if _P["drop_hand"].match(text):
-        kept: Literals = [lit for lit in literals if not isinstance(lit, TERMINAL_LITERALS)]
-        return kept if kept and len(kept) < len(literals) else None
-    match = _P["only"].match(text)
-    if match is None or len(literals) < 2:
-        return None
-    which = match.group("which")
-    return literals[:1] if which == "first" else literals[1:2] if which == "second" else literals[-1:]
-
-
-def drop_literal(
-    text: str, literals: Literals, env: Environment, markers: MarkerMap | None, focus: list[str]
-) -> Literals | None:
-    """ "don't put it in the red case": the literals it names gone (None when it names none, or all)."""
-    gone = dropped(text, literals, env, markers, focus)
-    kept = [lit for lit in literals if lit not in gone]
-    return kept if gone and kept else None
-
-
-def dropped(text: str, literals: Literals, env: Environment, markers: MarkerMap | None, focus: list[str]) -> Literals:
-    """The literals of the goal that a "don't ..." sentence names ([] when it is not one)."""
-    match = _P["dont"].match(text)
-    if match is None:
-        return []
-    moved = list(dict.fromkeys(m for lit in literals for m in lit.slots().get("object", [])))
-    subject = [m for m in focus if m in moved] or moved  # "it" is a moved object, not its case
-    rest = with_focus(match.group("rest"), subject[:1] if len(subject) > 1 else subject, env)
-    said = read_instruction(rest, env, markers).goal.literals
-    return [lit for lit in literals if any(_covers(s, lit) for s in said)]
-
-
-def _covers(said: GoalLiteral, lit: GoalLiteral) -> bool:
-    """*said* names the same kind of literal as *lit*, with overlapping ids in every slot."""
-    if said.type != lit.type:
-        return False
-    mine, theirs = said.slots(), lit.slots()
-    return all(set(ids) & set(theirs.get(slot, [])) for slot, ids in mine.items())
-
-
-def narrow(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
-    match = _P["not"].match(text)
-    if match is None:
-        return None
-    phrase = match.group("np")
-    if "," in phrase:  # "not the red case, the blue case": a swap, read elsewhere
-        return None
-    ruled_out = set(ids_of(phrase, env, markers, goal_ids(literals)))
-    if not ruled_out:
-        return None
-    out: Literals = []
-    changed = False
-    for lit in literals:
-        update = {}
-        for slot, ids in lit.slots().items():
-            kept = [m for m in ids if m not in ruled_out]
-            if len(kept) < len(ids):
-                if not kept:
-                    kept = alternatives(ids, env, literals)
-                if not kept:
-                    return None
-                update[slot] = kept
-        if update:
-            changed = True
-            out.append(lit.model_copy(update=update))
-        else:
-            out.append(lit)
-    return out if changed else None
 
 
 def other(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:

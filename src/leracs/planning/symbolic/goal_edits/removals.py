@@ -1,0 +1,151 @@
+"""Edits that leave steps out or put them in another order, read from one cleaned sentence:
+
+* :func:`reorder` -- "blue first", "do the pushing first", "begin with the yellow one";
+* :func:`drop_kind` -- "skip the hand-over", "no pushing", "the right one stays shut",
+  "skip the last bit", "only the first part";
+* :func:`drop_literal` -- "don't put it in the red case", "don't open holder 0";
+* :func:`narrow` -- "not the red one", "anything but the blue cube" (a choice loses one).
+"""
+
+from __future__ import annotations
+
+import re
+
+from leracs.planning.goal import PUSH_LITERALS, TERMINAL_LITERALS, GoalLiteral, Inside
+from leracs.planning.symbolic.goal_edits.objects import (
+    Literals,
+    alternatives,
+    goal_ids,
+    ids_of,
+    terminal_last,
+    with_focus,
+)
+from leracs.planning.symbolic.language import read_instruction
+from leracs.planning.symbolic.lexicon import EDIT_PATTERNS as _P
+from leracs.planning.symbolic.lexicon import word_map
+from leracs.robot.markers import MarkerMap
+from leracs.scene.environment import Environment
+
+_ACTION_KINDS = word_map("goal_edits.ACTION_KINDS")
+
+
+def reorder(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
+    """ "blue first", "do the red cube first", "blue first, then red" (the rest of the order
+    said too: it must name the goal's other objects)."""
+    then = re.match(r"^(?P<head>.+?\bfirst)\s*,?\s*(?:and\s+)?then\s+(?P<np>.+)$", text)
+    if then is not None:
+        later = ids_of(then.group("np"), env, markers, goal_ids(literals))
+        if not later:
+            return None
+        text = then.group("head")
+    match = _P["first"].match(text) or _P["start_with"].match(text)
+    if match is None or len(literals) < 2:
+        return None
+    phrase = match.group("np") or match.groupdict().get("np2") or ""
+    kind = _ACTION_KINDS.get(re.sub(r"^(?:the|doing|with)\s+", "", phrase))
+    if kind is not None:  # "do the pushing first"
+        first = [lit for lit in literals if _kind_of(lit) == kind]
+        rest = [lit for lit in literals if lit not in first]
+        return terminal_last(first + rest) if first and rest else None
+    chosen = ids_of(phrase, env, markers, goal_ids(literals))
+    if not chosen:
+        return None
+    first = [lit for lit in literals if set(lit.slots().get("object") or lit.slots().get("holder") or []) & set(chosen)]
+    if not first or len(first) == len(literals):
+        return None
+    rest = [lit for lit in literals if lit not in first]
+    return terminal_last(first + rest)
+
+
+def _kind_of(lit: GoalLiteral) -> str:
+    """The kind of step a literal is, as ``goal_edits.ACTION_KINDS`` names them."""
+    return "push" if isinstance(lit, PUSH_LITERALS) else lit.type
+
+
+def drop_kind(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
+    """ "skip the push", "the stacking is not needed", "only the first part": those steps gone."""
+    action = _P["drop_action"].match(text)
+    said = next((g for g in action.groups() if g), "") if action is not None else ""
+    if said.strip() in _ACTION_KINDS:
+        kind = _ACTION_KINDS[said.strip()]
+        rest = [lit for lit in literals if _kind_of(lit) != kind]
+        return rest if rest and len(rest) < len(literals) else None
+    closed = _P["stay_closed"].match(text)  # "the right one stays shut"
+    if closed is not None:
+        shut = set(ids_of(closed.group("np"), env, markers, goal_ids(literals)))
+        if any(isinstance(lit, Inside) and set(lit.container) <= shut for lit in literals):
+            return None
+        rest = [lit for lit in literals if not (lit.type == "drawer_open" and set(lit.slots()["holder"]) <= shut)]
+        return rest if shut and rest and len(rest) < len(literals) else None
+    part = _P["last_part"].match(text)  # "skip the last bit"
+    if part is not None and len(literals) > 1:
+        which = part.group("which")
+        index = {"first": 0, "second": 1}.get(which, len(literals) - 1)
+        return [lit for k, lit in enumerate(literals) if k != index] if index < len(literals) else None
+    if _P["drop_hand"].match(text):
+        kept: Literals = [lit for lit in literals if not isinstance(lit, TERMINAL_LITERALS)]
+        return kept if kept and len(kept) < len(literals) else None
+    match = _P["only"].match(text)
+    if match is None or len(literals) < 2:
+        return None
+    which = match.group("which")
+    return literals[:1] if which == "first" else literals[1:2] if which == "second" else literals[-1:]
+
+
+def drop_literal(
+    text: str, literals: Literals, env: Environment, markers: MarkerMap | None, focus: list[str]
+) -> Literals | None:
+    """ "don't put it in the red case": the literals it names gone (None when it names none, or all)."""
+    gone = dropped(text, literals, env, markers, focus)
+    kept = [lit for lit in literals if lit not in gone]
+    return kept if gone and kept else None
+
+
+def dropped(text: str, literals: Literals, env: Environment, markers: MarkerMap | None, focus: list[str]) -> Literals:
+    """The literals of the goal that a "don't ..." sentence names ([] when it is not one)."""
+    match = _P["dont"].match(text)
+    if match is None:
+        return []
+    moved = list(dict.fromkeys(m for lit in literals for m in lit.slots().get("object", [])))
+    subject = [m for m in focus if m in moved] or moved  # "it" is a moved object, not its case
+    rest = with_focus(match.group("rest"), subject[:1] if len(subject) > 1 else subject, env)
+    said = read_instruction(rest, env, markers).goal.literals
+    return [lit for lit in literals if any(_covers(s, lit) for s in said)]
+
+
+def _covers(said: GoalLiteral, lit: GoalLiteral) -> bool:
+    """*said* names the same kind of literal as *lit*, with overlapping ids in every slot."""
+    if said.type != lit.type:
+        return False
+    mine, theirs = said.slots(), lit.slots()
+    return all(set(ids) & set(theirs.get(slot, [])) for slot, ids in mine.items())
+
+
+def narrow(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
+    match = _P["not"].match(text)
+    if match is None:
+        return None
+    phrase = match.group("np")
+    if "," in phrase:  # "not the red case, the blue case": a swap, read elsewhere
+        return None
+    ruled_out = set(ids_of(phrase, env, markers, goal_ids(literals)))
+    if not ruled_out:
+        return None
+    out: Literals = []
+    changed = False
+    for lit in literals:
+        update = {}
+        for slot, ids in lit.slots().items():
+            kept = [m for m in ids if m not in ruled_out]
+            if len(kept) < len(ids):
+                if not kept:
+                    kept = alternatives(ids, env, literals)
+                if not kept:
+                    return None
+                update[slot] = kept
+        if update:
+            changed = True
+            out.append(lit.model_copy(update=update))
+        else:
+            out.append(lit)
+    return out if changed else None
