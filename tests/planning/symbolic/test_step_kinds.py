@@ -9,6 +9,7 @@ from leracs.planning.dialogue_state import Act, DialogueState, Reading, TurnCont
 from leracs.planning.symbolic.goal_edits.objects import goal_ids
 
 from .helpers import scene
+from .test_answers import answered
 from .test_corrections_short import push
 from .test_short_feedback import PLANNER, goal_of, inside, read
 
@@ -220,3 +221,32 @@ def test_follow_ups_about_pushes_back_and_the_one_on_top(
 ) -> None:
     reading = followed(setting, instruction, after)
     assert goal_of(reading) == expected
+
+
+@pytest.mark.parametrize(
+    ("setting", "instruction", "reply", "expected"),
+    [
+        (
+            "fuse_rack",
+            "put the fuse in the holder",
+            "the right one, cause the middle one is our spare slot",
+            [inside("2", "4")],
+        ),
+        ("simple", "push that cube forward once", "this one here, on the left", [push("3", "forward")]),
+    ],
+)
+def test_an_answer_with_a_reason_or_a_pointing_word(setting: str, instruction: str, reply: str, expected: list) -> None:
+    reading = answered(setting, instruction, reply)
+    assert reading.goal is not None, reading.reply
+    assert goal_of(reading) == expected
+
+
+def test_a_refused_goal_is_edited_only_by_short_edits() -> None:
+    """A long turn about a goal that could not be planned is read again as an instruction,
+    not merged into that goal."""
+    env, markers = scene("complex", 0)
+    plan = PLANNER.plan("push the green rectangle to the left", env, markers)
+    state = DialogueState(focus=goal_ids(list(plan.goal.literals)))
+    said = "I think it would be better to stack things, so the arm is not reaching around the red cube later"
+    reading = PLANNER.read_turn(state, said, TurnContext(env, markers, plan))
+    assert reading.act is not Act.EDIT

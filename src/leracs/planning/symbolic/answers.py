@@ -10,6 +10,7 @@ from __future__ import annotations
 import re
 
 from leracs.planning.dialogue_state import Act, Pending, Reading
+from leracs.planning.symbolic import discourse
 from leracs.planning.symbolic import goal_edits as edits
 from leracs.planning.symbolic.context import CAPABILITIES
 from leracs.planning.symbolic.language import Understanding, read_instruction
@@ -79,9 +80,23 @@ def numbered(parts: list[str], env: Environment) -> list[str]:
 _NOT_NUMBER = re.compile(r"\bnot (\d+)\b(?!\s*(?:times|x|cm|mm|%|steps?|push|pushes|more|of)\b)(?!\.\d)")
 
 
+_DEICTIC = re.compile(r"^(?:this|that)(?: one)?(?: (?:here|there|over there))?$|^(?:here|there)$")
+_PLACE_ONLY = re.compile(r"^(?:on|at|in|to) the (?:far )?(?:left|right|front|back|middle|centre|center)\b.*$")
+
+
+def _plain_answer(answer: str) -> str:
+    """An answer without its remarks ("the right one, cause the middle one is our spare") and
+    pointing words ("this one here, on the left": "the one on the left")."""
+    pieces = [p.strip() for p in answer.split(",") if p.strip()]
+    kept = [p for p in pieces if not discourse.is_remark(p) and not _DEICTIC.match(p)]
+    if not kept or len(kept) == len(pieces):
+        return answer
+    return ", ".join(f"the one {p}" if _PLACE_ONLY.match(p) else p for p in kept)
+
+
 def answer(pending: Pending, parts: list[str], env: Environment, markers: MarkerMap | None) -> Reading | None:
     parts = numbered(parts, env)
-    answer = _ANSWER_LEADS.sub("", " ".join(parts)).strip(" ,")
+    answer = _plain_answer(_ANSWER_LEADS.sub("", " ".join(parts)).strip(" ,"))
     if not answer or not pending.phrase or not pending.instruction:
         return _whole_answer(answer, env, markers) if answer else None
     chosen = _chosen_option(answer, pending, env, markers)

@@ -25,7 +25,7 @@ import re
 
 from leracs.planning.goal import GoalLiteral, OnTop
 from leracs.planning.symbolic import lexicon
-from leracs.planning.symbolic.lexicon import KIND_WORDS, normalise, tokenize, word_tuple
+from leracs.planning.symbolic.lexicon import KIND_WORDS, VERBS, normalise, tokenize, word_tuple
 from leracs.planning.symbolic.phrases import parse_np
 from leracs.planning.symbolic.references import describe_id, kind_matches
 from leracs.scene.environment import Environment
@@ -213,3 +213,18 @@ def with_places(text: str, literals: list[GoalLiteral], environment: Environment
         return describe_id(stacked[0], environment) if len(stacked) == 1 else match.group(0)
 
     return _ON_TOP.sub(top, _OTHER.sub(other, _JUST_DONE.sub(done, _SAME_PLACE.sub(place, text))))
+
+
+_REMARK_CLAUSE = re.compile(r"^(?:the\s+)?(?:" + "|".join(lexicon.word_tuple("turns.REMARK_OPENERS")) + r")\b")
+
+
+_REASON = re.compile(r"^(?:" + "|".join(lexicon.word_tuple("turns.REASON_OPENERS")) + r")\b")
+
+
+def is_remark(clause: str) -> bool:
+    """A remark beside an edit ("red is yucky", "cause the middle one is our spare slot"):
+    a statement with no action verb and no marker number."""
+    if _REASON.match(clause):
+        return True  # a reason, whatever it says
+    words = re.findall(r"#?\w+", clause)
+    return _REMARK_CLAUSE.match(clause) is not None and not any(w.startswith("#") or w in VERBS for w in words)

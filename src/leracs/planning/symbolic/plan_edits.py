@@ -41,8 +41,10 @@ def edit_goal(
     env: Environment,
     markers: MarkerMap | None,
     plan: TaskPlan | None,
+    short_only: bool = False,
 ) -> Reading | None:
-    """*parts* as edits of the *current* goal (read from *instruction*), or None."""
+    """*parts* as edits of the *current* goal (read from *instruction*), or None; with
+    *short_only*, None unless every part is one of the short edits."""
     literals: list[GoalLiteral] = list(current.literals)
     unread: list[str] = []
     reordered = False
@@ -82,6 +84,8 @@ def edit_goal(
         else:
             literals = new
             read.append(body)
+    if unread and short_only:
+        return None
     if unread:
         previous = current.model_copy(update={"literals": literals})
         revision = revise_goal(". ".join(unread), previous, env, markers, instruction)
@@ -184,7 +188,7 @@ def _clauses(
         if not clause:
             continue
         new, moved = _one_edit(clause, literals, env, markers, focus)
-        if new is None and _is_remark(clause):
+        if new is None and discourse.is_remark(clause):
             continue
         if new is None:
             again, _ = _one_edit(clause, original, env, markers, focus)
@@ -193,16 +197,6 @@ def _clauses(
             continue
         literals, reordered = new, reordered or moved
     return (literals, reordered) if literals != original or reordered else (None, False)
-
-
-_REMARK = re.compile(r"^(?:the\s+)?(?:" + "|".join(lexicon.word_tuple("turns.REMARK_OPENERS")) + r")\b")
-
-
-def _is_remark(clause: str) -> bool:
-    """A remark beside an edit ("red is yucky", "cause the middle one is our spare slot"):
-    a statement with no action verb and no marker number."""
-    words = re.findall(r"#?\w+", clause)
-    return _REMARK.match(clause) is not None and not any(w.startswith("#") or w in lexicon.VERBS for w in words)
 
 
 def edited(

@@ -142,7 +142,7 @@ def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
         if pushed is not None:
             edited = plan_edits.edited(goal, pushed, environment, plan, markers)
         else:
-            edited = plan_edits.edit_goal(state, goal, instruction, parts, environment, markers, plan)
+            edited = plan_edits.edit_goal(state, goal, instruction, parts, environment, markers, plan, refused)
         if edited is not None and edited.act is Act.EDIT and edited.goal is not None:
             edited = _not_an_addition(text, goal, edited)
         if edited is not None and edited.act is Act.ASK:
