@@ -250,3 +250,14 @@ def test_a_refused_goal_is_edited_only_by_short_edits() -> None:
     said = "I think it would be better to stack things, so the arm is not reaching around the red cube later"
     reading = PLANNER.read_turn(state, said, TurnContext(env, markers, plan))
     assert reading.act is not Act.EDIT
+
+
+def test_it_after_a_goal_that_could_not_be_planned_is_its_object() -> None:
+    env, markers = scene("complex", 0)
+    plan = PLANNER.plan("push the blue cube forward twice", env, markers)
+    assert not plan.task_cohesion.task_sequence
+    state = DialogueState(focus=goal_ids(list(plan.goal.literals)))
+    reading = PLANNER.read_turn(state, "now put it in the red case", TurnContext(env, markers, plan))
+    assert reading.goal is not None and goal_of(reading) == [inside("4", "2")]
+    bare = PLANNER.read_turn(state, "Pushing not required, directly put it", TurnContext(env, markers, plan))
+    assert bare.act is not Act.EDIT  # nothing would be left of the goal

@@ -18,7 +18,7 @@ from leracs.planning.symbolic import goal_edits as edits
 from leracs.planning.symbolic.goal_edits import revise_goal
 from leracs.planning.symbolic.goal_edits.pushes import push_params
 from leracs.planning.symbolic.language import Understanding, read_instruction
-from leracs.planning.symbolic.lexicon import EDIT_PATTERNS
+from leracs.planning.symbolic.lexicon import EDIT_PATTERNS, tokenize
 from leracs.planning.symbolic.references import describe_id, list_objects
 from leracs.planning.symbolic.wording import literal_in_words
 from leracs.robot.markers import MarkerMap
@@ -188,7 +188,7 @@ def _clauses(
         if not clause:
             continue
         new, moved = _one_edit(clause, literals, env, markers, focus)
-        if new is None and discourse.is_remark(clause):
+        if new is None and (discourse.is_remark(clause) or _bare_verb(clause)):
             continue
         if new is None:
             again, _ = _one_edit(clause, original, env, markers, focus)
@@ -197,6 +197,15 @@ def _clauses(
             continue
         literals, reordered = new, reordered or moved
     return (literals, reordered) if literals != original or reordered else (None, False)
+
+
+_BARE_VERB_WORDS = lexicon.word_set("turns.BARE_VERB_WORDS")
+
+
+def _bare_verb(clause: str) -> bool:
+    """ "directly put", "just push it": a verb alone, restating a step the goal keeps."""
+    core = [t.text for t in tokenize(clause) if t.text not in _BARE_VERB_WORDS and t.text != ","]
+    return len(core) == 1 and core[0] in lexicon.VERBS
 
 
 def edited(

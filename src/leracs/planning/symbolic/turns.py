@@ -160,6 +160,12 @@ def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
             return follow
         said = other if other != whole else said
     understanding = read_instruction(said, environment, markers)
+    if refused and not understanding.goal.literals and goal is not None and _IT.search(said):
+        # "now put it in the red case" after a plan that could not be made: "it" is its object
+        moved = [m for lit in goal.literals for m in lit.slots().get("object", [])]
+        if len(set(moved)) == 1:
+            said = edits.with_focus(said, moved[:1], environment)
+            understanding = read_instruction(said, environment, markers)
     if not understanding.goal.literals and pending is not None and not _looks_like_task(understanding):
         return answers.reask(pending, text, environment)
     if not understanding.goal.literals and steps:
@@ -171,6 +177,9 @@ def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
         pending=answers.pending_of(understanding, said.strip(), environment),
         focus=edits.goal_ids(understanding.goal.literals),
     )
+
+
+_IT = re.compile(r"\b(?:it|that one|this one)\b")
 
 
 def _after_new_task(text: str) -> str:
