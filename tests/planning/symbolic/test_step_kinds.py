@@ -261,3 +261,24 @@ def test_it_after_a_goal_that_could_not_be_planned_is_its_object() -> None:
     assert reading.goal is not None and goal_of(reading) == [inside("4", "2")]
     bare = PLANNER.read_turn(state, "Pushing not required, directly put it", TurnContext(env, markers, plan))
     assert bare.act is not Act.EDIT  # nothing would be left of the goal
+
+
+@pytest.mark.parametrize(
+    ("instruction", "feedback", "expected"),
+    [
+        ("hand me a block", "not a cube", [{"type": "hand_over", "object": ["5", "0"]}]),
+        (
+            "Please put two blocks in the red case.",
+            "But not the cubes, only the rectangles.",
+            [inside("5", "2"), inside("0", "2")],
+        ),
+        (
+            "Please place one of the blocks in the blue case.",
+            "Pray use one of the two rectangular ones, not a cube.",
+            [{"type": "inside", "object": ["5", "0"], "container": ["1"]}],
+        ),
+    ],
+)
+def test_objects_of_another_kind(instruction: str, feedback: str, expected: list) -> None:
+    edit = read(instruction, feedback, "complex")
+    assert (edit.act, goal_of(edit)) == (Act.EDIT, expected), edit.reply

@@ -167,6 +167,7 @@ def _one_edit(
         or edits.destination(body, literals, env, markers, focus)
         or edits.too(body, literals, env, markers)
         or edits.choose(body, literals, env, markers)
+        or edits.rechoose(body, literals, env, markers)
         or edits.meant(body, literals, env, markers)
     )
     if new is not None:

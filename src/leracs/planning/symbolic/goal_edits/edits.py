@@ -223,7 +223,9 @@ def swap(text: str, literals: Literals, env: Environment, markers: MarkerMap | N
     match = _P["swap"].match(text)
     if match is not None:
         found = _swapped(match.group("old"), match.group("new"), literals, env, markers)
-        return None if found is None else replace_id(literals, *found)
+        if found is None:
+            return _group_swap(match.group("old"), match.group("new"), literals, env, markers)
+        return replace_id(literals, *found)
     rest = re.match(r"^not\s+(.+)$", text)
     if rest is None or _one_np(rest.group(1)):
         return None  # "not the red cube": one object out, not one for another
@@ -258,6 +260,22 @@ def _swapped(
     if len(old) != 1 or len(new) != 1:
         return None
     return old[0], new[0]
+
+
+def _group_swap(
+    old_said: str, new_said: str, literals: Literals, env: Environment, markers: MarkerMap | None
+) -> Literals | None:
+    """ "not the cubes, only the rectangles": as many objects of the goal for as many others
+    that can take their parts, in the order the table lists them (None unless that fits)."""
+    moved = [m for lit in literals for m in lit.slots().get("object", [])]
+    old = [m for m in ids_of(_BARE.sub("", old_said.strip(" ,")), env, markers, goal_ids(literals)) if m in moved]
+    new_said = re.sub(r"^(?:but|rather|only|just|it is|it should be)\s+", "", new_said.strip(" ,"))
+    new = [m for m in ids_of(_BARE.sub("", new_said), env, markers) if m not in moved]
+    if len(old) < 2 or len(new) != len(old) or not all(same_role(a, b, env) for a, b in zip(old, new, strict=True)):
+        return None
+    for a, b in zip(old, new, strict=True):
+        literals = replace_id(literals, a, b)
+    return literals
 
 
 def meant(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
@@ -304,6 +322,23 @@ def choose(text: str, literals: Literals, env: Environment, markers: MarkerMap |
         changed = changed or bool(update)
         out.append(lit.model_copy(update=update) if update else lit)
     return out if changed else None
+
+
+def rechoose(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
+    """ "use one of the rectangles" on a goal that leaves a choice among the cubes: the choice
+    is among those objects instead (None unless the goal has exactly one such choice)."""
+    match = _P["meant"].match(text)
+    if match is None:
+        return None
+    used = set(goal_ids(literals))
+    named = [m for m in ids_of(match.group("np"), env, markers) if m not in used]
+    choices = [lit for lit in literals if len(lit.slots().get("object", [])) > 1]
+    if len(named) < 2 or len(choices) != 1:
+        return None
+    choice = choices[0]
+    if not all(same_role(choice.slots()["object"][0], m, env) for m in named):
+        return None
+    return [lit.model_copy(update={"object": named}) if lit is choice else lit for lit in literals]
 
 
 _SAME_PLACE = re.compile(

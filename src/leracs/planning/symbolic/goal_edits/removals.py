@@ -25,6 +25,7 @@ from leracs.planning.symbolic.lexicon import EDIT_PATTERNS as _P
 from leracs.planning.symbolic.lexicon import word_map
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
+from leracs.scene.layout import ObjectKind
 
 _ACTION_KINDS = word_map("goal_edits.ACTION_KINDS")
 
@@ -140,6 +141,8 @@ def narrow(text: str, literals: Literals, env: Environment, markers: MarkerMap |
             if len(kept) < len(ids):
                 if not kept:
                     kept = alternatives(ids, env, literals)
+                if not kept and slot == "object":  # "hand me a block" - "not a cube": a block of another kind
+                    kept = _of_other_kinds(ruled_out, env, literals)
                 if not kept:
                     return None
                 update[slot] = kept
@@ -149,3 +152,21 @@ def narrow(text: str, literals: Literals, env: Environment, markers: MarkerMap |
         else:
             out.append(lit)
     return out if changed else None
+
+
+_MOVABLE = frozenset(kind.value for kind in ObjectKind if kind.graspable)
+
+
+def _of_other_kinds(ruled_out: set[str], env: Environment, literals: Literals) -> list[str]:
+    """The objects the robot can move, of a kind none of *ruled_out* is, that the goal does
+    not use; empty unless *ruled_out* is every object of its kinds ("not a cube")."""
+    kinds = {e.kind for m in ruled_out if (e := env.by_marker(m)) is not None}
+    every = {str(e.marker_id) for e in env.objects if e.kind in kinds and e.marker_id is not None}
+    if every != ruled_out:
+        return []
+    used = set(goal_ids(literals))
+    return [
+        str(e.marker_id)
+        for e in env.objects
+        if e.marker_id is not None and e.kind not in kinds and e.kind in _MOVABLE and str(e.marker_id) not in used
+    ]
