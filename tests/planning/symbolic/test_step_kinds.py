@@ -282,3 +282,47 @@ def test_it_after_a_goal_that_could_not_be_planned_is_its_object() -> None:
 def test_objects_of_another_kind(instruction: str, feedback: str, expected: list) -> None:
     edit = read(instruction, feedback, "complex")
     assert (edit.act, goal_of(edit)) == (Act.EDIT, expected), edit.reply
+
+
+@pytest.mark.parametrize(
+    ("setting", "instruction", "feedback", "expected"),
+    [
+        (
+            "complex",
+            "put the yellow rectangle in the red case",
+            "1. the green rectangle 2. the blue case",
+            [inside("0", "1")],
+        ),
+        (
+            "simple",
+            "give me the blue cube",
+            "hm the blue, actually no, the red one, sorry",
+            [{"type": "hand_over", "object": ["3"]}],
+        ),
+        ("simple", "put the blue cube in the blue case", "negative. red case", [inside("4", "2")]),
+        ("simple", "put the cubes in the cases one in each", "but the blue one should go in the the red case", None),
+        ("fuse_rack", "put the fuse in a holder", "not middle pls, other one ty", [inside("2", "4")]),
+        ("complex", "stack a cube on the yellow rectangle", "use 4", [on_top("4", "5")]),
+        (
+            "simple",
+            "Put the blue cube on the red cube, please.",
+            "Sorry, is opposite. Red on the blue.",
+            [on_top("3", "4")],
+        ),
+        ("simple", "stack one cube on the other", "let's keep the red one on the bottom", [on_top("4", "3")]),
+        (
+            "simple",
+            "Give me the blue cube",
+            "oops, red! I meant the red cube, sorry",
+            [{"type": "hand_over", "object": ["3"]}],
+        ),
+    ],
+)
+def test_lists_changes_of_mind_and_terse_corrections(
+    setting: str, instruction: str, feedback: str, expected: list | None
+) -> None:
+    edit = read(instruction, feedback, setting)
+    if expected is None:
+        assert edit.act is Act.EDIT and inside("4", "2") in goal_of(edit), edit.reply
+    else:
+        assert (edit.act, goal_of(edit)) == (Act.EDIT, expected), edit.reply

@@ -72,16 +72,28 @@ def numbered(parts: list[str], env: Environment) -> list[str]:
     out = [f"#{p}" if p.isdigit() and env.by_marker(p) is not None else p for p in parts]
     # "holder #4, not 0", "not 0": a number after "not" names a marker as the whole part would
     return [
-        _NOT_NUMBER.sub(lambda m: f"not #{m.group(1)}" if env.by_marker(m.group(1)) else m.group(0), p)
+        _BARE_PLACE.sub(r"\1 the \2 one", _NOT_NUMBER.sub(lambda m: _marker_word(m, env), p))
         for p in out
     ]
 
 
-_NOT_NUMBER = re.compile(r"\bnot (\d+)\b(?!\s*(?:times|x|cm|mm|%|steps?|push|pushes|more|of)\b)(?!\.\d)")
+_NOT_NUMBER = re.compile(
+    r"\b(?:not|use|take|choose|pick|only|just) (\d+)\b(?!\s*(?:times|x|cm|mm|%|steps?|push|pushes|more|of)\b)(?!\.\d)"
+)
+#: "not middle", "use right": a place word alone names the one there.
+_BARE_PLACE = re.compile(
+    r"\b(not|use|take|only|just)\s+(" + "|".join(word_tuple("answers.BARE_PLACES")) + r")\b"
+    r"(?!\s+(?:one|ones|of|side|holder|case|cube|block|rectangle)\b)"
+)
 
 
 _DEICTIC = re.compile(r"^(?:this|that)(?: one)?(?: (?:here|there|over there))?$|^(?:here|there)$")
 _PLACE_ONLY = re.compile(r"^(?:on|at|in|to) the (?:far )?(?:left|right|front|back|middle|centre|center)\b.*$")
+
+
+def _marker_word(match: re.Match[str], env: Environment) -> str:
+    number = match.group(1)
+    return match.group(0).replace(number, f"#{number}") if env.by_marker(number) else match.group(0)
 
 
 def _plain_answer(answer: str) -> str:

@@ -61,10 +61,9 @@ def _pushed_back(
 ) -> list[GoalLiteral] | None:
     """ "push it back (to where it was)" after pushes by steps: the same steps reversed (None
     when the turn is no push, or the last task pushed nothing by steps)."""
-    if not re.search(r"\b(?:push|move|slide|shove|nudge)\b", text):
-        return None
     pushes = [lit for lit in literals if isinstance(lit, Push) and (not focus or lit.object[0] in focus)]
-    if len(pushes) != 1:
+    only_pushed = len(pushes) == len(literals)  # "put it back" after a push is a push back
+    if len(pushes) != 1 or not (only_pushed or re.search(r"\b(?:push|move|slide|shove|nudge)\b", text)):
         return None
     back = [_opposite(d) for d in reversed(pushes[0].directions)]
     return [Push(object=list(pushes[0].object), directions=back)]
@@ -113,7 +112,7 @@ def follow_up(
             + '. Say where it should go instead, e.g. "put it in the blue case" or "give it to me".'
         )
         return Reading(act=Act.ASK, reply=reply)
-    if _AGAIN.match(text):
+    if _AGAIN.match(text) or all(_AGAIN.match(p.strip()) for p in re.split(r"[.,;!]+|\s+and\s+", text) if p.strip()):
         return Reading(act=Act.FOLLOW_UP, goal=current, reply="The same task again.", focus=focus)
     same = edits.again_for(text, list(current.literals), env, markers) or _same_for(
         text, list(current.literals), env, markers

@@ -79,11 +79,12 @@ def edit_goal(
             meant = edits.meant_swaps(body, literals, env, markers)
             if meant is not None and len(meant) > 1:  # "the blue one": the blue cube or the blue case?
                 return which_other(meant, env)
-            if not _repeats(body, read) and not _already_left_out(body, read, literals, env, markers):
-                unread.append(body)
+            unread.append(body)
         else:
             literals = new
             read.append(body)
+    # "oops, red! i meant the red cube": a sentence that says again what another one did
+    unread = [b for b in unread if not _repeats(b, read) and not _already_left_out(b, read, literals, env, markers)]
     if unread and short_only:
         return None
     if unread:
@@ -111,10 +112,11 @@ _RESTATING = re.compile(r"^(?:i (?:said|meant|mean|wanted)|as i said|like i said
 
 
 def _repeats(body: str, read: list[str]) -> bool:
-    """ "i said blue" after "the blue one": a sentence that only says again words of the
-    edits read before it."""
-    said = set(re.findall(r"#?\w+", _RESTATING.sub("", body)))
-    return bool(read) and _RESTATING.match(body) is not None and said <= set(re.findall(r"#?\w+", " ".join(read)))
+    """ "i said blue" beside "the blue one": a sentence that only says again words of the
+    edits read in the turn."""
+    words = re.findall(r"#?\w+", _RESTATING.sub("", body))
+    short = _RESTATING.match(body) is not None or len(words) <= 3  # "oops, red! i meant the red cube"
+    return bool(read) and short and set(words) <= set(re.findall(r"#?\w+", " ".join(read)))
 
 
 def _already_left_out(

@@ -68,8 +68,10 @@ def clean(text: str) -> list[str]:
     """The sentences of *text*, normalised, with openers ("no,", "sorry", "so, like") and
     closers ("please", "thanks") gone; sentences that were only those are dropped."""
     out = []
-    for sentence in sentences(normalise(text)):
+    for sentence in sentences(normalise(list_items(text))):
         sentence = _HESITATION.sub("", sentence).strip(" ,")  # "and uh then put it in ..."
+        sentence = _REPEATED.sub(r"\1", sentence)  # "in the the red case"
+        sentence = _CHANGED_MIND.sub("", sentence)  # "the blue, actually no, the red one"
         for said in _SELF_CORRECTION.split(sentence):  # "in the red case i meant red case"
             body = _clean_sentence(said)
             if body:
@@ -77,6 +79,19 @@ def clean(text: str) -> list[str]:
     return out
 
 
+def list_items(text: str) -> str:
+    """ "1. looks right 2. go" as the sentences "looks right. go"."""
+    if _LIST_ITEM.search(text) and re.search(r"(?:^|\s)2[.)]\s", text):
+        return _LIST_ITEM.sub(". ", text).strip(" .")
+    return text
+
+
+#: An item of a numbered list ("1. yes 2. but the red one").
+_LIST_ITEM = re.compile(r"(?:^|(?<=\s))\d[.)]\s+")
+#: A word said twice in dictation ("the the red case").
+_REPEATED = re.compile(r"\b([a-z]+)(?:\s+\1\b)+")
+#: A change of mind inside a sentence: what came before it is taken back.
+_CHANGED_MIND = re.compile(r"^.*?,\s*(?:" + "|".join(lexicon.word_tuple("turns.CHANGED_MIND")) + r")\s*,\s*(?=\S)")
 #: Hesitations anywhere in a turn: spoken fillers that carry nothing.
 _HESITATION = re.compile(r"(?<![a-z])(?:" + "|".join(lexicon.word_tuple("turns.FILLERS")) + r")(?![a-z])\s*,?")
 #: A restatement after the turn's own words ("... i meant red case"): a sentence of its own.
@@ -106,6 +121,7 @@ def _clean_sentence(sentence: str) -> str:
 def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
     """What *text* does to the conversation (see the module doc)."""
     environment, markers, plan = context.environment, context.markers, context.plan
+    text = list_items(text)
     parts = answers.numbered(clean(_wrong_then_right(text)), environment)
     pending = state.pending
     goal = plan.goal if plan is not None else None  # the Goal under discussion: the one the plan was made for

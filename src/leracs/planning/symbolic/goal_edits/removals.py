@@ -80,7 +80,7 @@ def drop_kind(text: str, literals: Literals, env: Environment, markers: MarkerMa
         return rest if shut and rest and len(rest) < len(literals) else None
     part = _P["last_part"].match(text)  # "skip the last bit"
     if part is not None and len(literals) > 1:
-        which = part.group("which")
+        which = part.group("which") or part.group("which2")
         index = {"first": 0, "second": 1}.get(which, len(literals) - 1)
         return [lit for k, lit in enumerate(literals) if k != index] if index < len(literals) else None
     if _P["drop_hand"].match(text):
