@@ -322,8 +322,9 @@ _BARE_IDS = (
 _LEAD_VERBS = sorted(set(VERBS) | {typo for typo, fixed in TYPOS.items() if fixed.split()[0] in VERBS}, key=len)
 #: A bare number before a verb at the start of a clause is a marker id ("0 handover").
 _LEAD_ID = re.compile(r"(?:^|(?<=[.!?;,] ))(\d{1,3})\s+(?=(?:" + "|".join(reversed(_LEAD_VERBS)) + r")\b)")
-#: "1" for "one" after a colour or before "of" ("the red 1", "1 of the cubes").
-_ONE = re.compile(r"(?<![\w#.])()1(?=\s+of\b)|\b((?:" + "|".join((*COLOUR_WORDS, "other")) + r") )1(?!\w|\.\d)")
+#: "1" for "one" after a colour or a place word, or before "of" ("the red 1", "the other 1", "1 of the cubes").
+_ONE_AFTER = "|".join((*COLOUR_WORDS, *word_tuple("lexicon.ONE_AFTER")))
+_ONE = re.compile(r"(?<![\w#.])()1(?=\s+of\b)|\b((?:" + _ONE_AFTER + r") )1(?!\w|\.\d)")
 #: A correction spoken without commas ("in the blue no wait the red case"): commas around it.
 _SPOKEN_CORRECTION = re.compile(
     r"(?<=[a-z0-9])\s+(" + "|".join(word_tuple("lexicon.SPOKEN_CORRECTIONS")) + r")\s+(?=(?:the|in|into|on|onto)\b)"
@@ -336,6 +337,8 @@ _RIGHT_AT = re.compile(
 #: A noun phrase before a colon at the start of a sentence is a topic ("The box on the left: put the cube in it").
 _TOPIC = re.compile(r"(?:^|(?<=[.!?;] ))(the [^:.!?;]*?):(?!\d)")
 #: "the right-hand holder": the right holder.
+#: "the one in the middle": "the middle one" (a place after "one" said before it).
+_ONE_IN_PLACE = re.compile(r"\bthe (one|ones) (?:in|at) the (middle|centre|center)\b")
 _HAND_SIDE = re.compile(r"\b(left|right)[- ]hand(?:ed)?\b(?!\s+(?:me|it|them|him|her|us|over|the|a|this|that)\b)")
 _STRETCHED = re.compile(r"([a-z])\1{2,}")
 _SENTENCE_END = re.compile(r"[.!?;\n]+")
@@ -350,6 +353,7 @@ def normalise(text: str) -> str:
     out = _RIGHT_AT.sub("", out)
     out = _SPOKEN_CORRECTION.sub(r", \1 ", out)
     out = _HAND_SIDE.sub(r"\1", _ONE.sub(lambda m: f"{m.group(1) or m.group(2) or ''}one", out))
+    out = _ONE_IN_PLACE.sub(r"the \2 \1", out)
     out = _LEAD_ID.sub(lambda m: f"#{int(m.group(1))} ", out)
     for bare in _BARE_IDS:
         out = bare.sub(lambda m: f"{m.group(1)} #{int(m.group(2))}", out)
