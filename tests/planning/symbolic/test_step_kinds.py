@@ -328,7 +328,9 @@ def test_lists_changes_of_mind_and_terse_corrections(
         assert (edit.act, goal_of(edit)) == (Act.EDIT, expected), edit.reply
 
 
-@pytest.mark.parametrize("feedback", ["Not the one in the middle, dear. The other one, if you would.", "not the middle 1"])
+@pytest.mark.parametrize(
+    "feedback", ["Not the one in the middle, dear. The other one, if you would.", "not the middle 1"]
+)
 def test_the_middle_one_in_other_words(feedback: str) -> None:
     edit = read("put the fuse in one of the holders", feedback, "fuse_rack")
     assert (edit.act, goal_of(edit)) == (Act.EDIT, [inside("2", "4")]), edit.reply
