@@ -84,7 +84,13 @@ def edit_goal(
             literals = new
             read.append(body)
     # "oops, red! i meant the red cube": a sentence that says again what another one did
-    unread = [b for b in unread if not _repeats(b, read) and not _already_left_out(b, read, literals, env, markers)]
+    unread = [
+        b
+        for b in unread
+        if not _repeats(b, read)
+        and not _already_left_out(b, read, literals, env, markers)
+        and not (read and discourse.is_remark(b))  # "ah, i have muddled that. blue block in the blue tray"
+    ]
     if unread and short_only:
         return None
     if unread:
@@ -171,6 +177,7 @@ def _one_edit(
         or edits.choose(body, literals, env, markers)
         or edits.rechoose(body, literals, env, markers)
         or edits.meant(body, literals, env, markers)
+        or edits.restate(body, literals, env, markers)
     )
     if new is not None:
         return new, False

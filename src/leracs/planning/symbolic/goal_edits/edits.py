@@ -93,6 +93,23 @@ def restack(text: str, literals: Literals, env: Environment, markers: MarkerMap 
     return None
 
 
+def restate(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
+    """ "blue block in the blue tray" on a goal that puts the blue block elsewhere: a sentence
+    that reads as a task for objects the goal already moves replaces their steps."""
+    if re.match(r"^(?:and|also|then|too)\b", text):
+        return None
+    said = read_instruction(text, env, markers).goal.literals
+    if not said or any(len(lit.slots().get("object", [])) != 1 for lit in said):
+        return None
+    out = list(literals)
+    for new in said:
+        old = [k for k, lit in enumerate(out) if lit.slots().get("object") == new.slots()["object"]]
+        if len(old) != 1 or out[old[0]] == new:
+            return None
+        out[old[0]] = new
+    return terminal_last(out)
+
+
 def about_it(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
     """ "actually, give it to me" (the task for the one moved object replaced) or "then give it
     to me" (a task for it added), where "it" is the one object the goal moves."""
