@@ -180,6 +180,24 @@ def opened(holder: str) -> dict[str, object]:
             "Sorry, before that could you also push the blue cube a bit to the left?",
             [push("4", "left"), {"type": "hand_over", "object": ["3"]}],
         ),
+        (
+            "simple",
+            "Put the blue block in the red tray, please.",
+            "Ah, I've muddled that. Blue block in the blue tray.",
+            [inside("4", "1")],
+        ),
+        (
+            "simple",
+            "put both cubes in the red case",
+            "step 2 is wrong, the blue cube goes in the blue case",
+            [inside("3", "2"), inside("4", "1")],
+        ),
+        (
+            "fuse_rack",
+            "can you open the holder on the right?",
+            "oh wait, sorry sorry, i meant the middle one. is that ok to change?",
+            [opened("0")],
+        ),
     ],
 )
 def test_flips_closed_holders_and_parts(setting: str, instruction: str, feedback: str, expected: list) -> None:
@@ -334,33 +352,3 @@ def test_lists_changes_of_mind_and_terse_corrections(
 def test_the_middle_one_in_other_words(feedback: str) -> None:
     edit = read("put the fuse in one of the holders", feedback, "fuse_rack")
     assert (edit.act, goal_of(edit)) == (Act.EDIT, [inside("2", "4")]), edit.reply
-
-
-@pytest.mark.parametrize(
-    ("setting", "instruction", "feedback", "expected"),
-    [
-        (
-            "simple",
-            "Put the blue block in the red tray, please.",
-            "Ah, I've muddled that. Blue block in the blue tray.",
-            [inside("4", "1")],
-        ),
-        (
-            "simple",
-            "put both cubes in the red case",
-            "step 2 is wrong, the blue cube goes in the blue case",
-            [inside("3", "2"), inside("4", "1")],
-        ),
-        (
-            "fuse_rack",
-            "can you open the holder on the right?",
-            "oh wait, sorry sorry, i meant the middle one. is that ok to change?",
-            [opened("0")],
-        ),
-    ],
-)
-def test_a_task_said_again_for_an_object_replaces_its_step(
-    setting: str, instruction: str, feedback: str, expected: list
-) -> None:
-    edit = read(instruction, feedback, setting)
-    assert (edit.act, goal_of(edit)) == (Act.EDIT, expected), edit.reply
