@@ -198,6 +198,19 @@ def opened(holder: str) -> dict[str, object]:
             "oh wait, sorry sorry, i meant the middle one. is that ok to change?",
             [opened("0")],
         ),
+        (
+            "complex",
+            "let's push the yellow one forward",
+            "and let's do the green one as well, same",
+            [push("5", "forward"), push("0", "forward")],
+        ),
+        (
+            "simple",
+            "let's put the red cube in the blue case",
+            "hm, no, let's do the red case. not the blue",
+            [inside("3", "2")],
+        ),
+        ("simple", "push the blue cube left once", "and once more", [push("4", "left", "left")]),
     ],
 )
 def test_flips_closed_holders_and_parts(setting: str, instruction: str, feedback: str, expected: list) -> None:

@@ -108,7 +108,7 @@ def edit_goal(
                 if not revision.goal.literals and revision.changes and not revision.understanding.questions:
                     return _nothing_left(literals, answers, env)  # "leave the red cube where it is": all of it
                 return unreadable(". ".join(unread), revision.understanding)
-            literals = list(joined.goal.literals)
+            literals = _with_earlier_edits(list(joined.goal.literals), instruction, literals, env, markers)
     if answers and same_literals(literals, current.literals):
         return Reading(act=Act.CONFIRM, reply=" ".join(answers) + " I kept it.", focus=focus)
     return edited(current, literals, env, plan, markers, reordered)
@@ -137,6 +137,18 @@ def _already_left_out(
 
 
 _NOT_EITHER = re.compile(r"^(?:and\s+)?not\s+(?P<np>.+?)(?:\s+either)?$")
+
+
+def _with_earlier_edits(
+    joined: list[GoalLiteral], instruction: str, current: list[GoalLiteral], env: Environment, markers: MarkerMap | None
+) -> list[GoalLiteral]:
+    """The goal read from the instruction and the feedback as one text, with the instruction's
+    own steps as earlier turns edited them ("push it left once" - "once more" - "and forward
+    after that": left twice, then forward)."""
+    said = list(read_instruction(instruction, env, markers).goal.literals)
+    if not said or said == current or joined[: len(said)] != said:
+        return joined
+    return [*current, *joined[len(said) :]]
 
 
 def _joined_swaps(parts: list[str]) -> list[str]:
@@ -197,6 +209,7 @@ def _clauses(
     for clause in (c.strip() for c in re.split(r",|\s+(?:yeah|yes|yep|ok|okay)\s+", body)):
         if not clause:
             continue
+        clause = discourse.rewrite(re.sub(r"^and\s+", "", clause)) or clause  # "and lets do the green one as well"
         new, moved = _one_edit(clause, literals, env, markers, focus)
         if new is None and (discourse.is_remark(clause) or _bare_verb(clause)):
             continue

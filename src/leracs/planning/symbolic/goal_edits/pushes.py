@@ -9,9 +9,11 @@ new value, and what the sentence leaves unsaid stays as the plan had it.
 
 from __future__ import annotations
 
+import re
+
 from leracs.planning.goal import Push
 from leracs.planning.symbolic.goal_edits.objects import Literals
-from leracs.planning.symbolic.lexicon import COUNT_WORDS, DIRECTION_WORDS, WORDS, normalise, tokenize
+from leracs.planning.symbolic.lexicon import COUNT_WORDS, DIRECTION_WORDS, WORDS, normalise, tokenize, word_tuple
 
 _FRAME = WORDS["goal_edits.PUSH_FRAME"]
 _NEGATING = WORDS["goal_edits.PUSH_NEGATING"]
@@ -47,10 +49,20 @@ def _said(text: str) -> tuple[list[str], list[int]] | None:
     return directions, counts
 
 
+_MORE = re.compile(r"^(?:(?:and|then|now|ok|okay|oh)\s+)*(?:" + "|".join(word_tuple("goal_edits.PUSH_MORE")) + r")$")
+
+
 def push_params(text: str, literals: Literals) -> Literals | None:
     """*literals* with their one push's direction or count replaced as *text* says (see the
-    module doc), or None when *text* is not such a correction or the goal has no single push."""
+    module doc), or None when *text* is not such a correction or the goal has no single push.
+    "and once more" pushes once more the way the push went last."""
     pushes = [i for i, lit in enumerate(literals) if isinstance(lit, Push)]
+    if len(pushes) == 1 and _MORE.match(normalise(text).strip(" .!,")):
+        old = literals[pushes[0]]
+        assert isinstance(old, Push)
+        out = list(literals)
+        out[pushes[0]] = old.model_copy(update={"directions": [*old.directions, old.directions[-1]]})
+        return out
     said = _said(text)
     if len(pushes) != 1 or said is None:
         return None
