@@ -1,6 +1,7 @@
 """Planning a grounded goal: the symbolic part by pyperplan (:mod:`pddl`), then the pushes
-(:mod:`pushing`), then room for the hand (:mod:`hand`, :mod:`repair`); :func:`plan_calls`
-tries the groundings of a goal best first.
+(:mod:`pushing`), then what ends in the hand and what the user wants done with an object
+after pushing it ("push the fuse forward once, then hand it to me"), then room for the hand
+(:mod:`hand`, :mod:`repair`); :func:`plan_calls` tries the groundings of a goal best first.
 """
 
 from __future__ import annotations
