@@ -264,6 +264,12 @@ def test_follow_ups_about_pushes_back_and_the_one_on_top(
             [inside("2", "4")],
         ),
         ("simple", "push that cube forward once", "this one here, on the left", [push("3", "forward")]),
+        (
+            "simple",
+            "grab the cube for me and hand it over",
+            "the uh the blue no wait the red one yeah red",
+            [{"type": "hand_over", "object": ["3"]}],
+        ),
     ],
 )
 def test_an_answer_with_a_reason_or_a_pointing_word(setting: str, instruction: str, reply: str, expected: list) -> None:

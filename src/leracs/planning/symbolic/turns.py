@@ -91,7 +91,8 @@ _LIST_ITEM = re.compile(r"(?:^|(?<=\s))\d[.)]\s+")
 #: A word said twice in dictation ("the the red case").
 _REPEATED = re.compile(r"\b([a-z]+)(?:\s+\1\b)+")
 #: A change of mind inside a sentence: what came before it is taken back.
-_CHANGED_MIND = re.compile(r"^.*?,\s*(?:" + "|".join(lexicon.word_tuple("turns.CHANGED_MIND")) + r")\s*,\s*(?=\S)")
+_MIND_WORDS = "|".join(m.replace(" ", r",?\s+") for m in lexicon.word_tuple("turns.CHANGED_MIND"))
+_CHANGED_MIND = re.compile(r"^.*?,\s*(?:" + _MIND_WORDS + r")\s*,?\s+(?=\S)")
 #: Hesitations anywhere in a turn: spoken fillers that carry nothing.
 _HESITATION = re.compile(r"(?<![a-z])(?:" + "|".join(lexicon.word_tuple("turns.FILLERS")) + r")(?![a-z])\s*,?")
 #: A restatement after the turn's own words ("... i meant red case"): a sentence of its own.
