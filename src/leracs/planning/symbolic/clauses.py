@@ -212,6 +212,8 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
         for k in range(len(words))
     ):
         verb = "give"  # "get one of the cubes for me"
+    if nxt == "open" and verb != "open":
+        verb, i = "open", 2  # "pop open both drawers", "swing open the holder"
     if verb == "put" and nxt == "down":
         verb, i = "put_down", i + 1
     if verb == "give":

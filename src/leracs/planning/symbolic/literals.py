@@ -69,6 +69,9 @@ def act(ctx: Context, clause: Clause) -> None:
         dest.kind = kind = Dest.AT_POSITION  # "push a cube to the other cube": to where it stands
     if kind is Dest.UNCLEAR and dest is not None and dest.np is not None and _names_container(ctx, dest.np):
         dest.kind = kind = Dest.INSIDE  # "id 4 -> id 2", "the cube to marker 1": into the container
+    inside = kind is Dest.INSIDE and dest is not None and dest.np is not None and _names_container(ctx, dest.np)
+    if verb == "push" and inside:
+        verb = "put"  # "shove the fuse into the middle holder": a push cannot reach inside; it is put there
     if kind is Dest.TABLE_PLACE:
         ctx.refuse(
             f"I cannot carry an object to a spot on the table (only into a case, onto another object, "
