@@ -1,11 +1,11 @@
 """Verb senses and sentence shapes read since the fourth writer's lines: "pop open" opens,
-a push into a container puts it there."""
+a push into a container puts it there, "or actually" corrects, "whichever cube is closer"."""
 
 from __future__ import annotations
 
 import pytest
 
-from leracs.planning.goal import DrawerOpen, Inside
+from leracs.planning.goal import DrawerOpen, HandOver, Inside
 from leracs.planning.symbolic.language import read_instruction
 
 from .helpers import scene
@@ -21,6 +21,10 @@ FUSE = scene("fuse_rack", 0)
         (FUSE, "pop open the right holder", [DrawerOpen(holder="4")]),
         (FUSE, "shove the fuse into the right holder", [Inside(object="2", container="4")]),
         (SIMPLE, "push the red cube into the blue case", [Inside(object="3", container="1")]),
+        (SIMPLE, "Give me the blue cube, or actually the red one.", [HandOver(object="3")]),
+        (SIMPLE, "Put the red cube in the red case, or rather the blue one.", [Inside(object="3", container="1")]),
+        (SIMPLE, "Hand me whichever cube is closer to the blue case.", [HandOver(object="4")]),
+        (SIMPLE, "Hand me whichever of the cubes is nearest to the red case.", [HandOver(object="3")]),
     ],
 )
 def test_verb_senses(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]

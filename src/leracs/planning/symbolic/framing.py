@@ -27,6 +27,7 @@ import re
 from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.lexicon import CORRECTION_WORDS, KIND_WORDS, VERBS, Token, is_adverb
 from leracs.planning.symbolic.phrases import find_np, parse_np
+from leracs.planning.symbolic.relatives import free_relatives
 
 #: Hedge words that change nothing about what is asked.
 HEDGES: frozenset[str] = lexicon.word_set("framing.HEDGES")
@@ -49,7 +50,7 @@ _FRAGMENT_WORDS: frozenset[str] = lexicon.word_set("framing._FRAGMENT_WORDS")
 
 def reframed(tokens: list[Token]) -> list[Token]:
     """One sentence in the plain shape: no hedges, no frame, no cleft, steps in order."""
-    return in_order(unclefted(without_frame(drop_hedges(touching(tokens)))))
+    return in_order(unclefted(without_frame(drop_hedges(touching(free_relatives(tokens))))))
 
 
 def touching(tokens: list[Token]) -> list[Token]:
@@ -84,7 +85,8 @@ def drop_hedges(tokens: list[Token]) -> list[Token]:
         ):
             k += 2
             continue
-        if tok.text in HEDGES or (is_adverb(tok.text) and tok.text not in VERBS):
+        corrects = before in ("or", "but") and tok.text in CORRECTION_WORDS  # "..., or actually the red one"
+        if (tok.text in HEDGES or (is_adverb(tok.text) and tok.text not in VERBS)) and not corrects:
             k += 1
             continue
         out.append(tok)
