@@ -53,8 +53,9 @@ from leracs.planning.symbolic.literals import (
     tidy,
     vice_versa,
 )
+from leracs.planning.symbolic.merging import merge
 from leracs.planning.symbolic.phrases import Dest, Destination, find_np, parse_np
-from leracs.planning.symbolic.references import Mode, NounPhrase, on_the_table
+from leracs.planning.symbolic.references import NounPhrase, on_the_table
 from leracs.planning.symbolic.requests import restate
 from leracs.planning.symbolic.towers import read_tower
 from leracs.robot.markers import MarkerMap
@@ -282,7 +283,7 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
                     correct(last, *fix)
                 continue
             clauses.append(clause)
-    clauses = _merge(clauses)
+    clauses = merge(clauses)
     previous: Clause | None = None
     for k, clause in enumerate(clauses):
         ctx.begin_clause()
@@ -436,116 +437,3 @@ def _asks_unknown(ctx: Context, clause: Clause) -> bool:
         "Could you say it in other words?"
     )
     return True
-
-
-def _refines_destination(last: Clause, clause: Clause) -> bool:
-    """Whether *clause* is only "the blue one" after an action whose container is not yet
-    named ("in the same case") while its objects are."""
-    dest = last.destination
-    if dest is None or dest.np is None or dest.np.kind not in _CONTAINER_KINDS or dest.np.colours or dest.np.marker:
-        return False
-    if len(clause.objects) != 1 or not last.objects:
-        return False
-    place = clause.objects[0]
-    named = all(np.colours or np.marker or np.plural or np.quantifier is not None for np in last.objects)
-    return named and bool(place.colours) and place.kind in (None, "thing", dest.np.kind) and place.pronoun is None
-
-
-def _merge(clauses: list[Clause]) -> list[Clause]:
-    """Attach bare noun phrases to the clause before; share a destination with a clause that lacks one."""
-    out: list[Clause] = []
-    for clause in clauses:
-        last = next((c for c in reversed(out) if c.kind == ClauseKind.ACTION), None)
-        if (
-            (
-                clause.kind in (ClauseKind.ELLIPSIS, ClauseKind.CONJUNCT)
-                or (clause.kind == ClauseKind.ACTION and clause.destination is None)
-            )
-            and last is not None
-            and out[-1] is last
-            and last.verb == "stack"
-            and last.top is None
-            and len(clause.objects) == 1
-            and clause.text.split()[-2:] == ["on", "top"]
-        ):
-            last.top, last.towers = clause.objects[0], None  # "build a tower, blue on top", "either one on top"
-            continue
-        if (
-            clause.kind == ClauseKind.CONJUNCT
-            and last is not None
-            and out[-1] is last
-            and _refines_destination(last, clause)
-        ):
-            assert last.destination is not None and last.destination.np is not None
-            place = clause.objects[0]
-            place.kind = last.destination.np.kind  # "put both cubes in the same case, the blue one"
-            last.destination = Destination(last.destination.kind, place)
-            continue
-        if (
-            clause.kind == ClauseKind.CONJUNCT
-            and last is not None
-            and out
-            and out[-1] is last
-            and last.destination is not None
-            and any(np.places for np in clause.objects)
-        ):
-            clause.kind = ClauseKind.UNKNOWN  # "..., and the blue cube next to it": an object or a destination?
-            out.append(clause)
-            continue
-        if clause.kind == ClauseKind.CONJUNCT and last is not None and out and out[-1] is last:
-            generic = all(np.kind in (None, "thing") and not np.colours and np.marker is None for np in clause.objects)
-            if not (generic and all(np.quantifier is not None or np.pronoun == "one" for np in clause.objects)):
-                last.objects += clause.objects  # not "..., either one": that says any will do
-            continue
-        if clause.kind == ClauseKind.SAME and last is not None:
-            dest = last.destination
-            if clause.destination is not None and dest is not None:
-                dest = Destination(dest.kind, clause.destination.np)
-            out.append(
-                Clause(
-                    ClauseKind.ACTION,
-                    clause.text,
-                    verb=last.verb,
-                    objects=clause.objects,
-                    destination=dest,
-                    sort=last.sort,
-                    separate=last.separate,
-                )
-            )
-            continue
-        if (
-            clause.kind == ClauseKind.ELLIPSIS
-            and clause.separate
-            and last is not None
-            and out[-1] is last
-            and all(np.quantifier is Mode.ANY or np.pronoun == "one" for np in clause.objects)
-            and clause.objects
-        ):
-            last.separate = True  # "..., one block per case"
-            continue
-        if (
-            clause.kind == ClauseKind.ELLIPSIS
-            and not clause.objects
-            and last is not None
-            and out[-1] is last
-            and (last.destination is None and clause.destination is not None)
-        ):
-            last.destination = clause.destination  # "put the blue cube where it belongs, in the blue case"
-            continue
-        shares = (
-            clause.kind == ClauseKind.ELLIPSIS
-            and last is not None
-            and out[-1] is last
-            and last.destination is None
-            and not last.sort
-            and clause.objects
-            and last.verb not in ("give", "pick", "take", "open")
-        )
-        if shares and last is not None:
-            last.objects += clause.objects
-            last.destination = clause.destination
-            last.sort = last.sort or clause.sort
-            last.separate = last.separate or clause.separate
-            continue
-        out.append(clause)
-    return out
