@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from leracs.planning.goal import DrawerOpen, HandOver, Inside
+from leracs.planning.goal import DrawerOpen, HandOver, Inside, OnTop
 from leracs.planning.symbolic.language import read_instruction
 
 from .helpers import scene
@@ -25,6 +25,13 @@ FUSE = scene("fuse_rack", 0)
         (SIMPLE, "Put the red cube in the red case, or rather the blue one.", [Inside(object="3", container="1")]),
         (SIMPLE, "Hand me whichever cube is closer to the blue case.", [HandOver(object="4")]),
         (SIMPLE, "Hand me whichever of the cubes is nearest to the red case.", [HandOver(object="3")]),
+        (COMPLEX, "Set the blue cube on top from the green rectangle.", [OnTop(object="4", support="0")]),
+        (
+            FUSE,
+            "Open the right holder and put the fuse in it, I'll take it from there.",
+            [DrawerOpen(holder="4"), Inside(object="2", container="4")],
+        ),
+        (SIMPLE, "ez: red cube -> blue case", [Inside(object="3", container="1")]),
     ],
 )
 def test_verb_senses(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]

@@ -271,7 +271,7 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
             i += 1
             continue
         if (
-            (w == "on" and nxt == "top" and nxt2 == "of")
+            (w == "on" and nxt == "top" and nxt2 in ("of", "from"))  # "on top from" (German English)
             or w in ("onto", "upon", "atop", "above")
             or (w == "on" and nxt not in ("top", "it"))
         ):
