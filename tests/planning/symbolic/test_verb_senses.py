@@ -32,6 +32,11 @@ FUSE = scene("fuse_rack", 0)
             [DrawerOpen(holder="4"), Inside(object="2", container="4")],
         ),
         (SIMPLE, "ez: red cube -> blue case", [Inside(object="3", container="1")]),
+        (
+            SIMPLE,
+            "put the red cube in the red case, just kidding, put it into the blue case",
+            [Inside(object="3", container="1")],
+        ),
     ],
 )
 def test_verb_senses(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
