@@ -34,6 +34,11 @@ FUSE = scene("fuse_rack", 0)
         (SIMPLE, "ez: red cube -> blue case", [Inside(object="3", container="1")]),
         (
             SIMPLE,
+            "Exchange them: the red cube into the blue case, and the blue cube into the red case.",
+            [Inside(object="3", container="1"), Inside(object="4", container="2")],
+        ),
+        (
+            SIMPLE,
             "put the red cube in the red case, just kidding, put it into the blue case",
             [Inside(object="3", container="1")],
         ),
