@@ -27,6 +27,11 @@ FUSE = scene("fuse_rack", 0)
         (SIMPLE, "Hand me whichever of the cubes is nearest to the red case.", [HandOver(object="3")]),
         (COMPLEX, "Set the blue cube on top from the green rectangle.", [OnTop(object="4", support="0")]),
         (
+            COMPLEX,
+            "There are two cubes here. I want them in a stack, any one on top.",
+            [OnTop(object=["3", "4"], support=["3", "4"])],
+        ),
+        (
             FUSE,
             "Open the right holder and put the fuse in it, I'll take it from there.",
             [DrawerOpen(holder="4"), Inside(object="2", container="4")],

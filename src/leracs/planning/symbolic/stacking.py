@@ -20,6 +20,8 @@ from leracs.planning.symbolic.references import (
 
 def stack_literals(ctx: Context, clause: Clause) -> None:
     dest = clause.destination
+    if clause.top is not None and clause.objects and _indifferent(clause.top):
+        clause.top = None  # "I want them in a stack. Either one on top.": any order of the objects named
     if clause.top is not None and (dest is None or dest.np is None):
         # "a tower with X on top": X on one of the other blocks
         top = resolve_in(ctx, clause.top, Role.ITEM, [])
@@ -72,6 +74,12 @@ def stack_literals(ctx: Context, clause: Clause) -> None:
     for item in items:
         ctx.literals.append(OnTop(object=[item], support=list(lower)))
         lower = [item]
+
+
+def _indifferent(np: NounPhrase) -> bool:
+    """Whether *np* is "either one" / "any one": no object in particular."""
+    named = np.colours or np.marker or np.places or np.adjectives or np.pronoun
+    return np.quantifier is Mode.ANY and np.kind in (None, "thing") and not named
 
 
 def _stackable(ctx: Context, count: int) -> list[str]:
