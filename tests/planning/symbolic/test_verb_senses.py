@@ -26,6 +26,17 @@ FUSE = scene("fuse_rack", 0)
         (SIMPLE, "Hand me whichever cube is closer to the blue case.", [HandOver(object="4")]),
         (SIMPLE, "Hand me whichever of the cubes is nearest to the red case.", [HandOver(object="3")]),
         (COMPLEX, "Set the blue cube on top from the green rectangle.", [OnTop(object="4", support="0")]),
+        (SIMPLE, "red in blue blue in red", [Inside(object="3", container="1"), Inside(object="4", container="2")]),
+        (
+            COMPLEX,
+            "sort the cubes please red in red blue in blue",
+            [Inside(object="3", container="2"), Inside(object="4", container="1")],
+        ),
+        (
+            COMPLEX,
+            "sort the cubes, red in red, blue in blue",
+            [Inside(object="3", container="2"), Inside(object="4", container="1")],
+        ),
         (
             COMPLEX,
             "There are two cubes here. I want them in a stack, any one on top.",

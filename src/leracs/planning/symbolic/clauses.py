@@ -110,13 +110,17 @@ def _runs_on(tokens: list[Token], k: int, current: list[Token]) -> bool:
     start a new part of the same shape ("... in red case blue cube in blue case")."""
     texts = [t.text for t in tokens]
     placing = ("in", "into", "inside", "on", "onto")
+    bare = k > 1 and texts[k - 1] in COLOUR_WORDS and texts[k - 2] in placing  # "red in red blue in blue"
+    nxt = texts[k + 1] if k + 1 < len(texts) else ""
+    if k > 0 and texts[k - 1] in _ENDING and texts[k] in COLOUR_WORDS and nxt in placing:
+        return bool(current)  # "sort the cubes by colour please red in red ...": the parts start after "please"
     return (
         k > 0
-        and texts[k - 1] in KIND_WORDS
+        and (texts[k - 1] in KIND_WORDS or bare)
         and texts[k] in COLOUR_WORDS
-        and texts[k + 1 : k + 2] != [] and texts[k + 1] in KIND_WORDS
+        and texts[k + 1 : k + 2] != [] and (texts[k + 1] in KIND_WORDS or (bare and texts[k + 1] in placing))
         and any(t.text in placing for t in current)
-        and any(w in placing for w in texts[k + 2 :])
+        and any(w in placing for w in texts[k + 1 :])
     )
 
 
@@ -288,6 +292,8 @@ def _bare_other(np: NounPhrase) -> bool:
 
 
 _PUSH_NOUNS: frozenset[str] = lexicon.word_set("clauses._PUSH_NOUNS")
+#: Words that end a request said without commas ("sort them please red in red blue in blue").
+_ENDING: frozenset[str] = lexicon.word_set("framing._FRAGMENT_WORDS") - {"me", "here", "there"}
 
 
 def _push_noun(words: list[Token]) -> tuple[list[Token], bool]:

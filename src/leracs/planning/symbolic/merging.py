@@ -114,6 +114,7 @@ def merge(clauses: list[Clause]) -> list[Clause]:
             and not last.sort
             and clause.objects
             and last.verb not in ("give", "pick", "take", "open")
+            and not _one_of(last, clause)
         )
         if shares and last is not None:
             last.objects += clause.objects
@@ -123,3 +124,10 @@ def merge(clauses: list[Clause]) -> list[Clause]:
             continue
         out.append(clause)
     return out
+
+
+def _one_of(last: Clause, clause: Clause) -> bool:
+    """Whether *clause* only names by colour one of the objects *last* acts on ("sort the
+    cubes, red in red, blue in blue"): a placement of its own, not more objects for *last*."""
+    plural = any(np.plural or np.quantifier is Mode.ALL for np in last.objects)
+    return plural and all(np.bare and np.kind is None and np.colours for np in clause.objects)
