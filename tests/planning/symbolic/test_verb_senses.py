@@ -26,6 +26,16 @@ FUSE = scene("fuse_rack", 0)
         (SIMPLE, "Hand me whichever cube is closer to the blue case.", [HandOver(object="4")]),
         (SIMPLE, "Hand me whichever of the cubes is nearest to the red case.", [HandOver(object="3")]),
         (COMPLEX, "Set the blue cube on top from the green rectangle.", [OnTop(object="4", support="0")]),
+        (
+            COMPLEX,
+            "Give me the blue cube after you have put the red cube in the blue case.",
+            [Inside(object="3", container="1"), HandOver(object="4")],
+        ),
+        (
+            SIMPLE,
+            "Put the cubes into the red case, the left one first, then the right one.",
+            [Inside(object="3", container="2"), Inside(object="4", container="2")],
+        ),
         (SIMPLE, "red in blue blue in red", [Inside(object="3", container="1"), Inside(object="4", container="2")]),
         (
             COMPLEX,
@@ -62,3 +72,8 @@ FUSE = scene("fuse_rack", 0)
 )
 def test_verb_senses(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
     assert read_instruction(text, *setting).goal.literals == expected
+
+
+def test_one_object_named_after_the_cubes_is_still_asked_about() -> None:
+    understanding = read_instruction("Put the cubes in the red case, the left one too.", *SIMPLE)
+    assert understanding.questions and not understanding.goal.literals

@@ -64,6 +64,7 @@ class Clause:
     message: str = ""
     towers: int | None = None  # "build two towers": how many (0: as many as the objects make)
     corrected: bool = False  # a later "I mean ..." replaced one of its phrases
+    in_turn: bool = False  # its objects were named one by one after it ("the cubes, the right one first, ...")
 
 
 def keeps_in_place(texts: list[str]) -> bool:

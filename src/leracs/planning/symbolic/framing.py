@@ -252,8 +252,9 @@ def in_order(tokens: list[Token]) -> list[Token]:
     holders 0 and 4" -> "open holders 0 and 4, insert the fuse into holder 0"."""
     texts = [t.text for t in tokens]
     for k in range(1, len(texts) - 1):
-        if texts[k] == "after" and texts[k + 1] in VERBS and texts[k - 1] != ",":
-            first = tokens[k + 1:]
+        j = k + 1 + (texts[k + 1] == "you") + (texts[k + 1 : k + 3] == ["you", "have"])  # "after you (have) put"
+        if texts[k] == "after" and j < len(texts) and texts[j] in VERBS and texts[k - 1] != ",":
+            first = tokens[j:]
             if [t.text for t in first[1:]] in (["it"], ["them"]):
                 first = [first[0], *_last_np(tokens[:k])]  # "put the fuse in holder 0 after opening it"
             return [*first, Token(",", False, ","), *tokens[:k]]

@@ -28,7 +28,7 @@ def _refines_destination(last: Clause, clause: Clause) -> bool:
 def merge(clauses: list[Clause]) -> list[Clause]:
     """Attach bare noun phrases to the clause before; share a destination with a clause that lacks one."""
     out: list[Clause] = []
-    for clause in clauses:
+    for k, clause in enumerate(clauses):
         last = next((c for c in reversed(out) if c.kind == ClauseKind.ACTION), None)
         if (
             (
@@ -55,6 +55,8 @@ def merge(clauses: list[Clause]) -> list[Clause]:
             place.kind = last.destination.np.kind  # "put both cubes in the same case, the blue one"
             last.destination = Destination(last.destination.kind, place)
             continue
+        if last is not None and out[-1] is last and _names_in_turn(last, clause, clauses[k + 1 : k + 2]):
+            continue  # "move the cubes into the blue case, the right one first, then the left one"
         if (
             clause.kind == ClauseKind.CONJUNCT
             and last is not None
@@ -131,3 +133,27 @@ def _one_of(last: Clause, clause: Clause) -> bool:
     cubes, red in red, blue in blue"): a placement of its own, not more objects for *last*."""
     plural = any(np.plural or np.quantifier is Mode.ALL for np in last.objects)
     return plural and all(np.bare and np.kind is None and np.colours for np in clause.objects)
+
+
+def _one_by_place(clause: Clause) -> bool:
+    """ "the right one", "the left one first": one object named by place, nothing else."""
+    if clause.kind != ClauseKind.CONJUNCT or len(clause.objects) != 1:
+        return False
+    np = clause.objects[0]
+    return np.kind in (None, "thing") and np.pronoun is None and not np.colours and bool(np.places or np.adjectives)
+
+
+def _names_in_turn(last: Clause, clause: Clause, after: list[Clause]) -> bool:
+    """Whether *clause* is "the right one (first)" naming, in turn, one of the objects of
+    *last* ("the cubes"), another following it; the objects are then read one by one, in
+    the order said."""
+    if not _one_by_place(clause) or not last.objects:
+        return False
+    np, whole = clause.objects[0], last.objects[0]
+    plural = len(last.objects) == 1 and whole.plural and whole.kind not in (None, "thing")
+    if not last.in_turn and not (plural and after and _one_by_place(after[0])):
+        return False
+    np.kind = whole.kind
+    last.objects = [*last.objects, np] if last.in_turn else [np]
+    last.in_turn = True
+    return True
