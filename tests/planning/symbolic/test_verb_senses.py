@@ -26,6 +26,8 @@ FUSE = scene("fuse_rack", 0)
         (SIMPLE, "Hand me whichever cube is closer to the blue case.", [HandOver(object="4")]),
         (SIMPLE, "Hand me whichever of the cubes is nearest to the red case.", [HandOver(object="3")]),
         (COMPLEX, "Set the blue cube on top from the green rectangle.", [OnTop(object="4", support="0")]),
+        (SIMPLE, "Put the cube by the red case into the blue case.", [Inside(object="3", container="1")]),
+        (SIMPLE, "Give me the red block, please. The one by the red box.", [HandOver(object="3")]),
         (
             COMPLEX,
             "Give me the blue cube after you have put the red cube in the blue case.",
@@ -76,4 +78,9 @@ def test_verb_senses(setting: tuple, text: str, expected: list) -> None:  # type
 
 def test_one_object_named_after_the_cubes_is_still_asked_about() -> None:
     understanding = read_instruction("Put the cubes in the red case, the left one too.", *SIMPLE)
+    assert understanding.questions and not understanding.goal.literals
+
+
+def test_by_a_case_as_a_destination_is_still_asked_about() -> None:
+    understanding = read_instruction("Put the red cube by the blue case.", *SIMPLE)
     assert understanding.questions and not understanding.goal.literals

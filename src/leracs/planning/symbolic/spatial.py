@@ -163,10 +163,12 @@ def read_after(
         if k > i + 1 and at(k - 1) == "away":
             return [Qualifier("x", True)], k  # "the cube furthest away"
         return [], end
-    if w == "beside" or w == "behind" or (w == "in" and at(i + 1) == "front" and at(i + 2) == "of"):
-        measure = {"beside": "distance", "behind": "behind"}.get(w, "front")
+    if w in ("beside", "by", "behind") or (w == "in" and at(i + 1) == "front" and at(i + 2) == "of"):
+        measure = {"beside": "distance", "by": "distance", "behind": "behind"}.get(w, "front")
         anchor, j = parse_np(tokens, i + (1 if w != "in" else 3))
-        as_place = w == "beside" or any(t.text in _DESTINATION_WORDS for t in tokens[:start])
+        if w == "by" and (anchor is None or anchor.kind in (None, "thing") or anchor.pronoun is not None):
+            return [], end  # "the one by the red box", not "sort them by colour" or "by pushing"
+        as_place = w in ("beside", "by") or any(t.text in _DESTINATION_WORDS for t in tokens[:start])
         if anchor is not None and as_place and _settled(tokens, start, j):  # "the case behind it", not "the cube"
             return [Qualifier(measure, False, anchor=anchor)], j
         return [], end
