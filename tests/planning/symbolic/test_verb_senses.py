@@ -27,6 +27,11 @@ FUSE = scene("fuse_rack", 0)
         (SIMPLE, "Hand me whichever of the cubes is nearest to the red case.", [HandOver(object="3")]),
         (COMPLEX, "Set the blue cube on top from the green rectangle.", [OnTop(object="4", support="0")]),
         (SIMPLE, "Put the cube by the red case into the blue case.", [Inside(object="3", container="1")]),
+        (
+            SIMPLE,
+            "Red cube into the blue case, blue cube into the red case. Swap the colours.",
+            [Inside(object="3", container="1"), Inside(object="4", container="2")],
+        ),
         (SIMPLE, "Give me the red block, please. The one by the red box.", [HandOver(object="3")]),
         (
             COMPLEX,

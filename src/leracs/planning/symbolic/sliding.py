@@ -58,6 +58,9 @@ def push_literals(ctx: Context, clause: Clause) -> None:
 
 
 def swap_literals(ctx: Context, clause: Clause) -> None:
+    if not clause.objects and _crossed(ctx):
+        ctx.note([f'"{clause.text}": the placements before already swap the colours'])
+        return  # "Red cube inside the blue box, blue cube inside the red box. Exchange the colour."
     slots = objects_of(ctx, clause, Role.ITEM)
     if len(slots) != 2 or any(len(ids) != 1 for ids in slots):
         ctx.ask(f"which two objects should swap places (\"{clause.text}\")?")
@@ -67,6 +70,20 @@ def swap_literals(ctx: Context, clause: Clause) -> None:
         ctx.ask("I did not understand what to swap; please name the two objects")
         return
     ctx.literals += [AtPositionOf(object=[a], target=[b]), AtPositionOf(object=[b], target=[a])]
+
+
+def _crossed(ctx: Context) -> bool:
+    """Whether the goal so far puts two objects each into the case of the other's colour."""
+    env = ctx.environment
+    pairs = []
+    for lit in ctx.literals:
+        if not isinstance(lit, Inside) or len(lit.object) != 1 or len(lit.container) != 1:
+            return False
+        item, box = env.by_marker(lit.object[0]), env.by_marker(lit.container[0])
+        if item is None or box is None or item.colour is None or item.colour == box.colour:
+            return False
+        pairs.append((item.colour, box.colour))
+    return len(pairs) == 2 and pairs[0] == pairs[1][::-1]
 
 
 def vice_versa(ctx: Context) -> None:
