@@ -28,6 +28,12 @@ FUSE = scene("fuse_rack", 0)
         (COMPLEX, "Set the blue cube on top from the green rectangle.", [OnTop(object="4", support="0")]),
         (SIMPLE, "Put the cube by the red case into the blue case.", [Inside(object="3", container="1")]),
         (
+            COMPLEX,
+            "Build a tower: the green rectangle stays at the bottom, the blue cube goes on it, "
+            "the red cube sits on the very top.",
+            [OnTop(object="4", support="0"), OnTop(object="3", support="4")],
+        ),
+        (
             SIMPLE,
             "Red cube into the blue case, blue cube into the red case. Swap the colours.",
             [Inside(object="3", container="1"), Inside(object="4", container="2")],

@@ -21,6 +21,8 @@ _TOWER_WORDS: frozenset[str] = lexicon.word_set("towers._TOWER_WORDS")
 _BOTTOM: frozenset[str] = lexicon.word_set("towers._BOTTOM")
 _TOP: frozenset[str] = lexicon.word_set("towers._TOP")
 _ABOVE: frozenset[str] = lexicon.word_set("towers._ABOVE")
+_LEADS: frozenset[str] = lexicon.word_set("towers.STOREY_LEADS")
+_INTENSIFIERS: frozenset[str] = lexicon.word_set("towers.INTENSIFIERS")
 
 
 @dataclass
@@ -34,7 +36,7 @@ class TowerReading:
 
 def _label(texts: list[str], start: int, end: int) -> str | None:
     """bottom / middle / top from the words right after a noun phrase ("at the bottom")."""
-    window = texts[end:end + 4]
+    window = [w for w in texts[end:end + 5] if w not in _INTENSIFIERS][:4]  # "on the very top"
     before = texts[max(0, start - 3):start]
     for k, w in enumerate(window):
         if w in ("bottom", "top", "middle", "centre", "center", "base") and k + 1 < len(window) and (
@@ -55,9 +57,7 @@ def _label(texts: list[str], start: int, end: int) -> str | None:
         return "top"
     if window[:1] and window[0] in ("from", "to") and "bottom" in window and "top" in window:
         return None  # "from bottom to top": the order, not a storey
-    if (window[:1] and window[0] in ("at", "on", "as", "in", "goes", "go", "is", "forms", "for")) or window[:1] == [
-        "the"
-    ]:
+    if (window[:1] and window[0] in _LEADS) or window[:1] == ["the"]:
         words = set(window[:4])
         if "middle" in words or "centre" in words or "center" in words:
             return "middle"
@@ -115,11 +115,12 @@ def read_tower(tokens: list[Token]) -> TowerReading | None:
                 i = after
                 continue
         i = j
-    if any(texts[k] in _ABOVE | {"of"} and texts[k + 1] in ("it", "them") for k in range(len(texts) - 1)):
-        return None  # "... and put the blue block on top of it": the clauses say it in order
-    labelled = any(label is not None for _, label, _ in phrases)
-    ordered = (bool({"order", "then"} & words) or {"bottom", "top"} <= words) and bool(_TOWER_WORDS & words)
     labels = sum(label is not None for _, label, _ in phrases)
+    on_it = any(texts[k] in _ABOVE | {"of"} and texts[k + 1] in ("it", "them") for k in range(len(texts) - 1))
+    if on_it and labels < 2:
+        return None  # "... and put the blue block on top of it": the clauses say it in order
+    labelled = labels > 0
+    ordered = (bool({"order", "then"} & words) or {"bottom", "top"} <= words) and bool(_TOWER_WORDS & words)
     if not (_TOWER_WORDS & words) and labels < 2:
         return None
     if len(phrases) < 2 or not (labelled or ordered or (pairs and _TOWER_WORDS & words)):
