@@ -29,6 +29,11 @@ FUSE = scene("fuse_rack", 0)
         (SIMPLE, "Put the cube by the red case into the blue case.", [Inside(object="3", container="1")]),
         (
             COMPLEX,
+            "Put the blue cube on the red cube, then put them both on the green rectangle.",
+            [OnTop(object="3", support="0"), OnTop(object="4", support="3")],
+        ),
+        (
+            COMPLEX,
             "Build a tower: the green rectangle stays at the bottom, the blue cube goes on it, "
             "the red cube sits on the very top.",
             [OnTop(object="4", support="0"), OnTop(object="3", support="4")],

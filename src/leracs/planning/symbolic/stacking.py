@@ -42,6 +42,8 @@ def stack_literals(ctx: Context, clause: Clause) -> None:
     if dest is None or dest.np is None:
         _towers(ctx, clause, 1 if clause.towers is None else clause.towers)
         return
+    if _moves_the_stack(ctx, clause):
+        return
     slots = objects_of(ctx, clause, Role.ITEM)
     if not slots:
         return
@@ -74,6 +76,22 @@ def stack_literals(ctx: Context, clause: Clause) -> None:
     for item in items:
         ctx.literals.append(OnTop(object=[item], support=list(lower)))
         lower = [item]
+
+
+def _moves_the_stack(ctx: Context, clause: Clause) -> bool:
+    """ "Put the red cube on the blue cube, and both of them on the yellow rectangle": "them"
+    after one object put on another is that stack; its lowest object goes there."""
+    last = ctx.literals[-1] if ctx.literals else None
+    np = clause.objects[0] if len(clause.objects) == 1 else None
+    if np is None or np.pronoun != "them" or not isinstance(last, OnTop) or len(last.support) != 1:
+        return False
+    assert clause.destination is not None and clause.destination.np is not None
+    support = resolve_in(ctx, clause.destination.np, Role.ITEM, [*last.object, *last.support])
+    if not support.ok:
+        return True
+    mention(ctx, support)
+    ctx.literals.insert(len(ctx.literals) - 1, OnTop(object=list(last.support), support=support.ids))  # lowest first
+    return True
 
 
 def _indifferent(np: NounPhrase) -> bool:
