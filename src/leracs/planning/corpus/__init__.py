@@ -32,7 +32,9 @@ It was measured once before the language redesign, and is never tuned on.
 
 dev also holds 200 lines by one more such writer (``IW4-001``-``IW4-200``; the scenarios,
 what the robot can do and the goal schema only), measured once before the reader was tuned
-on them (117/200 right), and first turns of dev dialogues (``DF-*``).
+on them (117/200 right), 200 more by another (``IW5-001``-``IW5-200``, checklists, notes
+to a colleague, conditions, bracket asides, Spanish mixed in, dictation, texting; 101/200
+right before the reader was tuned on them), and first turns of dev dialogues (``DF-*``).
 """
 
 from __future__ import annotations
