@@ -4,13 +4,15 @@
 from __future__ import annotations
 
 from leracs.planning.symbolic import lexicon
-from leracs.planning.symbolic.clauses import Clause, ClauseKind
+from leracs.planning.symbolic.clauses import Clause, ClauseKind, classify
 from leracs.planning.symbolic.destinations import parse_destination
 from leracs.planning.symbolic.lexicon import CORRECTION_WORDS, Token
 from leracs.planning.symbolic.phrases import Destination, parse_np, restated_np
 from leracs.planning.symbolic.references import NounPhrase
 
 _CONTAINER_KINDS: frozenset[str] = lexicon.word_set("language._CONTAINER_KINDS")
+#: Words that open a retraction when an action follows them ("no wait put it in the blue case").
+_RETRACTING: frozenset[str] = lexicon.word_set("corrections.RETRACTING")
 
 
 def correction(clause: Clause, tokens: list[Token]) -> tuple[Destination | None, NounPhrase | None] | None:
@@ -36,6 +38,19 @@ def correction(clause: Clause, tokens: list[Token]) -> tuple[Destination | None,
     if np is not None and np.pronoun is None and end >= len(rest) - 2 and not vague:
         return (None, np)  # not "that's all": it names nothing new
     return None
+
+
+def retracting_action(clause: Clause, words: list[Token]) -> Clause | None:
+    """The action after a correction marker in one clause ("no wait put it in the blue
+    case"): it replaces the action before (None when *clause* is not one)."""
+    if clause.kind != ClauseKind.FILLER or not words or words[0].text not in _RETRACTING:
+        return None
+    i = 0
+    while i < len(words) and words[i].text in CORRECTION_WORDS | _RETRACTING:
+        i += 1
+    rest = words[i:]
+    action = classify(rest, " ".join(t.surface for t in rest)) if rest else None
+    return action if action is not None and action.kind == ClauseKind.ACTION else None
 
 
 def alternative(words: list[Token]) -> bool:

@@ -20,7 +20,14 @@ from leracs.planning.goal import DrawerOpen, Goal, Inside
 from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.bare_ids import name_objects
 from leracs.planning.symbolic.clauses import Clause, ClauseKind, classify, split_clauses
-from leracs.planning.symbolic.corrections import alternative, correct, correction, excludes_from, names_again
+from leracs.planning.symbolic.corrections import (
+    alternative,
+    correct,
+    correction,
+    excludes_from,
+    names_again,
+    retracting_action,
+)
 from leracs.planning.symbolic.counts import push_modifier
 from leracs.planning.symbolic.destinations import shares_out
 from leracs.planning.symbolic.framing import (
@@ -260,6 +267,9 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
             if last is not None and clause.kind == ClauseKind.FILLER and alternative(words):
                 ctx.ask(f'do you mean "{last.text}" or "{clause.text}"? Please say which one')
                 continue
+            retracted = retracting_action(clause, words) if last is not None else None
+            if retracted is not None:
+                clause, words, pending_correction = retracted, words[-len(retracted.text.split()) :], True
             fix = correction(clause, words) if last is not None else None
             if (
                 fix is None

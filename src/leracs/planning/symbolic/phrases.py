@@ -297,11 +297,15 @@ def find_np(tokens: list[Token], start: int, stop: int | None = None) -> tuple[N
     return None, start
 
 
+_AFFIRMATIONS: frozenset[str] = lexicon.word_set("phrases.AFFIRMATIONS")
+
+
 def restated_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
     """A noun phrase at *start*, and the one right after it when it says the same again
     ("the red case the red one", "the middle one the middle holder"): the one that names a kind."""
     np, end = parse_np(tokens, start)
-    again, after = parse_np(tokens, end) if np is not None and end < len(tokens) else (None, end)
+    skip = end + (end < len(tokens) and tokens[end].text in _AFFIRMATIONS)  # "the blue case yeah the blue case"
+    again, after = parse_np(tokens, skip) if np is not None and skip < len(tokens) else (None, end)
     if np is None or again is None or np.pronoun is not None or again.pronoun is not None:
         return np, end
     vague = {None, "thing"}

@@ -1,0 +1,32 @@
+"""Retractions and corrections said in one breath: the action after "no wait" or "sorry"
+replaces the one before, and a phrase said again after "yeah" is one correction."""
+
+from __future__ import annotations
+
+import pytest
+
+from leracs.planning.goal import HandOver, Inside
+from leracs.planning.symbolic.language import read_instruction
+
+from .helpers import scene
+
+SIMPLE = scene("simple", 0)
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        (
+            "pick up the red cube and put it in the uh the red case no wait the blue case yeah the blue case",
+            [Inside(object="3", container="1")],
+        ),
+        ("put the red cube in the red case, no wait put it in the blue case", [Inside(object="3", container="1")]),
+        ("give me the red cube, sorry, give me the blue cube", [HandOver(object="4")]),
+        (
+            "put the red cube in the red case, sorry, also give me the blue cube",
+            [Inside(object="3", container="2"), HandOver(object="4")],
+        ),
+    ],
+)
+def test_the_action_after_a_retraction_replaces_the_one_before(text: str, expected: list) -> None:  # type: ignore[type-arg]
+    assert read_instruction(text, *SIMPLE).goal.literals == expected
