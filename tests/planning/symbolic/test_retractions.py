@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from leracs.planning.goal import HandOver, Inside
+from leracs.planning.goal import HandOver, Hold, Inside
 from leracs.planning.symbolic.language import read_instruction
 
 from .helpers import scene
@@ -30,3 +30,15 @@ SIMPLE = scene("simple", 0)
 )
 def test_the_action_after_a_retraction_replaces_the_one_before(text: str, expected: list) -> None:  # type: ignore[type-arg]
     assert read_instruction(text, *SIMPLE).goal.literals == expected
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "pick up the blue cube and hold on to it for me",
+        "hold the blue cube, don't give it to me",
+        "the blue cube held in your gripper (not given to me)",
+    ],
+)
+def test_holding_for_me_or_not_to_me_is_holding(text: str) -> None:
+    assert read_instruction(text, *SIMPLE).goal.literals == [Hold(object="4")]

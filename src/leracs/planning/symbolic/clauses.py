@@ -211,12 +211,12 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
         verb = "give"
     if nxt in ("up", "out", "over") and (verb in ("pick", "give", "open", "take") or words[0].text == "tidy"):
         i += 1
-    if verb == "pick" and any(
+    if verb == "pick" and words[0].text != "hold" and any(
         texts_[k : k + 2] in (["for", "me"], ["to", "me"], ["for", "us"])
         for texts_ in [[t.text for t in words]]
         for k in range(len(words))
     ):
-        verb = "give"  # "get one of the cubes for me"
+        verb = "give"  # "get one of the cubes for me", not "hold it for me"
     if nxt == "open" and verb != "open":
         verb, i = "open", 2  # "pop open both drawers", "swing open the holder"
     if verb == "put" and nxt == "down":

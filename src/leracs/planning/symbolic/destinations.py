@@ -14,6 +14,7 @@ from leracs.planning.symbolic.lexicon import (
     DIRECTION_WORDS,
     EXCEPT_LEADS,
     KIND_WORDS,
+    NEGATIONS,
     TABLE_PLACES,
     WORDS,
     Token,
@@ -339,7 +340,8 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
             i += 1
             continue
         if w == "to" and nxt in ("me", "you", "us", "my", "user"):
-            dest = Destination(Dest.TO_USER)
+            negated = any(t.text in NEGATIONS for t in tokens[max(start, i - 4) : i])  # "don't give it to me"
+            dest = dest if negated else Destination(Dest.TO_USER)
             i += 2
             continue
         if (w == "over" and (nxt in ("", "me", "please", "here") or (nxt == "to" and nxt2 in ("me", "us", "you")))) or (
