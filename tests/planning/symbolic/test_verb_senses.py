@@ -100,3 +100,19 @@ def test_one_object_named_after_the_cubes_is_still_asked_about() -> None:
 def test_by_a_case_as_a_destination_is_still_asked_about() -> None:
     understanding = read_instruction("Put the red cube by the blue case.", *SIMPLE)
     assert understanding.questions and not understanding.goal.literals
+
+
+@pytest.mark.parametrize(
+    ("setting", "text", "expected"),
+    [
+        (FUSE, "1) open holder 0 2) fuse into holder 0", [DrawerOpen(holder="0"), Inside(object="2", container="0")]),
+        (
+            SIMPLE,
+            "1) red cube into the blue case 2) hand me the blue cube 3) that's it",
+            [Inside(object="3", container="1"), HandOver(object="4")],
+        ),
+        (SIMPLE, "3 in 1. 4 in 2.", [Inside(object="3", container="1"), Inside(object="4", container="2")]),
+    ],
+)
+def test_numbered_steps_are_sentences_not_ids(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
+    assert read_instruction(text, *setting).goal.literals == expected

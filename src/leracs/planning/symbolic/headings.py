@@ -1,6 +1,7 @@
-"""A command said as a heading before the steps that spell it out: "Swap the cases: red
-block into the blue case, blue block into the red case." The steps are the request; the
-heading only names it, so it is dropped (read alone, it may mean something else)."""
+"""Shapes of the whole text before it is read: a command said as a heading before the
+steps that spell it out ("Swap the cases: red block into the blue case, blue block into
+the red case." -- the steps are the request; the heading only names it, so it is dropped),
+and numbered steps ("1) open holder 0 2) fuse into holder 0": one sentence each)."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ from leracs.planning.symbolic.lexicon import VERBS
 
 #: Words that place an object somewhere ("into", "on top of", "->").
 _PLACING: frozenset[str] = lexicon.word_set("headings.PLACING")
+_ITEM = re.compile(r"(?:^|(?<=\s))(\d{1,2})\)\s+(?=\S)")
 _HEADING = re.compile(r"^\s*([a-z][a-z ']*?)\s*:\s*(?!\d)(.+)$", re.IGNORECASE | re.DOTALL)
 
 
@@ -25,3 +27,18 @@ def without_heading(text: str) -> str:
     if heading[0] not in VERBS or len(parts) < 2 or len(placing) != len(parts):
         return text
     return steps
+
+
+def numbered_steps(text: str) -> str:
+    """*text* with steps numbered 1), 2), ... as sentences of their own; the
+    numbers are not marker ids. Only a run that starts at 1 and counts up is a list."""
+    items = list(_ITEM.finditer(text))
+    numbers = [int(m.group(1)) for m in items]
+    if len(items) < 2 or numbers != list(range(1, len(items) + 1)):
+        return text
+    out, last = [], 0
+    for m in items:
+        out.append(text[last : m.start()].rstrip(" ,;"))
+        last = m.end()
+    out.append(text[last:])
+    return ". ".join(part for part in out if part.strip())

@@ -14,6 +14,7 @@ from enum import StrEnum
 from leracs.planning.symbolic import lexicon, spatial
 from leracs.planning.symbolic.lexicon import (
     COLOUR_WORDS,
+    COUNT_WORDS,
     EXCEPT_LEADS,
     KIND_ADJECTIVES,
     KIND_WORDS,
@@ -241,6 +242,8 @@ def _parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             words.append(f"marker {tok.marker}")
             content = True
             i += 1
+            if nxt in COUNT_WORDS or nxt.isdigit():
+                break  # "push marker 4 two times forward": a count after the id
             continue
         if w in _SKIP_ADJECTIVES and not (content and np.kind is not None) and (
             words or nxt in KIND_WORDS or nxt in COLOUR_WORDS
