@@ -116,3 +116,27 @@ def test_by_a_case_as_a_destination_is_still_asked_about() -> None:
 )
 def test_numbered_steps_are_sentences_not_ids(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
     assert read_instruction(text, *setting).goal.literals == expected
+
+
+@pytest.mark.parametrize(
+    ("setting", "text", "expected"),
+    [
+        (
+            FUSE,
+            "Open the holder on the right (the one at the far end, not the middle one) and put the fuse in it.",
+            [DrawerOpen(holder="4"), Inside(object="2", container="4")],
+        ),
+        (
+            SIMPLE,
+            "Take the red cube (the one on your left, not the blue one) and put it into the blue case.",
+            [Inside(object="3", container="1")],
+        ),
+        (
+            COMPLEX,
+            "Goal: inside(5, 1), inside(0, 1).",
+            [Inside(object="5", container="1"), Inside(object="0", container="1")],
+        ),
+    ],
+)
+def test_asides_in_brackets(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
+    assert read_instruction(text, *setting).goal.literals == expected

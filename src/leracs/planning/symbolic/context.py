@@ -156,6 +156,8 @@ def remember_objects(ctx: Context, clause: Clause) -> None:
     nps = list(clause.objects)
     if not nps:
         tokens = tokenize(normalise(clause.text))
+        if tokens[:1] and tokens[0].text == "not":
+            return  # "..., not the middle one, ...": ruled out, never what "it" means later
         i = 0
         while i < len(tokens):
             np, j = find_np(tokens, i)

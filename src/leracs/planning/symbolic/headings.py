@@ -1,7 +1,8 @@
 """Shapes of the whole text before it is read: a command said as a heading before the
 steps that spell it out ("Swap the cases: red block into the blue case, blue block into
 the red case." -- the steps are the request; the heading only names it, so it is dropped),
-and numbered steps ("1) open holder 0 2) fuse into holder 0": one sentence each)."""
+numbered steps ("1) open holder 0 2) fuse into holder 0": one sentence each), and asides
+in brackets, read as asides between commas."""
 
 from __future__ import annotations
 
@@ -13,6 +14,8 @@ from leracs.planning.symbolic.lexicon import VERBS
 #: Words that place an object somewhere ("into", "on top of", "->").
 _PLACING: frozenset[str] = lexicon.word_set("headings.PLACING")
 _ITEM = re.compile(r"(?:^|(?<=\s))(\d{1,2})\)\s+(?=\S)")
+#: Words in brackets after a space (not "inside(5, 1)" or "(marker_id: 4)").
+_BRACKET = re.compile(r"\s*(?<=\s)\(([^():_]*)\)\s*")
 _HEADING = re.compile(r"^\s*([a-z][a-z ']*?)\s*:\s*(?!\d)(.+)$", re.IGNORECASE | re.DOTALL)
 
 
@@ -42,3 +45,9 @@ def numbered_steps(text: str) -> str:
         last = m.end()
     out.append(text[last:])
     return ". ".join(part for part in out if part.strip())
+
+
+def brackets_as_commas(text: str) -> str:
+    """ "put the fuse in it (the dummy one, it is the only fuse)" -> "..., the dummy one, ..., ":
+    what a bracket holds is an aside, read as one between commas."""
+    return _BRACKET.sub(lambda m: f", {m.group(1)}, " if len(m.group(1).split()) >= 2 else m.group(0), text).strip(" ,")
