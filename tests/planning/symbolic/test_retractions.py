@@ -42,3 +42,13 @@ def test_the_action_after_a_retraction_replaces_the_one_before(text: str, expect
 )
 def test_holding_for_me_or_not_to_me_is_holding(text: str) -> None:
     assert read_instruction(text, *SIMPLE).goal.literals == [Hold(object="4")]
+
+
+def test_more_objects_counted_than_there_are_is_a_question() -> None:
+    fuse = scene("fuse_rack", 0)
+    understanding = read_instruction("Could you put two fuses into the holders, one in each?", *fuse)
+    assert not understanding.goal.literals and "not two" in understanding.questions[0]
+    understanding = read_instruction("put three cubes in the blue case", *SIMPLE)
+    assert not understanding.goal.literals and understanding.questions
+    both = read_instruction("put the two cubes in the blue case", *SIMPLE).goal.literals
+    assert both == [Inside(object="3", container="1"), Inside(object="4", container="1")]

@@ -12,7 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from enum import StrEnum
 
-from leracs.planning.symbolic import geometry, spatial
+from leracs.planning.symbolic import geometry, lexicon, spatial
 from leracs.planning.symbolic.spatial import Qualifier
 from leracs.robot.markers import MarkerMap
 from leracs.robot.symbolic import capacity, is_graspable
@@ -36,6 +36,9 @@ class Mode(StrEnum):
     ANY = "any"  # any one of them ("one of the blocks")
     ALL = "all"  # every one of them ("the blocks", "both cases")
 
+
+#: Numbers before a plural noun that say how many objects are meant ("two fuses").
+_HOW_MANY: dict[str, int] = lexicon.number_map("references.HOW_MANY")
 
 @dataclass
 class NounPhrase:
@@ -260,6 +263,11 @@ def resolve(
         return Reference(
             [], mode,
             question=f"which one do you mean by \"{_phrase(np)}\": {list_objects(ids, environment)}?",
+        )
+    counted = next((w for w in np.text.split() if w in _HOW_MANY), None)
+    if counted is not None and np.plural and _HOW_MANY[counted] > len(ids):  # "put two fuses into the holders"
+        return Reference(
+            [], mode, question=f"I see only {list_objects(ids, environment, 'and')}, not {counted}; what should I use?"
         )
     return Reference(ids, mode, notes)
 
