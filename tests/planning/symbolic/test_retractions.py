@@ -52,3 +52,13 @@ def test_more_objects_counted_than_there_are_is_a_question() -> None:
     assert not understanding.goal.literals and understanding.questions
     both = read_instruction("put the two cubes in the blue case", *SIMPLE).goal.literals
     assert both == [Inside(object="3", container="1"), Inside(object="4", container="1")]
+
+
+def test_all_the_blocks_with_rectangles_on_the_table_asks_unless_they_are_named() -> None:
+    complex_ = scene("complex", 0)
+    understanding = read_instruction("can you put ALL the blocks in the red box", *complex_)
+    assert not understanding.goal.literals and "rectangle" in understanding.questions[0]
+    named = read_instruction("Put all the blocks and the rectangles into the red case.", *complex_).goal.literals
+    assert len(named) == 4
+    simple = read_instruction("put all the blocks in the red box", *SIMPLE).goal.literals
+    assert simple == [Inside(object="3", container="2"), Inside(object="4", container="2")]

@@ -16,6 +16,7 @@ from leracs.planning.symbolic.references import (
     NounPhrase,
     Reference,
     Role,
+    all_blocks_question,
     describe_id,
     fits_role,
     kind_matches,
@@ -52,6 +53,8 @@ class Context:
     repeated: set[int] = field(default_factory=set)
     #: The instruction says any one will do ("whichever", "one of the cases"): "the block" may be either.
     loose: bool = False
+    #: The instruction names rectangles somewhere ("all the blocks and rectangles"): "all the blocks" is the cubes.
+    rectangles_named: bool = False
     #: Where each clause's mentions start in :attr:`mentions` (the clause read now is the last).
     starts: list[int] = field(default_factory=list)
 
@@ -178,6 +181,10 @@ def objects_of(ctx: Context, clause: Clause, role: Role, allow_many: bool = True
         clause.objects = [NounPhrase(text="it", pronoun="it")]  # "Red block. Give."
     if not clause.objects:
         ctx.ask(f"which object do you mean in \"{clause.text}\"?")
+        return out
+    unsure = next((q for np in clause.objects if (q := all_blocks_question(np, ctx.environment))), None)
+    if unsure is not None and not ctx.rectangles_named:
+        ctx.ask(unsure)
         return out
     clause_ids: list[str] = []
     for np in clause.objects:

@@ -44,6 +44,7 @@ from leracs.planning.symbolic.lexicon import (
     COLOUR_WORDS,
     CONDITION_WORDS,
     EXCEPT_WORDS,
+    KIND_WORDS,
     VERBS,
     Token,
     normalise,
@@ -258,6 +259,7 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
     pending_correction = False
     read = [tokenize(s) for s in sentences(text)]
     ctx.note([f'reading "{t.surface}" as "{t.text}"' for tokens in read for t in tokens if t.guessed])
+    ctx.rectangles_named = any(KIND_WORDS.get(t.text) == "rectangle" for tokens in read for t in tokens)
     for tokens in join_fragments([reframed(tokens) for tokens in read]):
         for clause in _sentence_clauses(tower_command(tokens)):
             words = [Token(w, False, w) for w in clause.text.split()]

@@ -272,6 +272,21 @@ def resolve(
     return Reference(ids, mode, notes)
 
 
+def all_blocks_question(np: NounPhrase, environment: Environment) -> str | None:
+    """ "put ALL the blocks in the red box" with rectangles on the table: the cubes only, or
+    the rectangles too? (a question; None when the phrase is not "all the blocks")."""
+    if np.quantifier is not Mode.ALL or np.kind != "cube" or "blocks" not in np.text.split() or np.colours:
+        return None
+    cubes = [e.marker_id for e in environment.objects if e.kind == "cube" and e.marker_id is not None]
+    rectangles = [e.marker_id for e in environment.objects if e.kind == "rectangle" and e.marker_id is not None]
+    if not rectangles or np.excluded:
+        return None
+    return (
+        f'by "{_phrase(np)}" do you mean {list_objects(cubes, environment, "and")}, '
+        f'or {list_objects(rectangles, environment, "and")} too?'
+    )
+
+
 def _by_place(np: NounPhrase, ids: list[str], environment: Environment, markers: MarkerMap | None) -> Reference:
     """The one of *ids* that *np*'s place, size or order words pick (:mod:`.spatial`),
     with a note naming it; a tie or an unknown anchor is a question."""
