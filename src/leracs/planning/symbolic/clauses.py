@@ -217,6 +217,11 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
         for k in range(len(words))
     ):
         verb = "give"  # "get one of the cubes for me", not "hold it for me"
+    if verb == "put" and nxt in ("in", "inside"):
+        np, end = parse_np(words, 2)
+        if np is not None and np.kind not in ("case", "fuse_holder") and end == n:
+            words = [words[0], *words[2:], words[1]]  # "put in the fuse": "put the fuse in"
+            nxt = words[1].text
     if nxt == "open" and verb != "open":
         verb, i = "open", 2  # "pop open both drawers", "swing open the holder"
     if verb == "put" and nxt == "down":

@@ -66,6 +66,7 @@ from leracs.planning.symbolic.merging import merge
 from leracs.planning.symbolic.phrases import Dest, Destination, find_np, parse_np
 from leracs.planning.symbolic.references import NounPhrase, on_the_table
 from leracs.planning.symbolic.requests import restate
+from leracs.planning.symbolic.rewording import in_english
 from leracs.planning.symbolic.towers import read_tower
 from leracs.robot.markers import MarkerMap
 from leracs.scene.entities import StateKind
@@ -253,7 +254,8 @@ def _wish_subjects(part: list[Token], nxt: list[Token]) -> bool:
 
 def read_instruction(instruction: str, environment: Environment, markers: MarkerMap | None = None) -> Understanding:
     """Parse *instruction* into a goal over *environment* (markers give "middle" and such)."""
-    text = name_objects(normalise(brackets_as_commas(without_heading(numbered_steps(instruction)))), environment)
+    plain = brackets_as_commas(without_heading(numbered_steps(in_english(instruction))))
+    text = name_objects(normalise(plain), environment)
     ctx = Context(environment, markers, loose=indifferent(text))
     clauses: list[Clause] = []
     pending_correction = False

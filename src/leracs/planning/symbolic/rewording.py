@@ -1,0 +1,40 @@
+"""Wordings put in plain English before the text is normalised: common Spanish words of a
+speaker who mixes languages ("Dame el cubo azul" -> "give me the cube blue", read as the
+blue cube), and shares of the way said in per cent ("50%" -> "halfway")."""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable
+
+from leracs.planning.symbolic import lexicon
+from leracs.planning.symbolic.lexicon import COLOUR_WORDS, KIND_WORDS
+
+#: Spanish words and phrases -> English (longest first, so "a la derecha" before "la").
+_LOANWORDS: dict[str, str] = lexicon.word_map("rewording.SPANISH")
+_LOAN = re.compile(
+    r"(?<![\w])(" + "|".join(re.escape(w) for w in sorted(_LOANWORDS, key=len, reverse=True)) + r")(?![\w])",
+    re.IGNORECASE,
+)
+
+
+def _spanish_for(english: Iterable[str]) -> list[str]:
+    """The Spanish words of the lexicon whose English (singular) is one of *english*."""
+    wanted = set(english)
+    return [w for w, e in _LOANWORDS.items() if e in wanted or e[:-1] in wanted or e[:-2] in wanted]
+
+
+_NOUNS = _spanish_for(KIND_WORDS)
+_COLOURS = _spanish_for(COLOUR_WORDS)
+#: "cubo rojo": a Spanish noun before its colour, put in the English order ("rojo cubo").
+_NOUN_COLOUR = re.compile(rf"(?<![\w])({'|'.join(_NOUNS)})\s+({'|'.join(_COLOURS)})(?![\w])", re.IGNORECASE)
+#: Per cent of the way -> the words the push reader knows.
+_SHARES: dict[str, str] = lexicon.word_map("rewording.PER_CENT")
+_PER_CENT = re.compile(r"\b(\d{1,3})\s?%")
+
+
+def in_english(text: str) -> str:
+    """*text* with the Spanish words of the lexicon in English and "50%" as "halfway"."""
+    out = _NOUN_COLOUR.sub(r"\2 \1", text)
+    out = _LOAN.sub(lambda m: _LOANWORDS[m.group(1).lower()], out)
+    return _PER_CENT.sub(lambda m: _SHARES.get(m.group(1), m.group(0)), out)
