@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from leracs.planning.goal import DrawerOpen, HandOver, Inside, PushToward
+from leracs.planning.goal import DrawerOpen, HandOver, Inside, OnTop, Push, PushToward
 from leracs.planning.symbolic.language import read_instruction
 from leracs.planning.symbolic.rewording import in_english
 
@@ -34,4 +34,26 @@ def test_spanish_nouns_before_their_colour_are_put_in_the_english_order() -> Non
     ],
 )
 def test_reworded(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
+    assert read_instruction(text, *setting).goal.literals == expected
+
+
+@pytest.mark.parametrize(
+    ("setting", "text", "expected"),
+    [
+        (
+            COMPLEX,
+            "Push the blue cube fifteen centimetres towards the robot.",
+            [Push(object="4", directions=["backward"] * 3)],
+        ),
+        (COMPLEX, "shove blue cube back toward you one notch", [Push(object="4", directions=["backward"])]),
+        (COMPLEX, "push grn 1 step lft thx", [Push(object="0", directions=["left"])]),
+        (COMPLEX, "End result: blue cube stacked on the green rectangle.", [OnTop(object="4", support="0")]),
+        (
+            SIMPLE,
+            "Tell the robot to push the red cube forward twice and the blue one backward once.",
+            [Push(object="3", directions=["forward", "forward"]), Push(object="4", directions=["backward"])],
+        ),
+    ],
+)
+def test_counts_units_and_frames(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
     assert read_instruction(text, *setting).goal.literals == expected

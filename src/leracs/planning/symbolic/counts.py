@@ -17,6 +17,8 @@ _GLOSSES: dict[tuple[str, ...], str] = {
     tuple(phrase.split()): meant for phrase, meant in lexicon.word_map("destinations._DIRECTION_GLOSSES").items()
 }
 _ORDINALS = frozenset(lexicon.number_map("spatial.ORDINALS"))
+#: Words after a number that make it a count of pushes ("3 times", "two steps", "one notch").
+_STEPS: frozenset[str] = lexicon.word_set("counts.STEPS")
 
 
 def count_at(tokens: list[Token], i: int) -> tuple[int | None, int]:
@@ -35,7 +37,7 @@ def count_at(tokens: list[Token], i: int) -> tuple[int | None, int]:
             number = float(w)
         except ValueError:
             return None, i
-    if nxt in ("time", "times", "x", "step", "steps", "push", "pushes"):
+    if nxt in _STEPS:
         return int(number), i + 2
     if nxt in ("cm", "centimeter", "centimetre", "centimeters", "centimetres"):
         return max(1, round(number / 5.0)), i + 2
@@ -54,6 +56,19 @@ def gloss_at(tokens: list[Token], i: int, direction: str) -> int:
         if texts[: len(phrase)] == phrase and meant == direction:
             return i + len(phrase)
     return i
+
+
+def _gloss_alone(tokens: list[Token], i: int) -> tuple[str, int] | None:
+    """A gloss said without a direction word before it ("towards the robot", "away from
+    the base"): its direction and the index after it. Not "towards you", which is read
+    where it stands alone."""
+    if any(t.text in ("you", "yourself", "your", "me") for t in tokens[i : i + 3]):
+        return None
+    for meant in set(_GLOSSES.values()):
+        j = gloss_at(tokens, i, meant)
+        if j > i:
+            return meant, j
+    return None
 
 
 def _filler_before_count(tokens: list[Token], i: int) -> int:
@@ -85,6 +100,13 @@ def directions_at(tokens: list[Token], start: int) -> tuple[list[str], int]:
                 again, past = count_at(tokens, _filler_before_count(tokens, j))
                 glossed = past if again == after else j  # "twice so two times" is twice
             out += [direction] * (pending or after or 1)
+            pending = None
+            i = glossed
+            continue
+        said = _gloss_alone(tokens, i)
+        if said is not None:  # "15 cm towards the robot": the gloss is the direction
+            direction, glossed = said
+            out += [direction] * (pending or 1)
             pending = None
             i = glossed
             continue
