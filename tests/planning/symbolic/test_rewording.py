@@ -57,3 +57,17 @@ def test_reworded(setting: tuple, text: str, expected: list) -> None:  # type: i
 )
 def test_counts_units_and_frames(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
     assert read_instruction(text, *setting).goal.literals == expected
+
+
+@pytest.mark.parametrize(
+    ("setting", "text", "expected"),
+    [
+        (FUSE, "Note for Sam: open the middle holder.", [DrawerOpen(holder="0")]),
+        (SIMPLE, "For the night shift: get the robot to give me the red cube.", [HandOver(object="3")]),
+        (SIMPLE, "Lena, the robot should put the red cube in the blue case.", [Inside(object="3", container="1")]),
+        (FUSE, "The fuse is to be handed to the technician.", [HandOver(object="2")]),
+        (SIMPLE, "Red cube, blue case.", [Inside(object="3", container="1")]),
+    ],
+)
+def test_notes_to_a_colleague(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
+    assert read_instruction(text, *setting).goal.literals == expected

@@ -99,6 +99,10 @@ def _later_destination(tokens: list[Token], i: int) -> bool:
 _AFTER_BARE_IN = WORDS["framing._FRAGMENT_WORDS"] - {"here", "me"}
 
 
+#: People the robot hands things to ("hand the fuse to the technician"): the user.
+_PEOPLE: frozenset[str] = WORDS["destinations.PEOPLE"]
+
+
 def _ends_clause(tokens: list[Token], j: int) -> bool:
     """Whether nothing but "there", "please" or "thanks" follows *j*."""
     return all(t.text in _AFTER_BARE_IN for t in tokens[j:])
@@ -339,10 +343,10 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
                 continue
             i += 1
             continue
-        if w == "to" and nxt in ("me", "you", "us", "my", "user"):
+        if w == "to" and (nxt in ("me", "you", "us", "my", "user") or (nxt == "the" and nxt2 in _PEOPLE)):
             negated = any(t.text in NEGATIONS for t in tokens[max(start, i - 4) : i])  # "don't give it to me"
             dest = dest if negated else Destination(Dest.TO_USER)
-            i += 2
+            i += 3 if nxt == "the" else 2
             continue
         if (w == "over" and (nxt in ("", "me", "please", "here") or (nxt == "to" and nxt2 in ("me", "us", "you")))) or (
             w == "here" and dest is None

@@ -1,8 +1,9 @@
 """Shapes of the whole text before it is read: a command said as a heading before the
 steps that spell it out ("Swap the cases: red block into the blue case, blue block into
 the red case." -- the steps are the request; the heading only names it, so it is dropped),
-numbered steps ("1) open holder 0 2) fuse into holder 0": one sentence each), and asides
-in brackets, read as asides between commas."""
+numbered steps ("1) open holder 0 2) fuse into holder 0": one sentence each), asides
+in brackets, read as asides between commas, and a note's addressee ("Note for Sam:",
+"For the night shift:", "Mark, ..."): the request is what follows."""
 
 from __future__ import annotations
 
@@ -16,6 +17,12 @@ _PLACING: frozenset[str] = lexicon.word_set("headings.PLACING")
 _ITEM = re.compile(r"(?:^|(?<=\s))(\d{1,2})\)\s+(?=\S)")
 #: Words in brackets after a space (not "inside(5, 1)" or "(marker_id: 4)").
 _BRACKET = re.compile(r"\s*(?<=\s)\(([^():_]*)\)\s*")
+#: "Note for Sam:", "Reminder for whoever's on:", "For Tom:", "Note to night crew:".
+_ADDRESSEE = re.compile(
+    r"^\s*(?:(?:note|reminder|memo|message)\s*(?:(?:for|to)\s+[^:.!?]{1,30})?|(?:for|to)\s+[^:.!?]{1,30}):\s*", re.I
+)
+#: "Mark, for the test run ...": a name said first, followed by a comma.
+_NAME_FIRST = re.compile(r"^\s*(?:(?:hi|hey|hello|dear)\s+)?([A-Z][a-z]+),\s*")
 _HEADING = re.compile(r"^\s*([a-z][a-z ']*?)\s*:\s*(?!\d)(.+)$", re.IGNORECASE | re.DOTALL)
 
 
@@ -51,3 +58,13 @@ def brackets_as_commas(text: str) -> str:
     """ "put the fuse in it (the dummy one, it is the only fuse)" -> "..., the dummy one, ..., ":
     what a bracket holds is an aside, read as one between commas."""
     return _BRACKET.sub(lambda m: f", {m.group(1)}, " if len(m.group(1).split()) >= 2 else m.group(0), text).strip(" ,")
+
+
+def without_addressee(text: str) -> str:
+    """*text* without the addressee of a note ("Note for Sam:", "Lena, ..."); a name is
+    dropped only when the reader does not know it as a word."""
+    out = _ADDRESSEE.sub("", text, count=1)
+    name = _NAME_FIRST.match(out)
+    if name is not None and not lexicon.in_vocabulary(name.group(1).lower()) and name.group(1).lower() not in VERBS:
+        out = out[name.end() :]
+    return out

@@ -39,7 +39,7 @@ from leracs.planning.symbolic.framing import (
     tower_command,
     with_antecedent,
 )
-from leracs.planning.symbolic.headings import brackets_as_commas, numbered_steps, without_heading
+from leracs.planning.symbolic.headings import brackets_as_commas, numbered_steps, without_addressee, without_heading
 from leracs.planning.symbolic.lexicon import (
     COLOUR_WORDS,
     CONDITION_WORDS,
@@ -254,7 +254,7 @@ def _wish_subjects(part: list[Token], nxt: list[Token]) -> bool:
 
 def read_instruction(instruction: str, environment: Environment, markers: MarkerMap | None = None) -> Understanding:
     """Parse *instruction* into a goal over *environment* (markers give "middle" and such)."""
-    plain = brackets_as_commas(without_heading(numbered_steps(in_english(instruction))))
+    plain = brackets_as_commas(without_heading(numbered_steps(without_addressee(in_english(instruction)))))
     text = name_objects(normalise(plain), environment)
     ctx = Context(environment, markers, loose=indifferent(text))
     clauses: list[Clause] = []
