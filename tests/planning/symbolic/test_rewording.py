@@ -71,3 +71,21 @@ def test_counts_units_and_frames(setting: tuple, text: str, expected: list) -> N
 )
 def test_notes_to_a_colleague(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
     assert read_instruction(text, *setting).goal.literals == expected
+
+
+@pytest.mark.parametrize(
+    ("setting", "text", "expected"),
+    [
+        (SIMPLE, "Make the red cube in the red case, yes?", [Inside(object="3", container="2")]),
+        (
+            FUSE,
+            "Open the holder in the middle and then make the fuse inside.",
+            [DrawerOpen(holder="0"), Inside(object="2", container="0")],
+        ),
+        (COMPLEX, "Hand me the short chunky red one.", [HandOver(object="3")]),
+        (COMPLEX, "Put the long yellow stick into the blue box.", [Inside(object="5", container="1")]),
+        (COMPLEX, "make a tower of the cubes", [OnTop(object=["3", "4"], support=["3", "4"])]),
+    ],
+)
+def test_make_as_put_and_shape_words(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
+    assert read_instruction(text, *setting).goal.literals == expected

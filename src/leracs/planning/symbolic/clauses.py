@@ -242,6 +242,10 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
         i += 2
         if i < n and words[i].text == "of":
             i += 1
+    if verb == "build" and words[0].text == "make" and not {t.text for t in words} & _TOWER_WORDS:
+        dest, _, _, _ = parse_destination(words, parse_np(words, 1)[1])
+        if dest is not None and dest.kind in (Dest.INSIDE, Dest.ON):
+            verb = "put"  # "Make the red cube in the red case" (German English "mach"): put it there
     if verb == "build":
         return _build(words, text)
     np, j = parse_np(words, i)
@@ -298,6 +302,7 @@ def _bare_other(np: NounPhrase) -> bool:
 
 
 _PUSH_NOUNS: frozenset[str] = lexicon.word_set("clauses._PUSH_NOUNS")
+_TOWER_WORDS: frozenset[str] = lexicon.word_set("towers._TOWER_WORDS")
 #: Words that end a request said without commas ("sort them please red in red blue in blue").
 _ENDING: frozenset[str] = lexicon.word_set("framing._FRAGMENT_WORDS") - {"me", "here", "there"}
 

@@ -52,6 +52,8 @@ class Destination:
 _DETERMINERS: frozenset[str] = lexicon.word_set("phrases._DETERMINERS")
 _SKIP_ADJECTIVES: frozenset[str] = lexicon.word_set("phrases._SKIP_ADJECTIVES")
 _POSITION_ADJECTIVES: frozenset[str] = lexicon.word_set("phrases._POSITION_ADJECTIVES")
+#: Shape words that make a generic head a cube ("the chunky red one", "the square ones").
+_CUBE_SHAPES: frozenset[str] = lexicon.word_set("phrases.CUBE_SHAPES")
 #: Adjectives for the one that is not in the middle ("the outer holder").
 _OUTER_ADJECTIVES: frozenset[str] = lexicon.word_set("phrases._OUTER_ADJECTIVES")
 #: Relative clauses that say the same ("the holder that is not in the middle").
@@ -186,8 +188,14 @@ def _parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
                 i += 1
             continue
         third = tokens[i + 2].text if i + 2 < n else ""
-        if w in KIND_ADJECTIVES and nxt in COLOUR_WORDS and KIND_WORDS.get(third) == "thing" and not content:
-            shape = KIND_ADJECTIVES[w]  # "the long yellow piece": a rectangle
+        if w in KIND_ADJECTIVES and nxt in COLOUR_WORDS and third in KIND_WORDS and not content:
+            shape = KIND_ADJECTIVES[w]  # "the long yellow piece": a rectangle; "the long yellow bar"
+            words.append(tok.surface)
+            i += 1
+            continue
+        cube_head = nxt in COLOUR_WORDS or nxt in _SKIP_ADJECTIVES or KIND_WORDS.get(nxt) in ("thing", "cube")
+        if w in _CUBE_SHAPES and cube_head and np.kind is None:
+            shape = "cube"  # "the short chunky red one", "the square ones", "the stubby blue block"
             words.append(tok.surface)
             i += 1
             continue
@@ -227,7 +235,8 @@ def _parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             break  # "the cubes stacked": a participle, not "the cube stack"
         if w in KIND_WORDS:
             if w == "one" and (content or np.quantifier is not None or words):
-                np.kind = np.kind or "thing"
+                np.kind = np.kind or shape or "thing"
+                np.plural = np.plural or tok.plural
             elif w != "one":
                 np.kind = shape if shape and KIND_WORDS[w] == "thing" else KIND_WORDS[w]
                 np.plural = tok.plural
