@@ -89,3 +89,19 @@ def test_notes_to_a_colleague(setting: tuple, text: str, expected: list) -> None
 )
 def test_make_as_put_and_shape_words(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
     assert read_instruction(text, *setting).goal.literals == expected
+
+
+@pytest.mark.parametrize(
+    ("setting", "text", "expected"),
+    [
+        (SIMPLE, "Take the little red thing and drop it into the blue box.", [Inside(object="3", container="1")]),
+        (
+            SIMPLE,
+            "Put the red cube on the blue cube and then the whole thing left alone.",
+            [OnTop(object="3", support="4")],
+        ),
+        (SIMPLE, "Because I need the blue block, please hand it to me.", [HandOver(object="4")]),
+    ],
+)
+def test_reasons_and_remarks(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
+    assert read_instruction(text, *setting).goal.literals == expected

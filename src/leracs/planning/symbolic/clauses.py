@@ -70,6 +70,8 @@ class Clause:
 def keeps_in_place(texts: list[str]) -> bool:
     """ "X can stay where they are", "leave the rest as it is", "X remain in place": nothing to do."""
     for k, w in enumerate(texts):
+        if w == "left" and texts[k + 1 : k + 2] in (["alone"], ["untouched"]):
+            return True  # "and then the whole thing left alone"
         if w in ("stay", "remain", "leave", "keep") and (
             texts[k + 1:k + 2] in (["where"], ["as"], ["put"], ["untouched"], ["still"], ["alone"])
             or texts[k + 1:k + 3] == ["in", "place"]

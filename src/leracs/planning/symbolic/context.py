@@ -151,8 +151,9 @@ def mention(ctx: Context, ref: Reference) -> None:
         ctx.mentions.append(list(ref.ids))
 
 
-def remember_objects(ctx: Context, clause: Clause) -> None:
-    """Record the objects a clause names (a remark, a refused part) for later pronouns."""
+def remember_objects(ctx: Context, clause: Clause, role: Role = Role.ANY) -> None:
+    """Record the objects a clause names (a remark, a refused part) for later pronouns; a
+    part that only picks objects up names things to move (*role* ITEM: "the red thing")."""
     from leracs.planning.symbolic.lexicon import normalise, tokenize
     from leracs.planning.symbolic.phrases import find_np
 
@@ -169,7 +170,7 @@ def remember_objects(ctx: Context, clause: Clause) -> None:
             nps.append(np)
             i = max(j, i + 1)
     for np in reversed(nps):  # the first one named (the object) is the one "it" means later
-        ref = resolve(np, Role.ANY, ctx.environment, ctx.markers) if np.pronoun is None else None
+        ref = resolve(np, role, ctx.environment, ctx.markers) if np.pronoun is None else None
         if ref is not None and ref.ok:
             ctx.mentions.append(ref.ids)
 

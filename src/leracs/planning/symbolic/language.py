@@ -64,7 +64,7 @@ from leracs.planning.symbolic.literals import (
 )
 from leracs.planning.symbolic.merging import merge
 from leracs.planning.symbolic.phrases import Dest, Destination, find_np, parse_np
-from leracs.planning.symbolic.references import NounPhrase, on_the_table
+from leracs.planning.symbolic.references import NounPhrase, Role, on_the_table
 from leracs.planning.symbolic.requests import restate
 from leracs.planning.symbolic.rewording import in_english
 from leracs.planning.symbolic.towers import read_tower
@@ -305,7 +305,7 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
         if _asks_unknown(ctx, clause):
             continue
         if _only_picks_up_for(clause, clauses[k + 1 : k + 2]):
-            remember_objects(ctx, clause)  # "take both cubes and put them in the blue case"
+            remember_objects(ctx, clause, Role.ITEM)  # "take both cubes and put them in the blue case"
             continue
         if clause.kind == ClauseKind.REFUSE:
             if clause.text.split()[:2] in (["look", "at"], ["see"]) or clause.text.startswith("look at"):
