@@ -105,3 +105,33 @@ def test_make_as_put_and_shape_words(setting: tuple, text: str, expected: list) 
 )
 def test_reasons_and_remarks(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
     assert read_instruction(text, *setting).goal.literals == expected
+
+
+@pytest.mark.parametrize(
+    ("setting", "text", "expected"),
+    [
+        (
+            SIMPLE,
+            "Put the second cube, the one on the right, in the first case, the one on the left.",
+            [Inside(object="4", container="2")],
+        ),
+        (SIMPLE, "The red block, the one on the left, belongs in the blue case.", [Inside(object="3", container="1")]),
+        (
+            FUSE,
+            "Open the second holder, the one furthest to the right, and put the fuse there.",
+            [DrawerOpen(holder="4"), Inside(object="2", container="4")],
+        ),
+        (
+            SIMPLE,
+            "Put the red cube in the red case. Put the blue cube there too.",
+            [Inside(object="3", container="2"), Inside(object="4", container="2")],
+        ),
+    ],
+)
+def test_places_said_again_and_there(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
+    assert read_instruction(text, *setting).goal.literals == expected
+
+
+def test_there_with_no_container_named_is_still_asked_about() -> None:
+    understanding = read_instruction("put the red cube there", *SIMPLE)
+    assert understanding.questions and not understanding.goal.literals

@@ -27,6 +27,7 @@ import re
 from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.lexicon import CORRECTION_WORDS, KIND_WORDS, VERBS, Token, is_adverb
 from leracs.planning.symbolic.phrases import find_np, parse_np
+from leracs.planning.symbolic.refining import place_said_again
 from leracs.planning.symbolic.relatives import free_relatives
 
 #: Hedge words that change nothing about what is asked.
@@ -332,6 +333,13 @@ def drop_asides(parts: list[list[Token]]) -> list[list[Token]]:
         if k > 0 and _corrects_next(parts, k):
             out.append(part)
             cut = False
+            continue
+        refined = place_said_again(out[-1], part) if k > 0 and out else None
+        if refined is not None:
+            out[-1], cut = refined, True  # "the second cube, the one on the right, ..."
+            continue
+        if cut and out and k > 1 and place_said_again(parts[k - 2], parts[k - 1]) and part[0].text in _INTO:
+            out[-1], cut = [*out[-1], *part], False  # "..., the one on the right, in the first case"
             continue
         if k > 0 and (_aside(part) or _restates(parts[k - 1], part)) and len(parts) > 1:
             cut = True

@@ -72,6 +72,13 @@ def act(ctx: Context, clause: Clause) -> None:
     inside = kind is Dest.INSIDE and dest is not None and dest.np is not None and _names_container(ctx, dest.np)
     if verb == "push" and inside:
         verb = "put"  # "shove the fuse into the middle holder": a push cannot reach inside; it is put there
+    said_there = dest.text.split() == ["there"] if dest is not None else "there" in clause.text.split()[-3:]
+    there = _there(ctx) if verb in ("put", "move") and kind in (None, Dest.TABLE_PLACE) and said_there else None
+    if there is not None:
+        box = ctx.environment.by_marker(there)
+        place = NounPhrase(text="there", marker=there, kind=box.kind if box is not None else None)
+        clause.destination = dest = Destination(Dest.INSIDE, place)
+        kind = Dest.INSIDE  # "open the right holder and put the fuse there": into the container just named
     if kind is Dest.TABLE_PLACE:
         ctx.refuse(
             f"I cannot carry an object to a spot on the table (only into a case, onto another object, "
@@ -145,6 +152,16 @@ def act(ctx: Context, clause: Clause) -> None:
         _inside(ctx, clause)
         return
     ctx.ask(f"where should the object go (\"{clause.text}\")? {CAPABILITIES}")
+
+
+def _there(ctx: Context) -> str | None:
+    """The container named last (one), for "put it there"; None when none or several."""
+    for ids in reversed(ctx.mentions):
+        entities = [ctx.environment.by_marker(m) for m in ids]
+        boxes = [m for m, e in zip(ids, entities, strict=True) if e is not None and e.kind in ("case", "fuse_holder")]
+        if boxes:
+            return boxes[0] if len(ids) == 1 else None
+    return None
 
 
 def _names_container(ctx: Context, np: NounPhrase) -> bool:
