@@ -135,3 +135,27 @@ def test_places_said_again_and_there(setting: tuple, text: str, expected: list) 
 def test_there_with_no_container_named_is_still_asked_about() -> None:
     understanding = read_instruction("put the red cube there", *SIMPLE)
     assert understanding.questions and not understanding.goal.literals
+
+
+@pytest.mark.parametrize(
+    ("setting", "text", "expected"),
+    [
+        (
+            FUSE,
+            "Slide open the drawer on the right and put the small fuse piece inside.",
+            [DrawerOpen(holder="4"), Inside(object="2", container="4")],
+        ),
+        (
+            SIMPLE,
+            "robot push the blue cube to the left uh three times three times to the left period",
+            [Push(object="4", directions=["left"] * 3)],
+        ),
+        (
+            SIMPLE,
+            "push the blue cube left twice and then left once",
+            [Push(object="4", directions=["left"] * 2), Push(object="4", directions=["left"])],
+        ),
+    ],
+)
+def test_dictation(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
+    assert read_instruction(text, *setting).goal.literals == expected

@@ -84,6 +84,7 @@ def directions_at(tokens: list[Token], start: int) -> tuple[list[str], int]:
     "back toward you three times"; a count said again ("twice so two times") counts once."""
     out: list[str] = []
     pending: int | None = None
+    counted: tuple[str, int] | None = None  # a direction and its count, until "and" / "then"
     i = start
     while i < len(tokens):
         w = tokens[i].text
@@ -99,10 +100,15 @@ def directions_at(tokens: list[Token], start: int) -> tuple[list[str], int]:
             if pending is None and after is not None:
                 again, past = count_at(tokens, _filler_before_count(tokens, j))
                 glossed = past if again == after else j  # "twice so two times" is twice
-            out += [direction] * (pending or after or 1)
+            times = pending or after
+            if counted is None or counted[0] != direction or times not in (None, counted[1]):
+                out += [direction] * (times or 1)  # not "left three times three times to the left" again
+                counted = (direction, times) if times else None
             pending = None
             i = glossed
             continue
+        if w in ("and", "then"):
+            counted = None
         said = _gloss_alone(tokens, i)
         if said is not None:  # "15 cm towards the robot": the gloss is the direction
             direction, glossed = said

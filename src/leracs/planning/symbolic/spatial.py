@@ -105,11 +105,13 @@ def read_before(word: str, following: str, noun_like: Callable[[str], bool]) -> 
 def _placing_object(tokens: list[Token], start: int) -> bool:
     """Whether the noun phrase at *start* is the object of a placing verb ("put the cube
     ..."), so that a place phrase after it may be the destination instead."""
+    after = ""
     for tok in reversed(tokens[:start]):
         if tok.text in _DESTINATION_WORDS or tok.text in ("of", "from", "with"):
             return False
         if tok.text in _PLACING_VERBS:
-            return True
+            return after != "open"  # "slide open the drawer on the right": it opens, it places nothing
+        after = tok.text
     return False
 
 
