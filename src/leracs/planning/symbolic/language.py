@@ -20,6 +20,7 @@ from leracs.planning.goal import DrawerOpen, Goal, Inside
 from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.bare_ids import name_objects
 from leracs.planning.symbolic.clauses import Clause, ClauseKind, classify, split_clauses
+from leracs.planning.symbolic.conditions import holds
 from leracs.planning.symbolic.corrections import (
     alternative,
     correct,
@@ -314,7 +315,7 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
             ctx.refuse(f'I cannot {clause.message}, so I left out "{clause.text}"')
             remember_objects(ctx, clause)
         elif clause.kind == ClauseKind.CONDITION:
-            ctx.ask(f'I cannot check a condition such as "{clause.text}" before I act; what should I do now?')
+            _condition_checked(ctx, clause)
         elif clause.kind == ClauseKind.UNKNOWN:
             ctx.ask(f'I do not understand "{clause.text}"; {CAPABILITIES}. What should I do instead?')
         elif clause.kind == ClauseKind.VICE_VERSA:
@@ -357,6 +358,18 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
                 f'I did not understand what to do in "{instruction.strip()}"; {CAPABILITIES}. What should I do?'
             )
     return und
+
+
+def _condition_checked(ctx: Context, clause: Clause) -> None:
+    """ "if the red case is empty, ...": go ahead when the Environment says it holds, else ask."""
+    held = holds(tokenize(clause.text), ctx.environment, ctx.markers)
+    if held:
+        ctx.note([f'"{clause.text}": it is, so I go ahead'])
+        remember_objects(ctx, clause)  # "if the red case is empty, put the red cube in it"
+    elif held is False:
+        ctx.ask(f'"{clause.text}": it is not; what should I do instead?')
+    else:
+        ctx.ask(f'I cannot check a condition such as "{clause.text}" before I act; what should I do now?')
 
 
 def _ask_if_forbidden(ctx: Context, clauses: list[Clause]) -> None:
