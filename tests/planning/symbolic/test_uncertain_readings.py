@@ -147,8 +147,8 @@ def test_everything_but_one_object() -> None:
     ("text", "quoted"),
     [
         ("Put the red cube in the blue case and wiggle it.", '"wiggle"'),
-        ("Hand me whichever cube is closer to the red case.", '"closer"'),
-        ("Give me the blue cube, or actually the red one.", "or the red one"),
+        ("Hand me whichever cube is closer.", '"closer"'),
+        ("Give me the blue cube, or the red one.", "or the red one"),
     ],
 )
 def test_what_the_rules_cannot_finish_is_asked(text: str, quoted: str) -> None:

@@ -15,8 +15,8 @@ from leracs.planning.symbolic.lexicon import VERBS
 #: Words that place an object somewhere ("into", "on top of", "->").
 _PLACING: frozenset[str] = lexicon.word_set("headings.PLACING")
 _ITEM = re.compile(r"(?:^|(?<=\s))(\d{1,2})\)\s+(?=\S)")
-#: Words in brackets after a space (not "inside(5, 1)" or "(marker_id: 4)").
-_BRACKET = re.compile(r"\s*(?<=\s)\(([^():_]*)\)\s*")
+#: Words in brackets after a space (not "inside(5, 1)", "(marker_id: 4)" or "(id 3)").
+_BRACKET = re.compile(r"\s*(?<=\s)\(([^():_#\d]*)\)\s*")
 #: "Note for Sam:", "Reminder for whoever's on:", "For Tom:", "Note to night crew:".
 _ADDRESSEE = re.compile(
     r"^\s*(?:(?:note|reminder|memo|message)\s*(?:(?:for|to)\s+[^:.!?]{1,30})?|(?:for|to)\s+[^:.!?]{1,30}):\s*", re.I
