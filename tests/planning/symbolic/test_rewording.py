@@ -159,3 +159,25 @@ def test_there_with_no_container_named_is_still_asked_about() -> None:
 )
 def test_dictation(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
     assert read_instruction(text, *setting).goal.literals == expected
+
+
+@pytest.mark.parametrize(
+    ("setting", "text", "expected"),
+    [
+        (COMPLEX, "yelow rect n2 red case pls", [Inside(object="5", container="2")]),
+        (SIMPLE, "giv me a cube, either 1 is fine", [HandOver(object=["3", "4"])]),
+        (FUSE, "fuse -> middle holdr pls (open it 1st)", [DrawerOpen(holder="0"), Inside(object="2", container="0")]),
+        (
+            SIMPLE,
+            "Push the red cube a little bit to forward, only one time.",
+            [Push(object="3", directions=["forward"])],
+        ),
+        (
+            COMPLEX,
+            "push the green rectangle a little way toward the blue cube, say a quarter of the way",
+            [PushToward(object="0", target="4", fraction=0.25)],
+        ),
+    ],
+)
+def test_texting_and_hedged_measures(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
+    assert sorted(map(repr, read_instruction(text, *setting).goal.literals)) == sorted(map(repr, expected))

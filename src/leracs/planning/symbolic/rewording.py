@@ -1,6 +1,7 @@
 """Wordings put in plain English before the text is normalised: common Spanish words of a
-speaker who mixes languages ("Dame el cubo azul" -> "give me the cube blue", read as the
-blue cube), and shares of the way said in per cent ("50%" -> "halfway")."""
+speaker who mixes languages ("Dame el cubo azul" -> "give me the blue cube"), texting
+spellings with digits ("n2", "1st", "either 1"), and shares of the way said in per cent
+("50%" -> "halfway")."""
 
 from __future__ import annotations
 
@@ -10,8 +11,9 @@ from collections.abc import Iterable
 from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.lexicon import COLOUR_WORDS, KIND_WORDS
 
-#: Spanish words and phrases -> English (longest first, so "a la derecha" before "la").
-_LOANWORDS: dict[str, str] = lexicon.word_map("rewording.SPANISH")
+#: Spanish words and phrases -> English (longest first, so "a la derecha" before "la"), and
+#: texting spellings with digits ("n2" -> "into"), which would otherwise read as marker ids.
+_LOANWORDS: dict[str, str] = lexicon.word_map("rewording.SPANISH") | lexicon.word_map("rewording.TEXTING")
 _LOAN = re.compile(
     r"(?<![\w])(" + "|".join(re.escape(w) for w in sorted(_LOANWORDS, key=len, reverse=True)) + r")(?![\w])",
     re.IGNORECASE,
