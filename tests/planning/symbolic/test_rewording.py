@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from leracs.planning.goal import DrawerOpen, HandOver, Inside, OnTop, Push, PushToward
+from leracs.planning.goal import Beside, DrawerOpen, HandOver, Inside, OnTop, Push, PushToward
 from leracs.planning.symbolic.language import read_instruction
 from leracs.planning.symbolic.rewording import in_english
 
@@ -181,3 +181,8 @@ def test_dictation(setting: tuple, text: str, expected: list) -> None:  # type: 
 )
 def test_texting_and_hedged_measures(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
     assert sorted(map(repr, read_instruction(text, *setting).goal.literals)) == sorted(map(repr, expected))
+
+
+def test_a_side_said_after_a_place_with_a_colour_in_the_owner() -> None:
+    text = "It is requested that the yellow rectangle be pushed next to the red cube, on the red cube's left."
+    assert read_instruction(text, *COMPLEX).goal.literals == [Beside(object="5", target="3", side="left")]

@@ -95,7 +95,7 @@ def split_clauses(tokens: list[Token]) -> list[list[Token]]:
             continue
         if _runs_on(tokens, k, out[-1]):
             out.append([])  # "red cube in red case blue cube in blue case": a new part without a comma
-        if w == "," and side_length([t.text for t in tokens[k + 1 : k + 5]]):
+        if w == "," and side_length([t.text for t in tokens[k + 1 : k + 7]]):
             out[-1].append(tok)  # "next to 0, right side": the side of the place, not a new clause
             continue
         if w == "," or w in ("then", "but") or (w == "and" and not between_colours):

@@ -82,7 +82,7 @@ def _side_after(texts: list[str], k: int) -> tuple[str | None, int]:
     """The side said after a place next to an object ("next to 0, right side", "next to the
     blue cube, on its left side"), and the index after it."""
     j = k + (texts[k : k + 1] == [","])
-    length = side_length(texts[j : j + 4])
+    length = side_length(texts[j : j + 6])
     if not length:
         return None, k
     said = texts[j + length - 1]

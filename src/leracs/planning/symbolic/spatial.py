@@ -202,7 +202,7 @@ def _settled(tokens: list[Token], start: int, after: int) -> bool:
         return True
     texts = [t.text for t in tokens[after:]]
     comma = int(texts[:1] == [","])
-    skip = comma + side_length(texts[comma : comma + 4])  # not "next to 0, right side", "... on the front side"
+    skip = comma + side_length(texts[comma : comma + 6])  # not "next to 0, right side", "... on the front side"
     return any(w in _DESTINATION_WORDS for w in texts[skip if skip > comma else 0 :])
 
 
@@ -212,6 +212,8 @@ def side_length(texts: list[str]) -> int:
     j = int(texts[0:1] in (["on"], ["to"], ["at"]))
     j += texts[j : j + 1] in (["the"], ["its"], ["their"])
     owned = texts[j - 1 : j] == ["its"]
+    while texts[j : j + 1] != [] and texts[j] in lexicon.COLOUR_WORDS and texts[j + 1 : j + 2] != []:
+        j += 1  # "on the red cube's left"
     if texts[j : j + 1] != [] and texts[j] in lexicon.KIND_WORDS:
         owned, j = True, j + 1  # "on the cube's left"
     if texts[j : j + 1] not in (["left"], ["right"], ["front"], ["back"]):
