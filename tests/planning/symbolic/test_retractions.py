@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from leracs.planning.goal import HandOver, Hold, Inside
+from leracs.planning.goal import HandOver, Hold, Inside, OnTop
 from leracs.planning.symbolic.language import read_instruction
 
 from .helpers import scene
@@ -62,3 +62,11 @@ def test_all_the_blocks_with_rectangles_on_the_table_asks_unless_they_are_named(
     assert len(named) == 4
     simple = read_instruction("put all the blocks in the red box", *SIMPLE).goal.literals
     assert simple == [Inside(object="3", container="2"), Inside(object="4", container="2")]
+
+
+def test_skip_that_one_takes_back_the_action_before() -> None:
+    complex_ = scene("complex", 0)
+    text = "1) red cube on the blue cube 2) yellow on green? no, skip that one 3) done"
+    assert read_instruction(text, *complex_).goal.literals == [OnTop(object="3", support="4")]
+    text = "give me the red cube, and put the blue cube in the red case, forget it"
+    assert read_instruction(text, *SIMPLE).goal.literals == [HandOver(object="3")]

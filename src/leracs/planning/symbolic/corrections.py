@@ -11,6 +11,8 @@ from leracs.planning.symbolic.phrases import Destination, parse_np, restated_np
 from leracs.planning.symbolic.references import NounPhrase
 
 _CONTAINER_KINDS: frozenset[str] = lexicon.word_set("language._CONTAINER_KINDS")
+#: Parts that take back the action just before ("no, skip that one").
+_RETRACTIONS = frozenset(lexicon.phrase_tuple("corrections.RETRACTIONS"))
 #: Words that open a retraction when an action follows them ("no wait put it in the blue case").
 _RETRACTING: frozenset[str] = lexicon.word_set("corrections.RETRACTING")
 
@@ -38,6 +40,11 @@ def correction(clause: Clause, tokens: list[Token]) -> tuple[Destination | None,
     if np is not None and np.pronoun is None and end >= len(rest) - 2 and not vague:
         return (None, np)  # not "that's all": it names nothing new
     return None
+
+
+def takes_back(words: list[Token]) -> bool:
+    """Whether *words* only take back the action before ("skip that one", "forget it")."""
+    return tuple(t.text for t in words) in _RETRACTIONS
 
 
 def retracting_action(clause: Clause, words: list[Token]) -> Clause | None:

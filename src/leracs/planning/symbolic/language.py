@@ -28,6 +28,7 @@ from leracs.planning.symbolic.corrections import (
     excludes_from,
     names_again,
     retracting_action,
+    takes_back,
 )
 from leracs.planning.symbolic.counts import push_modifier
 from leracs.planning.symbolic.destinations import shares_out
@@ -271,6 +272,10 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
                 continue  # "give me a cube, but not the blue one"
             if last is not None and clause.kind == ClauseKind.FILLER and alternative(words):
                 ctx.ask(f'do you mean "{last.text}" or "{clause.text}"? Please say which one')
+                continue
+            if last is not None and takes_back(words):
+                last.kind = ClauseKind.FILLER  # "yellow on green? no, skip that one"
+                pending_correction = False
                 continue
             retracted = retracting_action(clause, words) if last is not None else None
             if retracted is not None:
