@@ -43,6 +43,11 @@ FUSE = scene("fuse_rack", 0)
             "Red cube into the blue case, blue cube into the red case. Swap the colours.",
             [Inside(object="3", container="1"), Inside(object="4", container="2")],
         ),
+        (
+            SIMPLE,
+            "I want the red cube in the blue case, and the blue one in the red case, so they're swapped.",
+            [Inside(object="3", container="1"), Inside(object="4", container="2")],
+        ),
         (SIMPLE, "Give me the red block, please. The one by the red box.", [HandOver(object="3")]),
         (
             COMPLEX,

@@ -58,7 +58,8 @@ def push_literals(ctx: Context, clause: Clause) -> None:
 
 
 def swap_literals(ctx: Context, clause: Clause) -> None:
-    if not clause.objects and _crossed(ctx):
+    unnamed = all(np.pronoun == "them" for np in clause.objects)  # "..., so they're swapped"
+    if unnamed and _crossed(ctx):
         ctx.note([f'"{clause.text}": the placements before already swap the colours'])
         return  # "Red cube inside the blue box, blue cube inside the red box. Exchange the colour."
     slots = objects_of(ctx, clause, Role.ITEM)
