@@ -186,3 +186,8 @@ def test_texting_and_hedged_measures(setting: tuple, text: str, expected: list) 
 def test_a_side_said_after_a_place_with_a_colour_in_the_owner() -> None:
     text = "It is requested that the yellow rectangle be pushed next to the red cube, on the red cube's left."
     assert read_instruction(text, *COMPLEX).goal.literals == [Beside(object="5", target="3", side="left")]
+
+
+def test_wondering_aloud_asks_for_nothing() -> None:
+    text = "I wonder if the blue cube would stay on the yellow rectangle... put the blue cube on the yellow rectangle."
+    assert read_instruction(text, *COMPLEX).goal.literals == [OnTop(object="4", support="5")]
