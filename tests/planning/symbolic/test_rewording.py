@@ -132,6 +132,23 @@ def test_places_said_again_and_there(setting: tuple, text: str, expected: list) 
     assert read_instruction(text, *setting).goal.literals == expected
 
 
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("Give me a cube, the blue one.", [HandOver(object="4")]),
+        ("Give me a cube, the blue one I guess.", [HandOver(object="4")]),
+        ("Put the cube, the red one, in the blue case.", [Inside(object="3", container="1")]),
+    ],
+)
+def test_a_colour_said_again_in_an_aside(text: str, expected: list) -> None:  # type: ignore[type-arg]
+    assert read_instruction(text, *SIMPLE).goal.literals == expected
+
+
+def test_a_colour_said_again_that_differs_is_asked_about() -> None:
+    understanding = read_instruction("Give me the red cube, the blue one.", *SIMPLE)
+    assert understanding.questions and not understanding.goal.literals
+
+
 def test_there_with_no_container_named_is_still_asked_about() -> None:
     understanding = read_instruction("put the red cube there", *SIMPLE)
     assert understanding.questions and not understanding.goal.literals
