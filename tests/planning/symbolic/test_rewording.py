@@ -208,3 +208,11 @@ def test_a_side_said_after_a_place_with_a_colour_in_the_owner() -> None:
 def test_wondering_aloud_asks_for_nothing() -> None:
     text = "I wonder if the blue cube would stay on the yellow rectangle... put the blue cube on the yellow rectangle."
     assert read_instruction(text, *COMPLEX).goal.literals == [OnTop(object="4", support="5")]
+
+
+def test_left_of_an_object_is_the_nearest_on_that_side() -> None:
+    understanding = read_instruction("Push the one just left of the blue cube two steps forward.", *COMPLEX)
+    assert understanding.goal.literals == [Push(object="0", directions=["forward", "forward"])]
+    assert read_instruction("Give me the cube right of the yellow rectangle.", *COMPLEX).goal.literals == [
+        HandOver(object="4")
+    ]

@@ -165,6 +165,11 @@ def read_after(
         if k > i + 1 and at(k - 1) == "away":
             return [Qualifier("x", True)], k  # "the cube furthest away"
         return [], end
+    if w in ("left", "right") and at(i + 1) == "of" and i == end:  # "the one (just) left of the blue cube"
+        anchor, j = parse_np(tokens, i + 2)
+        if anchor is not None and _settled(tokens, start, j):
+            return [Qualifier(f"{w}of", False, anchor=anchor)], j
+        return [], end
     if w in ("beside", "by", "behind") or (w == "in" and at(i + 1) == "front" and at(i + 2) == "of"):
         measure = {"beside": "distance", "by": "distance", "behind": "behind"}.get(w, "front")
         anchor, j = parse_np(tokens, i + (1 if w != "in" else 3))
@@ -258,10 +263,11 @@ def rank(qualifiers: list[Qualifier], ids: list[str], markers: MarkerMap) -> lis
             break
         if q.measure in _ANCHORED:
             left = [m for m in left if m not in (q.anchor_ids or [])] or left
-        if q.measure in ("behind", "front"):  # "the case behind it": further away than it, then the nearest
-            sign = 1.0 if q.measure == "behind" else -1.0
-            rows = [p[0] for p in (info_of(a) for a in q.anchor_ids or []) if p is not None]
-            left = [m for m in left if rows and sign * (markers[m].position_m[0] - max(rows)) > POSITION_TIE_M]
+        beyond = {"behind": (0, 1.0), "front": (0, -1.0), "leftof": (1, 1.0), "rightof": (1, -1.0)}  # axis, sign
+        if q.measure in beyond:  # "the case behind it": further away than it, then the nearest
+            axis, sign = beyond[q.measure]  # "the one left of the blue cube": on its left, then the nearest
+            rows = [p[axis] for p in (info_of(a) for a in q.anchor_ids or []) if p is not None]
+            left = [m for m in left if rows and sign * (markers[m].position_m[axis] - max(rows)) > POSITION_TIE_M]
             if not left:
                 return []
         values = {m: _value(q, info_of, m, markers) for m in left}
