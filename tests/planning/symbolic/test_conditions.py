@@ -24,3 +24,10 @@ def test_a_condition_that_does_not_hold_or_cannot_be_checked_is_asked_about() ->
         assert understanding.questions and not understanding.goal.literals
     understanding = read_instruction("If the red case is full, put the red cube in the blue case.", *SIMPLE)
     assert understanding.questions and not understanding.goal.literals
+
+
+def test_a_condition_with_an_alternative_is_asked_about_even_when_it_holds() -> None:
+    understanding = read_instruction(
+        "If the red case is empty, put the red cube in it, otherwise give it to me.", *SIMPLE
+    )
+    assert understanding.questions and not understanding.goal.literals

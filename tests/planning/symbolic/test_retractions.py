@@ -36,7 +36,7 @@ def test_the_action_after_a_retraction_replaces_the_one_before(text: str, expect
     "text",
     [
         "pick up the blue cube and hold on to it for me",
-        "hold the blue cube, don't give it to me",
+        "hold the blue cube, do not give it to me",
         "the blue cube held in your gripper (not given to me)",
     ],
 )
@@ -70,3 +70,7 @@ def test_skip_that_one_takes_back_the_action_before() -> None:
     assert read_instruction(text, *complex_).goal.literals == [OnTop(object="3", support="4")]
     text = "give me the red cube, and put the blue cube in the red case, forget it"
     assert read_instruction(text, *SIMPLE).goal.literals == [HandOver(object="3")]
+
+
+def test_hold_it_for_me_is_still_a_hand_over() -> None:
+    assert read_instruction("hold the red cube for me", *SIMPLE).goal.literals == [HandOver(object="3")]

@@ -213,12 +213,12 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
         verb = "give"
     if nxt in ("up", "out", "over") and (verb in ("pick", "give", "open", "take") or words[0].text == "tidy"):
         i += 1
-    if verb == "pick" and words[0].text != "hold" and any(
-        texts_[k : k + 2] in (["for", "me"], ["to", "me"], ["for", "us"])
-        for texts_ in [[t.text for t in words]]
+    said = [t.text for t in words]
+    if verb == "pick" and said[:2] != ["hold", "on"] and any(
+        said[k : k + 2] in (["for", "me"], ["to", "me"], ["for", "us"]) and not NEGATIONS & set(said[max(0, k - 4) : k])
         for k in range(len(words))
     ):
-        verb = "give"  # "get one of the cubes for me", not "hold it for me"
+        verb = "give"  # "get one of the cubes for me", not "hold on to it for me" or "don't give it to me"
     if verb == "put" and nxt in ("in", "inside"):
         np, end = parse_np(words, 2)
         if np is not None and np.kind not in ("case", "fuse_holder") and end == n:

@@ -15,11 +15,18 @@ from leracs.scene.environment import Environment
 
 #: State words of a condition and the state they name ("shut" is closed, "free" is empty).
 _STATES: dict[str, str] = lexicon.word_map("conditions.STATES")
+#: Words that give the condition an alternative ("..., otherwise ..."): then it is asked about.
+_ALTERNATIVES: frozenset[str] = lexicon.word_set("conditions.ALTERNATIVES")
 
 
-def holds(tokens: list[Token], environment: Environment, markers: MarkerMap | None) -> bool | None:
+def holds(
+    tokens: list[Token], environment: Environment, markers: MarkerMap | None, instruction: str = ""
+) -> bool | None:
     """Whether the condition *tokens* ("if the red case is empty") holds in *environment*
-    (None: not a condition the Environment can answer)."""
+    (None: not a condition the Environment can answer, or one with an alternative in
+    *instruction*: "..., otherwise give it to me")."""
+    if _ALTERNATIVES & set(instruction.lower().replace(",", " ").split()):
+        return None
     np, end = parse_np(tokens, 1)
     words = [t.text for t in tokens[end:]]
     if np is None or np.pronoun is not None or words[:1] not in (["is"], ["are"]) or len(words) != 2:

@@ -320,7 +320,7 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
             ctx.refuse(f'I cannot {clause.message}, so I left out "{clause.text}"')
             remember_objects(ctx, clause)
         elif clause.kind == ClauseKind.CONDITION:
-            _condition_checked(ctx, clause)
+            _condition_checked(ctx, clause, text)
         elif clause.kind == ClauseKind.UNKNOWN:
             ctx.ask(f'I do not understand "{clause.text}"; {CAPABILITIES}. What should I do instead?')
         elif clause.kind == ClauseKind.VICE_VERSA:
@@ -365,9 +365,9 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
     return und
 
 
-def _condition_checked(ctx: Context, clause: Clause) -> None:
+def _condition_checked(ctx: Context, clause: Clause, text: str) -> None:
     """ "if the red case is empty, ...": go ahead when the Environment says it holds, else ask."""
-    held = holds(tokenize(clause.text), ctx.environment, ctx.markers)
+    held = holds(tokenize(clause.text), ctx.environment, ctx.markers, text)
     if held:
         ctx.note([f'"{clause.text}": it is, so I go ahead'])
         remember_objects(ctx, clause)  # "if the red case is empty, put the red cube in it"
