@@ -216,3 +216,19 @@ def test_left_of_an_object_is_the_nearest_on_that_side() -> None:
     assert read_instruction("Give me the cube right of the yellow rectangle.", *COMPLEX).goal.literals == [
         HandOver(object="4")
     ]
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("I wonder if you could put the red cube in the blue case.", [Inside(object="3", container="1")]),
+        ("I wonder whether you could hand me the blue cube.", [HandOver(object="4")]),
+    ],
+)
+def test_i_wonder_if_you_could_is_a_request(text: str, expected: list) -> None:  # type: ignore[type-arg]
+    assert read_instruction(text, *SIMPLE).goal.literals == expected
+
+
+def test_a_reason_that_asks_for_an_action_is_asked_about() -> None:
+    understanding = read_instruction("since the red case is full put the red cube in the blue case", *SIMPLE)
+    assert understanding.questions and not understanding.goal.literals

@@ -22,7 +22,7 @@ _ADDRESSEE = re.compile(
     r"^\s*(?:(?:note|reminder|memo|message)\s*(?:(?:for|to)\s+[^:.!?]{1,30})?|(?:for|to)\s+[^:.!?]{1,30}):\s*", re.I
 )
 #: "Mark, for the test run ...": a name said first, followed by a comma.
-_NAME_FIRST = re.compile(r"^\s*(?:(?:hi|hey|hello|dear)\s+)?([A-Z][a-z]+),\s*")
+_NAME_FIRST = re.compile(r"^\s*(?:(?i:hi|hey|hello|dear)\s+)?([A-Z][a-z]+),\s*")
 _HEADING = re.compile(r"^\s*([a-z][a-z ']*?)\s*:\s*(?!\d)(.+)$", re.IGNORECASE | re.DOTALL)
 
 
@@ -65,6 +65,8 @@ def without_addressee(text: str) -> str:
     dropped only when the reader does not know it as a word."""
     out = _ADDRESSEE.sub("", text, count=1)
     name = _NAME_FIRST.match(out)
-    if name is not None and not lexicon.in_vocabulary(name.group(1).lower()) and name.group(1).lower() not in VERBS:
+    said = name.group(1).lower() if name is not None else ""
+    known = said in lexicon.KNOWN_WORDS or said in lexicon.TYPOS or lexicon.in_vocabulary(said)
+    if name is not None and not known:
         out = out[name.end() :]
     return out
