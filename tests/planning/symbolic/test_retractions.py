@@ -1,5 +1,5 @@
-"""Retractions and corrections said in one breath: the action after "no wait" or "sorry"
-replaces the one before, and a phrase said again after "yeah" is one correction."""
+"""Retractions and corrections said in one breath: the action after "no wait" replaces the
+one before, and a phrase said again after "yeah" is one correction."""
 
 from __future__ import annotations
 
@@ -21,9 +21,9 @@ SIMPLE = scene("simple", 0)
             [Inside(object="3", container="1")],
         ),
         ("put the red cube in the red case, no wait put it in the blue case", [Inside(object="3", container="1")]),
-        ("give me the red cube, sorry, give me the blue cube", [HandOver(object="4")]),
+        ("give me the red cube, no wait give me the blue cube", [HandOver(object="4")]),
         (
-            "put the red cube in the red case, sorry, also give me the blue cube",
+            "put the red cube in the red case, no wait also give me the blue cube",
             [Inside(object="3", container="2"), HandOver(object="4")],
         ),
     ],

@@ -138,6 +138,7 @@ def test_places_said_again_and_there(setting: tuple, text: str, expected: list) 
         ("Give me a cube, the blue one.", [HandOver(object="4")]),
         ("Give me a cube, the blue one I guess.", [HandOver(object="4")]),
         ("Put the cube, the red one, in the blue case.", [Inside(object="3", container="1")]),
+        ("Put the blue cube into the red case (the case on the left).", [Inside(object="4", container="2")]),
     ],
 )
 def test_a_colour_said_again_in_an_aside(text: str, expected: list) -> None:  # type: ignore[type-arg]

@@ -21,6 +21,7 @@ FUSE = scene("fuse_rack", 0)
         (FUSE, "pop open the right holder", [DrawerOpen(holder="4")]),
         (FUSE, "shove the fuse into the right holder", [Inside(object="2", container="4")]),
         (SIMPLE, "push the red cube into the blue case", [Inside(object="3", container="1")]),
+        (SIMPLE, "Push the red cube to the blue case, then give me the blue cube.", []),
         (SIMPLE, "Give me the blue cube, or actually the red one.", [HandOver(object="3")]),
         (SIMPLE, "Put the red cube in the red case, or rather the blue one.", [Inside(object="3", container="1")]),
         (SIMPLE, "Hand me whichever cube is closer to the blue case.", [HandOver(object="4")]),
@@ -94,7 +95,7 @@ FUSE = scene("fuse_rack", 0)
     ],
 )
 def test_verb_senses(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]
-    assert read_instruction(text, *setting).goal.literals == expected
+    assert read_instruction(text, *setting).goal.literals == expected  # [] : asked ("push it to the case": where?)
 
 
 def test_one_object_named_after_the_cubes_is_still_asked_about() -> None:

@@ -303,11 +303,9 @@ def _names_only(part: list[Token]) -> bool:
 
 def _corrects_next(parts: list[list[Token]], k: int) -> bool:
     """ "sorry" / "no wait" / "I mean" as a part of its own before a part that only names
-    an object or starts with a verb: the start of a correction, which the caller reads, not an aside."""
+    an object: the start of a correction, which the caller reads, not an aside."""
     words = {t.text for t in parts[k]}
-    nxt = parts[k + 1] if k + 1 < len(parts) else []
-    acts = bool(nxt) and nxt[0].text in VERBS  # "give me the red cube, sorry, give me the blue cube"
-    return words <= CORRECTION_WORDS and bool(nxt) and (_names_only(nxt) or acts)
+    return words <= CORRECTION_WORDS and k + 1 < len(parts) and _names_only(parts[k + 1])
 
 
 _EMPTY_PARTS = frozenset(lexicon.phrase_tuple("framing._EMPTY_PARTS"))

@@ -65,13 +65,13 @@ def act(ctx: Context, clause: Clause) -> None:
     kind = dest.kind if dest is not None else None
     if _restates_earlier(ctx, clause):
         return
+    inside = kind is Dest.INSIDE and dest is not None and dest.np is not None and _names_container(ctx, dest.np)
+    if verb == "push" and inside and {"in", "into", "inside"} & set(clause.text.split()):
+        verb = "put"  # "shove the fuse into the middle holder": a push cannot reach inside; not "push it to the case"
     if kind is Dest.UNCLEAR and verb == "push" and dest is not None and dest.np is not None:
         dest.kind = kind = Dest.AT_POSITION  # "push a cube to the other cube": to where it stands
     if kind is Dest.UNCLEAR and dest is not None and dest.np is not None and _names_container(ctx, dest.np):
         dest.kind = kind = Dest.INSIDE  # "id 4 -> id 2", "the cube to marker 1": into the container
-    inside = kind is Dest.INSIDE and dest is not None and dest.np is not None and _names_container(ctx, dest.np)
-    if verb == "push" and inside:
-        verb = "put"  # "shove the fuse into the middle holder": a push cannot reach inside; it is put there
     said_there = dest.text.split() == ["there"] if dest is not None else "there" in clause.text.split()[-3:]
     there = _there(ctx) if verb in ("put", "move") and kind in (None, Dest.TABLE_PLACE) and said_there else None
     if there is not None:

@@ -25,7 +25,7 @@ def place_said_again(last: list[Token], aside: list[Token]) -> list[Token] | Non
     for tail in _TAILS:
         if len(texts) > len(tail) and tuple(texts[-len(tail) :]) == tail:
             aside, texts = aside[: -len(tail)], texts[: -len(tail)]
-    one = next((k for k, w in enumerate(texts) if w == "one"), None)
+    one = next((k for k, w in enumerate(texts) if w == "one" or w in KIND_WORDS), None)  # "the case on the left"
     if texts[:1] != ["the"] or one is None or not all(w in COLOUR_WORDS for w in texts[1:one]):
         return None
     said, end = parse_np(aside, 0)
@@ -38,6 +38,8 @@ def place_said_again(last: list[Token], aside: list[Token]) -> list[Token] | Non
             continue
         if colours and np.colours and set(np.colours) != set(said.colours):
             return None  # "the red cube, the blue one": which? (asked later)
+        if texts[one] != "one" and KIND_WORDS[texts[one]] != np.kind:
+            return None  # "the red cube, the case on the left": another object
         kept = [t for t in last[start:] if t.text not in _ORDINALS and t.text not in _INDEFINITE]
         head = next((k for k, t in enumerate(kept) if t.text in KIND_WORDS), len(kept))
         named = [] if np.colours else colours
