@@ -233,3 +233,8 @@ def test_i_wonder_if_you_could_is_a_request(text: str, expected: list) -> None: 
 def test_a_reason_that_asks_for_an_action_is_asked_about() -> None:
     understanding = read_instruction("since the red case is full put the red cube in the blue case", *SIMPLE)
     assert understanding.questions and not understanding.goal.literals
+
+
+def test_a_direction_said_again_with_its_own_count_is_another_push() -> None:
+    literals = read_instruction("push the blue cube forward once forward once", *SIMPLE).goal.literals
+    assert literals == [Push(object="4", directions=["forward", "forward"])]

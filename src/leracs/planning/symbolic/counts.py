@@ -84,7 +84,7 @@ def directions_at(tokens: list[Token], start: int) -> tuple[list[str], int]:
     "back toward you three times"; a count said again ("twice so two times") counts once."""
     out: list[str] = []
     pending: int | None = None
-    counted: tuple[str, int] | None = None  # a direction and its count, until "and" / "then"
+    counted: tuple[str, int] | None = None  # a direction said with a count, until "and" / "then"
     i = start
     while i < len(tokens):
         w = tokens[i].text
@@ -101,7 +101,7 @@ def directions_at(tokens: list[Token], start: int) -> tuple[list[str], int]:
                 again, past = count_at(tokens, _filler_before_count(tokens, j))
                 glossed = past if again == after else j  # "twice so two times" is twice
             times = pending or after
-            if counted is None or counted[0] != direction or times not in (None, counted[1]):
+            if counted is None or counted[0] != direction or times is not None:
                 out += [direction] * (times or 1)  # not "left three times three times to the left" again
                 counted = (direction, times) if times else None
             pending = None
