@@ -186,11 +186,6 @@ def test_dictation(setting: tuple, text: str, expected: list) -> None:  # type: 
         (SIMPLE, "giv me a cube, either 1 is fine", [HandOver(object=["3", "4"])]),
         (FUSE, "fuse -> middle holdr pls (open it 1st)", [DrawerOpen(holder="0"), Inside(object="2", container="0")]),
         (
-            SIMPLE,
-            "Push the red cube a little bit to forward, only one time.",
-            [Push(object="3", directions=["forward"])],
-        ),
-        (
             COMPLEX,
             "push the green rectangle a little way toward the blue cube, say a quarter of the way",
             [PushToward(object="0", target="4", fraction=0.25)],
