@@ -64,11 +64,14 @@ class Clause:
     message: str = ""
     towers: int | None = None  # "build two towers": how many (0: as many as the objects make)
     corrected: bool = False  # a later "I mean ..." replaced one of its phrases
+    in_turn: bool = False  # its objects were named one by one after it ("the cubes, the right one first, ...")
 
 
 def keeps_in_place(texts: list[str]) -> bool:
     """ "X can stay where they are", "leave the rest as it is", "X remain in place": nothing to do."""
     for k, w in enumerate(texts):
+        if w == "left" and texts[k + 1 : k + 2] in (["alone"], ["untouched"]):
+            return True  # "and then the whole thing left alone"
         if w in ("stay", "remain", "leave", "keep") and (
             texts[k + 1:k + 2] in (["where"], ["as"], ["put"], ["untouched"], ["still"], ["alone"])
             or texts[k + 1:k + 3] == ["in", "place"]
@@ -92,7 +95,7 @@ def split_clauses(tokens: list[Token]) -> list[list[Token]]:
             continue
         if _runs_on(tokens, k, out[-1]):
             out.append([])  # "red cube in red case blue cube in blue case": a new part without a comma
-        if w == "," and side_length([t.text for t in tokens[k + 1 : k + 5]]):
+        if w == "," and side_length([t.text for t in tokens[k + 1 : k + 7]]):
             out[-1].append(tok)  # "next to 0, right side": the side of the place, not a new clause
             continue
         if w == "," or w in ("then", "but") or (w == "and" and not between_colours):
@@ -110,13 +113,17 @@ def _runs_on(tokens: list[Token], k: int, current: list[Token]) -> bool:
     start a new part of the same shape ("... in red case blue cube in blue case")."""
     texts = [t.text for t in tokens]
     placing = ("in", "into", "inside", "on", "onto")
+    bare = k > 1 and texts[k - 1] in COLOUR_WORDS and texts[k - 2] in placing  # "red in red blue in blue"
+    nxt = texts[k + 1] if k + 1 < len(texts) else ""
+    if k > 0 and texts[k - 1] in _ENDING and texts[k] in COLOUR_WORDS and nxt in placing:
+        return bool(current)  # "sort the cubes by colour please red in red ...": the parts start after "please"
     return (
         k > 0
-        and texts[k - 1] in KIND_WORDS
+        and (texts[k - 1] in KIND_WORDS or bare)
         and texts[k] in COLOUR_WORDS
-        and texts[k + 1 : k + 2] != [] and texts[k + 1] in KIND_WORDS
+        and texts[k + 1 : k + 2] != [] and (texts[k + 1] in KIND_WORDS or (bare and texts[k + 1] in placing))
         and any(t.text in placing for t in current)
-        and any(w in placing for w in texts[k + 2 :])
+        and any(w in placing for w in texts[k + 1 :])
     )
 
 
@@ -168,6 +175,9 @@ def classify(tokens: list[Token], text: str) -> Clause:
         return Clause(ClauseKind.REFUSE, text, message=IMPOSSIBLE_NOUNS[impossible])
     if w in VERBS:
         return _action(VERBS[w], words, text)
+    if w in _REASONS:  # "because I need the blue block for my demo": a remark, unless it asks for an action too
+        acts = any(t.text in VERBS for t in words[1:])
+        return Clause(ClauseKind.UNKNOWN if acts else ClauseKind.FILLER, text, message=w)
     if w in FILLER_STARTS or (w == "where" and nxt == "there"):
         return Clause(ClauseKind.FILLER, text)  # "..., where there's a bit of room": a remark
     np, _ = parse_np(words, 0)
@@ -206,12 +216,19 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
         verb = "give"
     if nxt in ("up", "out", "over") and (verb in ("pick", "give", "open", "take") or words[0].text == "tidy"):
         i += 1
-    if verb == "pick" and any(
-        texts_[k : k + 2] in (["for", "me"], ["to", "me"], ["for", "us"])
-        for texts_ in [[t.text for t in words]]
+    said = [t.text for t in words]
+    if verb == "pick" and said[:2] != ["hold", "on"] and any(
+        said[k : k + 2] in (["for", "me"], ["to", "me"], ["for", "us"]) and not NEGATIONS & set(said[max(0, k - 4) : k])
         for k in range(len(words))
     ):
-        verb = "give"  # "get one of the cubes for me"
+        verb = "give"  # "get one of the cubes for me", not "hold on to it for me" or "don't give it to me"
+    if verb == "put" and nxt in ("in", "inside"):
+        np, end = parse_np(words, 2)
+        if np is not None and np.kind not in ("case", "fuse_holder") and end == n:
+            words = [words[0], *words[2:], words[1]]  # "put in the fuse": "put the fuse in"
+            nxt = words[1].text
+    if nxt == "open" and verb != "open":
+        verb, i = "open", 2  # "pop open both drawers", "swing open the holder"
     if verb == "put" and nxt == "down":
         verb, i = "put_down", i + 1
     if verb == "give":
@@ -230,6 +247,10 @@ def _action(verb: str, words: list[Token], text: str) -> Clause:
         i += 2
         if i < n and words[i].text == "of":
             i += 1
+    if verb == "build" and words[0].text == "make" and not {t.text for t in words} & _TOWER_WORDS:
+        dest, _, _, _ = parse_destination(words, parse_np(words, 1)[1])
+        if dest is not None and dest.kind in (Dest.INSIDE, Dest.ON):
+            verb = "put"  # "Make the red cube in the red case" (German English "mach"): put it there
     if verb == "build":
         return _build(words, text)
     np, j = parse_np(words, i)
@@ -286,6 +307,10 @@ def _bare_other(np: NounPhrase) -> bool:
 
 
 _PUSH_NOUNS: frozenset[str] = lexicon.word_set("clauses._PUSH_NOUNS")
+_TOWER_WORDS: frozenset[str] = lexicon.word_set("towers._TOWER_WORDS")
+_REASONS: frozenset[str] = lexicon.word_set("clauses.REASONS")
+#: Words that end a request said without commas ("sort them please red in red blue in blue").
+_ENDING: frozenset[str] = lexicon.word_set("framing._FRAGMENT_WORDS") - {"me", "here", "there"}
 
 
 def _push_noun(words: list[Token]) -> tuple[list[Token], bool]:

@@ -16,6 +16,7 @@ from leracs.planning.symbolic.references import (
     NounPhrase,
     Reference,
     Role,
+    all_blocks_question,
     describe_id,
     fits_role,
     kind_matches,
@@ -52,6 +53,8 @@ class Context:
     repeated: set[int] = field(default_factory=set)
     #: The instruction says any one will do ("whichever", "one of the cases"): "the block" may be either.
     loose: bool = False
+    #: The instruction names rectangles somewhere ("all the blocks and rectangles"): "all the blocks" is the cubes.
+    rectangles_named: bool = False
     #: Where each clause's mentions start in :attr:`mentions` (the clause read now is the last).
     starts: list[int] = field(default_factory=list)
 
@@ -148,14 +151,17 @@ def mention(ctx: Context, ref: Reference) -> None:
         ctx.mentions.append(list(ref.ids))
 
 
-def remember_objects(ctx: Context, clause: Clause) -> None:
-    """Record the objects a clause names (a remark, a refused part) for later pronouns."""
+def remember_objects(ctx: Context, clause: Clause, role: Role = Role.ANY) -> None:
+    """Record the objects a clause names (a remark, a refused part) for later pronouns; a
+    part that only picks objects up names things to move (*role* ITEM: "the red thing")."""
     from leracs.planning.symbolic.lexicon import normalise, tokenize
     from leracs.planning.symbolic.phrases import find_np
 
     nps = list(clause.objects)
     if not nps:
         tokens = tokenize(normalise(clause.text))
+        if tokens[:1] and tokens[0].text == "not":
+            return  # "..., not the middle one, ...": ruled out, never what "it" means later
         i = 0
         while i < len(tokens):
             np, j = find_np(tokens, i)
@@ -164,7 +170,7 @@ def remember_objects(ctx: Context, clause: Clause) -> None:
             nps.append(np)
             i = max(j, i + 1)
     for np in reversed(nps):  # the first one named (the object) is the one "it" means later
-        ref = resolve(np, Role.ANY, ctx.environment, ctx.markers) if np.pronoun is None else None
+        ref = resolve(np, role, ctx.environment, ctx.markers) if np.pronoun is None else None
         if ref is not None and ref.ok:
             ctx.mentions.append(ref.ids)
 
@@ -176,6 +182,10 @@ def objects_of(ctx: Context, clause: Clause, role: Role, allow_many: bool = True
         clause.objects = [NounPhrase(text="it", pronoun="it")]  # "Red block. Give."
     if not clause.objects:
         ctx.ask(f"which object do you mean in \"{clause.text}\"?")
+        return out
+    unsure = next((q for np in clause.objects if (q := all_blocks_question(np, ctx.environment))), None)
+    if unsure is not None and not ctx.rectangles_named:
+        ctx.ask(unsure)
         return out
     clause_ids: list[str] = []
     for np in clause.objects:

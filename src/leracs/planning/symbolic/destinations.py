@@ -14,6 +14,7 @@ from leracs.planning.symbolic.lexicon import (
     DIRECTION_WORDS,
     EXCEPT_LEADS,
     KIND_WORDS,
+    NEGATIONS,
     TABLE_PLACES,
     WORDS,
     Token,
@@ -81,7 +82,7 @@ def _side_after(texts: list[str], k: int) -> tuple[str | None, int]:
     """The side said after a place next to an object ("next to 0, right side", "next to the
     blue cube, on its left side"), and the index after it."""
     j = k + (texts[k : k + 1] == [","])
-    length = side_length(texts[j : j + 4])
+    length = side_length(texts[j : j + 6])
     if not length:
         return None, k
     said = texts[j + length - 1]
@@ -96,6 +97,10 @@ def _later_destination(tokens: list[Token], i: int) -> bool:
 
 #: Words that may end a clause after "in" with no object ("put the fuse in there, thanks").
 _AFTER_BARE_IN = WORDS["framing._FRAGMENT_WORDS"] - {"here", "me"}
+
+
+#: People the robot hands things to ("hand the fuse to the technician"): the user.
+_PEOPLE: frozenset[str] = WORDS["destinations.PEOPLE"]
 
 
 def _ends_clause(tokens: list[Token], j: int) -> bool:
@@ -271,7 +276,7 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
             i += 1
             continue
         if (
-            (w == "on" and nxt == "top" and nxt2 == "of")
+            (w == "on" and nxt == "top" and nxt2 in ("of", "from"))  # "on top from" (German English)
             or w in ("onto", "upon", "atop", "above")
             or (w == "on" and nxt not in ("top", "it"))
         ):
@@ -338,9 +343,10 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
                 continue
             i += 1
             continue
-        if w == "to" and nxt in ("me", "you", "us", "my", "user"):
-            dest = Destination(Dest.TO_USER)
-            i += 2
+        if w == "to" and (nxt in ("me", "you", "us", "my", "user") or (nxt == "the" and nxt2 in _PEOPLE)):
+            negated = any(t.text in NEGATIONS for t in tokens[max(start, i - 4) : i])  # "don't give it to me"
+            dest = dest if negated else Destination(Dest.TO_USER)
+            i += 3 if nxt == "the" else 2
             continue
         if (w == "over" and (nxt in ("", "me", "please", "here") or (nxt == "to" and nxt2 in ("me", "us", "you")))) or (
             w == "here" and dest is None

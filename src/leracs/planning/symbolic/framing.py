@@ -27,6 +27,8 @@ import re
 from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.lexicon import CORRECTION_WORDS, KIND_WORDS, VERBS, Token, is_adverb
 from leracs.planning.symbolic.phrases import find_np, parse_np
+from leracs.planning.symbolic.refining import place_said_again
+from leracs.planning.symbolic.relatives import free_relatives
 
 #: Hedge words that change nothing about what is asked.
 HEDGES: frozenset[str] = lexicon.word_set("framing.HEDGES")
@@ -49,7 +51,7 @@ _FRAGMENT_WORDS: frozenset[str] = lexicon.word_set("framing._FRAGMENT_WORDS")
 
 def reframed(tokens: list[Token]) -> list[Token]:
     """One sentence in the plain shape: no hedges, no frame, no cleft, steps in order."""
-    return in_order(unclefted(without_frame(drop_hedges(touching(tokens)))))
+    return in_order(unclefted(without_frame(drop_hedges(touching(free_relatives(tokens))))))
 
 
 def touching(tokens: list[Token]) -> list[Token]:
@@ -84,7 +86,8 @@ def drop_hedges(tokens: list[Token]) -> list[Token]:
         ):
             k += 2
             continue
-        if tok.text in HEDGES or (is_adverb(tok.text) and tok.text not in VERBS):
+        corrects = before in ("or", "but") and tok.text in CORRECTION_WORDS  # "..., or actually the red one"
+        if (tok.text in HEDGES or (is_adverb(tok.text) and tok.text not in VERBS)) and not corrects:
             k += 1
             continue
         out.append(tok)
@@ -250,8 +253,9 @@ def in_order(tokens: list[Token]) -> list[Token]:
     holders 0 and 4" -> "open holders 0 and 4, insert the fuse into holder 0"."""
     texts = [t.text for t in tokens]
     for k in range(1, len(texts) - 1):
-        if texts[k] == "after" and texts[k + 1] in VERBS and texts[k - 1] != ",":
-            first = tokens[k + 1:]
+        j = k + 1 + (texts[k + 1] == "you") + (texts[k + 1 : k + 3] == ["you", "have"])  # "after you (have) put"
+        if texts[k] == "after" and j < len(texts) and texts[j] in VERBS and texts[k - 1] != ",":
+            first = tokens[j:]
             if [t.text for t in first[1:]] in (["it"], ["them"]):
                 first = [first[0], *_last_np(tokens[:k])]  # "put the fuse in holder 0 after opening it"
             return [*first, Token(",", False, ","), *tokens[:k]]
@@ -327,6 +331,13 @@ def drop_asides(parts: list[list[Token]]) -> list[list[Token]]:
         if k > 0 and _corrects_next(parts, k):
             out.append(part)
             cut = False
+            continue
+        refined = place_said_again(out[-1], part) if k > 0 and out else None
+        if refined is not None:
+            out[-1], cut = refined, True  # "the second cube, the one on the right, ..."
+            continue
+        if cut and out and k > 1 and place_said_again(parts[k - 2], parts[k - 1]) and part[0].text in _INTO:
+            out[-1], cut = [*out[-1], *part], False  # "..., the one on the right, in the first case"
             continue
         if k > 0 and (_aside(part) or _restates(parts[k - 1], part)) and len(parts) > 1:
             cut = True

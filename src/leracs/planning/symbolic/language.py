@@ -20,7 +20,16 @@ from leracs.planning.goal import DrawerOpen, Goal, Inside
 from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.bare_ids import name_objects
 from leracs.planning.symbolic.clauses import Clause, ClauseKind, classify, split_clauses
-from leracs.planning.symbolic.corrections import alternative, correct, correction, excludes_from, names_again
+from leracs.planning.symbolic.conditions import holds
+from leracs.planning.symbolic.corrections import (
+    alternative,
+    correct,
+    correction,
+    excludes_from,
+    names_again,
+    retracting_action,
+    takes_back,
+)
 from leracs.planning.symbolic.counts import push_modifier
 from leracs.planning.symbolic.destinations import shares_out
 from leracs.planning.symbolic.framing import (
@@ -32,10 +41,12 @@ from leracs.planning.symbolic.framing import (
     tower_command,
     with_antecedent,
 )
+from leracs.planning.symbolic.headings import brackets_as_commas, numbered_steps, without_addressee, without_heading
 from leracs.planning.symbolic.lexicon import (
     COLOUR_WORDS,
     CONDITION_WORDS,
     EXCEPT_WORDS,
+    KIND_WORDS,
     VERBS,
     Token,
     normalise,
@@ -53,9 +64,11 @@ from leracs.planning.symbolic.literals import (
     tidy,
     vice_versa,
 )
+from leracs.planning.symbolic.merging import merge
 from leracs.planning.symbolic.phrases import Dest, Destination, find_np, parse_np
-from leracs.planning.symbolic.references import Mode, NounPhrase, on_the_table
+from leracs.planning.symbolic.references import NounPhrase, Role, on_the_table
 from leracs.planning.symbolic.requests import restate
+from leracs.planning.symbolic.rewording import in_english
 from leracs.planning.symbolic.towers import read_tower
 from leracs.robot.markers import MarkerMap
 from leracs.scene.entities import StateKind
@@ -243,12 +256,14 @@ def _wish_subjects(part: list[Token], nxt: list[Token]) -> bool:
 
 def read_instruction(instruction: str, environment: Environment, markers: MarkerMap | None = None) -> Understanding:
     """Parse *instruction* into a goal over *environment* (markers give "middle" and such)."""
-    text = name_objects(normalise(instruction), environment)
+    plain = brackets_as_commas(without_heading(numbered_steps(without_addressee(in_english(instruction)))))
+    text = name_objects(normalise(plain), environment)
     ctx = Context(environment, markers, loose=indifferent(text))
     clauses: list[Clause] = []
     pending_correction = False
     read = [tokenize(s) for s in sentences(text)]
     ctx.note([f'reading "{t.surface}" as "{t.text}"' for tokens in read for t in tokens if t.guessed])
+    ctx.rectangles_named = any(KIND_WORDS.get(t.text) == "rectangle" for tokens in read for t in tokens)
     for tokens in join_fragments([reframed(tokens) for tokens in read]):
         for clause in _sentence_clauses(tower_command(tokens)):
             words = [Token(w, False, w) for w in clause.text.split()]
@@ -258,6 +273,13 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
             if last is not None and clause.kind == ClauseKind.FILLER and alternative(words):
                 ctx.ask(f'do you mean "{last.text}" or "{clause.text}"? Please say which one')
                 continue
+            if last is not None and takes_back(words):
+                last.kind = ClauseKind.FILLER  # "yellow on green? no, skip that one"
+                pending_correction = False
+                continue
+            retracted = retracting_action(clause, words) if last is not None else None
+            if retracted is not None:
+                clause, words, pending_correction = retracted, words[-len(retracted.text.split()) :], True
             fix = correction(clause, words) if last is not None else None
             if (
                 fix is None
@@ -282,14 +304,14 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
                     correct(last, *fix)
                 continue
             clauses.append(clause)
-    clauses = _merge(clauses)
+    clauses = merge(clauses)
     previous: Clause | None = None
     for k, clause in enumerate(clauses):
         ctx.begin_clause()
         if _asks_unknown(ctx, clause):
             continue
         if _only_picks_up_for(clause, clauses[k + 1 : k + 2]):
-            remember_objects(ctx, clause)  # "take both cubes and put them in the blue case"
+            remember_objects(ctx, clause, Role.ITEM)  # "take both cubes and put them in the blue case"
             continue
         if clause.kind == ClauseKind.REFUSE:
             if clause.text.split()[:2] in (["look", "at"], ["see"]) or clause.text.startswith("look at"):
@@ -298,7 +320,7 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
             ctx.refuse(f'I cannot {clause.message}, so I left out "{clause.text}"')
             remember_objects(ctx, clause)
         elif clause.kind == ClauseKind.CONDITION:
-            ctx.ask(f'I cannot check a condition such as "{clause.text}" before I act; what should I do now?')
+            _condition_checked(ctx, clause, text)
         elif clause.kind == ClauseKind.UNKNOWN:
             ctx.ask(f'I do not understand "{clause.text}"; {CAPABILITIES}. What should I do instead?')
         elif clause.kind == ClauseKind.VICE_VERSA:
@@ -341,6 +363,18 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
                 f'I did not understand what to do in "{instruction.strip()}"; {CAPABILITIES}. What should I do?'
             )
     return und
+
+
+def _condition_checked(ctx: Context, clause: Clause, text: str) -> None:
+    """ "if the red case is empty, ...": go ahead when the Environment says it holds, else ask."""
+    held = holds(tokenize(clause.text), ctx.environment, ctx.markers, text)
+    if held:
+        ctx.note([f'"{clause.text}": it is, so I go ahead'])
+        remember_objects(ctx, clause)  # "if the red case is empty, put the red cube in it"
+    elif held is False:
+        ctx.ask(f'"{clause.text}": it is not; what should I do instead?')
+    else:
+        ctx.ask(f'I cannot check a condition such as "{clause.text}" before I act; what should I do now?')
 
 
 def _ask_if_forbidden(ctx: Context, clauses: list[Clause]) -> None:
@@ -436,116 +470,3 @@ def _asks_unknown(ctx: Context, clause: Clause) -> bool:
         "Could you say it in other words?"
     )
     return True
-
-
-def _refines_destination(last: Clause, clause: Clause) -> bool:
-    """Whether *clause* is only "the blue one" after an action whose container is not yet
-    named ("in the same case") while its objects are."""
-    dest = last.destination
-    if dest is None or dest.np is None or dest.np.kind not in _CONTAINER_KINDS or dest.np.colours or dest.np.marker:
-        return False
-    if len(clause.objects) != 1 or not last.objects:
-        return False
-    place = clause.objects[0]
-    named = all(np.colours or np.marker or np.plural or np.quantifier is not None for np in last.objects)
-    return named and bool(place.colours) and place.kind in (None, "thing", dest.np.kind) and place.pronoun is None
-
-
-def _merge(clauses: list[Clause]) -> list[Clause]:
-    """Attach bare noun phrases to the clause before; share a destination with a clause that lacks one."""
-    out: list[Clause] = []
-    for clause in clauses:
-        last = next((c for c in reversed(out) if c.kind == ClauseKind.ACTION), None)
-        if (
-            (
-                clause.kind in (ClauseKind.ELLIPSIS, ClauseKind.CONJUNCT)
-                or (clause.kind == ClauseKind.ACTION and clause.destination is None)
-            )
-            and last is not None
-            and out[-1] is last
-            and last.verb == "stack"
-            and last.top is None
-            and len(clause.objects) == 1
-            and clause.text.split()[-2:] == ["on", "top"]
-        ):
-            last.top, last.towers = clause.objects[0], None  # "build a tower, blue on top", "either one on top"
-            continue
-        if (
-            clause.kind == ClauseKind.CONJUNCT
-            and last is not None
-            and out[-1] is last
-            and _refines_destination(last, clause)
-        ):
-            assert last.destination is not None and last.destination.np is not None
-            place = clause.objects[0]
-            place.kind = last.destination.np.kind  # "put both cubes in the same case, the blue one"
-            last.destination = Destination(last.destination.kind, place)
-            continue
-        if (
-            clause.kind == ClauseKind.CONJUNCT
-            and last is not None
-            and out
-            and out[-1] is last
-            and last.destination is not None
-            and any(np.places for np in clause.objects)
-        ):
-            clause.kind = ClauseKind.UNKNOWN  # "..., and the blue cube next to it": an object or a destination?
-            out.append(clause)
-            continue
-        if clause.kind == ClauseKind.CONJUNCT and last is not None and out and out[-1] is last:
-            generic = all(np.kind in (None, "thing") and not np.colours and np.marker is None for np in clause.objects)
-            if not (generic and all(np.quantifier is not None or np.pronoun == "one" for np in clause.objects)):
-                last.objects += clause.objects  # not "..., either one": that says any will do
-            continue
-        if clause.kind == ClauseKind.SAME and last is not None:
-            dest = last.destination
-            if clause.destination is not None and dest is not None:
-                dest = Destination(dest.kind, clause.destination.np)
-            out.append(
-                Clause(
-                    ClauseKind.ACTION,
-                    clause.text,
-                    verb=last.verb,
-                    objects=clause.objects,
-                    destination=dest,
-                    sort=last.sort,
-                    separate=last.separate,
-                )
-            )
-            continue
-        if (
-            clause.kind == ClauseKind.ELLIPSIS
-            and clause.separate
-            and last is not None
-            and out[-1] is last
-            and all(np.quantifier is Mode.ANY or np.pronoun == "one" for np in clause.objects)
-            and clause.objects
-        ):
-            last.separate = True  # "..., one block per case"
-            continue
-        if (
-            clause.kind == ClauseKind.ELLIPSIS
-            and not clause.objects
-            and last is not None
-            and out[-1] is last
-            and (last.destination is None and clause.destination is not None)
-        ):
-            last.destination = clause.destination  # "put the blue cube where it belongs, in the blue case"
-            continue
-        shares = (
-            clause.kind == ClauseKind.ELLIPSIS
-            and last is not None
-            and out[-1] is last
-            and last.destination is None
-            and not last.sort
-            and clause.objects
-            and last.verb not in ("give", "pick", "take", "open")
-        )
-        if shares and last is not None:
-            last.objects += clause.objects
-            last.destination = clause.destination
-            last.sort = last.sort or clause.sort
-            last.separate = last.separate or clause.separate
-            continue
-        out.append(clause)
-    return out

@@ -14,6 +14,7 @@ from enum import StrEnum
 from leracs.planning.symbolic import lexicon, spatial
 from leracs.planning.symbolic.lexicon import (
     COLOUR_WORDS,
+    COUNT_WORDS,
     EXCEPT_LEADS,
     KIND_ADJECTIVES,
     KIND_WORDS,
@@ -51,6 +52,8 @@ class Destination:
 _DETERMINERS: frozenset[str] = lexicon.word_set("phrases._DETERMINERS")
 _SKIP_ADJECTIVES: frozenset[str] = lexicon.word_set("phrases._SKIP_ADJECTIVES")
 _POSITION_ADJECTIVES: frozenset[str] = lexicon.word_set("phrases._POSITION_ADJECTIVES")
+#: Shape words that make a generic head a cube ("the chunky red one", "the square ones").
+_CUBE_SHAPES: frozenset[str] = lexicon.word_set("phrases.CUBE_SHAPES")
 #: Adjectives for the one that is not in the middle ("the outer holder").
 _OUTER_ADJECTIVES: frozenset[str] = lexicon.word_set("phrases._OUTER_ADJECTIVES")
 #: Relative clauses that say the same ("the holder that is not in the middle").
@@ -185,8 +188,14 @@ def _parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
                 i += 1
             continue
         third = tokens[i + 2].text if i + 2 < n else ""
-        if w in KIND_ADJECTIVES and nxt in COLOUR_WORDS and KIND_WORDS.get(third) == "thing" and not content:
-            shape = KIND_ADJECTIVES[w]  # "the long yellow piece": a rectangle
+        if w in KIND_ADJECTIVES and nxt in COLOUR_WORDS and third in KIND_WORDS and not content:
+            shape = KIND_ADJECTIVES[w]  # "the long yellow piece": a rectangle; "the long yellow bar"
+            words.append(tok.surface)
+            i += 1
+            continue
+        cube_head = nxt in COLOUR_WORDS or nxt in _SKIP_ADJECTIVES or KIND_WORDS.get(nxt) in ("thing", "cube")
+        if w in _CUBE_SHAPES and cube_head and np.kind is None:
+            shape = "cube"  # "the short chunky red one", "the square ones", "the stubby blue block"
             words.append(tok.surface)
             i += 1
             continue
@@ -226,7 +235,8 @@ def _parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             break  # "the cubes stacked": a participle, not "the cube stack"
         if w in KIND_WORDS:
             if w == "one" and (content or np.quantifier is not None or words):
-                np.kind = np.kind or "thing"
+                np.kind = np.kind or shape or "thing"
+                np.plural = np.plural or tok.plural
             elif w != "one":
                 np.kind = shape if shape and KIND_WORDS[w] == "thing" else KIND_WORDS[w]
                 np.plural = tok.plural
@@ -241,6 +251,8 @@ def _parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             words.append(f"marker {tok.marker}")
             content = True
             i += 1
+            if nxt in COUNT_WORDS or nxt.isdigit():
+                break  # "push marker 4 two times forward": a count after the id
             continue
         if w in _SKIP_ADJECTIVES and not (content and np.kind is not None) and (
             words or nxt in KIND_WORDS or nxt in COLOUR_WORDS
@@ -297,11 +309,15 @@ def find_np(tokens: list[Token], start: int, stop: int | None = None) -> tuple[N
     return None, start
 
 
+_AFFIRMATIONS: frozenset[str] = lexicon.word_set("phrases.AFFIRMATIONS")
+
+
 def restated_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
     """A noun phrase at *start*, and the one right after it when it says the same again
     ("the red case the red one", "the middle one the middle holder"): the one that names a kind."""
     np, end = parse_np(tokens, start)
-    again, after = parse_np(tokens, end) if np is not None and end < len(tokens) else (None, end)
+    skip = end + (end < len(tokens) and tokens[end].text in _AFFIRMATIONS)  # "the blue case yeah the blue case"
+    again, after = parse_np(tokens, skip) if np is not None and skip < len(tokens) else (None, end)
     if np is None or again is None or np.pronoun is not None or again.pronoun is not None:
         return np, end
     vague = {None, "thing"}

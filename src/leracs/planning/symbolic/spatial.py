@@ -105,11 +105,13 @@ def read_before(word: str, following: str, noun_like: Callable[[str], bool]) -> 
 def _placing_object(tokens: list[Token], start: int) -> bool:
     """Whether the noun phrase at *start* is the object of a placing verb ("put the cube
     ..."), so that a place phrase after it may be the destination instead."""
+    after = ""
     for tok in reversed(tokens[:start]):
         if tok.text in _DESTINATION_WORDS or tok.text in ("of", "from", "with"):
             return False
         if tok.text in _PLACING_VERBS:
-            return True
+            return after != "open"  # "slide open the drawer on the right": it opens, it places nothing
+        after = tok.text
     return False
 
 
@@ -163,10 +165,17 @@ def read_after(
         if k > i + 1 and at(k - 1) == "away":
             return [Qualifier("x", True)], k  # "the cube furthest away"
         return [], end
-    if w == "beside" or w == "behind" or (w == "in" and at(i + 1) == "front" and at(i + 2) == "of"):
-        measure = {"beside": "distance", "behind": "behind"}.get(w, "front")
+    if w in ("left", "right") and at(i + 1) == "of" and i == end:  # "the one (just) left of the blue cube"
+        anchor, j = parse_np(tokens, i + 2)
+        if anchor is not None and _settled(tokens, start, j):
+            return [Qualifier(f"{w}of", False, anchor=anchor)], j
+        return [], end
+    if w in ("beside", "by", "behind") or (w == "in" and at(i + 1) == "front" and at(i + 2) == "of"):
+        measure = {"beside": "distance", "by": "distance", "behind": "behind"}.get(w, "front")
         anchor, j = parse_np(tokens, i + (1 if w != "in" else 3))
-        as_place = w == "beside" or any(t.text in _DESTINATION_WORDS for t in tokens[:start])
+        if w == "by" and (anchor is None or anchor.kind in (None, "thing") or anchor.pronoun is not None):
+            return [], end  # "the one by the red box", not "sort them by colour" or "by pushing"
+        as_place = w in ("beside", "by") or any(t.text in _DESTINATION_WORDS for t in tokens[:start])
         if anchor is not None and as_place and _settled(tokens, start, j):  # "the case behind it", not "the cube"
             return [Qualifier(measure, False, anchor=anchor)], j
         return [], end
@@ -198,7 +207,7 @@ def _settled(tokens: list[Token], start: int, after: int) -> bool:
         return True
     texts = [t.text for t in tokens[after:]]
     comma = int(texts[:1] == [","])
-    skip = comma + side_length(texts[comma : comma + 4])  # not "next to 0, right side", "... on the front side"
+    skip = comma + side_length(texts[comma : comma + 6])  # not "next to 0, right side", "... on the front side"
     return any(w in _DESTINATION_WORDS for w in texts[skip if skip > comma else 0 :])
 
 
@@ -208,6 +217,8 @@ def side_length(texts: list[str]) -> int:
     j = int(texts[0:1] in (["on"], ["to"], ["at"]))
     j += texts[j : j + 1] in (["the"], ["its"], ["their"])
     owned = texts[j - 1 : j] == ["its"]
+    while texts[j : j + 1] != [] and texts[j] in lexicon.COLOUR_WORDS and texts[j + 1 : j + 2] != []:
+        j += 1  # "on the red cube's left"
     if texts[j : j + 1] != [] and texts[j] in lexicon.KIND_WORDS:
         owned, j = True, j + 1  # "on the cube's left"
     if texts[j : j + 1] not in (["left"], ["right"], ["front"], ["back"]):
@@ -252,10 +263,11 @@ def rank(qualifiers: list[Qualifier], ids: list[str], markers: MarkerMap) -> lis
             break
         if q.measure in _ANCHORED:
             left = [m for m in left if m not in (q.anchor_ids or [])] or left
-        if q.measure in ("behind", "front"):  # "the case behind it": further away than it, then the nearest
-            sign = 1.0 if q.measure == "behind" else -1.0
-            rows = [p[0] for p in (info_of(a) for a in q.anchor_ids or []) if p is not None]
-            left = [m for m in left if rows and sign * (markers[m].position_m[0] - max(rows)) > POSITION_TIE_M]
+        beyond = {"behind": (0, 1.0), "front": (0, -1.0), "leftof": (1, 1.0), "rightof": (1, -1.0)}  # axis, sign
+        if q.measure in beyond:  # "the case behind it": further away than it, then the nearest
+            axis, sign = beyond[q.measure]  # "the one left of the blue cube": on its left, then the nearest
+            rows = [p[axis] for p in (info_of(a) for a in q.anchor_ids or []) if p is not None]
+            left = [m for m in left if rows and sign * (markers[m].position_m[axis] - max(rows)) > POSITION_TIE_M]
             if not left:
                 return []
         values = {m: _value(q, info_of, m, markers) for m in left}
