@@ -233,3 +233,17 @@ def test_a_reason_that_asks_for_an_action_is_asked_about() -> None:
 def test_a_direction_said_again_with_its_own_count_is_another_push() -> None:
     literals = read_instruction("push the blue cube forward once forward once", *SIMPLE).goal.literals
     assert literals == [Push(object="4", directions=["forward", "forward"])]
+
+
+@pytest.mark.parametrize(
+    ("text", "directions"),
+    [
+        ("push the red cube left, left, left", ["left", "left", "left"]),
+        ("push the red cube left left", ["left", "left"]),
+        ("push the red cube left, then give me the blue cube", ["left"]),
+    ],
+)
+def test_a_direction_said_again_after_a_comma_is_one_more_push(text: str, directions: list[str]) -> None:
+    env, markers = SIMPLE
+    literals = read_instruction(text, env, markers).goal.literals
+    assert isinstance(literals[0], Push) and literals[0].directions == directions

@@ -345,6 +345,12 @@ _SENTENCE_END = re.compile(r"[.!?;\n]+")
 _WORD = re.compile(r"#\d+|\d+(?:\.\d+)?|[a-z]+")
 
 
+#: A direction said again after a comma ("left, left, left", "forward, forward").
+_DIRECTION_LIST = re.compile(
+    r"\b(" + "|".join(sorted(map(re.escape, DIRECTION_WORDS), key=len, reverse=True)) + r")\s*,\s*(?=\1\b)"
+)
+
+
 def normalise(text: str) -> str:
     """Lower-case text with marker references as ``#N`` and without emoticons or emoji."""
     out = text.replace("’", "'").replace("‘", "'").replace("“", '"').replace("”", '"')
@@ -358,6 +364,7 @@ def normalise(text: str) -> str:
     for bare in _BARE_IDS:
         out = bare.sub(lambda m: f"{m.group(1)} #{int(m.group(2))}", out)
     out = _ARROW.sub(" to ", out)
+    out = _DIRECTION_LIST.sub(r"\1 ", out)  # "left, left, left": three pushes, as "left left left"
     out = _DASH.sub(", ", out)  # "... -- scratch that, in the red case"
     out = _ID_RELATION.sub(lambda m: f" #{int(m.group(1))} {m.group(2)} #{int(m.group(3))} ", out)
     out = _TIMES.sub(lambda m: f" {m.group(1) or m.group(2)} times ", out)
