@@ -211,6 +211,12 @@ def opened(holder: str) -> dict[str, object]:
             [inside("3", "2")],
         ),
         ("simple", "push the blue cube left once", "and once more", [push("4", "left", "left")]),
+        (
+            "simple",
+            "put the red cube in the red case",
+            "No, sorry, the blue case please, the blue one.",
+            [inside("3", "1")],
+        ),
     ],
 )
 def test_flips_closed_holders_and_parts(setting: str, instruction: str, feedback: str, expected: list) -> None:

@@ -206,10 +206,14 @@ def _clauses(
     a clause that says again what an earlier one did counts: "only the first part, no pushing")."""
     reordered = False
     original = literals
+    before = ""
     for clause in (c.strip() for c in re.split(r",|\s+(?:yeah|yes|yep|ok|okay)\s+", body)):
         if not clause:
             continue
         clause = discourse.rewrite(re.sub(r"^and\s+", "", clause)) or clause  # "and lets do the green one as well"
+        if _says_again(clause, before):  # "the blue case, the blue one": the blue case, said again
+            continue
+        before = clause
         new, moved = _one_edit(clause, literals, env, markers, focus)
         if new is None and (discourse.is_remark(clause) or _bare_verb(clause)):
             continue
@@ -220,6 +224,13 @@ def _clauses(
             continue
         literals, reordered = new, reordered or moved
     return (literals, reordered) if literals != original or reordered else (None, False)
+
+
+def _says_again(clause: str, before: str) -> bool:
+    """ "the blue one" after "the blue case": a noun phrase with "one" for the head of the
+    clause before it, and no word of its own."""
+    words = set(re.findall(r"#?\w+", clause))
+    return bool(before) and "one" in words and words - {"one"} <= set(re.findall(r"#?\w+", before))
 
 
 _BARE_VERB_WORDS = lexicon.word_set("turns.BARE_VERB_WORDS")
