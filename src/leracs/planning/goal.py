@@ -70,6 +70,11 @@ class _Literal(BaseModel):
         """The object slots of this literal, by field name."""
         return {name: getattr(self, name) for name in _ID_FIELDS if name in type(self).model_fields}
 
+    def subject(self) -> list[str]:
+        """The ids of what the literal is about: its object, or the holder a drawer literal opens."""
+        slots = self.slots()
+        return slots.get("object") or slots.get("holder") or []
+
 
 _ID_FIELDS = ("object", "container", "support", "target", "holder")
 Ids = Annotated[list[str], Field(min_length=1, description=_CHOICE_DESCRIPTION)]

@@ -72,7 +72,7 @@ def edit_goal(
         if gone and len(gone) == len(literals):
             return _instead(gone, answers, instruction, env)
         new, moved = _one_edit(body, literals, env, markers, focus)
-        if new is None and re.search(r",|\s(?:yeah|yes|yep|ok|okay)\s", body):  # "only the first part, no pushing"
+        if new is None and _CLAUSE_BREAK.search(body):  # "only the first part, no pushing"
             new, moved = _clauses(body, literals, env, markers, focus)
         reordered = reordered or moved
         if new is None:
@@ -199,6 +199,10 @@ def _one_edit(
     return (literals, False) if _same_as(body, literals, env, markers) else (None, False)
 
 
+#: Where one sentence of feedback holds several edits: a comma, a spoken "yeah" between them.
+_CLAUSE_BREAK = re.compile(r",|\s+(?:yeah|yes|yep|ok|okay)\s+")
+
+
 def _clauses(
     body: str, literals: list[GoalLiteral], env: Environment, markers: MarkerMap | None, focus: list[str]
 ) -> tuple[list[GoalLiteral] | None, bool]:
@@ -207,7 +211,7 @@ def _clauses(
     reordered = False
     original = literals
     before = ""
-    for clause in (c.strip() for c in re.split(r",|\s+(?:yeah|yes|yep|ok|okay)\s+", body)):
+    for clause in (c.strip() for c in _CLAUSE_BREAK.split(body)):
         if not clause:
             continue
         clause = discourse.rewrite(re.sub(r"^and\s+", "", clause)) or clause  # "and lets do the green one as well"

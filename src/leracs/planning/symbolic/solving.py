@@ -138,20 +138,15 @@ def _after_pushes(literals: Sequence[goals.GoalLiteral]) -> list[goals.GoalLiter
     for lit in literals:
         if isinstance(lit, goals.PUSH_LITERALS):
             pushed.add(lit.object[0])
-        elif not isinstance(lit, goals.TERMINAL_LITERALS) and _subject(lit) in pushed:
+        elif not isinstance(lit, goals.TERMINAL_LITERALS) and lit.subject()[0] in pushed:
             out.append(lit)
     return out
-
-
-def _subject(lit: goals.GoalLiteral) -> str:
-    slots = lit.slots()
-    return (slots.get("object") or slots.get("holder") or [""])[0]
 
 
 def _pushed_stay(pushes: Sequence[goals.PushLiteral], last: Sequence[goals.GoalLiteral]) -> list[pddl.Atom]:
     """What keeps the pushed objects where the pushes left them while the last steps run:
     on the table and clear, unless a last step moves the object itself."""
-    moved = {_subject(lit) for lit in last}
+    moved = {lit.subject()[0] for lit in last}
     out: list[pddl.Atom] = []
     for lit in pushes:
         if lit.object[0] not in moved:

@@ -401,7 +401,7 @@ def again_for(text: str, literals: Literals, env: Environment, markers: MarkerMa
     phrase = same.group("np") if same else phrase
     if match is None and same is None and not re.match(r"^(?:and\s+)?(?:the\s+)?other\b", phrase):
         return None
-    subjects = [m for lit in literals for m in (lit.slots().get("object") or lit.slots().get("holder") or [])]
+    subjects = [m for lit in literals for m in lit.subject()]
     subjects = list(dict.fromkeys(subjects))
     if len(subjects) != 1:
         return None
@@ -417,5 +417,5 @@ def again_for(text: str, literals: Literals, env: Environment, markers: MarkerMa
         if len(found) != 1:
             return None
         new = found[0]
-    about = [lit for lit in literals if old in (lit.slots().get("object") or lit.slots().get("holder") or [])]
+    about = [lit for lit in literals if old in lit.subject()]
     return replace_id(about, old, new)

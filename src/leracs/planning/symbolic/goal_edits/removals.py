@@ -51,7 +51,7 @@ def reorder(text: str, literals: Literals, env: Environment, markers: MarkerMap 
     chosen = ids_of(phrase, env, markers, goal_ids(literals))
     if not chosen:
         return None
-    first = [lit for lit in literals if set(lit.slots().get("object") or lit.slots().get("holder") or []) & set(chosen)]
+    first = [lit for lit in literals if set(lit.subject()) & set(chosen)]
     if not first or len(first) == len(literals):
         return None
     rest = [lit for lit in literals if lit not in first]
