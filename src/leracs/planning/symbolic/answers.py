@@ -88,7 +88,7 @@ _BARE_PLACE = re.compile(
 
 
 _DEICTIC = re.compile(r"^(?:this|that)(?: one)?(?: (?:here|there|over there))?$|^(?:here|there)$")
-_PLACE_ONLY = re.compile(r"^(?:on|at|in|to) the (?:far )?(?:left|right|front|back|middle|centre|center)\b.*$")
+_PLACE_ONLY = re.compile(r"^(?:on|at|in|to) the (?:far )?(?:" + "|".join(word_tuple("answers.BARE_PLACES")) + r")\b.*$")
 
 
 def _marker_word(match: re.Match[str], env: Environment) -> str:
