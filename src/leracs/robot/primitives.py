@@ -17,7 +17,7 @@ import numpy as np
 from leracs.robot import blocked
 from leracs.robot.base import CollisionError, Pose, RobotError
 from leracs.robot.calls import Call
-from leracs.robot.context import ExecutionContext, MotionConfig, down_quat, square_yaw
+from leracs.robot.context import ExecutionContext, MotionConfig, down_quat, push_yaw_rad, square_yaw
 from leracs.robot.markers import MarkerInfo
 from leracs.robot.registry import ArgSpec, ArgType, Pre, PrimitiveRegistry
 from leracs.robot.symbolic import SymbolicState, capacity, is_graspable
@@ -481,7 +481,7 @@ def _push_once(ctx: ExecutionContext, marker_id: str, info: MarkerInfo, d: np.nd
     z = min(cfg.push_height_m, 0.5 * info.height_m) + float(info.top_z_m - info.height_m)
     start = _push_start(cfg, info, d)
     end = centre + d * (distance_m - _reach_along(cfg, info, d))
-    quat = down_quat(0.0)
+    quat = down_quat(push_yaw_rad(d))
     ctx.robot.move_to(Pose(np.array([start[0], start[1], info.top_z_m + 0.05]), quat), approach="lift")
     ctx.robot.move_to(Pose(np.array([start[0], start[1], z]), quat))
     ctx.robot.move_to(Pose(np.array([end[0], end[1], z]), quat), speed=0.3)
@@ -494,10 +494,9 @@ def _push_once(ctx: ExecutionContext, marker_id: str, info: MarkerInfo, d: np.nd
 
 
 def _reach_along(cfg: MotionConfig, info: MarkerInfo, d: np.ndarray) -> float:
-    """From the object's centre to the middle of the closed fingers touching it from behind (m)."""
-    # The closed fingers (hand unturned) are thin along x and wider along y.
-    tool = cfg.tool_half_m if abs(d[0]) > 0 else cfg.tool_half_finger_axis_m
-    return half_extent_along(info.size_m or (0.045, 0.045), info.yaw_rad, d) + tool
+    """From the object's centre to the middle of the closed fingers touching it from behind
+    (m); the fingers push with their broad face (:func:`push_yaw_rad`)."""
+    return half_extent_along(info.size_m or (0.045, 0.045), info.yaw_rad, d) + cfg.tool_half_m
 
 
 def _push_start(cfg: MotionConfig, info: MarkerInfo, d: np.ndarray) -> np.ndarray:

@@ -58,15 +58,15 @@ def test_comma_joined_edits_each_apply() -> None:
 
 
 def test_a_goal_that_could_not_be_planned_can_still_be_corrected() -> None:
-    """ "push the green rectangle left" hits the yellow one; "no, right" edits that goal."""
+    """ "push the red cube forward twice" hits the red case; "no, right" edits that goal."""
     env, markers = scene("complex", 0)
-    plan = PLANNER.plan("push the green rectangle to the left", env, markers)
+    plan = PLANNER.plan("push the red cube forward twice", env, markers)
     assert not plan.task_cohesion.task_sequence and plan.question
     state = DialogueState(focus=goal_ids(list(plan.goal.literals)))
     reading = PLANNER.read_turn(state, "no, to the right then, once", TurnContext(env, markers, plan))
     assert reading.act is Act.EDIT, reading.reply
-    assert goal_of(reading) == [push("0", "right")]
-    again = PLANNER.read_turn(state, "put the red cube in the red case", TurnContext(env, markers, plan))
+    assert goal_of(reading) == [push("3", "right")]
+    again = PLANNER.read_turn(state, "put the yellow rectangle in the blue case", TurnContext(env, markers, plan))
     assert again.act is Act.INSTRUCTION
 
 

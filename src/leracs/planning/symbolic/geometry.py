@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from leracs.planning.forward import footprint_radius_m, size_of
-from leracs.robot.context import MotionConfig
+from leracs.robot.context import MotionConfig, push_yaw_rad
 from leracs.robot.markers import MarkerInfo, MarkerMap
 from leracs.robot.primitives import DIRECTION_VECTORS, half_extent_along
 from leracs.scene.footprint import Footprint
@@ -35,10 +35,11 @@ from leracs.scene.layout import (
 
 #: Clearance kept between a pushed object and any other footprint (m).
 PUSH_MARGIN_M = 0.005
-#: Half extents (x, y) of the closed fingers around the TCP while pushing (the gripper
-#: points down with yaw 0 during a push), measured on the simulated Franka hand (m).
+#: Half extents (x, y) of the closed fingers around the TCP of the hand pointing down
+#: with yaw 0 (a forward or backward push), measured on the simulated Franka hand (m);
+#: a sideways push turns the hand a quarter (:func:`leracs.robot.context.push_yaw_rad`).
 FINGERS_HALF_M = (0.011, 0.027)
-#: Half extents (x, y) of the hand body above the fingers while pushing (m).
+#: Half extents (x, y) of the hand body above the fingers, yaw 0 (m).
 HAND_HALF_M = (0.0235, 0.1003)
 #: Height of the hand body's underside above the table while pushing (m): anything
 #: taller (a rectangle standing up, a tower, a rectangle in a case) must clear the hand.
@@ -102,11 +103,14 @@ class PushSpace:
     def _tool_clear(self, start_m: np.ndarray, end_m: np.ndarray) -> bool:
         """True when the fingers, and the hand above them, keep the margin to every obstacle
         (to those taller than the hand's underside) while the TCP moves from *start_m* to
-        *end_m* along x or y: each sweeps a box."""
+        *end_m* along x or y: each sweeps a box, turned with the hand."""
         centre = 0.5 * (start_m + end_m)
         dx, dy = (abs(float(v)) / 2 for v in end_m - start_m)
-        fingers = Footprint.box(centre, (FINGERS_HALF_M[0] + dx, FINGERS_HALF_M[1] + dy), 0.0)
-        hand = Footprint.box(centre, (HAND_HALF_M[0] + dx, HAND_HALF_M[1] + dy), 0.0)
+        turned = push_yaw_rad(end_m - start_m) != 0.0
+        finger_half = FINGERS_HALF_M[::-1] if turned else FINGERS_HALF_M
+        hand_half = HAND_HALF_M[::-1] if turned else HAND_HALF_M
+        fingers = Footprint.box(centre, (finger_half[0] + dx, finger_half[1] + dy), 0.0)
+        hand = Footprint.box(centre, (hand_half[0] + dx, hand_half[1] + dy), 0.0)
         return not any(fingers.overlaps(o, PUSH_MARGIN_M) for o in self.obstacles) and not any(
             hand.overlaps(o, PUSH_MARGIN_M) for o in self._tall
         )
@@ -127,8 +131,8 @@ class PushSpace:
         if not _in_bounds(b):
             return False
         # As the primitive: the fingers start behind the object and stop short of its end
-        # position; they are thin along x and wider along y.
-        tool = _MOTION.tool_half_m if abs(d[0]) > 0 else _MOTION.tool_half_finger_axis_m
+        # position, their broad face toward it.
+        tool = _MOTION.tool_half_m
         half = half_extent_along(size_of(self.mover), self.mover.yaw_rad, d)
         tool_start = a - (half + tool + _MOTION.push_standoff_m) * d
         tool_end = a + (PUSH_STEP_M - half - tool) * d
