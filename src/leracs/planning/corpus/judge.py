@@ -82,7 +82,7 @@ def _holds(literal: goals.GoalLiteral, out: Outcome) -> bool:
     if isinstance(literal, goals.OnTable):
         return any(out.target_of(m) == "table" for m in literal.object)
     if isinstance(literal, goals.DrawerOpen):
-        return all(out.kind_of(m) is StateKind.OPEN for m in literal.holder)
+        return any(out.kind_of(m) is StateKind.OPEN for m in literal.holder)
     if isinstance(literal, goals.AtPositionOf):
         for m in literal.object:
             for t in literal.target:
