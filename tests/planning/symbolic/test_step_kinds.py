@@ -288,7 +288,7 @@ def test_a_refused_goal_is_edited_only_by_short_edits() -> None:
     """A long turn about a goal that could not be planned is read again as an instruction,
     not merged into that goal."""
     env, markers = scene("complex", 0)
-    plan = PLANNER.plan("push the green rectangle to the left", env, markers)
+    plan = PLANNER.plan("push the red cube forward twice", env, markers)
     state = DialogueState(focus=goal_ids(list(plan.goal.literals)))
     said = "I think it would be better to stack things, so the arm is not reaching around the red cube later"
     reading = PLANNER.read_turn(state, said, TurnContext(env, markers, plan))

@@ -106,8 +106,14 @@ def _plain_answer(answer: str) -> str:
     return ", ".join(f"the one {p}" if _PLACE_ONLY.match(p) else p for p in kept)
 
 
+#: A clause that says an object stays as it is ("holder 4 stays closed, correct?") names no answer.
+_STAYS = re.compile(
+    r"\b(?:stays?|remains?|keeps?|kept)\s+(?:closed|shut|empty|where\b|there\b|put\b|as it is|alone)|^leave\b"
+)
+
+
 def answer(pending: Pending, parts: list[str], env: Environment, markers: MarkerMap | None) -> Reading | None:
-    parts = numbered(parts, env)
+    parts = [p for p in numbered(parts, env) if not _STAYS.search(p)] or parts
     answer = _plain_answer(_ANSWER_LEADS.sub("", " ".join(parts)).strip(" ,"))
     if not answer or not pending.phrase or not pending.instruction:
         return _whole_answer(answer, env, markers) if answer else None

@@ -26,6 +26,8 @@ from leracs.planning.symbolic.lexicon import normalise, sentences, tokenize
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
 
+_EMOJI = lexicon.word_map("turns.EMOJI")
+_EMOJI_RE = re.compile("|".join(sorted(map(re.escape, _EMOJI), key=len, reverse=True)))
 _APPROVAL = re.compile(r"^(?:(?:" + "|".join(lexicon.word_tuple("turns.APPROVALS")) + r")\b[\s,.!]*)+$")
 _CLOSERS = lexicon.word_tuple("turns._CLOSERS")
 #: Words that drop the task under discussion for a new one.
@@ -122,7 +124,7 @@ def _clean_sentence(sentence: str) -> str:
 def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
     """What *text* does to the conversation (see the module doc)."""
     environment, markers, plan = context.environment, context.markers, context.plan
-    text = list_items(text)
+    text = list_items(_EMOJI_RE.sub(lambda m: _EMOJI[m.group(0)], text))
     parts = answers.numbered(clean(_wrong_then_right(text)), environment)
     pending = state.pending
     goal = plan.goal if plan is not None else None  # the Goal under discussion: the one the plan was made for

@@ -363,12 +363,16 @@ _SAME_PLACE = re.compile(
 )
 
 
+_AND_SAME = re.compile(r"^(and\s+.+?),?\s+(?:the\s+)?same(?:\s+(?:thing|way))?$")
+
+
 def too(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
     """ "the yellow rectangle too": the last literal that moves something, for that object as
     well ("also the green rectangle, same case"); "put the blue cube there too": "there" is where
     the goal's one placed object goes."""
     if re.match(r"^(?:and\s+)?also\b", text):
         text = _SAME_PLACE.sub(" too", text)
+    text = _AND_SAME.sub(r"\1 too", text)  # "and the other one, same": an addition
     match = _P["too"].match(text)
     if match is None:
         return None

@@ -52,16 +52,41 @@ def _said(text: str) -> tuple[list[str], list[int]] | None:
 _MORE = re.compile(r"^(?:(?:and|then|now|ok|okay|oh)\s+)*(?:" + "|".join(word_tuple("goal_edits.PUSH_MORE")) + r")$")
 
 
+_MORE_TIMES = re.compile(
+    r"^(?:(?:and|then|now|ok|okay|oh|no)\s+)*(\d+|[a-z]+)\s+(?:times\s+)?more(?:\s+(?:times|pushes))?$"
+)
+
+
+def _more_pushes(text: str) -> int:
+    """How many more pushes *text* asks for the way the last went: 1 for "and once more",
+    2 for "twice more"; when its sentences say it twice, the last counts ("and again. twice
+    more actually"); 0 when *text* says something else."""
+    said = [s.strip(" .!,") for s in re.split(r"[.!?;]+", normalise(text)) if s.strip(" .!,")]
+    counts = []
+    for sentence in said:
+        sentence = re.sub(r"\s+actually$|^actually\s+", "", sentence)
+        times = _MORE_TIMES.match(sentence)
+        count = times and (int(times.group(1)) if times.group(1).isdigit() else COUNT_WORDS.get(times.group(1)))
+        if count:
+            counts.append(count)
+        elif _MORE.match(sentence):
+            counts.append(1)
+        else:
+            return 0
+    return counts[-1] if counts else 0
+
+
 def push_params(text: str, literals: Literals) -> Literals | None:
     """*literals* with their one push's direction or count replaced as *text* says (see the
     module doc), or None when *text* is not such a correction or the goal has no single push.
     "and once more" pushes once more the way the push went last."""
     pushes = [i for i, lit in enumerate(literals) if isinstance(lit, Push)]
-    if len(pushes) == 1 and _MORE.match(normalise(text).strip(" .!,")):
+    more = _more_pushes(text)
+    if len(pushes) == 1 and more:
         old = literals[pushes[0]]
         assert isinstance(old, Push)
         out = list(literals)
-        out[pushes[0]] = old.model_copy(update={"directions": [*old.directions, old.directions[-1]]})
+        out[pushes[0]] = old.model_copy(update={"directions": [*old.directions, *[old.directions[-1]] * more]})
         return out
     said = _said(text)
     if len(pushes) != 1 or said is None:
