@@ -16,6 +16,7 @@ import re
 
 from leracs.planning.dialogue_state import Act, DialogueState, Reading, TurnContext
 from leracs.planning.goal import Goal
+from leracs.planning.plan import TaskPlan
 from leracs.planning.symbolic import answers, discourse, follow_ups, lexicon, plan_edits
 from leracs.planning.symbolic import goal_edits as edits
 from leracs.planning.symbolic.goal_edits import strip_openers
@@ -163,6 +164,7 @@ def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
         else:
             edited = plan_edits.edit_goal(state, goal, instruction, parts, environment, markers, plan, refused)
         if edited is not None and edited.act is Act.EDIT and edited.goal is not None:
+            edited = _other_ending(text, goal, edited, environment, plan, markers) or edited
             edited = _not_an_addition(text, goal, edited)
         if edited is not None and edited.act is Act.ASK:
             edited = _replacement(text, parts, goal, environment, markers) or edited
@@ -266,6 +268,24 @@ _CORRECTING = re.compile(r"^\W*(?:" + "|".join(lexicon.word_tuple("turns.CORRECT
 #: Words that mark a turn as adding a task, whatever opens it ("sorry, also ...").
 _ADDING = re.compile(r"\b(?:also|too|as well|in addition|additionally|before that|after that|and then)\b")
 _BEFORE = re.compile(r"\b(?:before (?:that|this|it|you do that)|first of all)\b")
+
+
+_ONLY = re.compile(r"\b(?:only|just|instead)\b")
+
+
+def _other_ending(
+    text: str, current: Goal, edited: Reading, env: Environment, plan: TaskPlan | None, markers: MarkerMap | None
+) -> Reading | None:
+    """ "no, only pick it up and hold it" after "give me the red cube": a correction that adds
+    another ending for the same object replaces the ending (None when it does not)."""
+    assert edited.goal is not None
+    said = normalise(text)
+    if _CORRECTING.match(said) is None and _ONLY.search(said) is None:
+        return None
+    ended = terminal_last(list(edited.goal.literals))
+    if len(ended) != len(current.literals) or len(edited.goal.literals) <= len(current.literals):
+        return None
+    return plan_edits.edited(current, ended, env, plan, markers)
 
 
 def _not_an_addition(text: str, current: Goal, edited: Reading) -> Reading:

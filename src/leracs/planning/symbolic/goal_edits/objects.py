@@ -86,7 +86,9 @@ def with_focus(text: str, focus: list[str], env: Environment) -> str:
 
 
 def terminal_last(literals: Literals) -> Literals:
-    """*literals* with what ends in the hand last, the others in their order."""
-    return [lit for lit in literals if not isinstance(lit, TERMINAL_LITERALS)] + [
-        lit for lit in literals if isinstance(lit, TERMINAL_LITERALS)
-    ]
+    """*literals* with what ends in the hand last, the others in their order; of two
+    endings for the same object ("give me the red cube" - "only pick it up and hold it"),
+    the later one."""
+    ends = [lit for lit in literals if isinstance(lit, TERMINAL_LITERALS)]
+    kept = [lit for i, lit in enumerate(ends) if not any(later.object == lit.object for later in ends[i + 1 :])]
+    return [lit for lit in literals if not isinstance(lit, TERMINAL_LITERALS)] + kept
