@@ -51,3 +51,59 @@ def test_a_clause_that_something_stays_as_it_is_is_no_answer() -> None:
     reading = answered("fuse_rack", "open the holder", "The middle one. Holder 4 stays closed, correct?")
     assert goal_of(reading) == [{"type": "drawer_open", "holder": ["0"]}]
     assert goal_of(read("put the cubes in a box", "not the blue box")) == [inside("3", "2"), inside("4", "2")]
+
+
+@pytest.mark.parametrize(
+    ("instruction", "reply", "expected"),
+    [
+        ("Put the red cube in the red case", "the red cube should not go in the red case", [inside("3", "1")]),
+        ("put the red cube in a case", "use the case on the right, the left one has to stay empty", [inside("3", "1")]),
+        ("put the red cube in a case", "the left one has to stay empty", [inside("3", "1")]),
+        (
+            "put one of the cubes in a case",
+            "Use the case on the right only. Confirm?",
+            [{"type": "inside", "object": ["3", "4"], "container": ["1"]}],
+        ),
+    ],
+)
+def test_a_container_left_out_or_kept_empty(instruction: str, reply: str, expected: list) -> None:
+    reading = read(instruction, reply)
+    assert reading.act is Act.EDIT, reading.reply
+    assert goal_of(reading) == expected
+
+
+def test_a_case_kept_free_of_one_object_keeps_one_per_case() -> None:
+    reading = read(
+        "Put both rectangles in the cases, one per case.",
+        "Kindly ensure that the yellow rectangle does not go into the red case.",
+        "complex",
+    )
+    assert reading.act is Act.EDIT, reading.reply
+    assert goal_of(reading)[0] == inside("5", "1")
+
+
+@pytest.mark.parametrize(
+    ("setting", "instruction", "reply", "first"),
+    [
+        ("fuse_rack", "put the fuse in holder 0 and open 4", "do 4 first", {"type": "drawer_open", "holder": ["4"]}),
+        (
+            "complex",
+            "push the blue cube right once then stack the red cube on the yellow one",
+            "stack 1st",
+            {"type": "on_top", "object": ["3"], "support": ["5"]},
+        ),
+    ],
+)
+def test_an_order_by_marker_number_or_by_1st(setting: str, instruction: str, reply: str, first: dict) -> None:
+    reading = read(instruction, reply, setting)
+    assert reading.act is Act.EDIT, reading.reply
+    assert goal_of(reading)[0] == first
+
+
+def test_extend_the_plan_so_that_adds_a_step() -> None:
+    reading = read(
+        "Would you place the yellow rectangle in the red case.",
+        "Kindly extend the plan so that the green rectangle is placed in the same case afterwards.",
+        "complex",
+    )
+    assert goal_of(reading) == [inside("5", "2"), inside("0", "2")]

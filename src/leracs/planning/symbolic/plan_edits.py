@@ -175,6 +175,7 @@ def _one_edit(
     the edit only reordered them."""
     new = (
         push_params(body, literals)
+        or edits.keep_out(body, literals, env, markers)
         or edits.swap(body, literals, env, markers)
         or edits.stack_order(body, literals, env, markers)
         or edits.flip(body, literals, env, markers)

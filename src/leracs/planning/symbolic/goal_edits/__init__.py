@@ -35,7 +35,7 @@ from leracs.planning.symbolic.goal_edits.edits import (
     too,
 )
 from leracs.planning.symbolic.goal_edits.objects import goal_ids, ids_of, replace_id, with_focus
-from leracs.planning.symbolic.goal_edits.removals import drop_kind, drop_literal, dropped, narrow, reorder
+from leracs.planning.symbolic.goal_edits.removals import drop_kind, drop_literal, dropped, keep_out, narrow, reorder
 from leracs.planning.symbolic.goal_edits.revision import Revision, failure_hints, revise_goal, strip_openers
 
 __all__ = [
@@ -51,6 +51,7 @@ __all__ = [
     "flip",
     "goal_ids",
     "ids_of",
+    "keep_out",
     "meant",
     "meant_swaps",
     "narrow",

@@ -363,6 +363,8 @@ _SAME_PLACE = re.compile(
 )
 
 
+_AFTERWARDS = re.compile(r",?\s+(?:afterwards|after that|later|next|then)$")
+_PLACED = re.compile(r"\s+(?:is|are|gets|get|be)\s+(?:placed|put|dropped|stored|going)(?=\s+(?:in|into|on|onto|to)\b)")
 _AND_SAME = re.compile(r"^(and\s+.+?),?\s+(?:the\s+)?same(?:\s+(?:thing|way))?$")
 
 
@@ -371,6 +373,7 @@ def too(text: str, literals: Literals, env: Environment, markers: MarkerMap | No
     well ("also the green rectangle, same case"); "put the blue cube there too": "there" is where
     the goal's one placed object goes."""
     if re.match(r"^(?:and\s+)?also\b", text):
+        text = _PLACED.sub("", _AFTERWARDS.sub("", text))  # "also X is placed in the same case afterwards"
         text = _SAME_PLACE.sub(" too", text)
     text = _AND_SAME.sub(r"\1 too", text)  # "and the other one, same": an addition
     match = _P["too"].match(text)

@@ -32,7 +32,8 @@ _ACTION_KINDS = word_map("goal_edits.ACTION_KINDS")
 
 def reorder(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
     """ "blue first", "do the red cube first", "blue first, then red" (the rest of the order
-    said too: it must name the goal's other objects)."""
+    said too: it must name the goal's other objects); "do 4 first", "stack 1st"."""
+    text = re.sub(r"\b1\s*st\b", "first", text)
     then = re.match(r"^(?P<head>.+?\bfirst)\s*,?\s*(?:and\s+)?then\s+(?P<np>.+)$", text)
     if then is not None:
         later = ids_of(then.group("np"), env, markers, goal_ids(literals))
@@ -43,6 +44,7 @@ def reorder(text: str, literals: Literals, env: Environment, markers: MarkerMap 
     if match is None or len(literals) < 2:
         return None
     phrase = match.group("np") or match.groupdict().get("np2") or ""
+    phrase = re.sub(r"^(\d{1,3})$", r"#\1", phrase)  # "do 4 first": marker 4
     kind = _ACTION_KINDS.get(re.sub(r"^(?:the|doing|with)\s+", "", phrase))
     if kind is not None:  # "do the pushing first"
         first = [lit for lit in literals if _kind_of(lit) == kind]
@@ -120,6 +122,38 @@ def _covers(said: GoalLiteral, lit: GoalLiteral) -> bool:
         return False
     mine, theirs = said.slots(), lit.slots()
     return all(set(ids) & set(theirs.get(slot, [])) for slot, ids in mine.items())
+
+
+def keep_out(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
+    """ "the yellow rectangle does not go into the red case", "not the red case for the yellow
+    one", "the left one has to stay empty": that object's (or every) placement leaves that
+    container out (None when *text* says no such
+    thing, or the object is placed nowhere but there and nowhere else can take it)."""
+    used = goal_ids(literals)
+    empty = _P["stay_empty"].match(text)  # "the left one has to stay empty": nothing goes there
+    match = empty or _P["keep_out"].match(text) or _P["keep_out_for"].match(text)
+    if match is None:
+        return None
+    said = match.group("where") or match.group("where2") if empty else match.group("where")
+    what = set(used) if empty else set(ids_of(match.group("what"), env, markers, used))
+    holders = [m for lit in literals if isinstance(lit, Inside) for m in lit.container]
+    said = re.sub(r"^(?:in|into|inside)\s+", "", said)
+    where = set(ids_of(said, env, markers, holders))
+    kinds = {str(e.kind) for m in holders if (e := env.by_marker(m)) is not None}
+    if not where and len(kinds) == 1:  # "the left one": of the containers the goal uses
+        noun = "holder" if "holder" in next(iter(kinds)) else "case"
+        where = set(ids_of(re.sub(r"\bone\b", noun, said), env, markers))
+    if not what or not where:
+        return None
+    out: Literals = []
+    for lit in literals:
+        if isinstance(lit, Inside) and set(lit.object) <= what and set(lit.container) & where:
+            kept = [m for m in lit.container if m not in where] or alternatives(lit.container, env, literals)
+            if not kept:
+                return None
+            lit = lit.model_copy(update={"container": kept})
+        out.append(lit)
+    return out if out != list(literals) else None
 
 
 def narrow(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
