@@ -17,6 +17,7 @@ from leracs.planning.symbolic import answers, discourse, lexicon
 from leracs.planning.symbolic import goal_edits as edits
 from leracs.planning.symbolic.goal_edits import revise_goal
 from leracs.planning.symbolic.goal_edits.pushes import push_params
+from leracs.planning.symbolic.goal_edits.steps import step_edit
 from leracs.planning.symbolic.language import Understanding, read_instruction
 from leracs.planning.symbolic.lexicon import EDIT_PATTERNS, tokenize
 from leracs.planning.symbolic.references import describe_id, list_objects
@@ -173,6 +174,9 @@ def _one_edit(
 ) -> tuple[list[GoalLiteral] | None, bool]:
     """*literals* edited by one sentence of feedback (None when it is no edit), and whether
     the edit only reordered them."""
+    numbered, reordered = step_edit(body, literals, lambda rest, some: _one_edit(rest, some, env, markers, focus)[0])
+    if numbered is not None:  # "drop step 2", "step 2 should use the red case too"
+        return numbered, reordered
     new = (
         push_params(body, literals)
         or edits.keep_out(body, literals, env, markers)

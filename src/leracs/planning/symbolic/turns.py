@@ -102,9 +102,8 @@ _HESITATION = re.compile(r"(?<![a-z])(?:" + "|".join(lexicon.word_tuple("turns.F
 _SELF_CORRECTION = re.compile(r"(?<=[a-z])\s+(?=i (?:meant|mean|said)\s+\S)")
 
 
-def _clean_sentence(sentence: str) -> str:
-    """One sentence with openers, closers and polite words gone ("" when it was only those)."""
-    body = _strip_all(discourse.rewrite(_spelled(sentence)))
+def _without_closers(body: str) -> str:
+    """*body* without the closers ("thanks", "the rest is fine") it ends with."""
     changed = True
     while changed and body:
         changed = False
@@ -112,6 +111,17 @@ def _clean_sentence(sentence: str) -> str:
             if body == closer or body.endswith(" " + closer) or body.endswith("," + closer):
                 body = body[: -len(closer)].rstrip(" ,")
                 changed = True
+    return body
+
+
+def _clean_sentence(sentence: str) -> str:
+    """One sentence with openers, closers and polite words gone ("" when it was only those)."""
+    body = _strip_all(discourse.rewrite(_spelled(_without_closers(sentence))))
+    changed = True
+    while changed and body:
+        stripped = _without_closers(body)
+        changed = stripped != body
+        body = stripped
         stripped = re.sub(r"\b(ple+a+se|pl+e+z+)\b", "", body).strip(" ,")
         if stripped != body:
             body, changed = stripped, True
