@@ -107,3 +107,33 @@ def test_extend_the_plan_so_that_adds_a_step() -> None:
         "complex",
     )
     assert goal_of(reading) == [inside("5", "2"), inside("0", "2")]
+
+
+@pytest.mark.parametrize("reply", ["don't bother with 0, leave it shut", "leave 0 shut", "don't bother with 0"])
+def test_a_holder_left_shut_drops_its_opening_only(reply: str) -> None:
+    reading = read("open both holders and put the fuse in 4", reply, "fuse_rack")
+    assert goal_of(reading) == [{"type": "drawer_open", "holder": ["4"]}, inside("2", "4")]
+
+
+@pytest.mark.parametrize(
+    ("instruction", "reply", "expected"),
+    [
+        (
+            "Put both cubes in the red case and then push the green rectangle right once.",
+            "only the first part",
+            [inside("3", "2"), inside("4", "2")],
+        ),
+        (
+            "put the red cube in the red case and the blue cube in the blue case",
+            "only the first part",
+            [inside("3", "2")],
+        ),
+    ],
+)
+def test_a_part_is_what_differs_only_in_its_object(instruction: str, reply: str, expected: list) -> None:
+    assert goal_of(read(instruction, reply, "complex")) == expected
+
+
+@pytest.mark.parametrize("reply", ["can it be the one beside the red cube?", "how about the yellow one"])
+def test_an_answer_said_as_a_question(reply: str) -> None:
+    assert goal_of(answered("complex", "hand me the long piece", reply)) == [{"type": "hand_over", "object": ["5"]}]

@@ -78,7 +78,8 @@ def numbered(parts: list[str], env: Environment) -> list[str]:
 
 
 _NOT_NUMBER = re.compile(
-    r"\b(?:not|use|take|choose|pick|only|just) (\d+)\b(?!\s*(?:times|x|cm|mm|%|steps?|push|pushes|more|of)\b)(?!\.\d)"
+    r"\b(?:not|use|take|choose|pick|only|just|leave|keep|with|skip) (\d+)\b"
+    r"(?!\s*(?:times|x|cm|mm|%|steps?|push|pushes|more|of)\b)(?!\.\d)"
 )
 #: "not middle", "use right": a place word alone names the one there.
 _BARE_PLACE = re.compile(

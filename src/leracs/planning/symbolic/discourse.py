@@ -65,6 +65,7 @@ _NO_ACTION = re.compile(
     + "|".join(sorted(map(re.escape, lexicon.word_map("goal_edits.ACTION_KINDS")), key=len, reverse=True))
     + r")(?P<rest>(?:\s+(?:part|parts|step|steps|bit|please|at all))*)$"
 )
+_BOTHER_WITH = re.compile(r"^(?:do not|dont|no need to)\s+bother\s+(?:with|about)\s+(?P<np>(?!\S+ing\b).+)$")
 _NO_BOTHER = re.compile(
     r"^(?:do not|dont|no need to|you do not (?:need|have) to|there is no need to)\s+(?:bother\s+)?(?:with\s+)?"
     r"(?P<verb>[a-z]+ing)\s+(?P<rest>.+)$"
@@ -124,6 +125,7 @@ def rewrite(sentence: str) -> str:
     """*sentence* (one cleaned sentence of feedback) in its plain shape (see the module doc)."""
     text = _unstretched(sentence.strip(" ,.!?"))
     text = _NO_ACTION.sub(r"skip the \g<kind>\g<rest>", text)
+    text = _BOTHER_WITH.sub(r"skip \g<np>", text)  # "dont bother with 0": "skip #0"
     bother = _NO_BOTHER.match(text)  # "dont bother opening the right one": "do not open the right one"
     if bother is not None:
         tokens = tokenize(bother.group("verb"))

@@ -222,6 +222,9 @@ def _clauses(
         clause = discourse.rewrite(re.sub(r"^and\s+", "", clause)) or clause  # "and lets do the green one as well"
         if _says_again(clause, before):  # "the blue case, the blue one": the blue case, said again
             continue
+        named = re.findall(r"#\d+", before)
+        if len(set(named)) == 1:  # "skip #0, leave it shut": "it" is the marker the clause before named
+            clause = re.sub(r"\bit\b", named[0], clause)
         before = clause
         new, moved = _one_edit(clause, literals, env, markers, focus)
         if new is None and (discourse.is_remark(clause) or _bare_verb(clause)):

@@ -75,31 +75,62 @@ def drop_kind(text: str, literals: Literals, env: Environment, markers: MarkerMa
         return rest if rest and len(rest) < len(literals) else None
     closed = _P["stay_closed"].match(text)  # "the right one stays shut"
     if closed is not None:
-        shut = set(ids_of(closed.group("np"), env, markers, goal_ids(literals)))
+        shut = set(ids_of(closed.group("np") or closed.group("np2"), env, markers, goal_ids(literals)))
         if any(isinstance(lit, Inside) and set(lit.container) <= shut for lit in literals):
             return None
         rest = [lit for lit in literals if not (lit.type == "drawer_open" and set(lit.slots()["holder"]) <= shut)]
         return rest if shut and rest and len(rest) < len(literals) else None
     part = _P["last_part"].match(text)  # "skip the last bit"
-    if part is not None and len(literals) > 1:
+    parts = _parts(literals)
+    if part is not None and len(parts) > 1:
         which = part.group("which") or part.group("which2")
-        index = {"first": 0, "second": 1}.get(which, len(literals) - 1)
-        return [lit for k, lit in enumerate(literals) if k != index] if index < len(literals) else None
+        index = {"first": 0, "second": 1}.get(which, len(parts) - 1)
+        return [lit for k, group in enumerate(parts) if k != index for lit in group] if index < len(parts) else None
     if _P["drop_hand"].match(text):
         kept: Literals = [lit for lit in literals if not isinstance(lit, TERMINAL_LITERALS)]
         return kept if kept and len(kept) < len(literals) else None
     match = _P["only"].match(text)
-    if match is None or len(literals) < 2:
+    if match is None or len(parts) < 2:
         return None
     which = match.group("which")
-    return literals[:1] if which == "first" else literals[1:2] if which == "second" else literals[-1:]
+    return parts[0] if which == "first" else parts[1] if which == "second" else parts[-1]
+
+
+def _parts(literals: Literals) -> list[Literals]:
+    """The parts of a task as a person counts them: consecutive literals of one kind that
+    differ only in their object ("both cubes in the red case") are one part."""
+    parts: list[Literals] = []
+    for lit in literals:
+        place = {slot: ids for slot, ids in lit.slots().items() if slot != "object"}
+        last = parts[-1][-1] if parts else None
+        if last is not None and last.type == lit.type and "object" in lit.slots() and place == {
+            slot: ids for slot, ids in last.slots().items() if slot != "object"
+        } and lit.model_dump(exclude={"object"}) == last.model_dump(exclude={"object"}):
+            parts[-1].append(lit)
+        else:
+            parts.append([lit])
+    return parts
+
+
+_SKIP_NP = re.compile(r"^(?:skip|forget about|leave out|drop|without|not)\s+(?P<np>.+)$")
+
+
+def _skipped(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals:
+    """ "skip #0" (from "dont bother with 0"): the literals whose subject it names, where no
+    other literal uses it ([] otherwise)."""
+    match = _SKIP_NP.match(text)
+    named = set(ids_of(match.group("np"), env, markers, goal_ids(literals))) if match else set()
+    gone = [lit for lit in literals if set(lit.subject()) & named]
+    others = [m for lit in literals if lit not in gone for ids in lit.slots().values() for m in ids]
+    return [] if named & set(others) else gone
 
 
 def drop_literal(
     text: str, literals: Literals, env: Environment, markers: MarkerMap | None, focus: list[str]
 ) -> Literals | None:
-    """ "don't put it in the red case": the literals it names gone (None when it names none, or all)."""
-    gone = dropped(text, literals, env, markers, focus)
+    """ "don't put it in the red case", "skip #0": the literals it names gone (None when it
+    names none, or all)."""
+    gone = dropped(text, literals, env, markers, focus) or _skipped(text, literals, env, markers)
     kept = [lit for lit in literals if lit not in gone]
     return kept if gone and kept else None
 
