@@ -40,6 +40,12 @@ DIRECTION_VECTORS = {
 }
 
 
+def opposite_direction(direction: str) -> str:
+    """The push direction that undoes one in *direction*."""
+    vector = DIRECTION_VECTORS[direction]
+    return next(d for d, v in DIRECTION_VECTORS.items() if np.allclose(v, -vector))
+
+
 def _marker_arg(call: Call) -> str:
     value = call.args[0]
     assert isinstance(value, str)

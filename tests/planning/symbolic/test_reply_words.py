@@ -137,3 +137,19 @@ def test_a_part_is_what_differs_only_in_its_object(instruction: str, reply: str,
 @pytest.mark.parametrize("reply", ["can it be the one beside the red cube?", "how about the yellow one"])
 def test_an_answer_said_as_a_question(reply: str) -> None:
     assert goal_of(answered("complex", "hand me the long piece", reply)) == [{"type": "hand_over", "object": ["5"]}]
+
+
+@pytest.mark.parametrize("reply", ["no, the opposite way. right, like yesterday", "other direction"])
+def test_the_opposite_way_reverses_the_push(reply: str) -> None:
+    assert goal_of(read("push the blue cube left", reply)) == [push("4", "right")]
+
+
+def test_an_order_said_as_what_comes_after() -> None:
+    reading = read(
+        "stack the yellow rectangle on the green one, then push the blue cube left.",
+        "It should do the push first. The stacking after.",
+        "complex",
+    )
+    assert goal_of(reading) == [push("4", "left"), {"type": "on_top", "object": ["5"], "support": ["0"]}]
+    later = read("put the red cube in the red case and the blue cube in the blue case", "the red cube last")
+    assert goal_of(later) == [inside("4", "1"), inside("3", "2")]

@@ -7,8 +7,6 @@ from __future__ import annotations
 
 import re
 
-import numpy as np
-
 from leracs.planning.dialogue_state import Act, DialogueState, Reading
 from leracs.planning.goal import Goal, GoalLiteral, Push
 from leracs.planning.symbolic import answers, discourse
@@ -19,7 +17,7 @@ from leracs.planning.symbolic.lexicon import KIND_WORDS, word_tuple
 from leracs.planning.symbolic.references import describe_id
 from leracs.planning.symbolic.wording import literal_in_words
 from leracs.robot.markers import MarkerMap
-from leracs.robot.primitives import DIRECTION_VECTORS
+from leracs.robot.primitives import opposite_direction
 from leracs.scene.environment import Environment
 
 _BACK = re.compile("|".join(word_tuple("follow_ups.BACK")))
@@ -50,12 +48,6 @@ def other_than(text: str, talked_about: list[str], env: Environment) -> str:
 
     return _OTHER.sub(one, text)
 
-def _opposite(direction: str) -> str:
-    """The push direction that undoes one in *direction*."""
-    vector = DIRECTION_VECTORS[direction]
-    return next(d for d, v in DIRECTION_VECTORS.items() if np.allclose(v, -vector))
-
-
 def _pushed_back(
     literals: list[GoalLiteral], focus: list[str], text: str, env: Environment
 ) -> list[GoalLiteral] | None:
@@ -65,7 +57,7 @@ def _pushed_back(
     only_pushed = len(pushes) == len(literals)  # "put it back" after a push is a push back
     if len(pushes) != 1 or not (only_pushed or re.search(r"\b(?:push|move|slide|shove|nudge)\b", text)):
         return None
-    back = [_opposite(d) for d in reversed(pushes[0].directions)]
+    back = [opposite_direction(d) for d in reversed(pushes[0].directions)]
     return [Push(object=list(pushes[0].object), directions=back)]
 
 

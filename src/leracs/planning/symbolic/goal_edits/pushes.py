@@ -14,6 +14,7 @@ import re
 from leracs.planning.goal import Push
 from leracs.planning.symbolic.goal_edits.objects import Literals
 from leracs.planning.symbolic.lexicon import COUNT_WORDS, DIRECTION_WORDS, WORDS, normalise, tokenize, word_tuple
+from leracs.robot.primitives import opposite_direction
 
 _FRAME = WORDS["goal_edits.PUSH_FRAME"]
 _NEGATING = WORDS["goal_edits.PUSH_NEGATING"]
@@ -76,6 +77,26 @@ def _more_pushes(text: str) -> int:
     return counts[-1] if counts else 0
 
 
+_OPPOSITE = re.compile(r"\b(?:the\s+)?(?:opposite|other|reverse)\s+(?:way|direction|side)\b|^(?:the\s+)?opposite$")
+
+
+def _turned(text: str, literals: Literals, pushes: list[int]) -> Literals | None:
+    """ "no, the opposite way. right, like yesterday": the one push's directions reversed
+    (None when *text* says more than that, or a direction that is not the reverse)."""
+    said = normalise(text)
+    if len(pushes) != 1 or _OPPOSITE.search(said) is None:
+        return None
+    rest = _said(_OPPOSITE.sub(" ", said))
+    old = literals[pushes[0]]
+    assert isinstance(old, Push)
+    back = [opposite_direction(d) for d in old.directions]
+    if rest is None or rest[1] or (rest[0] and set(rest[0]) != set(back)):
+        return None
+    out = list(literals)
+    out[pushes[0]] = old.model_copy(update={"directions": back})
+    return out
+
+
 def push_params(text: str, literals: Literals) -> Literals | None:
     """*literals* with their one push's direction or count replaced as *text* says (see the
     module doc), or None when *text* is not such a correction or the goal has no single push.
@@ -88,6 +109,9 @@ def push_params(text: str, literals: Literals) -> Literals | None:
         out = list(literals)
         out[pushes[0]] = old.model_copy(update={"directions": [*old.directions, *[old.directions[-1]] * more]})
         return out
+    turned = _turned(text, literals, pushes)
+    if turned is not None:
+        return turned
     said = _said(text)
     if len(pushes) != 1 or said is None:
         return None

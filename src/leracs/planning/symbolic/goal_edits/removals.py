@@ -30,6 +30,9 @@ from leracs.scene.layout import ObjectKind
 _ACTION_KINDS = word_map("goal_edits.ACTION_KINDS")
 
 
+_LAST = re.compile(r"^(?:and\s+)?(?:then\s+)?(?P<np>.+?)\s+(?:after|afterwards|after that|last|at the end|later)$")
+
+
 def reorder(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
     """ "blue first", "do the red cube first", "blue first, then red" (the rest of the order
     said too: it must name the goal's other objects); "do 4 first", "stack 1st"."""
@@ -40,6 +43,13 @@ def reorder(text: str, literals: Literals, env: Environment, markers: MarkerMap 
         if not later:
             return None
         text = then.group("head")
+    last = _LAST.match(text)
+    if last is not None and len(literals) > 1:  # "the stacking after", "the red cube last"
+        kind = _ACTION_KINDS.get(re.sub(r"^(?:the|doing|with)\s+", "", last.group("np")))
+        named = set(ids_of(last.group("np"), env, markers, goal_ids(literals))) if kind is None else set()
+        ends = [lit for lit in literals if (_kind_of(lit) == kind if kind else set(lit.subject()) & named)]
+        rest = [lit for lit in literals if lit not in ends]
+        return terminal_last(rest + ends) if ends and rest else None
     match = _P["first"].match(text) or _P["start_with"].match(text)
     if match is None or len(literals) < 2:
         return None
