@@ -153,3 +153,14 @@ def test_an_order_said_as_what_comes_after() -> None:
     assert goal_of(reading) == [push("4", "left"), {"type": "on_top", "object": ["5"], "support": ["0"]}]
     later = read("put the red cube in the red case and the blue cube in the blue case", "the red cube last")
     assert goal_of(later) == [inside("4", "1"), inside("3", "2")]
+
+
+def test_a_tag_question_says_no_direction() -> None:
+    reading = read("can you push the yellow rectangle forward a bit?", "just the once, right? ok. yes", "complex")
+    assert reading.goal is None or goal_of(reading) == [push("5", "forward")]
+
+
+def test_the_one_there_chooses_among_the_goals_open_choice() -> None:
+    """A choice among the cases: "the one on the right" is the case there, not the cube."""
+    reading = read("Pop both blocks in a tray.", "The one on the right, mind.")
+    assert goal_of(reading) == [inside("3", "1"), inside("4", "1")]

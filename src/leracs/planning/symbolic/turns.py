@@ -29,6 +29,8 @@ from leracs.scene.environment import Environment
 
 _EMOJI = lexicon.word_map("turns.EMOJI")
 _EMOJI_RE = re.compile("|".join(sorted(map(re.escape, _EMOJI), key=len, reverse=True)))
+#: A tag question ("just the once, right?"): its "right" is no direction.
+_TAG_QUESTION = re.compile(r"\s*,\s*(?:right|correct|yes|ok|okay|yeah)\s*\?", re.IGNORECASE)
 _APPROVAL = re.compile(r"^(?:(?:" + "|".join(lexicon.word_tuple("turns.APPROVALS")) + r")\b[\s,.!]*)+$")
 _CLOSERS = lexicon.word_tuple("turns._CLOSERS")
 #: Words that drop the task under discussion for a new one.
@@ -135,7 +137,7 @@ def _clean_sentence(sentence: str) -> str:
 def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
     """What *text* does to the conversation (see the module doc)."""
     environment, markers, plan = context.environment, context.markers, context.plan
-    text = list_items(_EMOJI_RE.sub(lambda m: _EMOJI[m.group(0)], text))
+    text = list_items(_TAG_QUESTION.sub("?", _EMOJI_RE.sub(lambda m: _EMOJI[m.group(0)], text)))
     parts = answers.numbered(clean(_wrong_then_right(text)), environment)
     pending = state.pending
     goal = plan.goal if plan is not None else None  # the Goal under discussion: the one the plan was made for

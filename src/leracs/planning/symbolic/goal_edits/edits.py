@@ -18,6 +18,7 @@ from __future__ import annotations
 import re
 
 from leracs.planning.goal import GoalLiteral, HandOver, Hold, Inside, OnTop
+from leracs.planning.symbolic.discourse import with_kind
 from leracs.planning.symbolic.goal_edits.objects import (
     Literals,
     alternatives,
@@ -327,13 +328,16 @@ def choose(text: str, literals: Literals, env: Environment, markers: MarkerMap |
     match = _P["meant"].match(text)
     if match is None:
         return None
-    named = set(ids_of(match.group("np"), env, markers))
+    phrase = match.group("np")
+    named = set(ids_of(phrase, env, markers))
     out: Literals = []
     changed = False
     for lit in literals:
         update = {}
         for slot, ids in lit.slots().items():
             kept = [m for m in ids if m in named]
+            if len(ids) > 1 and not kept:  # "the one on the right" for a choice among cases: the case there
+                kept = [m for m in ids_of(with_kind(phrase, describe_id(ids[0], env)), env, markers) if m in ids]
             if len(ids) > 1 and kept and len(kept) < len(ids):
                 update[slot] = kept
         changed = changed or bool(update)
