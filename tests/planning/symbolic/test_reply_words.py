@@ -164,3 +164,16 @@ def test_the_one_there_chooses_among_the_goals_open_choice() -> None:
     """A choice among the cases: "the one on the right" is the case there, not the cube."""
     reading = read("Pop both blocks in a tray.", "The one on the right, mind.")
     assert goal_of(reading) == [inside("3", "1"), inside("4", "1")]
+
+
+def test_an_answer_that_also_answers_the_next_question() -> None:
+    reading = answered(
+        "complex", "Push the rectangle to where the cube is standing.", "The green rectangle. And to the blue cube."
+    )
+    assert goal_of(reading) == [{"type": "at_position_of", "object": ["0"], "target": ["4"]}]
+
+
+def test_a_second_answer_without_a_kind_is_not_guessed() -> None:
+    """After "which case?", "the red one, the blue one" may mean either order: ask."""
+    reading = answered("simple", "Put the cube in the case.", "the red one, the blue one")
+    assert reading.goal is None or not reading.goal.literals

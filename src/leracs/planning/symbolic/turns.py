@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import re
 
-from leracs.planning.dialogue_state import Act, DialogueState, Reading, TurnContext
+from leracs.planning.dialogue_state import Act, DialogueState, Pending, Reading, TurnContext
 from leracs.planning.goal import Goal
 from leracs.planning.plan import TaskPlan
 from leracs.planning.symbolic import answers, discourse, follow_ups, lexicon, plan_edits
@@ -23,7 +23,7 @@ from leracs.planning.symbolic.goal_edits import strip_openers
 from leracs.planning.symbolic.goal_edits.objects import terminal_last
 from leracs.planning.symbolic.goal_edits.pushes import push_params
 from leracs.planning.symbolic.language import Understanding, read_instruction
-from leracs.planning.symbolic.lexicon import normalise, sentences, tokenize
+from leracs.planning.symbolic.lexicon import KIND_WORDS, normalise, sentences, tokenize
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
 
@@ -158,6 +158,8 @@ def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
         return plan_edits.ask("There is no plan waiting for approval; say what I should do next.")
     if pending is not None and parts:
         answered = answers.answer(pending, parts, environment, markers)
+        if answered is None or answered.goal is None or not answered.goal.literals:
+            answered = _answer_then_edit(state, pending, parts, environment, markers) or answered
         if answered is not None:
             return answered
     if not parts:
@@ -213,6 +215,36 @@ def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
 
 
 _IT = re.compile(r"\b(?:it|that one|this one)\b")
+
+
+_HEAD = re.compile(r"^(?P<head>[^,]+?)\s*(?:,\s*(?:and\s+)?|\s+and\s+)(?P<tail>.+)$")
+
+
+def _answer_then_edit(
+    state: DialogueState, pending: Pending, parts: list[str], env: Environment, markers: MarkerMap | None
+) -> Reading | None:
+    """ "The red one, and put it in the blue case please": the answer, then the rest as an
+    edit of the goal it answered (None unless both read)."""
+    head = _HEAD.match(parts[0]) if len(parts) == 1 else None
+    first, rest = (head.group("head"), [head.group("tail")]) if head else (parts[0], parts[1:])
+    if not rest:
+        return None
+    answered = answers.answer(pending, [first], env, markers)
+    if answered is not None and answered.goal is None and answered.pending is not None:
+        # two questions in one ("which cube ... which case?"): the rest answers the next one
+        rest_said = " ".join(re.sub(r"^(?:and\s+)?(?:(?:put|place)\s+it\s+)?", "", r) for r in rest)
+        if not any(KIND_WORDS.get(w) not in (None, "thing") for w in re.findall(r"[a-z]+", rest_said)):
+            return None  # "the red one, the blue one": which question the second part answers is a guess
+        second = answers.answer(answered.pending, [rest_said], env, markers)
+        return second if second is not None and second.goal is not None and second.goal.literals else None
+    if answered is None or answered.goal is None or not answered.goal.literals:
+        return None
+    edited = plan_edits.edit_goal(state, answered.goal, answered.instruction, rest, env, markers, None)
+    if edited is None or edited.act is not Act.EDIT or edited.goal is None:
+        return None
+    return answered.model_copy(
+        update={"goal": edited.goal, "reply": f"{answered.reply} {edited.reply}", "focus": edited.focus}
+    )
 
 
 def _after_new_task(text: str) -> str:
