@@ -177,3 +177,13 @@ def test_a_second_answer_without_a_kind_is_not_guessed() -> None:
     """After "which case?", "the red one, the blue one" may mean either order: ask."""
     reading = answered("simple", "Put the cube in the case.", "the red one, the blue one")
     assert reading.goal is None or not reading.goal.literals
+
+
+def test_right_that_judges_is_no_direction() -> None:
+    reading = read("push the yellow one forward once", "twice is right but backwards, not forward", "complex")
+    assert goal_of(reading) == [push("5", "backward", "backward")]
+
+
+def test_for_both_after_a_case_names_it_for_every_object() -> None:
+    reading = read("Could you please put the cubes in the cases?", "please use the case on the right for both")
+    assert goal_of(reading) == [inside("3", "1"), inside("4", "1")]

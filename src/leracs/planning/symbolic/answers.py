@@ -23,6 +23,7 @@ from leracs.planning.symbolic.lexicon import (
     tokenize,
     word_tuple,
 )
+from leracs.planning.symbolic.lexicon import EDIT_PATTERNS as _P
 from leracs.planning.symbolic.references import describe_id, list_objects
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
@@ -108,9 +109,7 @@ def _plain_answer(answer: str) -> str:
 
 
 #: A clause that says an object stays as it is ("holder 4 stays closed, correct?") names no answer.
-_STAYS = re.compile(
-    r"\b(?:stays?|remains?|keeps?|kept)\s+(?:closed|shut|empty|where\b|there\b|put\b|as it is|alone)|^leave\b"
-)
+_STAYS = _P["stays"]
 
 
 def answer(pending: Pending, parts: list[str], env: Environment, markers: MarkerMap | None) -> Reading | None:

@@ -25,6 +25,7 @@ import re
 
 from leracs.planning.goal import GoalLiteral, OnTop
 from leracs.planning.symbolic import lexicon
+from leracs.planning.symbolic.lexicon import EDIT_PATTERNS as _P
 from leracs.planning.symbolic.lexicon import KIND_WORDS, VERBS, normalise, tokenize, word_tuple
 from leracs.planning.symbolic.phrases import parse_np
 from leracs.planning.symbolic.references import describe_id, kind_matches
@@ -65,7 +66,7 @@ _NO_ACTION = re.compile(
     + "|".join(sorted(map(re.escape, lexicon.word_map("goal_edits.ACTION_KINDS")), key=len, reverse=True))
     + r")(?P<rest>(?:\s+(?:part|parts|step|steps|bit|please|at all))*)$"
 )
-_BOTHER_WITH = re.compile(r"^(?:do not|dont|no need to)\s+bother\s+(?:with|about)\s+(?P<np>(?!\S+ing\b).+)$")
+_BOTHER_WITH = _P["bother_with"]
 _NO_BOTHER = re.compile(
     r"^(?:do not|dont|no need to|you do not (?:need|have) to|there is no need to)\s+(?:bother\s+)?(?:with\s+)?"
     r"(?P<verb>[a-z]+ing)\s+(?P<rest>.+)$"

@@ -23,6 +23,7 @@ from leracs.planning.symbolic.goal_edits import strip_openers
 from leracs.planning.symbolic.goal_edits.objects import terminal_last
 from leracs.planning.symbolic.goal_edits.pushes import push_params
 from leracs.planning.symbolic.language import Understanding, read_instruction
+from leracs.planning.symbolic.lexicon import EDIT_PATTERNS as _P
 from leracs.planning.symbolic.lexicon import KIND_WORDS, normalise, sentences, tokenize
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
@@ -30,7 +31,7 @@ from leracs.scene.environment import Environment
 _EMOJI = lexicon.word_map("turns.EMOJI")
 _EMOJI_RE = re.compile("|".join(sorted(map(re.escape, _EMOJI), key=len, reverse=True)))
 #: A tag question ("just the once, right?"): its "right" is no direction.
-_TAG_QUESTION = re.compile(r"\s*,\s*(?:right|correct|yes|ok|okay|yeah)\s*\?", re.IGNORECASE)
+_TAG_QUESTION = _P["tag_question"]
 _APPROVAL = re.compile(r"^(?:(?:" + "|".join(lexicon.word_tuple("turns.APPROVALS")) + r")\b[\s,.!]*)+$")
 _CLOSERS = lexicon.word_tuple("turns._CLOSERS")
 #: Words that drop the task under discussion for a new one.
@@ -217,7 +218,7 @@ def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
 _IT = re.compile(r"\b(?:it|that one|this one)\b")
 
 
-_HEAD = re.compile(r"^(?P<head>[^,]+?)\s*(?:,\s*(?:and\s+)?|\s+and\s+)(?P<tail>.+)$")
+_HEAD = _P["answer_head"]
 
 
 def _answer_then_edit(
@@ -314,7 +315,7 @@ _ADDING = re.compile(r"\b(?:also|too|as well|in addition|additionally|before tha
 _BEFORE = re.compile(r"\b(?:before (?:that|this|it|you do that)|first of all)\b")
 
 
-_ONLY = re.compile(r"\b(?:only|just|instead)\b")
+_ONLY = _P["only_cue"]
 
 
 def _other_ending(

@@ -367,9 +367,9 @@ _SAME_PLACE = re.compile(
 )
 
 
-_AFTERWARDS = re.compile(r",?\s+(?:afterwards|after that|later|next|then)$")
-_PLACED = re.compile(r"\s+(?:is|are|gets|get|be)\s+(?:placed|put|dropped|stored|going)(?=\s+(?:in|into|on|onto|to)\b)")
-_AND_SAME = re.compile(r"^(and\s+.+?),?\s+(?:the\s+)?same(?:\s+(?:thing|way))?$")
+_AFTERWARDS = _P["afterwards_tail"]
+_PLACED = _P["placed_passive"]
+_AND_SAME = _P["and_same"]
 
 
 def too(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:

@@ -14,11 +14,13 @@ import re
 from leracs.planning.goal import Push
 from leracs.planning.symbolic.goal_edits.objects import Literals
 from leracs.planning.symbolic.lexicon import COUNT_WORDS, DIRECTION_WORDS, WORDS, normalise, tokenize, word_tuple
+from leracs.planning.symbolic.lexicon import EDIT_PATTERNS as _P
 from leracs.robot.primitives import opposite_direction
 
 _FRAME = WORDS["goal_edits.PUSH_FRAME"]
 _NEGATING = WORDS["goal_edits.PUSH_NEGATING"]
 _TIMES = WORDS["goal_edits.PUSH_TIMES"]
+_JUDGING = WORDS["goal_edits.PUSH_JUDGING"]
 
 
 def _said(text: str) -> tuple[list[str], list[int]] | None:
@@ -34,6 +36,8 @@ def _said(text: str) -> tuple[list[str], list[int]] | None:
         if word in _NEGATING:
             negated = True
             continue
+        if word == "right" and words[i - 1 : i] and words[i - 1] in _JUDGING:
+            continue  # "twice is right but backwards": "right" judges, it points nowhere
         if word in DIRECTION_WORDS:
             if not negated:
                 directions.append(DIRECTION_WORDS[word])
@@ -53,9 +57,7 @@ def _said(text: str) -> tuple[list[str], list[int]] | None:
 _MORE = re.compile(r"^(?:(?:and|then|now|ok|okay|oh)\s+)*(?:" + "|".join(word_tuple("goal_edits.PUSH_MORE")) + r")$")
 
 
-_MORE_TIMES = re.compile(
-    r"^(?:(?:and|then|now|ok|okay|oh|no)\s+)*(\d+|[a-z]+)\s+(?:times\s+)?more(?:\s+(?:times|pushes))?$"
-)
+_MORE_TIMES = _P["more_times"]
 
 
 def _more_pushes(text: str) -> int:
@@ -77,7 +79,7 @@ def _more_pushes(text: str) -> int:
     return counts[-1] if counts else 0
 
 
-_OPPOSITE = re.compile(r"\b(?:the\s+)?(?:opposite|other|reverse)\s+(?:way|direction|side)\b|^(?:the\s+)?opposite$")
+_OPPOSITE = _P["opposite"]
 
 
 def _turned(text: str, literals: Literals, pushes: list[int]) -> Literals | None:

@@ -30,7 +30,7 @@ from leracs.scene.layout import ObjectKind
 _ACTION_KINDS = word_map("goal_edits.ACTION_KINDS")
 
 
-_LAST = re.compile(r"^(?:and\s+)?(?:then\s+)?(?P<np>.+?)\s+(?:after|afterwards|after that|last|at the end|later)$")
+_LAST = _P["after_last"]
 
 
 def reorder(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
@@ -122,7 +122,7 @@ def _parts(literals: Literals) -> list[Literals]:
     return parts
 
 
-_SKIP_NP = re.compile(r"^(?:skip|forget about|leave out|drop|without|not)\s+(?P<np>.+)$")
+_SKIP_NP = _P["skip_np"]
 
 
 def _skipped(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals:

@@ -9,26 +9,22 @@ the sentence is read otherwise.
 
 from __future__ import annotations
 
-import re
 from collections.abc import Callable
 
 from leracs.planning.goal import GoalLiteral
 from leracs.planning.symbolic.goal_edits.objects import terminal_last
+from leracs.planning.symbolic.lexicon import EDIT_PATTERNS as _P
 
 Literals = list[GoalLiteral]
 #: Edits one sentence of feedback makes to some literals (None when it is no edit of them).
 EditOne = Callable[[str, Literals], Literals | None]
 
-_N = r"(?:step|task|part)\s*#?(\d{1,2})"
-_DROP = re.compile(rf"^(?:drop|skip|remove|delete|cancel|forget|leave out|no need for|without)\s+(?:the\s+)?{_N}$")
-_SWAP = re.compile(
-    rf"^(?:swap|switch|exchange|flip)\s+(?:the\s+)?(?:steps?|tasks?)\s*#?(\d{{1,2}})\s+(?:and|with|&)\s+"
-    rf"(?:{_N}|#?(\d{{1,2}}))$"
-)
-_BEFORE = re.compile(rf"^(?:do\s+)?{_N}\s+(?:before|ahead of)\s+{_N}$|^(?:do\s+)?{_N}\s+first$")
-_ON_STEP = re.compile(rf"^(?:in\s+)?{_N}\s*[:,]?\s*(?:is\s+wrong\s*[:,]?\s*)?(?P<rest>.+)$")
-_TOO = re.compile(r"\s+(?:too|as well|also|instead)$")
-_MODAL = re.compile(r"^(?:should|must|needs to|need to|has to|ought to|is to)\s+(?:say\s+|be\s+)?")
+_DROP = _P["step_drop"]
+_SWAP = _P["step_swap"]
+_BEFORE = _P["step_before"]
+_ON_STEP = _P["step_on"]
+_TOO = _P["step_too"]
+_MODAL = _P["step_modal"]
 
 
 def _index(number: str, literals: Literals) -> int | None:
