@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import pytest
 
-from leracs.planning.dialogue_state import Act
+from leracs.planning.dialogue_state import Act, DialogueState, TurnContext
+from leracs.planning.symbolic.goal_edits.objects import goal_ids
 
-from .test_short_feedback import goal_of, inside, read
+from .helpers import scene
+from .test_short_feedback import PLANNER, goal_of, inside, read
 
 TWO = "put the yellow rectangle in the red case and the green one in the blue case"
 
@@ -39,3 +41,11 @@ def test_steps_count_in_the_order_the_plan_does_them() -> None:
 
 def test_a_step_past_the_last_names_nothing() -> None:
     assert read(TWO, "drop step 3", "complex").act is not Act.EDIT
+
+
+def test_a_follow_up_names_the_object_of_a_step() -> None:
+    env, markers = scene("complex", 0)
+    plan = PLANNER.plan(TWO, env, markers)
+    state = DialogueState(focus=goal_ids(list(plan.goal.literals)), approved=True, executed=True)
+    reading = PLANNER.read_turn(state, "now give me the one from step 2", TurnContext(env, markers, plan))
+    assert goal_of(reading) == [{"type": "hand_over", "object": ["0"]}]

@@ -22,6 +22,7 @@ from leracs.planning.symbolic import goal_edits as edits
 from leracs.planning.symbolic.goal_edits import strip_openers
 from leracs.planning.symbolic.goal_edits.objects import terminal_last
 from leracs.planning.symbolic.goal_edits.pushes import push_params
+from leracs.planning.symbolic.goal_edits.steps import step_objects
 from leracs.planning.symbolic.language import Understanding, read_instruction
 from leracs.planning.symbolic.lexicon import EDIT_PATTERNS as _P
 from leracs.planning.symbolic.lexicon import KIND_WORDS, normalise, sentences, tokenize
@@ -190,7 +191,8 @@ def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
     said = _after_new_task(whole) if _NEW_TASK.search(whole) else text
     if state.approved and goal is not None and goal.literals:
         talked_about = [*(state.moved or state.focus), *edits.goal_ids(goal.literals)]
-        other = follow_ups.other_than(whole, talked_about, environment)  # "now open the other holder too"
+        stepped = step_objects(whole, list(goal.literals), environment)  # "the one from step 1"
+        other = follow_ups.other_than(stepped, talked_about, environment)  # "now open the other holder too"
         follow = follow_ups.follow_up(state, goal, other, environment, markers)
         if follow is not None:
             return follow

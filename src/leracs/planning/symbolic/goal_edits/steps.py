@@ -9,11 +9,14 @@ the sentence is read otherwise.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
 
 from leracs.planning.goal import GoalLiteral
 from leracs.planning.symbolic.goal_edits.objects import terminal_last
 from leracs.planning.symbolic.lexicon import EDIT_PATTERNS as _P
+from leracs.planning.symbolic.references import describe_id
+from leracs.scene.environment import Environment
 
 Literals = list[GoalLiteral]
 #: Edits one sentence of feedback makes to some literals (None when it is no edit of them).
@@ -71,3 +74,16 @@ def step_edit(body: str, literals: Literals, edit_one: EditOne) -> tuple[Literal
     if new is None:
         return None, False
     return [*literals[:k], *new, *literals[k + 1 :]], False
+
+
+def step_objects(text: str, literals: Literals, env: Environment) -> str:
+    """*text* with "the one from step 1" written as the object that step moved (as written
+    where the step has no single object)."""
+
+    def one(match: re.Match[str]) -> str:
+        k = _index(match.group(1), ordered)
+        subject = ordered[k].subject() if k is not None else []
+        return describe_id(subject[0], env) if len(subject) == 1 else match.group(0)
+
+    ordered = terminal_last(literals)
+    return _P["step_object"].sub(one, text)
