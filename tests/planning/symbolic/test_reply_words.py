@@ -187,3 +187,12 @@ def test_right_that_judges_is_no_direction() -> None:
 def test_for_both_after_a_case_names_it_for_every_object() -> None:
     reading = read("Could you please put the cubes in the cases?", "please use the case on the right for both")
     assert goal_of(reading) == [inside("3", "1"), inside("4", "1")]
+
+
+def test_a_place_for_an_object_and_a_restatement_after_but() -> None:
+    reading = read(
+        "put both cubes in the blue case",
+        "hm no, red case after all for the red one, but the blue one in the blue case",
+    )
+    assert reading.act is Act.EDIT, reading.reply
+    assert goal_of(reading) == [inside("3", "2"), inside("4", "1")]

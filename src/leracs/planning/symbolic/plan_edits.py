@@ -180,6 +180,7 @@ def _one_edit(
     new = (
         push_params(body, literals)
         or edits.keep_out(body, literals, env, markers)
+        or edits.place_for(body, literals, env, markers)
         or edits.swap(body, literals, env, markers)
         or edits.stack_order(body, literals, env, markers)
         or edits.flip(body, literals, env, markers)
@@ -219,7 +220,8 @@ def _clauses(
     for clause in (c.strip() for c in _CLAUSE_BREAK.split(body)):
         if not clause:
             continue
-        clause = discourse.rewrite(re.sub(r"^and\s+", "", clause)) or clause  # "and lets do the green one as well"
+        # "and lets do the green one as well", "but the blue one in the blue case"
+        clause = discourse.rewrite(re.sub(r"^(?:and|but)\s+", "", clause)) or clause
         if _says_again(clause, before):  # "the blue case, the blue one": the blue case, said again
             continue
         named = re.findall(r"#\d+", before)
@@ -317,7 +319,10 @@ def _instead(gone: list[GoalLiteral], answers: list[str], instruction: str, env:
 
 def _same_as(body: str, literals: list[GoalLiteral], env: Environment, markers: MarkerMap | None) -> bool:
     """The sentence restates (part of) the goal ("the red cube goes in the red case", "the red
-    case", "i meant red case")."""
+    case", "i meant red case"); a sentence of several clauses is read clause by clause instead
+    (a reading of the whole may drop the clause that changes something)."""
+    if _CLAUSE_BREAK.search(body) or re.search(r"\bbut\b", body):
+        return False
     said = read_instruction(body, env, markers).goal.literals
     if said:
         return all(lit in literals for lit in said)

@@ -35,7 +35,15 @@ from leracs.planning.symbolic.goal_edits.edits import (
     too,
 )
 from leracs.planning.symbolic.goal_edits.objects import goal_ids, ids_of, replace_id, with_focus
-from leracs.planning.symbolic.goal_edits.removals import drop_kind, drop_literal, dropped, keep_out, narrow, reorder
+from leracs.planning.symbolic.goal_edits.removals import (
+    drop_kind,
+    drop_literal,
+    dropped,
+    keep_out,
+    narrow,
+    place_for,
+    reorder,
+)
 from leracs.planning.symbolic.goal_edits.revision import Revision, failure_hints, revise_goal, strip_openers
 
 __all__ = [
@@ -57,6 +65,7 @@ __all__ = [
     "narrow",
     "other",
     "other_swaps",
+    "place_for",
     "rechoose",
     "reorder",
     "replace_id",

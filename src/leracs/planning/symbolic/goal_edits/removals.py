@@ -24,6 +24,7 @@ from leracs.planning.symbolic.language import read_instruction
 from leracs.planning.symbolic.lexicon import EDIT_PATTERNS as _P
 from leracs.planning.symbolic.lexicon import word_map
 from leracs.robot.markers import MarkerMap
+from leracs.robot.symbolic import capacity
 from leracs.scene.environment import Environment
 from leracs.scene.layout import ObjectKind
 
@@ -197,6 +198,25 @@ def keep_out(text: str, literals: Literals, env: Environment, markers: MarkerMap
     return out if out != list(literals) else None
 
 
+def place_for(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
+    """ "red case after all for the red one": that object's placement goes to that container
+    (None unless the goal places that object and the phrase names one container)."""
+    match = _P["place_for"].match(text)
+    if match is None:
+        return None
+    used = goal_ids(literals)
+    what = set(ids_of(match.group("what"), env, markers, used))
+    holders = [m for lit in literals if isinstance(lit, Inside) for m in lit.container]
+    where = [m for m in ids_of(match.group("where"), env, markers) if capacity_of(m, env)]
+    if len(what) != 1 or len(where) != 1 or not holders:
+        return None
+    out = [
+        lit.model_copy(update={"container": where}) if isinstance(lit, Inside) and set(lit.object) <= what else lit
+        for lit in literals
+    ]
+    return out if out != list(literals) else None
+
+
 def narrow(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
     match = _P["not"].match(text)
     if match is None:
@@ -230,6 +250,12 @@ def narrow(text: str, literals: Literals, env: Environment, markers: MarkerMap |
 
 
 _MOVABLE = frozenset(kind.value for kind in ObjectKind if kind.graspable)
+
+
+def capacity_of(marker_id: str, env: Environment) -> int | None:
+    """How many objects the container with this marker holds (None: no container)."""
+    entity = env.by_marker(marker_id)
+    return capacity(entity) if entity is not None else None
 
 
 def _of_other_kinds(ruled_out: set[str], env: Environment, literals: Literals) -> list[str]:
