@@ -8,7 +8,7 @@ after it; they never look at the Environment.
 from __future__ import annotations
 
 from leracs.planning.symbolic import lexicon
-from leracs.planning.symbolic.lexicon import COUNT_WORDS, DIRECTION_WORDS, WORDS, Token
+from leracs.planning.symbolic.lexicon import CORRECTION_WORDS, COUNT_WORDS, DIRECTION_WORDS, WORDS, Token
 
 #: Denominators of the parts of the way ("quarter": 4).
 FRACTIONS: dict[str, int] = lexicon.number_map("destinations.FRACTIONS")
@@ -19,6 +19,7 @@ _GLOSSES: dict[tuple[str, ...], str] = {
 _ORDINALS = frozenset(lexicon.number_map("spatial.ORDINALS"))
 #: Words after a number that make it a count of pushes ("3 times", "two steps", "one notch").
 _STEPS: frozenset[str] = lexicon.word_set("counts.STEPS")
+_CENTIMETRES: frozenset[str] = lexicon.word_set("counts.CENTIMETRES")
 
 
 def count_at(tokens: list[Token], i: int) -> tuple[int | None, int]:
@@ -39,7 +40,7 @@ def count_at(tokens: list[Token], i: int) -> tuple[int | None, int]:
             return None, i
     if nxt in _STEPS:
         return int(number), i + 2
-    if nxt in ("cm", "centimeter", "centimetre", "centimeters", "centimetres"):
+    if nxt in _CENTIMETRES:
         return max(1, round(number / 5.0)), i + 2
     if nxt in ("mm", "millimeter", "millimetre"):
         return max(1, round(number / 50.0)), i + 2
@@ -60,10 +61,7 @@ def gloss_at(tokens: list[Token], i: int, direction: str) -> int:
 
 def _gloss_alone(tokens: list[Token], i: int) -> tuple[str, int] | None:
     """A gloss said without a direction word before it ("towards the robot", "away from
-    the base"): its direction and the index after it. Not "towards you", which is read
-    where it stands alone."""
-    if any(t.text in ("you", "yourself", "your", "me") for t in tokens[i : i + 3]):
-        return None
+    the base", "toward you"): its direction and the index after it."""
     for meant in set(_GLOSSES.values()):
         j = gloss_at(tokens, i, meant)
         if j > i:
@@ -79,18 +77,47 @@ def _filler_before_count(tokens: list[Token], i: int) -> int:
     return j if j > i and count_at(tokens, j)[0] is not None else i
 
 
+def _more_at(tokens: list[Token], i: int, scale: float) -> tuple[int | None, int]:
+    """ "five more" (in the unit said before: 5 cm), "two more times", "10 more cm": a count
+    of pushes to add, and the index after it."""
+    if i + 1 >= len(tokens) or tokens[i + 1].text != "more":
+        return None, i
+    w = tokens[i].text
+    number = COUNT_WORDS.get(w) if w in COUNT_WORDS else float(w) if w.replace(".", "", 1).isdigit() else None
+    if number is None:
+        return None, i
+    unit = tokens[i + 2].text if i + 2 < len(tokens) else ""
+    if unit in _STEPS or unit in _CENTIMETRES:
+        return count_at([tokens[i], tokens[i + 2]], 0)[0], i + 3
+    return max(1, round(number / scale)), i + 2
+
+
+def _scale_at(tokens: list[Token], i: int) -> float:
+    """The centimetres one counted unit at *i* stands for (1: a push)."""
+    unit = tokens[i + 1].text if i + 1 < len(tokens) else ""
+    return 5.0 if unit in _CENTIMETRES else 1.0
+
+
 def directions_at(tokens: list[Token], start: int) -> tuple[list[str], int]:
     """Push directions from *start*: "twice to the right", "forward 3 times", "10 cm left",
-    "back toward you three times"; a count said again ("twice so two times") counts once."""
+    "back toward you three times", "to right side, two times", "5 cm right, then five
+    more"; a count said again ("twice so two times") counts once."""
     out: list[str] = []
     pending: int | None = None
+    scale = 1.0
     counted: tuple[str, int] | None = None  # a direction said with a count, until "and" / "then"
+    single: str | None = None  # the last direction said without a count
     i = start
     while i < len(tokens):
         w = tokens[i].text
+        more, j = _more_at(tokens, i, scale) if out else (None, i)
+        if more is not None:
+            out += [out[-1]] * more
+            i, single = j, None
+            continue
         count, j = count_at(tokens, i)
         if count is not None:
-            pending = count
+            pending, scale = count, _scale_at(tokens, i)
             i = j
             continue
         if w in DIRECTION_WORDS:
@@ -98,28 +125,35 @@ def directions_at(tokens: list[Token], start: int) -> tuple[list[str], int]:
             glossed = gloss_at(tokens, i + 1, direction)
             after, j = count_at(tokens, _filler_before_count(tokens, glossed))
             if pending is None and after is not None:
+                scale = _scale_at(tokens, _filler_before_count(tokens, glossed))
                 again, past = count_at(tokens, _filler_before_count(tokens, j))
                 glossed = past if again == after else j  # "twice so two times" is twice
             times = pending or after
             if counted is None or counted[0] != direction or times is not None:
                 out += [direction] * (times or 1)  # not "left three times three times to the left" again
                 counted = (direction, times) if times else None
+            single = None if times else direction
             pending = None
             i = glossed
             continue
         if w in ("and", "then"):
-            counted = None
-        said = _gloss_alone(tokens, i)
-        if said is not None:  # "15 cm towards the robot": the gloss is the direction
+            counted = single = None
+        said = _gloss_alone(tokens, i) if i == start or tokens[i - 1].text not in DIRECTION_WORDS else None
+        if said is not None:  # "15 cm towards the robot"; not "forward, toward you"
             direction, glossed = said
             out += [direction] * (pending or 1)
             pending = None
             i = glossed
             continue
+        if w in ("your", "my") and i + 1 < len(tokens) and tokens[i + 1].text in DIRECTION_WORDS:
+            i += 1  # "20 cm to your left"
+            continue
         if w in ("to", "the", "and", "then", "side", "direction", "more", "further", "again"):
             i += 1
             continue
         break
+    if pending is not None and single is not None:
+        out += [single] * (pending - 1)  # "to right side, two times"
     return out, i
 
 
@@ -151,6 +185,38 @@ def push_modifier(part: list[Token]) -> bool:
         i += 1
     if i >= len(part):
         return False
-    ends = [count_at(part, i)[1], fraction_at(part, i)[1]]
+    ends = [count_at(part, i)[1], fraction_at(part, i)[1], _more_at(part, i, 1.0)[1]]
     ends += [gloss_at(part, i, meant) for meant in set(_GLOSSES.values())]
     return len(part) in ends
+
+
+#: Words of a correction that take back the direction or count before them ("sorry, I mean").
+_TAKING_BACK: frozenset[str] = lexicon.word_set("counts.TAKING_BACK")
+
+
+def _push_word(tokens: list[Token], i: int) -> tuple[str | None, int]:
+    """ "direction" or "count" for a push direction or count at *i*, and the index after it."""
+    if i < len(tokens) and tokens[i].text in DIRECTION_WORDS:
+        return "direction", i + 1
+    count, end = count_at(tokens, i)
+    said_alone = end == i + 1 and tokens[i].text not in ("once", "twice", "thrice")  # "2" of "2 left"
+    return ("count", end) if count is not None and not said_alone else (None, i)
+
+
+def corrected_pushes(tokens: list[Token]) -> list[Token]:
+    """*tokens* with a push direction or count taken back in one breath dropped, and the
+    words that take it back: "left, sorry, I mean right, twice" is "right, twice"; "two
+    times no make that three times" is "three times". Not "left, not right"."""
+    out = list(tokens)
+    i = 0
+    while i < len(out):
+        kind, end = _push_word(out, i)
+        k = end
+        while kind and k < len(out) and (out[k].text == "," or out[k].text in CORRECTION_WORDS):
+            k += 1
+        said = {t.text for t in out[end:k]}
+        if kind and said & _TAKING_BACK and "not" not in said and _push_word(out, k)[0] == kind:
+            del out[i:k]
+            continue
+        i += 1
+    return out

@@ -337,9 +337,10 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
                 dest = Destination(Dest.TOWARD, np, fraction=None, text="towards")
                 i = k
                 continue
-            if nxt in ("me", "you", "us"):
-                dest = Destination(Dest.DIRECTIONS, directions=["forward"], text="towards me")
-                i += 2
+            directions, k = directions_at(tokens, i) if dest is None else ([], i)
+            if directions:  # "toward you": backward; not after "forward"
+                dest = Destination(Dest.DIRECTIONS, directions=directions)
+                i = k
                 continue
             i += 1
             continue

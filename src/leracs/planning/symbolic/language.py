@@ -30,7 +30,7 @@ from leracs.planning.symbolic.corrections import (
     retracting_action,
     takes_back,
 )
-from leracs.planning.symbolic.counts import push_modifier
+from leracs.planning.symbolic.counts import corrected_pushes, push_modifier
 from leracs.planning.symbolic.destinations import shares_out
 from leracs.planning.symbolic.framing import (
     drop_asides,
@@ -43,16 +43,13 @@ from leracs.planning.symbolic.framing import (
 )
 from leracs.planning.symbolic.headings import brackets_as_commas, numbered_steps, without_addressee, without_heading
 from leracs.planning.symbolic.lexicon import (
-    COLOUR_WORDS,
     CONDITION_WORDS,
-    EXCEPT_WORDS,
     KIND_WORDS,
     VERBS,
     Token,
     normalise,
     sentences,
     tokenize,
-    unknown_words,
 )
 from leracs.planning.symbolic.literals import (
     CAPABILITIES,
@@ -65,11 +62,12 @@ from leracs.planning.symbolic.literals import (
     vice_versa,
 )
 from leracs.planning.symbolic.merging import merge
-from leracs.planning.symbolic.phrases import Dest, Destination, find_np, parse_np
-from leracs.planning.symbolic.references import NounPhrase, Role, on_the_table
+from leracs.planning.symbolic.phrases import Dest, Destination, parse_np
+from leracs.planning.symbolic.references import NounPhrase, Role
 from leracs.planning.symbolic.requests import restate
 from leracs.planning.symbolic.rewording import in_english
 from leracs.planning.symbolic.towers import read_tower
+from leracs.planning.symbolic.unknowns import asks_unknown
 from leracs.robot.markers import MarkerMap
 from leracs.scene.entities import StateKind
 from leracs.scene.environment import Environment
@@ -264,7 +262,7 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
     read = [tokenize(s) for s in sentences(text)]
     ctx.note([f'reading "{t.surface}" as "{t.text}"' for tokens in read for t in tokens if t.guessed])
     ctx.rectangles_named = any(KIND_WORDS.get(t.text) == "rectangle" for tokens in read for t in tokens)
-    for tokens in join_fragments([reframed(tokens) for tokens in read]):
+    for tokens in join_fragments([reframed(corrected_pushes(tokens)) for tokens in read]):
         for clause in _sentence_clauses(tower_command(tokens)):
             words = [Token(w, False, w) for w in clause.text.split()]
             last = next((c for c in reversed(clauses) if c.kind == ClauseKind.ACTION), None)
@@ -308,7 +306,7 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
     previous: Clause | None = None
     for k, clause in enumerate(clauses):
         ctx.begin_clause()
-        if _asks_unknown(ctx, clause):
+        if asks_unknown(ctx, clause):
             continue
         if _only_picks_up_for(clause, clauses[k + 1 : k + 2]):
             remember_objects(ctx, clause, Role.ITEM)  # "take both cubes and put them in the blue case"
@@ -395,32 +393,6 @@ def _ask_if_forbidden(ctx: Context, clauses: list[Clause]) -> None:
             return
 
 
-def _unread_colours(tokens: list[Token], phrases: list[NounPhrase]) -> list[str]:
-    """Colour words of an acting clause that none of its noun phrases read ("put the cube
-    in the case green"): dropped words that may change the goal. A colour after "not",
-    "instead of" or "rather than" only rules something out; one after "or" offers an
-    alternative (any one will do)."""
-    read = _colours_read(phrases)
-    out = []
-    for k, token in enumerate(tokens):
-        ruled_out = any(t.text in ("not", "instead", "than", "or") for t in tokens[max(0, k - 4) : k])
-        if token.text in COLOUR_WORDS and COLOUR_WORDS[token.text] not in read and not ruled_out:
-            out.append(token.surface)
-        elif token.marker is not None and token.marker not in read and not ruled_out:
-            out.append(f"marker {token.marker}")
-    return out
-
-
-def _colours_read(phrases: list[NounPhrase]) -> set[str]:
-    """Every colour and marker id the noun phrases read (their own, those they rule out,
-    their anchors')."""
-    out: set[str] = set()
-    for np in phrases:
-        out |= {*np.colours, *np.not_colours, *([np.marker] if np.marker is not None else [])}
-        out |= _colours_read(np.excluded + [q.anchor for q in np.places if q.anchor is not None])
-    return out
-
-
 def _only_picks_up_for(clause: Clause, after: list[Clause]) -> bool:
     """Whether *clause* only picks objects up ("take both cubes") for the next clause to
     place them ("and put them in the blue case"): the objects are named, nothing is held."""
@@ -435,38 +407,3 @@ def _only_picks_up_for(clause: Clause, after: list[Clause]) -> bool:
         and bool(nxt.objects)
         and nxt.objects[0].pronoun in ("it", "them")
     )
-
-
-_DEGREE_WORDS = lexicon.word_set("language.DEGREE_WORDS")
-#: Clause kinds whose words become goal literals: an unknown word in them may change the goal.
-_ACTING = ("action", "ellipsis", "same", "conjunct")
-
-
-def _asks_unknown(ctx: Context, clause: Clause) -> bool:
-    """Ask about the words of an acting clause the lexicon does not know ("turn it upside
-    down", "on the gizmo"): they may change what is meant, so nothing is guessed."""
-    tokens = tokenize(clause.text.lower())
-    if clause.kind == ClauseKind.FILLER and tokens and unknown_words(tokens[:1]) and find_np(tokens, 1)[0] is not None:
-        clause = Clause(ClauseKind.ACTION, clause.text)  # "... and wiggle it": an unknown verb on an object
-    if clause.kind not in _ACTING:
-        return False
-    unknown = unknown_words(tokens)
-    phrases = [*clause.objects, *([clause.destination.np] if clause.destination and clause.destination.np else [])]
-    if not any(np.excluded for np in phrases):
-        unknown += [t.surface for t in tokens if t.text in EXCEPT_WORDS]  # "except" that left nothing out
-    if not any(np.places for np in phrases) and clause.verb != "push":
-        unknown += [t.surface for t in tokens if t.text in _DEGREE_WORDS]  # "whichever cube is closer to ..."
-    unread = [] if clause.corrected or clause.sort or clause.verb == "stack" else _unread_colours(tokens, phrases)
-    if unread and not unknown:
-        said = ", ".join(f'"{w}"' for w in unread)
-        ctx.ask(f'I did not see what {said} belongs to in "{clause.text}"; could you say it another way?')
-        return True
-    if not unknown:
-        return False
-    said = ", ".join(f'"{w}"' for w in unknown)
-    word = "word" if len(unknown) == 1 else "words"
-    ctx.ask(
-        f'I do not know the {word} {said} in "{clause.text}"; on the table are {on_the_table(ctx.environment)}. '
-        "Could you say it in other words?"
-    )
-    return True

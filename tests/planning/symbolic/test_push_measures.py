@@ -1,0 +1,34 @@
+"""Pushes measured and corrected in one breath: "20 cm to your left", "forward by 15
+centimetres", "toward you" (backward), a count after "side,", "then five more", and a
+direction or count taken back ("left, sorry, I mean right")."""
+
+from __future__ import annotations
+
+import pytest
+
+from leracs.planning.goal import Push
+from leracs.planning.symbolic.language import read_instruction
+
+from .helpers import scene
+
+SIMPLE = scene("simple", 0)
+
+
+@pytest.mark.parametrize(
+    ("text", "directions"),
+    [
+        ("Push the red cube 20 cm to your left.", ["left"] * 4),
+        ("Move the red cube forward by 15 centimetres.", ["forward"] * 3),
+        ("Push the red cube one step toward you.", ["backward"]),
+        ("move the red cube 15cm towards me", ["backward"] * 3),
+        ("Red cube push to right side, two times.", ["right", "right"]),
+        ("Push the red cube five centimetres to the right, then five more.", ["right", "right"]),
+        ("push the red cube to the left twice, then two more", ["left"] * 4),
+        ("Push the red cube left, sorry, I mean right, twice.", ["right", "right"]),
+        ("push the red cube to the left two times no make that three times", ["left"] * 3),
+        ("push the red cube left, not right", ["left"]),
+        ("push the red cube forward, toward you", ["forward"]),  # a gloss of the other way is not a second push
+    ],
+)
+def test_measured_and_corrected_pushes(text: str, directions: list[str]) -> None:
+    assert read_instruction(text, *SIMPLE).goal.literals == [Push(object="3", directions=directions)]
