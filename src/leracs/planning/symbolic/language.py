@@ -62,6 +62,7 @@ from leracs.planning.symbolic.literals import (
     vice_versa,
 )
 from leracs.planning.symbolic.merging import merge
+from leracs.planning.symbolic.notation import in_words
 from leracs.planning.symbolic.phrases import Dest, Destination, parse_np
 from leracs.planning.symbolic.references import NounPhrase, Role
 from leracs.planning.symbolic.requests import restate
@@ -254,7 +255,7 @@ def _wish_subjects(part: list[Token], nxt: list[Token]) -> bool:
 
 def read_instruction(instruction: str, environment: Environment, markers: MarkerMap | None = None) -> Understanding:
     """Parse *instruction* into a goal over *environment* (markers give "middle" and such)."""
-    plain = brackets_as_commas(without_heading(numbered_steps(without_addressee(in_english(instruction)))))
+    plain = brackets_as_commas(without_heading(numbered_steps(without_addressee(in_english(in_words(instruction))))))
     text = name_objects(normalise(plain), environment)
     ctx = Context(environment, markers, loose=indifferent(text))
     clauses: list[Clause] = []

@@ -1,5 +1,6 @@
-"""Wordings put in plain English before the text is normalised: common Spanish words of a
-speaker who mixes languages ("Dame el cubo azul" -> "give me the blue cube"), texting
+"""Wordings put in plain English before the text is normalised: common Spanish and Dutch
+words of a speaker who mixes languages ("Dame el cubo azul" -> "give me the blue cube",
+"geef me de blauwe kubus" -> "give me the blue cube"), texting
 spellings with digits ("n2", "1st", "either 1"), and shares of the way said in per cent
 ("50%" -> "halfway")."""
 
@@ -13,7 +14,9 @@ from leracs.planning.symbolic.lexicon import COLOUR_WORDS, KIND_WORDS
 
 #: Spanish words and phrases -> English (longest first, so "a la derecha" before "la"), and
 #: texting spellings with digits ("n2" -> "into"), which would otherwise read as marker ids.
-_LOANWORDS: dict[str, str] = lexicon.word_map("rewording.SPANISH") | lexicon.word_map("rewording.TEXTING")
+_LOANWORDS: dict[str, str] = (
+    lexicon.word_map("rewording.SPANISH") | lexicon.word_map("rewording.DUTCH") | lexicon.word_map("rewording.TEXTING")
+)
 _LOAN = re.compile(
     r"(?<![\w])(" + "|".join(re.escape(w) for w in sorted(_LOANWORDS, key=len, reverse=True)) + r")(?![\w])",
     re.IGNORECASE,
@@ -36,7 +39,7 @@ _PER_CENT = re.compile(r"\b(\d{1,3})\s?%")
 
 
 def in_english(text: str) -> str:
-    """*text* with the Spanish words of the lexicon in English and "50%" as "halfway"."""
+    """*text* with the Spanish and Dutch words of the lexicon in English and "50%" as "halfway"."""
     out = _NOUN_COLOUR.sub(r"\2 \1", text)
     out = _LOAN.sub(lambda m: _LOANWORDS[m.group(1).lower()], out)
     return _PER_CENT.sub(lambda m: _SHARES.get(m.group(1), m.group(0)), out)
