@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import StrEnum
+from itertools import pairwise
 
 from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.counts import count_at, directions_at
@@ -106,6 +107,12 @@ def split_clauses(tokens: list[Token]) -> list[list[Token]]:
             continue
         out[-1].append(tok)
     return [c for c in out if c]
+
+
+def steps_of(tokens: list[Token], parts: list[list[Token]]) -> frozenset[int]:
+    """The indices of the *parts* of *tokens* (by :func:`split_clauses`) said after "then"."""
+    before = {id(b): a.text for a, b in pairwise(tokens)}
+    return frozenset(k for k, part in enumerate(parts) if part and before.get(id(part[0])) == "then")
 
 
 def _runs_on(tokens: list[Token], k: int, current: list[Token]) -> bool:

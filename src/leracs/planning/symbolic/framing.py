@@ -319,10 +319,12 @@ def _empty(part: list[Token]) -> bool:
     return tuple(texts) in _EMPTY_PARTS
 
 
-def drop_asides(parts: list[list[Token]]) -> list[list[Token]]:
+def drop_asides(parts: list[list[Token]], steps: frozenset[int] = frozenset()) -> list[list[Token]]:
     """The comma parts without asides, and the parts an aside cut apart joined again: a
     subject and its predicate ("the red block, ..., belongs in the blue case"), a verb and
-    its object ("push, not carry, the red cube ...")."""
+    its object ("push, not carry, the red cube ..."). The parts at *steps* (indices) follow
+    "then": a new step ("open the middle holder, then the one on the right"), not a place
+    said again."""
     out: list[list[Token]] = []
     cut = False
     for k, part in enumerate(parts):
@@ -332,14 +334,14 @@ def drop_asides(parts: list[list[Token]]) -> list[list[Token]]:
             out.append(part)
             cut = False
             continue
-        refined = place_said_again(out[-1], part) if k > 0 and out else None
+        refined = place_said_again(out[-1], part) if k > 0 and out and k not in steps else None
         if refined is not None:
             out[-1], cut = refined, True  # "the second cube, the one on the right, ..."
             continue
         if cut and out and k > 1 and place_said_again(parts[k - 2], parts[k - 1]) and part[0].text in _INTO:
             out[-1], cut = [*out[-1], *part], False  # "..., the one on the right, in the first case"
             continue
-        if k > 0 and (_aside(part) or _restates(parts[k - 1], part)) and len(parts) > 1:
+        if k > 0 and k not in steps and (_aside(part) or _restates(parts[k - 1], part)) and len(parts) > 1:
             cut = True
             continue
         if cut and out:

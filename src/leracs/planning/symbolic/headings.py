@@ -1,7 +1,8 @@
 """Shapes of the whole text before it is read: a command said as a heading before the
 steps that spell it out ("Swap the cases: red block into the blue case, blue block into
 the red case." -- the steps are the request; the heading only names it, so it is dropped),
-numbered steps ("1) open holder 0 2) fuse into holder 0": one sentence each), asides
+numbered or labelled steps ("1) open holder 0 2) fuse into holder 0", "Step one: ...":
+one sentence each), asides
 in brackets, read as asides between commas, and a note's addressee ("Note for Sam:",
 "For the night shift:", "Mark, ..."): the request is what follows."""
 
@@ -10,11 +11,17 @@ from __future__ import annotations
 import re
 
 from leracs.planning.symbolic import lexicon
-from leracs.planning.symbolic.lexicon import VERBS
+from leracs.planning.symbolic.lexicon import COUNT_WORDS, VERBS
 
 #: Words that place an object somewhere ("into", "on top of", "->").
 _PLACING: frozenset[str] = lexicon.word_set("headings.PLACING")
 _ITEM = re.compile(r"(?:^|(?<=\s))(\d{1,2})\)\s+(?=\S)")
+#: "Step one:", "step 2 -": a label of a step, said before it.
+_LABEL = re.compile(
+    rf"(?:^|(?<=[\s.,;]))(?:{'|'.join(lexicon.word_set('headings.STEP_LABELS'))})\s+"
+    rf"(?:\d{{1,2}}|{'|'.join(sorted(COUNT_WORDS, key=len, reverse=True))})\s*[:.)-]\s*",
+    re.IGNORECASE,
+)
 #: Words in brackets after a space (not "inside(5, 1)", "(marker_id: 4)" or "(id 3)").
 _BRACKET = re.compile(r"\s*(?<=\s)\(([^():_#\d]*)\)\s*")
 #: "Note for Sam:", "Reminder for whoever's on:", "For Tom:", "Note to night crew:".
@@ -41,7 +48,9 @@ def without_heading(text: str) -> str:
 
 def numbered_steps(text: str) -> str:
     """*text* with steps numbered 1), 2), ... as sentences of their own; the
-    numbers are not marker ids. Only a run that starts at 1 and counts up is a list."""
+    numbers are not marker ids. Only a run that starts at 1 and counts up is a list.
+    Labelled steps ("Step one: ... Step two: ...") are sentences too."""
+    text = _LABEL.sub(". ", text).lstrip(". ")
     items = list(_ITEM.finditer(text))
     numbers = [int(m.group(1)) for m in items]
     if len(items) < 2 or numbers != list(range(1, len(items) + 1)):

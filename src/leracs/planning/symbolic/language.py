@@ -19,7 +19,7 @@ from __future__ import annotations
 from leracs.planning.goal import DrawerOpen, Goal, Inside
 from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.bare_ids import name_objects
-from leracs.planning.symbolic.clauses import Clause, ClauseKind, classify, split_clauses
+from leracs.planning.symbolic.clauses import Clause, ClauseKind, classify, split_clauses, steps_of
 from leracs.planning.symbolic.conditions import holds
 from leracs.planning.symbolic.corrections import (
     alternative,
@@ -110,7 +110,8 @@ def _clauses_of(tokens: list[Token]) -> list[Clause]:
             for lower, upper in zip(tower.chain, tower.chain[1:], strict=False)
         ]
     out: list[Clause] = []
-    for part in _join_parts(drop_asides(split_clauses(tokens))):
+    parts = split_clauses(tokens)
+    for part in _join_parts(drop_asides(parts, steps_of(tokens, parts))):
         verbless_after_action = (
             bool(out) and out[-1].kind == ClauseKind.ACTION and _bare_np(part[: _np_end(part)]) is not None
         )

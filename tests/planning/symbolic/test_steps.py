@@ -1,0 +1,35 @@
+"""Steps said in turn: labelled steps ("Step one: ..."), a new step after "then" that names
+its object by place ("..., then the one on the right"), and a side before the noun."""
+
+from __future__ import annotations
+
+from leracs.planning.goal import DrawerOpen, HandOver, Hold, Inside, Push
+from leracs.planning.symbolic.language import read_instruction
+
+from .helpers import scene
+
+SIMPLE = scene("simple", 0)
+FUSE = scene("fuse_rack", 0)
+
+
+def test_labelled_steps_are_sentences() -> None:
+    text = "Step one: push the red cube to the right. Step two: push it forward. Step three: pick it up and hold it."
+    assert read_instruction(text, *SIMPLE).goal.literals == [
+        Push(object="3", directions=["right"]),
+        Push(object="3", directions=["forward"]),
+        Hold(object="3"),
+    ]
+
+
+def test_a_step_after_then_is_not_a_place_said_again() -> None:
+    text = "First open the middle holder, then the one on the right, and lastly hand me the fuse."
+    assert read_instruction(text, *FUSE).goal.literals == [
+        DrawerOpen(holder="0"),
+        DrawerOpen(holder="4"),
+        HandOver(object="2"),
+    ]
+
+
+def test_a_side_before_the_noun() -> None:
+    text = "Please help me open right side holder, then fuse put inside."
+    assert read_instruction(text, *FUSE).goal.literals == [DrawerOpen(holder="4"), Inside(object="2", container="4")]
