@@ -17,8 +17,9 @@ from leracs.planning.symbolic.lexicon import COUNT_WORDS, VERBS
 _PLACING: frozenset[str] = lexicon.word_set("headings.PLACING")
 _ITEM = re.compile(r"(?:^|(?<=\s))(\d{1,2})\)\s+(?=\S)")
 #: "Step one:", "step 2 -": a label of a step, said before it.
+_LABELS: frozenset[str] = lexicon.word_set("headings.STEP_LABELS")
 _LABEL = re.compile(
-    rf"(?:^|(?<=[\s.,;]))(?:{'|'.join(lexicon.word_set('headings.STEP_LABELS'))})\s+"
+    rf"(?:^|(?<=[\s.,;]))(?:{'|'.join(_LABELS)})\s+"
     rf"(?:\d{{1,2}}|{'|'.join(sorted(COUNT_WORDS, key=len, reverse=True))})\s*[:.)-]\s*",
     re.IGNORECASE,
 )
