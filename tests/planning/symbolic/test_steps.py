@@ -33,3 +33,10 @@ def test_a_step_after_then_is_not_a_place_said_again() -> None:
 def test_a_side_before_the_noun() -> None:
     text = "Please help me open right side holder, then fuse put inside."
     assert read_instruction(text, *FUSE).goal.literals == [DrawerOpen(holder="4"), Inside(object="2", container="4")]
+
+
+def test_just_hold_it_for_me_is_holding() -> None:
+    complex_ = scene("complex", 0)
+    text = "If it's no trouble, would you pick up one of the rectangles and just hold it for me?"
+    assert read_instruction(text, *complex_).goal.literals == [Hold(object=["5", "0"])]
+    assert read_instruction("hold the red cube for me", *SIMPLE).goal.literals == [HandOver(object="3")]

@@ -26,6 +26,7 @@ import re
 
 from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.lexicon import CORRECTION_WORDS, KIND_WORDS, VERBS, Token, is_adverb
+from leracs.planning.symbolic.manners import only_holding, touching
 from leracs.planning.symbolic.phrases import find_np, parse_np
 from leracs.planning.symbolic.refining import place_said_again
 from leracs.planning.symbolic.relatives import free_relatives
@@ -51,19 +52,7 @@ _FRAGMENT_WORDS: frozenset[str] = lexicon.word_set("framing._FRAGMENT_WORDS")
 
 def reframed(tokens: list[Token]) -> list[Token]:
     """One sentence in the plain shape: no hedges, no frame, no cleft, steps in order."""
-    return in_order(unclefted(without_frame(drop_hedges(touching(free_relatives(tokens))))))
-
-
-def touching(tokens: list[Token]) -> list[Token]:
-    """ "push X so it is touching Y" / "until it touches Y" as "push X next to Y"."""
-    texts = [t.text for t in tokens]
-    for k in range(1, len(texts) - 2):
-        j = k + 1 + (texts[k + 1 : k + 2] == ["that"])
-        j += texts[j : j + 1] in (["it"], ["they"])
-        j += texts[j : j + 1] in (["is"], ["are"])
-        if texts[k] in ("so", "until") and texts[j : j + 1] in (["touching"], ["touches"], ["touch"]):
-            return [*tokens[:k], Token("next", False, "next"), Token("to", False, "to"), *tokens[j + 1 :]]
-    return tokens
+    return in_order(unclefted(without_frame(drop_hedges(only_holding(touching(free_relatives(tokens)))))))
 
 
 def indifferent(text: str) -> bool:

@@ -1,0 +1,36 @@
+"""Requests whose last words change what is asked: "push X so it is touching Y" (next to
+Y), and "just hold it for me" (holding only, not handing over)."""
+
+from __future__ import annotations
+
+from leracs.planning.symbolic import lexicon
+from leracs.planning.symbolic.lexicon import Token
+
+
+def touching(tokens: list[Token]) -> list[Token]:
+    """ "push X so it is touching Y" / "until it touches Y" as "push X next to Y"."""
+    texts = [t.text for t in tokens]
+    for k in range(1, len(texts) - 2):
+        j = k + 1 + (texts[k + 1 : k + 2] == ["that"])
+        j += texts[j : j + 1] in (["it"], ["they"])
+        j += texts[j : j + 1] in (["is"], ["are"])
+        if texts[k] in ("so", "until") and texts[j : j + 1] in (["touching"], ["touches"], ["touch"]):
+            return [*tokens[:k], Token("next", False, "next"), Token("to", False, "to"), *tokens[j + 1 :]]
+    return tokens
+
+
+#: Words before "hold" that limit the request to holding ("just hold it for me").
+_ONLY_HOLD: frozenset[str] = lexicon.word_set("manners.ONLY_HOLD")
+
+
+def only_holding(tokens: list[Token]) -> list[Token]:
+    """ "just hold it for me": holding only, so without the "for me" that hands it over."""
+    texts = [t.text for t in tokens]
+    for k in range(len(texts) - 1):
+        if texts[k] in _ONLY_HOLD and texts[k + 1] == "hold":
+            for j in range(k + 2, min(len(texts) - 1, k + 8)):
+                if texts[j] in ("and", ",", "then"):
+                    break
+                if texts[j : j + 2] in (["for", "me"], ["for", "us"]):
+                    return [*tokens[:j], *tokens[j + 2 :]]
+    return tokens
