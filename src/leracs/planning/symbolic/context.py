@@ -171,6 +171,9 @@ def remember_objects(ctx: Context, clause: Clause, role: Role = Role.ANY) -> Non
             i = max(j, i + 1)
     for np in reversed(nps):  # the first one named (the object) is the one "it" means later
         ref = resolve(np, role, ctx.environment, ctx.markers) if np.pronoun is None else None
+        kindless = ref is not None and role is Role.ANY and np.kind in (None, "thing") and bool(np.places)
+        if kindless and ref is not None and resolve(np, Role.ITEM, ctx.environment, ctx.markers).ids != ref.ids:
+            continue  # "the third one from the left, hand it to me": counting the cases or not?
         if ref is not None and ref.ok:
             ctx.mentions.append(ref.ids)
 

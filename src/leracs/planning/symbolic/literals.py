@@ -122,6 +122,9 @@ def act(ctx: Context, clause: Clause) -> None:
     if kind is Dest.ON_TABLE:
         _on_table(ctx, clause)
         return
+    if kind is Dest.INSIDE and _two_open_choices(ctx, clause):
+        ctx.ask(f'which object should go into which container ("{clause.text}")? Please name them')
+        return
     if kind is Dest.INSIDE or clause.sort or clause.separate:
         _inside(ctx, clause)
         return
@@ -152,6 +155,22 @@ def act(ctx: Context, clause: Clause) -> None:
         _inside(ctx, clause)
         return
     ctx.ask(f"where should the object go (\"{clause.text}\")? {CAPABILITIES}")
+
+
+def _two_open_choices(ctx: Context, clause: Clause) -> bool:
+    """ "Block in box." with two blocks and two boxes: the object and the container are both
+    a bare noun that fits several, so which goes where is not said (not "cube to me")."""
+    phrases = [*clause.objects[:1], *([clause.destination.np] if clause.destination else [])]
+    if ctx.loose or len(clause.objects) != 1 or len(phrases) != 2:
+        return False
+    for np in phrases:
+        if np is None or not np.bare or np.plural or np.pronoun or np.colours or np.marker:
+            return False
+        if np.adjectives or np.places:
+            return False
+        if len(resolve(np, Role.ANY, ctx.environment, ctx.markers, loose=True).ids) < 2:
+            return False
+    return True
 
 
 def _there(ctx: Context) -> str | None:

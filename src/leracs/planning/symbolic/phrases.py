@@ -174,6 +174,9 @@ def _parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
             continue
         if w in spatial.ORDINALS and not content and _noun_like(nxt):
             rank = spatial.ORDINALS[w]
+            words.append(tok.surface)
+            i += 1
+            continue  # "the third object from the left"
         if w in COLOUR_WORDS and np.kind is not None and np.kind != "thing":
             break  # "a tower red block": a new noun phrase starts
         if w in COLOUR_WORDS:

@@ -273,14 +273,16 @@ def resolve(
 
 
 def all_blocks_question(np: NounPhrase, environment: Environment) -> str | None:
-    """ "put ALL the blocks in the red box" with rectangles on the table: the cubes only, or
-    the rectangles too? (a question; None when the phrase is not "all the blocks")."""
-    if np.quantifier is not Mode.ALL or np.kind != "cube" or "blocks" not in np.text.split() or np.colours:
+    """ "put ALL the blocks in the red box" (or "every block except the red cube") with
+    rectangles on the table: the cubes only, or the rectangles too? (a question; None when
+    the phrase is not "all the blocks")."""
+    said_blocks = bool({"block", "blocks"} & set(np.text.split()))
+    if np.quantifier is not Mode.ALL or np.kind != "cube" or not said_blocks or np.colours:
         return None
     cubes = [e.marker_id for e in environment.objects if e.kind == "cube" and e.marker_id is not None]
     rectangles = [e.marker_id for e in environment.objects if e.kind == "rectangle" and e.marker_id is not None]
-    if not rectangles or np.excluded:
-        return None
+    if not rectangles or any(other.kind == "rectangle" for other in np.excluded):
+        return None  # "all the blocks except the rectangles": the cubes
     return (
         f'by "{_phrase(np)}" do you mean {list_objects(cubes, environment, "and")}, '
         f'or {list_objects(rectangles, environment, "and")} too?'
