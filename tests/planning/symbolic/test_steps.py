@@ -40,3 +40,13 @@ def test_just_hold_it_for_me_is_holding() -> None:
     text = "If it's no trouble, would you pick up one of the rectangles and just hold it for me?"
     assert read_instruction(text, *complex_).goal.literals == [Hold(object=["5", "0"])]
     assert read_instruction("hold the red cube for me", *SIMPLE).goal.literals == [HandOver(object="3")]
+
+
+def test_times_change_nothing_and_a_part_after_an_action_may_hold_or_hand_over() -> None:
+    opened = [DrawerOpen(holder="0"), DrawerOpen(holder="4")]
+    text = "I want both holders open and the fuse in your gripper when you're done."
+    assert read_instruction(text, *FUSE).goal.literals == [*opened, Hold(object="2")]
+    text = "both holders open then fuse to me"
+    assert read_instruction(text, *FUSE).goal.literals == [*opened, HandOver(object="2")]
+    text = "Place the red block inside the blue box at the earliest."
+    assert read_instruction(text, *SIMPLE).goal.literals == [Inside(object="3", container="1")]

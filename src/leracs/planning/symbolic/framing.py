@@ -26,7 +26,7 @@ import re
 
 from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.lexicon import CORRECTION_WORDS, KIND_WORDS, VERBS, Token, is_adverb
-from leracs.planning.symbolic.manners import only_holding, touching
+from leracs.planning.symbolic.manners import only_holding, touching, without_times
 from leracs.planning.symbolic.phrases import find_np, parse_np
 from leracs.planning.symbolic.refining import place_said_again
 from leracs.planning.symbolic.relatives import free_relatives
@@ -52,7 +52,8 @@ _FRAGMENT_WORDS: frozenset[str] = lexicon.word_set("framing._FRAGMENT_WORDS")
 
 def reframed(tokens: list[Token]) -> list[Token]:
     """One sentence in the plain shape: no hedges, no frame, no cleft, steps in order."""
-    return in_order(unclefted(without_frame(drop_hedges(only_holding(touching(free_relatives(tokens)))))))
+    plain = free_relatives(without_times(tokens))
+    return in_order(unclefted(without_frame(drop_hedges(only_holding(touching(plain))))))
 
 
 def indifferent(text: str) -> bool:

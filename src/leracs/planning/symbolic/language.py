@@ -126,8 +126,10 @@ def _clauses_of(tokens: list[Token]) -> list[Clause]:
         if place is not None and place.kind in _CONTAINER_KINDS:
             out[-1].destination = Destination(Dest.UNCLEAR, place)  # "the same with the blue cube and the blue case"
             continue
-        kept = (verbless_after_action and not _has_verb(part)) or names_again(part)
-        restated = part if kept else restate(part)
+        restated = restate(part)
+        held = restated is not part and restated[0].text == "pick"  # "..., and the fuse in your gripper"
+        if (verbless_after_action and not _has_verb(part) and not held) or names_again(part):
+            restated = part
         pieces = [part] if restated is part else split_clauses(restated)
         part_text = " ".join(t.surface for t in part)
         for piece in pieces:
@@ -334,6 +336,8 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
             placed = dest is not None and dest.kind in (Dest.INSIDE, Dest.ON, Dest.UNCLEAR)
             if verb in ("open", "give", "pick", "take") and placed:
                 verb = "put"  # "open the drawers and the fuse in the middle one"
+            if dest is not None and dest.kind is Dest.TO_USER:
+                verb = "give"  # "both holders open then fuse to me"
             inherited = Clause(
                 ClauseKind.ACTION,
                 clause.text,

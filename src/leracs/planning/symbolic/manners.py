@@ -1,5 +1,6 @@
-"""Requests whose last words change what is asked: "push X so it is touching Y" (next to
-Y), and "just hold it for me" (holding only, not handing over)."""
+"""Requests whose last words change what is asked, or nothing: "push X so it is touching Y"
+(next to Y), "just hold it for me" (holding only, not handing over), and times that change
+nothing ("at the earliest", "for a while", "when you're done")."""
 
 from __future__ import annotations
 
@@ -33,4 +34,19 @@ def only_holding(tokens: list[Token]) -> list[Token]:
                     break
                 if texts[j : j + 2] in (["for", "me"], ["for", "us"]):
                     return [*tokens[:j], *tokens[j + 2 :]]
+    return tokens
+
+
+#: Times said with a request that change nothing about it ("at the earliest").
+_TIMES: tuple[tuple[str, ...], ...] = lexicon.phrase_tuple("manners.TIMES")
+
+
+def without_times(tokens: list[Token]) -> list[Token]:
+    """*tokens* without the times of :data:`_TIMES` after the first word ("place it ... at the
+    earliest"); one that starts the sentence ("When you're done, ...") is read elsewhere."""
+    texts = [t.text for t in tokens]
+    for k in range(1, len(texts)):
+        for time in _TIMES:
+            if tuple(texts[k : k + len(time)]) == time:
+                return without_times([*tokens[:k], *tokens[k + len(time) :]])
     return tokens
