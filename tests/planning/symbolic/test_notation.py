@@ -1,4 +1,4 @@
-"""Instructions written as code and in a speaker's Dutch words."""
+"""Instructions written as code and in a speaker's Dutch, French or Spanish words."""
 
 from __future__ import annotations
 
@@ -27,6 +27,11 @@ FUSE = scene("fuse_rack", 0)
         (SIMPLE, "put the red block in de rode bak please", [Inside(object="3", container="2")]),
         (SIMPLE, "Geef me de blauwe kubus.", [HandOver(object="4")]),
         (FUSE, "Schuif de zekering naar voren.", [Push(object="2", directions=["forward"])]),
+        (SIMPLE, "Mets the blue cube dans la boîte rouge, s'il te plaît.", [Inside(object="4", container="2")]),
+        (SIMPLE, "Donne-moi le cube bleu, merci beaucoup.", [HandOver(object="4")]),
+        (FUSE, "Abre el holder de la derecha, por favor.", [DrawerOpen(holder="4")]),
+        (COMPLEX, "Pásame el rectángulo verde, porfa.", [HandOver(object="0")]),
+        (SIMPLE, "push the red cube to the right, two times please", [Push(object="3", directions=["right", "right"])]),
     ],
 )
 def test_code_and_dutch_are_read(setting: tuple, text: str, expected: list) -> None:  # type: ignore[type-arg]

@@ -20,6 +20,8 @@ _ORDINALS = frozenset(lexicon.number_map("spatial.ORDINALS"))
 #: Words after a number that make it a count of pushes ("3 times", "two steps", "one notch").
 _STEPS: frozenset[str] = lexicon.word_set("counts.STEPS")
 _CENTIMETRES: frozenset[str] = lexicon.word_set("counts.CENTIMETRES")
+#: Words after a push count that change nothing ("..., two times please").
+_POLITE_TAILS: frozenset[str] = lexicon.word_set("counts.POLITE_TAILS")
 
 
 def count_at(tokens: list[Token], i: int) -> tuple[int | None, int]:
@@ -183,6 +185,8 @@ def push_modifier(part: list[Token]) -> bool:
     i = 0
     while i < len(part) and part[i].text in WORDS["destinations._MEASURE_HEDGES"]:
         i += 1
+    while len(part) > i + 1 and part[-1].text in _POLITE_TAILS:
+        part = part[:-1]  # "..., two times please"
     if i >= len(part):
         return False
     ends = [count_at(part, i)[1], fraction_at(part, i)[1], _more_at(part, i, 1.0)[1]]

@@ -1,5 +1,5 @@
-"""Wordings put in plain English before the text is normalised: common Spanish and Dutch
-words of a speaker who mixes languages ("Dame el cubo azul" -> "give me the blue cube",
+"""Wordings put in plain English before the text is normalised: common Spanish, Dutch and
+French words of a speaker who mixes languages ("Dame el cubo azul" -> "give me the blue cube",
 "geef me de blauwe kubus" -> "give me the blue cube"), texting
 spellings with digits ("n2", "1st", "either 1"), a side before the noun ("the right side
 holder"), and shares of the way said in per cent
@@ -16,7 +16,10 @@ from leracs.planning.symbolic.lexicon import COLOUR_WORDS, KIND_WORDS
 #: Spanish words and phrases -> English (longest first, so "a la derecha" before "la"), and
 #: texting spellings with digits ("n2" -> "into"), which would otherwise read as marker ids.
 _LOANWORDS: dict[str, str] = (
-    lexicon.word_map("rewording.SPANISH") | lexicon.word_map("rewording.DUTCH") | lexicon.word_map("rewording.TEXTING")
+    lexicon.word_map("rewording.SPANISH")
+    | lexicon.word_map("rewording.DUTCH")
+    | lexicon.word_map("rewording.FRENCH")
+    | lexicon.word_map("rewording.TEXTING")
 )
 _LOAN = re.compile(
     r"(?<![\w])(" + "|".join(re.escape(w) for w in sorted(_LOANWORDS, key=len, reverse=True)) + r")(?![\w])",
@@ -44,7 +47,7 @@ _SIDE_NOUN = re.compile(
 
 
 def in_english(text: str) -> str:
-    """*text* with the Spanish and Dutch words of the lexicon in English and "50%" as "halfway"."""
+    """*text* with the Spanish, Dutch and French words of the lexicon in English and "50%" as "halfway"."""
     out = _SIDE_NOUN.sub(r"\1 ", _NOUN_COLOUR.sub(r"\2 \1", text))
     out = _LOAN.sub(lambda m: _LOANWORDS[m.group(1).lower()], out)
     return _PER_CENT.sub(lambda m: _SHARES.get(m.group(1), m.group(0)), out)
