@@ -32,3 +32,16 @@ SIMPLE = scene("simple", 0)
 )
 def test_measured_and_corrected_pushes(text: str, directions: list[str]) -> None:
     assert read_instruction(text, *SIMPLE).goal.literals == [Push(object="3", directions=directions)]
+
+
+def test_counted_pushes_said_first_or_as_nouns() -> None:
+    text = "three nudges left for the red cube, then one nudge forward"
+    assert read_instruction(text, *SIMPLE).goal.literals == [
+        Push(object="3", directions=["left"] * 3),
+        Push(object="3", directions=["forward"]),
+    ]
+    text = "Give the red cube two little shoves forward, and the blue one two toward your base."
+    assert read_instruction(text, *SIMPLE).goal.literals == [
+        Push(object="3", directions=["forward"] * 2),
+        Push(object="4", directions=["backward"] * 2),
+    ]

@@ -48,6 +48,8 @@ def count_at(tokens: list[Token], i: int) -> tuple[int | None, int]:
         return max(1, round(number / 50.0)), i + 2
     if nxt in DIRECTION_WORDS or (nxt in ("to", "the") and i + 2 < len(tokens)):
         return int(number), i + 1
+    if _gloss_alone(tokens, i + 1) is not None:
+        return int(number), i + 1  # "two toward your base"
     return None, i
 
 
@@ -224,3 +226,28 @@ def corrected_pushes(tokens: list[Token]) -> list[Token]:
             continue
         i += 1
     return out
+
+
+_PUSH_NOUNS: frozenset[str] = lexicon.word_set("clauses._PUSH_NOUNS")
+#: Words between a count and a push noun that change nothing ("two little shoves").
+_PUSH_SIZES: frozenset[str] = lexicon.word_set("counts.PUSH_SIZES")
+
+
+def pushes_for(tokens: list[Token]) -> list[Token]:
+    """ "three nudges left for the red cube, ..." -> "push the red cube 3 times left, ...":
+    counted pushes said first, and the object after "for"."""
+    texts = [t.text for t in tokens]
+    if not texts or not (texts[0] in COUNT_WORDS or texts[0].isdigit() or texts[0] in ("a", "an")):
+        return tokens
+    k = 1
+    while k < len(texts) and texts[k] in _PUSH_SIZES:
+        k += 1
+    if k >= len(texts) or texts[k] not in _PUSH_NOUNS or "for" not in texts[k + 1 :]:
+        return tokens
+    j = texts.index("for", k + 1)
+    end = next((e for e in range(j + 1, len(texts)) if texts[e] in (",", "then", "and", "please")), len(texts))
+    if end == j + 1:
+        return tokens
+    number = "1" if texts[0] in ("a", "an") else str(COUNT_WORDS.get(texts[0], texts[0]))
+    said = [Token("push", False, "push"), *tokens[j + 1 : end], Token(number, False, number)]
+    return [*said, Token("times", False, "times"), *tokens[k + 1 : j], *tokens[end:]]

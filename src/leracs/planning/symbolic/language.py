@@ -30,7 +30,7 @@ from leracs.planning.symbolic.corrections import (
     retracting_action,
     takes_back,
 )
-from leracs.planning.symbolic.counts import corrected_pushes, push_modifier
+from leracs.planning.symbolic.counts import corrected_pushes, push_modifier, pushes_for
 from leracs.planning.symbolic.destinations import shares_out
 from leracs.planning.symbolic.framing import (
     drop_asides,
@@ -266,7 +266,7 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
     read = [tokenize(s) for s in sentences(text)]
     ctx.note([f'reading "{t.surface}" as "{t.text}"' for tokens in read for t in tokens if t.guessed])
     ctx.rectangles_named = any(KIND_WORDS.get(t.text) == "rectangle" for tokens in read for t in tokens)
-    for tokens in join_fragments([reframed(corrected_pushes(tokens)) for tokens in read]):
+    for tokens in join_fragments([reframed(pushes_for(corrected_pushes(tokens))) for tokens in read]):
         for clause in _sentence_clauses(tower_command(tokens)):
             words = [Token(w, False, w) for w in clause.text.split()]
             last = next((c for c in reversed(clauses) if c.kind == ClauseKind.ACTION), None)
