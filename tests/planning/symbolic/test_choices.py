@@ -4,7 +4,7 @@ from the left")."""
 
 from __future__ import annotations
 
-from leracs.planning.goal import HandOver
+from leracs.planning.goal import HandOver, Inside, Push
 from leracs.planning.symbolic.language import read_instruction
 
 from .helpers import scene
@@ -29,3 +29,12 @@ def test_the_third_object_from_the_left() -> None:
     assert read_instruction(text, *COMPLEX).goal.literals == [HandOver(object="0")]
     understanding = read_instruction("The third one from the left, hand it to me.", *COMPLEX)
     assert not understanding.goal.literals  # the third counting the cases, or not?
+
+
+def test_exclusions_after_a_colour_or_something() -> None:
+    text = "Push the rectangle that isn't yellow one step forward."
+    assert read_instruction(text, *COMPLEX).goal.literals == [Push(object="0", directions=["forward"])]
+    text = "Put something in the blue case, anything but a cube."
+    assert read_instruction(text, *COMPLEX).goal.literals == [Inside(object=["5", "0"], container="1")]
+    understanding = read_instruction("give me anything but the red cube", *COMPLEX)
+    assert not understanding.goal.literals and "all of them" in understanding.questions[0]  # one, or all?

@@ -72,7 +72,10 @@ def alternative(words: list[Token]) -> bool:
 def excludes_from(last: Clause, words: list[Token]) -> bool:
     """ "(but) not the blue one" after an action on any one or all of a kind: the object
     of *last* leaves that one out (True when it was read so)."""
-    lead = 2 if [t.text for t in words[:2]] == ["but", "not"] else 1 if words[:1] and words[0].text == "not" else 0
+    said = [t.text for t in words[:2]]
+    lead = 2 if said == ["but", "not"] else 1 if said[:1] == ["not"] else 0
+    if said[:1] in (["anything"], ["everything"]) and said[1:] in (["but"], ["except"]):
+        lead = 2  # "put something in the blue case, anything but a cube"
     if not lead or not last.objects:
         return False
     target = last.objects[-1]

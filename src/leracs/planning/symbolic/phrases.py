@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 
 from leracs.planning.symbolic import lexicon, spatial
+from leracs.planning.symbolic.counts import count_at
 from leracs.planning.symbolic.lexicon import (
     COLOUR_WORDS,
     COUNT_WORDS,
@@ -75,7 +76,8 @@ def parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
         negated = texts[k : k + 1] == ["not"]
         colour = texts[k + negated] if k + negated < len(texts) else ""
         after = texts[k + negated + 1] if k + negated + 1 < len(texts) else ""
-        if colour in COLOUR_WORDS and after not in KIND_WORDS:
+        counted = after == "one" and count_at(tokens, k + negated + 1)[0] is not None  # "... yellow one step forward"
+        if colour in COLOUR_WORDS and (after not in KIND_WORDS or counted):
             (np.not_colours if negated else np.colours).append(COLOUR_WORDS[colour])
             np.text = " ".join([np.text, *(t.surface for t in tokens[i : k + negated + 1])])
             i = k + negated + 1
@@ -89,8 +91,8 @@ def exclusion(tokens: list[Token], i: int, np: NounPhrase) -> int:
     ``np.excluded``; the index after it (*i* when there is none)."""
     texts = [t.text for t in tokens]
     lead = next((len(w) for w in EXCEPT_LEADS if tuple(texts[i : i + len(w)]) == w), 0)
-    if not lead and texts[i : i + 1] == ["but"] and np.kind == "thing" and np.quantifier is Mode.ALL:
-        lead = 1  # "everything but the yellow rectangle"
+    if not lead and texts[i : i + 1] == ["but"] and np.kind == "thing" and np.quantifier is not None:
+        lead = 1  # "everything but the yellow rectangle", "anything but a cube"
     if not lead:
         return i
     other, j = parse_np(tokens, i + lead)
@@ -134,6 +136,10 @@ def _parse_np(tokens: list[Token], start: int) -> tuple[NounPhrase | None, int]:
         if w in ("everything", "all") and not content and nxt in ("", ",", "in", "into", "on", "onto", "to", "please",
                                                                  "except", "but", "apart", "excluding"):
             np.quantifier, np.kind, np.plural = Mode.ALL, "thing", True
+            np.text = tok.surface
+            return np, i + 1
+        if (w == "something" or (w == "anything" and nxt in ("but", "except", "apart", "excluding"))) and not content:
+            np.quantifier, np.kind = Mode.ANY, "thing"  # "something", "anything but a cube": any one (of the rest)
             np.text = tok.surface
             return np, i + 1
         if w == "at" and nxt == "least" and not content:

@@ -255,6 +255,9 @@ def resolve(
                 return Reference([], mode, question=anchor.question)
     if np.other and mode is Mode.ONE and len(ids) > 1:
         mode = Mode.ANY  # "the other block" after "one of the blocks": distinct from that one
+    if np.text.split()[:1] == ["anything"] and len(ids) > 1:  # "anything but the cubes": one of them, or all?
+        return Reference([], mode, question=f'by "{_phrase(np)}" do you mean one of {list_objects(ids, environment)}, '
+                         "or all of them?")
     generic = not np.colours and np.marker is None and not np.adjectives and not np.other
     if mode is Mode.ONE and len(ids) > 1 and generic and (loose or np.bare):
         notes.append(f"any of {list_objects(ids, environment)} will do for \"{_phrase(np)}\"")
