@@ -50,3 +50,11 @@ def test_times_change_nothing_and_a_part_after_an_action_may_hold_or_hand_over()
     assert read_instruction(text, *FUSE).goal.literals == [*opened, HandOver(object="2")]
     text = "Place the red block inside the blue box at the earliest."
     assert read_instruction(text, *SIMPLE).goal.literals == [Inside(object="3", container="1")]
+
+
+def test_reasons_before_so_are_remarks() -> None:
+    text = "the red case is for rejects, and the red cube failed inspection, so the red cube goes there"
+    assert read_instruction(text, *SIMPLE).goal.literals == [Inside(object="3", container="2")]
+    complex_ = scene("complex", 0)
+    text = "the yellow one is for the customer, so give it to me, then he can take it home"
+    assert read_instruction(text, *complex_).goal.literals == [HandOver(object="5")]

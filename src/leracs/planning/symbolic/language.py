@@ -16,11 +16,11 @@ understood (then the goal is empty and nothing is planned).
 
 from __future__ import annotations
 
-from leracs.planning.goal import DrawerOpen, Goal, Inside
+from leracs.planning.goal import Goal
 from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.bare_ids import name_objects
 from leracs.planning.symbolic.clauses import Clause, ClauseKind, classify, split_clauses, steps_of
-from leracs.planning.symbolic.conditions import holds
+from leracs.planning.symbolic.conditions import ask_if_forbidden, condition_checked
 from leracs.planning.symbolic.corrections import (
     alternative,
     correct,
@@ -45,7 +45,6 @@ from leracs.planning.symbolic.headings import brackets_as_commas, numbered_steps
 from leracs.planning.symbolic.lexicon import (
     CONDITION_WORDS,
     KIND_WORDS,
-    VERBS,
     Token,
     normalise,
     sentences,
@@ -61,6 +60,7 @@ from leracs.planning.symbolic.literals import (
     tidy,
     vice_versa,
 )
+from leracs.planning.symbolic.manners import reasons_as_remarks
 from leracs.planning.symbolic.merging import merge
 from leracs.planning.symbolic.notation import in_words
 from leracs.planning.symbolic.phrases import Dest, Destination, parse_np
@@ -70,7 +70,6 @@ from leracs.planning.symbolic.rewording import in_english
 from leracs.planning.symbolic.towers import read_tower
 from leracs.planning.symbolic.unknowns import asks_unknown
 from leracs.robot.markers import MarkerMap
-from leracs.scene.entities import StateKind
 from leracs.scene.environment import Environment
 
 __all__ = ["CAPABILITIES", "Understanding", "read_instruction"]
@@ -266,7 +265,7 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
     read = [tokenize(s) for s in sentences(text)]
     ctx.note([f'reading "{t.surface}" as "{t.text}"' for tokens in read for t in tokens if t.guessed])
     ctx.rectangles_named = any(KIND_WORDS.get(t.text) == "rectangle" for tokens in read for t in tokens)
-    for tokens in join_fragments([reframed(pushes_for(corrected_pushes(tokens))) for tokens in read]):
+    for tokens in join_fragments([reframed(_plain(tokens)) for tokens in read]):
         for clause in _sentence_clauses(tower_command(tokens)):
             words = [Token(w, False, w) for w in clause.text.split()]
             last = next((c for c in reversed(clauses) if c.kind == ClauseKind.ACTION), None)
@@ -322,7 +321,7 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
             ctx.refuse(f'I cannot {clause.message}, so I left out "{clause.text}"')
             remember_objects(ctx, clause)
         elif clause.kind == ClauseKind.CONDITION:
-            _condition_checked(ctx, clause, text)
+            condition_checked(ctx, clause, text)
         elif clause.kind == ClauseKind.UNKNOWN:
             ctx.ask(f'I do not understand "{clause.text}"; {CAPABILITIES}. What should I do instead?')
         elif clause.kind == ClauseKind.VICE_VERSA:
@@ -355,7 +354,7 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
         else:
             remember_objects(ctx, clause)  # a remark ("there are two blocks"): its objects can be "it" later
     finish_picks(ctx)
-    _ask_if_forbidden(ctx, clauses)
+    ask_if_forbidden(ctx, clauses)
     und = ctx.understanding
     literals = [] if und.questions else tidy(ctx.literals, ctx.repeated)
     und.goal = Goal(literals=literals, separate=[] if und.questions else ctx.separate)
@@ -369,34 +368,10 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
     return und
 
 
-def _condition_checked(ctx: Context, clause: Clause, text: str) -> None:
-    """ "if the red case is empty, ...": go ahead when the Environment says it holds, else ask."""
-    held = holds(tokenize(clause.text), ctx.environment, ctx.markers, text)
-    if held:
-        ctx.note([f'"{clause.text}": it is, so I go ahead'])
-        remember_objects(ctx, clause)  # "if the red case is empty, put the red cube in it"
-    elif held is False:
-        ctx.ask(f'"{clause.text}": it is not; what should I do instead?')
-    else:
-        ctx.ask(f'I cannot check a condition such as "{clause.text}" before I act; what should I do now?')
-
-
-def _ask_if_forbidden(ctx: Context, clauses: list[Clause]) -> None:
-    """ "Put the fuse into holder 4, but don't open any drawers": the goal needs a closed
-    holder opened that the instruction did not ask to open, so it asks instead of planning."""
-    opened = {m for lit in ctx.literals if isinstance(lit, DrawerOpen) for m in lit.holder}
-    needed = set()
-    for literal in ctx.literals:
-        for marker in literal.container if isinstance(literal, Inside) else []:
-            entity = ctx.environment.by_marker(marker)
-            state = ctx.environment.state_of(entity) if entity is not None else None
-            if entity is not None and entity.kind == "fuse_holder" and state is not None:
-                needed |= {marker} if state.kind == StateKind.CLOSED and marker not in opened else set()
-    for clause in clauses:
-        forbids = any(VERBS.get(w) == "open" for w in clause.text.lower().split())
-        if clause.message == "constraint" and forbids and needed:
-            ctx.ask(f'"{clause.text}", but this needs a fuse holder opened; should I open it?')
-            return
+def _plain(tokens: list[Token]) -> list[Token]:
+    """One sentence with pushes corrected or said first in the plain shape, and reasons before
+    ", so" as remarks."""
+    return reasons_as_remarks(pushes_for(corrected_pushes(tokens)), lambda rest: restate(rest) is not rest)
 
 
 def _only_picks_up_for(clause: Clause, after: list[Clause]) -> bool:

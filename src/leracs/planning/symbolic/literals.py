@@ -79,6 +79,12 @@ def act(ctx: Context, clause: Clause) -> None:
         place = NounPhrase(text="there", marker=there, kind=box.kind if box is not None else None)
         clause.destination = dest = Destination(Dest.INSIDE, place)
         kind = Dest.INSIDE  # "open the right holder and put the fuse there": into the container just named
+    said_np = dest.np if dest is not None else None
+    where_it_is = kind is Dest.AT_POSITION and dest is not None and dest.text == "where"
+    there = _there(ctx) if there is None and where_it_is and said_np is not None and said_np.pronoun == "it" else there
+    if there is not None and kind is Dest.AT_POSITION:  # "..., so the red cube goes there": the case named
+        clause.destination = dest = Destination(Dest.INSIDE, NounPhrase(text="there", marker=there))
+        kind, verb = Dest.INSIDE, "put"
     if kind is Dest.TABLE_PLACE:
         ctx.refuse(
             f"I cannot carry an object to a spot on the table (only into a case, onto another object, "

@@ -1,11 +1,13 @@
 """Requests whose last words change what is asked, or nothing: "push X so it is touching Y"
-(next to Y), "just hold it for me" (holding only, not handing over), and times that change
-nothing ("at the earliest", "for a while", "when you're done")."""
+(next to Y), "just hold it for me" (holding only, not handing over), times that change
+nothing ("at the earliest", "for a while", "when you're done"), and reasons before ", so"."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from leracs.planning.symbolic import lexicon
-from leracs.planning.symbolic.lexicon import Token
+from leracs.planning.symbolic.lexicon import VERBS, Token
 
 
 def touching(tokens: list[Token]) -> list[Token]:
@@ -50,3 +52,20 @@ def without_times(tokens: list[Token]) -> list[Token]:
             if tuple(texts[k : k + len(time)]) == time:
                 return without_times([*tokens[:k], *tokens[k + len(time) :]])
     return tokens
+
+
+def reasons_as_remarks(tokens: list[Token], asks: Callable[[list[Token]], bool]) -> list[Token]:
+    """ "the red case is for rejects, and the red cube failed inspection, so the red cube goes
+    there": the parts before ", so" give reasons (remarks, read as "because ..."; their
+    objects stay for "there" and "it") when the part after it asks for something (*asks*)."""
+    texts = [t.text for t in tokens]
+    k = next((k for k in range(2, len(texts) - 1) if texts[k - 1] == "," and texts[k] == "so"), None)
+    if k is None or texts[k + 1] in ("that", "it", "they") or texts[0] in VERBS or not asks(tokens[k + 1 :]):
+        return tokens
+    because = Token("because", False, "because")
+    out = [because]
+    for token in tokens[: k - 1]:
+        out.append(token)
+        if token.text in (",", "and"):
+            out.append(because)
+    return [*out, Token(",", False, ","), *tokens[k + 1 :]]

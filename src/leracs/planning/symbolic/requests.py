@@ -185,6 +185,10 @@ def _skip_modifier(tokens: list[Token], after: int) -> int:
     return after
 
 
+#: People other than the user and the robot, as the subject of a verb ("he can take it home").
+_OTHER_PEOPLE: frozenset[str] = lexicon.word_set("requests.OTHER_PEOPLE")
+
+
 def restate(tokens: list[Token]) -> list[Token]:
     """The clause as a verb-first command (its own words when it asks nothing)."""
     if not tokens or tokens[0].text in NEGATIONS:
@@ -203,6 +207,8 @@ def restate(tokens: list[Token]) -> list[Token]:
     frame = tokens[: min(x for x in (verb, subject, len(tokens)) if x is not None)]
     if any(t.text in KIND_WORDS or t.text in COLOUR_WORDS or t.marker is not None for t in frame):
         return tokens  # something before the request that we do not read: leave it to the clause reader
+    if verb is not None and _OTHER_PEOPLE & {t.text for t in tokens[:verb]}:
+        return tokens  # "then he can take it home": what someone else does, a remark
     user_is_holder = any(t.text in ("i", "me", "we") for t in tokens[: verb if verb is not None else 0])
     if verb is not None and (
         subject is None
