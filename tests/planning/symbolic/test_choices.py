@@ -4,7 +4,7 @@ from the left")."""
 
 from __future__ import annotations
 
-from leracs.planning.goal import HandOver, Inside, Push
+from leracs.planning.goal import Beside, HandOver, Inside, Push
 from leracs.planning.symbolic.language import read_instruction
 
 from .helpers import scene
@@ -38,3 +38,17 @@ def test_exclusions_after_a_colour_or_something() -> None:
     assert read_instruction(text, *COMPLEX).goal.literals == [Inside(object=["5", "0"], container="1")]
     understanding = read_instruction("give me anything but the red cube", *COMPLEX)
     assert not understanding.goal.literals and "all of them" in understanding.questions[0]  # one, or all?
+
+
+def test_a_verbless_object_beside_another_said_first_is_a_push() -> None:
+    text = "green one beside yellow, right side, fast"
+    assert read_instruction(text, *COMPLEX).goal.literals == [Beside(object="0", target="5", side="right")]
+    understanding = read_instruction("put the red cube in the red case, and the blue cube next to it", *SIMPLE)
+    assert not understanding.goal.literals  # after an action that has its destination: asked
+
+
+def test_texting_and_lead_ins() -> None:
+    text = "cn u put a cube in the red case, any 1 is fine"
+    assert read_instruction(text, *SIMPLE).goal.literals == [Inside(object=["3", "4"], container="2")]
+    text = "Begin by pushing the blue cube one step rightwards."
+    assert read_instruction(text, *SIMPLE).goal.literals == [Push(object="4", directions=["right"])]

@@ -67,6 +67,7 @@ from leracs.planning.symbolic.phrases import Dest, Destination, parse_np
 from leracs.planning.symbolic.references import NounPhrase, Role
 from leracs.planning.symbolic.requests import restate
 from leracs.planning.symbolic.rewording import in_english
+from leracs.planning.symbolic.sliding import described_beside
 from leracs.planning.symbolic.towers import read_tower
 from leracs.planning.symbolic.unknowns import asks_unknown
 from leracs.robot.markers import MarkerMap
@@ -132,7 +133,8 @@ def _clauses_of(tokens: list[Token]) -> list[Clause]:
         pieces = [part] if restated is part else split_clauses(restated)
         part_text = " ".join(t.surface for t in part)
         for piece in pieces:
-            out.append(classify(piece, part_text if len(pieces) == 1 else " ".join(t.surface for t in piece)))
+            said = part_text if len(pieces) == 1 else " ".join(t.surface for t in piece)
+            out.append((None if out else described_beside(piece, said)) or classify(piece, said))
     return out
 
 

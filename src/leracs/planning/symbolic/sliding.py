@@ -1,5 +1,5 @@
 """Pushing literals: directions, to where an object stood, next to one, part of the way;
-swaps and "vice versa"."""
+swaps and "vice versa"; a verbless "X next to Y" said first."""
 
 from __future__ import annotations
 
@@ -11,9 +11,11 @@ from leracs.planning.goal import (
     PushToward,
 )
 from leracs.planning.symbolic import lexicon
-from leracs.planning.symbolic.clauses import Clause
+from leracs.planning.symbolic.clauses import Clause, ClauseKind
 from leracs.planning.symbolic.context import Context, mention, objects_of, resolve_in
-from leracs.planning.symbolic.phrases import Dest
+from leracs.planning.symbolic.destinations import beside_at
+from leracs.planning.symbolic.lexicon import VERBS, Token
+from leracs.planning.symbolic.phrases import Dest, parse_np
 from leracs.planning.symbolic.references import (
     Role,
     describe_id,
@@ -109,3 +111,14 @@ def vice_versa(ctx: Context) -> None:
     ctx.ask("I did not understand what \"vice versa\" should swap; please say it in full")
 
 
+def described_beside(part: list[Token], text: str) -> Clause | None:
+    """ "red cube next to blue cube, its left side": a verbless part that is an object and a
+    place beside another, said first, asks to push it there (None when it is not one)."""
+    if any(t.text in VERBS for t in part):
+        return None
+    for k in range(1, len(part) - 1):
+        dest, end = beside_at(part, k)
+        np, np_end = parse_np(part[:k], 0)
+        if dest is not None and end == len(part) and np is not None and np.pronoun is None and np_end == k:
+            return Clause(ClauseKind.ACTION, text, verb="push", objects=[np], destination=dest)
+    return None
