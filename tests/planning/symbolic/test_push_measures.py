@@ -45,3 +45,13 @@ def test_counted_pushes_said_first_or_as_nouns() -> None:
         Push(object="3", directions=["forward"] * 2),
         Push(object="4", directions=["backward"] * 2),
     ]
+
+
+def test_counted_pushes_after_a_topic_and_a_plus_as_and() -> None:
+    fuse = scene("fuse_rack", 0)
+    assert read_instruction("Fuse: two nudges to the right, then one forward.", *fuse).goal.literals == [
+        Push(object="2", directions=["right", "right"]),
+        Push(object="2", directions=["forward"]),
+    ]
+    literals = read_instruction("opn mid holdr + fuse in thx", *fuse).goal.literals
+    assert [lit.type for lit in literals] == ["drawer_open", "inside"]

@@ -8,7 +8,7 @@ after it; they never look at the Environment.
 from __future__ import annotations
 
 from leracs.planning.symbolic import lexicon
-from leracs.planning.symbolic.lexicon import CORRECTION_WORDS, COUNT_WORDS, DIRECTION_WORDS, WORDS, Token
+from leracs.planning.symbolic.lexicon import CORRECTION_WORDS, COUNT_WORDS, DIRECTION_WORDS, KIND_WORDS, WORDS, Token
 
 #: Denominators of the parts of the way ("quarter": 4).
 FRACTIONS: dict[str, int] = lexicon.number_map("destinations.FRACTIONS")
@@ -233,16 +233,28 @@ _PUSH_NOUNS: frozenset[str] = lexicon.word_set("clauses._PUSH_NOUNS")
 _PUSH_SIZES: frozenset[str] = lexicon.word_set("counts.PUSH_SIZES")
 
 
-def pushes_for(tokens: list[Token]) -> list[Token]:
-    """ "three nudges left for the red cube, ..." -> "push the red cube 3 times left, ...":
-    counted pushes said first, and the object after "for"."""
-    texts = [t.text for t in tokens]
-    if not texts or not (texts[0] in COUNT_WORDS or texts[0].isdigit() or texts[0] in ("a", "an")):
-        return tokens
-    k = 1
+def _counted_noun(texts: list[str], i: int) -> int | None:
+    """The index of a push noun counted at *i* ("three nudges", "two little shoves")."""
+    if i >= len(texts) or not (texts[i] in COUNT_WORDS or texts[i].isdigit() or texts[i] in ("a", "an")):
+        return None
+    k = i + 1
     while k < len(texts) and texts[k] in _PUSH_SIZES:
         k += 1
-    if k >= len(texts) or texts[k] not in _PUSH_NOUNS or "for" not in texts[k + 1 :]:
+    return k if k < len(texts) and texts[k] in _PUSH_NOUNS else None
+
+
+def pushes_for(tokens: list[Token]) -> list[Token]:
+    """ "three nudges left for the red cube, ..." -> "push the red cube 3 times left, ...":
+    counted pushes said first, and the object after "for" (or before them as a topic:
+    "Fuse: two nudges to the right, then one forward")."""
+    texts = [t.text for t in tokens]
+    topic = next((t for t in range(1, min(len(texts), 5)) if _counted_noun(texts, t) is not None), None)
+    if topic is not None and (texts[topic - 1] in KIND_WORDS or texts[topic - 1] == ","):  # "Fuse: two nudges ..."
+        said = tokens[: topic - (texts[topic - 1] == ",")]
+        tokens = [*tokens[topic:], Token("for", False, "for"), *said]
+        texts = [t.text for t in tokens]
+    k = _counted_noun(texts, 0)
+    if k is None or "for" not in texts[k + 1 :]:
         return tokens
     j = texts.index("for", k + 1)
     end = next((e for e in range(j + 1, len(texts)) if texts[e] in (",", "then", "and", "please")), len(texts))

@@ -2,7 +2,7 @@
 French words of a speaker who mixes languages ("Dame el cubo azul" -> "give me the blue cube",
 "geef me de blauwe kubus" -> "give me the blue cube"), texting
 spellings with digits ("n2", "1st", "either 1"), a side before the noun ("the right side
-holder"), and shares of the way said in per cent
+holder"), "+" between words as "and", and shares of the way said in per cent
 ("50%" -> "halfway")."""
 
 from __future__ import annotations
@@ -40,6 +40,8 @@ _NOUN_COLOUR = re.compile(rf"(?<![\w])({'|'.join(_NOUNS)})\s+({'|'.join(_COLOURS
 #: Per cent of the way -> the words the push reader knows.
 _SHARES: dict[str, str] = lexicon.word_map("rewording.PER_CENT")
 _PER_CENT = re.compile(r"\b(\d{1,3})\s?%")
+#: "open right holder + fuse in it": a plus between words is "and".
+_PLUS = re.compile(r"(?<=[a-z])\s+\+\s+(?=[a-z])", re.IGNORECASE)
 #: "the right side holder": a side said before the noun, as "the right holder".
 _SIDE_NOUN = re.compile(
     rf"\b(left|right)[- ]side\s+(?=(?:{'|'.join(sorted(KIND_WORDS, key=len, reverse=True))}|one)\b)", re.IGNORECASE
@@ -48,6 +50,6 @@ _SIDE_NOUN = re.compile(
 
 def in_english(text: str) -> str:
     """*text* with the Spanish, Dutch and French words of the lexicon in English and "50%" as "halfway"."""
-    out = _SIDE_NOUN.sub(r"\1 ", _NOUN_COLOUR.sub(r"\2 \1", text))
+    out = _SIDE_NOUN.sub(r"\1 ", _NOUN_COLOUR.sub(r"\2 \1", _PLUS.sub(" and ", text)))
     out = _LOAN.sub(lambda m: _LOANWORDS[m.group(1).lower()], out)
     return _PER_CENT.sub(lambda m: _SHARES.get(m.group(1), m.group(0)), out)
