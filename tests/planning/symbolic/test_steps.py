@@ -58,3 +58,8 @@ def test_reasons_before_so_are_remarks() -> None:
     complex_ = scene("complex", 0)
     text = "the yellow one is for the customer, so give it to me, then he can take it home"
     assert read_instruction(text, *complex_).goal.literals == [HandOver(object="5")]
+
+
+def test_in_it_is_never_the_object_itself() -> None:
+    text = "the red case is for rejects, and the red cube failed inspection, so the red cube goes in it"
+    assert read_instruction(text, *SIMPLE).goal.literals == [Inside(object="3", container="2")]

@@ -104,8 +104,8 @@ def resolve_in(ctx: Context, np: NounPhrase | None, role: Role, clause_ids: list
         for ids in reversed(ctx.mentions):
             if ids == clause_ids or (set(ids) <= set(clause_ids) and clause_ids):
                 continue
-            if role is Role.ITEM and not all(_fits(ctx, m, role) for m in ids):
-                continue  # "it" as the thing moved is not the case named last
+            if role in (Role.ITEM, Role.CONTAINER) and not all(_fits(ctx, m, role) for m in ids):
+                continue  # "it" as the thing moved is not the case named last, nor "in it" the cube
             if (want_many and len(ids) > 1) or (not want_many and len(ids) == 1):
                 return Reference(list(ids), Mode.ALL if want_many else Mode.ONE)
             if not want_many and len(ids) > 1:
