@@ -55,3 +55,12 @@ def test_counted_pushes_after_a_topic_and_a_plus_as_and() -> None:
     ]
     literals = read_instruction("opn mid holdr + fuse in thx", *fuse).goal.literals
     assert [lit.type for lit in literals] == ["drawer_open", "inside"]
+
+
+def test_a_count_said_as_a_sentence_and_away_from_the_base() -> None:
+    assert read_instruction("push the red cube right. Twice.", *SIMPLE).goal.literals == [
+        Push(object="3", directions=["right", "right"])
+    ]
+    assert read_instruction("push the red cube away from your base", *SIMPLE).goal.literals == [
+        Push(object="3", directions=["forward"])
+    ]

@@ -146,6 +146,7 @@ def directions_at(tokens: list[Token], start: int) -> tuple[list[str], int]:
         if said is not None:  # "15 cm towards the robot"; not "forward, toward you"
             direction, glossed = said
             out += [direction] * (pending or 1)
+            single = None if pending else direction
             pending = None
             i = glossed
             continue

@@ -403,6 +403,11 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
                 break
             i += 1
             continue
+        glossed, k = directions_at(tokens, i) if w == "away" and nxt == "from" and dest is None else ([], i)
+        if glossed:  # "push it away from your base": forward
+            dest = Destination(Dest.DIRECTIONS, directions=glossed)
+            i = k
+            continue
         if w == "away" and (_later_destination(tokens, i + 1) or i + 1 >= n):
             # "put the cube away (in the blue case)": into a case
             if not _later_destination(tokens, i + 1):

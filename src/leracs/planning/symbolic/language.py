@@ -264,7 +264,7 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
     ctx = Context(environment, markers, loose=indifferent(text))
     clauses: list[Clause] = []
     pending_correction = False
-    read = [tokenize(s) for s in sentences(text)]
+    read = _counts_joined([tokenize(s) for s in sentences(text)])
     ctx.note([f'reading "{t.surface}" as "{t.text}"' for tokens in read for t in tokens if t.guessed])
     ctx.rectangles_named = any(KIND_WORDS.get(t.text) == "rectangle" for tokens in read for t in tokens)
     for tokens in join_fragments([reframed(_plain(tokens)) for tokens in read]):
@@ -368,6 +368,17 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
                 f'I did not understand what to do in "{instruction.strip()}"; {CAPABILITIES}. What should I do?'
             )
     return und
+
+
+def _counts_joined(read: list[list[Token]]) -> list[list[Token]]:
+    """A sentence that only says how far to push ("Twice.") joins the sentence before it."""
+    out: list[list[Token]] = []
+    for tokens in read:
+        if out and push_modifier(tokens):
+            out[-1] = [*out[-1], Token(",", False, ","), *tokens]
+        else:
+            out.append(tokens)
+    return out
 
 
 def _plain(tokens: list[Token]) -> list[Token]:
