@@ -4,7 +4,7 @@ from the left")."""
 
 from __future__ import annotations
 
-from leracs.planning.goal import Beside, HandOver, Inside, Push
+from leracs.planning.goal import Beside, HandOver, Inside, OnTop, Push
 from leracs.planning.symbolic.language import read_instruction
 
 from .helpers import scene
@@ -52,3 +52,8 @@ def test_texting_and_lead_ins() -> None:
     assert read_instruction(text, *SIMPLE).goal.literals == [Inside(object=["3", "4"], container="2")]
     text = "Begin by pushing the blue cube one step rightwards."
     assert read_instruction(text, *SIMPLE).goal.literals == [Push(object="4", directions=["right"])]
+
+
+def test_a_later_ordinal_counts_the_same_kind_from_the_same_side() -> None:
+    text = "Take the first cube counting from the left and stack it on the second one."
+    assert read_instruction(text, *SIMPLE).goal.literals == [OnTop(object="3", support="4")]

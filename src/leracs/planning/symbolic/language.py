@@ -68,6 +68,7 @@ from leracs.planning.symbolic.references import NounPhrase, Role
 from leracs.planning.symbolic.requests import restate
 from leracs.planning.symbolic.rewording import in_english
 from leracs.planning.symbolic.sliding import described_beside
+from leracs.planning.symbolic.spatial import ordinals_carried
 from leracs.planning.symbolic.towers import read_tower
 from leracs.planning.symbolic.unknowns import asks_unknown
 from leracs.robot.markers import MarkerMap
@@ -384,7 +385,8 @@ def _counts_joined(read: list[list[Token]]) -> list[list[Token]]:
 def _plain(tokens: list[Token]) -> list[Token]:
     """One sentence with pushes corrected or said first in the plain shape, and reasons before
     ", so" as remarks."""
-    return reasons_as_remarks(pushes_for(corrected_pushes(tokens)), lambda rest: restate(rest) is not rest)
+    plain = ordinals_carried(pushes_for(corrected_pushes(tokens)))
+    return reasons_as_remarks(plain, lambda rest: restate(rest) is not rest)
 
 
 def _only_picks_up_for(clause: Clause, after: list[Clause]) -> bool:

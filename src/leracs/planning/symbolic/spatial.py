@@ -279,3 +279,24 @@ def rank(qualifiers: list[Qualifier], ids: list[str], markers: MarkerMap) -> lis
         scale = 1.0 if q.tolerance == POSITION_TIE_M else max(abs(chosen), 1e-9)
         left = [m for m in order if abs(values[m] - chosen) < q.tolerance * scale]
     return left
+
+
+def ordinals_carried(tokens: list[Token]) -> list[Token]:
+    """ "the first cube (counting) from the left ... the second one": the later ordinal counts
+    the same kind from the same side ("the second cube from the left")."""
+    out = list(tokens)
+    said: list[Token] | None = None
+    k = -1
+    while k + 2 < len(out):
+        k += 1
+        if out[k].text not in ORDINALS or out[k + 1].text not in lexicon.KIND_WORDS:
+            continue
+        j = k + 2 + (k + 2 < len(out) and out[k + 2].text in ("count", "counting"))
+        after = [t.text for t in out[j : j + 3]]
+        if after[:1] == ["from"] and len(after) == 3 and after[2] in _SIDES:
+            if out[k + 1].text != "one":
+                said = [out[k + 1], *out[j : j + 3]]
+            del out[k + 2 : j]  # "counting from the left": from the left
+        elif said is not None and out[k + 1].text == "one" and after[:1] != ["from"]:
+            out[k + 1 : k + 2] = said
+    return out
