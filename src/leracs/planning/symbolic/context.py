@@ -104,8 +104,8 @@ def resolve_in(ctx: Context, np: NounPhrase | None, role: Role, clause_ids: list
         for ids in reversed(ctx.mentions):
             if ids == clause_ids or (set(ids) <= set(clause_ids) and clause_ids):
                 continue
-            if role is Role.ITEM and not all(_fits(ctx, m, role) for m in ids):
-                continue  # "it" as the thing moved is not the case named last
+            if role in (Role.ITEM, Role.CONTAINER) and not all(_fits(ctx, m, role) for m in ids):
+                continue  # "it" as the thing moved is not the case named last, nor "in it" the cube
             if (want_many and len(ids) > 1) or (not want_many and len(ids) == 1):
                 return Reference(list(ids), Mode.ALL if want_many else Mode.ONE)
             if not want_many and len(ids) > 1:
@@ -171,6 +171,9 @@ def remember_objects(ctx: Context, clause: Clause, role: Role = Role.ANY) -> Non
             i = max(j, i + 1)
     for np in reversed(nps):  # the first one named (the object) is the one "it" means later
         ref = resolve(np, role, ctx.environment, ctx.markers) if np.pronoun is None else None
+        kindless = ref is not None and role is Role.ANY and np.kind in (None, "thing") and bool(np.places)
+        if kindless and ref is not None and resolve(np, Role.ITEM, ctx.environment, ctx.markers).ids != ref.ids:
+            continue  # "the third one from the left, hand it to me": counting the cases or not?
         if ref is not None and ref.ok:
             ctx.mentions.append(ref.ids)
 

@@ -337,9 +337,10 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
                 dest = Destination(Dest.TOWARD, np, fraction=None, text="towards")
                 i = k
                 continue
-            if nxt in ("me", "you", "us"):
-                dest = Destination(Dest.DIRECTIONS, directions=["forward"], text="towards me")
-                i += 2
+            directions, k = directions_at(tokens, i) if dest is None else ([], i)
+            if directions:  # "toward you": backward; not after "forward"
+                dest = Destination(Dest.DIRECTIONS, directions=directions)
+                i = k
                 continue
             i += 1
             continue
@@ -401,6 +402,11 @@ def parse_destination(tokens: list[Token], start: int) -> tuple[Destination | No
                 dest = Destination(Dest.TABLE_PLACE, text=" ".join(t.text for t in tokens[i:]))
                 break
             i += 1
+            continue
+        glossed, k = directions_at(tokens, i) if w == "away" and nxt == "from" and dest is None else ([], i)
+        if glossed:  # "push it away from your base": forward
+            dest = Destination(Dest.DIRECTIONS, directions=glossed)
+            i = k
             continue
         if w == "away" and (_later_destination(tokens, i + 1) or i + 1 >= n):
             # "put the cube away (in the blue case)": into a case

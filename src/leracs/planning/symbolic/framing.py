@@ -26,6 +26,7 @@ import re
 
 from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.lexicon import CORRECTION_WORDS, KIND_WORDS, VERBS, Token, is_adverb
+from leracs.planning.symbolic.manners import only_holding, touching, without_times
 from leracs.planning.symbolic.phrases import find_np, parse_np
 from leracs.planning.symbolic.refining import place_said_again
 from leracs.planning.symbolic.relatives import free_relatives
@@ -51,19 +52,8 @@ _FRAGMENT_WORDS: frozenset[str] = lexicon.word_set("framing._FRAGMENT_WORDS")
 
 def reframed(tokens: list[Token]) -> list[Token]:
     """One sentence in the plain shape: no hedges, no frame, no cleft, steps in order."""
-    return in_order(unclefted(without_frame(drop_hedges(touching(free_relatives(tokens))))))
-
-
-def touching(tokens: list[Token]) -> list[Token]:
-    """ "push X so it is touching Y" / "until it touches Y" as "push X next to Y"."""
-    texts = [t.text for t in tokens]
-    for k in range(1, len(texts) - 2):
-        j = k + 1 + (texts[k + 1 : k + 2] == ["that"])
-        j += texts[j : j + 1] in (["it"], ["they"])
-        j += texts[j : j + 1] in (["is"], ["are"])
-        if texts[k] in ("so", "until") and texts[j : j + 1] in (["touching"], ["touches"], ["touch"]):
-            return [*tokens[:k], Token("next", False, "next"), Token("to", False, "to"), *tokens[j + 1 :]]
-    return tokens
+    plain = free_relatives(without_times(tokens))
+    return in_order(unclefted(without_frame(drop_hedges(only_holding(touching(plain))))))
 
 
 def indifferent(text: str) -> bool:
@@ -319,10 +309,12 @@ def _empty(part: list[Token]) -> bool:
     return tuple(texts) in _EMPTY_PARTS
 
 
-def drop_asides(parts: list[list[Token]]) -> list[list[Token]]:
+def drop_asides(parts: list[list[Token]], steps: frozenset[int] = frozenset()) -> list[list[Token]]:
     """The comma parts without asides, and the parts an aside cut apart joined again: a
     subject and its predicate ("the red block, ..., belongs in the blue case"), a verb and
-    its object ("push, not carry, the red cube ...")."""
+    its object ("push, not carry, the red cube ..."). The parts at *steps* (indices) follow
+    "then": a new step ("open the middle holder, then the one on the right"), not a place
+    said again."""
     out: list[list[Token]] = []
     cut = False
     for k, part in enumerate(parts):
@@ -332,14 +324,14 @@ def drop_asides(parts: list[list[Token]]) -> list[list[Token]]:
             out.append(part)
             cut = False
             continue
-        refined = place_said_again(out[-1], part) if k > 0 and out else None
+        refined = place_said_again(out[-1], part) if k > 0 and out and k not in steps else None
         if refined is not None:
             out[-1], cut = refined, True  # "the second cube, the one on the right, ..."
             continue
         if cut and out and k > 1 and place_said_again(parts[k - 2], parts[k - 1]) and part[0].text in _INTO:
             out[-1], cut = [*out[-1], *part], False  # "..., the one on the right, in the first case"
             continue
-        if k > 0 and (_aside(part) or _restates(parts[k - 1], part)) and len(parts) > 1:
+        if k > 0 and k not in steps and (_aside(part) or _restates(parts[k - 1], part)) and len(parts) > 1:
             cut = True
             continue
         if cut and out:

@@ -16,11 +16,11 @@ understood (then the goal is empty and nothing is planned).
 
 from __future__ import annotations
 
-from leracs.planning.goal import DrawerOpen, Goal, Inside
+from leracs.planning.goal import Goal
 from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.bare_ids import name_objects
-from leracs.planning.symbolic.clauses import Clause, ClauseKind, classify, split_clauses
-from leracs.planning.symbolic.conditions import holds
+from leracs.planning.symbolic.clauses import Clause, ClauseKind, classify, split_clauses, steps_of
+from leracs.planning.symbolic.conditions import ask_if_forbidden, condition_checked
 from leracs.planning.symbolic.corrections import (
     alternative,
     correct,
@@ -30,7 +30,7 @@ from leracs.planning.symbolic.corrections import (
     retracting_action,
     takes_back,
 )
-from leracs.planning.symbolic.counts import push_modifier
+from leracs.planning.symbolic.counts import corrected_pushes, push_modifier, pushes_for
 from leracs.planning.symbolic.destinations import shares_out
 from leracs.planning.symbolic.framing import (
     drop_asides,
@@ -43,16 +43,12 @@ from leracs.planning.symbolic.framing import (
 )
 from leracs.planning.symbolic.headings import brackets_as_commas, numbered_steps, without_addressee, without_heading
 from leracs.planning.symbolic.lexicon import (
-    COLOUR_WORDS,
     CONDITION_WORDS,
-    EXCEPT_WORDS,
     KIND_WORDS,
-    VERBS,
     Token,
     normalise,
     sentences,
     tokenize,
-    unknown_words,
 )
 from leracs.planning.symbolic.literals import (
     CAPABILITIES,
@@ -64,14 +60,18 @@ from leracs.planning.symbolic.literals import (
     tidy,
     vice_versa,
 )
+from leracs.planning.symbolic.manners import reasons_as_remarks
 from leracs.planning.symbolic.merging import merge
-from leracs.planning.symbolic.phrases import Dest, Destination, find_np, parse_np
-from leracs.planning.symbolic.references import NounPhrase, Role, on_the_table
+from leracs.planning.symbolic.notation import in_words
+from leracs.planning.symbolic.phrases import Dest, Destination, parse_np
+from leracs.planning.symbolic.references import NounPhrase, Role
 from leracs.planning.symbolic.requests import restate
 from leracs.planning.symbolic.rewording import in_english
+from leracs.planning.symbolic.sliding import described_beside
+from leracs.planning.symbolic.spatial import ordinals_carried
 from leracs.planning.symbolic.towers import read_tower
+from leracs.planning.symbolic.unknowns import asks_unknown
 from leracs.robot.markers import MarkerMap
-from leracs.scene.entities import StateKind
 from leracs.scene.environment import Environment
 
 __all__ = ["CAPABILITIES", "Understanding", "read_instruction"]
@@ -111,7 +111,8 @@ def _clauses_of(tokens: list[Token]) -> list[Clause]:
             for lower, upper in zip(tower.chain, tower.chain[1:], strict=False)
         ]
     out: list[Clause] = []
-    for part in _join_parts(drop_asides(split_clauses(tokens))):
+    parts = split_clauses(tokens)
+    for part in _join_parts(drop_asides(parts, steps_of(tokens, parts))):
         verbless_after_action = (
             bool(out) and out[-1].kind == ClauseKind.ACTION and _bare_np(part[: _np_end(part)]) is not None
         )
@@ -126,12 +127,15 @@ def _clauses_of(tokens: list[Token]) -> list[Clause]:
         if place is not None and place.kind in _CONTAINER_KINDS:
             out[-1].destination = Destination(Dest.UNCLEAR, place)  # "the same with the blue cube and the blue case"
             continue
-        kept = (verbless_after_action and not _has_verb(part)) or names_again(part)
-        restated = part if kept else restate(part)
+        restated = restate(part)
+        held = restated is not part and restated[0].text == "pick"  # "..., and the fuse in your gripper"
+        if (verbless_after_action and not _has_verb(part) and not held) or names_again(part):
+            restated = part
         pieces = [part] if restated is part else split_clauses(restated)
         part_text = " ".join(t.surface for t in part)
         for piece in pieces:
-            out.append(classify(piece, part_text if len(pieces) == 1 else " ".join(t.surface for t in piece)))
+            said = part_text if len(pieces) == 1 else " ".join(t.surface for t in piece)
+            out.append((None if out else described_beside(piece, said)) or classify(piece, said))
     return out
 
 
@@ -256,15 +260,15 @@ def _wish_subjects(part: list[Token], nxt: list[Token]) -> bool:
 
 def read_instruction(instruction: str, environment: Environment, markers: MarkerMap | None = None) -> Understanding:
     """Parse *instruction* into a goal over *environment* (markers give "middle" and such)."""
-    plain = brackets_as_commas(without_heading(numbered_steps(without_addressee(in_english(instruction)))))
+    plain = brackets_as_commas(without_heading(numbered_steps(without_addressee(in_english(in_words(instruction))))))
     text = name_objects(normalise(plain), environment)
     ctx = Context(environment, markers, loose=indifferent(text))
     clauses: list[Clause] = []
     pending_correction = False
-    read = [tokenize(s) for s in sentences(text)]
+    read = _counts_joined([tokenize(s) for s in sentences(text)])
     ctx.note([f'reading "{t.surface}" as "{t.text}"' for tokens in read for t in tokens if t.guessed])
     ctx.rectangles_named = any(KIND_WORDS.get(t.text) == "rectangle" for tokens in read for t in tokens)
-    for tokens in join_fragments([reframed(tokens) for tokens in read]):
+    for tokens in join_fragments([reframed(_plain(tokens)) for tokens in read]):
         for clause in _sentence_clauses(tower_command(tokens)):
             words = [Token(w, False, w) for w in clause.text.split()]
             last = next((c for c in reversed(clauses) if c.kind == ClauseKind.ACTION), None)
@@ -308,7 +312,7 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
     previous: Clause | None = None
     for k, clause in enumerate(clauses):
         ctx.begin_clause()
-        if _asks_unknown(ctx, clause):
+        if asks_unknown(ctx, clause):
             continue
         if _only_picks_up_for(clause, clauses[k + 1 : k + 2]):
             remember_objects(ctx, clause, Role.ITEM)  # "take both cubes and put them in the blue case"
@@ -320,7 +324,7 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
             ctx.refuse(f'I cannot {clause.message}, so I left out "{clause.text}"')
             remember_objects(ctx, clause)
         elif clause.kind == ClauseKind.CONDITION:
-            _condition_checked(ctx, clause, text)
+            condition_checked(ctx, clause, text)
         elif clause.kind == ClauseKind.UNKNOWN:
             ctx.ask(f'I do not understand "{clause.text}"; {CAPABILITIES}. What should I do instead?')
         elif clause.kind == ClauseKind.VICE_VERSA:
@@ -334,6 +338,8 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
             placed = dest is not None and dest.kind in (Dest.INSIDE, Dest.ON, Dest.UNCLEAR)
             if verb in ("open", "give", "pick", "take") and placed:
                 verb = "put"  # "open the drawers and the fuse in the middle one"
+            if dest is not None and dest.kind is Dest.TO_USER:
+                verb = "give"  # "both holders open then fuse to me"
             inherited = Clause(
                 ClauseKind.ACTION,
                 clause.text,
@@ -351,7 +357,7 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
         else:
             remember_objects(ctx, clause)  # a remark ("there are two blocks"): its objects can be "it" later
     finish_picks(ctx)
-    _ask_if_forbidden(ctx, clauses)
+    ask_if_forbidden(ctx, clauses)
     und = ctx.understanding
     literals = [] if und.questions else tidy(ctx.literals, ctx.repeated)
     und.goal = Goal(literals=literals, separate=[] if und.questions else ctx.separate)
@@ -365,60 +371,22 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
     return und
 
 
-def _condition_checked(ctx: Context, clause: Clause, text: str) -> None:
-    """ "if the red case is empty, ...": go ahead when the Environment says it holds, else ask."""
-    held = holds(tokenize(clause.text), ctx.environment, ctx.markers, text)
-    if held:
-        ctx.note([f'"{clause.text}": it is, so I go ahead'])
-        remember_objects(ctx, clause)  # "if the red case is empty, put the red cube in it"
-    elif held is False:
-        ctx.ask(f'"{clause.text}": it is not; what should I do instead?')
-    else:
-        ctx.ask(f'I cannot check a condition such as "{clause.text}" before I act; what should I do now?')
-
-
-def _ask_if_forbidden(ctx: Context, clauses: list[Clause]) -> None:
-    """ "Put the fuse into holder 4, but don't open any drawers": the goal needs a closed
-    holder opened that the instruction did not ask to open, so it asks instead of planning."""
-    opened = {m for lit in ctx.literals if isinstance(lit, DrawerOpen) for m in lit.holder}
-    needed = set()
-    for literal in ctx.literals:
-        for marker in literal.container if isinstance(literal, Inside) else []:
-            entity = ctx.environment.by_marker(marker)
-            state = ctx.environment.state_of(entity) if entity is not None else None
-            if entity is not None and entity.kind == "fuse_holder" and state is not None:
-                needed |= {marker} if state.kind == StateKind.CLOSED and marker not in opened else set()
-    for clause in clauses:
-        forbids = any(VERBS.get(w) == "open" for w in clause.text.lower().split())
-        if clause.message == "constraint" and forbids and needed:
-            ctx.ask(f'"{clause.text}", but this needs a fuse holder opened; should I open it?')
-            return
-
-
-def _unread_colours(tokens: list[Token], phrases: list[NounPhrase]) -> list[str]:
-    """Colour words of an acting clause that none of its noun phrases read ("put the cube
-    in the case green"): dropped words that may change the goal. A colour after "not",
-    "instead of" or "rather than" only rules something out; one after "or" offers an
-    alternative (any one will do)."""
-    read = _colours_read(phrases)
-    out = []
-    for k, token in enumerate(tokens):
-        ruled_out = any(t.text in ("not", "instead", "than", "or") for t in tokens[max(0, k - 4) : k])
-        if token.text in COLOUR_WORDS and COLOUR_WORDS[token.text] not in read and not ruled_out:
-            out.append(token.surface)
-        elif token.marker is not None and token.marker not in read and not ruled_out:
-            out.append(f"marker {token.marker}")
+def _counts_joined(read: list[list[Token]]) -> list[list[Token]]:
+    """A sentence that only says how far to push ("Twice.") joins the sentence before it."""
+    out: list[list[Token]] = []
+    for tokens in read:
+        if out and push_modifier(tokens):
+            out[-1] = [*out[-1], Token(",", False, ","), *tokens]
+        else:
+            out.append(tokens)
     return out
 
 
-def _colours_read(phrases: list[NounPhrase]) -> set[str]:
-    """Every colour and marker id the noun phrases read (their own, those they rule out,
-    their anchors')."""
-    out: set[str] = set()
-    for np in phrases:
-        out |= {*np.colours, *np.not_colours, *([np.marker] if np.marker is not None else [])}
-        out |= _colours_read(np.excluded + [q.anchor for q in np.places if q.anchor is not None])
-    return out
+def _plain(tokens: list[Token]) -> list[Token]:
+    """One sentence with pushes corrected or said first in the plain shape, and reasons before
+    ", so" as remarks."""
+    plain = ordinals_carried(pushes_for(corrected_pushes(tokens)))
+    return reasons_as_remarks(plain, lambda rest: restate(rest) is not rest)
 
 
 def _only_picks_up_for(clause: Clause, after: list[Clause]) -> bool:
@@ -435,38 +403,3 @@ def _only_picks_up_for(clause: Clause, after: list[Clause]) -> bool:
         and bool(nxt.objects)
         and nxt.objects[0].pronoun in ("it", "them")
     )
-
-
-_DEGREE_WORDS = lexicon.word_set("language.DEGREE_WORDS")
-#: Clause kinds whose words become goal literals: an unknown word in them may change the goal.
-_ACTING = ("action", "ellipsis", "same", "conjunct")
-
-
-def _asks_unknown(ctx: Context, clause: Clause) -> bool:
-    """Ask about the words of an acting clause the lexicon does not know ("turn it upside
-    down", "on the gizmo"): they may change what is meant, so nothing is guessed."""
-    tokens = tokenize(clause.text.lower())
-    if clause.kind == ClauseKind.FILLER and tokens and unknown_words(tokens[:1]) and find_np(tokens, 1)[0] is not None:
-        clause = Clause(ClauseKind.ACTION, clause.text)  # "... and wiggle it": an unknown verb on an object
-    if clause.kind not in _ACTING:
-        return False
-    unknown = unknown_words(tokens)
-    phrases = [*clause.objects, *([clause.destination.np] if clause.destination and clause.destination.np else [])]
-    if not any(np.excluded for np in phrases):
-        unknown += [t.surface for t in tokens if t.text in EXCEPT_WORDS]  # "except" that left nothing out
-    if not any(np.places for np in phrases) and clause.verb != "push":
-        unknown += [t.surface for t in tokens if t.text in _DEGREE_WORDS]  # "whichever cube is closer to ..."
-    unread = [] if clause.corrected or clause.sort or clause.verb == "stack" else _unread_colours(tokens, phrases)
-    if unread and not unknown:
-        said = ", ".join(f'"{w}"' for w in unread)
-        ctx.ask(f'I did not see what {said} belongs to in "{clause.text}"; could you say it another way?')
-        return True
-    if not unknown:
-        return False
-    said = ", ".join(f'"{w}"' for w in unknown)
-    word = "word" if len(unknown) == 1 else "words"
-    ctx.ask(
-        f'I do not know the {word} {said} in "{clause.text}"; on the table are {on_the_table(ctx.environment)}. '
-        "Could you say it in other words?"
-    )
-    return True

@@ -79,6 +79,12 @@ def act(ctx: Context, clause: Clause) -> None:
         place = NounPhrase(text="there", marker=there, kind=box.kind if box is not None else None)
         clause.destination = dest = Destination(Dest.INSIDE, place)
         kind = Dest.INSIDE  # "open the right holder and put the fuse there": into the container just named
+    said_np = dest.np if dest is not None else None
+    where_it_is = kind is Dest.AT_POSITION and dest is not None and dest.text == "where"
+    there = _there(ctx) if there is None and where_it_is and said_np is not None and said_np.pronoun == "it" else there
+    if there is not None and kind is Dest.AT_POSITION:  # "..., so the red cube goes there": the case named
+        clause.destination = dest = Destination(Dest.INSIDE, NounPhrase(text="there", marker=there))
+        kind, verb = Dest.INSIDE, "put"
     if kind is Dest.TABLE_PLACE:
         ctx.refuse(
             f"I cannot carry an object to a spot on the table (only into a case, onto another object, "
@@ -122,6 +128,9 @@ def act(ctx: Context, clause: Clause) -> None:
     if kind is Dest.ON_TABLE:
         _on_table(ctx, clause)
         return
+    if kind is Dest.INSIDE and _two_open_choices(ctx, clause):
+        ctx.ask(f'which object should go into which container ("{clause.text}")? Please name them')
+        return
     if kind is Dest.INSIDE or clause.sort or clause.separate:
         _inside(ctx, clause)
         return
@@ -152,6 +161,22 @@ def act(ctx: Context, clause: Clause) -> None:
         _inside(ctx, clause)
         return
     ctx.ask(f"where should the object go (\"{clause.text}\")? {CAPABILITIES}")
+
+
+def _two_open_choices(ctx: Context, clause: Clause) -> bool:
+    """ "Block in box." with two blocks and two boxes: the object and the container are both
+    a bare noun that fits several, so which goes where is not said (not "cube to me")."""
+    phrases = [*clause.objects[:1], *([clause.destination.np] if clause.destination else [])]
+    if ctx.loose or len(clause.objects) != 1 or len(phrases) != 2:
+        return False
+    for np in phrases:
+        if np is None or not np.bare or np.plural or np.pronoun or np.colours or np.marker:
+            return False
+        if np.adjectives or np.places:
+            return False
+        if len(resolve(np, Role.ANY, ctx.environment, ctx.markers, loose=True).ids) < 2:
+            return False
+    return True
 
 
 def _there(ctx: Context) -> str | None:

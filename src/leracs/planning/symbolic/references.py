@@ -255,6 +255,9 @@ def resolve(
                 return Reference([], mode, question=anchor.question)
     if np.other and mode is Mode.ONE and len(ids) > 1:
         mode = Mode.ANY  # "the other block" after "one of the blocks": distinct from that one
+    if np.text.split()[:1] == ["anything"] and len(ids) > 1:  # "anything but the cubes": one of them, or all?
+        return Reference([], mode, question=f'by "{_phrase(np)}" do you mean one of {list_objects(ids, environment)}, '
+                         "or all of them?")
     generic = not np.colours and np.marker is None and not np.adjectives and not np.other
     if mode is Mode.ONE and len(ids) > 1 and generic and (loose or np.bare):
         notes.append(f"any of {list_objects(ids, environment)} will do for \"{_phrase(np)}\"")
@@ -273,14 +276,16 @@ def resolve(
 
 
 def all_blocks_question(np: NounPhrase, environment: Environment) -> str | None:
-    """ "put ALL the blocks in the red box" with rectangles on the table: the cubes only, or
-    the rectangles too? (a question; None when the phrase is not "all the blocks")."""
-    if np.quantifier is not Mode.ALL or np.kind != "cube" or "blocks" not in np.text.split() or np.colours:
+    """ "put ALL the blocks in the red box" (or "every block except the red cube") with
+    rectangles on the table: the cubes only, or the rectangles too? (a question; None when
+    the phrase is not "all the blocks")."""
+    said_blocks = bool({"block", "blocks"} & set(np.text.split()))
+    if np.quantifier is not Mode.ALL or np.kind != "cube" or not said_blocks or np.colours:
         return None
     cubes = [e.marker_id for e in environment.objects if e.kind == "cube" and e.marker_id is not None]
     rectangles = [e.marker_id for e in environment.objects if e.kind == "rectangle" and e.marker_id is not None]
-    if not rectangles or np.excluded:
-        return None
+    if not rectangles or any(other.kind == "rectangle" for other in np.excluded):
+        return None  # "all the blocks except the rectangles": the cubes
     return (
         f'by "{_phrase(np)}" do you mean {list_objects(cubes, environment, "and")}, '
         f'or {list_objects(rectangles, environment, "and")} too?'
