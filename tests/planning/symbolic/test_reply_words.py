@@ -196,3 +196,8 @@ def test_a_place_for_an_object_and_a_restatement_after_but() -> None:
     )
     assert reading.act is Act.EDIT, reading.reply
     assert goal_of(reading) == [inside("3", "2"), inside("4", "1")]
+
+
+def test_which_goes_where_asks_for_the_object_first_and_an_answer_fills_it() -> None:
+    reading = answered("simple", "put cube in case pls", "the blue one")
+    assert goal_of(reading)[0]["object"] == ["4"]

@@ -35,6 +35,7 @@ from leracs.planning.symbolic.references import (
     NounPhrase,
     Role,
     describe_id,
+    list_objects,
     resolve,
 )
 from leracs.planning.symbolic.sliding import push_literals, swap_literals, vice_versa
@@ -129,7 +130,10 @@ def act(ctx: Context, clause: Clause) -> None:
         _on_table(ctx, clause)
         return
     if kind is Dest.INSIDE and _two_open_choices(ctx, clause):
-        ctx.ask(f'which object should go into which container ("{clause.text}")? Please name them')
+        # which goes where is not said: ask for the object first, as for "the cube" (an answer fills it)
+        np = clause.objects[0]
+        ids = resolve(np, Role.ANY, ctx.environment, ctx.markers, loose=True).ids
+        ctx.ask(f'which one do you mean by "{np.text}": {list_objects(ids, ctx.environment)}?')
         return
     if kind is Dest.INSIDE or clause.sort or clause.separate:
         _inside(ctx, clause)
