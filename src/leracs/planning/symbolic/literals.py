@@ -132,8 +132,8 @@ def act(ctx: Context, clause: Clause) -> None:
     if kind is Dest.INSIDE and _two_open_choices(ctx, clause):
         # which goes where is not said: ask for the object first, as for "the cube" (an answer fills it)
         np = clause.objects[0]
-        ids = resolve(np, Role.ANY, ctx.environment, ctx.markers, loose=True).ids
-        ctx.ask(f'which one do you mean by "{np.text}": {list_objects(ids, ctx.environment)}?')
+        options = resolve(np, Role.ANY, ctx.environment, ctx.markers, loose=True).ids
+        ctx.ask(f'which one do you mean by "{np.text}": {list_objects(options, ctx.environment)}?')
         return
     if kind is Dest.INSIDE or clause.sort or clause.separate:
         _inside(ctx, clause)
