@@ -318,6 +318,9 @@ _BARE_IDS = (
     re.compile(r"(?<![\w#.])()(\d{1,3})(?=\s*" + _ARROWS + ")"),
     re.compile(r"(" + _ARROWS + r")\s*(\d{1,3})(?!\w|\.\d)"),
     re.compile(r"\b(open\s+|into\s+|(?:pos|position|spot|place)\s+of\s+)(\d{1,3})" + _CLAUSE_END),
+    # "in pos 4", "rack position 0, open it": a place word before a number (not "position 3 in ...")
+    re.compile(r"(?:\b(in|into|at|to|on)\s+(?:the\s+)?|^)(?:" + "|".join(word_tuple("lexicon.POSITION_WORDS"))
+               + r")\s+(\d{1,3})(?=\s*(?:$|[,.;!?]|and\b|then\b))"),
 )
 _LEAD_VERBS = sorted(set(VERBS) | {typo for typo, fixed in TYPOS.items() if fixed.split()[0] in VERBS}, key=len)
 #: A bare number before a verb at the start of a clause is a marker id ("0 handover").
@@ -328,6 +331,18 @@ _ONE = re.compile(r"(?<![\w#.])()1(?=\s+of\b)|\b((?:" + _ONE_AFTER + r") )1(?!\w
 #: A correction spoken without commas ("in the blue no wait the red case"): commas around it.
 _SPOKEN_CORRECTION = re.compile(
     r"(?<=[a-z0-9])\s+(" + "|".join(word_tuple("lexicon.SPOKEN_CORRECTIONS")) + r")\s+(?=(?:the|in|into|on|onto)\b)"
+)
+_HESITATION_AFTER_AND = re.compile(
+    r"\b(and|then|also),?\s+(?:" + "|".join(word_tuple("corrections.HESITATIONS")) + r")\s*,?\s+"
+)
+#: "this / that" before a colour points at the object as "the" does ("that blue one"; "that
+#: one", "that case" stay: they point back).
+_DEMONSTRATIVE = re.compile(
+    r"\b(?:this|that)\s+(?=(?:" + "|".join(sorted(COLOUR_WORDS, key=len, reverse=True)) + r")\b)"
+)
+_THAT_ONES_SIDE = re.compile(
+    r"\b(on|to)\s+(?:that|this)\s+(?:" + "|".join(sorted(KIND_WORDS, key=len, reverse=True)) + r")(?:'s)?\s+"
+    r"(left|right)\b"
 )
 #: "right" that only stresses a place ("right up next to it", "right behind the case").
 _RIGHT_AT = re.compile(
@@ -357,12 +372,15 @@ def normalise(text: str) -> str:
     out = out.replace("\\", " ").lower()
     out = "".join(c for c in unicodedata.normalize("NFKD", out) if not unicodedata.combining(c))  # "sí", "olvídalo"
     out = _RIGHT_AT.sub("", out)
+    out = _HESITATION_AFTER_AND.sub(r"\1 ", out)  # "... and, hmm, the yellow one ...": the line goes on
+    out = _DEMONSTRATIVE.sub("the ", out)  # "... and that blue one to the left": as "the blue one"
+    out = _THAT_ONES_SIDE.sub(r"\1 its \2", out)  # "next to the nearest holder, on that holder's left"
     out = _SPOKEN_CORRECTION.sub(r", \1 ", out)
     out = _HAND_SIDE.sub(r"\1", _ONE.sub(lambda m: f"{m.group(1) or m.group(2) or ''}one", out))
     out = _ONE_IN_PLACE.sub(r"the \2 \1", out)
     out = _LEAD_ID.sub(lambda m: f"#{int(m.group(1))} ", out)
     for bare in _BARE_IDS:
-        out = bare.sub(lambda m: f"{m.group(1)} #{int(m.group(2))}", out)
+        out = bare.sub(lambda m: f"{m.group(1) or ''} #{int(m.group(2))}", out)
     out = _ARROW.sub(" to ", out)
     out = _DIRECTION_LIST.sub(r"\1 ", out)  # "left, left, left": three pushes, as "left left left"
     out = _DASH.sub(", ", out)  # "... -- scratch that, in the red case"
