@@ -65,3 +65,16 @@ def test_position_before_a_number_then_a_place_is_a_verb() -> None:
 
     assert normalise("position 3 in the red case") == "position 3 in the red case"
     assert normalise("rack position 0, open it").startswith("#0,")
+
+
+@pytest.mark.parametrize(
+    "said",
+    [
+        "get it to put the red cube in the red case",
+        "have it put the red cube in the red case",
+        "make it put the red cube in the red case",
+        "tell it to put the red cube in the red case",
+    ],
+)
+def test_a_request_about_the_robot_in_the_third_person(said: str) -> None:
+    assert goal("simple", said) == [inside("3", "2")]
