@@ -78,3 +78,9 @@ def test_position_before_a_number_then_a_place_is_a_verb() -> None:
 )
 def test_a_request_about_the_robot_in_the_third_person(said: str) -> None:
     assert goal("simple", said) == [inside("3", "2")]
+
+
+def test_one_per_case_after_a_placement_keeps_the_objects_apart() -> None:
+    env, markers = scene("complex", 0)
+    understanding = read_instruction("put both rectangles in the cases, one per case", env, markers)
+    assert understanding.goal.separate == [["5", "0"]]

@@ -185,6 +185,8 @@ def classify(tokens: list[Token], text: str) -> Clause:
     if w in _REASONS:  # "because I need the blue block for my demo": a remark, unless it asks for an action too
         acts = any(t.text in VERBS for t in words[1:])
         return Clause(ClauseKind.UNKNOWN if acts else ClauseKind.FILLER, text, message=w)
+    if tuple(t.text for t in words) in _ONE_EACH:  # "..., one in each": one object per container
+        return Clause(ClauseKind.ELLIPSIS, text, objects=[NounPhrase(text="one", pronoun="one")], separate=True)
     if w in FILLER_STARTS or (w == "where" and nxt == "there"):
         return Clause(ClauseKind.FILLER, text)  # "..., where there's a bit of room": a remark
     np, _ = parse_np(words, 0)
@@ -315,6 +317,7 @@ def _bare_other(np: NounPhrase) -> bool:
 
 _PUSH_NOUNS: frozenset[str] = lexicon.word_set("clauses._PUSH_NOUNS")
 _TOWER_WORDS: frozenset[str] = lexicon.word_set("towers._TOWER_WORDS")
+_ONE_EACH = frozenset(lexicon.phrase_tuple("clauses.ONE_EACH"))
 _REASONS: frozenset[str] = lexicon.word_set("clauses.REASONS")
 #: Words that end a request said without commas ("sort them please red in red blue in blue").
 _ENDING: frozenset[str] = lexicon.word_set("framing._FRAGMENT_WORDS") - {"me", "here", "there"}
