@@ -201,3 +201,8 @@ def test_a_place_for_an_object_and_a_restatement_after_but() -> None:
 def test_which_goes_where_asks_for_the_object_first_and_an_answer_fills_it() -> None:
     reading = answered("simple", "put cube in case pls", "the blue one")
     assert goal_of(reading)[0]["object"] == ["4"]
+
+
+def test_dutch_replies_are_read_as_their_english() -> None:
+    reading = read("zet de fuse in holder 0", "nee, de andere. holder 4", "fuse_rack")
+    assert goal_of(reading) == [inside("2", "4")]

@@ -26,6 +26,7 @@ from leracs.planning.symbolic.goal_edits.steps import step_objects
 from leracs.planning.symbolic.language import Understanding, read_instruction
 from leracs.planning.symbolic.lexicon import EDIT_PATTERNS as _P
 from leracs.planning.symbolic.lexicon import KIND_WORDS, normalise, sentences, tokenize
+from leracs.planning.symbolic.rewording import in_english
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
 
@@ -139,7 +140,7 @@ def _clean_sentence(sentence: str) -> str:
 def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
     """What *text* does to the conversation (see the module doc)."""
     environment, markers, plan = context.environment, context.markers, context.plan
-    text = list_items(_TAG_QUESTION.sub("?", _EMOJI_RE.sub(lambda m: _EMOJI[m.group(0)], text)))
+    text = list_items(_TAG_QUESTION.sub("?", _EMOJI_RE.sub(lambda m: _EMOJI[m.group(0)], in_english(text))))
     parts = answers.numbered(clean(_wrong_then_right(text)), environment)
     pending = state.pending
     goal = plan.goal if plan is not None else None  # the Goal under discussion: the one the plan was made for
