@@ -30,8 +30,10 @@ class MotionConfig:
     push_step_m: float = 0.05
     push_height_m: float = 0.018
     push_standoff_m: float = 0.03
-    #: Half the closed fingers' thickness across their broad face, the side that pushes (m).
+    #: Half the closed fingers' thickness across their broad face (m), and along their
+    #: finger axis (the edge that leads an unturned sideways push).
     tool_half_m: float = 0.008
+    tool_half_finger_axis_m: float = 0.013
     grasp_depth_m: float = 0.022
     release_gap_m: float = 0.012
     case_slot_offset_m: float = 0.036
@@ -55,14 +57,6 @@ def down_quat(yaw_rad: float) -> np.ndarray:
     from mink.lie import SO3  # imported when first needed: mink takes seconds to import
 
     return np.asarray((SO3.from_z_radians(yaw_rad) @ SO3(wxyz=Q_DOWN)).wxyz)
-
-
-def push_yaw_rad(direction: np.ndarray) -> float:
-    """The hand's yaw for a push along *direction* (x, y): the closed fingers' broad face
-    toward the object and the hand's 22 cm length across the push, so a sideways push
-    between neighbours in a row sweeps no more than a forward one (a quarter turn for
-    left and right)."""
-    return 0.0 if abs(float(direction[0])) > abs(float(direction[1])) else math.pi / 2
 
 
 def square_yaw(yaw_rad: float) -> float:

@@ -17,11 +17,13 @@ import numpy as np
 from leracs.robot import blocked
 from leracs.robot.base import CollisionError, Pose, RobotError
 from leracs.robot.calls import Call
-from leracs.robot.context import ExecutionContext, MotionConfig, down_quat, push_yaw_rad, square_yaw
+from leracs.robot.context import ExecutionContext, MotionConfig, down_quat, square_yaw
 from leracs.robot.markers import MarkerInfo
+from leracs.robot.push_hand import push_pose
 from leracs.robot.registry import ArgSpec, ArgType, Pre, PrimitiveRegistry
 from leracs.robot.symbolic import SymbolicState, capacity, is_graspable
 from leracs.scene.entities import Entity, State, StateKind
+from leracs.scene.footprint import Footprint
 from leracs.scene.layout import (
     CASE_WALL_M,
     FUSE_HOLDER_HANDLE_FROM_MARKER_M,
@@ -485,9 +487,8 @@ def _push_once(ctx: ExecutionContext, marker_id: str, info: MarkerInfo, d: np.nd
         return
     centre = info.position_m[:2]
     z = min(cfg.push_height_m, 0.5 * info.height_m) + float(info.top_z_m - info.height_m)
-    start = _push_start(cfg, info, d)
-    end = centre + d * (distance_m - _reach_along(cfg, info, d))
-    quat = down_quat(push_yaw_rad(d))
+    yaw, start, end = _push_pose(ctx, info, d, distance_m)
+    quat = down_quat(yaw)
     ctx.robot.move_to(Pose(np.array([start[0], start[1], info.top_z_m + 0.05]), quat), approach="lift")
     ctx.robot.move_to(Pose(np.array([start[0], start[1], z]), quat))
     ctx.robot.move_to(Pose(np.array([end[0], end[1], z]), quat), speed=0.3)
@@ -499,21 +500,27 @@ def _push_once(ctx: ExecutionContext, marker_id: str, info: MarkerInfo, d: np.nd
     ctx.markers[marker_id] = info.moved_to(moved)
 
 
-def _reach_along(cfg: MotionConfig, info: MarkerInfo, d: np.ndarray) -> float:
-    """From the object's centre to the middle of the closed fingers touching it from behind
-    (m); the fingers push with their broad face (:func:`push_yaw_rad`)."""
-    return half_extent_along(info.size_m or (0.045, 0.045), info.yaw_rad, d) + cfg.tool_half_m
+def _push_pose(
+    ctx: ExecutionContext, info: MarkerInfo, d: np.ndarray, distance_m: float
+) -> tuple[float, np.ndarray, np.ndarray]:
+    """The hand's yaw, and where the closed fingers go down and stop, to push the object of
+    *info* *distance_m* along *d* among the other stored objects (:func:`push_pose`)."""
+    half = half_extent_along(info.size_m or (0.045, 0.045), info.yaw_rad, d)
+    others = [_footprint(o) for o in ctx.markers.values() if o.marker_id != info.marker_id]
+    return push_pose(np.asarray(info.position_m[:2], float), half, d, distance_m, ctx.config, others)
 
 
-def _push_start(cfg: MotionConfig, info: MarkerInfo, d: np.ndarray) -> np.ndarray:
-    """Where the closed fingers go down to push the object of *info* along *d* (x, y; m)."""
-    return np.asarray(info.position_m[:2] - d * (_reach_along(cfg, info, d) + cfg.push_standoff_m))
+def _footprint(info: MarkerInfo) -> Footprint:
+    """What a stored object covers and how high it reaches (a container: its walls)."""
+    sx, sy = (info.size_m or (0.045, 0.045))[:2]
+    height = float(info.height_m) if info.is_container else float(info.top_z_m)
+    return Footprint.box(info.position_m[:2], (sx / 2, sy / 2), info.yaw_rad, max(height, 0.0))
 
 
 def _room_to_push_from(ctx: ExecutionContext, info: MarkerInfo, d: np.ndarray) -> bool:
     """Whether no other stored object stands where the fingers go down to push along *d*
     (a correction goes a way the plan did not check)."""
-    start = _push_start(ctx.config, info, d)
+    _, start, _ = _push_pose(ctx, info, d, ctx.config.push_step_m)
     for other in ctx.markers.values():
         if other.marker_id == info.marker_id:
             continue

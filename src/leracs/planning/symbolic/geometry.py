@@ -10,7 +10,7 @@ then fewest turns) whose every push keeps the object and the pushing fingers cle
 the other footprints and inside the reachable, visible part of the table. Footprints are
 per column: a tower is one, a case is as tall as its walls and what stands in it has its
 own (:meth:`leracs.planning.forward.PredictedWorld.footprints`, the forward model); the
-hand's sizes are those of franky-sim's Franka hand collision mesh (see :mod:`.hand`).
+pushing hand's sweep and yaw are the primitive's (:mod:`leracs.robot.push_hand`).
 """
 
 from __future__ import annotations
@@ -23,9 +23,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from leracs.planning.forward import footprint_radius_m, size_of
-from leracs.robot.context import MotionConfig, push_yaw_rad
+from leracs.robot.context import MotionConfig
 from leracs.robot.markers import MarkerInfo, MarkerMap
 from leracs.robot.primitives import DIRECTION_VECTORS, half_extent_along
+from leracs.robot.push_hand import push_pose, sweep_clear
 from leracs.scene.footprint import Footprint
 from leracs.scene.layout import (
     REACH_MAX_M,
@@ -35,15 +36,6 @@ from leracs.scene.layout import (
 
 #: Clearance kept between a pushed object and any other footprint (m).
 PUSH_MARGIN_M = 0.005
-#: Half extents (x, y) of the closed fingers around the TCP of the hand pointing down
-#: with yaw 0 (a forward or backward push), measured on the simulated Franka hand (m);
-#: a sideways push turns the hand a quarter (:func:`leracs.robot.context.push_yaw_rad`).
-FINGERS_HALF_M = (0.011, 0.027)
-#: Half extents (x, y) of the hand body above the fingers, yaw 0 (m).
-HAND_HALF_M = (0.0235, 0.1003)
-#: Height of the hand body's underside above the table while pushing (m): anything
-#: taller (a rectangle standing up, a tower, a rectangle in a case) must clear the hand.
-HAND_BOTTOM_Z_M = 0.055
 #: Spacing of the collision samples along one push (m).
 SAMPLE_STEP_M = 0.01
 _MOTION = MotionConfig()
@@ -91,7 +83,6 @@ class PushSpace:
         self.obstacles = list(obstacles)
         self.radius = footprint_radius_m(mover) + PUSH_MARGIN_M
         self.mover = mover
-        self._tall = [o for o in self.obstacles if o.height_m > HAND_BOTTOM_Z_M]
         self.allowed = min(0.0, self._clearance(self.start, self.radius)) - 1e-6
         self._edges: dict[tuple[tuple[int, int], str], bool] = {}
 
@@ -99,21 +90,6 @@ class PushSpace:
         if not self.obstacles:
             return math.inf
         return min(o.distance_m(point) for o in self.obstacles) - extra_m
-
-    def _tool_clear(self, start_m: np.ndarray, end_m: np.ndarray) -> bool:
-        """True when the fingers, and the hand above them, keep the margin to every obstacle
-        (to those taller than the hand's underside) while the TCP moves from *start_m* to
-        *end_m* along x or y: each sweeps a box, turned with the hand."""
-        centre = 0.5 * (start_m + end_m)
-        dx, dy = (abs(float(v)) / 2 for v in end_m - start_m)
-        turned = push_yaw_rad(end_m - start_m) != 0.0
-        finger_half = FINGERS_HALF_M[::-1] if turned else FINGERS_HALF_M
-        hand_half = HAND_HALF_M[::-1] if turned else HAND_HALF_M
-        fingers = Footprint.box(centre, (finger_half[0] + dx, finger_half[1] + dy), 0.0)
-        hand = Footprint.box(centre, (hand_half[0] + dx, hand_half[1] + dy), 0.0)
-        return not any(fingers.overlaps(o, PUSH_MARGIN_M) for o in self.obstacles) and not any(
-            hand.overlaps(o, PUSH_MARGIN_M) for o in self._tall
-        )
 
     def xy(self, node: tuple[int, int]) -> np.ndarray:
         return self.start + PUSH_STEP_M * np.array(node, float)
@@ -131,17 +107,15 @@ class PushSpace:
         if not _in_bounds(b):
             return False
         # As the primitive: the fingers start behind the object and stop short of its end
-        # position, their broad face toward it.
-        tool = _MOTION.tool_half_m
+        # position, the hand turned for a sideways push only where it needs the room.
         half = half_extent_along(size_of(self.mover), self.mover.yaw_rad, d)
-        tool_start = a - (half + tool + _MOTION.push_standoff_m) * d
-        tool_end = a + (PUSH_STEP_M - half - tool) * d
+        yaw, tool_start, tool_end = push_pose(a, half, d, PUSH_STEP_M, _MOTION, self.obstacles)
         # The arm cannot push low down closer to its base than the reach ring (it was seen to
         # fail at 28 cm).
         for tool_xy in (tool_start, tool_end):
             if not REACH_MIN_M <= math.hypot(float(tool_xy[0]), float(tool_xy[1])) <= REACH_MAX_M + 0.05:
                 return False
-        if not self._tool_clear(tool_start, tool_end):
+        if not sweep_clear(tool_start, tool_end, yaw != 0.0, self.obstacles):
             return False
         samples = max(1, math.ceil(PUSH_STEP_M / SAMPLE_STEP_M))
         return all(
