@@ -21,14 +21,14 @@ TALL_NEIGHBOUR = Footprint.box((0.42, 0.06), (0.015, 0.03), 0.0, 0.09)
 
 def test_an_open_table_keeps_the_hand_unturned() -> None:
     for direction in (LEFT, -LEFT, FORWARD, -FORWARD):
-        yaw, start, end = push_pose(CUBE, 0.0225, direction, 0.05, CONFIG, [])
-        assert yaw == 0.0
+        yaw, start, end, clear = push_pose(CUBE, 0.0225, direction, 0.05, CONFIG, [])
+        assert yaw == 0.0 and clear
         assert float((end - start) @ direction) > 0.05
 
 
 def test_a_sideways_push_beside_a_tall_neighbour_turns_the_hand() -> None:
-    yaw, start, end = push_pose(CUBE, 0.0225, LEFT, 0.05, CONFIG, [TALL_NEIGHBOUR])
-    assert yaw == math.pi / 2
+    yaw, start, end, clear = push_pose(CUBE, 0.0225, LEFT, 0.05, CONFIG, [TALL_NEIGHBOUR])
+    assert yaw == math.pi / 2 and clear
     assert not sweep_clear(start, end, False, [TALL_NEIGHBOUR])
     assert sweep_clear(start, end, True, [TALL_NEIGHBOUR])
 

@@ -19,7 +19,7 @@ from leracs.robot.base import CollisionError, Pose, RobotError
 from leracs.robot.calls import Call
 from leracs.robot.context import ExecutionContext, MotionConfig, down_quat, square_yaw
 from leracs.robot.markers import MarkerInfo
-from leracs.robot.push_hand import push_pose
+from leracs.robot.push_hand import PushPose, push_pose
 from leracs.robot.registry import ArgSpec, ArgType, Pre, PrimitiveRegistry
 from leracs.robot.symbolic import SymbolicState, capacity, is_graspable
 from leracs.scene.entities import Entity, State, StateKind
@@ -487,7 +487,7 @@ def _push_once(ctx: ExecutionContext, marker_id: str, info: MarkerInfo, d: np.nd
         return
     centre = info.position_m[:2]
     z = min(cfg.push_height_m, 0.5 * info.height_m) + float(info.top_z_m - info.height_m)
-    yaw, start, end = _push_pose(ctx, info, d, distance_m)
+    yaw, start, end, _ = _push_pose(ctx, info, d, distance_m)
     quat = down_quat(yaw)
     ctx.robot.move_to(Pose(np.array([start[0], start[1], info.top_z_m + 0.05]), quat), approach="lift")
     ctx.robot.move_to(Pose(np.array([start[0], start[1], z]), quat))
@@ -502,7 +502,7 @@ def _push_once(ctx: ExecutionContext, marker_id: str, info: MarkerInfo, d: np.nd
 
 def _push_pose(
     ctx: ExecutionContext, info: MarkerInfo, d: np.ndarray, distance_m: float
-) -> tuple[float, np.ndarray, np.ndarray]:
+) -> PushPose:
     """The hand's yaw, and where the closed fingers go down and stop, to push the object of
     *info* *distance_m* along *d* among the other stored objects (:func:`push_pose`)."""
     half = half_extent_along(info.size_m or (0.045, 0.045), info.yaw_rad, d)
@@ -520,7 +520,7 @@ def _footprint(info: MarkerInfo) -> Footprint:
 def _room_to_push_from(ctx: ExecutionContext, info: MarkerInfo, d: np.ndarray) -> bool:
     """Whether no other stored object stands where the fingers go down to push along *d*
     (a correction goes a way the plan did not check)."""
-    _, start, _ = _push_pose(ctx, info, d, ctx.config.push_step_m)
+    start = _push_pose(ctx, info, d, ctx.config.push_step_m).start_m
     for other in ctx.markers.values():
         if other.marker_id == info.marker_id:
             continue

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import NamedTuple
 
 import numpy as np
 
@@ -49,6 +50,16 @@ def sweep_clear(start_m: np.ndarray, end_m: np.ndarray, turned: bool, obstacles:
     )
 
 
+class PushPose(NamedTuple):
+    """The hand's yaw, where the closed fingers go down and where they stop (x, y; m), and
+    whether the hand's sweep keeps clear of the obstacles it was given."""
+
+    yaw_rad: float
+    start_m: np.ndarray
+    end_m: np.ndarray
+    clear: bool
+
+
 def push_pose(
     centre_m: np.ndarray,
     half_along_m: float,
@@ -56,10 +67,10 @@ def push_pose(
     distance_m: float,
     config: MotionConfig,
     obstacles: Sequence[Footprint],
-) -> tuple[float, np.ndarray, np.ndarray]:
-    """(hand yaw, where the fingers go down, where they stop) of a push of the object at
-    *centre_m* (reaching *half_along_m* along *direction*) by *distance_m*: the hand
-    unturned unless a sideways push only has room with it turned (then a quarter)."""
+) -> PushPose:
+    """The pose of a push of the object at *centre_m* (reaching *half_along_m* along
+    *direction*) by *distance_m*: the hand unturned unless a sideways push only has room
+    with it turned (then a quarter); unturned and not clear when neither has room."""
     d = np.asarray(direction, float)
     sideways = abs(float(d[1])) > abs(float(d[0]))
     poses = []
@@ -68,7 +79,7 @@ def push_pose(
         tool = config.tool_half_finger_axis_m if sideways and not turned else config.tool_half_m
         start = centre_m - d * (half_along_m + tool + config.push_standoff_m)
         end = centre_m + d * (distance_m - half_along_m - tool)
-        poses.append((math.pi / 2 if turned else 0.0, start, end))
         if sweep_clear(start, end, turned, obstacles):
-            return poses[-1]
+            return PushPose(math.pi / 2 if turned else 0.0, start, end, True)
+        poses.append(PushPose(math.pi / 2 if turned else 0.0, start, end, False))
     return poses[0]

@@ -26,7 +26,7 @@ from leracs.planning.forward import footprint_radius_m, size_of
 from leracs.robot.context import MotionConfig
 from leracs.robot.markers import MarkerInfo, MarkerMap
 from leracs.robot.primitives import DIRECTION_VECTORS, half_extent_along
-from leracs.robot.push_hand import push_pose, sweep_clear
+from leracs.robot.push_hand import push_pose
 from leracs.scene.footprint import Footprint
 from leracs.scene.layout import (
     REACH_MAX_M,
@@ -109,13 +109,14 @@ class PushSpace:
         # As the primitive: the fingers start behind the object and stop short of its end
         # position, the hand turned for a sideways push only where it needs the room.
         half = half_extent_along(size_of(self.mover), self.mover.yaw_rad, d)
-        yaw, tool_start, tool_end = push_pose(a, half, d, PUSH_STEP_M, _MOTION, self.obstacles)
+        pose = push_pose(a, half, d, PUSH_STEP_M, _MOTION, self.obstacles)
+        tool_start, tool_end = pose.start_m, pose.end_m
         # The arm cannot push low down closer to its base than the reach ring (it was seen to
         # fail at 28 cm).
         for tool_xy in (tool_start, tool_end):
             if not REACH_MIN_M <= math.hypot(float(tool_xy[0]), float(tool_xy[1])) <= REACH_MAX_M + 0.05:
                 return False
-        if not sweep_clear(tool_start, tool_end, yaw != 0.0, self.obstacles):
+        if not pose.clear:
             return False
         samples = max(1, math.ceil(PUSH_STEP_M / SAMPLE_STEP_M))
         return all(

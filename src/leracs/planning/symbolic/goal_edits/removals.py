@@ -46,7 +46,7 @@ def reorder(text: str, literals: Literals, env: Environment, markers: MarkerMap 
         text = then.group("head")
     last = _LAST.match(text)
     if last is not None and len(literals) > 1:  # "the stacking after", "the red cube last"
-        kind = _ACTION_KINDS.get(re.sub(r"^(?:the|doing|with)\s+", "", last.group("np")))
+        kind = _kind_named(last.group("np"))
         named = set(ids_of(last.group("np"), env, markers, goal_ids(literals))) if kind is None else set()
         ends = [lit for lit in literals if (_kind_of(lit) == kind if kind else set(lit.subject()) & named)]
         rest = [lit for lit in literals if lit not in ends]
@@ -56,7 +56,7 @@ def reorder(text: str, literals: Literals, env: Environment, markers: MarkerMap 
         return None
     phrase = match.group("np") or match.groupdict().get("np2") or ""
     phrase = re.sub(r"^(\d{1,3})$", r"#\1", phrase)  # "do 4 first": marker 4
-    kind = _ACTION_KINDS.get(re.sub(r"^(?:the|doing|with)\s+", "", phrase))
+    kind = _kind_named(phrase)
     if kind is not None:  # "do the pushing first"
         first = [lit for lit in literals if _kind_of(lit) == kind]
         rest = [lit for lit in literals if lit not in first]
@@ -69,6 +69,11 @@ def reorder(text: str, literals: Literals, env: Environment, markers: MarkerMap 
         return None
     rest = [lit for lit in literals if lit not in first]
     return terminal_last(first + rest)
+
+
+def _kind_named(phrase: str) -> str | None:
+    """The kind of step *phrase* names ("the pushing", "stacking"), or None."""
+    return _ACTION_KINDS.get(re.sub(r"^(?:the|doing|with)\s+", "", phrase))
 
 
 def _kind_of(lit: GoalLiteral) -> str:
@@ -112,11 +117,13 @@ def _parts(literals: Literals) -> list[Literals]:
     differ only in their object ("both cubes in the red case") are one part."""
     parts: list[Literals] = []
     for lit in literals:
-        place = {slot: ids for slot, ids in lit.slots().items() if slot != "object"}
         last = parts[-1][-1] if parts else None
-        if last is not None and last.type == lit.type and "object" in lit.slots() and place == {
-            slot: ids for slot, ids in last.slots().items() if slot != "object"
-        } and lit.model_dump(exclude={"object"}) == last.model_dump(exclude={"object"}):
+        # the same type, place and manner (the dump holds all of them), another object
+        if (
+            last is not None
+            and "object" in lit.slots()
+            and lit.model_dump(exclude={"object"}) == last.model_dump(exclude={"object"})
+        ):
             parts[-1].append(lit)
         else:
             parts.append([lit])
@@ -169,8 +176,8 @@ def _covers(said: GoalLiteral, lit: GoalLiteral) -> bool:
 def keep_out(text: str, literals: Literals, env: Environment, markers: MarkerMap | None) -> Literals | None:
     """ "the yellow rectangle does not go into the red case", "not the red case for the yellow
     one", "the left one has to stay empty": that object's (or every) placement leaves that
-    container out (None when *text* says no such
-    thing, or the object is placed nowhere but there and nowhere else can take it)."""
+    container out (None when *text* says no such thing, or the object is placed nowhere but
+    there and nowhere else can take it)."""
     used = goal_ids(literals)
     empty = _P["stay_empty"].match(text)  # "the left one has to stay empty": nothing goes there
     match = empty or _P["keep_out"].match(text) or _P["keep_out_for"].match(text)
