@@ -67,6 +67,23 @@ class Footprint:
         hy = self.half_m[1] + half_m[0] * s + half_m[1] * c
         return Footprint(self.centre_xy_m, self.yaw_rad, (2 * hx, 2 * hy, self.size_m[2]), self.bottom_z_m)
 
+    def separation_m(self, other: Footprint) -> float:
+        """The widest gap between the two rectangles along one of their axes (m): positive
+        when apart (never more than their true distance), negative by the least overlap when
+        they overlap."""
+        # Plain floats: the push lattice asks this for every sample of every edge.
+        ca, sa = math.cos(self.yaw_rad), math.sin(self.yaw_rad)
+        cb, sb = math.cos(other.yaw_rad), math.sin(other.yaw_rad)
+        (ax, ay), (bx, by) = self.half_m, other.half_m
+        dx = other.centre_xy_m[0] - self.centre_xy_m[0]
+        dy = other.centre_xy_m[1] - self.centre_xy_m[1]
+        gap = -math.inf
+        for ux, uy in ((ca, sa), (-sa, ca), (cb, sb), (-sb, cb)):
+            reach = ax * abs(ca * ux + sa * uy) + ay * abs(-sa * ux + ca * uy)
+            reach += bx * abs(cb * ux + sb * uy) + by * abs(-sb * ux + cb * uy)
+            gap = max(gap, abs(dx * ux + dy * uy) - reach)
+        return gap
+
     def overlaps(self, other: Footprint, margin_m: float = 0.0) -> bool:
         """True when the two rectangles come closer than *margin_m* (separating axes: exact
         for overlap, and the gap measured along the rectangles' own axes)."""

@@ -126,3 +126,15 @@ def test_tall_neighbours_must_clear_the_hand_and_low_ones_only_the_fingers() -> 
     assert standing["2"].height_m == pytest.approx(0.05)  # the case's walls
     assert standing["5"].height_m == pytest.approx(0.096)  # the rectangle in it, at its slot
     assert np.allclose(standing["5"].centre_m, [0.464, 0.17])
+
+
+def test_a_push_keeps_the_boxes_apart_not_circles_around_them() -> None:
+    # a block passes the corner of a case 12.5 mm off its side: boxes clear, circles would touch
+    block = cube("5", 0.42, 0.06)
+    red_case = case("2", 0.60, 0.17)
+    assert PushSpace(block, block.position_m, [footprint_of(red_case)]).walk(["forward", "forward"])
+    # straight at the case's front it would end 2.5 mm from it: less than the margin
+    blue = cube("4", 0.40, -0.20)
+    blue_case = case("1", 0.60, -0.17)
+    assert not PushSpace(blue, blue.position_m, [footprint_of(blue_case)]).walk(["forward", "forward"])
+    assert PushSpace(blue, blue.position_m, [footprint_of(blue_case)]).walk(["forward"])

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from leracs.planning.forward import footprint_radius_m, size_of
+from leracs.planning.forward import size_of
 from leracs.robot.context import MotionConfig
 from leracs.robot.markers import MarkerInfo, MarkerMap
 from leracs.robot.primitives import DIRECTION_VECTORS, half_extent_along
@@ -36,6 +36,10 @@ from leracs.scene.layout import (
 
 #: Clearance kept between a pushed object and any other footprint (m).
 PUSH_MARGIN_M = 0.005
+#: How far a push may turn the pushed block (rad): its footprint is grown to hold it turned
+#: by this much either way. Set from the simulated arm (bench/robot.py --pushes 20, seeds
+#: 2000-2019), where the median turn of a push was 1.9-10.6 degrees.
+PUSH_TURN_SLACK_RAD = math.radians(12.0)
 #: Spacing of the collision samples along one push (m).
 SAMPLE_STEP_M = 0.01
 _MOTION = MotionConfig()
@@ -66,6 +70,14 @@ def _in_bounds(xy: np.ndarray) -> bool:
     return x0 <= xy[0] <= x1 and y0 <= xy[1] <= y1 and REACH_MIN_M <= reach <= REACH_MAX_M
 
 
+def turned_half_m(mover: MarkerInfo) -> tuple[float, float]:
+    """Half extents (x, y) m of a box that holds the mover's footprint turned by up to
+    :data:`PUSH_TURN_SLACK_RAD` about its centre."""
+    sx, sy, _ = size_of(mover)
+    c, s = math.cos(PUSH_TURN_SLACK_RAD), math.sin(PUSH_TURN_SLACK_RAD)
+    return 0.5 * (sx * c + sy * s), 0.5 * (sx * s + sy * c)
+
+
 STEPS: dict[str, tuple[int, int]] = {"forward": (1, 0), "backward": (-1, 0), "left": (0, 1), "right": (0, -1)}
 
 
@@ -73,23 +85,30 @@ class PushSpace:
     """The 5 cm push lattice of one object among fixed obstacles.
 
     A push from a lattice node is allowed when the object stays in the reachable, visible
-    table area and its footprint (a circle of its half diagonal plus a margin) and the
-    fingertips behind it keep clear of every obstacle; an object that starts closer than
-    that to an obstacle may move, but never closer still.
+    table area and its footprint (its box, grown to hold it turned a little by the push, plus
+    a margin) and the fingertips behind it keep clear of every obstacle; an object that starts
+    closer than that to an obstacle may move, but never closer still.
     """
 
     def __init__(self, mover: MarkerInfo, start_m: np.ndarray, obstacles: Sequence[Footprint]) -> None:
         self.start = np.asarray(start_m[:2], float)
         self.obstacles = list(obstacles)
-        self.radius = footprint_radius_m(mover) + PUSH_MARGIN_M
         self.mover = mover
-        self.allowed = min(0.0, self._clearance(self.start, self.radius)) - 1e-6
+        self.half_m = turned_half_m(mover)
+        #: How far the grown footprint reaches from its centre at most (m).
+        self.radius = math.hypot(*self.half_m) + PUSH_MARGIN_M
+        self.allowed = min(0.0, self._clearance(self.start)) - 1e-6
         self._edges: dict[tuple[tuple[int, int], str], bool] = {}
 
-    def _clearance(self, point: np.ndarray, extra_m: float) -> float:
+    def footprint_at(self, point: np.ndarray) -> Footprint:
+        """The mover's grown footprint with its centre at *point* (2,) m."""
+        return Footprint.box(point, self.half_m, self.mover.yaw_rad)
+
+    def _clearance(self, point: np.ndarray) -> float:
         if not self.obstacles:
             return math.inf
-        return min(o.distance_m(point) for o in self.obstacles) - extra_m
+        here = self.footprint_at(point)
+        return min(here.separation_m(o) for o in self.obstacles) - PUSH_MARGIN_M
 
     def xy(self, node: tuple[int, int]) -> np.ndarray:
         return self.start + PUSH_STEP_M * np.array(node, float)
@@ -120,7 +139,7 @@ class PushSpace:
             return False
         samples = max(1, math.ceil(PUSH_STEP_M / SAMPLE_STEP_M))
         return all(
-            self._clearance(a + (k / samples) * (b - a), self.radius) >= self.allowed for k in range(1, samples + 1)
+            self._clearance(a + (k / samples) * (b - a)) >= self.allowed for k in range(1, samples + 1)
         )
 
     def walk(self, directions: Sequence[str]) -> bool:

@@ -33,7 +33,7 @@ from leracs.planning.symbolic.grounding import ASIDE_PUSHES
 from leracs.planning.symbolic.references import describe_id
 from leracs.robot.calls import Call
 from leracs.robot.markers import MarkerMap
-from leracs.robot.primitives import DIRECTION_VECTORS
+from leracs.robot.primitives import DIRECTION_VECTORS, half_extent_along
 from leracs.robot.symbolic import capacity
 from leracs.scene.entities import StateKind
 from leracs.scene.environment import Environment
@@ -153,7 +153,8 @@ def _beside_path(
         d = DIRECTION_VECTORS[name]
         c, s = abs(math.cos(target.yaw_rad)), abs(math.sin(target.yaw_rad))
         reach = target.half_m[0] * (c * abs(d[0]) + s * abs(d[1])) + target.half_m[1] * (s * abs(d[0]) + c * abs(d[1]))
-        near = reach + space.radius + 1e-6
+        size = (2 * space.half_m[0], 2 * space.half_m[1])
+        near = reach + half_extent_along(size, space.mover.yaw_rad, d) + geometry.PUSH_MARGIN_M + 1e-6
         for i in range(-12, 13):
             for j in range(-12, 13):
                 xy = space.xy((i, j))
