@@ -45,6 +45,21 @@ def answered(setting: str, instruction: str, reply: str) -> Reading:
             "the one on the right",
             [{"type": "push", "object": ["4"], "directions": ["forward"]}],
         ),
+        # a place said of "one" ranks the options, not every object on the table
+        (
+            "complex",
+            "push the rectangle a bit forward",
+            "the one on the left",
+            [{"type": "push", "object": ["5"], "directions": ["forward"]}],
+        ),
+        # an answer that corrects itself: the last one said counts
+        (
+            "simple",
+            "um take the cube and uh hold on to it",
+            "the the red no the blue one sorry the blue one",
+            [{"type": "hold", "object": ["4"]}],
+        ),
+        ("fuse_rack", "Open the holder.", "nr 0", [{"type": "drawer_open", "holder": ["0"]}]),
     ],
 )
 def test_the_answer_fills_the_question(setting: str, instruction: str, reply: str, expected: list) -> None:

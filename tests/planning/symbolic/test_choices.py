@@ -27,8 +27,11 @@ def test_every_block_except_a_cube_asks_about_the_rectangles() -> None:
 def test_the_third_object_from_the_left() -> None:
     text = "Hand me the third object from the left in the front row."
     assert read_instruction(text, *COMPLEX).goal.literals == [HandOver(object="0")]
+    # said first and then "it": counted among what can be handed over (the cases cannot)
     understanding = read_instruction("The third one from the left, hand it to me.", *COMPLEX)
-    assert not understanding.goal.literals  # the third counting the cases, or not?
+    assert understanding.goal.literals == [HandOver(object="0")]
+    understanding = read_instruction("The third one from the left is the one I mean.", *COMPLEX)
+    assert not understanding.goal.literals
 
 
 def test_exclusions_after_a_colour_or_something() -> None:

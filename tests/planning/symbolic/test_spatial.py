@@ -120,3 +120,40 @@ def test_a_tie_is_a_question_naming_the_candidates(setting, text, named) -> None
     assert not understanding.goal.literals
     question = " ".join(understanding.questions)
     assert all(name in question for name in named), question
+
+
+@pytest.mark.parametrize(
+    ("setting", "text", "expected", "said"),
+    [
+        (
+            COMPLEX,
+            "Hand me the piece between the yellow rectangle and the blue cube.",
+            [HandOver(object=["0"])],
+            "between the yellow rectangle (marker 5) and the blue cube (marker 4)",
+        ),
+        (
+            SIMPLE,
+            "The cube in front of the blue case, put it in the red case.",
+            [Inside(object=["4"], container=["2"])],
+            "in front of the blue case",
+        ),
+        (
+            SIMPLE,
+            "The box behind the red cube: put the blue cube in there.",
+            [Inside(object=["4"], container=["2"])],
+            "behind the red cube",
+        ),
+        (COMPLEX, "The third one from the left, hand it to me.", [HandOver(object=["0"])], "third from the left"),
+    ],
+)
+def test_a_place_phrase_said_first_stands_for_it_later(setting, text, expected, said) -> None:  # type: ignore[no-untyped-def]
+    understanding = read_instruction(text, *setting)
+    assert understanding.goal.literals == expected, understanding.questions
+    assert any(said in note for note in understanding.notes), understanding.notes
+
+
+def test_between_needs_an_object_that_lies_between() -> None:
+    markers = {"a": _cube(0.4, 0.2), "b": _cube(0.4, 0.0), "c": _cube(0.4, -0.2), "d": _cube(0.6, 0.3)}
+    between = Qualifier("between", False, anchor_ids=["a", "c"])
+    assert rank([between], ["b", "d"], markers) == ["b"]
+    assert rank([Qualifier("between", False, anchor_ids=["a", "b"])], ["c", "d"], markers) == []

@@ -15,7 +15,9 @@ from leracs.planning.symbolic import goal_edits as edits
 from leracs.planning.symbolic.context import CAPABILITIES
 from leracs.planning.symbolic.language import Understanding, read_instruction
 from leracs.planning.symbolic.lexicon import (
+    COLOUR_WORDS,
     DIRECTION_WORDS,
+    KIND_WORDS,
     VERBS,
     WORDS,
     normalise,
@@ -112,9 +114,24 @@ def _plain_answer(answer: str) -> str:
 _STAYS = _P["stays"]
 
 
+_SAID_AGAIN = re.compile(r"\b(?:" + "|".join(word_tuple("answers.SELF_CORRECTION")) + r")\b[\s,.!]*")
+
+
+def _last_said(answer: str) -> str:
+    """What an answer that corrects itself says last ("the red no the blue one sorry the blue one")."""
+    marks = [m for m in _SAID_AGAIN.finditer(answer) if m.start() > 0 and _names(answer[m.end() :])]
+    return answer[marks[-1].end() :] if marks else answer
+
+
+def _names(text: str) -> bool:
+    """Whether *text* names an object: a colour, a kind, "one" or a number."""
+    words = re.findall(r"[a-z]+|\d+", text)
+    return any(w in COLOUR_WORDS or w in KIND_WORDS or w == "one" or w.isdigit() for w in words)
+
+
 def answer(pending: Pending, parts: list[str], env: Environment, markers: MarkerMap | None) -> Reading | None:
     parts = [p for p in numbered(parts, env) if not _STAYS.search(p)] or parts
-    answer = _plain_answer(_ANSWER_LEADS.sub("", " ".join(parts)).strip(" ,"))
+    answer = _plain_answer(_last_said(_ANSWER_LEADS.sub("", " ".join(parts)).strip(" ,")).strip(" ,"))
     if not answer or not pending.phrase or not pending.instruction:
         return _whole_answer(answer, env, markers) if answer else None
     chosen = _chosen_option(answer, pending, env, markers)
@@ -127,7 +144,10 @@ def answer(pending: Pending, parts: list[str], env: Environment, markers: Marker
     elif re.fullmatch(r"the [a-z]+", answer):
         answer += " one"
     base, phrase = _read_forms(pending)
-    phrase = _other_phrase(answer, pending, base, env, markers) or phrase
+    other = _other_phrase(answer, pending, base, env, markers)
+    phrase = other or phrase
+    if not other and len(_SEGMENTS.split(answer)) == 1:
+        answer = _with_head(answer, phrase)  # "the one on the left" of "the rectangle": "the rectangle on the left"
     found = _find(phrase, base)
     if found is None:
         return _whole_answer(answer, env, markers)
@@ -242,6 +262,18 @@ def _other_phrase(answer: str, pending: Pending, base: str, env: Environment, ma
         return ""
     phrase = f"the {kinds.pop()}"
     return phrase if _find(phrase, base) else ""
+
+
+_ONE = re.compile(r"^(?:the|that|this)\s+(?:([a-z]+)\s+)?one\b")
+
+
+def _with_head(answer: str, phrase: str) -> str:
+    """*answer* with its "one" as the head noun of the phrase asked about ("the left one" for
+    "the rectangle": "the left rectangle"), so a place it names ranks the options only."""
+    words = phrase.split()
+    if not words or words[-1] not in KIND_WORDS:
+        return answer
+    return _ONE.sub(lambda m: f"the {m.group(1) + ' ' if m.group(1) else ''}{words[-1]}", answer, count=1)
 
 
 def _whole_answer(answer: str, env: Environment, markers: MarkerMap | None) -> Reading | None:

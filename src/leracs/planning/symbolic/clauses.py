@@ -94,10 +94,15 @@ def split_clauses(tokens: list[Token]) -> list[list[Token]]:
         if w == "but" and before in ("everything", "all", "anything"):
             out[-1].append(tok)  # "everything but the yellow rectangle": an exception, not a new clause
             continue
-        if _runs_on(tokens, k, out[-1]):
+        if _runs_on(tokens, k, out[-1]) or _next_command(tokens, k, out[-1]):
             out.append([])  # "red cube in red case blue cube in blue case": a new part without a comma
         if w == "," and side_length([t.text for t in tokens[k + 1 : k + 7]]):
             out[-1].append(tok)  # "next to 0, right side": the side of the place, not a new clause
+            continue
+        if w == "then" and before in ("is", "are", "should", "must", "will", "can", "would", "could", "gets"):
+            continue  # "the fuse is then to be inserted": one clause, said in order
+        if w == "and" and _between_open(out[-1]):
+            out[-1].append(tok)  # "the block between the red cube and the green rectangle"
             continue
         if w == "," or w in ("then", "but") or (w == "and" and not between_colours):
             if w == "then" and out[-1] and out[-1][-1].text in ("and",):
@@ -109,10 +114,34 @@ def split_clauses(tokens: list[Token]) -> list[list[Token]]:
     return [c for c in out if c]
 
 
+def _between_open(current: list[Token]) -> bool:
+    """Whether *current* ends in "between" and one noun phrase, so an "and" names the other."""
+    texts = [t.text for t in current]
+    if "between" not in texts:
+        return False
+    k = len(texts) - 1 - texts[::-1].index("between")
+    np, end = parse_np(current, k + 1)
+    return np is not None and np.pronoun is None and end == len(current)
+
+
 def steps_of(tokens: list[Token], parts: list[list[Token]]) -> frozenset[int]:
     """The indices of the *parts* of *tokens* (by :func:`split_clauses`) said after "then"."""
     before = {id(b): a.text for a, b in pairwise(tokens)}
     return frozenset(k for k, part in enumerate(parts) if part and before.get(id(part[0])) == "then")
+
+
+_CAUSATIVE = lexicon.word_set("framing._CAUSATIVE")
+
+
+def _next_command(tokens: list[Token], k: int, current: list[Token]) -> bool:
+    """Whether a verb at *k*, right after the object of a command that has no "and" before
+    it, starts a command of its own ("open the middle holder put the fuse in it")."""
+    if not current or tokens[k].text not in VERBS or current[0].text not in VERBS or current[0].text in _CAUSATIVE:
+        return False
+    before = tokens[k - 1]
+    ends_object = before.text in KIND_WORDS or before.marker is not None or before.text in ("it", "them")
+    said_to = k + 1 < len(tokens) and (tokens[k + 1].text == "me" or parse_np(tokens, k + 1)[0] is not None)
+    return ends_object and said_to  # "... holder put the fuse in it", not "... #3 position via push"
 
 
 def _runs_on(tokens: list[Token], k: int, current: list[Token]) -> bool:

@@ -27,6 +27,7 @@ import re
 from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.lexicon import CORRECTION_WORDS, KIND_WORDS, VERBS, Token, is_adverb
 from leracs.planning.symbolic.manners import only_holding, touching, without_times
+from leracs.planning.symbolic.ordering import in_order
 from leracs.planning.symbolic.phrases import find_np, parse_np
 from leracs.planning.symbolic.refining import place_said_again
 from leracs.planning.symbolic.relatives import free_relatives
@@ -236,34 +237,6 @@ def without_frame(tokens: list[Token]) -> list[Token]:
         ):
             return tokens[k + 1:]
     return tokens
-
-
-def in_order(tokens: list[Token]) -> list[Token]:
-    """Steps in the order they are done: "insert the fuse into holder 0 after opening
-    holders 0 and 4" -> "open holders 0 and 4, insert the fuse into holder 0"."""
-    texts = [t.text for t in tokens]
-    for k in range(1, len(texts) - 1):
-        j = k + 1 + (texts[k + 1] == "you") + (texts[k + 1 : k + 3] == ["you", "have"])  # "after you (have) put"
-        if texts[k] == "after" and j < len(texts) and texts[j] in VERBS and texts[k - 1] != ",":
-            first = tokens[j:]
-            if [t.text for t in first[1:]] in (["it"], ["them"]):
-                first = [first[0], *_last_np(tokens[:k])]  # "put the fuse in holder 0 after opening it"
-            return [*first, Token(",", False, ","), *tokens[:k]]
-    return tokens
-
-
-def _last_np(tokens: list[Token]) -> list[Token]:
-    """The tokens of the last noun phrase (not a pronoun) in *tokens*, or "it" when there is none."""
-    found: list[Token] = [Token("it", False, "it")]
-    i = 0
-    while i < len(tokens):
-        np, end = parse_np(tokens, i)
-        if np is not None and np.pronoun is None and end > i:
-            found = tokens[i:end]
-            i = end
-            continue
-        i += 1
-    return found
 
 
 def _aside(part: list[Token]) -> bool:

@@ -16,6 +16,8 @@ understood (then the goal is empty and nothing is planned).
 
 from __future__ import annotations
 
+from itertools import pairwise
+
 from leracs.planning.goal import Goal
 from leracs.planning.symbolic import lexicon
 from leracs.planning.symbolic.bare_ids import name_objects
@@ -31,7 +33,7 @@ from leracs.planning.symbolic.corrections import (
     takes_back,
 )
 from leracs.planning.symbolic.counts import corrected_pushes, push_modifier, pushes_for
-from leracs.planning.symbolic.destinations import shares_out
+from leracs.planning.symbolic.forms import in_words as form_in_words
 from leracs.planning.symbolic.framing import (
     drop_asides,
     indifferent,
@@ -63,6 +65,8 @@ from leracs.planning.symbolic.literals import (
 from leracs.planning.symbolic.manners import reasons_as_remarks
 from leracs.planning.symbolic.merging import merge
 from leracs.planning.symbolic.notation import in_words
+from leracs.planning.symbolic.ordering import sentences_in_order
+from leracs.planning.symbolic.parts import CONTAINER_KINDS, bare_np, has_verb, join_parts, np_end
 from leracs.planning.symbolic.phrases import Dest, Destination, parse_np
 from leracs.planning.symbolic.references import NounPhrase, Role
 from leracs.planning.symbolic.requests import restate
@@ -71,12 +75,12 @@ from leracs.planning.symbolic.sliding import described_beside
 from leracs.planning.symbolic.spatial import ordinals_carried
 from leracs.planning.symbolic.towers import read_tower
 from leracs.planning.symbolic.unknowns import asks_unknown
+from leracs.planning.symbolic.until import until_contact
+from leracs.planning.symbolic.viewpoint import as_robot_sees
 from leracs.robot.markers import MarkerMap
 from leracs.scene.environment import Environment
 
 __all__ = ["CAPABILITIES", "Understanding", "read_instruction"]
-
-_CONTAINER_KINDS: frozenset[str] = lexicon.word_set("language._CONTAINER_KINDS")
 
 
 def _same_as_before(part: list[Token]) -> Clause | None:
@@ -112,9 +116,10 @@ def _clauses_of(tokens: list[Token]) -> list[Clause]:
         ]
     out: list[Clause] = []
     parts = split_clauses(tokens)
-    for part in _join_parts(drop_asides(parts, steps_of(tokens, parts))):
+    joined = frozenset(id(b) for a, b in pairwise(tokens) if a.text in ("and", "then"))
+    for part in join_parts(drop_asides(parts, steps_of(tokens, parts)), joined):
         verbless_after_action = (
-            bool(out) and out[-1].kind == ClauseKind.ACTION and _bare_np(part[: _np_end(part)]) is not None
+            bool(out) and out[-1].kind == ClauseKind.ACTION and bare_np(part[: np_end(part)]) is not None
         )
         if _condition(part):
             out.append(Clause(ClauseKind.CONDITION, " ".join(t.surface for t in part)))
@@ -123,13 +128,13 @@ def _clauses_of(tokens: list[Token]) -> list[Clause]:
         if same is not None:
             out.append(same)
             continue
-        place = _bare_np(part) if out and out[-1].kind == ClauseKind.SAME and out[-1].destination is None else None
-        if place is not None and place.kind in _CONTAINER_KINDS:
+        place = bare_np(part) if out and out[-1].kind == ClauseKind.SAME and out[-1].destination is None else None
+        if place is not None and place.kind in CONTAINER_KINDS:
             out[-1].destination = Destination(Dest.UNCLEAR, place)  # "the same with the blue cube and the blue case"
             continue
         restated = restate(part)
         held = restated is not part and restated[0].text == "pick"  # "..., and the fuse in your gripper"
-        if (verbless_after_action and not _has_verb(part) and not held) or names_again(part):
+        if (verbless_after_action and not has_verb(part) and not held) or names_again(part):
             restated = part
         pieces = [part] if restated is part else split_clauses(restated)
         part_text = " ".join(t.surface for t in part)
@@ -177,95 +182,26 @@ def _then_split(tokens: list[Token]) -> tuple[list[Token], list[Token]]:
     return tokens, []
 
 
-def _np_end(part: list[Token]) -> int:
-    return parse_np(part, 0)[1]
-
-
-def _has_verb(part: list[Token]) -> bool:
-    from leracs.planning.symbolic.requests import _is_verb
-
-    return any(_is_verb(part, i) for i in range(len(part))) or any(
-        t.text in ("should", "must", "need", "needs", "belong", "go", "end") for t in part
-    )
-
-
-def _bare_np(part: list[Token]) -> NounPhrase | None:
-    np, end = parse_np(part, 0)
-    if np is None or np.pronoun is not None or end < len(part):
-        return None
-    return np
-
-
-def _join_parts(parts: list[list[Token]]) -> list[list[Token]]:
-    """Join what the split at "and" / "," cut apart: a list of subjects ("the yellow
-    rectangle and the red block need to ..."), and "red block, blue case" (an object and
-    where it goes, with no verb)."""
-    out: list[list[Token]] = []
-    k = 0
-    while k < len(parts):
-        part = parts[k]
-        nxt = parts[k + 1] if k + 1 < len(parts) else None
-        if nxt is not None and _wish_subjects(part, nxt):
-            parts[k + 1] = [*part, Token("and", False, "and"), *nxt]  # "I'd like X and Y to end up in Z"
-            k += 1
-            continue
-        if out and (push_modifier(part) or shares_out(part)):
-            out[-1] = [*out[-1], *part]  # "push the fuse back, 10 cm"
-            k += 1
-            continue
-        first = _bare_np(part)
-        if first is not None and nxt is not None and [t.text for t in nxt] in (["me"], ["to", "me"], ["for", "me"]):
-            out.append([Token("give", False, "give"), Token("me", False, "me"), *part])  # "block, me"
-            k += 2
-            continue
-        if first is not None and nxt is not None:
-            second = _bare_np(nxt)
-            if second is not None and second.kind in _CONTAINER_KINDS and first.kind not in _CONTAINER_KINDS:
-                out.append([*part, Token("into", False, "into"), *nxt])
-                k += 2
-                continue
-            np_next, _ = parse_np(nxt, 0)
-            if np_next is not None and np_next.pronoun is None and restate(nxt) is not nxt:
-                parts[k + 1] = [*part, Token("and", False, "and"), *nxt]
-                k += 1
-                continue
-        out.append(part)
-        k += 1
-    return out
-
-
-_WISH_WORDS: frozenset[str] = lexicon.word_set("language._WISH_WORDS")
 #: Words that add a task rather than replace one ("no wait, also give me the red cube").
 _ADDING: frozenset[str] = lexicon.word_set("language._ADDING")
 
 
-def _wish_subjects(part: list[Token], nxt: list[Token]) -> bool:
-    """ "I'd like the yellow bar" + "the green bar to end up in the red case": one wish, two subjects."""
-    if not _WISH_WORDS & {t.text for t in part[:4]}:
-        return False
-    last = next(
-        (i for i in range(len(part)) if parse_np(part, i)[0] is not None and parse_np(part, i)[1] == len(part)), None
-    )
-    np, end = parse_np(nxt, 0)
-    return (
-        last is not None
-        and np is not None
-        and np.pronoun is None
-        and [t.text for t in nxt[end : end + 1]] == ["to"]
-        and end + 1 < len(nxt)
-        and nxt[end + 1].text not in ("me",)
-        and parse_np(nxt, end + 1)[0] is None
-    )
-
-
 def read_instruction(instruction: str, environment: Environment, markers: MarkerMap | None = None) -> Understanding:
     """Parse *instruction* into a goal over *environment* (markers give "middle" and such)."""
-    plain = brackets_as_commas(without_heading(numbered_steps(without_addressee(in_english(in_words(instruction))))))
+    seen, facing = as_robot_sees(in_english(form_in_words(in_words(instruction))))
+    plain = brackets_as_commas(without_heading(numbered_steps(without_addressee(seen))))
     text = name_objects(normalise(plain), environment)
     ctx = Context(environment, markers, loose=indifferent(text))
+    if facing:
+        ctx.note(
+            [
+                'you face me, so I took your left and right mirrored, and "toward me" as away from me; '
+                "sides below are as I see them"
+            ]
+        )
     clauses: list[Clause] = []
     pending_correction = False
-    read = _counts_joined([tokenize(s) for s in sentences(text)])
+    read = sentences_in_order(_counts_joined([tokenize(s) for s in sentences(text)]))
     ctx.note([f'reading "{t.surface}" as "{t.text}"' for tokens in read for t in tokens if t.guessed])
     ctx.rectangles_named = any(KIND_WORDS.get(t.text) == "rectangle" for tokens in read for t in tokens)
     for tokens in join_fragments([reframed(_plain(tokens)) for tokens in read]):
@@ -385,7 +321,7 @@ def _counts_joined(read: list[list[Token]]) -> list[list[Token]]:
 def _plain(tokens: list[Token]) -> list[Token]:
     """One sentence with pushes corrected or said first in the plain shape, and reasons before
     ", so" as remarks."""
-    plain = ordinals_carried(pushes_for(corrected_pushes(tokens)))
+    plain = ordinals_carried(pushes_for(corrected_pushes(until_contact(tokens))))
     return reasons_as_remarks(plain, lambda rest: restate(rest) is not rest)
 
 

@@ -233,7 +233,7 @@ class Token:
 
 _MARKER_WORDS = (
     r"(?:marker[\s_-]*id|marker[\s_-]*number|aruco(?:[\s_-]*marker)?(?:[\s_-]*id)?|marker|id"
-    r"|number|no\.?|label|tag|#)"
+    r"|number|no\.?|nr\.?|label|tag|#)"
 )
 _QUOTED_NUMBER = r"""[\s:=]*["'`]*\s*(\d{1,3})(?!\d)\s*["'`]*"""
 _MARKER_PATTERNS = (
@@ -255,6 +255,8 @@ _MARKER_PATTERNS = (
 #: Kind words a number can follow as a marker id: "block 4", "case 1", "container two".
 _NUMBERED_KINDS = word_tuple("lexicon._NUMBERED_KINDS")
 # A kind word followed by its number (not "cube 2 times", "case 1 push").
+#: "the right holder, 4": a number said after a kind and a comma, at the end of a sentence, is its marker.
+_KIND_COMMA_NUMBER = re.compile(r"\b((?:" + "|".join(_NUMBERED_KINDS) + r"))\s*,\s*(\d{1,3})(?=\s*(?:$|[.;!?]))")
 _KIND_NUMBER = re.compile(
     r"\b((?:" + "|".join(_NUMBERED_KINDS) + r")(?:es|s)?)\s+[\"'`]*(\d{1,3})(?!\d)[\"'`]*"
     r"(?!\s*(?:(?:little|small|tiny|gentle|quick|short|more)\s+)?"
@@ -269,7 +271,7 @@ _ARROW = re.compile(r"\s*(?:->|=>|-->|→|⟶)\s*")
 _DIGITS = {w: str(k) for k, w in enumerate(("zero", "one", "two", "three", "four", "five", "six", "seven",
                                              "eight", "nine", "ten"))}
 _NUMBER_WORD = re.compile(
-    r"\b(marker|number|id|no\.?|label|tag|#|" + "|".join(_NUMBERED_KINDS) + r")\s+(" + "|".join(_DIGITS) + r")\b"
+    r"\b(marker|number|id|no\.?|nr\.?|label|tag|#|" + "|".join(_NUMBERED_KINDS) + r")\s+(" + "|".join(_DIGITS) + r")\b"
 )
 # "markers 5 and 0", "ids 3 and 4", "marker ids 3, 4": one #N each
 _ID_LIST = re.compile(r"\b(markers|ids|marker ids|numbers|tags)\s+((?:\d{1,3}(?:\s*(?:,|and|&|or)\s*)?)+)")
@@ -393,6 +395,7 @@ def normalise(text: str) -> str:
     )
     for pattern in _MARKER_PATTERNS:
         out = pattern.sub(lambda m: f" #{int(m.group(1))} ", out)
+    out = _KIND_COMMA_NUMBER.sub(lambda m: f"{m.group(1)} #{int(m.group(2))}", out)
     out = _KIND_NUMBER.sub(lambda m: f"{m.group(1)} #{int(m.group(2))}", out)
     out = _EMOTICON.sub(" ", out)
     out = _HAPPENS.sub(" is ", out)
@@ -418,6 +421,8 @@ def in_vocabulary(word: str) -> bool:
     return word in _VOCABULARY
 
 
+#: Politeness and remarks that change nothing about the task ("cheers", "don't waste time").
+HARMLESS: frozenset[str] = frozenset(DATA.harmless.words)
 _VOCABULARY = frozenset(_CORRECTABLE) | _KEEP | TABLE_PLACES
 #: Every word the reader knows: the typed tables above and the lists of ``lexicon.json``.
 KNOWN_WORDS: frozenset[str] = (

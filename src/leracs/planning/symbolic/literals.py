@@ -164,6 +164,12 @@ def act(ctx: Context, clause: Clause) -> None:
         clause.sort = True
         _inside(ctx, clause)
         return
+    opened = [lit for lit in ctx.literals if isinstance(lit, DrawerOpen)]
+    if verb == "put" and len(opened) == 1:
+        # "open the middle holder, seat the fuse" / "open a holder and insert the fuse": into the one opened
+        slots = objects_of(ctx, clause, Role.ITEM)
+        ctx.literals += [Inside(object=ids, container=list(opened[0].holder)) for ids in slots]
+        return
     ctx.ask(f"where should the object go (\"{clause.text}\")? {CAPABILITIES}")
 
 
@@ -249,6 +255,13 @@ def _inside(ctx: Context, clause: Clause) -> None:
     if not slots:
         return
     mention(ctx, containers)
+    said = dest.np.text.split() if dest is not None and dest.np is not None else []
+    every = said[:1] in (["both"], ["each"], ["every"], ["all"])
+    every = (every or (clause.separate and "own" not in clause.text.split())) and not clause.sort  # not "its own case"
+    if every and len(containers.ids) > len(slots) and all(len(ids) == 1 for ids in slots):
+        moved = list_objects([ids[0] for ids in slots], ctx.environment, "and")
+        ctx.ask(f"{moved} can go into only one of {list_objects(containers.ids, ctx.environment, 'and')}; which one?")
+        return  # "put the fuse in both holders": one object cannot be in each
     if clause.sort:
         placed = 0
         for ids in slots:

@@ -306,7 +306,13 @@ def _by_place(np: NounPhrase, ids: list[str], environment: Environment, markers:
             anchor = resolve(q.anchor, Role.ANY, environment, markers)
             if not anchor.ok:
                 return Reference([], Mode.ONE, question=anchor.question)
-            q = replace(q, anchor_ids=anchor.ids)
+            ids_of_anchor = anchor.ids
+            if q.anchor2 is not None:
+                other = resolve(q.anchor2, Role.ANY, environment, markers)
+                if not other.ok:
+                    return Reference([], Mode.ONE, question=other.question)
+                ids_of_anchor = [*anchor.ids, *other.ids]
+            q = replace(q, anchor_ids=ids_of_anchor)
         if q.anchor_ids:
             anchor_words = list_objects(q.anchor_ids, environment, "and")
         places.append(q)

@@ -144,7 +144,7 @@ def _relation(rest: list[Token]) -> tuple[str | None, list[Token]]:
         return "push", [_tok("to"), *tail[1:]]
     if w in WORDS["requests._INTO"] | WORDS["requests._ONTO"] | {
         "to", "where", "at", "next", "beside", "behind", "near", "in", "towards", "per"
-    } or (
+    } | WORDS["destinations._NEAR_WORDS"] or (
         w == "on" and nxt == "top"
     ):
         if w == "in" and nxt == "place":

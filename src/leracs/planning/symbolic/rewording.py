@@ -1,5 +1,5 @@
-"""Wordings put in plain English before the text is normalised: common Spanish, Dutch and
-French words of a speaker who mixes languages ("Dame el cubo azul" -> "give me the blue cube",
+"""Wordings put in plain English before the text is normalised: common Spanish, Italian,
+Dutch and French words of a speaker who mixes languages ("Dame el cubo azul" -> "give me the blue cube",
 "geef me de blauwe kubus" -> "give me the blue cube"), texting
 spellings with digits ("n2", "1st", "either 1"), a side before the noun ("the right side
 holder"), "+" between words as "and", and shares of the way said in per cent
@@ -17,9 +17,11 @@ from leracs.planning.symbolic.lexicon import COLOUR_WORDS, KIND_WORDS
 #: texting spellings with digits ("n2" -> "into"), which would otherwise read as marker ids.
 _LOANWORDS: dict[str, str] = (
     lexicon.word_map("rewording.SPANISH")
+    | lexicon.word_map("rewording.ITALIAN")
     | lexicon.word_map("rewording.DUTCH")
     | lexicon.word_map("rewording.FRENCH")
     | lexicon.word_map("rewording.TEXTING")
+    | lexicon.word_map("rewording.IDIOMS")
 )
 _LOAN = re.compile(
     r"(?<![\w])(" + "|".join(re.escape(w) for w in sorted(_LOANWORDS, key=len, reverse=True)) + r")(?![\w])",

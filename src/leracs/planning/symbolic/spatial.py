@@ -77,6 +77,8 @@ class Qualifier:
     rank: int = 1
     anchor: NounPhrase | None = None
     anchor_ids: list[str] | None = None
+    #: The second object of "between the red cube and the green rectangle".
+    anchor2: NounPhrase | None = None
 
     @property
     def tolerance(self) -> float:
@@ -170,12 +172,19 @@ def read_after(
         if anchor is not None and _settled(tokens, start, j):
             return [Qualifier(f"{w}of", False, anchor=anchor)], j
         return [], end
+    if w == "between":  # "the block between the red cube and the green rectangle"
+        first, j = parse_np(tokens, i + 1)
+        second, after = parse_np(tokens, j + 1) if at(j) == "and" else (None, j)
+        if first is not None and second is not None and _settled(tokens, start, after):
+            return [Qualifier("between", False, anchor=first, anchor2=second)], after
+        return [], end
     if w in ("beside", "by", "behind") or (w == "in" and at(i + 1) == "front" and at(i + 2) == "of"):
         measure = {"beside": "distance", "by": "distance", "behind": "behind"}.get(w, "front")
         anchor, j = parse_np(tokens, i + (1 if w != "in" else 3))
         if w == "by" and (anchor is None or anchor.kind in (None, "thing") or anchor.pronoun is not None):
             return [], end  # "the one by the red box", not "sort them by colour" or "by pushing"
-        as_place = w in ("beside", "by") or any(t.text in _DESTINATION_WORDS for t in tokens[:start])
+        acted = any(t.text in lexicon.VERBS for t in tokens[:start])  # "give me the cube behind it"
+        as_place = w in ("beside", "by") or acted or any(t.text in _DESTINATION_WORDS for t in tokens[:start])
         if anchor is not None and as_place and _settled(tokens, start, j):  # "the case behind it", not "the cube"
             return [Qualifier(measure, False, anchor=anchor)], j
         return [], end
@@ -245,7 +254,25 @@ def _value(q: Qualifier, info_of: Callable[[str], np.ndarray | None], marker_id:
         return float(max(size))
     here = np.asarray(info.position_m[:2], dtype=float)
     anchors = [p for p in (info_of(a) for a in q.anchor_ids or []) if p is not None]
+    if q.measure == "between" and len(anchors) == 2:
+        return _off_segment_m(here, anchors[0], anchors[1])
     return min(float(np.linalg.norm(here - p)) for p in anchors) if anchors else float("inf")
+
+
+def _off_segment_m(point: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    """How far *point* lies from the segment a-b (m)."""
+    ab = b - a
+    s = float(np.clip((point - a) @ ab / max(float(ab @ ab), 1e-12), 0.0, 1.0))
+    return float(np.linalg.norm(point - (a + s * ab)))
+
+
+def _within(point: np.ndarray, a: np.ndarray, b: np.ndarray) -> bool:
+    """Whether *point* (2,) lies between a and b: its foot on the line a-b falls strictly
+    inside the segment, and it is nearer that line than to either end."""
+    ab = b - a
+    s = float((np.asarray(point, float) - a) @ ab / max(float(ab @ ab), 1e-12))
+    off = _off_segment_m(np.asarray(point, float), a, b)
+    return 0.0 < s < 1.0 and off < min(float(np.linalg.norm(point - a)), float(np.linalg.norm(point - b)))
 
 
 def rank(qualifiers: list[Qualifier], ids: list[str], markers: MarkerMap) -> list[str]:
@@ -268,6 +295,11 @@ def rank(qualifiers: list[Qualifier], ids: list[str], markers: MarkerMap) -> lis
             axis, sign = beyond[q.measure]  # "the one left of the blue cube": on its left, then the nearest
             rows = [p[axis] for p in (info_of(a) for a in q.anchor_ids or []) if p is not None]
             left = [m for m in left if rows and sign * (markers[m].position_m[axis] - max(rows)) > POSITION_TIE_M]
+            if not left:
+                return []
+        if q.measure == "between":
+            ends = [p for p in (info_of(a) for a in q.anchor_ids or []) if p is not None]
+            left = [m for m in left if len(ends) == 2 and _within(markers[m].position_m[:2], ends[0], ends[1])]
             if not left:
                 return []
         values = {m: _value(q, info_of, m, markers) for m in left}

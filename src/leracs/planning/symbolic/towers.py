@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from leracs.planning.symbolic import lexicon
-from leracs.planning.symbolic.lexicon import KIND_WORDS, Token
+from leracs.planning.symbolic.lexicon import KIND_WORDS, VERBS, Token
 from leracs.planning.symbolic.phrases import parse_np
 from leracs.planning.symbolic.references import NounPhrase
 
@@ -76,6 +76,8 @@ def read_tower(tokens: list[Token]) -> TowerReading | None:
     """The tower a sentence describes by order, or None when it does not describe one."""
     texts = [t.text for t in tokens]
     words = set(texts)
+    if any(VERBS.get(w) in ("push", "open", "swap") for w in texts):
+        return None  # "push the blue cube back, then stack the red cube on it": steps, not a tower
     phrases: list[tuple[NounPhrase, str | None, int]] = []
     pairs: list[tuple[int, int]] = []  # (upper, lower) by phrase index
     i = 0

@@ -139,8 +139,17 @@ def _clean_sentence(sentence: str) -> str:
 
 def read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
     """What *text* does to the conversation (see the module doc)."""
-    environment, markers, plan = context.environment, context.markers, context.plan
     text = list_items(_TAG_QUESTION.sub("?", _EMOJI_RE.sub(lambda m: _EMOJI[m.group(0)], in_english(text))))
+    goal = context.plan.goal if context.plan is not None else None
+    if goal is not None and not state.approved:  # "same case": the goal's case, where that reads
+        named = edits.same_as_before(text, list(goal.literals), context.environment)
+        if named != text and (reading := _read_turn(state, named, context)).act is not Act.ASK:
+            return reading
+    return _read_turn(state, text, context)
+
+
+def _read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading:
+    environment, markers, plan = context.environment, context.markers, context.plan
     parts = answers.numbered(clean(_wrong_then_right(text)), environment)
     pending = state.pending
     goal = plan.goal if plan is not None else None  # the Goal under discussion: the one the plan was made for
@@ -267,7 +276,9 @@ _WRONG = re.compile(
 
 def _wrong_then_right(text: str) -> str:
     """ "wrong holder. middle one" as the one correction "not the holder, middle one"."""
-    return _WRONG.sub(lambda m: f"not the {m.group('what')}, ", normalise(text))
+    return _WRONG.sub(
+        lambda m: "no, " if m.group("what") in ("one", "thing") else f"not the {m.group('what')}, ", normalise(text)
+    )
 
 
 #: A turn that rejects the plan shown before it says something else ("nah. put the blue cube

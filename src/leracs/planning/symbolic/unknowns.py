@@ -33,7 +33,8 @@ def _colours_read(phrases: list[NounPhrase]) -> set[str]:
     out: set[str] = set()
     for np in phrases:
         out |= {*np.colours, *np.not_colours, *([np.marker] if np.marker is not None else [])}
-        out |= _colours_read(np.excluded + [q.anchor for q in np.places if q.anchor is not None])
+        anchors = [a for q in np.places for a in (q.anchor, q.anchor2) if a is not None]
+        out |= _colours_read(np.excluded + anchors)
     return out
 
 

@@ -34,7 +34,7 @@ from leracs.planning.symbolic.goal_edits.edits import (
     swap,
     too,
 )
-from leracs.planning.symbolic.goal_edits.objects import goal_ids, ids_of, replace_id, with_focus
+from leracs.planning.symbolic.goal_edits.objects import goal_ids, ids_of, replace_id, same_as_before, with_focus
 from leracs.planning.symbolic.goal_edits.removals import (
     drop_kind,
     drop_literal,
@@ -72,6 +72,7 @@ __all__ = [
     "restack",
     "restate",
     "revise_goal",
+    "same_as_before",
     "stack_order",
     "strip_openers",
     "swap",

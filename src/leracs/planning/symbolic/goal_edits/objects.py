@@ -6,7 +6,7 @@ from __future__ import annotations
 import re
 
 from leracs.planning.goal import TERMINAL_LITERALS, GoalLiteral
-from leracs.planning.symbolic.lexicon import normalise, tokenize
+from leracs.planning.symbolic.lexicon import KIND_WORDS, normalise, tokenize
 from leracs.planning.symbolic.phrases import parse_np
 from leracs.planning.symbolic.references import Role, _described, describe_id, resolve
 from leracs.robot.markers import MarkerMap
@@ -92,3 +92,19 @@ def terminal_last(literals: Literals) -> Literals:
     ends = [lit for lit in literals if isinstance(lit, TERMINAL_LITERALS)]
     kept = [lit for i, lit in enumerate(ends) if not any(later.object == lit.object for later in ends[i + 1 :])]
     return [lit for lit in literals if not isinstance(lit, TERMINAL_LITERALS)] + kept
+
+
+_SAME = re.compile(r"\b(?:the\s+)?same\s+([a-z]+)\b")
+
+
+def same_as_before(text: str, literals: Literals, environment: Environment) -> str:
+    """*text* with "the same case" as the one case of the goal ("not the green, the yellow one,
+    same case"): the only object of that kind the goal names."""
+
+    def named(match: re.Match[str]) -> str:
+        kind = KIND_WORDS.get(match.group(1))
+        ids = {m for lit in literals for key, slot in lit.slots().items() if key != "object" for m in slot}
+        kinds = [m for m in ids if (e := environment.by_marker(m)) is not None and e.kind == kind]
+        return describe_id(kinds[0], environment) if kind is not None and len(kinds) == 1 else match.group(0)
+
+    return _SAME.sub(named, text)

@@ -13,7 +13,15 @@ import re
 
 from leracs.planning.goal import Push
 from leracs.planning.symbolic.goal_edits.objects import Literals
-from leracs.planning.symbolic.lexicon import COUNT_WORDS, DIRECTION_WORDS, WORDS, normalise, tokenize, word_tuple
+from leracs.planning.symbolic.lexicon import (
+    COUNT_WORDS,
+    DIRECTION_WORDS,
+    HARMLESS,
+    WORDS,
+    normalise,
+    tokenize,
+    word_tuple,
+)
 from leracs.planning.symbolic.lexicon import EDIT_PATTERNS as _P
 from leracs.robot.primitives import opposite_direction
 
@@ -49,7 +57,7 @@ def _said(text: str) -> tuple[list[str], list[int]] | None:
             continue
         if number is not None and word not in ("one",):
             return None  # a number that counts nothing ("marker 2")
-        if word not in _FRAME and word not in _TIMES:
+        if word not in _FRAME and word not in _TIMES and word not in HARMLESS:
             return None
     return directions, counts
 

@@ -1,0 +1,99 @@
+"""Feedback on a plan in few words: "wrong one. the right holder, 4", "same case", a push
+count with a remark beside it."""
+
+from __future__ import annotations
+
+import pytest
+
+from leracs.planning.dialogue_state import DialogueState, TurnContext
+from leracs.planning.symbolic import SymbolicPlanner
+
+from .helpers import scene
+from .test_short_feedback import goal_of, inside, read
+
+PLANNER = SymbolicPlanner()
+
+
+@pytest.mark.parametrize(
+    ("setting", "instruction", "feedback", "expected"),
+    [
+        (
+            "fuse_rack",
+            "open holder 0 and put the fuse in",
+            "wrong one. the right holder, 4",
+            [{"type": "drawer_open", "holder": ["4"]}, inside("2", "4")],
+        ),
+        (
+            "complex",
+            "put the green rectangle in the blue case",
+            "nee, not the green, I mean the yellow one. same case",
+            [inside("5", "1")],
+        ),
+        (
+            "complex",
+            "Put the green rectangle in the blue case.",
+            "Also the blue cube, in the same case please.",
+            [inside("0", "1"), inside("4", "1")],
+        ),
+    ],
+)
+def test_short_feedback_edits_the_goal(setting: str, instruction: str, feedback: str, expected: list) -> None:
+    assert goal_of(read(instruction, feedback, setting)) == expected
+
+
+@pytest.mark.parametrize(
+    ("instruction", "feedback", "directions"),
+    [
+        ("push the red cube forward three times", "just once, don't waste time", ["forward"]),
+        (
+            "push the yellow rectangle twice to the left",
+            "that's the wrong direction, it should go right. still twice",
+            ["right", "right"],
+        ),
+    ],
+)
+def test_a_push_the_planner_refused_is_edited_by_count_or_direction(
+    instruction: str, feedback: str, directions: list[str]
+) -> None:
+    env, markers = scene("complex", 0)
+    plan = PLANNER.plan(instruction, env, markers)
+    assert not plan.task_cohesion.task_sequence  # the cases or the neighbours are in the way
+    reading = PLANNER.read_turn(DialogueState(), feedback, TurnContext(env, markers, plan))
+    assert goal_of(reading)[0]["directions"] == directions
+
+
+@pytest.mark.parametrize(
+    ("setting", "instruction", "feedback", "expected"),
+    [
+        (
+            "complex",
+            "stack a cube on a rectangle",
+            "only on the yelow one",
+            [{"type": "on_top", "object": ["3", "4"], "support": ["5"]}],
+        ),
+        (
+            "complex",
+            "push one of the rectangles forward",
+            "the one closest to the blue cube, come on",
+            [{"type": "push", "object": ["0"], "directions": ["forward"]}],
+        ),
+        (
+            "fuse_rack",
+            "Open a holder and insert the fuse.",
+            "4 only",
+            [{"type": "drawer_open", "holder": ["4"]}, inside("2", "4")],
+        ),
+    ],
+)
+def test_a_choice_left_open_is_narrowed_by_a_phrase(
+    setting: str, instruction: str, feedback: str, expected: list
+) -> None:
+    assert goal_of(read(instruction, feedback, setting)) == expected
+
+
+@pytest.mark.parametrize("said", ["Brilliant, crack on", "yes. go. faster", "copy, proceed"])
+def test_approvals_in_other_words(said: str) -> None:
+    env, markers = scene("simple", 0)
+    plan = PLANNER.plan("Stack the blue cube on the red one, please.", env, markers)
+    reading = PLANNER.read_turn(DialogueState(), said, TurnContext(env, markers, plan))
+    assert reading.act.value == "approve"

@@ -1,0 +1,41 @@
+"""Nothing dropped on a guess: a second command said without "and", one object for every
+container."""
+
+from __future__ import annotations
+
+from leracs.planning.goal import DrawerOpen, Inside, Push
+from leracs.planning.symbolic.language import read_instruction
+
+from .helpers import scene
+
+
+def test_a_command_said_right_after_another_is_read_not_dropped() -> None:
+    understanding = read_instruction(
+        "open the middle holder put the fuse in it and then open the right one too", *scene("fuse_rack", 0)
+    )
+    assert understanding.goal.literals == [
+        DrawerOpen(holder=["0"]),
+        Inside(object=["2"], container=["0"]),
+        DrawerOpen(holder=["4"]),
+    ]
+    understanding = read_instruction("put the red cube in the red case push the blue cube left", *scene("simple", 0))
+    assert understanding.goal.literals == [
+        Inside(object=["3"], container=["2"]),
+        Push(object=["4"], directions=["left"]),
+    ]
+
+
+def test_one_object_into_every_container_is_a_question() -> None:
+    for text in ("Put the fuse in both holders.", "Fit a cartridge in each bay, both positions."):
+        understanding = read_instruction(text, *scene("fuse_rack", 0))
+        assert not understanding.goal.literals
+        assert "only one of" in " ".join(understanding.questions)
+
+
+def test_a_fuse_seated_with_no_place_goes_into_the_one_holder_opened() -> None:
+    env, markers = scene("fuse_rack", 0)
+    assert read_instruction("open the middle holder, seat the fuse", env, markers).goal.literals == [
+        DrawerOpen(holder=["0"]),
+        Inside(object=["2"], container=["0"]),
+    ]
+    assert not read_instruction("open both holders and insert the fuse", env, markers).goal.literals
