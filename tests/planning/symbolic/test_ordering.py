@@ -73,3 +73,17 @@ def test_steps_are_done_in_the_order_meant(setting: str, text: str, expected: li
 def test_a_push_until_it_touches_ends_beside_on_the_side_it_comes_from(text: str, expected: Beside) -> None:
     understanding = read_instruction(text, *scene("complex", 0))
     assert understanding.goal.literals == [expected], understanding.questions
+
+
+@pytest.mark.parametrize(
+    ("text", "directions"),
+    [
+        ("Push the blue cube left twice... make that once.", ["left"]),
+        ("push the blue cube backward once um twice actually twice", ["backward", "backward"]),
+        ("Shove the green rectangle a bit to the back, I mean away from you.", ["forward"]),
+        ("push the blue cube left left", ["left", "left"]),
+    ],
+)
+def test_a_count_or_direction_said_again_counts_last(text: str, directions: list[str]) -> None:
+    literals = read_instruction(text, *scene("complex", 0)).goal.literals
+    assert [lit.model_dump().get("directions") for lit in literals] == [directions]

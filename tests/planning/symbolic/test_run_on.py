@@ -3,7 +3,7 @@ container."""
 
 from __future__ import annotations
 
-from leracs.planning.goal import DrawerOpen, Inside, Push
+from leracs.planning.goal import DrawerOpen, HandOver, Inside, Push
 from leracs.planning.symbolic.language import read_instruction
 
 from .helpers import scene
@@ -39,3 +39,29 @@ def test_a_fuse_seated_with_no_place_goes_into_the_one_holder_opened() -> None:
         Inside(object=["2"], container=["0"]),
     ]
     assert not read_instruction("open both holders and insert the fuse", env, markers).goal.literals
+
+
+def test_a_push_then_right_is_a_second_push_not_a_word_of_assent() -> None:
+    env, markers = scene("fuse_rack", 0)
+    assert read_instruction("push the fuse forward, then right", env, markers).goal.literals == [
+        Push(object=["2"], directions=["forward"]),
+        Push(object=["2"], directions=["right"]),
+    ]
+    assert read_instruction("push the fuse forward, right?", env, markers).goal.literals == [
+        Push(object=["2"], directions=["forward"])
+    ]
+
+
+def test_an_end_state_said_with_with_and_one_with_a_hand() -> None:
+    env, markers = scene("fuse_rack", 0)
+    said = "The middle holder open with the fuse inside it, that's the state I need."
+    assert read_instruction(said, env, markers).goal.literals == [
+        DrawerOpen(holder=["0"]),
+        Inside(object=["2"], container=["0"]),
+    ]
+    said = "Both holders open and the fuse in my hand, that's how I want it left."
+    assert read_instruction(said, env, markers).goal.literals == [
+        DrawerOpen(holder=["0"]),
+        DrawerOpen(holder=["4"]),
+        HandOver(object=["2"]),
+    ]

@@ -184,8 +184,10 @@ def fraction_at(tokens: list[Token], i: int) -> tuple[float | None, int]:
 
 def push_modifier(part: list[Token]) -> bool:
     """Whether a part cut off at a comma only says how far to push: "10 cm", "two times",
-    "only half the distance", "a quarter of the way", "away from you"."""
+    "only half the distance", "a quarter of the way", "away from you", "make that once"."""
     i = 0
+    while i < len(part) - 1 and (part[i].text in _TAKING_BACK or part[i].text == "that"):
+        i += 1  # "... twice. make that once."
     while i < len(part) and part[i].text in WORDS["destinations._MEASURE_HEDGES"]:
         i += 1
     while len(part) > i + 1 and part[-1].text in _POLITE_TAILS:
@@ -224,6 +226,14 @@ def corrected_pushes(tokens: list[Token]) -> list[Token]:
         said = {t.text for t in out[end:k]}
         if kind and said & _TAKING_BACK and "not" not in said and _push_word(out, k)[0] == kind:
             del out[i:k]
+            continue
+        if kind == "direction" and said & _TAKING_BACK and "not" not in said and _gloss_alone(out, k) is not None:
+            start = i - 2 if [t.text for t in out[max(0, i - 2) : i]] in (["to", "the"], ["towards", "the"]) else i
+            del out[start:k]  # "a bit to the back, I mean away from you": the gloss says it
+            i = start
+            continue
+        if kind == "count" and k == end and _push_word(out, k)[0] == "count":
+            del out[i:k]  # "once, um, twice": the count said again
             continue
         i += 1
     return out

@@ -53,8 +53,27 @@ _FRAGMENT_WORDS: frozenset[str] = lexicon.word_set("framing._FRAGMENT_WORDS")
 
 def reframed(tokens: list[Token]) -> list[Token]:
     """One sentence in the plain shape: no hedges, no frame, no cleft, steps in order."""
-    plain = free_relatives(without_times(tokens))
+    plain = free_relatives(without_times(_with_said_as_and(tokens)))
     return in_order(unclefted(without_frame(drop_hedges(only_holding(touching(plain))))))
+
+
+_PLACED_IN = lexicon.WORDS["requests._ONTO"] | {w for w in lexicon.WORDS["requests._INTO"] if w != "with"}
+
+
+def _with_said_as_and(tokens: list[Token]) -> list[Token]:
+    """ "the middle holder open with the fuse inside it" -> "... open and the fuse inside it":
+    an end state said with "with" and a place that points back at the object before it."""
+    texts = [t.text for t in tokens]
+    for k in range(1, len(texts) - 3):
+        if texts[k] != "with":
+            continue
+        np, end = parse_np(tokens, k + 1)
+        if np is None or np.pronoun is not None or end >= len(texts) or texts[end] not in _PLACED_IN:
+            continue
+        rest = texts[end : end + 5]
+        if "it" in rest or "them" in rest:
+            return [*tokens[:k], Token("and", False, "and"), *tokens[k + 1 :]]
+    return tokens
 
 
 def indifferent(text: str) -> bool:

@@ -32,7 +32,7 @@ from leracs.planning.symbolic.corrections import (
     retracting_action,
     takes_back,
 )
-from leracs.planning.symbolic.counts import corrected_pushes, push_modifier, pushes_for
+from leracs.planning.symbolic.counts import corrected_pushes, count_at, push_modifier, pushes_for
 from leracs.planning.symbolic.forms import in_words as form_in_words
 from leracs.planning.symbolic.framing import (
     drop_asides,
@@ -132,8 +132,13 @@ def _clauses_of(tokens: list[Token]) -> list[Clause]:
         if place is not None and place.kind in CONTAINER_KINDS:
             out[-1].destination = Destination(Dest.UNCLEAR, place)  # "the same with the blue cube and the blue case"
             continue
+        if out and out[-1].verb == "push" and id(part[0]) in joined and _only_pushes(part):
+            part = [
+                Token("rightwards", False, "right"),
+                *part[1:],
+            ]  # "push it forward, then right": a push, no "right!"
         restated = restate(part)
-        held = restated is not part and restated[0].text == "pick"  # "..., and the fuse in your gripper"
+        held = restated is not part and restated[0].text in ("pick", "give")  # "..., and the fuse in my hand"
         if (verbless_after_action and not has_verb(part) and not held) or names_again(part):
             restated = part
         pieces = [part] if restated is part else split_clauses(restated)
@@ -142,6 +147,13 @@ def _clauses_of(tokens: list[Token]) -> list[Clause]:
             said = part_text if len(pieces) == 1 else " ".join(t.surface for t in piece)
             out.append((None if out else described_beside(piece, said)) or classify(piece, said))
     return out
+
+
+def _only_pushes(part: list[Token]) -> bool:
+    """Whether *part* is "right" with only a count after it ("right", "right once", "right twice")."""
+    return part[0].text == "right" and all(
+        count_at(part, k)[0] is not None or part[k].text in ("times", "time") for k in range(1, len(part))
+    )
 
 
 def _condition(part: list[Token]) -> bool:

@@ -51,8 +51,9 @@ def _is_verb(tokens: list[Token], i: int) -> bool:
         return False  # "the place of", "in my hand", "a stack"
     if w in ("hand", "hands") and before in ("my", "your", "the", "in"):
         return False
-    if w == "open" and before in ("be", "is", "are", "stay", "remain", "all", "both"):
-        return False  # "should be open": a state, read below
+    said_of = before.rstrip("s") in KIND_WORDS and after in ("", "and", ",", "then", "with")
+    if w == "open" and (before in ("be", "is", "are", "stay", "remain", "all", "both") or said_of):
+        return False  # "should be open", "both holders open and ...": a state, read below
     if w in ("set", "place", "position", "spot") and after in ("of",):
         return False
     return not (w == "turn" and after == "on")
