@@ -87,3 +87,13 @@ def test_a_push_until_it_touches_ends_beside_on_the_side_it_comes_from(text: str
 def test_a_count_or_direction_said_again_counts_last(text: str, directions: list[str]) -> None:
     literals = read_instruction(text, *scene("complex", 0)).goal.literals
     assert [lit.model_dump().get("directions") for lit in literals] == [directions]
+
+
+def test_a_step_said_again_is_done_twice_and_the_second_counts_like_the_first() -> None:
+    literals = read_instruction("push the green rectangle right, then push it right again", *scene("complex", 0)).goal
+    assert literals.literals == [Push(object=["0"], directions=["right"])] * 2
+    said = "Open the first holder from the left, then the second."
+    assert read_instruction(said, *scene("fuse_rack", 0)).goal.literals == [
+        DrawerOpen(holder=["0"]),
+        DrawerOpen(holder=["4"]),
+    ]

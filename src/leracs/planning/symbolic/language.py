@@ -278,8 +278,11 @@ def read_instruction(instruction: str, environment: Environment, markers: Marker
         elif clause.kind == ClauseKind.VICE_VERSA:
             vice_versa(ctx)
         elif clause.kind == ClauseKind.ACTION:
+            before = len(ctx.literals)
             act(ctx, clause)
             previous = clause
+            if "again" in clause.text.lower().split():  # "push it right, push it right again": twice
+                ctx.repeated |= {id(lit) for lit in ctx.literals[before:]}
         elif clause.kind == ClauseKind.ELLIPSIS and previous is not None:
             verb = previous.verb
             dest = clause.destination

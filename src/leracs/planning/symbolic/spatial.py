@@ -331,4 +331,6 @@ def ordinals_carried(tokens: list[Token]) -> list[Token]:
             del out[k + 2 : j]  # "counting from the left": from the left
         elif said is not None and out[k + 1].text == "one" and after[:1] != ["from"]:
             out[k + 1 : k + 2] = said
+    if said is not None and len(out) > 1 and out[-1].text in ORDINALS and out[-2].text in ("the", "then"):
+        out += said  # "..., then the second": of the same kind, counted from the same side
     return out
