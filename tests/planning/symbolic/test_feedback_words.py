@@ -97,3 +97,36 @@ def test_approvals_in_other_words(said: str) -> None:
     plan = PLANNER.plan("Stack the blue cube on the red one, please.", env, markers)
     reading = PLANNER.read_turn(DialogueState(), said, TurnContext(env, markers, plan))
     assert reading.act.value == "approve"
+
+
+def test_a_rejection_before_a_terse_instruction_replaces_the_goal() -> None:
+    assert goal_of(read("0 in 1", "cancel. 3 on 4", "complex")) == [
+        {"type": "on_top", "object": ["3"], "support": ["4"]}
+    ]
+
+
+def test_on_top_of_it_turns_a_push_next_to_an_object_into_stacking_on_it() -> None:
+    assert goal_of(read("put the red cube next to the blue cube", "nooo ON TOP of it", "complex")) == [
+        {"type": "on_top", "object": ["3"], "support": ["4"]}
+    ]
+
+
+@pytest.mark.parametrize(
+    ("setting", "instruction", "follow_up", "expected"),
+    [
+        ("simple", "put the red cube in the blue case", "same again with the blue", [inside("4", "1")]),
+        (
+            "fuse_rack",
+            "open holder 4 and put the fuse in it",
+            "now hand it over",
+            [{"type": "hand_over", "object": ["2"]}],
+        ),
+        ("fuse_rack", "open the middle holder", "fuse in it", [inside("2", "0")]),
+    ],
+)
+def test_a_follow_up_after_the_plan_ran(setting: str, instruction: str, follow_up: str, expected: list) -> None:
+    env, markers = scene(setting, 0)
+    plan = PLANNER.plan(instruction, env, markers)
+    moved = [m for lit in plan.goal.literals for ids in lit.slots().values() for m in ids]
+    state = DialogueState(focus=moved, moved=moved, approved=True, executed=True)
+    assert goal_of(PLANNER.read_turn(state, follow_up, TurnContext(env, markers, plan))) == expected

@@ -50,8 +50,17 @@ _SIDE_NOUN = re.compile(
 )
 
 
+#: "same again with the blue": a colour after "the" with no noun after it, as "the blue one".
+_BARE_COLOUR = re.compile(
+    rf"\b(the|that|this)\s+({'|'.join(sorted(COLOUR_WORDS, key=len, reverse=True))})"
+    r"(?=\s*(?:$|[,.;!?]|(?:too|then|please|instead|first|as well|also)\b))",
+    re.IGNORECASE,
+)
+
+
 def in_english(text: str) -> str:
     """*text* with the Spanish, Dutch and French words of the lexicon in English and "50%" as "halfway"."""
     out = _SIDE_NOUN.sub(r"\1 ", _NOUN_COLOUR.sub(r"\2 \1", _PLUS.sub(" and ", text)))
     out = _LOAN.sub(lambda m: _LOANWORDS[m.group(1).lower()], out)
+    out = _BARE_COLOUR.sub(r"\1 \2 one", out)
     return _PER_CENT.sub(lambda m: _SHARES.get(m.group(1), m.group(0)), out)

@@ -297,7 +297,7 @@ def _replacement(
     replaces the goal (None where the turn rejects nothing, or its words read to no goal alone)."""
     if _REJECTING.match(normalise(text)) is None:
         return None
-    said = [p for p in parts if not set(re.findall(r"[a-z]+", p)) <= _REJECT_ONLY]
+    said = [p for p in parts if not set(re.findall(r"[a-z]+|#?\d+", p)) <= _REJECT_ONLY]  # not "3 on 4"
     if said:  # "other thing open only the right holder": the rejecting words before the instruction go
         words = said[0].split()
         while words and words[0].strip(",.:;") in _REJECT_ONLY:

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import re
 
-from leracs.planning.goal import GoalLiteral, HandOver, Hold, Inside, OnTop
+from leracs.planning.goal import AtPositionOf, Beside, GoalLiteral, HandOver, Hold, Inside, OnTop, PushToward
 from leracs.planning.symbolic.discourse import with_kind
 from leracs.planning.symbolic.goal_edits.objects import (
     Literals,
@@ -190,6 +190,8 @@ def destination(
         prep = " ".join(words[k : k + size])
         phrase = " ".join(w for w in words[k + size :] if w not in ("instead", "rather", "please"))
         target = ids_of(phrase, env, markers)
+        if phrase in ("it", "that one", "that") and len(literals) == 1:
+            target = literals[0].slots().get("target", [])  # "next to the blue cube" - "no, on top of it"
         if len(target) != 1:
             return None
         return _move_to(literals, target[0], prep, env, focus)
@@ -202,6 +204,8 @@ def _move_to(literals: Literals, target: str, prep: str, env: Environment, focus
         return None
     into = prep in ("into", "inside", "in") or (prep == "to" and capacity(entity) is not None)
     moving = [i for i, lit in enumerate(literals) if isinstance(lit, Inside | OnTop | HandOver | Hold)]
+    if not moving and len(literals) == 1 and isinstance(literals[0], Beside | AtPositionOf | PushToward):
+        moving = [0]  # "push it next to the blue cube" - "no, on top of it": placed, not pushed
     if len(moving) > 1:
         moving = [i for i in moving if set(literals[i].slots().get("object", [])) & set(focus)] or moving
         at_kind = [
