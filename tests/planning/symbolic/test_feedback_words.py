@@ -130,3 +130,17 @@ def test_a_follow_up_after_the_plan_ran(setting: str, instruction: str, follow_u
     moved = [m for lit in plan.goal.literals for ids in lit.slots().values() for m in ids]
     state = DialogueState(focus=moved, moved=moved, approved=True, executed=True)
     assert goal_of(PLANNER.read_turn(state, follow_up, TurnContext(env, markers, plan))) == expected
+
+
+def test_just_the_pushes_one_way_keeps_those_only() -> None:
+    assert goal_of(read("Push the blue cube forward once, then left once.", "just the forward bit")) == [
+        {"type": "push", "object": ["4"], "directions": ["forward"]}
+    ]
+
+
+def test_a_side_alone_after_in_the_is_the_object_there() -> None:
+    assert goal_of(read("open the middle holder", "and the right one too. then fuse in the right", "fuse_rack")) == [
+        {"type": "drawer_open", "holder": ["0"]},
+        {"type": "drawer_open", "holder": ["4"]},
+        inside("2", "4"),
+    ]

@@ -58,9 +58,15 @@ _BARE_COLOUR = re.compile(
 )
 
 
+#: "then fuse in the right": a side after "in the" at the end of a clause, as "the right one".
+_BARE_SIDE = re.compile(
+    r"\b(in|into|inside)\s+the\s+(left|right|middle|centre|center)(?=\s*(?:$|[,.;!?]))", re.IGNORECASE
+)
+
+
 def in_english(text: str) -> str:
     """*text* with the Spanish, Dutch and French words of the lexicon in English and "50%" as "halfway"."""
     out = _SIDE_NOUN.sub(r"\1 ", _NOUN_COLOUR.sub(r"\2 \1", _PLUS.sub(" and ", text)))
     out = _LOAN.sub(lambda m: _LOANWORDS[m.group(1).lower()], out)
-    out = _BARE_COLOUR.sub(r"\1 \2 one", out)
+    out = _BARE_SIDE.sub(r"\1 the \2 one", _BARE_COLOUR.sub(r"\1 \2 one", out))
     return _PER_CENT.sub(lambda m: _SHARES.get(m.group(1), m.group(0)), out)

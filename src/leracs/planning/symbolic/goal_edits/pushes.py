@@ -107,10 +107,40 @@ def _turned(text: str, literals: Literals, pushes: list[int]) -> Literals | None
     return out
 
 
+_KEPT = _P["kept_pushes"]
+
+
+def kept_pushes(text: str, literals: Literals) -> Literals | None:
+    """ "just the forward bit", "no just one forward": of the pushes of one object, only those
+    the way said (that many of them), or None when *text* says something else."""
+    match = _KEPT.match(normalise(text).strip(" .!"))
+    pushes = [lit for lit in literals if isinstance(lit, Push)]
+    if match is None or not pushes or len({tuple(lit.object) for lit in pushes}) != 1:
+        return None
+    way = DIRECTION_WORDS[match.group("dir")]
+    said = match.group("count")
+    count = (int(said) if said.isdigit() else COUNT_WORDS.get(said)) if said else None
+    total = sum(len(lit.directions) for lit in pushes)
+    out: Literals = []
+    kept = 0
+    for lit in literals:
+        if not isinstance(lit, Push):
+            out.append(lit)
+            continue
+        ways = [d for d in lit.directions if d == way][: None if count is None else max(count - kept, 0)]
+        kept += len(ways)
+        if ways:
+            out.append(lit.model_copy(update={"directions": ways}))
+    return out if 0 < kept < total or (kept and count is not None and kept < total) else None
+
+
 def push_params(text: str, literals: Literals) -> Literals | None:
     """*literals* with their one push's direction or count replaced as *text* says (see the
     module doc), or None when *text* is not such a correction or the goal has no single push.
     "and once more" pushes once more the way the push went last."""
+    kept = kept_pushes(text, literals)
+    if kept is not None:
+        return kept
     pushes = [i for i, lit in enumerate(literals) if isinstance(lit, Push)]
     more = _more_pushes(text)
     if len(pushes) == 1 and more:
