@@ -65,3 +65,12 @@ def test_an_end_state_said_with_with_and_one_with_a_hand() -> None:
         DrawerOpen(holder=["4"]),
         HandOver(object=["2"]),
     ]
+
+
+def test_one_of_a_kind_per_container_said_after_the_step_makes_it_separate() -> None:
+    understanding = read_instruction("Put both sticks in the crates, one stick per crate.", *scene("complex", 0))
+    assert understanding.goal.literals == [
+        Inside(object=["5"], container=["2", "1"]),
+        Inside(object=["0"], container=["2", "1"]),
+    ]
+    assert understanding.goal.separate == [["5", "0"]]

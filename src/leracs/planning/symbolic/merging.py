@@ -25,6 +25,11 @@ def _refines_destination(last: Clause, clause: Clause) -> bool:
     return named and bool(place.colours) and place.kind in (None, "thing", dest.np.kind) and place.pronoun is None
 
 
+def _said_one(clause: Clause) -> bool:
+    """ "one stick per crate": said with "one" and no verb of its own."""
+    return clause.text.split()[:1] == ["one"]
+
+
 def merge(clauses: list[Clause]) -> list[Clause]:
     """Attach bare noun phrases to the clause before; share a destination with a clause that lacks one."""
     out: list[Clause] = []
@@ -90,14 +95,15 @@ def merge(clauses: list[Clause]) -> list[Clause]:
             )
             continue
         if (
-            clause.kind == ClauseKind.ELLIPSIS
+            (clause.kind == ClauseKind.ELLIPSIS or (clause.kind == ClauseKind.ACTION and _said_one(clause)))
             and clause.separate
             and last is not None
             and out[-1] is last
-            and all(np.quantifier is Mode.ANY or np.pronoun == "one" for np in clause.objects)
+            and all(np.quantifier is Mode.ANY or np.pronoun == "one" or np.text.split()[:1] == ["one"]
+                    for np in clause.objects)
             and clause.objects
         ):
-            last.separate = True  # "..., one block per case"
+            last.separate = True  # "..., one block per case", "..., one stick per crate"
             continue
         if (
             clause.kind == ClauseKind.ELLIPSIS
