@@ -144,3 +144,15 @@ def test_a_side_alone_after_in_the_is_the_object_there() -> None:
         {"type": "drawer_open", "holder": ["4"]},
         inside("2", "4"),
     ]
+
+
+@pytest.mark.parametrize(
+    "said", ["Ah sorry, my mistake, one in each case actually", "separate cases please", "keep them apart"]
+)
+def test_one_in_each_case_spreads_the_objects_over_the_cases(said: str) -> None:
+    reading = read("Could you put both cubes in the red case?", said)
+    assert goal_of(reading) == [
+        inside("3", "2") | {"container": ["2", "1"]},
+        inside("4", "2") | {"container": ["2", "1"]},
+    ]
+    assert reading.goal is not None and reading.goal.separate == [["3", "4"]]

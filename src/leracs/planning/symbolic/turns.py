@@ -183,6 +183,10 @@ def _read_turn(state: DialogueState, text: str, context: TurnContext) -> Reading
     # feedback may still edit it ("once then", "to the right instead").
     refused = plan is not None and not steps and not state.approved and pending is None
     if goal is not None and goal.literals and (steps or refused) and not _NEW_TASK.search(whole):
+        separated = edits.apart(whole, goal, environment)
+        if separated is not None:  # "one in each case actually"
+            reply = plan_edits.changes(goal.literals, list(separated.literals), environment) + " Each in another one."
+            return Reading(act=Act.EDIT, goal=separated, reply=reply, focus=edits.goal_ids(separated.literals))
         pushed = push_params(normalise(text), list(goal.literals))  # "right, not left": "right," is no opener here
         edited: Reading | None
         if pushed is not None:

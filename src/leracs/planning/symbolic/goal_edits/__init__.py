@@ -34,7 +34,7 @@ from leracs.planning.symbolic.goal_edits.edits import (
     swap,
     too,
 )
-from leracs.planning.symbolic.goal_edits.objects import goal_ids, ids_of, replace_id, same_as_before, with_focus
+from leracs.planning.symbolic.goal_edits.objects import apart, goal_ids, ids_of, replace_id, same_as_before, with_focus
 from leracs.planning.symbolic.goal_edits.removals import (
     drop_kind,
     drop_literal,
@@ -50,6 +50,7 @@ __all__ = [
     "Revision",
     "about_it",
     "again_for",
+    "apart",
     "choose",
     "destination",
     "drop_kind",

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import re
 
-from leracs.planning.goal import TERMINAL_LITERALS, GoalLiteral
-from leracs.planning.symbolic.lexicon import KIND_WORDS, normalise, tokenize
+from leracs.planning.goal import TERMINAL_LITERALS, Goal, GoalLiteral, Inside
+from leracs.planning.symbolic.lexicon import EDIT_PATTERNS, KIND_WORDS, normalise, tokenize
 from leracs.planning.symbolic.phrases import parse_np
 from leracs.planning.symbolic.references import Role, _described, describe_id, resolve
 from leracs.robot.markers import MarkerMap
@@ -108,3 +108,21 @@ def same_as_before(text: str, literals: Literals, environment: Environment) -> s
         return describe_id(kinds[0], environment) if kind is not None and len(kinds) == 1 else match.group(0)
 
     return _SAME.sub(named, text)
+
+
+def apart(text: str, goal: Goal, environment: Environment) -> Goal | None:
+    """ "one in each case actually", "separate cases": the objects the goal puts into one kind
+    of container, each into a different one of them (None unless *text* says only that)."""
+    if EDIT_PATTERNS["apart"].match(normalise(text).strip(" .!")) is None:
+        return None
+    inside = [lit for lit in goal.literals if isinstance(lit, Inside) and len(lit.object) == 1]
+    boxes = {environment.by_marker(m) for lit in inside for m in lit.container}
+    kinds = {box.kind for box in boxes if box is not None}
+    if len(inside) < 2 or len(kinds) != 1:
+        return None
+    kind = kinds.pop()
+    every = [e.marker_id for e in environment.objects if e.kind == kind and e.marker_id is not None]
+    if len(every) < len(inside):
+        return None
+    literals = [lit.model_copy(update={"container": every}) if lit in inside else lit for lit in goal.literals]
+    return Goal(literals=literals, separate=[*goal.separate, [lit.object[0] for lit in inside]])
