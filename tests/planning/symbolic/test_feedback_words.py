@@ -156,3 +156,9 @@ def test_one_in_each_case_spreads_the_objects_over_the_cases(said: str) -> None:
         inside("4", "2") | {"container": ["2", "1"]},
     ]
     assert reading.goal is not None and reading.goal.separate == [["3", "4"]]
+
+
+def test_one_more_push_another_way_is_added_at_the_end() -> None:
+    assert goal_of(read("push the blue cube left two times", "then one more time forward")) == [
+        {"type": "push", "object": ["4"], "directions": ["left", "left", "forward"]}
+    ]

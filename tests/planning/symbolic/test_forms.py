@@ -82,3 +82,14 @@ def test_idioms_dictation_and_mixed_languages(setting: str, text: str, expected:
     assert [lit.model_dump(exclude_none=True) for lit in literals] == [
         e if isinstance(e, dict) else e.model_dump(exclude_none=True) for e in expected
     ]
+
+
+@pytest.mark.parametrize(
+    ("text", "directions"),
+    [
+        ("push the red cube two notches right", ["right", "right"]),
+        ("push the yellow rectangle one increment forward", ["forward"]),
+    ],
+)
+def test_pushes_counted_in_notches_and_increments(text: str, directions: list[str]) -> None:
+    assert read_instruction(text, *scene("complex", 0)).goal.literals[0].model_dump()["directions"] == directions

@@ -260,7 +260,8 @@ _KIND_COMMA_NUMBER = re.compile(r"\b((?:" + "|".join(_NUMBERED_KINDS) + r"))\s*,
 _KIND_NUMBER = re.compile(
     r"\b((?:" + "|".join(_NUMBERED_KINDS) + r")(?:es|s)?)\s+[\"'`]*(\d{1,3})(?!\d)[\"'`]*"
     r"(?!\s*(?:(?:little|small|tiny|gentle|quick|short|more)\s+)?"
-    r"(?:times?|x\b|cm|centimet|mm|steps?|inch|push(?:es)?|nudges?|shoves?|taps?|degrees?|deg\b"
+    r"(?:" + "|".join(sorted(map(re.escape, WORDS["counts.STEPS"]), key=len, reverse=True))
+    + r"|cm|centimet|mm|inch|degrees?|deg\b"
     + "".join(rf"|{part}\b" for part in number_map("destinations.FRACTIONS")) + "))"
 )
 #: "x2", "2x", "x 3": a count of pushes ("push it right x2").
@@ -429,7 +430,7 @@ KNOWN_WORDS: frozenset[str] = (
     _VOCABULARY
     | set(VERBS) | set(IMPOSSIBLE_VERBS) | set(IMPOSSIBLE_NOUNS) | FILLER_STARTS | NEGATIONS | PREFIX_WORDS
     | {w for phrase in PREFIX_PHRASES for w in phrase} | set(COUNT_WORDS) | set(DIRECTION_WORDS) | STATE_VERBS
-    | ADVERB_STOP | set(COLOUR_SHADES) | {w for fixed in TYPOS.values() for w in fixed.split()}
+    | ADVERB_STOP | set(COLOUR_SHADES) | {w for fixed in TYPOS.values() for w in fixed.split()} | WORDS["counts.STEPS"]
     | set(DATA.function.words) | set(DATA.grammar.words) | set(DATA.harmless.words)
     | {w for lead in (*EXCEPT_LEADS, *RELATIVE_LEADS) for w in lead}
 )

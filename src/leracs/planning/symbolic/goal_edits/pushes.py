@@ -108,6 +108,7 @@ def _turned(text: str, literals: Literals, pushes: list[int]) -> Literals | None
 
 
 _KEPT = _P["kept_pushes"]
+_MORE_THAT_WAY = _P["more_that_way"]
 
 
 def kept_pushes(text: str, literals: Literals) -> Literals | None:
@@ -142,6 +143,17 @@ def push_params(text: str, literals: Literals) -> Literals | None:
     if kept is not None:
         return kept
     pushes = [i for i, lit in enumerate(literals) if isinstance(lit, Push)]
+    that_way = _MORE_THAT_WAY.match(normalise(text).strip(" .!"))
+    if that_way is not None and len(pushes) == 1:  # "then one more time forward": added at the end
+        old = literals[pushes[0]]
+        assert isinstance(old, Push)
+        said = that_way.group("n")
+        count = (int(said) if said.isdigit() else COUNT_WORDS.get(said, 1)) if said else 1
+        out = list(literals)
+        out[pushes[0]] = old.model_copy(
+            update={"directions": [*old.directions, *[DIRECTION_WORDS[that_way.group("dir")]] * count]}
+        )
+        return out
     more = _more_pushes(text)
     if len(pushes) == 1 and more:
         old = literals[pushes[0]]
