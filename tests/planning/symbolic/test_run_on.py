@@ -74,3 +74,11 @@ def test_one_of_a_kind_per_container_said_after_the_step_makes_it_separate() -> 
         Inside(object=["0"], container=["2", "1"]),
     ]
     assert understanding.goal.separate == [["5", "0"]]
+
+
+def test_an_object_said_before_you_and_the_verb_is_its_object() -> None:
+    said = "The yellow rectangle you shift two times forward, then the green one you give me."
+    assert read_instruction(said, *scene("complex", 0)).goal.literals == [
+        Push(object=["5"], directions=["forward", "forward"]),
+        HandOver(object=["0"]),
+    ]

@@ -66,7 +66,7 @@ from leracs.planning.symbolic.manners import reasons_as_remarks
 from leracs.planning.symbolic.merging import merge
 from leracs.planning.symbolic.notation import in_words
 from leracs.planning.symbolic.ordering import sentences_in_order
-from leracs.planning.symbolic.parts import CONTAINER_KINDS, bare_np, has_verb, join_parts, np_end
+from leracs.planning.symbolic.parts import CONTAINER_KINDS, bare_np, fronted_object, has_verb, join_parts, np_end
 from leracs.planning.symbolic.phrases import Dest, Destination, parse_np
 from leracs.planning.symbolic.references import NounPhrase, Role
 from leracs.planning.symbolic.requests import restate
@@ -137,6 +137,7 @@ def _clauses_of(tokens: list[Token]) -> list[Clause]:
                 Token("rightwards", False, "right"),
                 *part[1:],
             ]  # "push it forward, then right": a push, no "right!"
+        part = fronted_object(part)
         restated = restate(part)
         held = restated is not part and restated[0].text in ("pick", "give")  # "..., and the fuse in my hand"
         if (verbless_after_action and not has_verb(part) and not held) or names_again(part):

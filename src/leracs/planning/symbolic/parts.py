@@ -125,3 +125,21 @@ def _wish_subjects(part: list[Token], nxt: list[Token]) -> bool:
         and nxt[end + 1].text not in ("me",)
         and parse_np(nxt, end + 1)[0] is None
     )
+
+
+_MODALS: frozenset[str] = lexicon.WORDS["requests._MODALS"]
+
+
+def fronted_object(part: list[Token]) -> list[Token]:
+    """ "the red cube you must put in the box" -> "put the red cube in the box": an object said
+    before "you" and the verb (as a German or Dutch speaker may), put after the verb."""
+    np, end = parse_np(part, 0)
+    if np is None or np.pronoun is not None or end >= len(part) or part[end].text != "you":
+        return part
+    k = end + 1
+    while k < len(part) and (part[k].text in _MODALS or part[k].text in ("have", "to")):
+        k += 1
+    if k >= len(part) or part[k].text not in lexicon.VERBS:
+        return part
+    after = k + 1 + (k + 1 < len(part) and part[k + 1].text == "me")  # "you give me"
+    return [*part[k:after], *part[:end], *part[after:]]
