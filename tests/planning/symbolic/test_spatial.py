@@ -157,3 +157,11 @@ def test_between_needs_an_object_that_lies_between() -> None:
     between = Qualifier("between", False, anchor_ids=["a", "c"])
     assert rank([between], ["b", "d"], markers) == ["b"]
     assert rank([Qualifier("between", False, anchor_ids=["a", "b"])], ["c", "d"], markers) == []
+
+
+def test_whatever_is_there_and_a_relative_clause_with_also() -> None:
+    assert read_instruction("Hand me whatever is sitting in front of the blue case.", *SIMPLE).goal.literals == [
+        HandOver(object=["4"])
+    ]
+    said = "The red cube you must put in the box which is also red, yes?"
+    assert read_instruction(said, *SIMPLE).goal.literals == [Inside(object=["3"], container=["2"])]
