@@ -121,10 +121,10 @@ def follow_up(
             return answers.planned(Act.FOLLOW_UP, understanding, placed, reply=f"Next: {said}.")
     if not re.search(r"\b(?:it|them|that one|this one|those|that)\b", text):
         return None
-    movable = [m for m in focus if (e := env.by_marker(m)) is not None and e.kind != "case"]
-    if not re.search(r"\b(?:in|into|inside|on|onto)\s+(?:it|them)\b", text):  # "it" is no place here
-        opens = re.search(r"\bopen\b", text) is not None  # "now open it": a holder; else what is carried
-        movable = [m for m in movable if (e := env.by_marker(m)) is not None and (e.kind == "fuse_holder") == opens]
+    placed_in = re.search(r"\b(?:in|into|inside|on|onto)\s+(?:it|them)\b", text) is not None  # "it" is a place
+    opens = re.search(r"\bopen\b", text) is not None  # "now open it": a holder; else what is carried
+    kinds = {m: e.kind for m in focus if (e := env.by_marker(m)) is not None and e.kind != "case"}
+    movable = [m for m, kind in kinds.items() if placed_in or (kind == "fuse_holder") == opens]
     subject = movable[:1] if len(movable) >= 1 and not re.search(r"\bthem\b", text) else movable
     resolved = edits.with_focus(re.sub(r"\bback to me\b", "to me", text), subject, env)
     understanding = read_instruction(resolved, env, markers)

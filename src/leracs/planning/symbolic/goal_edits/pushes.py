@@ -111,6 +111,13 @@ _KEPT = _P["kept_pushes"]
 _MORE_THAT_WAY = _P["more_that_way"]
 
 
+def _count_said(word: str | None) -> int | None:
+    """The count a pattern's count group says ("2", "twice"), or None when it says none."""
+    if not word:
+        return None
+    return int(word) if word.isdigit() else COUNT_WORDS.get(word)
+
+
 def kept_pushes(text: str, literals: Literals) -> Literals | None:
     """ "just the forward bit", "no just one forward": of the pushes of one object, only those
     the way said (that many of them), or None when *text* says something else."""
@@ -119,8 +126,7 @@ def kept_pushes(text: str, literals: Literals) -> Literals | None:
     if match is None or not pushes or len({tuple(lit.object) for lit in pushes}) != 1:
         return None
     way = DIRECTION_WORDS[match.group("dir")]
-    said = match.group("count")
-    count = (int(said) if said.isdigit() else COUNT_WORDS.get(said)) if said else None
+    count = _count_said(match.group("count"))
     total = sum(len(lit.directions) for lit in pushes)
     out: Literals = []
     kept = 0
@@ -132,7 +138,7 @@ def kept_pushes(text: str, literals: Literals) -> Literals | None:
         kept += len(ways)
         if ways:
             out.append(lit.model_copy(update={"directions": ways}))
-    return out if 0 < kept < total or (kept and count is not None and kept < total) else None
+    return out if 0 < kept < total else None
 
 
 def push_params(text: str, literals: Literals) -> Literals | None:
@@ -147,8 +153,7 @@ def push_params(text: str, literals: Literals) -> Literals | None:
     if that_way is not None and len(pushes) == 1:  # "then one more time forward": added at the end
         old = literals[pushes[0]]
         assert isinstance(old, Push)
-        said = that_way.group("n")
-        count = (int(said) if said.isdigit() else COUNT_WORDS.get(said, 1)) if said else 1
+        count = _count_said(that_way.group("n")) or 1
         out = list(literals)
         out[pushes[0]] = old.model_copy(
             update={"directions": [*old.directions, *[DIRECTION_WORDS[that_way.group("dir")]] * count]}
